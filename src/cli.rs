@@ -1,0 +1,226 @@
+//! Command-line flags. This module only parses and validates flags and resolves them into
+//! the library's types; `main.rs` runs the commands.
+
+use anyhow::{Context, Result, bail};
+use chebrdf::coeffs::Source;
+use chebrdf::config::{ArgMode, Config, FrontEnd, Micro};
+use chebrdf::fixed_point::{Overflow, Rounding};
+use chebrdf::sim::Samples;
+use chebrdf::workload::{Workload, read_csv};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "chebrdf",
+    version,
+    about = "Cycle-accurate, bit-true simulator of a Chebyshev-quadratic specular (cos^n) unit",
+    long_about = "Cycle-accurate, bit-true simulator of a hardware unit that computes the Phong/Blinn \
+specular term cos^n(gamma) as A(n) x^2 + B(n) x + C(n) with Chebyshev-interpolated coefficients \
+(Romanyuk et al., 2022). See docs/design.md for the datapath and docs/vectors.md for the files."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+pub enum Cmd {
+    /// Print the Chebyshev coefficients A, B, C and the interval end b(n) per exponent.
+    Coeffs(CoeffsArgs),
+    /// Simulate the device on a workload: bit-true vs float golden vs cycle-accurate, and the
+    /// error against ideal cos^n.
+    Sim(SimArgs),
+}
+
+#[derive(Args)]
+pub struct CoeffsArgs {
+    /// A single exponent.
+    #[arg(long, conflicts_with = "n_range")]
+    pub n: Option<u32>,
+    /// A range of exponents, LO..HI inclusive [default: 1..1000].
+    #[arg(long, value_name = "LO..HI")]
+    pub n_range: Option<String>,
+    /// Coefficient source: cheb (exact per n), cheb-c1 (C forced to 1), law (the paper's fitted laws).
+    #[arg(long, default_value = "cheb")]
+    pub coef: Source,
+    /// Variable of the fit: angle (x = gamma) or cosine (t = 1 - cos gamma).
+    #[arg(long, default_value = "angle")]
+    pub arg: chebrdf::coeffs::Variable,
+    /// Relative tolerance that defines the interval end b(n).
+    #[arg(long, default_value_t = 0.02)]
+    pub tol: f64,
+    /// Print a JSON array instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl CoeffsArgs {
+    /// The inclusive exponent range asked for.
+    pub fn range(&self) -> Result<(u32, u32)> {
+        if let Some(n) = self.n {
+            if n == 0 {
+                bail!("--n must be at least 1");
+            }
+            return Ok((n, n));
+        }
+        let Some(r) = &self.n_range else {
+            return Ok((1, 1000));
+        };
+        let (lo, hi) = r
+            .split_once("..")
+            .with_context(|| format!("--n-range `{r}` is not of the form LO..HI"))?;
+        let lo: u32 = lo.trim().parse().with_context(|| format!("--n-range: `{lo}` is not an integer"))?;
+        let hi: u32 = hi.trim().parse().with_context(|| format!("--n-range: `{hi}` is not an integer"))?;
+        if lo == 0 || hi < lo {
+            bail!("--n-range {r} is empty or starts below 1");
+        }
+        if hi > chebrdf::config::N_MAX_LIMIT {
+            bail!("--n-range {r} goes beyond {}", chebrdf::config::N_MAX_LIMIT);
+        }
+        Ok((lo, hi))
+    }
+}
+
+/// The device configuration, as flags over an optional JSON file.
+#[derive(Args, Clone)]
+pub struct ConfigArgs {
+    /// A JSON configuration (keys as the flags, in snake_case); flags override it.
+    #[arg(long, value_name = "FILE.json")]
+    pub config: Option<PathBuf>,
+    /// Front end: blinn (N.H) or phong (V.R).
+    #[arg(long)]
+    pub model: Option<FrontEnd>,
+    /// Argument: angle (x = arccos d, the paper), cosine (t = 1 - d), core (x is an input).
+    #[arg(long)]
+    pub arg: Option<ArgMode>,
+    /// Coefficient source: cheb, cheb-c1 (C = 1, the default) or law.
+    #[arg(long)]
+    pub coef: Option<Source>,
+    /// Micro-architecture: parallel (two multipliers) or shared (one, interval 2).
+    #[arg(long)]
+    pub micro: Option<Micro>,
+    /// Largest exponent in the ROM.
+    #[arg(long)]
+    pub n_max: Option<u32>,
+    /// Vector component width, sQ1.(w_in-2) [default: 20].
+    #[arg(long)]
+    pub w_in: Option<u32>,
+    /// Dot-product width, sQ1.(w_d-2) [default: 24].
+    #[arg(long)]
+    pub w_d: Option<u32>,
+    /// Argument width [default: 16; 22 in cosine mode].
+    #[arg(long)]
+    pub w_x: Option<u32>,
+    /// Coefficient width in the ROM [default: 16].
+    #[arg(long)]
+    pub w_coef: Option<u32>,
+    /// Output width (UNORM code) [default: 8].
+    #[arg(long)]
+    pub w_out: Option<u32>,
+    /// Relative tolerance that defines the interval end b(n) [default: 0.02].
+    #[arg(long)]
+    pub tol: Option<f64>,
+    /// Rounding mode of every requantisation point: trunc, half-up, half-even.
+    #[arg(long)]
+    pub rounding: Option<Rounding>,
+    /// Rounding mode of one point, POINT=MODE (points: dot, reflect, sqrt, poly, x, t, out); repeatable.
+    #[arg(long, value_name = "POINT=MODE")]
+    pub round_at: Vec<String>,
+    /// Overflow mode of every requantisation point: saturate or wrap (events are counted).
+    #[arg(long)]
+    pub overflow: Option<Overflow>,
+}
+
+impl ConfigArgs {
+    /// The configuration: the file (or the defaults), then each flag given.
+    pub fn resolve(&self) -> Result<Config> {
+        let mut c = match &self.config {
+            Some(p) => Config::from_json_file(p)?,
+            None => Config::default(),
+        };
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
+        }
+        set!(model, arg, coef, micro, n_max, tol, overflow);
+        macro_rules! set_opt {
+            ($($f:ident),*) => { $( if self.$f.is_some() { c.$f = self.$f; } )* };
+        }
+        set_opt!(w_in, w_d, w_x, w_coef);
+        if let Some(v) = self.w_out {
+            c.w_out = v;
+        }
+        if let Some(r) = self.rounding {
+            c.rounding = chebrdf::config::RoundingPoints::all(r);
+        }
+        for spec in &self.round_at {
+            let (point, mode) = spec
+                .split_once('=')
+                .with_context(|| format!("--round-at `{spec}` is not of the form POINT=MODE"))?;
+            let mode: Rounding = mode.parse().map_err(anyhow::Error::msg)?;
+            let slot = c.rounding.get_mut(point).with_context(|| {
+                format!(
+                    "--round-at: unknown point `{point}` (expected one of: {})",
+                    chebrdf::config::RoundingPoints::NAMES.join(", ")
+                )
+            })?;
+            *slot = mode;
+        }
+        Ok(c)
+    }
+}
+
+/// Where the samples come from.
+#[derive(Args, Clone)]
+pub struct InputArgs {
+    /// Generated workload: random (highlight-weighted), sphere (a lit sphere), hard (SPEC hard cases).
+    #[arg(long, default_value = "random", conflicts_with = "inputs")]
+    pub workload: Workload,
+    /// A CSV of float inputs with a header (nx,ny,nz,hx,hy,hz,n | nx,ny,nz,lx,ly,lz,vx,vy,vz,n | x,n).
+    #[arg(long, value_name = "FILE.csv")]
+    pub inputs: Option<PathBuf>,
+    /// Number of samples (with --inputs: at most this many rows) [default: 100000].
+    #[arg(long)]
+    pub count: Option<u64>,
+    /// Seed of the workload and of the bubble/stall pattern.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl InputArgs {
+    pub fn samples(&self, cfg: &Config) -> Result<Samples> {
+        if self.count == Some(0) {
+            bail!("--count must be at least 1");
+        }
+        Ok(match &self.inputs {
+            Some(p) => {
+                let mut v = read_csv(p, cfg.model, cfg.arg, cfg.n_max)?;
+                if let Some(c) = self.count {
+                    v.truncate(c as usize);
+                }
+                Samples::Given(v)
+            }
+            None => Samples::Generated {
+                kind: self.workload,
+                count: self.count.unwrap_or(100_000),
+            },
+        })
+    }
+}
+
+#[derive(Args)]
+pub struct SimArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write one CSV row per sample: the inputs, the output code `out` and the `ideal` value.
+    #[arg(long, value_name = "FILE.csv")]
+    pub dump: Option<PathBuf>,
+    /// Write a waveform (VCD) of the ports and stage registers.
+    #[arg(long, value_name = "FILE.vcd")]
+    pub vcd: Option<PathBuf>,
+}

@@ -1,0 +1,264 @@
+//! The coefficient ROM: one word per specular exponent `n` in `1..=n_max`, read
+//! synchronously (its output is registered, as a block RAM's is).
+//!
+//! ```text
+//!   word(n) = | A_m (ab) | B_m (ab) | C_m (c) | e (e) | x_cut (x) |     MSB ... LSB
+//! ```
+//!
+//! Per-n scale. The argument that matters shrinks like `1/sqrt(n)` (angle) or `1/n`
+//! (cosine) while the coefficients grow like `n` or `n^2`, so one fixed format would waste
+//! bits at one end. Each word therefore carries an exponent `e`: the datapath evaluates the
+//! quadratic in `x' = x * 2^e` (a left shift of the argument), and the ROM stores
+//! `A_m = A k / 4^e`, `B_m = B k / 2^e`, `C_m = C k`, which are all of order one. `e` is the
+//! largest shift that keeps `x'` below 4 for every argument short of the cut point.
+//! `k = (2^w_out - 1) / 2^w_out` folds the UNORM output scale into the words, so that the
+//! final rounding to `w_out` fraction bits yields the code `round(y (2^w_out - 1))`.
+//!
+//! Cut point. `x_cut` is the first argument code at which the device outputs 0: the
+//! parabola's zero crossing in the angle variable, and in the cosine variable the point
+//! (never past the parabola's vertex) that minimises the absolute error, so the output is
+//! non-increasing in every mode. An address outside `1..=n_max` reads the all-zero word,
+//! whose `x_cut = 0` makes every argument lie beyond the cut: `n = 0` and `n > n_max` give 0.
+
+use crate::coeffs::Entry;
+use crate::config::bits_for;
+use crate::fixed_point::{Format, Rounding, quantize_f64};
+use crate::{Error, Result};
+use bitvec::prelude::*;
+
+/// One ROM word, as raw codes of the formats in [`Rom`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RomWord {
+    pub a: i64,
+    pub b: i64,
+    pub c: i64,
+    pub e: u32,
+    pub x_cut: i64,
+}
+
+/// The quantised coefficient table and the formats of its fields.
+#[derive(Clone, Debug)]
+pub struct Rom {
+    /// Word `n - 1` holds exponent `n`.
+    pub words: Vec<RomWord>,
+    /// The float coefficients the words were quantised from (unscaled A, B, C).
+    pub entries: Vec<Entry>,
+    /// Format of `A_m` and `B_m`.
+    pub ab: Format,
+    /// Format of `C_m`.
+    pub c: Format,
+    /// Format of `e`.
+    pub e: Format,
+    /// Format of `x_cut` (that of the argument).
+    pub x: Format,
+    /// The output scale `k` folded into the words.
+    pub out_scale: f64,
+}
+
+/// Fraction bits below which a coefficient word is useless (and the config rejected).
+const MIN_COEF_FRAC: u32 = 2;
+
+impl Rom {
+    /// Quantises `entries` (n = 1, 2, ... in order) into words for an argument of format `x`,
+    /// with `w_coef`-bit coefficient fields and the output scale of a `w_out`-bit code.
+    /// Where the quantised parabola is convex, the cut is capped at its vertex.
+    pub fn build(entries: &[Entry], x: Format, w_coef: u32, w_out: u32) -> Result<Rom> {
+        let k = ((1u64 << w_out) - 1) as f64 / (1u64 << w_out) as f64;
+        let xs_max = (1i64 << (x.frac_bits + 2)) - 1; // x' in uQ2.fx
+        // Cut codes and exponents first: they fix the scaled coefficients.
+        let mut cuts = Vec::with_capacity(entries.len());
+        for en in entries {
+            let code = (en.x_cut / x.lsb()).ceil();
+            let code = if code.is_finite() { code.clamp(1.0, x.max_raw() as f64) as i64 } else { x.max_raw() };
+            let mut e = 0u32;
+            while e < 31 && (code - 1) << (e + 1) <= xs_max {
+                e += 1;
+            }
+            cuts.push((code, e));
+        }
+        // Integer bits of A_m, B_m: the fewest that hold every word.
+        let mut int_bits = 0u32;
+        let ab = loop {
+            if int_bits + 1 + MIN_COEF_FRAC > w_coef {
+                return Err(Error::Config(format!(
+                    "w_coef = {w_coef} cannot hold the coefficients: with the per-n scale they need {int_bits} integer bits, a sign bit and at least {MIN_COEF_FRAC} fraction bits"
+                )));
+            }
+            let f = Format::signed(int_bits, w_coef - 1 - int_bits);
+            let fits = entries.iter().zip(&cuts).all(|(en, &(_, e))| {
+                let (am, bm) = scaled(en, e, k);
+                quantize_f64(am, f, Rounding::HalfEven).is_some()
+                    && quantize_f64(bm, f, Rounding::HalfEven).is_some()
+            });
+            if fits {
+                break f;
+            }
+            int_bits += 1;
+        };
+        let c_fmt = Format::unsigned(1, ab.frac_bits);
+        let max_e = cuts.iter().map(|&(_, e)| e).max().unwrap_or(0);
+        let e_fmt = Format::unsigned(bits_for(max_e as u64), 0);
+        let mut words = Vec::with_capacity(entries.len());
+        for (en, &(code, e)) in entries.iter().zip(&cuts) {
+            let (am, bm) = scaled(en, e, k);
+            let a = quantize_f64(am, ab, Rounding::HalfEven).expect("checked above");
+            let b = quantize_f64(bm, ab, Rounding::HalfEven).expect("checked above");
+            let c = quantize_f64(en.c * k, c_fmt, Rounding::HalfEven).ok_or_else(|| Error::Coeffs {
+                n: en.n,
+                msg: format!("C = {} does not fit {c_fmt}", en.c),
+            })?;
+            let mut x_cut = code;
+            if a > 0 {
+                // Convex: never evaluate past the quantised parabola's vertex, where it turns
+                // back up. Vertex in x' units is -B/(2A); back in x codes it is divided by 2^e.
+                let vertex_xs = -(b as f64) / (2.0 * a as f64);
+                let vertex_code = (vertex_xs * (x.frac_bits as f64).exp2()) / (1u64 << e) as f64;
+                if vertex_code.is_finite() && vertex_code >= 0.0 {
+                    x_cut = x_cut.min(vertex_code.floor() as i64 + 1).max(1);
+                }
+            }
+            words.push(RomWord { a, b, c, e, x_cut });
+        }
+        Ok(Rom {
+            words,
+            entries: entries.to_vec(),
+            ab,
+            c: c_fmt,
+            e: e_fmt,
+            x,
+            out_scale: k,
+        })
+    }
+
+    /// The ROM read: the word of exponent `n`, or the all-zero word outside `1..=n_max`.
+    #[inline]
+    pub fn read(&self, n: u32) -> RomWord {
+        match (n as usize).checked_sub(1).and_then(|i| self.words.get(i)) {
+            Some(w) => *w,
+            None => RomWord::default(),
+        }
+    }
+
+    pub fn n_max(&self) -> u32 {
+        self.words.len() as u32
+    }
+
+    /// Bits per word.
+    pub fn word_bits(&self) -> u32 {
+        2 * self.ab.width() + self.c.width() + self.e.width() + self.x.width()
+    }
+
+    /// Total ROM bits.
+    pub fn bits(&self) -> u64 {
+        self.word_bits() as u64 * self.words.len() as u64
+    }
+
+    /// Packs a word at its exact width, most significant field (A) first: the layout of
+    /// `rom.hex` and of the RTL's ROM.
+    pub fn pack(&self, w: &RomWord) -> BitVec<u64, Msb0> {
+        let mut bits = BitVec::<u64, Msb0>::with_capacity(self.word_bits() as usize);
+        for (fmt, raw) in [
+            (self.ab, w.a),
+            (self.ab, w.b),
+            (self.c, w.c),
+            (self.e, w.e as i64),
+            (self.x, w.x_cut),
+        ] {
+            push_field(&mut bits, fmt.to_bits(raw), fmt.width());
+        }
+        bits
+    }
+
+    /// The inverse of [`Rom::pack`].
+    pub fn unpack(&self, bits: &BitSlice<u64, Msb0>) -> RomWord {
+        let mut pos = 0usize;
+        let mut take = |fmt: Format| {
+            let w = fmt.width() as usize;
+            let v: u64 = bits[pos..pos + w].load_be();
+            pos += w;
+            fmt.from_bits(v)
+        };
+        let a = take(self.ab);
+        let b = take(self.ab);
+        let c = take(self.c);
+        let e = take(self.e) as u32;
+        let x_cut = take(self.x);
+        RomWord { a, b, c, e, x_cut }
+    }
+}
+
+/// The scaled coefficients `A k / 4^e`, `B k / 2^e`.
+fn scaled(en: &Entry, e: u32, k: f64) -> (f64, f64) {
+    let s = (e as f64).exp2();
+    (en.a * k / (s * s), en.b * k / s)
+}
+
+/// Appends the low `width` bits of `v`, most significant first.
+pub fn push_field(bits: &mut BitVec<u64, Msb0>, v: u64, width: u32) {
+    for i in (0..width).rev() {
+        bits.push((v >> i) & 1 == 1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coeffs::{self, Source, Variable};
+
+    fn rom(var: Variable, n_max: u32, x: Format) -> Rom {
+        let t = coeffs::table(var, Source::Cheb, 1, n_max, 0.02).unwrap();
+        Rom::build(&t, x, 16, 8).unwrap()
+    }
+
+    #[test]
+    fn pack_then_unpack_is_identity_and_exact_width() {
+        let r = rom(Variable::Angle, 50, Format::unsigned(1, 15));
+        for w in &r.words {
+            let p = r.pack(w);
+            assert_eq!(p.len() as u32, r.word_bits());
+            assert_eq!(r.unpack(&p), *w);
+        }
+    }
+
+    #[test]
+    fn words_reproduce_the_float_quadratic() {
+        // Undo the scale and compare with the float coefficients: the error is at most half
+        // an LSB of the field, scaled back.
+        let r = rom(Variable::Angle, 1000, Format::unsigned(1, 15));
+        for (w, en) in r.words.iter().zip(&r.entries) {
+            let s = (w.e as f64).exp2();
+            let a = r.ab.to_f64(w.a) * s * s / r.out_scale;
+            let b = r.ab.to_f64(w.b) * s / r.out_scale;
+            assert!((a - en.a).abs() <= 0.5 * r.ab.lsb() * s * s / r.out_scale + 1e-12, "n={}", en.n);
+            assert!((b - en.b).abs() <= 0.5 * r.ab.lsb() * s / r.out_scale + 1e-12, "n={}", en.n);
+        }
+    }
+
+    #[test]
+    fn scaled_argument_stays_below_four_before_the_cut() {
+        let x = Format::unsigned(1, 15);
+        let r = rom(Variable::Angle, 1000, x);
+        for w in &r.words {
+            assert!((w.x_cut - 1) << w.e < 4 << x.frac_bits);
+            // and the exponent is the largest such: one more would overflow.
+            assert!((w.x_cut - 1) << (w.e + 1) >= 4 << x.frac_bits || w.x_cut == 1);
+        }
+        // Exponents grow with n: the highlight narrows.
+        assert!(r.words[999].e > r.words[0].e);
+    }
+
+    #[test]
+    fn out_of_range_addresses_read_the_zero_word() {
+        let r = rom(Variable::Angle, 10, Format::unsigned(1, 15));
+        assert_eq!(r.read(0), RomWord::default());
+        assert_eq!(r.read(11), RomWord::default());
+        assert_eq!(r.read(10), r.words[9]);
+    }
+
+    #[test]
+    fn narrow_coefficient_width_is_rejected() {
+        let t = coeffs::table(Variable::Angle, Source::Cheb, 1, 100, 0.02).unwrap();
+        let err = Rom::build(&t, Format::unsigned(1, 15), 2, 8).unwrap_err();
+        assert!(err.to_string().contains("w_coef = 2"), "{err}");
+    }
+}

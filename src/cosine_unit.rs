@@ -1,0 +1,46 @@
+//! The cosine argument unit: `t = 1 - d`, the quadratic's argument in cosine mode. No
+//! arccos and no square root: one subtractor and a rounding.
+//!
+//! ```text
+//!   d (sQ1.fd) --clamp[0,1]--> 1 - d  uQ0.fd --[requantize `x`]--> t  uQ0.w_x
+//! ```
+//!
+//! As in the angle unit, `d > 1` is clamped to 1 (and flagged) and `d <= 0` is flagged as
+//! back-facing.
+
+use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
+
+/// `t = 1 - clamp(d, 0, 1)`, with the back-facing and clamp flags.
+#[inline]
+pub fn cosine_arg(
+    d: i64,
+    d_fmt: Format,
+    x_fmt: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> (i64, bool, bool, Events) {
+    let one = 1i64 << d_fmt.frac_bits;
+    let back = d <= 0;
+    let clamped = d > one;
+    let u = one - d.clamp(0, one);
+    let (t, ev) = requantize(u, d_fmt.frac_bits, x_fmt, rounding, overflow);
+    (t, back, clamped, ev)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_gives_zero_and_above_one_is_clamped() {
+        let d = Format::signed(1, 20);
+        let x = Format::unsigned(0, 16);
+        assert_eq!(cosine_arg(1 << 20, d, x, Rounding::HalfUp, Overflow::Saturate).0, 0);
+        let (t, back, clamped, _) = cosine_arg((1 << 20) + 5, d, x, Rounding::HalfUp, Overflow::Saturate);
+        assert_eq!((t, back, clamped), (0, false, true));
+        let (_, back, _, _) = cosine_arg(-3, d, x, Rounding::HalfUp, Overflow::Saturate);
+        assert!(back);
+        // t = 0.25 exactly
+        assert_eq!(cosine_arg(3 << 18, d, x, Rounding::Trunc, Overflow::Saturate).0, 1 << 14);
+    }
+}

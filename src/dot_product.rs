@@ -1,0 +1,63 @@
+//! The dot-product unit: three multipliers and an adder tree, one requantisation.
+//!
+//! ```text
+//!   a0 --*--+
+//!   b0 -/   |
+//!   a1 --*--+--(+)-- full sQ4.(2 f_in) --[requantize `dot`]--> d  sQ1.(w_d-2)
+//!   b1 -/   |
+//!   a2 --*--+
+//!   b2 -/
+//! ```
+//!
+//! The products and their sum are exact (`2 w_in + 1` bits); only the result is rounded.
+//! Non-unit inputs can push `|d|` past the format's range of [-2, 2): it then saturates (or
+//! wraps), and the event is counted.
+
+use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
+
+/// `d = a . b`, with `a`, `b` in `vin` and the result in `d_fmt`.
+#[inline]
+pub fn dot(
+    a: &[i64; 3],
+    b: &[i64; 3],
+    vin: Format,
+    d_fmt: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> (i64, Events) {
+    // frac 2 f_in, at most 2 w_in + 1 bits
+    let full = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    requantize(full, 2 * vin.frac_bits, d_fmt, rounding, overflow)
+}
+
+/// Width of the full-precision sum, for the mantissa check and the cost model.
+pub const fn full_width(vin: Format) -> u32 {
+    2 * vin.width() + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_axis_vectors_give_exactly_one() {
+        let vin = Format::signed(1, 14);
+        let d = Format::signed(1, 20);
+        let one = 1 << 14;
+        let (v, ev) = dot(&[0, 0, one], &[0, 0, one], vin, d, Rounding::HalfUp, Overflow::Saturate);
+        assert_eq!(v, 1 << 20);
+        assert!(!ev.any());
+    }
+
+    #[test]
+    fn overlong_vectors_saturate_and_count() {
+        let vin = Format::signed(1, 6);
+        let d = Format::signed(1, 6);
+        let big = (1 << 7) - 1; // just under 2.0
+        let (v, ev) = dot(&[big; 3], &[big; 3], vin, d, Rounding::Trunc, Overflow::Saturate);
+        assert_eq!(v, d.max_raw());
+        assert_eq!(ev.saturations, 1);
+        let (_, ev) = dot(&[big; 3], &[big; 3], vin, d, Rounding::Trunc, Overflow::Wrap);
+        assert_eq!(ev.wraps, 1);
+    }
+}

@@ -1,0 +1,61 @@
+//! Horner evaluation of the quadratic, `y = (A x' + B) x' + C`, in the per-n scaled argument
+//! `x' = x 2^e`, preceded by the cut comparator.
+//!
+//! ```text
+//!   stage horner1                                         stage horner2
+//!   x ----<< e----[mux: beyond ? 0]--> x' uQ2.fx -------------------------+
+//!   x_cut --(x >= x_cut)--> beyond ------------------------------> beyond |
+//!   A_m --*--(+)--[requantize `t`]--> t  sQ(it).fc ------------*--(+)--[requantize `out`]--> y sQ(iy).w_out
+//!   x' ---/   |                                      x' -------/   |
+//!   B_m -<<fx-+                                      C_m ---<<fx---+
+//! ```
+//!
+//! In the `parallel` micro-architecture each stage has its own multiplier; in `shared` both
+//! stages use one multiplier (the pipeline then accepts an input every second clock, so the
+//! two stages never need it in the same cycle). The arithmetic is the same.
+//!
+//! An argument beyond the cut feeds `x' = 0` to the multipliers: the output is forced to 0
+//! anyway, and zero keeps their values (and the overflow counts) meaningful.
+
+use crate::coeff_rom::RomWord;
+use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
+
+/// The formats Horner works in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Horner {
+    pub x: Format,
+    pub xs: Format,
+    pub ab: Format,
+    pub t: Format,
+    pub y: Format,
+}
+
+/// What stage horner1 hands to horner2.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Step1 {
+    pub xs: i64,
+    pub t: i64,
+    pub beyond: bool,
+}
+
+impl Horner {
+    /// Stage 1: scale, compare, `t = A_m x' + B_m`.
+    #[inline]
+    pub fn step1(&self, x: i64, w: &RomWord, rounding: Rounding, ovf: Overflow) -> (Step1, Events) {
+        let beyond = x >= w.x_cut;
+        let xs = if beyond { 0 } else { x << w.e };
+        let fx = self.x.frac_bits;
+        // frac fc + fx
+        let full = w.a * xs + (w.b << fx);
+        let (t, ev) = requantize(full, self.ab.frac_bits + fx, self.t, rounding, ovf);
+        (Step1 { xs, t, beyond }, ev)
+    }
+
+    /// Stage 2: `y = t x' + C_m`, rounded to the output's fraction bits.
+    #[inline]
+    pub fn step2(&self, s: &Step1, c: i64, rounding: Rounding, ovf: Overflow) -> (i64, Events) {
+        let fx = self.x.frac_bits;
+        let full = s.t * s.xs + (c << fx); // frac fc + fx
+        requantize(full, self.ab.frac_bits + fx, self.y, rounding, ovf)
+    }
+}

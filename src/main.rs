@@ -1,0 +1,75 @@
+//! The `chebrdf` binary: parses the command line, runs the command, prints the result.
+//! Every failure ends as one `error:` line on stderr and a non-zero exit status.
+
+mod cli;
+
+use anyhow::{Result, bail};
+use chebrdf::coeffs;
+use chebrdf::design::Design;
+use chebrdf::sim;
+use clap::Parser;
+use cli::{Cli, Cmd};
+use std::io::IsTerminal;
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.cmd {
+        Cmd::Coeffs(a) => {
+            let (lo, hi) = a.range()?;
+            let table = coeffs::table(a.arg, a.coef, lo, hi, a.tol)?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&table)?);
+            } else {
+                print!("{}", coeffs_table(&table));
+            }
+        }
+        Cmd::Sim(a) => {
+            let cfg = a.config.resolve()?;
+            let design = Design::new(&cfg)?;
+            let opts = sim::Options {
+                samples: a.input.samples(&cfg)?,
+                seed: a.input.seed,
+                dump: a.dump,
+                vcd: a.vcd,
+                progress: std::io::stderr().is_terminal(),
+            };
+            let report = sim::run(&design, &opts)?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                println!("{}", sim::summary(&design, &report));
+            }
+            if !report.bit_exact {
+                bail!(
+                    "the models disagree: {} mismatches ({} golden, {} cycle)",
+                    report.mismatches,
+                    report.mismatches_golden,
+                    report.mismatches_cycle
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The readable coefficient table.
+fn coeffs_table(t: &[coeffs::Entry]) -> String {
+    let mut s = format!(
+        "{:>5} {:>14} {:>14} {:>12} {:>12} {:>12} {:>12}\n",
+        "n", "A", "B", "C", "x_end", "max_rel_err", "x_cut"
+    );
+    for e in t {
+        s += &format!(
+            "{:>5} {:>14.6} {:>14.6} {:>12.8} {:>12.8} {:>12.6} {:>12.8}\n",
+            e.n, e.a, e.b, e.c, e.x_end, e.max_rel_err, e.x_cut
+        );
+    }
+    s
+}

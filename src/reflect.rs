@@ -1,0 +1,59 @@
+//! The reflect step of the Phong front end: the mirror vector `R = 2 (L . N) N - L`, from the
+//! dot product `ln = L . N` and the two vectors. Three multipliers, three subtractors, no
+//! normalisation (for unit `N`, `L`, `R` is a unit vector).
+//!
+//! ```text
+//!   ln (sQ1.fd) --*-- <<1 --(-)-- full sQ3.(fd+f_in) --[requantize `reflect`]--> R_i  sQ1.f_in
+//!   N_i (vin) ----/         |
+//!   L_i (vin) --<< fd ------+
+//! ```
+
+use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
+
+/// `R_i = 2 ln N_i - L_i` for each component, in the input format `vin`.
+#[inline]
+pub fn reflect(
+    ln: i64,
+    n: &[i64; 3],
+    l: &[i64; 3],
+    d_fmt: Format,
+    vin: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> ([i64; 3], Events) {
+    let fd = d_fmt.frac_bits;
+    let mut ev = Events::NONE;
+    let mut r = [0i64; 3];
+    for i in 0..3 {
+        // frac fd + f_in
+        let full = ((ln * n[i]) << 1) - (l[i] << fd);
+        let (v, e) = requantize(full, fd + vin.frac_bits, vin, rounding, overflow);
+        r[i] = v;
+        ev.add(e);
+    }
+    (r, ev)
+}
+
+/// Width of the full-precision value, for the mantissa check and the cost model.
+pub const fn full_width(d_fmt: Format, vin: Format) -> u32 {
+    d_fmt.width() + vin.width() + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirror_of_a_45_degree_light_about_z() {
+        // N = z, L = (1, 0, 1)/sqrt2 -> R = (-1, 0, 1)/sqrt2.
+        let vin = Format::signed(1, 14);
+        let d = Format::signed(1, 20);
+        let c = (std::f64::consts::FRAC_1_SQRT_2 * 16384.0).round() as i64;
+        let ln = (std::f64::consts::FRAC_1_SQRT_2 * (1 << 20) as f64).round() as i64;
+        let (r, ev) = reflect(ln, &[0, 0, 1 << 14], &[c, 0, c], d, vin, Rounding::HalfEven, Overflow::Saturate);
+        assert!(!ev.any());
+        assert_eq!(r[0], -c);
+        assert_eq!(r[1], 0);
+        assert!((r[2] - c).abs() <= 1);
+    }
+}
