@@ -2,7 +2,7 @@
 //! arccos and no square root: one subtractor and a rounding.
 //!
 //! ```text
-//!   d (sQ1.fd) --clamp[0,1]--> 1 - d  uQ0.fd --[requantize `x`]--> t  uQ0.w_x
+//!   d (sQ1.fd) --clamp[.,1]--> 1 - d (0 if d <= 0)  uQ0.fd --[requantize `x`]--> t  uQ0.w_x
 //! ```
 //!
 //! As in the angle unit, `d > 1` is clamped to 1 (and flagged) and `d <= 0` is flagged as
@@ -22,7 +22,9 @@ pub fn cosine_arg(
     let one = 1i64 << d_fmt.frac_bits;
     let back = d <= 0;
     let clamped = d > one;
-    let u = one - d.clamp(0, one);
+    // Back-facing samples are killed at the output; feeding 0 instead of 1 - d keeps the
+    // rounding from saturating on them (a saturation there would be counted, yet harmless).
+    let u = if back { 0 } else { one - d.min(one) };
     let (t, ev) = requantize(u, d_fmt.frac_bits, x_fmt, rounding, overflow);
     (t, back, clamped, ev)
 }

@@ -88,7 +88,7 @@ pub fn eval(dz: &Design, inp: &Input) -> i64 {
                 let qq = q(p * s2, a.q, r.poly, o);
                 q(s * (1.0 + qq), f.x, r.x, o)
             }
-            _ => q(u, f.x, r.x, o),
+            _ => q(if back { 0.0 } else { u }, f.x, r.x, o),
         }
     };
     // Horner in the scaled argument.
