@@ -53,6 +53,16 @@ pub struct Rom {
     pub x: Format,
     /// The output scale `k` folded into the words.
     pub out_scale: f64,
+    /// The words hold the quadratic in `u = x_cut - x` instead of `x` (cosine variable).
+    ///
+    /// Horner with rounding is monotone only when each step is: in the angle variable
+    /// `A, B <= 0`, so `t = A x + B <= 0` falls with `x` and so does `t x`. In the cosine
+    /// variable the fit is convex (`A > 0`) and `t = A x + B` rises while negative: a
+    /// rounding step of `t` can lift `t x` by one LSB, and the output with it (seen at
+    /// n = 2). About the cut, `u = x_cut - x` runs the other way and the coefficients
+    /// `A_u = A`, `B_u = -(2 A x_cut + B) >= 0` (the cut never lies past the vertex) make
+    /// `t = A_u u + B_u >= 0` and `t u` both rise with `u`: monotone, for one subtractor.
+    pub reflected: bool,
 }
 
 /// Fraction bits below which a coefficient word is useless (and the config rejected).
@@ -61,20 +71,48 @@ const MIN_COEF_FRAC: u32 = 2;
 impl Rom {
     /// Quantises `entries` (n = 1, 2, ... in order) into words for an argument of format `x`,
     /// with `w_coef`-bit coefficient fields and the output scale of a `w_out`-bit code.
-    /// Where the quantised parabola is convex, the cut is capped at its vertex.
-    pub fn build(entries: &[Entry], x: Format, w_coef: u32, w_out: u32) -> Result<Rom> {
+    /// `reflected` selects the Horner variable `u = x_cut - x` (see [`Rom::reflected`]).
+    pub fn build(
+        entries: &[Entry],
+        x: Format,
+        w_coef: u32,
+        w_out: u32,
+        reflected: bool,
+    ) -> Result<Rom> {
         let k = ((1u64 << w_out) - 1) as f64 / (1u64 << w_out) as f64;
         let xs_max = (1i64 << (x.frac_bits + 2)) - 1; // x' in uQ2.fx
-        // Cut codes and exponents first: they fix the scaled coefficients.
-        let mut cuts = Vec::with_capacity(entries.len());
+        // Per n: the cut code, the quadratic in the Horner variable, and the exponent that
+        // keeps the largest Horner argument before the cut below 4.
+        let mut polys = Vec::with_capacity(entries.len());
         for en in entries {
             let code = (en.x_cut / x.lsb()).ceil();
-            let code = if code.is_finite() { code.clamp(1.0, x.max_raw() as f64) as i64 } else { x.max_raw() };
+            let mut code = if code.is_finite() {
+                code.clamp(1.0, x.max_raw() as f64) as i64
+            } else {
+                x.max_raw()
+            };
+            let (a, b, c) = (en.a, en.b, en.c);
+            let poly = if reflected {
+                if a > 0.0 {
+                    // Never past the vertex, where a convex parabola turns back up: there
+                    // B_u below would turn negative.
+                    let v = (-b / (2.0 * a) / x.lsb()).floor();
+                    if v.is_finite() {
+                        code = code.min(v as i64).max(1);
+                    }
+                }
+                // f(x) = f(cut - u) = a u^2 + b_u u + c_u
+                let cut = code as f64 * x.lsb();
+                (a, (-(2.0 * a * cut + b)).max(0.0), (a * cut + b) * cut + c)
+            } else {
+                (a, b, c)
+            };
+            let u_hi = if reflected { code } else { code - 1 };
             let mut e = 0u32;
-            while e < 31 && (code - 1) << (e + 1) <= xs_max {
+            while e < 31 && u_hi << (e + 1) <= xs_max {
                 e += 1;
             }
-            cuts.push((code, e));
+            polys.push((code, e, poly));
         }
         // Integer bits of A_m, B_m: the fewest that hold every word.
         let mut int_bits = 0u32;
@@ -85,8 +123,8 @@ impl Rom {
                 )));
             }
             let f = Format::signed(int_bits, w_coef - 1 - int_bits);
-            let fits = entries.iter().zip(&cuts).all(|(en, &(_, e))| {
-                let (am, bm) = scaled(en, e, k);
+            let fits = polys.iter().all(|&(_, e, p)| {
+                let (am, bm) = scaled(p, e, k);
                 quantize_f64(am, f, Rounding::HalfEven).is_some()
                     && quantize_f64(bm, f, Rounding::HalfEven).is_some()
             });
@@ -95,28 +133,24 @@ impl Rom {
             }
             int_bits += 1;
         };
-        let c_fmt = Format::unsigned(1, ab.frac_bits);
-        let max_e = cuts.iter().map(|&(_, e)| e).max().unwrap_or(0);
+        // C may fall slightly below 0 in the reflected form (the value at the cut).
+        let c_fmt = if reflected {
+            Format::signed(1, ab.frac_bits)
+        } else {
+            Format::unsigned(1, ab.frac_bits)
+        };
+        let max_e = polys.iter().map(|&(_, e, _)| e).max().unwrap_or(0);
         let e_fmt = Format::unsigned(bits_for(max_e as u64), 0);
         let mut words = Vec::with_capacity(entries.len());
-        for (en, &(code, e)) in entries.iter().zip(&cuts) {
-            let (am, bm) = scaled(en, e, k);
+        for (en, &(x_cut, e, p)) in entries.iter().zip(&polys) {
+            let (am, bm) = scaled(p, e, k);
             let a = quantize_f64(am, ab, Rounding::HalfEven).expect("checked above");
             let b = quantize_f64(bm, ab, Rounding::HalfEven).expect("checked above");
-            let c = quantize_f64(en.c * k, c_fmt, Rounding::HalfEven).ok_or_else(|| Error::Coeffs {
-                n: en.n,
-                msg: format!("C = {} does not fit {c_fmt}", en.c),
-            })?;
-            let mut x_cut = code;
-            if a > 0 {
-                // Convex: never evaluate past the quantised parabola's vertex, where it turns
-                // back up. Vertex in x' units is -B/(2A); back in x codes it is divided by 2^e.
-                let vertex_xs = -(b as f64) / (2.0 * a as f64);
-                let vertex_code = (vertex_xs * (x.frac_bits as f64).exp2()) / (1u64 << e) as f64;
-                if vertex_code.is_finite() && vertex_code >= 0.0 {
-                    x_cut = x_cut.min(vertex_code.floor() as i64 + 1).max(1);
-                }
-            }
+            let c =
+                quantize_f64(p.2 * k, c_fmt, Rounding::HalfEven).ok_or_else(|| Error::Coeffs {
+                    n: en.n,
+                    msg: format!("C = {} does not fit {c_fmt}", p.2),
+                })?;
             words.push(RomWord { a, b, c, e, x_cut });
         }
         Ok(Rom {
@@ -127,7 +161,17 @@ impl Rom {
             e: e_fmt,
             x,
             out_scale: k,
+            reflected,
         })
+    }
+
+    /// The largest Horner argument code (before the scale) of a word short of its cut.
+    pub fn u_max(&self, w: &RomWord) -> i64 {
+        if self.reflected {
+            w.x_cut
+        } else {
+            (w.x_cut - 1).max(0)
+        }
     }
 
     /// The ROM read: the word of exponent `n`, or the all-zero word outside `1..=n_max`.
@@ -188,9 +232,9 @@ impl Rom {
 }
 
 /// The scaled coefficients `A k / 4^e`, `B k / 2^e`.
-fn scaled(en: &Entry, e: u32, k: f64) -> (f64, f64) {
+fn scaled(p: (f64, f64, f64), e: u32, k: f64) -> (f64, f64) {
     let s = (e as f64).exp2();
-    (en.a * k / (s * s), en.b * k / s)
+    (p.0 * k / (s * s), p.1 * k / s)
 }
 
 /// Appends the low `width` bits of `v`, most significant first.
@@ -207,7 +251,7 @@ mod tests {
 
     fn rom(var: Variable, n_max: u32, x: Format) -> Rom {
         let t = coeffs::table(var, Source::Cheb, 1, n_max, 0.02).unwrap();
-        Rom::build(&t, x, 16, 8).unwrap()
+        Rom::build(&t, x, 16, 8, var == Variable::Cosine).unwrap()
     }
 
     #[test]
@@ -229,8 +273,16 @@ mod tests {
             let s = (w.e as f64).exp2();
             let a = r.ab.to_f64(w.a) * s * s / r.out_scale;
             let b = r.ab.to_f64(w.b) * s / r.out_scale;
-            assert!((a - en.a).abs() <= 0.5 * r.ab.lsb() * s * s / r.out_scale + 1e-12, "n={}", en.n);
-            assert!((b - en.b).abs() <= 0.5 * r.ab.lsb() * s / r.out_scale + 1e-12, "n={}", en.n);
+            assert!(
+                (a - en.a).abs() <= 0.5 * r.ab.lsb() * s * s / r.out_scale + 1e-12,
+                "n={}",
+                en.n
+            );
+            assert!(
+                (b - en.b).abs() <= 0.5 * r.ab.lsb() * s / r.out_scale + 1e-12,
+                "n={}",
+                en.n
+            );
         }
     }
 
@@ -258,7 +310,7 @@ mod tests {
     #[test]
     fn narrow_coefficient_width_is_rejected() {
         let t = coeffs::table(Variable::Angle, Source::Cheb, 1, 100, 0.02).unwrap();
-        let err = Rom::build(&t, Format::unsigned(1, 15), 2, 8).unwrap_err();
+        let err = Rom::build(&t, Format::unsigned(1, 15), 2, 8, false).unwrap_err();
         assert!(err.to_string().contains("w_coef = 2"), "{err}");
     }
 }

@@ -81,7 +81,8 @@ impl Design {
         let angle = AngleUnit::new(d, Format::unsigned(1, w.w_x - 1));
         let xs = Format::unsigned(2, x.frac_bits);
         let table = coeffs::table(cfg.arg.variable(), cfg.coef, 1, cfg.n_max, cfg.tol)?;
-        let rom = Rom::build(&table, x, w.w_coef, w.w_out)?;
+        let reflected = cfg.arg == ArgMode::Cosine;
+        let rom = Rom::build(&table, x, w.w_coef, w.w_out, reflected)?;
 
         // Ranges of t and y over every argument short of the cut, from the quantised words.
         let (mut t_max, mut y_max) = (0f64, 0f64);
@@ -89,7 +90,7 @@ impl Design {
             let a = rom.ab.to_f64(wd.a);
             let b = rom.ab.to_f64(wd.b);
             let c = rom.c.to_f64(wd.c);
-            let xs_hi = xs.to_f64((wd.x_cut - 1).max(0) << wd.e);
+            let xs_hi = xs.to_f64(rom.u_max(wd) << wd.e);
             let t_at = |v: f64| a * v + b;
             t_max = t_max.max(t_at(0.0).abs()).max(t_at(xs_hi).abs());
             let y_at = |v: f64| (a * v + b) * v + c;
@@ -153,6 +154,7 @@ impl Design {
                 ab: fmt.ab,
                 t,
                 y,
+                reflected,
             },
             stages,
         };

@@ -94,7 +94,12 @@ pub fn eval(dz: &Design, inp: &Input) -> i64 {
     // Horner in the scaled argument.
     let w = dz.rom.read(inp.n);
     let beyond = x >= f.x.to_f64(w.x_cut);
-    let xs = if beyond { 0.0 } else { x * (w.e as f64).exp2() };
+    let u = if dz.rom.reflected {
+        f.x.to_f64(w.x_cut) - x
+    } else {
+        x
+    };
+    let xs = if beyond { 0.0 } else { u * (w.e as f64).exp2() };
     let t = q(f.ab.to_f64(w.a) * xs + f.ab.to_f64(w.b), f.t, r.t, o);
     let y = q(t * xs + f.c.to_f64(w.c), f.y, r.out, o);
     if back || beyond {

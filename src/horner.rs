@@ -1,9 +1,11 @@
 //! Horner evaluation of the quadratic, `y = (A x' + B) x' + C`, in the per-n scaled argument
-//! `x' = x 2^e`, preceded by the cut comparator.
+//! `x' = u 2^e`, preceded by the cut comparator. The Horner variable `u` is the argument `x`
+//! itself (angle, core), or its distance to the cut `u = x_cut - x` (cosine: the form that
+//! keeps a convex fit monotone, see `coeff_rom::Rom::reflected`).
 //!
 //! ```text
 //!   stage horner1                                         stage horner2
-//!   x ----<< e----[mux: beyond ? 0]--> x' uQ2.fx -------------------------+
+//!   x --(x_cut - x if reflected)--<< e--[mux: beyond ? 0]--> x' uQ2.fx ---------+
 //!   x_cut --(x >= x_cut)--> beyond ------------------------------> beyond |
 //!   A_m --*--(+)--[requantize `t`]--> t  sQ(it).fc ------------*--(+)--[requantize `out`]--> y sQ(iy).w_out
 //!   x' ---/   |                                      x' -------/   |
@@ -28,6 +30,8 @@ pub struct Horner {
     pub ab: Format,
     pub t: Format,
     pub y: Format,
+    /// Evaluate in `u = x_cut - x` (see `coeff_rom::Rom::reflected`).
+    pub reflected: bool,
 }
 
 /// What stage horner1 hands to horner2.
@@ -43,7 +47,9 @@ impl Horner {
     #[inline]
     pub fn step1(&self, x: i64, w: &RomWord, rounding: Rounding, ovf: Overflow) -> (Step1, Events) {
         let beyond = x >= w.x_cut;
-        let xs = if beyond { 0 } else { x << w.e };
+        // The Horner variable: x, or x_cut - x in the reflected (cosine) form.
+        let u = if self.reflected { w.x_cut - x } else { x };
+        let xs = if beyond { 0 } else { u << w.e };
         let fx = self.x.frac_bits;
         // frac fc + fx
         let full = w.a * xs + (w.b << fx);

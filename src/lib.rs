@@ -26,6 +26,7 @@ pub mod ideal;
 pub mod output;
 pub mod reflect;
 pub mod sim;
+pub mod verify;
 pub mod waveform;
 pub mod workload;
 

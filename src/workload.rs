@@ -306,7 +306,12 @@ impl Generator {
         }
     }
 
+    /// The zero vector stays zero: a perturbed one would be a tiny vector with a direction,
+    /// which the ideal model normalises and the device (rightly) sees as zero.
     fn perturb(&mut self, u: [f64; 3]) -> [f64; 3] {
+        if u == [0.0; 3] {
+            return u;
+        }
         u.map(|c| (c + self.uniform(-PERTURB, PERTURB)).clamp(-2.0, 2.0))
     }
 }
@@ -465,7 +470,9 @@ fn hard_blinn(ns: &[u32], ends: &[u32], mid: u32, multiples: &[f64]) -> Vec<Samp
             [0.5, 0.25, (0.6875f64).sqrt()],
             e,
         );
-        push([-0.25, -0.25, 0.5], [-0.25, -0.25, 0.5], e);
+        // Unit, with two exact quarter components.
+        let q = [-0.25, -0.25, 0.875f64.sqrt()];
+        push(q, q, e);
         for t in tie_components() {
             let z = (1.0 - t * t).sqrt();
             push([t, 0.0, z], [t, 0.0, z], e);

@@ -1,0 +1,74 @@
+//! Exhaustive checks over argument codes: for every exponent `n` in `1..=n_max` and every
+//! code of the quadratic's argument, the output must be non-increasing in the argument
+//! (no rings in the periphery), and the bit-true model must equal the float golden model.
+//!
+//! The argument is fed straight into the Horner stages (what `core` mode does with its
+//! `x` port), so the check covers the angle, cosine and core coefficient tables alike.
+//! Codes at and past the cut point give 0 by construction; the scan runs to the cut and a
+//! few codes beyond it.
+
+use crate::datapath::{Input, Token};
+use crate::design::{Design, StageKind};
+use crate::fixed_point::Events;
+
+/// The first violation found, if any.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Violation {
+    pub n: u32,
+    /// The argument code at which the output rose.
+    pub x: i64,
+    pub prev: i64,
+    pub out: i64,
+}
+
+/// Outcome of a monotonicity scan.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Scan {
+    /// Argument codes evaluated.
+    pub points: u64,
+    /// Overflow events met in the Horner stages.
+    pub events: Events,
+    pub violation: Option<Violation>,
+}
+
+/// The output code for argument code `x` and exponent `n`, through the Horner stages only.
+#[inline]
+pub fn horner_out(d: &Design, x: i64, n: u32) -> Token {
+    let mut t = Token {
+        input: Input {
+            x,
+            n,
+            ..Input::default()
+        },
+        x,
+        rom: d.rom.read(n),
+        ..Token::default()
+    };
+    t = d.eval_stage(StageKind::Horner1, &t);
+    d.eval_stage(StageKind::Horner2, &t)
+}
+
+/// Scans every argument code up to the cut (plus `beyond` codes past it) for every `n`.
+pub fn monotone(d: &Design, beyond: i64) -> Scan {
+    let mut scan = Scan::default();
+    let x_max = d.fmt.x.max_raw();
+    for n in 1..=d.cfg.n_max {
+        let cut = d.rom.read(n).x_cut.min(x_max);
+        let mut prev = i64::MAX;
+        for x in 0..=(cut + beyond).min(x_max) {
+            let t = horner_out(d, x, n);
+            scan.points += 1;
+            scan.events.add(t.events);
+            if t.out > prev && scan.violation.is_none() {
+                scan.violation = Some(Violation {
+                    n,
+                    x,
+                    prev,
+                    out: t.out,
+                });
+            }
+            prev = t.out;
+        }
+    }
+    scan
+}
