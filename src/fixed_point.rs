@@ -85,14 +85,18 @@ impl Format {
         }
     }
 
-    /// The inverse of [`Format::to_bits`]: sign-extends a `width`-bit pattern.
+    /// The inverse of [`Format::to_bits`]: takes the low `width` bits of `bits` and
+    /// sign-extends them (signed formats) or zero-extends them (unsigned).
     pub const fn from_bits(&self, bits: u64) -> i64 {
         let w = self.width();
-        if self.signed && w < 64 {
-            let shift = 64 - w;
+        if w >= 64 {
+            return bits as i64;
+        }
+        let shift = 64 - w;
+        if self.signed {
             ((bits << shift) as i64) >> shift
         } else {
-            bits as i64
+            ((bits << shift) >> shift) as i64
         }
     }
 }
@@ -150,7 +154,9 @@ impl std::str::FromStr for Rounding {
         Rounding::ALL
             .into_iter()
             .find(|r| r.name() == s)
-            .ok_or_else(|| format!("unknown rounding mode `{s}` (expected trunc, half-up or half-even)"))
+            .ok_or_else(|| {
+                format!("unknown rounding mode `{s}` (expected trunc, half-up or half-even)")
+            })
     }
 }
 
@@ -186,7 +192,9 @@ impl std::str::FromStr for Overflow {
         match s {
             "saturate" => Ok(Overflow::Saturate),
             "wrap" => Ok(Overflow::Wrap),
-            _ => Err(format!("unknown overflow mode `{s}` (expected saturate or wrap)")),
+            _ => Err(format!(
+                "unknown overflow mode `{s}` (expected saturate or wrap)"
+            )),
         }
     }
 }
@@ -368,10 +376,16 @@ mod tests {
         }
 
         #[test]
-        fn bits_round_trip(raw in -(1i64 << 20)..(1i64 << 20), frac in 0u32..10) {
-            let f = Format::signed(20 - frac.min(20), frac);
+        fn bits_round_trip(raw in -(1i64 << 20)..(1i64 << 20), frac in 0u32..10, signed in any::<bool>()) {
+            let f = Format { signed, int_bits: 20 - frac.min(20), frac_bits: frac };
             let (v, _) = fit(raw, f, Overflow::Saturate);
             prop_assert_eq!(f.from_bits(f.to_bits(v)), v);
+        }
+
+        #[test]
+        fn any_bit_pattern_reads_as_a_value_of_the_format(bits in any::<u64>(), w in 1u32..40, signed in any::<bool>()) {
+            let f = Format { signed, int_bits: w - signed as u32, frac_bits: 0 };
+            prop_assert!(f.contains(f.from_bits(bits)));
         }
     }
 
@@ -380,10 +394,28 @@ mod tests {
         // 2.5, 3.5, -2.5 with one fraction bit dropped.
         let f = Format::signed(8, 0);
         let r = |raw, m| requantize(raw, 1, f, m, Overflow::Saturate).0;
-        assert_eq!([r(5, Rounding::Trunc), r(7, Rounding::Trunc), r(-5, Rounding::Trunc)], [2, 3, -3]);
-        assert_eq!([r(5, Rounding::HalfUp), r(7, Rounding::HalfUp), r(-5, Rounding::HalfUp)], [3, 4, -2]);
         assert_eq!(
-            [r(5, Rounding::HalfEven), r(7, Rounding::HalfEven), r(-5, Rounding::HalfEven)],
+            [
+                r(5, Rounding::Trunc),
+                r(7, Rounding::Trunc),
+                r(-5, Rounding::Trunc)
+            ],
+            [2, 3, -3]
+        );
+        assert_eq!(
+            [
+                r(5, Rounding::HalfUp),
+                r(7, Rounding::HalfUp),
+                r(-5, Rounding::HalfUp)
+            ],
+            [3, 4, -2]
+        );
+        assert_eq!(
+            [
+                r(5, Rounding::HalfEven),
+                r(7, Rounding::HalfEven),
+                r(-5, Rounding::HalfEven)
+            ],
             [2, 4, -2]
         );
     }
