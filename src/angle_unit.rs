@@ -67,7 +67,8 @@ pub fn isqrt_round(v: u64, rounding: Rounding) -> u64 {
 impl AngleUnit {
     /// The unit for a dot product of format `d` and an angle of format `x` (uQ1.fs).
     /// `k` keeps three more fraction bits than `s` (the constants' error, times s^3 <= 2.8,
-    /// stays below an LSB of x); `q` keeps two more.
+    /// stays below an LSB of x); `q` keeps one more (its rounding error, times s <= 1.42,
+    /// stays below half an LSB of x).
     pub fn new(d: Format, x: Format) -> AngleUnit {
         let fs = x.frac_bits;
         let k = Format::unsigned(0, fs + 3);
@@ -76,7 +77,7 @@ impl AngleUnit {
             u: Format::unsigned(0, d.frac_bits),
             s: Format::unsigned(1, fs),
             k,
-            q: Format::unsigned(0, fs + 2),
+            q: Format::unsigned(0, fs + 1),
             x,
             k1: quantize_f64(K1, k, Rounding::HalfEven).expect("k1 < 1"),
             k2: quantize_f64(K2, k, Rounding::HalfEven).expect("k2 < 1"),
@@ -85,7 +86,13 @@ impl AngleUnit {
 
     /// Stage 1: clamp, `u = 1 - d`, the square root and the correction polynomial.
     #[inline]
-    pub fn root(&self, d: i64, sqrt_r: Rounding, poly_r: Rounding, ovf: Overflow) -> (Root, Events) {
+    pub fn root(
+        &self,
+        d: i64,
+        sqrt_r: Rounding,
+        poly_r: Rounding,
+        ovf: Overflow,
+    ) -> (Root, Events) {
         let fd = self.d.frac_bits;
         let one = 1i64 << fd;
         let back = d <= 0;
@@ -98,12 +105,26 @@ impl AngleUnit {
         let s = isqrt_round(radicand, sqrt_r) as i64;
         let fk = self.k.frac_bits;
         // p = k1 + k2 s^2: frac fk + fd - 1
-        let (p, e1) = requantize((self.k1 << (fd - 1)) + self.k2 * u, fk + fd - 1, self.k, poly_r, ovf);
+        let (p, e1) = requantize(
+            (self.k1 << (fd - 1)) + self.k2 * u,
+            fk + fd - 1,
+            self.k,
+            poly_r,
+            ovf,
+        );
         // q = p s^2: frac fk + fd - 1
         let (q, e2) = requantize(p * u, fk + fd - 1, self.q, poly_r, ovf);
         let mut ev = e1;
         ev.add(e2);
-        (Root { s, q, back, clamped }, ev)
+        (
+            Root {
+                s,
+                q,
+                back,
+                clamped,
+            },
+            ev,
+        )
     }
 
     /// Stage 2: `x = s (1 + q)`.
@@ -160,7 +181,10 @@ mod tests {
         for g in [0.0f64, 1e-3, 1e-2, 0.05] {
             let d = (g.cos() * (1u64 << 24) as f64).round() as i64;
             let x = a.x.to_f64(a.eval(d, Rounding::HalfEven));
-            assert!((x - a.d.to_f64(d).acos()).abs() < 3.0 * a.x.lsb(), "gamma {g}: {x}");
+            assert!(
+                (x - a.d.to_f64(d).acos()).abs() < 3.0 * a.x.lsb(),
+                "gamma {g}: {x}"
+            );
         }
     }
 
@@ -175,7 +199,12 @@ mod tests {
             prev = x;
         }
         assert_eq!(a.eval(one, Rounding::HalfUp), 0);
-        let (r, _) = a.root(one + 3, Rounding::HalfUp, Rounding::HalfUp, Overflow::Saturate);
+        let (r, _) = a.root(
+            one + 3,
+            Rounding::HalfUp,
+            Rounding::HalfUp,
+            Overflow::Saturate,
+        );
         assert!(r.clamped && !r.back && r.s == 0);
         let (r, _) = a.root(0, Rounding::HalfUp, Rounding::HalfUp, Overflow::Saturate);
         assert!(r.back);

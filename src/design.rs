@@ -86,6 +86,9 @@ impl Design {
 
         // Ranges of t and y over every argument short of the cut, from the quantised words.
         let (mut t_max, mut y_max) = (0f64, 0f64);
+        // Largest magnitudes of the two full-width Horner sums' terms, in raw units, for the
+        // mantissa check (tighter than adding the operand widths).
+        let (mut h1_raw, mut h2_raw) = (0f64, 0f64);
         for wd in &rom.words {
             let a = rom.ab.to_f64(wd.a);
             let b = rom.ab.to_f64(wd.b);
@@ -102,6 +105,14 @@ impl Design {
                 }
             }
             y_max = y_max.max(y_abs);
+            let xs_raw = (rom.u_max(wd) << wd.e) as f64;
+            let fx = (x.frac_bits as f64).exp2();
+            h1_raw = h1_raw.max(wd.a.abs() as f64 * xs_raw + wd.b.abs() as f64 * fx);
+            h2_raw = h2_raw.max(
+                (t_at(0.0).abs().max(t_at(xs_hi).abs()) * (rom.ab.frac_bits as f64).exp2() + 2.0)
+                    * xs_raw
+                    + wd.c.abs() as f64 * fx,
+            );
         }
         let fc = rom.ab.frac_bits;
         let t = Format::signed(int_bits_for(t_max + 2.0 * (-(fc as f64)).exp2()), fc);
@@ -142,6 +153,8 @@ impl Design {
         }
         stages.extend([StageKind::Horner1, StageKind::Horner2]);
 
+        check_mantissa("Horner A x' + B", bits_of(h1_raw))?;
+        check_mantissa("Horner t x' + C", bits_of(h2_raw))?;
         let design = Design {
             cfg: cfg.clone(),
             w,
@@ -177,8 +190,6 @@ impl Design {
             check_mantissa("angle polynomial k2 s^2", f.k.width() + f.u.width() + 1)?;
             check_mantissa("angle s (1 + q)", f.s.width() + f.q.width() + 1)?;
         }
-        check_mantissa("Horner A x' + B", f.ab.width() + f.xs.width() + 1)?;
-        check_mantissa("Horner t x' + C", f.t.width() + f.xs.width() + 1)?;
         Ok(())
     }
 
@@ -200,6 +211,11 @@ impl Design {
     pub fn w_n(&self) -> u32 {
         self.w.w_n
     }
+}
+
+/// Bits (with a sign bit) of a signed integer of magnitude up to `v`.
+fn bits_of(v: f64) -> u32 {
+    int_bits_for(v) + 1
 }
 
 /// Integer bits (beside a sign bit) to hold magnitudes up to `v`.
