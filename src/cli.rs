@@ -48,7 +48,7 @@ pub struct CoeffsArgs {
     #[arg(long, default_value = "angle")]
     pub arg: chebrdf::coeffs::Variable,
     /// Relative tolerance that defines the interval end b(n).
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
     pub tol: f64,
     /// Print a JSON array instead of a table.
     #[arg(long)]
@@ -62,6 +62,9 @@ impl CoeffsArgs {
             if n == 0 {
                 bail!("--n must be at least 1");
             }
+            if n > chebrdf::config::N_MAX_LIMIT {
+                bail!("--n {n} goes beyond {}", chebrdf::config::N_MAX_LIMIT);
+            }
             return Ok((n, n));
         }
         let Some(r) = &self.n_range else {
@@ -70,8 +73,14 @@ impl CoeffsArgs {
         let (lo, hi) = r
             .split_once("..")
             .with_context(|| format!("--n-range `{r}` is not of the form LO..HI"))?;
-        let lo: u32 = lo.trim().parse().with_context(|| format!("--n-range: `{lo}` is not an integer"))?;
-        let hi: u32 = hi.trim().parse().with_context(|| format!("--n-range: `{hi}` is not an integer"))?;
+        let lo: u32 = lo
+            .trim()
+            .parse()
+            .with_context(|| format!("--n-range: `{lo}` is not an integer"))?;
+        let hi: u32 = hi
+            .trim()
+            .parse()
+            .with_context(|| format!("--n-range: `{hi}` is not an integer"))?;
         if lo == 0 || hi < lo {
             bail!("--n-range {r} is empty or starts below 1");
         }
@@ -119,7 +128,7 @@ pub struct ConfigArgs {
     #[arg(long)]
     pub w_out: Option<u32>,
     /// Relative tolerance that defines the interval end b(n) [default: 0.02].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub tol: Option<f64>,
     /// Rounding mode of every requantisation point: trunc, half-up, half-even.
     #[arg(long)]
@@ -157,7 +166,9 @@ impl ConfigArgs {
             let (point, mode) = spec
                 .split_once('=')
                 .with_context(|| format!("--round-at `{spec}` is not of the form POINT=MODE"))?;
-            let mode: Rounding = mode.parse().map_err(anyhow::Error::msg)?;
+            let mode: Rounding = mode
+                .parse()
+                .map_err(|e| anyhow::anyhow!("--round-at `{spec}`: {e}"))?;
             let slot = c.rounding.get_mut(point).with_context(|| {
                 format!(
                     "--round-at: unknown point `{point}` (expected one of: {})",

@@ -250,11 +250,23 @@ pub struct Formats {
 impl Config {
     /// Reads a JSON configuration file (keys as in this struct; unknown keys are errors).
     pub fn from_json_file(path: &Path) -> Result<Config> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        serde_json::from_str(&text).map_err(|e| Error::ConfigFile {
+        let err = |msg: String| Error::ConfigFile {
             path: path.to_path_buf(),
-            msg: e.to_string(),
-        })
+            msg,
+        };
+        let text =
+            std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
+        // serde would also accept a JSON array as the struct's fields in order: only an object
+        // (named keys) is a configuration.
+        match text.trim_start().chars().next() {
+            Some('{') | None => {}
+            Some(_) => {
+                return Err(err(
+                    "expected a JSON object of configuration keys (`{ \"w_x\": 16, ... }`)".into(),
+                ));
+            }
+        }
+        serde_json::from_str(&text).map_err(|e| err(e.to_string()))
     }
 
     /// Widths after the mode's defaults.

@@ -63,7 +63,11 @@ impl Acc {
     pub fn stats(&self) -> ErrStats {
         ErrStats {
             max_abs_err_lsb: self.max,
-            mean_abs_err_lsb: if self.n == 0 { 0.0 } else { self.sum / self.n as f64 },
+            mean_abs_err_lsb: if self.n == 0 {
+                0.0
+            } else {
+                self.sum / self.n as f64
+            },
         }
     }
 }
@@ -155,8 +159,12 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let mut dump = match &opts.dump {
         Some(p) => {
             let mut f = AtomicFile::create(p)?;
-            writeln!(f.writer(), "{},out,ideal", csv_header(d.cfg.model, d.cfg.arg))
-                .map_err(|e| Error::io(p, e))?;
+            writeln!(
+                f.writer(),
+                "{},out,ideal",
+                csv_header(d.cfg.model, d.cfg.arg)
+            )
+            .map_err(|e| Error::io(p, e))?;
             Some((f, p.clone()))
         }
         None => None,
@@ -242,17 +250,23 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     };
     let mut wave = match vcd_file.as_mut() {
         Some((f, p)) => Some((
-            Waveform::new(f.writer(), "brdf_unit", &cycle::signals(d)).map_err(|e| Error::io(p.as_path(), e))?,
+            Waveform::new(f.writer(), "brdf_unit", &cycle::signals(d))
+                .map_err(|e| Error::io(p.as_path(), e))?,
             p.clone(),
         )),
         None => None,
     };
     let cycles = loop {
-        let regs = if wave.is_some() { cycle::register_values(d, &driver.pipe) } else { Vec::new() };
+        let regs = if wave.is_some() {
+            cycle::register_values(d, &driver.pipe)
+        } else {
+            Vec::new()
+        };
         match driver.next() {
             Some(rec) => {
                 if let Some((w, p)) = wave.as_mut() {
-                    w.sample(&cycle::values(d, &regs, &rec)).map_err(|e| Error::io(p.as_path(), e))?;
+                    w.sample(&cycle::values(d, &regs, &rec))
+                        .map_err(|e| Error::io(p.as_path(), e))?;
                 }
             }
             None => break driver.pipe.cycle,
@@ -260,7 +274,11 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     };
     bar.finish_and_clear();
     let ii = driver.pipe.initiation_interval();
-    let (mism, dropped, conflicts) = (driver.mismatches, driver.pipe.dropped, driver.pipe.conflicts);
+    let (mism, dropped, conflicts) = (
+        driver.mismatches,
+        driver.pipe.dropped,
+        driver.pipe.conflicts,
+    );
     let (compared, flushed) = (driver.compared, driver.flushed);
     drop(driver);
     r.initiation_interval = ii;
@@ -281,6 +299,11 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     }
     if let Some((w, p)) = wave {
         w.finish().map_err(|e| Error::io(p.as_path(), e))?;
+    }
+    // Every file is flushed before any is renamed into place: a write error on one leaves
+    // none behind.
+    for f in [vcd_file.as_mut(), dump.as_mut()].into_iter().flatten() {
+        f.0.flush()?;
     }
     if let Some((f, _)) = vcd_file {
         f.commit()?;
@@ -336,6 +359,16 @@ pub fn describe(d: &Design) -> String {
     let w = &d.w;
     format!(
         "config: {} {} coef={} {} n_max={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
-        c.model, c.arg, c.coef, c.micro, c.n_max, w.w_in, w.w_d, w.w_x, w.w_coef, w.w_out, c.overflow
+        c.model,
+        c.arg,
+        c.coef,
+        c.micro,
+        c.n_max,
+        w.w_in,
+        w.w_d,
+        w.w_x,
+        w.w_coef,
+        w.w_out,
+        c.overflow
     )
 }

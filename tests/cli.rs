@@ -1,0 +1,1166 @@
+//! The command line, end to end: the bad-input battery (issue 2, item 8) and good-path checks
+//! of `coeffs` and `sim` (items 2 and 6) that would fail if the behaviour broke.
+//!
+//! Every case runs the real binary in a fresh temporary directory, with relative paths, so
+//! that "no file left behind" is checked by listing that directory afterwards.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::collections::BTreeSet;
+use std::path::Path;
+use tempfile::TempDir;
+
+const BLINN: &str = "nx,ny,nz,hx,hy,hz,n";
+const PHONG: &str = "nx,ny,nz,lx,ly,lz,vx,vy,vz,n";
+const CORE: &str = "x,n";
+
+fn chebrdf() -> Command {
+    Command::cargo_bin("chebrdf").expect("the chebrdf binary is built")
+}
+
+/// Every path under `dir`, relative to it, hidden files included.
+fn listing(dir: &Path) -> BTreeSet<String> {
+    fn walk(root: &Path, dir: &Path, out: &mut BTreeSet<String>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            out.insert(p.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            if p.is_dir() {
+                walk(root, &p, out);
+            }
+        }
+    }
+    let mut out = BTreeSet::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+// ------------------------------------------------------------------------------------------
+// Bad input
+// ------------------------------------------------------------------------------------------
+
+/// One bad-input case: the arguments, the files (path, contents) and directories to create
+/// in the temporary working directory first, and a substring the `error:` line must contain.
+struct Case {
+    name: &'static str,
+    args: &'static [&'static str],
+    files: &'static [(&'static str, &'static str)],
+    dirs: &'static [&'static str],
+    expect: &'static str,
+}
+
+const fn case(name: &'static str, args: &'static [&'static str], expect: &'static str) -> Case {
+    Case {
+        name,
+        args,
+        files: &[],
+        dirs: &[],
+        expect,
+    }
+}
+
+const fn with_file(
+    name: &'static str,
+    args: &'static [&'static str],
+    file: &'static [(&'static str, &'static str)],
+    expect: &'static str,
+) -> Case {
+    Case {
+        name,
+        args,
+        files: file,
+        dirs: &[],
+        expect,
+    }
+}
+
+const GOOD_BLINN: &str = "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,5\n";
+
+/// The cases. Those where a run would write a file pass `--dump out.csv` and/or
+/// `--vcd out.vcd`; the working directory must hold only the inputs afterwards. The CSV
+/// cases use `--n-max 64` to keep the coefficient table small (the ROM is built before the
+/// inputs are read).
+const CASES: &[Case] = &[
+    // --- widths -----------------------------------------------------------------------
+    // With the per-n scale the ROM's A and B words are of order one, so any w_coef >= 4
+    // holds them (sign, one integer bit, two fraction bits: see
+    // `narrowest_coefficient_width_is_accepted_and_bit_exact`); 3 and below cannot and are
+    // rejected.
+    case(
+        "w_coef too narrow for the coefficients",
+        &["sim", "--w-coef", "3", "--count", "10", "--dump", "out.csv"],
+        "w_coef = 3 is outside the accepted range",
+    ),
+    with_file(
+        "w_coef too narrow, from the config file",
+        &[
+            "sim", "--config", "c.json", "--count", "10", "--vcd", "out.vcd",
+        ],
+        &[("c.json", r#"{"w_coef": 2}"#)],
+        "w_coef = 2",
+    ),
+    case("w_in 0", &["sim", "--w-in", "0"], "w_in = 0 is outside"),
+    case("w_d 0", &["sim", "--w-d", "0"], "w_d = 0 is outside"),
+    case("w_x 0", &["sim", "--w-x", "0"], "w_x = 0 is outside"),
+    case(
+        "w_coef 0",
+        &["sim", "--w-coef", "0"],
+        "w_coef = 0 is outside",
+    ),
+    case("w_x 27", &["sim", "--w-x", "27"], "w_x = 27 is outside"),
+    case("w_in 27", &["sim", "--w-in", "27"], "w_in = 27 is outside"),
+    case("w_d 64", &["sim", "--w-d", "64"], "w_d = 64 is outside"),
+    case(
+        "w_coef 1000",
+        &["sim", "--w-coef", "1000"],
+        "w_coef = 1000 is outside",
+    ),
+    case(
+        "w_x beyond u32",
+        &["sim", "--w-x", "4294967296"],
+        "'--w-x <W_X>'",
+    ),
+    case(
+        "w_d too wide for w_x in angle mode",
+        &["sim", "--w-d", "26", "--w-x", "8"],
+        "w_d = 26 is too wide for w_x = 8",
+    ),
+    case("w_out 0", &["sim", "--w-out", "0"], "w_out = 0 is outside"),
+    case(
+        "w_out 17",
+        &["sim", "--w-out", "17"],
+        "w_out = 17 is outside",
+    ),
+    // --- n_max, tol ---------------------------------------------------------------------
+    case("n_max 0", &["sim", "--n-max", "0"], "n_max = 0 is outside"),
+    case(
+        "n_max beyond the limit",
+        &["sim", "--n-max", "4097"],
+        "n_max = 4097 is outside the accepted range 1..=4096",
+    ),
+    case(
+        "tol 0",
+        &["sim", "--tol", "0"],
+        "tol = 0 must be a number in (0, 1)",
+    ),
+    case("tol 1", &["sim", "--tol", "1"], "tol = 1 must be"),
+    case("tol -1", &["sim", "--tol", "-1"], "tol = -1 must be"),
+    case("tol=-1", &["sim", "--tol=-1"], "tol = -1 must be"),
+    case("tol nan", &["sim", "--tol", "nan"], "tol = NaN must be"),
+    case("tol inf", &["sim", "--tol", "inf"], "tol = inf must be"),
+    case("tol abc", &["sim", "--tol", "abc"], "'--tol <TOL>'"),
+    // --- modes --------------------------------------------------------------------------
+    case(
+        "unknown --arg",
+        &["sim", "--arg", "foo"],
+        "unknown value `foo` (expected one of: angle, cosine, core)",
+    ),
+    case(
+        "unknown --model",
+        &["sim", "--model", "foo"],
+        "unknown value `foo` (expected one of: blinn, phong)",
+    ),
+    case(
+        "unknown --micro",
+        &["sim", "--micro", "foo"],
+        "unknown value `foo` (expected one of: parallel, shared)",
+    ),
+    case(
+        "unknown --coef",
+        &["sim", "--coef", "foo"],
+        "unknown coefficient source `foo`",
+    ),
+    case(
+        "unknown --workload",
+        &["sim", "--workload", "foo"],
+        "unknown workload `foo`",
+    ),
+    case(
+        "unknown --overflow",
+        &["sim", "--overflow", "foo"],
+        "unknown overflow mode `foo`",
+    ),
+    case(
+        "law with cosine",
+        &[
+            "sim", "--coef", "law", "--arg", "cosine", "--dump", "out.csv",
+        ],
+        "coef = law is defined only for the angle variable",
+    ),
+    case(
+        "unknown rounding mode",
+        &["sim", "--rounding", "foo"],
+        "unknown rounding mode `foo`",
+    ),
+    case(
+        "unknown --round-at point",
+        &["sim", "--round-at", "foo=trunc"],
+        "--round-at: unknown point `foo`",
+    ),
+    case(
+        "unknown --round-at mode",
+        &["sim", "--round-at", "x=foo"],
+        "--round-at `x=foo`: unknown rounding mode `foo`",
+    ),
+    case(
+        "malformed --round-at",
+        &["sim", "--round-at", "x"],
+        "--round-at `x` is not of the form POINT=MODE",
+    ),
+    case(
+        "--count 0",
+        &[
+            "sim", "--count", "0", "--dump", "out.csv", "--vcd", "out.vcd",
+        ],
+        "--count must be at least 1",
+    ),
+    case(
+        "--count not a number",
+        &["sim", "--count", "many"],
+        "'--count <COUNT>'",
+    ),
+    with_file(
+        "--inputs with --workload",
+        &["sim", "--inputs", "in.csv", "--workload", "hard"],
+        &[("in.csv", GOOD_BLINN)],
+        "cannot be used with",
+    ),
+    // --- config files ---------------------------------------------------------------------
+    with_file(
+        "config malformed JSON",
+        &["sim", "--config", "c.json", "--dump", "out.csv"],
+        &[("c.json", r#"{"w_x": 12,"#)],
+        "config file c.json: EOF while parsing",
+    ),
+    with_file(
+        "config empty",
+        &["sim", "--config", "c.json"],
+        &[("c.json", "")],
+        "config file c.json: EOF while parsing",
+    ),
+    with_file(
+        "config unknown key",
+        &["sim", "--config", "c.json", "--dump", "out.csv"],
+        &[("c.json", r#"{"w_y": 12}"#)],
+        "config file c.json: unknown field `w_y`",
+    ),
+    with_file(
+        "config unknown rounding point",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"rounding": {"foo": "trunc"}}"#)],
+        "unknown field `foo`",
+    ),
+    with_file(
+        "config wrong type",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"w_x": "12"}"#)],
+        "config file c.json: invalid type: string \"12\", expected u32",
+    ),
+    with_file(
+        "config negative width",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"w_x": -1}"#)],
+        "invalid value: integer `-1`, expected u32",
+    ),
+    with_file(
+        "config unknown mode",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"model": "foo"}"#)],
+        "unknown variant `foo`, expected `blinn` or `phong`",
+    ),
+    with_file(
+        "config duplicate key",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"w_x": 12, "w_x": 13}"#)],
+        "duplicate field `w_x`",
+    ),
+    // serde would read an array as the struct's fields in order.
+    with_file(
+        "config is a JSON array",
+        &[
+            "sim", "--config", "c.json", "--count", "10", "--dump", "out.csv",
+        ],
+        &[("c.json", r#"["phong", "cosine"]"#)],
+        "config file c.json: expected a JSON object",
+    ),
+    with_file(
+        "config value out of range",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"w_out": 17}"#)],
+        "w_out = 17 is outside",
+    ),
+    case(
+        "config missing",
+        &["sim", "--config", "missing.json", "--dump", "out.csv"],
+        "config file missing.json: cannot read it",
+    ),
+    Case {
+        name: "config is a directory",
+        args: &["sim", "--config", "cdir", "--dump", "out.csv"],
+        files: &[],
+        dirs: &["cdir"],
+        expect: "config file cdir: cannot read it",
+    },
+    // --- inputs CSV -------------------------------------------------------------------------
+    case(
+        "inputs missing",
+        &[
+            "sim",
+            "--n-max",
+            "64",
+            "--inputs",
+            "missing.csv",
+            "--dump",
+            "out.csv",
+        ],
+        "missing.csv: No such file or directory",
+    ),
+    Case {
+        name: "inputs is a directory",
+        args: &[
+            "sim", "--n-max", "64", "--inputs", "idir", "--dump", "out.csv",
+        ],
+        files: &[],
+        dirs: &["idir"],
+        expect: "idir: Is a directory",
+    },
+    with_file(
+        "inputs empty",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "")],
+        "inputs file in.csv, line 1: the file is empty",
+    ),
+    with_file(
+        "inputs header only",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n")],
+        "no data rows after the header",
+    ),
+    with_file(
+        "inputs wrong header",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "a,b,c\n0,0,1\n")],
+        "inputs file in.csv, line 1: header `a,b,c` does not match",
+    ),
+    with_file(
+        "inputs blinn header for phong",
+        &[
+            "sim", "--model", "phong", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", GOOD_BLINN)],
+        "expected `nx,ny,nz,lx,ly,lz,vx,vy,vz,n` for the phong front end",
+    ),
+    with_file(
+        "inputs short row",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[(
+            "in.csv",
+            "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,5\n0,0,1,0,0,1\n",
+        )],
+        "line 3: 6 fields, expected 7",
+    ),
+    with_file(
+        "inputs non-number",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,x,1,5\n")],
+        "line 2: column `hy`: `x` is not a number",
+    ),
+    with_file(
+        "inputs empty field",
+        &["sim", "--n-max", "64", "--inputs", "in.csv"],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,,0,1,5\n")],
+        "column `hx`: empty field is not a number",
+    ),
+    with_file(
+        "inputs NaN",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,NaN,1,5\n")],
+        "column `hy`: `NaN` is not finite",
+    ),
+    with_file(
+        "inputs inf",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,inf,5\n")],
+        "column `hz`: `inf` is not finite",
+    ),
+    with_file(
+        "inputs -inf exponent",
+        &["sim", "--n-max", "64", "--inputs", "in.csv"],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,-inf\n")],
+        "column `n`: `-inf` is not finite",
+    ),
+    with_file(
+        "inputs n = 0",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,0\n")],
+        "column `n`: `0` is outside 1..=64",
+    ),
+    with_file(
+        "inputs n > n_max",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[(
+            "in.csv",
+            "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,64\n0,0,1,0,0,1,65\n",
+        )],
+        "line 3: column `n`: `65` is outside 1..=64",
+    ),
+    with_file(
+        "inputs fractional n",
+        &["sim", "--n-max", "64", "--inputs", "in.csv"],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,2.5\n")],
+        "`2.5` is not an integer",
+    ),
+    with_file(
+        "inputs component 3.0",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,3.0,0,0,1,5\n")],
+        "column `nz`: `3.0` is outside [-2, 2]",
+    ),
+    with_file(
+        "inputs phong component -3",
+        &[
+            "sim", "--model", "phong", "--n-max", "64", "--inputs", "in.csv", "--vcd", "out.vcd",
+        ],
+        &[(
+            "in.csv",
+            "nx,ny,nz,lx,ly,lz,vx,vy,vz,n\n0,0,1,0,0,1,0,0,-3,5\n",
+        )],
+        "column `vz`: `-3` is outside [-2, 2]",
+    ),
+    with_file(
+        "inputs core x out of range",
+        &[
+            "sim", "--arg", "core", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "x,n\n3,5\n")],
+        "column `x`: `3` is outside [0, 2) radians",
+    ),
+    // --- output files -----------------------------------------------------------------------
+    case(
+        "--dump into a nonexistent directory",
+        &["sim", "--count", "10", "--dump", "nodir/out.csv"],
+        "nodir/out.csv: the directory nodir does not exist",
+    ),
+    case(
+        "--vcd into a nonexistent directory, with a good --dump",
+        &[
+            "sim",
+            "--count",
+            "10",
+            "--dump",
+            "out.csv",
+            "--vcd",
+            "nodir/out.vcd",
+        ],
+        "nodir/out.vcd: the directory nodir does not exist",
+    ),
+    Case {
+        name: "--dump to a directory",
+        args: &["sim", "--count", "10", "--dump", "odir"],
+        files: &[],
+        dirs: &["odir"],
+        expect: "odir: is a directory",
+    },
+    Case {
+        name: "--vcd to a directory",
+        args: &["sim", "--count", "10", "--vcd", "odir"],
+        files: &[],
+        dirs: &["odir"],
+        expect: "odir: is a directory",
+    },
+    // A full disk: the error must surface, even though the buffered writes only fail when
+    // flushed at the end.
+    case(
+        "--dump /dev/full",
+        &["sim", "--count", "100", "--dump", "/dev/full"],
+        "/dev/full: No space left on device",
+    ),
+    case(
+        "--vcd /dev/full",
+        &["sim", "--count", "100", "--vcd", "/dev/full"],
+        "/dev/full: No space left on device",
+    ),
+    case(
+        "--dump /dev/full with a good --vcd",
+        &[
+            "sim",
+            "--count",
+            "100",
+            "--vcd",
+            "out.vcd",
+            "--dump",
+            "/dev/full",
+        ],
+        "/dev/full: No space left on device",
+    ),
+    // --- coeffs ---------------------------------------------------------------------------
+    case(
+        "coeffs --n 0",
+        &["coeffs", "--n", "0"],
+        "--n must be at least 1",
+    ),
+    case(
+        "coeffs --n beyond the limit",
+        &["coeffs", "--n", "5000"],
+        "--n 5000 goes beyond 4096",
+    ),
+    case(
+        "coeffs --n-range reversed",
+        &["coeffs", "--n-range", "5..2"],
+        "--n-range 5..2 is empty or starts below 1",
+    ),
+    case(
+        "coeffs --n-range from 0",
+        &["coeffs", "--n-range", "0..5"],
+        "--n-range 0..5 is empty or starts below 1",
+    ),
+    case(
+        "coeffs --n-range abc",
+        &["coeffs", "--n-range", "abc"],
+        "--n-range `abc` is not of the form LO..HI",
+    ),
+    case(
+        "coeffs --n-range 1..abc",
+        &["coeffs", "--n-range", "1..abc"],
+        "--n-range: `abc` is not an integer",
+    ),
+    case(
+        "coeffs --n-range beyond the limit",
+        &["coeffs", "--n-range", "1..5000"],
+        "--n-range 1..5000 goes beyond 4096",
+    ),
+    case(
+        "coeffs --n with --n-range",
+        &["coeffs", "--n", "3", "--n-range", "1..5"],
+        "cannot be used with",
+    ),
+    case(
+        "coeffs --tol 2",
+        &["coeffs", "--n", "5", "--tol", "2"],
+        "the tolerance must be a finite number in (0, 1), got 2",
+    ),
+    case(
+        "coeffs --tol 0",
+        &["coeffs", "--n", "5", "--tol", "0"],
+        "the tolerance must be a finite number in (0, 1), got 0",
+    ),
+    case(
+        "coeffs --tol -0.5",
+        &["coeffs", "--n", "5", "--tol", "-0.5"],
+        "got -0.5",
+    ),
+    case(
+        "coeffs --tol nan",
+        &["coeffs", "--n", "5", "--tol", "nan"],
+        "got NaN",
+    ),
+    case(
+        "coeffs law with cosine",
+        &["coeffs", "--coef", "law", "--arg", "cosine"],
+        "the `law` source is not available for the cosine variable",
+    ),
+    case(
+        "coeffs unknown --arg",
+        &["coeffs", "--arg", "foo"],
+        "'--arg <ARG>'",
+    ),
+    case(
+        "unknown command",
+        &["simulate"],
+        "unrecognized subcommand 'simulate'",
+    ),
+];
+
+#[cfg(unix)]
+fn is_char_device(p: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::metadata(p).is_ok_and(|m| m.file_type().is_char_device())
+}
+
+#[test]
+fn bad_input_gives_one_error_line_a_failure_exit_and_no_file() {
+    let dev_full = Path::new("/dev/full");
+    let have_dev_full = cfg!(target_os = "linux") && dev_full.exists();
+    let mut failures = Vec::new();
+    let mut names = BTreeSet::new();
+    for c in CASES {
+        assert!(names.insert(c.name), "duplicate case name `{}`", c.name);
+        if c.args.contains(&"/dev/full") && !have_dev_full {
+            continue;
+        }
+        let dir = TempDir::new().unwrap();
+        for (path, text) in c.files {
+            std::fs::write(dir.path().join(path), text).unwrap();
+        }
+        for d in c.dirs {
+            std::fs::create_dir(dir.path().join(d)).unwrap();
+        }
+        let before = listing(dir.path());
+
+        let out = chebrdf()
+            .args(c.args)
+            .current_dir(dir.path())
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let code = out.status.code();
+
+        let mut why = Vec::new();
+        if out.status.success() {
+            why.push("exit status 0".to_string());
+        }
+        let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+        if errors.len() != 1 {
+            why.push(format!("{} `error:` lines", errors.len()));
+        }
+        if code == Some(2) {
+            // clap's usage errors: `error: ...`, then `Usage:` and `For more information`.
+            for l in stderr.lines().filter(|l| !l.trim().is_empty()) {
+                let ok = l.starts_with("error:")
+                    || l.starts_with("Usage:")
+                    || l.starts_with("For more information")
+                    || l.trim_start().starts_with("tip:");
+                if !ok {
+                    why.push(format!("unexpected line from clap: `{l}`"));
+                }
+            }
+        } else {
+            // The program's own errors: exactly one line, exit status 1.
+            if code != Some(1) {
+                why.push(format!("exit status {code:?}, expected 1"));
+            }
+            if stderr.lines().count() != 1 {
+                why.push(format!(
+                    "{} stderr lines, expected 1",
+                    stderr.lines().count()
+                ));
+            }
+        }
+        if !errors.first().is_some_and(|l| l.contains(c.expect)) {
+            why.push(format!("the error does not contain `{}`", c.expect));
+        }
+        // No cause printed twice (`x: No such file: No such file`).
+        if let Some(l) = errors.first() {
+            let parts: Vec<&str> = l.split(": ").collect();
+            if parts.windows(2).any(|w| w[0] == w[1]) {
+                why.push("a part of the message is repeated".into());
+            }
+        }
+        if stderr.contains("panicked") {
+            why.push("panicked".into());
+        }
+        if !stdout.is_empty() {
+            why.push(format!("stdout not empty: `{}`", stdout.trim_end()));
+        }
+        let after = listing(dir.path());
+        if after != before {
+            let extra: Vec<_> = after.difference(&before).collect();
+            let gone: Vec<_> = before.difference(&after).collect();
+            why.push(format!("files left behind {extra:?}, removed {gone:?}"));
+        }
+        #[cfg(unix)]
+        if have_dev_full && !is_char_device(dev_full) {
+            panic!(
+                "case `{}` replaced /dev/full by a regular file (a rename over a device)",
+                c.name
+            );
+        }
+        if !why.is_empty() {
+            failures.push(format!(
+                "case `{}` ({:?}): {}\n  stderr: {}",
+                c.name,
+                c.args,
+                why.join("; "),
+                stderr.trim_end().replace('\n', "\n          ")
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} bad-input cases failed:\n{}",
+        failures.len(),
+        CASES.len(),
+        failures.join("\n")
+    );
+}
+
+// ------------------------------------------------------------------------------------------
+// coeffs
+// ------------------------------------------------------------------------------------------
+
+fn coeffs_json(args: &[&str]) -> Vec<Value> {
+    let out = chebrdf()
+        .arg("coeffs")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "coeffs {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("coeffs --json prints JSON");
+    v.as_array().expect("an array").clone()
+}
+
+/// The values of `"key": NUMBER` in `text`, in order, parsed by `str::parse` (correctly
+/// rounded: serde_json's default float parser may land one ulp off, too coarse for checks
+/// of exact equality).
+fn raw_numbers(text: &str, key: &str) -> Vec<f64> {
+    let pat = format!("\"{key}\":");
+    text.match_indices(&pat)
+        .map(|(i, _)| {
+            let rest = text[i + pat.len()..].trim_start();
+            let end = rest
+                .find(|c: char| c == ',' || c == '}' || c.is_whitespace())
+                .unwrap_or(rest.len());
+            rest[..end]
+                .parse()
+                .unwrap_or_else(|_| panic!("`{key}`: `{}` is not a number", &rest[..end]))
+        })
+        .collect()
+}
+
+fn coeffs_text(args: &[&str]) -> String {
+    let out = chebrdf()
+        .arg("coeffs")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn num(e: &Value, k: &str) -> f64 {
+    e[k].as_f64()
+        .unwrap_or_else(|| panic!("`{k}` is not a number in {e}"))
+}
+
+const COEFF_KEYS: [&str; 7] = ["n", "a", "b", "c", "x_end", "max_rel_err", "x_cut"];
+
+/// The paper's laws (SPEC section 2).
+fn law_a(n: u32) -> f64 {
+    -0.272 * n as f64 - 0.16
+}
+fn law_b(n: u32) -> f64 {
+    let nf = n as f64;
+    match n {
+        1..=31 => -0.018 * nf - 0.158,
+        32..=63 => -0.010 * nf - 0.380,
+        64..=255 => -0.005 * nf - 0.700,
+        _ => -0.003 * nf - 1.200,
+    }
+}
+
+#[test]
+fn coeffs_json_angle_cheb_follows_the_papers_law_for_a() {
+    let t = coeffs_json(&["--n-range", "1..1000"]);
+    assert_eq!(t.len(), 1000);
+    for (i, e) in t.iter().enumerate() {
+        let obj = e.as_object().expect("each entry is an object");
+        for k in COEFF_KEYS {
+            assert!(obj.contains_key(k), "key `{k}` missing in {e}");
+        }
+        let n = e["n"].as_u64().expect("n is an integer") as u32;
+        assert_eq!(n as usize, i + 1, "entries in order of n");
+        for k in &COEFF_KEYS[1..] {
+            assert!(num(e, k).is_finite(), "`{k}` not finite at n = {n}");
+        }
+        let (a, c, x_end, err) = (
+            num(e, "a"),
+            num(e, "c"),
+            num(e, "x_end"),
+            num(e, "max_rel_err"),
+        );
+        // The fit meets its tolerance on [0, x_end], the parabola crosses zero beyond it,
+        // and C comes out a little above 1 (SPEC section 2).
+        assert!(err <= 0.02 + 1e-9, "n = {n}: max_rel_err {err}");
+        assert!(x_end > 0.0 && num(e, "x_cut") >= x_end, "n = {n}: {e}");
+        assert!(c > 1.0 && c < 1.01, "n = {n}: C = {c}");
+        assert!(a < 0.0, "n = {n}: A = {a}");
+        // A(n) against -0.272 n - 0.16: within 1 % from n = 19 on. For n = 10..18 the exact
+        // method lands 1-1.8 % off (a known, documented finding), so 2 % there.
+        let dev = (a / law_a(n) - 1.0).abs();
+        if n >= 19 {
+            assert!(dev < 0.01, "n = {n}: A = {a} is {dev:.4} off the law");
+        } else if n >= 10 {
+            assert!(dev < 0.02, "n = {n}: A = {a} is {dev:.4} off the law");
+        }
+    }
+}
+
+#[test]
+fn coeffs_law_reproduces_the_papers_laws_exactly() {
+    let text = coeffs_text(&["--n-range", "1..1000", "--coef", "law"]);
+    let (ns, a, b, c) = (
+        raw_numbers(&text, "n"),
+        raw_numbers(&text, "a"),
+        raw_numbers(&text, "b"),
+        raw_numbers(&text, "c"),
+    );
+    assert_eq!(ns.len(), 1000);
+    assert!(a.len() == 1000 && b.len() == 1000 && c.len() == 1000);
+    for i in 0..1000 {
+        let n = i as u32 + 1;
+        assert_eq!(ns[i], n as f64);
+        assert_eq!(a[i], law_a(n), "A at n = {n}");
+        assert_eq!(b[i], law_b(n), "B at n = {n}");
+        assert_eq!(c[i], 1.0, "C at n = {n}");
+    }
+}
+
+#[test]
+fn coeffs_cheb_c1_forces_c_to_one_and_keeps_a_b() {
+    let c1 = coeffs_text(&["--n-range", "1..300", "--coef", "cheb-c1"]);
+    let ch = coeffs_text(&["--n-range", "1..300", "--coef", "cheb"]);
+    let c = raw_numbers(&c1, "c");
+    assert_eq!(c.len(), 300);
+    assert!(c.iter().all(|&c| c == 1.0), "C is not exactly 1 everywhere");
+    // A and B are the exact Chebyshev ones, as in `cheb`.
+    assert_eq!(raw_numbers(&c1, "a"), raw_numbers(&ch, "a"));
+    assert_eq!(raw_numbers(&c1, "b"), raw_numbers(&ch, "b"));
+    // cheb's C differs from 1: the comparison above is not vacuous.
+    assert!(raw_numbers(&ch, "c").iter().all(|&c| c != 1.0));
+}
+
+#[test]
+fn coeffs_single_n_and_table() {
+    let t = coeffs_json(&["--n", "7"]);
+    assert_eq!(t.len(), 1);
+    assert_eq!(t[0]["n"], 7);
+    // The readable table: a header naming the columns, one row per n.
+    let out = chebrdf()
+        .args(["coeffs", "--n-range", "3..5"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "{text}");
+    let header: Vec<&str> = lines[0].split_whitespace().collect();
+    assert_eq!(
+        header,
+        ["n", "A", "B", "C", "x_end", "max_rel_err", "x_cut"]
+    );
+    for (i, l) in lines[1..].iter().enumerate() {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        assert_eq!(f.len(), 7, "{l}");
+        assert_eq!(f[0], (i + 3).to_string());
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// sim
+// ------------------------------------------------------------------------------------------
+
+/// The keys issue 2 asks of `sim --json`.
+const SIM_KEYS: [&str; 12] = [
+    "latency_cycles",
+    "initiation_interval",
+    "samples",
+    "bit_exact",
+    "mismatches",
+    "max_abs_err_lsb",
+    "mean_abs_err_lsb",
+    "max_rel_err_epicentre",
+    "approximation",
+    "quantisation",
+    "saturations",
+    "wraps",
+];
+
+fn sim_json(args: &[&str]) -> Value {
+    let out = chebrdf()
+        .arg("sim")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "sim {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("sim --json prints one JSON object")
+}
+
+/// Pipeline depth from the datapath (SPEC section 4, docs/design.md): blinn has one dot
+/// product stage, phong three (L.N, reflect, V.R); the angle unit two (square root, then
+/// x = s (1 + q)), the cosine unit one (t = 1 - d), core one (the x port's register and the
+/// ROM read); Horner two. Core mode has no front end.
+fn expected_latency(model: &str, arg: &str) -> u64 {
+    let front = match (arg, model) {
+        ("core", _) => 0,
+        (_, "blinn") => 1,
+        (_, "phong") => 3,
+        _ => unreachable!(),
+    };
+    let argument = match arg {
+        "angle" => 2,
+        "cosine" | "core" => 1,
+        _ => unreachable!(),
+    };
+    front + argument + 2
+}
+
+fn check_report(r: &Value, what: &str, samples: u64, latency: u64, interval: u64) {
+    for k in SIM_KEYS {
+        assert!(r.get(k).is_some(), "{what}: key `{k}` missing in {r}");
+    }
+    for k in ["approximation", "quantisation"] {
+        for s in ["max_abs_err_lsb", "mean_abs_err_lsb"] {
+            assert!(r[k][s].as_f64().is_some(), "{what}: `{k}.{s}` missing");
+        }
+    }
+    assert_eq!(r["bit_exact"], true, "{what}: {r}");
+    assert_eq!(r["mismatches"], 0, "{what}: {r}");
+    assert_eq!(r["samples"], samples, "{what}");
+    assert_eq!(r["latency_cycles"], latency, "{what}: latency");
+    assert_eq!(r["initiation_interval"], interval, "{what}: interval");
+    let max = r["max_abs_err_lsb"].as_f64().unwrap();
+    let mean = r["mean_abs_err_lsb"].as_f64().unwrap();
+    assert!(max.is_finite() && mean >= 0.0 && mean <= max, "{what}: {r}");
+    let rel = r["max_rel_err_epicentre"].as_f64().unwrap();
+    assert!(rel.is_finite() && rel >= 0.0, "{what}: {r}");
+    assert!(r["saturations"].as_u64().is_some() && r["wraps"].as_u64().is_some());
+}
+
+#[test]
+fn sim_default_configuration_is_bit_exact() {
+    let r = sim_json(&["--count", "20000"]);
+    check_report(&r, "default", 20000, expected_latency("blinn", "angle"), 1);
+    // The default overflow mode saturates: nothing wraps.
+    assert_eq!(r["wraps"], 0);
+}
+
+#[test]
+fn sim_every_mode_front_end_and_micro_architecture_is_bit_exact() {
+    for model in ["blinn", "phong"] {
+        for arg in ["angle", "cosine", "core"] {
+            for (micro, interval) in [("parallel", 1), ("shared", 2)] {
+                let what = format!("{model} {arg} {micro}");
+                let r = sim_json(&[
+                    "--model", model, "--arg", arg, "--micro", micro, "--count", "5000",
+                ]);
+                check_report(&r, &what, 5000, expected_latency(model, arg), interval);
+            }
+        }
+    }
+}
+
+#[test]
+fn narrowest_coefficient_width_is_accepted_and_bit_exact() {
+    // The per-n scale keeps the ROM words of order one: 4 bits (sign, one integer bit, two
+    // fraction bits) hold them, coarsely. The models must still agree.
+    let r = sim_json(&["--w-coef", "4", "--count", "2000"]);
+    check_report(&r, "w_coef 4", 2000, 5, 1);
+}
+
+fn read_dump(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn sim_dump_has_a_row_per_sample_with_out_and_ideal() {
+    for (mode, header) in [
+        (&["--model", "blinn"][..], BLINN),
+        (&["--model", "phong", "--arg", "cosine"][..], PHONG),
+        (&["--arg", "core"][..], CORE),
+    ] {
+        let dir = TempDir::new().unwrap();
+        let f = dir.path().join("F.csv");
+        chebrdf()
+            .arg("sim")
+            .args(mode)
+            .args(["--count", "100", "--dump"])
+            .arg(&f)
+            .assert()
+            .success();
+        let text = std::fs::read_to_string(&f).unwrap();
+        assert_eq!(text.lines().count(), 101, "{mode:?}");
+        let (head, rows) = read_dump(&f);
+        assert_eq!(head.join(","), format!("{header},out,ideal"), "{mode:?}");
+        let i_out = head.len() - 2;
+        for row in &rows {
+            assert_eq!(row.len(), head.len(), "{mode:?}: {row:?}");
+            let out: u32 = row[i_out]
+                .parse()
+                .unwrap_or_else(|_| panic!("`out` = {} is not an integer", row[i_out]));
+            assert!(out <= 255, "out = {out}");
+            let ideal: f64 = row[i_out + 1].parse().unwrap();
+            assert!((0.0..=1.0).contains(&ideal), "ideal = {ideal}");
+            for v in &row[..i_out] {
+                assert!(v.parse::<f64>().unwrap().is_finite(), "{row:?}");
+            }
+        }
+        // Only the dump itself: no temporary file left beside it.
+        assert_eq!(listing(dir.path()), BTreeSet::from(["F.csv".to_string()]));
+    }
+}
+
+#[test]
+fn sim_dump_of_given_inputs_repeats_them() {
+    let dir = TempDir::new().unwrap();
+    let csv = "nx,ny,nz,hx,hy,hz,n\n\
+               0,0,1,0,0,1,1\n\
+               0,0,1,0,0,1,64\n\
+               0,0,1,0,0,-1,5\n\
+               0.6,0,0.8,0,0,1,10\n";
+    std::fs::write(dir.path().join("in.csv"), csv).unwrap();
+    chebrdf()
+        .args([
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ])
+        .current_dir(dir.path())
+        .assert()
+        .success();
+    let (_, rows) = read_dump(&dir.path().join("out.csv"));
+    assert_eq!(rows.len(), 4);
+    let given: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    for (row, want) in rows.iter().zip(&given) {
+        let got: Vec<f64> = row[..7].iter().map(|v| v.parse().unwrap()).collect();
+        assert_eq!(&got, want);
+    }
+    let out = |i: usize| rows[i][7].parse::<u32>().unwrap();
+    // gamma = 0: the full code at n = 1 and at n = n_max; back-facing: 0.
+    assert_eq!(out(0), 255);
+    assert_eq!(out(1), 255);
+    assert_eq!(out(2), 0);
+}
+
+#[test]
+fn sim_vcd_declares_the_ports_and_the_clock() {
+    let dir = TempDir::new().unwrap();
+    let f = dir.path().join("F.vcd");
+    chebrdf()
+        .args(["sim", "--count", "50", "--vcd"])
+        .arg(&f)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&f).unwrap();
+    assert!(
+        text.starts_with("$timescale"),
+        "{}",
+        &text[..text.len().min(80)]
+    );
+    // `$var wire WIDTH ID NAME $end`
+    let vars: BTreeSet<&str> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("$var"))
+        .filter_map(|l| l.split_whitespace().nth(4))
+        .collect();
+    for name in ["in_valid", "out_valid", "out", "clk"] {
+        assert!(vars.contains(name), "`{name}` not declared; vars: {vars:?}");
+    }
+    assert!(text.contains("$enddefinitions"));
+    // At least one clock cycle per sample.
+    let stamps = text.lines().filter(|l| l.starts_with('#')).count();
+    assert!(stamps >= 2 * 50, "{stamps} timestamps");
+    assert_eq!(listing(dir.path()), BTreeSet::from(["F.vcd".to_string()]));
+}
+
+#[cfg(unix)]
+#[test]
+fn sim_writes_to_a_device_in_place() {
+    // /dev/null is written, not replaced by a renamed temporary file.
+    let null = Path::new("/dev/null");
+    if !is_char_device(null) {
+        return;
+    }
+    chebrdf()
+        .args([
+            "sim",
+            "--count",
+            "50",
+            "--dump",
+            "/dev/null",
+            "--vcd",
+            "/dev/null",
+        ])
+        .assert()
+        .success();
+    assert!(is_char_device(null), "/dev/null is no longer a device");
+}
+
+fn config_line(args: &[&str], dir: &Path) -> String {
+    let out = chebrdf()
+        .arg("sim")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "sim {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    text.lines()
+        .find(|l| l.starts_with("config:"))
+        .unwrap_or_else(|| panic!("no `config:` line in\n{text}"))
+        .to_string()
+}
+
+#[test]
+fn flags_override_the_config_file() {
+    let dir = TempDir::new().unwrap();
+    std::fs::write(
+        dir.path().join("c.json"),
+        r#"{"w_x": 12, "model": "phong", "micro": "shared", "n_max": 64}"#,
+    )
+    .unwrap();
+    let words = |l: &str| l.split_whitespace().map(String::from).collect::<Vec<_>>();
+
+    // The file alone is read...
+    let file = words(&config_line(
+        &["--config", "c.json", "--count", "20"],
+        dir.path(),
+    ));
+    for w in ["phong", "shared", "n_max=64", "w_x=12"] {
+        assert!(file.iter().any(|x| x == w), "`{w}` not in {file:?}");
+    }
+    // ...and each flag given overrides it; the other keys keep the file's values.
+    let both = words(&config_line(
+        &[
+            "--config", "c.json", "--w-x", "14", "--model", "blinn", "--count", "20",
+        ],
+        dir.path(),
+    ));
+    for w in ["blinn", "shared", "n_max=64", "w_x=14"] {
+        assert!(both.iter().any(|x| x == w), "`{w}` not in {both:?}");
+    }
+    assert!(!both.iter().any(|x| x == "w_x=12" || x == "phong"));
+}
