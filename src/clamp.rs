@@ -12,7 +12,11 @@
 /// The output code.
 #[inline]
 pub fn clamp(y: i64, kill: bool, w_out: u32) -> i64 {
-    if kill { 0 } else { y.clamp(0, (1i64 << w_out) - 1) }
+    if kill {
+        0
+    } else {
+        y.clamp(0, (1i64 << w_out) - 1)
+    }
 }
 
 #[cfg(test)]

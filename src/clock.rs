@@ -207,12 +207,17 @@ mod tests {
 
     #[test]
     fn first_valid_output_appears_after_depth_cycles() {
-        let mut p = Pipeline::new(Adder { depth: 3, shared: false });
+        let mut p = Pipeline::new(Adder {
+            depth: 3,
+            shared: false,
+        });
         let mut ins = vec![valid(7)];
-        ins.extend(std::iter::repeat_n(Inputs::default(), 5).map(|mut i: Inputs<u64>| {
-            i.ce = true;
-            i
-        }));
+        ins.extend(
+            std::iter::repeat_n(Inputs::default(), 5).map(|mut i: Inputs<u64>| {
+                i.ce = true;
+                i
+            }),
+        );
         let outs = run(&mut p, &ins);
         let first = outs.iter().position(|o| o.out_valid).unwrap();
         assert_eq!(first, 3);
@@ -222,24 +227,39 @@ mod tests {
 
     #[test]
     fn clock_enable_holds_and_reset_clears() {
-        let mut p = Pipeline::new(Adder { depth: 2, shared: false });
+        let mut p = Pipeline::new(Adder {
+            depth: 2,
+            shared: false,
+        });
         p.step(&valid(1));
-        let hold = Inputs { ce: false, ..valid(9) };
+        let hold = Inputs {
+            ce: false,
+            ..valid(9)
+        };
         for _ in 0..4 {
             let o = p.step(&hold);
             assert!(!o.out_valid);
         }
-        let o = p.step(&Inputs { in_valid: false, ..valid(0) });
+        let o = p.step(&Inputs {
+            in_valid: false,
+            ..valid(0)
+        });
         assert!(!o.out_valid);
         assert!(p.outputs().out_valid && p.outputs().data == 112);
-        p.step(&Inputs { reset: true, ..valid(5) });
+        p.step(&Inputs {
+            reset: true,
+            ..valid(5)
+        });
         assert!(!p.outputs().out_valid);
         assert!(!p.register(0).1);
     }
 
     #[test]
     fn shared_resource_gives_interval_two_and_no_conflicts() {
-        let mut p = Pipeline::new(Adder { depth: 4, shared: true });
+        let mut p = Pipeline::new(Adder {
+            depth: 4,
+            shared: true,
+        });
         assert_eq!(p.initiation_interval(), 2);
         let mut accepted = 0;
         for c in 0..100u64 {
@@ -250,7 +270,10 @@ mod tests {
         assert_eq!(accepted, 50);
         assert_eq!(p.dropped, 50);
         assert_eq!(p.conflicts, 0);
-        let q = Pipeline::new(Adder { depth: 4, shared: false });
+        let q = Pipeline::new(Adder {
+            depth: 4,
+            shared: false,
+        });
         assert_eq!(q.initiation_interval(), 1);
     }
 }

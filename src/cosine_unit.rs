@@ -37,12 +37,19 @@ mod tests {
     fn one_gives_zero_and_above_one_is_clamped() {
         let d = Format::signed(1, 20);
         let x = Format::unsigned(0, 16);
-        assert_eq!(cosine_arg(1 << 20, d, x, Rounding::HalfUp, Overflow::Saturate).0, 0);
-        let (t, back, clamped, _) = cosine_arg((1 << 20) + 5, d, x, Rounding::HalfUp, Overflow::Saturate);
+        assert_eq!(
+            cosine_arg(1 << 20, d, x, Rounding::HalfUp, Overflow::Saturate).0,
+            0
+        );
+        let (t, back, clamped, _) =
+            cosine_arg((1 << 20) + 5, d, x, Rounding::HalfUp, Overflow::Saturate);
         assert_eq!((t, back, clamped), (0, false, true));
         let (_, back, _, _) = cosine_arg(-3, d, x, Rounding::HalfUp, Overflow::Saturate);
         assert!(back);
         // t = 0.25 exactly
-        assert_eq!(cosine_arg(3 << 18, d, x, Rounding::Trunc, Overflow::Saturate).0, 1 << 14);
+        assert_eq!(
+            cosine_arg(3 << 18, d, x, Rounding::Trunc, Overflow::Saturate).0,
+            1 << 14
+        );
     }
 }

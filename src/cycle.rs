@@ -126,8 +126,7 @@ impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
 
     /// Runs one cycle; `None` once every input has been taken and every output checked.
     fn next(&mut self) -> Option<CycleRecord> {
-        if self.pending.is_none() && !self.exhausted && self.rng.random_bool(self.traffic.p_valid)
-        {
+        if self.pending.is_none() && !self.exhausted && self.rng.random_bool(self.traffic.p_valid) {
             self.pending = self.inputs.next();
             self.exhausted = self.pending.is_none();
         }
@@ -136,8 +135,8 @@ impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
         }
         let cycle = self.pipe.cycle;
         let t = &self.traffic;
-        let reset = cycle < t.reset_cycles
-            || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
+        let reset =
+            cycle < t.reset_cycles || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
         let ce = self.rng.random_bool(t.p_ce);
         let in_valid = self.pending.is_some();
         let input = match self.pending {
@@ -230,7 +229,11 @@ fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
     match k {
         StageKind::Dot | StageKind::DotVr => vec![("d", f.d.width())],
         StageKind::DotLn => vec![("ln", f.d.width())],
-        StageKind::Reflect => vec![("r_x", f.vin.width()), ("r_y", f.vin.width()), ("r_z", f.vin.width())],
+        StageKind::Reflect => vec![
+            ("r_x", f.vin.width()),
+            ("r_y", f.vin.width()),
+            ("r_z", f.vin.width()),
+        ],
         StageKind::AngleRoot => vec![("s", f.s.width()), ("q", f.q.width()), ("back", 1)],
         StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => vec![("x", f.x.width())],
         StageKind::Horner1 => vec![("xs", f.xs.width()), ("t", f.t.width()), ("beyond", 1)],
@@ -241,7 +244,12 @@ fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
 /// The values of [`signals`] during a cycle: `regs` is [`register_values`] taken before the
 /// cycle's rising edge (that is, before the `Driver` step that produced `r`).
 pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
-    let mut v = vec![r.reset as u64, r.ce as u64, r.in_valid as u64, r.in_ready as u64];
+    let mut v = vec![
+        r.reset as u64,
+        r.ce as u64,
+        r.in_valid as u64,
+        r.in_ready as u64,
+    ];
     v.push(r.input.n as u64);
     let vin = d.fmt.vin;
     for i in 0..input_vectors(d).len() {

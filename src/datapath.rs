@@ -131,7 +131,15 @@ impl Design {
                 o.events.add(ev);
             }
             StageKind::Reflect => {
-                let (rv, ev) = reflect(t.ln, &t.input.v[0], &t.input.v[1], f.d, f.vin, r.reflect, ovf);
+                let (rv, ev) = reflect(
+                    t.ln,
+                    &t.input.v[0],
+                    &t.input.v[1],
+                    f.d,
+                    f.vin,
+                    r.reflect,
+                    ovf,
+                );
                 o.r = rv;
                 o.events.add(ev);
             }

@@ -44,7 +44,14 @@ mod tests {
         let vin = Format::signed(1, 14);
         let d = Format::signed(1, 20);
         let one = 1 << 14;
-        let (v, ev) = dot(&[0, 0, one], &[0, 0, one], vin, d, Rounding::HalfUp, Overflow::Saturate);
+        let (v, ev) = dot(
+            &[0, 0, one],
+            &[0, 0, one],
+            vin,
+            d,
+            Rounding::HalfUp,
+            Overflow::Saturate,
+        );
         assert_eq!(v, 1 << 20);
         assert!(!ev.any());
     }
@@ -54,10 +61,24 @@ mod tests {
         let vin = Format::signed(1, 6);
         let d = Format::signed(1, 6);
         let big = (1 << 7) - 1; // just under 2.0
-        let (v, ev) = dot(&[big; 3], &[big; 3], vin, d, Rounding::Trunc, Overflow::Saturate);
+        let (v, ev) = dot(
+            &[big; 3],
+            &[big; 3],
+            vin,
+            d,
+            Rounding::Trunc,
+            Overflow::Saturate,
+        );
         assert_eq!(v, d.max_raw());
         assert_eq!(ev.saturations, 1);
-        let (_, ev) = dot(&[big; 3], &[big; 3], vin, d, Rounding::Trunc, Overflow::Wrap);
+        let (_, ev) = dot(
+            &[big; 3],
+            &[big; 3],
+            vin,
+            d,
+            Rounding::Trunc,
+            Overflow::Wrap,
+        );
         assert_eq!(ev.wraps, 1);
     }
 }

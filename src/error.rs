@@ -14,7 +14,11 @@ pub enum Error {
     ConfigFile { path: PathBuf, msg: String },
     /// An inputs file is malformed; `line` is 1-based, 0 when it concerns the whole file.
     #[error("inputs file {path}, line {line}: {msg}")]
-    Inputs { path: PathBuf, line: usize, msg: String },
+    Inputs {
+        path: PathBuf,
+        line: usize,
+        msg: String,
+    },
     /// A numeric procedure (coefficient fit, interval search) did not reach its target.
     #[error("coefficients for n = {n}: {msg}")]
     Coeffs { n: u32, msg: String },

@@ -132,7 +132,7 @@ mod tests {
     fn exact_square_root_rounds_like_isqrt() {
         for n in 0u64..3000 {
             let v = n as f64 / 256.0; // 8 fraction bits: radicand at 2 * 4
-            let want_t = ((n << 0) as f64).sqrt().floor() / 16.0;
+            let want_t = (n as f64).sqrt().floor() / 16.0;
             assert_eq!(sqrt_q(v, 4, Rounding::Trunc), want_t);
             let want_n = crate::angle_unit::isqrt_round(n, Rounding::HalfUp) as f64 / 16.0;
             assert_eq!(sqrt_q(v, 4, Rounding::HalfUp), want_n);

@@ -50,7 +50,15 @@ mod tests {
         let d = Format::signed(1, 20);
         let c = (std::f64::consts::FRAC_1_SQRT_2 * 16384.0).round() as i64;
         let ln = (std::f64::consts::FRAC_1_SQRT_2 * (1 << 20) as f64).round() as i64;
-        let (r, ev) = reflect(ln, &[0, 0, 1 << 14], &[c, 0, c], d, vin, Rounding::HalfEven, Overflow::Saturate);
+        let (r, ev) = reflect(
+            ln,
+            &[0, 0, 1 << 14],
+            &[c, 0, c],
+            d,
+            vin,
+            Rounding::HalfEven,
+            Overflow::Saturate,
+        );
         assert!(!ev.any());
         assert_eq!(r[0], -c);
         assert_eq!(r[1], 0);

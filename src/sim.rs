@@ -236,7 +236,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
                 dump_err = Some(Error::io(p.as_path(), err));
             }
         }
-        if r.samples % 4096 == 0 {
+        if r.samples.is_multiple_of(4096) {
             bar.set_position(r.samples);
         }
         Some((input, tok.out))

@@ -45,7 +45,11 @@ impl<W: Write> Waveform<W> {
         self.w.timestamp(self.cycle * 10)?;
         self.w.change_scalar(self.clk, Value::V1)?;
         for (i, (&(id, width), &v)) in self.ids.iter().zip(values).enumerate() {
-            let v = if width >= 64 { v } else { v & ((1u64 << width) - 1) };
+            let v = if width >= 64 {
+                v
+            } else {
+                v & ((1u64 << width) - 1)
+            };
             if self.last[i] != Some(v) {
                 self.last[i] = Some(v);
                 if width == 1 {
