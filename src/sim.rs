@@ -229,12 +229,13 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
                 let rel = (tok.out as f64 / full - e.ideal).abs() / e.ideal;
                 r.max_rel_err_epicentre = r.max_rel_err_epicentre.max(rel);
             }
-            if let Some((f, p)) = dump.as_mut()
-                && dump_err.is_none()
-                && let Err(err) = writeln!(f.writer(), "{},{},{}", csv_fields(&s), tok.out, e.ideal)
-            {
-                dump_err = Some(Error::io(p.as_path(), err));
-            }
+        }
+        // One row per sample, out-of-range n included (its ideal is still cos^n).
+        if let Some((f, p)) = dump.as_mut()
+            && dump_err.is_none()
+            && let Err(err) = writeln!(f.writer(), "{},{},{}", csv_fields(&s), tok.out, ideal(&s))
+        {
+            dump_err = Some(Error::io(p.as_path(), err));
         }
         if r.samples.is_multiple_of(4096) {
             bar.set_position(r.samples);
