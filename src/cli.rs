@@ -31,6 +31,12 @@ pub enum Cmd {
     /// Simulate the device on a workload: bit-true vs float golden vs cycle-accurate, and the
     /// error against ideal cos^n.
     Sim(SimArgs),
+    /// Write test vectors for an RTL implementation into a directory: rom.hex, stim.hex,
+    /// expect.hex, params.vh, manifest.json (docs/vectors.md).
+    Export(ExportArgs),
+    /// Build and run the reference RTL testbench (rtl_model/tb_brdf.v) on a vector directory
+    /// in Icarus Verilog or Verilator; the exit status is its verdict.
+    Cosim(CosimArgs),
 }
 
 #[derive(Args)]
@@ -234,4 +240,69 @@ pub struct SimArgs {
     /// Write a waveform (VCD) of the ports and stage registers.
     #[arg(long, value_name = "FILE.vcd")]
     pub vcd: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// (--count defaults to 10000 for export.)
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The vector directory to write (created atomically).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace DIR if it already holds a vector set (a directory that is not one is never replaced).
+    #[arg(long)]
+    pub force: bool,
+    /// Cycle at which a 2-cycle reset pulse is inserted: a cycle number, `none`, or `auto`
+    /// (at reset cycles + interval * samples / 3, about a third of the way).
+    #[arg(long, value_name = "CYCLE|auto|none", default_value = "auto")]
+    pub mid_reset: chebrdf::export::MidReset,
+    /// Also write the cycle-accurate model's waveform (VCD) of exactly these cycles.
+    #[arg(long, value_name = "FILE.vcd")]
+    pub vcd: Option<PathBuf>,
+}
+
+impl ExportArgs {
+    /// The export options for `cfg`.
+    pub fn options(&self, cfg: &Config) -> Result<chebrdf::export::Options> {
+        let mut input = self.input.clone();
+        input.count = input.count.or(Some(chebrdf::export::DEFAULT_COUNT));
+        let source = match &input.inputs {
+            Some(p) => format!("csv {}", p.display()),
+            None => input.workload.to_string(),
+        };
+        Ok(chebrdf::export::Options {
+            samples: input.samples(cfg)?,
+            seed: input.seed,
+            mid_reset: self.mid_reset,
+            source,
+            vcd: self.vcd.clone(),
+            force: self.force,
+        })
+    }
+}
+
+#[derive(Args)]
+pub struct CosimArgs {
+    /// The simulator: icarus or verilator.
+    #[arg(long, default_value = "icarus")]
+    pub sim: chebrdf::cosim::Simulator,
+    /// The RTL directory [default: the crate's rtl_model/].
+    #[arg(long, value_name = "DIR")]
+    pub rtl: Option<PathBuf>,
+    /// Dump the RTL simulation's waveform (VCD) to this file.
+    #[arg(long, value_name = "FILE.vcd")]
+    pub vcd: Option<PathBuf>,
+    /// The vector directory (from `chebrdf export`).
+    pub dir: PathBuf,
+}
+
+impl CosimArgs {
+    pub fn rtl_dir(&self) -> PathBuf {
+        self.rtl
+            .clone()
+            .unwrap_or_else(chebrdf::cosim::default_rtl_dir)
+    }
 }

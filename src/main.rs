@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use chebrdf::coeffs;
 use chebrdf::design::Design;
 use chebrdf::sim;
+use chebrdf::{cosim, export};
 use clap::Parser;
 use cli::{Cli, Cmd};
 use std::io::IsTerminal;
@@ -70,6 +71,24 @@ fn run(cli: Cli) -> Result<()> {
                     report.mismatches,
                     report.mismatches_golden,
                     report.mismatches_cycle
+                );
+            }
+        }
+        Cmd::Export(a) => {
+            let cfg = a.config.resolve()?;
+            let design = Design::new(&cfg)?;
+            let summary = export::export(&design, &a.options(&cfg)?, &a.out)?;
+            println!("{}", export::summary_text(&summary));
+        }
+        Cmd::Cosim(a) => {
+            let verdict = cosim::cosim(a.sim, &a.rtl_dir(), &a.dir, a.vcd.as_deref())?;
+            for line in &verdict.report {
+                println!("{line}");
+            }
+            if !verdict.pass {
+                bail!(
+                    "the RTL disagrees with the vectors ({} mismatches)",
+                    verdict.mismatches
                 );
             }
         }

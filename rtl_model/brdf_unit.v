@@ -1,0 +1,477 @@
+// brdf_unit: the reference RTL of the chebrdf specular unit, bit-exact and cycle-exact
+// with the Rust cycle-accurate model (src/datapath.rs, src/clock.rs) in every mode, front
+// end and micro-architecture. The parameters are those of a vector set's params.vh (the
+// defaults are chebrdf's default configuration: blinn, angle, parallel, n_max 1000).
+//
+//  blinn:  N,H,n --[dot]--|r|--+
+//  phong:  N,L,V,n --[dot_ln]--|r|--[reflect]--|r|--[dot_vr]--|r|--+
+//                                                                  |  d, n
+//  angle:   +--[angle_root]--|r|--[angle_x + ROM read]--|r|--+
+//  cosine:  +--[cosine_t + ROM read]--|r|-------------------+
+//  core:    x,n --[fetch + ROM read]--|r|-------------------+  x, word(n), back
+//                                                            |
+//           +--[horner1: cut, x' = u 2^e, t = A x' + B]--|r|--[horner2: y = t x' + C, clamp]--|r|--> out
+//
+// Latency (cycles) = number of stages: blinn/angle 5, phong/angle 7, blinn/cosine 4,
+// phong/cosine 6, core 3. Interval 1 (MICRO parallel) or 2 (MICRO shared: one Horner
+// multiplier, in_ready = !first stage valid).
+//
+// Clocking (clock.rs): rst is synchronous and wins over ce; it clears the valid bits only.
+// With ce low every register holds. A data register loads only on an enabled edge with its
+// incoming valid bit set (the first stage: in_valid && in_ready), so bubbles leave it as it
+// was. The registers are named <stage>_valid and <stage>_<field> as cycle::signals lists
+// them, so this unit's VCD and `chebrdf export --vcd` compare signal for signal; fields the
+// model's waveform does not show (the exponent, the flags and C travelling along) are
+// <stage>_exp, <stage>_back, <stage>_c. The registers of stages absent from the configured
+// mode are tied to 0. All registers power up at 0, as the model's do.
+`timescale 1ns / 1ps
+module brdf_unit #(
+    parameter integer ARG = 0,        // 0 angle, 1 cosine, 2 core
+    parameter integer MODEL = 0,      // 0 blinn, 1 phong
+    parameter integer MICRO = 0,      // 0 parallel, 1 shared
+    parameter integer N_MAX = 1000,
+    parameter integer W_N = 10,
+    parameter integer W_IN = 20,      // vector components sQ1.F_IN
+    parameter integer F_IN = 18,
+    parameter integer W_D = 24,       // dot products sQ1.F_D
+    parameter integer F_D = 22,
+    parameter integer W_S = 16,       // chord uQ1.F_S
+    parameter integer F_S = 15,
+    parameter integer W_K = 18,       // k1, k2, p uQ0.F_K
+    parameter integer F_K = 18,
+    parameter integer W_Q = 16,       // q uQ0.F_Q
+    parameter integer F_Q = 16,
+    parameter integer W_X = 16,       // argument: uQ1.F_X (angle, core), uQ0.F_X (cosine)
+    parameter integer F_X = 15,
+    parameter integer W_XS = 17,      // scaled argument uQ2.F_X
+    parameter integer W_AB = 16,      // ROM A, B sQi.F_AB
+    parameter integer F_AB = 15,
+    parameter integer W_C = 16,       // ROM C uQ1.F_AB (sQ1.F_AB when C_SIGNED)
+    parameter integer C_SIGNED = 0,
+    parameter integer W_E = 3,        // ROM e (per-n exponent)
+    parameter integer W_T = 16,       // Horner t sQi.F_AB
+    parameter integer W_Y = 10,       // Horner y sQi.W_OUT
+    parameter integer W_OUT = 8,      // output code uQ0.W_OUT
+    parameter integer REFLECTED = 0,  // Horner variable u = x_cut - x (cosine mode)
+    parameter integer R_DOT = 1,      // rounding per point: 0 trunc, 1 half-up, 2 half-even
+    parameter integer R_REFLECT = 1,
+    parameter integer R_SQRT = 1,
+    parameter integer R_POLY = 1,
+    parameter integer R_X = 1,
+    parameter integer R_T = 1,
+    parameter integer R_OUT = 1,
+    parameter integer OVF = 0,        // 0 saturate, 1 wrap
+    parameter integer K1 = 10158,     // angle unit constants, raw codes of uQ0.F_K
+    parameter integer K2 = 2154,
+    parameter integer ROM_W = 67,
+    parameter ROM_FILE = "rom.hex"    // "" leaves the ROM to be loaded from outside
+) (
+    input  wire             clk,
+    input  wire             rst,
+    input  wire             ce,
+    input  wire             in_valid,
+    output wire             in_ready,
+    /* verilator lint_off UNUSEDSIGNAL */
+    // Every mode keeps every port; the ones a mode does not use are ignored.
+    input  wire [W_N-1:0]   in_exp,
+    input  wire [W_IN-1:0]  in_n_x, in_n_y, in_n_z,
+    input  wire [W_IN-1:0]  in_h_x, in_h_y, in_h_z,
+    input  wire [W_IN-1:0]  in_l_x, in_l_y, in_l_z,
+    input  wire [W_IN-1:0]  in_v_x, in_v_y, in_v_z,
+    input  wire [W_X-1:0]   in_x,
+    /* verilator lint_on UNUSEDSIGNAL */
+    output wire             out_valid,
+    output wire [W_OUT-1:0] out
+);
+    localparam integer ARG_ANGLE = 0, ARG_COSINE = 1, ARG_CORE = 2;
+    localparam integer MODEL_PHONG = 1;
+
+    // The input port is taken on an enabled edge when it is valid and ready.
+    wire take = in_valid && in_ready;
+    // An edge that moves tokens: not in reset, clock enabled.
+    wire adv = ce && !rst;
+
+    /* verilator lint_off UNUSEDSIGNAL */
+    // Stage registers. Those of stages absent from the configured mode are tied to 0 and
+    // not read: every configuration keeps the same names (and the RTL one module). All
+    // power up at 0.
+    reg dot_valid;
+    reg [W_D-1:0] dot_d;
+    reg [W_N-1:0] dot_exp;
+
+    reg dot_ln_valid;
+    reg [W_D-1:0] dot_ln_ln;
+    reg [W_N-1:0] dot_ln_exp;
+    reg [W_IN-1:0] dot_ln_n_x, dot_ln_n_y, dot_ln_n_z;
+    reg [W_IN-1:0] dot_ln_l_x, dot_ln_l_y, dot_ln_l_z;
+    reg [W_IN-1:0] dot_ln_v_x, dot_ln_v_y, dot_ln_v_z;
+
+    reg reflect_valid;
+    reg [W_IN-1:0] reflect_r_x, reflect_r_y, reflect_r_z;
+    reg [W_N-1:0] reflect_exp;
+    reg [W_IN-1:0] reflect_v_x, reflect_v_y, reflect_v_z;
+
+    reg dot_vr_valid;
+    reg [W_D-1:0] dot_vr_d;
+    reg [W_N-1:0] dot_vr_exp;
+
+    reg angle_root_valid;
+    reg [W_S-1:0] angle_root_s;
+    reg [W_Q-1:0] angle_root_q;
+    reg angle_root_back;
+    reg [W_N-1:0] angle_root_exp;
+
+    reg angle_x_valid;
+    reg [W_X-1:0] angle_x_x;
+    reg angle_x_back;
+
+    reg cosine_t_valid;
+    reg [W_X-1:0] cosine_t_x;
+    reg cosine_t_back;
+
+    reg fetch_valid;
+    reg [W_X-1:0] fetch_x;
+    /* verilator lint_on UNUSEDSIGNAL */
+    initial begin
+        dot_valid = 0;
+        dot_d = 0;
+        dot_exp = 0;
+        dot_ln_valid = 0;
+        dot_ln_ln = 0;
+        dot_ln_exp = 0;
+        dot_ln_n_x = 0;
+        dot_ln_n_y = 0;
+        dot_ln_n_z = 0;
+        dot_ln_l_x = 0;
+        dot_ln_l_y = 0;
+        dot_ln_l_z = 0;
+        dot_ln_v_x = 0;
+        dot_ln_v_y = 0;
+        dot_ln_v_z = 0;
+        reflect_valid = 0;
+        reflect_r_x = 0;
+        reflect_r_y = 0;
+        reflect_r_z = 0;
+        reflect_exp = 0;
+        reflect_v_x = 0;
+        reflect_v_y = 0;
+        reflect_v_z = 0;
+        dot_vr_valid = 0;
+        dot_vr_d = 0;
+        dot_vr_exp = 0;
+        angle_root_valid = 0;
+        angle_root_s = 0;
+        angle_root_q = 0;
+        angle_root_back = 0;
+        angle_root_exp = 0;
+        angle_x_valid = 0;
+        angle_x_x = 0;
+        angle_x_back = 0;
+        cosine_t_valid = 0;
+        cosine_t_x = 0;
+        cosine_t_back = 0;
+        fetch_valid = 0;
+        fetch_x = 0;
+    end
+
+    reg horner1_valid = 1'b0;
+    reg [W_XS-1:0] horner1_xs = {W_XS{1'b0}};
+    reg [W_T-1:0] horner1_t = {W_T{1'b0}};
+    reg horner1_beyond = 1'b0;
+    reg horner1_back = 1'b0;
+    reg [W_C-1:0] horner1_c = {W_C{1'b0}};
+
+    reg horner2_valid = 1'b0;
+    reg [W_OUT-1:0] horner2_out = {W_OUT{1'b0}};
+
+    // What the front end hands to the argument unit: d and n with their valid bit.
+    wire fe_valid;
+    wire [W_D-1:0] fe_d;
+    wire [W_N-1:0] fe_exp;
+    // What the argument stage hands to horner1 (the ROM word is the ROM's own register).
+    wire ag_valid;
+    wire [W_X-1:0] ag_x;
+    wire ag_back;
+    // The ROM read: address and load enable of the stage that reads it.
+    wire rom_en;
+    wire [W_N-1:0] rom_n;
+    // The first stage's valid bit (in_ready of the shared micro-architecture).
+    wire first_valid;
+
+    // ---------------------------------------------------------------- front end
+    generate
+        if (ARG != ARG_CORE && MODEL != MODEL_PHONG) begin : g_blinn
+            wire [W_D-1:0] d_n;
+            brdf_dot_product #(
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)
+            ) u_dot (
+                .a_x(in_n_x), .a_y(in_n_y), .a_z(in_n_z),
+                .b_x(in_h_x), .b_y(in_h_y), .b_z(in_h_z),
+                .d(d_n)
+            );
+            always @(posedge clk) begin
+                if (rst) dot_valid <= 1'b0;
+                else if (ce) dot_valid <= take;
+                if (adv && take) begin
+                    dot_d <= d_n;
+                    dot_exp <= in_exp;
+                end
+            end
+            assign fe_valid = dot_valid;
+            assign fe_d = dot_d;
+            assign fe_exp = dot_exp;
+        end else begin : g_no_blinn
+            always @(posedge clk) begin
+                dot_valid <= 1'b0;
+                dot_d <= {W_D{1'b0}};
+                dot_exp <= {W_N{1'b0}};
+            end
+        end
+
+        if (ARG != ARG_CORE && MODEL == MODEL_PHONG) begin : g_phong
+            wire [W_D-1:0] ln_n;
+            // ln = L . N
+            brdf_dot_product #(
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)
+            ) u_dot_ln (
+                .a_x(in_l_x), .a_y(in_l_y), .a_z(in_l_z),
+                .b_x(in_n_x), .b_y(in_n_y), .b_z(in_n_z),
+                .d(ln_n)
+            );
+            always @(posedge clk) begin
+                if (rst) dot_ln_valid <= 1'b0;
+                else if (ce) dot_ln_valid <= take;
+                if (adv && take) begin
+                    dot_ln_ln <= ln_n;
+                    dot_ln_exp <= in_exp;
+                    {dot_ln_n_x, dot_ln_n_y, dot_ln_n_z} <= {in_n_x, in_n_y, in_n_z};
+                    {dot_ln_l_x, dot_ln_l_y, dot_ln_l_z} <= {in_l_x, in_l_y, in_l_z};
+                    {dot_ln_v_x, dot_ln_v_y, dot_ln_v_z} <= {in_v_x, in_v_y, in_v_z};
+                end
+            end
+
+            wire [W_IN-1:0] r_x_n, r_y_n, r_z_n;
+            brdf_reflect #(
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF)
+            ) u_reflect (
+                .ln(dot_ln_ln),
+                .n_x(dot_ln_n_x), .n_y(dot_ln_n_y), .n_z(dot_ln_n_z),
+                .l_x(dot_ln_l_x), .l_y(dot_ln_l_y), .l_z(dot_ln_l_z),
+                .r_x(r_x_n), .r_y(r_y_n), .r_z(r_z_n)
+            );
+            always @(posedge clk) begin
+                if (rst) reflect_valid <= 1'b0;
+                else if (ce) reflect_valid <= dot_ln_valid;
+                if (adv && dot_ln_valid) begin
+                    {reflect_r_x, reflect_r_y, reflect_r_z} <= {r_x_n, r_y_n, r_z_n};
+                    reflect_exp <= dot_ln_exp;
+                    {reflect_v_x, reflect_v_y, reflect_v_z} <= {dot_ln_v_x, dot_ln_v_y, dot_ln_v_z};
+                end
+            end
+
+            wire [W_D-1:0] d_n;
+            // d = V . R
+            brdf_dot_product #(
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)
+            ) u_dot_vr (
+                .a_x(reflect_v_x), .a_y(reflect_v_y), .a_z(reflect_v_z),
+                .b_x(reflect_r_x), .b_y(reflect_r_y), .b_z(reflect_r_z),
+                .d(d_n)
+            );
+            always @(posedge clk) begin
+                if (rst) dot_vr_valid <= 1'b0;
+                else if (ce) dot_vr_valid <= reflect_valid;
+                if (adv && reflect_valid) begin
+                    dot_vr_d <= d_n;
+                    dot_vr_exp <= reflect_exp;
+                end
+            end
+            assign fe_valid = dot_vr_valid;
+            assign fe_d = dot_vr_d;
+            assign fe_exp = dot_vr_exp;
+        end else begin : g_no_phong
+            always @(posedge clk) begin
+                dot_ln_valid <= 1'b0;
+                dot_ln_ln <= {W_D{1'b0}};
+                dot_ln_exp <= {W_N{1'b0}};
+                {dot_ln_n_x, dot_ln_n_y, dot_ln_n_z} <= {(3 * W_IN){1'b0}};
+                {dot_ln_l_x, dot_ln_l_y, dot_ln_l_z} <= {(3 * W_IN){1'b0}};
+                {dot_ln_v_x, dot_ln_v_y, dot_ln_v_z} <= {(3 * W_IN){1'b0}};
+                reflect_valid <= 1'b0;
+                {reflect_r_x, reflect_r_y, reflect_r_z} <= {(3 * W_IN){1'b0}};
+                reflect_exp <= {W_N{1'b0}};
+                {reflect_v_x, reflect_v_y, reflect_v_z} <= {(3 * W_IN){1'b0}};
+                dot_vr_valid <= 1'b0;
+                dot_vr_d <= {W_D{1'b0}};
+                dot_vr_exp <= {W_N{1'b0}};
+            end
+        end
+
+        if (ARG == ARG_CORE) begin : g_no_front
+            assign fe_valid = 1'b0;
+            assign fe_d = {W_D{1'b0}};
+            assign fe_exp = {W_N{1'b0}};
+        end
+    endgenerate
+
+    // ---------------------------------------------------------------- argument unit
+    generate
+        if (ARG == ARG_ANGLE) begin : g_angle
+            wire [W_S-1:0] s_n;
+            wire [W_Q-1:0] q_n;
+            wire back_n;
+            brdf_angle_root #(
+                .W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S), .W_K(W_K), .F_K(F_K),
+                .W_Q(W_Q), .F_Q(F_Q), .K1(K1), .K2(K2),
+                .R_SQRT(R_SQRT), .R_POLY(R_POLY), .OVF(OVF)
+            ) u_angle_root (
+                .d(fe_d), .s(s_n), .q(q_n), .back(back_n)
+            );
+            always @(posedge clk) begin
+                if (rst) angle_root_valid <= 1'b0;
+                else if (ce) angle_root_valid <= fe_valid;
+                if (adv && fe_valid) begin
+                    angle_root_s <= s_n;
+                    angle_root_q <= q_n;
+                    angle_root_back <= back_n;
+                    angle_root_exp <= fe_exp;
+                end
+            end
+
+            wire [W_X-1:0] x_n;
+            brdf_angle_x #(
+                .W_S(W_S), .F_S(F_S), .W_Q(W_Q), .F_Q(F_Q), .W_X(W_X), .F_X(F_X),
+                .R_X(R_X), .OVF(OVF)
+            ) u_angle_x (
+                .s(angle_root_s), .q(angle_root_q), .x(x_n)
+            );
+            always @(posedge clk) begin
+                if (rst) angle_x_valid <= 1'b0;
+                else if (ce) angle_x_valid <= angle_root_valid;
+                if (adv && angle_root_valid) begin
+                    angle_x_x <= x_n;
+                    angle_x_back <= angle_root_back;
+                end
+            end
+            assign rom_en = adv && angle_root_valid;
+            assign rom_n = angle_root_exp;
+            assign ag_valid = angle_x_valid;
+            assign ag_x = angle_x_x;
+            assign ag_back = angle_x_back;
+        end else begin : g_no_angle
+            always @(posedge clk) begin
+                angle_root_valid <= 1'b0;
+                angle_root_s <= {W_S{1'b0}};
+                angle_root_q <= {W_Q{1'b0}};
+                angle_root_back <= 1'b0;
+                angle_root_exp <= {W_N{1'b0}};
+                angle_x_valid <= 1'b0;
+                angle_x_x <= {W_X{1'b0}};
+                angle_x_back <= 1'b0;
+            end
+        end
+
+        if (ARG == ARG_COSINE) begin : g_cosine
+            wire [W_X-1:0] t_n;
+            wire back_n;
+            brdf_cosine_unit #(
+                .W_D(W_D), .F_D(F_D), .W_X(W_X), .F_X(F_X), .R_X(R_X), .OVF(OVF)
+            ) u_cosine (
+                .d(fe_d), .t(t_n), .back(back_n)
+            );
+            always @(posedge clk) begin
+                if (rst) cosine_t_valid <= 1'b0;
+                else if (ce) cosine_t_valid <= fe_valid;
+                if (adv && fe_valid) begin
+                    cosine_t_x <= t_n;
+                    cosine_t_back <= back_n;
+                end
+            end
+            assign rom_en = adv && fe_valid;
+            assign rom_n = fe_exp;
+            assign ag_valid = cosine_t_valid;
+            assign ag_x = cosine_t_x;
+            assign ag_back = cosine_t_back;
+        end else begin : g_no_cosine
+            always @(posedge clk) begin
+                cosine_t_valid <= 1'b0;
+                cosine_t_x <= {W_X{1'b0}};
+                cosine_t_back <= 1'b0;
+            end
+        end
+
+        if (ARG == ARG_CORE) begin : g_core
+            always @(posedge clk) begin
+                if (rst) fetch_valid <= 1'b0;
+                else if (ce) fetch_valid <= take;
+                if (adv && take) fetch_x <= in_x;
+            end
+            assign rom_en = adv && take;
+            assign rom_n = in_exp;
+            assign ag_valid = fetch_valid;
+            assign ag_x = fetch_x;
+            assign ag_back = 1'b0;
+            assign first_valid = fetch_valid;
+        end else begin : g_no_core
+            always @(posedge clk) begin
+                fetch_valid <= 1'b0;
+                fetch_x <= {W_X{1'b0}};
+            end
+            assign first_valid = (MODEL == MODEL_PHONG) ? dot_ln_valid : dot_valid;
+        end
+    endgenerate
+
+    // ---------------------------------------------------------------- coefficient ROM
+    wire [ROM_W-1:0] rom_word;
+    brdf_coeff_rom #(
+        .N_MAX(N_MAX), .W_N(W_N), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE)
+    ) u_rom (
+        .clk(clk), .en(rom_en), .n(rom_n), .word(rom_word)
+    );
+    wire [W_X-1:0] rom_x_cut = rom_word[0 +: W_X];
+    wire [W_E-1:0] rom_e = rom_word[W_X +: W_E];
+    wire [W_C-1:0] rom_c = rom_word[W_X + W_E +: W_C];
+    wire [W_AB-1:0] rom_b = rom_word[W_X + W_E + W_C +: W_AB];
+    wire [W_AB-1:0] rom_a = rom_word[W_X + W_E + W_C + W_AB +: W_AB];
+
+    // ---------------------------------------------------------------- Horner and clamp
+    wire [W_XS-1:0] xs_n;
+    wire beyond_n;
+    wire [W_T-1:0] t_n;
+    wire [W_Y-1:0] y_n;
+    brdf_horner #(
+        .MICRO(MICRO), .REFLECTED(REFLECTED), .W_X(W_X), .F_X(F_X), .W_XS(W_XS),
+        .W_AB(W_AB), .F_AB(F_AB), .W_C(W_C), .C_SIGNED(C_SIGNED), .W_E(W_E), .W_T(W_T),
+        .W_Y(W_Y), .W_OUT(W_OUT), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF)
+    ) u_horner (
+        .sel(ag_valid),
+        .x(ag_x), .a(rom_a), .b(rom_b), .e(rom_e), .x_cut(rom_x_cut),
+        .xs(xs_n), .beyond(beyond_n), .t(t_n),
+        .t_q(horner1_t), .xs_q(horner1_xs), .c_q(horner1_c), .y(y_n)
+    );
+    wire [W_OUT-1:0] out_n;
+    brdf_clamp #(.W_Y(W_Y), .W_OUT(W_OUT)) u_clamp (
+        .y(y_n), .kill(horner1_back | horner1_beyond), .out(out_n)
+    );
+
+    always @(posedge clk) begin
+        if (rst) horner1_valid <= 1'b0;
+        else if (ce) horner1_valid <= ag_valid;
+        if (adv && ag_valid) begin
+            horner1_xs <= xs_n;
+            horner1_t <= t_n;
+            horner1_beyond <= beyond_n;
+            horner1_back <= ag_back;
+            horner1_c <= rom_c;
+        end
+        if (rst) horner2_valid <= 1'b0;
+        else if (ce) horner2_valid <= horner1_valid;
+        if (adv && horner1_valid) horner2_out <= out_n;
+    end
+
+    // ---------------------------------------------------------------- ports
+    assign in_ready = (MICRO == 0) ? 1'b1 : !first_valid;
+    assign out_valid = horner2_valid;
+    // The output port reads 0 while out_valid is low (CycleRecord::out).
+    assign out = horner2_valid ? horner2_out : {W_OUT{1'b0}};
+endmodule

@@ -1,0 +1,536 @@
+//! Co-simulation of the reference RTL (`rtl_model/`) against exported vectors, in Icarus
+//! Verilog and in Verilator: every mode, front end and micro-architecture, the narrowest
+//! and widest accepted widths, n_max other than 1000, saturating and wrapping overflow, each
+//! with at least 10 000 samples plus bubbles, stalls and a mid-run reset. Each
+//! configuration is built once per simulator (the Verilator builds dominate the time); the
+//! tests run in parallel. A missing simulator fails these tests, it does not skip them.
+//!
+//! Also: the testbench can fail (a corrupted expect word and a corrupted ROM word give
+//! `RESULT: FAIL`), and `chebrdf cosim` passes the verdict on as its exit status.
+
+use chebrdf::cosim::{self, Build, Simulator, Verdict};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const SAMPLES: &str = "10000";
+
+fn rtl() -> PathBuf {
+    cosim::default_rtl_dir()
+}
+
+/// Exports `args` into `dir` with the binary (so the CLI flags are what is tested).
+fn export(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["export", "--out", dir.to_str().unwrap(), "--count", SAMPLES])
+        .args(args)
+        .output()
+        .expect("chebrdf runs");
+    assert!(
+        out.status.success(),
+        "export {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+/// A CSV of over-range vectors (components uniform in [-2, 2], so dot products and mirror
+/// vectors leave their formats): exercises saturation and wrap-around in every unit.
+fn overrange_csv(path: &Path, components: usize, n_max: u32) {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let names = ["nx", "ny", "nz", "hx", "hy", "hz"];
+    let phong = ["nx", "ny", "nz", "lx", "ly", "lz", "vx", "vy", "vz"];
+    let header = if components == 6 {
+        names.join(",")
+    } else {
+        phong.join(",")
+    };
+    let mut s = format!("{header},n\n");
+    for _ in 0..10_000 {
+        for _ in 0..components {
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            s += &format!("{:.6},", -2.0 + 4.0 * u);
+        }
+        s += &format!("{}\n", 1 + next() % n_max as u64);
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn pass(b: &Build, dir: &Path) -> Verdict {
+    let v = b
+        .run(dir, None)
+        .unwrap_or_else(|e| panic!("{}: {e}", b.sim));
+    assert!(
+        v.pass,
+        "{} on {}: {}\n{}",
+        b.sim,
+        dir.display(),
+        v.result_line,
+        v.report.join("\n")
+    );
+    v
+}
+
+/// Exports, builds in both simulators, runs, and checks the traffic the vectors hold.
+/// Returns the vector directory and the builds (for further runs on copies).
+fn cosim_both(name: &str, args: &[&str]) -> (tempfile::TempDir, PathBuf, Vec<Build>) {
+    let t = tempfile::Builder::new()
+        .prefix(&format!("cosim-{name}-"))
+        .tempdir()
+        .unwrap();
+    let dir = t.path().join("v");
+    let m = export(&dir, args);
+    let c = &m["counts"];
+    let cycles = c["cycles"].as_u64().unwrap();
+    assert!(c["samples"].as_u64().unwrap() >= 10_000);
+    assert!(c["bubble_cycles"].as_u64().unwrap() > 0, "no bubbles");
+    assert!(c["stall_cycles"].as_u64().unwrap() > 0, "no stalls");
+    assert_eq!(c["reset_cycles"], 4, "start reset and mid-run reset");
+    assert!(
+        c["flushed_by_reset"].as_u64().unwrap() > 0,
+        "the mid-run reset flushed nothing"
+    );
+    let mut builds = Vec::new();
+    for sim in Simulator::ALL {
+        let b = cosim::build(sim, &rtl(), &dir, false)
+            .unwrap_or_else(|e| panic!("{name}: {sim} build: {e}"));
+        let v = pass(&b, &dir);
+        assert_eq!(v.cycles, cycles);
+        assert_eq!(v.mismatches, 0);
+        eprintln!(
+            "{name}: {sim}: {} (build {:.1} s, run {:.1} s)",
+            v.result_line,
+            b.build_time.as_secs_f64(),
+            v.run_time.as_secs_f64()
+        );
+        builds.push(b);
+    }
+    (t, dir, builds)
+}
+
+/// A copy of a vector directory with one line of `file` replaced by `edit`.
+fn corrupt(
+    dir: &Path,
+    to: &Path,
+    file: &str,
+    pick: impl Fn(usize, &str) -> Option<String>,
+) -> usize {
+    std::fs::create_dir_all(to).unwrap();
+    for f in [
+        "params.vh",
+        "stim.hex",
+        "expect.hex",
+        "rom.hex",
+        "manifest.json",
+    ] {
+        std::fs::copy(dir.join(f), to.join(f)).unwrap();
+    }
+    let text = std::fs::read_to_string(dir.join(file)).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let (k, new) = lines
+        .iter()
+        .enumerate()
+        .find_map(|(k, l)| pick(k, l).map(|n| (k, n)))
+        .expect("a line to corrupt");
+    assert_ne!(lines[k], new);
+    lines[k] = new;
+    std::fs::write(to.join(file), lines.join("\n") + "\n").unwrap();
+    k
+}
+
+/// Flips the lowest bit of a hex line.
+fn flip_lsb(line: &str) -> String {
+    let (head, last) = line.split_at(line.len() - 1);
+    let d = u32::from_str_radix(last, 16).unwrap() ^ 1;
+    format!("{head}{d:x}")
+}
+
+#[test]
+fn default_config_passes_and_corrupted_vectors_fail() {
+    let (t, dir, builds) = cosim_both("default", &[]);
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let out_valid_bit = m["files"]["expect.hex"]["layout"]["fields"][1]["lsb"]
+        .as_u64()
+        .unwrap();
+
+    // One expect word: the output code of the first valid output, off by one LSB.
+    let bad_expect = t.path().join("bad_expect");
+    let k = corrupt(&dir, &bad_expect, "expect.hex", |_, l| {
+        let v = u64::from_str_radix(l, 16).unwrap();
+        ((v >> out_valid_bit) & 1 == 1).then(|| flip_lsb(l))
+    });
+    // One ROM word: n = 1 (about a tenth of the log-uniform exponents) set to zero, so its
+    // outputs drop to 0.
+    let bad_rom = t.path().join("bad_rom");
+    corrupt(&dir, &bad_rom, "rom.hex", |_, l| {
+        Some("0".repeat(l.len())).filter(|z| z != l)
+    });
+
+    for b in &builds {
+        let v = b.run(&bad_expect, None).unwrap();
+        assert!(!v.pass, "{}: a corrupted expect word passed", b.sim);
+        assert_eq!(v.mismatches, 1, "{}: {}", b.sim, v.result_line);
+        assert_eq!(v.first_mismatch, Some(k as u64));
+        assert!(v.result_line.starts_with(&format!(
+            "RESULT: FAIL cycles={} mismatches=1 first_mismatch_cycle={k}",
+            m["counts"]["cycles"]
+        )));
+        assert!(
+            v.report[0].starts_with(&format!("MISMATCH cycle={k} expected")),
+            "{:?}",
+            v.report
+        );
+
+        let v = b.run(&bad_rom, None).unwrap();
+        assert!(!v.pass, "{}: a corrupted ROM word passed", b.sim);
+        assert!(v.mismatches > 0);
+        // at most 10 mismatches printed, then the verdict
+        assert!(v.report.len() <= 11);
+        assert!(v.report.last().unwrap().starts_with("RESULT: FAIL"));
+    }
+}
+
+#[test]
+fn phong_angle_shared_half_even() {
+    cosim_both(
+        "phong-angle-shared",
+        &[
+            "--model",
+            "phong",
+            "--micro",
+            "shared",
+            "--rounding",
+            "half-even",
+        ],
+    );
+}
+
+#[test]
+fn blinn_cosine_wrap_trunc() {
+    cosim_both(
+        "blinn-cosine-wrap",
+        &[
+            "--arg",
+            "cosine",
+            "--overflow",
+            "wrap",
+            "--rounding",
+            "trunc",
+        ],
+    );
+}
+
+#[test]
+fn phong_cosine_shared_n255_mixed_rounding() {
+    cosim_both(
+        "phong-cosine-shared-n255",
+        &[
+            "--model",
+            "phong",
+            "--arg",
+            "cosine",
+            "--micro",
+            "shared",
+            "--n-max",
+            "255",
+            "--round-at",
+            "dot=trunc",
+            "--round-at",
+            "reflect=half-even",
+            "--round-at",
+            "out=half-even",
+        ],
+    );
+}
+
+#[test]
+fn core_n64_cheb_mixed_rounding() {
+    cosim_both(
+        "core-n64",
+        &[
+            "--arg",
+            "core",
+            "--n-max",
+            "64",
+            "--coef",
+            "cheb",
+            "--round-at",
+            "t=trunc",
+            "--round-at",
+            "out=half-even",
+        ],
+    );
+}
+
+#[test]
+fn core_shared_law() {
+    cosim_both(
+        "core-shared-law",
+        &["--arg", "core", "--micro", "shared", "--coef", "law"],
+    );
+}
+
+#[test]
+fn narrowest_blinn_angle_wrap() {
+    cosim_both(
+        "narrow-blinn-angle",
+        &[
+            "--w-in",
+            "4",
+            "--w-d",
+            "4",
+            "--w-x",
+            "4",
+            "--w-coef",
+            "4",
+            "--w-out",
+            "1",
+            "--overflow",
+            "wrap",
+        ],
+    );
+}
+
+#[test]
+fn narrowest_phong_cosine_shared() {
+    // w_x = 5 is the narrowest argument the cosine ROM accepts at these widths.
+    cosim_both(
+        "narrow-phong-cosine",
+        &[
+            "--model", "phong", "--arg", "cosine", "--micro", "shared", "--w-in", "4", "--w-d",
+            "4", "--w-x", "5", "--w-coef", "4", "--w-out", "1", "--n-max", "64",
+        ],
+    );
+}
+
+#[test]
+fn narrowest_core_trunc() {
+    cosim_both(
+        "narrow-core",
+        &[
+            "--arg",
+            "core",
+            "--w-x",
+            "4",
+            "--w-coef",
+            "4",
+            "--w-out",
+            "1",
+            "--n-max",
+            "255",
+            "--rounding",
+            "trunc",
+        ],
+    );
+}
+
+#[test]
+fn widest_phong_angle_half_even() {
+    cosim_both(
+        "wide-phong-angle",
+        &[
+            "--model",
+            "phong",
+            "--w-in",
+            "26",
+            "--w-d",
+            "26",
+            "--w-x",
+            "26",
+            "--w-coef",
+            "26",
+            "--w-out",
+            "16",
+            "--rounding",
+            "half-even",
+        ],
+    );
+}
+
+#[test]
+fn widest_blinn_cosine_shared() {
+    cosim_both(
+        "wide-blinn-cosine",
+        &[
+            "--arg", "cosine", "--micro", "shared", "--w-in", "26", "--w-d", "26", "--w-x", "26",
+            "--w-coef", "26", "--w-out", "16",
+        ],
+    );
+}
+
+#[test]
+fn widest_core_shared_wrap() {
+    cosim_both(
+        "wide-core",
+        &[
+            "--arg",
+            "core",
+            "--micro",
+            "shared",
+            "--w-x",
+            "26",
+            "--w-coef",
+            "26",
+            "--w-out",
+            "16",
+            "--overflow",
+            "wrap",
+        ],
+    );
+}
+
+#[test]
+fn overrange_phong_vectors_wrap() {
+    let t = tempfile::tempdir().unwrap();
+    let csv = t.path().join("phong.csv");
+    overrange_csv(&csv, 9, 255);
+    let (_t, dir, _) = cosim_both(
+        "overrange-phong-wrap",
+        &[
+            "--model",
+            "phong",
+            "--overflow",
+            "wrap",
+            "--n-max",
+            "255",
+            "--inputs",
+            csv.to_str().unwrap(),
+        ],
+    );
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    assert!(
+        m["counts"]["wraps"].as_u64().unwrap() > 1000,
+        "{}",
+        m["counts"]
+    );
+}
+
+#[test]
+fn overrange_blinn_vectors_saturate_cosine_shared() {
+    let t = tempfile::tempdir().unwrap();
+    let csv = t.path().join("blinn.csv");
+    overrange_csv(&csv, 6, 1000);
+    let (_t, dir, _) = cosim_both(
+        "overrange-blinn-saturate",
+        &[
+            "--arg",
+            "cosine",
+            "--micro",
+            "shared",
+            "--inputs",
+            csv.to_str().unwrap(),
+        ],
+    );
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    assert!(
+        m["counts"]["saturations"].as_u64().unwrap() > 1000,
+        "{}",
+        m["counts"]
+    );
+}
+
+#[test]
+fn sphere_scene_trunc_w_out_10() {
+    cosim_both(
+        "sphere",
+        &[
+            "--workload",
+            "sphere",
+            "--rounding",
+            "trunc",
+            "--w-out",
+            "10",
+        ],
+    );
+}
+
+/// `chebrdf cosim` on the committed sample: the RESULT line and the exit status.
+#[test]
+fn the_cosim_command_passes_the_verdict_on() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sample = repo.join("vectors");
+    for sim in ["icarus", "verilator"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+            .args(["cosim", "--sim", sim])
+            .arg(&sample)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{sim}: {stdout}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(stdout.contains("RESULT: PASS cycles="), "{stdout}");
+    }
+    // A failing set: non-zero exit, the RESULT line, and an error line.
+    let t = tempfile::tempdir().unwrap();
+    let bad = t.path().join("bad");
+    corrupt(&sample, &bad, "expect.hex", |k, l| {
+        (k == 40).then(|| flip_lsb(l))
+    });
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["cosim", "--sim", "icarus"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("RESULT: FAIL") && stdout.contains("first_mismatch_cycle=40"),
+        "{stdout}"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("error:"));
+    // The RTL VCD: written where asked, with the model's signal names.
+    let vcd = t.path().join("rtl.vcd");
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["cosim", "--sim", "icarus", "--vcd"])
+        .arg(&vcd)
+        .arg(&sample)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&vcd).unwrap();
+    // `$var reg 24 W dot_d [23:0] $end`: the name is the fifth word.
+    let names: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("$var"))
+        .filter_map(|l| l.split_whitespace().nth(4))
+        .collect();
+    for (name, _) in
+        chebrdf::cycle::signals(&chebrdf::design::Design::new(&Default::default()).unwrap())
+    {
+        assert!(
+            names.contains(&name.as_str()),
+            "{name} missing from the RTL VCD"
+        );
+    }
+}
+
+#[test]
+fn a_missing_simulator_names_its_package() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let empty = tempfile::tempdir().unwrap();
+    for (sim, package) in [("icarus", "iverilog"), ("verilator", "verilator")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+            .args(["cosim", "--sim", sim])
+            .arg(repo.join("vectors"))
+            .env("PATH", empty.path())
+            .output()
+            .unwrap();
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with("error:") && err.contains(&format!("apt-get install {package}")),
+            "{err}"
+        );
+    }
+}

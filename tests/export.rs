@@ -1,0 +1,447 @@
+//! `chebrdf export`: the vector files decode as docs/vectors.md says, are the same bytes for
+//! the same arguments, are written atomically (a killed or failed export leaves no
+//! directory), refuse to replace what is not a vector set, and the committed sample in
+//! `vectors/` is what the documented command makes.
+
+use chebrdf::config::{ArgMode, Config, Micro};
+use chebrdf::design::Design;
+use chebrdf::export::{self, MANIFEST};
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn chebrdf(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(args)
+        .output()
+        .expect("the chebrdf binary runs")
+}
+
+fn export_ok(dir: &Path, args: &[&str]) {
+    let mut a = vec!["export", "--out", dir.to_str().unwrap()];
+    a.extend_from_slice(args);
+    let o = chebrdf(&a);
+    assert!(
+        o.status.success(),
+        "export {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&read(&dir.join(MANIFEST))).expect("manifest is JSON")
+}
+
+const FILES: [&str; 5] = [
+    "rom.hex",
+    "stim.hex",
+    "expect.hex",
+    "params.vh",
+    "manifest.json",
+];
+
+/// The `localparam integer NAME = V;` values of params.vh.
+fn param(dir: &Path, name: &str) -> i64 {
+    let text = String::from_utf8(read(&dir.join("params.vh"))).unwrap();
+    for line in text.lines() {
+        let Some(rest) = line.strip_prefix("localparam integer ") else {
+            continue;
+        };
+        let (n, v) = rest.split_once('=').unwrap();
+        if n.trim() == name {
+            return v.split(';').next().unwrap().trim().parse().unwrap();
+        }
+    }
+    panic!("{name} not in params.vh")
+}
+
+/// Decodes one hex line by a manifest layout into field values.
+fn decode(line: &str, layout: &serde_json::Value) -> Vec<(String, u64)> {
+    let digits = layout["hex_digits"].as_u64().unwrap() as usize;
+    assert_eq!(
+        line.len(),
+        digits,
+        "line `{line}` has the wrong number of digits"
+    );
+    let bits: Vec<bool> = line
+        .chars()
+        .flat_map(|c| {
+            let d = c.to_digit(16).expect("hex digit");
+            (0..4).rev().map(move |i| (d >> i) & 1 == 1)
+        })
+        .collect();
+    let total = bits.len();
+    let width = layout["width"].as_u64().unwrap() as usize;
+    assert!(
+        bits[..total - width].iter().all(|b| !b),
+        "padding bits set in `{line}`"
+    );
+    layout["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            let lsb = f["lsb"].as_u64().unwrap() as usize;
+            let w = f["width"].as_u64().unwrap() as usize;
+            let mut v = 0u64;
+            for i in 0..w {
+                if bits[total - 1 - (lsb + i)] {
+                    v |= 1 << i;
+                }
+            }
+            (f["name"].as_str().unwrap().to_string(), v)
+        })
+        .collect()
+}
+
+fn get(fields: &[(String, u64)], name: &str) -> u64 {
+    fields.iter().find(|(n, _)| n == name).unwrap().1
+}
+
+#[test]
+fn same_arguments_give_identical_bytes() {
+    let t = tempfile::tempdir().unwrap();
+    let args = [
+        "--model", "phong", "--micro", "shared", "--count", "3000", "--seed", "7",
+    ];
+    export_ok(&t.path().join("a"), &args);
+    export_ok(&t.path().join("b"), &args);
+    for f in FILES {
+        assert!(
+            read(&t.path().join("a").join(f)) == read(&t.path().join("b").join(f)),
+            "{f} differs between two exports with the same arguments"
+        );
+    }
+    // and another seed gives other stimuli
+    export_ok(&t.path().join("c"), &["--count", "3000", "--seed", "8"]);
+    assert_ne!(
+        read(&t.path().join("a/stim.hex")),
+        read(&t.path().join("c/stim.hex"))
+    );
+}
+
+#[test]
+fn files_end_with_newlines_and_match_the_manifest() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    export_ok(&dir, &["--count", "2000", "--arg", "core"]);
+    let m = manifest(&dir);
+    assert_eq!(m["format"], "chebrdf-vectors");
+    assert_eq!(m["crate_version"], env!("CARGO_PKG_VERSION"));
+    for f in FILES {
+        let bytes = read(&dir.join(f));
+        assert_eq!(bytes.last(), Some(&b'\n'), "{f} must end with a newline");
+        if f == MANIFEST {
+            continue;
+        }
+        let info = &m["files"][f];
+        let sha: String = Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        assert_eq!(info["sha256"], sha.as_str(), "{f}");
+        assert_eq!(info["bytes"], bytes.len() as u64, "{f}");
+        let lines = bytes.iter().filter(|&&b| b == b'\n').count() as u64;
+        assert_eq!(info["lines"], lines, "{f}");
+    }
+    let cycles = param(&dir, "CYCLES") as u64;
+    assert_eq!(m["counts"]["cycles"], cycles);
+    assert_eq!(m["files"]["stim.hex"]["lines"], cycles);
+    assert_eq!(m["files"]["expect.hex"]["lines"], cycles);
+    assert_eq!(m["files"]["rom.hex"]["lines"], param(&dir, "N_MAX") as u64);
+}
+
+#[test]
+fn lines_decode_to_the_documented_traffic() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    export_ok(
+        &dir,
+        &["--count", "3000", "--micro", "shared", "--mid-reset", "500"],
+    );
+    let m = manifest(&dir);
+    let stim = String::from_utf8(read(&dir.join("stim.hex"))).unwrap();
+    let expect = String::from_utf8(read(&dir.join("expect.hex"))).unwrap();
+    let (sl, el) = (
+        &m["files"]["stim.hex"]["layout"],
+        &m["files"]["expect.hex"]["layout"],
+    );
+    let names: Vec<&str> = sl["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "rst", "ce", "in_valid", "in_exp", "in_n_x", "in_n_y", "in_n_z", "in_h_x", "in_h_y",
+            "in_h_z"
+        ]
+    );
+    let latency = m["latency"].as_u64().unwrap();
+    let (mut bubbles, mut stalls, mut resets, mut outputs) = (0, 0, 0, 0);
+    let mut accepted_before = false;
+    for (k, (s, e)) in stim.lines().zip(expect.lines()).enumerate() {
+        let s = decode(s, sl);
+        let e = decode(e, el);
+        let rst = get(&s, "rst") == 1;
+        assert_eq!(rst, k < 2 || k == 500 || k == 501, "reset at cycle {k}");
+        resets += rst as u64;
+        bubbles += (get(&s, "in_valid") == 0) as u64;
+        stalls += (get(&s, "ce") == 0) as u64;
+        if get(&e, "out_valid") == 0 {
+            assert_eq!(get(&e, "out"), 0, "out must read 0 while out_valid is low");
+        } else {
+            outputs += get(&s, "ce");
+            assert!(k as u64 >= latency + 2);
+        }
+        // shared: the cycle after an accepted input, in_ready is low
+        if accepted_before {
+            assert_eq!(get(&e, "in_ready"), 0, "cycle {k}");
+        }
+        accepted_before =
+            get(&s, "in_valid") == 1 && get(&s, "ce") == 1 && !rst && get(&e, "in_ready") == 1;
+    }
+    let c = &m["counts"];
+    assert_eq!(c["reset_cycles"], resets);
+    assert_eq!(c["bubble_cycles"], bubbles);
+    assert_eq!(c["stall_cycles"], stalls);
+    assert_eq!(c["outputs"], outputs);
+    assert_eq!(m["traffic"]["mid_reset_at"], 500);
+    assert!(c["flushed_by_reset"].as_u64().unwrap() > 0);
+    assert_eq!(
+        c["outputs"].as_u64().unwrap() + c["flushed_by_reset"].as_u64().unwrap(),
+        3000
+    );
+}
+
+#[test]
+fn rom_hex_holds_the_packed_words() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    export_ok(&dir, &["--count", "10", "--arg", "cosine", "--n-max", "64"]);
+    let cfg = Config {
+        arg: ArgMode::Cosine,
+        n_max: 64,
+        ..Config::default()
+    };
+    let d = Design::new(&cfg).unwrap();
+    let m = manifest(&dir);
+    let layout = &m["files"]["rom.hex"]["layout"];
+    let text = String::from_utf8(read(&dir.join("rom.hex"))).unwrap();
+    assert_eq!(text.lines().count(), 64);
+    for (line, w) in text.lines().zip(&d.rom.words) {
+        let f = decode(line, layout);
+        let packed = d.rom.pack(w);
+        assert_eq!(packed.len() as u64, layout["width"].as_u64().unwrap());
+        assert_eq!(get(&f, "a"), d.rom.ab.to_bits(w.a));
+        assert_eq!(get(&f, "b"), d.rom.ab.to_bits(w.b));
+        assert_eq!(get(&f, "c"), d.rom.c.to_bits(w.c));
+        assert_eq!(get(&f, "e"), w.e as u64);
+        assert_eq!(get(&f, "x_cut"), w.x_cut as u64);
+        // the line is Rom::pack's bit string
+        let bits: String = packed.iter().map(|b| if *b { '1' } else { '0' }).collect();
+        let value = u128::from_str_radix(&bits, 2).unwrap();
+        assert_eq!(u128::from_str_radix(line, 16).unwrap(), value);
+    }
+    assert_eq!(param(&dir, "REFLECTED"), 1);
+    assert_eq!(param(&dir, "C_SIGNED"), d.fmt.c.signed as i64);
+    assert_eq!(param(&dir, "ROM_W"), d.rom.word_bits() as i64);
+}
+
+#[test]
+fn library_export_reports_the_pipeline() {
+    let t = tempfile::tempdir().unwrap();
+    let cfg = Config {
+        micro: Micro::Shared,
+        ..Config::default()
+    };
+    let d = Design::new(&cfg).unwrap();
+    let opts = export::Options {
+        samples: chebrdf::sim::Samples::Generated {
+            kind: chebrdf::workload::Workload::Random,
+            count: 500,
+        },
+        seed: 3,
+        mid_reset: export::MidReset::Off,
+        source: "random".into(),
+        vcd: Some(t.path().join("model.vcd")),
+        force: false,
+    };
+    let s = export::export(&d, &opts, &t.path().join("v")).unwrap();
+    assert_eq!(s.latency, 5);
+    assert_eq!(s.interval, 2);
+    assert_eq!(s.mid_reset_at, None);
+    assert_eq!(s.counts.samples, 500);
+    assert_eq!(s.counts.outputs, 500);
+    assert_eq!(s.counts.reset_cycles, 2);
+    let vcd = String::from_utf8(read(&t.path().join("model.vcd"))).unwrap();
+    let names: Vec<&str> = vcd
+        .lines()
+        .filter(|l| l.starts_with("$var"))
+        .filter_map(|l| l.split_whitespace().nth(4))
+        .collect();
+    for (name, _) in chebrdf::cycle::signals(&d) {
+        assert!(
+            names.contains(&name.as_str()),
+            "{name} missing from the VCD"
+        );
+    }
+    // one sample per cycle: timestamps 0, 5, ..., 10 cycles
+    assert!(vcd.contains(&format!("#{}\n", 10 * s.counts.cycles)));
+}
+
+#[test]
+fn existing_directories_are_refused_unless_a_vector_set_and_forced() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    let dir_s = dir.to_str().unwrap();
+
+    // Not a vector set: refused, with or without --force, and left alone.
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), b"mine").unwrap();
+    for force in [false, true] {
+        let mut a = vec!["export", "--out", dir_s, "--count", "10"];
+        if force {
+            a.push("--force");
+        }
+        let o = chebrdf(&a);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.starts_with("error:") && err.contains("not a chebrdf vector set"),
+            "{err}"
+        );
+        assert_eq!(read(&dir.join("notes.txt")), b"mine");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    // A file in the way.
+    std::fs::write(&dir, b"x").unwrap();
+    assert!(
+        !chebrdf(&["export", "--out", dir_s, "--count", "10"])
+            .status
+            .success()
+    );
+    std::fs::remove_file(&dir).unwrap();
+
+    // An empty directory is as good as none.
+    std::fs::create_dir(&dir).unwrap();
+    export_ok(&dir, &["--count", "10", "--seed", "1"]);
+    let first = read(&dir.join("stim.hex"));
+
+    // A vector set: refused without --force, replaced with it.
+    let o = chebrdf(&["export", "--out", dir_s, "--count", "10", "--seed", "2"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    assert_eq!(read(&dir.join("stim.hex")), first);
+    export_ok(&dir, &["--count", "10", "--seed", "2", "--force"]);
+    assert_ne!(read(&dir.join("stim.hex")), first);
+    assert_eq!(manifest(&dir)["seed"], 2);
+    assert_no_leftovers(t.path(), "v");
+}
+
+/// No `.NAME.partial-*` staging directory is left in `parent`.
+fn assert_no_leftovers(parent: &Path, name: &str) {
+    let left: Vec<PathBuf> = std::fs::read_dir(parent)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with(&format!(".{name}.partial-"))
+        })
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
+#[test]
+fn a_failed_export_leaves_nothing() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    // The waveform's directory does not exist: the export fails after staging began.
+    let o = chebrdf(&[
+        "export",
+        "--out",
+        dir.to_str().unwrap(),
+        "--count",
+        "100",
+        "--vcd",
+        t.path().join("no/such/dir/w.vcd").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(!dir.exists());
+    assert_no_leftovers(t.path(), "v");
+}
+
+#[test]
+fn a_killed_export_leaves_no_directory() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args([
+            "export",
+            "--out",
+            dir.to_str().unwrap(),
+            "--count",
+            "100000000",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the staging directory has data in it, then kill the process part-way.
+    let start = Instant::now();
+    loop {
+        let staged: Vec<PathBuf> = std::fs::read_dir(t.path())
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| {
+                p.file_name()
+                    .unwrap()
+                    .to_string_lossy()
+                    .starts_with(".v.partial-")
+            })
+            .collect();
+        let busy = staged
+            .iter()
+            .any(|p| std::fs::metadata(p.join("stim.hex")).is_ok_and(|m| m.len() > 1 << 20));
+        if busy {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the export never started writing"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the export ended early"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!dir.exists(), "a killed export left {}", dir.display());
+}
+
+#[test]
+fn the_committed_sample_is_a_fresh_export() {
+    // The command docs/vectors.md gives for regenerating vectors/.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("vectors");
+    export_ok(&dir, &["--count", "200"]);
+    for f in FILES {
+        assert!(
+            read(&dir.join(f)) == read(&repo.join("vectors").join(f)),
+            "vectors/{f} is stale: regenerate it with `cargo run --release -- export --out vectors --count 200 --force`"
+        );
+    }
+}
