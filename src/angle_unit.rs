@@ -20,6 +20,7 @@
 //! `d > 1` (a not-quite-unit vector) is clamped to 1 and flagged; `d <= 0` is flagged as
 //! back-facing (the output will be 0).
 
+use crate::cost;
 use crate::fixed_point::{Events, Format, Overflow, Rounding, quantize_f64, requantize};
 
 /// Minimax coefficients of `2 asin(s/2) / s - 1 ~= k1 s^2 + k2 s^4` on `[0, sqrt 2]`
@@ -139,6 +140,54 @@ impl AngleUnit {
     pub fn eval(&self, d: i64, r: Rounding) -> i64 {
         let (root, _) = self.root(d, r, r, Overflow::Saturate);
         self.angle(&root, r, Overflow::Saturate).0
+    }
+}
+
+impl AngleUnit {
+    /// The unit's area and delay per stage, `(angle_root, angle_x)`, as
+    /// `rtl_model/brdf_angle_root.v` and `brdf_angle_x.v` build it.
+    ///
+    /// Stage 1: the clamp of `d` (two tests and the `1 - d` subtractor with its mux), then
+    /// in parallel the square root of the `2 fs + 2`-bit radicand (`fs + 1` iterations) and
+    /// the polynomial: `k2 u` (a constant multiplier) plus `k1`, `poly`, `p u` (a variable
+    /// multiplier), `poly`. Stage 2: `s (1 + q)` and `x`.
+    pub fn cost(&self, r: &crate::config::RoundingPoints, ovf: Overflow) -> (cost::Block, cost::Block) {
+        let sat = ovf == Overflow::Saturate;
+        let (fd, fs, fk, fq) = (
+            self.d.frac_bits,
+            self.s.frac_bits,
+            self.k.frac_bits,
+            self.q.frac_bits,
+        );
+        let uw = fd + 1;
+        let pw = fk + fd + 2;
+        let tests = cost::cmp_const(self.d.width()).beside(cost::logic(
+            (self.d.width() as f64 / 3.0).ceil(),
+            1.0,
+        ));
+        let u = cost::sub(uw).beside(tests).then(cost::mux(uw, 2));
+        let root = cost::isqrt(2 * fs + 2, r.sqrt != Rounding::Trunc);
+        let p = cost::mul_const(uw, self.k2 as u64)
+            .then(cost::add(pw))
+            .then(cost::requantize(pw, fd as i32 - 1, self.k, r.poly, sat));
+        let q = cost::mul(self.k.into(), cost::Operand::unsigned(uw)).then(cost::requantize(
+            pw,
+            (fk + fd - 1 - fq) as i32,
+            self.q,
+            r.poly,
+            sat,
+        ));
+        let stage1 = u.then(root.beside(p.then(q)));
+        let fw = self.s.width() + self.q.width() + 2;
+        let stage2 = cost::mul(self.s.into(), cost::Operand::unsigned(self.q.width() + 1))
+            .then(cost::requantize(
+                fw,
+                (fs + fq - self.x.frac_bits) as i32,
+                self.x,
+                r.x,
+                sat,
+            ));
+        (stage1, stage2)
     }
 }
 

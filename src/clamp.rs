@@ -19,6 +19,13 @@ pub fn clamp(y: i64, kill: bool, w_out: u32) -> i64 {
     }
 }
 
+/// The clamp's area and delay (`rtl_model/brdf_clamp.v`): the sign and the bits above the
+/// code range reduced, and a mux per output bit.
+pub fn cost(w_y: u32, w_out: u32) -> crate::cost::Block {
+    let high = w_y.saturating_sub(w_out) as f64;
+    crate::cost::logic(w_out as f64 + (high / 3.0).ceil(), 2.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

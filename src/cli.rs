@@ -37,6 +37,13 @@ pub enum Cmd {
     /// Build and run the reference RTL testbench (rtl_model/tb_brdf.v) on a vector directory
     /// in Icarus Verilog or Verilator; the exit status is its verdict.
     Cosim(CosimArgs),
+    /// Estimate area (NAND2 GE, iCE40 cells), latency, initiation interval and the critical
+    /// path per stage with the Fmax it implies, from the cost model (docs/calibration.md).
+    Estimate(EstimateArgs),
+    /// Synthesise the reference RTL for the configuration with Yosys (synth_ice40 cells;
+    /// synth + abc -g cmos transistors) and place and route it with nextpnr-ice40 (Fmax);
+    /// the measured figures beside the estimate and their ratio.
+    Synth(SynthArgs),
 }
 
 #[derive(Args)]
@@ -304,5 +311,59 @@ impl CosimArgs {
         self.rtl
             .clone()
             .unwrap_or_else(chebrdf::cosim::default_rtl_dir)
+    }
+}
+
+#[derive(Args)]
+pub struct EstimateArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// The iCE40 part the Fmax is for: hx8k (no DSPs, the default) or up5k.
+    #[arg(long, default_value = "hx8k")]
+    pub part: chebrdf::cost::Part,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args)]
+pub struct SynthArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// The iCE40 part: hx8k (ct256, no DSPs, the default) or up5k (sg48; its DSPs are not
+    /// used, so that the multipliers are LUTs as in the estimate).
+    #[arg(long, default_value = "hx8k")]
+    pub part: chebrdf::cost::Part,
+    /// The RTL directory [default: the crate's rtl_model/].
+    #[arg(long, value_name = "DIR")]
+    pub rtl: Option<PathBuf>,
+    /// Skip the CMOS transistor count (one Yosys run less).
+    #[arg(long)]
+    pub no_transistors: bool,
+    /// Skip place and route (no Fmax).
+    #[arg(long)]
+    pub no_pnr: bool,
+    /// nextpnr's placer seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Copy the work directory (wrapper, netlist, logs, reports) to DIR.
+    #[arg(long, value_name = "DIR")]
+    pub keep: Option<PathBuf>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl SynthArgs {
+    pub fn options(&self) -> chebrdf::synth::Options {
+        let mut o = chebrdf::synth::Options::new(self.part);
+        if let Some(r) = &self.rtl {
+            o.rtl = r.clone();
+        }
+        o.transistors = !self.no_transistors;
+        o.place_and_route = !self.no_pnr;
+        o.seed = self.seed;
+        o.keep = self.keep.clone();
+        o
     }
 }

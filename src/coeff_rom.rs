@@ -22,6 +22,7 @@
 
 use crate::coeffs::Entry;
 use crate::config::bits_for;
+use crate::cost;
 use crate::fixed_point::{Format, Rounding, quantize_f64};
 use crate::{Error, Result};
 use bitvec::prelude::*;
@@ -228,6 +229,44 @@ impl Rom {
         let e = take(self.e) as u32;
         let x_cut = take(self.x);
         RomWord { a, b, c, e, x_cut }
+    }
+}
+
+impl Rom {
+    /// Bits of the word that are not the same in every word, per field `[A, B, C, e,
+    /// x_cut]`: synthesis keeps only these columns of the ROM (C is the constant 1 with the
+    /// `cheb-c1` coefficients, and `e` and `x_cut` rarely use their top bits).
+    pub fn live_bits(&self) -> [u32; 5] {
+        let fields = |w: &RomWord| [w.a, w.b, w.c, w.e as i64, w.x_cut];
+        let fmts = [self.ab, self.ab, self.c, self.e, self.x];
+        let mut live = [0u32; 5];
+        if let Some(first) = self.words.first() {
+            let f0 = fields(first);
+            for (i, fmt) in fmts.iter().enumerate() {
+                let mut diff = 0u64;
+                for w in &self.words {
+                    diff |= fmt.to_bits(fields(w)[i]) ^ fmt.to_bits(f0[i]);
+                }
+                live[i] = diff.count_ones();
+            }
+        }
+        live
+    }
+
+    /// The ROM's area and read delay (`rtl_model/brdf_coeff_rom.v`): the address check
+    /// `1 <= n <= n_max` and `n - 1` on a `w_n`-bit carry chain, the live columns in block
+    /// RAM (or LUTs, for a small table) and the mask that zeroes the word of a bad address.
+    pub fn cost(&self, w_n: u32) -> (cost::RomKind, cost::Block) {
+        let live: u32 = self.live_bits().iter().sum();
+        let (kind, mem) = cost::rom(self.words.len() as u64, live.max(1));
+        let addr = cost::cmp_const(w_n)
+            .beside(cost::sub(w_n))
+            .then(cost::mux(w_n, 2));
+        let mask = cost::logic(live as f64, 1.0);
+        let mut b = addr.then(mem).then(mask);
+        // The `bad` flag's register.
+        b.cost += cost::reg(1);
+        (kind, b)
     }
 }
 

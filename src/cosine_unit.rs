@@ -8,6 +8,7 @@
 //! As in the angle unit, `d > 1` is clamped to 1 (and flagged) and `d <= 0` is flagged as
 //! back-facing.
 
+use crate::cost;
 use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
 
 /// `t = 1 - clamp(d, 0, 1)`, with the back-facing and clamp flags.
@@ -27,6 +28,24 @@ pub fn cosine_arg(
     let u = if back { 0 } else { one - d.min(one) };
     let (t, ev) = requantize(u, d_fmt.frac_bits, x_fmt, rounding, overflow);
     (t, back, clamped, ev)
+}
+
+/// The unit's area and delay (`rtl_model/brdf_cosine_unit.v`): the back-facing and `d > 1`
+/// tests, `1 - d` with its mux, and the requantisation point `x`.
+pub fn cost(d_fmt: Format, x_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+    let uw = d_fmt.frac_bits + 2;
+    let tests = cost::cmp_const(d_fmt.width()).beside(cost::logic(
+        (d_fmt.width() as f64 / 3.0).ceil(),
+        1.0,
+    ));
+    let u = cost::sub(uw).beside(tests).then(cost::mux(uw, 2));
+    u.then(cost::requantize(
+        uw,
+        d_fmt.frac_bits as i32 - x_fmt.frac_bits as i32,
+        x_fmt,
+        rounding,
+        overflow == Overflow::Saturate,
+    ))
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@
 //! Non-unit inputs can push `|d|` past the format's range of [-2, 2): it then saturates (or
 //! wraps), and the event is counted.
 
+use crate::cost;
 use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
 
 /// `d = a . b`, with `a`, `b` in `vin` and the result in `d_fmt`.
@@ -33,6 +34,25 @@ pub fn dot(
 /// Width of the full-precision sum, for the mantissa check and the cost model.
 pub const fn full_width(vin: Format) -> u32 {
     2 * vin.width() + 1
+}
+
+/// The unit's area and delay (`rtl_model/brdf_dot_product.v`): three `vin x vin` products
+/// summed in one compression tree (Yosys folds the two additions into the multipliers'
+/// trees: 12 % more LUTs than three products alone, and about 5 ns), then `dot`.
+pub fn cost(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+    let m = cost::mul(vin.into(), vin.into());
+    let tree = cost::Block {
+        cost: m.cost * (3.0 * 1.12),
+        delay_ns: m.delay_ns + 5.0,
+    };
+    let shift = 2 * vin.frac_bits as i32 - d_fmt.frac_bits as i32;
+    tree.then(cost::requantize(
+        full_width(vin),
+        shift,
+        d_fmt,
+        rounding,
+        overflow == Overflow::Saturate,
+    ))
 }
 
 #[cfg(test)]

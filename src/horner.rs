@@ -20,6 +20,7 @@
 //! anyway, and zero keeps their values (and the overflow counts) meaningful.
 
 use crate::coeff_rom::RomWord;
+use crate::cost;
 use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
 
 /// The formats Horner works in.
@@ -63,5 +64,59 @@ impl Horner {
         let fx = self.x.frac_bits;
         let full = s.t * s.xs + (c << fx); // frac fc + fx
         requantize(full, self.ab.frac_bits + fx, self.y, rounding, ovf)
+    }
+}
+
+impl Horner {
+    /// The area and delay of the two Horner stages, `(horner1, horner2)`, as
+    /// `rtl_model/brdf_horner.v` builds them: stage 1 the cut comparator, the reflection
+    /// subtractor (cosine), the shifter `u << e` (`e` up to `max_e`) and `A x' + B` with
+    /// `t`; stage 2 `t x' + C` with `out`. `parallel` gives each stage a multiplier (the
+    /// addend folded into its tree); `shared` has one, with operand muxes in front, and
+    /// two carry-chain adders behind it. The shared multiplier's area is booked to stage 1.
+    pub fn cost(
+        &self,
+        micro: crate::config::Micro,
+        max_e: u32,
+        r: &crate::config::RoundingPoints,
+        ovf: Overflow,
+    ) -> (cost::Block, cost::Block) {
+        let sat = ovf == Overflow::Saturate;
+        let (wx, wxs) = (self.x.width(), self.xs.width());
+        let mw = self.ab.width().max(self.t.width());
+        let pw = mw + wxs + 2;
+        let mut arg = cost::cmp(wx);
+        if self.reflected {
+            arg = arg.beside(cost::sub(wx));
+        }
+        let arg = arg.then(cost::barrel_shift(wx, max_e, wxs));
+        let fx = self.x.frac_bits as i32;
+        let req_t = cost::requantize(pw, fx, self.t, r.t, sat);
+        let shift_y = self.ab.frac_bits as i32 + fx - self.y.frac_bits as i32;
+        let req_y = cost::requantize(pw, shift_y, self.y, r.out, sat);
+        let xs_op = cost::Operand::unsigned(wxs);
+        match micro {
+            crate::config::Micro::Parallel => {
+                let s1 = arg
+                    .then(cost::macc(self.ab.into(), xs_op, 1, pw))
+                    .then(req_t);
+                let s2 = cost::macc(self.t.into(), xs_op, 1, pw).then(req_y);
+                (s1, s2)
+            }
+            crate::config::Micro::Shared => {
+                let muxes = cost::mux(mw + wxs, 2);
+                let m = cost::mul(cost::Operand::signed(mw), xs_op);
+                let s1 = arg.then(muxes).then(m).then(cost::add(pw)).then(req_t);
+                // Stage 2 runs through the same muxes and multiplier (booked above).
+                let s2 = cost::Block {
+                    cost: cost::add(pw).cost + req_y.cost,
+                    delay_ns: muxes.delay_ns
+                        + m.delay_ns
+                        + cost::add(pw).delay_ns
+                        + req_y.delay_ns,
+                };
+                (s1, s2)
+            }
+        }
     }
 }

@@ -92,6 +92,24 @@ fn run(cli: Cli) -> Result<()> {
                 );
             }
         }
+        Cmd::Estimate(a) => {
+            let design = Design::new(&a.config.resolve()?)?;
+            let e = chebrdf::estimate::estimate(&design, a.part);
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&e)?);
+            } else {
+                print!("{}", chebrdf::estimate::summary(&design, &e));
+            }
+        }
+        Cmd::Synth(a) => {
+            let design = Design::new(&a.config.resolve()?)?;
+            let r = chebrdf::synth::synth(&design, &a.options())?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&r)?);
+            } else {
+                print!("{}", chebrdf::synth::summary(&r));
+            }
+        }
     }
     Ok(())
 }

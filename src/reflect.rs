@@ -8,6 +8,7 @@
 //!   L_i (vin) --<< fd ------+
 //! ```
 
+use crate::cost;
 use crate::fixed_point::{Events, Format, Overflow, Rounding, requantize};
 
 /// `R_i = 2 ln N_i - L_i` for each component, in the input format `vin`.
@@ -37,6 +38,20 @@ pub fn reflect(
 /// Width of the full-precision value, for the mantissa check and the cost model.
 pub const fn full_width(d_fmt: Format, vin: Format) -> u32 {
     d_fmt.width() + vin.width() + 1
+}
+
+/// The step's area and delay (`rtl_model/brdf_reflect.v`): per component, one
+/// `ln x N_i` product with `L_i` subtracted in its tree, and `reflect`.
+pub fn cost(d_fmt: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+    let fw = full_width(d_fmt, vin);
+    let one = cost::macc(d_fmt.into(), vin.into(), 1, fw).then(cost::requantize(
+        fw,
+        d_fmt.frac_bits as i32,
+        vin,
+        rounding,
+        overflow == Overflow::Saturate,
+    ));
+    one.times(3)
 }
 
 #[cfg(test)]
