@@ -256,17 +256,23 @@ impl Config {
         };
         let text =
             std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
+        Config::from_json_str(&text).map_err(err)
+    }
+
+    /// Parses a JSON configuration (the text of a `--config` file; the error is the message
+    /// [`Config::from_json_file`] puts after the path). The fuzz target calls this.
+    pub fn from_json_str(text: &str) -> std::result::Result<Config, String> {
         // serde would also accept a JSON array as the struct's fields in order: only an object
         // (named keys) is a configuration.
         match text.trim_start().chars().next() {
             Some('{') | None => {}
             Some(_) => {
-                return Err(err(
+                return Err(
                     "expected a JSON object of configuration keys (`{ \"w_x\": 16, ... }`)".into(),
-                ));
+                );
             }
         }
-        serde_json::from_str(&text).map_err(|e| err(e.to_string()))
+        serde_json::from_str(text).map_err(|e| e.to_string())
     }
 
     /// Widths after the mode's defaults.

@@ -642,6 +642,18 @@ pub fn csv_fields(s: &Sample) -> String {
 /// and a message naming the column or the problem.
 pub fn read_csv(path: &Path, front: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_csv(path, &text, front, arg, n_max)
+}
+
+/// Parses the text of an inputs CSV as [`read_csv`] does; `path` only names the file in
+/// errors. The fuzz target calls this.
+pub fn parse_csv(
+    path: &Path,
+    text: &str,
+    front: FrontEnd,
+    arg: ArgMode,
+    n_max: u32,
+) -> Result<Vec<Sample>> {
     let err = |line: usize, msg: String| Error::Inputs {
         path: path.to_path_buf(),
         line,
@@ -651,7 +663,7 @@ pub fn read_csv(path: &Path, front: FrontEnd, arg: ArgMode, n_max: u32) -> Resul
     let header = csv_header(front, arg);
     let columns: Vec<&str> = header.split(',').collect();
 
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let lines: Vec<&str> = text.lines().collect();
     // Trailing empty lines are allowed; everything up to the last non-empty line is checked.
     let used = lines

@@ -1,0 +1,7 @@
+//! Fuzz target `obj`: see fuzz/harness.rs for the parser and the checks.
+#![no_main]
+
+#[path = "../harness.rs"]
+mod harness;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| harness::obj(data));
