@@ -37,6 +37,12 @@ pub enum Cmd {
     /// Build and run the reference RTL testbench (rtl_model/tb_brdf.v) on a vector directory
     /// in Icarus Verilog or Verilator; the exit status is its verdict.
     Cosim(CosimArgs),
+    /// Measure the simulator's speed (cycle-accurate, bit-true, export) against Verilator on
+    /// the reference RTL at the same configuration; medians of several runs.
+    Bench(BenchArgs),
+    /// Check the device over a whole input space: bit-true = float golden, monotonicity and
+    /// the error against ideal (use --exhaustive); non-zero exit if any check fails.
+    Verify(VerifyArgs),
     /// Estimate area (NAND2 GE, iCE40 cells), latency, initiation interval and the critical
     /// path per stage with the Fmax it implies, from the cost model (docs/calibration.md).
     Estimate(EstimateArgs),
@@ -366,4 +372,91 @@ impl SynthArgs {
         o.keep = self.keep.clone();
         o
     }
+}
+
+#[derive(Args)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Timed runs per figure (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
+    /// Seconds each timed run aims at.
+    #[arg(long, default_value_t = 0.3)]
+    pub run_secs: f64,
+    /// Seed of the samples and of the traffic.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Samples of each export run.
+    #[arg(long, default_value_t = 200_000)]
+    pub export_samples: u64,
+    /// Threads of the all-cores figures [default: every core].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// The RTL directory [default: the crate's rtl_model/].
+    #[arg(long, value_name = "DIR")]
+    pub rtl: Option<PathBuf>,
+    /// Skip the Verilator measurement.
+    #[arg(long)]
+    pub no_verilator: bool,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl BenchArgs {
+    pub fn options(&self) -> Result<chebrdf::bench::Options> {
+        if self.runs == 0 {
+            bail!("--runs must be at least 1");
+        }
+        if !(self.run_secs.is_finite() && self.run_secs > 0.0) {
+            bail!("--run-secs must be a positive number of seconds");
+        }
+        if self.export_samples == 0 {
+            bail!("--export-samples must be at least 1");
+        }
+        let mut o = chebrdf::bench::Options {
+            runs: self.runs,
+            run_s: self.run_secs,
+            seed: self.seed,
+            export_samples: self.export_samples,
+            ..chebrdf::bench::Options::default()
+        };
+        if let Some(t) = self.threads {
+            if t == 0 {
+                bail!("--threads must be at least 1");
+            }
+            o.threads = t;
+        }
+        o.rtl = if self.no_verilator {
+            None
+        } else {
+            Some(
+                self.rtl
+                    .clone()
+                    .unwrap_or_else(chebrdf::cosim::default_rtl_dir),
+            )
+        };
+        Ok(o)
+    }
+}
+
+#[derive(Args)]
+pub struct VerifyArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Every argument code for every n (core mode), or the stated sub-space of the vector
+    /// front ends (every d code into the argument unit, composed with every argument code).
+    #[arg(long)]
+    pub exhaustive: bool,
+    /// Worker threads [default: every core].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Also compare the reference model (Design::eval) on every point of the core scan,
+    /// besides the float golden model (slower; tests/fast.rs checks the fast model against it).
+    #[arg(long)]
+    pub reference: bool,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -8,6 +8,7 @@
 //! (`ideal`, `golden`) and the runs built on them (`workload`, `sim`).
 
 pub mod angle_unit;
+pub mod bench;
 pub mod clamp;
 pub mod clock;
 pub mod coeff_rom;

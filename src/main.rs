@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use chebrdf::coeffs;
 use chebrdf::design::Design;
 use chebrdf::sim;
+use chebrdf::{bench, verify};
 use chebrdf::{cosim, export};
 use clap::Parser;
 use cli::{Cli, Cmd};
@@ -90,6 +91,35 @@ fn run(cli: Cli) -> Result<()> {
                     "the RTL disagrees with the vectors ({} mismatches)",
                     verdict.mismatches
                 );
+            }
+        }
+        Cmd::Bench(a) => {
+            let design = Design::new(&a.config.resolve()?)?;
+            let report = bench::run(&design, &a.options()?)?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", bench::table(&report));
+            }
+        }
+        Cmd::Verify(a) => {
+            let design = Design::new(&a.config.resolve()?)?;
+            if !a.exhaustive {
+                bail!("verify needs --exhaustive (the only mode so far)");
+            }
+            let opts = verify::Options {
+                threads: a.threads,
+                progress: std::io::stderr().is_terminal(),
+                reference: a.reference,
+            };
+            let report = verify::exhaustive(&design, &opts)?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                println!("{}", verify::summary(&report));
+            }
+            if !report.pass {
+                bail!("verify --exhaustive failed: {}", report.failures.join("; "));
             }
         }
         Cmd::Estimate(a) => {
