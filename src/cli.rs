@@ -217,11 +217,24 @@ pub struct InputArgs {
     pub seed: u64,
 }
 
+/// The most samples one run may ask for: past this a run would take hours (and an export
+/// tens of gigabytes), which is a typo rather than a plan.
+pub const MAX_COUNT: u64 = 1_000_000_000;
+
 impl InputArgs {
-    pub fn samples(&self, cfg: &Config) -> Result<Samples> {
-        if self.count == Some(0) {
-            bail!("--count must be at least 1");
+    /// Rejects a `--count` of 0 or above [`MAX_COUNT`].
+    pub fn check_count(&self) -> Result<()> {
+        match self.count {
+            Some(0) => bail!("--count must be at least 1"),
+            Some(c) if c > MAX_COUNT => {
+                bail!("--count {c} is more than the {MAX_COUNT} samples a run may have")
+            }
+            _ => Ok(()),
         }
+    }
+
+    pub fn samples(&self, cfg: &Config) -> Result<Samples> {
+        self.check_count()?;
         Ok(match &self.inputs {
             Some(p) => {
                 let mut v = read_csv(p, cfg.model, cfg.arg, cfg.n_max)?;

@@ -262,6 +262,8 @@ impl Config {
     /// Parses a JSON configuration (the text of a `--config` file; the error is the message
     /// [`Config::from_json_file`] puts after the path). The fuzz target calls this.
     pub fn from_json_str(text: &str) -> std::result::Result<Config, String> {
+        // A byte-order mark, as some editors write, is not JSON but not an error either.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         // serde would also accept a JSON array as the struct's fields in order: only an object
         // (named keys) is a configuration.
         match text.trim_start().chars().next() {

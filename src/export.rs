@@ -885,6 +885,17 @@ impl StagedDir {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "vectors".into());
+        if !parent.is_dir() {
+            let what = if parent.exists() {
+                "is not a directory"
+            } else {
+                "does not exist"
+            };
+            return Err(io(dest)(std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!("the parent directory {} {what}", parent.display()),
+            )));
+        }
         let tmp = tempfile::Builder::new()
             .prefix(&format!(".{name}.partial-"))
             .tempdir_in(parent)

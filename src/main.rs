@@ -11,12 +11,32 @@ use chebrdf::{bench, verify};
 use chebrdf::{cosim, export};
 use clap::Parser;
 use cli::{Cli, Cmd};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
+
+// `print!` and `println!` panic when standard output fails (`> /dev/full`, a closed pipe):
+// these shadow them in this file with versions that return the failure as an error (`?`).
+macro_rules! print {
+    ($($t:tt)*) => { emit(format_args!($($t)*))? };
+}
+macro_rules! println {
+    ($($t:tt)*) => { emit(format_args!("{}\n", format_args!($($t)*)))? };
+}
+
+/// Writes to standard output. A closed pipe (`chebrdf coeffs | head`) is not an error: the
+/// rest of the output is dropped and the run goes on to its own verdict and exit status.
+fn emit(args: std::fmt::Arguments) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_fmt(args).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => anyhow::Context::context(r, "writing to standard output"),
+    }
+}
 
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = run(cli) {
-        eprintln!("error: {}", one_line(&e));
+        // Not `eprintln!`, which would panic if standard error is unwritable too.
+        let _ = writeln!(std::io::stderr(), "error: {}", one_line(&e));
         std::process::exit(1);
     }
 }

@@ -70,10 +70,17 @@ impl AtomicFile {
             }
         }
         if !dir.is_dir() {
-            return Err(io_err(
-                std::io::ErrorKind::NotFound,
-                format!("the directory {} does not exist", dir.display()),
-            ));
+            return Err(if dir.exists() {
+                io_err(
+                    std::io::ErrorKind::NotADirectory,
+                    format!("{} is not a directory", dir.display()),
+                )
+            } else {
+                io_err(
+                    std::io::ErrorKind::NotFound,
+                    format!("the directory {} does not exist", dir.display()),
+                )
+            });
         }
         let tmp = tempfile::Builder::new()
             .prefix(".chebrdf-")

@@ -662,6 +662,16 @@ pub fn render(d: &Design, opts: &Options) -> Result<Render, RenderError> {
             opts.size
         )));
     }
+    for (flag, v) in [
+        ("--azimuth", opts.azimuth_deg),
+        ("--elevation", opts.elevation_deg),
+    ] {
+        if !v.is_finite() {
+            return Err(RenderError::Usage(format!(
+                "{flag} {v} is not a finite number of degrees"
+            )));
+        }
+    }
     let g = gbuffer(opts)?;
     let shots = opts.ns.iter().map(|&n| shoot(d, &g, n)).collect();
     Ok(Render {

@@ -40,6 +40,11 @@ fn listing(dir: &Path) -> BTreeSet<String> {
 
 /// One bad-input case: the arguments, the files (path, contents) and directories to create
 /// in the temporary working directory first, and a substring the `error:` line must contain.
+///
+/// A directory written `+i:NAME` is made immutable (`chattr +i`) once created: the one kind
+/// of unwritable directory that stops root too (permission bits do not), on file systems
+/// that support the flag (ext4, xfs, btrfs). Directories are made before files, so a file
+/// may go inside one.
 struct Case {
     name: &'static str,
     args: &'static [&'static str],
@@ -73,7 +78,26 @@ const fn with_file(
     }
 }
 
+const fn in_dirs(
+    name: &'static str,
+    args: &'static [&'static str],
+    dirs: &'static [&'static str],
+    files: &'static [(&'static str, &'static str)],
+    expect: &'static str,
+) -> Case {
+    Case {
+        name,
+        args,
+        files,
+        dirs,
+        expect,
+    }
+}
+
 const GOOD_BLINN: &str = "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,5\n";
+
+/// What `export::is_vector_set` takes for a vector set: enough for the refusals below.
+const SET_MANIFEST: (&str, &str) = ("vec/manifest.json", r#"{"format": "chebrdf-vectors"}"#);
 
 /// The cases. Those where a run would write a file pass `--dump out.csv` and/or
 /// `--vcd out.vcd`; the working directory must hold only the inputs afterwards. The CSV
@@ -588,7 +612,468 @@ const CASES: &[Case] = &[
         &["simulate"],
         "unrecognized subcommand 'simulate'",
     ),
+    // --- issue 7: sample counts -------------------------------------------------------------
+    case(
+        "--count beyond the limit",
+        &[
+            "sim",
+            "--count",
+            "18446744073709551615",
+            "--dump",
+            "out.csv",
+        ],
+        "--count 18446744073709551615 is more than the 1000000000 samples",
+    ),
+    case(
+        "--count beyond u64",
+        &["sim", "--count", "18446744073709551616"],
+        "'--count <COUNT>'",
+    ),
+    case(
+        "--count negative",
+        &["sim", "--count", "-5"],
+        "unexpected argument '-5'",
+    ),
+    with_file(
+        "--count beyond the limit with --inputs",
+        &[
+            "sim",
+            "--n-max",
+            "64",
+            "--inputs",
+            "in.csv",
+            "--count",
+            "9999999999",
+        ],
+        &[("in.csv", GOOD_BLINN)],
+        "--count 9999999999 is more than",
+    ),
+    // --- issue 7: more malformed and truncated files ----------------------------------------
+    with_file(
+        "config truncated inside a key",
+        &["sim", "--config", "c.json", "--dump", "out.csv"],
+        &[("c.json", r#"{"w_"#)],
+        "config file c.json: EOF while parsing a string",
+    ),
+    with_file(
+        "config tol overflows f64",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"tol": 1e999}"#)],
+        "config file c.json: number out of range",
+    ),
+    with_file(
+        "config NaN (not JSON)",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"tol": NaN}"#)],
+        "config file c.json: expected value",
+    ),
+    with_file(
+        "config n_max beyond u32",
+        &["sim", "--config", "c.json"],
+        &[("c.json", r#"{"n_max": 4294967296}"#)],
+        "expected u32",
+    ),
+    with_file(
+        "config n_max 0",
+        &["sim", "--config", "c.json", "--vcd", "out.vcd"],
+        &[("c.json", r#"{"n_max": 0}"#)],
+        "n_max = 0 is outside",
+    ),
+    with_file(
+        "inputs component 1e400 (infinite once parsed)",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1e400,0,0,1,5\n")],
+        "column `nz`: `1e400` is not finite",
+    ),
+    with_file(
+        "inputs extra column",
+        &["sim", "--n-max", "64", "--inputs", "in.csv"],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n,w\n0,0,1,0,0,1,5,1\n")],
+        "8 columns, expected 7",
+    ),
+    with_file(
+        "inputs truncated in the last row",
+        &[
+            "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,5\n0,0,1,0,0,")],
+        "line 3: 6 fields, expected 7",
+    ),
+    with_file(
+        "inputs n = 1e20",
+        &["sim", "--n-max", "64", "--inputs", "in.csv"],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,1e20\n")],
+        "column `n`: `1e20` is outside 1..=64",
+    ),
+    with_file(
+        "inputs core x NaN",
+        &[
+            "sim", "--arg", "core", "--n-max", "64", "--inputs", "in.csv",
+        ],
+        &[("in.csv", "x,n\nnan,5\n")],
+        "column `x`: `nan` is not finite",
+    ),
+    // --- issue 7: output paths that cannot be written ---------------------------------------
+    with_file(
+        "--dump under a path that is a file",
+        &["sim", "--count", "10", "--dump", "afile/out.csv"],
+        &[("afile", "x")],
+        "afile/out.csv: afile is not a directory",
+    ),
+    in_dirs(
+        "--dump into an immutable directory",
+        &["sim", "--count", "10", "--dump", "ro/out.csv"],
+        &["+i:ro"],
+        &[],
+        "ro/out.csv: Operation not permitted",
+    ),
+    in_dirs(
+        "--vcd into an immutable directory, with a good --dump",
+        &[
+            "sim",
+            "--count",
+            "10",
+            "--dump",
+            "out.csv",
+            "--vcd",
+            "ro/out.vcd",
+        ],
+        &["+i:ro"],
+        &[],
+        "ro/out.vcd: Operation not permitted",
+    ),
+    // sysfs lets nobody, root included, create a file at its top.
+    case(
+        "--dump into /sys",
+        &["sim", "--count", "10", "--dump", "/sys/chebrdf-battery.csv"],
+        "/sys/chebrdf-battery.csv: ",
+    ),
+    // --- issue 7: export ------------------------------------------------------------------
+    case(
+        "export --count 0",
+        &["export", "--n-max", "64", "--out", "vec", "--count", "0"],
+        "--count must be at least 1",
+    ),
+    case(
+        "export --count beyond the limit",
+        &[
+            "export",
+            "--n-max",
+            "64",
+            "--out",
+            "vec",
+            "--count",
+            "1000000001",
+        ],
+        "--count 1000000001 is more than",
+    ),
+    case(
+        "export --mid-reset not a cycle",
+        &["export", "--out", "vec", "--mid-reset", "soon"],
+        "`soon` is not a cycle number, `auto` or `none`",
+    ),
+    with_file(
+        "export --out onto a file",
+        &["export", "--n-max", "64", "--count", "10", "--out", "vec"],
+        &[("vec", "not a directory")],
+        "vec exists and is not a directory",
+    ),
+    with_file(
+        "export --out onto a file, with --force",
+        &[
+            "export", "--n-max", "64", "--count", "10", "--out", "vec", "--force",
+        ],
+        &[("vec", "not a directory")],
+        "vec exists and is not a directory",
+    ),
+    case(
+        "export --out into a missing parent",
+        &[
+            "export",
+            "--n-max",
+            "64",
+            "--count",
+            "10",
+            "--out",
+            "nodir/vec",
+        ],
+        "nodir/vec: the parent directory nodir does not exist",
+    ),
+    with_file(
+        "export --out under a path that is a file",
+        &[
+            "export",
+            "--n-max",
+            "64",
+            "--count",
+            "10",
+            "--out",
+            "afile/vec",
+        ],
+        &[("afile", "x")],
+        "afile/vec: Not a directory",
+    ),
+    in_dirs(
+        "export --out onto a directory that is not a vector set",
+        &["export", "--n-max", "64", "--count", "10", "--out", "vec"],
+        &["vec"],
+        &[("vec/notes.txt", "mine")],
+        "vec exists and is not a chebrdf vector set",
+    ),
+    in_dirs(
+        "export --force onto a directory that is not a vector set",
+        &[
+            "export", "--n-max", "64", "--count", "10", "--out", "vec", "--force",
+        ],
+        &["vec"],
+        &[("vec/notes.txt", "mine")],
+        "refusing to replace it",
+    ),
+    in_dirs(
+        "export --force onto a set whose manifest is truncated",
+        &[
+            "export", "--n-max", "64", "--count", "10", "--out", "vec", "--force",
+        ],
+        &["vec"],
+        &[("vec/manifest.json", r#"{"format": "chebrdf-vec"#)],
+        "vec exists and is not a chebrdf vector set",
+    ),
+    in_dirs(
+        "export onto a vector set without --force",
+        &["export", "--n-max", "64", "--count", "10", "--out", "vec"],
+        &["vec"],
+        &[SET_MANIFEST],
+        "vec already holds a vector set; pass --force to replace it",
+    ),
+    in_dirs(
+        "export into an immutable directory",
+        &[
+            "export", "--n-max", "64", "--count", "10", "--out", "ro/vec",
+        ],
+        &["+i:ro"],
+        &[],
+        "ro/vec: Operation not permitted",
+    ),
+    case(
+        "export into /sys",
+        &[
+            "export",
+            "--n-max",
+            "64",
+            "--count",
+            "10",
+            "--out",
+            "/sys/chebrdf-battery",
+        ],
+        "/sys/chebrdf-battery: ",
+    ),
+    case(
+        "export --vcd /dev/full",
+        &[
+            "export",
+            "--n-max",
+            "64",
+            "--count",
+            "50",
+            "--out",
+            "vec",
+            "--vcd",
+            "/dev/full",
+        ],
+        "/dev/full: No space left on device",
+    ),
+    case(
+        "export --vcd into a missing directory",
+        &[
+            "export",
+            "--n-max",
+            "64",
+            "--count",
+            "10",
+            "--out",
+            "vec",
+            "--vcd",
+            "nodir/x.vcd",
+        ],
+        "nodir/x.vcd: the directory nodir does not exist",
+    ),
+    with_file(
+        "export --inputs with NaN",
+        &[
+            "export", "--n-max", "64", "--inputs", "in.csv", "--out", "vec",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,NaN,1,5\n")],
+        "column `hy`: `NaN` is not finite",
+    ),
+    with_file(
+        "export --inputs n above n_max",
+        &[
+            "export", "--n-max", "64", "--inputs", "in.csv", "--out", "vec",
+        ],
+        &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,1,0,0,1,65\n")],
+        "column `n`: `65` is outside 1..=64",
+    ),
+    case(
+        "export w_out 0",
+        &["export", "--w-out", "0", "--out", "vec"],
+        "w_out = 0 is outside",
+    ),
+    // --- issue 7: cosim, render, bench ------------------------------------------------------
+    in_dirs(
+        "cosim on a directory that is not a vector set",
+        &["cosim", "vec"],
+        &["vec"],
+        &[("vec/manifest.json", "{}")],
+        "vec is not a vector directory",
+    ),
+    case(
+        "cosim --sim unknown",
+        &["cosim", "--sim", "modelsim", "vec"],
+        "unknown simulator `modelsim`",
+    ),
+    case(
+        "render --n 0",
+        &["render", "--n", "0", "--size", "16", "--out", "r"],
+        "--n 0 is outside the device's range",
+    ),
+    case(
+        "render --n above n_max",
+        &[
+            "render", "--n-max", "64", "--n", "8,65", "--size", "16", "--out", "r",
+        ],
+        "--n 65 is outside the device's range 1..=64",
+    ),
+    case(
+        "render --size 0",
+        &["render", "--n", "8", "--size", "0", "--out", "r"],
+        "--size 0 is outside 16..=2048",
+    ),
+    case(
+        "render --size huge",
+        &["render", "--n", "8", "--size", "4000000000", "--out", "r"],
+        "--size 4000000000 is outside",
+    ),
+    case(
+        "render --elevation nan",
+        &[
+            "render",
+            "--n",
+            "8",
+            "--size",
+            "16",
+            "--elevation",
+            "nan",
+            "--out",
+            "r",
+        ],
+        "--elevation NaN is not a finite number of degrees",
+    ),
+    case(
+        "render --azimuth inf",
+        &[
+            "render",
+            "--n",
+            "8",
+            "--size",
+            "16",
+            "--azimuth",
+            "inf",
+            "--out",
+            "r",
+        ],
+        "--azimuth inf is not a finite number of degrees",
+    ),
+    case(
+        "render --scene missing",
+        &[
+            "render",
+            "--n",
+            "8",
+            "--size",
+            "16",
+            "--scene",
+            "missing.obj",
+            "--out",
+            "r",
+        ],
+        "missing.obj: No such file or directory",
+    ),
+    with_file(
+        "render --scene truncated",
+        &[
+            "render", "--n", "8", "--size", "16", "--scene", "m.obj", "--out", "r",
+        ],
+        &[("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 ")],
+        "m.obj: line 4: a face needs at least 3 corners, found 2",
+    ),
+    with_file(
+        "render --scene with NaN",
+        &[
+            "render", "--n", "8", "--size", "16", "--scene", "m.obj", "--out", "r",
+        ],
+        &[("m.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")],
+        "m.obj: line 1: `nan` is not a finite number in `v`",
+    ),
+    with_file(
+        "render --scene index 0",
+        &[
+            "render", "--n", "8", "--size", "16", "--scene", "m.obj", "--out", "r",
+        ],
+        &[("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")],
+        "m.obj: line 4: vertex index 0 is out of range",
+    ),
+    with_file(
+        "render --out onto a file",
+        &["render", "--n", "8", "--size", "16", "--out", "r"],
+        &[("r", "x")],
+        "r: exists and is not an earlier output",
+    ),
+    case(
+        "bench --runs 0",
+        &["bench", "--n-max", "64", "--runs", "0"],
+        "--runs must be at least 1",
+    ),
+    case(
+        "bench --run-secs nan",
+        &["bench", "--n-max", "64", "--run-secs", "nan"],
+        "--run-secs must be a positive number of seconds",
+    ),
+    case(
+        "bench --threads 0",
+        &["bench", "--n-max", "64", "--threads", "0"],
+        "--threads must be at least 1",
+    ),
+    case(
+        "bench --export-samples 0",
+        &["bench", "--n-max", "64", "--export-samples", "0"],
+        "--export-samples must be at least 1",
+    ),
+    case(
+        "verify without --exhaustive",
+        &["verify", "--n-max", "64"],
+        "verify needs --exhaustive",
+    ),
 ];
+
+/// Makes `dir` immutable (`chattr +i`) and checks that root really cannot write there;
+/// false where the file system or the tool does not allow it.
+fn make_immutable(dir: &Path) -> bool {
+    let ok = std::process::Command::new("chattr")
+        .arg("+i")
+        .arg(dir)
+        .output()
+        .is_ok_and(|o| o.status.success());
+    ok && std::fs::write(dir.join("probe"), "x").is_err()
+}
+
+fn clear_immutable(dir: &Path) {
+    let _ = std::process::Command::new("chattr")
+        .arg("-i")
+        .arg(dir)
+        .status();
+}
 
 #[cfg(unix)]
 fn is_char_device(p: &Path) -> bool {
@@ -600,19 +1085,41 @@ fn is_char_device(p: &Path) -> bool {
 fn bad_input_gives_one_error_line_a_failure_exit_and_no_file() {
     let dev_full = Path::new("/dev/full");
     let have_dev_full = cfg!(target_os = "linux") && dev_full.exists();
+    let have_sysfs = cfg!(target_os = "linux") && Path::new("/sys/kernel").is_dir();
     let mut failures = Vec::new();
     let mut names = BTreeSet::new();
+    let mut skipped = Vec::new();
     for c in CASES {
         assert!(names.insert(c.name), "duplicate case name `{}`", c.name);
         if c.args.contains(&"/dev/full") && !have_dev_full {
             continue;
         }
+        if c.args.iter().any(|a| a.starts_with("/sys/")) && !have_sysfs {
+            continue;
+        }
         let dir = TempDir::new().unwrap();
+        let mut immutable = Vec::new();
+        for d in c.dirs {
+            let (d, freeze) = match d.strip_prefix("+i:") {
+                Some(d) => (d, true),
+                None => (*d, false),
+            };
+            std::fs::create_dir(dir.path().join(d)).unwrap();
+            if freeze {
+                immutable.push(dir.path().join(d));
+            }
+        }
         for (path, text) in c.files {
             std::fs::write(dir.path().join(path), text).unwrap();
         }
-        for d in c.dirs {
-            std::fs::create_dir(dir.path().join(d)).unwrap();
+        if !immutable.iter().all(|d| make_immutable(d)) {
+            immutable.iter().for_each(|d| clear_immutable(d));
+            eprintln!(
+                "case `{}` skipped: `chattr +i` does not make a directory unwritable here",
+                c.name
+            );
+            skipped.push(c.name);
+            continue;
         }
         let before = listing(dir.path());
 
@@ -674,6 +1181,7 @@ fn bad_input_gives_one_error_line_a_failure_exit_and_no_file() {
             why.push(format!("stdout not empty: `{}`", stdout.trim_end()));
         }
         let after = listing(dir.path());
+        immutable.iter().for_each(|d| clear_immutable(d));
         if after != before {
             let extra: Vec<_> = after.difference(&before).collect();
             let gone: Vec<_> = before.difference(&after).collect();
