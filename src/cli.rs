@@ -50,12 +50,12 @@ pub enum Cmd {
     /// synth + abc -g cmos transistors) and place and route it with nextpnr-ice40 (Fmax);
     /// the measured figures beside the estimate and their ratio.
     Synth(SynthArgs),
-    /// Render a lit scene (the sphere or a FILE.obj) with the device on the specular term and
-    /// the ideal cos^n beside it: PNG images, a difference heat map and a summary per exponent.
-    Render(RenderArgs),
-    /// Write the speed-against-error report (report.md, figures as SVG and PNG, report.json)
-    /// into a directory: every comparison method and the device on one workload.
-    Report(ReportArgs),
+    /// Sweep widths and modes over a base configuration: per point, the bit-true model's
+    /// error on a workload, the cost estimate and the latency; Pareto points marked, and the
+    /// cheapest point within --target-lsb. Runs the points in parallel on all cores.
+    Sweep(SweepArgs),
+    /// Join the JSON outputs of the shards of one sweep (`sweep --shard K/N --json`).
+    SweepMerge(SweepMergeArgs),
 }
 
 #[derive(Args)]
@@ -481,49 +481,113 @@ pub struct VerifyArgs {
 }
 
 #[derive(Args)]
-pub struct RenderArgs {
+pub struct SweepArgs {
+    /// The base configuration every point starts from.
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// The scene: `sphere` (procedural, no file) or a Wavefront FILE.obj.
-    #[arg(long, default_value = "sphere", value_name = "sphere|FILE.obj")]
-    pub scene: chebrdf::render::Scene,
-    /// Specular exponents, comma-separated (one column of the strip each).
-    #[arg(long, value_delimiter = ',', required = true, value_name = "N[,N...]")]
-    pub n: Vec<u32>,
-    /// Image width and height in pixels.
-    #[arg(long, default_value_t = 256)]
-    pub size: u32,
-    /// Camera: ortho or perspective [default: ortho for the sphere, perspective for a mesh].
-    #[arg(long)]
-    pub camera: Option<chebrdf::render::Camera>,
-    /// The mesh axis that points up on screen: x, y or z.
-    #[arg(long, default_value = "y")]
-    pub up: chebrdf::render::Up,
-    /// View direction: degrees about the up axis.
-    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
-    pub azimuth: f64,
-    /// View direction: degrees above the horizon.
-    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
-    pub elevation: f64,
-    /// Print the summary as JSON instead of text.
+    /// The samples of every point (of each point's front end and mode).
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// A swept parameter, repeatable: NAME=LO..HI[:STEP] (integers, inclusive) or
+    /// NAME=v1,v2,... Names: w_in, w_d, w_x, w_coef, w_out, n_max (integers); model, arg,
+    /// coef, micro, overflow, rounding, tol, round_dot, round_reflect, round_sqrt,
+    /// round_poly, round_x, round_t, round_out (lists). The grid is the cartesian product,
+    /// the first parameter outermost. An empty range, a zero step, an unknown name or value
+    /// is an error; a point that is not a valid configuration (say w_d too wide for w_x) is
+    /// skipped, counted and listed with its reason (all points invalid is an error).
+    #[arg(long = "param", value_name = "NAME=RANGE|LIST", required = true)]
+    pub params: Vec<String>,
+    /// The cheapest point (least GE) whose max error stays within E output LSBs; says so
+    /// plainly when no point does.
+    #[arg(long, value_name = "E")]
+    pub target_lsb: Option<f64>,
+    /// The reference of the target and of the Pareto front: ideal (cos^n) or algorithm
+    /// (the unquantised quadratic: the quantisation error alone).
+    #[arg(long, default_value = "ideal")]
+    pub against: chebrdf::sweep::Against,
+    /// Run only the K-th of N slices of the points (every N-th point from the K-th, 1-based);
+    /// join the shards' --json outputs with `chebrdf sweep-merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// The part of the Fmax estimate: hx8k or up5k.
+    #[arg(long, default_value = "hx8k")]
+    pub part: chebrdf::cost::Part,
+    /// Write one CSV row per point to FILE.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// Print the whole result as JSON (the input of sweep-merge) instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// The output directory (written atomically; an earlier render there is replaced).
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    /// Write the JSON result to FILE (atomically) besides printing the table.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
 }
 
-impl RenderArgs {
-    pub fn options(&self) -> chebrdf::render::Options {
-        chebrdf::render::Options {
-            size: self.size,
-            camera: self.camera,
-            up: self.up,
-            azimuth_deg: self.azimuth,
-            elevation_deg: self.elevation,
-            ..chebrdf::render::Options::new(self.scene.clone(), self.n.clone())
+impl SweepArgs {
+    pub fn spec(&self) -> Result<chebrdf::sweep::Spec> {
+        let base = self.config.resolve()?;
+        let params = self
+            .params
+            .iter()
+            .map(|p| chebrdf::sweep::parse_param(p))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        for (i, p) in params.iter().enumerate() {
+            if params[..i].iter().any(|q| q.name == p.name) {
+                bail!("--param {} is given twice", p.name);
+            }
         }
+        self.input.check_count()?;
+        let samples = match &self.input.inputs {
+            Some(p) => chebrdf::sweep::SampleSource::Csv {
+                path: p.clone(),
+                count: self.input.count,
+            },
+            None => chebrdf::sweep::SampleSource::Generated {
+                workload: self.input.workload,
+                count: self.input.count.unwrap_or(100_000),
+                seed: self.input.seed,
+            },
+        };
+        let shard = self
+            .shard
+            .as_deref()
+            .map(chebrdf::sweep::parse_shard)
+            .transpose()?;
+        if let Some(t) = self.target_lsb
+            && !(t.is_finite() && t >= 0.0)
+        {
+            bail!("--target-lsb must be a non-negative number");
+        }
+        Ok(chebrdf::sweep::Spec {
+            base,
+            params,
+            samples,
+            part: self.part,
+            shard,
+        })
     }
+}
+
+#[derive(Args)]
+pub struct SweepMergeArgs {
+    /// The shards' JSON files (`sweep --shard K/N --json`).
+    #[arg(required = true, value_name = "FILE.json")]
+    pub files: Vec<PathBuf>,
+    /// As for sweep.
+    #[arg(long, value_name = "E")]
+    pub target_lsb: Option<f64>,
+    /// As for sweep.
+    #[arg(long, default_value = "ideal")]
+    pub against: chebrdf::sweep::Against,
+    /// Write one CSV row per point to FILE.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// Print the merged result as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the merged JSON result to FILE (atomically).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args)]

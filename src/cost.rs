@@ -191,7 +191,7 @@ impl From<Format> for Operand {
 }
 
 /// The iCE40 devices the estimate and `synth` know.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Part {
     /// iCE40 HX8K (ct256): 7680 LUT4, 32 BRAM, no DSP. The default.
@@ -501,13 +501,18 @@ pub fn bram_blocks(words: u64, width: u32) -> u64 {
 /// Where Yosys 0.23 puts a ROM of `words` words: block RAM from 128 words up (seen at 128
 /// and 256 words; 64 and 32 words stayed in LUTs).
 pub fn rom_kind(words: u64) -> RomKind {
-    if words > 64 { RomKind::Bram } else { RomKind::Lut }
+    if words > 64 {
+        RomKind::Bram
+    } else {
+        RomKind::Lut
+    }
 }
 
-/// GE of `blocks` 4 kbit block RAMs as an SRAM array (1.5 GE per bit, the usual rule for a
-/// compiled SRAM; `stat -tech cmos` does not see inside a block, so this is not checkable).
-pub fn rom_array_ge(blocks: f64) -> f64 {
-    1.5 * 4096.0 * blocks
+/// GE of a ROM array of `bits` bits: 0.5 GE per bit, a mask-programmed ROM's density (an
+/// SRAM would take about three times that). `stat -tech cmos` does not see inside a block
+/// RAM, so this figure is not checked against synthesis.
+pub fn rom_array_ge(bits: f64) -> f64 {
+    0.5 * bits
 }
 
 /// A synchronous-read ROM of `words` x `width` bits, output registered. In block RAM the
@@ -519,7 +524,7 @@ pub fn rom(words: u64, width: u32) -> (RomKind, Block) {
     let b = match kind {
         RomKind::Bram => Block {
             cost: Cost {
-                ge: rom_array_ge(bram_blocks(words, width) as f64),
+                ge: rom_array_ge((words * width as u64) as f64),
                 bram: bram_blocks(words, width) as f64,
                 ..Cost::ZERO
             },

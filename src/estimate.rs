@@ -132,7 +132,9 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
     let c_bits = live[2] + (live[2] < f.c.width()) as u32;
     // The ROM array's GE is reported apart from the logic.
     let rom_ge_array = match rom_kind {
-        RomKind::Bram => rom_block.cost.ge - rom_logic_ge(&rom_block),
+        RomKind::Bram => {
+            cost::rom_array_ge((d.rom.words.len() as u64 * live_total.max(1) as u64) as f64)
+        }
         RomKind::Lut => 0.0,
     };
 
@@ -202,11 +204,6 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         },
         stages,
     }
-}
-
-/// The GE of a ROM block's logic (address check, mask, flag) beside the array.
-fn rom_logic_ge(b: &Block) -> f64 {
-    b.cost.ge - cost::rom_array_ge(b.cost.bram)
 }
 
 /// The readable form of an estimate.
@@ -326,7 +323,10 @@ mod tests {
             ..Config::default()
         });
         assert!(c.ice40.carry < a.ice40.carry);
-        assert!(c.fmax_mhz > a.fmax_mhz, "the square root is the slowest stage");
+        assert!(
+            c.fmax_mhz > a.fmax_mhz,
+            "the square root is the slowest stage"
+        );
         assert_eq!(a.critical_stage, "angle_root");
     }
 }
