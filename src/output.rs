@@ -82,8 +82,13 @@ impl AtomicFile {
                 )
             });
         }
-        let tmp = tempfile::Builder::new()
-            .prefix(".chebrdf-")
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".chebrdf-");
+        // A temporary file is private (0600) by default, and the rename keeps its mode: ask
+        // for what `File::create` gives (0666 less the umask), as for any file a user writes.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let tmp = builder
             .tempfile_in(dir)
             .map_err(|e| Error::io(path, e))?;
         Ok(AtomicFile {
