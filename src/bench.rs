@@ -103,13 +103,37 @@ pub struct Report {
     pub cycle_accurate_reference_vs_verilator: Option<f64>,
     pub bit_true_vs_verilator: Option<f64>,
     pub export_vs_verilator: Option<f64>,
+    /// The same one-thread figures by on-CPU time instead of the wall clock (`None` where
+    /// the system does not tell it): on a shared machine, what the model does with the
+    /// time it gets.
+    pub on_cpu: OnCpu,
+    /// The 1-minute load average at the start and at the end of the bench.
+    pub load_average: (Option<f64>, Option<f64>),
     /// The individual runs, for the record.
     pub samples: RunSamples,
+}
+
+/// One-thread rates by on-CPU time (medians).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct OnCpu {
+    pub cycle_accurate_cps: Option<f64>,
+    pub cycle_accurate_reference_cps: Option<f64>,
+    pub bit_true_sps: Option<f64>,
+    pub bit_true_reference_sps: Option<f64>,
+    pub core_sps: Option<f64>,
+    pub verilator_cps: Option<f64>,
+    pub cycle_accurate_vs_verilator: Option<f64>,
 }
 
 /// Every timed run's rate, per figure.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct RunSamples {
+    pub cycle_accurate_cps_cpu: Vec<f64>,
+    pub cycle_accurate_reference_cps_cpu: Vec<f64>,
+    pub bit_true_sps_cpu: Vec<f64>,
+    pub bit_true_reference_sps_cpu: Vec<f64>,
+    pub core_sps_cpu: Vec<f64>,
+    pub verilator_cps_cpu: Vec<f64>,
     pub cycle_accurate_cps: Vec<f64>,
     pub cycle_accurate_reference_cps: Vec<f64>,
     pub bit_true_sps: Vec<f64>,
@@ -181,9 +205,33 @@ fn check_fast(d: &Design, ins: &[Input], codes: &[u16]) -> Result<()> {
     Ok(())
 }
 
+/// Seconds the calling thread has run on a CPU (`/proc/thread-self/schedstat`), where the
+/// system tells it: on a shared machine the wall clock also counts the time others held
+/// the core.
+pub fn thread_cpu_s() -> Option<f64> {
+    let t = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(t.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9)
+}
+
+/// The 1-minute load average (`/proc/loadavg`).
+pub fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
 /// Times `work(reps)` (which does `reps * unit` items): calibrates `reps` to about `run_s`
-/// seconds, then returns the rate of each of `runs` runs.
-fn time_runs(runs: usize, run_s: f64, unit: f64, mut work: impl FnMut(u64)) -> Vec<f64> {
+/// seconds, then returns the rate of each of `runs` runs by the wall clock, and by the
+/// calling thread's on-CPU time (empty where the system does not tell it).
+fn time_runs(
+    runs: usize,
+    run_s: f64,
+    unit: f64,
+    mut work: impl FnMut(u64),
+) -> (Vec<f64>, Vec<f64>) {
     let mut reps = 1u64;
     loop {
         let t = Instant::now();
@@ -195,17 +243,24 @@ fn time_runs(runs: usize, run_s: f64, unit: f64, mut work: impl FnMut(u64)) -> V
         }
         reps *= 4;
     }
-    (0..runs)
-        .map(|_| {
-            let t = Instant::now();
-            work(reps);
-            reps as f64 * unit / t.elapsed().as_secs_f64()
-        })
-        .collect()
+    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        let c0 = thread_cpu_s();
+        let t = Instant::now();
+        work(reps);
+        let secs = t.elapsed().as_secs_f64();
+        wall.push(reps as f64 * unit / secs);
+        if let (Some(a), Some(b)) = (c0, thread_cpu_s())
+            && b > a
+        {
+            cpu.push(reps as f64 * unit / (b - a));
+        }
+    }
+    (wall, cpu)
 }
 
 /// Bit-true samples/s of `fast` on `ins`, one thread, and on `threads` threads at once.
-fn bit_true_rates(fast: &Fast, ins: &[Input], o: &Options) -> (Vec<f64>, Vec<f64>) {
+fn bit_true_rates(fast: &Fast, ins: &[Input], o: &Options) -> ((Vec<f64>, Vec<f64>), Vec<f64>) {
     let mut out = vec![0u16; ins.len()];
     let one = time_runs(o.runs, o.run_s, ins.len() as f64, |reps| {
         for _ in 0..reps {
@@ -227,7 +282,8 @@ fn bit_true_rates(fast: &Fast, ins: &[Input], o: &Options) -> (Vec<f64>, Vec<f64
                 });
             }
         });
-    });
+    })
+    .0;
     (one, all)
 }
 
@@ -245,6 +301,7 @@ fn drive_traffic(seed: u64) -> DriveTraffic {
 
 /// Runs the bench.
 pub fn run(d: &Design, o: &Options) -> Result<Report> {
+    let load_start = load_average();
     let mut rs = RunSamples::default();
     let ins = samples(d, o.seed, BUFFER);
     let fast = Fast::new(d);
@@ -253,17 +310,19 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     check_fast(d, &ins, &codes)?;
 
     // Bit-true: fast, then the reference.
-    let (one, all) = bit_true_rates(&fast, &ins, o);
+    let ((one, one_cpu), all) = bit_true_rates(&fast, &ins, o);
     rs.bit_true_sps = one;
+    rs.bit_true_sps_cpu = one_cpu;
     rs.bit_true_sps_all_cores = all;
     let small = &ins[..2048];
-    rs.bit_true_reference_sps = time_runs(o.runs, o.run_s, small.len() as f64, |reps| {
-        for _ in 0..reps {
-            for i in small {
-                std::hint::black_box(d.eval(std::hint::black_box(i)).out);
+    (rs.bit_true_reference_sps, rs.bit_true_reference_sps_cpu) =
+        time_runs(o.runs, o.run_s, small.len() as f64, |reps| {
+            for _ in 0..reps {
+                for i in small {
+                    std::hint::black_box(d.eval(std::hint::black_box(i)).out);
+                }
             }
-        }
-    });
+        });
 
     // Core mode at the same widths.
     let core_cfg = Config {
@@ -276,28 +335,33 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     let mut core_codes = vec![0u16; core_ins.len()];
     core_fast.eval_codes(&core_ins, &mut core_codes);
     check_fast(&core, &core_ins, &core_codes)?;
-    let (one, all) = bit_true_rates(&core_fast, &core_ins, o);
+    let ((one, one_cpu), all) = bit_true_rates(&core_fast, &core_ins, o);
     rs.core_sps = one;
+    rs.core_sps_cpu = one_cpu;
     rs.core_sps_all_cores = all;
 
     // Cycle-accurate: the fast pipeline, every output checked.
     let junk = garbage(d, o.seed, 1024);
     let traffic = drive_traffic(o.seed);
     let mut failed = None;
-    rs.cycle_accurate_cps = time_runs(o.runs, o.run_s, 65_536.0, |reps| {
-        let mut pipe = FastPipe::new(d);
-        let st = pipe.drive(&ins, &codes, &junk, &traffic, reps * 65_536);
-        if st.mismatches != 0 || st.compared == 0 {
-            failed = Some(st.mismatches);
-        }
-    });
+    (rs.cycle_accurate_cps, rs.cycle_accurate_cps_cpu) =
+        time_runs(o.runs, o.run_s, 65_536.0, |reps| {
+            let mut pipe = FastPipe::new(d);
+            let st = pipe.drive(&ins, &codes, &junk, &traffic, reps * 65_536);
+            if st.mismatches != 0 || st.compared == 0 {
+                failed = Some(st.mismatches);
+            }
+        });
     if let Some(m) = failed {
         return Err(Error::Config(format!(
             "bench: the fast cycle-accurate model mismatched {m} outputs"
         )));
     }
     // The reference cycle model, fed from the same buffer.
-    rs.cycle_accurate_reference_cps = time_runs(o.runs, o.run_s, 1.0, |reps| {
+    (
+        rs.cycle_accurate_reference_cps,
+        rs.cycle_accurate_reference_cps_cpu,
+    ) = time_runs(o.runs, o.run_s, 1.0, |reps| {
         let feed = ins.iter().zip(&codes).cycle().map(|(i, c)| (*i, *c as i64));
         let mut drv = Driver::new(d, feed, Traffic::random(o.seed));
         for _ in 0..reps {
@@ -343,6 +407,8 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         cycle_accurate_reference_vs_verilator: None,
         bit_true_vs_verilator: None,
         export_vs_verilator: None,
+        on_cpu: OnCpu::default(),
+        load_average: (load_start, None),
         samples: RunSamples::default(),
     };
     match &o.rtl {
@@ -350,6 +416,7 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         Some(rtl) => match verilator(d, rtl, &ins, &codes, &junk, &traffic, o) {
             Ok(v) => {
                 rs.verilator_cps = v.cps;
+                rs.verilator_cps_cpu = v.cps_cpu;
                 let vc = median(&rs.verilator_cps);
                 rep.verilator_cps = Some(vc);
                 rep.verilator_build_s = Some(v.build_s);
@@ -364,6 +431,20 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
             Err(Skip::Failed(e)) => return Err(e),
         },
     }
+    let med = |v: &[f64]| (!v.is_empty()).then(|| median(v));
+    rep.on_cpu = OnCpu {
+        cycle_accurate_cps: med(&rs.cycle_accurate_cps_cpu),
+        cycle_accurate_reference_cps: med(&rs.cycle_accurate_reference_cps_cpu),
+        bit_true_sps: med(&rs.bit_true_sps_cpu),
+        bit_true_reference_sps: med(&rs.bit_true_reference_sps_cpu),
+        core_sps: med(&rs.core_sps_cpu),
+        verilator_cps: med(&rs.verilator_cps_cpu),
+        cycle_accurate_vs_verilator: None,
+    };
+    if let (Some(a), Some(b)) = (rep.on_cpu.cycle_accurate_cps, rep.on_cpu.verilator_cps) {
+        rep.on_cpu.cycle_accurate_vs_verilator = Some(a / b);
+    }
+    rep.load_average.1 = load_average();
     rep.samples = rs;
     Ok(rep)
 }
@@ -411,6 +492,7 @@ enum Skip {
 
 struct VerilatorRuns {
     cps: Vec<f64>,
+    cps_cpu: Vec<f64>,
     build_s: f64,
     version: String,
 }
@@ -458,6 +540,16 @@ static inline uint64_t next() {{
     return r;
 }}
 
+// Seconds this process has run on a CPU (/proc/self/schedstat), -1 where unknown.
+static double cpu_seconds() {{
+    FILE* f = fopen("/proc/self/schedstat", "r");
+    if (!f) return -1.0;
+    unsigned long long ns = 0;
+    const int got = fscanf(f, "%llu", &ns);
+    fclose(f);
+    return got == 1 ? ns * 1e-9 : -1.0;
+}}
+
 static std::vector<Sample> load(FILE* f) {{
     uint64_t count = 0;
     if (fread(&count, 8, 1, f) != 1) {{ fprintf(stderr, "short file\n"); exit(2); }}
@@ -498,6 +590,7 @@ int main(int argc, char** argv) {{
     bool pending = false;
     size_t idx = 0, next_idx = 0;
     uint64_t compared = 0, mismatches = 0, accepted = 0;
+    const double c0 = cpu_seconds();
     auto t0 = std::chrono::steady_clock::now();
     for (uint64_t c = 0; c < cycles; c++) {{
         const uint64_t r = next();
@@ -534,9 +627,10 @@ int main(int argc, char** argv) {{
         top->eval();
     }}
     auto t1 = std::chrono::steady_clock::now();
+    const double c1 = cpu_seconds();
     const double secs = std::chrono::duration<double>(t1 - t0).count();
-    printf("BENCH cycles=%llu seconds=%.9f compared=%llu mismatches=%llu accepted=%llu\n",
-           (unsigned long long)cycles, secs, (unsigned long long)compared,
+    printf("BENCH cycles=%llu seconds=%.9f cpu_seconds=%.9f compared=%llu mismatches=%llu accepted=%llu\n",
+           (unsigned long long)cycles, secs, c0 < 0 || c1 < 0 ? -1.0 : c1 - c0, (unsigned long long)compared,
            (unsigned long long)mismatches, (unsigned long long)accepted);
     top->final();
     delete top;
@@ -679,7 +773,7 @@ fn verilator(
     }
     let build_s = t0.elapsed().as_secs_f64();
     let exe = dir.join("obj").join("Vbench");
-    let run = |cycles: u64| -> std::result::Result<(f64, f64), Skip> {
+    let run = |cycles: u64| -> std::result::Result<(f64, f64, f64), Skip> {
         let out = Command::new(&exe)
             .arg(dir.join("stim.bin"))
             .arg(cycles.to_string())
@@ -704,17 +798,23 @@ fn verilator(
                 "the RTL disagreed with the model: {line} (run `chebrdf cosim` to find where)"
             )));
         }
-        Ok((cycles as f64 / secs, secs))
+        let cpu = field("cpu_seconds");
+        Ok((cycles as f64 / secs, secs, cycles as f64 / cpu))
     };
     // Calibrate to about run_s per run.
-    let (_, s) = run(200_000)?;
+    let (_, s, _) = run(200_000)?;
     let cycles = ((200_000.0 * o.run_s / s.max(1e-6)) as u64).max(100_000);
-    let mut cps = Vec::new();
+    let (mut cps, mut cps_cpu) = (Vec::new(), Vec::new());
     for _ in 0..o.runs {
-        cps.push(run(cycles)?.0);
+        let (wall, _, cpu) = run(cycles)?;
+        cps.push(wall);
+        if cpu.is_finite() && cpu > 0.0 {
+            cps_cpu.push(cpu);
+        }
     }
     Ok(VerilatorRuns {
         cps,
+        cps_cpu,
         build_s,
         version,
     })
@@ -764,72 +864,116 @@ fn m(v: f64) -> String {
 /// The readable table (also the Markdown of docs/results.md).
 pub fn table(r: &Report) -> String {
     let ratio = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}x"));
+    let opt =
+        |x: Option<f64>, unit: &str| x.map_or("-".to_string(), |v| format!("{} {unit}", m(v)));
     let mut s = String::new();
     let _ = writeln!(s, "{}", r.config);
+    let load = |x: Option<f64>| x.map_or("?".to_string(), |v| format!("{v:.1}"));
     let _ = writeln!(
         s,
-        "machine: {}; date {}; medians of {} runs",
-        r.machine, r.date, r.runs
+        "machine: {}; date {}; medians of {} runs; load average {} at the start, {} at the end",
+        r.machine,
+        r.date,
+        r.runs,
+        load(r.load_average.0),
+        load(r.load_average.1)
     );
     let _ = writeln!(s);
-    let _ = writeln!(s, "| figure | median | vs Verilator |");
-    let _ = writeln!(s, "|---|---:|---:|");
+    let _ = writeln!(
+        s,
+        "| figure | median (wall clock) | vs Verilator | median (on-CPU time) | vs Verilator (on-CPU) |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
     let vc = r.verilator_cps;
     let vs = |x: f64| vc.map(|v| x / v);
-    let rows: [(&str, String, Option<f64>); 10] = [
+    let c = &r.on_cpu;
+    let vs_cpu = |x: Option<f64>| match (x, c.verilator_cps) {
+        (Some(a), Some(b)) => Some(a / b),
+        _ => None,
+    };
+    let cyc = "M cycles/s";
+    let smp = "M samples/s";
+    // name, wall-clock rate, its ratio, on-CPU rate, its ratio
+    type Row<'a> = (&'a str, String, Option<f64>, String, Option<f64>);
+    let rows: Vec<Row> = vec![
         (
             "cycle-accurate, fast (FastPipe), 1 thread",
-            format!("{} M cycles/s", m(r.cycle_accurate_cps)),
+            opt(Some(r.cycle_accurate_cps), cyc),
             r.cycle_accurate_vs_verilator,
+            opt(c.cycle_accurate_cps, cyc),
+            c.cycle_accurate_vs_verilator,
         ),
         (
             "cycle-accurate, reference (cycle::Driver), 1 thread",
-            format!("{} M cycles/s", m(r.cycle_accurate_reference_cps)),
+            opt(Some(r.cycle_accurate_reference_cps), cyc),
             r.cycle_accurate_reference_vs_verilator,
+            opt(c.cycle_accurate_reference_cps, cyc),
+            vs_cpu(c.cycle_accurate_reference_cps),
         ),
         (
             "Verilator (rtl_model/, -O3), 1 thread",
-            vc.map_or("-".into(), |v| format!("{} M cycles/s", m(v))),
+            opt(vc, cyc),
             vc.map(|_| 1.0),
+            opt(c.verilator_cps, cyc),
+            c.verilator_cps.map(|_| 1.0),
         ),
         (
             "bit-true, fast, full path, 1 thread",
-            format!("{} M samples/s", m(r.bit_true_sps)),
+            opt(Some(r.bit_true_sps), smp),
             r.bit_true_vs_verilator,
+            opt(c.bit_true_sps, smp),
+            vs_cpu(c.bit_true_sps),
         ),
         (
             "bit-true, fast, full path, all cores",
-            format!("{} M samples/s", m(r.bit_true_sps_all_cores)),
+            opt(Some(r.bit_true_sps_all_cores), smp),
             vs(r.bit_true_sps_all_cores),
+            "-".into(),
+            None,
         ),
         (
             "bit-true, reference (Design::eval), 1 thread",
-            format!("{} M samples/s", m(r.bit_true_reference_sps)),
+            opt(Some(r.bit_true_reference_sps), smp),
             vs(r.bit_true_reference_sps),
+            opt(c.bit_true_reference_sps, smp),
+            vs_cpu(c.bit_true_reference_sps),
         ),
         (
             "bit-true, fast, core mode, 1 thread",
-            format!("{} M samples/s", m(r.core_sps)),
+            opt(Some(r.core_sps), smp),
             vs(r.core_sps),
+            opt(c.core_sps, smp),
+            vs_cpu(c.core_sps),
         ),
         (
             "bit-true, fast, core mode, all cores",
-            format!("{} M samples/s", m(r.core_sps_all_cores)),
+            opt(Some(r.core_sps_all_cores), smp),
             vs(r.core_sps_all_cores),
+            "-".into(),
+            None,
         ),
         (
             "export (vectors to a temp dir), 1 thread",
-            format!("{} M cycles/s", m(r.export_cps)),
+            opt(Some(r.export_cps), cyc),
             r.export_vs_verilator,
+            "-".into(),
+            None,
         ),
         (
             "export throughput",
             format!("{:.1} MB/s", r.export_mb_per_s),
             None,
+            "-".into(),
+            None,
         ),
     ];
-    for (name, v, x) in rows {
-        let _ = writeln!(s, "| {name} | {v} | {} |", ratio(x));
+    for (name, v, x, vcpu, xcpu) in rows {
+        let _ = writeln!(
+            s,
+            "| {name} | {v} | {} | {vcpu} | {} |",
+            ratio(x),
+            ratio(xcpu)
+        );
     }
     if let Some(b) = r.verilator_build_s {
         let _ = writeln!(

@@ -56,6 +56,12 @@ pub enum Cmd {
     Sweep(SweepArgs),
     /// Join the JSON outputs of the shards of one sweep (`sweep --shard K/N --json`).
     SweepMerge(SweepMergeArgs),
+    /// Render a lit scene (the sphere or a FILE.obj) with the device on the specular term and
+    /// the ideal cos^n beside it: PNG images, a difference heat map and a summary per exponent.
+    Render(RenderArgs),
+    /// Write the speed-against-error report (report.md, figures as SVG and PNG, report.json)
+    /// into a directory: every comparison method and the device on one workload.
+    Report(ReportArgs),
 }
 
 #[derive(Args)]
@@ -478,6 +484,72 @@ pub struct VerifyArgs {
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// The scene: `sphere` (procedural, no file) or a Wavefront FILE.obj.
+    #[arg(long, default_value = "sphere", value_name = "sphere|FILE.obj")]
+    pub scene: chebrdf::render::Scene,
+    /// Specular exponents, comma-separated (one column of the strip each).
+    #[arg(long, value_delimiter = ',', required = true, value_name = "N[,N...]")]
+    pub n: Vec<u32>,
+    /// Image width and height in pixels.
+    #[arg(long, default_value_t = 256)]
+    pub size: u32,
+    /// Camera: ortho or perspective [default: ortho for the sphere, perspective for a mesh].
+    #[arg(long)]
+    pub camera: Option<chebrdf::render::Camera>,
+    /// The mesh axis that points up on screen: x, y or z.
+    #[arg(long, default_value = "y")]
+    pub up: chebrdf::render::Up,
+    /// View direction: degrees about the up axis.
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    pub azimuth: f64,
+    /// View direction: degrees above the horizon.
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    pub elevation: f64,
+    /// Print the summary as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// The output directory (written atomically; an earlier render there is replaced).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+impl RenderArgs {
+    pub fn options(&self) -> chebrdf::render::Options {
+        chebrdf::render::Options {
+            size: self.size,
+            camera: self.camera,
+            up: self.up,
+            azimuth_deg: self.azimuth,
+            elevation_deg: self.elevation,
+            ..chebrdf::render::Options::new(self.scene.clone(), self.n.clone())
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct ReportArgs {
+    /// A small workload (seconds instead of a minute; for tests and quick looks).
+    #[arg(long)]
+    pub quick: bool,
+    /// The output directory (written atomically; an earlier report there is replaced).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+impl ReportArgs {
+    pub fn options(&self) -> chebrdf::report::Options {
+        if self.quick {
+            chebrdf::report::Options::quick()
+        } else {
+            chebrdf::report::Options::full()
+        }
+    }
 }
 
 #[derive(Args)]

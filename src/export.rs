@@ -926,13 +926,31 @@ impl StagedDir {
         f.finish(layout)
     }
 
-    /// Renames the directory into place. With `replace`, an existing destination is first
-    /// renamed aside, then removed once the new set is in place (and put back if that fails).
+    /// Renames the directory into place. With `replace`, an existing destination is swapped
+    /// with the new set in one `renameat2(RENAME_EXCHANGE)` and then removed; where that call
+    /// is missing, it is first renamed aside, then removed once the new set is in place (and
+    /// put back if that fails). Without `replace`, losing a race to another export (the
+    /// destination appeared meanwhile) is [`ExportError::Exists`].
     pub fn commit(self, replace: bool) -> Result<()> {
         let dest = self.dest.clone();
         // Checked again: the destination may have appeared while the set was made.
         check_destination(&dest, replace)?;
         let tmp = self.tmp.keep();
+        if replace && dest.exists() {
+            // One atomic swap where the system has it: a kill at any moment leaves `dest`
+            // naming a complete set, the old or the new (the old one is then at `tmp`).
+            match exchange(&tmp, &dest) {
+                Ok(true) => {
+                    sync_parent(&dest);
+                    return std::fs::remove_dir_all(&tmp).map_err(io(&tmp));
+                }
+                Ok(false) => {}
+                Err(e) => {
+                    let _ = std::fs::remove_dir_all(&tmp);
+                    return Err(io(&dest)(e));
+                }
+            }
+        }
         let old = if dest.exists() {
             let aside = PathBuf::from(format!("{}.old", tmp.display()));
             std::fs::rename(&dest, &aside).map_err(io(&dest))?;
@@ -945,19 +963,50 @@ impl StagedDir {
                 let _ = std::fs::rename(aside, &dest);
             }
             let _ = std::fs::remove_dir_all(&tmp);
-            return Err(io(&dest)(e));
+            // Renaming onto a non-empty directory fails: another export got there first.
+            let taken = matches!(
+                e.kind(),
+                std::io::ErrorKind::DirectoryNotEmpty | std::io::ErrorKind::AlreadyExists
+            );
+            return Err(if taken && old.is_none() && is_vector_set(&dest) {
+                ExportError::Exists(dest)
+            } else {
+                io(&dest)(e)
+            });
         }
         if let Some(aside) = old {
             std::fs::remove_dir_all(&aside).map_err(io(&aside))?;
         }
-        if let Some(parent) = dest.parent().filter(|p| !p.as_os_str().is_empty())
-            && let Ok(d) = File::open(parent)
-        {
-            // Makes the rename durable; a failure here loses nothing already visible.
-            let _ = d.sync_all();
-        }
+        sync_parent(&dest);
         Ok(())
     }
+}
+
+/// Makes a rename in `path`'s directory durable; a failure here loses nothing already visible.
+fn sync_parent(path: &Path) {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+        && let Ok(d) = File::open(parent)
+    {
+        let _ = d.sync_all();
+    }
+}
+
+/// Swaps the directories `a` and `b` in one step (Linux `renameat2(RENAME_EXCHANGE)`).
+/// `Ok(false)` where the system or the file system has no such call: the caller falls back
+/// to two renames.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
+    use rustix::fs::{CWD, RenameFlags, renameat_with};
+    match renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE) {
+        Ok(()) => Ok(true),
+        Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => Ok(false),
+        Err(e) => Err(e.into()),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<bool> {
+    Ok(false)
 }
 
 #[cfg(test)]

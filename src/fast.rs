@@ -27,8 +27,13 @@
 //! * The ROM is a flat array with the all-zero word at both ends: address `min(n, n_max+1)`
 //!   reads word `n` or the zero word, as `Rom::read` does.
 //! * Overflow events are counted (all of one kind: the design has one overflow mode), and the
-//!   flags the sim reports are kept; the code-only batch entry points let the compiler drop
+//!   flags the sim reports are kept; the code-only batch entry point (`eval_codes`) drops
 //!   both.
+//! * `eval_codes` runs eight samples at a time in AVX-512 registers where the CPU has
+//!   AVX-512 (F, DQ, VL, BW; detected at run time, the scalar kernel otherwise): the same
+//!   requantisers with the same shift counts, comparisons as lane masks, the inputs and the
+//!   ROM fields gathered from memory. tests/fast.rs checks it against the scalar kernel
+//!   and the reference.
 
 use crate::clock::initiation_interval;
 use crate::config::{ArgMode, FrontEnd};
@@ -225,8 +230,40 @@ pub struct Fast {
     out_max: i64,
     /// `rom[0]` and `rom[n_max + 1]` are the zero word.
     rom: Vec<Word>,
+    /// The same words field by field, for the lane kernel's gathers.
+    soa: RomSoa,
     n_cap: u32,
     n_max: u32,
+    /// The CPU runs the AVX-512 lane kernel.
+    lanes: bool,
+}
+
+/// The ROM as one array per field (`i64`, the lane kernel's element type).
+#[derive(Clone, Debug, Default)]
+struct RomSoa {
+    a: Vec<i64>,
+    b_sh: Vec<i64>,
+    c_sh: Vec<i64>,
+    x_cut: Vec<i64>,
+    e: Vec<i64>,
+}
+
+/// Samples per step of the lane kernel (one AVX-512 register of `i64`).
+const LANES: usize = 8;
+
+/// Whether this CPU has what the lane kernel is compiled for.
+fn has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx512bw")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 impl Fast {
@@ -260,6 +297,13 @@ impl Fast {
             });
         }
         rom.push(Word::default());
+        let soa = RomSoa {
+            a: rom.iter().map(|w| w.a as i64).collect(),
+            b_sh: rom.iter().map(|w| w.b_sh).collect(),
+            c_sh: rom.iter().map(|w| w.c_sh).collect(),
+            x_cut: rom.iter().map(|w| w.x_cut as i64).collect(),
+            e: rom.iter().map(|w| w.e as i64).collect(),
+        };
         // The angle unit's shifts exist only in angle mode (elsewhere they may not be valid).
         let angle = d.cfg.arg == ArgMode::Angle;
         Fast {
@@ -284,7 +328,21 @@ impl Fast {
             n_cap: d.cfg.n_max + 1,
             n_max: d.cfg.n_max,
             rom,
+            soa,
+            lanes: has_avx512(),
         }
+    }
+
+    /// The same model without the AVX-512 lane kernel (the scalar kernel everywhere), to
+    /// compare the two.
+    pub fn scalar_only(mut self) -> Fast {
+        self.lanes = false;
+        self
+    }
+
+    /// Whether `eval_codes` runs the AVX-512 lane kernel on this CPU.
+    pub fn uses_lanes(&self) -> bool {
+        self.lanes
     }
 
     /// Number of ROM words (`n_max`).
@@ -461,10 +519,32 @@ impl Fast {
     pub fn eval_codes(&self, inputs: &[Input], out: &mut [u16]) {
         assert_eq!(inputs.len(), out.len());
         dispatch!(self, |FE, ARG, WRAP| {
-            for (i, o) in inputs.iter().zip(out.iter_mut()) {
+            let mut done = 0;
+            #[cfg(target_arch = "x86_64")]
+            if self.lanes {
+                done = inputs.len() / LANES * LANES;
+                // SAFETY: `lanes` is set only when the CPU has the features the function is
+                // compiled for (`has_avx512`).
+                unsafe {
+                    self.codes_avx512::<FE, ARG, WRAP>(&inputs[..done], &mut out[..done]);
+                }
+            }
+            for (i, o) in inputs[done..].iter().zip(out[done..].iter_mut()) {
                 *o = self.kernel::<FE, ARG, WRAP>(i).0 as u16;
             }
         })
+    }
+
+    /// The lane kernel: [`LANES`] samples per step in AVX-512 registers (`inputs.len()` a
+    /// multiple of [`LANES`]); see [`avx512`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+    fn codes_avx512<const FE: u8, const ARG: u8, const WRAP: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) {
+        avx512::codes::<FE, ARG, WRAP>(self, inputs, out)
     }
 
     /// Codes, events and flags of a batch.
@@ -854,5 +934,213 @@ impl FastPipe {
             }
         }
         o
+    }
+}
+
+/// The lane kernel in AVX-512 intrinsics: the arithmetic of [`Fast::kernel`] on eight
+/// samples at once, codes only (no events, no flags). Inputs and ROM words are gathered
+/// from memory; every requantisation is the same shift-bias-shift and range fit as
+/// [`Rq::q`], with the same (uniform) shift counts; comparisons become lane masks.
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{ARG_ANGLE, ARG_CORE, ARG_COSINE, FE_PHONG, Fast, Input, LANES, Rq};
+    use std::arch::x86_64::*;
+
+    type V = __m512i;
+
+    /// An `Rq` with its constants in registers.
+    #[derive(Clone, Copy)]
+    struct Q {
+        l: __m128i,
+        s: __m128i,
+        ws: __m128i,
+        bias: V,
+        odd: V,
+        min: V,
+        max: V,
+        signed: bool,
+    }
+
+    #[inline(always)]
+    unsafe fn splat(v: i64) -> V {
+        unsafe { _mm512_set1_epi64(v) }
+    }
+
+    #[inline(always)]
+    unsafe fn q(r: &Rq) -> Q {
+        unsafe {
+            Q {
+                l: _mm_set_epi64x(0, r.l as i64),
+                s: _mm_set_epi64x(0, r.s as i64),
+                ws: _mm_set_epi64x(0, r.ws as i64),
+                bias: splat(r.bias),
+                odd: splat(r.odd),
+                min: splat(r.min),
+                max: splat(r.max),
+                signed: r.signed,
+            }
+        }
+    }
+
+    impl Q {
+        #[inline(always)]
+        unsafe fn apply<const WRAP: bool>(&self, raw: V) -> V {
+            unsafe {
+                let kept = _mm512_and_si512(_mm512_sra_epi64(raw, self.s), self.odd);
+                let v = _mm512_add_epi64(_mm512_sll_epi64(raw, self.l), self.bias);
+                let v = _mm512_sra_epi64(_mm512_add_epi64(v, kept), self.s);
+                if WRAP {
+                    let up = _mm512_sll_epi64(v, self.ws);
+                    if self.signed {
+                        _mm512_sra_epi64(up, self.ws)
+                    } else {
+                        _mm512_srl_epi64(up, self.ws)
+                    }
+                } else {
+                    _mm512_min_epi64(_mm512_max_epi64(v, self.min), self.max)
+                }
+            }
+        }
+    }
+
+    /// Lane offsets of consecutive `Input`s, in `i64` units.
+    #[inline(always)]
+    unsafe fn strides() -> V {
+        const STRIDE: i64 = (std::mem::size_of::<Input>() / 8) as i64;
+        unsafe {
+            _mm512_setr_epi64(
+                0,
+                STRIDE,
+                2 * STRIDE,
+                3 * STRIDE,
+                4 * STRIDE,
+                5 * STRIDE,
+                6 * STRIDE,
+                7 * STRIDE,
+            )
+        }
+    }
+
+    /// The `i64` field at `field` of eight consecutive inputs.
+    #[inline(always)]
+    unsafe fn gather(field: *const i64, lanes: V) -> V {
+        unsafe { _mm512_i64gather_epi64::<8>(lanes, field) }
+    }
+
+    #[inline(always)]
+    unsafe fn mul(a: V, b: V) -> V {
+        unsafe { _mm512_mullo_epi64(a, b) }
+    }
+
+    #[inline(always)]
+    unsafe fn add(a: V, b: V) -> V {
+        unsafe { _mm512_add_epi64(a, b) }
+    }
+
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+    pub(super) fn codes<const FE: u8, const ARG: u8, const WRAP: bool>(
+        f: &Fast,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) {
+        debug_assert_eq!(inputs.len() % LANES, 0);
+        const _: () = assert!(std::mem::size_of::<Input>().is_multiple_of(8));
+        // SAFETY: every gather reads a field of one of the eight `Input`s of the chunk (lane
+        // offsets are whole `Input`s from the chunk's first) or a ROM word at an index
+        // clamped to n_cap, the last word; the target features are the function's own.
+        unsafe {
+            let lanes = strides();
+            let (qdot, qref, qp, qq, qxa, qxc, qt, qy) = (
+                q(&f.dot),
+                q(&f.reflect),
+                q(&f.p),
+                q(&f.q),
+                q(&f.x_angle),
+                q(&f.x_cos),
+                q(&f.t),
+                q(&f.y),
+            );
+            let zero = _mm512_setzero_si512();
+            let one = splat(f.one_d);
+            let n_cap = _mm512_set1_epi64(f.n_cap as i64);
+            let fd = _mm_set_epi64x(0, f.fd as i64);
+            let rad_shift = _mm_set_epi64x(0, f.rad_shift as i64);
+            let one_shl = _mm_set_epi64x(0, 1);
+            let (k1, k2, one_q) = (splat(f.k1_sh), splat(f.k2), splat(f.one_q));
+            let nearest = f.sqrt_nearest;
+            let out_max = splat(f.out_max);
+            let rom = &f.soa;
+            for (chunk, o) in inputs.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES)) {
+                let base = chunk.as_ptr();
+                let comp = |k: usize, c: usize| gather(&(*base).v[k][c], lanes);
+                let mut back = 0u8;
+                let x = if ARG == ARG_CORE {
+                    gather(&(*base).x, lanes)
+                } else {
+                    let dot = |a: [V; 3], b: [V; 3]| {
+                        let full = add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]));
+                        qdot.apply::<WRAP>(full)
+                    };
+                    let n = [comp(0, 0), comp(0, 1), comp(0, 2)];
+                    let l = [comp(1, 0), comp(1, 1), comp(1, 2)];
+                    let d = if FE == FE_PHONG {
+                        let ln = dot(l, n);
+                        let r = [0, 1, 2].map(|i| {
+                            let two_ln_n = _mm512_sll_epi64(mul(ln, n[i]), one_shl);
+                            qref.apply::<WRAP>(_mm512_sub_epi64(
+                                two_ln_n,
+                                _mm512_sll_epi64(l[i], fd),
+                            ))
+                        });
+                        dot([comp(2, 0), comp(2, 1), comp(2, 2)], r)
+                    } else {
+                        dot(n, l)
+                    };
+                    back = _mm512_cmple_epi64_mask(d, zero);
+                    if ARG == ARG_ANGLE {
+                        let u =
+                            _mm512_sub_epi64(one, _mm512_min_epi64(_mm512_max_epi64(d, zero), one));
+                        let rad = _mm512_sll_epi64(u, rad_shift);
+                        let r = _mm512_cvttpd_epi64(_mm512_sqrt_pd(_mm512_cvtepi64_pd(rad)));
+                        let s = if nearest {
+                            let rem = _mm512_sub_epi64(rad, mul(r, r));
+                            let up = _mm512_cmpgt_epi64_mask(rem, r);
+                            _mm512_mask_add_epi64(r, up, r, splat(1))
+                        } else {
+                            r
+                        };
+                        let p = qp.apply::<WRAP>(add(k1, mul(k2, u)));
+                        let qv = qq.apply::<WRAP>(mul(p, u));
+                        qxa.apply::<WRAP>(mul(s, add(one_q, qv)))
+                    } else {
+                        debug_assert_eq!(ARG, ARG_COSINE);
+                        let u = _mm512_maskz_sub_epi64(!back, one, _mm512_min_epi64(d, one));
+                        qxc.apply::<WRAP>(u)
+                    }
+                };
+                // 32-bit gathers (lane offsets in u32 units): n and nothing beside it.
+                let n = _mm512_cvtepu32_epi64(_mm512_i64gather_epi32::<4>(
+                    _mm512_slli_epi64::<1>(lanes),
+                    &(*base).n as *const u32 as *const i32,
+                ));
+                let idx = _mm512_min_epi64(n, n_cap);
+                let word = |field: &[i64]| _mm512_i64gather_epi64::<8>(idx, field.as_ptr());
+                let x_cut = word(&rom.x_cut);
+                let beyond = _mm512_cmpge_epi64_mask(x, x_cut);
+                let u = if ARG == ARG_COSINE {
+                    _mm512_sub_epi64(x_cut, x)
+                } else {
+                    x
+                };
+                let xs = _mm512_maskz_sllv_epi64(!beyond, u, word(&rom.e));
+                let t = qt.apply::<WRAP>(add(mul(word(&rom.a), xs), word(&rom.b_sh)));
+                let y = qy.apply::<WRAP>(add(mul(t, xs), word(&rom.c_sh)));
+                let code = _mm512_maskz_mov_epi64(
+                    !(back | beyond),
+                    _mm512_min_epi64(_mm512_max_epi64(y, zero), out_max),
+                );
+                _mm_storeu_si128(o.as_mut_ptr() as *mut __m128i, _mm512_cvtepi64_epi16(code));
+            }
+        }
     }
 }

@@ -181,6 +181,25 @@ fn run(cli: Cli) -> Result<()> {
             let r = chebrdf::sweep::merge(parts, a.against, a.target_lsb)?;
             sweep_output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)?;
         }
+        Cmd::Render(a) => {
+            let design = Design::new(&a.config.resolve()?)?;
+            let r = chebrdf::render::run(&design, &a.options(), &a.out)?;
+            if a.json {
+                let shots: Vec<_> = r.shots.iter().map(|s| &s.summary).collect();
+                println!("{}", serde_json::to_string_pretty(&shots)?);
+            } else {
+                print!("{}", chebrdf::render::summary_text(&r));
+            }
+        }
+        Cmd::Report(a) => {
+            let r = chebrdf::report::run(&a.options(), &a.out)?;
+            println!(
+                "wrote {} ({} samples, {:.1} s)",
+                a.out.join("report.md").display(),
+                r.samples,
+                r.elapsed_s
+            );
+        }
     }
     Ok(())
 }

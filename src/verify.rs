@@ -414,9 +414,10 @@ fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
     let n_max = d.cfg.n_max;
     let mut r = new_report(d);
     r.space.push(format!(
-        "core: every argument code 0..={x_hi} ({}) for every n in 1..={n_max}: {} points; fast = reference = float golden, non-increasing in x, error against cos^n(x)",
+        "core: every argument code 0..={x_hi} ({}) for every n in 1..={n_max}: {} points; fast = float golden{}, non-increasing in x, error against cos^n(x)",
         d.fmt.x,
-        (x_hi + 1) * n_max as i64
+        (x_hi + 1) * n_max as i64,
+        if o.reference { " = reference (Design::eval)" } else { "" }
     ));
     r.space
         .push("n = 0 and n in n_max+1..=n_max+2 (within the port) on every code: output 0".into());
@@ -589,16 +590,16 @@ fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
         !cosine && t.rom.words == d.rom.words && t.fmt.x == d.fmt.x && t.horner == d.horner
     });
     r.space.push(format!(
-        "(b) every argument code {} for every n in 1..={n_max} through the Horner stages: fast = reference{}; non-increasing in x",
+        "(b) every argument code {} for every n in 1..={n_max} through the Horner stages{}; non-increasing in x",
         if cosine {
             format!("0..=min(x_cut + {margin}, {x_max}) (past it the cut comparator gives 0)")
         } else {
             format!("0..={x_max}")
         },
-        if twin.is_some() {
-            " = float golden of the core-mode twin (same ROM)"
-        } else {
-            " (the golden model is compared in (a))"
+        match (twin.is_some(), o.reference) {
+            (true, true) => ": fast = reference = float golden of the core-mode twin (same ROM)",
+            (true, false) => ": fast = float golden of the core-mode twin (same ROM)",
+            (false, _) => ": fast = reference (the golden model is compared in (a))",
         }
     ));
     let scans: Vec<NScan> = (1..=n_max)

@@ -103,8 +103,11 @@ proptest! {
         let ins = inputs(&d, seed, 2000);
         let mut batch = vec![FastOut::default(); ins.len()];
         let mut codes = vec![0u16; ins.len()];
+        let mut scalar = vec![0u16; ins.len()];
         fast.eval_batch(&ins, &mut batch);
         fast.eval_codes(&ins, &mut codes);
+        fast.clone().scalar_only().eval_codes(&ins, &mut scalar);
+        prop_assert_eq!(&codes, &scalar);
         for (i, inp) in ins.iter().enumerate() {
             let want = reference(&d, inp);
             prop_assert_eq!(fast.eval(inp), want, "input {:?}", inp);
@@ -253,6 +256,7 @@ fn core_mode_exhaustive_at_small_widths() {
                     let Ok(d) = Design::new(&cfg) else { continue };
                     configs += 1;
                     let fast = Fast::new(&d);
+                    let mut all = Vec::new();
                     for n in 0..(1u32 << d.w_n()) {
                         for x in 0..=d.fmt.x.max_raw() {
                             let inp = Input {
@@ -265,7 +269,14 @@ fn core_mode_exhaustive_at_small_widths() {
                                 reference(&d, &inp),
                                 "w_x {w_x} w_coef {w_coef} {r} {overflow} x {x} n {n}"
                             );
+                            all.push(inp);
                         }
+                    }
+                    // The batch path (the lane kernel where the CPU has it) on the same codes.
+                    let mut codes = vec![0u16; all.len()];
+                    fast.eval_codes(&all, &mut codes);
+                    for (inp, c) in all.iter().zip(&codes) {
+                        assert_eq!(*c as i64, d.eval(inp).out, "batch: {inp:?}");
                     }
                 }
             }

@@ -12,7 +12,10 @@ mod harness;
 
 use std::path::{Path, PathBuf};
 
-const TARGETS: [(&str, fn(&[u8])); 4] = [
+/// A fuzz target: its name (the folder of its inputs) and its body.
+type Target = (&'static str, fn(&[u8]));
+
+const TARGETS: [Target; 4] = [
     ("config_json", harness::config_json),
     ("inputs_csv", harness::inputs_csv),
     ("obj", harness::obj),
