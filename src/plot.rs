@@ -248,15 +248,18 @@ fn draw_figure<DB: DrawingBackend>(f: &Figure, root: DrawingArea<DB, Shift>) -> 
         .titled(&f.caption, ("sans-serif", 20))
         .map_err(|e| e.to_string())?;
     let (body, foot) = root.split_vertically(f.size.1 as i32 - 60);
-    foot.draw_text(
-        &f.footnote,
-        &("sans-serif", 12)
-            .into_font()
-            .color(&RGBColor(70, 70, 70))
-            .into_text_style(&foot),
-        (10, 5),
-    )
-    .map_err(|e| e.to_string())?;
+    // One line per ` | `-separated part, so a long workload description stays readable.
+    for (k, line) in f.footnote.split(" | ").enumerate() {
+        foot.draw_text(
+            line,
+            &("sans-serif", 12)
+                .into_font()
+                .color(&RGBColor(70, 70, 70))
+                .into_text_style(&foot),
+            (10, 5 + 17 * k as i32),
+        )
+        .map_err(|e| e.to_string())?;
+    }
     for (p, area) in f.panels.iter().zip(body.split_evenly(f.grid)) {
         draw_panel(p, &area)?;
     }
