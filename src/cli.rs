@@ -661,23 +661,3 @@ pub struct SweepMergeArgs {
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
 }
-
-#[derive(Args)]
-pub struct ReportArgs {
-    /// A small workload (seconds instead of a minute; for tests and quick looks).
-    #[arg(long)]
-    pub quick: bool,
-    /// The output directory (written atomically; an earlier report there is replaced).
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-}
-
-impl ReportArgs {
-    pub fn options(&self) -> chebrdf::report::Options {
-        if self.quick {
-            chebrdf::report::Options::quick()
-        } else {
-            chebrdf::report::Options::full()
-        }
-    }
-}
