@@ -5,10 +5,11 @@
 //   ln (sQ1.F_D) --*-- <<1 --(-)-- full sQ3.(F_D + F_IN) --[requant `reflect`]--> r_i  sQ1.F_IN
 //   n_i (W_IN) ----/         |
 //   l_i (W_IN) --<< F_D -----+
+//
+// Dropping F_D fraction bits brings the product back to the input format, whatever F_IN.
 `timescale 1ns / 1ps
 module brdf_reflect #(
     parameter integer W_IN = 20,
-    parameter integer F_IN = 18,
     parameter integer W_D = 24,
     parameter integer F_D = 22,
     parameter integer ROUND = 1,

@@ -32,7 +32,6 @@ module brdf_requant #(
     localparam integer EW = ((W0 > OUT_W + 1) ? W0 : OUT_W + 1) + 1;
 
     wire signed [EW-1:0] ext = {{(EW - IN_W){din[IN_W-1]}}, din};
-    wire signed [EW-1:0] one = {{(EW - 1){1'b0}}, 1'b1};
     wire signed [EW-1:0] rnd;
 
     generate
@@ -41,9 +40,11 @@ module brdf_requant #(
         end else if (ROUND == 0) begin : g_trunc
             assign rnd = ext >>> RS;
         end else if (ROUND == 1) begin : g_half_up
+            wire signed [EW-1:0] one = {{(EW - 1){1'b0}}, 1'b1};
             wire signed [EW-1:0] half = one <<< (RS - 1);
             assign rnd = (ext + half) >>> RS;
         end else begin : g_half_even
+            wire signed [EW-1:0] one = {{(EW - 1){1'b0}}, 1'b1};
             wire signed [EW-1:0] half = one <<< (RS - 1);
             wire signed [EW-1:0] odd = {{(EW - 1){1'b0}}, ext[RS]};
             assign rnd = (ext + half - one + odd) >>> RS;

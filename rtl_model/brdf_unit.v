@@ -71,9 +71,9 @@ module brdf_unit #(
     input  wire             ce,
     input  wire             in_valid,
     output wire             in_ready,
+    input  wire [W_N-1:0]   in_exp,
     /* verilator lint_off UNUSEDSIGNAL */
     // Every mode keeps every port; the ones a mode does not use are ignored.
-    input  wire [W_N-1:0]   in_exp,
     input  wire [W_IN-1:0]  in_n_x, in_n_y, in_n_z,
     input  wire [W_IN-1:0]  in_h_x, in_h_y, in_h_z,
     input  wire [W_IN-1:0]  in_l_x, in_l_y, in_l_z,
@@ -132,46 +132,20 @@ module brdf_unit #(
     reg fetch_valid;
     reg [W_X-1:0] fetch_x;
     /* verilator lint_on UNUSEDSIGNAL */
+    // Power-up state: every valid bit and data register 0, as in the model.
     initial begin
-        dot_valid = 0;
-        dot_d = 0;
-        dot_exp = 0;
-        dot_ln_valid = 0;
-        dot_ln_ln = 0;
-        dot_ln_exp = 0;
-        dot_ln_n_x = 0;
-        dot_ln_n_y = 0;
-        dot_ln_n_z = 0;
-        dot_ln_l_x = 0;
-        dot_ln_l_y = 0;
-        dot_ln_l_z = 0;
-        dot_ln_v_x = 0;
-        dot_ln_v_y = 0;
-        dot_ln_v_z = 0;
-        reflect_valid = 0;
-        reflect_r_x = 0;
-        reflect_r_y = 0;
-        reflect_r_z = 0;
-        reflect_exp = 0;
-        reflect_v_x = 0;
-        reflect_v_y = 0;
-        reflect_v_z = 0;
-        dot_vr_valid = 0;
-        dot_vr_d = 0;
-        dot_vr_exp = 0;
-        angle_root_valid = 0;
-        angle_root_s = 0;
-        angle_root_q = 0;
-        angle_root_back = 0;
+        dot_valid = 0; dot_d = 0; dot_exp = 0;
+        dot_ln_valid = 0; dot_ln_ln = 0; dot_ln_exp = 0; dot_ln_n_x = 0; dot_ln_n_y = 0;
+        dot_ln_n_z = 0; dot_ln_l_x = 0; dot_ln_l_y = 0; dot_ln_l_z = 0; dot_ln_v_x = 0;
+        dot_ln_v_y = 0; dot_ln_v_z = 0;
+        reflect_valid = 0; reflect_r_x = 0; reflect_r_y = 0; reflect_r_z = 0; reflect_exp = 0;
+        reflect_v_x = 0; reflect_v_y = 0; reflect_v_z = 0;
+        dot_vr_valid = 0; dot_vr_d = 0; dot_vr_exp = 0;
+        angle_root_valid = 0; angle_root_s = 0; angle_root_q = 0; angle_root_back = 0;
         angle_root_exp = 0;
-        angle_x_valid = 0;
-        angle_x_x = 0;
-        angle_x_back = 0;
-        cosine_t_valid = 0;
-        cosine_t_x = 0;
-        cosine_t_back = 0;
-        fetch_valid = 0;
-        fetch_x = 0;
+        angle_x_valid = 0; angle_x_x = 0; angle_x_back = 0;
+        cosine_t_valid = 0; cosine_t_x = 0; cosine_t_back = 0;
+        fetch_valid = 0; fetch_x = 0;
     end
 
     reg horner1_valid = 1'b0;
@@ -184,10 +158,13 @@ module brdf_unit #(
     reg horner2_valid = 1'b0;
     reg [W_OUT-1:0] horner2_out = {W_OUT{1'b0}};
 
-    // What the front end hands to the argument unit: d and n with their valid bit.
+    // What the front end hands to the argument unit: d and n with their valid bit (core
+    // mode has no front end: tied to 0, not read).
+    /* verilator lint_off UNUSEDSIGNAL */
     wire fe_valid;
     wire [W_D-1:0] fe_d;
     wire [W_N-1:0] fe_exp;
+    /* verilator lint_on UNUSEDSIGNAL */
     // What the argument stage hands to horner1 (the ROM word is the ROM's own register).
     wire ag_valid;
     wire [W_X-1:0] ag_x;
@@ -252,7 +229,7 @@ module brdf_unit #(
 
             wire [W_IN-1:0] r_x_n, r_y_n, r_z_n;
             brdf_reflect #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF)
+                .W_IN(W_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF)
             ) u_reflect (
                 .ln(dot_ln_ln),
                 .n_x(dot_ln_n_x), .n_y(dot_ln_n_y), .n_z(dot_ln_n_z),

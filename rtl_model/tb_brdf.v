@@ -10,9 +10,14 @@
 // Timing: cycle k lasts from 10k to 10k + 10 ns. Its inputs are on the ports from 10k
 // (the stim word is selected by a counter that the rising edge at 10k advances, after the
 // unit has sampled the previous cycle's), its outputs are compared at 10k + 7, and the
-// rising edge at 10k + 10 ends it. clk is high from 10k to 10k + 5 for k >= 1, as in `chebrdf export --vcd`
-// (which also shows clk high in cycle 0, where this clock is still low before its first
-// edge). Optional +vcd=FILE dumps a VCD of the unit (Verilator: build with --trace).
+// rising edge at 10k + 10 ends it. clk is high from 10k to 10k + 5 for k >= 1, as in
+// `chebrdf export --vcd` (which also draws clk high in cycle 0, where this clock is still
+// low before its first edge). Optional +vcd=FILE dumps a VCD of the unit (Verilator: build
+// with --trace).
+//
+// The stimulus is driven from a counter and continuous assignments rather than from the
+// initial block: Verilator 5.006 runs a non-blocking assignment in an initial block as a
+// blocking one, which would race the unit's sampling edge.
 `timescale 1ns / 1ps
 module tb_brdf;
     /* verilator lint_off UNUSEDPARAM */

@@ -281,10 +281,10 @@ pub struct SimArgs {
 }
 
 #[derive(Args)]
+#[command(mut_arg("count", |a| a.help("Number of samples (with --inputs: at most this many rows) [default: 10000]")))]
 pub struct ExportArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// (--count defaults to 10000 for export.)
     #[command(flatten)]
     pub input: InputArgs,
     /// The vector directory to write (created atomically).

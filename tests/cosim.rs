@@ -534,3 +534,104 @@ fn a_missing_simulator_names_its_package() {
         );
     }
 }
+
+/// Yosys 0.23 synthesises `brdf_unit` for iCE40 in every mode and micro-architecture, with
+/// the parameters of a vector set's params.vh (narrow widths keep it quick) and its ROM
+/// from rom.hex; `check -assert` fails on a design problem (a multiple driver, a loop).
+#[test]
+fn yosys_synthesises_every_mode() {
+    let rtl = rtl();
+    let unit = std::fs::read_to_string(rtl.join("brdf_unit.v")).unwrap();
+    // brdf_unit's integer parameters, set from params.vh.
+    let names: Vec<&str> = unit
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("parameter integer "))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert!(names.len() > 30, "{names:?}");
+    let sources: Vec<String> = cosim::rtl_sources(&rtl)
+        .unwrap()
+        .iter()
+        .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with("tb_"))
+        .map(|p| p.display().to_string())
+        .collect();
+    let narrow = [
+        "--w-in", "6", "--w-d", "6", "--w-x", "6", "--w-coef", "6", "--w-out", "4",
+    ];
+    for (name, mode) in [
+        (
+            "blinn-angle-shared",
+            &["--micro", "shared", "--n-max", "64"][..],
+        ),
+        ("phong-angle", &["--model", "phong", "--n-max", "64"][..]),
+        (
+            "phong-cosine-shared-wrap",
+            &[
+                "--model",
+                "phong",
+                "--arg",
+                "cosine",
+                "--micro",
+                "shared",
+                "--overflow",
+                "wrap",
+                "--n-max",
+                "64",
+            ][..],
+        ),
+        (
+            "core",
+            &["--arg", "core", "--n-max", "64", "--rounding", "half-even"][..],
+        ),
+    ] {
+        let t = tempfile::tempdir().unwrap();
+        let dir = t.path().join("v");
+        let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+            .args(["export", "--out", dir.to_str().unwrap(), "--count", "10"])
+            .args(narrow)
+            .args(mode)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+        let value = |p: &str| -> String {
+            params
+                .lines()
+                .find_map(|l| {
+                    let rest = l.strip_prefix("localparam integer ")?;
+                    let (n, v) = rest.split_once('=')?;
+                    (n.trim() == p).then(|| v.split(';').next().unwrap().trim().to_string())
+                })
+                .unwrap_or_else(|| panic!("{p} not in params.vh"))
+        };
+        let mut chparam = String::from("chparam");
+        for p in &names {
+            chparam += &format!(" -set {p} {}", value(p));
+        }
+        chparam += &format!(
+            " -set ROM_FILE \"{}\" brdf_unit",
+            dir.join("rom.hex").display()
+        );
+        let script = format!(
+            "read_verilog -defer {}; {chparam}; synth_ice40 -top brdf_unit; check -assert; stat",
+            sources.join(" ")
+        );
+        let out = Command::new("yosys")
+            .args(["-p", &script])
+            .current_dir(t.path())
+            .output()
+            .unwrap_or_else(|e| panic!("yosys (Debian package yosys) could not run: {e}"));
+        assert!(
+            out.status.success(),
+            "{name}: yosys failed:\n{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let log = String::from_utf8_lossy(&out.stdout);
+        assert!(log.contains("SB_LUT4"), "{name}: no logic?\n{log}");
+    }
+}
