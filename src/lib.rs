@@ -37,6 +37,7 @@ pub mod reflect;
 pub mod render;
 pub mod report;
 pub mod sim;
+pub mod sweep;
 pub mod synth;
 pub mod verify;
 pub mod waveform;

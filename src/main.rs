@@ -160,6 +160,27 @@ fn run(cli: Cli) -> Result<()> {
                 print!("{}", chebrdf::synth::summary(&r));
             }
         }
+        Cmd::Sweep(a) => {
+            let spec = a.spec()?;
+            let total = chebrdf::sweep::grid(&spec.params).len();
+            let bar = progress_bar(total as u64);
+            let r = chebrdf::sweep::run(&spec, a.against, a.target_lsb, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            sweep_output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)?;
+        }
+        Cmd::SweepMerge(a) => {
+            let mut parts = Vec::new();
+            for f in &a.files {
+                let text = std::fs::read_to_string(f)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", f.display()))?;
+                parts
+                    .push(serde_json::from_str(&text).map_err(|e| {
+                        anyhow::anyhow!("{}: not a sweep result: {e}", f.display())
+                    })?);
+            }
+            let r = chebrdf::sweep::merge(parts, a.against, a.target_lsb)?;
+            sweep_output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)?;
+        }
         Cmd::Render(a) => {
             let design = Design::new(&a.config.resolve()?)?;
             let r = chebrdf::render::run(&design, &a.options(), &a.out)?;
@@ -196,4 +217,38 @@ fn coeffs_table(t: &[coeffs::Entry]) -> String {
         );
     }
     s
+}
+
+/// A progress bar on a terminal (stderr), hidden otherwise.
+fn progress_bar(len: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let b = indicatif::ProgressBar::new(len);
+    b.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, eta {eta}")
+            .expect("static template"),
+    );
+    b
+}
+
+/// Writes a sweep's files and prints its table or JSON.
+fn sweep_output(
+    r: &chebrdf::sweep::SweepResult,
+    csv: Option<&std::path::Path>,
+    out: Option<&std::path::Path>,
+    json: bool,
+) -> Result<()> {
+    if let Some(p) = csv {
+        chebrdf::output::write_atomic(p, &chebrdf::sweep::to_csv(r))?;
+    }
+    if let Some(p) = out {
+        chebrdf::output::write_atomic(p, &chebrdf::sweep::to_json(r))?;
+    }
+    if json {
+        print!("{}", String::from_utf8_lossy(&chebrdf::sweep::to_json(r)));
+    } else {
+        print!("{}", chebrdf::sweep::table(r));
+    }
+    Ok(())
 }
