@@ -161,11 +161,10 @@ pub fn parse(text: &str) -> Result<Mesh, ObjError> {
             "v" => positions.push(numbers::<3>(line, "v", &args)?),
             "vn" => {
                 let v = numbers::<3>(line, "vn", &args)?;
-                let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-                if len == 0.0 {
+                let Some(n) = unit(v) else {
                     return Err(syntax(line, "zero-length normal `vn 0 0 0`"));
-                }
-                normals.push(v.map(|c| c / len));
+                };
+                normals.push(n);
             }
             "vt" => {
                 numbers::<1>(line, "vt", &args)?;
@@ -225,9 +224,16 @@ pub fn parse(text: &str) -> Result<Mesh, ObjError> {
                 *weld.entry(p.map(f64::to_bits)).or_insert(next)
             })
             .collect();
+        // Positions scaled into [-1, 1] first: the face normals' products cannot overflow,
+        // and a uniform scale keeps their directions and relative (area) weights.
+        let scale = positions
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, c| m.max(c.abs()));
+        let scale = if scale > 0.0 { scale } else { 1.0 };
         let mut acc = vec![[0.0f64; 3]; weld.len()];
         for t in &triangles {
-            let [a, b, c] = t.map(|c| positions[c.0]);
+            let [a, b, c] = t.map(|c| positions[c.0].map(|x| x / scale));
             let (e1, e2) = (sub(b, a), sub(c, a));
             let fnrm = cross(e1, e2);
             for c in t {
@@ -239,13 +245,8 @@ pub fn parse(text: &str) -> Result<Mesh, ObjError> {
         }
         let base = normals.len();
         for a in &acc {
-            let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
             // A vertex only on degenerate faces has no direction; any unit vector will do.
-            normals.push(if len > 0.0 {
-                a.map(|c| c / len)
-            } else {
-                [0.0, 0.0, 1.0]
-            });
+            normals.push(unit(*a).unwrap_or([0.0, 0.0, 1.0]));
         }
         computed_normals = acc.len();
         for (v, g) in group.iter().enumerate() {
@@ -267,6 +268,19 @@ pub fn parse(text: &str) -> Result<Mesh, ObjError> {
         triangles,
         computed_normals,
     })
+}
+
+/// `v / |v|`, computed on `v` divided by its largest component so that the squares neither
+/// overflow (components above 1e154) nor underflow (below 1e-154); `None` for a zero or
+/// non-finite `v`.
+fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
+    let m = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return None;
+    }
+    let s = v.map(|c| c / m);
+    let len = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+    Some(s.map(|c| c / len))
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

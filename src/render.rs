@@ -330,18 +330,32 @@ fn view_rotation(up: Up, azimuth_deg: f64, elevation_deg: f64) -> [[f64; 3]; 3] 
 pub fn mesh_gbuffer(mesh: &Mesh, opts: &Options) -> GBuffer {
     let size = opts.size;
     let camera = opts.camera();
-    let (lo, hi) = mesh.bounds();
-    let centre: [f64; 3] = std::array::from_fn(|k| 0.5 * (lo[k] + hi[k]));
-    let radius = mesh
+    // Positions divided by the largest coordinate first (the picture does not change): the
+    // squared distances below neither overflow for coordinates past 1e154 nor underflow
+    // for tiny ones, which fitted such meshes to nothing.
+    let fit = mesh
         .positions
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, c| m.max(c.abs()));
+    let fit = if fit > 0.0 { fit } else { 1.0 };
+    let positions: Vec<[f64; 3]> = mesh.positions.iter().map(|p| p.map(|c| c / fit)).collect();
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in &positions {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let centre: [f64; 3] = std::array::from_fn(|k| 0.5 * (lo[k] + hi[k]));
+    let radius = positions
         .iter()
         .map(|p| dot(sub(*p, centre), sub(*p, centre)).sqrt())
         .fold(0.0, f64::max)
         .max(1e-300);
     let rot = view_rotation(opts.up, opts.azimuth_deg, opts.elevation_deg);
     let apply = |v: [f64; 3]| [dot(rot[0], v), dot(rot[1], v), dot(rot[2], v)];
-    let pos: Vec<[f64; 3]> = mesh
-        .positions
+    let pos: Vec<[f64; 3]> = positions
         .iter()
         .map(|p| apply(scale(sub(*p, centre), 1.0 / radius)))
         .collect();

@@ -452,3 +452,48 @@ fn outputs_get_the_mode_of_an_ordinary_new_file() {
         assert_eq!(mode(&t.path().join("v").join(f)), file, "v/{f}");
     }
 }
+
+// ------------------------------------------------------------------------------------------
+// Odd meshes
+// ------------------------------------------------------------------------------------------
+
+/// A mesh scaled by 2^600 or 2^-990 (exact in binary) renders exactly as the unit one: the
+/// renderer's fit squared raw coordinates, so a mesh past 1e154 fitted to a point (0 pixels)
+/// and the OBJ loader's computed normals came out NaN.
+#[test]
+fn a_mesh_renders_the_same_at_any_scale() {
+    let t = tempfile::tempdir().unwrap();
+    let tri = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.3, 0.2, 0.9],
+    ];
+    let render = |k: f64| -> Value {
+        let mut obj = String::new();
+        for v in tri {
+            obj += &format!("v {} {} {}\n", v[0] * k, v[1] * k, v[2] * k);
+        }
+        obj += "f 1 2 3\nf 1 2 4\nf 2 3 4\n";
+        let name = format!("m{}.obj", k.log2());
+        std::fs::write(t.path().join(&name), obj).unwrap();
+        let out = format!("r{}", k.log2());
+        let o = run(
+            &[
+                "render", "--n-max", "64", "--n", "4,32", "--size", "24", "--scene", &name,
+                "--out", &out, "--json",
+            ],
+            t.path(),
+        );
+        assert!(o.status.success(), "scale {k:e}: {}", stderr(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let unit = render(1.0);
+    assert!(
+        unit[0]["pixels"].as_u64().unwrap() > 50,
+        "the unit mesh covers pixels: {unit}"
+    );
+    for k in [2f64.powi(600), 2f64.powi(-990)] {
+        assert_eq!(render(k), unit, "the mesh scaled by {k:e}");
+    }
+}
