@@ -151,7 +151,11 @@ impl AngleUnit {
     /// in parallel the square root of the `2 fs + 2`-bit radicand (`fs + 1` iterations) and
     /// the polynomial: `k2 u` (a constant multiplier) plus `k1`, `poly`, `p u` (a variable
     /// multiplier), `poly`. Stage 2: `s (1 + q)` and `x`.
-    pub fn cost(&self, r: &crate::config::RoundingPoints, ovf: Overflow) -> (cost::Block, cost::Block) {
+    pub fn cost(
+        &self,
+        r: &crate::config::RoundingPoints,
+        ovf: Overflow,
+    ) -> (cost::Block, cost::Block) {
         let sat = ovf == Overflow::Saturate;
         let (fd, fs, fk, fq) = (
             self.d.frac_bits,
@@ -161,10 +165,8 @@ impl AngleUnit {
         );
         let uw = fd + 1;
         let pw = fk + fd + 2;
-        let tests = cost::cmp_const(self.d.width()).beside(cost::logic(
-            (self.d.width() as f64 / 3.0).ceil(),
-            1.0,
-        ));
+        let tests = cost::cmp_const(self.d.width())
+            .beside(cost::logic((self.d.width() as f64 / 3.0).ceil(), 1.0));
         let u = cost::sub(uw).beside(tests).then(cost::mux(uw, 2));
         let root = cost::isqrt(2 * fs + 2, r.sqrt != Rounding::Trunc);
         let p = cost::mul_const(uw, self.k2 as u64)
@@ -179,14 +181,9 @@ impl AngleUnit {
         ));
         let stage1 = u.then(root.beside(p.then(q)));
         let fw = self.s.width() + self.q.width() + 2;
-        let stage2 = cost::mul(self.s.into(), cost::Operand::unsigned(self.q.width() + 1))
-            .then(cost::requantize(
-                fw,
-                (fs + fq - self.x.frac_bits) as i32,
-                self.x,
-                r.x,
-                sat,
-            ));
+        let stage2 = cost::mul(self.s.into(), cost::Operand::unsigned(self.q.width() + 1)).then(
+            cost::requantize(fw, (fs + fq - self.x.frac_bits) as i32, self.x, r.x, sat),
+        );
         (stage1, stage2)
     }
 }

@@ -34,10 +34,8 @@ pub fn cosine_arg(
 /// tests, `1 - d` with its mux, and the requantisation point `x`.
 pub fn cost(d_fmt: Format, x_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
     let uw = d_fmt.frac_bits + 2;
-    let tests = cost::cmp_const(d_fmt.width()).beside(cost::logic(
-        (d_fmt.width() as f64 / 3.0).ceil(),
-        1.0,
-    ));
+    let tests = cost::cmp_const(d_fmt.width())
+        .beside(cost::logic((d_fmt.width() as f64 / 3.0).ceil(), 1.0));
     let u = cost::sub(uw).beside(tests).then(cost::mux(uw, 2));
     u.then(cost::requantize(
         uw,

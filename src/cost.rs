@@ -134,11 +134,18 @@ impl Block {
         delay_ns: 0.0,
     };
 
-    /// `self` feeding `next`: areas add, delays add.
+    /// `self` feeding `next`: areas add, delays add less [`T_MERGE_NS`], the logic level
+    /// the two share at their boundary once ABC has merged them (never less than the
+    /// slower of the two).
     pub fn then(self, next: Block) -> Block {
+        let delay_ns = if self.delay_ns > 0.0 && next.delay_ns > 0.0 {
+            (self.delay_ns + next.delay_ns - T_MERGE_NS).max(self.delay_ns.max(next.delay_ns))
+        } else {
+            self.delay_ns + next.delay_ns
+        };
         Block {
             cost: self.cost + next.cost,
-            delay_ns: self.delay_ns + next.delay_ns,
+            delay_ns,
         }
     }
 
@@ -270,6 +277,10 @@ pub const T_REG_NS: f64 = 1.2;
 pub const T_LUT_NS: f64 = 1.0;
 /// One SB_CARRY step of a carry chain.
 pub const T_CARRY_NS: f64 = 0.15;
+
+/// What chaining two blocks saves: their boundary LUT levels merge (fitted on the
+/// calibration table, docs/calibration.md).
+pub const T_MERGE_NS: f64 = 1.5;
 
 /// GE of one register bit (16 transistors).
 pub const GE_DFF: f64 = 4.0;
@@ -442,19 +453,18 @@ pub fn csd_digits(mut k: u64) -> u32 {
 }
 
 /// A product plus `addends` further terms of `w_sum` bits, as Yosys's `alumacc` folds
-/// `a * b + c` into one `$macc` whose compression tree takes the addends: each costs about
-/// two LUT4 per bit and one more LUT level.
+/// `a * b + c` into one `$macc`: the addend enters the product's compression tree, which
+/// has room for it, and adds a level. Fitted on the calibration table: the parallel Horner
+/// stages (a product and a shifted addend each) come out at 0.95 of the bare product's
+/// LUT4s, where the shared one (a bare product and carry-chain adders) matches the model.
 pub fn macc(a: Operand, b: Operand, addends: u32, w_sum: u32) -> Block {
     let m = mul(a, b);
     let extra = addends as f64;
+    let _ = w_sum;
+    let mut cost = m.cost * 0.95;
+    cost.ge = m.cost.ge + 2.0 * extra * w_sum as f64;
     Block {
-        cost: m.cost
-            + Cost {
-                ge: 8.0 * extra * w_sum as f64,
-                lut4: 2.0 * extra * w_sum as f64,
-                carry: 1.0 * extra,
-                ..Cost::ZERO
-            },
+        cost,
         delay_ns: m.delay_ns + T_LUT_NS * extra,
     }
 }
@@ -558,9 +568,9 @@ pub fn isqrt(radicand: u32, round: bool) -> Block {
     let bits = (h * (h + 2)) as f64;
     let mut b = Block {
         cost: Cost {
-            ge: 14.0 * bits,
-            lut4: 3.2 * bits,
-            carry: 1.68 * bits,
+            ge: 10.0 * bits,
+            lut4: 2.7 * bits,
+            carry: 1.5 * bits,
             ..Cost::ZERO
         },
         delay_ns: h as f64 * (3.0 + T_CARRY_NS * (h + 2) as f64),

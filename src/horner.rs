@@ -104,16 +104,21 @@ impl Horner {
                 (s1, s2)
             }
             crate::config::Micro::Shared => {
-                let muxes = cost::mux(mw + wxs, 2);
+                // The operand muxes, with the select's fan-out to every operand bit: the
+                // shared configurations of the calibration place 4-5 ns slower than a mux
+                // level predicts (docs/calibration.md), hence the extra 3.5 ns.
+                let mut muxes = cost::mux(mw + wxs, 2);
+                muxes.delay_ns += 3.5;
                 let m = cost::mul(cost::Operand::signed(mw), xs_op);
-                let s1 = arg.then(muxes).then(m).then(cost::add(pw)).then(req_t);
+                // The addend `B << fx` (`C << fx`) has fx zero low bits: the adder starts
+                // above them.
+                let add = cost::add(pw - self.x.frac_bits);
+                let s1 = arg.then(muxes).then(m).then(add).then(req_t);
                 // Stage 2 runs through the same muxes and multiplier (booked above).
+                let path2 = muxes.then(m).then(add).then(req_y);
                 let s2 = cost::Block {
-                    cost: cost::add(pw).cost + req_y.cost,
-                    delay_ns: muxes.delay_ns
-                        + m.delay_ns
-                        + cost::add(pw).delay_ns
-                        + req_y.delay_ns,
+                    cost: add.cost + req_y.cost,
+                    delay_ns: path2.delay_ns,
                 };
                 (s1, s2)
             }
