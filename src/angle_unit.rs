@@ -75,7 +75,8 @@ impl AngleUnit {
         let k = Format::unsigned(0, fs + 3);
         AngleUnit {
             d,
-            u: Format::unsigned(0, d.frac_bits),
+            // 1.0 when back-facing (d <= 0 clamps to 0), hence one integer bit.
+            u: Format::unsigned(1, d.frac_bits),
             s: Format::unsigned(1, fs),
             k,
             q: Format::unsigned(0, fs + 1),

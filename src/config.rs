@@ -221,7 +221,7 @@ pub struct Formats {
     pub vin: Format,
     /// The dot products `d` and `L . N`.
     pub d: Format,
-    /// Angle unit: `u = 1 - d` after the clamp to [0, 1].
+    /// Angle unit: `u = 1 - d` after the clamp to [0, 1] (1.0 only when back-facing).
     pub u: Format,
     /// Angle unit: the chord length `s = sqrt(2 u)`.
     pub s: Format,
