@@ -401,7 +401,8 @@ pub fn mul(a: Operand, b: Operand) -> Block {
     let ab = wa * wb;
     let lut = ((3.2 * ab - 3.2 * (wa + wb) + 21.0) * sign).max(ab);
     let carry = (wa + wb - 8.0).max(2.0);
-    let ge = ((11.7 * ab - 9.9 * (wa + wb) + 34.0) * sign).max(6.0 * ab);
+    // 0.88: the whole-design fit of docs/calibration.md (ABC shares more in context).
+    let ge = 0.88 * ((11.7 * ab - 9.9 * (wa + wb) + 34.0) * sign).max(6.0 * ab);
     Block {
         cost: Cost {
             ge,
@@ -568,7 +569,7 @@ pub fn isqrt(radicand: u32, round: bool) -> Block {
     let bits = (h * (h + 2)) as f64;
     let mut b = Block {
         cost: Cost {
-            ge: 10.0 * bits,
+            ge: 6.0 * bits,
             lut4: 2.7 * bits,
             carry: 1.5 * bits,
             ..Cost::ZERO

@@ -68,7 +68,7 @@ pub struct RomEstimate {
     pub live_bits: u32,
     pub kind: RomKind,
     pub bram: u64,
-    /// GE of the ROM array (not part of `ge_logic`).
+    /// GE of the ROM unit, array and address logic (not part of `ge_logic`).
     pub ge: f64,
 }
 
@@ -130,13 +130,9 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
     let live_total: u32 = live.iter().sum();
     // C's register: its live bits, and one for a constant-one bit masked by `bad`.
     let c_bits = live[2] + (live[2] < f.c.width()) as u32;
-    // The ROM array's GE is reported apart from the logic.
-    let rom_ge_array = match rom_kind {
-        RomKind::Bram => {
-            cost::rom_array_ge((d.rom.words.len() as u64 * live_total.max(1) as u64) as f64)
-        }
-        RomKind::Lut => 0.0,
-    };
+    // The ROM (array, address check, mask) is reported apart from the logic: Yosys's CMOS
+    // count sees it as a black box.
+    let rom_ge_array = rom_block.cost.ge;
 
     let mut stages = Vec::new();
     let mut total = Cost::ZERO;

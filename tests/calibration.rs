@@ -1,0 +1,282 @@
+//! The cost model against synthesis (docs/calibration.md).
+//!
+//! * Every configuration of the committed table: today's estimate must stay within 15 % of
+//!   the LUT4 + CARRY + DFF that Yosys measured, and within 25 % of nextpnr's Fmax. This
+//!   catches a change of the estimator (or of a unit's formats) that drifts from the
+//!   hardware, in seconds.
+//! * The configurations marked `ci`: synthesis, place and route are run again, now, and
+//!   the fresh measurements must meet the same bounds against the estimate. This needs
+//!   yosys and nextpnr-ice40 and FAILS without them (the error names the package).
+//! * `regenerate` (ignored: more than an hour on two cores) synthesises every configuration
+//!   and rewrites the table in docs/calibration.md:
+//!   `cargo test --release --test calibration -- --ignored regenerate --nocapture`
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::PathBuf;
+
+/// Cells must be within this fraction of the measurement.
+const CELLS_TOL: f64 = 0.15;
+/// Fmax must be within this fraction of the measurement.
+const FMAX_TOL: f64 = 0.25;
+
+/// The calibration configurations: name, flags, and whether CI re-synthesises it (the
+/// quick ones: about a minute in all).
+const TABLE: &[(&str, &str, bool)] = &[
+    ("c01", "--arg core --w-x 10 --w-coef 10", true),
+    (
+        "c02",
+        "--arg core --w-x 10 --w-coef 10 --micro shared",
+        true,
+    ),
+    ("c03", "--arg core", false),
+    (
+        "c04",
+        "--arg core --w-x 20 --w-coef 20 --n-max 255 --micro shared",
+        false,
+    ),
+    (
+        "c05",
+        "--arg cosine --w-in 10 --w-d 12 --w-x 14 --w-coef 12",
+        false,
+    ),
+    (
+        "c06",
+        "--arg cosine --w-in 14 --w-d 16 --w-x 16 --w-coef 14 --n-max 255 --micro shared",
+        false,
+    ),
+    ("c07", "--arg cosine", false),
+    ("c08", "--w-in 12 --w-d 14 --w-x 12 --w-coef 12", false),
+    (
+        "c09",
+        "--w-in 10 --w-d 12 --w-x 14 --w-coef 14 --micro shared",
+        false,
+    ),
+    (
+        "c10",
+        "--model phong --arg cosine --w-in 10 --w-d 12 --w-x 14 --w-coef 12",
+        false,
+    ),
+    (
+        "c11",
+        "--model phong --w-in 8 --w-d 10 --w-x 10 --w-coef 10",
+        false,
+    ),
+    (
+        "c12",
+        "--coef cheb --w-in 12 --w-d 16 --w-x 16 --w-coef 14 --rounding trunc",
+        false,
+    ),
+    (
+        "c13",
+        "--arg core --n-max 64 --w-x 12 --w-coef 12 --rounding half-even --overflow wrap",
+        true,
+    ),
+    (
+        "c14",
+        "--arg cosine --w-out 10 --w-in 12 --w-d 14 --w-x 18 --w-coef 18 --n-max 500",
+        false,
+    ),
+    ("c15", "", false),
+];
+
+fn doc_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/calibration.md")
+}
+
+const BEGIN: &str = "<!-- calibration table: begin -->";
+const END: &str = "<!-- calibration table: end -->";
+
+fn chebrdf_json(args: &[&str]) -> Value {
+    let out = Command::cargo_bin("chebrdf")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "chebrdf {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn flags(s: &str) -> Vec<&str> {
+    s.split_whitespace().collect()
+}
+
+/// A measured row of the committed table.
+#[derive(Debug)]
+struct Measured {
+    name: String,
+    cells: f64,
+    fmax: Option<f64>,
+}
+
+fn committed() -> Vec<Measured> {
+    let doc = std::fs::read_to_string(doc_path()).expect("docs/calibration.md");
+    let body = &doc[doc.find(BEGIN).expect("table begin marker")..doc.find(END).expect("end")];
+    body.lines()
+        .filter(|l| l.starts_with("| c"))
+        .map(|l| {
+            let c: Vec<&str> = l.split('|').map(str::trim).collect();
+            // | name | flags | LUT4 | CARRY | DFF | BRAM | cells | est | ratio | GE | est GE | Fmax | est | ratio |
+            let num = |i: usize| c[i].parse::<f64>().ok();
+            Measured {
+                name: c[1].to_string(),
+                cells: num(7).expect("measured cells"),
+                fmax: num(12),
+            }
+        })
+        .collect()
+}
+
+fn within(measured: f64, estimate: f64, tol: f64) -> bool {
+    (estimate - measured).abs() <= tol * measured
+}
+
+fn est_cells(e: &Value) -> f64 {
+    let i = &e["ice40"];
+    (i["lut4"].as_u64().unwrap() + i["carry"].as_u64().unwrap() + i["dff"].as_u64().unwrap()) as f64
+}
+
+#[test]
+fn the_table_covers_enough_configurations() {
+    let rows = committed();
+    assert!(rows.len() >= 12, "{} rows", rows.len());
+    assert_eq!(rows.len(), TABLE.len(), "every configuration has a row");
+    for (m, (name, _, _)) in rows.iter().zip(TABLE) {
+        assert_eq!(&m.name, name);
+    }
+    // Over the modes and micro-architectures: core, cosine, angle; blinn and phong;
+    // parallel and shared.
+    let all: String = TABLE.iter().map(|t| t.1).collect::<Vec<_>>().join(" ");
+    for needle in ["core", "cosine", "phong", "shared"] {
+        assert!(all.contains(needle), "{needle}");
+    }
+    assert!(TABLE.iter().any(|t| !t.1.contains("--arg")), "angle mode");
+    assert!(rows.iter().filter(|r| r.fmax.is_some()).count() >= 12);
+}
+
+#[test]
+fn estimates_stay_within_tolerance_of_the_committed_measurements() {
+    let rows = committed();
+    let mut bad = Vec::new();
+    for (m, (name, f, _)) in rows.iter().zip(TABLE) {
+        let mut args = vec!["estimate", "--json"];
+        args.extend(flags(f));
+        let e = chebrdf_json(&args);
+        let cells = est_cells(&e);
+        if !within(m.cells, cells, CELLS_TOL) {
+            bad.push(format!(
+                "{name}: cells {cells} against {} measured",
+                m.cells
+            ));
+        }
+        if let Some(fm) = m.fmax {
+            let fe = e["fmax_mhz"].as_f64().unwrap();
+            if !within(fm, fe, FMAX_TOL) {
+                bad.push(format!("{name}: Fmax {fe:.1} against {fm:.1} measured"));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "the estimator drifted: {bad:#?}");
+}
+
+#[test]
+fn synthesis_of_the_ci_subset_agrees_with_the_estimate() {
+    for (name, f, ci) in TABLE {
+        if !ci {
+            continue;
+        }
+        let mut args = vec!["synth", "--json", "--no-transistors"];
+        args.extend(flags(f));
+        let r = chebrdf_json(&args);
+        let m = &r["ice40"];
+        let cells = (m["lut4"].as_u64().unwrap()
+            + m["carry"].as_u64().unwrap()
+            + m["dff"].as_u64().unwrap()) as f64;
+        let est = est_cells(&r["estimate"]);
+        assert!(
+            within(cells, est, CELLS_TOL),
+            "{name}: {est} estimated, {cells} synthesised"
+        );
+        let fm = r["fmax_mhz"].as_f64().expect("the CI subset fits the part");
+        let fe = r["estimate"]["fmax_mhz"].as_f64().unwrap();
+        assert!(
+            within(fm, fe, FMAX_TOL),
+            "{name}: Fmax {fe:.1} estimated, {fm:.1} measured"
+        );
+    }
+}
+
+fn opt(v: &Value, p: usize) -> String {
+    v.as_f64().map_or("-".to_string(), |x| format!("{x:.p$}"))
+}
+
+#[test]
+#[ignore = "synthesises every configuration (over an hour); rewrites docs/calibration.md"]
+fn regenerate() {
+    use std::sync::Mutex;
+    let results: Mutex<Vec<(usize, Value)>> = Mutex::new(Vec::new());
+    let next = Mutex::new(0usize);
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                loop {
+                    let i = {
+                        let mut n = next.lock().unwrap();
+                        *n += 1;
+                        *n - 1
+                    };
+                    if i >= TABLE.len() {
+                        break;
+                    }
+                    let mut args = vec!["synth", "--json"];
+                    args.extend(flags(TABLE[i].1));
+                    let v = chebrdf_json(&args);
+                    eprintln!("{} done", TABLE[i].0);
+                    results.lock().unwrap().push((i, v));
+                }
+            });
+        }
+    });
+    let mut res = results.into_inner().unwrap();
+    res.sort_by_key(|r| r.0);
+    let mut t = String::from(
+        "| name | flags | LUT4 | CARRY | DFF | BRAM | cells | est. cells | ratio | GE (CMOS/4) | est. GE | Fmax MHz | est. Fmax | ratio | synth s |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (i, r) in &res {
+        let (name, f, ci) = TABLE[*i];
+        let m = &r["ice40"];
+        let cells =
+            m["lut4"].as_u64().unwrap() + m["carry"].as_u64().unwrap() + m["dff"].as_u64().unwrap();
+        let e = &r["estimate"];
+        t += &format!(
+            "| {name} | `{}`{} | {} | {} | {} | {} | {cells} | {} | {} | {} | {:.0} | {} | {:.1} | {} | {:.0} |\n",
+            if f.is_empty() { "(default)" } else { f },
+            if ci { " (ci)" } else { "" },
+            m["lut4"],
+            m["carry"],
+            m["dff"],
+            m["bram"],
+            est_cells(e),
+            opt(&r["ratio"]["cells"], 3),
+            opt(&r["ge_logic"], 0),
+            e["ge_logic"].as_f64().unwrap(),
+            opt(&r["fmax_mhz"], 1),
+            e["fmax_mhz"].as_f64().unwrap(),
+            opt(&r["ratio"]["fmax"], 3),
+            r["timings"]["total_s"].as_f64().unwrap(),
+        );
+    }
+    let doc = std::fs::read_to_string(doc_path()).unwrap();
+    let (a, b) = (
+        doc.find(BEGIN).unwrap() + BEGIN.len(),
+        doc.find(END).unwrap(),
+    );
+    let new = format!("{}\n{t}{}", &doc[..a], &doc[b..]);
+    std::fs::write(doc_path(), new).unwrap();
+    print!("{t}");
+}
