@@ -322,10 +322,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     t.export_s = t0.elapsed().as_secs_f64();
     let wrapper = dir.join("synth_top.v");
     let rom_path = vectors.join(export::ROM_HEX);
-    let text = format!(
-        "`define ROM_PATH \"{}\"\n{WRAPPER}",
-        rom_path.display()
-    );
+    let text = format!("`define ROM_PATH \"{}\"\n{WRAPPER}", rom_path.display());
     std::fs::write(&wrapper, text).map_err(io(&wrapper))?;
 
     // Cells.
@@ -347,7 +344,11 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     let t0 = Instant::now();
     let o = run(
         YOSYS,
-        Command::new("yosys").current_dir(&vectors).arg("-q").arg("-p").arg(&script),
+        Command::new("yosys")
+            .current_dir(&vectors)
+            .arg("-q")
+            .arg("-p")
+            .arg(&script),
         &dir.join("yosys_ice40.log"),
     )?;
     t.yosys_ice40_s = t0.elapsed().as_secs_f64();
@@ -390,7 +391,11 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
         let t0 = Instant::now();
         let o = run(
             YOSYS,
-            Command::new("yosys").current_dir(&vectors).arg("-q").arg("-p").arg(&script),
+            Command::new("yosys")
+                .current_dir(&vectors)
+                .arg("-q")
+                .arg("-p")
+                .arg(&script),
             &dir.join("yosys_cmos.log"),
         )?;
         t.yosys_cmos_s = t0.elapsed().as_secs_f64();
@@ -430,10 +435,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
                 || log.contains("available")
                 || log.contains("exceeds")
             {
-                (
-                    None,
-                    Some(format!("does not fit the {}: {log}", opts.part)),
-                )
+                (None, Some(format!("does not fit the {}: {log}", opts.part)))
             } else {
                 return Err(SynthError::ToolFailed {
                     tool: "nextpnr-ice40",
@@ -518,7 +520,9 @@ pub fn parse_unit_transistors(text: &str) -> Option<u64> {
     for line in text.lines() {
         let l = line.trim();
         if l.starts_with("===") {
-            in_unit = l.trim_matches(|c| c == '=' || c == ' ').ends_with("brdf_unit");
+            in_unit = l
+                .trim_matches(|c| c == '=' || c == ' ')
+                .ends_with("brdf_unit");
         } else if in_unit && let Some(rest) = l.strip_prefix("Estimated number of transistors:") {
             return rest.trim().trim_end_matches('+').parse().ok();
         }
@@ -638,7 +642,10 @@ mod tests {
     fn transistors_are_read_from_the_unit_section_only() {
         let log = "=== $paramod$abc\\brdf_unit ===\n   Number of cells: 5\n   Estimated number of transistors:       1234\n\n=== synth_top ===\n   Estimated number of transistors:       99\n";
         assert_eq!(parse_unit_transistors(log), Some(1234));
-        assert_eq!(parse_unit_transistors("=== synth_top ===\n Estimated number of transistors: 9\n"), None);
+        assert_eq!(
+            parse_unit_transistors("=== synth_top ===\n Estimated number of transistors: 9\n"),
+            None
+        );
     }
 
     #[test]
