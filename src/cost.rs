@@ -657,7 +657,11 @@ mod tests {
     #[test]
     fn blocks_chain_and_sit_side_by_side() {
         let (a, b) = (add(8), mul(Operand::signed(8), Operand::signed(8)));
-        assert_eq!(a.then(b).delay_ns, a.delay_ns + b.delay_ns);
+        // Chained: the delays add, less the merged boundary level, never below the slower.
+        let chained = a.then(b).delay_ns;
+        assert_eq!(chained, a.delay_ns + b.delay_ns - T_MERGE_NS);
+        assert!(chained >= a.delay_ns.max(b.delay_ns));
+        assert_eq!(Block::NONE.then(a).delay_ns, a.delay_ns);
         assert_eq!(a.beside(b).delay_ns, b.delay_ns);
         assert_eq!(a.beside(b).cost, a.cost + b.cost);
     }
