@@ -88,9 +88,7 @@ impl AtomicFile {
         // for what `File::create` gives (0666 less the umask), as for any file a user writes.
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-        let tmp = builder
-            .tempfile_in(dir)
-            .map_err(|e| Error::io(path, e))?;
+        let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(path, e))?;
         Ok(AtomicFile {
             path: path.to_path_buf(),
             w: BufWriter::new(Sink::Temp(tmp)),
