@@ -297,6 +297,8 @@ pub struct Point {
     pub fmax_mhz: f64,
     pub latency_cycles: usize,
     pub initiation_interval: usize,
+    /// Whether the estimated cells fit the part (LUT4 and BRAM).
+    pub fits: bool,
     /// On the Pareto front of GE against the max error of `against`.
     pub pareto: bool,
 }
@@ -515,6 +517,7 @@ pub fn run(
                     fmax_mhz: est.fmax_mhz,
                     latency_cycles: est.latency_cycles,
                     initiation_interval: est.initiation_interval,
+                    fits: est.fits,
                     pareto: false,
                 })
             }
@@ -672,6 +675,7 @@ const CSV_COLUMNS: &[&str] = &[
     "fmax_mhz",
     "latency_cycles",
     "initiation_interval",
+    "fits",
     "pareto",
 ];
 
@@ -711,6 +715,7 @@ pub fn to_csv(r: &SweepResult) -> Vec<u8> {
             format!("{:.2}", p.fmax_mhz),
             p.latency_cycles.to_string(),
             p.initiation_interval.to_string(),
+            p.fits.to_string(),
             p.pareto.to_string(),
         ]);
         s += &row.join(",");
@@ -731,7 +736,7 @@ pub fn table(r: &SweepResult) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "sweep: {} points{} ({} evaluated, {} invalid skipped); errors in output LSB; * = Pareto-optimal (GE vs max error against {})",
+        "sweep: {} points{} ({} evaluated, {} invalid skipped); errors in output LSB; * = Pareto-optimal (GE vs max error against {}); cells, BRAM, fit (on the {}) and Fmax estimated",
         r.total_points,
         match r.spec.shard {
             Some((k, n)) => format!(", shard {k}/{n}"),
@@ -739,7 +744,8 @@ pub fn table(r: &SweepResult) -> String {
         },
         r.points.len(),
         r.skipped.len(),
-        r.against
+        r.against,
+        r.spec.part
     );
     let mut head = String::from("  ");
     for n in &names {
@@ -747,7 +753,7 @@ pub fn table(r: &SweepResult) -> String {
     }
     let _ = write!(
         head,
-        "{:>9} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7} {:>8} {:>6} {:>4} {:>7} {:>3} {:>2}",
+        "{:>9} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7} {:>8} {:>6} {:>4} {:>3} {:>7} {:>3} {:>2}",
         "max_ideal",
         "mean",
         "max_algo",
@@ -758,6 +764,7 @@ pub fn table(r: &SweepResult) -> String {
         "GE",
         "cells",
         "BRAM",
+        "fit",
         "Fmax",
         "lat",
         "II"
@@ -772,7 +779,7 @@ pub fn table(r: &SweepResult) -> String {
         }
         let _ = write!(
             line,
-            "{:>9.3} {:>8.4} {:>9.3} {:>8.3} {:>8.5} {:>7} {:>7} {:>8.0} {:>6} {:>4} {:>7.1} {:>3} {:>2}",
+            "{:>9.3} {:>8.4} {:>9.3} {:>8.3} {:>8.5} {:>7} {:>7} {:>8.0} {:>6} {:>4} {:>3} {:>7.1} {:>3} {:>2}",
             e.max_abs_err_lsb,
             e.mean_abs_err_lsb,
             e.max_err_vs_algorithm_lsb,
@@ -783,6 +790,7 @@ pub fn table(r: &SweepResult) -> String {
             p.ge,
             p.lut4 + p.carry + p.dff,
             p.bram,
+            if p.fits { "yes" } else { "no" },
             p.fmax_mhz,
             p.latency_cycles,
             p.initiation_interval
@@ -911,6 +919,7 @@ mod tests {
             fmax_mhz: 0.0,
             latency_cycles: 0,
             initiation_interval: 0,
+            fits: true,
             pareto: false,
         }
     }
