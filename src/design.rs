@@ -187,7 +187,13 @@ impl Design {
         }
         if self.cfg.arg == ArgMode::Angle {
             check_mantissa("square-root radicand", 2 * f.s.frac_bits + 2)?;
-            check_mantissa("angle polynomial k2 s^2", f.k.width() + f.u.width() + 1)?;
+            // From the constants' actual codes (k2 is small): p's and q's full-width sums.
+            let a = &self.angle;
+            let u_max = (1i64 << f.u.frac_bits) as f64; // u <= 1
+            let p_full = (a.k1 << (f.u.frac_bits - 1)) as f64 + a.k2 as f64 * u_max;
+            let p_max = a.k1 as f64 + 2.0 * a.k2 as f64 + 1.0; // p = k1 + k2 s^2, s^2 <= 2
+            check_mantissa("angle polynomial k1 + k2 s^2", bits_of(p_full))?;
+            check_mantissa("angle polynomial p s^2", bits_of(p_max * u_max))?;
             check_mantissa("angle s (1 + q)", f.s.width() + f.q.width() + 1)?;
         }
         Ok(())
