@@ -2,87 +2,16 @@
 //! golden on every input, and cycle-accurate = bit-true delayed by the latency under random
 //! valid / ce / reset patterns. Widths span the accepted range, modes every combination.
 
-use chebrdf::coeffs::Source;
-use chebrdf::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
+use chebrdf::config::{ArgMode, Config, FrontEnd, Micro};
 use chebrdf::cycle::{Driver, Traffic};
 use chebrdf::datapath::Input;
 use chebrdf::design::Design;
-use chebrdf::fixed_point::{Overflow, Rounding};
 use chebrdf::golden;
-use chebrdf::workload::{Generator, Workload};
+mod common;
+
+use common::{config, inputs};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use rand::{Rng, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
-
-fn rounding() -> impl Strategy<Value = Rounding> {
-    prop_oneof![
-        Just(Rounding::Trunc),
-        Just(Rounding::HalfUp),
-        Just(Rounding::HalfEven)
-    ]
-}
-
-/// Widths biased toward the ends of the accepted range, where formats break first.
-fn width() -> impl Strategy<Value = u32> {
-    prop_oneof![4u32..=8, 9u32..=22, 23u32..=26]
-}
-
-prop_compose! {
-    fn config()(
-        model in prop_oneof![Just(FrontEnd::Blinn), Just(FrontEnd::Phong)],
-        arg in prop_oneof![Just(ArgMode::Angle), Just(ArgMode::Cosine), Just(ArgMode::Core)],
-        coef in prop_oneof![Just(Source::Cheb), Just(Source::ChebC1), Just(Source::Law)],
-        micro in prop_oneof![Just(Micro::Parallel), Just(Micro::Shared)],
-        n_max in prop_oneof![1u32..=4, 5u32..=300, Just(1000u32)],
-        w_in in width(), w_d in width(), w_x in width(), w_coef in width(),
-        w_out in 1u32..=16,
-        r in proptest::array::uniform7(rounding()),
-        wrap in any::<bool>(),
-    ) -> Config {
-        Config {
-            model, arg,
-            coef: if arg == ArgMode::Cosine && coef == Source::Law { Source::Cheb } else { coef },
-            micro, n_max,
-            w_in: Some(w_in), w_d: Some(w_d), w_x: Some(w_x), w_coef: Some(w_coef), w_out,
-            tol: 0.02,
-            rounding: RoundingPoints { dot: r[0], reflect: r[1], sqrt: r[2], poly: r[3], x: r[4], t: r[5], out: r[6] },
-            overflow: if wrap { Overflow::Wrap } else { Overflow::Saturate },
-        }
-    }
-}
-
-/// Random port codes: anything the format holds, including n = 0 and n > n_max, so the
-/// overflow and out-of-range paths are exercised, not only the unit vectors of a scene.
-fn random_input(d: &Design, rng: &mut Xoshiro256PlusPlus) -> Input {
-    let f = &d.fmt;
-    let mut v = [[0i64; 3]; 3];
-    for row in v.iter_mut() {
-        for c in row.iter_mut() {
-            *c = f.vin.from_bits(rng.next_u64());
-        }
-    }
-    Input {
-        v,
-        x: f.x.from_bits(rng.next_u64()),
-        n: (rng.next_u64() & ((1 << d.w_n()) - 1)) as u32,
-    }
-}
-
-fn inputs(d: &Design, seed: u64, count: usize) -> Vec<Input> {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let scene = Generator::new(Workload::Random, d.cfg.model, d.cfg.arg, d.cfg.n_max, seed);
-    let hard = Generator::new(Workload::Hard, d.cfg.model, d.cfg.arg, d.cfg.n_max, seed);
-    let mut v: Vec<Input> = scene
-        .take(count / 2)
-        .map(|s| d.quantize_input(&s))
-        .collect();
-    v.extend(hard.take(count / 4).map(|s| d.quantize_input(&s)));
-    while v.len() < count {
-        v.push(random_input(d, &mut rng));
-    }
-    v
-}
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
