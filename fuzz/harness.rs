@@ -18,9 +18,9 @@
 
 #![allow(dead_code)]
 
-use chebrdf::config::{ArgMode, Config, FrontEnd};
-use chebrdf::design::Design;
-use chebrdf::workload::{self, Sample};
+use chebrdf::device::config::{ArgMode, Config, FrontEnd};
+use chebrdf::device::design::Design;
+use chebrdf::inputs::workload::{self, Sample};
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -69,7 +69,7 @@ fn evaluate(d: &Design, samples: &[Sample]) {
             "output code {} outside 0..={max} for {s:?}",
             tok.out
         );
-        let golden = chebrdf::golden::eval(d, &input);
+        let golden = chebrdf::models::golden::eval(d, &input);
         assert_eq!(tok.out, golden, "bit-true and golden disagree on {s:?}");
     }
 }
@@ -188,7 +188,7 @@ pub fn obj(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let mesh = match chebrdf::obj::parse(text) {
+    let mesh = match chebrdf::inputs::obj::parse(text) {
         Ok(m) => m,
         Err(e) => {
             assert!(!e.to_string().is_empty());
@@ -225,8 +225,9 @@ pub fn vectors(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let _ = chebrdf::export::is_vector_manifest(text);
-    if let Some((pass, _cycles, mismatches, _first, line)) = chebrdf::cosim::parse_result(text) {
+    let _ = chebrdf::rtl::export::is_vector_manifest(text);
+    if let Some((pass, _cycles, mismatches, _first, line)) = chebrdf::rtl::cosim::parse_result(text)
+    {
         assert!(line.starts_with("RESULT:"), "verdict from `{line}`");
         assert_eq!(pass, mismatches == 0, "verdict against its count: `{line}`");
         assert!(text.lines().any(|l| l == line));

@@ -2,45 +2,31 @@
 //! term `cos^n(gamma)` of the Phong and Blinn models with a quadratic `A(n) x^2 + B(n) x + C(n)`
 //! whose coefficients come from Chebyshev interpolation (Romanyuk et al., 2022).
 //!
-//! Generic machinery (`fixed_point`, `clock`, `waveform`) is kept apart from the device's
-//! blocks (`dot_product`, `reflect`, `angle_unit`, `cosine_unit`, `coeff_rom`, `horner`,
-//! `clamp`), their composition (`design`, `datapath`, `cycle`), the reference models
-//! (`ideal`, `golden`) and the runs built on them (`workload`, `sim`).
+//! The folders are the layers of the block diagram, each depending only on those above it
+//! in this list:
+//!
+//! * [`hw`]: generic hardware machinery (fixed-point formats and the requantiser, the
+//!   clocked pipeline, waveforms), nothing about BRDFs;
+//! * [`device`]: the unit itself: configuration, formats, the Chebyshev coefficients, the
+//!   [`device::blocks`] (one file per hardware block), their composition into a design and
+//!   its datapath;
+//! * [`cost`]: area and delay of the primitives, and the estimate of a whole design;
+//! * [`models`]: ideal, float golden, cycle-accurate and fast models of a design;
+//! * [`inputs`]: where samples come from (workloads, CSV, OBJ meshes, hard cases);
+//! * [`runs`]: what runs a design on samples (sim, verify, sweep);
+//! * [`rtl`]: the bridge to the Verilog (vectors, co-simulation, synthesis, bench);
+//! * [`study`]: the comparison with other methods, the report, renders;
+//! * [`io`]: atomic output files and plots.
 
-pub mod angle_unit;
-pub mod bench;
-pub mod clamp;
-pub mod clock;
-pub mod coeff_rom;
-pub mod coeffs;
-pub mod config;
-pub mod cosim;
-pub mod cosine_unit;
 pub mod cost;
-pub mod cycle;
-pub mod datapath;
-pub mod design;
-pub mod dot_product;
+pub mod device;
 pub mod error;
-pub mod estimate;
-pub mod export;
-pub mod fast;
-pub mod fixed_point;
-pub mod golden;
-pub mod horner;
-pub mod ideal;
-pub mod methods;
-pub mod obj;
-pub mod output;
-pub mod plot;
-pub mod reflect;
-pub mod render;
-pub mod report;
-pub mod sim;
-pub mod sweep;
-pub mod synth;
-pub mod verify;
-pub mod waveform;
-pub mod workload;
+pub mod hw;
+pub mod inputs;
+pub mod io;
+pub mod models;
+pub mod rtl;
+pub mod runs;
+pub mod study;
 
 pub use error::{Error, Result};

@@ -4,11 +4,12 @@
 mod cli;
 
 use anyhow::{Result, bail};
-use chebrdf::coeffs;
-use chebrdf::design::Design;
-use chebrdf::sim;
-use chebrdf::{bench, verify};
-use chebrdf::{cosim, export};
+use chebrdf::device::coeffs;
+use chebrdf::device::design::Design;
+use chebrdf::rtl::bench;
+use chebrdf::rtl::{cosim, export};
+use chebrdf::runs::sim;
+use chebrdf::runs::verify;
 use clap::Parser;
 use cli::{Cli, Cmd};
 use std::io::{IsTerminal, Write};
@@ -144,27 +145,27 @@ fn run(cli: Cli) -> Result<()> {
         }
         Cmd::Estimate(a) => {
             let design = Design::new(&a.config.resolve()?)?;
-            let e = chebrdf::estimate::estimate(&design, a.part);
+            let e = chebrdf::cost::estimate::estimate(&design, a.part);
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&e)?);
             } else {
-                print!("{}", chebrdf::estimate::summary(&design, &e));
+                print!("{}", chebrdf::cost::estimate::summary(&design, &e));
             }
         }
         Cmd::Synth(a) => {
             let design = Design::new(&a.config.resolve()?)?;
-            let r = chebrdf::synth::synth(&design, &a.options())?;
+            let r = chebrdf::rtl::synth::synth(&design, &a.options())?;
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&r)?);
             } else {
-                print!("{}", chebrdf::synth::summary(&r));
+                print!("{}", chebrdf::rtl::synth::summary(&r));
             }
         }
         Cmd::Sweep(a) => {
             let spec = a.spec()?;
-            let total = chebrdf::sweep::grid(&spec.params).len();
+            let total = chebrdf::runs::sweep::grid(&spec.params).len();
             let bar = progress_bar(total as u64);
-            let r = chebrdf::sweep::run(&spec, a.against, a.target_lsb, &|| bar.inc(1))?;
+            let r = chebrdf::runs::sweep::run(&spec, a.against, a.target_lsb, &|| bar.inc(1))?;
             bar.finish_and_clear();
             sweep_output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)?;
         }
@@ -178,21 +179,21 @@ fn run(cli: Cli) -> Result<()> {
                         anyhow::anyhow!("{}: not a sweep result: {e}", f.display())
                     })?);
             }
-            let r = chebrdf::sweep::merge(parts, a.against, a.target_lsb)?;
+            let r = chebrdf::runs::sweep::merge(parts, a.against, a.target_lsb)?;
             sweep_output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)?;
         }
         Cmd::Render(a) => {
             let design = Design::new(&a.config.resolve()?)?;
-            let r = chebrdf::render::run(&design, &a.options(), &a.out)?;
+            let r = chebrdf::study::render::run(&design, &a.options(), &a.out)?;
             if a.json {
                 let shots: Vec<_> = r.shots.iter().map(|s| &s.summary).collect();
                 println!("{}", serde_json::to_string_pretty(&shots)?);
             } else {
-                print!("{}", chebrdf::render::summary_text(&r));
+                print!("{}", chebrdf::study::render::summary_text(&r));
             }
         }
         Cmd::Report(a) => {
-            let r = chebrdf::report::run(&a.options(), &a.out)?;
+            let r = chebrdf::study::report::run(&a.options(), &a.out)?;
             println!(
                 "wrote {} ({} samples, {:.1} s)",
                 a.out.join("report.md").display(),
@@ -234,21 +235,24 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
 
 /// Writes a sweep's files and prints its table or JSON.
 fn sweep_output(
-    r: &chebrdf::sweep::SweepResult,
+    r: &chebrdf::runs::sweep::SweepResult,
     csv: Option<&std::path::Path>,
     out: Option<&std::path::Path>,
     json: bool,
 ) -> Result<()> {
     if let Some(p) = csv {
-        chebrdf::output::write_atomic(p, &chebrdf::sweep::to_csv(r))?;
+        chebrdf::io::output::write_atomic(p, &chebrdf::runs::sweep::to_csv(r))?;
     }
     if let Some(p) = out {
-        chebrdf::output::write_atomic(p, &chebrdf::sweep::to_json(r))?;
+        chebrdf::io::output::write_atomic(p, &chebrdf::runs::sweep::to_json(r))?;
     }
     if json {
-        print!("{}", String::from_utf8_lossy(&chebrdf::sweep::to_json(r)));
+        print!(
+            "{}",
+            String::from_utf8_lossy(&chebrdf::runs::sweep::to_json(r))
+        );
     } else {
-        print!("{}", chebrdf::sweep::table(r));
+        print!("{}", chebrdf::runs::sweep::table(r));
     }
     Ok(())
 }

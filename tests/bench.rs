@@ -4,10 +4,12 @@
 //! harness must build and agree with the model on every output (the bench fails on a
 //! mismatch). No timing is asserted.
 
-use chebrdf::bench::{self, Options, harness_cpp, harness_stimulus, median, parameter_overrides};
-use chebrdf::config::{ArgMode, Config, FrontEnd, Micro};
-use chebrdf::datapath::Input;
-use chebrdf::design::Design;
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro};
+use chebrdf::device::datapath::Input;
+use chebrdf::device::design::Design;
+use chebrdf::rtl::bench::{
+    self, Options, harness_cpp, harness_stimulus, median, parameter_overrides,
+};
 
 fn design(model: FrontEnd, arg: ArgMode, micro: Micro) -> Design {
     Design::new(&Config {

@@ -8,7 +8,7 @@
 //! Also: the testbench can fail (a corrupted expect word and a corrupted ROM word give
 //! `RESULT: FAIL`), and `chebrdf cosim` passes the verdict on as its exit status.
 
-use chebrdf::cosim::{self, Build, Simulator, Verdict};
+use chebrdf::rtl::cosim::{self, Build, Simulator, Verdict};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -505,9 +505,9 @@ fn the_cosim_command_passes_the_verdict_on() {
         .filter(|l| l.starts_with("$var"))
         .filter_map(|l| l.split_whitespace().nth(4))
         .collect();
-    for (name, _) in
-        chebrdf::cycle::signals(&chebrdf::design::Design::new(&Default::default()).unwrap())
-    {
+    for (name, _) in chebrdf::models::cycle::signals(
+        &chebrdf::device::design::Design::new(&Default::default()).unwrap(),
+    ) {
         assert!(
             names.contains(&name.as_str()),
             "{name} missing from the RTL VCD"

@@ -2,10 +2,10 @@
 //! each coefficient variable (SPEC section 6: "monotonicity ... checked exhaustively over
 //! all argument codes in core mode"). Run in release: tens of millions of points.
 
-use chebrdf::coeffs::Source;
-use chebrdf::config::{ArgMode, Config};
-use chebrdf::design::Design;
-use chebrdf::verify::{horner_out, monotone};
+use chebrdf::device::coeffs::Source;
+use chebrdf::device::config::{ArgMode, Config};
+use chebrdf::device::design::Design;
+use chebrdf::runs::verify::{horner_out, monotone};
 
 fn check(cfg: Config) {
     let d = Design::new(&cfg).unwrap();

@@ -3,9 +3,9 @@
 //! directory), refuse to replace what is not a vector set, and the committed sample in
 //! `vectors/` is what the documented command makes.
 
-use chebrdf::config::{ArgMode, Config, Micro};
-use chebrdf::design::Design;
-use chebrdf::export::{self, MANIFEST};
+use chebrdf::device::config::{ArgMode, Config, Micro};
+use chebrdf::device::design::Design;
+use chebrdf::rtl::export::{self, MANIFEST};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -264,8 +264,8 @@ fn library_export_reports_the_pipeline() {
     };
     let d = Design::new(&cfg).unwrap();
     let opts = export::Options {
-        samples: chebrdf::sim::Samples::Generated {
-            kind: chebrdf::workload::Workload::Random,
+        samples: chebrdf::runs::sim::Samples::Generated {
+            kind: chebrdf::inputs::workload::Workload::Random,
             count: 500,
         },
         seed: 3,
@@ -287,7 +287,7 @@ fn library_export_reports_the_pipeline() {
         .filter(|l| l.starts_with("$var"))
         .filter_map(|l| l.split_whitespace().nth(4))
         .collect();
-    for (name, _) in chebrdf::cycle::signals(&d) {
+    for (name, _) in chebrdf::models::cycle::signals(&d) {
         assert!(
             names.contains(&name.as_str()),
             "{name} missing from the VCD"

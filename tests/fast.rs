@@ -1,4 +1,4 @@
-//! The fast evaluators (`chebrdf::fast`) against the reference models, bit for bit: the
+//! The fast evaluators (`chebrdf::models::fast`) against the reference models, bit for bit: the
 //! bit-true path against `Design::eval` (code, overflow events, flags), the Horner stages
 //! against `verify::horner_out`, the argument unit against the datapath's own stages, and
 //! the fast cycle-accurate pipeline against `clock::Pipeline<&Design>` port by port on
@@ -6,13 +6,14 @@
 //! exhaustive over every argument code and every port value of `n` in core mode at small
 //! widths.
 
-use chebrdf::clock::{Inputs, Pipeline};
-use chebrdf::config::{ArgMode, Config, RoundingPoints};
-use chebrdf::datapath::{Input, Token, flag};
-use chebrdf::design::{Design, StageKind};
-use chebrdf::fast::{DriveTraffic, Fast, FastOut, FastPipe};
-use chebrdf::fixed_point::{Overflow, Rounding};
-use chebrdf::verify::horner_out;
+use chebrdf::device::config::{ArgMode, Config, RoundingPoints};
+use chebrdf::device::datapath::{Input, Token, flag};
+use chebrdf::device::design::{Design, StageKind};
+use chebrdf::hw::clock::{Inputs, Pipeline};
+use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::models::cycle::Traffic;
+use chebrdf::models::fast::{Fast, FastOut, FastPipe};
+use chebrdf::runs::verify::horner_out;
 mod common;
 
 use common::{config, inputs};
@@ -72,7 +73,7 @@ proptest! {
         let len = (x_max + 1).min(4096) as usize;
         let mut codes = vec![0u16; len];
         let ev = fast.horner_codes(n, 0, &mut codes);
-        let mut want_ev = chebrdf::fixed_point::Events::default();
+        let mut want_ev = chebrdf::hw::fixed_point::Events::default();
         for (x, c) in codes.iter().enumerate() {
             let t = horner_out(&d, x as i64, n);
             prop_assert_eq!(*c as i64, t.out);
@@ -153,7 +154,7 @@ proptest! {
         fast.eval_codes(&ins, &mut exp);
         let garbage = inputs(&d, seed ^ 2, 64);
         let mut pipe = FastPipe::new(&d);
-        let t = DriveTraffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
+        let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
         let st = pipe.drive(&ins, &exp, &garbage, &t, 3000);
         prop_assert_eq!(st.mismatches, 0);
         prop_assert!(st.compared > 0);

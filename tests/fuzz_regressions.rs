@@ -82,11 +82,11 @@ fn fuzzer_reproducers_pass() {
 fn extreme_normals_normalise_to_unit_vectors() {
     for v in ["1e200", "1e-200", "1.7e308"] {
         let text = format!("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn {v} 0 0\nf 1//1 2//1 3//1\n");
-        let m = chebrdf::obj::parse(&text).unwrap_or_else(|e| panic!("vn {v} 0 0: {e}"));
+        let m = chebrdf::inputs::obj::parse(&text).unwrap_or_else(|e| panic!("vn {v} 0 0: {e}"));
         assert_eq!(m.normals, vec![[1.0, 0.0, 0.0]], "vn {v} 0 0");
     }
     // Computed normals of a triangle of huge coordinates: +z, not NaN.
-    let m = chebrdf::obj::parse("v 0 0 0\nv 1e200 0 0\nv 0 1e200 0\nf 1 2 3\n").unwrap();
+    let m = chebrdf::inputs::obj::parse("v 0 0 0\nv 1e200 0 0\nv 0 1e200 0\nf 1 2 3\n").unwrap();
     assert!(
         m.normals.iter().all(|n| *n == [0.0, 0.0, 1.0]),
         "{:?}",

@@ -1,14 +1,14 @@
 //! The hard cases of SPEC section 7, each with the property it must keep.
 
-use chebrdf::coeffs::Source;
-use chebrdf::config::{ArgMode, Config, FrontEnd, Micro, W_MAX, W_OUT_MAX};
-use chebrdf::datapath::flag;
-use chebrdf::design::Design;
-use chebrdf::fixed_point::{Overflow, Rounding};
-use chebrdf::sim::{self, Samples};
-use chebrdf::verify::{horner_out, monotone};
-use chebrdf::workload::{Sample, Workload};
-use chebrdf::{golden, ideal};
+use chebrdf::device::coeffs::Source;
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, W_MAX, W_OUT_MAX};
+use chebrdf::device::datapath::flag;
+use chebrdf::device::design::Design;
+use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::inputs::workload::{Sample, Workload};
+use chebrdf::models::{golden, ideal};
+use chebrdf::runs::sim::{self, Samples};
+use chebrdf::runs::verify::{horner_out, monotone};
 
 fn design(model: FrontEnd, arg: ArgMode) -> Design {
     Design::new(&Config {
@@ -229,7 +229,7 @@ fn largest_exponent_and_coefficient_fit_their_formats() {
     // datapath must not overflow on any code.
     let cfg = Config {
         arg: ArgMode::Core,
-        n_max: chebrdf::config::N_MAX_LIMIT,
+        n_max: chebrdf::device::config::N_MAX_LIMIT,
         ..Config::default()
     };
     let d = Design::new(&cfg).unwrap();
@@ -304,7 +304,7 @@ fn narrowest_and_widest_configs_are_accepted_and_bit_exact() {
         for arg in [ArgMode::Angle, ArgMode::Cosine, ArgMode::Core] {
             for micro in [Micro::Parallel, Micro::Shared] {
                 let ok = |w, w_out| Design::new(&uniform(model, arg, micro, w, w_out)).is_ok();
-                let narrow = (chebrdf::config::W_MIN..=W_MAX)
+                let narrow = (chebrdf::device::config::W_MIN..=W_MAX)
                     .find(|&w| ok(w, 1))
                     .unwrap();
                 // A cosine argument of a few bits puts the cut of large n at code 1, where the
@@ -313,9 +313,9 @@ fn narrowest_and_widest_configs_are_accepted_and_bit_exact() {
                 assert!(narrow <= limit, "{model} {arg}: narrowest {narrow}");
                 assert!(!ok(narrow - 1, 1));
                 let mut cfg = uniform(model, arg, micro, narrow, 1);
-                cfg.rounding = chebrdf::config::RoundingPoints::all(Rounding::Trunc);
+                cfg.rounding = chebrdf::device::config::RoundingPoints::all(Rounding::Trunc);
                 bit_exact_run(&cfg);
-                let wide = (chebrdf::config::W_MIN..=W_MAX)
+                let wide = (chebrdf::device::config::W_MIN..=W_MAX)
                     .rev()
                     .find(|&w| ok(w, W_OUT_MAX))
                     .unwrap();

@@ -2,11 +2,11 @@
 //! golden on every input, and cycle-accurate = bit-true delayed by the latency under random
 //! valid / ce / reset patterns. Widths span the accepted range, modes every combination.
 
-use chebrdf::config::{ArgMode, Config, FrontEnd, Micro};
-use chebrdf::cycle::{Driver, Traffic};
-use chebrdf::datapath::Input;
-use chebrdf::design::Design;
-use chebrdf::golden;
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro};
+use chebrdf::device::datapath::Input;
+use chebrdf::device::design::Design;
+use chebrdf::models::cycle::{Driver, Traffic};
+use chebrdf::models::golden;
 mod common;
 
 use common::{config, inputs};

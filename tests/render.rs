@@ -1,12 +1,12 @@
 //! The OBJ loader on the shared meshes and on hand-written files, and the renders.
 
 use assert_cmd::Command;
-use chebrdf::config::{Config, FrontEnd};
-use chebrdf::design::Design;
-use chebrdf::ideal::ideal;
-use chebrdf::obj::{self, ObjError};
-use chebrdf::render::{self, Camera, Options, Scene, Up};
-use chebrdf::workload::sphere_light;
+use chebrdf::device::config::{Config, FrontEnd};
+use chebrdf::device::design::Design;
+use chebrdf::inputs::obj::{self, ObjError};
+use chebrdf::inputs::workload::sphere_light;
+use chebrdf::models::ideal::ideal;
+use chebrdf::study::render::{self, Camera, Options, Scene, Up};
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {

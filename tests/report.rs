@@ -1,11 +1,11 @@
 //! The report's numbers come from the models: a figure recomputed independently, and the
 //! device row against `sim::run` on the same samples.
 
-use chebrdf::config::Config;
-use chebrdf::design::Design;
-use chebrdf::methods::{Device, FULL, Kind, Method};
-use chebrdf::report::{self, highlight_workload, method_rows};
-use chebrdf::sim::{self, Samples};
+use chebrdf::device::config::Config;
+use chebrdf::device::design::Design;
+use chebrdf::runs::sim::{self, Samples};
+use chebrdf::study::methods::{Device, FULL, Kind, Method};
+use chebrdf::study::report::{self, highlight_workload, method_rows};
 use std::f64::consts::FRAC_PI_2;
 
 /// Schlick's max error at n = 32, recomputed here on a fine grid of the angle from the

@@ -3,11 +3,11 @@
 //! reference model over the same space gives; and the inputs it builds for the vector
 //! front ends must hit every d code exactly.
 
-use chebrdf::config::{ArgMode, Config, FrontEnd, RoundingPoints};
-use chebrdf::datapath::Input;
-use chebrdf::design::Design;
-use chebrdf::fixed_point::{Overflow, Rounding};
-use chebrdf::verify::{self, Options, input_for_d};
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, RoundingPoints};
+use chebrdf::device::datapath::Input;
+use chebrdf::device::design::Design;
+use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::runs::verify::{self, Options, input_for_d};
 
 fn opts() -> Options {
     Options {

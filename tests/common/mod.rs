@@ -3,12 +3,12 @@
 //! cases and arbitrary port values.
 #![allow(dead_code)]
 
-use chebrdf::coeffs::Source;
-use chebrdf::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
-use chebrdf::datapath::Input;
-use chebrdf::design::Design;
-use chebrdf::fixed_point::{Overflow, Rounding};
-use chebrdf::workload::{Generator, Workload};
+use chebrdf::device::coeffs::Source;
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
+use chebrdf::device::datapath::Input;
+use chebrdf::device::design::Design;
+use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::inputs::workload::{Generator, Workload};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;

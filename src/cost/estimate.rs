@@ -1,0 +1,331 @@
+//! The analytic estimate of a design: each unit costs itself from its formats (the `cost`
+//! functions beside `dot_product`, `reflect`, `AngleUnit`, `cosine_unit`, `Rom`, `Horner`,
+//! `clamp`), each stage adds the register that ends it, and the longest stage sets the
+//! clock.
+//!
+//! ```text
+//!   stage k:   |r(k-1)| --[ unit(s) of stage k: Block { cost, delay_ns } ]--> |r(k)|
+//!   area  = sum over stages (logic + register bits) + ROM
+//!   fmax  = 1 / max over stages (T_REG + delay_ns)       (times the part's timing scale)
+//! ```
+//!
+//! The register of each stage holds what `rtl_model/brdf_unit.v` registers there (the
+//! valid bit, the exponent until the ROM read, the signals the next stage needs); the ROM's
+//! output register is the block RAM's own. Its read delay and the bad-address mask are on
+//! the path of the stage after the read (`horner1`).
+
+use crate::cost::{self, Block, Cost, Part, RomKind};
+use crate::device::config::ArgMode;
+use crate::device::design::{Design, StageKind};
+use crate::hw::clock::initiation_interval;
+use serde::Serialize;
+
+/// iCE40 cell counts (rounded to whole cells).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Ice40 {
+    pub lut4: u64,
+    pub carry: u64,
+    pub dff: u64,
+    pub bram: u64,
+}
+
+impl Ice40 {
+    pub fn of(c: &Cost) -> Ice40 {
+        Ice40 {
+            lut4: c.lut4.round() as u64,
+            carry: c.carry.round() as u64,
+            dff: c.dff.round() as u64,
+            bram: c.bram.round() as u64,
+        }
+    }
+    /// LUT4 + CARRY + DFF, the figure the calibration compares.
+    pub fn cells(&self) -> u64 {
+        self.lut4 + self.carry + self.dff
+    }
+}
+
+/// One stage of the estimate.
+#[derive(Clone, Debug, Serialize)]
+pub struct StageEstimate {
+    pub stage: &'static str,
+    /// Logic and register of the stage (the ROM of the reading stage included).
+    pub ge: f64,
+    pub ice40: Ice40,
+    /// Bits of the register that ends the stage.
+    pub register_bits: u32,
+    /// Combinational delay from the register before to the one after (HX8K ns).
+    pub path_ns: f64,
+    /// The clock this stage alone would allow on the part.
+    pub fmax_mhz: f64,
+}
+
+/// The ROM as the estimate sees it.
+#[derive(Clone, Debug, Serialize)]
+pub struct RomEstimate {
+    pub words: u64,
+    pub word_bits: u32,
+    /// Columns that are not constant over the words (synthesis keeps only these).
+    pub live_bits: u32,
+    pub kind: RomKind,
+    pub bram: u64,
+    /// GE of the ROM unit, array and address logic (not part of `ge_logic`).
+    pub ge: f64,
+}
+
+/// What `chebrdf estimate` reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct Estimate {
+    pub part: Part,
+    /// Everything, the ROM array included.
+    pub ge: f64,
+    /// Logic and registers only: comparable with Yosys's `stat -tech cmos` / 4 (the ROM is
+    /// a black box there).
+    pub ge_logic: f64,
+    pub ice40: Ice40,
+    pub latency_cycles: usize,
+    pub initiation_interval: usize,
+    /// The stage with the longest path.
+    pub critical_stage: &'static str,
+    pub critical_path_ns: f64,
+    pub fmax_mhz: f64,
+    /// Whether the cells fit the part (LUT4 and BRAM).
+    pub fits: bool,
+    pub rom: RomEstimate,
+    pub stages: Vec<StageEstimate>,
+}
+
+/// Bits of the register that ends `kind` (brdf_unit.v's `<stage>_*` registers). `c_bits`:
+/// the live bits of C that `horner1` carries to `horner2`.
+fn register_bits(d: &Design, kind: StageKind, c_bits: u32) -> u32 {
+    let f = &d.fmt;
+    let (w_in, w_d, w_n) = (f.vin.width(), f.d.width(), d.w.w_n);
+    let valid = 1;
+    valid
+        + match kind {
+            StageKind::Dot | StageKind::DotVr => w_d + w_n,
+            StageKind::DotLn => w_d + w_n + 9 * w_in,
+            StageKind::Reflect => 6 * w_in + w_n,
+            StageKind::AngleRoot => f.s.width() + f.q.width() + 1 + w_n,
+            StageKind::AngleX | StageKind::CosineT => f.x.width() + 1,
+            StageKind::Fetch => f.x.width(),
+            // xs, t, beyond, back (constant in core mode), C.
+            StageKind::Horner1 => {
+                f.xs.width() + f.t.width() + 1 + (d.cfg.arg != ArgMode::Core) as u32 + c_bits
+            }
+            StageKind::Horner2 => f.out.width(),
+        }
+}
+
+/// The estimate of `d` on `part`.
+pub fn estimate(d: &Design, part: Part) -> Estimate {
+    let c = &d.cfg;
+    let f = &d.fmt;
+    let r = &c.rounding;
+    let ovf = c.overflow;
+    let (angle1, angle2) = d.angle.cost(&d.fmt, r, ovf);
+    let max_e = d.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
+    let (h1, h2) = d.horner.cost(&d.fmt, c.micro, max_e, r, ovf);
+    let (rom_kind, rom_block) = d.rom.cost(d.w.w_n);
+    let live = d.rom.live_bits();
+    let live_total: u32 = live.iter().sum();
+    // C's register: its live bits, and one for a constant-one bit masked by `bad`.
+    let c_bits = live[2] + (live[2] < f.c.width()) as u32;
+    // The ROM (array, address check, mask) is reported apart from the logic: Yosys's CMOS
+    // count sees it as a black box.
+    let rom_ge_array = rom_block.cost.ge;
+
+    let mut stages = Vec::new();
+    let mut total = Cost::ZERO;
+    for &kind in &d.stages {
+        let mut b = match kind {
+            StageKind::Dot | StageKind::DotLn | StageKind::DotVr => {
+                crate::device::blocks::dot_product::cost(f.vin, f.d, r.dot, ovf)
+            }
+            StageKind::Reflect => crate::device::blocks::reflect::cost(f.d, f.vin, r.reflect, ovf),
+            StageKind::AngleRoot => angle1,
+            StageKind::AngleX => angle2,
+            StageKind::CosineT => crate::device::blocks::cosine_unit::cost(f.d, f.x, r.x, ovf),
+            StageKind::Fetch => Block::NONE,
+            StageKind::Horner1 => h1,
+            StageKind::Horner2 => h2.then(crate::device::blocks::clamp::cost(
+                f.y.width(),
+                f.out.width(),
+            )),
+        };
+        // The ROM is read by the argument stage; its output register starts horner1's path.
+        if matches!(
+            kind,
+            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch
+        ) {
+            b.cost += rom_block.cost;
+        }
+        if kind == StageKind::Horner1 {
+            b.delay_ns += rom_block.delay_ns;
+        }
+        let bits = register_bits(d, kind, c_bits);
+        let cost = b.cost + cost::reg(bits);
+        total += cost;
+        stages.push(StageEstimate {
+            stage: kind.name(),
+            ge: cost.ge,
+            ice40: Ice40::of(&cost),
+            register_bits: bits,
+            path_ns: b.delay_ns,
+            fmax_mhz: part.fmax_mhz(b.delay_ns),
+        });
+    }
+    // Valid and handshake glue of the unit.
+    total += cost::logic(4.0 + d.latency() as f64, 1.0).cost;
+    let crit = stages
+        .iter()
+        .max_by(|a, b| a.path_ns.total_cmp(&b.path_ns))
+        .expect("a design has stages");
+    let ice40 = Ice40::of(&total);
+    let (lut_cap, bram_cap) = part.capacity();
+    Estimate {
+        part,
+        ge: total.ge,
+        ge_logic: total.ge - rom_ge_array,
+        ice40,
+        latency_cycles: d.latency(),
+        initiation_interval: initiation_interval(&d),
+        critical_stage: crit.stage,
+        critical_path_ns: crit.path_ns,
+        fmax_mhz: part.fmax_mhz(crit.path_ns),
+        fits: ice40.lut4 <= lut_cap as u64 && ice40.bram <= bram_cap as u64,
+        rom: RomEstimate {
+            words: d.rom.words.len() as u64,
+            word_bits: d.rom.word_bits(),
+            live_bits: live_total,
+            kind: rom_kind,
+            bram: rom_block.cost.bram.round() as u64,
+            ge: rom_ge_array,
+        },
+        stages,
+    }
+}
+
+/// The readable form of an estimate.
+pub fn summary(d: &Design, e: &Estimate) -> String {
+    let mut s = format!(
+        "{}\nestimate on iCE40 {}: {:.0} GE ({:.0} logic + {:.0} ROM array)\n\
+         cells: {} SB_LUT4, {} SB_CARRY, {} SB_DFF, {} SB_RAM40_4K ({} logic cells){}\n\
+         ROM: {} words x {} bits ({} live columns) in {}\n\
+         pipeline: latency {} cycles, initiation interval {}\n\
+         critical path: {:.1} ns in stage {} -> Fmax {:.1} MHz\n\n",
+        crate::runs::sim::describe(d),
+        e.part,
+        e.ge,
+        e.ge_logic,
+        e.rom.ge,
+        e.ice40.lut4,
+        e.ice40.carry,
+        e.ice40.dff,
+        e.ice40.bram,
+        e.ice40.cells(),
+        if e.fits {
+            String::new()
+        } else {
+            format!(
+                "\n  (does NOT fit the {}: {} LUT4 and {} BRAM available)",
+                e.part,
+                e.part.capacity().0,
+                e.part.capacity().1
+            )
+        },
+        e.rom.words,
+        e.rom.word_bits,
+        e.rom.live_bits,
+        match e.rom.kind {
+            RomKind::Bram => "block RAM",
+            RomKind::Lut => "LUTs",
+        },
+        e.latency_cycles,
+        e.initiation_interval,
+        e.critical_path_ns,
+        e.critical_stage,
+        e.fmax_mhz,
+    );
+    s += &format!(
+        "{:<11} {:>9} {:>7} {:>7} {:>6} {:>5} {:>6} {:>9} {:>9}\n",
+        "stage", "GE", "LUT4", "CARRY", "DFF", "BRAM", "reg", "path ns", "Fmax MHz"
+    );
+    for st in &e.stages {
+        s += &format!(
+            "{:<11} {:>9.0} {:>7} {:>7} {:>6} {:>5} {:>6} {:>9.2} {:>9.1}\n",
+            st.stage,
+            st.ge,
+            st.ice40.lut4,
+            st.ice40.carry,
+            st.ice40.dff,
+            st.ice40.bram,
+            st.register_bits,
+            st.path_ns,
+            st.fmax_mhz
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::device::config::{Config, Micro};
+
+    fn est(cfg: Config) -> Estimate {
+        estimate(&Design::new(&cfg).unwrap(), Part::Hx8k)
+    }
+
+    #[test]
+    fn stages_sum_to_the_total_and_latency_is_the_design_s() {
+        let cfg = Config::default();
+        let d = Design::new(&cfg).unwrap();
+        let e = estimate(&d, Part::Hx8k);
+        assert_eq!(e.latency_cycles, d.latency());
+        assert_eq!(e.stages.len(), d.latency());
+        let lut: u64 = e.stages.iter().map(|s| s.ice40.lut4).sum();
+        // Per-stage rounding and the glue logic: a few cells apart.
+        assert!((lut as i64 - e.ice40.lut4 as i64).abs() <= 5 + e.stages.len() as i64);
+        assert!(e.fmax_mhz > 0.0);
+        let slowest = e.stages.iter().map(|s| s.fmax_mhz).fold(f64::MAX, f64::min);
+        assert!((slowest - e.fmax_mhz).abs() < 1e-9);
+    }
+
+    #[test]
+    fn wider_widths_cost_more() {
+        let narrow = est(Config {
+            w_in: Some(12),
+            w_d: Some(14),
+            ..Config::default()
+        });
+        let wide = est(Config::default());
+        assert!(wide.ice40.lut4 > narrow.ice40.lut4);
+        assert!(wide.ge > narrow.ge);
+    }
+
+    #[test]
+    fn shared_has_interval_two_and_fewer_multiplier_cells() {
+        let p = est(Config::default());
+        let s = est(Config {
+            micro: Micro::Shared,
+            ..Config::default()
+        });
+        assert_eq!((p.initiation_interval, s.initiation_interval), (1, 2));
+        assert!(s.ice40.lut4 < p.ice40.lut4);
+    }
+
+    #[test]
+    fn cosine_mode_drops_the_square_root() {
+        let a = est(Config::default());
+        let c = est(Config {
+            arg: ArgMode::Cosine,
+            ..Config::default()
+        });
+        assert!(c.ice40.carry < a.ice40.carry);
+        assert!(
+            c.fmax_mhz > a.fmax_mhz,
+            "the square root is the slowest stage"
+        );
+        assert_eq!(a.critical_stage, "angle_root");
+    }
+}

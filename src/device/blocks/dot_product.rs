@@ -1,0 +1,102 @@
+//! The dot-product unit: three multipliers and an adder tree, one requantisation.
+//!
+//! ```text
+//!   a0 --*--+
+//!   b0 -/   |
+//!   a1 --*--+--(+)-- full sQ4.(2 f_in) --[requantize `dot`]--> d  sQ1.(w_d-2)
+//!   b1 -/   |
+//!   a2 --*--+
+//!   b2 -/
+//! ```
+//!
+//! The products and their sum are exact (`2 w_in + 1` bits); only the result is rounded.
+//! Non-unit inputs can push `|d|` past the format's range of [-2, 2): it then saturates (or
+//! wraps), and the event is counted.
+
+use crate::cost;
+use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding};
+use crate::hw::lane::Lane;
+
+/// The unit, compiled for its formats: `d = a . b`, `a`, `b` in `vin`, `d` in `d`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DotProduct {
+    /// The point `dot`: from `2 f_in` fraction bits to `d`.
+    rq: Requant,
+}
+
+impl DotProduct {
+    pub fn new(vin: Format, d: Format, rounding: Rounding, overflow: Overflow) -> DotProduct {
+        DotProduct {
+            rq: Requant::new(2 * vin.frac_bits, d, rounding, overflow),
+        }
+    }
+
+    /// `a . b`, rounded once; overflow events are added to `ev`.
+    #[inline(always)]
+    pub fn eval<L: Lane>(&self, a: &[L; 3], b: &[L; 3], ev: &mut L) -> L {
+        // frac 2 f_in, at most 2 w_in + 1 bits
+        let full = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        self.rq.apply(full, ev)
+    }
+}
+
+/// Width of the full-precision sum, for the mantissa check and the cost model.
+pub const fn full_width(vin: Format) -> u32 {
+    2 * vin.width() + 1
+}
+
+/// The unit's area and delay (`rtl_model/brdf_dot_product.v`): three `vin x vin` products
+/// summed in one compression tree (Yosys folds the two additions into the multipliers'
+/// trees: 12 % more LUTs than three products alone, and about 5 ns), then `dot`.
+pub fn cost(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+    let m = cost::mul(vin.into(), vin.into());
+    let tree = cost::Block {
+        cost: m.cost * (3.0 * 1.12),
+        delay_ns: m.delay_ns + 5.0,
+    };
+    let shift = 2 * vin.frac_bits as i32 - d_fmt.frac_bits as i32;
+    tree.then(cost::requantize(
+        full_width(vin),
+        shift,
+        d_fmt,
+        rounding,
+        overflow == Overflow::Saturate,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_axis_vectors_give_exactly_one() {
+        let vin = Format::signed(1, 14);
+        let d = Format::signed(1, 20);
+        let one = 1 << 14;
+        let mut ev = 0;
+        let v = DotProduct::new(vin, d, Rounding::HalfUp, Overflow::Saturate).eval(
+            &[0, 0, one],
+            &[0, 0, one],
+            &mut ev,
+        );
+        assert_eq!(v, 1 << 20);
+        assert_eq!(ev, 0);
+    }
+
+    #[test]
+    fn overlong_vectors_saturate_and_count() {
+        let vin = Format::signed(1, 6);
+        let d = Format::signed(1, 6);
+        let big = (1 << 7) - 1; // just under 2.0
+        let mut ev = 0;
+        let v = DotProduct::new(vin, d, Rounding::Trunc, Overflow::Saturate)
+            .eval(&[big; 3], &[big; 3], &mut ev);
+        assert_eq!((v, ev), (d.max_raw(), 1));
+        let mut ev = 0;
+        let v = DotProduct::new(vin, d, Rounding::Trunc, Overflow::Wrap)
+            .eval(&[big; 3], &[big; 3], &mut ev);
+        // 3 (2 - 2^-6)^2 = 11.64...: the low bits of sQ1.6 are those of 11.64 - 12 = -0.36
+        assert_eq!(ev, 1);
+        assert!(v < 0);
+    }
+}

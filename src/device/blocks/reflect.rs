@@ -1,0 +1,83 @@
+//! The reflect step of the Phong front end: the mirror vector `R = 2 (L . N) N - L`, from the
+//! dot product `ln = L . N` and the two vectors. Three multipliers, three subtractors, no
+//! normalisation (for unit `N`, `L`, `R` is a unit vector).
+//!
+//! ```text
+//!   ln (sQ1.fd) --*-- <<1 --(-)-- full sQ3.(fd+f_in) --[requantize `reflect`]--> R_i  sQ1.f_in
+//!   N_i (vin) ----/         |
+//!   L_i (vin) --<< fd ------+
+//! ```
+
+use crate::cost;
+use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding};
+use crate::hw::lane::Lane;
+
+/// The step, compiled for its formats: `R_i = 2 ln N_i - L_i`, `ln` in `d`, the vectors
+/// and `R` in `vin`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reflect {
+    /// Fraction bits of `ln`: `L_i` is aligned to the product `ln N_i` by this shift.
+    fd: u32,
+    /// The point `reflect`: from `fd + f_in` fraction bits to `vin`.
+    rq: Requant,
+}
+
+impl Reflect {
+    pub fn new(d: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> Reflect {
+        Reflect {
+            fd: d.frac_bits,
+            rq: Requant::new(d.frac_bits + vin.frac_bits, vin, rounding, overflow),
+        }
+    }
+
+    /// The mirror vector, each component rounded once.
+    #[inline(always)]
+    pub fn eval<L: Lane>(&self, ln: L, n: &[L; 3], l: &[L; 3], ev: &mut L) -> [L; 3] {
+        // frac fd + f_in
+        [0, 1, 2].map(|i| self.rq.apply(((ln * n[i]) << 1) - (l[i] << self.fd), ev))
+    }
+}
+
+/// Width of the full-precision value, for the mantissa check and the cost model.
+pub const fn full_width(d_fmt: Format, vin: Format) -> u32 {
+    d_fmt.width() + vin.width() + 1
+}
+
+/// The step's area and delay (`rtl_model/brdf_reflect.v`): per component, one
+/// `ln x N_i` product with `L_i` subtracted in its tree, and `reflect`.
+pub fn cost(d_fmt: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+    let fw = full_width(d_fmt, vin);
+    let one = cost::macc(d_fmt.into(), vin.into(), 1, fw).then(cost::requantize(
+        fw,
+        d_fmt.frac_bits as i32,
+        vin,
+        rounding,
+        overflow == Overflow::Saturate,
+    ));
+    one.times(3)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirror_of_a_45_degree_light_about_z() {
+        // N = z, L = (1, 0, 1)/sqrt2 -> R = (-1, 0, 1)/sqrt2.
+        let vin = Format::signed(1, 14);
+        let d = Format::signed(1, 20);
+        let c = (std::f64::consts::FRAC_1_SQRT_2 * 16384.0).round() as i64;
+        let ln = (std::f64::consts::FRAC_1_SQRT_2 * (1 << 20) as f64).round() as i64;
+        let mut ev = 0;
+        let r = Reflect::new(d, vin, Rounding::HalfEven, Overflow::Saturate).eval(
+            ln,
+            &[0, 0, 1 << 14],
+            &[c, 0, c],
+            &mut ev,
+        );
+        assert_eq!(ev, 0);
+        assert_eq!(r[0], -c);
+        assert_eq!(r[1], 0);
+        assert!((r[2] - c).abs() <= 1);
+    }
+}

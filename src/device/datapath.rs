@@ -1,0 +1,188 @@
+//! The device's datapath: the blocks in pipeline order, each stage a pure function of the
+//! token in the register before it. The bit-true model runs the stages back to back; the
+//! cycle-accurate model (`cycle`) runs the same stages through the clocking machinery.
+//!
+//! ```text
+//!  blinn:  N,H,n --[dot]--|r|--+
+//!  phong:  N,L,V,n --[dot_ln]--|r|--[reflect]--|r|--[dot_vr]--|r|--+
+//!                                                                  |  d
+//!  angle:   +--[angle_root]--|r|--[angle_x + ROM read]--|r|--+
+//!  cosine:  +--[cosine_t + ROM read]--|r|-------------------+  x, word(n)
+//!  core:    x,n --[fetch + ROM read]--|r|-------------------+
+//!                                                            |
+//!           +--[horner1: cut, x' = x 2^e, t = A x' + B]--|r|--[horner2: y = t x' + C, clamp]--|r|--> out
+//! ```
+//!
+//! Latency = number of stages: blinn/angle 5, phong/angle 7, blinn/cosine 4, phong/cosine 6,
+//! core 3, in both micro-architectures; the interval is 1 (`parallel`) or 2 (`shared`).
+
+use crate::device::blocks::angle_unit::Root;
+use crate::device::blocks::clamp::clamp;
+use crate::device::blocks::coeff_rom::Word;
+use crate::device::blocks::horner::Step1;
+use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::design::{Design, StageKind};
+use crate::hw::clock::Kernel;
+use crate::hw::fixed_point::Events;
+
+/// The input port values, as codes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Input {
+    /// Blinn: `[N, H, 0]`; phong: `[N, L, V]`; core: unused. Format `vin`.
+    pub v: [[i64; 3]; 3],
+    /// Core mode's argument port, format `x`.
+    pub x: i64,
+    /// The specular exponent.
+    pub n: u32,
+}
+
+/// Flags a token collects on its way (reported, never silent).
+pub mod flag {
+    /// `d <= 0`: back-facing, output 0.
+    pub const BACK: u8 = 1;
+    /// `d > 1` (a not-quite-unit vector) was clamped to 1.
+    pub const D_CLAMPED: u8 = 2;
+    /// `n = 0` or `n > n_max`: the ROM read the zero word, output 0.
+    pub const N_BAD: u8 = 4;
+    /// The argument lies at or past the cut point: output 0.
+    pub const BEYOND: u8 = 8;
+}
+
+/// What a pipeline register holds: the inputs and every signal computed so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Token {
+    pub input: Input,
+    /// Phong: `L . N`.
+    pub ln: i64,
+    /// Phong: the mirror vector.
+    pub r: [i64; 3],
+    /// The cosine of the angle from the dot-product unit.
+    pub d: i64,
+    /// Angle unit stage 1 outputs.
+    pub root: Root<i64>,
+    /// The argument (angle or t).
+    pub x: i64,
+    /// The ROM word of `n`.
+    pub rom: Word<i64>,
+    /// Horner stage 1 outputs.
+    pub step1: Step1<i64>,
+    /// Horner stage 2 output, before the clamp.
+    pub y: i64,
+    /// The output code.
+    pub out: i64,
+    pub flags: u8,
+    pub events: Events,
+}
+
+impl Design {
+    /// One stage's logic, on one sample: the blocks of `device::blocks`, compiled in
+    /// `Design::new`, with the flags and events the token collects.
+    #[inline]
+    pub fn eval_stage(&self, kind: StageKind, t: &Token) -> Token {
+        let mut o = *t;
+        self.run_stage(kind, &mut o);
+        o
+    }
+
+    /// [`Design::eval_stage`] in place: a stage writes only its own outputs (and ORs its
+    /// flags), so the token it reads and the one it writes can be the same.
+    #[inline]
+    fn run_stage(&self, kind: StageKind, o: &mut Token) {
+        let t = *o;
+        let mut ev = 0i64;
+        let v = &t.input.v;
+        match kind {
+            StageKind::Dot => o.d = self.dot.eval(&v[0], &v[1], &mut ev),
+            StageKind::DotLn => o.ln = self.dot.eval(&v[1], &v[0], &mut ev),
+            StageKind::Reflect => o.r = self.reflect.eval(t.ln, &v[0], &v[1], &mut ev),
+            StageKind::DotVr => o.d = self.dot.eval(&v[2], &t.r, &mut ev),
+            StageKind::AngleRoot => {
+                o.root = self.angle.root(t.d, &mut ev);
+                o.flags |= flag_bits(o.root.back, o.root.clamped);
+            }
+            StageKind::AngleX => {
+                o.x = self.angle.angle(t.root.s, t.root.q, &mut ev);
+                self.read_rom(o);
+            }
+            StageKind::CosineT => {
+                let c = self.cosine.eval(t.d, &mut ev);
+                o.x = c.t;
+                o.flags |= flag_bits(c.back, c.clamped);
+                self.read_rom(o);
+            }
+            StageKind::Fetch => {
+                o.x = t.input.x;
+                self.read_rom(o);
+            }
+            StageKind::Horner1 => {
+                o.step1 = self.horner.step1(t.x, &t.rom, &mut ev);
+                if o.step1.beyond {
+                    o.flags |= flag::BEYOND;
+                }
+            }
+            StageKind::Horner2 => {
+                o.y = self.horner.step2(&t.step1, t.rom.c, &mut ev);
+                let kill = t.flags & (flag::BACK | flag::BEYOND) != 0;
+                o.out = clamp(o.y, kill, self.w.w_out);
+            }
+        }
+        o.events.add(Events::of(ev as u32, self.wraps()));
+    }
+
+    /// Whether the design's requantisation points wrap (else they saturate).
+    pub fn wraps(&self) -> bool {
+        self.cfg.overflow == crate::hw::fixed_point::Overflow::Wrap
+    }
+
+    fn read_rom(&self, o: &mut Token) {
+        let (word, bad) = self.rom.read_lanes(o.input.n as i64);
+        o.rom = word;
+        if bad {
+            o.flags |= flag::N_BAD;
+        }
+    }
+
+    /// The bit-true model: every stage in order, no timing.
+    pub fn eval(&self, input: &Input) -> Token {
+        let mut t = Token {
+            input: *input,
+            ..Token::default()
+        };
+        for &k in &self.stages {
+            self.run_stage(k, &mut t);
+        }
+        t
+    }
+
+    /// Whether the front end is used (not in core mode).
+    pub fn has_vectors(&self) -> bool {
+        self.cfg.arg != ArgMode::Core
+    }
+
+    /// Number of input vectors on the port (0 in core mode).
+    pub fn input_vectors(&self) -> usize {
+        match (self.cfg.arg, self.cfg.model) {
+            (ArgMode::Core, _) => 0,
+            (_, FrontEnd::Blinn) => 2,
+            (_, FrontEnd::Phong) => 3,
+        }
+    }
+}
+
+fn flag_bits(back: bool, clamped: bool) -> u8 {
+    (if back { flag::BACK } else { 0 }) | (if clamped { flag::D_CLAMPED } else { 0 })
+}
+
+impl Kernel for &Design {
+    type Token = Token;
+    fn depth(&self) -> usize {
+        self.stages.len()
+    }
+    #[inline]
+    fn eval(&self, stage: usize, input: &Token) -> Token {
+        self.eval_stage(self.stages[stage], input)
+    }
+    fn resource(&self, stage: usize) -> Option<&'static str> {
+        Design::resource(self, stage)
+    }
+}

@@ -1,0 +1,188 @@
+//! The resolved device: a validated configuration with the format of every signal, the
+//! quantised coefficient ROM, every block compiled for its formats, and the list of
+//! pipeline stages.
+//! Every model (bit-true, cycle-accurate, float golden, exporters, cost) works from a
+//! `Design`, so they cannot disagree about a format.
+
+use crate::Result;
+use crate::device::blocks::angle_unit::AngleUnit;
+use crate::device::blocks::coeff_rom::Rom;
+use crate::device::blocks::cosine_unit::CosineUnit;
+use crate::device::blocks::dot_product::{self, DotProduct};
+use crate::device::blocks::horner::Horner;
+use crate::device::blocks::reflect::{self, Reflect};
+use crate::device::coeffs;
+use crate::device::config::{ArgMode, Config, FrontEnd, Micro, Widths, check_mantissa};
+use crate::device::formats::{Formats, bits_of};
+use serde::Serialize;
+
+/// One pipeline stage: a block of combinational logic followed by its register.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StageKind {
+    /// Blinn: `d = N . H`.
+    Dot,
+    /// Phong: `ln = L . N`.
+    DotLn,
+    /// Phong: `R = 2 ln N - L`.
+    Reflect,
+    /// Phong: `d = V . R`.
+    DotVr,
+    /// Angle unit stage 1: clamp, square root, correction polynomial.
+    AngleRoot,
+    /// Angle unit stage 2: `x = s (1 + q)`, and the ROM read.
+    AngleX,
+    /// Cosine unit: `t = 1 - d`, and the ROM read.
+    CosineT,
+    /// Core mode: registers the `x` port, and the ROM read.
+    Fetch,
+    /// Horner step 1: cut comparator, scale, `t = A x' + B`.
+    Horner1,
+    /// Horner step 2: `y = t x' + C`, output rounding and clamp.
+    Horner2,
+}
+
+impl StageKind {
+    pub const fn name(&self) -> &'static str {
+        match self {
+            StageKind::Dot => "dot",
+            StageKind::DotLn => "dot_ln",
+            StageKind::Reflect => "reflect",
+            StageKind::DotVr => "dot_vr",
+            StageKind::AngleRoot => "angle_root",
+            StageKind::AngleX => "angle_x",
+            StageKind::CosineT => "cosine_t",
+            StageKind::Fetch => "fetch",
+            StageKind::Horner1 => "horner1",
+            StageKind::Horner2 => "horner2",
+        }
+    }
+}
+
+/// Largest pipeline depth of any configuration (phong, angle).
+pub const MAX_DEPTH: usize = 7;
+
+/// The stages of a configuration, in order, and their number. A `const fn`, so that the fast
+/// kernels can fix the stage list at compile time from the same definition.
+pub const fn stage_list(model: FrontEnd, arg: ArgMode) -> ([StageKind; MAX_DEPTH], usize) {
+    use StageKind::*;
+    let mut s = [Fetch; MAX_DEPTH];
+    let mut n = 0;
+    if !matches!(arg, ArgMode::Core) {
+        if matches!(model, FrontEnd::Phong) {
+            s[0] = DotLn;
+            s[1] = Reflect;
+            s[2] = DotVr;
+            n = 3;
+        } else {
+            s[0] = Dot;
+            n = 1;
+        }
+    }
+    match arg {
+        ArgMode::Angle => {
+            s[n] = AngleRoot;
+            s[n + 1] = AngleX;
+            n += 2;
+        }
+        ArgMode::Cosine => {
+            s[n] = CosineT;
+            n += 1;
+        }
+        ArgMode::Core => {
+            s[n] = Fetch;
+            n += 1;
+        }
+    }
+    s[n] = Horner1;
+    s[n + 1] = Horner2;
+    (s, n + 2)
+}
+
+/// A validated, resolved configuration: its formats, its ROM, and every block compiled for
+/// them. Every model runs these blocks; none holds a format of its own.
+#[derive(Clone, Debug)]
+pub struct Design {
+    pub cfg: Config,
+    pub w: Widths,
+    pub fmt: Formats,
+    pub rom: Rom,
+    pub dot: DotProduct,
+    pub reflect: Reflect,
+    pub angle: AngleUnit,
+    pub cosine: CosineUnit,
+    pub horner: Horner,
+    pub stages: Vec<StageKind>,
+}
+
+impl Design {
+    /// Validates `cfg`, builds the ROM, derives every format and compiles the blocks. Fails
+    /// with a message that names the parameter at fault.
+    pub fn new(cfg: &Config) -> Result<Design> {
+        let w = cfg.check()?;
+        let front = Formats::front(cfg.arg, &w);
+        let table = coeffs::table(cfg.arg.variable(), cfg.coef, 1, cfg.n_max, cfg.tol)?;
+        let reflected = cfg.arg == ArgMode::Cosine;
+        let rom = Rom::build(&table, front.x, w.w_coef, w.w_out, reflected)?;
+        let fmt = Formats::new(cfg.arg, &w, &rom)?;
+        let (r, ovf) = (&cfg.rounding, cfg.overflow);
+        let (list, depth) = stage_list(cfg.model, cfg.arg);
+        let design = Design {
+            cfg: cfg.clone(),
+            w,
+            dot: DotProduct::new(fmt.vin, fmt.d, r.dot, ovf),
+            reflect: Reflect::new(fmt.d, fmt.vin, r.reflect, ovf),
+            angle: AngleUnit::new(&fmt, r, ovf),
+            cosine: CosineUnit::new(fmt.d, fmt.x, r.x, ovf),
+            horner: Horner::new(&fmt, reflected, r, ovf),
+            fmt,
+            rom,
+            stages: list[..depth].to_vec(),
+        };
+        design.check_intermediates()?;
+        Ok(design)
+    }
+
+    /// Every full-width intermediate must fit the f64 mantissa (the golden model is then
+    /// exact); the widest ones are named here.
+    fn check_intermediates(&self) -> Result<()> {
+        let f = &self.fmt;
+        if self.cfg.arg != ArgMode::Core {
+            check_mantissa("dot-product sum", dot_product::full_width(f.vin))?;
+            if self.cfg.model == FrontEnd::Phong {
+                check_mantissa("reflect 2 (L.N) N - L", reflect::full_width(f.d, f.vin))?;
+            }
+        }
+        if self.cfg.arg == ArgMode::Angle {
+            check_mantissa("square-root radicand", 2 * f.s.frac_bits + 2)?;
+            // From the constants' actual codes (k2 is small): p's and q's full-width sums.
+            let a = &self.angle;
+            let u_max = (1i64 << f.u.frac_bits) as f64; // u <= 1
+            let p_full = (a.k1 << (f.u.frac_bits - 1)) as f64 + a.k2 as f64 * u_max;
+            let p_max = a.k1 as f64 + 2.0 * a.k2 as f64 + 1.0; // p = k1 + k2 s^2, s^2 <= 2
+            check_mantissa("angle polynomial k1 + k2 s^2", bits_of(p_full))?;
+            check_mantissa("angle polynomial p s^2", bits_of(p_max * u_max))?;
+            check_mantissa("angle s (1 + q)", f.s.width() + f.q.width() + 1)?;
+        }
+        Ok(())
+    }
+
+    /// Pipeline depth: one register per stage, so the latency in cycles.
+    pub fn latency(&self) -> usize {
+        self.stages.len()
+    }
+
+    /// Which shared resource a stage uses, if any. In `shared`, both Horner stages use the
+    /// one multiplier; the initiation interval follows from this (see `clock`).
+    pub fn resource(&self, stage: usize) -> Option<&'static str> {
+        match (self.cfg.micro, self.stages[stage]) {
+            (Micro::Shared, StageKind::Horner1 | StageKind::Horner2) => Some("horner_mul"),
+            _ => None,
+        }
+    }
+
+    /// Width of the `n` port.
+    pub fn w_n(&self) -> u32 {
+        self.w.w_n
+    }
+}

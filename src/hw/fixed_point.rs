@@ -1,0 +1,549 @@
+//! Runtime fixed-point formats and the one operation that drops precision: `requantize`.
+//!
+//! A value is an integer `raw` and a number of fraction bits `f`: it stands for
+//! `raw * 2^-f`. Products and sums are formed at full width by the caller (plain integer
+//! arithmetic, the fraction bits adding under multiplication); precision and range are lost
+//! only at a named requantisation point, which applies a [`Rounding`] and an [`Overflow`] mode
+//! and reports what happened as an [`Event`] so that no saturation or wrap goes uncounted.
+//!
+//! Nothing here knows about BRDFs. Raw values are `i64`; the configuration keeps every
+//! intermediate within 53 bits (so that the float golden model is exact), which leaves
+//! ample headroom for the shifts below.
+
+use crate::hw::lane::Lane;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A fixed-point format `sQi.f` or `uQi.f`: width = sign + `int_bits` + `frac_bits`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Format {
+    pub signed: bool,
+    pub int_bits: u32,
+    pub frac_bits: u32,
+}
+
+impl Format {
+    /// `sQi.f`.
+    pub const fn signed(int_bits: u32, frac_bits: u32) -> Self {
+        Format {
+            signed: true,
+            int_bits,
+            frac_bits,
+        }
+    }
+
+    /// `uQi.f`.
+    pub const fn unsigned(int_bits: u32, frac_bits: u32) -> Self {
+        Format {
+            signed: false,
+            int_bits,
+            frac_bits,
+        }
+    }
+
+    /// Total width in bits.
+    pub const fn width(&self) -> u32 {
+        self.signed as u32 + self.int_bits + self.frac_bits
+    }
+
+    /// Smallest raw value: `-2^(i+f)` signed, 0 unsigned.
+    pub const fn min_raw(&self) -> i64 {
+        if self.signed {
+            -(1i64 << (self.int_bits + self.frac_bits))
+        } else {
+            0
+        }
+    }
+
+    /// Largest raw value: `2^(i+f) - 1`.
+    pub const fn max_raw(&self) -> i64 {
+        (1i64 << (self.int_bits + self.frac_bits)) - 1
+    }
+
+    /// The real value of a raw code.
+    pub fn to_f64(&self, raw: i64) -> f64 {
+        raw as f64 * (-(self.frac_bits as f64)).exp2()
+    }
+
+    /// The value of one LSB.
+    pub fn lsb(&self) -> f64 {
+        (-(self.frac_bits as f64)).exp2()
+    }
+
+    /// Whether `raw` lies in the format's range.
+    pub const fn contains(&self, raw: i64) -> bool {
+        raw >= self.min_raw() && raw <= self.max_raw()
+    }
+
+    /// Reinterprets a raw value as the format's bit pattern (two's complement, `width` bits),
+    /// the form in which it travels on a wire or sits in a vector file.
+    pub const fn to_bits(&self, raw: i64) -> u64 {
+        let w = self.width();
+        if w >= 64 {
+            raw as u64
+        } else {
+            (raw as u64) & ((1u64 << w) - 1)
+        }
+    }
+
+    /// The inverse of [`Format::to_bits`]: takes the low `width` bits of `bits` and
+    /// sign-extends them (signed formats) or zero-extends them (unsigned).
+    pub const fn from_bits(&self, bits: u64) -> i64 {
+        let w = self.width();
+        if w >= 64 {
+            return bits as i64;
+        }
+        let shift = 64 - w;
+        if self.signed {
+            ((bits << shift) as i64) >> shift
+        } else {
+            ((bits << shift) >> shift) as i64
+        }
+    }
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = if self.signed { 's' } else { 'u' };
+        write!(f, "{s}Q{}.{}", self.int_bits, self.frac_bits)
+    }
+}
+
+/// How dropped fraction bits are rounded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rounding {
+    /// Toward minus infinity: the dropped bits are discarded (an arithmetic shift).
+    Trunc,
+    /// To nearest, ties toward plus infinity: add half an LSB, then truncate.
+    #[default]
+    HalfUp,
+    /// To nearest, ties to the even neighbour (unbiased).
+    HalfEven,
+}
+
+impl Rounding {
+    pub const ALL: [Rounding; 3] = [Rounding::Trunc, Rounding::HalfUp, Rounding::HalfEven];
+
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Rounding::Trunc => "trunc",
+            Rounding::HalfUp => "half-up",
+            Rounding::HalfEven => "half-even",
+        }
+    }
+
+    /// The code the RTL uses for this mode (`params.vh`).
+    pub const fn code(&self) -> u32 {
+        match self {
+            Rounding::Trunc => 0,
+            Rounding::HalfUp => 1,
+            Rounding::HalfEven => 2,
+        }
+    }
+}
+
+impl fmt::Display for Rounding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Rounding {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Rounding::ALL
+            .into_iter()
+            .find(|r| r.name() == s)
+            .ok_or_else(|| {
+                format!("unknown rounding mode `{s}` (expected trunc, half-up or half-even)")
+            })
+    }
+}
+
+/// What happens to a value outside the target range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Overflow {
+    /// Clamp to the nearest representable value.
+    #[default]
+    Saturate,
+    /// Keep the low `width` bits (two's complement wrap-around).
+    Wrap,
+}
+
+impl Overflow {
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Overflow::Saturate => "saturate",
+            Overflow::Wrap => "wrap",
+        }
+    }
+}
+
+impl fmt::Display for Overflow {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Overflow {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "saturate" => Ok(Overflow::Saturate),
+            "wrap" => Ok(Overflow::Wrap),
+            _ => Err(format!(
+                "unknown overflow mode `{s}` (expected saturate or wrap)"
+            )),
+        }
+    }
+}
+
+/// The overflow events of one requantisation (or, summed, of one sample).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Events {
+    pub saturations: u32,
+    pub wraps: u32,
+}
+
+impl Events {
+    pub const NONE: Events = Events {
+        saturations: 0,
+        wraps: 0,
+    };
+
+    pub fn add(&mut self, other: Events) {
+        self.saturations += other.saturations;
+        self.wraps += other.wraps;
+    }
+
+    pub const fn any(&self) -> bool {
+        self.saturations + self.wraps > 0
+    }
+
+    /// `count` events of the kind an overflow mode makes (a design has one mode).
+    pub const fn of(count: u32, wrap: bool) -> Events {
+        if wrap {
+            Events {
+                saturations: 0,
+                wraps: count,
+            }
+        } else {
+            Events {
+                saturations: count,
+                wraps: 0,
+            }
+        }
+    }
+}
+
+/// Shifts `raw` (with `from_frac` fraction bits) right by `shift` bits with `rounding`.
+/// The result is exact integer arithmetic, `floor`, or round-to-nearest.
+#[inline]
+pub fn shift_right_round(raw: i64, shift: u32, rounding: Rounding) -> i64 {
+    if shift == 0 {
+        return raw;
+    }
+    let half = 1i64 << (shift - 1);
+    match rounding {
+        Rounding::Trunc => raw >> shift,
+        Rounding::HalfUp => (raw + half) >> shift,
+        Rounding::HalfEven => {
+            let q = raw >> shift;
+            let rem = raw - (q << shift);
+            if rem > half || (rem == half && (q & 1) == 1) {
+                q + 1
+            } else {
+                q
+            }
+        }
+    }
+}
+
+/// Brings `raw` (a value with `from_frac` fraction bits) into `to`: rounds the dropped
+/// fraction bits, then handles a value outside the range by `overflow`, reporting the event.
+///
+/// Gaining fraction bits is an exact left shift. This is the only place in the datapath
+/// where precision or range is lost.
+#[inline]
+pub fn requantize(
+    raw: i64,
+    from_frac: u32,
+    to: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> (i64, Events) {
+    let v = if from_frac >= to.frac_bits {
+        shift_right_round(raw, from_frac - to.frac_bits, rounding)
+    } else {
+        raw << (to.frac_bits - from_frac)
+    };
+    fit(v, to, overflow)
+}
+
+/// Handles a value already at the target's fraction bits that may lie outside its range.
+#[inline]
+pub fn fit(v: i64, to: Format, overflow: Overflow) -> (i64, Events) {
+    if to.contains(v) {
+        return (v, Events::NONE);
+    }
+    match overflow {
+        Overflow::Saturate => {
+            let s = if v < to.min_raw() {
+                to.min_raw()
+            } else {
+                to.max_raw()
+            };
+            (
+                s,
+                Events {
+                    saturations: 1,
+                    wraps: 0,
+                },
+            )
+        }
+        Overflow::Wrap => (
+            to.from_bits(to.to_bits(v)),
+            Events {
+                saturations: 0,
+                wraps: 1,
+            },
+        ),
+    }
+}
+
+/// A requantisation point compiled once for its formats, rounding and overflow: the form in
+/// which every model runs [`requantize`], on one sample or on many lanes ([`Lane`]).
+///
+/// `((raw << l) + bias + ((raw >> s) & odd)) >> s`, then the range fit: truncation is
+/// `bias = 0`, half-up `bias = 2^(s-1)`, half-even `bias = 2^(s-1) - 1` plus the kept LSB
+/// (`odd = 1`), which rounds up exactly when the dropped part exceeds a half, or equals it
+/// with an odd quotient. No branch on the rounding mode; the overflow mode is one uniform
+/// branch. The tests below hold it against [`requantize`], which they hold against `fixed`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Requant {
+    l: u32,
+    s: u32,
+    bias: i64,
+    odd: i64,
+    min: i64,
+    max: i64,
+    /// `64 - width`: the wrap keeps the low `width` bits by shifting them up and back.
+    ws: u32,
+    signed: bool,
+    wrap: bool,
+}
+
+impl Requant {
+    /// The point that brings a value with `from_frac` fraction bits into `to`.
+    pub fn new(from_frac: u32, to: Format, rounding: Rounding, overflow: Overflow) -> Requant {
+        let (l, s) = if from_frac >= to.frac_bits {
+            (0, from_frac - to.frac_bits)
+        } else {
+            (to.frac_bits - from_frac, 0)
+        };
+        let (bias, odd) = match (s, rounding) {
+            (0, _) | (_, Rounding::Trunc) => (0, 0),
+            (_, Rounding::HalfUp) => (1i64 << (s - 1), 0),
+            (_, Rounding::HalfEven) => ((1i64 << (s - 1)) - 1, 1),
+        };
+        Requant {
+            l,
+            s,
+            bias,
+            odd,
+            min: to.min_raw(),
+            max: to.max_raw(),
+            ws: 64 - to.width().min(64),
+            signed: to.signed,
+            wrap: overflow == Overflow::Wrap,
+        }
+    }
+
+    /// Rounds, then fits the range by the overflow mode; adds 1 to `events` in each lane
+    /// where the value did not fit (a saturation or a wrap, by the mode).
+    #[inline(always)]
+    pub fn apply<L: Lane>(&self, raw: L, events: &mut L) -> L {
+        let v = ((raw << self.l) + L::splat(self.bias) + ((raw >> self.s) & L::splat(self.odd)))
+            >> self.s;
+        let w = if !self.wrap {
+            v.vmax(L::splat(self.min)).vmin(L::splat(self.max))
+        } else if self.signed {
+            (v << self.ws) >> self.ws
+        } else {
+            (v << self.ws).shr_logical(self.ws)
+        };
+        *events = *events + L::ones(w.ne(v));
+        w
+    }
+
+    /// [`Requant::apply`] on one value, with its event.
+    #[inline]
+    pub fn one(&self, raw: i64) -> (i64, Events) {
+        let mut ev = 0;
+        let v = self.apply(raw, &mut ev);
+        (v, Events::of(ev as u32, self.wrap))
+    }
+
+    /// Whether the point wraps (else it saturates).
+    pub const fn wraps(&self) -> bool {
+        self.wrap
+    }
+}
+
+/// Quantises a real value into `to` (used to build ROM words and constants, never inside the
+/// datapath). Returns `None` when the value is not finite or does not fit.
+pub fn quantize_f64(v: f64, to: Format, rounding: Rounding) -> Option<i64> {
+    if !v.is_finite() {
+        return None;
+    }
+    let scaled = v * (to.frac_bits as f64).exp2();
+    let r = match rounding {
+        Rounding::Trunc => scaled.floor(),
+        Rounding::HalfUp => (scaled + 0.5).floor(),
+        Rounding::HalfEven => scaled.round_ties_even(),
+    };
+    if r.abs() > 2f64.powi(62) {
+        return None;
+    }
+    let raw = r as i64;
+    to.contains(raw).then_some(raw)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fixed::types::extra::{U4, U8, U12};
+    use fixed::{FixedI16, FixedI32, FixedI64, FixedU16};
+    use proptest::prelude::*;
+
+    // The `fixed` crate is an independent oracle: its fixed-to-fixed conversion discards
+    // extra fraction bits (toward minus infinity), its float-to-fixed conversion rounds to
+    // nearest with ties to even, and its `saturating_`/`wrapping_` forms give the two
+    // overflow modes. Each test fixes the compile-time source and target formats.
+
+    proptest! {
+        #[test]
+        fn trunc_saturate_matches_fixed_i32_u12_to_i16_u4(bits in any::<i32>()) {
+            let src = FixedI32::<U12>::from_bits(bits);
+            let want = FixedI16::<U4>::saturating_from_num(src).to_bits() as i64;
+            let (got, ev) = requantize(bits as i64, 12, Format::signed(11, 4), Rounding::Trunc, Overflow::Saturate);
+            prop_assert_eq!(got, want);
+            prop_assert_eq!(ev.saturations == 1, FixedI16::<U4>::checked_from_num(src).is_none());
+        }
+
+        #[test]
+        fn trunc_wrap_matches_fixed_i32_u12_to_i16_u4(bits in any::<i32>()) {
+            let src = FixedI32::<U12>::from_bits(bits);
+            let want = FixedI16::<U4>::wrapping_from_num(src).to_bits() as i64;
+            let (got, ev) = requantize(bits as i64, 12, Format::signed(11, 4), Rounding::Trunc, Overflow::Wrap);
+            prop_assert_eq!(got, want);
+            prop_assert_eq!(ev.wraps == 1, FixedI16::<U4>::checked_from_num(src).is_none());
+        }
+
+        #[test]
+        fn half_even_matches_fixed_float_conversion(bits in any::<i32>()) {
+            // f64 holds an i32 with 12 fraction bits exactly; fixed rounds ties to even.
+            let v = FixedI32::<U12>::from_bits(bits).to_num::<f64>();
+            let want = FixedI32::<U4>::saturating_from_num(v).to_bits() as i64;
+            let (got, _) = requantize(bits as i64, 12, Format::signed(27, 4), Rounding::HalfEven, Overflow::Saturate);
+            prop_assert_eq!(got, want);
+        }
+
+        #[test]
+        fn half_up_matches_fixed_add_half_then_floor(bits in -(1i64 << 40)..(1i64 << 40)) {
+            // Half-up = add half an LSB of the target in the wide type, then discard.
+            let src = FixedI64::<U12>::from_bits(bits);
+            let half = FixedI64::<U12>::from_bits(1 << 7);
+            let want = FixedI64::<U4>::wrapping_from_num(src + half).to_bits();
+            let (got, _) = requantize(bits, 12, Format::signed(58, 4), Rounding::HalfUp, Overflow::Saturate);
+            prop_assert_eq!(got, want);
+        }
+
+        #[test]
+        fn unsigned_saturates_negatives_to_zero(bits in any::<i16>()) {
+            let src = FixedI16::<U8>::from_bits(bits);
+            let want = FixedU16::<U8>::saturating_from_num(src).to_bits() as i64;
+            let (got, ev) = requantize(bits as i64, 8, Format::unsigned(8, 8), Rounding::Trunc, Overflow::Saturate);
+            prop_assert_eq!(got, want);
+            prop_assert_eq!(ev.saturations == 1, bits < 0);
+        }
+
+        #[test]
+        fn compiled_requant_matches_requantize(
+            raw in -(1i64 << 32)..(1i64 << 32),
+            from_frac in 0u32..30,
+            int_bits in 0u32..20,
+            frac_bits in 0u32..30,
+            signed in any::<bool>(),
+            r in 0usize..3,
+            wrap in any::<bool>(),
+        ) {
+            let to = Format { signed, int_bits, frac_bits };
+            let o = if wrap { Overflow::Wrap } else { Overflow::Saturate };
+            let want = requantize(raw, from_frac, to, Rounding::ALL[r], o);
+            prop_assert_eq!(Requant::new(from_frac, to, Rounding::ALL[r], o).one(raw), want);
+        }
+
+        #[test]
+        fn bits_round_trip(raw in -(1i64 << 20)..(1i64 << 20), frac in 0u32..10, signed in any::<bool>()) {
+            let f = Format { signed, int_bits: 20 - frac.min(20), frac_bits: frac };
+            let (v, _) = fit(raw, f, Overflow::Saturate);
+            prop_assert_eq!(f.from_bits(f.to_bits(v)), v);
+        }
+
+        #[test]
+        fn any_bit_pattern_reads_as_a_value_of_the_format(bits in any::<u64>(), w in 1u32..40, signed in any::<bool>()) {
+            let f = Format { signed, int_bits: w - signed as u32, frac_bits: 0 };
+            prop_assert!(f.contains(f.from_bits(bits)));
+        }
+    }
+
+    #[test]
+    fn ties_follow_each_mode() {
+        // 2.5, 3.5, -2.5 with one fraction bit dropped.
+        let f = Format::signed(8, 0);
+        let r = |raw, m| requantize(raw, 1, f, m, Overflow::Saturate).0;
+        assert_eq!(
+            [
+                r(5, Rounding::Trunc),
+                r(7, Rounding::Trunc),
+                r(-5, Rounding::Trunc)
+            ],
+            [2, 3, -3]
+        );
+        assert_eq!(
+            [
+                r(5, Rounding::HalfUp),
+                r(7, Rounding::HalfUp),
+                r(-5, Rounding::HalfUp)
+            ],
+            [3, 4, -2]
+        );
+        assert_eq!(
+            [
+                r(5, Rounding::HalfEven),
+                r(7, Rounding::HalfEven),
+                r(-5, Rounding::HalfEven)
+            ],
+            [2, 4, -2]
+        );
+    }
+
+    #[test]
+    fn formats_print_as_q_notation() {
+        assert_eq!(Format::signed(1, 14).to_string(), "sQ1.14");
+        assert_eq!(Format::unsigned(0, 8).to_string(), "uQ0.8");
+        assert_eq!(Format::signed(1, 14).width(), 16);
+    }
+
+    #[test]
+    fn quantize_rejects_out_of_range_and_nan() {
+        let f = Format::unsigned(0, 8);
+        assert_eq!(quantize_f64(0.5, f, Rounding::HalfEven), Some(128));
+        assert_eq!(quantize_f64(1.0, f, Rounding::HalfEven), None);
+        assert_eq!(quantize_f64(f64::NAN, f, Rounding::HalfEven), None);
+        assert_eq!(quantize_f64(-0.001, f, Rounding::Trunc), None);
+    }
+}

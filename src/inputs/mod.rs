@@ -1,0 +1,4 @@
+//! Where samples come from: random and hard-case workloads, CSV input files, OBJ meshes.
+
+pub mod obj;
+pub mod workload;

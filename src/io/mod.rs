@@ -1,0 +1,4 @@
+//! Output to disk: atomic files and folders (`output`), and plots (`plot`).
+
+pub mod output;
+pub mod plot;

@@ -1,0 +1,297 @@
+//! The cycle-accurate model at work: the datapath's stages in the clocking machinery, driven
+//! by a traffic pattern of bubbles (`in_valid` low), stalls (`ce` low) and resets, and
+//! checked on every cycle against the bit-true model's outputs delayed by the pipeline.
+//!
+//! ```text
+//!   inputs --> [pending] --in_valid/in_ready--> Pipeline<&Design> --out_valid/out--> compare
+//!                 |                                                                   ^
+//!                 +--(accepted: its bit-true output)--> expected FIFO ----------------+
+//! ```
+//!
+//! A source holds its input (and `in_valid`) until the pipeline takes it; a transfer in
+//! either direction happens on a cycle with `ce` high. On cycles without
+//! a valid input the data ports carry random codes, so that a model or an RTL that let
+//! invalid data through would show it. A reset flushes the tokens in flight; their expected
+//! outputs are dropped from the FIFO and counted.
+
+use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::datapath::{Input, Token};
+use crate::device::design::{Design, StageKind};
+use crate::hw::clock::{Inputs, Pipeline};
+use rand::{Rng, RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::collections::VecDeque;
+
+/// How the driver shapes the traffic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Traffic {
+    /// Probability that `ce` is high in a cycle.
+    pub p_ce: f64,
+    /// Probability that the source offers its next input in a cycle when it has none pending.
+    pub p_valid: f64,
+    /// Cycles of reset at the start.
+    pub reset_cycles: u64,
+    /// A reset pulse of two cycles starting at this cycle, if any (mid-run reset).
+    pub mid_reset_at: Option<u64>,
+    pub seed: u64,
+}
+
+impl Traffic {
+    /// Mixed into the seed of every traffic stream (this driver's, `FastPipe::drive`'s and
+    /// the bench's Verilator harness's), so that they never share a stream with a workload.
+    pub const SALT: u64 = 0x7261_6666_6963;
+
+    /// The default pattern: 10 % stalls, 20 % bubbles, two reset cycles at the start.
+    pub fn random(seed: u64) -> Traffic {
+        Traffic {
+            p_ce: 0.9,
+            p_valid: 0.8,
+            reset_cycles: 2,
+            mid_reset_at: None,
+            seed,
+        }
+    }
+}
+
+/// The ports during one cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CycleRecord {
+    pub cycle: u64,
+    pub reset: bool,
+    pub ce: bool,
+    pub in_valid: bool,
+    pub input: Input,
+    pub in_ready: bool,
+    pub out_valid: bool,
+    /// The output port: the last register's code while `out_valid`, 0 otherwise.
+    pub out: i64,
+}
+
+/// Drives a pipeline with `(input, expected output code)` pairs and checks every output.
+pub struct Driver<'a, I: Iterator<Item = (Input, i64)>> {
+    pub pipe: Pipeline<&'a Design>,
+    design: &'a Design,
+    inputs: I,
+    traffic: Traffic,
+    rng: Xoshiro256PlusPlus,
+    pending: Option<(Input, i64)>,
+    exhausted: bool,
+    expected: VecDeque<i64>,
+    /// Outputs compared with the bit-true model.
+    pub compared: u64,
+    /// Outputs that differed (or appeared with no expected value).
+    pub mismatches: u64,
+    /// The cycle of the first mismatch.
+    pub first_mismatch: Option<u64>,
+    /// Expected outputs dropped by a reset.
+    pub flushed: u64,
+    /// Inputs the pipeline accepted.
+    pub accepted: u64,
+}
+
+impl<'a, I: Iterator<Item = (Input, i64)>> Driver<'a, I> {
+    pub fn new(design: &'a Design, inputs: I, traffic: Traffic) -> Self {
+        Driver {
+            pipe: Pipeline::new(design),
+            design,
+            inputs,
+            traffic,
+            rng: Xoshiro256PlusPlus::seed_from_u64(traffic.seed ^ Traffic::SALT),
+            pending: None,
+            exhausted: false,
+            expected: VecDeque::new(),
+            compared: 0,
+            mismatches: 0,
+            first_mismatch: None,
+            flushed: 0,
+            accepted: 0,
+        }
+    }
+
+    /// Random codes for the data ports of a cycle without a valid input.
+    fn garbage(&mut self) -> Input {
+        let f = &self.design.fmt;
+        let mut v = [[0i64; 3]; 3];
+        for row in v.iter_mut() {
+            for c in row.iter_mut() {
+                *c = f.vin.from_bits(self.rng.next_u64());
+            }
+        }
+        Input {
+            v,
+            x: f.x.from_bits(self.rng.next_u64()),
+            n: (self.rng.next_u64() & ((1 << self.design.w_n()) - 1)) as u32,
+        }
+    }
+}
+
+impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
+    type Item = CycleRecord;
+
+    /// Runs one cycle; `None` once every input has been taken and every output checked.
+    fn next(&mut self) -> Option<CycleRecord> {
+        if self.pending.is_none() && !self.exhausted && self.rng.random_bool(self.traffic.p_valid) {
+            self.pending = self.inputs.next();
+            self.exhausted = self.pending.is_none();
+        }
+        if self.exhausted && self.pending.is_none() && self.expected.is_empty() {
+            return None;
+        }
+        let cycle = self.pipe.cycle;
+        let t = &self.traffic;
+        let reset =
+            cycle < t.reset_cycles || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
+        let ce = self.rng.random_bool(t.p_ce);
+        let in_valid = self.pending.is_some();
+        let input = match self.pending {
+            Some((i, _)) => i,
+            None => self.garbage(),
+        };
+        let accepted = !reset && ce && in_valid && self.pipe.in_ready();
+        let out = self.pipe.step(&Inputs {
+            reset,
+            ce,
+            in_valid,
+            data: Token {
+                input,
+                ..Token::default()
+            },
+        });
+        let code = if out.out_valid { out.data.out } else { 0 };
+        // An output is taken on a cycle with `ce` high (with `ce` low the output register
+        // holds the same token, which the consumer must not take twice).
+        if out.out_valid && ce {
+            self.compared += 1;
+            if self.expected.pop_front() != Some(code) {
+                self.mismatches += 1;
+                self.first_mismatch.get_or_insert(cycle);
+            }
+        }
+        if reset {
+            self.flushed += self.expected.len() as u64;
+            self.expected.clear();
+        }
+        if accepted {
+            let (_, want) = self.pending.take().expect("in_valid");
+            self.expected.push_back(want);
+            self.accepted += 1;
+        }
+        Some(CycleRecord {
+            cycle,
+            reset,
+            ce,
+            in_valid,
+            input,
+            in_ready: out.in_ready,
+            out_valid: out.out_valid,
+            out: code,
+        })
+    }
+}
+
+/// The names and widths of the signals the waveform records: the ports (named as in
+/// `rtl_model/brdf_unit.v`) and each stage's register.
+pub fn signals(d: &Design) -> Vec<(String, u32)> {
+    let f = &d.fmt;
+    let mut s: Vec<(String, u32)> = ["rst", "ce", "in_valid", "in_ready"]
+        .iter()
+        .map(|n| (n.to_string(), 1))
+        .collect();
+    s.push(("in_exp".into(), d.w_n()));
+    for v in input_vectors(d) {
+        for c in ["x", "y", "z"] {
+            s.push((format!("in_{v}_{c}"), f.vin.width()));
+        }
+    }
+    if d.cfg.arg == ArgMode::Core {
+        s.push(("in_x".into(), f.x.width()));
+    }
+    s.push(("out_valid".into(), 1));
+    s.push(("out".into(), f.out.width()));
+    for k in &d.stages {
+        let st = k.name();
+        s.push((format!("{st}_valid"), 1));
+        for (field, w) in stage_fields(d, *k) {
+            s.push((format!("{st}_{field}"), w));
+        }
+    }
+    s
+}
+
+/// The vector ports a configuration uses.
+pub fn input_vectors(d: &Design) -> &'static [&'static str] {
+    match (d.cfg.arg, d.cfg.model) {
+        (ArgMode::Core, _) => &[],
+        (_, FrontEnd::Blinn) => &["n", "h"],
+        (_, FrontEnd::Phong) => &["n", "l", "v"],
+    }
+}
+
+/// The data fields of a stage's register, with their widths.
+fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
+    let f = &d.fmt;
+    match k {
+        StageKind::Dot | StageKind::DotVr => vec![("d", f.d.width())],
+        StageKind::DotLn => vec![("ln", f.d.width())],
+        StageKind::Reflect => vec![
+            ("r_x", f.vin.width()),
+            ("r_y", f.vin.width()),
+            ("r_z", f.vin.width()),
+        ],
+        StageKind::AngleRoot => vec![("s", f.s.width()), ("q", f.q.width()), ("back", 1)],
+        StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => vec![("x", f.x.width())],
+        StageKind::Horner1 => vec![("xs", f.xs.width()), ("t", f.t.width()), ("beyond", 1)],
+        StageKind::Horner2 => vec![("out", f.out.width())],
+    }
+}
+
+/// The values of [`signals`] during a cycle: `regs` is [`register_values`] taken before the
+/// cycle's rising edge (that is, before the `Driver` step that produced `r`).
+pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
+    let mut v = vec![
+        r.reset as u64,
+        r.ce as u64,
+        r.in_valid as u64,
+        r.in_ready as u64,
+    ];
+    v.push(r.input.n as u64);
+    let vin = d.fmt.vin;
+    for i in 0..input_vectors(d).len() {
+        for c in 0..3 {
+            v.push(vin.to_bits(r.input.v[i][c]));
+        }
+    }
+    if d.cfg.arg == ArgMode::Core {
+        v.push(d.fmt.x.to_bits(r.input.x));
+    }
+    v.push(r.out_valid as u64);
+    v.push(r.out as u64);
+    v.extend_from_slice(regs);
+    v
+}
+
+/// The stage registers' values, in the order of [`signals`].
+pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
+    let mut v = Vec::new();
+    let f = &d.fmt;
+    for (i, k) in d.stages.iter().enumerate() {
+        let (t, valid) = pipe.register(i);
+        v.push(valid as u64);
+        match k {
+            StageKind::Dot | StageKind::DotVr => v.push(f.d.to_bits(t.d)),
+            StageKind::DotLn => v.push(f.d.to_bits(t.ln)),
+            StageKind::Reflect => v.extend(t.r.map(|c| f.vin.to_bits(c))),
+            StageKind::AngleRoot => {
+                v.extend([t.root.s as u64, t.root.q as u64, t.root.back as u64])
+            }
+            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => v.push(t.x as u64),
+            StageKind::Horner1 => v.extend([
+                t.step1.xs as u64,
+                f.t.to_bits(t.step1.t),
+                t.step1.beyond as u64,
+            ]),
+            StageKind::Horner2 => v.push(t.out as u64),
+        }
+    }
+    v
+}

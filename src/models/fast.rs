@@ -1,0 +1,673 @@
+//! Fast evaluators compiled from a [`Design`]: the design's own blocks, scheduled for
+//! speed. They exist for the exhaustive checks (`verify --exhaustive`), `sim` and the bench;
+//! the reference models (`Design::eval`, `clock::Pipeline<&Design>`) stay the specification,
+//! and `tests/fast.rs` checks these against them bit for bit. They hold no arithmetic of
+//! their own: every value comes from the blocks of `device::blocks`, through the same
+//! requantisers compiled in `Design::new`.
+//!
+//! ```text
+//!   Design --Fast::new--> one monomorphised path per (front end, argument mode),
+//!                         the stage list fixed at compile time (`design::stage_list`)
+//!
+//!   bit-true:        Input --[dot|dot_ln,reflect,dot_vr]--> d --[angle|cosine|port]--> x
+//!                          --[ROM, horner1, horner2, clamp]--> out (+ events, flags)
+//!                    on one sample (L = i64) or on LANES samples at once (L = the
+//!                    AVX-512 lanes where the CPU has them)
+//!   cycle-accurate:  FastPipe: the stage boundaries of `Design::stages`, a compact
+//!                    register per stage, valid bits in one mask, `ce`, reset, `in_ready`.
+//! ```
+//!
+//! What is scheduled differently, and why it is still the same model:
+//!
+//! * The whole path is one function, the blocks called back to back in the order of the
+//!   stage list, with the flags and events kept in lanes.
+//! * The batch entry point (`eval_codes`) runs the path on [`LANES`] samples at a time in
+//!   AVX-512 lanes (`hw::lane::avx512`), compiled with its features (F, DQ, VL, BW) where the CPU has
+//!   them (detected at run time; the one-sample path otherwise). tests/fast.rs checks it
+//!   against the one-sample path and the reference.
+//! * `FastPipe` keeps per register only what the stages after it read (see [`Reg`]).
+
+use crate::device::blocks::clamp::clamp;
+use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::datapath::{Input, flag};
+use crate::device::design::{Design, MAX_DEPTH, StageKind, stage_list};
+use crate::hw::clock::initiation_interval;
+use crate::hw::fixed_point::Events;
+use crate::hw::lane::{Batch, LANES, Lane};
+use crate::models::cycle::Traffic;
+
+/// What the fast bit-true model returns: the output code, the overflow events and the flags
+/// (`datapath::flag`), as `Design::eval`'s token has them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FastOut {
+    pub out: i64,
+    pub events: Events,
+    pub flags: u8,
+}
+
+/// Which monomorphised path a design runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    BlinnAngle,
+    BlinnCosine,
+    PhongAngle,
+    PhongCosine,
+    Core,
+}
+
+// Const-generic codes of the front end and argument mode (enums cannot be const parameters
+// on stable Rust).
+const FE_BLINN: u8 = 1;
+const FE_PHONG: u8 = 2;
+const ARG_ANGLE: u8 = 0;
+const ARG_COSINE: u8 = 1;
+const ARG_CORE: u8 = 2;
+
+const fn front_end(fe: u8) -> FrontEnd {
+    if fe == FE_PHONG {
+        FrontEnd::Phong
+    } else {
+        FrontEnd::Blinn
+    }
+}
+
+const fn arg_mode(arg: u8) -> ArgMode {
+    match arg {
+        ARG_ANGLE => ArgMode::Angle,
+        ARG_COSINE => ArgMode::Cosine,
+        _ => ArgMode::Core,
+    }
+}
+
+/// Runs `$body` with `$fe`, `$arg` bound to the consts of the design's path.
+macro_rules! dispatch {
+    ($fast:expr, |$fe:ident, $arg:ident| $body:expr) => {
+        match $fast.kind {
+            Kind::BlinnAngle => {
+                const $fe: u8 = FE_BLINN;
+                const $arg: u8 = ARG_ANGLE;
+                $body
+            }
+            Kind::BlinnCosine => {
+                const $fe: u8 = FE_BLINN;
+                const $arg: u8 = ARG_COSINE;
+                $body
+            }
+            Kind::PhongAngle => {
+                const $fe: u8 = FE_PHONG;
+                const $arg: u8 = ARG_ANGLE;
+                $body
+            }
+            Kind::PhongCosine => {
+                const $fe: u8 = FE_PHONG;
+                const $arg: u8 = ARG_COSINE;
+                $body
+            }
+            Kind::Core => {
+                const $fe: u8 = FE_BLINN;
+                const $arg: u8 = ARG_CORE;
+                $body
+            }
+        }
+    };
+}
+
+/// The input ports in lanes.
+#[derive(Clone, Copy, Debug, Default)]
+struct Ports<L: Lane> {
+    v: [[L; 3]; 3],
+    x: L,
+    n: L,
+}
+
+impl Ports<i64> {
+    #[inline(always)]
+    fn one(i: &Input) -> Ports<i64> {
+        Ports {
+            v: i.v,
+            x: i.x,
+            n: i.n as i64,
+        }
+    }
+}
+
+impl<L: Batch> Ports<L> {
+    /// [`LANES`] inputs side by side.
+    #[inline(always)]
+    fn batch(chunk: &[Input]) -> Ports<L> {
+        let lane = |f: &dyn Fn(&Input) -> i64| L::from_array(std::array::from_fn(|j| f(&chunk[j])));
+        Ports {
+            v: std::array::from_fn(|k| std::array::from_fn(|c| lane(&|i| i.v[k][c]))),
+            x: lane(&|i| i.x),
+            n: lane(&|i| i.n as i64),
+        }
+    }
+}
+
+/// `bit` in the lanes of `m`, 0 elsewhere.
+#[inline(always)]
+fn flag_if<L: Lane>(m: L::Mask, bit: u8) -> L {
+    L::select(m, L::splat(bit as i64), L::splat(0))
+}
+
+/// The fast bit-true model of one design.
+#[derive(Clone, Debug)]
+pub struct Fast {
+    d: Design,
+    kind: Kind,
+    /// The CPU runs the AVX-512 lane path.
+    lanes: bool,
+}
+
+/// Whether this CPU has what the AVX-512 lane path is compiled for.
+fn has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx512bw")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+impl Fast {
+    /// Compiles `d` into the fast model.
+    pub fn new(d: &Design) -> Fast {
+        let kind = match (d.cfg.arg, d.cfg.model) {
+            (ArgMode::Core, _) => Kind::Core,
+            (ArgMode::Angle, FrontEnd::Blinn) => Kind::BlinnAngle,
+            (ArgMode::Cosine, FrontEnd::Blinn) => Kind::BlinnCosine,
+            (ArgMode::Angle, FrontEnd::Phong) => Kind::PhongAngle,
+            (ArgMode::Cosine, FrontEnd::Phong) => Kind::PhongCosine,
+        };
+        Fast {
+            d: d.clone(),
+            kind,
+            lanes: has_avx512(),
+        }
+    }
+
+    /// The same model without the AVX-512 lane path (one sample at a time everywhere), to
+    /// compare the two.
+    pub fn scalar_only(mut self) -> Fast {
+        self.lanes = false;
+        self
+    }
+
+    /// Whether `eval_codes` runs the AVX-512 lane path on this CPU.
+    pub fn uses_lanes(&self) -> bool {
+        self.lanes
+    }
+
+    /// Number of ROM words (`n_max`).
+    pub fn n_max(&self) -> u32 {
+        self.d.cfg.n_max
+    }
+
+    fn events(&self, ev: i64) -> Events {
+        Events::of(ev as u32, self.d.wraps())
+    }
+
+    /// The whole path, the blocks in the order of the stage list: `(code, events, flags)`.
+    #[inline(always)]
+    fn path<L: Lane, const FE: u8, const ARG: u8>(&self, p: &Ports<L>) -> (L, L, L) {
+        const { assert!(stage_list(front_end(FE), arg_mode(ARG)).1 <= MAX_DEPTH) };
+        let d = &self.d;
+        let mut ev = L::splat(0);
+        let mut flags = L::splat(0);
+        let (x, back) = if ARG == ARG_CORE {
+            (p.x, L::Mask::default())
+        } else {
+            let v = &p.v;
+            let dd = if FE == FE_PHONG {
+                let ln = d.dot.eval(&v[1], &v[0], &mut ev);
+                let r = d.reflect.eval(ln, &v[0], &v[1], &mut ev);
+                d.dot.eval(&v[2], &r, &mut ev)
+            } else {
+                d.dot.eval(&v[0], &v[1], &mut ev)
+            };
+            let (x, back, clamped) = if ARG == ARG_ANGLE {
+                let r = d.angle.root(dd, &mut ev);
+                (d.angle.angle(r.s, r.q, &mut ev), r.back, r.clamped)
+            } else {
+                let c = d.cosine.eval(dd, &mut ev);
+                (c.t, c.back, c.clamped)
+            };
+            flags = flags | flag_if::<L>(back, flag::BACK) | flag_if::<L>(clamped, flag::D_CLAMPED);
+            (x, back)
+        };
+        let (out, ev, f) = self.tail(x, p.n, back, &mut ev);
+        (out, ev, flags | f)
+    }
+
+    /// The ROM read, the Horner stages and the clamp, from argument code `x`.
+    #[inline(always)]
+    fn tail<L: Lane>(&self, x: L, n: L, back: L::Mask, ev: &mut L) -> (L, L, L) {
+        let d = &self.d;
+        let (w, bad) = d.rom.read_lanes(n);
+        let s1 = d.horner.step1(x, &w, ev);
+        let y = d.horner.step2(&s1, w.c, ev);
+        let out = clamp(y, back | s1.beyond, d.w.w_out);
+        let flags = flag_if::<L>(bad, flag::N_BAD) | flag_if::<L>(s1.beyond, flag::BEYOND);
+        (out, *ev, flags)
+    }
+
+    // ---- entry points ---------------------------------------------------------------
+
+    /// One input through the whole datapath: `Design::eval(input)`'s `out`, `events`, `flags`.
+    pub fn eval(&self, inp: &Input) -> FastOut {
+        let (out, ev, flags) =
+            dispatch!(self, |FE, ARG| self.path::<i64, FE, ARG>(&Ports::one(inp)));
+        FastOut {
+            out,
+            events: self.events(ev),
+            flags: flags as u8,
+        }
+    }
+
+    /// Output codes of a batch (the path is chosen once per batch).
+    pub fn eval_codes(&self, inputs: &[Input], out: &mut [u16]) {
+        assert_eq!(inputs.len(), out.len());
+        dispatch!(self, |FE, ARG| {
+            let mut done = 0;
+            #[cfg(target_arch = "x86_64")]
+            if self.lanes {
+                done = inputs.len() / LANES * LANES;
+                // SAFETY: `lanes` is set only when the CPU has the features the function is
+                // compiled for (`has_avx512`).
+                unsafe {
+                    self.codes_avx512::<FE, ARG>(&inputs[..done], &mut out[..done]);
+                }
+            }
+            for (i, o) in inputs[done..].iter().zip(out[done..].iter_mut()) {
+                *o = self.path::<i64, FE, ARG>(&Ports::one(i)).0 as u16;
+            }
+        })
+    }
+
+    /// The lane path compiled for AVX-512, in its registers (`inputs.len()` a multiple of
+    /// [`LANES`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+    fn codes_avx512<const FE: u8, const ARG: u8>(&self, inputs: &[Input], out: &mut [u16]) {
+        self.codes_batch::<crate::hw::lane::avx512::V, FE, ARG>(inputs, out)
+    }
+
+    /// [`LANES`] samples per step through [`Fast::path`] in lanes of type `L`.
+    #[inline(always)]
+    fn codes_batch<L: Batch, const FE: u8, const ARG: u8>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) {
+        debug_assert_eq!(inputs.len() % LANES, 0);
+        for (chunk, o) in inputs.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES)) {
+            let code = self.path::<L, FE, ARG>(&Ports::batch(chunk)).0;
+            for (o, c) in o.iter_mut().zip(code.to_array()) {
+                *o = c as u16;
+            }
+        }
+    }
+
+    /// Codes, events and flags of a batch.
+    pub fn eval_batch(&self, inputs: &[Input], out: &mut [FastOut]) {
+        assert_eq!(inputs.len(), out.len());
+        dispatch!(self, |FE, ARG| {
+            for (i, o) in inputs.iter().zip(out.iter_mut()) {
+                let (code, ev, flags) = self.path::<i64, FE, ARG>(&Ports::one(i));
+                *o = FastOut {
+                    out: code,
+                    events: self.events(ev),
+                    flags: flags as u8,
+                };
+            }
+        })
+    }
+
+    /// The Horner stages and the clamp alone, for argument code `x` (what `core` mode's port
+    /// feeds them; in the vector modes, what the argument unit feeds them):
+    /// `verify::horner_out(design, x, n)`.
+    pub fn horner(&self, x: i64, n: u32) -> FastOut {
+        let (out, ev, flags) = self.tail(x, n as i64, false, &mut 0);
+        FastOut {
+            out,
+            events: self.events(ev),
+            flags: flags as u8,
+        }
+    }
+
+    /// Output codes for the argument codes `x0, x0 + 1, ...` (one per slot of `out`) at
+    /// exponent `n`; returns the overflow events met.
+    pub fn horner_codes(&self, n: u32, x0: i64, out: &mut [u16]) -> Events {
+        let mut ev = 0;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.tail(x0 + i as i64, n as i64, false, &mut ev).0 as u16;
+        }
+        self.events(ev)
+    }
+
+    /// The argument unit alone (angle or cosine mode): `d` code in, `(x code, flags)` out.
+    /// In core mode the argument is the port itself and `d` is returned unchanged.
+    pub fn argument(&self, d: i64) -> (i64, u8) {
+        let mut ev = 0;
+        let (x, back, clamped) = match self.d.cfg.arg {
+            ArgMode::Core => return (d, 0),
+            ArgMode::Angle => {
+                let r = self.d.angle.root(d, &mut ev);
+                (self.d.angle.angle(r.s, r.q, &mut ev), r.back, r.clamped)
+            }
+            ArgMode::Cosine => {
+                let c = self.d.cosine.eval(d, &mut ev);
+                (c.t, c.back, c.clamped)
+            }
+        };
+        (
+            x,
+            (flag_if::<i64>(back, flag::BACK) | flag_if::<i64>(clamped, flag::D_CLAMPED)) as u8,
+        )
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The fast cycle-accurate model.
+
+/// A pipeline register of [`FastPipe`]: what the stages after it need, in a few slots.
+///
+/// | after stage | `v` | `p0` | `p1` | `p2` |
+/// |---|---|---|---|---|
+/// | dot | inputs | d | | |
+/// | dot_ln | inputs | ln | | |
+/// | reflect | `v[1]` = R | | | |
+/// | dot_vr | | d | | |
+/// | angle_root | | s | q | |
+/// | angle_x, cosine_t, fetch | | x | | |
+/// | horner1 | | x' | | t |
+/// | horner2 | | out | | |
+///
+/// The ROM word is read again from `n` where a stage needs it: the same register contents
+/// (the word is a function of the address), in fewer bytes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Reg {
+    pub v: [[i64; 3]; 3],
+    pub n: u32,
+    pub flags: u8,
+    pub p0: i64,
+    pub p1: i64,
+    pub p2: i64,
+}
+
+impl Reg {
+    /// The input port values as the register before stage 0 sees them.
+    pub fn from_input(i: &Input) -> Reg {
+        Reg {
+            v: i.v,
+            n: i.n,
+            flags: 0,
+            p0: i.x,
+            p1: 0,
+            p2: 0,
+        }
+    }
+}
+
+/// The output ports of a [`FastPipe`] cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PipeOut {
+    pub in_ready: bool,
+    pub out_valid: bool,
+    /// The last register's output code (stale unless `out_valid`, as the RTL's register is).
+    pub out: i64,
+}
+
+/// The cycle-accurate model with the fast stage functions: the stage boundaries of
+/// `Design::stages`, one [`Reg`] per stage, the valid bits in a mask. One [`FastPipe::step`]
+/// is one clock, with the semantics of `clock::Pipeline::step` (outputs from the registers,
+/// then the edge: synchronous reset clears the valid bits, `ce = 0` holds everything, a
+/// register loads only when its incoming valid bit is set, `in_ready` is low while an
+/// accepted token is younger than the initiation interval). Resource conflicts are not
+/// counted: the reference pipeline checks those.
+#[derive(Clone, Debug)]
+pub struct FastPipe {
+    fast: Fast,
+    depth: usize,
+    regs: [Reg; MAX_DEPTH],
+    valid: u32,
+    /// Valid bits that hold `in_ready` low: the first `ii - 1` registers.
+    busy_mask: u32,
+    pub cycle: u64,
+}
+
+/// What [`FastPipe::drive`] saw.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DriveStats {
+    pub cycles: u64,
+    pub accepted: u64,
+    pub compared: u64,
+    pub mismatches: u64,
+    pub flushed: u64,
+    /// Expected outputs still in flight at the end.
+    pub in_flight: u64,
+}
+
+impl FastPipe {
+    pub fn new(d: &Design) -> FastPipe {
+        let ii = initiation_interval(&d);
+        FastPipe {
+            fast: Fast::new(d),
+            depth: d.stages.len(),
+            regs: [Reg::default(); MAX_DEPTH],
+            valid: 0,
+            busy_mask: (1u32 << (ii - 1)) - 1,
+            cycle: 0,
+        }
+    }
+
+    pub fn latency(&self) -> usize {
+        self.depth
+    }
+
+    /// `in_ready` during the current cycle.
+    #[inline]
+    pub fn in_ready(&self) -> bool {
+        self.valid & self.busy_mask == 0
+    }
+
+    /// The outputs during the current cycle.
+    #[inline]
+    pub fn outputs(&self) -> PipeOut {
+        let last = self.depth - 1;
+        PipeOut {
+            in_ready: self.in_ready(),
+            out_valid: self.valid >> last & 1 == 1,
+            out: self.regs[last].p0,
+        }
+    }
+
+    /// Register `i` and its valid bit.
+    pub fn register(&self, i: usize) -> (&Reg, bool) {
+        (&self.regs[i], self.valid >> i & 1 == 1)
+    }
+
+    /// One clock cycle; returns the outputs seen during it.
+    pub fn step(&mut self, reset: bool, ce: bool, in_valid: bool, input: &Input) -> PipeOut {
+        dispatch!(self.fast, |FE, ARG| self
+            .step_mono::<FE, ARG>(reset, ce, in_valid, input))
+    }
+
+    /// Drives the pipeline for `cycles` cycles with the traffic `traffic` (its own draw of
+    /// the random stream: `ce` and the source's offer from one 64-bit draw a cycle, which the
+    /// bench's Verilator harness reproduces), from memory: the source offers `samples` in
+    /// order (round and round) with bubbles and holds each until it is taken, the data ports
+    /// carry `garbage` codes while `in_valid` is low, and every output taken (`out_valid` and
+    /// `ce`) is compared with `expected` (the bit-true codes of `samples`) through a FIFO that
+    /// a reset flushes.
+    pub fn drive(
+        &mut self,
+        samples: &[Input],
+        expected: &[u16],
+        garbage: &[Input],
+        traffic: &Traffic,
+        cycles: u64,
+    ) -> DriveStats {
+        assert!(!samples.is_empty() && samples.len() == expected.len() && !garbage.is_empty());
+        dispatch!(self.fast, |FE, ARG| self.drive_mono::<FE, ARG>(
+            samples, expected, garbage, traffic, cycles
+        ))
+    }
+
+    #[inline(always)]
+    fn drive_mono<const FE: u8, const ARG: u8>(
+        &mut self,
+        samples: &[Input],
+        expected: &[u16],
+        garbage: &[Input],
+        t: &Traffic,
+        cycles: u64,
+    ) -> DriveStats {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
+        let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
+        let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
+        let (mid, mid_end) = match t.mid_reset_at {
+            Some(m) => (m, m + 2),
+            None => (u64::MAX, u64::MAX),
+        };
+        // In flight: at most one per register plus the one taken this cycle.
+        const FIFO: usize = 16;
+        let mut fifo = [0u16; FIFO];
+        let (mut head, mut len) = (0usize, 0usize);
+        let mut st = DriveStats::default();
+        let mut pending: Option<usize> = None;
+        let mut next = 0usize;
+        for _ in 0..cycles {
+            let r = rng.next_u64();
+            if pending.is_none() && (r >> 32) < valid_thr {
+                pending = Some(next);
+                next += 1;
+                if next == samples.len() {
+                    next = 0;
+                }
+            }
+            let c = self.cycle;
+            let reset = c < t.reset_cycles || (c >= mid && c < mid_end);
+            let ce = (r & 0xffff_ffff) < ce_thr;
+            let input = match pending {
+                Some(i) => &samples[i],
+                None => &garbage[c as usize % garbage.len()],
+            };
+            let accepted = !reset && ce && pending.is_some() && self.in_ready();
+            let o = self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input);
+            if o.out_valid && ce {
+                st.compared += 1;
+                if len == 0 || fifo[head] as i64 != o.out {
+                    st.mismatches += 1;
+                }
+                if len > 0 {
+                    head = (head + 1) % FIFO;
+                    len -= 1;
+                }
+            }
+            if reset {
+                st.flushed += len as u64;
+                len = 0;
+            }
+            if accepted {
+                let i = pending.take().expect("in_valid");
+                fifo[(head + len) % FIFO] = expected[i];
+                len += 1;
+                st.accepted += 1;
+            }
+        }
+        st.cycles = cycles;
+        st.in_flight = len as u64;
+        st
+    }
+
+    #[inline(always)]
+    fn step_mono<const FE: u8, const ARG: u8>(
+        &mut self,
+        reset: bool,
+        ce: bool,
+        in_valid: bool,
+        input: &Input,
+    ) -> PipeOut {
+        let (stages, depth) = const { stage_list(front_end(FE), arg_mode(ARG)) };
+        let out = self.outputs();
+        self.cycle += 1;
+        if reset {
+            self.valid = 0;
+            return out;
+        }
+        if !ce {
+            return out;
+        }
+        // From the last stage back, so each reads its predecessor's old value.
+        for i in (1..depth).rev() {
+            if self.valid >> (i - 1) & 1 == 1 {
+                let prev = self.regs[i - 1];
+                self.regs[i] = self.stage(stages[i], &prev);
+            }
+        }
+        let take = in_valid && out.in_ready;
+        if take {
+            self.regs[0] = self.stage(stages[0], &Reg::from_input(input));
+        }
+        self.valid = ((self.valid << 1) | take as u32) & ((1u32 << depth) - 1);
+        out
+    }
+
+    /// One stage's logic on the compact register (see [`Reg`] for the slots): the blocks
+    /// of `Design::eval_stage`. Overflow events are not kept: the ports do not show them.
+    #[inline(always)]
+    fn stage(&self, kind: StageKind, r: &Reg) -> Reg {
+        let d = &self.fast.d;
+        let mut o = *r;
+        let mut ev = 0i64;
+        let v = &r.v;
+        match kind {
+            StageKind::Dot => o.p0 = d.dot.eval(&v[0], &v[1], &mut ev),
+            StageKind::DotLn => o.p0 = d.dot.eval(&v[1], &v[0], &mut ev),
+            StageKind::Reflect => o.v[1] = d.reflect.eval(r.p0, &v[0], &v[1], &mut ev),
+            StageKind::DotVr => o.p0 = d.dot.eval(&v[2], &v[1], &mut ev),
+            StageKind::AngleRoot => {
+                let root = d.angle.root(r.p0, &mut ev);
+                o.flags |= flag_if::<i64>(root.back, flag::BACK) as u8;
+                o.p0 = root.s;
+                o.p1 = root.q;
+            }
+            StageKind::AngleX => o.p0 = d.angle.angle(r.p0, r.p1, &mut ev),
+            StageKind::CosineT => {
+                let c = d.cosine.eval(r.p0, &mut ev);
+                o.flags |= flag_if::<i64>(c.back, flag::BACK) as u8;
+                o.p0 = c.t;
+            }
+            StageKind::Fetch => {}
+            StageKind::Horner1 => {
+                let (w, _) = d.rom.read_lanes(r.n as i64);
+                let s1 = d.horner.step1(r.p0, &w, &mut ev);
+                o.flags |= flag_if::<i64>(s1.beyond, flag::BEYOND) as u8;
+                o.p0 = s1.xs;
+                o.p2 = s1.t;
+            }
+            StageKind::Horner2 => {
+                let (w, _) = d.rom.read_lanes(r.n as i64);
+                let y = d.horner.step2(
+                    &crate::device::blocks::horner::Step1 {
+                        xs: r.p0,
+                        t: r.p2,
+                        beyond: false,
+                    },
+                    w.c,
+                    &mut ev,
+                );
+                let kill = r.flags & (flag::BACK | flag::BEYOND) != 0;
+                o.p0 = clamp(y, kill, d.w.w_out);
+            }
+        }
+        o
+    }
+}

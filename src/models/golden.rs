@@ -1,0 +1,141 @@
+//! The float golden model: the datapath written again in f64 real values, applying the same
+//! rounding and overflow at the same requantisation points. It shares the design's formats
+//! and ROM words (data), but none of the integer arithmetic: values are reals, a
+//! requantisation is `floor`/`round` of `v * 2^f` with the overflow handled on the real
+//! line. Every intermediate of an accepted design fits the 53-bit mantissa
+//! (`Design::new` rejects the others), so this model is exact and must agree with the
+//! bit-true model bit for bit.
+
+use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::datapath::Input;
+use crate::device::design::Design;
+use crate::hw::fixed_point::{Format, Overflow, Rounding};
+
+/// Rounds real `v` to `fmt`'s grid by `r` and handles overflow by `o`; returns the real value.
+fn q(v: f64, fmt: Format, r: Rounding, o: Overflow) -> f64 {
+    let scale = (fmt.frac_bits as f64).exp2();
+    let s = v * scale;
+    let k = match r {
+        Rounding::Trunc => s.floor(),
+        Rounding::HalfUp => (s + 0.5).floor(),
+        Rounding::HalfEven => s.round_ties_even(),
+    };
+    let lo = fmt.min_raw() as f64;
+    let hi = fmt.max_raw() as f64;
+    let k = if k < lo || k > hi {
+        match o {
+            Overflow::Saturate => k.clamp(lo, hi),
+            Overflow::Wrap => {
+                let span = (fmt.width() as f64).exp2();
+                k - span * ((k - lo) / span).floor()
+            }
+        }
+    } else {
+        k
+    };
+    k / scale
+}
+
+/// `sqrt(v)` rounded to `f` fraction bits, exactly: the f64 square root is corrected by
+/// squaring (exact for these magnitudes) until the rounding condition holds.
+fn sqrt_q(v: f64, f: u32, r: Rounding) -> f64 {
+    let scale = (f as f64).exp2();
+    let n = v * scale * scale; // an integer
+    let mut k = n.sqrt().floor();
+    while k * k > n {
+        k -= 1.0;
+    }
+    while (k + 1.0) * (k + 1.0) <= n {
+        k += 1.0;
+    }
+    if r != Rounding::Trunc && n - k * k > k {
+        k += 1.0;
+    }
+    k / scale
+}
+
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The golden model's output code for one input.
+pub fn eval(dz: &Design, inp: &Input) -> i64 {
+    let f = &dz.fmt;
+    let r = &dz.cfg.rounding;
+    let o = dz.cfg.overflow;
+    let vec = |i: usize| inp.v[i].map(|c| f.vin.to_f64(c));
+    let mut back = false;
+    let x = if dz.cfg.arg == ArgMode::Core {
+        f.x.to_f64(inp.x)
+    } else {
+        let d = match dz.cfg.model {
+            FrontEnd::Blinn => q(dot3(&vec(0), &vec(1)), f.d, r.dot, o),
+            FrontEnd::Phong => {
+                let (nv, lv, vv) = (vec(0), vec(1), vec(2));
+                let ln = q(dot3(&lv, &nv), f.d, r.dot, o);
+                let rv = [0, 1, 2].map(|i| q(2.0 * ln * nv[i] - lv[i], f.vin, r.reflect, o));
+                q(dot3(&vv, &rv), f.d, r.dot, o)
+            }
+        };
+        back = d <= 0.0;
+        let u = 1.0 - d.clamp(0.0, 1.0);
+        match dz.cfg.arg {
+            ArgMode::Angle => {
+                let a = &dz.angle;
+                let s2 = 2.0 * u;
+                let s = sqrt_q(s2, f.s.frac_bits, r.sqrt);
+                let p = q(f.k.to_f64(a.k1) + f.k.to_f64(a.k2) * s2, f.k, r.poly, o);
+                let qq = q(p * s2, f.q, r.poly, o);
+                q(s * (1.0 + qq), f.x, r.x, o)
+            }
+            _ => q(if back { 0.0 } else { u }, f.x, r.x, o),
+        }
+    };
+    // Horner in the scaled argument.
+    let w = dz.rom.read(inp.n);
+    let beyond = x >= f.x.to_f64(w.x_cut);
+    let u = if dz.rom.reflected {
+        f.x.to_f64(w.x_cut) - x
+    } else {
+        x
+    };
+    let xs = if beyond { 0.0 } else { u * (w.e as f64).exp2() };
+    let t = q(f.ab.to_f64(w.a) * xs + f.ab.to_f64(w.b), f.t, r.t, o);
+    let y = q(t * xs + f.c.to_f64(w.c), f.y, r.out, o);
+    if back || beyond {
+        0
+    } else {
+        let code = y * (dz.w.w_out as f64).exp2();
+        code.clamp(0.0, ((1u64 << dz.w.w_out) - 1) as f64) as i64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn real_requantisation_matches_the_integer_one_on_ties_and_wraps() {
+        let fmt = Format::signed(2, 2);
+        for raw in -200i64..200 {
+            for r in Rounding::ALL {
+                for o in [Overflow::Saturate, Overflow::Wrap] {
+                    let (want, _) = crate::hw::fixed_point::requantize(raw, 4, fmt, r, o);
+                    let got = q(raw as f64 / 16.0, fmt, r, o);
+                    assert_eq!(got, fmt.to_f64(want), "raw {raw} {r} {o}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn exact_square_root_rounds_like_isqrt() {
+        for n in 0u64..3000 {
+            let v = n as f64 / 256.0; // 8 fraction bits: radicand at 2 * 4
+            let want_t = (n as f64).sqrt().floor() / 16.0;
+            assert_eq!(sqrt_q(v, 4, Rounding::Trunc), want_t);
+            let want_n = (n as f64).sqrt().round() / 16.0;
+            assert_eq!(sqrt_q(v, 4, Rounding::HalfUp), want_n);
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! The two accuracy references, in f64 from the float inputs:
+//!
+//! * **ideal**: `cos^n(gamma)` itself, `gamma` the true angle between the (normalised)
+//!   vectors, 0 when `cos gamma <= 0` or a vector is zero;
+//! * **algorithm**: the device's approximation without quantisation: the float quadratic
+//!   `A x^2 + B x + C` with unquantised coefficients, exact `arccos` (or exact `t = 1 - cos`),
+//!   the same cut point and the clamp to [0, 1]. `|algorithm - ideal|` is the approximation
+//!   error; `|device - algorithm|` the quantisation error.
+
+use crate::device::coeffs::Entry;
+use crate::device::config::ArgMode;
+use crate::device::design::Design;
+use crate::inputs::workload::Sample;
+
+fn norm(v: &[f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+fn unit(v: &[f64; 3]) -> Option<[f64; 3]> {
+    let l = norm(v);
+    (l > 0.0 && l.is_finite()).then(|| v.map(|c| c / l))
+}
+
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `cos gamma` of a vector sample (None for a zero vector, or in core mode).
+pub fn cos_gamma(s: &Sample) -> Option<f64> {
+    match s {
+        Sample::Blinn { n, h, .. } => Some(dot(&unit(n)?, &unit(h)?).clamp(-1.0, 1.0)),
+        Sample::Phong { n, l, v, .. } => {
+            let (n, l, v) = (unit(n)?, unit(l)?, unit(v)?);
+            let ln = dot(&l, &n);
+            let r = [0, 1, 2].map(|i| 2.0 * ln * n[i] - l[i]);
+            Some(dot(&v, &unit(&r)?).clamp(-1.0, 1.0))
+        }
+        Sample::Core { x, .. } => Some(x.cos()),
+    }
+}
+
+/// The ideal specular factor in [0, 1].
+pub fn ideal(s: &Sample) -> f64 {
+    match cos_gamma(s) {
+        Some(c) if c > 0.0 => c.powi(s.exp() as i32),
+        _ => 0.0,
+    }
+}
+
+/// The algorithm-level model of `design` (no quantisation), in [0, 1].
+pub fn algorithm(design: &Design, s: &Sample) -> f64 {
+    let n = s.exp();
+    if n == 0 || n > design.cfg.n_max {
+        return 0.0;
+    }
+    let e: &Entry = &design.rom.entries[n as usize - 1];
+    let x = match (design.cfg.arg, s) {
+        (ArgMode::Core, Sample::Core { x, .. }) => *x,
+        (arg, _) => match cos_gamma(s) {
+            Some(c) if c > 0.0 => match arg {
+                ArgMode::Cosine => 1.0 - c,
+                _ => c.acos(),
+            },
+            _ => return 0.0,
+        },
+    };
+    if x >= e.x_cut {
+        return 0.0;
+    }
+    ((e.a * x + e.b) * x + e.c).clamp(0.0, 1.0)
+}

@@ -1,0 +1,9 @@
+//! The models of a design: ideal `cos^n` and the float algorithm (`ideal`), the float golden
+//! model that rounds where the device does (`golden`, independent on purpose), the
+//! cycle-accurate port-level model (`cycle`) and the fast bit-true and cycle-accurate
+//! evaluators (`fast`).
+
+pub mod cycle;
+pub mod fast;
+pub mod golden;
+pub mod ideal;

@@ -1,0 +1,657 @@
+//! Synthesis of the reference RTL (`rtl_model/`) for one configuration, with the real tools,
+//! to measure what [`crate::cost::estimate`] predicts:
+//!
+//! ```text
+//!   Design --export (params.vh, rom.hex)--> tmp/vectors/
+//!   synth_top.v (wrapper) + rtl_model/brdf_*.v
+//!     --yosys synth_ice40 -------------------> cells of brdf_unit (stat -json), netlist.json
+//!     --yosys synth -flatten; abc -g cmos ---> transistors of brdf_unit (stat -tech cmos)
+//!   netlist.json --nextpnr-ice40 --{part} ---> Fmax (report.json)
+//! ```
+//!
+//! The wrapper `synth_top` feeds every input port of `brdf_unit` from one shift register and
+//! folds the outputs into one XOR, so that the part's pins do not limit the configuration
+//! and every path of the unit, the first stage's included, starts and ends at a register.
+//! The unit is kept as its own module (`keep_hierarchy`), so its cells are counted apart
+//! from the wrapper's. In the CMOS run the coefficient ROM is a black box: an array of
+//! constants would become logic there, and its block RAM has no transistor count; the
+//! estimate's `ge_logic` is the comparable figure. No `-dsp` (see `cost`): multipliers are
+//! LUT arrays on both parts.
+//!
+//! Everything happens in a temporary directory (removed afterwards unless `keep` names a
+//! directory to copy it to), never in the current directory.
+
+use crate::cost::Part;
+use crate::cost::estimate::{Estimate, Ice40, estimate};
+use crate::device::design::Design;
+use crate::inputs::workload::Workload;
+use crate::rtl::export;
+use crate::runs::sim::Samples;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Instant;
+
+/// Why a synthesis run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SynthError {
+    #[error("`{program}` was not found on PATH: install the Debian package `{package}`")]
+    Missing {
+        program: &'static str,
+        package: &'static str,
+    },
+    #[error("{tool} failed: {log}")]
+    ToolFailed { tool: &'static str, log: String },
+    #[error("no RTL sources (brdf_*.v) in {0}")]
+    NoSources(PathBuf),
+    #[error("could not read {what}: {msg}")]
+    Parse { what: String, msg: String },
+    #[error(transparent)]
+    Export(#[from] export::ExportError),
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+type Result<T> = std::result::Result<T, SynthError>;
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SynthError + '_ {
+    move |source| SynthError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub part: Part,
+    /// The RTL directory (`rtl_model/` of the crate by default).
+    pub rtl: PathBuf,
+    /// Also run `synth; abc -g cmos; stat -tech cmos`.
+    pub transistors: bool,
+    /// Also run nextpnr for Fmax.
+    pub place_and_route: bool,
+    /// nextpnr's placer seed.
+    pub seed: u64,
+    /// Copy the work directory (scripts, netlist, logs, reports) here.
+    pub keep: Option<PathBuf>,
+}
+
+impl Options {
+    pub fn new(part: Part) -> Options {
+        Options {
+            part,
+            rtl: crate::rtl::cosim::default_rtl_dir(),
+            transistors: true,
+            place_and_route: true,
+            seed: 1,
+            keep: None,
+        }
+    }
+}
+
+/// Wall time of each tool run, seconds.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Timings {
+    pub export_s: f64,
+    pub yosys_ice40_s: f64,
+    pub yosys_cmos_s: f64,
+    pub nextpnr_s: f64,
+    pub total_s: f64,
+}
+
+/// Measured / estimated, per figure (`None` where a side is missing or zero).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Ratios {
+    /// LUT4 + CARRY + DFF.
+    pub cells: Option<f64>,
+    pub lut4: Option<f64>,
+    pub carry: Option<f64>,
+    pub dff: Option<f64>,
+    pub bram: Option<f64>,
+    /// transistors / 4 against `ge_logic`.
+    pub ge_logic: Option<f64>,
+    pub fmax: Option<f64>,
+}
+
+/// What `chebrdf synth` reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct SynthReport {
+    pub config: String,
+    pub part: Part,
+    /// Cells of `brdf_unit` after `synth_ice40` (SB_DFF* of every flavour summed).
+    pub ice40: Ice40,
+    /// Every cell type and its count, as Yosys reports them.
+    pub cells_by_type: std::collections::BTreeMap<String, u64>,
+    /// Yosys's CMOS transistor estimate of `brdf_unit` (the ROM a black box).
+    pub transistors: Option<u64>,
+    /// `transistors / 4`: NAND2 gate equivalents.
+    pub ge_logic: Option<f64>,
+    /// nextpnr's Fmax of the clock; `None` when not placed (or it did not fit).
+    pub fmax_mhz: Option<f64>,
+    /// Why there is no Fmax, when there is none.
+    pub fmax_note: Option<String>,
+    pub estimate: Estimate,
+    /// measured / estimate.
+    pub ratio: Ratios,
+    pub timings: Timings,
+}
+
+/// The wrapper: one shift register drives every input port; the outputs fold into one bit.
+const WRAPPER: &str = r#"// synth_top: the synthesis wrapper of brdf_unit (chebrdf synth). One shift register
+// drives every input port and the outputs fold into one XOR, so that the part's pins do
+// not limit the configuration and every path starts and ends at a register.
+module synth_top (input wire clk, input wire sin, output reg sout);
+`include "params.vh"
+    localparam integer NIN = 3 + W_N + 12 * W_IN + W_X;
+    reg [NIN-1:0] sh = {NIN{1'b0}};
+    always @(posedge clk) sh <= {sh[NIN-2:0], sin};
+    wire in_ready, out_valid;
+    wire [W_OUT-1:0] out;
+    (* keep_hierarchy *)
+    brdf_unit #(
+        .ARG(ARG), .MODEL(MODEL), .MICRO(MICRO), .N_MAX(N_MAX), .W_N(W_N),
+        .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S),
+        .W_K(W_K), .F_K(F_K), .W_Q(W_Q), .F_Q(F_Q), .W_X(W_X), .F_X(F_X), .W_XS(W_XS),
+        .W_AB(W_AB), .F_AB(F_AB), .W_C(W_C), .C_SIGNED(C_SIGNED), .W_E(W_E), .W_T(W_T),
+        .W_Y(W_Y), .W_OUT(W_OUT), .REFLECTED(REFLECTED),
+        .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .R_SQRT(R_SQRT), .R_POLY(R_POLY), .R_X(R_X),
+        .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF), .K1(K1), .K2(K2), .ROM_W(ROM_W),
+        .ROM_FILE(`ROM_PATH)
+    ) u (
+        .clk(clk), .rst(sh[0]), .ce(sh[1]), .in_valid(sh[2]), .in_ready(in_ready),
+        .in_exp(sh[3 +: W_N]),
+        .in_n_x(sh[3 + W_N + 0 * W_IN +: W_IN]), .in_n_y(sh[3 + W_N + 1 * W_IN +: W_IN]),
+        .in_n_z(sh[3 + W_N + 2 * W_IN +: W_IN]), .in_h_x(sh[3 + W_N + 3 * W_IN +: W_IN]),
+        .in_h_y(sh[3 + W_N + 4 * W_IN +: W_IN]), .in_h_z(sh[3 + W_N + 5 * W_IN +: W_IN]),
+        .in_l_x(sh[3 + W_N + 6 * W_IN +: W_IN]), .in_l_y(sh[3 + W_N + 7 * W_IN +: W_IN]),
+        .in_l_z(sh[3 + W_N + 8 * W_IN +: W_IN]), .in_v_x(sh[3 + W_N + 9 * W_IN +: W_IN]),
+        .in_v_y(sh[3 + W_N + 10 * W_IN +: W_IN]), .in_v_z(sh[3 + W_N + 11 * W_IN +: W_IN]),
+        .in_x(sh[3 + W_N + 12 * W_IN +: W_X]),
+        .out_valid(out_valid), .out(out)
+    );
+    always @(posedge clk) sout <= ^{in_ready, out_valid, out};
+endmodule
+"#;
+
+/// The ROM as a black box for the CMOS run (same parameters and ports).
+const ROM_STUB: &str = r#"(* blackbox *)
+module brdf_coeff_rom #(
+    parameter integer N_MAX = 1000,
+    parameter integer W_N = 10,
+    parameter integer ROM_W = 67,
+    parameter ROM_FILE = "rom.hex"
+) (
+    input  wire             clk,
+    input  wire             en,
+    input  wire [W_N-1:0]   n,
+    output wire [ROM_W-1:0] word
+);
+endmodule
+"#;
+
+/// A tool: its program name and the Debian package that installs it.
+#[derive(Clone, Copy)]
+struct Tool {
+    program: &'static str,
+    package: &'static str,
+}
+
+const YOSYS: Tool = Tool {
+    program: "yosys",
+    package: "yosys",
+};
+const NEXTPNR: Tool = Tool {
+    program: "nextpnr-ice40",
+    package: "nextpnr-ice40",
+};
+
+fn run(tool: Tool, cmd: &mut Command, log: &Path) -> Result<Output> {
+    let out = cmd.output().map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            SynthError::Missing {
+                program: tool.program,
+                package: tool.package,
+            }
+        } else {
+            SynthError::Io {
+                path: PathBuf::from(tool.program),
+                source: e,
+            }
+        }
+    })?;
+    let mut text = out.stdout.clone();
+    text.extend_from_slice(&out.stderr);
+    std::fs::write(log, &text).map_err(io(log))?;
+    Ok(out)
+}
+
+/// Checks that the tools the options need are installed, before any work.
+pub fn check_tools(opts: &Options) -> Result<()> {
+    let mut tools = vec![YOSYS];
+    if opts.place_and_route {
+        tools.push(NEXTPNR);
+    }
+    for t in tools {
+        Command::new(t.program)
+            .arg("--version")
+            .output()
+            .map_err(|e| {
+                if e.kind() == std::io::ErrorKind::NotFound {
+                    SynthError::Missing {
+                        program: t.program,
+                        package: t.package,
+                    }
+                } else {
+                    SynthError::Io {
+                        path: PathBuf::from(t.program),
+                        source: e,
+                    }
+                }
+            })?;
+    }
+    Ok(())
+}
+
+/// The last lines of a tool's log, on one line, for an error message.
+fn tail(o: &Output) -> String {
+    let mut s = String::from_utf8_lossy(&o.stdout).into_owned();
+    s.push_str(&String::from_utf8_lossy(&o.stderr));
+    let lines: Vec<&str> = s.lines().filter(|l| !l.trim().is_empty()).collect();
+    let start = lines.len().saturating_sub(4);
+    lines[start..].join(" | ")
+}
+
+/// A path in a Yosys script: `read_verilog` takes it in double quotes (outputs are written
+/// under plain relative names instead: `tee -o` keeps quotes).
+fn q(p: &Path) -> String {
+    format!("\"{}\"", p.display())
+}
+
+/// Synthesises, places and routes `d`; the estimate on the same part rides along.
+pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
+    let start = Instant::now();
+    check_tools(opts)?;
+    let mut sources: Vec<PathBuf> = crate::rtl::cosim::rtl_sources(&opts.rtl)
+        .map_err(|_| SynthError::NoSources(opts.rtl.clone()))?
+        .into_iter()
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("brdf_"))
+        })
+        .collect();
+    sources.sort();
+    if sources.is_empty() {
+        return Err(SynthError::NoSources(opts.rtl.clone()));
+    }
+    let sources: Vec<PathBuf> = sources
+        .into_iter()
+        .map(|p| std::fs::canonicalize(&p).map_err(io(&p)))
+        .collect::<Result<_>>()?;
+
+    let work = tempfile::Builder::new()
+        .prefix("chebrdf-synth-")
+        .tempdir()
+        .map_err(io(&std::env::temp_dir()))?;
+    let dir = work.path().to_path_buf();
+    let mut t = Timings::default();
+
+    // params.vh and rom.hex come from the export module, on a one-sample vector set.
+    let t0 = Instant::now();
+    let vectors = dir.join("vectors");
+    export::export(
+        d,
+        &export::Options {
+            samples: Samples::Generated {
+                kind: Workload::Random,
+                count: 1,
+            },
+            seed: 1,
+            mid_reset: export::MidReset::Off,
+            source: "chebrdf synth".into(),
+            vcd: None,
+            force: false,
+        },
+        &vectors,
+    )?;
+    t.export_s = t0.elapsed().as_secs_f64();
+    let wrapper = dir.join("synth_top.v");
+    let rom_path = vectors.join(export::ROM_HEX);
+    let text = format!("`define ROM_PATH \"{}\"\n{WRAPPER}", rom_path.display());
+    std::fs::write(&wrapper, text).map_err(io(&wrapper))?;
+
+    // Cells.
+    let netlist = dir.join("netlist.json");
+    let stat_ice = dir.join("stat_ice40.json");
+    let read_all = |files: &[PathBuf]| -> String {
+        // Yosys keeps quotes in an -I path, and elaborates the ROM once with its default file
+        // name: run in the vector directory.
+        let mut s = format!("read_verilog -I. {}; ", q(&wrapper));
+        for f in files {
+            s += &format!("read_verilog {}; ", q(f));
+        }
+        s
+    };
+    let script = format!(
+        "{}synth_ice40 -top synth_top -json ../netlist.json; tee -q -o ../stat_ice40.json stat -json",
+        read_all(&sources),
+    );
+    let t0 = Instant::now();
+    let o = run(
+        YOSYS,
+        Command::new("yosys")
+            .current_dir(&vectors)
+            .arg("-q")
+            .arg("-p")
+            .arg(&script),
+        &dir.join("yosys_ice40.log"),
+    )?;
+    t.yosys_ice40_s = t0.elapsed().as_secs_f64();
+    if !o.status.success() {
+        return Err(SynthError::ToolFailed {
+            tool: "yosys synth_ice40",
+            log: tail(&o),
+        });
+    }
+    let cells_by_type = unit_cells(&stat_ice)?;
+    let count = |pred: &dyn Fn(&str) -> bool| -> u64 {
+        cells_by_type
+            .iter()
+            .filter(|(k, _)| pred(k))
+            .map(|(_, v)| *v)
+            .sum()
+    };
+    let ice40 = Ice40 {
+        lut4: count(&|k| k == "SB_LUT4"),
+        carry: count(&|k| k == "SB_CARRY"),
+        dff: count(&|k| k.starts_with("SB_DFF")),
+        bram: count(&|k| k.starts_with("SB_RAM40")),
+    };
+
+    // Transistors, the ROM a black box.
+    let transistors = if opts.transistors {
+        let stub = dir.join("rom_stub.v");
+        std::fs::write(&stub, ROM_STUB).map_err(io(&stub))?;
+        let logic: Vec<PathBuf> = sources
+            .iter()
+            .filter(|p| !p.ends_with("brdf_coeff_rom.v"))
+            .cloned()
+            .collect();
+        let stat_cmos = dir.join("stat_cmos.txt");
+        let script = format!(
+            "read_verilog -lib {}; {}synth -flatten -top synth_top; abc -g cmos; tee -q -o ../stat_cmos.txt stat -tech cmos",
+            q(&stub),
+            read_all(&logic),
+        );
+        let t0 = Instant::now();
+        let o = run(
+            YOSYS,
+            Command::new("yosys")
+                .current_dir(&vectors)
+                .arg("-q")
+                .arg("-p")
+                .arg(&script),
+            &dir.join("yosys_cmos.log"),
+        )?;
+        t.yosys_cmos_s = t0.elapsed().as_secs_f64();
+        if !o.status.success() {
+            return Err(SynthError::ToolFailed {
+                tool: "yosys synth (cmos)",
+                log: tail(&o),
+            });
+        }
+        Some(unit_transistors(&stat_cmos)?)
+    } else {
+        None
+    };
+
+    // Fmax.
+    let (fmax_mhz, fmax_note) = if opts.place_and_route {
+        let report = dir.join("nextpnr_report.json");
+        let t0 = Instant::now();
+        let o = run(
+            NEXTPNR,
+            Command::new("nextpnr-ice40")
+                .args(opts.part.nextpnr_args())
+                .arg("--json")
+                .arg(&netlist)
+                .arg("--report")
+                .arg(&report)
+                .args(["--freq", "1", "--seed", &opts.seed.to_string(), "-q"]),
+            &dir.join("nextpnr.log"),
+        )?;
+        t.nextpnr_s = t0.elapsed().as_secs_f64();
+        if o.status.success() {
+            (Some(report_fmax(&report)?), None)
+        } else {
+            let log = tail(&o);
+            if log.contains("Unable to place")
+                || log.contains("more")
+                || log.contains("available")
+                || log.contains("exceeds")
+            {
+                (None, Some(format!("does not fit the {}: {log}", opts.part)))
+            } else {
+                return Err(SynthError::ToolFailed {
+                    tool: "nextpnr-ice40",
+                    log,
+                });
+            }
+        }
+    } else {
+        (None, Some("place and route not run".into()))
+    };
+
+    if let Some(k) = &opts.keep {
+        copy_dir(&dir, k)?;
+    }
+    let est = estimate(d, opts.part);
+    let ratio = |m: f64, e: f64| (m > 0.0 && e > 0.0).then(|| m / e);
+    let ge_logic = transistors.map(|t| t as f64 / 4.0);
+    let ratios = Ratios {
+        cells: ratio(ice40.cells() as f64, est.ice40.cells() as f64),
+        lut4: ratio(ice40.lut4 as f64, est.ice40.lut4 as f64),
+        carry: ratio(ice40.carry as f64, est.ice40.carry as f64),
+        dff: ratio(ice40.dff as f64, est.ice40.dff as f64),
+        bram: ratio(ice40.bram as f64, est.ice40.bram as f64),
+        ge_logic: ge_logic.and_then(|g| ratio(g, est.ge_logic)),
+        fmax: fmax_mhz.and_then(|f| ratio(f, est.fmax_mhz)),
+    };
+    t.total_s = start.elapsed().as_secs_f64();
+    Ok(SynthReport {
+        config: crate::runs::sim::describe(d),
+        part: opts.part,
+        ice40,
+        cells_by_type,
+        transistors,
+        ge_logic,
+        fmax_mhz,
+        fmax_note,
+        estimate: est,
+        ratio: ratios,
+        timings: t,
+    })
+}
+
+/// The cells of the `brdf_unit` module in a `stat -json` file.
+fn unit_cells(path: &Path) -> Result<std::collections::BTreeMap<String, u64>> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    let bad = |msg: &str| SynthError::Parse {
+        what: path.display().to_string(),
+        msg: msg.into(),
+    };
+    // `tee` may put the command's log lines before the JSON.
+    let json = &text[text.find('{').ok_or_else(|| bad("no JSON object"))?..];
+    let v: serde_json::Value = serde_json::from_str(json).map_err(|e| bad(&e.to_string()))?;
+    let modules = v["modules"]
+        .as_object()
+        .ok_or_else(|| bad("no `modules`"))?;
+    let (_, unit) = modules
+        .iter()
+        .find(|(k, _)| k.ends_with("brdf_unit"))
+        .ok_or_else(|| bad("no brdf_unit module"))?;
+    let cells = unit["num_cells_by_type"]
+        .as_object()
+        .ok_or_else(|| bad("no `num_cells_by_type`"))?;
+    Ok(cells
+        .iter()
+        .filter_map(|(k, v)| v.as_u64().map(|n| (k.clone(), n)))
+        .collect())
+}
+
+/// The transistor estimate of the `brdf_unit` section of a `stat -tech cmos` log.
+fn unit_transistors(path: &Path) -> Result<u64> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    parse_unit_transistors(&text).ok_or_else(|| SynthError::Parse {
+        what: path.display().to_string(),
+        msg: "no transistor estimate for brdf_unit".into(),
+    })
+}
+
+/// The number after `Estimated number of transistors:` in the `=== ...brdf_unit ===`
+/// section.
+pub fn parse_unit_transistors(text: &str) -> Option<u64> {
+    let mut in_unit = false;
+    for line in text.lines() {
+        let l = line.trim();
+        if l.starts_with("===") {
+            in_unit = l
+                .trim_matches(|c| c == '=' || c == ' ')
+                .ends_with("brdf_unit");
+        } else if in_unit && let Some(rest) = l.strip_prefix("Estimated number of transistors:") {
+            return rest.trim().trim_end_matches('+').parse().ok();
+        }
+    }
+    None
+}
+
+/// The smallest achieved clock rate in a nextpnr `--report` file.
+fn report_fmax(path: &Path) -> Result<f64> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    parse_report_fmax(&text).ok_or_else(|| SynthError::Parse {
+        what: path.display().to_string(),
+        msg: "no `fmax` entry".into(),
+    })
+}
+
+pub fn parse_report_fmax(text: &str) -> Option<f64> {
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    v["fmax"]
+        .as_object()?
+        .values()
+        .filter_map(|c| c["achieved"].as_f64())
+        .reduce(f64::min)
+}
+
+fn copy_dir(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to).map_err(io(to))?;
+    for e in std::fs::read_dir(from).map_err(io(from))? {
+        let e = e.map_err(io(from))?;
+        let p = e.path();
+        let dest = to.join(e.file_name());
+        if p.is_dir() {
+            copy_dir(&p, &dest)?;
+        } else {
+            std::fs::copy(&p, &dest).map_err(io(&dest))?;
+        }
+    }
+    Ok(())
+}
+
+/// The readable report.
+pub fn summary(r: &SynthReport) -> String {
+    let e = &r.estimate;
+    let ratio = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+    let opt = |x: Option<f64>, p: usize| x.map_or("-".to_string(), |v| format!("{v:.p$}"));
+    let mut s = format!(
+        "{}\npart: iCE40 {} (no DSPs used)\n\n{:<22} {:>12} {:>12} {:>9}\n",
+        r.config, r.part, "", "measured", "estimate", "ratio"
+    );
+    let mut row = |name: &str, m: String, est: String, rt: Option<f64>| {
+        s += &format!("{name:<22} {m:>12} {est:>12} {:>9}\n", ratio(rt));
+    };
+    row(
+        "SB_LUT4",
+        r.ice40.lut4.to_string(),
+        e.ice40.lut4.to_string(),
+        r.ratio.lut4,
+    );
+    row(
+        "SB_CARRY",
+        r.ice40.carry.to_string(),
+        e.ice40.carry.to_string(),
+        r.ratio.carry,
+    );
+    row(
+        "SB_DFF*",
+        r.ice40.dff.to_string(),
+        e.ice40.dff.to_string(),
+        r.ratio.dff,
+    );
+    row(
+        "LUT4+CARRY+DFF",
+        r.ice40.cells().to_string(),
+        e.ice40.cells().to_string(),
+        r.ratio.cells,
+    );
+    row(
+        "SB_RAM40_4K",
+        r.ice40.bram.to_string(),
+        e.ice40.bram.to_string(),
+        r.ratio.bram,
+    );
+    row(
+        "GE (logic)",
+        opt(r.ge_logic, 0),
+        format!("{:.0}", e.ge_logic),
+        r.ratio.ge_logic,
+    );
+    row(
+        "Fmax MHz",
+        opt(r.fmax_mhz, 1),
+        format!("{:.1}", e.fmax_mhz),
+        r.ratio.fmax,
+    );
+    if let Some(t) = r.transistors {
+        s += &format!("transistors (CMOS, ROM excluded): {t}\n");
+    }
+    if let Some(n) = &r.fmax_note {
+        s += &format!("Fmax: {n}\n");
+    }
+    s += &format!(
+        "time: export {:.1} s, yosys ice40 {:.1} s, yosys cmos {:.1} s, nextpnr {:.1} s, total {:.1} s\n",
+        r.timings.export_s,
+        r.timings.yosys_ice40_s,
+        r.timings.yosys_cmos_s,
+        r.timings.nextpnr_s,
+        r.timings.total_s
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn transistors_are_read_from_the_unit_section_only() {
+        let log = "=== $paramod$abc\\brdf_unit ===\n   Number of cells: 5\n   Estimated number of transistors:       1234\n\n=== synth_top ===\n   Estimated number of transistors:       99\n";
+        assert_eq!(parse_unit_transistors(log), Some(1234));
+        assert_eq!(
+            parse_unit_transistors("=== synth_top ===\n Estimated number of transistors: 9\n"),
+            None
+        );
+    }
+
+    #[test]
+    fn fmax_is_the_slowest_clock() {
+        let r = r#"{"fmax": {"a": {"achieved": 50.5, "constraint": 1}, "b": {"achieved": 20.25, "constraint": 1}}}"#;
+        assert_eq!(parse_report_fmax(r), Some(20.25));
+        assert_eq!(parse_report_fmax("{}"), None);
+    }
+}

@@ -1,0 +1,6 @@
+//! Runs of a design on samples: `sim` (errors against ideal and algorithm), `verify`
+//! (exhaustive and model-agreement checks), `sweep` (width grids, Pareto front, target).
+
+pub mod sim;
+pub mod sweep;
+pub mod verify;
