@@ -82,32 +82,18 @@ const fn arg_mode(arg: u8) -> ArgMode {
 /// Runs `$body` with `$fe`, `$arg` bound to the consts of the design's path.
 macro_rules! dispatch {
     ($fast:expr, |$fe:ident, $arg:ident| $body:expr) => {
+        dispatch!(@arms $fast, $fe, $arg, $body,
+            BlinnAngle: FE_BLINN ARG_ANGLE, BlinnCosine: FE_BLINN ARG_COSINE,
+            PhongAngle: FE_PHONG ARG_ANGLE, PhongCosine: FE_PHONG ARG_COSINE,
+            Core: FE_BLINN ARG_CORE)
+    };
+    (@arms $fast:expr, $fe:ident, $arg:ident, $body:expr, $($k:ident: $f:ident $a:ident),+) => {
         match $fast.kind {
-            Kind::BlinnAngle => {
-                const $fe: u8 = FE_BLINN;
-                const $arg: u8 = ARG_ANGLE;
+            $(Kind::$k => {
+                const $fe: u8 = $f;
+                const $arg: u8 = $a;
                 $body
-            }
-            Kind::BlinnCosine => {
-                const $fe: u8 = FE_BLINN;
-                const $arg: u8 = ARG_COSINE;
-                $body
-            }
-            Kind::PhongAngle => {
-                const $fe: u8 = FE_PHONG;
-                const $arg: u8 = ARG_ANGLE;
-                $body
-            }
-            Kind::PhongCosine => {
-                const $fe: u8 = FE_PHONG;
-                const $arg: u8 = ARG_COSINE;
-                $body
-            }
-            Kind::Core => {
-                const $fe: u8 = FE_BLINN;
-                const $arg: u8 = ARG_CORE;
-                $body
-            }
+            })+
         }
     };
 }
@@ -669,5 +655,59 @@ impl FastPipe {
             }
         }
         o
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::device::config::{Config, Micro};
+    use crate::hw::fixed_point::Overflow;
+    use crate::hw::lane::Wide;
+    use rand::{Rng, SeedableRng};
+
+    /// The portable lane type runs the same path as one sample at a time, lane for lane, on
+    /// codes drawn over the whole port range (out-of-range `n`, non-unit vectors, wraps).
+    #[test]
+    fn portable_lanes_equal_one_sample_at_a_time() {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(7);
+        for (model, arg, overflow) in [
+            (FrontEnd::Blinn, ArgMode::Angle, Overflow::Saturate),
+            (FrontEnd::Phong, ArgMode::Angle, Overflow::Wrap),
+            (FrontEnd::Blinn, ArgMode::Cosine, Overflow::Wrap),
+            (FrontEnd::Phong, ArgMode::Cosine, Overflow::Saturate),
+            (FrontEnd::Blinn, ArgMode::Core, Overflow::Saturate),
+        ] {
+            let d = Design::new(&Config {
+                model,
+                arg,
+                overflow,
+                micro: Micro::Parallel,
+                n_max: 200,
+                ..Config::default()
+            })
+            .unwrap();
+            let fast = Fast::new(&d);
+            let (vin, x) = (d.fmt.vin, d.fmt.x);
+            let ins: Vec<Input> = (0..LANES * 64)
+                .map(|_| Input {
+                    v: std::array::from_fn(|_| {
+                        std::array::from_fn(|_| vin.from_bits(rng.next_u64()))
+                    }),
+                    x: x.from_bits(rng.next_u64()),
+                    n: (rng.next_u64() % 260) as u32,
+                })
+                .collect();
+            dispatch!(fast, |FE, ARG| {
+                for chunk in ins.chunks_exact(LANES) {
+                    let (code, ev, flags) = fast.path::<Wide, FE, ARG>(&Ports::batch(chunk));
+                    for (j, inp) in chunk.iter().enumerate() {
+                        let one = fast.path::<i64, FE, ARG>(&Ports::one(inp));
+                        assert_eq!((code.0[j], ev.0[j], flags.0[j]), one, "{inp:?}");
+                        assert_eq!(one.0, d.eval(inp).out);
+                    }
+                }
+            });
+        }
     }
 }

@@ -4,8 +4,15 @@
 //!   vectors, 0 when `cos gamma <= 0` or a vector is zero;
 //! * **algorithm**: the device's approximation without quantisation: the float quadratic
 //!   `A x^2 + B x + C` with unquantised coefficients, exact `arccos` (or exact `t = 1 - cos`),
-//!   the same cut point and the clamp to [0, 1]. `|algorithm - ideal|` is the approximation
-//!   error; `|device - algorithm|` the quantisation error.
+//!   the device's cut point and the clamp to [0, 1]. `|algorithm - ideal|` is the
+//!   approximation error; `|device - algorithm|` the quantisation error.
+//!
+//! The cut point is the ROM's `x_cut` code read as a real, not the float cut it was rounded
+//! from: where the output drops to 0 is a decision of the design, made once on the argument's
+//! grid (in cosine mode one code short of the float vertex, so that the reflected Horner form
+//! stays monotone). Cutting the algorithm at the float point instead would put the whole
+//! step of the cut, about 0.18 of full scale, into the "quantisation" figure of the one code
+//! between the two, whatever the widths.
 
 use crate::device::coeffs::Entry;
 use crate::device::config::ArgMode;
@@ -49,11 +56,18 @@ pub fn ideal(s: &Sample) -> f64 {
 
 /// The algorithm-level model of `design` (no quantisation), in [0, 1].
 pub fn algorithm(design: &Design, s: &Sample) -> f64 {
+    algorithm_at_cut(design, s).0
+}
+
+/// [`algorithm`], and whether the exact argument lies at or past the cut (the algorithm's
+/// output is then 0 by the cut, not by the quadratic).
+pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, bool) {
     let n = s.exp();
     if n == 0 || n > design.cfg.n_max {
-        return 0.0;
+        return (0.0, false);
     }
     let e: &Entry = &design.rom.entries[n as usize - 1];
+    let cut = design.fmt.x.to_f64(design.rom.words[n as usize - 1].x_cut);
     let x = match (design.cfg.arg, s) {
         (ArgMode::Core, Sample::Core { x, .. }) => *x,
         (arg, _) => match cos_gamma(s) {
@@ -61,11 +75,11 @@ pub fn algorithm(design: &Design, s: &Sample) -> f64 {
                 ArgMode::Cosine => 1.0 - c,
                 _ => c.acos(),
             },
-            _ => return 0.0,
+            _ => return (0.0, false),
         },
     };
-    if x >= e.x_cut {
-        return 0.0;
+    if x >= cut {
+        return (0.0, true);
     }
-    ((e.a * x + e.b) * x + e.c).clamp(0.0, 1.0)
+    (((e.a * x + e.b) * x + e.c).clamp(0.0, 1.0), false)
 }

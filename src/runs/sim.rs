@@ -11,7 +11,7 @@ use crate::inputs::workload::{Generator, Sample, Workload, csv_fields, csv_heade
 use crate::io::output::AtomicFile;
 use crate::models::cycle::{self, Driver, Traffic};
 use crate::models::golden;
-use crate::models::ideal::{algorithm, ideal};
+use crate::models::ideal::{algorithm_at_cut, ideal};
 use crate::{Error, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -93,8 +93,15 @@ pub struct Report {
     pub epicentre_samples: u64,
     /// `|algorithm - ideal|`.
     pub approximation: ErrStats,
-    /// `|out - algorithm|`.
+    /// `|out - algorithm|` over the samples where the device and the algorithm are on the
+    /// same side of the cut: the error of the widths (inputs and arithmetic).
     pub quantisation: ErrStats,
+    /// Samples whose quantised argument lies on the other side of the cut from the exact
+    /// one (one side outputs 0, the other the quadratic's value there), and their
+    /// `|out - algorithm|`. Where the cut is a step (the cosine mode's vertex, about 0.18 of
+    /// full scale) this is the step; where the quadratic reaches 0 there (angle) it is small.
+    pub cut_crossings: u64,
+    pub cut_crossing: ErrStats,
     pub saturations: u64,
     pub wraps: u64,
     /// Samples with an overflow event anywhere in the datapath.
@@ -114,19 +121,30 @@ pub struct Report {
 pub struct SampleErr {
     pub vs_ideal: f64,
     pub approx: f64,
+    /// `out - algorithm`.
     pub quant: f64,
+    /// The device's quantised argument and the exact one lie on different sides of the
+    /// cut: `quant` is then the cut's step, not the widths' error.
+    pub crossed_cut: bool,
     pub ideal: f64,
 }
 
-/// The error figures of one sample given its output code.
-pub fn sample_err(d: &Design, s: &Sample, out: i64) -> SampleErr {
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+/// The error figures of one sample given its output code and flags (`datapath::flag`).
+pub fn sample_err(d: &Design, s: &Sample, out: i64, flags: u8) -> SampleErr {
+    let full = d.fmt.full_scale();
     let id = ideal(s);
-    let al = algorithm(d, s);
+    let (al, al_beyond) = algorithm_at_cut(d, s);
+    let dev_beyond = flags & (flag::BEYOND | flag::BACK | flag::N_BAD) == flag::BEYOND;
+    // The algorithm's 0 short of the cut: back-facing, a zero vector (or, in angle mode, the
+    // quadratic clamped between its zero crossing and the cut code, where out is 0 too).
+    let al_back = al == 0.0 && !al_beyond;
     SampleErr {
         vs_ideal: out as f64 - id * full,
         approx: (al - id) * full,
         quant: out as f64 - al * full,
+        // Back-facing on either side is not a crossing of the cut (cos^n and the output
+        // both vanish there).
+        crossed_cut: dev_beyond != al_beyond && flags & flag::BACK == 0 && !al_back,
         ideal: id,
     }
 }
@@ -186,6 +204,8 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         epicentre_samples: 0,
         approximation: ErrStats::default(),
         quantisation: ErrStats::default(),
+        cut_crossings: 0,
+        cut_crossing: ErrStats::default(),
         saturations: 0,
         wraps: 0,
         samples_with_overflow: 0,
@@ -198,6 +218,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         elapsed_s: 0.0,
     };
     let (mut e_ideal, mut e_approx, mut e_quant) = (Acc::default(), Acc::default(), Acc::default());
+    let mut e_cross = Acc::default();
     let full = ((1u64 << d.w.w_out) - 1) as f64;
     let mut dump_err: Option<Error> = None;
 
@@ -221,10 +242,15 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         if tok.flags & flag::N_BAD != 0 {
             r.n_out_of_range += 1;
         } else {
-            let e = sample_err(d, &s, tok.out);
+            let e = sample_err(d, &s, tok.out, tok.flags);
             e_ideal.add(e.vs_ideal);
             e_approx.add(e.approx);
-            e_quant.add(e.quant);
+            if e.crossed_cut {
+                r.cut_crossings += 1;
+                e_cross.add(e.quant);
+            } else {
+                e_quant.add(e.quant);
+            }
             if e.ideal >= 0.5 {
                 r.epicentre_samples += 1;
                 let rel = (tok.out as f64 / full - e.ideal).abs() / e.ideal;
@@ -296,6 +322,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     r.mean_abs_err_lsb = s.mean_abs_err_lsb;
     r.approximation = e_approx.stats();
     r.quantisation = e_quant.stats();
+    r.cut_crossing = e_cross.stats();
     if let Some(e) = dump_err {
         return Err(e);
     }
@@ -327,6 +354,7 @@ pub fn summary(d: &Design, r: &Report) -> String {
          error vs ideal ({f}, LSB): max {mx:.3}, mean {mn:.4}; epicentre max relative {rel:.4} ({es} samples)\n\
          approximation (algorithm vs ideal): max {amx:.3}, mean {amn:.4} LSB\n\
          quantisation (device vs algorithm): max {qmx:.3}, mean {qmn:.4} LSB\n\
+         cut crossings (quantised argument on the other side of the cut): {cc} samples, max {ccx:.3} LSB\n\
          events: saturations {sat}, wraps {wr}; back-facing {bf}, d clamped {dc}, beyond cut {bc}, n out of range {nb}\n\
          time: {t:.2} s",
         cfg = describe(d),
@@ -345,6 +373,8 @@ pub fn summary(d: &Design, r: &Report) -> String {
         amn = r.approximation.mean_abs_err_lsb,
         qmx = r.quantisation.max_abs_err_lsb,
         qmn = r.quantisation.mean_abs_err_lsb,
+        cc = r.cut_crossings,
+        ccx = r.cut_crossing.max_abs_err_lsb,
         sat = r.saturations,
         wr = r.wraps,
         bf = r.back_facing,

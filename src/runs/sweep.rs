@@ -265,9 +265,13 @@ pub struct Errors {
     pub samples: u64,
     pub max_abs_err_lsb: f64,
     pub mean_abs_err_lsb: f64,
-    /// Against the algorithm: the quantisation error.
+    /// Against the algorithm: the quantisation error (over the samples on the same side of
+    /// the cut in the device and the algorithm).
     pub max_err_vs_algorithm_lsb: f64,
     pub mean_err_vs_algorithm_lsb: f64,
+    /// Samples whose quantised argument crossed the cut (`sim::Report::cut_crossings`).
+    #[serde(default)]
+    pub cut_crossings: u64,
     /// Algorithm against ideal: the approximation error.
     pub max_approx_err_lsb: f64,
     /// Where ideal >= 0.5.
@@ -393,9 +397,17 @@ pub fn errors(d: &Design, samples: &[Sample]) -> Errors {
             e.n_out_of_range += 1;
             continue;
         }
-        let se = sample_err(d, s, tok.out);
+        let se = sample_err(d, s, tok.out, tok.flags);
         e.samples += 1;
-        let (ei, eq, ea) = (se.vs_ideal.abs(), se.quant.abs(), se.approx.abs());
+        // Against the algorithm: the widths' error alone; a crossing of the cut is the cut's
+        // step (see `sim::Report::cut_crossing`), counted apart.
+        let eq = if se.crossed_cut {
+            e.cut_crossings += 1;
+            0.0
+        } else {
+            se.quant.abs()
+        };
+        let (ei, ea) = (se.vs_ideal.abs(), se.approx.abs());
         e.max_abs_err_lsb = e.max_abs_err_lsb.max(ei);
         e.max_err_vs_algorithm_lsb = e.max_err_vs_algorithm_lsb.max(eq);
         e.max_approx_err_lsb = e.max_approx_err_lsb.max(ea);

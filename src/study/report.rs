@@ -37,7 +37,7 @@ use crate::device::config::{ArgMode, Config};
 use crate::device::design::Design;
 use crate::inputs::workload::Sample;
 use crate::io::plot::{self, DrawError, Figure, PALETTE, Panel, Series, Style};
-use crate::models::ideal::{algorithm, cos_gamma, ideal};
+use crate::models::ideal::{cos_gamma, ideal};
 use crate::study::methods::{Device, Estimate, FULL, Kind, Method, N_MAX, Ops};
 use crate::study::render;
 use rand::{Rng, SeedableRng};
@@ -488,12 +488,14 @@ pub fn cut_rows(d: &Device, ns: &[u32], sweep: usize) -> Vec<CutRow> {
 fn design_errors(d: &Design, work: &[Sample]) -> (f64, f64) {
     let full = ((1u64 << d.w.w_out) - 1) as f64;
     work.iter().fold((0f64, 0f64), |(a, b), s| {
-        let out = d.eval(&d.quantize_input(s)).out as f64;
-        let id = ideal(s) * full;
-        let al = algorithm(d, s) * full;
+        let tok = d.eval(&d.quantize_input(s));
+        let e = crate::runs::sim::sample_err(d, s, tok.out, tok.flags);
+        // Against the algorithm: the widths' error, without the cut's step where the
+        // quantised argument crossed the cut (as `sim` reports it).
+        let q = if e.crossed_cut { 0.0 } else { e.quant.abs() };
         (
-            a.max((out - id).abs() * FULL / full),
-            b.max((out - al).abs() * FULL / full),
+            a.max(e.vs_ideal.abs() * FULL / full),
+            b.max(q * FULL / full),
         )
     })
 }
