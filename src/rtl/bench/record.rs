@@ -1,0 +1,170 @@
+//! The bench's record: the machine and the date it ran on, and the readable table of a
+//! [`Report`] (also the Markdown of docs/results.md).
+
+use super::Report;
+use std::fmt::Write as _;
+
+/// The CPU model and the core count.
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!("{cpu}, {cores} cores")
+}
+
+/// Today's date (UTC), `YYYY-MM-DD`.
+pub fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    // Days to civil date (H. Hinnant's algorithm).
+    let z = secs.div_euclid(86_400) + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + (month <= 2) as i64;
+    format!("{year:04}-{month:02}-{day:02}")
+}
+
+/// Millions, with three significant digits.
+fn m(v: f64) -> String {
+    format!("{:.3}", v / 1e6)
+}
+
+/// The readable table (also the Markdown of docs/results.md).
+pub fn table(r: &Report) -> String {
+    let ratio = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}x"));
+    let opt =
+        |x: Option<f64>, unit: &str| x.map_or("-".to_string(), |v| format!("{} {unit}", m(v)));
+    let mut s = String::new();
+    let _ = writeln!(s, "{}", r.config);
+    let load = |x: Option<f64>| x.map_or("?".to_string(), |v| format!("{v:.1}"));
+    let _ = writeln!(
+        s,
+        "machine: {}; date {}; medians of {} runs; load average {} at the start, {} at the end",
+        r.machine,
+        r.date,
+        r.runs,
+        load(r.load_average.0),
+        load(r.load_average.1)
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "| figure | median (wall clock) | vs Verilator | median (on-CPU time) | vs Verilator (on-CPU) |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
+    let vc = r.verilator_cps;
+    let vs = |x: f64| vc.map(|v| x / v);
+    let c = &r.on_cpu;
+    let vs_cpu = |x: Option<f64>| match (x, c.verilator_cps) {
+        (Some(a), Some(b)) => Some(a / b),
+        _ => None,
+    };
+    let cyc = "M cycles/s";
+    let smp = "M samples/s";
+    // name, wall-clock rate, its ratio, on-CPU rate, its ratio
+    type Row<'a> = (&'a str, String, Option<f64>, String, Option<f64>);
+    let rows: Vec<Row> = vec![
+        (
+            "cycle-accurate, fast (FastPipe), 1 thread",
+            opt(Some(r.cycle_accurate_cps), cyc),
+            r.cycle_accurate_vs_verilator,
+            opt(c.cycle_accurate_cps, cyc),
+            c.cycle_accurate_vs_verilator,
+        ),
+        (
+            "cycle-accurate, reference (cycle::Driver), 1 thread",
+            opt(Some(r.cycle_accurate_reference_cps), cyc),
+            r.cycle_accurate_reference_vs_verilator,
+            opt(c.cycle_accurate_reference_cps, cyc),
+            vs_cpu(c.cycle_accurate_reference_cps),
+        ),
+        (
+            "Verilator (rtl_model/, -O3), 1 thread",
+            opt(vc, cyc),
+            vc.map(|_| 1.0),
+            opt(c.verilator_cps, cyc),
+            c.verilator_cps.map(|_| 1.0),
+        ),
+        (
+            "bit-true, fast, full path, 1 thread",
+            opt(Some(r.bit_true_sps), smp),
+            r.bit_true_vs_verilator,
+            opt(c.bit_true_sps, smp),
+            vs_cpu(c.bit_true_sps),
+        ),
+        (
+            "bit-true, fast, full path, all cores",
+            opt(Some(r.bit_true_sps_all_cores), smp),
+            vs(r.bit_true_sps_all_cores),
+            "-".into(),
+            None,
+        ),
+        (
+            "bit-true, reference (Design::eval), 1 thread",
+            opt(Some(r.bit_true_reference_sps), smp),
+            vs(r.bit_true_reference_sps),
+            opt(c.bit_true_reference_sps, smp),
+            vs_cpu(c.bit_true_reference_sps),
+        ),
+        (
+            "bit-true, fast, core mode, 1 thread",
+            opt(Some(r.core_sps), smp),
+            vs(r.core_sps),
+            opt(c.core_sps, smp),
+            vs_cpu(c.core_sps),
+        ),
+        (
+            "bit-true, fast, core mode, all cores",
+            opt(Some(r.core_sps_all_cores), smp),
+            vs(r.core_sps_all_cores),
+            "-".into(),
+            None,
+        ),
+        (
+            "export (vectors to a temp dir), 1 thread",
+            opt(Some(r.export_cps), cyc),
+            r.export_vs_verilator,
+            "-".into(),
+            None,
+        ),
+        (
+            "export throughput",
+            format!("{:.1} MB/s", r.export_mb_per_s),
+            None,
+            "-".into(),
+            None,
+        ),
+    ];
+    for (name, v, x, vcpu, xcpu) in rows {
+        let _ = writeln!(
+            s,
+            "| {name} | {v} | {} | {vcpu} | {} |",
+            ratio(x),
+            ratio(xcpu)
+        );
+    }
+    if let Some(b) = r.verilator_build_s {
+        let _ = writeln!(
+            s,
+            "\nVerilator build (generate + verilate + compile, not timed above): {b:.1} s; {}",
+            r.verilator_version.as_deref().unwrap_or("")
+        );
+    }
+    if let Some(n) = &r.verilator_note {
+        let _ = writeln!(s, "\nVerilator: {n}");
+    }
+    s
+}
