@@ -19,7 +19,7 @@ proptest! {
     #[test]
     fn bit_true_equals_float_golden(cfg in config(), seed in any::<u64>()) {
         // Configurations the model rejects are skipped here; the rejections themselves are
-        // tested in tests/cli.rs.
+        // tested in tests/cli_battery.rs.
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
         for inp in inputs(&d, seed, 3000) {
             let bt = d.eval(&inp).out;

@@ -1,8 +1,11 @@
-//! Test strategies shared by tests/models.rs and tests/fast.rs: random configurations
-//! across the accepted widths and every mode, and input codes that mix scene samples, hard
-//! cases and arbitrary port values.
+//! Helpers shared by the test files: the random-configuration and input strategies of
+//! tests/models.rs and tests/fast.rs (random configurations across the accepted widths and
+//! every mode, and input codes that mix scene samples, hard cases and arbitrary port
+//! values), and the command-line helpers of tests/cli_*.rs (the binary, a directory's
+//! listing, the character-device check).
 #![allow(dead_code)]
 
+use assert_cmd::Command;
 use chebrdf::device::coeffs::Source;
 use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
 use chebrdf::device::datapath::Input;
@@ -12,6 +15,8 @@ use chebrdf::inputs::workload::{Generator, Workload};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
+use std::collections::BTreeSet;
+use std::path::Path;
 
 pub fn rounding() -> impl Strategy<Value = Rounding> {
     prop_oneof![
@@ -80,4 +85,35 @@ pub fn inputs(d: &Design, seed: u64, count: usize) -> Vec<Input> {
         v.push(random_input(d, &mut rng));
     }
     v
+}
+
+// ------------------------------------------------------------------------------------------
+// The command line (tests/cli_*.rs)
+// ------------------------------------------------------------------------------------------
+
+/// The `chebrdf` binary under test.
+pub fn chebrdf() -> Command {
+    Command::cargo_bin("chebrdf").expect("the chebrdf binary is built")
+}
+
+/// Every path under `dir`, relative to it, hidden files included.
+pub fn listing(dir: &Path) -> BTreeSet<String> {
+    fn walk(root: &Path, dir: &Path, out: &mut BTreeSet<String>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            out.insert(p.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            if p.is_dir() {
+                walk(root, &p, out);
+            }
+        }
+    }
+    let mut out = BTreeSet::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+#[cfg(unix)]
+pub fn is_char_device(p: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::metadata(p).is_ok_and(|m| m.file_type().is_char_device())
 }
