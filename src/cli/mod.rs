@@ -203,16 +203,15 @@ impl ConfigArgs {
             let (point, mode) = spec
                 .split_once('=')
                 .with_context(|| format!("--round-at `{spec}` is not of the form POINT=MODE"))?;
-            let mode: Rounding = mode
-                .parse()
-                .map_err(|e| anyhow::anyhow!("--round-at `{spec}`: {e}"))?;
-            let slot = c.rounding.get_mut(point).with_context(|| {
+            let point = chebrdf::device::param::Param::round_at(point).with_context(|| {
                 format!(
                     "--round-at: unknown point `{point}` (expected one of: {})",
                     chebrdf::device::config::RoundingPoints::NAMES.join(", ")
                 )
             })?;
-            *slot = mode;
+            point
+                .apply(&mut c, mode)
+                .map_err(|e| anyhow::anyhow!("--round-at `{spec}`: {e}"))?;
         }
         Ok(c)
     }

@@ -125,7 +125,7 @@ impl RoundingPoints {
         }
     }
 
-    /// The mode of a point by name (for the CLI's `--round-at POINT=MODE`).
+    /// The mode of a point by name (for [`crate::device::param::Param::Round`]).
     pub fn get_mut(&mut self, name: &str) -> Option<&mut Rounding> {
         Some(match name {
             "dot" => &mut self.dot,

@@ -8,3 +8,4 @@ pub mod config;
 pub mod datapath;
 pub mod design;
 pub mod formats;
+pub mod param;

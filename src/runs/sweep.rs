@@ -22,11 +22,10 @@
 
 use crate::cost::Part;
 use crate::cost::estimate::estimate;
-use crate::device::coeffs::Source;
-use crate::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
+use crate::device::config::{ArgMode, Config, FrontEnd};
 use crate::device::datapath::flag;
 use crate::device::design::Design;
-use crate::hw::fixed_point::{Overflow, Rounding};
+use crate::device::param;
 use crate::inputs::workload::{Generator, Sample, Workload, read_csv};
 use crate::runs::sim::sample_err;
 use rayon::prelude::*;
@@ -55,23 +54,14 @@ pub enum SweepError {
 
 type Result<T> = std::result::Result<T, SweepError>;
 
-/// The parameters a sweep can vary: integer ones take ranges and lists, the others lists.
-pub const INT_PARAMS: &[&str] = &["w_in", "w_d", "w_x", "w_coef", "w_out", "n_max"];
-/// The mode parameters (lists of names). `round_POINT` sets one requantisation point
-/// (`round_dot`, `round_x`, ...); `rounding` sets them all.
-pub const MODE_PARAMS: &[&str] = &[
-    "model", "arg", "coef", "micro", "overflow", "rounding", "tol",
-];
-
-/// Every parameter name, for messages and `--help`.
+/// Every parameter name, for messages and `--help` (those of [`param::Param`]: integer
+/// ones take ranges and lists, the others lists; `round_POINT` sets one requantisation
+/// point, `rounding` them all).
 pub fn param_names() -> Vec<String> {
-    let mut v: Vec<String> = INT_PARAMS
-        .iter()
-        .chain(MODE_PARAMS)
-        .map(|s| s.to_string())
-        .collect();
-    v.extend(RoundingPoints::NAMES.iter().map(|p| format!("round_{p}")));
-    v
+    param::Param::names()
+        .into_iter()
+        .map(str::to_string)
+        .collect()
 }
 
 /// One swept parameter and its values, as strings in canonical form.
@@ -91,14 +81,9 @@ pub fn parse_param(spec: &str) -> Result<Param> {
         .split_once('=')
         .ok_or_else(|| err("expected NAME=LO..HI[:STEP] or NAME=v1,v2,...".into()))?;
     let name = name.trim().replace('-', "_");
-    if !param_names().contains(&name) {
-        return Err(err(format!(
-            "unknown parameter `{name}` (expected one of: {})",
-            param_names().join(", ")
-        )));
-    }
+    let setting: param::Param = name.parse().map_err(&err)?;
     let rhs = rhs.trim();
-    let is_int = INT_PARAMS.contains(&name.as_str());
+    let is_int = setting.is_int();
     let values: Vec<String> = if let Some((lo, rest)) = rhs.split_once("..") {
         if !is_int {
             return Err(err(format!(
@@ -140,7 +125,7 @@ pub fn parse_param(spec: &str) -> Result<Param> {
     // rather than as thousands of invalid points.
     for v in &values {
         let mut c = Config::default();
-        set(&mut c, &name, v).map_err(&err)?;
+        setting.apply(&mut c, v).map_err(&err)?;
     }
     let mut seen = values.clone();
     seen.sort();
@@ -149,44 +134,6 @@ pub fn parse_param(spec: &str) -> Result<Param> {
         return Err(err("a value is listed twice".into()));
     }
     Ok(Param { name, values })
-}
-
-/// Sets parameter `name` of `c` to `value`.
-pub fn set(c: &mut Config, name: &str, value: &str) -> std::result::Result<(), String> {
-    let int = || {
-        value
-            .parse::<u32>()
-            .map_err(|_| format!("`{value}` is not an integer"))
-    };
-    match name {
-        "w_in" => c.w_in = Some(int()?),
-        "w_d" => c.w_d = Some(int()?),
-        "w_x" => c.w_x = Some(int()?),
-        "w_coef" => c.w_coef = Some(int()?),
-        "w_out" => c.w_out = int()?,
-        "n_max" => c.n_max = int()?,
-        "model" => c.model = value.parse::<FrontEnd>()?,
-        "arg" => c.arg = value.parse::<ArgMode>()?,
-        "coef" => c.coef = value.parse::<Source>().map_err(|e| e.to_string())?,
-        "micro" => c.micro = value.parse::<Micro>()?,
-        "overflow" => c.overflow = value.parse::<Overflow>()?,
-        "rounding" => c.rounding = RoundingPoints::all(value.parse::<Rounding>()?),
-        "tol" => {
-            c.tol = value
-                .parse::<f64>()
-                .map_err(|_| format!("`{value}` is not a number"))?
-        }
-        _ => {
-            let point = name
-                .strip_prefix("round_")
-                .ok_or_else(|| format!("unknown parameter `{name}`"))?;
-            let r = value.parse::<Rounding>()?;
-            *c.rounding
-                .get_mut(point)
-                .ok_or_else(|| format!("unknown rounding point `{point}`"))? = r;
-        }
-    }
-    Ok(())
 }
 
 /// `K/N` (1-based).
@@ -373,7 +320,10 @@ fn config_of(spec: &Spec, values: &BTreeMap<String, String>) -> Config {
     let mut c = spec.base.clone();
     for p in &spec.params {
         if let Some(v) = values.get(&p.name) {
-            set(&mut c, &p.name, v).expect("values were checked when parsed");
+            let setting: param::Param = p.name.parse().expect("names were checked when parsed");
+            setting
+                .apply(&mut c, v)
+                .expect("values were checked when parsed");
         }
     }
     c

@@ -35,6 +35,7 @@ use crate::cost::{self, Part};
 use crate::device::coeffs::{self, Source, Variable};
 use crate::device::config::{ArgMode, Config};
 use crate::device::design::Design;
+use crate::device::param::Param;
 use crate::inputs::workload::Sample;
 use crate::io::plot::{self, DrawError, Figure, PALETTE, Panel, Series, Style};
 use crate::models::ideal::{algorithm, cos_gamma, ideal};
@@ -498,12 +499,15 @@ fn design_errors(d: &Design, work: &[Sample]) -> (f64, f64) {
     })
 }
 
+/// The widths the width sweep varies, in the order of its table and figure.
+const WIDTH_PARAMS: [Param; 4] = [Param::WX, Param::WCoef, Param::WIn, Param::WD];
+
 /// The width sweep: one parameter at a time from the default configuration.
 pub fn width_sweep(work: &[Sample], widths: &[u32]) -> (Vec<WidthPoint>, usize) {
-    let mut points: Vec<(&'static str, ArgMode, u32)> = Vec::new();
+    let mut points: Vec<(Param, ArgMode, u32)> = Vec::new();
     for arg in [ArgMode::Angle, ArgMode::Cosine] {
         for &w in widths {
-            for p in ["w_x", "w_coef", "w_in", "w_d"] {
+            for p in WIDTH_PARAMS {
                 points.push((p, arg, w));
             }
         }
@@ -515,16 +519,13 @@ pub fn width_sweep(work: &[Sample], widths: &[u32]) -> (Vec<WidthPoint>, usize) 
                 arg,
                 ..Config::default()
             };
-            match param {
-                "w_x" => cfg.w_x = Some(w),
-                "w_coef" => cfg.w_coef = Some(w),
-                "w_in" => cfg.w_in = Some(w),
-                _ => cfg.w_d = Some(w),
-            }
+            param
+                .set_int(&mut cfg, w)
+                .expect("the width sweep varies widths");
             let d = Design::new(&cfg).ok()?;
             let (vi, va) = design_errors(&d, work);
             Some(WidthPoint {
-                param,
+                param: param.name(),
                 arg,
                 width: w,
                 max_vs_ideal_lsb: vi,
@@ -690,7 +691,7 @@ pub fn figures(r: &Report) -> Vec<(&'static str, Figure)> {
     let mut series_q = Vec::new();
     let mut k = 0;
     for arg in [ArgMode::Angle, ArgMode::Cosine] {
-        for p in ["w_x", "w_coef", "w_in", "w_d"] {
+        for p in WIDTH_PARAMS.map(Param::name) {
             let pts: Vec<&WidthPoint> = r
                 .widths
                 .iter()
