@@ -264,9 +264,10 @@ fn library_export_reports_the_pipeline() {
     };
     let d = Design::new(&cfg).unwrap();
     let opts = export::Options {
-        samples: chebrdf::runs::sim::Samples::Generated {
-            kind: chebrdf::inputs::workload::Workload::Random,
+        samples: chebrdf::inputs::source::SampleSource::Generated {
+            workload: chebrdf::inputs::workload::Workload::Random,
             count: 500,
+            seed: 3,
         },
         seed: 3,
         mid_reset: export::MidReset::Off,

@@ -5,9 +5,10 @@ use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, W_MAX, W_OUT_MAX
 use chebrdf::device::datapath::flag;
 use chebrdf::device::design::Design;
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::inputs::source::SampleSource;
 use chebrdf::inputs::workload::{Sample, Workload};
 use chebrdf::models::{golden, ideal};
-use chebrdf::runs::sim::{self, Samples};
+use chebrdf::runs::sim;
 use chebrdf::runs::verify::{horner_out, monotone};
 
 fn design(model: FrontEnd, arg: ArgMode) -> Design {
@@ -268,7 +269,11 @@ fn bit_exact_run(cfg: &Config) {
         let r = sim::run(
             &d,
             &sim::Options {
-                samples: Samples::Generated { kind, count: 3000 },
+                samples: SampleSource::Generated {
+                    workload: kind,
+                    count: 3000,
+                    seed: 5,
+                },
                 seed: 5,
                 dump: None,
                 vcd: None,

@@ -3,7 +3,8 @@
 
 use chebrdf::device::config::Config;
 use chebrdf::device::design::Design;
-use chebrdf::runs::sim::{self, Samples};
+use chebrdf::inputs::source::SampleSource;
+use chebrdf::runs::sim;
 use chebrdf::study::methods::{Device, FULL, Kind, Method};
 use chebrdf::study::report::{self, highlight_workload, method_rows};
 use std::f64::consts::FRAC_PI_2;
@@ -69,7 +70,7 @@ fn device_row_equals_sim_run() {
     let r = sim::run(
         &design,
         &sim::Options {
-            samples: Samples::Given(work.clone()),
+            samples: SampleSource::Given(work.clone()),
             seed: 1,
             dump: None,
             vcd: None,

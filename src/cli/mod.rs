@@ -5,8 +5,8 @@ use anyhow::{Context, Result, bail};
 use chebrdf::device::coeffs::Source;
 use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::inputs::source::SampleSource;
 use chebrdf::inputs::workload::{Workload, read_csv};
-use chebrdf::runs::sim::Samples;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -250,7 +250,7 @@ impl InputArgs {
         }
     }
 
-    pub fn samples(&self, cfg: &Config) -> Result<Samples> {
+    pub fn samples(&self, cfg: &Config) -> Result<SampleSource> {
         self.check_count()?;
         Ok(match &self.inputs {
             Some(p) => {
@@ -258,11 +258,12 @@ impl InputArgs {
                 if let Some(c) = self.count {
                     v.truncate(c as usize);
                 }
-                Samples::Given(v)
+                SampleSource::Given(v)
             }
-            None => Samples::Generated {
-                kind: self.workload,
+            None => SampleSource::Generated {
+                workload: self.workload,
                 count: self.count.unwrap_or(100_000),
+                seed: self.seed,
             },
         })
     }
@@ -615,11 +616,11 @@ impl SweepArgs {
         }
         self.input.check_count()?;
         let samples = match &self.input.inputs {
-            Some(p) => chebrdf::runs::sweep::SampleSource::Csv {
+            Some(p) => SampleSource::Csv {
                 path: p.clone(),
                 count: self.input.count,
             },
-            None => chebrdf::runs::sweep::SampleSource::Generated {
+            None => SampleSource::Generated {
                 workload: self.input.workload,
                 count: self.input.count.unwrap_or(100_000),
                 seed: self.input.seed,

@@ -21,11 +21,12 @@
 use crate::device::config::{ArgMode, Config};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
+use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Generator, Workload};
 use crate::models::cycle::{Driver, Traffic};
 use crate::models::fast::{Fast, FastPipe};
 use crate::rtl::export;
-use crate::runs::sim::{Samples, describe};
+use crate::runs::sim::describe;
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -450,9 +451,10 @@ fn export_rates(d: &Design, o: &Options) -> Result<(Vec<(f64, f64)>, u64)> {
     for run in 0..o.runs {
         let dir = tmp.path().join(format!("run{run}"));
         let opts = export::Options {
-            samples: Samples::Generated {
-                kind: Workload::Random,
+            samples: SampleSource::Generated {
+                workload: Workload::Random,
                 count: o.export_samples,
+                seed: o.seed,
             },
             seed: o.seed,
             mid_reset: export::MidReset::Auto,

@@ -22,10 +22,9 @@ use crate::device::design::Design;
 use crate::device::formats::Formats;
 use crate::hw::fixed_point::{Format, Overflow};
 use crate::hw::waveform::Waveform;
-use crate::inputs::workload::{Generator, Sample};
+use crate::inputs::source::SampleSource;
 use crate::io::output::AtomicFile;
 use crate::models::cycle::{self, CycleRecord, Driver, Traffic};
-use crate::runs::sim::Samples;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
@@ -287,7 +286,7 @@ impl std::str::FromStr for MidReset {
 
 /// What to export.
 pub struct Options {
-    pub samples: Samples,
+    pub samples: SampleSource,
     pub seed: u64,
     pub mid_reset: MidReset,
     /// Where the samples came from, for the manifest (`random`, `csv sha256:...`).
@@ -383,10 +382,7 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     check_destination(out, opts.force)?;
     let stage = StagedDir::new(out)?;
 
-    let samples_total = match &opts.samples {
-        Samples::Generated { count, .. } => *count,
-        Samples::Given(v) => v.len() as u64,
-    };
+    let (samples_total, mut iter) = opts.samples.open(d.cfg.model, d.cfg.arg, d.cfg.n_max)?;
     let ii = crate::hw::clock::initiation_interval(&d) as u64;
     let mut traffic = Traffic::random(opts.seed);
     traffic.mid_reset_at = match opts.mid_reset {
@@ -395,13 +391,6 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
         MidReset::At(c) => Some(c),
     };
 
-    let mut iter: Box<dyn Iterator<Item = Sample>> = match &opts.samples {
-        Samples::Generated { kind, count } => Box::new(
-            Generator::new(*kind, d.cfg.model, d.cfg.arg, d.cfg.n_max, opts.seed)
-                .take(*count as usize),
-        ),
-        Samples::Given(v) => Box::new(v.clone().into_iter()),
-    };
     let mut counts = Counts::default();
     let mut port_err: Option<ExportError> = None;
     let n_limit = 1u64 << d.w_n();

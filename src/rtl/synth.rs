@@ -24,9 +24,9 @@
 use crate::cost::Part;
 use crate::cost::estimate::{Estimate, Ice40, estimate};
 use crate::device::design::Design;
+use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Workload;
 use crate::rtl::export;
-use crate::runs::sim::Samples;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -307,9 +307,10 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     export::export(
         d,
         &export::Options {
-            samples: Samples::Generated {
-                kind: Workload::Random,
+            samples: SampleSource::Generated {
+                workload: Workload::Random,
                 count: 1,
+                seed: 1,
             },
             seed: 1,
             mid_reset: export::MidReset::Off,

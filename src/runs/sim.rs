@@ -7,7 +7,8 @@ use crate::device::datapath::{Input, flag};
 use crate::device::design::Design;
 use crate::hw::fixed_point::Format;
 use crate::hw::waveform::Waveform;
-use crate::inputs::workload::{Generator, Sample, Workload, csv_fields, csv_header};
+use crate::inputs::source::SampleSource;
+use crate::inputs::workload::{Sample, csv_fields, csv_header};
 use crate::io::output::AtomicFile;
 use crate::models::cycle::{self, Driver, Traffic};
 use crate::models::golden;
@@ -19,17 +20,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Where the samples come from.
-pub enum Samples {
-    /// `count` samples of a generated workload.
-    Generated { kind: Workload, count: u64 },
-    /// Samples read from a file.
-    Given(Vec<Sample>),
-}
-
 /// What a run does besides comparing.
 pub struct Options {
-    pub samples: Samples,
+    pub samples: SampleSource,
     pub seed: u64,
     /// One CSV row per sample: inputs, `out`, `ideal`.
     pub dump: Option<PathBuf>,
@@ -134,17 +127,7 @@ pub fn sample_err(d: &Design, s: &Sample, out: i64) -> SampleErr {
 /// Runs the simulation.
 pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let start = Instant::now();
-    let total = match &opts.samples {
-        Samples::Generated { count, .. } => *count,
-        Samples::Given(v) => v.len() as u64,
-    };
-    let mut iter: Box<dyn Iterator<Item = Sample>> = match &opts.samples {
-        Samples::Generated { kind, count } => Box::new(
-            Generator::new(*kind, d.cfg.model, d.cfg.arg, d.cfg.n_max, opts.seed)
-                .take(*count as usize),
-        ),
-        Samples::Given(v) => Box::new(v.clone().into_iter()),
-    };
+    let (total, mut iter) = opts.samples.open(d.cfg.model, d.cfg.arg, d.cfg.n_max)?;
 
     let bar = if opts.progress && total >= 100_000 {
         let b = ProgressBar::new(total);

@@ -26,13 +26,13 @@ use crate::device::config::{ArgMode, Config, FrontEnd};
 use crate::device::datapath::flag;
 use crate::device::design::Design;
 use crate::device::param;
-use crate::inputs::workload::{Generator, Sample, Workload, read_csv};
+use crate::inputs::source::SampleSource;
+use crate::inputs::workload::Sample;
 use crate::runs::sim::sample_err;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Why a sweep could not run.
@@ -179,20 +179,6 @@ impl std::fmt::Display for Against {
             Against::Algorithm => "algorithm",
         })
     }
-}
-
-/// Where the samples come from.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum SampleSource {
-    Generated {
-        workload: Workload,
-        count: u64,
-        seed: u64,
-    },
-    Csv {
-        path: PathBuf,
-        count: Option<u64>,
-    },
 }
 
 /// A sweep's definition.
@@ -377,22 +363,7 @@ type SampleKey = (FrontEnd, ArgMode, u32);
 
 fn load_samples(src: &SampleSource, key: SampleKey) -> Result<Vec<Sample>> {
     let (model, arg, n_max) = key;
-    Ok(match src {
-        SampleSource::Generated {
-            workload,
-            count,
-            seed,
-        } => Generator::new(*workload, model, arg, n_max.max(1), *seed)
-            .take(*count as usize)
-            .collect(),
-        SampleSource::Csv { path, count } => {
-            let mut v = read_csv(path, model, arg, n_max)?;
-            if let Some(c) = count {
-                v.truncate(*c as usize);
-            }
-            v
-        }
-    })
+    Ok(src.load(model, arg, n_max)?)
 }
 
 /// Runs the sweep (its shard, if any). `progress` is called once per finished point.
