@@ -1,6 +1,8 @@
 //! Where bytes go: every file the program writes is made in a temporary file beside its
-//! destination and renamed into place only once complete, so an error or a kill part-way
-//! never leaves a half-written file under the user's name.
+//! destination and renamed into place only once complete ([`AtomicFile`]), and every
+//! directory (a vector set, a report, a render) is made as a temporary directory beside its
+//! destination and swapped into place once complete ([`StagedDir`]); so an error or a kill
+//! part-way never leaves a half-written file or directory under the user's name.
 //!
 //! A destination that exists and is not a regular file (a device such as `/dev/null`,
 //! `/dev/stdout` or `/dev/full`, a FIFO) is written in place instead: renaming a temporary
@@ -134,4 +136,158 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .write_all(bytes)
         .map_err(|e| Error::io(path, e))?;
     f.commit()
+}
+
+/// Why a [`StagedDir`] could not be made or put in place: the path concerned and the error.
+#[derive(Debug)]
+pub struct StageError {
+    pub path: PathBuf,
+    pub source: std::io::Error,
+    /// The final rename found the destination taken (made meanwhile by another process)
+    /// where none was there to be replaced.
+    pub taken: bool,
+}
+
+impl StageError {
+    fn at(path: &Path) -> impl FnOnce(std::io::Error) -> StageError + '_ {
+        move |source| StageError {
+            path: path.to_path_buf(),
+            source,
+            taken: false,
+        }
+    }
+}
+
+/// A directory being written: a temporary directory beside the destination (same file
+/// system, so the final rename is atomic), swapped into place by [`StagedDir::commit`] and
+/// removed if dropped before. A process killed part-way leaves at most the hidden temporary
+/// directory (named by the caller's prefix), never the destination half-made.
+///
+/// What may be replaced (only an earlier output of the same command, only with `--force`)
+/// is the caller's policy, checked before the commit; how it is replaced is decided here,
+/// once, for every command that writes a directory.
+pub struct StagedDir {
+    dest: PathBuf,
+    tmp: tempfile::TempDir,
+}
+
+impl StagedDir {
+    /// Starts writing `dest`, in a temporary directory `PREFIX*` in its parent directory.
+    pub fn new(dest: &Path, prefix: &str) -> std::result::Result<StagedDir, StageError> {
+        let parent = match dest.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let tmp = tempfile::Builder::new()
+            .prefix(prefix)
+            .tempdir_in(parent)
+            .map_err(StageError::at(dest))?;
+        Ok(StagedDir {
+            dest: dest.to_path_buf(),
+            tmp,
+        })
+    }
+
+    /// Where the directory goes.
+    pub fn dest(&self) -> &Path {
+        &self.dest
+    }
+
+    /// Where the files are written meanwhile.
+    pub fn path(&self) -> &Path {
+        self.tmp.path()
+    }
+
+    /// Creates the file `name` of the directory (`/` in it makes subdirectories).
+    pub fn create(&self, name: &str) -> std::io::Result<File> {
+        let path = self.tmp.path().join(name);
+        if let Some(d) = path.parent() {
+            std::fs::create_dir_all(d)?;
+        }
+        File::create(&path)
+    }
+
+    /// Renames the directory into place. With `replace`, an existing destination is swapped
+    /// with the new one in one `renameat2(RENAME_EXCHANGE)` and then removed; where that call
+    /// is missing, it is first renamed aside, then removed once the new one is in place (and
+    /// put back if that fails). Without `replace`, a destination that appeared meanwhile
+    /// makes the final rename fail with [`StageError::taken`].
+    pub fn commit(self, replace: bool) -> std::result::Result<(), StageError> {
+        let dest = self.dest;
+        let tmp = self.tmp.keep();
+        if replace && dest.exists() {
+            // One atomic swap where the system has it: a kill at any moment leaves `dest`
+            // naming a complete directory, the old or the new (the old one is then at `tmp`).
+            match exchange(&tmp, &dest) {
+                Ok(true) => {
+                    sync_parent(&dest);
+                    return std::fs::remove_dir_all(&tmp).map_err(StageError::at(&tmp));
+                }
+                Ok(false) => {}
+                Err(e) => {
+                    let _ = std::fs::remove_dir_all(&tmp);
+                    return Err(StageError::at(&dest)(e));
+                }
+            }
+        }
+        let old = if dest.exists() {
+            let aside = PathBuf::from(format!("{}.old", tmp.display()));
+            if let Err(e) = std::fs::rename(&dest, &aside) {
+                let _ = std::fs::remove_dir_all(&tmp);
+                return Err(StageError::at(&dest)(e));
+            }
+            Some(aside)
+        } else {
+            None
+        };
+        if let Err(e) = std::fs::rename(&tmp, &dest) {
+            if let Some(aside) = &old {
+                let _ = std::fs::rename(aside, &dest);
+            }
+            let _ = std::fs::remove_dir_all(&tmp);
+            // Renaming onto a non-empty directory fails: another process got there first.
+            let taken = old.is_none()
+                && matches!(
+                    e.kind(),
+                    std::io::ErrorKind::DirectoryNotEmpty | std::io::ErrorKind::AlreadyExists
+                );
+            return Err(StageError {
+                path: dest,
+                source: e,
+                taken,
+            });
+        }
+        if let Some(aside) = old {
+            std::fs::remove_dir_all(&aside).map_err(StageError::at(&aside))?;
+        }
+        sync_parent(&dest);
+        Ok(())
+    }
+}
+
+/// Makes a rename in `path`'s directory durable; a failure here loses nothing already visible.
+fn sync_parent(path: &Path) {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+        && let Ok(d) = File::open(parent)
+    {
+        let _ = d.sync_all();
+    }
+}
+
+/// Swaps the directories `a` and `b` in one step (Linux `renameat2(RENAME_EXCHANGE)`).
+/// `Ok(false)` where the system or the file system has no such call: the caller falls back
+/// to two renames.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
+    use rustix::fs::{CWD, RenameFlags, renameat_with};
+    match renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE) {
+        Ok(()) => Ok(true),
+        Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => Ok(false),
+        Err(e) => Err(e.into()),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<bool> {
+    Ok(false)
 }

@@ -12,7 +12,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A drawing failed (plotters' error, as text).
 #[derive(Debug, thiserror::Error)]
@@ -395,18 +395,15 @@ pub fn heat(v: f64) -> [u8; 3] {
 }
 
 /// Writes `files` (name, bytes) as the directory `dest`, atomically: into a temporary
-/// directory beside it, then one rename. An existing `dest` is replaced only if it is empty
+/// directory beside it, then swapped in ([`crate::io::output::StagedDir`]). An existing `dest` is replaced only if it is empty
 /// or holds `marker` (the output of an earlier run); anything else is refused, so a typo
 /// never removes a user's directory. Names may contain `/` for subdirectories.
 pub fn write_dir(dest: &Path, files: &[(String, Vec<u8>)], marker: &str) -> crate::Result<()> {
     use crate::Error;
+    use std::io::Write;
     let io = |p: &Path| {
         let p = p.to_path_buf();
         move |e| Error::io(p, e)
-    };
-    let parent = match dest.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
     };
     if dest.exists() {
         let ok = dest.is_dir()
@@ -422,35 +419,14 @@ pub fn write_dir(dest: &Path, files: &[(String, Vec<u8>)], marker: &str) -> crat
             ));
         }
     }
-    let tmp = tempfile::Builder::new()
-        .prefix(".chebrdf-out-")
-        .tempdir_in(&parent)
-        .map_err(io(dest))?;
+    let at = |e: crate::io::output::StageError| Error::io(e.path, e.source);
+    let stage = crate::io::output::StagedDir::new(dest, ".chebrdf-out-").map_err(at)?;
     for (name, bytes) in files {
-        let p = tmp.path().join(name);
-        if let Some(d) = p.parent() {
-            std::fs::create_dir_all(d).map_err(io(&p))?;
-        }
-        std::fs::write(&p, bytes).map_err(io(&dest.join(name)))?;
+        let mut f = stage.create(name).map_err(io(&dest.join(name)))?;
+        f.write_all(bytes).map_err(io(&dest.join(name)))?;
     }
-    let staged = tmp.keep();
-    if dest.exists() {
-        let aside = parent.join(format!(
-            ".chebrdf-old-{}",
-            staged.file_name().and_then(|s| s.to_str()).unwrap_or("x")
-        ));
-        std::fs::rename(dest, &aside).map_err(io(dest))?;
-        if let Err(e) = std::fs::rename(&staged, dest) {
-            let _ = std::fs::rename(&aside, dest);
-            let _ = std::fs::remove_dir_all(&staged);
-            return Err(Error::io(dest, e));
-        }
-        let _ = std::fs::remove_dir_all(&aside);
-    } else if let Err(e) = std::fs::rename(&staged, dest) {
-        let _ = std::fs::remove_dir_all(&staged);
-        return Err(Error::io(dest, e));
-    }
-    Ok(())
+    // The check above makes any existing `dest` an earlier output: replace it.
+    stage.commit(true).map_err(at)
 }
 
 #[cfg(test)]

@@ -12,9 +12,9 @@
 //! ```
 //!
 //! The formats are pure functions of the design and the records (bytes out); where the bytes
-//! go is decided in one place, [`StagedDir`]: a temporary directory beside the destination,
-//! renamed into place once every file is complete, so a failed or killed export never leaves
-//! a half-written vector set under the user's name.
+//! go is decided in one place, [`StagedDir`] (over [`output::StagedDir`]): a temporary
+//! directory beside the destination, renamed into place once every file is complete, so a
+//! failed or killed export never leaves a half-written vector set under the user's name.
 
 use crate::device::config::{ArgMode, Config, FrontEnd, Micro, Widths};
 use crate::device::datapath::Input;
@@ -23,7 +23,7 @@ use crate::device::formats::Formats;
 use crate::hw::fixed_point::{Format, Overflow};
 use crate::hw::waveform::Waveform;
 use crate::inputs::source::SampleSource;
-use crate::io::output::AtomicFile;
+use crate::io::output::{self, AtomicFile};
 use crate::models::cycle::{self, CycleRecord, Driver, Traffic};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -816,14 +816,9 @@ pub fn is_vector_manifest(text: &str) -> bool {
 // ---------------------------------------------------------------------------------------
 // Where the bytes go.
 
-/// A directory being written: a temporary directory beside the destination (same file
-/// system, so the final rename is atomic), renamed into place by [`StagedDir::commit`] and
-/// removed if dropped before. A process killed part-way leaves at most the hidden
-/// temporary directory (`.NAME.partial-*`), never `NAME`.
-pub struct StagedDir {
-    dest: PathBuf,
-    tmp: tempfile::TempDir,
-}
+/// The vector set being written: an [`output::StagedDir`] named `.NAME.partial-*` until
+/// it is complete, with the export's own policy on what it may replace and its errors.
+pub struct StagedDir(output::StagedDir);
 
 /// A file of a staged directory, hashed as it is written.
 pub struct StagedFile {
@@ -886,20 +881,15 @@ impl StagedDir {
                 format!("the parent directory {} {what}", parent.display()),
             )));
         }
-        let tmp = tempfile::Builder::new()
-            .prefix(&format!(".{name}.partial-"))
-            .tempdir_in(parent)
-            .map_err(io(dest))?;
-        Ok(StagedDir {
-            dest: dest.to_path_buf(),
-            tmp,
-        })
+        output::StagedDir::new(dest, &format!(".{name}.partial-"))
+            .map(StagedDir)
+            .map_err(staged)
     }
 
     /// Starts a file of the set (streamed).
     pub fn create(&self, name: &str) -> Result<StagedFile> {
-        let path = self.tmp.path().join(name);
-        let f = File::create(&path).map_err(io(&path))?;
+        let path = self.0.path().join(name);
+        let f = self.0.create(name).map_err(io(&path))?;
         Ok(StagedFile {
             path,
             w: BufWriter::new(f),
@@ -916,87 +906,28 @@ impl StagedDir {
         f.finish(layout)
     }
 
-    /// Renames the directory into place. With `replace`, an existing destination is swapped
-    /// with the new set in one `renameat2(RENAME_EXCHANGE)` and then removed; where that call
-    /// is missing, it is first renamed aside, then removed once the new set is in place (and
-    /// put back if that fails). Without `replace`, losing a race to another export (the
+    /// Puts the set in place ([`output::StagedDir::commit`]); with `replace` (`--force`) an
+    /// existing vector set is replaced. Without it, losing a race to another export (the
     /// destination appeared meanwhile) is [`ExportError::Exists`].
     pub fn commit(self, replace: bool) -> Result<()> {
-        let dest = self.dest.clone();
+        let dest = self.0.dest().to_path_buf();
         // Checked again: the destination may have appeared while the set was made.
         check_destination(&dest, replace)?;
-        let tmp = self.tmp.keep();
-        if replace && dest.exists() {
-            // One atomic swap where the system has it: a kill at any moment leaves `dest`
-            // naming a complete set, the old or the new (the old one is then at `tmp`).
-            match exchange(&tmp, &dest) {
-                Ok(true) => {
-                    sync_parent(&dest);
-                    return std::fs::remove_dir_all(&tmp).map_err(io(&tmp));
-                }
-                Ok(false) => {}
-                Err(e) => {
-                    let _ = std::fs::remove_dir_all(&tmp);
-                    return Err(io(&dest)(e));
-                }
-            }
-        }
-        let old = if dest.exists() {
-            let aside = PathBuf::from(format!("{}.old", tmp.display()));
-            std::fs::rename(&dest, &aside).map_err(io(&dest))?;
-            Some(aside)
-        } else {
-            None
-        };
-        if let Err(e) = std::fs::rename(&tmp, &dest) {
-            if let Some(aside) = &old {
-                let _ = std::fs::rename(aside, &dest);
-            }
-            let _ = std::fs::remove_dir_all(&tmp);
-            // Renaming onto a non-empty directory fails: another export got there first.
-            let taken = matches!(
-                e.kind(),
-                std::io::ErrorKind::DirectoryNotEmpty | std::io::ErrorKind::AlreadyExists
-            );
-            return Err(if taken && old.is_none() && is_vector_set(&dest) {
+        self.0.commit(replace).map_err(|e| {
+            if e.taken && is_vector_set(&dest) {
                 ExportError::Exists(dest)
             } else {
-                io(&dest)(e)
-            });
-        }
-        if let Some(aside) = old {
-            std::fs::remove_dir_all(&aside).map_err(io(&aside))?;
-        }
-        sync_parent(&dest);
-        Ok(())
+                staged(e)
+            }
+        })
     }
 }
 
-/// Makes a rename in `path`'s directory durable; a failure here loses nothing already visible.
-fn sync_parent(path: &Path) {
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
-        && let Ok(d) = File::open(parent)
-    {
-        let _ = d.sync_all();
+fn staged(e: output::StageError) -> ExportError {
+    ExportError::Io {
+        path: e.path,
+        source: e.source,
     }
-}
-
-/// Swaps the directories `a` and `b` in one step (Linux `renameat2(RENAME_EXCHANGE)`).
-/// `Ok(false)` where the system or the file system has no such call: the caller falls back
-/// to two renames.
-#[cfg(target_os = "linux")]
-fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
-    use rustix::fs::{CWD, RenameFlags, renameat_with};
-    match renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE) {
-        Ok(()) => Ok(true),
-        Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => Ok(false),
-        Err(e) => Err(e.into()),
-    }
-}
-
-#[cfg(not(target_os = "linux"))]
-fn exchange(_: &Path, _: &Path) -> std::io::Result<bool> {
-    Ok(false)
 }
 
 #[cfg(test)]
