@@ -222,15 +222,7 @@ fn coeffs_table(t: &[coeffs::Entry]) -> String {
 
 /// A progress bar on a terminal (stderr), hidden otherwise.
 fn progress_bar(len: u64) -> indicatif::ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let b = indicatif::ProgressBar::new(len);
-    b.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, eta {eta}")
-            .expect("static template"),
-    );
-    b
+    chebrdf::io::progress::bar(std::io::stderr().is_terminal(), len, "points", false)
 }
 
 /// Writes a sweep's files and prints its table or JSON.

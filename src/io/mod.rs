@@ -1,4 +1,6 @@
-//! Output to disk: atomic files and folders (`output`), and plots (`plot`).
+//! Output to disk: atomic files and folders (`output`), plots (`plot`) and
+//! progress bars (`progress`).
 
 pub mod output;
 pub mod plot;
+pub mod progress;

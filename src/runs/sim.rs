@@ -14,7 +14,6 @@ use crate::models::cycle::{self, Driver, Traffic};
 use crate::models::golden;
 use crate::models::ideal::{algorithm, ideal};
 use crate::{Error, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
@@ -129,16 +128,8 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let start = Instant::now();
     let (total, mut iter) = opts.samples.open(d.cfg.model, d.cfg.arg, d.cfg.n_max)?;
 
-    let bar = if opts.progress && total >= 100_000 {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} samples, {per_sec}, eta {eta}")
-                .expect("static template"),
-        );
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    // A short run is over before a bar would be worth drawing.
+    let bar = crate::io::progress::bar(opts.progress && total >= 100_000, total, "samples", true);
 
     let mut dump = match &opts.dump {
         Some(p) => {

@@ -94,7 +94,7 @@ pub fn monotone(d: &Design, beyond: i64) -> Scan {
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::models::fast::Fast;
 use crate::models::golden;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -189,15 +189,7 @@ struct NScan {
 }
 
 fn bar(progress: bool, len: u64, what: &str) -> ProgressBar {
-    if !progress {
-        return ProgressBar::hidden();
-    }
-    let b = ProgressBar::new(len);
-    b.set_style(
-        ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {what}, eta {{eta}}"))
-            .expect("static template"),
-    );
-    b
+    crate::io::progress::bar(progress, len, what, false)
 }
 
 /// `cos^n(x)` in output LSBs, 0 where `cos x <= 0`.
