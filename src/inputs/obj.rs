@@ -15,6 +15,7 @@
 //! Errors name the line and what is wrong: a malformed number, a face with fewer than three
 //! corners, an index of 0 or out of range, a zero-length normal, or a file without faces.
 
+use crate::inputs::vec3::{cross, sub};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -281,18 +282,6 @@ fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
     let s = v.map(|c| c / m);
     let len = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
     Some(s.map(|c| c / len))
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]

@@ -26,6 +26,7 @@ use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::hw::fixed_point::{Rounding, quantize_f64};
+use crate::inputs::vec3::{add, cross, dot, normalize, scale, sub};
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -835,34 +836,6 @@ fn check_range(
         return Err(format!("is outside [{lo}, {hi}{close}{unit}"));
     }
     Ok(())
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn scale(a: [f64; 3], k: f64) -> [f64; 3] {
-    a.map(|c| c * k)
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn normalize(a: [f64; 3]) -> [f64; 3] {
-    scale(a, 1.0 / dot(a, a).sqrt())
 }
 
 /// The mirror vector `R = 2 (L . N) N - L`.

@@ -31,6 +31,7 @@
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::design::Design;
 use crate::inputs::obj::{Mesh, ObjError};
+use crate::inputs::vec3::{self, add, cross, dot, scale, sub};
 use crate::inputs::workload::{Sample, sphere_light};
 use crate::io::plot::{DrawError, Rgb, heat};
 use crate::models::ideal::ideal;
@@ -215,28 +216,14 @@ pub struct GBuffer {
     pub px: Vec<Option<Geom>>,
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    a.map(|c| c * s)
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
+/// [`vec3::normalize`], but a zero vector (a degenerate face's normal) stays zero rather
+/// than turning into NaNs.
 fn normalize(a: [f64; 3]) -> [f64; 3] {
-    let l = dot(a, a).sqrt();
-    if l > 0.0 { scale(a, 1.0 / l) } else { a }
+    if dot(a, a) > 0.0 {
+        vec3::normalize(a)
+    } else {
+        a
+    }
 }
 
 /// Half-width of the screen window: the unit ball fills 1 / 1.05 of the frame.

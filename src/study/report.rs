@@ -36,6 +36,7 @@ use crate::device::coeffs::{self, Source, Variable};
 use crate::device::config::{ArgMode, Config};
 use crate::device::design::Design;
 use crate::device::param::Param;
+use crate::inputs::vec3;
 use crate::inputs::workload::Sample;
 use crate::io::plot::{self, DrawError, Figure, PALETTE, Panel, Series, Style};
 use crate::models::ideal::{algorithm, cos_gamma, ideal};
@@ -156,8 +157,10 @@ fn unit_vector(rng: &mut Xoshiro256PlusPlus) -> [f64; 3] {
     }
 }
 
+/// `v / |v|` by division, not [`vec3::normalize`]'s multiplication by the reciprocal: the
+/// two differ in the last bit, and the report's sample set is defined by this one.
 fn normalize(v: [f64; 3]) -> [f64; 3] {
-    let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let l = vec3::dot(v, v).sqrt();
     v.map(|c| c / l)
 }
 
