@@ -9,7 +9,7 @@ use crate::inputs::workload::{Generator, Workload};
 use crate::models::cycle::Traffic;
 use crate::models::fast::Fast;
 use crate::rtl::export;
-use crate::runs::sim::Samples;
+use crate::inputs::source::SampleSource;
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -174,9 +174,10 @@ pub(super) fn export_rates(d: &Design, o: &Options) -> Result<(Vec<(f64, f64)>, 
     for run in 0..o.runs {
         let dir = tmp.path().join(format!("run{run}"));
         let opts = export::Options {
-            samples: Samples::Generated {
-                kind: Workload::Random,
+            samples: SampleSource::Generated {
+                workload: Workload::Random,
                 count: o.export_samples,
+                seed: o.seed,
             },
             seed: o.seed,
             mid_reset: export::MidReset::Auto,
