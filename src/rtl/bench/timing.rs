@@ -5,11 +5,11 @@
 use super::Options;
 use crate::device::datapath::Input;
 use crate::device::design::Design;
+use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Generator, Workload};
 use crate::models::cycle::Traffic;
 use crate::models::fast::Fast;
 use crate::rtl::export;
-use crate::inputs::source::SampleSource;
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
