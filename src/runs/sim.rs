@@ -13,6 +13,7 @@ use crate::io::output::AtomicFile;
 use crate::models::cycle::{self, Driver, Traffic};
 use crate::models::golden;
 use crate::models::ideal::{algorithm, ideal};
+use crate::runs::metrics::{Acc, ErrStats};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::io::Write;
@@ -29,40 +30,6 @@ pub struct Options {
     pub vcd: Option<PathBuf>,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
-}
-
-/// An error summary in output LSBs.
-#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
-pub struct ErrStats {
-    pub max_abs_err_lsb: f64,
-    pub mean_abs_err_lsb: f64,
-}
-
-/// Accumulates `|e|` values.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Acc {
-    max: f64,
-    sum: f64,
-    n: u64,
-}
-
-impl Acc {
-    pub fn add(&mut self, e: f64) {
-        let e = e.abs();
-        self.max = self.max.max(e);
-        self.sum += e;
-        self.n += 1;
-    }
-    pub fn stats(&self) -> ErrStats {
-        ErrStats {
-            max_abs_err_lsb: self.max,
-            mean_abs_err_lsb: if self.n == 0 {
-                0.0
-            } else {
-                self.sum / self.n as f64
-            },
-        }
-    }
 }
 
 /// The outcome of a run (`sim --json` prints it).

@@ -28,6 +28,7 @@ use crate::device::design::Design;
 use crate::device::param;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Sample;
+use crate::runs::metrics::Acc;
 use crate::runs::sim::sample_err;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -319,7 +320,7 @@ fn config_of(spec: &Spec, values: &BTreeMap<String, String>) -> Config {
 pub fn errors(d: &Design, samples: &[Sample]) -> Errors {
     let mut e = Errors::default();
     let full = ((1u64 << d.w.w_out) - 1) as f64;
-    let (mut sum_i, mut sum_a) = (0f64, 0f64);
+    let (mut vs_ideal, mut quant, mut approx) = (Acc::default(), Acc::default(), Acc::default());
     for s in samples {
         let tok = d.eval(&d.quantize_input(s));
         e.saturations += tok.events.saturations as u64;
@@ -331,12 +332,10 @@ pub fn errors(d: &Design, samples: &[Sample]) -> Errors {
         }
         let se = sample_err(d, s, tok.out);
         e.samples += 1;
-        let (ei, eq, ea) = (se.vs_ideal.abs(), se.quant.abs(), se.approx.abs());
-        e.max_abs_err_lsb = e.max_abs_err_lsb.max(ei);
-        e.max_err_vs_algorithm_lsb = e.max_err_vs_algorithm_lsb.max(eq);
-        e.max_approx_err_lsb = e.max_approx_err_lsb.max(ea);
-        sum_i += ei;
-        sum_a += eq;
+        let ei = se.vs_ideal.abs();
+        vs_ideal.add(ei);
+        quant.add(se.quant);
+        approx.add(se.approx);
         if se.ideal >= 0.5 {
             e.epicentre_samples += 1;
             e.max_abs_err_epicentre_lsb = e.max_abs_err_epicentre_lsb.max(ei);
@@ -344,10 +343,11 @@ pub fn errors(d: &Design, samples: &[Sample]) -> Errors {
             e.max_rel_err_epicentre = e.max_rel_err_epicentre.max(rel);
         }
     }
-    if e.samples > 0 {
-        e.mean_abs_err_lsb = sum_i / e.samples as f64;
-        e.mean_err_vs_algorithm_lsb = sum_a / e.samples as f64;
-    }
+    e.max_abs_err_lsb = vs_ideal.max();
+    e.mean_abs_err_lsb = vs_ideal.mean();
+    e.max_err_vs_algorithm_lsb = quant.max();
+    e.mean_err_vs_algorithm_lsb = quant.mean();
+    e.max_approx_err_lsb = approx.max();
     e
 }
 

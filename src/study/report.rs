@@ -40,6 +40,7 @@ use crate::inputs::vec3;
 use crate::inputs::workload::Sample;
 use crate::io::plot::{self, DrawError, Figure, PALETTE, Panel, Series, Style};
 use crate::models::ideal::{algorithm, cos_gamma, ideal};
+use crate::runs::metrics::Acc;
 use crate::study::methods::{Device, Estimate, FULL, Kind, Method, N_MAX, Ops};
 use crate::study::render;
 use rand::{Rng, SeedableRng};
@@ -291,9 +292,8 @@ pub struct Report {
 
 /// Error statistics of one model over the workload.
 struct Errs {
-    max: f64,
+    abs: Acc,
     worst: (u32, f64),
-    sum: f64,
     rel: f64,
     secs: f64,
 }
@@ -315,18 +315,15 @@ fn errors(work: &[Sample], ideals: &[f64], eval: impl Fn(&Sample) -> f64) -> Err
         })
         .fold(f64::INFINITY, f64::min);
     let mut e = Errs {
-        max: 0.0,
+        abs: Acc::default(),
         worst: (0, 0.0),
-        sum: 0.0,
         rel: 0.0,
         secs,
     };
     for ((s, &v), &id) in work.iter().zip(&vals).zip(ideals) {
         // v is in LSB already; the same expression as `sim::sample_err`.
         let err = (v - id * FULL).abs();
-        e.sum += err;
-        if err > e.max {
-            e.max = err;
+        if e.abs.add(err) {
             e.worst = (
                 s.exp(),
                 cos_gamma(s).map_or(90.0, |c| c.acos().to_degrees()),
@@ -349,13 +346,13 @@ fn max_rise(values: impl Iterator<Item = f64>) -> f64 {
     rise
 }
 
-fn row(name: String, ops: &Ops, est: Option<Estimate>, e: &Errs, n: usize, rise: f64) -> Row {
+fn row(name: String, ops: &Ops, est: Option<Estimate>, e: &Errs, rise: f64) -> Row {
     Row {
         name,
-        max_abs_lsb: e.max,
+        max_abs_lsb: e.abs.max(),
         worst_n: e.worst.0,
         worst_gamma_deg: e.worst.1,
-        mean_abs_lsb: e.sum / n.max(1) as f64,
+        mean_abs_lsb: e.abs.mean(),
         max_rel_epicentre: e.rel,
         max_rise_lsb: rise,
         multipliers: ops.multipliers(),
@@ -423,7 +420,7 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
             (Kind::MinimaxQuad, Some(d)) => Some(d.estimate(period, part)),
             _ => ops.estimate(period, part),
         };
-        rows.push(row(m.name(), &ops, est, &e, work.len(), rise));
+        rows.push(row(m.name(), &ops, est, &e, rise));
     }
     for d in devices {
         let full = ((1u64 << d.design.w.w_out) - 1) as f64;
@@ -444,7 +441,6 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
             &ops,
             Some(d.estimate(period, part)),
             &e,
-            work.len(),
             rise,
         ));
     }
