@@ -336,8 +336,14 @@ pub struct Requant {
 }
 
 impl Requant {
-    /// The point that brings a value with `from_frac` fraction bits into `to`.
+    /// The point that brings a value with `from_frac` fraction bits into `to`. `to` is at
+    /// least one bit wide (every signal of the datapath is): the wrap's shift by
+    /// `64 - width` must stay below 64.
     pub fn new(from_frac: u32, to: Format, rounding: Rounding, overflow: Overflow) -> Requant {
+        assert!(
+            to.width() >= 1,
+            "a requantisation point into a zero-width format"
+        );
         let (l, s) = if from_frac >= to.frac_bits {
             (0, from_frac - to.frac_bits)
         } else {
@@ -481,6 +487,7 @@ mod tests {
             wrap in any::<bool>(),
         ) {
             let to = Format { signed, int_bits, frac_bits };
+            prop_assume!(to.width() >= 1);
             let o = if wrap { Overflow::Wrap } else { Overflow::Saturate };
             let want = requantize(raw, from_frac, to, Rounding::ALL[r], o);
             prop_assert_eq!(Requant::new(from_frac, to, Rounding::ALL[r], o).one(raw), want);
