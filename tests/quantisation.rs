@@ -73,9 +73,10 @@ fn the_cut_step_is_reported_apart_and_the_algorithm_cuts_where_the_device_does()
         crossings * 1000 < samples,
         "{crossings} crossings of {samples}"
     );
-    if crossings > 0 {
-        assert!(v["cut_crossing"]["max_abs_err_lsb"].as_f64().unwrap() > 10.0);
-    }
+    // This seed's workload has a few (3): each shows the whole step, which the quantisation
+    // figure below would hold if the crossings were not set apart.
+    assert!(crossings > 0, "no crossing: the split is not exercised");
+    assert!(v["cut_crossing"]["max_abs_err_lsb"].as_f64().unwrap() > 10.0);
     assert!(quant_max(&v) < 4.0, "{v}");
 }
 

@@ -23,7 +23,7 @@ use crate::device::blocks::horner::Step1;
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::design::{Design, StageKind};
 use crate::hw::clock::Kernel;
-use crate::hw::fixed_point::Events;
+use crate::hw::fixed_point::{Events, Overflow};
 
 /// The input port values, as codes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -46,6 +46,18 @@ pub mod flag {
     pub const N_BAD: u8 = 4;
     /// The argument lies at or past the cut point: output 0.
     pub const BEYOND: u8 = 8;
+
+    /// `bit` in the lanes where `m` is set, 0 elsewhere (flags kept in lanes).
+    #[inline(always)]
+    pub fn lanes<L: crate::hw::lane::Lane>(m: L::Mask, bit: u8) -> L {
+        L::select(m, L::splat(bit as i64), L::splat(0))
+    }
+
+    /// `bit` where `m`, for one sample.
+    #[inline(always)]
+    pub fn one(m: bool, bit: u8) -> u8 {
+        lanes::<i64>(m, bit) as u8
+    }
 }
 
 /// What a pipeline register holds: the inputs and every signal computed so far.
@@ -88,41 +100,39 @@ impl Design {
     /// flags), so the token it reads and the one it writes can be the same.
     #[inline]
     fn run_stage(&self, kind: StageKind, o: &mut Token) {
-        let t = *o;
         let mut ev = 0i64;
-        let v = &t.input.v;
+        let v = &o.input.v;
         match kind {
             StageKind::Dot => o.d = self.dot.eval(&v[0], &v[1], &mut ev),
             StageKind::DotLn => o.ln = self.dot.eval(&v[1], &v[0], &mut ev),
-            StageKind::Reflect => o.r = self.reflect.eval(t.ln, &v[0], &v[1], &mut ev),
-            StageKind::DotVr => o.d = self.dot.eval(&v[2], &t.r, &mut ev),
+            StageKind::Reflect => o.r = self.reflect.eval(o.ln, &v[0], &v[1], &mut ev),
+            StageKind::DotVr => o.d = self.dot.eval(&v[2], &o.r, &mut ev),
             StageKind::AngleRoot => {
-                o.root = self.angle.root(t.d, &mut ev);
-                o.flags |= flag_bits(o.root.back, o.root.clamped);
+                o.root = self.angle.root(o.d, &mut ev);
+                o.flags |=
+                    flag::one(o.root.back, flag::BACK) | flag::one(o.root.clamped, flag::D_CLAMPED);
             }
             StageKind::AngleX => {
-                o.x = self.angle.angle(t.root.s, t.root.q, &mut ev);
+                o.x = self.angle.angle(o.root.s, o.root.q, &mut ev);
                 self.read_rom(o);
             }
             StageKind::CosineT => {
-                let c = self.cosine.eval(t.d, &mut ev);
+                let c = self.cosine.eval(o.d, &mut ev);
                 o.x = c.t;
-                o.flags |= flag_bits(c.back, c.clamped);
+                o.flags |= flag::one(c.back, flag::BACK) | flag::one(c.clamped, flag::D_CLAMPED);
                 self.read_rom(o);
             }
             StageKind::Fetch => {
-                o.x = t.input.x;
+                o.x = o.input.x;
                 self.read_rom(o);
             }
             StageKind::Horner1 => {
-                o.step1 = self.horner.step1(t.x, &t.rom, &mut ev);
-                if o.step1.beyond {
-                    o.flags |= flag::BEYOND;
-                }
+                o.step1 = self.horner.step1(o.x, &o.rom, &mut ev);
+                o.flags |= flag::one(o.step1.beyond, flag::BEYOND);
             }
             StageKind::Horner2 => {
-                o.y = self.horner.step2(&t.step1, t.rom.c, &mut ev);
-                let kill = t.flags & (flag::BACK | flag::BEYOND) != 0;
+                o.y = self.horner.step2(&o.step1, o.rom.c, &mut ev);
+                let kill = o.flags & (flag::BACK | flag::BEYOND) != 0;
                 o.out = clamp(o.y, kill, self.w.w_out);
             }
         }
@@ -131,15 +141,13 @@ impl Design {
 
     /// Whether the design's requantisation points wrap (else they saturate).
     pub fn wraps(&self) -> bool {
-        self.cfg.overflow == crate::hw::fixed_point::Overflow::Wrap
+        self.cfg.overflow == Overflow::Wrap
     }
 
     fn read_rom(&self, o: &mut Token) {
         let (word, bad) = self.rom.read_lanes(o.input.n as i64);
         o.rom = word;
-        if bad {
-            o.flags |= flag::N_BAD;
-        }
+        o.flags |= flag::one(bad, flag::N_BAD);
     }
 
     /// The bit-true model: every stage in order, no timing.
@@ -167,10 +175,6 @@ impl Design {
             (_, FrontEnd::Phong) => 3,
         }
     }
-}
-
-fn flag_bits(back: bool, clamped: bool) -> u8 {
-    (if back { flag::BACK } else { 0 }) | (if clamped { flag::D_CLAMPED } else { 0 })
 }
 
 impl Kernel for &Design {

@@ -391,11 +391,6 @@ impl Requant {
         let v = self.apply(raw, &mut ev);
         (v, Events::of(ev as u32, self.wrap))
     }
-
-    /// Whether the point wraps (else it saturates).
-    pub const fn wraps(&self) -> bool {
-        self.wrap
-    }
 }
 
 /// Quantises a real value into `to` (used to build ROM words and constants, never inside the

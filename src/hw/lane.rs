@@ -1,13 +1,18 @@
 //! Lanes: the integer type a block's arithmetic is written over, so that each block exists
 //! once and runs on one sample (`i64`, the reference and scalar models) or on [`LANES`]
-//! samples side by side ([`Wide`], the batch kernels).
+//! samples side by side (the batch path).
 //!
 //! ```text
 //!   block code (generic over L: Lane)
 //!     |-- L = i64          one sample; a mask is a bool
-//!     |-- L = Wide         LANES samples in one value; a mask is one bool per lane;
-//!                          compiled for the CPU's vector unit (AVX-512, AVX2) by the
-//!                          `#[target_feature]` wrappers of `models::fast`
+//!     |-- L = avx512::V    LANES samples in one AVX-512 register; a mask is a k-register
+//!     |                    byte (the batch path of `models::fast` where the CPU has it)
+//!     |-- L = Wide         LANES samples as plain arrays: the portable form of the same,
+//!                          which any CPU runs. No batch path dispatches to it yet: on
+//!                          AVX-512 it ran at a third of `avx512::V`, and whether it beats
+//!                          one sample at a time on AVX2 or ARM is still to be measured
+//!                          (issue 13). The tests run the whole path through it to hold the
+//!                          `Lane` contract against `i64`, lane for lane.
 //! ```
 //!
 //! Everything a block needs is here and branch-free: the four arithmetic operators and
@@ -17,28 +22,16 @@
 
 use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
 
-/// Samples per [`Wide`] value: one AVX-512 register of `i64`.
+/// Samples per batch lane value: one AVX-512 register of `i64`.
 pub const LANES: usize = 8;
 
 /// A lane-wise boolean.
 pub trait Mask:
     Copy + Default + std::fmt::Debug + PartialEq + Eq + BitOr<Output = Self> + BitAnd<Output = Self>
 {
-    fn not(self) -> Self;
-    /// Number of lanes set (an event count).
-    fn count(self) -> u32;
 }
 
-impl Mask for bool {
-    #[inline(always)]
-    fn not(self) -> bool {
-        !self
-    }
-    #[inline(always)]
-    fn count(self) -> u32 {
-        self as u32
-    }
-}
+impl Mask for bool {}
 
 /// One sample or several, as `i64` lanes. Operators act lane by lane; shifts by a `u32`
 /// shift every lane by the same count (the formats are the same in every lane).
@@ -73,8 +66,13 @@ pub trait Lane:
     fn shlv(self, by: Self) -> Self;
     /// Logical right shift (zero fill).
     fn shr_logical(self, s: u32) -> Self;
-    /// `table[i]` for each lane's index `i`. Every index must lie in the table.
-    fn gather(table: &[i64], i: Self) -> Self;
+    /// `table[i]` for each lane's index `i`, without a bounds check (the batch path's
+    /// gather instruction has none).
+    ///
+    /// # Safety
+    ///
+    /// Every lane's index must lie in `0..table.len()` (checked in debug builds).
+    unsafe fn gather(table: &[i64], i: Self) -> Self;
     /// `floor(sqrt(v))` of `0 <= v < 2^52`.
     ///
     /// Through the f64 square root: below `2^52` an integer and its correctly rounded square
@@ -136,8 +134,10 @@ impl Lane for i64 {
         ((self as u64) >> s) as i64
     }
     #[inline(always)]
-    fn gather(table: &[i64], i: i64) -> i64 {
-        table[i as usize]
+    unsafe fn gather(table: &[i64], i: i64) -> i64 {
+        debug_assert!((i as usize) < table.len());
+        // SAFETY: the caller's contract.
+        unsafe { *table.get_unchecked(i as usize) }
     }
     #[inline(always)]
     fn isqrt(self) -> i64 {
@@ -150,6 +150,22 @@ impl Lane for i64 {
 pub trait Batch: Lane {
     fn from_array(a: [i64; LANES]) -> Self;
     fn to_array(self) -> [i64; LANES];
+
+    /// `base[j * stride]` for lane `j`: one field of [`LANES`] consecutive records of
+    /// `stride` `i64`s (the input ports of a batch).
+    ///
+    /// # Safety
+    ///
+    /// `base.add(j * stride)` must be readable for every `j < LANES`.
+    #[inline(always)]
+    unsafe fn load_strided(base: *const i64, stride: usize) -> Self {
+        let mut a = [0i64; LANES];
+        for (j, v) in a.iter_mut().enumerate() {
+            // SAFETY: the caller's contract.
+            *v = unsafe { *base.add(j * stride) };
+        }
+        Self::from_array(a)
+    }
 }
 
 impl Batch for Wide {
@@ -163,9 +179,10 @@ impl Batch for Wide {
     }
 }
 
-/// [`LANES`] samples side by side. Plain arrays, so that the same code runs on every CPU;
-/// the compiler turns the lane loops into vector instructions where the caller is compiled
-/// for a vector unit.
+/// [`LANES`] samples side by side. Plain arrays, so that the same code runs on every CPU
+/// (the compiler may turn the lane loops into vector instructions where the caller is
+/// compiled for a vector unit; measured on AVX-512 it runs at about a third of
+/// [`avx512::V`], hence not dispatched to there).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C, align(64))]
 pub struct Wide(pub [i64; LANES]);
@@ -232,16 +249,7 @@ impl BitAnd for WideMask {
     }
 }
 
-impl Mask for WideMask {
-    #[inline(always)]
-    fn not(self) -> WideMask {
-        WideMask(lanes::<bool>(|i| !self.0[i]))
-    }
-    #[inline(always)]
-    fn count(self) -> u32 {
-        self.0.iter().map(|&b| b as u32).sum()
-    }
-}
+impl Mask for WideMask {}
 
 macro_rules! wide_cmp {
     ($f:ident, $op:tt) => {
@@ -284,8 +292,9 @@ impl Lane for Wide {
         Wide(lanes::<i64>(|i| ((self.0[i] as u64) >> s) as i64))
     }
     #[inline(always)]
-    fn gather(table: &[i64], idx: Wide) -> Wide {
-        Wide(lanes::<i64>(|i| table[idx.0[i] as usize]))
+    unsafe fn gather(table: &[i64], idx: Wide) -> Wide {
+        // SAFETY: the caller's contract, lane by lane.
+        Wide(lanes::<i64>(|i| unsafe { i64::gather(table, idx.0[i]) }))
     }
     #[inline(always)]
     fn isqrt(self) -> Wide {
@@ -329,7 +338,7 @@ mod tests {
             assert_eq!(Wide::select(a.gt(b), a, b).0[i], x.max(y));
             assert_eq!(b.shlv(Wide::splat(3)).0[i], y << 3);
         }
-        assert_eq!(a.lt(b).count(), 4);
+        assert_eq!(a.lt(b).0.iter().filter(|&&m| m).count(), 4);
     }
 }
 
@@ -371,6 +380,15 @@ pub mod avx512 {
         fn from_array(a: [i64; LANES]) -> V {
             // SAFETY: a plain reinterpretation of 64 bytes.
             V(unsafe { std::mem::transmute::<[i64; LANES], __m512i>(a) })
+        }
+        #[inline(always)]
+        unsafe fn load_strided(base: *const i64, stride: usize) -> V {
+            let s = stride as i64;
+            // SAFETY: the caller's contract; lane j reads `base[j * stride]`.
+            unsafe {
+                let idx = _mm512_setr_epi64(0, s, 2 * s, 3 * s, 4 * s, 5 * s, 6 * s, 7 * s);
+                V(_mm512_i64gather_epi64::<8>(idx, base))
+            }
         }
     }
 
@@ -438,16 +456,7 @@ pub mod avx512 {
         }
     }
 
-    impl Mask for M {
-        #[inline(always)]
-        fn not(self) -> M {
-            M(!self.0)
-        }
-        #[inline(always)]
-        fn count(self) -> u32 {
-            self.0.count_ones()
-        }
-    }
+    impl Mask for M {}
 
     macro_rules! cmp {
         ($f:ident, $intr:ident) => {
@@ -490,12 +499,9 @@ pub mod avx512 {
             V(unsafe { _mm512_srl_epi64(self.0, count(s)) })
         }
         #[inline(always)]
-        fn gather(table: &[i64], i: V) -> V {
-            // Clamped into the table (two instructions), so that no index can read outside
-            // it whatever the caller passes; the ROM's addresses are in range already.
-            let last = V::splat(table.len() as i64 - 1);
-            let i = i.vmax(V::splat(0)).vmin(last);
-            // SAFETY: every index now lies in the table.
+        unsafe fn gather(table: &[i64], i: V) -> V {
+            debug_assert!(i.to_array().iter().all(|&k| (k as usize) < table.len()));
+            // SAFETY: every index lies in the table (the caller's contract).
             V(unsafe { _mm512_i64gather_epi64::<8>(i.0, table.as_ptr()) })
         }
         #[inline(always)]

@@ -28,6 +28,7 @@
 //! * `FastPipe` keeps per register only what the stages after it read (see [`Reg`]).
 
 use crate::device::blocks::clamp::clamp;
+use crate::device::blocks::horner::Step1;
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::{Input, flag};
 use crate::device::design::{Design, MAX_DEPTH, StageKind, stage_list};
@@ -118,22 +119,35 @@ impl Ports<i64> {
 }
 
 impl<L: Batch> Ports<L> {
-    /// [`LANES`] inputs side by side.
+    /// [`LANES`] inputs side by side: each `i64` field loaded from the records at a stride
+    /// of one `Input` (a gather instruction in AVX-512 lanes). Written out field by field:
+    /// built with `std::array::from_fn`, the loads were not inlined and the batch path ran at
+    /// half its speed; a scalar transpose through arrays cost a tenth.
     #[inline(always)]
     fn batch(chunk: &[Input]) -> Ports<L> {
-        let lane = |f: &dyn Fn(&Input) -> i64| L::from_array(std::array::from_fn(|j| f(&chunk[j])));
+        const STRIDE: usize = std::mem::size_of::<Input>() / 8;
+        const _: () = assert!(std::mem::size_of::<Input>().is_multiple_of(8));
+        let chunk = &chunk[..LANES];
+        let base = chunk.as_ptr().cast::<u8>();
+        // SAFETY: `off` is the byte offset of an `i64` field of `Input` (8-aligned); the same
+        // field of record j lies `j * STRIDE` `i64`s further, inside `chunk` (whose pointer
+        // covers all LANES records) for every j < LANES.
+        let f = |off: usize| unsafe { L::load_strided(base.add(off).cast::<i64>(), STRIDE) };
+        let v = |k: usize, c: usize| f(std::mem::offset_of!(Input, v) + 8 * (3 * k + c));
+        let mut n = [0i64; LANES];
+        for (n, inp) in n.iter_mut().zip(chunk) {
+            *n = inp.n as i64; // a u32 beside padding: not an i64 field
+        }
         Ports {
-            v: std::array::from_fn(|k| std::array::from_fn(|c| lane(&|i| i.v[k][c]))),
-            x: lane(&|i| i.x),
-            n: lane(&|i| i.n as i64),
+            v: [
+                [v(0, 0), v(0, 1), v(0, 2)],
+                [v(1, 0), v(1, 1), v(1, 2)],
+                [v(2, 0), v(2, 1), v(2, 2)],
+            ],
+            x: f(std::mem::offset_of!(Input, x)),
+            n: L::from_array(n),
         }
     }
-}
-
-/// `bit` in the lanes of `m`, 0 elsewhere.
-#[inline(always)]
-fn flag_if<L: Lane>(m: L::Mask, bit: u8) -> L {
-    L::select(m, L::splat(bit as i64), L::splat(0))
 }
 
 /// The fast bit-true model of one design.
@@ -201,7 +215,6 @@ impl Fast {
     /// The whole path, the blocks in the order of the stage list: `(code, events, flags)`.
     #[inline(always)]
     fn path<L: Lane, const FE: u8, const ARG: u8>(&self, p: &Ports<L>) -> (L, L, L) {
-        const { assert!(stage_list(front_end(FE), arg_mode(ARG)).1 <= MAX_DEPTH) };
         let d = &self.d;
         let mut ev = L::splat(0);
         let mut flags = L::splat(0);
@@ -216,30 +229,27 @@ impl Fast {
             } else {
                 d.dot.eval(&v[0], &v[1], &mut ev)
             };
-            let (x, back, clamped) = if ARG == ARG_ANGLE {
-                let r = d.angle.root(dd, &mut ev);
-                (d.angle.angle(r.s, r.q, &mut ev), r.back, r.clamped)
-            } else {
-                let c = d.cosine.eval(dd, &mut ev);
-                (c.t, c.back, c.clamped)
-            };
-            flags = flags | flag_if::<L>(back, flag::BACK) | flag_if::<L>(clamped, flag::D_CLAMPED);
+            let (x, back, clamped) = self.argument_unit(arg_mode(ARG), dd, &mut ev);
+            flags = flags
+                | flag::lanes::<L>(back, flag::BACK)
+                | flag::lanes::<L>(clamped, flag::D_CLAMPED);
             (x, back)
         };
-        let (out, ev, f) = self.tail(x, p.n, back, &mut ev);
+        let (out, f) = self.tail(x, p.n, back, &mut ev);
         (out, ev, flags | f)
     }
 
-    /// The ROM read, the Horner stages and the clamp, from argument code `x`.
+    /// The ROM read, the Horner stages and the clamp, from argument code `x`: `(code,
+    /// flags)`, the overflow events added to `ev`.
     #[inline(always)]
-    fn tail<L: Lane>(&self, x: L, n: L, back: L::Mask, ev: &mut L) -> (L, L, L) {
+    fn tail<L: Lane>(&self, x: L, n: L, back: L::Mask, ev: &mut L) -> (L, L) {
         let d = &self.d;
         let (w, bad) = d.rom.read_lanes(n);
         let s1 = d.horner.step1(x, &w, ev);
         let y = d.horner.step2(&s1, w.c, ev);
         let out = clamp(y, back | s1.beyond, d.w.w_out);
-        let flags = flag_if::<L>(bad, flag::N_BAD) | flag_if::<L>(s1.beyond, flag::BEYOND);
-        (out, *ev, flags)
+        let flags = flag::lanes::<L>(bad, flag::N_BAD) | flag::lanes::<L>(s1.beyond, flag::BEYOND);
+        (out, flags)
     }
 
     // ---- entry points ---------------------------------------------------------------
@@ -318,7 +328,8 @@ impl Fast {
     /// feeds them; in the vector modes, what the argument unit feeds them):
     /// `verify::horner_out(design, x, n)`.
     pub fn horner(&self, x: i64, n: u32) -> FastOut {
-        let (out, ev, flags) = self.tail(x, n as i64, false, &mut 0);
+        let mut ev = 0;
+        let (out, flags) = self.tail(x, n as i64, false, &mut ev);
         FastOut {
             out,
             events: self.events(ev),
@@ -339,22 +350,27 @@ impl Fast {
     /// The argument unit alone (angle or cosine mode): `d` code in, `(x code, flags)` out.
     /// In core mode the argument is the port itself and `d` is returned unchanged.
     pub fn argument(&self, d: i64) -> (i64, u8) {
-        let mut ev = 0;
-        let (x, back, clamped) = match self.d.cfg.arg {
-            ArgMode::Core => return (d, 0),
-            ArgMode::Angle => {
-                let r = self.d.angle.root(d, &mut ev);
-                (self.d.angle.angle(r.s, r.q, &mut ev), r.back, r.clamped)
-            }
-            ArgMode::Cosine => {
-                let c = self.d.cosine.eval(d, &mut ev);
-                (c.t, c.back, c.clamped)
-            }
-        };
+        if self.d.cfg.arg == ArgMode::Core {
+            return (d, 0);
+        }
+        let (x, back, clamped) = self.argument_unit(self.d.cfg.arg, d, &mut 0);
         (
             x,
-            (flag_if::<i64>(back, flag::BACK) | flag_if::<i64>(clamped, flag::D_CLAMPED)) as u8,
+            flag::one(back, flag::BACK) | flag::one(clamped, flag::D_CLAMPED),
         )
+    }
+
+    /// The angle unit's two stages or the cosine unit: `(x, back, clamped)`. `arg` is a
+    /// constant in [`Fast::path`], so the choice folds away there.
+    #[inline(always)]
+    fn argument_unit<L: Lane>(&self, arg: ArgMode, d: L, ev: &mut L) -> (L, L::Mask, L::Mask) {
+        if arg == ArgMode::Angle {
+            let r = self.d.angle.root(d, ev);
+            (self.d.angle.angle(r.s, r.q, ev), r.back, r.clamped)
+        } else {
+            let c = self.d.cosine.eval(d, ev);
+            (c.t, c.back, c.clamped)
+        }
     }
 }
 
@@ -621,35 +637,32 @@ impl FastPipe {
             StageKind::DotVr => o.p0 = d.dot.eval(&v[2], &v[1], &mut ev),
             StageKind::AngleRoot => {
                 let root = d.angle.root(r.p0, &mut ev);
-                o.flags |= flag_if::<i64>(root.back, flag::BACK) as u8;
+                o.flags |= flag::one(root.back, flag::BACK);
                 o.p0 = root.s;
                 o.p1 = root.q;
             }
             StageKind::AngleX => o.p0 = d.angle.angle(r.p0, r.p1, &mut ev),
             StageKind::CosineT => {
                 let c = d.cosine.eval(r.p0, &mut ev);
-                o.flags |= flag_if::<i64>(c.back, flag::BACK) as u8;
+                o.flags |= flag::one(c.back, flag::BACK);
                 o.p0 = c.t;
             }
             StageKind::Fetch => {}
             StageKind::Horner1 => {
                 let (w, _) = d.rom.read_lanes(r.n as i64);
                 let s1 = d.horner.step1(r.p0, &w, &mut ev);
-                o.flags |= flag_if::<i64>(s1.beyond, flag::BEYOND) as u8;
+                o.flags |= flag::one(s1.beyond, flag::BEYOND);
                 o.p0 = s1.xs;
                 o.p2 = s1.t;
             }
             StageKind::Horner2 => {
                 let (w, _) = d.rom.read_lanes(r.n as i64);
-                let y = d.horner.step2(
-                    &crate::device::blocks::horner::Step1 {
-                        xs: r.p0,
-                        t: r.p2,
-                        beyond: false,
-                    },
-                    w.c,
-                    &mut ev,
-                );
+                let s1 = Step1 {
+                    xs: r.p0,
+                    t: r.p2,
+                    beyond: false,
+                };
+                let y = d.horner.step2(&s1, w.c, &mut ev);
                 let kill = r.flags & (flag::BACK | flag::BEYOND) != 0;
                 o.p0 = clamp(y, kill, d.w.w_out);
             }

@@ -106,7 +106,7 @@ pub fn eval(dz: &Design, inp: &Input) -> i64 {
         0
     } else {
         let code = y * (dz.w.w_out as f64).exp2();
-        code.clamp(0.0, ((1u64 << dz.w.w_out) - 1) as f64) as i64
+        code.clamp(0.0, dz.fmt.full_scale()) as i64
     }
 }
 

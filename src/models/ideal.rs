@@ -59,12 +59,13 @@ pub fn algorithm(design: &Design, s: &Sample) -> f64 {
     algorithm_at_cut(design, s).0
 }
 
-/// [`algorithm`], and whether the exact argument lies at or past the cut (the algorithm's
-/// output is then 0 by the cut, not by the quadratic).
-pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, bool) {
+/// [`algorithm`], and where the exact argument lies against the cut: `Some(true)` at or past
+/// it (the output is 0 by the cut), `Some(false)` short of it, `None` when there is no
+/// argument to place (back-facing, a zero vector, `n` outside the ROM).
+pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
     let n = s.exp();
     if n == 0 || n > design.cfg.n_max {
-        return (0.0, false);
+        return (0.0, None);
     }
     let e: &Entry = &design.rom.entries[n as usize - 1];
     let cut = design.fmt.x.to_f64(design.rom.words[n as usize - 1].x_cut);
@@ -75,11 +76,11 @@ pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, bool) {
                 ArgMode::Cosine => 1.0 - c,
                 _ => c.acos(),
             },
-            _ => return (0.0, false),
+            _ => return (0.0, None),
         },
     };
     if x >= cut {
-        return (0.0, true);
+        return (0.0, Some(true));
     }
-    (((e.a * x + e.b) * x + e.c).clamp(0.0, 1.0), false)
+    (((e.a * x + e.b) * x + e.c).clamp(0.0, 1.0), Some(false))
 }

@@ -88,22 +88,28 @@ pub struct SampleErr {
     pub ideal: f64,
 }
 
+impl SampleErr {
+    /// The widths' error (`quant`), or `None` where the sample crossed the cut: the one rule
+    /// by which sim, sweep and the report keep the cut's step out of the quantisation figure.
+    pub fn widths_err(&self) -> Option<f64> {
+        (!self.crossed_cut).then_some(self.quant)
+    }
+}
+
 /// The error figures of one sample given its output code and flags (`datapath::flag`).
 pub fn sample_err(d: &Design, s: &Sample, out: i64, flags: u8) -> SampleErr {
     let full = d.fmt.full_scale();
     let id = ideal(s);
     let (al, al_beyond) = algorithm_at_cut(d, s);
-    let dev_beyond = flags & (flag::BEYOND | flag::BACK | flag::N_BAD) == flag::BEYOND;
-    // The algorithm's 0 short of the cut: back-facing, a zero vector (or, in angle mode, the
-    // quadratic clamped between its zero crossing and the cut code, where out is 0 too).
-    let al_back = al == 0.0 && !al_beyond;
+    let dev_beyond = flags & flag::BEYOND != 0;
     SampleErr {
         vs_ideal: out as f64 - id * full,
         approx: (al - id) * full,
         quant: out as f64 - al * full,
         // Back-facing on either side is not a crossing of the cut (cos^n and the output
-        // both vanish there).
-        crossed_cut: dev_beyond != al_beyond && flags & flag::BACK == 0 && !al_back,
+        // both vanish there), nor is an exponent outside the ROM.
+        crossed_cut: flags & (flag::BACK | flag::N_BAD) == 0
+            && al_beyond.is_some_and(|b| b != dev_beyond),
         ideal: id,
     }
 }
@@ -160,7 +166,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     };
     let (mut e_ideal, mut e_approx, mut e_quant) = (Acc::default(), Acc::default(), Acc::default());
     let mut e_cross = Acc::default();
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+    let full = d.fmt.full_scale();
     let mut dump_err: Option<Error> = None;
 
     // The bit-true and golden checks and the error figures happen as each sample is handed
@@ -186,11 +192,14 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
             let e = sample_err(d, &s, tok.out, tok.flags);
             e_ideal.add(e.vs_ideal);
             e_approx.add(e.approx);
-            if e.crossed_cut {
-                r.cut_crossings += 1;
-                e_cross.add(e.quant);
-            } else {
-                e_quant.add(e.quant);
+            match e.widths_err() {
+                Some(q) => {
+                    e_quant.add(q);
+                }
+                None => {
+                    r.cut_crossings += 1;
+                    e_cross.add(e.quant);
+                }
             }
             if e.ideal >= 0.5 {
                 r.epicentre_samples += 1;

@@ -323,7 +323,7 @@ fn config_of(spec: &Spec, values: &BTreeMap<String, String>) -> Config {
 /// The error figures of `d` on `samples` from the bit-true model.
 pub fn errors(d: &Design, samples: &[Sample]) -> Errors {
     let mut e = Errors::default();
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+    let full = d.fmt.full_scale();
     let (mut vs_ideal, mut quant, mut approx) = (Acc::default(), Acc::default(), Acc::default());
     for s in samples {
         let tok = d.eval(&d.quantize_input(s));
@@ -340,11 +340,11 @@ pub fn errors(d: &Design, samples: &[Sample]) -> Errors {
         // step (see `sim::Report::cut_crossing`), counted apart.
         let ei = se.vs_ideal.abs();
         vs_ideal.add(ei);
-        if se.crossed_cut {
-            e.cut_crossings += 1;
-            quant.add(0.0);
-        } else {
-            quant.add(se.quant);
+        match se.widths_err() {
+            Some(q) => {
+                quant.add(q);
+            }
+            None => e.cut_crossings += 1,
         }
         approx.add(se.approx);
         if se.ideal >= 0.5 {

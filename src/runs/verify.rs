@@ -267,7 +267,7 @@ fn scan_n(
         ..NScan::default()
     };
     s.events = fast.horner_codes(n, 0, &mut s.codes);
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+    let full = d.fmt.full_scale();
     let mut prev = i64::MAX;
     for x in 0..=x_hi {
         let c = s.codes[x as usize] as i64;
@@ -631,7 +631,7 @@ fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
             e.1 = e.1.max(dc);
         }
     }
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+    let full = d.fmt.full_scale();
     let dl = d.fmt.d.lsb();
     let errs: Vec<(f64, i64)> = scans
         .par_iter()

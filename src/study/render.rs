@@ -525,7 +525,7 @@ pub fn shoot(d: &Design, g: &GBuffer, n: u32) -> Shot {
     let mut reference = Rgb::new(w, h, bg);
     let mut device = Rgb::new(w, h, bg);
     let mut diff = Rgb::new(w, h, (96, 96, 96));
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+    let full = d.fmt.full_scale();
     let mut s = Summary {
         n,
         pixels: 0,

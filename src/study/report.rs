@@ -423,7 +423,7 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
         rows.push(row(m.name(), &ops, est, &e, rise));
     }
     for d in devices {
-        let full = ((1u64 << d.design.w.w_out) - 1) as f64;
+        let full = d.design.fmt.full_scale();
         let e = errors(work, &ideals, |s| d.eval_code(s) as f64 * FULL / full);
         let rise = ns
             .iter()
@@ -486,13 +486,13 @@ pub fn cut_rows(d: &Device, ns: &[u32], sweep: usize) -> Vec<CutRow> {
 /// Max error of a design against ideal and against its algorithm on `work`, LSB of its
 /// output scaled to 8 bits.
 fn design_errors(d: &Design, work: &[Sample]) -> (f64, f64) {
-    let full = ((1u64 << d.w.w_out) - 1) as f64;
+    let full = d.fmt.full_scale();
     work.iter().fold((0f64, 0f64), |(a, b), s| {
         let tok = d.eval(&d.quantize_input(s));
         let e = crate::runs::sim::sample_err(d, s, tok.out, tok.flags);
         // Against the algorithm: the widths' error, without the cut's step where the
         // quantised argument crossed the cut (as `sim` reports it).
-        let q = if e.crossed_cut { 0.0 } else { e.quant.abs() };
+        let q = e.widths_err().map_or(0.0, f64::abs);
         (
             a.max(e.vs_ideal.abs() * FULL / full),
             b.max(q * FULL / full),

@@ -217,12 +217,16 @@ impl Rom {
         let bad = n.lt(L::splat(1)) | n.gt(L::splat(n_max));
         let addr = n.vmax(L::splat(0)).vmin(L::splat(n_max + 1));
         let [a, b, c, e, x_cut] = &self.columns;
-        let word = Word {
-            a: L::gather(a, addr),
-            b: L::gather(b, addr),
-            c: L::gather(c, addr),
-            e: L::gather(e, addr),
-            x_cut: L::gather(x_cut, addr),
+        // SAFETY: `addr` is clamped to `0..=n_max + 1`, and every column holds `n_max + 2`
+        // entries (the words and a zero word at each end, built in `Rom::build`).
+        let word = unsafe {
+            Word {
+                a: L::gather(a, addr),
+                b: L::gather(b, addr),
+                c: L::gather(c, addr),
+                e: L::gather(e, addr),
+                x_cut: L::gather(x_cut, addr),
+            }
         };
         (word, bad)
     }
