@@ -7,18 +7,7 @@ use common::chebrdf;
 use serde_json::Value;
 
 fn coeffs_json(args: &[&str]) -> Vec<Value> {
-    let out = chebrdf()
-        .arg("coeffs")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "coeffs {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).expect("coeffs --json prints JSON");
+    let v = common::json_of("coeffs", args);
     v.as_array().expect("an array").clone()
 }
 

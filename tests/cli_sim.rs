@@ -34,18 +34,7 @@ const SIM_KEYS: [&str; 12] = [
 ];
 
 fn sim_json(args: &[&str]) -> Value {
-    let out = chebrdf()
-        .arg("sim")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "sim {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("sim --json prints one JSON object")
+    common::json_of("sim", args)
 }
 
 /// Pipeline depth from the datapath (SPEC section 4, docs/design.md): blinn has one dot

@@ -5,22 +5,13 @@
 //! apart from the datapath; what is asserted is a trend and a bound that a datapath error,
 //! or a cut placed differently in the two models, would break.
 
-use assert_cmd::Command;
+mod common;
+
 use serde_json::Value;
 
 fn sim(args: &[&str]) -> Value {
-    let out = Command::cargo_bin("chebrdf")
-        .unwrap()
-        .args(["sim", "--json", "--seed", "3"])
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    let args = [&["--seed", "3"], args].concat();
+    common::json_of("sim", &args)
 }
 
 fn quant_max(v: &Value) -> f64 {
@@ -82,10 +73,9 @@ fn the_cut_step_is_reported_apart_and_the_algorithm_cuts_where_the_device_does()
 
 #[test]
 fn a_cosine_sweep_against_the_algorithm_meets_one_lsb() {
-    let out = Command::cargo_bin("chebrdf")
-        .unwrap()
-        .args([
-            "sweep",
+    let v = common::json_of(
+        "sweep",
+        &[
             "--arg",
             "cosine",
             "--param",
@@ -102,16 +92,8 @@ fn a_cosine_sweep_against_the_algorithm_meets_one_lsb() {
             "1",
             "--count",
             "20000",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(
         v["target"]["found"].is_u64(),
         "no point meets 1 LSB: {}",

@@ -2,7 +2,7 @@
 //! tests/models.rs and tests/fast.rs (random configurations across the accepted widths and
 //! every mode, and input codes that mix scene samples, hard cases and arbitrary port
 //! values), and the command-line helpers of tests/cli_*.rs (the binary, a directory's
-//! listing, the character-device check).
+//! listing, the character-device check, a command's JSON).
 #![allow(dead_code)]
 
 use assert_cmd::Command;
@@ -94,6 +94,22 @@ pub fn inputs(d: &Design, seed: u64, count: usize) -> Vec<Input> {
 /// The `chebrdf` binary under test.
 pub fn chebrdf() -> Command {
     Command::cargo_bin("chebrdf").expect("the chebrdf binary is built")
+}
+
+/// `chebrdf CMD ARGS... --json`: asserts that it succeeds and parses what it prints.
+pub fn json_of(cmd: &str, args: &[&str]) -> serde_json::Value {
+    let out = chebrdf()
+        .arg(cmd)
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{cmd} {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{cmd} --json: {e}"))
 }
 
 /// Every path under `dir`, relative to it, hidden files included.
