@@ -56,6 +56,8 @@ proptest! {
     #[test]
     fn fast_horner_equals_reference_stages(cfg in config(), seed in any::<u64>()) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
+        // The paper unit's stages (the explog unit's are held by `explog_from_d` below).
+        if d.explog.is_some() { return Ok(()) }
         let fast = Fast::new(&d);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let x_max = d.fmt.x.max_raw();
@@ -85,6 +87,8 @@ proptest! {
     #[test]
     fn fast_argument_unit_equals_reference_stages(cfg in config(), seed in any::<u64>()) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
+        // The paper unit's stages (the explog unit's are held by `explog_from_d` below).
+        if d.explog.is_some() { return Ok(()) }
         if d.cfg.arg == ArgMode::Core {
             return Ok(());
         }
@@ -101,6 +105,30 @@ proptest! {
             let (x, flags) = fast.argument(dc);
             prop_assert_eq!(x, t.x, "d {}", dc);
             prop_assert_eq!(flags, t.flags & (flag::BACK | flag::D_CLAMPED));
+        }
+    }
+
+    /// The explog unit from `d` on, every `d` code of a random configuration's format at
+    /// one n, against the reference stages after the dot product.
+    #[test]
+    fn fast_explog_equals_reference_stages(cfg in config(), seed in any::<u64>()) {
+        let Ok(d) = Design::new(&cfg) else { return Ok(()) };
+        if d.explog.is_none() { return Ok(()) }
+        let fast = Fast::new(&d);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let (lo, hi) = (d.fmt.d.min_raw(), d.fmt.d.max_raw());
+        for _ in 0..2000 {
+            let n = (rng.next_u64() % (d.cfg.n_max as u64 + 2)) as u32;
+            let dd = lo + (rng.next_u64() % (hi - lo + 1) as u64) as i64;
+            let mut t = Token { d: dd, ..Token::default() };
+            t.input.n = n;
+            for &k in d.stages.iter().skip_while(|k| **k != StageKind::LogNorm) {
+                t = d.eval_stage(k, &t);
+            }
+            let got = fast.explog_from_d(dd, n);
+            prop_assert_eq!(got.out, t.out, "d {} n {}", dd, n);
+            prop_assert_eq!(got.events, t.events);
+            prop_assert_eq!(got.flags, t.flags);
         }
     }
 

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, bail};
 use chebrdf::device::coeffs::Source;
-use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro};
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, Unit};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use chebrdf::inputs::source::SampleSource;
 use chebrdf::inputs::workload::{Workload, read_csv};
@@ -134,6 +134,10 @@ pub struct ConfigArgs {
     /// A JSON configuration (keys as the flags, in snake_case); flags override it.
     #[arg(long, value_name = "FILE.json")]
     pub config: Option<PathBuf>,
+    /// Unit: paper (the quadratic in the angle from a ROM word per n, the default) or explog
+    /// (exp2(n log2 c) from two segment tables; meets 1 LSB at 8 bits).
+    #[arg(long)]
+    pub unit: Option<Unit>,
     /// Front end: blinn (N.H) or phong (V.R).
     #[arg(long)]
     pub model: Option<FrontEnd>,
@@ -149,10 +153,10 @@ pub struct ConfigArgs {
     /// Largest exponent in the ROM.
     #[arg(long)]
     pub n_max: Option<u32>,
-    /// Vector component width, sQ1.(w_in-2) [default: 20].
+    /// Vector component width, sQ1.(w_in-2) [default: 20; explog 22].
     #[arg(long)]
     pub w_in: Option<u32>,
-    /// Dot-product width, sQ1.(w_d-2) [default: 24].
+    /// Dot-product width, sQ1.(w_d-2) [default: 24; explog 24].
     #[arg(long)]
     pub w_d: Option<u32>,
     /// Argument width [default: 16; 22 in cosine mode].
@@ -170,7 +174,23 @@ pub struct ConfigArgs {
     /// Rounding mode of every requantisation point: trunc, half-up, half-even.
     #[arg(long)]
     pub rounding: Option<Rounding>,
-    /// Rounding mode of one point, POINT=MODE (points: dot, reflect, sqrt, poly, x, t, out); repeatable.
+    /// Explog: segments of the log2 table, a power of two [default: 32].
+    #[arg(long)]
+    pub log_segments: Option<u32>,
+    /// Explog: fraction bits of L = log2 c [default: 21].
+    #[arg(long)]
+    pub log_frac: Option<u32>,
+    /// Explog: fraction bits of P = n L [default: 14].
+    #[arg(long)]
+    pub p_frac: Option<u32>,
+    /// Explog: segments of the exp2 table, a power of two [default: 16].
+    #[arg(long)]
+    pub exp_segments: Option<u32>,
+    /// Explog: fraction bits of 2^f [default: 13].
+    #[arg(long)]
+    pub exp_frac: Option<u32>,
+    /// Rounding mode of one point, POINT=MODE (paper: dot, reflect, sqrt, poly, x, t, out;
+    /// explog: dot, reflect, log, p, exp, out); repeatable.
     #[arg(long, value_name = "POINT=MODE")]
     pub round_at: Vec<String>,
     /// Overflow mode of every requantisation point: saturate or wrap (events are counted).
@@ -188,11 +208,12 @@ impl ConfigArgs {
         macro_rules! set {
             ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
         }
-        set!(model, arg, coef, micro, n_max, tol, overflow);
+        set!(unit, model, arg, coef, micro, n_max, tol, overflow);
         macro_rules! set_opt {
             ($($f:ident),*) => { $( if self.$f.is_some() { c.$f = self.$f; } )* };
         }
         set_opt!(w_in, w_d, w_x, w_coef);
+        set_opt!(log_segments, log_frac, p_frac, exp_segments, exp_frac);
         if let Some(v) = self.w_out {
             c.w_out = v;
         }

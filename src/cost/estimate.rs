@@ -112,7 +112,23 @@ fn register_bits(d: &Design, kind: StageKind, c_bits: u32) -> u32 {
             StageKind::Horner1 => {
                 f.xs.width() + f.t.width() + 1 + (d.cfg.arg != ArgMode::Core) as u32 + c_bits
             }
-            StageKind::Horner2 => f.out.width(),
+            StageKind::Horner2 | StageKind::ExpY => f.out.width(),
+            // The explog registers (rtl_model/brdf_explog.v): each stage's fields, `n` until
+            // mul_n, the kill flags after it.
+            StageKind::LogNorm => {
+                let x = &d.xl().fmt;
+                x.k.width() + x.r_log.width() + x.log.word_bits() + 2 + w_n
+            }
+            StageKind::LogT => {
+                let x = &d.xl().fmt;
+                x.log.t.width() + x.k.width() + x.r_log.width() + x.log.w_c + 1 + w_n
+            }
+            StageKind::LogL => d.xl().fmt.l.width() + 1 + w_n,
+            StageKind::MulN => d.xl().fmt.p.width() + 2,
+            StageKind::ExpT => {
+                let x = &d.xl().fmt;
+                x.i.width() + x.r_exp.width() + x.exp.w_c + x.exp.t.width() + 1
+            }
         }
 }
 
@@ -122,6 +138,17 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
     let f = &d.fmt;
     let r = &c.rounding;
     let ovf = c.overflow;
+    let sat = ovf == crate::hw::fixed_point::Overflow::Saturate;
+    let xl = d.explog.as_ref().map(|x| {
+        let (ln, lt, ll) = x.log.cost(sat, r.log);
+        let (et, ey) = x.exp.cost(x.fmt.y, r.exp, r.out, sat);
+        let mn = x.mul.cost(x.fmt.l, d.w.w_n, x.fmt.p, r.p, sat);
+        let ey = ey.then(crate::device::blocks::clamp::cost(
+            x.fmt.y.width(),
+            f.out.width(),
+        ));
+        [ln, lt, ll, mn, et, ey]
+    });
     let (angle1, angle2) = d.angle.cost(&d.fmt, r, ovf);
     let max_e = d.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
     let (h1, h2) = d.horner.cost(&d.fmt, c.micro, max_e, r, ovf);
@@ -151,6 +178,12 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
                 f.y.width(),
                 f.out.width(),
             )),
+            StageKind::LogNorm => xl.expect("explog")[0],
+            StageKind::LogT => xl.expect("explog")[1],
+            StageKind::LogL => xl.expect("explog")[2],
+            StageKind::MulN => xl.expect("explog")[3],
+            StageKind::ExpT => xl.expect("explog")[4],
+            StageKind::ExpY => xl.expect("explog")[5],
         };
         // The ROM is read by the argument stage; its output register starts horner1's path.
         if matches!(
@@ -193,13 +226,24 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         critical_path_ns: crit.path_ns,
         fmax_mhz: part.fmax_mhz(crit.path_ns),
         fits: ice40.lut4 <= lut_cap as u64 && ice40.bram <= bram_cap as u64,
-        rom: RomEstimate {
-            words: d.rom.words.len() as u64,
-            word_bits: d.rom.word_bits(),
-            live_bits: live_total,
-            kind: rom_kind,
-            bram: rom_block.cost.bram.round() as u64,
-            ge: rom_ge_array,
+        rom: match &d.explog {
+            // The two segment tables, in LUTs.
+            Some(x) => RomEstimate {
+                words: (x.log.table.words.len() + x.exp.table.words.len()) as u64,
+                word_bits: x.fmt.log.word_bits().max(x.fmt.exp.word_bits()),
+                live_bits: x.fmt.log.word_bits() + x.fmt.exp.word_bits(),
+                kind: RomKind::Lut,
+                bram: 0,
+                ge: 0.0,
+            },
+            None => RomEstimate {
+                words: d.rom.words.len() as u64,
+                word_bits: d.rom.word_bits(),
+                live_bits: live_total,
+                kind: rom_kind,
+                bram: rom_block.cost.bram.round() as u64,
+                ge: rom_ge_array,
+            },
         },
         stages,
     }

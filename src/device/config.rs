@@ -49,6 +49,25 @@ pub enum Micro {
     Shared,
 }
 
+/// Which unit computes `cos^n`: the paper's quadratic in the angle (the default), or
+/// `exp2(n log2 c)` from segment tables (`../shared/SPEC.md` section 10).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Unit {
+    /// Romanyuk et al.: `A(n) x^2 + B(n) x + C(n)` from a ROM word per n.
+    #[default]
+    Paper,
+    /// `c^n = 2^(n log2 c)`: a log2 unit, a multiplier by n and an exp2 unit, each a
+    /// piecewise quadratic from a table that does not depend on n.
+    Explog,
+}
+
+impl Unit {
+    pub fn is_paper(&self) -> bool {
+        *self == Unit::Paper
+    }
+}
+
 macro_rules! names {
     ($t:ty { $($v:ident => $s:literal),+ $(,)? }) => {
         impl $t {
@@ -72,6 +91,7 @@ macro_rules! names {
 names!(FrontEnd { Blinn => "blinn", Phong => "phong" });
 names!(ArgMode { Angle => "angle", Cosine => "cosine", Core => "core" });
 names!(Micro { Parallel => "parallel", Shared => "shared" });
+names!(Unit { Paper => "paper", Explog => "explog" });
 
 impl ArgMode {
     /// The variable the coefficients are fitted in (`core` evaluates the paper's quadratic).
@@ -100,8 +120,17 @@ pub struct RoundingPoints {
     pub x: Rounding,
     /// Horner's first step `t = A x + B`.
     pub t: Rounding,
-    /// Horner's second step to the output code.
+    /// Horner's second step to the output code (both units).
     pub out: Rounding,
+    /// Explog: the log2 unit's two Horner steps (`t`, `l`).
+    #[serde(skip_serializing_if = "Rounding::is_half_up")]
+    pub log: Rounding,
+    /// Explog: the product `P = n L`.
+    #[serde(skip_serializing_if = "Rounding::is_half_up")]
+    pub p: Rounding,
+    /// Explog: the exp2 unit's two Horner steps.
+    #[serde(skip_serializing_if = "Rounding::is_half_up")]
+    pub exp: Rounding,
 }
 
 impl Default for RoundingPoints {
@@ -111,7 +140,11 @@ impl Default for RoundingPoints {
 }
 
 impl RoundingPoints {
-    pub const NAMES: [&'static str; 7] = ["dot", "reflect", "sqrt", "poly", "x", "t", "out"];
+    /// Every point: the paper unit's seven, then the explog unit's own three (it also uses
+    /// `dot`, `reflect` and `out`).
+    pub const NAMES: [&'static str; 10] = [
+        "dot", "reflect", "sqrt", "poly", "x", "t", "out", "log", "p", "exp",
+    ];
 
     pub const fn all(r: Rounding) -> Self {
         RoundingPoints {
@@ -122,6 +155,9 @@ impl RoundingPoints {
             x: r,
             t: r,
             out: r,
+            log: r,
+            p: r,
+            exp: r,
         }
     }
 
@@ -135,6 +171,9 @@ impl RoundingPoints {
             "x" => &mut self.x,
             "t" => &mut self.t,
             "out" => &mut self.out,
+            "log" => &mut self.log,
+            "p" => &mut self.p,
+            "exp" => &mut self.exp,
             _ => return None,
         })
     }
@@ -149,6 +188,10 @@ impl RoundingPoints {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
+    /// The unit (`paper` unless set; not written when it is the paper's, so that the paper
+    /// unit's files stay as they were).
+    #[serde(skip_serializing_if = "Unit::is_paper")]
+    pub unit: Unit,
     pub model: FrontEnd,
     pub arg: ArgMode,
     pub coef: Source,
@@ -168,6 +211,21 @@ pub struct Config {
     pub tol: f64,
     pub rounding: RoundingPoints,
     pub overflow: Overflow,
+    /// Explog: segments of the log2 table (a power of two).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub log_segments: Option<u32>,
+    /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub log_frac: Option<u32>,
+    /// Explog: fraction bits of `P = n L`, the exp2 unit's argument.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p_frac: Option<u32>,
+    /// Explog: segments of the exp2 table (a power of two).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exp_segments: Option<u32>,
+    /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exp_frac: Option<u32>,
 }
 
 impl Default for Config {
@@ -186,6 +244,12 @@ impl Default for Config {
             tol: 0.02,
             rounding: RoundingPoints::default(),
             overflow: Overflow::Saturate,
+            unit: Unit::Paper,
+            log_segments: None,
+            log_frac: None,
+            p_frac: None,
+            exp_segments: None,
+            exp_frac: None,
         }
     }
 }
@@ -250,13 +314,14 @@ impl Config {
     /// the angle and core modes, 22 in cosine mode where the argument `t` of a large-n
     /// highlight spans only a few thousandths.
     pub fn widths(&self) -> Widths {
+        let explog = self.unit == Unit::Explog;
         let w_x_default = match self.arg {
             ArgMode::Cosine => 22,
             ArgMode::Angle | ArgMode::Core => 16,
         };
         Widths {
-            w_in: self.w_in.unwrap_or(20),
-            w_d: self.w_d.unwrap_or(24),
+            w_in: self.w_in.unwrap_or(if explog { EXPLOG_W_IN } else { 20 }),
+            w_d: self.w_d.unwrap_or(if explog { EXPLOG_W_D } else { 24 }),
             w_x: self.w_x.unwrap_or(w_x_default),
             w_coef: self.w_coef.unwrap_or(16),
             w_out: self.w_out,
@@ -304,7 +369,14 @@ impl Config {
                 "coef = law is defined only for the angle variable (the paper's laws are in x = gamma); use cheb or cheb-c1 with arg = cosine".into(),
             ));
         }
-        if self.arg == ArgMode::Angle {
+        if self.unit == Unit::Explog {
+            self.check_explog()?;
+        } else if let Some(k) = self.explog_key() {
+            return Err(Error::Config(format!(
+                "{k} is a setting of the explog unit: add unit = explog (--unit explog) or leave it out"
+            )));
+        }
+        if self.arg == ArgMode::Angle && self.unit == Unit::Paper {
             // The square root's radicand s^2 * 2^(2 fs) must be an integer: 2 fs >= fd - 1.
             let (fd, fs) = (w.w_d - 2, w.w_x - 1);
             if 2 * fs + 1 < fd {
@@ -317,6 +389,123 @@ impl Config {
             }
         }
         Ok(w)
+    }
+}
+
+/// Explog defaults (docs/design.md, "The explog unit", gives the sweep that chose them). The
+/// inputs are wider than the paper unit's: at n = 1000 an error `e` of `c` moves the output
+/// by up to `n e`, so `w_in` 22 keeps the vectors' own rounding near a third of an LSB.
+pub const EXPLOG_W_IN: u32 = 22;
+pub const EXPLOG_W_D: u32 = 24;
+
+/// The explog unit's own widths, after defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ExplogWidths {
+    /// Segments of the log2 table, a power of two.
+    pub log_segments: u32,
+    /// Fraction bits of `L = log2 c`.
+    pub log_frac: u32,
+    /// Fraction bits of `P = n L`.
+    pub p_frac: u32,
+    /// Segments of the exp2 table, a power of two.
+    pub exp_segments: u32,
+    /// Fraction bits of `2^f`.
+    pub exp_frac: u32,
+}
+
+impl Config {
+    /// The explog widths after defaults (meaningful only for `unit = explog`).
+    pub fn explog_widths(&self) -> ExplogWidths {
+        ExplogWidths {
+            log_segments: self.log_segments.unwrap_or(32),
+            log_frac: self.log_frac.unwrap_or(21),
+            p_frac: self.p_frac.unwrap_or(14),
+            exp_segments: self.exp_segments.unwrap_or(16),
+            exp_frac: self.exp_frac.unwrap_or(13),
+        }
+    }
+
+    /// The first explog-only key that is set, if any.
+    fn explog_key(&self) -> Option<&'static str> {
+        [
+            ("log_segments", self.log_segments.is_some()),
+            ("log_frac", self.log_frac.is_some()),
+            ("p_frac", self.p_frac.is_some()),
+            ("exp_segments", self.exp_segments.is_some()),
+            ("exp_frac", self.exp_frac.is_some()),
+        ]
+        .into_iter()
+        .find(|(_, set)| *set)
+        .map(|(k, _)| k)
+    }
+
+    /// The explog unit's limits: its own widths, and the paper unit's settings it has no
+    /// use for rejected by name rather than ignored.
+    fn check_explog(&self) -> Result<()> {
+        let bad = |m: String| Err(Error::Config(m));
+        for (k, set) in [
+            ("w_x", self.w_x.is_some()),
+            ("w_coef", self.w_coef.is_some()),
+        ] {
+            if set {
+                return bad(format!(
+                    "{k} is a width of the paper unit; the explog unit takes log_frac, p_frac and exp_frac"
+                ));
+            }
+        }
+        if self.arg != ArgMode::Angle {
+            return bad(format!(
+                "arg = {} is a mode of the paper unit; the explog unit forms its own argument (leave arg out)",
+                self.arg
+            ));
+        }
+        if self.micro != Micro::Parallel {
+            return bad(
+                "micro = shared is a variant of the paper unit's Horner stages; the explog unit is built parallel only".into(),
+            );
+        }
+        if self.coef != Source::ChebC1 {
+            return bad(format!(
+                "coef = {} selects the paper unit's per-n coefficients; the explog unit fits its own segment tables",
+                self.coef
+            ));
+        }
+        let e = self.explog_widths();
+        let fd = self.widths().w_d - 2;
+        for (k, v, lo, hi) in [
+            ("log_segments", e.log_segments, 1, 256),
+            ("exp_segments", e.exp_segments, 1, 256),
+        ] {
+            if !(lo..=hi).contains(&v) || !v.is_power_of_two() {
+                return bad(format!("{k} = {v} must be a power of two in {lo}..={hi}"));
+            }
+        }
+        let log_bits = e.log_segments.trailing_zeros();
+        if log_bits >= fd {
+            return bad(format!(
+                "log_segments = {} needs more than the {fd} fraction bits of d (w_d = {}): fewer segments or a wider w_d",
+                e.log_segments,
+                fd + 2
+            ));
+        }
+        for (k, v) in [
+            ("log_frac", e.log_frac),
+            ("p_frac", e.p_frac),
+            ("exp_frac", e.exp_frac),
+        ] {
+            if !(W_MIN..=W_MAX).contains(&v) {
+                return bad(format!(
+                    "{k} = {v} is outside the accepted range {W_MIN}..={W_MAX}"
+                ));
+            }
+        }
+        if e.exp_segments.trailing_zeros() >= e.p_frac {
+            return bad(format!(
+                "exp_segments = {} needs more than the p_frac = {} fraction bits of P: fewer segments or a larger p_frac",
+                e.exp_segments, e.p_frac
+            ));
+        }
+        Ok(())
     }
 }
 

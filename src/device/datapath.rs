@@ -19,7 +19,9 @@
 use crate::device::blocks::angle_unit::Root;
 use crate::device::blocks::clamp::clamp;
 use crate::device::blocks::coeff_rom::Word;
+use crate::device::blocks::exp2_unit::Split;
 use crate::device::blocks::horner::Step1;
+use crate::device::blocks::log2_unit::Norm;
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::design::{Design, StageKind};
 use crate::hw::clock::Kernel;
@@ -84,6 +86,25 @@ pub struct Token {
     pub out: i64,
     pub flags: u8,
     pub events: Events,
+    /// The explog unit's signals.
+    pub xl: ExplogSignals,
+}
+
+/// What the explog unit's registers hold beside the front end's.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ExplogSignals {
+    /// Stage log_norm's outputs.
+    pub norm: Norm<i64>,
+    /// The log table's Horner step 1.
+    pub lt: i64,
+    /// `L = log2 c`.
+    pub l: i64,
+    /// `P = n L`.
+    pub p: i64,
+    /// Stage exp_t's split of `P`.
+    pub split: Split<i64>,
+    /// The exp table's Horner step 1.
+    pub et: i64,
 }
 
 impl Design {
@@ -135,6 +156,33 @@ impl Design {
                 let kill = o.flags & (flag::BACK | flag::BEYOND) != 0;
                 o.out = clamp(o.y, kill, self.w.w_out);
             }
+            StageKind::LogNorm => {
+                let n = self.xl().log.norm(o.d);
+                o.flags |= flag::one(n.back, flag::BACK) | flag::one(n.clamped, flag::D_CLAMPED);
+                o.xl.norm = n;
+            }
+            StageKind::LogT => o.xl.lt = self.xl().log.step1(&o.xl.norm, &mut ev),
+            StageKind::LogL => {
+                let n = &o.xl.norm;
+                o.xl.l = self.xl().log.step2(o.xl.lt, n.r, n.seg.c, n.k, &mut ev);
+            }
+            StageKind::MulN => {
+                let (p, bad) = self.xl().mul.eval(o.xl.l, o.input.n as i64, &mut ev);
+                o.xl.p = p;
+                o.flags |= flag::one(bad, flag::N_BAD);
+            }
+            StageKind::ExpT => {
+                let s = self.xl().exp.split(o.xl.p);
+                o.xl.et = self.xl().exp.step1(&s, &mut ev);
+                o.flags |= flag::one(s.beyond, flag::BEYOND);
+                o.xl.split = s;
+            }
+            StageKind::ExpY => {
+                let s = &o.xl.split;
+                o.y = self.xl().exp.step2(o.xl.et, s.r, s.seg.c, s.i, &mut ev);
+                let kill = o.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
+                o.out = clamp(o.y, kill, self.w.w_out);
+            }
         }
         o.events.add(Events::of(ev as u32, self.wraps()));
     }
@@ -162,15 +210,15 @@ impl Design {
         t
     }
 
-    /// Whether the front end is used (not in core mode).
+    /// Whether the front end is used (not in the paper unit's core mode).
     pub fn has_vectors(&self) -> bool {
-        self.cfg.arg != ArgMode::Core
+        self.explog.is_some() || self.cfg.arg != ArgMode::Core
     }
 
     /// Number of input vectors on the port (0 in core mode).
     pub fn input_vectors(&self) -> usize {
         match (self.cfg.arg, self.cfg.model) {
-            (ArgMode::Core, _) => 0,
+            (ArgMode::Core, _) if self.explog.is_none() => 0,
             (_, FrontEnd::Blinn) => 2,
             (_, FrontEnd::Phong) => 3,
         }

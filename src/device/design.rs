@@ -9,11 +9,17 @@ use crate::device::blocks::angle_unit::AngleUnit;
 use crate::device::blocks::coeff_rom::Rom;
 use crate::device::blocks::cosine_unit::CosineUnit;
 use crate::device::blocks::dot_product::{self, DotProduct};
+use crate::device::blocks::exp2_unit::Exp2Unit;
 use crate::device::blocks::horner::Horner;
+use crate::device::blocks::log2_unit::Log2Unit;
+use crate::device::blocks::mul_n::MulN;
 use crate::device::blocks::reflect::{self, Reflect};
 use crate::device::coeffs;
-use crate::device::config::{ArgMode, Config, FrontEnd, Micro, Widths, check_mantissa};
-use crate::device::formats::{Formats, bits_of};
+use crate::device::config::{
+    ArgMode, Config, ExplogWidths, FrontEnd, Micro, Unit, Widths, bits_for, check_mantissa,
+};
+use crate::device::formats::{ExplogFormats, Formats, bits_of};
+use crate::hw::fixed_point::Format;
 use serde::Serialize;
 
 /// One pipeline stage: a block of combinational logic followed by its register.
@@ -40,6 +46,18 @@ pub enum StageKind {
     Horner1,
     /// Horner step 2: `y = t x' + C`, output rounding and clamp.
     Horner2,
+    /// Explog: clamp, normalise `c = m 2^-k`, read the log2 segment.
+    LogNorm,
+    /// Explog: the log2 table's Horner step 1.
+    LogT,
+    /// Explog: its step 2, and `L = l - k`.
+    LogL,
+    /// Explog: `P = n L`.
+    MulN,
+    /// Explog: split `P`, read the exp2 segment, Horner step 1.
+    ExpT,
+    /// Explog: Horner step 2, the shift by the integer part, output rounding and clamp.
+    ExpY,
 }
 
 impl StageKind {
@@ -55,20 +73,30 @@ impl StageKind {
             StageKind::Fetch => "fetch",
             StageKind::Horner1 => "horner1",
             StageKind::Horner2 => "horner2",
+            StageKind::LogNorm => "log_norm",
+            StageKind::LogT => "log_t",
+            StageKind::LogL => "log_l",
+            StageKind::MulN => "mul_n",
+            StageKind::ExpT => "exp_t",
+            StageKind::ExpY => "exp_y",
         }
     }
 }
 
-/// Largest pipeline depth of any configuration (phong, angle).
-pub const MAX_DEPTH: usize = 7;
+/// Largest pipeline depth of any configuration (phong, explog).
+pub const MAX_DEPTH: usize = 9;
 
 /// The stages of a configuration, in order, and their number. A `const fn`, so that the fast
 /// kernels can fix the stage list at compile time from the same definition.
-pub const fn stage_list(model: FrontEnd, arg: ArgMode) -> ([StageKind; MAX_DEPTH], usize) {
+pub const fn stage_list(
+    unit: Unit,
+    model: FrontEnd,
+    arg: ArgMode,
+) -> ([StageKind; MAX_DEPTH], usize) {
     use StageKind::*;
     let mut s = [Fetch; MAX_DEPTH];
     let mut n = 0;
-    if !matches!(arg, ArgMode::Core) {
+    if matches!(unit, Unit::Explog) || !matches!(arg, ArgMode::Core) {
         if matches!(model, FrontEnd::Phong) {
             s[0] = DotLn;
             s[1] = Reflect;
@@ -78,6 +106,15 @@ pub const fn stage_list(model: FrontEnd, arg: ArgMode) -> ([StageKind; MAX_DEPTH
             s[0] = Dot;
             n = 1;
         }
+    }
+    if matches!(unit, Unit::Explog) {
+        let tail = [LogNorm, LogT, LogL, MulN, ExpT, ExpY];
+        let mut i = 0;
+        while i < tail.len() {
+            s[n + i] = tail[i];
+            i += 1;
+        }
+        return (s, n + tail.len());
     }
     match arg {
         ArgMode::Angle => {
@@ -112,7 +149,63 @@ pub struct Design {
     pub angle: AngleUnit,
     pub cosine: CosineUnit,
     pub horner: Horner,
+    /// The explog unit's blocks (`unit = explog`; the paper unit's fields above then hold
+    /// only the front end: `rom` is empty).
+    pub explog: Option<Explog>,
     pub stages: Vec<StageKind>,
+}
+
+/// The explog unit's own blocks and formats.
+#[derive(Clone, Debug)]
+pub struct Explog {
+    pub w: ExplogWidths,
+    pub fmt: ExplogFormats,
+    pub log: Log2Unit,
+    pub mul: MulN,
+    pub exp: Exp2Unit,
+}
+
+impl Explog {
+    fn new(cfg: &Config, w: &Widths) -> Result<Explog> {
+        let ew = cfg.explog_widths();
+        let (r, ovf) = (&cfg.rounding, cfg.overflow);
+        let fd = w.w_d - 2;
+        let log_bits = ew.log_segments.trailing_zeros();
+        let exp_bits = ew.exp_segments.trailing_zeros();
+        let log = Log2Unit::new(fd, log_bits, ew.log_frac, r.log, ovf)?;
+        let y = Format::signed(1, w.w_out);
+        let exp = Exp2Unit::new(ew.p_frac, exp_bits, ew.exp_frac, y, r.exp, r.out, ovf)?;
+        let l = Log2Unit::l_format(fd, ew.log_frac);
+        let p = Exp2Unit::p_format(w.w_out, ew.p_frac);
+        let mul = MulN::new(ew.log_frac, p, exp.i_max, cfg.n_max, r.p, ovf);
+        let fmt = ExplogFormats {
+            c: Format::unsigned(1, fd),
+            k: Format::unsigned(bits_for(fd as u64), 0),
+            r_log: Format::unsigned(0, fd - log_bits),
+            log: log.table.layout,
+            l,
+            p,
+            r_exp: Format::unsigned(0, ew.p_frac - exp_bits),
+            exp: exp.table.layout,
+            i: Format::unsigned(bits_for(exp.i_max as u64 + 1), 0),
+            y,
+            out: Format::unsigned(0, w.w_out),
+        };
+        // The widest full-width sums: the Horner steps and the product n L.
+        for (name, t) in [("log2", &fmt.log), ("exp2", &fmt.exp)] {
+            check_mantissa(&format!("{name} Horner t r"), t.t.width() + t.fr + 1)?;
+            check_mantissa(&format!("{name} Horner a r"), t.w_a + t.fr + 1)?;
+        }
+        check_mantissa("n L", l.width() + w.w_n)?;
+        check_mantissa("2^f << (i_max - I)", fmt.exp.y.width() + exp.i_max)?;
+        Ok(Explog {
+            w: ew,
+            fmt,
+            log,
+            mul,
+            exp,
+        })
+    }
 }
 
 impl Design {
@@ -121,12 +214,19 @@ impl Design {
     pub fn new(cfg: &Config) -> Result<Design> {
         let w = cfg.check()?;
         let front = Formats::front(cfg.arg, &w);
-        let table = coeffs::table(cfg.arg.variable(), cfg.coef, 1, cfg.n_max, cfg.tol)?;
+        let explog = match cfg.unit {
+            Unit::Explog => Some(Explog::new(cfg, &w)?),
+            Unit::Paper => None,
+        };
+        let table = match cfg.unit {
+            Unit::Paper => coeffs::table(cfg.arg.variable(), cfg.coef, 1, cfg.n_max, cfg.tol)?,
+            Unit::Explog => Vec::new(),
+        };
         let reflected = cfg.arg == ArgMode::Cosine;
         let rom = Rom::build(&table, front.x, w.w_coef, w.w_out, reflected)?;
         let fmt = Formats::new(cfg.arg, &w, &rom)?;
         let (r, ovf) = (&cfg.rounding, cfg.overflow);
-        let (list, depth) = stage_list(cfg.model, cfg.arg);
+        let (list, depth) = stage_list(cfg.unit, cfg.model, cfg.arg);
         let design = Design {
             cfg: cfg.clone(),
             w,
@@ -137,6 +237,7 @@ impl Design {
             horner: Horner::new(&fmt, reflected, r, ovf),
             fmt,
             rom,
+            explog,
             stages: list[..depth].to_vec(),
         };
         design.check_intermediates()?;
@@ -147,13 +248,13 @@ impl Design {
     /// exact); the widest ones are named here.
     fn check_intermediates(&self) -> Result<()> {
         let f = &self.fmt;
-        if self.cfg.arg != ArgMode::Core {
+        if self.has_vectors() {
             check_mantissa("dot-product sum", dot_product::full_width(f.vin))?;
             if self.cfg.model == FrontEnd::Phong {
                 check_mantissa("reflect 2 (L.N) N - L", reflect::full_width(f.d, f.vin))?;
             }
         }
-        if self.cfg.arg == ArgMode::Angle {
+        if self.cfg.arg == ArgMode::Angle && self.explog.is_none() {
             check_mantissa("square-root radicand", 2 * f.s.frac_bits + 2)?;
             // From the constants' actual codes (k2 is small): p's and q's full-width sums.
             let a = &self.angle;
@@ -184,5 +285,12 @@ impl Design {
     /// Width of the `n` port.
     pub fn w_n(&self) -> u32 {
         self.w.w_n
+    }
+
+    /// The explog unit's blocks; panics on the paper unit (callers match on the unit).
+    pub fn xl(&self) -> &Explog {
+        self.explog
+            .as_ref()
+            .expect("an explog stage in a paper-unit design")
     }
 }

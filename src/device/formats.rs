@@ -12,6 +12,7 @@
 
 use crate::Result;
 use crate::device::blocks::coeff_rom::Rom;
+use crate::device::blocks::seg_table::SegLayout;
 use crate::device::config::{ArgMode, Widths, check_mantissa};
 use crate::hw::fixed_point::Format;
 use serde::Serialize;
@@ -137,6 +138,34 @@ impl Formats {
     pub fn full_scale(&self) -> f64 {
         self.out.max_raw() as f64
     }
+}
+
+/// The explog unit's signals beyond the front end's `vin`, `d` (docs/design.md, "The
+/// explog unit"): derived once in `Design::new` from the widths and the two tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ExplogFormats {
+    /// `c`: `d` clamped to `(0, 1]`, and the normalised `m` in `[1, 2)`.
+    pub c: Format,
+    /// The normalising shift `k` (`c = m 2^-k`).
+    pub k: Format,
+    /// The log table's Horner variable `r`, the low bits of `m`.
+    pub r_log: Format,
+    /// The log2 table: its word layout and its steps `t`, `l`.
+    pub log: SegLayout,
+    /// `L = log2 c`.
+    pub l: Format,
+    /// `P = n L`, clamped at `-(i_max + 1)`.
+    pub p: Format,
+    /// The exp table's Horner variable `r`, the low bits of `P`.
+    pub r_exp: Format,
+    /// The exp2 table: its word layout and its steps `t`, `2^f`.
+    pub exp: SegLayout,
+    /// The integer part `I` of `-P`.
+    pub i: Format,
+    /// The shifted, rounded value before the clamp (`w_out` fraction bits).
+    pub y: Format,
+    /// The output code.
+    pub out: Format,
 }
 
 /// Bits (with a sign bit) of a signed integer of magnitude up to `v`.

@@ -10,7 +10,7 @@
 //! ```
 
 use crate::device::coeffs::Source;
-use crate::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
+use crate::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints, Unit};
 use crate::hw::fixed_point::{Overflow, Rounding};
 
 /// A named setting of [`Config`].
@@ -30,13 +30,20 @@ pub enum Param {
     /// Every requantisation point at once.
     Rounding,
     Tol,
+    /// The unit (paper or explog).
+    Unit,
+    LogSegments,
+    LogFrac,
+    PFrac,
+    ExpSegments,
+    ExpFrac,
     /// One requantisation point: the index of its name in [`RoundingPoints::NAMES`].
     Round(usize),
 }
 
 /// The names of the [`Param::Round`] points, in the order of [`RoundingPoints::NAMES`]
 /// (a test checks that they agree): spelled out so that [`Param::name`] is `'static`.
-const ROUND_NAMES: [&str; 7] = [
+const ROUND_NAMES: [&str; 10] = [
     "round_dot",
     "round_reflect",
     "round_sqrt",
@@ -44,18 +51,27 @@ const ROUND_NAMES: [&str; 7] = [
     "round_x",
     "round_t",
     "round_out",
+    "round_log",
+    "round_p",
+    "round_exp",
 ];
 
 impl Param {
     /// Every parameter, in the order of messages and `--help`: the integers, the modes, then
     /// the requantisation points.
-    pub const ALL: [Param; 20] = [
+    pub const ALL: [Param; 29] = [
         Param::WIn,
         Param::WD,
         Param::WX,
         Param::WCoef,
         Param::WOut,
         Param::NMax,
+        Param::LogSegments,
+        Param::LogFrac,
+        Param::PFrac,
+        Param::ExpSegments,
+        Param::ExpFrac,
+        Param::Unit,
         Param::Model,
         Param::Arg,
         Param::Coef,
@@ -70,6 +86,9 @@ impl Param {
         Param::Round(4),
         Param::Round(5),
         Param::Round(6),
+        Param::Round(7),
+        Param::Round(8),
+        Param::Round(9),
     ];
 
     /// The name, in snake_case (the key of the JSON configuration where there is one).
@@ -88,6 +107,12 @@ impl Param {
             Param::Overflow => "overflow",
             Param::Rounding => "rounding",
             Param::Tol => "tol",
+            Param::Unit => "unit",
+            Param::LogSegments => "log_segments",
+            Param::LogFrac => "log_frac",
+            Param::PFrac => "p_frac",
+            Param::ExpSegments => "exp_segments",
+            Param::ExpFrac => "exp_frac",
             Param::Round(i) => ROUND_NAMES[i],
         }
     }
@@ -101,7 +126,17 @@ impl Param {
     pub fn is_int(self) -> bool {
         matches!(
             self,
-            Param::WIn | Param::WD | Param::WX | Param::WCoef | Param::WOut | Param::NMax
+            Param::WIn
+                | Param::WD
+                | Param::WX
+                | Param::WCoef
+                | Param::WOut
+                | Param::NMax
+                | Param::LogSegments
+                | Param::LogFrac
+                | Param::PFrac
+                | Param::ExpSegments
+                | Param::ExpFrac
         )
     }
 
@@ -125,6 +160,7 @@ impl Param {
         }
         match self {
             Param::Model => c.model = value.parse::<FrontEnd>()?,
+            Param::Unit => c.unit = value.parse::<Unit>()?,
             Param::Arg => c.arg = value.parse::<ArgMode>()?,
             Param::Coef => c.coef = value.parse::<Source>().map_err(|e| e.to_string())?,
             Param::Micro => c.micro = value.parse::<Micro>()?,
@@ -155,6 +191,11 @@ impl Param {
             Param::WCoef => c.w_coef = Some(v),
             Param::WOut => c.w_out = v,
             Param::NMax => c.n_max = v,
+            Param::LogSegments => c.log_segments = Some(v),
+            Param::LogFrac => c.log_frac = Some(v),
+            Param::PFrac => c.p_frac = Some(v),
+            Param::ExpSegments => c.exp_segments = Some(v),
+            Param::ExpFrac => c.exp_frac = Some(v),
             _ => return Err(format!("`{}` is not an integer parameter", self.name())),
         }
         Ok(())

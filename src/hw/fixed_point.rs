@@ -133,6 +133,11 @@ impl Rounding {
         }
     }
 
+    /// Whether this is the default mode (serde leaves such a field out).
+    pub fn is_half_up(&self) -> bool {
+        *self == Rounding::HalfUp
+    }
+
     /// The code the RTL uses for this mode (`params.vh`).
     pub const fn code(&self) -> u32 {
         match self {

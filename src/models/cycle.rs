@@ -203,7 +203,7 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
             s.push((format!("in_{v}_{c}"), f.vin.width()));
         }
     }
-    if d.cfg.arg == ArgMode::Core {
+    if !d.has_vectors() {
         s.push(("in_x".into(), f.x.width()));
     }
     s.push(("out_valid".into(), 1));
@@ -221,7 +221,7 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
 /// The vector ports a configuration uses.
 pub fn input_vectors(d: &Design) -> &'static [&'static str] {
     match (d.cfg.arg, d.cfg.model) {
-        (ArgMode::Core, _) => &[],
+        (ArgMode::Core, _) if d.explog.is_none() => &[],
         (_, FrontEnd::Blinn) => &["n", "h"],
         (_, FrontEnd::Phong) => &["n", "l", "v"],
     }
@@ -241,7 +241,31 @@ fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
         StageKind::AngleRoot => vec![("s", f.s.width()), ("q", f.q.width()), ("back", 1)],
         StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => vec![("x", f.x.width())],
         StageKind::Horner1 => vec![("xs", f.xs.width()), ("t", f.t.width()), ("beyond", 1)],
-        StageKind::Horner2 => vec![("out", f.out.width())],
+        StageKind::Horner2 | StageKind::ExpY => vec![("out", f.out.width())],
+        StageKind::LogNorm => {
+            let x = &d.xl().fmt;
+            vec![
+                ("k", x.k.width()),
+                ("r", x.r_log.width()),
+                ("a", x.log.w_a),
+                ("b", x.log.w_b),
+                ("c", x.log.w_c),
+                ("back", 1),
+            ]
+        }
+        StageKind::LogT => vec![("t", d.xl().fmt.log.t.width())],
+        StageKind::LogL => vec![("l", d.xl().fmt.l.width())],
+        StageKind::MulN => vec![("p", d.xl().fmt.p.width()), ("bad", 1)],
+        StageKind::ExpT => {
+            let x = &d.xl().fmt;
+            vec![
+                ("i", x.i.width()),
+                ("r", x.r_exp.width()),
+                ("c", x.exp.w_c),
+                ("t", x.exp.t.width()),
+                ("beyond", 1),
+            ]
+        }
     }
 }
 
@@ -261,7 +285,7 @@ pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
             v.push(vin.to_bits(r.input.v[i][c]));
         }
     }
-    if d.cfg.arg == ArgMode::Core {
+    if !d.has_vectors() {
         v.push(d.fmt.x.to_bits(r.input.x));
     }
     v.push(r.out_valid as u64);
@@ -290,8 +314,40 @@ pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
                 f.t.to_bits(t.step1.t),
                 t.step1.beyond as u64,
             ]),
-            StageKind::Horner2 => v.push(t.out as u64),
+            StageKind::Horner2 | StageKind::ExpY => v.push(t.out as u64),
+            StageKind::LogNorm => {
+                let (x, n) = (&d.xl().fmt, &t.xl.norm);
+                v.extend([
+                    n.k as u64,
+                    n.r as u64,
+                    bits(n.seg.a, x.log.w_a),
+                    bits(n.seg.b, x.log.w_b),
+                    bits(n.seg.c, x.log.w_c),
+                    n.back as u64,
+                ])
+            }
+            StageKind::LogT => v.push(d.xl().fmt.log.t.to_bits(t.xl.lt)),
+            StageKind::LogL => v.push(d.xl().fmt.l.to_bits(t.xl.l)),
+            StageKind::MulN => v.extend([
+                d.xl().fmt.p.to_bits(t.xl.p),
+                (t.flags & crate::device::datapath::flag::N_BAD != 0) as u64,
+            ]),
+            StageKind::ExpT => {
+                let (x, s) = (&d.xl().fmt, &t.xl.split);
+                v.extend([
+                    s.i as u64,
+                    s.r as u64,
+                    bits(s.seg.c, x.exp.w_c),
+                    x.exp.t.to_bits(t.xl.et),
+                    s.beyond as u64,
+                ])
+            }
         }
     }
     v
+}
+
+/// The low `w` bits of `v` (two's complement), as a VCD vector shows a signed field.
+fn bits(v: i64, w: u32) -> u64 {
+    (v as u64) & ((1u64 << w) - 1)
 }

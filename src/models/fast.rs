@@ -29,7 +29,7 @@
 
 use crate::device::blocks::clamp::clamp;
 use crate::device::blocks::horner::Step1;
-use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::config::{ArgMode, FrontEnd, Unit};
 use crate::device::datapath::{Input, flag};
 use crate::device::design::{Design, MAX_DEPTH, StageKind, stage_list};
 use crate::hw::clock::initiation_interval;
@@ -54,6 +54,8 @@ enum Kind {
     PhongAngle,
     PhongCosine,
     Core,
+    BlinnExplog,
+    PhongExplog,
 }
 
 // Const-generic codes of the front end and argument mode (enums cannot be const parameters
@@ -63,6 +65,8 @@ const FE_PHONG: u8 = 2;
 const ARG_ANGLE: u8 = 0;
 const ARG_COSINE: u8 = 1;
 const ARG_CORE: u8 = 2;
+/// The explog unit, in the slot of the argument mode (it replaces everything after `d`).
+const ARG_EXPLOG: u8 = 3;
 
 const fn front_end(fe: u8) -> FrontEnd {
     if fe == FE_PHONG {
@@ -74,9 +78,17 @@ const fn front_end(fe: u8) -> FrontEnd {
 
 const fn arg_mode(arg: u8) -> ArgMode {
     match arg {
-        ARG_ANGLE => ArgMode::Angle,
+        ARG_ANGLE | ARG_EXPLOG => ArgMode::Angle,
         ARG_COSINE => ArgMode::Cosine,
         _ => ArgMode::Core,
+    }
+}
+
+const fn unit(arg: u8) -> Unit {
+    if arg == ARG_EXPLOG {
+        Unit::Explog
+    } else {
+        Unit::Paper
     }
 }
 
@@ -86,7 +98,8 @@ macro_rules! dispatch {
         dispatch!(@arms $fast, $fe, $arg, $body,
             BlinnAngle: FE_BLINN ARG_ANGLE, BlinnCosine: FE_BLINN ARG_COSINE,
             PhongAngle: FE_PHONG ARG_ANGLE, PhongCosine: FE_PHONG ARG_COSINE,
-            Core: FE_BLINN ARG_CORE)
+            Core: FE_BLINN ARG_CORE,
+            BlinnExplog: FE_BLINN ARG_EXPLOG, PhongExplog: FE_PHONG ARG_EXPLOG)
     };
     (@arms $fast:expr, $fe:ident, $arg:ident, $body:expr, $($k:ident: $f:ident $a:ident),+) => {
         match $fast.kind {
@@ -178,6 +191,10 @@ impl Fast {
     /// Compiles `d` into the fast model.
     pub fn new(d: &Design) -> Fast {
         let kind = match (d.cfg.arg, d.cfg.model) {
+            _ if d.explog.is_some() => match d.cfg.model {
+                FrontEnd::Blinn => Kind::BlinnExplog,
+                FrontEnd::Phong => Kind::PhongExplog,
+            },
             (ArgMode::Core, _) => Kind::Core,
             (ArgMode::Angle, FrontEnd::Blinn) => Kind::BlinnAngle,
             (ArgMode::Cosine, FrontEnd::Blinn) => Kind::BlinnCosine,
@@ -229,6 +246,10 @@ impl Fast {
             } else {
                 d.dot.eval(&v[0], &v[1], &mut ev)
             };
+            if ARG == ARG_EXPLOG {
+                let (out, f) = self.explog(dd, p.n, &mut ev);
+                return (out, ev, f);
+            }
             let (x, back, clamped) = self.argument_unit(arg_mode(ARG), dd, &mut ev);
             flags = flags
                 | flag::lanes::<L>(back, flag::BACK)
@@ -250,6 +271,47 @@ impl Fast {
         let out = clamp(y, back | s1.beyond, d.w.w_out);
         let flags = flag::lanes::<L>(bad, flag::N_BAD) | flag::lanes::<L>(s1.beyond, flag::BEYOND);
         (out, flags)
+    }
+
+    /// The explog unit after the dot product, from `d`: `(code, flags)`.
+    #[inline(always)]
+    fn explog<L: Lane>(&self, d: L, n: L, ev: &mut L) -> (L, L) {
+        let x = self.d.xl();
+        let nm = x.log.norm(d);
+        let t = x.log.step1(&nm, ev);
+        let l = x.log.step2(t, nm.r, nm.seg.c, nm.k, ev);
+        let (p, bad) = x.mul.eval(l, n, ev);
+        let s = x.exp.split(p);
+        let et = x.exp.step1(&s, ev);
+        let y = x.exp.step2(et, s.r, s.seg.c, s.i, ev);
+        let out = clamp(y, nm.back | s.beyond | bad, self.d.w.w_out);
+        let flags = flag::lanes::<L>(nm.back, flag::BACK)
+            | flag::lanes::<L>(nm.clamped, flag::D_CLAMPED)
+            | flag::lanes::<L>(bad, flag::N_BAD)
+            | flag::lanes::<L>(s.beyond, flag::BEYOND);
+        (out, flags)
+    }
+
+    /// The explog unit from the dot product's output `d` on: what `verify --exhaustive`
+    /// runs over every `d` code.
+    pub fn explog_from_d(&self, d: i64, n: u32) -> FastOut {
+        let mut ev = 0;
+        let (out, flags) = self.explog(d, n as i64, &mut ev);
+        FastOut {
+            out,
+            events: self.events(ev),
+            flags: flags as u8,
+        }
+    }
+
+    /// Output codes of the explog unit for the `d` codes `d0, d0 + 1, ...` at exponent `n`
+    /// (one per slot of `out`, in lanes where the CPU has them); returns the events met.
+    pub fn explog_codes(&self, n: u32, d0: i64, out: &mut [u16]) -> Events {
+        let mut ev = 0;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.explog(d0 + i as i64, n as i64, &mut ev).0 as u16;
+        }
+        self.events(ev)
     }
 
     // ---- entry points ---------------------------------------------------------------
@@ -389,6 +451,11 @@ impl Fast {
 /// | angle_x, cosine_t, fetch | | x | | |
 /// | horner1 | | x' | | t |
 /// | horner2 | | out | | |
+/// | log_norm | | k | r | segment |
+/// | log_t | | k | r | segment | and `p3` = t
+/// | log_l, mul_n | | L, P | | |
+/// | exp_t | | I | r | segment | and `p3` = t
+/// | exp_y | | out | | |
 ///
 /// The ROM word is read again from `n` where a stage needs it: the same register contents
 /// (the word is a function of the address), in fewer bytes.
@@ -400,6 +467,7 @@ pub struct Reg {
     pub p0: i64,
     pub p1: i64,
     pub p2: i64,
+    pub p3: i64,
 }
 
 impl Reg {
@@ -412,6 +480,7 @@ impl Reg {
             p0: i.x,
             p1: 0,
             p2: 0,
+            p3: 0,
         }
     }
 }
@@ -597,7 +666,7 @@ impl FastPipe {
         in_valid: bool,
         input: &Input,
     ) -> PipeOut {
-        let (stages, depth) = const { stage_list(front_end(FE), arg_mode(ARG)) };
+        let (stages, depth) = const { stage_list(unit(ARG), front_end(FE), arg_mode(ARG)) };
         let out = self.outputs();
         self.cycle += 1;
         if reset {
@@ -664,6 +733,38 @@ impl FastPipe {
                 };
                 let y = d.horner.step2(&s1, w.c, &mut ev);
                 let kill = r.flags & (flag::BACK | flag::BEYOND) != 0;
+                o.p0 = clamp(y, kill, d.w.w_out);
+            }
+            StageKind::LogNorm => {
+                let nm = d.xl().log.norm(r.p0);
+                o.flags |= flag::one(nm.back, flag::BACK);
+                (o.p0, o.p1, o.p2) = (nm.k, nm.r, nm.idx);
+            }
+            StageKind::LogT => {
+                let nm = d.xl().log.reread(r.p0, r.p1, r.p2);
+                o.p3 = d.xl().log.step1(&nm, &mut ev);
+            }
+            StageKind::LogL => {
+                let x = &d.xl().log;
+                let c = x.table.read(r.p2).c;
+                o.p0 = x.step2(r.p3, r.p1, c, r.p0, &mut ev);
+            }
+            StageKind::MulN => {
+                let (p, bad) = d.xl().mul.eval(r.p0, r.n as i64, &mut ev);
+                o.flags |= flag::one(bad, flag::N_BAD);
+                o.p0 = p;
+            }
+            StageKind::ExpT => {
+                let s = d.xl().exp.split(r.p0);
+                o.flags |= flag::one(s.beyond, flag::BEYOND);
+                o.p3 = d.xl().exp.step1(&s, &mut ev);
+                (o.p0, o.p1, o.p2) = (s.i, s.r, s.idx);
+            }
+            StageKind::ExpY => {
+                let x = &d.xl().exp;
+                let c = x.table.read(r.p2).c;
+                let y = x.step2(r.p3, r.p1, c, r.p0, &mut ev);
+                let kill = r.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
                 o.p0 = clamp(y, kill, d.w.w_out);
             }
         }

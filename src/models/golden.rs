@@ -58,25 +58,81 @@ fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// The dot-product unit(s): `d` as a real.
+fn front(dz: &Design, inp: &Input) -> f64 {
+    let f = &dz.fmt;
+    let r = &dz.cfg.rounding;
+    let o = dz.cfg.overflow;
+    let vec = |i: usize| inp.v[i].map(|c| f.vin.to_f64(c));
+    match dz.cfg.model {
+        FrontEnd::Blinn => q(dot3(&vec(0), &vec(1)), f.d, r.dot, o),
+        FrontEnd::Phong => {
+            let (nv, lv, vv) = (vec(0), vec(1), vec(2));
+            let ln = q(dot3(&lv, &nv), f.d, r.dot, o);
+            let rv = [0, 1, 2].map(|i| q(2.0 * ln * nv[i] - lv[i], f.vin, r.reflect, o));
+            q(dot3(&vv, &rv), f.d, r.dot, o)
+        }
+    }
+}
+
+/// A segment table's quadratic at real `v` in `[0, 1)` of the table's range (`segs`
+/// segments): the segment's words as reals, both Horner steps rounded as the device does.
+fn segment(
+    t: &crate::device::blocks::seg_table::SegTable,
+    v: f64,
+    r: Rounding,
+    o: Overflow,
+) -> f64 {
+    let l = &t.layout;
+    let scaled = v * (1u64 << l.seg_bits) as f64;
+    let i = scaled.floor();
+    let u = scaled - i; // exact: a power-of-two scale of a fixed-point value
+    let w = t.words[i as usize].map(|c| c as f64 * (-(l.fc as f64)).exp2());
+    let tt = q(w[0] * u + w[1], l.t, r, o);
+    q(tt * u + w[2], l.y, r, o)
+}
+
+/// The explog unit from the real `d` on.
+fn explog(dz: &Design, d: f64, n: u32) -> i64 {
+    let x = dz.xl();
+    let r = &dz.cfg.rounding;
+    let o = dz.cfg.overflow;
+    let fd = dz.fmt.d.frac_bits;
+    let back = d <= 0.0;
+    let mut m = d.clamp((-(fd as f64)).exp2(), 1.0);
+    let mut k = 0.0;
+    while m < 1.0 {
+        m *= 2.0;
+        k += 1.0;
+    }
+    let big_l = segment(&x.log.table, m - 1.0, r.log, o) - k;
+    let bad = n == 0 || n > dz.cfg.n_max;
+    let i_max = x.exp.i_max as f64;
+    let p = q((n as f64 * big_l).max(-(i_max + 1.0)), x.fmt.p, r.p, o);
+    let i = -p.floor();
+    let e = segment(&x.exp.table, p + i, r.exp, o);
+    let y = q(e * (-i.min(i_max)).exp2(), x.fmt.y, r.out, o);
+    if back || bad || i > i_max {
+        0
+    } else {
+        let code = y * (dz.w.w_out as f64).exp2();
+        code.clamp(0.0, dz.fmt.full_scale()) as i64
+    }
+}
+
 /// The golden model's output code for one input.
 pub fn eval(dz: &Design, inp: &Input) -> i64 {
     let f = &dz.fmt;
     let r = &dz.cfg.rounding;
     let o = dz.cfg.overflow;
-    let vec = |i: usize| inp.v[i].map(|c| f.vin.to_f64(c));
+    if dz.explog.is_some() {
+        return explog(dz, front(dz, inp), inp.n);
+    }
     let mut back = false;
     let x = if dz.cfg.arg == ArgMode::Core {
         f.x.to_f64(inp.x)
     } else {
-        let d = match dz.cfg.model {
-            FrontEnd::Blinn => q(dot3(&vec(0), &vec(1)), f.d, r.dot, o),
-            FrontEnd::Phong => {
-                let (nv, lv, vv) = (vec(0), vec(1), vec(2));
-                let ln = q(dot3(&lv, &nv), f.d, r.dot, o);
-                let rv = [0, 1, 2].map(|i| q(2.0 * ln * nv[i] - lv[i], f.vin, r.reflect, o));
-                q(dot3(&vv, &rv), f.d, r.dot, o)
-            }
-        };
+        let d = front(dz, inp);
         back = d <= 0.0;
         let u = 1.0 - d.clamp(0.0, 1.0);
         match dz.cfg.arg {

@@ -61,11 +61,19 @@ pub fn algorithm(design: &Design, s: &Sample) -> f64 {
 
 /// [`algorithm`], and where the exact argument lies against the cut: `Some(true)` at or past
 /// it (the output is 0 by the cut), `Some(false)` short of it, `None` when there is no
-/// argument to place (back-facing, a zero vector, `n` outside the ROM).
+/// argument to place (back-facing, a zero vector, `n` outside the ROM) or no cut (the explog
+/// unit).
 pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
     let n = s.exp();
     if n == 0 || n > design.cfg.n_max {
         return (0.0, None);
+    }
+    if let Some(xl) = &design.explog {
+        return match cos_gamma(s) {
+            // No cut to place the argument against: the explog unit has none.
+            Some(c) if c > 0.0 => (explog_algorithm(xl, c, n), None),
+            _ => (0.0, None),
+        };
     }
     let e: &Entry = &design.rom.entries[n as usize - 1];
     let cut = design.fmt.x.to_f64(design.rom.words[n as usize - 1].x_cut);
@@ -83,4 +91,27 @@ pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
         return (0.0, Some(true));
     }
     (((e.a * x + e.b) * x + e.c).clamp(0.0, 1.0), Some(false))
+}
+
+/// The explog unit's algorithm: `2^(n log2 c)` with the two tables' float fits in place of
+/// `log2` and `exp2`, in real arithmetic (no rounding anywhere), in [0, 1]. Its error against
+/// [`ideal`] is the fits' alone.
+fn explog_algorithm(xl: &crate::device::design::Explog, c: f64, n: u32) -> f64 {
+    use crate::device::coeffs::segments::eval;
+    let fit = |t: &crate::device::blocks::seg_table::SegTable, v: f64| {
+        let scaled = v * t.fit.len() as f64;
+        let i = (scaled.floor() as usize).min(t.fit.len() - 1);
+        eval(&t.fit[i], scaled - i as f64)
+    };
+    // c = m 2^-k, m in [1, 2), as the normaliser forms it.
+    let (mut m, mut k) = (c, 0.0);
+    while m < 1.0 {
+        m *= 2.0;
+        k += 1.0;
+    }
+    let p = n as f64 * (fit(&xl.log.table, m - 1.0) - k);
+    let i = -p.floor();
+    let w_out = xl.fmt.out.frac_bits;
+    let scale = ((1u64 << w_out) - 1) as f64 / (1u64 << w_out) as f64;
+    (fit(&xl.exp.table, p + i) / scale * (-i).exp2()).clamp(0.0, 1.0)
 }

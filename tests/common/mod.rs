@@ -7,7 +7,7 @@
 
 use assert_cmd::Command;
 use chebrdf::device::coeffs::Source;
-use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints};
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints, Unit};
 use chebrdf::device::datapath::Input;
 use chebrdf::device::design::Design;
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
@@ -40,17 +40,42 @@ prop_compose! {
         n_max in prop_oneof![1u32..=4, 5u32..=300, Just(1000u32)],
         w_in in width(), w_d in width(), w_x in width(), w_coef in width(),
         w_out in 1u32..=16,
-        r in proptest::array::uniform7(rounding()),
+        r in proptest::array::uniform10(rounding()),
         wrap in any::<bool>(),
+        explog in proptest::bool::weighted(0.25),
+        log_bits in 0u32..=6, log_frac in 8u32..=24, p_frac in 6u32..=20,
+        exp_bits in 0u32..=5, exp_frac in 6u32..=20,
     ) -> Config {
-        Config {
+        let c = Config {
             model, arg,
             coef: if arg == ArgMode::Cosine && coef == Source::Law { Source::Cheb } else { coef },
             micro, n_max,
             w_in: Some(w_in), w_d: Some(w_d), w_x: Some(w_x), w_coef: Some(w_coef), w_out,
             tol: 0.02,
-            rounding: RoundingPoints { dot: r[0], reflect: r[1], sqrt: r[2], poly: r[3], x: r[4], t: r[5], out: r[6] },
+            rounding: RoundingPoints {
+                dot: r[0], reflect: r[1], sqrt: r[2], poly: r[3], x: r[4], t: r[5], out: r[6],
+                log: r[7], p: r[8], exp: r[9],
+            },
             overflow: if wrap { Overflow::Wrap } else { Overflow::Saturate },
+            ..Config::default()
+        };
+        if explog {
+            Config {
+                unit: Unit::Explog,
+                arg: ArgMode::Angle,
+                coef: Source::ChebC1,
+                micro: Micro::Parallel,
+                w_x: None,
+                w_coef: None,
+                log_segments: Some(1 << log_bits),
+                log_frac: Some(log_frac),
+                p_frac: Some(p_frac),
+                exp_segments: Some(1 << exp_bits),
+                exp_frac: Some(exp_frac),
+                ..c
+            }
+        } else {
+            c
         }
     }
 }

@@ -64,16 +64,24 @@ impl Horner {
         // The Horner variable: x, or x_cut - x in the reflected (cosine) form.
         let u = if self.reflected { w.x_cut - x } else { x };
         let xs = L::select(beyond, L::splat(0), u.shlv(w.e));
-        // frac fc + fx
-        let t = self.t.apply(w.a * xs + (w.b << self.fx), ev);
+        let t = mac(&self.t, w.a, xs, w.b, self.fx, ev);
         Step1 { xs, t, beyond }
     }
 
     /// Stage 2: `y = t x' + C_m`, rounded to the output's fraction bits.
     #[inline(always)]
     pub fn step2<L: Lane>(&self, s: &Step1<L>, c: L, ev: &mut L) -> L {
-        self.y.apply(s.t * s.xs + (c << self.fx), ev) // frac fc + fx
+        mac(&self.y, s.t, s.xs, c, self.fx, ev)
     }
+}
+
+/// One Horner step, `m x + k`, rounded by `rq`: `k` is on `m`'s grid and `x` has `fx`
+/// fraction bits, so `k` is aligned to the product by `fx` (the product keeps every bit until
+/// the requantiser). The paper unit's two steps and the explog unit's segment tables
+/// (`seg_table`) all run this.
+#[inline(always)]
+pub fn mac<L: Lane>(rq: &Requant, m: L, x: L, k: L, fx: u32, ev: &mut L) -> L {
+    rq.apply(m * x + (k << fx), ev)
 }
 
 impl Horner {

@@ -41,6 +41,7 @@
 
 mod chebyshev;
 mod cut;
+pub mod segments;
 #[cfg(test)]
 mod tests;
 

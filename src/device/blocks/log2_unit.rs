@@ -1,0 +1,209 @@
+//! The explog unit's log2 block: `L = log2 c` for the clamped cosine `c` in `(0, 1]`.
+//! Normalise `c = m 2^-k` with `m` in `[1, 2)` (a leading-zero count and a shift, done as a
+//! logarithmic shifter), then `log2 m` from a segment table addressed by the top bits of
+//! `m`'s fraction, evaluated in Horner form on the low bits (`seg_table`), and `L = log2 m - k`.
+//!
+//! ```text
+//!   stage log_norm                       stage log_t          stage log_l
+//!   d sQ1.fd --clamp[1 LSB, 1]--> c --[shift by 16,8,4,2,1 while below 2^fd]--> m uQ1.fd, k
+//!                  d <= 0 --> back     m = 1.| seg (S bits) | r (fd - S bits) |
+//!                  d > 1  --> clamped        |              '--> r ----+----------+
+//!                                            '--[table]--> a, b, c     |          |
+//!                                                 a,b --[t = a r + b]--+--> t --[l = t r + c]--> l sQ1.fl
+//!                                                                           k --<<fl--(-)--> L sQ(ik).fl
+//! ```
+//!
+//! Why this shape: the error that matters is absolute in `L` (the output moves by
+//! `y ln2 n dL`, up to `n_max dL` near the peak), so `log2 m` is tabled on the uniform grid
+//! of `m`, where a quadratic per segment of width `h` errs by at most `h^3 / (96 ln 2)`.
+//! The table is repaired to be monotone across segments and octaves (`seg_table`), so `L`
+//! is non-decreasing in `d`; `L <= 0` because `log2 1` is held at or below 0.
+
+use crate::Result;
+use crate::cost;
+use crate::device::blocks::seg_table::{Seg, SegTable, Wrap};
+use crate::hw::fixed_point::{Format, Overflow, Rounding};
+use crate::hw::lane::Lane;
+
+/// The block, compiled for its formats.
+#[derive(Clone, Debug)]
+pub struct Log2Unit {
+    /// Fraction bits of `d` (and of `m`).
+    fd: u32,
+    /// 1.0 in `d`'s format.
+    one: i64,
+    /// Fraction bits of `r`: `fd - seg_bits`.
+    fr: u32,
+    /// Fraction bits of `l` and `L`.
+    fl: u32,
+    /// The normaliser's shifts, largest first (powers of two up to `fd`, then zeros).
+    steps: [u32; 5],
+    pub table: SegTable,
+}
+
+/// What stage log_norm hands on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Norm<L: Lane> {
+    /// The normalising shift: `c = m 2^-k`.
+    pub k: L,
+    /// The low bits of `m`: the Horner variable.
+    pub r: L,
+    /// The segment's coefficients.
+    pub seg: Seg<L>,
+    /// The segment index (the FastPipe register keeps it instead of the word).
+    pub idx: L,
+    /// `d <= 0`.
+    pub back: L::Mask,
+    /// `d > 1` was clamped to 1.
+    pub clamped: L::Mask,
+}
+
+impl Log2Unit {
+    /// `d` has `fd` fraction bits; `2^seg_bits` segments; `L` gets `fl` fraction bits (the
+    /// table's grid two more). Both Horner steps round by `rounding`.
+    pub fn new(
+        fd: u32,
+        seg_bits: u32,
+        fl: u32,
+        rounding: Rounding,
+        ovf: Overflow,
+    ) -> Result<Log2Unit> {
+        let fr = fd - seg_bits;
+        let table = SegTable::build(
+            "log2",
+            f64::log2,
+            (1.0, 2.0),
+            seg_bits,
+            fr,
+            fl + 2,
+            Format::signed(1, fl),
+            Wrap::PlusOne { one: 1 << fl },
+            rounding,
+            ovf,
+        )?;
+        let mut steps = [0; 5];
+        let mut s = 16;
+        let mut i = 0;
+        while s > 0 {
+            if s <= fd {
+                steps[i] = s;
+                i += 1;
+            }
+            s /= 2;
+        }
+        Ok(Log2Unit {
+            fd,
+            one: 1 << fd,
+            fr,
+            fl,
+            steps,
+            table,
+        })
+    }
+
+    /// The format of `L`: enough integer bits for `-fd` (the smallest `c`, one LSB).
+    pub fn l_format(fd: u32, fl: u32) -> Format {
+        Format::signed(crate::device::config::bits_for(fd as u64), fl)
+    }
+
+    /// Stage log_norm: clamp, normalise, read the segment.
+    #[inline(always)]
+    pub fn norm<L: Lane>(&self, d: L) -> Norm<L> {
+        let one = L::splat(self.one);
+        let back = d.le(L::splat(0));
+        let clamped = d.gt(one);
+        // A back-facing d reads as one LSB: its output is killed, and the normaliser then
+        // sees a value it handles like any other.
+        let mut m = d.vmax(L::splat(1)).vmin(one);
+        let mut k = L::splat(0);
+        for &s in &self.steps {
+            let small = m.lt(L::splat(1i64 << (self.fd + 1 - s)));
+            m = L::select(small, m << s, m);
+            k = k + L::select(small, L::splat(s as i64), L::splat(0));
+        }
+        let seg_mask = (1i64 << self.table.layout.seg_bits) - 1;
+        let idx = (m >> self.fr) & L::splat(seg_mask);
+        Norm {
+            k,
+            r: m & L::splat((1i64 << self.fr) - 1),
+            seg: self.table.read(idx),
+            idx,
+            back,
+            clamped,
+        }
+    }
+
+    /// The [`Norm`] of a register that kept `k`, `r` and the segment index (the flags are
+    /// not needed after log_norm).
+    #[inline(always)]
+    pub fn reread<L: Lane>(&self, k: L, r: L, idx: L) -> Norm<L> {
+        Norm {
+            k,
+            r,
+            seg: self.table.read(idx),
+            idx,
+            ..Norm::default()
+        }
+    }
+
+    /// Stage log_t: `t = a r + b`.
+    #[inline(always)]
+    pub fn step1<L: Lane>(&self, n: &Norm<L>, ev: &mut L) -> L {
+        self.table.step1(&n.seg, n.r, ev)
+    }
+
+    /// Stage log_l: `l = t r + c`, `L = l - k`.
+    #[inline(always)]
+    pub fn step2<L: Lane>(&self, t: L, r: L, c: L, k: L, ev: &mut L) -> L {
+        self.table.step2(t, r, c, ev) - (k << self.fl)
+    }
+
+    /// The three stages' area and delay: `(log_norm, log_t, log_l)`. The normaliser is a
+    /// compare and a 2-way mux per step over `fd + 1` bits; the table is read in the same
+    /// stage; `L = l - k` is an adder on the integer bits.
+    pub fn cost(&self, sat: bool, r: Rounding) -> (cost::Block, cost::Block, cost::Block) {
+        let w = self.fd + 1;
+        let clamp = cost::cmp(w + 1)
+            .beside(cost::cmp(w + 1))
+            .then(cost::mux(w, 3));
+        let mut norm = clamp;
+        for &s in self.steps.iter().filter(|s| **s > 0) {
+            norm = norm.then(cost::cmp_const(s.min(w)).then(cost::mux(w, 2)));
+        }
+        let (read, s1, s2) = self.table.cost(sat, r);
+        let k_bits = crate::device::config::bits_for(self.fd as u64);
+        let sub = cost::add(k_bits + 2);
+        (norm.then(read), s1, s2.then(sub))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Against the f64 logarithm on every d code of a small format, and non-decreasing.
+    #[test]
+    fn close_to_log2_and_monotone_over_every_code() {
+        let (fd, fl) = (14, 16);
+        let u = Log2Unit::new(fd, 4, fl, Rounding::HalfUp, Overflow::Saturate).unwrap();
+        let mut prev = i64::MIN;
+        let mut worst = 0f64;
+        for d in 1..=(1i64 << fd) {
+            let n = u.norm(d);
+            let mut ev = 0;
+            let t = u.step1(&n, &mut ev);
+            let l = u.step2(t, n.r, n.seg.c, n.k, &mut ev);
+            assert_eq!(ev, 0, "no overflow at d = {d}");
+            assert!(l >= prev, "falls at d = {d}");
+            assert!(l <= 0);
+            prev = l;
+            let want = (d as f64 / (1i64 << fd) as f64).log2();
+            worst = worst.max((l as f64 / (1i64 << fl) as f64 - want).abs());
+        }
+        // 16 segments: h^3 / (96 ln 2) = 3.67e-6, and about one LSB of rounding.
+        assert!(worst < 3.67e-6 + 2.0 * (-(fl as f64)).exp2(), "{worst}");
+        assert_eq!(u.norm(1i64 << fd).k, 0);
+        assert!(u.norm(0i64).back && u.norm(-5i64).back);
+        assert!(u.norm((1i64 << fd) + 1).clamped);
+    }
+}

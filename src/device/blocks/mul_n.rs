@@ -1,0 +1,73 @@
+//! The explog unit's multiplier by the exponent: `P = n L`, the exp2 unit's argument. No
+//! per-n table: `n` is a multiplier operand. `P` is clamped from below at `-(i_max + 1)`,
+//! where the output is 0 whatever the fraction (the smallest visible value is about
+//! `2^-(w_out + 1)`), so that the requantiser to `P`'s narrow format never overflows.
+//!
+//! ```text
+//!   L sQ(ik).fl --*--[max(., -(i_max + 1))]--[requantize `p`]--> P sQ(ip).fp
+//!   n uQ(w_n).0 --/
+//!   n = 0 or n > n_max --> n_bad (output 0, as the paper unit's zero ROM word gives)
+//! ```
+
+use crate::cost;
+use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding};
+use crate::hw::lane::Lane;
+
+/// The block, compiled for its formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MulN {
+    n_max: i64,
+    /// `-(i_max + 1)` on `L`'s grid.
+    lo: i64,
+    p: Requant,
+}
+
+impl MulN {
+    /// `L` has `fl` fraction bits; `P` is `p`; `i_max` the largest visible integer part.
+    pub fn new(fl: u32, p: Format, i_max: u32, n_max: u32, r: Rounding, ovf: Overflow) -> MulN {
+        MulN {
+            n_max: n_max as i64,
+            lo: -((i_max as i64 + 1) << fl),
+            p: Requant::new(fl, p, r, ovf),
+        }
+    }
+
+    /// `(P, n_bad)`.
+    #[inline(always)]
+    pub fn eval<L: Lane>(&self, l: L, n: L, ev: &mut L) -> (L, L::Mask) {
+        let bad = n.lt(L::splat(1)) | n.gt(L::splat(self.n_max));
+        let full = (l * n).vmax(L::splat(self.lo));
+        (self.p.apply(full, ev), bad)
+    }
+
+    /// Area and delay: the product, the clamp (a compare and a mux), the requantiser and the
+    /// `n` range check beside them.
+    pub fn cost(&self, l: Format, w_n: u32, p: Format, r: Rounding, sat: bool) -> cost::Block {
+        let w = l.width() + w_n;
+        let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
+        let clampb = cost::cmp_const(w).then(cost::mux(p.width() + 2, 2));
+        let shift = l.frac_bits as i32 - p.frac_bits as i32;
+        let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
+        m.then(clampb)
+            .then(cost::requantize(w, shift, p, r, sat))
+            .beside(bad)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn product_clamp_and_range() {
+        let p = Format::signed(4, 6);
+        let m = MulN::new(8, p, 9, 1000, Rounding::HalfUp, Overflow::Saturate);
+        let mut ev = 0;
+        // L = -0.5, n = 3: P = -1.5.
+        assert_eq!(m.eval(-128i64, 3, &mut ev), (-96, false));
+        // Far below the visible range: clamped to -10, no overflow counted.
+        assert_eq!(m.eval(-(20i64 << 8), 1000, &mut ev), (-640, false));
+        assert_eq!(ev, 0);
+        assert!(m.eval(-1i64, 0, &mut ev).1 && m.eval(-1i64, 1001, &mut ev).1);
+    }
+}

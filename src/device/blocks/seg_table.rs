@@ -1,0 +1,291 @@
+//! A segment table and its Horner evaluator: the explog unit's log2 and exp2 blocks are each
+//! one of these behind their own address logic. The table holds, per segment, the three
+//! coefficients of a quadratic in the segment's local variable `r` (the low bits of the
+//! address word); the evaluator is the paper's Horner form, `y = (a r + b) r + c`, with the
+//! same requantiser after each step.
+//!
+//! ```text
+//!   index --[table: a | b | c]--> a, b, c              (read in the stage before step 1)
+//!   step 1:  a --*--(+)--[requantize to t]--> t         t = a r + b     sQ(it).fc
+//!            r --/   |
+//!            b -<<fr-+
+//!   step 2:  t --*--(+)--[requantize to y]--> y         y = t r + c     the table's y format
+//!            r --/   |
+//!            c -<<fr-+
+//! ```
+//!
+//! Building a table: the float fit (`coeffs::segments`, Chebyshev nodes on each segment) is
+//! rounded to the coefficient grid (`fc` fraction bits), and then repaired so that the
+//! function the datapath computes is non-decreasing over every code: each segment's last
+//! value must not exceed the next segment's first (and the last segment's, a bound the
+//! caller sets from the first: `2^f` wraps to twice itself, `log2 m` to itself plus one).
+//! Where it would, the earlier segment's `c` is lowered one grid step at a time. The repair
+//! and the check both run the block's own arithmetic on every `r` code.
+
+use crate::cost;
+use crate::device::blocks::horner;
+use crate::device::coeffs::segments;
+use crate::device::formats::bits_of;
+use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding, quantize_f64};
+use crate::hw::lane::Lane;
+use crate::{Error, Result};
+use serde::Serialize;
+
+/// One segment's coefficients, in lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Seg<L: Lane> {
+    pub a: L,
+    pub b: L,
+    pub c: L,
+}
+
+/// The layout of a table's words and the formats of its steps (for docs, export, cost).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct SegLayout {
+    /// `log2` of the segment count: the index is that many top bits of the address word.
+    pub seg_bits: u32,
+    /// Fraction bits of the local variable `r`.
+    pub fr: u32,
+    /// The coefficients' grid (fraction bits of a, b, c and of `t`).
+    pub fc: u32,
+    /// Stored widths of `a`, `b`, `c` (two's complement, just wide enough for the table's
+    /// codes: the small `a` of a fine table takes few bits).
+    pub w_a: u32,
+    pub w_b: u32,
+    pub w_c: u32,
+    /// Horner's first step.
+    pub t: Format,
+    /// Horner's second step, the table's output.
+    pub y: Format,
+}
+
+impl SegLayout {
+    /// Bits of one word, `a | b | c`.
+    pub fn word_bits(&self) -> u32 {
+        self.w_a + self.w_b + self.w_c
+    }
+}
+
+/// What the caller knows about the function beyond the last segment, for the monotone
+/// repair.
+#[derive(Clone, Copy, Debug)]
+pub enum Wrap {
+    /// `log2 m`: the next octave starts at the first value plus `one` (1.0 on the y grid);
+    /// the first value must not exceed `0` (so that `log2 1 <= 0`).
+    PlusOne { one: i64 },
+    /// `2^f`: the next integer starts at twice the first value.
+    Double,
+}
+
+/// A quantised segment table and its two Horner steps.
+#[derive(Clone, Debug)]
+pub struct SegTable {
+    pub layout: SegLayout,
+    /// Word `i` is `[a, b, c]` of segment `i`, as codes on the `fc` grid.
+    pub words: Vec<[i64; 3]>,
+    /// The float fit the words were rounded from.
+    pub fit: Vec<[f64; 3]>,
+    /// The words field by field, what the read port gathers from.
+    columns: [Vec<i64>; 3],
+    t: Requant,
+    y: Requant,
+}
+
+impl SegTable {
+    /// Fits `g` on `[lo, hi)` with `2^seg_bits` segments, rounds to `fc` fraction bits and
+    /// repairs the table to be monotone (see the module docs); `name` names it in errors.
+    #[allow(clippy::too_many_arguments)]
+    pub fn build(
+        name: &str,
+        g: impl Fn(f64) -> f64,
+        (lo, hi): (f64, f64),
+        seg_bits: u32,
+        fr: u32,
+        fc: u32,
+        y: Format,
+        wrap: Wrap,
+        rounding: Rounding,
+        ovf: Overflow,
+    ) -> Result<SegTable> {
+        let fit = segments::fit(&g, lo, hi, 1 << seg_bits);
+        let grid = Format::signed(12, fc);
+        let mut words = Vec::with_capacity(fit.len());
+        for q in &fit {
+            let w = q.map(|v| quantize_f64(v, grid, Rounding::HalfEven));
+            match w {
+                [Some(a), Some(b), Some(c)] => words.push([a, b, c]),
+                _ => {
+                    return Err(Error::Config(format!(
+                        "the {name} table's coefficients do not fit a 12-integer-bit grid"
+                    )));
+                }
+            }
+        }
+        // `t = a r + b` over r in [0, 1): between b and a + b.
+        let t_max = words
+            .iter()
+            .map(|w| (w[1].abs()).max((w[0] + w[1]).abs()) as f64)
+            .fold(0.0, f64::max)
+            * (-(fc as f64)).exp2();
+        let t = Format::signed(bits_of(t_max + 2.0 * (-(fc as f64)).exp2()) - 1, fc);
+        let mut table = SegTable {
+            layout: SegLayout {
+                seg_bits,
+                fr,
+                fc,
+                w_a: 0,
+                w_b: 0,
+                w_c: 0,
+                t,
+                y,
+            },
+            words,
+            fit,
+            columns: Default::default(),
+            t: Requant::new(fc + fr, t, rounding, ovf),
+            y: Requant::new(fc + fr, y, rounding, ovf),
+        };
+        table.repair(name, wrap)?;
+        table.check_monotone(name)?;
+        table.finish();
+        Ok(table)
+    }
+
+    /// Sets the stored widths and the read port's columns from the final words.
+    fn finish(&mut self) {
+        let width = |k: usize| {
+            self.words
+                .iter()
+                .map(|w| bits_of(w[k].abs() as f64))
+                .max()
+                .unwrap_or(1)
+        };
+        self.layout.w_a = width(0);
+        self.layout.w_b = width(1);
+        self.layout.w_c = width(2);
+        self.columns = std::array::from_fn(|k| self.words.iter().map(|w| w[k]).collect());
+    }
+
+    /// The largest `r` code.
+    fn r_max(&self) -> i64 {
+        (1i64 << self.layout.fr) - 1
+    }
+
+    /// Segment `i` at local code `r`, through both Horner steps.
+    pub fn value(&self, i: usize, r: i64) -> i64 {
+        let [a, b, c] = self.words[i];
+        let s = Seg { a, b, c };
+        let mut ev = 0;
+        let t = self.step1(&s, r, &mut ev);
+        self.step2(t, r, c, &mut ev)
+    }
+
+    fn repair(&mut self, name: &str, wrap: Wrap) -> Result<()> {
+        let last = self.words.len() - 1;
+        let r_max = self.r_max();
+        for _ in 0..64 {
+            let mut changed = false;
+            if let Wrap::PlusOne { .. } = wrap {
+                while self.value(0, 0) > 0 {
+                    self.words[0][2] -= 1;
+                    changed = true;
+                }
+            }
+            for i in (0..=last).rev() {
+                let limit = if i == last {
+                    match wrap {
+                        Wrap::PlusOne { one } => self.value(0, 0) + one,
+                        Wrap::Double => 2 * self.value(0, 0),
+                    }
+                } else {
+                    self.value(i + 1, 0)
+                };
+                let mut steps = 0;
+                while self.value(i, r_max) > limit {
+                    self.words[i][2] -= 1;
+                    changed = true;
+                    steps += 1;
+                    if steps > 1 << 16 {
+                        return Err(Error::Config(format!(
+                            "the {name} table cannot be made monotone at segment {i}: widen its fraction bits"
+                        )));
+                    }
+                }
+            }
+            if !changed {
+                return Ok(());
+            }
+        }
+        Err(Error::Config(format!(
+            "the {name} table's monotone repair did not settle: widen its fraction bits"
+        )))
+    }
+
+    /// Every segment non-decreasing over every `r` code (the boundaries were repaired).
+    fn check_monotone(&self, name: &str) -> Result<()> {
+        for i in 0..self.words.len() {
+            let mut prev = self.value(i, 0);
+            for r in 1..=self.r_max() {
+                let v = self.value(i, r);
+                if v < prev {
+                    return Err(Error::Config(format!(
+                        "the {name} table falls inside segment {i} (at r code {r}): its quadratic is not monotone at these widths; widen its fraction bits"
+                    )));
+                }
+                prev = v;
+            }
+        }
+        Ok(())
+    }
+
+    /// The coefficients of segment `idx`, lane by lane (`0 <= idx < segments`).
+    #[inline(always)]
+    pub fn read<L: Lane>(&self, idx: L) -> Seg<L> {
+        // SAFETY: the callers form `idx` from `seg_bits` bits, so it lies in 0..segments.
+        unsafe {
+            Seg {
+                a: L::gather(&self.columns[0], idx),
+                b: L::gather(&self.columns[1], idx),
+                c: L::gather(&self.columns[2], idx),
+            }
+        }
+    }
+
+    /// Step 1: `t = a r + b`.
+    #[inline(always)]
+    pub fn step1<L: Lane>(&self, s: &Seg<L>, r: L, ev: &mut L) -> L {
+        horner::mac(&self.t, s.a, r, s.b, self.layout.fr, ev)
+    }
+
+    /// Step 2: `y = t r + c`.
+    #[inline(always)]
+    pub fn step2<L: Lane>(&self, t: L, r: L, c: L, ev: &mut L) -> L {
+        horner::mac(&self.y, t, r, c, self.layout.fr, ev)
+    }
+
+    /// The table's read port (a registered ROM: LUTs up to 64 words, as Yosys places it)
+    /// and the two Horner steps, `(read, step1, step2)`.
+    pub fn cost(&self, sat: bool, r: Rounding) -> (cost::Block, cost::Block, cost::Block) {
+        let l = &self.layout;
+        let read = cost::rom(self.words.len() as u64, l.word_bits()).1;
+        let wr = cost::Operand::unsigned(l.fr);
+        let p1 = l.w_a + l.fr + 1;
+        let s1 = cost::macc(
+            cost::Operand::signed(l.w_a),
+            wr,
+            1,
+            p1.max(l.w_b + l.fr) + 1,
+        )
+        .then(cost::requantize(p1 + 1, l.fr as i32, l.t, r, sat));
+        let p2 = l.t.width() + l.fr + 1;
+        let shift2 = (l.fc + l.fr) as i32 - l.y.frac_bits as i32;
+        let s2 = cost::macc(l.t.into(), wr, 1, p2.max(l.w_c + l.fr) + 1).then(cost::requantize(
+            p2 + 1,
+            shift2,
+            l.y,
+            r,
+            sat,
+        ));
+        (read, s1, s2)
+    }
+}
