@@ -1,0 +1,192 @@
+//! The packed words of the `$readmemh` files: a [`Layout`] of fields, most significant
+//! first, for `stim.hex`, `expect.hex` and `rom.hex`, and the field values of one cycle or
+//! one ROM word. Pure functions of the design and the records, apart from the run.
+use crate::device::config::ArgMode;
+use crate::device::design::Design;
+use crate::hw::fixed_point::Format;
+use crate::models::cycle::{self, CycleRecord};
+use serde::Serialize;
+
+/// One field of a packed word.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Field {
+    pub name: String,
+    pub width: u32,
+    /// Bit position of the field's least significant bit in the word (bit 0 = last field).
+    pub lsb: u32,
+    pub signed: bool,
+    pub int_bits: u32,
+    pub frac_bits: u32,
+}
+
+/// A packed word: fields most significant first, written as `hex_digits` hex digits
+/// (the word zero-extended to a multiple of 4 bits).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Layout {
+    pub width: u32,
+    pub hex_digits: u32,
+    pub fields: Vec<Field>,
+}
+
+impl Layout {
+    /// Lays `fields` out most significant first.
+    pub fn new(fields: &[(&str, Format)]) -> Layout {
+        let width: u32 = fields.iter().map(|(_, f)| f.width()).sum();
+        let mut pos = width;
+        let fields = fields
+            .iter()
+            .map(|(name, f)| {
+                pos -= f.width();
+                Field {
+                    name: name.to_string(),
+                    width: f.width(),
+                    lsb: pos,
+                    signed: f.signed,
+                    int_bits: f.int_bits,
+                    frac_bits: f.frac_bits,
+                }
+            })
+            .collect();
+        Layout {
+            width,
+            hex_digits: width.div_ceil(4).max(1),
+            fields,
+        }
+    }
+
+    pub fn field(&self, name: &str) -> Option<&Field> {
+        self.fields.iter().find(|f| f.name == name)
+    }
+
+    /// Appends the word of `values` (bit patterns, one per field, truncated to the field's
+    /// width) as hex digits and a newline.
+    pub fn push_hex(&self, values: &[u64], out: &mut Vec<u8>) {
+        debug_assert_eq!(values.len(), self.fields.len());
+        let n = self.hex_digits as usize;
+        let start = out.len();
+        out.resize(start + n, 0);
+        let digits = &mut out[start..];
+        for (f, &v) in self.fields.iter().zip(values) {
+            for i in 0..f.width {
+                if (v >> i) & 1 == 1 {
+                    let bit = f.lsb + i;
+                    digits[n - 1 - (bit / 4) as usize] |= 1 << (bit % 4);
+                }
+            }
+        }
+        for d in digits.iter_mut() {
+            *d = b"0123456789abcdef"[*d as usize];
+        }
+        out.push(b'\n');
+    }
+}
+
+const BIT: Format = Format::unsigned(1, 0);
+
+/// `stim.hex`: `rst`, `ce`, `in_valid`, `in_exp`, then the vector components in the port
+/// order of [`cycle::signals`] (`in_n_x`, ... ) or `in_x` in core mode.
+pub fn stim_layout(d: &Design) -> Layout {
+    let mut names: Vec<(String, Format)> = vec![
+        ("rst".into(), BIT),
+        ("ce".into(), BIT),
+        ("in_valid".into(), BIT),
+        ("in_exp".into(), Format::unsigned(d.w_n(), 0)),
+    ];
+    for v in cycle::input_vectors(d) {
+        for c in ["x", "y", "z"] {
+            names.push((format!("in_{v}_{c}"), d.fmt.vin));
+        }
+    }
+    if d.cfg.arg == ArgMode::Core {
+        names.push(("in_x".into(), d.fmt.x));
+    }
+    let refs: Vec<(&str, Format)> = names.iter().map(|(n, f)| (n.as_str(), *f)).collect();
+    Layout::new(&refs)
+}
+
+/// `expect.hex`: `in_ready`, `out_valid`, `out`.
+pub fn expect_layout(d: &Design) -> Layout {
+    Layout::new(&[("in_ready", BIT), ("out_valid", BIT), ("out", d.fmt.out)])
+}
+
+/// `rom.hex`: the word layout of [`crate::device::blocks::coeff_rom::Rom::pack`].
+pub fn rom_layout(d: &Design) -> Layout {
+    let r = &d.rom;
+    Layout::new(&[
+        ("a", r.ab),
+        ("b", r.ab),
+        ("c", r.c),
+        ("e", r.e),
+        ("x_cut", r.x),
+    ])
+}
+
+/// The field values of a cycle's `stim.hex` line.
+pub fn stim_values(d: &Design, r: &CycleRecord) -> Vec<u64> {
+    let mut v = vec![
+        r.reset as u64,
+        r.ce as u64,
+        r.in_valid as u64,
+        r.input.n as u64,
+    ];
+    for i in 0..cycle::input_vectors(d).len() {
+        for c in 0..3 {
+            v.push(d.fmt.vin.to_bits(r.input.v[i][c]));
+        }
+    }
+    if d.cfg.arg == ArgMode::Core {
+        v.push(d.fmt.x.to_bits(r.input.x));
+    }
+    v
+}
+
+/// The field values of a cycle's `expect.hex` line.
+pub fn expect_values(r: &CycleRecord) -> Vec<u64> {
+    vec![r.in_ready as u64, r.out_valid as u64, r.out as u64]
+}
+
+/// `rom.hex`: one word per n = 1..=n_max, the bits of `Rom::pack` (A first).
+pub fn rom_hex(d: &Design) -> Vec<u8> {
+    let layout = rom_layout(d);
+    let mut out = Vec::new();
+    for w in &d.rom.words {
+        let bits = d.rom.pack(w);
+        // The packed bit vector, MSB first, back into one value per field.
+        let mut pos = 0usize;
+        let values: Vec<u64> = layout
+            .fields
+            .iter()
+            .map(|f| {
+                let mut v = 0u64;
+                for b in &bits[pos..pos + f.width as usize] {
+                    v = (v << 1) | *b as u64;
+                }
+                pos += f.width as usize;
+                v
+            })
+            .collect();
+        layout.push_hex(&values, &mut out);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_packs_fields_msb_first_and_pads_to_hex_digits() {
+        let l = Layout::new(&[
+            ("a", Format::unsigned(1, 0)),
+            ("b", Format::signed(1, 2)),
+            ("c", Format::unsigned(0, 2)),
+        ]);
+        assert_eq!(l.width, 7);
+        assert_eq!(l.hex_digits, 2);
+        assert_eq!(l.field("b").unwrap().lsb, 2);
+        let mut out = Vec::new();
+        // a=1, b=-1 (0b1111 in 4 bits), c=0b10 -> 1 1111 10 = 0x7e
+        l.push_hex(&[1, Format::signed(1, 2).to_bits(-1), 2], &mut out);
+        assert_eq!(out, b"7e\n");
+    }
+}

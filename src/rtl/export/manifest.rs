@@ -1,0 +1,293 @@
+//! The two files that describe a vector set: `manifest.json` (the configuration, traffic,
+//! counts and the SHA-256 of every file) and `params.vh` (the Verilog `localparam`s the
+//! testbench passes on to `brdf_unit`), with the one-line description of a configuration.
+use super::layout::{expect_layout, rom_layout, stim_layout};
+use super::run::{Counts, FileInfo, Options, Summary};
+use super::{FORMAT_NAME, FORMAT_VERSION};
+use crate::device::config::{ArgMode, Config, FrontEnd, Micro, Widths};
+use crate::device::design::Design;
+use crate::device::formats::Formats;
+use crate::hw::fixed_point::{Format, Overflow};
+use crate::models::cycle::Traffic;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+#[derive(Serialize)]
+struct TrafficInfo {
+    p_ce: f64,
+    p_valid: f64,
+    reset_cycles: u64,
+    mid_reset_at: Option<u64>,
+    /// Length of the mid-run reset pulse in cycles.
+    mid_reset_len: u64,
+    seed: u64,
+}
+
+#[derive(Serialize)]
+struct AngleInfo {
+    /// The angle unit's constants as raw codes of format `k`.
+    k1: i64,
+    k2: i64,
+}
+
+#[derive(Serialize)]
+struct Manifest<'a> {
+    format: &'static str,
+    format_version: u32,
+    crate_version: &'static str,
+    config: &'a Config,
+    widths: &'a Widths,
+    formats: &'a Formats,
+    /// The ROM words hold the quadratic in `u = x_cut - x` (cosine mode).
+    rom_reflected: bool,
+    angle: AngleInfo,
+    latency: usize,
+    interval: usize,
+    seed: u64,
+    inputs: &'a str,
+    traffic: TrafficInfo,
+    counts: &'a Counts,
+    files: &'a BTreeMap<String, FileInfo>,
+}
+/// `manifest.json`: pretty JSON with a final newline.
+pub(super) fn manifest_json(d: &Design, opts: &Options, traffic: &Traffic, s: &Summary) -> Vec<u8> {
+    let m = Manifest {
+        format: FORMAT_NAME,
+        format_version: FORMAT_VERSION,
+        crate_version: env!("CARGO_PKG_VERSION"),
+        config: &d.cfg,
+        widths: &d.w,
+        formats: &d.fmt,
+        rom_reflected: d.rom.reflected,
+        angle: AngleInfo {
+            k1: d.angle.k1,
+            k2: d.angle.k2,
+        },
+        latency: s.latency,
+        interval: s.interval,
+        seed: opts.seed,
+        inputs: &opts.source,
+        traffic: TrafficInfo {
+            p_ce: traffic.p_ce,
+            p_valid: traffic.p_valid,
+            reset_cycles: traffic.reset_cycles,
+            mid_reset_at: traffic.mid_reset_at,
+            mid_reset_len: 2,
+            seed: traffic.seed,
+        },
+        counts: &s.counts,
+        files: &s.files,
+    };
+    let mut v = serde_json::to_vec_pretty(&m).expect("manifest serialises");
+    v.push(b'\n');
+    v
+}
+
+/// `params.vh`: `localparam`s to include inside a module (the testbench passes them on to
+/// `brdf_unit`). Every number the RTL needs, from the design's formats.
+pub fn params_vh(d: &Design, counts: &Counts) -> String {
+    let f = &d.fmt;
+    let c = &d.cfg;
+    let r = &c.rounding;
+    let stim = stim_layout(d);
+    let exp = expect_layout(d);
+    let rom = rom_layout(d);
+    let mut s = String::new();
+    let mut p = |name: &str, v: i64, what: &str| {
+        let _ = if what.is_empty() {
+            writeln!(s, "localparam integer {name:<16} = {v:>10};")
+        } else {
+            writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
+        };
+    };
+    p("ARG_ANGLE", 0, "mode codes");
+    p("ARG_COSINE", 1, "");
+    p("ARG_CORE", 2, "");
+    p("MODEL_BLINN", 0, "front-end codes");
+    p("MODEL_PHONG", 1, "");
+    p("MICRO_PARALLEL", 0, "micro-architecture codes");
+    p("MICRO_SHARED", 1, "");
+    p("ROUND_TRUNC", 0, "rounding codes (Rounding::code)");
+    p("ROUND_HALF_UP", 1, "");
+    p("ROUND_HALF_EVEN", 2, "");
+    p("OVF_SATURATE", 0, "overflow codes");
+    p("OVF_WRAP", 1, "");
+    let arg = match c.arg {
+        ArgMode::Angle => 0,
+        ArgMode::Cosine => 1,
+        ArgMode::Core => 2,
+    };
+    let model = match c.model {
+        FrontEnd::Blinn => 0,
+        FrontEnd::Phong => 1,
+    };
+    let micro = match c.micro {
+        Micro::Parallel => 0,
+        Micro::Shared => 1,
+    };
+    p("ARG", arg, c.arg.name());
+    p("MODEL", model, c.model.name());
+    p("MICRO", micro, c.micro.name());
+    p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
+    p("W_N", d.w_n() as i64, "in_exp port width");
+    let mut pf = |name: &str, x: &Format| {
+        let _ = writeln!(
+            s,
+            "localparam integer W_{name:<14} = {:>10};  // {x}",
+            x.width()
+        );
+        let _ = writeln!(s, "localparam integer F_{name:<14} = {:>10};", x.frac_bits);
+    };
+    pf("IN", &f.vin);
+    pf("D", &f.d);
+    pf("U", &f.u);
+    pf("S", &f.s);
+    pf("K", &f.k);
+    pf("Q", &f.q);
+    pf("X", &f.x);
+    pf("XS", &f.xs);
+    pf("AB", &f.ab);
+    pf("C", &f.c);
+    pf("E", &f.e);
+    pf("T", &f.t);
+    pf("Y", &f.y);
+    pf("OUT", &f.out);
+    let mut p = |name: &str, v: i64, what: &str| {
+        let _ = if what.is_empty() {
+            writeln!(s, "localparam integer {name:<16} = {v:>10};")
+        } else {
+            writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
+        };
+    };
+    p("C_SIGNED", f.c.signed as i64, "ROM field C is signed");
+    p(
+        "REFLECTED",
+        d.rom.reflected as i64,
+        "Horner variable u = x_cut - x (cosine mode)",
+    );
+    for (name, mode) in [
+        ("R_DOT", r.dot),
+        ("R_REFLECT", r.reflect),
+        ("R_SQRT", r.sqrt),
+        ("R_POLY", r.poly),
+        ("R_X", r.x),
+        ("R_T", r.t),
+        ("R_OUT", r.out),
+    ] {
+        p(name, mode.code() as i64, mode.name());
+    }
+    p(
+        "OVF",
+        match c.overflow {
+            Overflow::Saturate => 0,
+            Overflow::Wrap => 1,
+        },
+        c.overflow.name(),
+    );
+    p("K1", d.angle.k1, "angle unit constant k1, format k");
+    p("K2", d.angle.k2, "angle unit constant k2, format k");
+    p(
+        "ROM_W",
+        rom.width as i64,
+        "ROM word bits: a | b | c | e | x_cut",
+    );
+    p(
+        "ROM_DIGITS",
+        rom.hex_digits as i64,
+        "hex digits per rom.hex line",
+    );
+    p("LATENCY", d.latency() as i64, "cycles from input to output");
+    p(
+        "INTERVAL",
+        crate::hw::clock::initiation_interval(&d) as i64,
+        "initiation interval",
+    );
+    p(
+        "CYCLES",
+        counts.cycles as i64,
+        "lines of stim.hex and expect.hex",
+    );
+    p("SAMPLES", counts.samples as i64, "samples offered");
+    p(
+        "OUTPUTS",
+        counts.outputs as i64,
+        "outputs taken (flushed ones excluded)",
+    );
+    p("STIM_W", stim.width as i64, "stim.hex word bits");
+    p(
+        "STIM_DIGITS",
+        stim.hex_digits as i64,
+        "hex digits per stim.hex line",
+    );
+    p("EXPECT_W", exp.width as i64, "expect.hex word bits");
+    p(
+        "EXPECT_DIGITS",
+        exp.hex_digits as i64,
+        "hex digits per expect.hex line",
+    );
+    // Field positions; the testbench reads absent fields from position 0 and ignores them.
+    for port in [
+        "rst", "ce", "in_valid", "in_exp", "in_n_x", "in_n_y", "in_n_z", "in_h_x", "in_h_y",
+        "in_h_z", "in_l_x", "in_l_y", "in_l_z", "in_v_x", "in_v_y", "in_v_z", "in_x",
+    ] {
+        let field = stim.field(port);
+        let up = port.to_uppercase();
+        p(
+            &format!("HAS_{up}"),
+            field.is_some() as i64,
+            "field present in stim.hex",
+        );
+        p(
+            &format!("POS_{up}"),
+            field.map_or(0, |f| f.lsb) as i64,
+            "its lsb in the stim word",
+        );
+    }
+    for port in ["in_ready", "out_valid", "out"] {
+        let f = exp.field(port).expect("expect field");
+        p(
+            &format!("POS_{}", port.to_uppercase()),
+            f.lsb as i64,
+            "its lsb in the expect word",
+        );
+    }
+    let mut head = format!(
+        "// params.vh: the configuration of a chebrdf vector set (docs/vectors.md).\n\
+         // Generated by chebrdf {} export; include it inside a module.\n\
+         // {}\n",
+        env!("CARGO_PKG_VERSION"),
+        describe(d)
+    );
+    head.push_str(&s);
+    head
+}
+
+/// One line naming the configuration (every setting, so that a params.vh tells its config).
+pub fn describe(d: &Design) -> String {
+    let c = &d.cfg;
+    let w = &d.w;
+    let r = &c.rounding;
+    format!(
+        "config: model={} arg={} coef={} micro={} n_max={} tol={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={} rounding: dot={} reflect={} sqrt={} poly={} x={} t={} out={}",
+        c.model,
+        c.arg,
+        c.coef,
+        c.micro,
+        c.n_max,
+        c.tol,
+        w.w_in,
+        w.w_d,
+        w.w_x,
+        w.w_coef,
+        w.w_out,
+        c.overflow,
+        r.dot,
+        r.reflect,
+        r.sqrt,
+        r.poly,
+        r.x,
+        r.t,
+        r.out
+    )
+}
