@@ -1,6 +1,7 @@
 //! The packed words of the `$readmemh` files: a [`Layout`] of fields, most significant
 //! first, for `stim.hex`, `expect.hex` and `rom.hex`, and the field values of one cycle or
 //! one ROM word. Pure functions of the design and the records, apart from the run.
+
 use crate::device::config::ArgMode;
 use crate::device::design::Design;
 use crate::hw::fixed_point::Format;

@@ -1,6 +1,7 @@
 //! The two files that describe a vector set: `manifest.json` (the configuration, traffic,
 //! counts and the SHA-256 of every file) and `params.vh` (the Verilog `localparam`s the
 //! testbench passes on to `brdf_unit`), with the one-line description of a configuration.
+
 use super::layout::{expect_layout, rom_layout, stim_layout};
 use super::run::{Counts, FileInfo, Options, Summary};
 use super::{FORMAT_NAME, FORMAT_VERSION};

@@ -1,6 +1,7 @@
 //! The run of an export: the options, the cycle-accurate model driven over the samples with
 //! its traffic (bubbles, stalls, resets), the lines of `stim.hex` and `expect.hex` streamed
 //! into the staged directory, the counts, and the one-line summary the CLI prints.
+
 use super::layout::{
     Layout, expect_layout, expect_values, rom_hex, rom_layout, stim_layout, stim_values,
 };

@@ -1,6 +1,7 @@
 //! Where the bytes go: the vector set is written into a [`StagedDir`] beside the
 //! destination, each file hashed as it is written ([`StagedFile`]), and renamed into place
 //! only once complete, so a failed export never leaves a half-written set.
+
 use super::layout::Layout;
 use super::run::FileInfo;
 use super::{ExportError, Result, check_destination, io, is_vector_set};

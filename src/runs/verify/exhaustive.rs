@@ -1,0 +1,214 @@
+//! `verify --exhaustive`: the entry point (thread pool, dispatch on the argument mode), the
+//! per-exponent scan of every argument code through the Horner stages that both modes use,
+//! and the core-mode run. The checks are listed in the note at the end of `verify/mod.rs`.
+
+use super::report::{Exhaustive, Mismatch, PerN, finish, new_report};
+use super::vectors::exhaustive_vectors;
+use super::{Violation, horner_out};
+use crate::device::config::ArgMode;
+use crate::device::datapath::Input;
+use crate::device::design::Design;
+use crate::hw::fixed_point::Events;
+use crate::models::fast::Fast;
+use crate::models::golden;
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// How `exhaustive` runs.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Worker threads (default: every core).
+    pub threads: Option<usize>,
+    /// Show a progress bar (on a terminal).
+    pub progress: bool,
+    /// Also compare the reference model (`Design::eval`, the spec the fast model is checked
+    /// against in tests/fast.rs) on every point, besides the float golden model.
+    pub reference: bool,
+}
+
+/// Per-n result of a Horner scan.
+#[derive(Clone, Debug, Default)]
+pub(super) struct NScan {
+    points: u64,
+    golden_points: u64,
+    ref_mism: u64,
+    golden_mism: u64,
+    first: Option<Mismatch>,
+    violation: Option<Violation>,
+    events: Events,
+    max_err: f64,
+    at: i64,
+    /// The codes, kept for the composition of the vector modes.
+    pub(super) codes: Vec<u16>,
+}
+
+pub(super) fn bar(progress: bool, len: u64, what: &str) -> ProgressBar {
+    crate::io::progress::bar(progress, len, what, false)
+}
+
+/// `cos^n(x)` in output LSBs, 0 where `cos x <= 0`.
+#[inline]
+pub(super) fn ideal_lsb(c: f64, n: u32, full: f64) -> f64 {
+    if c > 0.0 {
+        c.powi(n as i32) * full
+    } else {
+        0.0
+    }
+}
+
+/// Runs the exhaustive checks of the design's mode.
+pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
+    let threads = o
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
+    let start = Instant::now();
+    let mut r = pool.install(|| match d.cfg.arg {
+        ArgMode::Core => exhaustive_core(d, o),
+        ArgMode::Angle | ArgMode::Cosine => exhaustive_vectors(d, o),
+    })?;
+    r.threads = threads;
+    r.elapsed_s = start.elapsed().as_secs_f64();
+    Ok(r)
+}
+
+/// Scans argument codes `0..=x_hi` at exponent `n`: fast codes, checked against the
+/// reference (`reference(x)`) and, where given, the golden model of `golden_design`.
+pub(super) fn scan_n(
+    d: &Design,
+    fast: &Fast,
+    golden_design: Option<&Design>,
+    n: u32,
+    x_hi: i64,
+    core_error: Option<&[f64]>,
+    with_reference: bool,
+) -> NScan {
+    let len = (x_hi + 1) as usize;
+    let mut s = NScan {
+        codes: vec![0u16; len],
+        ..NScan::default()
+    };
+    s.events = fast.horner_codes(n, 0, &mut s.codes);
+    let full = d.fmt.full_scale();
+    let mut prev = i64::MAX;
+    for x in 0..=x_hi {
+        let c = s.codes[x as usize] as i64;
+        let inp = Input {
+            x,
+            n,
+            ..Input::default()
+        };
+        let reference = if !with_reference {
+            c
+        } else if d.cfg.arg == ArgMode::Core {
+            d.eval(&inp).out
+        } else {
+            horner_out(d, x, n).out
+        };
+        let g = golden_design.map(|gd| golden::eval(gd, &inp));
+        s.golden_points += g.is_some() as u64;
+        let bad_ref = reference != c;
+        let bad_golden = g.is_some_and(|g| g != c);
+        s.ref_mism += bad_ref as u64;
+        s.golden_mism += bad_golden as u64;
+        if (bad_ref || bad_golden) && s.first.is_none() {
+            s.first = Some(Mismatch {
+                n,
+                code: x,
+                fast: c,
+                reference,
+                golden: g,
+            });
+        }
+        if c > prev && s.violation.is_none() {
+            s.violation = Some(Violation { n, x, prev, out: c });
+        }
+        prev = c;
+        if let Some(cos) = core_error {
+            let e = (c as f64 - ideal_lsb(cos[x as usize], n, full)).abs();
+            if e > s.max_err {
+                s.max_err = e;
+                s.at = x;
+            }
+        }
+    }
+    s.points = len as u64;
+    s
+}
+
+/// Folds the per-n scans into the report.
+pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
+    for (i, s) in scans.iter().enumerate() {
+        let n = i as u32 + 1;
+        r.horner_points += s.points;
+        r.golden_points += s.golden_points;
+        r.reference_mismatches += s.ref_mism;
+        r.golden_mismatches += s.golden_mism;
+        if r.first_mismatch.is_none() {
+            r.first_mismatch = s.first;
+        }
+        if r.violation.is_none() {
+            r.violation = s.violation;
+        }
+        r.saturations += s.events.saturations as u64;
+        r.wraps += s.events.wraps as u64;
+        r.per_n.push(PerN {
+            n,
+            x_cut: d.rom.read(n).x_cut,
+            points: s.points,
+            max_abs_err_lsb: s.max_err,
+            at: s.at,
+        });
+    }
+    r.monotone = r.violation.is_none();
+}
+
+/// `n = 0` and every `n` past `n_max` up to the port's range give 0 on every code in
+/// `0..=x_hi` (the ROM's zero word).
+pub(super) fn out_of_range_zero(fast: &Fast, d: &Design, x_hi: i64) -> bool {
+    let top = ((1u64 << d.w_n()) - 1).min(d.cfg.n_max as u64 + 2) as u32;
+    let mut ns = vec![0u32];
+    ns.extend(d.cfg.n_max + 1..=top.max(d.cfg.n_max + 1));
+    ns.par_iter().all(|&n| {
+        let mut buf = vec![0u16; (x_hi + 1) as usize];
+        fast.horner_codes(n, 0, &mut buf);
+        buf.iter().all(|&c| c == 0)
+    })
+}
+
+fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
+    let fast = Fast::new(d);
+    let x_hi = d.fmt.x.max_raw();
+    let n_max = d.cfg.n_max;
+    let mut r = new_report(d);
+    r.space.push(format!(
+        "core: every argument code 0..={x_hi} ({}) for every n in 1..={n_max}: {} points; fast = float golden{}, non-increasing in x, error against cos^n(x)",
+        d.fmt.x,
+        (x_hi + 1) * n_max as i64,
+        if o.reference { " = reference (Design::eval)" } else { "" }
+    ));
+    r.space
+        .push("n = 0 and n in n_max+1..=n_max+2 (within the port) on every code: output 0".into());
+    let lsb = d.fmt.x.lsb();
+    let cos: Vec<f64> = (0..=x_hi).map(|x| (x as f64 * lsb).cos()).collect();
+    let pb = bar(o.progress, n_max as u64, "exponents");
+    let scans: Vec<NScan> = (1..=n_max)
+        .into_par_iter()
+        .map(|n| {
+            let mut s = scan_n(d, &fast, Some(d), n, x_hi, Some(&cos), o.reference);
+            s.codes = Vec::new();
+            pb.inc(1);
+            s
+        })
+        .collect();
+    pb.finish_and_clear();
+    fold_scans(&mut r, d, &scans);
+    r.n_out_of_range_zero = out_of_range_zero(&fast, d, x_hi);
+    finish(&mut r);
+    Ok(r)
+}
