@@ -588,9 +588,10 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub input: InputArgs,
     /// A swept parameter, repeatable: NAME=LO..HI[:STEP] (integers, inclusive) or
-    /// NAME=v1,v2,... Names: w_in, w_d, w_x, w_coef, w_out, n_max (integers); model, arg,
+    /// NAME=v1,v2,... Names: w_in, w_d, w_x, w_coef, w_out, n_max, and the explog unit's
+    /// log_segments, log_frac, p_frac, exp_segments, exp_frac (integers); unit, model, arg,
     /// coef, micro, overflow, rounding, tol, round_dot, round_reflect, round_sqrt,
-    /// round_poly, round_x, round_t, round_out (lists). The grid is the cartesian product,
+    /// round_poly, round_x, round_t, round_out, round_log, round_p, round_exp (lists). The grid is the cartesian product,
     /// the first parameter outermost. An empty range, a zero step, an unknown name or value
     /// is an error; a point that is not a valid configuration (say w_d too wide for w_x) is
     /// skipped, counted and listed with its reason (all points invalid is an error).

@@ -47,6 +47,9 @@ pub struct Report {
     /// Against ideal `cos^n`, over samples with `n` in range.
     pub max_abs_err_lsb: f64,
     pub mean_abs_err_lsb: f64,
+    /// Share of the samples with `n` in range whose code is the correctly rounded ideal,
+    /// `out == round(cos^n (2^w_out - 1))`.
+    pub correctly_rounded: f64,
     /// Max `|out - ideal| / ideal` where ideal >= 0.5.
     pub max_rel_err_epicentre: f64,
     pub epicentre_samples: u64,
@@ -163,7 +166,9 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         input_waits: 0,
         conflicts: 0,
         elapsed_s: 0.0,
+        correctly_rounded: 0.0,
     };
+    let mut rounded_ok = 0u64;
     let (mut e_ideal, mut e_approx, mut e_quant) = (Acc::default(), Acc::default(), Acc::default());
     let mut e_cross = Acc::default();
     let full = d.fmt.full_scale();
@@ -190,6 +195,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
             r.n_out_of_range += 1;
         } else {
             let e = sample_err(d, &s, tok.out, tok.flags);
+            rounded_ok += (tok.out as f64 == (e.ideal * full).round()) as u64;
             e_ideal.add(e.vs_ideal);
             e_approx.add(e.approx);
             match e.widths_err() {
@@ -270,6 +276,12 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let s = e_ideal.stats();
     r.max_abs_err_lsb = s.max_abs_err_lsb;
     r.mean_abs_err_lsb = s.mean_abs_err_lsb;
+    let in_range = r.samples - r.n_out_of_range;
+    r.correctly_rounded = if in_range > 0 {
+        rounded_ok as f64 / in_range as f64
+    } else {
+        0.0
+    };
     r.approximation = e_approx.stats();
     r.quantisation = e_quant.stats();
     r.cut_crossing = e_cross.stats();
@@ -302,6 +314,7 @@ pub fn summary(d: &Design, r: &Report) -> String {
          pipeline: latency {lat} cycles, initiation interval {ii}; {cyc} cycles for {n} samples\n\
          bit-exact: {be} (golden mismatches {mg}, cycle mismatches {mc})\n\
          error vs ideal ({f}, LSB): max {mx:.3}, mean {mn:.4}; epicentre max relative {rel:.4} ({es} samples)\n\
+         correctly rounded (out = round(ideal)): {cr:.2} % of the samples\n\
          approximation (algorithm vs ideal): max {amx:.3}, mean {amn:.4} LSB\n\
          quantisation (device vs algorithm): max {qmx:.3}, mean {qmn:.4} LSB\n\
          cut crossings (quantised argument on the other side of the cut): {cc} samples, max {ccx:.3} LSB\n\
@@ -319,6 +332,7 @@ pub fn summary(d: &Design, r: &Report) -> String {
         mn = r.mean_abs_err_lsb,
         rel = r.max_rel_err_epicentre,
         es = r.epicentre_samples,
+        cr = 100.0 * r.correctly_rounded,
         amx = r.approximation.max_abs_err_lsb,
         amn = r.approximation.mean_abs_err_lsb,
         qmx = r.quantisation.max_abs_err_lsb,
@@ -339,6 +353,23 @@ pub fn summary(d: &Design, r: &Report) -> String {
 pub fn describe(d: &Design) -> String {
     let c = &d.cfg;
     let w = &d.w;
+    if let Some(x) = &d.explog {
+        let e = &x.w;
+        return format!(
+            "config: explog {} n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
+            c.model,
+            c.n_max,
+            w.w_in,
+            w.w_d,
+            e.log_segments,
+            e.log_frac,
+            e.p_frac,
+            e.exp_segments,
+            e.exp_frac,
+            w.w_out,
+            c.overflow
+        );
+    }
     format!(
         "config: {} {} coef={} {} n_max={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
         c.model,

@@ -6,12 +6,12 @@
 //!
 //! ```text
 //!   index --[table: a | b | c]--> a, b, c              (read in the stage before step 1)
-//!   step 1:  a --*--(+)--[requantize to t]--> t         t = a r + b     sQ(it).fc
-//!            r --/   |
+//!   step 1:  a --*--(+)--[requantize to t]--> t         t = a r + b     sQ(it).ft
+//!            r --/   |                                  (ft >= fc: see SegTable::build)
 //!            b -<<fr-+
 //!   step 2:  t --*--(+)--[requantize to y]--> y         y = t r + c     the table's y format
 //!            r --/   |
-//!            c -<<fr-+
+//!            c -<<(fr + ft - fc)-+
 //! ```
 //!
 //! Building a table: the float fit (`coeffs::segments`, Chebyshev nodes on each segment) is
@@ -46,14 +46,16 @@ pub struct SegLayout {
     pub seg_bits: u32,
     /// Fraction bits of the local variable `r`.
     pub fr: u32,
-    /// The coefficients' grid (fraction bits of a, b, c and of `t`).
+    /// The coefficients' grid (fraction bits of a, b, c).
     pub fc: u32,
     /// Stored widths of `a`, `b`, `c` (two's complement, just wide enough for the table's
     /// codes: the small `a` of a fine table takes few bits).
     pub w_a: u32,
     pub w_b: u32,
     pub w_c: u32,
-    /// Horner's first step.
+    /// Horner's first step, on a grid at least as fine as the coefficients': fine enough
+    /// that its rounding step, times `r < 1`, stays below what one `r` code adds to `y`
+    /// (else `y` can fall by a code where `t` rounds down: see [`SegTable::build`]).
     pub t: Format,
     /// Horner's second step, the table's output.
     pub y: Format,
@@ -94,6 +96,13 @@ pub struct SegTable {
 impl SegTable {
     /// Fits `g` on `[lo, hi)` with `2^seg_bits` segments, rounds to `fc` fraction bits and
     /// repairs the table to be monotone (see the module docs); `name` names it in errors.
+    ///
+    /// `t` keeps `max(fc, fr + seg_bits + 1)` fraction bits. Step 2 is `t r + c` with `t`
+    /// falling in `r` (a concave table) or rising, and `t`'s rounding moves `t r` by up to
+    /// one `t` grid step while one `r` code moves the exact value by `g' h 2^-fr`; both tables
+    /// have `g' h >= 2^-(seg_bits + 1)` over the unit interval (`log2` on `[1, 2)`: `h / (2 ln
+    /// 2)`; `2^f`: `h ln 2`), so a `t` grid below `2^-(fr + seg_bits + 1)` keeps every step
+    /// non-decreasing. Seen without it: log_frac 20 fell by one code inside a segment.
     #[allow(clippy::too_many_arguments)]
     pub fn build(
         name: &str,
@@ -127,7 +136,8 @@ impl SegTable {
             .map(|w| (w[1].abs()).max((w[0] + w[1]).abs()) as f64)
             .fold(0.0, f64::max)
             * (-(fc as f64)).exp2();
-        let t = Format::signed(bits_of(t_max + 2.0 * (-(fc as f64)).exp2()) - 1, fc);
+        let ft = fc.max(fr + seg_bits + 1);
+        let t = Format::signed(bits_of(t_max + 2.0 * (-(fc as f64)).exp2()) - 1, ft);
         let mut table = SegTable {
             layout: SegLayout {
                 seg_bits,
@@ -143,7 +153,7 @@ impl SegTable {
             fit,
             columns: Default::default(),
             t: Requant::new(fc + fr, t, rounding, ovf),
-            y: Requant::new(fc + fr, y, rounding, ovf),
+            y: Requant::new(ft + fr, y, rounding, ovf),
         };
         table.repair(name, wrap)?;
         table.check_monotone(name)?;
@@ -257,10 +267,11 @@ impl SegTable {
         horner::mac(&self.t, s.a, r, s.b, self.layout.fr, ev)
     }
 
-    /// Step 2: `y = t r + c`.
+    /// Step 2: `y = t r + c` (`c` brought to `t`'s grid).
     #[inline(always)]
     pub fn step2<L: Lane>(&self, t: L, r: L, c: L, ev: &mut L) -> L {
-        horner::mac(&self.y, t, r, c, self.layout.fr, ev)
+        let l = &self.layout;
+        horner::mac(&self.y, t, r, c << (l.t.frac_bits - l.fc), l.fr, ev)
     }
 
     /// The table's read port (a registered ROM: LUTs up to 64 words, as Yosys places it)
@@ -278,7 +289,7 @@ impl SegTable {
         )
         .then(cost::requantize(p1 + 1, l.fr as i32, l.t, r, sat));
         let p2 = l.t.width() + l.fr + 1;
-        let shift2 = (l.fc + l.fr) as i32 - l.y.frac_bits as i32;
+        let shift2 = (l.t.frac_bits + l.fr) as i32 - l.y.frac_bits as i32;
         let s2 = cost::macc(l.t.into(), wr, 1, p2.max(l.w_c + l.fr) + 1).then(cost::requantize(
             p2 + 1,
             shift2,

@@ -69,6 +69,7 @@ pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
         .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
     let start = Instant::now();
     let mut r = pool.install(|| match d.cfg.arg {
+        _ if d.explog.is_some() => super::explog::exhaustive_explog(d, o),
         ArgMode::Core => exhaustive_core(d, o),
         ArgMode::Angle | ArgMode::Cosine => exhaustive_vectors(d, o),
     })?;

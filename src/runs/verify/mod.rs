@@ -8,6 +8,7 @@
 //! few codes beyond it.
 
 mod exhaustive;
+mod explog;
 mod report;
 mod vectors;
 

@@ -171,9 +171,15 @@ pub fn summary(r: &Exhaustive) -> String {
                 || p.n as usize == r.per_n.len()
         })
         .collect();
+    // The explog unit has no cut: its per-n figure is where the highlight ends.
+    let edge = if r.config.starts_with("config: explog") {
+        "0 below d"
+    } else {
+        "x_cut"
+    };
     for p in pick {
         s += &format!(
-            "  n = {:>4}: x_cut {:>6}, max |error| {:.3} LSB at code {}\n",
+            "  n = {:>4}: {edge} {:>6}, max |error| {:.3} LSB at code {}\n",
             p.n, p.x_cut, p.max_abs_err_lsb, p.at
         );
     }

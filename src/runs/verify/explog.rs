@@ -1,0 +1,257 @@
+//! `verify --exhaustive` for the explog unit: every `d` code through the whole unit, every
+//! `n`, and monotonicity both directly and by composition.
+//!
+//! ```text
+//!   (a) every d code in [-64, 1 + 64 LSB] through the whole device, inputs built to give
+//!       exactly that d, n cycling over 0..=n_max+1: fast = reference = float golden;
+//!       d <= 0 gives 0, d > 1 the output of d = 1
+//!   (b) monotone by composition: L(d) non-decreasing over every d code in (0, 1] and
+//!       2^P non-decreasing over every P code in [-(i_max + 1), 0]; P = n L is monotone in L
+//!       for every n >= 0 (a product, a clamp from below and a rounding, each monotone), so
+//!       out(d, n) is non-increasing in the angle for every n
+//!   (c) for every n in 1..=n_max: every d code from 1 down to where the output is 0 and the
+//!       ideal below half an LSB (below that both stay so: the output by (b), the ideal
+//!       because it falls with d), checked non-increasing as d falls, and the max
+//!       |out - (d 2^-f_d)^n (2^w_out - 1)|: the unit's error from d on (the dot product's
+//!       own rounding of the vectors is `sim`'s)
+//!   (d) n = 0 and n in n_max+1..=n_max+2 give 0 on every d code in (0, 1]
+//! ```
+
+use super::exhaustive::{Options, bar, ideal_lsb};
+use super::report::{Exhaustive, Mismatch, PerN, finish, new_report};
+use super::{Violation, input_for_d};
+use crate::device::datapath::Token;
+use crate::device::design::{Design, StageKind};
+use crate::hw::fixed_point::Events;
+use crate::models::fast::Fast;
+use crate::models::golden;
+use rayon::prelude::*;
+
+const MARGIN: i64 = 64;
+
+pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
+    let fast = Fast::new(d);
+    let mut r = new_report(d);
+    let fd = d.fmt.d.frac_bits;
+    let one = 1i64 << fd;
+    let n_max = d.cfg.n_max;
+    let pb = bar(o.progress, 3 + n_max as u64, "steps");
+
+    // (a) Every d code through the whole device, all three models.
+    let d_lo = (-MARGIN).max(d.fmt.d.min_raw());
+    let d_hi = (one + MARGIN).min(d.fmt.d.max_raw());
+    r.space.push(format!(
+        "explog {}: (a) every d code {d_lo}..={d_hi} ({}) through the whole device, inputs built to give exactly that d, n cycling over 0..={}: fast = reference = float golden; d <= 0 gives 0, d > 1 the output of d = 1",
+        d.cfg.model,
+        d.fmt.d,
+        n_max + 1
+    ));
+    #[derive(Default)]
+    struct Sweep {
+        points: u64,
+        ref_mism: u64,
+        golden_mism: u64,
+        first: Option<Mismatch>,
+        misses: u64,
+        edges_bad: u64,
+    }
+    let sweep = (d_lo..=d_hi)
+        .into_par_iter()
+        .fold(Sweep::default, |mut s, dc| {
+            let n = ((dc - d_lo) as u64 % (n_max as u64 + 2)) as u32;
+            let Some(inp) = input_for_d(d, dc, n) else {
+                s.misses += 1;
+                return s;
+            };
+            let tok = d.eval(&inp);
+            if tok.d != dc {
+                s.misses += 1;
+                return s;
+            }
+            let f = fast.eval(&inp).out;
+            let g = golden::eval(d, &inp);
+            s.points += 1;
+            let (bad_ref, bad_golden) = (f != tok.out, g != f);
+            s.ref_mism += bad_ref as u64;
+            s.golden_mism += bad_golden as u64;
+            if (bad_ref || bad_golden) && s.first.is_none() {
+                s.first = Some(Mismatch {
+                    n,
+                    code: dc,
+                    fast: f,
+                    reference: tok.out,
+                    golden: Some(g),
+                });
+            }
+            let edge_bad = (dc <= 0 && f != 0) || (dc > one && fast.explog_from_d(one, n).out != f);
+            s.edges_bad += edge_bad as u64;
+            s
+        })
+        .reduce(Sweep::default, |mut a, b| {
+            a.points += b.points;
+            a.ref_mism += b.ref_mism;
+            a.golden_mism += b.golden_mism;
+            a.first = a.first.or(b.first);
+            a.misses += b.misses;
+            a.edges_bad += b.edges_bad;
+            a
+        });
+    pb.inc(1);
+    r.d_codes = sweep.points;
+    r.golden_points = sweep.points;
+    r.reference_mismatches = sweep.ref_mism;
+    r.golden_mismatches = sweep.golden_mism;
+    r.first_mismatch = sweep.first;
+    r.construction_misses = sweep.misses;
+    r.d_edges_ok = Some(sweep.edges_bad == 0);
+
+    // (b) Monotone by composition: L over every d code, 2^P over every P code.
+    let xl = d.xl();
+    let log_of = |dc: i64| {
+        let mut t = Token {
+            d: dc,
+            ..Token::default()
+        };
+        for k in [StageKind::LogNorm, StageKind::LogT, StageKind::LogL] {
+            t = d.eval_stage(k, &t);
+        }
+        t.xl.l
+    };
+    let l_rises = (1..one + 1)
+        .into_par_iter()
+        .find_first(|&dc| dc > 1 && log_of(dc) < log_of(dc - 1));
+    pb.inc(1);
+    let p_lo = -((xl.exp.i_max as i64 + 1) << xl.fmt.p.frac_bits);
+    let exp_of = |p: i64| {
+        let mut t = Token::default();
+        t.xl.p = p;
+        for k in [StageKind::ExpT, StageKind::ExpY] {
+            t = d.eval_stage(k, &t);
+        }
+        t.out
+    };
+    let e_falls = (p_lo + 1..1)
+        .into_par_iter()
+        .find_first(|&p| exp_of(p) < exp_of(p - 1));
+    pb.inc(1);
+    r.space.push(format!(
+        "(b) monotone by composition: L = log2 c non-decreasing over every d code in 1..={one}, 2^P non-decreasing over every P code in {p_lo}..=0 ({}); P = n L monotone in L for n >= 0",
+        xl.fmt.p
+    ));
+    r.argument_monotone = Some(l_rises.is_none() && e_falls.is_none());
+    if let Some(dc) = l_rises {
+        r.violation = Some(Violation {
+            n: 0,
+            x: dc,
+            prev: log_of(dc - 1),
+            out: log_of(dc),
+        });
+    } else if let Some(p) = e_falls {
+        r.violation = Some(Violation {
+            n: 0,
+            x: p,
+            prev: exp_of(p - 1),
+            out: exp_of(p),
+        });
+    }
+
+    // (c) Every n: d from 1 down to the end of the highlight.
+    r.space.push(format!(
+        "(c) every n in 1..={n_max}: every d code from {one} down to where the output is 0 and (d 2^-{fd})^n (2^w_out - 1) < 0.5: fast codes non-increasing as d falls, max |out - (d 2^-{fd})^n (2^w_out - 1)|"
+    ));
+    let full = d.fmt.full_scale();
+    let dl = d.fmt.d.lsb();
+    struct NScan {
+        points: u64,
+        err: f64,
+        at: i64,
+        violation: Option<Violation>,
+        events: Events,
+        zero_at: i64,
+    }
+    let scans: Vec<NScan> = (1..=n_max)
+        .into_par_iter()
+        .map(|n| {
+            const BLOCK: usize = 4096;
+            let mut buf = [0u16; BLOCK];
+            let mut s = NScan {
+                points: 0,
+                err: 0.0,
+                at: one,
+                violation: None,
+                events: Events::default(),
+                zero_at: 0,
+            };
+            let mut prev = -1i64; // the output at the larger d
+            let mut hi = one;
+            'scan: while hi >= 1 {
+                let lo = (hi - BLOCK as i64 + 1).max(1);
+                let len = (hi - lo + 1) as usize;
+                s.events.add(fast.explog_codes(n, lo, &mut buf[..len]));
+                for dc in (lo..=hi).rev() {
+                    let c = buf[(dc - lo) as usize] as i64;
+                    s.points += 1;
+                    if prev >= 0 && c > prev && s.violation.is_none() {
+                        s.violation = Some(Violation {
+                            n,
+                            x: dc,
+                            prev,
+                            out: c,
+                        });
+                    }
+                    prev = c;
+                    let id = ideal_lsb(dc as f64 * dl, n, full);
+                    let e = (c as f64 - id).abs();
+                    if e > s.err {
+                        s.err = e;
+                        s.at = dc;
+                    }
+                    if c == 0 && id < 0.5 {
+                        s.zero_at = dc;
+                        break 'scan;
+                    }
+                }
+                hi = lo - 1;
+            }
+            pb.inc(1);
+            s
+        })
+        .collect();
+    for (i, s) in scans.iter().enumerate() {
+        r.horner_points += s.points;
+        if r.violation.is_none() {
+            r.violation = s.violation;
+        }
+        r.saturations += s.events.saturations as u64;
+        r.wraps += s.events.wraps as u64;
+        r.per_n.push(PerN {
+            n: i as u32 + 1,
+            x_cut: s.zero_at,
+            points: s.points,
+            max_abs_err_lsb: s.err,
+            at: s.at,
+        });
+    }
+    r.monotone = r.violation.is_none();
+
+    // (d) n outside the table's range.
+    r.space.push(format!(
+        "(d) n = 0 and n in {}..={} on every d code in 1..={one}: output 0",
+        n_max + 1,
+        n_max + 2
+    ));
+    let top = ((1u64 << d.w_n()) - 1).min(n_max as u64 + 2) as u32;
+    let mut ns = vec![0u32];
+    ns.extend(n_max + 1..=top.max(n_max + 1));
+    r.n_out_of_range_zero = ns.par_iter().all(|&n| {
+        let mut buf = vec![0u16; 4096];
+        (1..=one).step_by(4096).all(|lo| {
+            let len = (one - lo + 1).min(4096) as usize;
+            fast.explog_codes(n, lo, &mut buf[..len]);
+            buf[..len].iter().all(|&c| c == 0)
+        })
+    });
+    pb.finish_and_clear();
+    finish(&mut r);
+    Ok(r)
+}
