@@ -1,0 +1,230 @@
+//! A sweep's definition: the swept parameters (`NAME=LO..HI[:STEP]` or `NAME=a,b,c`), the
+//! shard, the error the target looks at, the [`Spec`] itself, and the grid of points with
+//! the configuration of each.
+
+use super::{Result, SweepError};
+use crate::cost::Part;
+use crate::device::config::Config;
+use crate::device::param;
+use crate::inputs::source::SampleSource;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Every parameter name, for messages and `--help` (those of [`param::Param`]: integer
+/// ones take ranges and lists, the others lists; `round_POINT` sets one requantisation
+/// point, `rounding` them all).
+pub fn param_names() -> Vec<String> {
+    param::Param::names()
+        .into_iter()
+        .map(str::to_string)
+        .collect()
+}
+
+/// One swept parameter and its values, as strings in canonical form.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Param {
+    pub name: String,
+    pub values: Vec<String>,
+}
+
+/// Parses `NAME=LO..HI[:STEP]` (integers, inclusive) or `NAME=v1,v2,...`.
+pub fn parse_param(spec: &str) -> Result<Param> {
+    let err = |msg: String| SweepError::Param {
+        spec: spec.to_string(),
+        msg,
+    };
+    let (name, rhs) = spec
+        .split_once('=')
+        .ok_or_else(|| err("expected NAME=LO..HI[:STEP] or NAME=v1,v2,...".into()))?;
+    let name = name.trim().replace('-', "_");
+    let setting: param::Param = name.parse().map_err(&err)?;
+    let rhs = rhs.trim();
+    let is_int = setting.is_int();
+    let values: Vec<String> = if let Some((lo, rest)) = rhs.split_once("..") {
+        if !is_int {
+            return Err(err(format!(
+                "`{name}` is not an integer parameter: give a list, NAME=a,b"
+            )));
+        }
+        let (hi, step) = match rest.split_once(':') {
+            Some((h, s)) => (h, Some(s)),
+            None => (rest, None),
+        };
+        let num = |s: &str, what: &str| -> Result<u32> {
+            s.trim()
+                .parse::<u32>()
+                .map_err(|_| err(format!("{what} `{s}` is not a non-negative integer")))
+        };
+        let (lo, hi) = (num(lo, "LO")?, num(hi.trim_start_matches('='), "HI")?);
+        let step = match step {
+            Some(s) => num(s, "STEP")?,
+            None => 1,
+        };
+        if step == 0 {
+            return Err(err("STEP must be at least 1".into()));
+        }
+        if lo > hi {
+            return Err(err(format!("empty range: LO = {lo} > HI = {hi}")));
+        }
+        (lo..=hi)
+            .step_by(step as usize)
+            .map(|v| v.to_string())
+            .collect()
+    } else {
+        let v: Vec<String> = rhs.split(',').map(|s| s.trim().to_string()).collect();
+        if v.iter().any(|s| s.is_empty()) {
+            return Err(err("empty value in the list".into()));
+        }
+        v
+    };
+    // Check every value now, against a default configuration, so that a typo fails at once
+    // rather than as thousands of invalid points.
+    for v in &values {
+        let mut c = Config::default();
+        setting.apply(&mut c, v).map_err(&err)?;
+    }
+    let mut seen = values.clone();
+    seen.sort();
+    seen.dedup();
+    if seen.len() != values.len() {
+        return Err(err("a value is listed twice".into()));
+    }
+    Ok(Param { name, values })
+}
+
+/// `K/N` (1-based).
+pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let bad = || SweepError::Shard(s.to_string());
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let k: usize = k.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Which error the target and the Pareto front look at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Against {
+    /// `|out - ideal cos^n|`.
+    #[default]
+    Ideal,
+    /// `|out - algorithm|`: the quantisation error alone.
+    Algorithm,
+}
+
+impl std::str::FromStr for Against {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "ideal" => Ok(Against::Ideal),
+            "algorithm" => Ok(Against::Algorithm),
+            _ => Err(format!(
+                "unknown reference `{s}` (expected ideal or algorithm)"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Against {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Against::Ideal => "ideal",
+            Against::Algorithm => "algorithm",
+        })
+    }
+}
+
+/// A sweep's definition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spec {
+    pub base: Config,
+    pub params: Vec<Param>,
+    pub samples: SampleSource,
+    pub part: Part,
+    pub shard: Option<(usize, usize)>,
+}
+/// Every point of the grid: the swept values, first parameter outermost.
+pub fn grid(params: &[Param]) -> Vec<BTreeMap<String, String>> {
+    let mut pts = vec![BTreeMap::new()];
+    for p in params {
+        let mut next = Vec::with_capacity(pts.len() * p.values.len());
+        for base in &pts {
+            for v in &p.values {
+                let mut m = base.clone();
+                m.insert(p.name.clone(), v.clone());
+                next.push(m);
+            }
+        }
+        pts = next;
+    }
+    pts
+}
+
+/// The configuration of a grid point: the base with the point's values set in the order of
+/// the parameters (so `rounding` before `round_x` lets the second override the first).
+pub(super) fn config_of(spec: &Spec, values: &BTreeMap<String, String>) -> Config {
+    let mut c = spec.base.clone();
+    for p in &spec.params {
+        if let Some(v) = values.get(&p.name) {
+            let setting: param::Param = p.name.parse().expect("names were checked when parsed");
+            setting
+                .apply(&mut c, v)
+                .expect("values were checked when parsed");
+        }
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_lists_and_steps_parse() {
+        let p = parse_param("w_x=10..16:3").unwrap();
+        assert_eq!(p.values, ["10", "13", "16"]);
+        let p = parse_param("arg=angle,cosine").unwrap();
+        assert_eq!(p.values, ["angle", "cosine"]);
+        assert_eq!(parse_param("w-coef=12..12").unwrap().values, ["12"]);
+        assert_eq!(
+            parse_param("round_x=trunc,half-even").unwrap().values.len(),
+            2
+        );
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_with_the_reason() {
+        let msg = |s| parse_param(s).unwrap_err().to_string();
+        assert!(msg("w_x=16..10").contains("empty range"));
+        assert!(msg("w_x=10..16:0").contains("STEP"));
+        assert!(msg("w_q=1..2").contains("unknown parameter"));
+        assert!(msg("arg=angle,sine").contains("sine"));
+        assert!(msg("arg=angle..cosine").contains("not an integer parameter"));
+        assert!(msg("w_x").contains("NAME="));
+        assert!(msg("w_x=8,8").contains("twice"));
+    }
+
+    #[test]
+    fn grid_is_the_cartesian_product_first_outermost() {
+        let ps = [
+            parse_param("w_x=10..11").unwrap(),
+            parse_param("arg=angle,cosine").unwrap(),
+        ];
+        let g = grid(&ps);
+        assert_eq!(g.len(), 4);
+        assert_eq!(g[0]["w_x"], "10");
+        assert_eq!(g[1]["arg"], "cosine");
+        assert_eq!(g[2]["w_x"], "11");
+    }
+
+    #[test]
+    fn shards_parse_and_reject_nonsense() {
+        assert_eq!(parse_shard("2/3").unwrap(), (2, 3));
+        for s in ["0/3", "4/3", "1", "a/b", "1/0"] {
+            assert!(parse_shard(s).is_err(), "{s}");
+        }
+    }
+}
