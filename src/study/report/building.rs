@@ -1,0 +1,395 @@
+//! Building a report: the deterministic workloads (highlight and plane sweep), the
+//! measurements (each method's errors and speed, the device around its cut, the width
+//! sweep) and [`build`], which runs them all and renders the scene.
+
+use super::figures::angle_panels;
+use super::{CutRow, Options, PERIOD_NS, Report, ReportError, Row, SHOW_NS, WidthPoint};
+use crate::cost::Part;
+use crate::device::coeffs::{self, Source, Variable};
+use crate::device::config::{ArgMode, Config};
+use crate::device::design::Design;
+use crate::device::param::Param;
+use crate::inputs::vec3;
+use crate::inputs::workload::Sample;
+use crate::io::plot::DrawError;
+use crate::models::ideal::{cos_gamma, ideal};
+use crate::runs::metrics::Acc;
+use crate::study::methods::{Device, Estimate, FULL, Kind, Method, Ops};
+use crate::study::render;
+use rand::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+use std::f64::consts::FRAC_PI_2;
+use std::time::Instant;
+
+/// Uniform in `[0, 1)` from the top 53 bits of one word (as `workload` makes them).
+fn unit(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+fn unit_vector(rng: &mut Xoshiro256PlusPlus) -> [f64; 3] {
+    loop {
+        let a = 2.0 * unit(rng) - 1.0;
+        let b = 2.0 * unit(rng) - 1.0;
+        let s = a * a + b * b;
+        if s < 1.0 && s > 0.0 {
+            let r = 2.0 * (1.0 - s).sqrt();
+            return normalize([a * r, b * r, 1.0 - 2.0 * s]);
+        }
+    }
+}
+
+/// `v / |v|` by division, not [`vec3::normalize`]'s multiplication by the reciprocal: the
+/// two differ in the last bit, and the report's sample set is defined by this one.
+fn normalize(v: [f64; 3]) -> [f64; 3] {
+    let l = vec3::dot(v, v).sqrt();
+    v.map(|c| c / l)
+}
+
+/// `N` turned by `gamma` about a random axis perpendicular to it.
+fn turned(rng: &mut Xoshiro256PlusPlus, n: [f64; 3], gamma: f64) -> [f64; 3] {
+    let w = loop {
+        let r = unit_vector(rng);
+        let d = r[0] * n[0] + r[1] * n[1] + r[2] * n[2];
+        let w = [r[0] - d * n[0], r[1] - d * n[1], r[2] - d * n[2]];
+        if w[0] * w[0] + w[1] * w[1] + w[2] * w[2] > 0.01 {
+            break normalize(w);
+        }
+    };
+    normalize(std::array::from_fn(|k| {
+        n[k] * gamma.cos() + w[k] * gamma.sin()
+    }))
+}
+
+/// The highlight workload (module docs): Blinn samples, `near + far` per exponent.
+pub fn highlight_workload(ns: &[u32], near: usize, far: usize, seed: u64) -> Vec<Sample> {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut out = Vec::with_capacity(ns.len() * (near + far));
+    for &exp in ns {
+        let top = FRAC_PI_2.min(6.0 / f64::from(exp).sqrt());
+        for (count, span) in [(near, top), (far, FRAC_PI_2)] {
+            for k in 0..count {
+                let u = unit(&mut rng);
+                let gamma = span * (k as f64 + u) / count as f64;
+                let n = unit_vector(&mut rng);
+                let h = turned(&mut rng, n, gamma);
+                out.push(Sample::Blinn { n, h, exp });
+            }
+        }
+    }
+    out
+}
+
+/// The plane-sweep sample at angle `gamma`.
+pub fn plane_sample(gamma: f64, exp: u32) -> Sample {
+    Sample::Blinn {
+        n: [0.0, 0.0, 1.0],
+        h: [gamma.sin(), 0.0, gamma.cos()],
+        exp,
+    }
+}
+
+/// The sweep's angles for `n`: `points` over the highlight and a quarter of that over the
+/// rest of `[0, pi/2]`, increasing.
+fn sweep_angles(n: u32, points: usize) -> Vec<f64> {
+    let top = FRAC_PI_2.min(8.0 / f64::from(n).sqrt());
+    let mut v: Vec<f64> = (0..=points)
+        .map(|i| top * i as f64 / points as f64)
+        .chain((0..=points / 4).map(|i| FRAC_PI_2 * i as f64 / (points / 4).max(1) as f64))
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+/// Error statistics of one model over the workload.
+struct Errs {
+    abs: Acc,
+    worst: (u32, f64),
+    rel: f64,
+    secs: f64,
+}
+
+/// Samples of the speed measurement (a prefix of the workload), and how many times it is
+/// repeated (the fastest run counts: the machine may be busy with other work).
+const SPEED_SAMPLES: usize = 100_000;
+const SPEED_RUNS: usize = 3;
+
+fn errors(work: &[Sample], ideals: &[f64], eval: impl Fn(&Sample) -> f64) -> Errs {
+    let vals: Vec<f64> = work.iter().map(&eval).collect();
+    let part = &work[..work.len().min(SPEED_SAMPLES)];
+    let secs = (0..SPEED_RUNS)
+        .map(|_| {
+            let start = Instant::now();
+            let acc: f64 = part.iter().map(&eval).sum();
+            std::hint::black_box(acc);
+            start.elapsed().as_secs_f64() / part.len().max(1) as f64
+        })
+        .fold(f64::INFINITY, f64::min);
+    let mut e = Errs {
+        abs: Acc::default(),
+        worst: (0, 0.0),
+        rel: 0.0,
+        secs,
+    };
+    for ((s, &v), &id) in work.iter().zip(&vals).zip(ideals) {
+        // v is in LSB already; the same expression as `sim::sample_err`.
+        let err = (v - id * FULL).abs();
+        if e.abs.add(err) {
+            e.worst = (
+                s.exp(),
+                cos_gamma(s).map_or(90.0, |c| c.acos().to_degrees()),
+            );
+        }
+        if id >= 0.5 {
+            e.rel = e.rel.max((v / FULL - id).abs() / id);
+        }
+    }
+    e
+}
+
+fn max_rise(values: impl Iterator<Item = f64>) -> f64 {
+    let mut prev = f64::INFINITY;
+    let mut rise = 0f64;
+    for v in values {
+        rise = rise.max(v - prev);
+        prev = v;
+    }
+    rise
+}
+
+fn row(name: String, ops: &Ops, est: Option<Estimate>, e: &Errs, rise: f64) -> Row {
+    Row {
+        name,
+        max_abs_lsb: e.abs.max(),
+        worst_n: e.worst.0,
+        worst_gamma_deg: e.worst.1,
+        mean_abs_lsb: e.abs.mean(),
+        max_rel_epicentre: e.rel,
+        max_rise_lsb: rise,
+        multipliers: ops.multipliers(),
+        adders: ops.adders(),
+        dividers: ops.dividers(),
+        square_roots: ops.square_roots(),
+        rom_bits: ops.rom_bits(),
+        estimate: est,
+        model_samples_per_s: 1.0 / e.secs.max(1e-12),
+        note: ops.note.to_string(),
+    }
+}
+
+/// The devices of the table: each coefficient source in the angle and cosine modes
+/// (`law` exists only in the angle variable), default widths otherwise.
+pub fn devices() -> Result<Vec<Device>, crate::Error> {
+    let mut v = Vec::new();
+    for arg in [ArgMode::Angle, ArgMode::Cosine] {
+        for coef in Source::ALL {
+            if coef == Source::Law && arg == ArgMode::Cosine {
+                continue;
+            }
+            let cfg = Config {
+                arg,
+                coef,
+                ..Config::default()
+            };
+            v.push(cfg);
+        }
+    }
+    v.into_par_iter()
+        .map(|cfg| Design::new(&cfg).map(Device::new))
+        .collect()
+}
+
+/// The method table on the highlight workload.
+pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]) -> Vec<Row> {
+    let ideals: Vec<f64> = work.iter().map(ideal).collect();
+    let methods = Method::all();
+    // Fit every per-n table before timing anything.
+    methods.par_iter().for_each(|m| {
+        ns.par_iter().for_each(|&n| m.prepare(n));
+    });
+    let mut rows = Vec::new();
+    let period = PERIOD_NS;
+    let part = Part::default();
+    // The device whose datapath the single minimax quadratic shares.
+    let angle_cheb = devices
+        .iter()
+        .find(|d| d.design.cfg.arg == ArgMode::Angle && d.design.cfg.coef == Source::Cheb);
+    for m in &methods {
+        let e = errors(work, &ideals, |s| m.eval_sample(s) * FULL);
+        let rise = ns
+            .iter()
+            .map(|&n| {
+                max_rise(
+                    sweep_angles(n, sweep)
+                        .into_iter()
+                        .map(|x| m.eval_x(x, n) * FULL),
+                )
+            })
+            .fold(0.0, f64::max);
+        let ops = m.ops();
+        let est = match (m.kind, angle_cheb) {
+            (Kind::MinimaxQuad, Some(d)) => Some(d.estimate(period, part)),
+            _ => ops.estimate(period, part),
+        };
+        rows.push(row(m.name(), &ops, est, &e, rise));
+    }
+    for d in devices {
+        let full = d.design.fmt.full_scale();
+        let e = errors(work, &ideals, |s| d.eval_code(s) as f64 * FULL / full);
+        let rise = ns
+            .iter()
+            .map(|&n| {
+                max_rise(
+                    sweep_angles(n, sweep)
+                        .into_iter()
+                        .map(|x| d.eval_code(&plane_sample(x, n)) as f64),
+                )
+            })
+            .fold(0.0, f64::max);
+        let ops = d.ops();
+        rows.push(row(
+            d.name(),
+            &ops,
+            Some(d.estimate(period, part)),
+            &e,
+            rise,
+        ));
+    }
+    rows
+}
+
+/// The device's cut per exponent (angle mode, the given device).
+pub fn cut_rows(d: &Device, ns: &[u32], sweep: usize) -> Vec<CutRow> {
+    ns.iter()
+        .map(|&n| {
+            let e = &d.design.rom.entries[n as usize - 1];
+            let var = d.design.cfg.arg.variable();
+            let to_deg = |x: f64| match var {
+                Variable::Angle => x.to_degrees(),
+                Variable::Cosine => (1.0 - x).acos().to_degrees(),
+            };
+            let q = e.quadratic();
+            let inside = coeffs::max_abs_err(var, n, &q, 0.0, e.x_end) * FULL;
+            let whole = (coeffs::max_abs_err(var, n, &q, 0.0, e.x_cut)
+                .max(coeffs::target(var, n, e.x_cut)))
+                * FULL;
+            let over: Vec<f64> = sweep_angles(n, sweep)
+                .into_iter()
+                .filter(|&x| {
+                    let s = plane_sample(x, n);
+                    (d.eval_code(&s) as f64 - ideal(&s) * FULL).abs() > 1.0
+                })
+                .collect();
+            CutRow {
+                n,
+                fit_end_deg: to_deg(e.x_end),
+                cut_deg: to_deg(e.x_cut),
+                ideal_at_cut_lsb: coeffs::target(var, n, e.x_cut) * FULL,
+                max_inside_lsb: inside,
+                max_whole_lsb: whole,
+                over_1lsb_from_deg: over.first().map(|x| x.to_degrees()),
+                over_1lsb_to_deg: over.last().map(|x| x.to_degrees()),
+            }
+        })
+        .collect()
+}
+
+/// Max error of a design against ideal and against its algorithm on `work`, LSB of its
+/// output scaled to 8 bits.
+fn design_errors(d: &Design, work: &[Sample]) -> (f64, f64) {
+    let full = d.fmt.full_scale();
+    work.iter().fold((0f64, 0f64), |(a, b), s| {
+        let tok = d.eval(&d.quantize_input(s));
+        let e = crate::runs::sim::sample_err(d, s, tok.out, tok.flags);
+        // Against the algorithm: the widths' error, without the cut's step where the
+        // quantised argument crossed the cut (as `sim` reports it).
+        let q = e.widths_err().map_or(0.0, f64::abs);
+        (
+            a.max(e.vs_ideal.abs() * FULL / full),
+            b.max(q * FULL / full),
+        )
+    })
+}
+
+/// The widths the width sweep varies, in the order of its table and figure.
+pub(super) const WIDTH_PARAMS: [Param; 4] = [Param::WX, Param::WCoef, Param::WIn, Param::WD];
+
+/// The width sweep: one parameter at a time from the default configuration.
+pub fn width_sweep(work: &[Sample], widths: &[u32]) -> (Vec<WidthPoint>, usize) {
+    let mut points: Vec<(Param, ArgMode, u32)> = Vec::new();
+    for arg in [ArgMode::Angle, ArgMode::Cosine] {
+        for &w in widths {
+            for p in WIDTH_PARAMS {
+                points.push((p, arg, w));
+            }
+        }
+    }
+    let out: Vec<Option<WidthPoint>> = points
+        .into_par_iter()
+        .map(|(param, arg, w)| {
+            let mut cfg = Config {
+                arg,
+                ..Config::default()
+            };
+            param
+                .set_int(&mut cfg, w)
+                .expect("the width sweep varies widths");
+            let d = Design::new(&cfg).ok()?;
+            let (vi, va) = design_errors(&d, work);
+            Some(WidthPoint {
+                param: param.name(),
+                arg,
+                width: w,
+                max_vs_ideal_lsb: vi,
+                max_vs_algorithm_lsb: va,
+            })
+        })
+        .collect();
+    let rejected = out.iter().filter(|p| p.is_none()).count();
+    (out.into_iter().flatten().collect(), rejected)
+}
+
+/// Builds the whole report.
+pub fn build(opts: &Options) -> Result<Report, ReportError> {
+    let start = Instant::now();
+    let devices = devices()?;
+    let work = highlight_workload(&opts.ns, opts.near, opts.far, opts.seed);
+    let rows = method_rows(&work, &opts.ns, opts.sweep, &devices);
+    let default = devices
+        .iter()
+        .find(|d| d.design.cfg == Config::default())
+        .expect("the default configuration is among the devices");
+    let cut = cut_rows(
+        default,
+        &[1, 2, 8, 32, 128, 512, 1000],
+        opts.sweep.max(2048),
+    );
+    let wwork = highlight_workload(
+        &opts.width_ns,
+        opts.width_near,
+        opts.width_near / 4,
+        opts.seed + 1,
+    );
+    let (widths, widths_rejected) = width_sweep(&wwork, &opts.widths);
+    let mut ropts = render::Options::new(render::Scene::Sphere, SHOW_NS.to_vec());
+    ropts.size = opts.scene_size;
+    let r = render::render(&default.design, &ropts)?;
+    let strip_png = render::strip(&r)?.png().map_err(|msg| DrawError {
+        what: "scene strip".into(),
+        msg,
+    })?;
+    Ok(Report {
+        options: opts.clone(),
+        samples: work.len(),
+        rows,
+        cut,
+        widths,
+        widths_rejected,
+        scene: r.shots.into_iter().map(|s| s.summary).collect(),
+        period_ns: PERIOD_NS,
+        elapsed_s: start.elapsed().as_secs_f64(),
+        angle_panels: angle_panels(&devices),
+        strip_png,
+    })
+}
