@@ -156,7 +156,7 @@ pub struct ConfigArgs {
     /// Vector component width, sQ1.(w_in-2) [default: 20; explog 22].
     #[arg(long)]
     pub w_in: Option<u32>,
-    /// Dot-product width, sQ1.(w_d-2) [default: 24; explog 24].
+    /// Dot-product width, sQ1.(w_d-2) [default: 24; explog 23].
     #[arg(long)]
     pub w_d: Option<u32>,
     /// Argument width [default: 16; 22 in cosine mode].
@@ -177,16 +177,16 @@ pub struct ConfigArgs {
     /// Explog: segments of the log2 table, a power of two [default: 32].
     #[arg(long)]
     pub log_segments: Option<u32>,
-    /// Explog: fraction bits of L = log2 c [default: 21].
+    /// Explog: fraction bits of L = log2 c [default: 20].
     #[arg(long)]
     pub log_frac: Option<u32>,
-    /// Explog: fraction bits of P = n L [default: 14].
+    /// Explog: fraction bits of P = n L [default: 13].
     #[arg(long)]
     pub p_frac: Option<u32>,
     /// Explog: segments of the exp2 table, a power of two [default: 16].
     #[arg(long)]
     pub exp_segments: Option<u32>,
-    /// Explog: fraction bits of 2^f [default: 13].
+    /// Explog: fraction bits of 2^f [default: 12].
     #[arg(long)]
     pub exp_frac: Option<u32>,
     /// Rounding mode of one point, POINT=MODE (paper: dot, reflect, sqrt, poly, x, t, out;

@@ -396,7 +396,7 @@ impl Config {
 /// inputs are wider than the paper unit's: at n = 1000 an error `e` of `c` moves the output
 /// by up to `n e`, so `w_in` 22 keeps the vectors' own rounding near a third of an LSB.
 pub const EXPLOG_W_IN: u32 = 22;
-pub const EXPLOG_W_D: u32 = 24;
+pub const EXPLOG_W_D: u32 = 23;
 
 /// The explog unit's own widths, after defaults.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -418,10 +418,10 @@ impl Config {
     pub fn explog_widths(&self) -> ExplogWidths {
         ExplogWidths {
             log_segments: self.log_segments.unwrap_or(32),
-            log_frac: self.log_frac.unwrap_or(21),
-            p_frac: self.p_frac.unwrap_or(14),
+            log_frac: self.log_frac.unwrap_or(20),
+            p_frac: self.p_frac.unwrap_or(13),
             exp_segments: self.exp_segments.unwrap_or(16),
-            exp_frac: self.exp_frac.unwrap_or(13),
+            exp_frac: self.exp_frac.unwrap_or(12),
         }
     }
 

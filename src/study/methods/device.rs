@@ -17,8 +17,11 @@ impl Device {
         Device { design }
     }
 
-    /// `device-<arg>-<coef>`.
+    /// `device-<arg>-<coef>` (the paper unit), `device-explog`.
     pub fn name(&self) -> String {
+        if self.design.explog.is_some() {
+            return "device-explog".into();
+        }
         format!("device-{}-{}", self.design.cfg.arg, self.design.cfg.coef)
     }
 
@@ -60,6 +63,9 @@ impl Device {
     /// The datapath's operators from the design's formats, the front end's dot product left
     /// out (as for every method).
     pub fn ops(&self) -> Ops {
+        if let Some(x) = &self.design.explog {
+            return explog_ops(x, self.design.w_n());
+        }
         let d = &self.design;
         let f = &d.fmt;
         let (wx, wc) = (f.x.width(), f.ab.width());
@@ -155,5 +161,85 @@ impl Device {
             stages,
             note: "from the design's formats",
         }
+    }
+}
+
+/// The explog unit's operators, stage by stage, from its formats (the front end left out).
+fn explog_ops(x: &crate::device::design::Explog, w_n: u32) -> Ops {
+    let f = &x.fmt;
+    let table = |l: &crate::device::blocks::seg_table::SegLayout| Unit::Rom {
+        words: 1 << l.seg_bits,
+        width: l.word_bits(),
+    };
+    let mul = |a: u32, b: u32| Unit::Mul { a, b, signed: true };
+    let (lg, ex) = (&f.log, &f.exp);
+    let w_m = f.c.width();
+    let stages = vec![
+        Stage::new(
+            "log_norm",
+            vec![
+                vec![Unit::Cmp { w: w_m + 1 }],
+                vec![Unit::Shift {
+                    w: w_m,
+                    max_shift: f.c.frac_bits,
+                    w_out: w_m,
+                }],
+                vec![table(lg)],
+            ],
+            f.k.width() + f.r_log.width() + lg.word_bits() + 2 + w_n,
+        ),
+        Stage::new(
+            "log_t",
+            vec![
+                vec![mul(lg.w_a, lg.fr + 1)],
+                vec![Unit::Add { w: lg.t.width() }],
+            ],
+            lg.t.width() + f.k.width() + f.r_log.width() + lg.w_c + 1 + w_n,
+        ),
+        Stage::new(
+            "log_l",
+            vec![
+                vec![mul(lg.t.width(), lg.fr + 1)],
+                vec![Unit::Add { w: lg.y.width() }],
+                vec![Unit::Add { w: f.l.width() }],
+            ],
+            f.l.width() + 1 + w_n,
+        ),
+        Stage::new(
+            "mul_n",
+            vec![
+                vec![mul(f.l.width(), w_n + 1)],
+                vec![Unit::Cmp {
+                    w: f.l.width() + w_n,
+                }],
+            ],
+            f.p.width() + 2,
+        ),
+        Stage::new(
+            "exp_t",
+            vec![
+                vec![table(ex), Unit::Cmp { w: f.i.width() }],
+                vec![mul(ex.w_a, ex.fr + 1)],
+                vec![Unit::Add { w: ex.t.width() }],
+            ],
+            f.i.width() + f.r_exp.width() + ex.w_c + ex.t.width() + 1,
+        ),
+        Stage::new(
+            "exp_y",
+            vec![
+                vec![mul(ex.t.width(), ex.fr + 1)],
+                vec![Unit::Add { w: ex.y.width() }],
+                vec![Unit::Shift {
+                    w: ex.y.width(),
+                    max_shift: f.i.max_raw() as u32,
+                    w_out: ex.y.width() + f.i.max_raw() as u32,
+                }],
+            ],
+            f.out.width(),
+        ),
+    ];
+    Ops {
+        stages,
+        note: "from the design's formats",
     }
 }

@@ -195,9 +195,45 @@ pub fn devices() -> Result<Vec<Device>, crate::Error> {
             v.push(cfg);
         }
     }
+    // The second unit, at its defaults.
+    v.push(Config {
+        unit: crate::device::config::Unit::Explog,
+        ..Config::default()
+    });
     v.into_par_iter()
         .map(|cfg| Design::new(&cfg).map(Device::new))
         .collect()
+}
+
+/// A unit's row of the side-by-side table: its method row's figures, the correctly rounded
+/// share on the same workload, and the estimate of the whole unit.
+fn unit_row(d: &Device, rows: &[Row], work: &[Sample]) -> super::UnitRow {
+    let row = rows
+        .iter()
+        .find(|r| r.name == d.name())
+        .expect("every device has a method row");
+    let full = d.design.fmt.full_scale();
+    let ok = work
+        .iter()
+        .filter(|s| d.eval_code(s) as f64 == (ideal(s) * full).round())
+        .count();
+    let e = crate::cost::estimate::estimate(&d.design, Part::default());
+    super::UnitRow {
+        unit: if d.design.explog.is_some() {
+            "explog (exp2(n log2 c))".into()
+        } else {
+            "paper (angle, cheb-c1)".into()
+        },
+        max_abs_lsb: row.max_abs_lsb,
+        correctly_rounded: ok as f64 / work.len().max(1) as f64,
+        max_rise_lsb: row.max_rise_lsb,
+        cells: e.ice40.cells(),
+        bram: e.ice40.bram,
+        ge: e.ge,
+        latency_cycles: e.latency_cycles,
+        fmax_mhz: e.fmax_mhz,
+        model_samples_per_s: row.model_samples_per_s,
+    }
 }
 
 /// The method table on the highlight workload.
@@ -379,6 +415,19 @@ pub fn build(opts: &Options) -> Result<Report, ReportError> {
         what: "scene strip".into(),
         msg,
     })?;
+    let explog = devices
+        .iter()
+        .find(|d| d.design.explog.is_some())
+        .expect("the explog unit is among the devices");
+    let rx = render::render(&explog.design, &ropts)?;
+    let explog_strip_png = render::strip(&rx)?.png().map_err(|msg| DrawError {
+        what: "explog scene strip".into(),
+        msg,
+    })?;
+    let units = [default, explog]
+        .iter()
+        .map(|d| unit_row(d, &rows, &work))
+        .collect();
     Ok(Report {
         options: opts.clone(),
         samples: work.len(),
@@ -387,6 +436,9 @@ pub fn build(opts: &Options) -> Result<Report, ReportError> {
         widths,
         widths_rejected,
         scene: r.shots.into_iter().map(|s| s.summary).collect(),
+        units,
+        explog_scene: rx.shots.into_iter().map(|s| s.summary).collect(),
+        explog_strip_png,
         period_ns: PERIOD_NS,
         elapsed_s: start.elapsed().as_secs_f64(),
         angle_panels: angle_panels(&devices),

@@ -159,6 +159,44 @@ pub fn verdict(r: &Report) -> String {
     t
 }
 
+/// The side-by-side table of the two units, with the renders and which to build.
+pub fn units_table(r: &Report) -> String {
+    let mut t = String::from(
+        "Each unit at its default configuration, the whole unit (dot product included): error on the \
+         highlight workload below, monotone on the plane sweep, area, latency and clock from the design-level \
+         estimate on the iCE40 HX8K (synthesised figures: docs/results.md, `chebrdf synth --unit ...`), model \
+         speed of the bit-true reference model, one thread.\n\n\
+         | unit | max abs err (LSB) | correctly rounded | monotone | cells (LUT4 + carry + DFF) | BRAM | GE | latency (cycles) | Fmax (MHz) | model speed (Msample/s) |\n\
+         |---|---:|---:|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for u in &r.units {
+        let _ = writeln!(
+            t,
+            "| {} | {:.3} | {:.2} % | {} | {} | {} | {:.0} | {} | {:.1} | {:.2} |",
+            u.unit,
+            u.max_abs_lsb,
+            100.0 * u.correctly_rounded,
+            if u.max_rise_lsb == 0.0 { "yes" } else { "no" },
+            u.cells,
+            u.bram,
+            u.ge,
+            u.latency_cycles,
+            u.fmax_mhz,
+            u.model_samples_per_s / 1e6
+        );
+    }
+    let _ = writeln!(
+        t,
+        "\nThe sphere scene through the explog unit (the paper unit's is below):\n\n{}\n\
+         ![sphere strip, explog unit: ideal, device, difference](sphere_strip_explog.png)\n\n\
+         Which to build: the explog unit wherever the output is seen (it stays within 1 LSB of `cos^n` \
+         over the whole highlight, for every n, with no per-n table); the paper unit only where a \
+         specular term tens of LSB off at the highlight's edge is acceptable, since it is no smaller.\n",
+        scene_table(&r.explog_scene)
+    );
+    t
+}
+
 /// `report.md`.
 pub fn markdown(r: &Report) -> String {
     let o = &r.options;
@@ -173,6 +211,7 @@ pub fn markdown(r: &Report) -> String {
         r.elapsed_s,
         workload_text(o, r.samples)
     );
+    let _ = writeln!(t, "## The two units side by side\n\n{}", units_table(r));
     let _ = writeln!(t, "## Is there a visual difference?\n\n{}", verdict(r));
     let _ = writeln!(
         t,

@@ -203,12 +203,37 @@ pub struct Report {
     /// Configurations of the width sweep that were rejected (too narrow for a format).
     pub widths_rejected: usize,
     pub scene: Vec<render::Summary>,
+    /// The two units side by side (the paper's default and the explog default).
+    pub units: Vec<UnitRow>,
+    /// The sphere scene through the explog unit.
+    pub explog_scene: Vec<render::Summary>,
     pub period_ns: f64,
     pub elapsed_s: f64,
     #[serde(skip)]
     pub(super) angle_panels: Vec<Panel>,
     #[serde(skip)]
     pub(super) strip_png: Vec<u8>,
+    #[serde(skip)]
+    pub(super) explog_strip_png: Vec<u8>,
+}
+
+/// One unit of the side-by-side table: the whole unit (its dot product included), at its
+/// default configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct UnitRow {
+    pub unit: String,
+    /// Over the highlight workload, 8-bit LSB.
+    pub max_abs_lsb: f64,
+    /// Share of the workload whose code is the correctly rounded ideal.
+    pub correctly_rounded: f64,
+    pub max_rise_lsb: f64,
+    /// The design-level estimate of the whole unit on the iCE40 HX8K.
+    pub cells: u64,
+    pub bram: u64,
+    pub ge: f64,
+    pub latency_cycles: usize,
+    pub fmax_mhz: f64,
+    pub model_samples_per_s: f64,
 }
 
 /// Every file of the report directory.
@@ -222,6 +247,7 @@ pub fn files(r: &Report) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         out.push((format!("{name}.png"), f.png()?));
     }
     out.push(("sphere_strip.png".into(), r.strip_png.clone()));
+    out.push(("sphere_strip_explog.png".into(), r.explog_strip_png.clone()));
     Ok(out)
 }
 
