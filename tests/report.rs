@@ -136,6 +136,7 @@ fn quick_report_writes_its_directory() {
         "area_vs_error.svg",
         "area_vs_error.png",
         "sphere_strip.png",
+        "sphere_strip_explog.png",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
@@ -143,7 +144,18 @@ fn quick_report_writes_its_directory() {
     assert!(
         md.contains("## Is there a visual difference?") && md.contains("| device-cosine-cheb |")
     );
-    assert_eq!(r.rows.len(), Kind::ALL.len() + 5);
+    // Five paper-unit devices and the explog unit.
+    assert_eq!(r.rows.len(), Kind::ALL.len() + 6);
+    // The side-by-side table: the explog unit within 1 LSB where the paper unit is far off,
+    // both monotone.
+    assert!(md.contains("## The two units side by side"));
+    let [paper, explog] = &r.units[..] else {
+        panic!("two units")
+    };
+    assert!(paper.max_abs_lsb > 30.0 && explog.max_abs_lsb <= 1.0);
+    assert!(explog.correctly_rounded > paper.correctly_rounded);
+    assert_eq!((paper.max_rise_lsb, explog.max_rise_lsb), (0.0, 0.0));
+    assert_eq!(explog.bram, 0);
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(json["samples"], 3 * 40);
