@@ -1,0 +1,393 @@
+//! Inputs CSV: [`read_csv`] / [`parse_csv`] read a user's float inputs with their header,
+//! checking every field, and [`csv_header`] / [`csv_fields`] write them (`--dump`) so that a
+//! dumped workload reads back bit for bit.
+
+use super::{Sample, Shape};
+use crate::device::config::{ArgMode, FrontEnd};
+use crate::{Error, Result};
+use std::path::Path;
+
+/// The CSV header for the mode (used by --dump and by tests).
+pub fn csv_header(front: FrontEnd, arg: ArgMode) -> &'static str {
+    match Shape::of(front, arg) {
+        Shape::Blinn => "nx,ny,nz,hx,hy,hz,n",
+        Shape::Phong => "nx,ny,nz,lx,ly,lz,vx,vy,vz,n",
+        Shape::Core => "x,n",
+    }
+}
+
+/// The sample's input fields as CSV text, in header order (f64 printed with `{}`, Rust's
+/// shortest representation that parses back to the same bits; no trailing newline).
+pub fn csv_fields(s: &Sample) -> String {
+    let (floats, exp): (Vec<f64>, u32) = match *s {
+        Sample::Blinn { n, h, exp } => ([n, h].concat(), exp),
+        Sample::Phong { n, l, v, exp } => ([n, l, v].concat(), exp),
+        Sample::Core { x, exp } => (vec![x], exp),
+    };
+    let mut out: Vec<String> = floats.iter().map(|v| format!("{v}")).collect();
+    out.push(exp.to_string());
+    out.join(",")
+}
+
+/// Reads a CSV of float inputs with a header line. Columns, exactly these names in this order
+/// (see [`csv_header`]): blinn `nx,ny,nz,hx,hy,hz,n`, phong `nx,ny,nz,lx,ly,lz,vx,vy,vz,n`,
+/// core (whatever the front end) `x,n`.
+///
+/// Whitespace around fields is allowed, and empty lines at the end; `#` comment lines, empty
+/// lines before the last row, and a file with a header but no rows are errors. Values must be
+/// finite; vector components within `[-2, 2]` (the input format holds `[-2, 2)`: 2 itself
+/// saturates, which is the quantiser's business); core `x` within `[0, 2)` radians; `n` an
+/// integer (`3` or `3.0`) in `1..=n_max`. Every error is `Error::Inputs` with the 1-based line
+/// and a message naming the column or the problem.
+pub fn read_csv(path: &Path, front: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_csv(path, &text, front, arg, n_max)
+}
+
+/// Parses the text of an inputs CSV as [`read_csv`] does; `path` only names the file in
+/// errors. The fuzz target calls this.
+pub fn parse_csv(
+    path: &Path,
+    text: &str,
+    front: FrontEnd,
+    arg: ArgMode,
+    n_max: u32,
+) -> Result<Vec<Sample>> {
+    let err = |line: usize, msg: String| Error::Inputs {
+        path: path.to_path_buf(),
+        line,
+        msg,
+    };
+    let shape = Shape::of(front, arg);
+    let header = csv_header(front, arg);
+    let columns: Vec<&str> = header.split(',').collect();
+
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let lines: Vec<&str> = text.lines().collect();
+    // Trailing empty lines are allowed; everything up to the last non-empty line is checked.
+    let used = lines
+        .iter()
+        .rposition(|l| !l.trim().is_empty())
+        .map_or(0, |i| i + 1);
+    if used == 0 {
+        return Err(err(
+            1,
+            format!("the file is empty: expected the header `{header}`"),
+        ));
+    }
+
+    let got: Vec<&str> = lines[0].split(',').map(str::trim).collect();
+    if got != columns {
+        let detail = match columns.iter().zip(&got).position(|(a, b)| a != b) {
+            Some(i) => format!(
+                "column {} is `{}`, expected `{}`",
+                i + 1,
+                got[i],
+                columns[i]
+            ),
+            None => format!("{} columns, expected {}", got.len(), columns.len()),
+        };
+        return Err(err(
+            1,
+            format!(
+                "header `{}` does not match ({detail}): expected `{header}` for {}",
+                lines[0].trim(),
+                mode_name(front, arg)
+            ),
+        ));
+    }
+    if used == 1 {
+        return Err(err(2, format!("no data rows after the header `{header}`")));
+    }
+
+    let mut samples = Vec::with_capacity(used - 1);
+    for (i, raw) in lines[1..used].iter().enumerate() {
+        let line = i + 2;
+        let row = raw.trim();
+        if row.is_empty() {
+            return Err(err(
+                line,
+                "empty line (empty lines are allowed only at the end of the file)".into(),
+            ));
+        }
+        if row.starts_with('#') {
+            return Err(err(line, "comment lines (`#`) are not allowed".into()));
+        }
+        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+        if fields.len() != columns.len() {
+            return Err(err(
+                line,
+                format!(
+                    "{} fields, expected {} (`{header}`)",
+                    fields.len(),
+                    columns.len()
+                ),
+            ));
+        }
+        let mut values = Vec::with_capacity(fields.len());
+        for (&col, &field) in columns.iter().zip(&fields) {
+            let v = parse_finite(field).map_err(|m| err(line, format!("column `{col}`: {m}")))?;
+            let range = if col == "n" {
+                check_exp(v, n_max)
+            } else if col == "x" {
+                check_range(v, 0.0, 2.0, true, " radians")
+            } else {
+                check_range(v, -2.0, 2.0, false, "")
+            };
+            range.map_err(|m| err(line, format!("column `{col}`: `{field}` {m}")))?;
+            values.push(v);
+        }
+        let exp = values[values.len() - 1] as u32;
+        let vec3 = |k: usize| [values[k], values[k + 1], values[k + 2]];
+        samples.push(match shape {
+            Shape::Blinn => Sample::Blinn {
+                n: vec3(0),
+                h: vec3(3),
+                exp,
+            },
+            Shape::Phong => Sample::Phong {
+                n: vec3(0),
+                l: vec3(3),
+                v: vec3(6),
+                exp,
+            },
+            Shape::Core => Sample::Core { x: values[0], exp },
+        });
+    }
+    Ok(samples)
+}
+
+fn mode_name(front: FrontEnd, arg: ArgMode) -> String {
+    match arg {
+        ArgMode::Core => "core mode".into(),
+        _ => format!("the {front} front end"),
+    }
+}
+
+fn parse_finite(field: &str) -> std::result::Result<f64, String> {
+    // Rust's parser accepts "nan" and "inf": they parse, and are then rejected by name.
+    match field.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("`{field}` is not finite")),
+        Err(_) if field.is_empty() => Err("empty field is not a number".into()),
+        Err(_) => Err(format!("`{field}` is not a number")),
+    }
+}
+
+fn check_exp(v: f64, n_max: u32) -> std::result::Result<(), String> {
+    if v.fract() != 0.0 {
+        return Err("is not an integer (the exponent n must be)".into());
+    }
+    if v < 1.0 || v > n_max as f64 {
+        return Err(format!("is outside 1..={n_max} (n_max)"));
+    }
+    Ok(())
+}
+
+fn check_range(
+    v: f64,
+    lo: f64,
+    hi: f64,
+    open: bool,
+    unit: &str,
+) -> std::result::Result<(), String> {
+    let above = if open { v >= hi } else { v > hi };
+    if v < lo || above {
+        let close = if open { ')' } else { ']' };
+        return Err(format!("is outside [{lo}, {hi}{close}{unit}"));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{MODES, take};
+    use super::super::{Workload, hard_cases};
+    use super::*;
+    use std::io::Write;
+    fn write(text: &str) -> tempfile::NamedTempFile {
+        let mut f = tempfile::NamedTempFile::new().unwrap();
+        f.write_all(text.as_bytes()).unwrap();
+        f.flush().unwrap();
+        f
+    }
+
+    #[test]
+    fn read_csv_round_trips_csv_fields() {
+        for (front, arg) in MODES {
+            let len = hard_cases(front, arg, 1000).len();
+            let mut samples = take(Workload::Hard, front, arg, 1000, 2, 2 * len);
+            samples.extend(take(Workload::Random, front, arg, 1000, 2, 500));
+            samples.extend(take(Workload::Sphere, front, arg, 1000, 2, 50));
+            let mut text = format!("{}\n", csv_header(front, arg));
+            for s in &samples {
+                text += &csv_fields(s);
+                text += "\n";
+            }
+            text += "\n  \n";
+            let f = write(&text);
+            let back = read_csv(f.path(), front, arg, 1000).unwrap();
+            assert_eq!(back.len(), samples.len());
+            // Bit for bit, signed zeros included.
+            for (a, b) in samples.iter().zip(&back) {
+                assert_eq!(csv_fields(a), csv_fields(b));
+                assert_eq!(a, b);
+            }
+        }
+    }
+
+    #[test]
+    fn read_csv_accepts_whitespace_and_integral_floats() {
+        let f = write(" x , n \n 0.5 ,\t3\n1.0,4.0\r\n");
+        let got = read_csv(f.path(), FrontEnd::Phong, ArgMode::Core, 10).unwrap();
+        assert_eq!(
+            got,
+            vec![
+                Sample::Core { x: 0.5, exp: 3 },
+                Sample::Core { x: 1.0, exp: 4 }
+            ]
+        );
+    }
+
+    fn read_err(text: &str, front: FrontEnd, arg: ArgMode) -> (usize, String) {
+        let f = write(text);
+        match read_csv(f.path(), front, arg, 1000) {
+            Err(Error::Inputs { line, msg, .. }) => {
+                let shown = Error::Inputs {
+                    path: f.path().into(),
+                    line,
+                    msg: msg.clone(),
+                }
+                .to_string();
+                assert!(shown.contains(&format!("line {line}")), "{shown}");
+                (line, msg)
+            }
+            other => panic!("{text:?}: expected an inputs error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn read_csv_rejects_bad_files() {
+        let bh = "nx,ny,nz,hx,hy,hz,n\n";
+        let ok = "0,0,1,0,0,1,5\n";
+        let cases: &[(String, usize, &[&str])] = &[
+            (String::new(), 1, &["empty", "nx,ny,nz,hx,hy,hz,n"]),
+            ("\n\n".into(), 1, &["empty"]),
+            (
+                "nx,ny,nz,lx,ly,lz,n\n0,0,1,0,0,1,5\n".into(),
+                1,
+                &["column 4 is `lx`, expected `hx`", bh.trim()],
+            ),
+            (
+                "0,0,1,0,0,1,5\n".into(),
+                1,
+                &["header", "expected `nx,ny,nz,hx,hy,hz,n`"],
+            ),
+            ("nx,ny,nz,hx,hy,hz\n".into(), 1, &["6 columns, expected 7"]),
+            (bh.into(), 2, &["no data rows"]),
+            (
+                format!("{bh}{ok}nan,0,1,0,0,1,5\n"),
+                3,
+                &["`nx`", "not finite"],
+            ),
+            (
+                format!("{bh}{ok}{ok}0,0,1,0,inf,1,5\n"),
+                4,
+                &["`hy`", "not finite"],
+            ),
+            (
+                format!("{bh}0,0,1,0,0,-infinity,5\n"),
+                2,
+                &["`hz`", "not finite"],
+            ),
+            (
+                format!("{bh}0,0,1,0,0,1,0\n"),
+                2,
+                &["`n`", "outside 1..=1000"],
+            ),
+            (
+                format!("{bh}0,0,1,0,0,1,1001\n"),
+                2,
+                &["`n`", "outside 1..=1000"],
+            ),
+            (
+                format!("{bh}0,0,1,0,0,1,2.5\n"),
+                2,
+                &["`n`", "not an integer"],
+            ),
+            (format!("{bh}0,0,1,0,0,1,nan\n"), 2, &["`n`", "not finite"]),
+            (
+                format!("{bh}{ok}0,0,1,0,0,1\n"),
+                3,
+                &["6 fields, expected 7"],
+            ),
+            (
+                format!("{bh}0,0,1,0,0,1,5,6\n"),
+                2,
+                &["8 fields, expected 7"],
+            ),
+            (
+                format!("{bh}0,zero,1,0,0,1,5\n"),
+                2,
+                &["`ny`", "`zero` is not a number"],
+            ),
+            (format!("{bh}0,,1,0,0,1,5\n"), 2, &["`ny`", "not a number"]),
+            (
+                format!("{bh}0,0,2.5,0,0,1,5\n"),
+                2,
+                &["`nz`", "outside [-2, 2]"],
+            ),
+            (
+                format!("{bh}0,0,1,-2.000001,0,1,5\n"),
+                2,
+                &["`hx`", "outside [-2, 2]"],
+            ),
+            (format!("{bh}# a comment\n{ok}"), 2, &["comment"]),
+            (format!("{bh}{ok}\n{ok}"), 3, &["empty line"]),
+        ];
+        for (text, line, needles) in cases {
+            let (got_line, msg) = read_err(text, FrontEnd::Blinn, ArgMode::Angle);
+            assert_eq!(got_line, *line, "{text:?}: {msg}");
+            for needle in *needles {
+                assert!(msg.contains(needle), "{text:?}: `{msg}` lacks `{needle}`");
+            }
+        }
+        // Core mode: x in [0, 2) radians.
+        for (row, needle) in [
+            ("2,5", "outside [0, 2)"),
+            ("-0.001,5", "outside [0, 2)"),
+            ("1,0", "`n`"),
+        ] {
+            let (line, msg) = read_err(
+                &format!("x,n\n0,1\n{row}\n"),
+                FrontEnd::Blinn,
+                ArgMode::Core,
+            );
+            assert_eq!(line, 3);
+            assert!(msg.contains(needle) && msg.contains('`'), "{msg}");
+        }
+        // The front end's header is not accepted in core mode, nor the other front end's.
+        let (_, msg) = read_err(&format!("{bh}{ok}"), FrontEnd::Blinn, ArgMode::Core);
+        assert!(msg.contains("expected `x,n`"), "{msg}");
+        let (_, msg) = read_err(&format!("{bh}{ok}"), FrontEnd::Phong, ArgMode::Angle);
+        assert!(msg.contains("nx,ny,nz,lx,ly,lz,vx,vy,vz,n"), "{msg}");
+        // Edges that are allowed: |v| = 2 and n = n_max.
+        let f = write(&format!("{bh}-2,0,2,0,0,1,1000\n"));
+        assert_eq!(
+            read_csv(f.path(), FrontEnd::Blinn, ArgMode::Angle, 1000)
+                .unwrap()
+                .len(),
+            1
+        );
+    }
+
+    #[test]
+    fn read_csv_reports_a_missing_file_as_io() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("none.csv");
+        assert!(matches!(
+            read_csv(&missing, FrontEnd::Blinn, ArgMode::Angle, 10),
+            Err(Error::Io { .. })
+        ));
+    }
+}
