@@ -1,0 +1,381 @@
+//! The cost model's primitives: the timing constants of the HX8K (nextpnr-ice40 0.4) and one
+//! function per hardware primitive (register, adder, comparator, mux, multiplier, shifter,
+//! ROM, square root, divider, requantiser), each a [`Block`] from its operand widths. Apart
+//! from `mod.rs` (the types they return and the part) because these are the fitted numbers
+//! docs/calibration.md tunes, and they change together.
+
+use super::{Block, Cost, Operand};
+use crate::hw::fixed_point::{Format, Rounding};
+use serde::Serialize;
+
+// Timing constants (HX8K, nextpnr-ice40 0.4). A register-to-register path is
+// T_REG + the blocks' delays.
+
+/// Clock-to-out, setup and the final net of a register-to-register path.
+pub const T_REG_NS: f64 = 1.2;
+/// One LUT level and the net after it.
+pub const T_LUT_NS: f64 = 1.0;
+/// One SB_CARRY step of a carry chain.
+pub const T_CARRY_NS: f64 = 0.15;
+
+/// What chaining two blocks saves: their boundary LUT levels merge (fitted on the
+/// calibration table, docs/calibration.md).
+pub const T_MERGE_NS: f64 = 1.5;
+
+/// GE of one register bit (16 transistors).
+pub const GE_DFF: f64 = 4.0;
+
+/// `w` register bits.
+pub fn reg(w: u32) -> Cost {
+    Cost {
+        ge: GE_DFF * w as f64,
+        dff: w as f64,
+        ..Cost::ZERO
+    }
+}
+
+/// A carry-chain adder or subtractor of `w` result bits: one LUT4 and one SB_CARRY per bit
+/// (Yosys maps `$alu` so), about 8.3 GE per bit in CMOS.
+pub fn add(w: u32) -> Block {
+    let w = w as f64;
+    Block {
+        cost: Cost {
+            ge: 8.3 * w,
+            lut4: w + 1.0,
+            carry: w,
+            ..Cost::ZERO
+        },
+        delay_ns: 0.76 + T_CARRY_NS * w,
+    }
+}
+
+/// A subtractor: the same as an adder.
+pub fn sub(w: u32) -> Block {
+    add(w)
+}
+
+/// A magnitude comparator of two `w`-bit values (`a >= b`): a subtractor's carry chain with
+/// the difference unused, and a second LUT per bit that Yosys spends on the operands.
+pub fn cmp(w: u32) -> Block {
+    let w = w as f64;
+    Block {
+        cost: Cost {
+            ge: 6.0 * w,
+            lut4: 2.0 * w,
+            carry: w,
+            ..Cost::ZERO
+        },
+        delay_ns: 1.64 + T_CARRY_NS * w,
+    }
+}
+
+/// Comparison of a `w`-bit value against a constant: a LUT tree, no carry chain.
+pub fn cmp_const(w: u32) -> Block {
+    let luts = (w as f64 / 3.0).ceil();
+    Block {
+        cost: Cost {
+            ge: 2.0 * w as f64,
+            lut4: luts,
+            ..Cost::ZERO
+        },
+        delay_ns: T_LUT_NS * levels(w, 4),
+    }
+}
+
+/// A `ways`-to-1 multiplexer of `w` bits (3 GE per 2:1 bit; a LUT4 holds a 2:1 bit, and a
+/// 4:1 bit takes two or three LUT4s).
+pub fn mux(w: u32, ways: u32) -> Block {
+    let ways = ways.max(2) as f64;
+    let per_bit = ways - 1.0;
+    Block {
+        cost: Cost {
+            ge: 3.0 * w as f64 * per_bit,
+            lut4: w as f64 * per_bit * if ways > 2.0 { 0.75 } else { 1.0 },
+            ..Cost::ZERO
+        },
+        // A LUT level per 2:1 step; a wide select net adds fan-out delay (measured 1.4 ns
+        // at 8 bits, 2.7 ns at 48).
+        delay_ns: (1.2 + 0.025 * w as f64) * ways.log2().ceil(),
+    }
+}
+
+/// `a & b`-style glue logic of `luts` LUT4s and `levels` levels.
+pub fn logic(luts: f64, levels: f64) -> Block {
+    Block {
+        cost: Cost {
+            ge: 3.0 * luts,
+            lut4: luts,
+            ..Cost::ZERO
+        },
+        delay_ns: T_LUT_NS * levels,
+    }
+}
+
+/// LUT4 levels of a tree reducing `n` inputs with `fan_in`-input LUTs.
+fn levels(n: u32, fan_in: u32) -> f64 {
+    let mut l: f64 = 0.0;
+    let mut n = n.max(1);
+    while n > 1 {
+        n = n.div_ceil(fan_in);
+        l += 1.0;
+    }
+    l.max(1.0)
+}
+
+/// Variable multiplier of `a` by `b`, full width. Yosys 0.23 `synth_ice40` (no `-dsp`)
+/// builds the partial products and their compression in LUTs (ABC), and only the final
+/// adder on a carry chain: LUT4 ~ 3.2 ab - 3.2 (a + b) + 21 for signed operands, 12% fewer
+/// for unsigned ones (fitted on 4x4 to 24x24, residuals within 5% from 6x6 up); the delay
+/// grows with the tree depth (log2 of the narrower operand) and the final adder.
+pub fn mul(a: Operand, b: Operand) -> Block {
+    let (wa, wb) = (a.width.max(1) as f64, b.width.max(1) as f64);
+    // A 1-bit operand is an AND array.
+    if wa.min(wb) <= 1.0 {
+        return logic(wa.max(wb), 1.0);
+    }
+    let sign = match (a.signed, b.signed) {
+        (true, true) => 1.0,
+        (false, false) => 0.88,
+        _ => 0.94,
+    };
+    let ab = wa * wb;
+    let lut = ((3.2 * ab - 3.2 * (wa + wb) + 21.0) * sign).max(ab);
+    let carry = (wa + wb - 8.0).max(2.0);
+    // 0.88: the whole-design fit of docs/calibration.md (ABC shares more in context).
+    let ge = 0.88 * ((11.7 * ab - 9.9 * (wa + wb) + 34.0) * sign).max(6.0 * ab);
+    Block {
+        cost: Cost {
+            ge,
+            lut4: lut,
+            carry,
+            ..Cost::ZERO
+        },
+        delay_ns: 0.8 + 1.69 * wa.min(wb).log2() + 0.17 * (wa + wb),
+    }
+}
+
+/// Multiplier by a constant `k` of a `w`-bit operand. Yosys's `maccmap` makes one
+/// partial product per one bit of `k` (no signed-digit recoding) and compresses them in
+/// LUTs like a variable product's, with the final adder on a carry chain.
+pub fn mul_const(w: u32, k: u64) -> Block {
+    let ones = k.count_ones();
+    if ones <= 1 {
+        return Block::NONE; // a shift
+    }
+    let width = w + 64 - k.leading_zeros();
+    let terms = (ones - 1) as f64;
+    Block {
+        cost: Cost {
+            ge: 16.0 * terms * w as f64,
+            lut4: 2.0 * terms * w as f64,
+            carry: width as f64,
+            ..Cost::ZERO
+        },
+        delay_ns: T_LUT_NS * levels(ones, 3) + add(width).delay_ns,
+    }
+}
+
+/// Nonzero digits of `k` in canonical signed-digit form.
+pub fn csd_digits(mut k: u64) -> u32 {
+    let mut n = 0;
+    while k != 0 {
+        if k & 1 == 1 {
+            n += 1;
+            // A run of ones ...0111 becomes ..100(-1): subtract or add to clear it.
+            if k & 2 == 2 {
+                k = k.wrapping_add(1);
+            } else {
+                k -= 1;
+            }
+        }
+        k >>= 1;
+    }
+    n
+}
+
+/// A product plus `addends` further terms of `w_sum` bits, as Yosys's `alumacc` folds
+/// `a * b + c` into one `$macc`: the addend enters the product's compression tree, which
+/// has room for it, and adds a level. Fitted on the calibration table: the parallel Horner
+/// stages (a product and a shifted addend each) come out at 0.95 of the bare product's
+/// LUT4s, where the shared one (a bare product and carry-chain adders) matches the model.
+pub fn macc(a: Operand, b: Operand, addends: u32, w_sum: u32) -> Block {
+    let m = mul(a, b);
+    let extra = addends as f64;
+    let _ = w_sum;
+    let mut cost = m.cost * 0.95;
+    cost.ge = m.cost.ge + 2.0 * extra * w_sum as f64;
+    Block {
+        cost,
+        delay_ns: m.delay_ns + T_LUT_NS * extra,
+    }
+}
+
+/// A left barrel shifter `x << e` of a `w`-bit value by `0..=max_shift`, result kept to
+/// `w_out` bits: one 2:1 mux level per bit of the shift amount.
+pub fn barrel_shift(w: u32, max_shift: u32, w_out: u32) -> Block {
+    if max_shift == 0 {
+        return Block::NONE;
+    }
+    let stages = 32 - max_shift.leading_zeros();
+    let bits = w_out.min(w + max_shift) as f64;
+    Block {
+        cost: Cost {
+            ge: 1.85 * bits * stages as f64,
+            lut4: bits * stages as f64 * 0.8 + 0.6 * (1u64 << stages.min(20)) as f64,
+            ..Cost::ZERO
+        },
+        // Two mux levels fit one LUT4 level.
+        delay_ns: T_LUT_NS * (stages as f64 / 2.0).ceil() + 0.8,
+    }
+}
+
+/// How a ROM maps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RomKind {
+    /// SB_RAM40_4K blocks (synchronous read: the block's output register is the stage's).
+    Bram,
+    /// LUT4s (16 words per LUT per bit, and a mux tree) followed by DFFs.
+    Lut,
+}
+
+/// The smallest number of 4 kbit blocks that hold `words` x `width`, over the block's four
+/// shapes 256x16, 512x8, 1024x4, 2048x2 (as Yosys's `memory_libmap` picks them).
+pub fn bram_blocks(words: u64, width: u32) -> u64 {
+    [(256u64, 16u64), (512, 8), (1024, 4), (2048, 2)]
+        .iter()
+        .map(|&(d, w)| words.div_ceil(d) * (width as u64).div_ceil(w))
+        .min()
+        .unwrap_or(0)
+}
+
+/// Where Yosys 0.23 puts a ROM of `words` words: block RAM from 128 words up (seen at 128
+/// and 256 words; 64 and 32 words stayed in LUTs).
+pub fn rom_kind(words: u64) -> RomKind {
+    if words > 64 {
+        RomKind::Bram
+    } else {
+        RomKind::Lut
+    }
+}
+
+/// GE of a ROM array of `bits` bits: 0.5 GE per bit, a mask-programmed ROM's density (an
+/// SRAM would take about three times that). `stat -tech cmos` does not see inside a block
+/// RAM, so this figure is not checked against synthesis.
+pub fn rom_array_ge(bits: f64) -> f64 {
+    0.5 * bits
+}
+
+/// A synchronous-read ROM of `words` x `width` bits, output registered. In block RAM the
+/// register is the block's own; in LUTs it is `width` DFFs (counted here), after a
+/// `words / 16`-input mux tree per bit (7.7 LUT4 per bit at 64 words, 3.3 at 32).
+pub fn rom(words: u64, width: u32) -> (RomKind, Block) {
+    let kind = rom_kind(words);
+    let w = width as f64;
+    let b = match kind {
+        RomKind::Bram => Block {
+            cost: Cost {
+                ge: rom_array_ge((words * width as u64) as f64),
+                bram: bram_blocks(words, width) as f64,
+                ..Cost::ZERO
+            },
+            // Clock-to-out of the block's read port is slower than a DFF's.
+            delay_ns: 2.0,
+        },
+        RomKind::Lut => {
+            let per_bit = words.div_ceil(16) as f64 * 1.9;
+            Block {
+                cost: Cost {
+                    ge: 2.0 * per_bit * w * 4.0,
+                    lut4: per_bit * w,
+                    ..Cost::ZERO
+                } + reg(width),
+                delay_ns: T_LUT_NS * (1.0 + levels(words.div_ceil(16) as u32, 4)),
+            }
+        }
+    };
+    (kind, b)
+}
+
+/// Restoring square root of a `radicand`-bit unsigned integer as `rtl_model/brdf_isqrt.v`
+/// unrolls it: `H = radicand / 2` iterations, each an `(H + 2)`-bit comparison and
+/// subtraction and a restore mux (Yosys trims little of the constant-zero upper bits of the
+/// early iterations: 1.68 SB_CARRY and 3.2 SB_LUT4 per iteration bit, measured at H = 16),
+/// and with `round` the correction `r + (rem > r)`. Combinational (one pipeline stage): the
+/// delay is the sum of the iterations', a carry chain and about three LUT levels and nets
+/// each (measured 5.7 ns per 18-bit iteration).
+pub fn isqrt(radicand: u32, round: bool) -> Block {
+    let h = radicand.div_ceil(2).max(1);
+    let bits = (h * (h + 2)) as f64;
+    let mut b = Block {
+        cost: Cost {
+            ge: 6.0 * bits,
+            lut4: 2.7 * bits,
+            carry: 1.5 * bits,
+            ..Cost::ZERO
+        },
+        delay_ns: h as f64 * (3.0 + T_CARRY_NS * (h + 2) as f64),
+    };
+    if round {
+        b = b.then(cmp(h + 2)).then(add(h));
+    }
+    b
+}
+
+/// Restoring array divider, `n`-bit dividend by `d`-bit divisor to an `n`-bit quotient:
+/// `n` iterations, each a `(d + 1)`-bit trial subtraction and a restore mux.
+pub fn div(n: u32, d: u32) -> Block {
+    let step = sub(d + 1).then(mux(d, 2));
+    Block {
+        cost: step.cost * n as f64,
+        delay_ns: n as f64 * (T_CARRY_NS * (d + 1) as f64 + T_LUT_NS),
+    }
+}
+
+/// A requantisation point as `rtl_model/brdf_requant.v` builds it: a signed `in_w`-bit value
+/// shifted right by `shift` bits (left when negative) with `rounding`, then fitted to `out`.
+/// The working width `EW` keeps the input, a carry bit and two guard bits; rounding to
+/// nearest is a carry chain over the `EW - shift` kept bits (the constant half-LSB enters
+/// at the lowest kept bit; half-even adds the kept LSB and subtracts one: a three-input sum
+/// in the same chain, with a LUT per bit more). Saturation is a range check over the bits
+/// above the output (a LUT tree) and a 2:1 mux per output bit, muxing in the limit; wrap is
+/// free. Fitted on the six requantisation points of the default configuration (carries
+/// exact, LUT4 within 2).
+pub fn requantize(in_w: u32, shift: i32, out: Format, rounding: Rounding, saturate: bool) -> Block {
+    let rs = shift.max(0) as u32;
+    let ls = (-shift).max(0) as u32;
+    let w0 = in_w.max(rs + 1) + 1 + ls;
+    let ew = w0.max(out.width() + 1) + 1;
+    let kept = ew - rs;
+    let mut b = Block::NONE;
+    if rs > 0 && rounding != Rounding::Trunc {
+        let chain = kept.saturating_sub(2).max(1);
+        b = b.then(Block {
+            cost: Cost {
+                ge: 6.5 * chain as f64,
+                lut4: chain as f64,
+                carry: chain as f64,
+                ..Cost::ZERO
+            },
+            delay_ns: 0.76 + T_CARRY_NS * chain as f64,
+        });
+        if rounding == Rounding::HalfEven {
+            b.cost.lut4 += chain as f64;
+            b.cost.ge += 4.0 * chain as f64;
+            b.delay_ns += T_LUT_NS;
+        }
+    }
+    let high = ew.saturating_sub(out.width());
+    if saturate && high > 0 {
+        let range = (high as f64 / 3.0).ceil();
+        b = b.then(Block {
+            cost: Cost {
+                ge: 3.0 * (out.width() as f64 + range),
+                lut4: out.width() as f64 + range,
+                ..Cost::ZERO
+            },
+            delay_ns: T_LUT_NS * (levels(high, 4) + 1.0),
+        });
+    }
+    b
+}
