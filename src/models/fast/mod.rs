@@ -292,8 +292,20 @@ impl Fast {
     /// The explog unit from the dot product's output `d` on: what `verify --exhaustive`
     /// runs over every `d` code.
     pub fn explog_from_d(&self, d: i64, n: u32) -> FastOut {
+        self.one_out(|ev| self.explog(d, n as i64, ev))
+    }
+
+    /// Output codes of the explog unit for the `d` codes `d0, d0 + 1, ...` at exponent `n`
+    /// (one per slot of `out`); returns the events met.
+    pub fn explog_codes(&self, n: u32, d0: i64, out: &mut [u16]) -> Events {
+        self.run_codes(out, |i, ev| self.explog(d0 + i, n as i64, ev).0)
+    }
+
+    /// A [`FastOut`] from a `(code, flags)` path, its events counted.
+    #[inline(always)]
+    fn one_out(&self, path: impl FnOnce(&mut i64) -> (i64, i64)) -> FastOut {
         let mut ev = 0;
-        let (out, flags) = self.explog(d, n as i64, &mut ev);
+        let (out, flags) = path(&mut ev);
         FastOut {
             out,
             events: self.events(ev),
@@ -301,12 +313,12 @@ impl Fast {
         }
     }
 
-    /// Output codes of the explog unit for the `d` codes `d0, d0 + 1, ...` at exponent `n`
-    /// (one per slot of `out`, in lanes where the CPU has them); returns the events met.
-    pub fn explog_codes(&self, n: u32, d0: i64, out: &mut [u16]) -> Events {
+    /// Fills `out` with `code(i)` for each slot `i`; returns the events met.
+    #[inline(always)]
+    fn run_codes(&self, out: &mut [u16], code: impl Fn(i64, &mut i64) -> i64) -> Events {
         let mut ev = 0;
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.explog(d0 + i as i64, n as i64, &mut ev).0 as u16;
+            *o = code(i as i64, &mut ev) as u16;
         }
         self.events(ev)
     }
@@ -387,23 +399,13 @@ impl Fast {
     /// feeds them; in the vector modes, what the argument unit feeds them):
     /// `verify::horner_out(design, x, n)`.
     pub fn horner(&self, x: i64, n: u32) -> FastOut {
-        let mut ev = 0;
-        let (out, flags) = self.tail(x, n as i64, false, &mut ev);
-        FastOut {
-            out,
-            events: self.events(ev),
-            flags: flags as u8,
-        }
+        self.one_out(|ev| self.tail(x, n as i64, false, ev))
     }
 
     /// Output codes for the argument codes `x0, x0 + 1, ...` (one per slot of `out`) at
     /// exponent `n`; returns the overflow events met.
     pub fn horner_codes(&self, n: u32, x0: i64, out: &mut [u16]) -> Events {
-        let mut ev = 0;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.tail(x0 + i as i64, n as i64, false, &mut ev).0 as u16;
-        }
-        self.events(ev)
+        self.run_codes(out, |i, ev| self.tail(x0 + i, n as i64, false, ev).0)
     }
 
     /// The argument unit alone (angle or cosine mode): `d` code in, `(x code, flags)` out.

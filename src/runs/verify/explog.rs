@@ -18,7 +18,7 @@
 //! ```
 
 use super::exhaustive::{Options, bar, ideal_lsb};
-use super::report::{Exhaustive, Mismatch, PerN, finish, new_report};
+use super::report::{Exhaustive, PerN, Tally, finish, new_report};
 use super::{Violation, input_for_d};
 use crate::device::datapath::Token;
 use crate::device::design::{Design, StageKind};
@@ -48,10 +48,7 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
     ));
     #[derive(Default)]
     struct Sweep {
-        points: u64,
-        ref_mism: u64,
-        golden_mism: u64,
-        first: Option<Mismatch>,
+        tally: Tally,
         misses: u64,
         edges_bad: u64,
     }
@@ -69,39 +66,20 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
                 return s;
             }
             let f = fast.eval(&inp).out;
-            let g = golden::eval(d, &inp);
-            s.points += 1;
-            let (bad_ref, bad_golden) = (f != tok.out, g != f);
-            s.ref_mism += bad_ref as u64;
-            s.golden_mism += bad_golden as u64;
-            if (bad_ref || bad_golden) && s.first.is_none() {
-                s.first = Some(Mismatch {
-                    n,
-                    code: dc,
-                    fast: f,
-                    reference: tok.out,
-                    golden: Some(g),
-                });
-            }
+            s.tally
+                .record(n, dc, f, tok.out, golden::eval(d, &inp), false);
             let edge_bad = (dc <= 0 && f != 0) || (dc > one && fast.explog_from_d(one, n).out != f);
             s.edges_bad += edge_bad as u64;
             s
         })
         .reduce(Sweep::default, |mut a, b| {
-            a.points += b.points;
-            a.ref_mism += b.ref_mism;
-            a.golden_mism += b.golden_mism;
-            a.first = a.first.or(b.first);
+            a.tally = a.tally.merge(b.tally);
             a.misses += b.misses;
             a.edges_bad += b.edges_bad;
             a
         });
     pb.inc(1);
-    r.d_codes = sweep.points;
-    r.golden_points = sweep.points;
-    r.reference_mismatches = sweep.ref_mism;
-    r.golden_mismatches = sweep.golden_mism;
-    r.first_mismatch = sweep.first;
+    sweep.tally.report(&mut r);
     r.construction_misses = sweep.misses;
     r.d_edges_ok = Some(sweep.edges_bad == 0);
 

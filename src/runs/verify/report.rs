@@ -65,6 +65,64 @@ pub struct Exhaustive {
     pub pass: bool,
     pub failures: Vec<String>,
 }
+/// What a sweep of whole-device points counts: points, the two kinds of mismatch, and the
+/// first (the vector modes' and the explog unit's `d` sweeps share it).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Tally {
+    pub points: u64,
+    pub ref_mism: u64,
+    pub golden_mism: u64,
+    pub first: Option<Mismatch>,
+}
+
+impl Tally {
+    /// One point: the fast code against the reference's and the golden model's; `also_bad`
+    /// marks a reference mismatch found elsewhere (an intermediate signal).
+    pub fn record(
+        &mut self,
+        n: u32,
+        code: i64,
+        fast: i64,
+        reference: i64,
+        golden: i64,
+        also_bad: bool,
+    ) {
+        self.points += 1;
+        let (bad_ref, bad_golden) = (fast != reference || also_bad, golden != fast);
+        self.ref_mism += bad_ref as u64;
+        self.golden_mism += bad_golden as u64;
+        if (bad_ref || bad_golden) && self.first.is_none() {
+            self.first = Some(Mismatch {
+                n,
+                code,
+                fast,
+                reference,
+                golden: Some(golden),
+            });
+        }
+    }
+
+    /// Both tallies in one.
+    pub fn merge(mut self, o: Tally) -> Tally {
+        self.points += o.points;
+        self.ref_mism += o.ref_mism;
+        self.golden_mism += o.golden_mism;
+        self.first = self.first.or(o.first);
+        self
+    }
+
+    /// Into the report.
+    pub fn report(&self, r: &mut Exhaustive) {
+        r.d_codes += self.points;
+        r.golden_points += self.points;
+        r.reference_mismatches += self.ref_mism;
+        r.golden_mismatches += self.golden_mism;
+        if r.first_mismatch.is_none() {
+            r.first_mismatch = self.first;
+        }
+    }
+}
+
 pub(super) fn new_report(d: &Design) -> Exhaustive {
     Exhaustive {
         config: crate::runs::sim::describe(d),

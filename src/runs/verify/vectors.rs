@@ -3,7 +3,7 @@
 //! scan, and (c) the error of the composition over every (d, n).
 
 use super::exhaustive::{NScan, Options, bar, fold_scans, ideal_lsb, out_of_range_zero, scan_n};
-use super::report::{Exhaustive, Mismatch, finish, new_report};
+use super::report::{Exhaustive, Tally, finish, new_report};
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
@@ -77,10 +77,7 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
         .collect();
     #[derive(Default)]
     struct DSweep {
-        points: u64,
-        ref_mism: u64,
-        golden_mism: u64,
-        first: Option<Mismatch>,
+        tally: Tally,
         misses: u64,
         edges_ok: bool,
     }
@@ -104,22 +101,9 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
                     continue;
                 }
                 let f = fast.eval(&inp).out;
-                let g = golden::eval(d, &inp);
-                s.points += 1;
                 let x = xs_of_d[(dc - d_lo) as usize];
-                let bad_ref = f != tok.out || x != tok.x;
-                let bad_golden = g != f;
-                s.ref_mism += bad_ref as u64;
-                s.golden_mism += bad_golden as u64;
-                if (bad_ref || bad_golden) && s.first.is_none() {
-                    s.first = Some(Mismatch {
-                        n,
-                        code: dc,
-                        fast: f,
-                        reference: tok.out,
-                        golden: Some(g),
-                    });
-                }
+                s.tally
+                    .record(n, dc, f, tok.out, golden::eval(d, &inp), x != tok.x);
                 if dc <= 0 && f != 0 {
                     s.edges_ok = false;
                 }
@@ -136,14 +120,8 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
         .collect();
     let mut edges_ok = true;
     for s in &sweeps {
-        r.d_codes += s.points;
-        r.golden_points += s.points;
-        r.reference_mismatches += s.ref_mism;
-        r.golden_mismatches += s.golden_mism;
+        s.tally.report(&mut r);
         r.construction_misses += s.misses;
-        if r.first_mismatch.is_none() {
-            r.first_mismatch = s.first;
-        }
         edges_ok &= s.edges_ok;
     }
     r.d_edges_ok = Some(edges_ok);
