@@ -130,6 +130,19 @@ proptest! {
             prop_assert_eq!(got.events, t.events);
             prop_assert_eq!(got.flags, t.flags);
         }
+        // The batch form (AVX-512 lanes where the CPU has them) over a run of codes.
+        let n = 1 + (seed % d.cfg.n_max as u64) as u32;
+        let d0 = lo + (seed % (hi - lo + 1) as u64) as i64;
+        let len = ((hi - d0 + 1) as usize).min(1001);
+        let mut codes = vec![0u16; len];
+        let ev = fast.explog_codes(n, d0, &mut codes);
+        let mut want_ev = chebrdf::hw::fixed_point::Events::default();
+        for (i, c) in codes.iter().enumerate() {
+            let one = fast.clone().scalar_only().explog_from_d(d0 + i as i64, n);
+            prop_assert_eq!(*c as i64, one.out, "d {}", d0 + i as i64);
+            want_ev.add(one.events);
+        }
+        prop_assert_eq!(ev, want_ev);
     }
 
     #[test]

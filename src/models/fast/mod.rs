@@ -296,9 +296,42 @@ impl Fast {
     }
 
     /// Output codes of the explog unit for the `d` codes `d0, d0 + 1, ...` at exponent `n`
-    /// (one per slot of `out`); returns the events met.
+    /// (one per slot of `out`, in AVX-512 lanes where the CPU has them); returns the events
+    /// met.
     pub fn explog_codes(&self, n: u32, d0: i64, out: &mut [u16]) -> Events {
-        self.run_codes(out, |i, ev| self.explog(d0 + i, n as i64, ev).0)
+        let mut done = 0;
+        let mut lane_events = 0;
+        #[cfg(target_arch = "x86_64")]
+        if self.lanes {
+            done = out.len() / LANES * LANES;
+            // SAFETY: `lanes` is set only when the CPU has the features the function is
+            // compiled for (`has_avx512`).
+            lane_events = unsafe { self.explog_codes_avx512(n, d0, &mut out[..done]) };
+        }
+        let mut ev = self.run_codes(&mut out[done..], |i, ev| {
+            self.explog(d0 + done as i64 + i, n as i64, ev).0
+        });
+        ev.add(self.events(lane_events));
+        ev
+    }
+
+    /// [`Fast::explog_codes`] on [`LANES`] consecutive `d` codes per step (`out.len()` a
+    /// multiple of [`LANES`]); returns the count of events.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+    fn explog_codes_avx512(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        use crate::hw::lane::avx512::V;
+        let mut ev = V::splat(0);
+        let step = V::from_array(std::array::from_fn(|j| j as i64));
+        let nv = V::splat(n as i64);
+        for (k, o) in out.chunks_exact_mut(LANES).enumerate() {
+            let d = V::splat(d0 + (k * LANES) as i64) + step;
+            let (code, _) = self.explog::<V>(d, nv, &mut ev);
+            for (o, c) in o.iter_mut().zip(code.to_array()) {
+                *o = c as u16;
+            }
+        }
+        ev.to_array().iter().sum()
     }
 
     /// A [`FastOut`] from a `(code, flags)` path, its events counted.

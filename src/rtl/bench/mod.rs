@@ -40,7 +40,8 @@ use crate::{Error, Result};
 use serde::Serialize;
 use std::path::PathBuf;
 use timing::{
-    BUFFER, bit_true_rates, check_fast, drive_traffic, export_rates, garbage, samples, time_runs,
+    BUFFER, bit_true_rates, check_fast, drive_traffic, explog_core_rates, export_rates, garbage,
+    samples, time_runs,
 };
 use verilator::{Skip, verilator};
 
@@ -179,21 +180,28 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
             }
         });
 
-    // Core mode at the same widths.
-    let core_cfg = Config {
-        arg: ArgMode::Core,
-        ..d.cfg.clone()
-    };
-    let core = Design::new(&core_cfg)?;
-    let core_fast = Fast::new(&core);
-    let core_ins = samples(&core, o.seed, BUFFER);
-    let mut core_codes = vec![0u16; core_ins.len()];
-    core_fast.eval_codes(&core_ins, &mut core_codes);
-    check_fast(&core, &core_ins, &core_codes)?;
-    let ((one, one_cpu), all) = bit_true_rates(&core_fast, &core_ins, o);
-    rs.core_sps = one;
-    rs.core_sps_cpu = one_cpu;
-    rs.core_sps_all_cores = all;
+    // Core mode at the same widths (the explog unit: the unit from d on).
+    if d.explog.is_some() {
+        let ((one, one_cpu), all) = explog_core_rates(&fast, d, o);
+        rs.core_sps = one;
+        rs.core_sps_cpu = one_cpu;
+        rs.core_sps_all_cores = all;
+    } else {
+        let core_cfg = Config {
+            arg: ArgMode::Core,
+            ..d.cfg.clone()
+        };
+        let core = Design::new(&core_cfg)?;
+        let core_fast = Fast::new(&core);
+        let core_ins = samples(&core, o.seed, BUFFER);
+        let mut core_codes = vec![0u16; core_ins.len()];
+        core_fast.eval_codes(&core_ins, &mut core_codes);
+        check_fast(&core, &core_ins, &core_codes)?;
+        let ((one, one_cpu), all) = bit_true_rates(&core_fast, &core_ins, o);
+        rs.core_sps = one;
+        rs.core_sps_cpu = one_cpu;
+        rs.core_sps_all_cores = all;
+    }
 
     // Cycle-accurate: the fast pipeline, every output checked.
     let junk = garbage(d, o.seed, 1024);

@@ -120,14 +120,14 @@ pub fn table(r: &Report) -> String {
             vs_cpu(c.bit_true_reference_sps),
         ),
         (
-            "bit-true, fast, core mode, 1 thread",
+            core_label(r, "1 thread"),
             opt(Some(r.core_sps), smp),
             vs(r.core_sps),
             opt(c.core_sps, smp),
             vs_cpu(c.core_sps),
         ),
         (
-            "bit-true, fast, core mode, all cores",
+            core_label(r, "all cores"),
             opt(Some(r.core_sps_all_cores), smp),
             vs(r.core_sps_all_cores),
             "-".into(),
@@ -167,4 +167,16 @@ pub fn table(r: &Report) -> String {
         let _ = writeln!(s, "\nVerilator: {n}");
     }
     s
+}
+
+/// The core figure's row: the paper unit's core mode (x, n in), or the explog unit from `d`
+/// on (it has no core mode).
+fn core_label(r: &super::Report, threads: &str) -> &'static str {
+    let explog = r.config.starts_with("config: explog");
+    match (explog, threads) {
+        (true, "1 thread") => "bit-true, fast, explog from d on, 1 thread",
+        (true, _) => "bit-true, fast, explog from d on, all cores",
+        (false, "1 thread") => "bit-true, fast, core mode, 1 thread",
+        (false, _) => "bit-true, fast, core mode, all cores",
+    }
 }

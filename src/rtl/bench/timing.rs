@@ -161,6 +161,46 @@ pub(super) fn bit_true_rates(
     (one, all)
 }
 
+/// The explog unit's "core" figure: the unit from `d` on (its log2, mul_n and exp2 blocks,
+/// no front end), over the top 64 Ki `d` codes (the highlight) at n = 1, 8, 64, 512.
+pub(super) fn explog_core_rates(
+    fast: &Fast,
+    d: &crate::device::design::Design,
+    o: &Options,
+) -> ((Vec<f64>, Vec<f64>), Vec<f64>) {
+    const SPAN: usize = 1 << 16;
+    const NS: [u32; 4] = [1, 8, 64, 512];
+    let d0 = (1i64 << d.fmt.d.frac_bits) - SPAN as i64 + 1;
+    let pass = |out: &mut [u16]| {
+        for n in NS {
+            fast.explog_codes(n, std::hint::black_box(d0), out);
+            std::hint::black_box(&*out);
+        }
+    };
+    let per_rep = (SPAN * NS.len()) as f64;
+    let mut out = vec![0u16; SPAN];
+    let one = time_runs(o.runs, o.run_s, per_rep, |reps| {
+        for _ in 0..reps {
+            pass(&mut out);
+        }
+    });
+    let threads = o.threads.max(1);
+    let all = time_runs(o.runs, o.run_s, per_rep * threads as f64, |reps| {
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(|| {
+                    let mut out = vec![0u16; SPAN];
+                    for _ in 0..reps {
+                        pass(&mut out);
+                    }
+                });
+            }
+        });
+    })
+    .0;
+    (one, all)
+}
+
 /// The default traffic of `cycle::Traffic::random`, for the fast driver.
 pub(super) fn drive_traffic(seed: u64) -> Traffic {
     Traffic::random(seed)
