@@ -85,7 +85,7 @@ pub fn summary_text(r: &Render) -> String {
             )
         });
         t += &format!(
-            "{:>5} {:>7} {:>9} {:>8} {:>9.3} {:>7.2}% {:>9.2} {:>9} {:>8.2} {:>8.4} {:>6.2}° {:>6.2}°  {}\n",
+            "{:>5} {:>7} {:>9} {:>8} {:>9.3} {:>7.2}% {:>9.2} {:>9} {:>8.2} {:>8.4} {:>7} {:>7}  {}\n",
             s.n,
             s.pixels,
             s.highlight_pixels,
@@ -96,13 +96,22 @@ pub fn summary_text(r: &Render) -> String {
             s.cut_while_visible_pixels,
             s.ciede2000_max,
             s.ciede2000_mean,
-            s.fit_end_deg,
-            s.cut_deg,
+            deg(s.fit_end_deg),
+            deg(s.cut_deg),
             worst
         );
     }
     t += &format!("time: {:.2} s\n", r.elapsed_s);
     t
+}
+
+/// An angle column: `23.35°`, or `-` where there is none (NaN: the explog unit).
+fn deg(v: f64) -> String {
+    if v.is_nan() {
+        "-".into()
+    } else {
+        format!("{v:.2}°")
+    }
 }
 
 #[derive(Serialize)]

@@ -106,8 +106,9 @@ pub fn shoot(d: &Design, g: &GBuffer, n: u32) -> Shot {
         ciede2000_mean: 0.0,
         ciede2000_share_over_1: 0.0,
         worst: None,
-        fit_end_deg: 0.0,
-        cut_deg: 0.0,
+        // The explog unit has no fit interval and no cut: NaN, shown as "-" (null in JSON).
+        fit_end_deg: f64::NAN,
+        cut_deg: f64::NAN,
     };
     if let Some(e) = (n as usize)
         .checked_sub(1)
