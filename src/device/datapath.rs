@@ -234,6 +234,11 @@ impl Kernel for &Design {
     fn eval(&self, stage: usize, input: &Token) -> Token {
         self.eval_stage(self.stages[stage], input)
     }
+    #[inline]
+    fn eval_into(&self, stage: usize, input: &Token, out: &mut Token) {
+        *out = *input;
+        self.run_stage(self.stages[stage], out);
+    }
     fn resource(&self, stage: usize) -> Option<&'static str> {
         Design::resource(self, stage)
     }

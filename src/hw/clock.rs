@@ -29,6 +29,13 @@ pub trait Kernel {
     fn depth(&self) -> usize;
     /// Stage `stage`'s logic, from the token in the register before it (or the input port).
     fn eval(&self, stage: usize, input: &Self::Token) -> Self::Token;
+    /// [`Kernel::eval`] into a register: `*out = self.eval(stage, input)`, which a kernel
+    /// whose stages write only their own fields can do with one copy and no return value
+    /// (the pipeline calls this; a large token then moves once per stage, not twice).
+    #[inline]
+    fn eval_into(&self, stage: usize, input: &Self::Token, out: &mut Self::Token) {
+        *out = self.eval(stage, input);
+    }
     /// The shared hardware resource stage `stage` uses, if any.
     fn resource(&self, _stage: usize) -> Option<&'static str> {
         None
@@ -143,13 +150,14 @@ impl<K: Kernel> Pipeline<K> {
         // From the last stage back, so each reads its predecessor's old value.
         for i in (1..self.regs.len()).rev() {
             if self.valid[i - 1] {
-                self.regs[i] = self.kernel.eval(i, &self.regs[i - 1]);
+                let (before, from) = self.regs.split_at_mut(i);
+                self.kernel.eval_into(i, &before[i - 1], &mut from[0]);
             }
             self.valid[i] = self.valid[i - 1];
         }
         let take = inp.in_valid && ready;
         if take {
-            self.regs[0] = self.kernel.eval(0, &inp.data);
+            self.kernel.eval_into(0, &inp.data, &mut self.regs[0]);
         }
         self.valid[0] = take;
         out
