@@ -1,9 +1,12 @@
 // tb_brdf: the self-checking testbench of brdf_unit, driven by a chebrdf vector set
 // (docs/vectors.md). The configuration comes from the set's params.vh (compiled in: pass
-// -I DIR); the vectors are read at run time from the plusarg +vectors=DIR.
+// -I DIR); the vectors are read at run time from the plusarg +vectors=DIR. An explog set's
+// params.vh defines CHEBRDF_EXPLOG: the unit under test is then brdf_explog (same ports),
+// and its two segment tables are loaded instead of the ROM.
 //
 //   DIR/stim.hex --[one word per cycle]--> rst, ce, in_valid, in_exp, in_* --> brdf_unit
 //   DIR/rom.hex  --[$readmemh]--> dut.u_rom.mem                                   |
+//   (explog: DIR/log_rom.hex, exp_rom.hex --> dut.u_log2.u_rom.mem, dut.u_exp2.u_rom.mem)
 //   DIR/expect.hex --[one word per cycle]--> compare in_ready, out_valid, out <----+
 //                                              every cycle --> RESULT: PASS | FAIL
 //
@@ -64,6 +67,21 @@ module tb_brdf;
     wire in_ready, out_valid;
     wire [W_OUT-1:0] out;
 
+`ifdef CHEBRDF_EXPLOG
+    // An explog set (its params.vh defines CHEBRDF_EXPLOG): the second unit, same ports.
+    brdf_explog #(
+        .MODEL(MODEL), .N_MAX(N_MAX), .W_N(W_N), .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D),
+        .F_D(F_D), .W_X(W_X), .W_OUT(W_OUT), .R_DOT(R_DOT), .R_REFLECT(R_REFLECT),
+        .R_OUT(R_OUT), .R_LOG(R_LOG), .R_P(R_P), .R_EXP(R_EXP), .OVF(OVF),
+        .LOG_SEG_BITS(LOG_SEG_BITS), .LOG_FR(LOG_FR), .LOG_FC(LOG_FC), .LOG_W_A(LOG_W_A),
+        .LOG_W_B(LOG_W_B), .LOG_W_C(LOG_W_C), .LOG_ROM_W(LOG_ROM_W), .W_LOG_K(W_LOG_K),
+        .W_LOG_T(W_LOG_T), .W_LOG_L(W_LOG_L), .W_L(W_L), .F_L(F_L), .W_P(W_P), .F_P(F_P),
+        .EXP_SEG_BITS(EXP_SEG_BITS), .EXP_FR(EXP_FR), .EXP_FC(EXP_FC), .EXP_W_A(EXP_W_A),
+        .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T),
+        .W_EXP_E(W_EXP_E), .F_EXP_E(F_EXP_E), .W_EXP_I(W_EXP_I), .W_EXP_Y(W_EXP_Y),
+        .I_MAX(I_MAX), .LOG_ROM_FILE(""), .EXP_ROM_FILE("")
+    ) dut (
+`else
     brdf_unit #(
         .ARG(ARG), .MODEL(MODEL), .MICRO(MICRO), .N_MAX(N_MAX), .W_N(W_N),
         .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S),
@@ -74,6 +92,7 @@ module tb_brdf;
         .R_X(R_X), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF), .K1(K1), .K2(K2),
         .ROM_W(ROM_W), .ROM_FILE("")
     ) dut (
+`endif
         .clk(clk), .rst(rst), .ce(ce), .in_valid(in_valid), .in_ready(in_ready),
         .in_exp(in_exp),
         .in_n_x(in_n_x), .in_n_y(in_n_y), .in_n_z(in_n_z),
@@ -131,7 +150,12 @@ module tb_brdf;
         expect_mem[CYCLES-1] = {EW{1'b1}};
         $readmemh({dir, "/stim.hex"}, stim_mem);
         $readmemh({dir, "/expect.hex"}, expect_mem);
+`ifdef CHEBRDF_EXPLOG
+        $readmemh({dir, "/log_rom.hex"}, dut.u_log2.u_rom.mem);
+        $readmemh({dir, "/exp_rom.hex"}, dut.u_exp2.u_rom.mem);
+`else
         $readmemh({dir, "/rom.hex"}, dut.u_rom.mem);
+`endif
         if (stim_mem[CYCLES-1][SW-1] !== 1'b0 || expect_mem[CYCLES-1][EW-1] !== 1'b0) begin
             $display("ERROR stim.hex or expect.hex has fewer than CYCLES = %0d lines (params.vh of another set?)", CYCLES);
             mismatches = mismatches + 1;

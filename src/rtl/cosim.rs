@@ -3,7 +3,8 @@
 //!
 //! ```text
 //!   rtl_model/*.v + DIR/params.vh --[iverilog | verilator --binary]--> tb (in a temp dir)
-//!   tb +vectors=DIR --> reads DIR/stim.hex, expect.hex, rom.hex, compares every cycle
+//!   tb +vectors=DIR --> reads DIR/stim.hex, expect.hex, rom.hex (explog: log_rom.hex,
+//!                       exp_rom.hex), compares every cycle
 //!                   --> "RESULT: PASS cycles=N mismatches=0" | "RESULT: FAIL ..."
 //! ```
 //!
@@ -81,7 +82,7 @@ pub enum CosimError {
         package: &'static str,
     },
     #[error(
-        "{0} is not a vector directory (no params.vh, stim.hex, expect.hex and rom.hex); make one with `chebrdf export --out DIR`"
+        "{0} is not a vector directory (no params.vh, stim.hex, expect.hex and rom.hex, or log_rom.hex and exp_rom.hex); make one with `chebrdf export --out DIR`"
     )]
     NotVectors(PathBuf),
     #[error("no Verilog sources (*.v) in {0}; point --rtl at the rtl_model directory")]
@@ -139,9 +140,10 @@ fn absolute(p: &Path) -> Result<PathBuf> {
 }
 
 fn check_vectors(dir: &Path) -> Result<()> {
-    let ok = ["params.vh", "stim.hex", "expect.hex", "rom.hex"]
-        .iter()
-        .all(|f| dir.join(f).is_file());
+    let all = |files: &[&str]| files.iter().all(|f| dir.join(f).is_file());
+    // The paper unit's sets hold rom.hex, the explog unit's its two segment tables.
+    let ok = all(&["params.vh", "stim.hex", "expect.hex"])
+        && (all(&["rom.hex"]) || all(&["log_rom.hex", "exp_rom.hex"]));
     if ok {
         Ok(())
     } else {

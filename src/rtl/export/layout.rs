@@ -2,6 +2,7 @@
 //! first, for `stim.hex`, `expect.hex` and `rom.hex`, and the field values of one cycle or
 //! one ROM word. Pure functions of the design and the records, apart from the run.
 
+use crate::device::blocks::seg_table::{SegLayout, SegTable};
 use crate::device::config::ArgMode;
 use crate::device::design::Design;
 use crate::hw::fixed_point::Format;
@@ -165,6 +166,33 @@ pub fn rom_hex(d: &Design) -> Vec<u8> {
                 pos += f.width as usize;
                 v
             })
+            .collect();
+        layout.push_hex(&values, &mut out);
+    }
+    out
+}
+
+/// `log_rom.hex`, `exp_rom.hex` (explog): one word `a | b | c` per segment, each field a
+/// two's complement integer code on the table's grid (`2^-fc`), as wide as `SegLayout`
+/// stores it.
+pub fn seg_layout(l: &SegLayout) -> Layout {
+    Layout::new(&[
+        ("a", Format::signed(l.w_a - 1, 0)),
+        ("b", Format::signed(l.w_b - 1, 0)),
+        ("c", Format::signed(l.w_c - 1, 0)),
+    ])
+}
+
+/// A segment table's words, segment 0 first.
+pub fn seg_hex(t: &SegTable) -> Vec<u8> {
+    let layout = seg_layout(&t.layout);
+    let mut out = Vec::new();
+    for w in &t.words {
+        let values: Vec<u64> = layout
+            .fields
+            .iter()
+            .zip(w)
+            .map(|(f, &v)| (v as u64) & ((1u64 << f.width) - 1))
             .collect();
         layout.push_hex(&values, &mut out);
     }

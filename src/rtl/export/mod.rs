@@ -9,6 +9,7 @@
 //!        +--> stim.hex    reset, ce, in_valid, in_exp, in_* (one line per cycle)
 //!        +--> expect.hex  in_ready, out_valid, out      (one line per cycle)
 //!   Design --> rom.hex, params.vh;  counts + SHA-256 of the four --> manifest.json
+//!   (explog: log_rom.hex and exp_rom.hex, its two segment tables, instead of rom.hex)
 //! ```
 //!
 //! The formats are pure functions of the design and the records (bytes out); where the bytes
@@ -27,7 +28,8 @@ mod run;
 mod staged;
 
 pub use layout::{
-    Field, Layout, expect_layout, expect_values, rom_hex, rom_layout, stim_layout, stim_values,
+    Field, Layout, expect_layout, expect_values, rom_hex, rom_layout, seg_hex, seg_layout,
+    stim_layout, stim_values,
 };
 pub use manifest::{describe, params_vh};
 pub use run::{Counts, FileInfo, MidReset, Options, Summary, export, summary_text};
@@ -37,6 +39,9 @@ use std::path::{Path, PathBuf};
 
 /// The file names of a vector set.
 pub const ROM_HEX: &str = "rom.hex";
+/// The explog unit's two segment tables (its sets have no `rom.hex`).
+pub const LOG_ROM_HEX: &str = "log_rom.hex";
+pub const EXP_ROM_HEX: &str = "exp_rom.hex";
 pub const STIM_HEX: &str = "stim.hex";
 pub const EXPECT_HEX: &str = "expect.hex";
 pub const PARAMS_VH: &str = "params.vh";

@@ -3,12 +3,14 @@
 //! into the staged directory, the counts, and the one-line summary the CLI prints.
 
 use super::layout::{
-    Layout, expect_layout, expect_values, rom_hex, rom_layout, stim_layout, stim_values,
+    Layout, expect_layout, expect_values, rom_hex, rom_layout, seg_hex, seg_layout, stim_layout,
+    stim_values,
 };
 use super::manifest::{manifest_json, params_vh};
 use super::staged::StagedDir;
 use super::{
-    EXPECT_HEX, ExportError, MANIFEST, PARAMS_VH, ROM_HEX, Result, STIM_HEX, check_destination, io,
+    EXP_ROM_HEX, EXPECT_HEX, ExportError, LOG_ROM_HEX, MANIFEST, PARAMS_VH, ROM_HEX, Result,
+    STIM_HEX, check_destination, io,
 };
 use crate::device::datapath::Input;
 use crate::device::design::Design;
@@ -205,10 +207,21 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     let mut files = BTreeMap::new();
     files.insert(STIM_HEX.to_string(), stim.finish(Some(stim_l))?);
     files.insert(EXPECT_HEX.to_string(), expect.finish(Some(exp_l))?);
-    files.insert(
-        ROM_HEX.to_string(),
-        stage.write(ROM_HEX, &rom_hex(d), Some(rom_layout(d)))?,
-    );
+    match &d.explog {
+        // The explog unit has no per-n ROM: its two segment tables instead.
+        Some(x) => {
+            for (name, t) in [(LOG_ROM_HEX, &x.log.table), (EXP_ROM_HEX, &x.exp.table)] {
+                let info = stage.write(name, &seg_hex(t), Some(seg_layout(&t.layout)))?;
+                files.insert(name.to_string(), info);
+            }
+        }
+        None => {
+            files.insert(
+                ROM_HEX.to_string(),
+                stage.write(ROM_HEX, &rom_hex(d), Some(rom_layout(d)))?,
+            );
+        }
+    }
     files.insert(
         PARAMS_VH.to_string(),
         stage.write(PARAMS_VH, params_vh(d, &counts).as_bytes(), None)?,
