@@ -6,6 +6,7 @@
 //!   synth_top.v (wrapper) + rtl_model/brdf_*.v
 //!     --yosys synth_ice40 -------------------> cells of brdf_unit (stat -json), netlist.json
 //!     --yosys synth -flatten; abc -g cmos ---> transistors of brdf_unit (stat -tech cmos)
+//!   (explog: brdf_explog in its own wrapper, its segment tables from log_rom.hex, exp_rom.hex)
 //!   netlist.json --nextpnr-ice40 --{part} ---> Fmax (report.json)
 //! ```
 //!
@@ -15,7 +16,8 @@
 //! The unit is kept as its own module (`keep_hierarchy`), so its cells are counted apart
 //! from the wrapper's. In the CMOS run the coefficient ROM is a black box: an array of
 //! constants would become logic there, and its block RAM has no transistor count; the
-//! estimate's `ge_logic` is the comparable figure. No `-dsp` (see `cost`): multipliers are
+//! estimate's `ge_logic` is the comparable figure (the explog unit's two segment tables
+//! are black boxes there in the same way). No `-dsp` (see `cost`): multipliers are
 //! LUT arrays on both parts.
 //!
 //! Everything happens in a temporary directory (removed afterwards unless `keep` names a
@@ -178,6 +180,59 @@ module synth_top (input wire clk, input wire sin, output reg sout);
 endmodule
 "#;
 
+/// The wrapper of the explog unit: the same shift register and XOR around `brdf_explog`
+/// (the same ports as `brdf_unit`), its two tables from the set's hex files.
+const WRAPPER_EXPLOG: &str = r#"// synth_top: the synthesis wrapper of brdf_explog (chebrdf synth --unit explog). One
+// shift register drives every input port and the outputs fold into one XOR, so that the
+// part's pins do not limit the configuration and every path starts and ends at a register.
+module synth_top (input wire clk, input wire sin, output reg sout);
+`include "params.vh"
+    localparam integer NIN = 3 + W_N + 12 * W_IN + W_X;
+    reg [NIN-1:0] sh = {NIN{1'b0}};
+    always @(posedge clk) sh <= {sh[NIN-2:0], sin};
+    wire in_ready, out_valid;
+    wire [W_OUT-1:0] out;
+    (* keep_hierarchy *)
+    brdf_explog #(
+        .MODEL(MODEL), .N_MAX(N_MAX), .W_N(W_N), .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D),
+        .F_D(F_D), .W_X(W_X), .W_OUT(W_OUT), .R_DOT(R_DOT), .R_REFLECT(R_REFLECT),
+        .R_OUT(R_OUT), .R_LOG(R_LOG), .R_P(R_P), .R_EXP(R_EXP), .OVF(OVF),
+        .LOG_SEG_BITS(LOG_SEG_BITS), .LOG_FR(LOG_FR), .LOG_FC(LOG_FC), .LOG_W_A(LOG_W_A),
+        .LOG_W_B(LOG_W_B), .LOG_W_C(LOG_W_C), .LOG_ROM_W(LOG_ROM_W), .W_LOG_K(W_LOG_K),
+        .W_LOG_T(W_LOG_T), .W_LOG_L(W_LOG_L), .W_L(W_L), .F_L(F_L), .W_P(W_P), .F_P(F_P),
+        .EXP_SEG_BITS(EXP_SEG_BITS), .EXP_FR(EXP_FR), .EXP_FC(EXP_FC), .EXP_W_A(EXP_W_A),
+        .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T),
+        .W_EXP_E(W_EXP_E), .F_EXP_E(F_EXP_E), .W_EXP_I(W_EXP_I), .W_EXP_Y(W_EXP_Y),
+        .I_MAX(I_MAX), .LOG_ROM_FILE(`LOG_ROM_PATH), .EXP_ROM_FILE(`EXP_ROM_PATH)
+    ) u (
+        .clk(clk), .rst(sh[0]), .ce(sh[1]), .in_valid(sh[2]), .in_ready(in_ready),
+        .in_exp(sh[3 +: W_N]),
+        .in_n_x(sh[3 + W_N + 0 * W_IN +: W_IN]), .in_n_y(sh[3 + W_N + 1 * W_IN +: W_IN]),
+        .in_n_z(sh[3 + W_N + 2 * W_IN +: W_IN]), .in_h_x(sh[3 + W_N + 3 * W_IN +: W_IN]),
+        .in_h_y(sh[3 + W_N + 4 * W_IN +: W_IN]), .in_h_z(sh[3 + W_N + 5 * W_IN +: W_IN]),
+        .in_l_x(sh[3 + W_N + 6 * W_IN +: W_IN]), .in_l_y(sh[3 + W_N + 7 * W_IN +: W_IN]),
+        .in_l_z(sh[3 + W_N + 8 * W_IN +: W_IN]), .in_v_x(sh[3 + W_N + 9 * W_IN +: W_IN]),
+        .in_v_y(sh[3 + W_N + 10 * W_IN +: W_IN]), .in_v_z(sh[3 + W_N + 11 * W_IN +: W_IN]),
+        .in_x(sh[3 + W_N + 12 * W_IN +: W_X]),
+        .out_valid(out_valid), .out(out)
+    );
+    always @(posedge clk) sout <= ^{in_ready, out_valid, out};
+endmodule
+"#;
+
+/// The explog unit's segment tables as black boxes for the CMOS run (as the paper unit's ROM).
+const SEG_ROM_STUB: &str = r#"(* blackbox *)
+module brdf_seg_rom #(
+    parameter integer SEG_BITS = 5,
+    parameter integer ROM_W = 58,
+    parameter ROM_FILE = ""
+) (
+    input  wire [((SEG_BITS > 0) ? SEG_BITS : 1)-1:0] idx,
+    output wire [ROM_W-1:0] word
+);
+endmodule
+"#;
+
 /// The ROM as a black box for the CMOS run (same parameters and ports).
 const ROM_STUB: &str = r#"(* blackbox *)
 module brdf_coeff_rom #(
@@ -289,6 +344,12 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     if sources.is_empty() {
         return Err(SynthError::NoSources(opts.rtl.clone()));
     }
+    let unit = Unit::of(d);
+    // The explog unit has no per-n ROM: leave its file out (Yosys would elaborate it with its
+    // default rom.hex, which an explog set does not have).
+    if unit == Unit::Explog {
+        sources.retain(|p| !p.ends_with("brdf_coeff_rom.v"));
+    }
     let sources: Vec<PathBuf> = sources
         .into_iter()
         .map(|p| std::fs::canonicalize(&p).map_err(io(&p)))
@@ -322,8 +383,17 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     )?;
     t.export_s = t0.elapsed().as_secs_f64();
     let wrapper = dir.join("synth_top.v");
-    let rom_path = vectors.join(export::ROM_HEX);
-    let text = format!("`define ROM_PATH \"{}\"\n{WRAPPER}", rom_path.display());
+    let text = match unit {
+        Unit::Paper => format!(
+            "`define ROM_PATH \"{}\"\n{WRAPPER}",
+            vectors.join(export::ROM_HEX).display()
+        ),
+        Unit::Explog => format!(
+            "`define LOG_ROM_PATH \"{}\"\n`define EXP_ROM_PATH \"{}\"\n{WRAPPER_EXPLOG}",
+            vectors.join(export::LOG_ROM_HEX).display(),
+            vectors.join(export::EXP_ROM_HEX).display()
+        ),
+    };
     std::fs::write(&wrapper, text).map_err(io(&wrapper))?;
 
     // Cells.
@@ -359,7 +429,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
             log: tail(&o),
         });
     }
-    let cells_by_type = unit_cells(&stat_ice)?;
+    let cells_by_type = unit_cells(&stat_ice, unit.module())?;
     let count = |pred: &dyn Fn(&str) -> bool| -> u64 {
         cells_by_type
             .iter()
@@ -377,10 +447,14 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     // Transistors, the ROM a black box.
     let transistors = if opts.transistors {
         let stub = dir.join("rom_stub.v");
-        std::fs::write(&stub, ROM_STUB).map_err(io(&stub))?;
+        let (stub_text, rom_file) = match unit {
+            Unit::Paper => (ROM_STUB, "brdf_coeff_rom.v"),
+            Unit::Explog => (SEG_ROM_STUB, "brdf_seg_rom.v"),
+        };
+        std::fs::write(&stub, stub_text).map_err(io(&stub))?;
         let logic: Vec<PathBuf> = sources
             .iter()
-            .filter(|p| !p.ends_with("brdf_coeff_rom.v"))
+            .filter(|p| !p.ends_with(rom_file))
             .cloned()
             .collect();
         let stat_cmos = dir.join("stat_cmos.txt");
@@ -406,7 +480,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
                 log: tail(&o),
             });
         }
-        Some(unit_transistors(&stat_cmos)?)
+        Some(unit_transistors(&stat_cmos, unit.module())?)
     } else {
         None
     };
@@ -479,8 +553,33 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     })
 }
 
-/// The cells of the `brdf_unit` module in a `stat -json` file.
-fn unit_cells(path: &Path) -> Result<std::collections::BTreeMap<String, u64>> {
+/// Which unit a design synthesises: its top module and the wrapper around it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Unit {
+    Paper,
+    Explog,
+}
+
+impl Unit {
+    fn of(d: &Design) -> Unit {
+        if d.explog.is_some() {
+            Unit::Explog
+        } else {
+            Unit::Paper
+        }
+    }
+
+    /// The unit's module in rtl_model/.
+    fn module(self) -> &'static str {
+        match self {
+            Unit::Paper => "brdf_unit",
+            Unit::Explog => "brdf_explog",
+        }
+    }
+}
+
+/// The cells of the unit's module (`brdf_unit`, `brdf_explog`) in a `stat -json` file.
+fn unit_cells(path: &Path, module: &str) -> Result<std::collections::BTreeMap<String, u64>> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
     let bad = |msg: &str| SynthError::Parse {
         what: path.display().to_string(),
@@ -494,8 +593,8 @@ fn unit_cells(path: &Path) -> Result<std::collections::BTreeMap<String, u64>> {
         .ok_or_else(|| bad("no `modules`"))?;
     let (_, unit) = modules
         .iter()
-        .find(|(k, _)| k.ends_with("brdf_unit"))
-        .ok_or_else(|| bad("no brdf_unit module"))?;
+        .find(|(k, _)| k.ends_with(module))
+        .ok_or_else(|| bad(&format!("no {module} module")))?;
     let cells = unit["num_cells_by_type"]
         .as_object()
         .ok_or_else(|| bad("no `num_cells_by_type`"))?;
@@ -505,25 +604,28 @@ fn unit_cells(path: &Path) -> Result<std::collections::BTreeMap<String, u64>> {
         .collect())
 }
 
-/// The transistor estimate of the `brdf_unit` section of a `stat -tech cmos` log.
-fn unit_transistors(path: &Path) -> Result<u64> {
+/// The transistor estimate of the unit's section of a `stat -tech cmos` log.
+fn unit_transistors(path: &Path, module: &str) -> Result<u64> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
-    parse_unit_transistors(&text).ok_or_else(|| SynthError::Parse {
+    parse_transistors(&text, module).ok_or_else(|| SynthError::Parse {
         what: path.display().to_string(),
-        msg: "no transistor estimate for brdf_unit".into(),
+        msg: format!("no transistor estimate for {module}"),
     })
 }
 
 /// The number after `Estimated number of transistors:` in the `=== ...brdf_unit ===`
 /// section.
 pub fn parse_unit_transistors(text: &str) -> Option<u64> {
+    parse_transistors(text, "brdf_unit")
+}
+
+/// [`parse_unit_transistors`] of the section of `module`.
+pub fn parse_transistors(text: &str, module: &str) -> Option<u64> {
     let mut in_unit = false;
     for line in text.lines() {
         let l = line.trim();
         if l.starts_with("===") {
-            in_unit = l
-                .trim_matches(|c| c == '=' || c == ' ')
-                .ends_with("brdf_unit");
+            in_unit = l.trim_matches(|c| c == '=' || c == ' ').ends_with(module);
         } else if in_unit && let Some(rest) = l.strip_prefix("Estimated number of transistors:") {
             return rest.trim().trim_end_matches('+').parse().ok();
         }

@@ -1,0 +1,311 @@
+//! Co-simulation of the explog unit's reference RTL (`rtl_model/brdf_explog.v`) against
+//! exported explog vector sets, in Icarus Verilog and in Verilator: both front ends, log2
+//! tables of 1 to 64 segments, exp2 tables of 1 to 16, `w_out` 6, 8 and 10, the explog
+//! widths varied, every rounding mode (also mixed per point), saturating and wrapping
+//! overflow (with over-range vectors that wrap), n_max 255 and 1000. Each set is small (a
+//! few hundred samples, with bubbles, stalls and a mid-run reset): the Verilator builds
+//! dominate the time, and the paper unit's long runs (tests/cosim.rs) already cover the
+//! shared clocking. A missing simulator fails these tests, it does not skip them.
+//!
+//! Also: a corrupted table word gives `RESULT: FAIL`, and the RTL's VCD has every signal of
+//! the model's explog waveform.
+
+use chebrdf::rtl::cosim::{self, Simulator};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const SAMPLES: &str = "400";
+
+fn export(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["export", "--unit", "explog", "--out", dir.to_str().unwrap()])
+        .args(["--count", SAMPLES])
+        .args(args)
+        .output()
+        .expect("chebrdf runs");
+    assert!(
+        out.status.success(),
+        "export {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+/// Exports an explog set, checks its traffic and files, and co-simulates it in both
+/// simulators; returns the temporary directory, the set and the builds.
+fn cosim_both(name: &str, args: &[&str]) -> (tempfile::TempDir, PathBuf, Vec<cosim::Build>) {
+    let t = tempfile::Builder::new()
+        .prefix(&format!("cosim-explog-{name}-"))
+        .tempdir()
+        .unwrap();
+    let dir = t.path().join("v");
+    let m = export(&dir, args);
+    let c = &m["counts"];
+    assert!(c["bubble_cycles"].as_u64().unwrap() > 0, "no bubbles");
+    assert!(c["stall_cycles"].as_u64().unwrap() > 0, "no stalls");
+    assert_eq!(c["reset_cycles"], 4, "start reset and mid-run reset");
+    assert!(
+        c["flushed_by_reset"].as_u64().unwrap() > 0,
+        "nothing flushed"
+    );
+    assert!(m["explog"]["formats"]["log"]["w_a"].as_u64().unwrap() >= 1);
+    assert!(
+        !dir.join("rom.hex").exists(),
+        "an explog set has no rom.hex"
+    );
+    for f in ["log_rom.hex", "exp_rom.hex"] {
+        assert!(
+            m["files"][f]["layout"]["width"].as_u64().unwrap() > 0,
+            "{f}"
+        );
+    }
+    let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+    assert!(params.contains("`define CHEBRDF_EXPLOG"));
+    let cycles = c["cycles"].as_u64().unwrap();
+    let mut builds = Vec::new();
+    for sim in Simulator::ALL {
+        let b = cosim::build(sim, &cosim::default_rtl_dir(), &dir, false)
+            .unwrap_or_else(|e| panic!("{name}: {sim} build: {e}"));
+        let v = b
+            .run(&dir, None)
+            .unwrap_or_else(|e| panic!("{name}: {sim}: {e}"));
+        assert!(
+            v.pass,
+            "{name}: {sim}: {}\n{}",
+            v.result_line,
+            v.report.join("\n")
+        );
+        assert_eq!((v.cycles, v.mismatches), (cycles, 0));
+        eprintln!(
+            "{name}: {sim}: {} (build {:.1} s, run {:.1} s)",
+            v.result_line,
+            b.build_time.as_secs_f64(),
+            v.run_time.as_secs_f64()
+        );
+        builds.push(b);
+    }
+    (t, dir, builds)
+}
+
+/// The default explog configuration; one corrupted log2 table word must fail in both
+/// simulators, and the RTL's VCD must name every signal of the model's waveform.
+#[test]
+fn default_blinn_passes_and_a_corrupted_table_fails() {
+    let (t, dir, builds) = cosim_both("default", &[]);
+    let bad = t.path().join("bad");
+    std::fs::create_dir_all(&bad).unwrap();
+    for f in [
+        "params.vh",
+        "stim.hex",
+        "expect.hex",
+        "log_rom.hex",
+        "exp_rom.hex",
+    ] {
+        std::fs::copy(dir.join(f), bad.join(f)).unwrap();
+    }
+    // Every segment's c set to 0: every output with d in (0, 1) changes.
+    let text = std::fs::read_to_string(dir.join("log_rom.hex")).unwrap();
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let w_c = m["explog"]["formats"]["log"]["w_c"].as_u64().unwrap() as u32;
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| {
+            let digits = l.len();
+            let v = u128::from_str_radix(l, 16).unwrap() & !((1u128 << w_c) - 1);
+            format!("{v:0digits$x}")
+        })
+        .collect();
+    std::fs::write(bad.join("log_rom.hex"), lines.join("\n") + "\n").unwrap();
+    for b in &builds {
+        let v = b.run(&bad, None).unwrap();
+        assert!(!v.pass, "{}: a corrupted table passed", b.sim);
+        assert!(v.mismatches > 0);
+    }
+
+    // The RTL's waveform: every register the model's waveform shows, by name.
+    let vcd = t.path().join("rtl.vcd");
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["cosim", "--sim", "icarus", "--vcd"])
+        .arg(&vcd)
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&vcd).unwrap();
+    let names: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("$var"))
+        .filter_map(|l| l.split_whitespace().nth(4))
+        .collect();
+    let cfg = chebrdf::device::config::Config {
+        unit: chebrdf::device::config::Unit::Explog,
+        ..Default::default()
+    };
+    let design = chebrdf::device::design::Design::new(&cfg).unwrap();
+    for (name, _) in chebrdf::models::cycle::signals(&design) {
+        assert!(
+            names.contains(&name.as_str()),
+            "{name} missing from the RTL VCD"
+        );
+    }
+}
+
+#[test]
+fn phong_default() {
+    cosim_both("phong", &["--model", "phong"]);
+}
+
+#[test]
+fn blinn_8_log_4_exp_segments_trunc() {
+    cosim_both(
+        "blinn-8-4-trunc",
+        &[
+            "--log-segments",
+            "8",
+            "--exp-segments",
+            "4",
+            "--rounding",
+            "trunc",
+        ],
+    );
+}
+
+#[test]
+fn phong_64_log_segments_w_out_10_half_even() {
+    cosim_both(
+        "phong-64-w10-half-even",
+        &[
+            "--model",
+            "phong",
+            "--log-segments",
+            "64",
+            "--w-out",
+            "10",
+            "--rounding",
+            "half-even",
+        ],
+    );
+}
+
+#[test]
+fn blinn_w_out_10_wide_fractions() {
+    cosim_both(
+        "blinn-w10-wide",
+        &[
+            "--w-out",
+            "10",
+            "--log-frac",
+            "24",
+            "--p-frac",
+            "16",
+            "--exp-frac",
+            "16",
+        ],
+    );
+}
+
+#[test]
+fn blinn_n255_narrow_fractions_mixed_rounding() {
+    cosim_both(
+        "blinn-n255-mixed",
+        &[
+            "--n-max",
+            "255",
+            "--p-frac",
+            "12",
+            "--exp-frac",
+            "11",
+            "--round-at",
+            "log=half-even",
+            "--round-at",
+            "p=trunc",
+            "--round-at",
+            "exp=trunc",
+            "--round-at",
+            "out=half-even",
+        ],
+    );
+}
+
+#[test]
+fn narrow_blinn_4_log_2_exp_segments() {
+    cosim_both(
+        "narrow-blinn",
+        &[
+            "--w-in",
+            "10",
+            "--w-d",
+            "10",
+            "--w-out",
+            "6",
+            "--log-segments",
+            "4",
+            "--exp-segments",
+            "2",
+            "--log-frac",
+            "10",
+            "--p-frac",
+            "8",
+            "--exp-frac",
+            "8",
+        ],
+    );
+}
+
+#[test]
+fn single_segment_tables_phong() {
+    cosim_both(
+        "one-segment-phong",
+        &[
+            "--model",
+            "phong",
+            "--log-segments",
+            "1",
+            "--exp-segments",
+            "1",
+        ],
+    );
+}
+
+/// Over-range phong vectors (components uniform in [-2, 2]) with wrapping overflow: the dot
+/// products and the mirror vector wrap, and d > 1 is clamped.
+#[test]
+fn overrange_phong_wrap() {
+    let t = tempfile::tempdir().unwrap();
+    let csv = t.path().join("phong.csv");
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let mut s = String::from("nx,ny,nz,lx,ly,lz,vx,vy,vz,n\n");
+    for _ in 0..400 {
+        for _ in 0..9 {
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            s += &format!("{:.6},", -2.0 + 4.0 * u);
+        }
+        s += &format!("{}\n", 1 + next() % 1000);
+    }
+    std::fs::write(&csv, s).unwrap();
+    let (_t, dir, _) = cosim_both(
+        "overrange-phong-wrap",
+        &[
+            "--model",
+            "phong",
+            "--overflow",
+            "wrap",
+            "--inputs",
+            csv.to_str().unwrap(),
+        ],
+    );
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    assert!(
+        m["counts"]["wraps"].as_u64().unwrap() > 10,
+        "{}",
+        m["counts"]
+    );
+}
