@@ -446,3 +446,78 @@ fn the_committed_sample_is_a_fresh_export() {
         );
     }
 }
+
+/// An explog set: the two segment tables instead of rom.hex, each word decoding (by the
+/// manifest's layout) to the design's table, the explog parameters after the paper unit's,
+/// and the manifest's `explog` key; the same arguments give the same bytes.
+#[test]
+fn explog_sets_hold_the_segment_tables() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("v");
+    let args = [
+        "--unit",
+        "explog",
+        "--model",
+        "phong",
+        "--log-segments",
+        "8",
+    ];
+    let mut a = args.to_vec();
+    a.extend_from_slice(&["--count", "50"]);
+    export_ok(&dir, &a);
+    assert!(!dir.join("rom.hex").exists());
+    let m = manifest(&dir);
+    assert_eq!(m["explog"]["widths"]["log_segments"], 8);
+    assert_eq!(m["explog"]["i_max"], 9);
+    let cfg = Config {
+        unit: chebrdf::device::config::Unit::Explog,
+        model: chebrdf::device::config::FrontEnd::Phong,
+        log_segments: Some(8),
+        ..Config::default()
+    };
+    let d = Design::new(&cfg).unwrap();
+    let xl = d.xl();
+    for (file, table, pre) in [
+        ("log_rom.hex", &xl.log.table, "LOG"),
+        ("exp_rom.hex", &xl.exp.table, "EXP"),
+    ] {
+        let info = &m["files"][file];
+        let layout = &info["layout"];
+        let text = String::from_utf8(read(&dir.join(file))).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), table.words.len(), "{file}");
+        assert_eq!(param(&dir, &format!("{pre}_SEGMENTS")), lines.len() as i64);
+        assert_eq!(
+            param(&dir, &format!("{pre}_ROM_W")),
+            layout["width"].as_i64().unwrap()
+        );
+        assert_eq!(info["lines"], lines.len() as u64);
+        for (line, w) in lines.iter().zip(&table.words) {
+            let f = decode(line, layout);
+            for (k, name) in ["a", "b", "c"].iter().enumerate() {
+                let width = layout["fields"][k]["width"].as_u64().unwrap() as u32;
+                let v = get(&f, name) as i64;
+                // Sign-extend the field's two's complement code.
+                let v = (v << (64 - width)) >> (64 - width);
+                assert_eq!(v, w[k], "{file} {name}");
+            }
+        }
+    }
+    let params = String::from_utf8(read(&dir.join("params.vh"))).unwrap();
+    assert!(params.contains("`define CHEBRDF_EXPLOG"));
+    assert_eq!(param(&dir, "LOG_SEG_BITS"), 3);
+    assert_eq!(param(&dir, "W_L"), xl.fmt.l.width() as i64);
+    assert_eq!(param(&dir, "LATENCY"), 9);
+    let again = t.path().join("again");
+    export_ok(&again, &a);
+    for f in [
+        "log_rom.hex",
+        "exp_rom.hex",
+        "stim.hex",
+        "expect.hex",
+        "params.vh",
+        MANIFEST,
+    ] {
+        assert_eq!(read(&dir.join(f)), read(&again.join(f)), "{f}");
+    }
+}
