@@ -539,7 +539,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     };
     t.total_s = start.elapsed().as_secs_f64();
     Ok(SynthReport {
-        config: crate::runs::sim::describe(d),
+        config: describe(d),
         part: opts.part,
         ice40,
         cells_by_type,
@@ -551,6 +551,20 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
         ratio: ratios,
         timings: t,
     })
+}
+
+/// The configuration line of the report: `sim`'s, and the explog unit's own settings (which
+/// `sim`'s line does not name).
+fn describe(d: &Design) -> String {
+    let mut s = crate::runs::sim::describe(d);
+    if let Some(x) = &d.explog {
+        let (w, r) = (&x.w, &d.cfg.rounding);
+        s += &format!(
+            " unit=explog log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} rounding log={} p={} exp={}",
+            w.log_segments, w.log_frac, w.p_frac, w.exp_segments, w.exp_frac, r.log, r.p, r.exp
+        );
+    }
+    s
 }
 
 /// Which unit a design synthesises: its top module and the wrapper around it.
