@@ -58,7 +58,8 @@ module brdf_explog #(
     parameter integer LOG_W_C = 24,
     parameter integer LOG_ROM_W = 58,
     parameter integer W_LOG_K = 5,      // k uQ.0
-    parameter integer W_LOG_T = 24,     // t sQ.LOG_FC
+    parameter integer W_LOG_T = 24,     // t sQ.F_LOG_T
+    parameter integer F_LOG_T = 23,     // >= LOG_FC (seg_table::SegTable::build)
     parameter integer W_LOG_L = 23,     // l sQ1.F_L
     parameter integer W_L = 27,         // L sQ.F_L
     parameter integer F_L = 21,
@@ -72,7 +73,8 @@ module brdf_explog #(
     parameter integer EXP_W_B = 13,
     parameter integer EXP_W_C = 17,
     parameter integer EXP_ROM_W = 37,
-    parameter integer W_EXP_T = 16,     // t sQ.EXP_FC
+    parameter integer W_EXP_T = 16,     // t sQ.F_EXP_T
+    parameter integer F_EXP_T = 15,     // >= EXP_FC
     parameter integer W_EXP_E = 15,     // e = 2^f sQ1.F_EXP_E
     parameter integer F_EXP_E = 13,
     parameter integer W_EXP_I = 4,      // I uQ.0
@@ -285,9 +287,10 @@ module brdf_explog #(
     reg [W_N-1:0] log_t_exp = {W_N{1'b0}};
 
     wire [W_LOG_T-1:0] lt_n;
-    // t = a r + b, on the table's grid (LOG_FC fraction bits): drop r's LOG_FR.
+    // t = a r + b, from LOG_FC + LOG_FR fraction bits to F_LOG_T.
     brdf_seg_step #(
-        .W_M(LOG_W_A), .FR(LOG_FR), .W_K(LOG_W_B), .SHIFT(LOG_FR), .OUT_W(W_LOG_T),
+        .W_M(LOG_W_A), .FR(LOG_FR), .W_K(LOG_W_B), .K_SHIFT(LOG_FR),
+        .SHIFT(LOG_FR + LOG_FC - F_LOG_T), .OUT_W(W_LOG_T),
         .ROUND(R_LOG), .OVF(OVF)
     ) u_log_t (
         .m(log_norm_a), .r(log_norm_r), .k(log_norm_b), .y(lt_n)
@@ -314,7 +317,8 @@ module brdf_explog #(
     wire [W_LOG_L-1:0] ll_n;
     // l = t r + c = log2 m, F_L fraction bits (the grid has two more).
     brdf_seg_step #(
-        .W_M(W_LOG_T), .FR(LOG_FR), .W_K(LOG_W_C), .SHIFT(LOG_FR + LOG_FC - F_L),
+        .W_M(W_LOG_T), .FR(LOG_FR), .W_K(LOG_W_C), .K_SHIFT(LOG_FR + F_LOG_T - LOG_FC),
+        .SHIFT(LOG_FR + F_LOG_T - F_L),
         .OUT_W(W_LOG_L), .ROUND(R_LOG), .OVF(OVF)
     ) u_log_l (
         .m(log_t_t), .r(log_t_r), .k(log_t_c), .y(ll_n)
@@ -389,14 +393,16 @@ module brdf_explog #(
     wire [W_EXP_T-1:0] et_n;
     // t = a r + b (stage exp_t).
     brdf_seg_step #(
-        .W_M(EXP_W_A), .FR(EXP_FR), .W_K(EXP_W_B), .SHIFT(EXP_FR), .OUT_W(W_EXP_T),
+        .W_M(EXP_W_A), .FR(EXP_FR), .W_K(EXP_W_B), .K_SHIFT(EXP_FR),
+        .SHIFT(EXP_FR + EXP_FC - F_EXP_T), .OUT_W(W_EXP_T),
         .ROUND(R_EXP), .OVF(OVF)
     ) u_exp_t (
         .m(ea_n), .r(er_n), .k(eb_n), .y(et_n)
     );
     // e = t r + c = 2^f, F_EXP_E fraction bits (stage exp_y).
     brdf_seg_step #(
-        .W_M(W_EXP_T), .FR(EXP_FR), .W_K(EXP_W_C), .SHIFT(EXP_FR + EXP_FC - F_EXP_E),
+        .W_M(W_EXP_T), .FR(EXP_FR), .W_K(EXP_W_C), .K_SHIFT(EXP_FR + F_EXP_T - EXP_FC),
+        .SHIFT(EXP_FR + F_EXP_T - F_EXP_E),
         .OUT_W(W_EXP_E), .ROUND(R_EXP), .OVF(OVF)
     ) u_exp_e (
         .m(exp_t_t), .r(exp_t_r), .k(exp_t_c), .y(e_n)

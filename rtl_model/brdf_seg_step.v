@@ -1,12 +1,13 @@
 // brdf_seg_step: one Horner step of a segment table (horner::mac, seg_table step1/step2):
-// y = m r + (k << FR), rounded by one requantisation point. Combinational.
+// y = m r + (k << K_SHIFT), rounded by one requantisation point. Combinational.
 //
-//   m (sQ, W_M) ---*--(+)-- full (frac FC + FR) --[requant: SHIFT, ROUND, OVF]--> y  sQ, OUT_W
+//   m (sQ, W_M) ---*--(+)-- full (frac FM + FR) --[requant: SHIFT, ROUND, OVF]--> y  sQ, OUT_W
 //   r (uQ0.FR) ----/   |
-//   k (sQ, W_K) --<< FR+
+//   k (sQ, W_K) --<< K_SHIFT
 //
-// m and k are on the table's coefficient grid (FC fraction bits), r has FR: k is aligned to
-// the product by FR. The product and the sum are exact (the operands keep their own widths,
+// r has FR fraction bits; k is aligned to the product m r by K_SHIFT: FR when m and k are on
+// the same grid (step 1: a and b), FR + FT - FC in step 2, where t keeps FT >= FC fraction
+// bits (seg_table::SegTable::build says why) and c is on the coefficients' grid FC. The product and the sum are exact (the operands keep their own widths,
 // so Yosys builds a W_M x (FR + 1) multiplier, not one of the sum's width); only the
 // requantiser drops bits. Step 1 (t = a r + b) and step 2 (l or 2^f = t r + c) of both tables
 // are instances of this module with their own widths.
@@ -15,6 +16,7 @@ module brdf_seg_step #(
     parameter integer W_M = 14,
     parameter integer FR = 17,
     parameter integer W_K = 20,
+    parameter integer K_SHIFT = 17,
     parameter integer SHIFT = 17,
     parameter integer OUT_W = 24,
     parameter integer ROUND = 1,
@@ -25,16 +27,16 @@ module brdf_seg_step #(
     input  wire [W_K-1:0]   k,
     output wire [OUT_W-1:0] y
 );
-    // |m r| < 2^(W_M + FR - 1) and |k << FR| <= 2^(W_K + FR - 1): the sum fits FW bits.
+    // |m r| < 2^(W_M + FR - 1) and |k << K_SHIFT| <= 2^(W_K + K_SHIFT - 1): the sum fits FW bits.
     localparam integer PW = W_M + FR + 1;
-    localparam integer KW = W_K + FR;
+    localparam integer KW = W_K + K_SHIFT;
     localparam integer FW = ((PW > KW) ? PW : KW) + 1;
     wire signed [W_M-1:0] ms = m;
     wire signed [FR:0] rs = {1'b0, r};  // unsigned r, a sign bit added
     wire signed [PW-1:0] prod = ms * rs;
     wire signed [FW-1:0] prod_x = {{(FW - PW){prod[PW-1]}}, prod};
     wire signed [FW-1:0] k_x = {{(FW - W_K){k[W_K-1]}}, k};
-    wire signed [FW-1:0] full = prod_x + (k_x <<< FR);
+    wire signed [FW-1:0] full = prod_x + (k_x <<< K_SHIFT);
 
     brdf_requant #(
         .IN_W(FW), .SHIFT(SHIFT), .OUT_W(OUT_W), .OUT_SIGNED(1), .ROUND(ROUND), .OVF(OVF)

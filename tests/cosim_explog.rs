@@ -253,6 +253,22 @@ fn narrow_blinn_4_log_2_exp_segments() {
     );
 }
 
+/// Narrow log and exp grids, where each table's `t` keeps more fraction bits than its
+/// coefficients (`t` on `fr + seg_bits + 1` bits, so that the segments stay monotone).
+#[test]
+fn t_finer_than_the_coefficient_grid() {
+    let d = chebrdf::device::design::Design::new(&chebrdf::device::config::Config {
+        unit: chebrdf::device::config::Unit::Explog,
+        log_frac: Some(18),
+        exp_frac: Some(10),
+        ..Default::default()
+    })
+    .unwrap();
+    let f = &d.xl().fmt;
+    assert!(f.log.t.frac_bits > f.log.fc && f.exp.t.frac_bits > f.exp.fc);
+    cosim_both("t-finer", &["--log-frac", "18", "--exp-frac", "10"]);
+}
+
 #[test]
 fn single_segment_tables_phong() {
     cosim_both(

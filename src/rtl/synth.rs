@@ -199,9 +199,9 @@ module synth_top (input wire clk, input wire sin, output reg sout);
         .R_OUT(R_OUT), .R_LOG(R_LOG), .R_P(R_P), .R_EXP(R_EXP), .OVF(OVF),
         .LOG_SEG_BITS(LOG_SEG_BITS), .LOG_FR(LOG_FR), .LOG_FC(LOG_FC), .LOG_W_A(LOG_W_A),
         .LOG_W_B(LOG_W_B), .LOG_W_C(LOG_W_C), .LOG_ROM_W(LOG_ROM_W), .W_LOG_K(W_LOG_K),
-        .W_LOG_T(W_LOG_T), .W_LOG_L(W_LOG_L), .W_L(W_L), .F_L(F_L), .W_P(W_P), .F_P(F_P),
+        .W_LOG_T(W_LOG_T), .F_LOG_T(F_LOG_T), .W_LOG_L(W_LOG_L), .W_L(W_L), .F_L(F_L), .W_P(W_P), .F_P(F_P),
         .EXP_SEG_BITS(EXP_SEG_BITS), .EXP_FR(EXP_FR), .EXP_FC(EXP_FC), .EXP_W_A(EXP_W_A),
-        .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T),
+        .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T), .F_EXP_T(F_EXP_T),
         .W_EXP_E(W_EXP_E), .F_EXP_E(F_EXP_E), .W_EXP_I(W_EXP_I), .W_EXP_Y(W_EXP_Y),
         .I_MAX(I_MAX), .LOG_ROM_FILE(`LOG_ROM_PATH), .EXP_ROM_FILE(`EXP_ROM_PATH)
     ) u (

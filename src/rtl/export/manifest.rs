@@ -327,7 +327,7 @@ fn explog_params(d: &Design, s: &mut String) {
         p(
             &format!("{pre}_FC"),
             fc as i64,
-            "the coefficients' grid: a, b, c, t have FC fraction bits",
+            "the coefficients' grid: a, b, c have FC fraction bits (t: F_<pre>_T >= FC)",
         );
         p(
             &format!("{pre}_W_A"),
