@@ -553,18 +553,9 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     })
 }
 
-/// The configuration line of the report: `sim`'s, and the explog unit's own settings (which
-/// `sim`'s line does not name).
+/// The configuration line of the report: `sim`'s (which names the explog unit's settings).
 fn describe(d: &Design) -> String {
-    let mut s = crate::runs::sim::describe(d);
-    if let Some(x) = &d.explog {
-        let (w, r) = (&x.w, &d.cfg.rounding);
-        s += &format!(
-            " unit=explog log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} rounding log={} p={} exp={}",
-            w.log_segments, w.log_frac, w.p_frac, w.exp_segments, w.exp_frac, r.log, r.p, r.exp
-        );
-    }
-    s
+    crate::runs::sim::describe(d)
 }
 
 /// Which unit a design synthesises: its top module and the wrapper around it.
