@@ -244,12 +244,14 @@ fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
         StageKind::Horner2 | StageKind::ExpY => vec![("out", f.out.width())],
         StageKind::LogNorm => {
             let x = &d.xl().fmt;
+            let (k, r) = (x.k.width(), x.r_log.width());
+            let l = &x.log;
             vec![
-                ("k", x.k.width()),
-                ("r", x.r_log.width()),
-                ("a", x.log.w_a),
-                ("b", x.log.w_b),
-                ("c", x.log.w_c),
+                ("k", k),
+                ("r", r),
+                ("a", l.w_a),
+                ("b", l.w_b),
+                ("c", l.w_c),
                 ("back", 1),
             ]
         }
@@ -258,11 +260,12 @@ fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
         StageKind::MulN => vec![("p", d.xl().fmt.p.width()), ("bad", 1)],
         StageKind::ExpT => {
             let x = &d.xl().fmt;
+            let (i, r, e) = (x.i.width(), x.r_exp.width(), &x.exp);
             vec![
-                ("i", x.i.width()),
-                ("r", x.r_exp.width()),
-                ("c", x.exp.w_c),
-                ("t", x.exp.t.width()),
+                ("i", i),
+                ("r", r),
+                ("c", e.w_c),
+                ("t", e.t.width()),
                 ("beyond", 1),
             ]
         }
