@@ -103,6 +103,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("{}", export::summary_text(&summary));
         }
         Cmd::Cosim(a) => {
+            a.check_unit()?;
             let verdict = cosim::cosim(a.sim, &a.rtl_dir(), &a.dir, a.vcd.as_deref())?;
             for line in &verdict.report {
                 println!("{line}");

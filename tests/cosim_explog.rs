@@ -416,3 +416,31 @@ fn yosys_synthesises_explog_without_block_ram() {
         "a table went into block RAM:\n{stat}"
     );
 }
+
+/// `cosim --unit explog` on an explog set says PASS; `--unit paper` on it is refused before
+/// any simulation, with one error line.
+#[test]
+fn cosim_checks_the_sets_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    export(dir.path(), &[]);
+    let out = assert_cmd::Command::cargo_bin("chebrdf")
+        .unwrap()
+        .args(["cosim", "--unit", "explog"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("RESULT: PASS"));
+    let out = assert_cmd::Command::cargo_bin("chebrdf")
+        .unwrap()
+        .args(["cosim", "--unit", "paper"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.starts_with("error:")
+            && err.contains("explog unit, not paper")
+    );
+}
