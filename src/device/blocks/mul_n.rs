@@ -41,11 +41,17 @@ impl MulN {
     }
 
     /// Area and delay: the product, the clamp (a compare and a mux), the requantiser and the
-    /// `n` range check beside them.
+    /// `n` range check beside them. The clamp compares the whole product against the
+    /// constant on a carry chain that starts when the product's last carry is out, and its
+    /// select fans out to every bit of the mux: placed (nextpnr, docs/calibration.md rows
+    /// c17, c18) this stage was 9 ns slower than a LUT-tree compare predicts, as the shared
+    /// Horner muxes were (the same 3.5 ns of fan-out, `horner::Horner::cost`).
     pub fn cost(&self, l: Format, w_n: u32, p: Format, r: Rounding, sat: bool) -> cost::Block {
         let w = l.width() + w_n;
         let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
-        let clampb = cost::cmp_const(w).then(cost::mux(p.width() + 2, 2));
+        let mut select = cost::mux(p.width() + 2, 2);
+        select.delay_ns += 3.5;
+        let clampb = cost::cmp(w).then(select);
         let shift = l.frac_bits as i32 - p.frac_bits as i32;
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
         m.then(clampb)
