@@ -22,6 +22,9 @@ pub enum Error {
     /// A numeric procedure (coefficient fit, interval search) did not reach its target.
     #[error("coefficients for n = {n}: {msg}")]
     Coeffs { n: u32, msg: String },
+    /// Ctrl-C (SIGINT) stopped the run ([`crate::io::interrupt`]).
+    #[error("interrupted")]
+    Interrupted,
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {

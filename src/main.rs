@@ -35,7 +35,13 @@ fn emit(args: std::fmt::Arguments) -> Result<()> {
 
 fn main() {
     let cli = Cli::parse();
+    chebrdf::io::interrupt::install();
     if let Err(e) = run(cli) {
+        // Whatever the error a Ctrl-C caused on its way out, it is reported as the interrupt.
+        if chebrdf::io::interrupt::interrupted() {
+            chebrdf::io::interrupt::report();
+            std::process::exit(chebrdf::io::interrupt::EXIT_STATUS);
+        }
         // Not `eprintln!`, which would panic if standard error is unwritable too.
         let _ = writeln!(std::io::stderr(), "error: {}", one_line(&e));
         std::process::exit(1);
@@ -163,8 +169,8 @@ fn run(cli: Cli) -> Result<()> {
         }
         Cmd::Sweep(a) => {
             let spec = a.spec()?;
-            let total = chebrdf::runs::sweep::grid(&spec.params).len();
-            let bar = progress_bar(total as u64);
+            let total = chebrdf::runs::sweep::check_grid(&spec.params, a.max_points)?;
+            let bar = progress_bar(total);
             let r = chebrdf::runs::sweep::run(&spec, a.against, a.target_lsb, &|| bar.inc(1))?;
             bar.finish_and_clear();
             sweep_output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)?;

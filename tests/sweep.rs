@@ -38,34 +38,40 @@ fn bad_parameters_are_clear_errors() {
         "twice",
     );
     fails_with(&["sweep", "--param", "w_x=12", "--shard", "3/2"], "--shard");
-    // Every point invalid: w_in beyond the accepted maximum (config::W_MAX = 26).
+    // Beyond a parameter's accepted range (config::W_MAX = 26): refused before anything is
+    // built, naming the range (issue 16).
     fails_with(
         &["sweep", "--param", "w_in=27..28", "--count", "10"],
+        "outside the accepted range 4..=26 of w_in",
+    );
+    // Every point invalid: w_x = 4, 5 within the range, but too narrow for w_d = 24.
+    fails_with(
+        &["sweep", "--param", "w_x=4..5", "--count", "10"],
         "invalid configuration",
     );
 }
 
 #[test]
 fn invalid_points_are_skipped_and_counted() {
-    // W_MAX = 26: of w_coef = 25..28, the two above it are invalid.
+    // With w_d = 24 in angle mode, w_x = 10 and 11 are too narrow (values outside a
+    // parameter's own range are refused outright: `bad_parameters_are_clear_errors`).
     let v = json_of(&[
         "sweep",
-        "--arg",
-        "core",
         "--n-max",
         "16",
         "--param",
-        "w_coef=25..28",
+        "w_x=10..13",
         "--count",
         "200",
         "--json",
     ]);
     assert_eq!(v["total_points"], 4);
     assert_eq!(v["points"].as_array().unwrap().len(), 2);
+    assert_eq!(v["skipped_total"], 2);
     let skipped = v["skipped"].as_array().unwrap();
     assert_eq!(skipped.len(), 2);
     for s in skipped {
-        assert!(s["reason"].as_str().unwrap().contains("w_coef"), "{s}");
+        assert!(s["reason"].as_str().unwrap().contains("w_x"), "{s}");
     }
 }
 

@@ -6,7 +6,7 @@ use chebrdf::device::coeffs::Source;
 use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, Unit};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use chebrdf::inputs::source::SampleSource;
-use chebrdf::inputs::workload::{Workload, read_csv};
+use chebrdf::inputs::workload::Workload;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -271,16 +271,15 @@ impl InputArgs {
         }
     }
 
-    pub fn samples(&self, cfg: &Config) -> Result<SampleSource> {
+    pub fn samples(&self, _cfg: &Config) -> Result<SampleSource> {
         self.check_count()?;
         Ok(match &self.inputs {
-            Some(p) => {
-                let mut v = read_csv(p, cfg.model, cfg.arg, cfg.n_max)?;
-                if let Some(c) = self.count {
-                    v.truncate(c as usize);
-                }
-                SampleSource::Given(v)
-            }
+            // Streamed by the run (`SampleSource::Csv`), which checks every row before the
+            // first is used.
+            Some(p) => SampleSource::Csv {
+                path: p.clone(),
+                count: self.count,
+            },
             None => SampleSource::Generated {
                 workload: self.workload,
                 count: self.count.unwrap_or(100_000),
@@ -593,14 +592,19 @@ pub struct SweepArgs {
     /// coef, micro, overflow, rounding, tol, round_dot, round_reflect, round_sqrt,
     /// round_poly, round_x, round_t, round_out, round_log, round_p, round_exp (lists). The grid is the cartesian product,
     /// the first parameter outermost. An empty range, a zero step, an unknown name or value
-    /// is an error; a point that is not a valid configuration (say w_d too wide for w_x) is
-    /// skipped, counted and listed with its reason (all points invalid is an error).
+    /// is an error, and so is a value outside the parameter's accepted range (w_x=1..3000:
+    /// widths take 4..=26); a point that is not a valid configuration (say w_d too wide for
+    /// w_x) is skipped and counted, the first ones listed with their reason (all points
+    /// invalid is an error).
     #[arg(long = "param", value_name = "NAME=RANGE|LIST", required = true)]
     pub params: Vec<String>,
     /// The cheapest point (least GE) whose max error stays within E output LSBs; says so
     /// plainly when no point does.
     #[arg(long, value_name = "E")]
     pub target_lsb: Option<f64>,
+    /// The most points the grid may have (a larger one is refused, with its size).
+    #[arg(long, value_name = "N", default_value_t = chebrdf::runs::sweep::MAX_POINTS)]
+    pub max_points: u64,
     /// The reference of the target and of the Pareto front: ideal (cos^n) or algorithm
     /// (the unquantised quadratic: the quantisation error alone).
     #[arg(long, default_value = "ideal")]

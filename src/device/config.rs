@@ -263,6 +263,8 @@ pub const W_MAX: u32 = 26;
 pub const W_OUT_MAX: u32 = 16;
 /// Largest specular exponent the ROM can be built for.
 pub const N_MAX_LIMIT: u32 = 4096;
+/// Most segments of an explog table (`log_segments`, `exp_segments`; a power of two).
+pub const SEGMENTS_MAX: u32 = 256;
 /// The f64 mantissa: no intermediate may be wider.
 pub const MANTISSA_BITS: u32 = 53;
 
@@ -473,8 +475,8 @@ impl Config {
         let e = self.explog_widths();
         let fd = self.widths().w_d - 2;
         for (k, v, lo, hi) in [
-            ("log_segments", e.log_segments, 1, 256),
-            ("exp_segments", e.exp_segments, 1, 256),
+            ("log_segments", e.log_segments, 1, SEGMENTS_MAX),
+            ("exp_segments", e.exp_segments, 1, SEGMENTS_MAX),
         ] {
             if !(lo..=hi).contains(&v) || !v.is_power_of_two() {
                 return bad(format!("{k} = {v} must be a power of two in {lo}..={hi}"));

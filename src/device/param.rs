@@ -10,8 +10,12 @@
 //! ```
 
 use crate::device::coeffs::Source;
-use crate::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints, Unit};
+use crate::device::config::{
+    ArgMode, Config, FrontEnd, Micro, N_MAX_LIMIT, RoundingPoints, SEGMENTS_MAX, Unit, W_MAX,
+    W_MIN, W_OUT_MAX,
+};
 use crate::hw::fixed_point::{Overflow, Rounding};
+use std::ops::RangeInclusive;
 
 /// A named setting of [`Config`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -140,6 +144,27 @@ impl Param {
         )
     }
 
+    /// The values [`Config::check`](crate::device::config::Config::check) accepts for an
+    /// integer parameter on its own (`None` for the others). A value outside can never make a
+    /// valid configuration, so `sweep --param` refuses a range that leaves it before building
+    /// anything; a value inside may still be invalid with the others (w_d too wide for w_x,
+    /// segments not a power of two), which the sweep finds point by point.
+    pub fn accepted(self) -> Option<RangeInclusive<u32>> {
+        match self {
+            Param::WIn
+            | Param::WD
+            | Param::WX
+            | Param::WCoef
+            | Param::LogFrac
+            | Param::PFrac
+            | Param::ExpFrac => Some(W_MIN..=W_MAX),
+            Param::WOut => Some(1..=W_OUT_MAX),
+            Param::NMax => Some(1..=N_MAX_LIMIT),
+            Param::LogSegments | Param::ExpSegments => Some(1..=SEGMENTS_MAX),
+            _ => None,
+        }
+    }
+
     /// The parameter of one requantisation point by its bare name (`x`, as `--round-at`
     /// takes it, for `round_x`).
     pub fn round_at(point: &str) -> Option<Param> {
@@ -262,5 +287,30 @@ mod tests {
             "`2.5` is not an integer"
         );
         assert!(Param::Arg.set_int(&mut c, 3).is_err());
+    }
+
+    #[test]
+    fn every_integer_parameter_has_an_accepted_range_that_check_agrees_with() {
+        for p in Param::ALL {
+            assert_eq!(p.is_int(), p.accepted().is_some(), "{p}");
+            let Some(r) = p.accepted() else { continue };
+            // Just outside the range, the configuration is refused naming the parameter.
+            for v in [*r.start() - 1, *r.end() + 1] {
+                let mut c = Config::default();
+                if matches!(
+                    p,
+                    Param::LogSegments
+                        | Param::LogFrac
+                        | Param::PFrac
+                        | Param::ExpSegments
+                        | Param::ExpFrac
+                ) {
+                    c.unit = Unit::Explog;
+                }
+                p.set_int(&mut c, v).unwrap();
+                let e = c.check().unwrap_err().to_string();
+                assert!(e.contains(p.name()), "{p} = {v}: {e}");
+            }
+        }
     }
 }

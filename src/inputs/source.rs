@@ -9,9 +9,9 @@
 
 use crate::Result;
 use crate::device::config::{ArgMode, FrontEnd};
-use crate::inputs::workload::{Generator, Sample, Workload, read_csv};
+use crate::inputs::workload::{CsvRows, Generator, Sample, Workload};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Where the samples come from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,12 +24,21 @@ pub enum SampleSource {
     },
     /// The rows of a CSV file (at most `count`), read when the samples are asked for (a
     /// sweep reads it once per front end and mode, which the rows' meaning depends on).
+    ///
+    /// A regular file is streamed: [`SampleSource::open`] reads it once to check every row
+    /// and count them (so a bad file fails before a run starts, and the run knows its
+    /// length), then again as the run takes the samples; memory holds a line, whatever the
+    /// file's size. A pipe or a device cannot be read twice: it is read into memory, at most
+    /// `count` rows, or [`PIPE_ROWS`] without a count (more is an error that asks for one).
     Csv { path: PathBuf, count: Option<u64> },
-    /// Samples already read (the CLI reads `--inputs` up front, so that a bad file fails
-    /// before a run starts; a test passes its own).
+    /// Samples already read (a test passes its own).
     #[serde(skip)]
     Given(Vec<Sample>),
 }
+
+/// The most rows read from a pipe or a device (which is held in memory) when no count is
+/// given: the default `--count`.
+pub const PIPE_ROWS: u64 = 100_000;
 
 /// The samples of a source as a stream, and how many it holds.
 pub type Stream<'a> = (u64, Box<dyn Iterator<Item = Sample> + 'a>);
@@ -50,6 +59,18 @@ impl SampleSource {
                         .take(*count as usize),
                 ),
             ),
+            SampleSource::Csv { path, count } if is_regular(path) => {
+                let mut n = 0u64;
+                for row in CsvRows::open(path, model, arg, n_max, *count)? {
+                    row?;
+                    n += 1;
+                }
+                // Checked just now: a row that fails on the second reading means the file
+                // changed in between, and the stream ends there (the run's sample count then
+                // falls short of `n`, which sim reports as lost samples).
+                let rows = CsvRows::open(path, model, arg, n_max, Some(n))?;
+                (n, Box::new(rows.map_while(|r| r.ok())))
+            }
             SampleSource::Csv { .. } => {
                 let v = self.load(model, arg, n_max)?;
                 (v.len() as u64, Box::new(v.into_iter()))
@@ -62,9 +83,24 @@ impl SampleSource {
     pub fn load(&self, model: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
         Ok(match self {
             SampleSource::Csv { path, count } => {
-                let mut v = read_csv(path, model, arg, n_max)?;
-                if let Some(c) = count {
-                    v.truncate(*c as usize);
+                // Held whole by the caller: never more than the count, or [`PIPE_ROWS`] from
+                // a pipe without one (a regular file without one is read to its end, as it
+                // always was).
+                let limit = match count {
+                    Some(c) => Some(*c),
+                    None if !is_regular(path) => Some(PIPE_ROWS + 1),
+                    None => None,
+                };
+                let mut rows = CsvRows::open(path, model, arg, n_max, limit)?;
+                let v = rows.by_ref().collect::<Result<Vec<_>>>()?;
+                if count.is_none() && limit.is_some_and(|l| v.len() as u64 >= l) {
+                    return Err(crate::Error::Inputs {
+                        path: path.clone(),
+                        line: rows.line(),
+                        msg: format!(
+                            "more than {PIPE_ROWS} rows from a pipe or device, which is held in memory: give --count N to take the first N"
+                        ),
+                    });
                 }
                 v
             }
@@ -72,4 +108,9 @@ impl SampleSource {
             SampleSource::Generated { .. } => self.open(model, arg, n_max)?.1.collect(),
         })
     }
+}
+
+/// Whether `path` is a regular file (which can be read twice), not a pipe or a device.
+fn is_regular(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| m.is_file())
 }

@@ -8,6 +8,7 @@
 //! `/dev/stdout` or `/dev/full`, a FIFO) is written in place instead: renaming a temporary
 //! file over it would replace the device node with a plain file.
 
+use crate::io::interrupt::{self, Temp};
 use crate::{Error, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -42,6 +43,8 @@ impl Write for Sink {
 pub struct AtomicFile {
     path: PathBuf,
     w: BufWriter<Sink>,
+    /// The temporary's registration, for a Ctrl-C that lands where no loop polls.
+    _temp: Option<Temp>,
 }
 
 impl AtomicFile {
@@ -68,6 +71,7 @@ impl AtomicFile {
                 return Ok(AtomicFile {
                     path: path.to_path_buf(),
                     w: BufWriter::new(Sink::Direct(f)),
+                    _temp: None,
                 });
             }
         }
@@ -90,10 +94,12 @@ impl AtomicFile {
         // for what `File::create` gives (0666 less the umask), as for any file a user writes.
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-        let tmp = builder.tempfile_in(dir).map_err(|e| Error::io(path, e))?;
+        let (tmp, temp) = Temp::make(|| builder.tempfile_in(dir), |t| t.path())
+            .map_err(|e| Error::io(path, e))?;
         Ok(AtomicFile {
             path: path.to_path_buf(),
             w: BufWriter::new(Sink::Temp(tmp)),
+            _temp: Some(temp),
         })
     }
 
@@ -123,7 +129,10 @@ impl AtomicFile {
             .into_inner()
             .map_err(|e| Error::io(&path, e.into_error()))?;
         if let Sink::Temp(tmp) = sink {
-            tmp.persist(&path).map_err(|e| Error::io(&path, e.error))?;
+            // After a Ctrl-C nothing more is put in place: the temporary is dropped (removed).
+            interrupt::commit(|| tmp.persist(&path))
+                .ok_or(Error::Interrupted)?
+                .map_err(|e| Error::io(&path, e.error))?;
         }
         Ok(())
     }
@@ -169,6 +178,8 @@ impl StageError {
 pub struct StagedDir {
     dest: PathBuf,
     tmp: tempfile::TempDir,
+    /// The directory's registration, for a Ctrl-C that lands where no loop polls.
+    _temp: Temp,
 }
 
 impl StagedDir {
@@ -178,13 +189,15 @@ impl StagedDir {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
-        let tmp = tempfile::Builder::new()
-            .prefix(prefix)
-            .tempdir_in(parent)
-            .map_err(StageError::at(dest))?;
+        let (tmp, temp) = Temp::make(
+            || tempfile::Builder::new().prefix(prefix).tempdir_in(parent),
+            |t| t.path(),
+        )
+        .map_err(StageError::at(dest))?;
         Ok(StagedDir {
             dest: dest.to_path_buf(),
             tmp,
+            _temp: temp,
         })
     }
 
@@ -213,6 +226,19 @@ impl StagedDir {
     /// put back if that fails). Without `replace`, a destination that appeared meanwhile
     /// makes the final rename fail with [`StageError::taken`].
     pub fn commit(self, replace: bool) -> std::result::Result<(), StageError> {
+        // Under the interrupt's commit lock: a Ctrl-C's clean-up waits for the renames, and
+        // after one nothing is put in place (the temporary directory is dropped, removed).
+        let dest = self.dest.clone();
+        interrupt::commit(move || self.put_in_place(replace)).unwrap_or_else(|| {
+            Err(StageError {
+                path: dest,
+                source: interrupt::refused(),
+                taken: false,
+            })
+        })
+    }
+
+    fn put_in_place(self, replace: bool) -> std::result::Result<(), StageError> {
         let dest = self.dest;
         let tmp = self.tmp.keep();
         if replace && dest.exists() {

@@ -241,6 +241,10 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         None => None,
     };
     let cycles = loop {
+        // Ctrl-C: stop between cycles; the dump and the waveform are dropped unwritten.
+        if driver.pipe.cycle.is_multiple_of(4096) {
+            crate::io::interrupt::check()?;
+        }
         let regs = if wave.is_some() {
             cycle::register_values(d, &driver.pipe)
         } else {

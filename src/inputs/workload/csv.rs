@@ -1,11 +1,14 @@
 //! Inputs CSV: [`read_csv`] / [`parse_csv`] read a user's float inputs with their header,
-//! checking every field, and [`csv_header`] / [`csv_fields`] write them (`--dump`) so that a
+//! checking every field ([`CsvRows`] streams them a line at a time, for files of any size),
+//! and [`csv_header`] / [`csv_fields`] write them (`--dump`) so that a
 //! dumped workload reads back bit for bit.
 
 use super::{Sample, Shape};
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::{Error, Result};
-use std::path::Path;
+use std::fs::File;
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
 
 /// The CSV header for the mode (used by --dump and by tests).
 pub fn csv_header(front: FrontEnd, arg: ArgMode) -> &'static str {
@@ -40,8 +43,7 @@ pub fn csv_fields(s: &Sample) -> String {
 /// integer (`3` or `3.0`) in `1..=n_max`. Every error is `Error::Inputs` with the 1-based line
 /// and a message naming the column or the problem.
 pub fn read_csv(path: &Path, front: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    parse_csv(path, &text, front, arg, n_max)
+    CsvRows::open(path, front, arg, n_max, None)?.collect()
 }
 
 /// Parses the text of an inputs CSV as [`read_csv`] does; `path` only names the file in
@@ -53,93 +55,234 @@ pub fn parse_csv(
     arg: ArgMode,
     n_max: u32,
 ) -> Result<Vec<Sample>> {
-    let err = |line: usize, msg: String| Error::Inputs {
-        path: path.to_path_buf(),
-        line,
-        msg,
-    };
-    let shape = Shape::of(front, arg);
-    let header = csv_header(front, arg);
-    let columns: Vec<&str> = header.split(',').collect();
+    CsvRows::new(path, text.as_bytes(), front, arg, n_max, None)?.collect()
+}
 
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let lines: Vec<&str> = text.lines().collect();
-    // Trailing empty lines are allowed; everything up to the last non-empty line is checked.
-    let used = lines
-        .iter()
-        .rposition(|l| !l.trim().is_empty())
-        .map_or(0, |i| i + 1);
-    if used == 0 {
-        return Err(err(
-            1,
-            format!("the file is empty: expected the header `{header}`"),
-        ));
+/// The longest line read: the longest row of real inputs is a few hundred bytes, and a file
+/// with no line breaks (`/dev/zero`, a binary) must not be read whole looking for one.
+pub const MAX_LINE: usize = 1 << 20;
+
+/// The rows of an inputs CSV, read one line at a time ([`read_csv`]'s rules and messages):
+/// memory holds one line, whatever the file's size. The header is checked when the reader is
+/// made; each row is checked as it is read, an error ending the rows. With a `limit`, no more
+/// than that many rows are read (a file that never ends is read that far and no further).
+pub struct CsvRows<R> {
+    reader: R,
+    path: PathBuf,
+    shape: Shape,
+    header: &'static str,
+    columns: Vec<&'static str>,
+    n_max: u32,
+    limit: Option<u64>,
+    /// The number of the last line read (1-based).
+    line: usize,
+    rows: u64,
+    /// The first of the empty lines read since the last row: an error if a row follows.
+    empty_since: Option<usize>,
+    done: bool,
+    buf: Vec<u8>,
+}
+
+impl CsvRows<BufReader<File>> {
+    /// Opens `path` and checks its header.
+    pub fn open(
+        path: &Path,
+        front: FrontEnd,
+        arg: ArgMode,
+        n_max: u32,
+        limit: Option<u64>,
+    ) -> Result<Self> {
+        let f = File::open(path).map_err(|e| Error::io(path, e))?;
+        CsvRows::new(path, BufReader::new(f), front, arg, n_max, limit)
     }
+}
 
-    let got: Vec<&str> = lines[0].split(',').map(str::trim).collect();
-    if got != columns {
-        let detail = match columns.iter().zip(&got).position(|(a, b)| a != b) {
-            Some(i) => format!(
-                "column {} is `{}`, expected `{}`",
-                i + 1,
-                got[i],
-                columns[i]
-            ),
-            None => format!("{} columns, expected {}", got.len(), columns.len()),
+impl<R: BufRead> CsvRows<R> {
+    /// Reads and checks the header from `reader`; `path` names the file in errors.
+    pub fn new(
+        path: &Path,
+        reader: R,
+        front: FrontEnd,
+        arg: ArgMode,
+        n_max: u32,
+        limit: Option<u64>,
+    ) -> Result<Self> {
+        let header = csv_header(front, arg);
+        let mut rows = CsvRows {
+            reader,
+            path: path.to_path_buf(),
+            shape: Shape::of(front, arg),
+            header,
+            columns: header.split(',').collect(),
+            n_max,
+            limit,
+            line: 0,
+            rows: 0,
+            empty_since: None,
+            done: false,
+            buf: Vec::new(),
         };
-        return Err(err(
-            1,
-            format!(
-                "header `{}` does not match ({detail}): expected `{header}` for {}",
-                lines[0].trim(),
-                mode_name(front, arg)
-            ),
-        ));
-    }
-    if used == 1 {
-        return Err(err(2, format!("no data rows after the header `{header}`")));
-    }
-
-    let mut samples = Vec::with_capacity(used - 1);
-    for (i, raw) in lines[1..used].iter().enumerate() {
-        let line = i + 2;
-        let row = raw.trim();
-        if row.is_empty() {
-            return Err(err(
-                line,
-                "empty line (empty lines are allowed only at the end of the file)".into(),
+        let first: String = rows.next_line()?.unwrap_or_default();
+        // Only blank lines (or none): the file is empty. A blank first line followed by
+        // something is a header that does not match.
+        if first.trim().is_empty() {
+            let mut more = false;
+            while let Some(l) = rows.next_line()? {
+                if !l.trim().is_empty() {
+                    more = true;
+                    break;
+                }
+            }
+            if !more {
+                return Err(rows.err(
+                    1,
+                    format!("the file is empty: expected the header `{header}`"),
+                ));
+            }
+        }
+        let got: Vec<&str> = first.split(',').map(str::trim).collect();
+        if got != rows.columns {
+            let columns = &rows.columns;
+            let detail = match columns.iter().zip(&got).position(|(a, b)| a != b) {
+                Some(i) => format!(
+                    "column {} is `{}`, expected `{}`",
+                    i + 1,
+                    got[i],
+                    columns[i]
+                ),
+                None => format!("{} columns, expected {}", got.len(), columns.len()),
+            };
+            return Err(rows.err(
+                1,
+                format!(
+                    "header `{}` does not match ({detail}): expected `{header}` for {}",
+                    first.trim(),
+                    mode_name(front, arg)
+                ),
             ));
         }
+        Ok(rows)
+    }
+
+    /// The number of the last line read.
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    fn err(&self, line: usize, msg: String) -> Error {
+        Error::Inputs {
+            path: self.path.clone(),
+            line,
+            msg,
+        }
+    }
+
+    /// The next line without its line break (a BOM stripped from the first), `None` at the
+    /// end of the file.
+    fn next_line(&mut self) -> Result<Option<String>> {
+        self.buf.clear();
+        let n = (&mut self.reader)
+            .take(MAX_LINE as u64 + 1)
+            .read_until(b'\n', &mut self.buf)
+            .map_err(|e| Error::io(&self.path, e))?;
+        if n == 0 {
+            return Ok(None);
+        }
+        self.line += 1;
+        if self.buf.last() == Some(&b'\n') {
+            self.buf.pop();
+        } else if self.buf.len() > MAX_LINE {
+            return Err(self.err(
+                self.line,
+                format!(
+                    "the line is longer than {MAX_LINE} bytes, which no inputs row is (is this a CSV?)"
+                ),
+            ));
+        }
+        let text = std::str::from_utf8(&self.buf).map_err(|_| {
+            // The message `read_to_string` gave when the file was read whole.
+            Error::io(
+                &self.path,
+                std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    "stream did not contain valid UTF-8",
+                ),
+            )
+        })?;
+        let text = if self.line == 1 {
+            text.strip_prefix('\u{feff}').unwrap_or(text)
+        } else {
+            text
+        };
+        Ok(Some(text.strip_suffix('\r').unwrap_or(text).to_string()))
+    }
+
+    /// The next row, `None` after the last (or the limit).
+    fn next_row(&mut self) -> Result<Option<Sample>> {
+        if self.limit.is_some_and(|l| self.rows >= l) {
+            return Ok(None);
+        }
+        loop {
+            let Some(raw) = self.next_line()? else {
+                if self.rows == 0 {
+                    return Err(self.err(
+                        2,
+                        format!("no data rows after the header `{}`", self.header),
+                    ));
+                }
+                return Ok(None);
+            };
+            let row = raw.trim();
+            if row.is_empty() {
+                self.empty_since.get_or_insert(self.line);
+                continue;
+            }
+            if let Some(line) = self.empty_since {
+                return Err(self.err(
+                    line,
+                    "empty line (empty lines are allowed only at the end of the file)".into(),
+                ));
+            }
+            let s = self.parse_row(self.line, row)?;
+            self.rows += 1;
+            return Ok(Some(s));
+        }
+    }
+
+    fn parse_row(&self, line: usize, row: &str) -> Result<Sample> {
+        let columns = &self.columns;
         if row.starts_with('#') {
-            return Err(err(line, "comment lines (`#`) are not allowed".into()));
+            return Err(self.err(line, "comment lines (`#`) are not allowed".into()));
         }
         let fields: Vec<&str> = row.split(',').map(str::trim).collect();
         if fields.len() != columns.len() {
-            return Err(err(
+            return Err(self.err(
                 line,
                 format!(
-                    "{} fields, expected {} (`{header}`)",
+                    "{} fields, expected {} (`{}`)",
                     fields.len(),
-                    columns.len()
+                    columns.len(),
+                    self.header
                 ),
             ));
         }
         let mut values = Vec::with_capacity(fields.len());
         for (&col, &field) in columns.iter().zip(&fields) {
-            let v = parse_finite(field).map_err(|m| err(line, format!("column `{col}`: {m}")))?;
+            let v =
+                parse_finite(field).map_err(|m| self.err(line, format!("column `{col}`: {m}")))?;
             let range = if col == "n" {
-                check_exp(v, n_max)
+                check_exp(v, self.n_max)
             } else if col == "x" {
                 check_range(v, 0.0, 2.0, true, " radians")
             } else {
                 check_range(v, -2.0, 2.0, false, "")
             };
-            range.map_err(|m| err(line, format!("column `{col}`: `{field}` {m}")))?;
+            range.map_err(|m| self.err(line, format!("column `{col}`: `{field}` {m}")))?;
             values.push(v);
         }
         let exp = values[values.len() - 1] as u32;
         let vec3 = |k: usize| [values[k], values[k + 1], values[k + 2]];
-        samples.push(match shape {
+        Ok(match self.shape {
             Shape::Blinn => Sample::Blinn {
                 n: vec3(0),
                 h: vec3(3),
@@ -152,9 +295,30 @@ pub fn parse_csv(
                 exp,
             },
             Shape::Core => Sample::Core { x: values[0], exp },
-        });
+        })
     }
-    Ok(samples)
+}
+
+impl<R: BufRead> Iterator for CsvRows<R> {
+    type Item = Result<Sample>;
+
+    /// The next row or the error that ends the rows.
+    fn next(&mut self) -> Option<Result<Sample>> {
+        if self.done {
+            return None;
+        }
+        match self.next_row() {
+            Ok(Some(s)) => Some(Ok(s)),
+            Ok(None) => {
+                self.done = true;
+                None
+            }
+            Err(e) => {
+                self.done = true;
+                Some(Err(e))
+            }
+        }
+    }
 }
 
 fn mode_name(front: FrontEnd, arg: ArgMode) -> String {

@@ -30,7 +30,10 @@ mod spec;
 
 pub use output::{table, target_text, to_csv, to_json};
 pub use run::{errors, finish, mark_pareto, merge, run};
-pub use spec::{Against, Param, Spec, grid, param_names, parse_param, parse_shard};
+pub use spec::{
+    Against, MAX_POINTS, Param, Spec, check_grid, grid, grid_len, grid_point, param_names,
+    parse_param, parse_shard,
+};
 
 use crate::device::config::Config;
 use serde::{Deserialize, Serialize};
@@ -47,6 +50,14 @@ pub enum SweepError {
     AllInvalid(usize, String),
     #[error("the sweep has no points")]
     Empty,
+    #[error(
+        "the grid has {points} points ({sizes}), more than the {max} a sweep runs: narrow the ranges, add a STEP, or raise the limit with --max-points"
+    )]
+    TooLarge {
+        points: u64,
+        sizes: String,
+        max: u64,
+    },
     #[error("sweep-merge: {0}")]
     Merge(String),
     #[error(transparent)]
@@ -144,9 +155,26 @@ pub struct SweepResult {
     pub shards: Vec<usize>,
     pub against: Against,
     pub points: Vec<Point>,
+    /// The first invalid points (at most [`SKIPPED_KEPT`] per run, in index order), as
+    /// examples: a grid of millions of invalid points would otherwise keep millions of
+    /// reasons.
     pub skipped: Vec<Skipped>,
+    /// How many points were invalid in all (results written before this count existed hold
+    /// every skipped point: [`SweepResult::invalid`] falls back to the list's length).
+    #[serde(default)]
+    pub skipped_total: usize,
     pub target: Option<Target>,
     pub elapsed_s: f64,
 }
 
 pub const FORMAT: &str = "chebrdf-sweep-1";
+
+/// The invalid points a run keeps as examples (the table shows ten).
+pub const SKIPPED_KEPT: usize = 100;
+
+impl SweepResult {
+    /// The number of invalid points (kept or not).
+    pub fn invalid(&self) -> usize {
+        self.skipped_total.max(self.skipped.len())
+    }
+}

@@ -95,7 +95,7 @@ pub fn table(r: &SweepResult) -> String {
             None => String::new(),
         },
         r.points.len(),
-        r.skipped.len(),
+        r.invalid(),
         r.against,
         r.spec.part
     );
@@ -151,13 +151,13 @@ pub fn table(r: &SweepResult) -> String {
         s.push('\n');
     }
     if !r.skipped.is_empty() {
-        let _ = writeln!(s, "skipped {} invalid points:", r.skipped.len());
+        let _ = writeln!(s, "skipped {} invalid points:", r.invalid());
         for k in r.skipped.iter().take(10) {
             let vals: Vec<String> = k.values.iter().map(|(a, b)| format!("{a}={b}")).collect();
             let _ = writeln!(s, "  {}: {}", vals.join(" "), k.reason);
         }
-        if r.skipped.len() > 10 {
-            let _ = writeln!(s, "  ... and {} more", r.skipped.len() - 10);
+        if r.invalid() > 10 {
+            let _ = writeln!(s, "  ... and {} more", r.invalid() - 10);
         }
     }
     if let Some(t) = &r.target {

@@ -2,14 +2,17 @@
 //! grid (or of a shard) built and evaluated in parallel, the Pareto front and the target
 //! (`finish`), and the merge of shard results.
 
-use super::spec::{Against, Spec, config_of, grid};
-use super::{Errors, FORMAT, Point, Result, Skipped, SweepError, SweepResult, Target};
+use super::spec::{Against, Spec, config_of, grid_len, grid_point};
+use super::{
+    Errors, FORMAT, Point, Result, SKIPPED_KEPT, Skipped, SweepError, SweepResult, Target,
+};
 use crate::cost::estimate::estimate;
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::flag;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Sample;
+use crate::io::interrupt;
 use crate::runs::metrics::Acc;
 use crate::runs::sim::sample_err;
 use rayon::prelude::*;
@@ -73,7 +76,17 @@ fn load_samples(src: &SampleSource, key: SampleKey) -> Result<Vec<Sample>> {
     Ok(src.load(model, arg, n_max)?)
 }
 
+/// Sample sets kept between chunks: each is up to `--count` samples, and a sweep over
+/// `n_max` has one per value, so only a few stay in memory (those of the chunk at hand, at
+/// least); one swept outermost is loaded once per value, as before.
+const SAMPLE_SETS_KEPT: usize = 8;
+
 /// Runs the sweep (its shard, if any). `progress` is called once per finished point.
+///
+/// The points are made from their index, a chunk at a time, and each chunk is built and
+/// evaluated in parallel before the next is made: memory holds one chunk's designs, the
+/// valid points' figures and at most [`SKIPPED_KEPT`] invalid ones, whatever the grid's size.
+/// An interrupt ([`crate::io::interrupt`]) stops the run between points.
 pub fn run(
     spec: &Spec,
     against: Against,
@@ -81,94 +94,113 @@ pub fn run(
     progress: &(dyn Fn() + Sync),
 ) -> Result<SweepResult> {
     let start = std::time::Instant::now();
-    let all = grid(&spec.params);
-    if all.is_empty() {
+    let total = grid_len(&spec.params);
+    if total == 0 {
         return Err(SweepError::Empty);
     }
-    let total = all.len();
-    let mine: Vec<(usize, BTreeMap<String, String>)> = all
-        .into_iter()
-        .enumerate()
-        .filter(|(i, _)| match spec.shard {
-            Some((k, n)) => i % n == k - 1,
-            None => true,
-        })
-        .collect();
-
-    // Designs first (each builds its coefficient table), then the samples they need.
-    let built: Vec<Built> = mine
-        .into_par_iter()
-        .map(|(i, v)| {
-            let cfg = config_of(spec, &v);
-            let d = Design::new(&cfg).map_err(|e| e.to_string());
-            if d.is_err() {
-                progress();
-            }
-            (i, v, d)
-        })
-        .collect();
-    let mut keys: Vec<SampleKey> = built
-        .iter()
-        .filter_map(|(_, _, d)| d.as_ref().ok())
-        .map(|d| (d.cfg.model, d.cfg.arg, d.cfg.n_max))
-        .collect();
-    keys.sort_by_key(|k| (k.0 as u8, k.1 as u8, k.2));
-    keys.dedup();
+    let mut mine = (0..total).filter(|i| match spec.shard {
+        Some((k, n)) => i % n as u64 == k as u64 - 1,
+        None => true,
+    });
+    // A few points per thread: enough to keep every core busy, few enough that an interrupt
+    // is seen within a point or two.
+    let chunk = 4 * rayon::current_num_threads().max(1);
     let mut samples: HashMap<SampleKey, Arc<Vec<Sample>>> = HashMap::new();
-    for k in keys {
-        samples.insert(k, Arc::new(load_samples(&spec.samples, k)?));
-    }
-
-    let evaluated: Vec<std::result::Result<Point, Skipped>> = built
-        .into_par_iter()
-        .map(|(index, values, d)| match d {
-            Err(reason) => Err(Skipped {
-                index,
-                values,
-                reason,
-            }),
-            Ok(d) => {
-                let s = &samples[&(d.cfg.model, d.cfg.arg, d.cfg.n_max)];
-                let errors = errors(&d, s);
-                let est = estimate(&d, spec.part);
-                progress();
-                Ok(Point {
-                    index,
-                    values,
-                    config: d.cfg.clone(),
-                    errors,
-                    ge: est.ge,
-                    lut4: est.ice40.lut4,
-                    carry: est.ice40.carry,
-                    dff: est.ice40.dff,
-                    bram: est.ice40.bram,
-                    fmax_mhz: est.fmax_mhz,
-                    latency_cycles: est.latency_cycles,
-                    initiation_interval: est.initiation_interval,
-                    fits: est.fits,
-                    pareto: false,
-                })
-            }
-        })
-        .collect();
     let mut points = Vec::new();
     let mut skipped = Vec::new();
-    for r in evaluated {
-        match r {
-            Ok(p) => points.push(p),
-            Err(s) => skipped.push(s),
+    let mut invalid = 0usize;
+    loop {
+        let indices: Vec<u64> = mine.by_ref().take(chunk).collect();
+        if indices.is_empty() {
+            break;
+        }
+        interrupt::check()?;
+        // Designs first (each builds its coefficient table), then the samples they need.
+        let built: Vec<Built> = indices
+            .into_par_iter()
+            .map(|i| {
+                let v = grid_point(&spec.params, i);
+                let d = if interrupt::interrupted() {
+                    Err("interrupted".to_string())
+                } else {
+                    Design::new(&config_of(spec, &v)).map_err(|e| e.to_string())
+                };
+                if d.is_err() {
+                    progress();
+                }
+                (i as usize, v, d)
+            })
+            .collect();
+        interrupt::check()?;
+        let mut keys: Vec<SampleKey> = built
+            .iter()
+            .filter_map(|(_, _, d)| d.as_ref().ok())
+            .map(|d| (d.cfg.model, d.cfg.arg, d.cfg.n_max))
+            .collect();
+        keys.sort_by_key(|k| (k.0 as u8, k.1 as u8, k.2));
+        keys.dedup();
+        if samples.len() + keys.len() > SAMPLE_SETS_KEPT {
+            samples.retain(|k, _| keys.contains(k));
+        }
+        for k in keys {
+            if let std::collections::hash_map::Entry::Vacant(e) = samples.entry(k) {
+                e.insert(Arc::new(load_samples(&spec.samples, k)?));
+            }
+        }
+
+        let evaluated: Vec<std::result::Result<Point, Skipped>> = built
+            .into_par_iter()
+            .map(|(index, values, d)| match d {
+                Err(reason) => Err(Skipped {
+                    index,
+                    values,
+                    reason,
+                }),
+                Ok(d) => {
+                    let s = &samples[&(d.cfg.model, d.cfg.arg, d.cfg.n_max)];
+                    let errors = errors(&d, s);
+                    let est = estimate(&d, spec.part);
+                    progress();
+                    Ok(Point {
+                        index,
+                        values,
+                        config: d.cfg.clone(),
+                        errors,
+                        ge: est.ge,
+                        lut4: est.ice40.lut4,
+                        carry: est.ice40.carry,
+                        dff: est.ice40.dff,
+                        bram: est.ice40.bram,
+                        fmax_mhz: est.fmax_mhz,
+                        latency_cycles: est.latency_cycles,
+                        initiation_interval: est.initiation_interval,
+                        fits: est.fits,
+                        pareto: false,
+                    })
+                }
+            })
+            .collect();
+        // A point skipped because of the interrupt is no invalid point: stop here.
+        interrupt::check()?;
+        for r in evaluated {
+            match r {
+                Ok(p) => points.push(p),
+                Err(s) => {
+                    invalid += 1;
+                    if skipped.len() < SKIPPED_KEPT {
+                        skipped.push(s);
+                    }
+                }
+            }
         }
     }
-    if points.is_empty() && !skipped.is_empty() {
-        return Err(SweepError::AllInvalid(
-            skipped.len(),
-            skipped[0].reason.clone(),
-        ));
+    if points.is_empty() && invalid > 0 {
+        return Err(SweepError::AllInvalid(invalid, skipped[0].reason.clone()));
     }
     let mut res = SweepResult {
         format: FORMAT.into(),
         spec: spec.clone(),
-        total_points: total,
+        total_points: total as usize,
         shards: match spec.shard {
             Some((k, _)) => vec![k],
             None => vec![1],
@@ -176,6 +208,7 @@ pub fn run(
         against,
         points,
         skipped,
+        skipped_total: invalid,
         target: None,
         elapsed_s: 0.0,
     };
@@ -257,6 +290,7 @@ pub fn merge(
                 return Err(SweepError::Merge(format!("shard {s}/{n} is given twice")));
             }
         }
+        acc.skipped_total = acc.invalid() + p.invalid();
         acc.shards.extend(p.shards);
         acc.points.extend(p.points);
         acc.skipped.extend(p.skipped);
@@ -275,6 +309,8 @@ pub fn merge(
     }
     acc.spec.shard = None;
     finish(&mut acc, against, target_lsb);
+    // Each shard kept its first examples; the merge keeps the sweep's first ones.
+    acc.skipped.truncate(SKIPPED_KEPT);
     Ok(acc)
 }
 

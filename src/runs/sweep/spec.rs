@@ -66,6 +66,9 @@ pub fn parse_param(spec: &str) -> Result<Param> {
         if lo > hi {
             return Err(err(format!("empty range: LO = {lo} > HI = {hi}")));
         }
+        // Before the values are made: `w_x=1..3000000` would otherwise be three million
+        // strings, and then as many invalid points.
+        check_accepted(setting, lo, hi).map_err(&err)?;
         (lo..=hi)
             .step_by(step as usize)
             .map(|v| v.to_string())
@@ -77,11 +80,14 @@ pub fn parse_param(spec: &str) -> Result<Param> {
         }
         v
     };
-    // Check every value now, against a default configuration, so that a typo fails at once
-    // rather than as thousands of invalid points.
+    // Check every value now, against a default configuration and the parameter's accepted
+    // range, so that a typo fails at once rather than as thousands of invalid points.
     for v in &values {
         let mut c = Config::default();
         setting.apply(&mut c, v).map_err(&err)?;
+        if let Ok(n) = v.parse::<u32>() {
+            check_accepted(setting, n, n).map_err(&err)?;
+        }
     }
     let mut seen = values.clone();
     seen.sort();
@@ -90,6 +96,53 @@ pub fn parse_param(spec: &str) -> Result<Param> {
         return Err(err("a value is listed twice".into()));
     }
     Ok(Param { name, values })
+}
+
+/// Refuses `lo..=hi` if it leaves the values `setting` accepts ([`param::Param::accepted`]),
+/// naming that range.
+fn check_accepted(setting: param::Param, lo: u32, hi: u32) -> std::result::Result<(), String> {
+    let Some(ok) = setting.accepted() else {
+        return Ok(());
+    };
+    if ok.contains(&lo) && ok.contains(&hi) {
+        return Ok(());
+    }
+    let what = if lo == hi {
+        format!("{setting} = {lo} is")
+    } else {
+        format!("{lo}..{hi} goes")
+    };
+    Err(format!(
+        "{what} outside the accepted range {}..={} of {setting}",
+        ok.start(),
+        ok.end()
+    ))
+}
+
+/// The most points a sweep runs unless `--max-points` says otherwise: at a few milliseconds
+/// a point, 10^6 points are hours of work, more likely a typo than a plan.
+pub const MAX_POINTS: u64 = 1_000_000;
+
+/// The number of points of the grid of `params` (saturating: a product beyond `u64` is as
+/// much too large as any other).
+pub fn grid_len(params: &[Param]) -> u64 {
+    params
+        .iter()
+        .fold(1u64, |n, p| n.saturating_mul(p.values.len() as u64))
+}
+
+/// Refuses a grid of more than `max` points, with its size; the size otherwise.
+pub fn check_grid(params: &[Param], max: u64) -> Result<u64> {
+    let n = grid_len(params);
+    if n > max {
+        let sizes: Vec<String> = params.iter().map(|p| p.values.len().to_string()).collect();
+        return Err(SweepError::TooLarge {
+            points: n,
+            sizes: sizes.join(" x "),
+            max,
+        });
+    }
+    Ok(n)
 }
 
 /// `K/N` (1-based).
@@ -146,21 +199,23 @@ pub struct Spec {
     pub part: Part,
     pub shard: Option<(usize, usize)>,
 }
-/// Every point of the grid: the swept values, first parameter outermost.
-pub fn grid(params: &[Param]) -> Vec<BTreeMap<String, String>> {
-    let mut pts = vec![BTreeMap::new()];
-    for p in params {
-        let mut next = Vec::with_capacity(pts.len() * p.values.len());
-        for base in &pts {
-            for v in &p.values {
-                let mut m = base.clone();
-                m.insert(p.name.clone(), v.clone());
-                next.push(m);
-            }
-        }
-        pts = next;
+/// The point `index` of the grid (`index < grid_len(params)`): the swept values, the first
+/// parameter outermost (a mixed-radix number whose last digit is the last parameter's).
+/// Points are made one at a time, so that the grid is never held whole.
+pub fn grid_point(params: &[Param], index: u64) -> BTreeMap<String, String> {
+    let mut m = BTreeMap::new();
+    let mut rest = index;
+    for p in params.iter().rev() {
+        let n = p.values.len() as u64;
+        m.insert(p.name.clone(), p.values[(rest % n) as usize].clone());
+        rest /= n;
     }
-    pts
+    m
+}
+
+/// Every point of the grid, in order, made as it is asked for.
+pub fn grid(params: &[Param]) -> impl Iterator<Item = BTreeMap<String, String>> + '_ {
+    (0..grid_len(params)).map(move |i| grid_point(params, i))
 }
 
 /// The configuration of a grid point: the base with the point's values set in the order of
@@ -205,6 +260,28 @@ mod tests {
         assert!(msg("arg=angle..cosine").contains("not an integer parameter"));
         assert!(msg("w_x").contains("NAME="));
         assert!(msg("w_x=8,8").contains("twice"));
+        // Outside the accepted range: refused before any value is made, naming the range.
+        let m = msg("w_x=1..3000000");
+        assert!(
+            m.contains("1..3000000 goes outside the accepted range 4..=26 of w_x"),
+            "{m}"
+        );
+        assert!(msg("w_coef=12,27").contains("w_coef = 27 is outside the accepted range 4..=26"));
+        assert!(msg("n_max=0..10").contains("1..=4096"));
+    }
+
+    #[test]
+    fn a_grid_too_large_is_refused_with_its_size() {
+        let ps = [
+            parse_param("w_x=4..26").unwrap(),
+            parse_param("w_coef=4..26").unwrap(),
+            parse_param("n_max=1..4096").unwrap(),
+        ];
+        assert_eq!(grid_len(&ps), 23 * 23 * 4096);
+        let e = check_grid(&ps, MAX_POINTS).unwrap_err().to_string();
+        assert!(e.contains("2166784 points (23 x 23 x 4096)"), "{e}");
+        assert!(e.contains("--max-points"), "{e}");
+        assert_eq!(check_grid(&ps, 3_000_000).unwrap(), 2_166_784);
     }
 
     #[test]
@@ -213,8 +290,9 @@ mod tests {
             parse_param("w_x=10..11").unwrap(),
             parse_param("arg=angle,cosine").unwrap(),
         ];
-        let g = grid(&ps);
+        let g: Vec<_> = grid(&ps).collect();
         assert_eq!(g.len(), 4);
+        assert_eq!(grid_point(&ps, 3), g[3]);
         assert_eq!(g[0]["w_x"], "10");
         assert_eq!(g[1]["arg"], "cosine");
         assert_eq!(g[2]["w_x"], "11");

@@ -73,6 +73,10 @@ pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
         ArgMode::Core => exhaustive_core(d, o),
         ArgMode::Angle | ArgMode::Cosine => exhaustive_vectors(d, o),
     })?;
+    // Ctrl-C during the scans: their results are partial. (The scans do not poll; the
+    // handler ends a long one after its grace, with nothing to clean up: verify writes no
+    // file.)
+    crate::io::interrupt::check()?;
     r.threads = threads;
     r.elapsed_s = start.elapsed().as_secs_f64();
     Ok(r)
