@@ -497,3 +497,294 @@ fn a_mesh_renders_the_same_at_any_scale() {
         assert_eq!(render(k), unit, "the mesh scaled by {k:e}");
     }
 }
+
+/// Runs the binary under `ulimit -v` (2 GB of address space: a run that tried to hold a
+/// typo's worth of points or a whole endless file would fail to allocate, not swap the
+/// machine) with a shell `PREFIX` (a pipe into it, say), and kills it past `secs`.
+fn bounded(prefix: &str, args: &[&str], cwd: &Path, secs: u64) -> (Option<i32>, String, Duration) {
+    let quoted: Vec<String> = args.iter().map(|a| format!("'{a}'")).collect();
+    let script = format!(
+        "ulimit -v 2000000; {prefix} exec '{}' {}",
+        env!("CARGO_BIN_EXE_chebrdf"),
+        quoted.join(" ")
+    );
+    let start = Instant::now();
+    let mut child = Command::new("sh")
+        .args(["-c", &script])
+        .current_dir(cwd)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+            return (st.code(), err, start.elapsed());
+        }
+        if start.elapsed() > Duration::from_secs(secs) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{args:?} still running after {secs} s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Asserts one `error:` line containing `needle`, a failure status, no panic.
+fn one_error_line(args: &[&str], prefix: &str, needle: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, err, took) = bounded(prefix, args, dir.path(), 20);
+    assert_eq!(code, Some(1), "{args:?}: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: {err}");
+    assert!(lines[0].starts_with("error: "), "{args:?}: {err}");
+    assert!(
+        lines[0].contains(needle),
+        "{args:?}: `{needle}` not in {err}"
+    );
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{err}"
+    );
+    assert!(took < Duration::from_secs(10), "{args:?} took {took:?}");
+}
+
+#[test]
+fn sizes_a_typo_makes_end_in_one_error_line_in_bounded_memory() {
+    // The three of issue 16.
+    let range = "outside the accepted range 4..=26 of w_x";
+    for (args, needle) in [
+        (
+            &[
+                "sweep",
+                "--param",
+                "w_x=1..3000000",
+                "--param",
+                "w_coef=1..3000000",
+                "--count",
+                "10",
+            ][..],
+            range,
+        ),
+        (
+            &[
+                "sweep",
+                "--param",
+                "w_x=1..3000",
+                "--param",
+                "w_coef=1..3000",
+                "--count",
+                "10",
+            ][..],
+            range,
+        ),
+        (
+            &["sim", "--inputs", "/dev/zero"][..],
+            "line 1: the line is longer than",
+        ),
+        // Of the same kind: every range, list, count and size.
+        (
+            &["sim", "--inputs", "/dev/zero", "--count", "10"][..],
+            "line 1: the line is longer than",
+        ),
+        (
+            &[
+                "sweep",
+                "--param",
+                "w_x=4..26",
+                "--param",
+                "w_coef=4..26",
+                "--param",
+                "n_max=1..4096",
+                "--count",
+                "10",
+            ][..],
+            "the grid has 2166784 points (23 x 23 x 4096)",
+        ),
+        (
+            &[
+                "sweep",
+                "--param",
+                "w_x=4..26",
+                "--param",
+                "w_coef=4..26",
+                "--param",
+                "w_in=4..26",
+                "--param",
+                "w_d=4..26",
+                "--param",
+                "w_out=1..16",
+                "--param",
+                "n_max=1..4096",
+                "--param",
+                "rounding=trunc,half-even",
+                "--count",
+                "10",
+            ][..],
+            "--max-points",
+        ),
+        (
+            &["sweep", "--param", "n_max=1..4294967295", "--count", "10"][..],
+            "accepted range 1..=4096 of n_max",
+        ),
+        (
+            &["sweep", "--param", "w_out=0..100000", "--count", "10"][..],
+            "accepted range 1..=16 of w_out",
+        ),
+        (
+            &["sweep", "--param", "w_coef=8,16,1000000", "--count", "10"][..],
+            "w_coef = 1000000 is outside the accepted range 4..=26",
+        ),
+        (
+            &[
+                "sweep",
+                "--unit",
+                "explog",
+                "--param",
+                "log_segments=1..100000000",
+                "--count",
+                "10",
+            ][..],
+            "accepted range 1..=256 of log_segments",
+        ),
+        (
+            &["sweep", "--param", "w_x=12..16", "--count", "99999999999"][..],
+            "is more than",
+        ),
+        (&["sim", "--count", "99999999999"][..], "is more than"),
+        (
+            &["export", "--count", "99999999999", "--out", "v"][..],
+            "is more than",
+        ),
+        (
+            &["sim", "--n-max", "4294967295"][..],
+            "n_max = 4294967295 is outside",
+        ),
+        (&["coeffs", "--n", "4294967295"][..], "4294967295"),
+        (
+            &["render", "--n", "8", "--size", "4294967295", "--out", "r"][..],
+            "--size 4294967295 is outside 16..=2048",
+        ),
+    ] {
+        one_error_line(args, "", needle);
+    }
+    // A pipe that never ends: read up to --count and no further (and, without one, refused
+    // past the default rather than held whole).
+    let endless = "(echo nx,ny,nz,hx,hy,hz,n; yes 0,0,1,0,0,1,5) |";
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "sim",
+        "--n-max",
+        "64",
+        "--inputs",
+        "/dev/stdin",
+        "--count",
+        "5000",
+    ];
+    let (code, err, _) = bounded(endless, &args, dir.path(), 20);
+    assert_eq!(code, Some(0), "{err}");
+    one_error_line(
+        &["sim", "--n-max", "64", "--inputs", "/dev/stdin"],
+        endless,
+        "give --count N",
+    );
+}
+
+#[test]
+fn a_large_inputs_file_is_streamed() {
+    // 40 MB of rows read under a 2 GB address-space limit in constant memory would pass
+    // either way; what shows the stream is --count: the rows after it are never read, so a
+    // bad row there is no error (it was, when the file was read whole).
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from("nx,ny,nz,hx,hy,hz,n\n");
+    let row = "0.1,0.2,0.97,0.05,0.1,0.99,17\n";
+    while text.len() < 40_000_000 {
+        text += row;
+    }
+    text += "not,a,row\n";
+    std::fs::write(dir.path().join("big.csv"), &text).unwrap();
+    let args = [
+        "sim", "--n-max", "64", "--inputs", "big.csv", "--count", "20000",
+    ];
+    let (code, err, _) = bounded("", &args, dir.path(), 60);
+    assert_eq!(code, Some(0), "{err}");
+    let args = ["sim", "--n-max", "64", "--inputs", "big.csv", "--json"];
+    let (code, err, _) = bounded("", &args, dir.path(), 120);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("3 fields, expected 7"), "{err}");
+}
+
+/// Sends SIGINT to `args` after `after` and checks the clean stop: status 130, one
+/// `error: interrupted` line, nothing left in the working directory but `keep`.
+fn interrupted(args: &[&str], after: Duration) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = bin()
+        .args(args)
+        .current_dir(dir.path())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "{args:?} ended too soon"
+    );
+    let st = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "{args:?} ignored SIGINT"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let mut err = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "{args:?}: {err}");
+    assert_eq!(err, "error: interrupted\n", "{args:?}");
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "{args:?} left {left:?}");
+}
+
+#[test]
+fn ctrl_c_leaves_nothing_half_written_and_says_so_once() {
+    let t = Duration::from_millis(1200);
+    // sim polls between cycles; its dump is being streamed to a temporary file.
+    interrupted(&["sim", "--count", "50000000", "--dump", "out.csv"], t);
+    // The sweep polls between points; its outputs are written at the end.
+    interrupted(
+        &[
+            "sweep",
+            "--param",
+            "w_x=12..26",
+            "--param",
+            "w_coef=8..26",
+            "--count",
+            "200000",
+            "--csv",
+            "out.csv",
+            "--out",
+            "out.json",
+        ],
+        t,
+    );
+    // The export's loop does not poll: the handler removes its staging directory itself.
+    interrupted(&["export", "--count", "20000000", "--out", "vec"], t);
+    // verify writes nothing; its scans end or the handler ends them.
+    interrupted(
+        &["verify", "--exhaustive", "--n-max", "4096", "--w-x", "22"],
+        t,
+    );
+}
