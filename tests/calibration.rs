@@ -78,6 +78,19 @@ const TABLE: &[(&str, &str, bool)] = &[
         false,
     ),
     ("c15", "", false),
+    // The explog unit.
+    ("c16", "--unit explog", false),
+    ("c17", "--unit explog --w-in 18 --w-d 20", false),
+    (
+        "c18",
+        "--unit explog --w-in 12 --w-d 14 --log-segments 8 --log-frac 12 --p-frac 10 --exp-segments 4 --exp-frac 8 --w-out 6",
+        true,
+    ),
+    (
+        "c19",
+        "--unit explog --model phong --w-in 12 --w-d 14 --log-frac 14 --p-frac 11 --exp-frac 10",
+        false,
+    ),
 ];
 
 fn doc_path() -> PathBuf {
