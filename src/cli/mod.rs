@@ -247,7 +247,8 @@ pub struct InputArgs {
     /// A CSV of float inputs with a header (nx,ny,nz,hx,hy,hz,n | nx,ny,nz,lx,ly,lz,vx,vy,vz,n | x,n).
     #[arg(long, value_name = "FILE.csv")]
     pub inputs: Option<PathBuf>,
-    /// Number of samples (with --inputs: at most this many rows) [default: 100000].
+    /// Number of samples [default: 100000]; with --inputs, at most this many rows [default:
+    /// every row of a file; a pipe or device: up to 100000, more asks for --count].
     #[arg(long)]
     pub count: Option<u64>,
     /// Seed of the workload and of the bubble/stall pattern.
