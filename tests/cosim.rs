@@ -635,3 +635,58 @@ fn yosys_synthesises_every_mode() {
         assert!(log.contains("SB_LUT4"), "{name}: no logic?\n{log}");
     }
 }
+
+/// Exponents outside the ROM reach the RTL through exported vectors: the hard workload's
+/// n = 0 and n = n_max + 1 samples, and a CSV with such rows under `--out-of-range-n`. The
+/// model's defined output (0) and the RTL's agree under both simulators.
+#[test]
+fn out_of_range_exponents_are_exported_and_pass() {
+    let t = tempfile::tempdir().unwrap();
+    let csv = t.path().join("bad_n.csv");
+    let mut s = String::from("nx,ny,nz,hx,hy,hz,n\n");
+    for n in [0, 1, 1000, 1001, 1023, 7] {
+        s += &format!("0,0,1,0,0,1,{n}\n");
+    }
+    std::fs::write(&csv, s).unwrap();
+    let refused = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["sim", "--inputs", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && err.contains("--out-of-range-n"),
+        "{err}"
+    );
+    for (name, args) in [
+        ("hard", vec!["--workload", "hard", "--count", "2000"]),
+        (
+            "csv",
+            vec!["--inputs", csv.to_str().unwrap(), "--out-of-range-n"],
+        ),
+    ] {
+        let dir = t.path().join(name);
+        let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+            .args(["export", "--out", dir.to_str().unwrap()])
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        // The stimulus carries n = 0 (its in_exp field is all zeros on some valid cycle).
+        let sim = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+            .args(["sim", "--json"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&sim.stdout).unwrap();
+        assert!(v["n_out_of_range"].as_u64().unwrap() >= 2, "{name}: {v}");
+        assert_eq!(v["bit_exact"], true);
+        for s in Simulator::ALL {
+            let b = cosim::build(s, &rtl(), &dir, false).unwrap();
+            pass(&b, &dir);
+        }
+    }
+}

@@ -254,6 +254,11 @@ pub struct InputArgs {
     /// Seed of the workload and of the bubble/stall pattern.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// With --inputs: accept rows whose n is 0 or above n_max (up to the in_exp port's
+    /// largest code), to exercise the device's defined out-of-range behaviour (output 0,
+    /// counted as "n out of range").
+    #[arg(long, requires = "inputs")]
+    pub out_of_range_n: bool,
 }
 
 /// The most samples one run may ask for: past this a run would take hours (and an export
@@ -280,6 +285,7 @@ impl InputArgs {
             Some(p) => SampleSource::Csv {
                 path: p.clone(),
                 count: self.count,
+                any_n: self.out_of_range_n,
             },
             None => SampleSource::Generated {
                 workload: self.workload,
@@ -308,7 +314,7 @@ pub struct SimArgs {
 }
 
 #[derive(Args)]
-#[command(mut_arg("count", |a| a.help("Number of samples (with --inputs: at most this many rows) [default: 10000]")))]
+#[command(mut_arg("count", |a| a.help("Number of samples [default: 10000]; with --inputs, at most this many rows [default: every row of a file]")))]
 pub struct ExportArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
@@ -670,18 +676,7 @@ impl SweepArgs {
                 bail!("--param {} is given twice", p.name);
             }
         }
-        self.input.check_count()?;
-        let samples = match &self.input.inputs {
-            Some(p) => SampleSource::Csv {
-                path: p.clone(),
-                count: self.input.count,
-            },
-            None => SampleSource::Generated {
-                workload: self.input.workload,
-                count: self.input.count.unwrap_or(100_000),
-                seed: self.input.seed,
-            },
-        };
+        let samples = self.input.samples(&base)?;
         let shard = self
             .shard
             .as_deref()

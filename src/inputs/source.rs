@@ -30,7 +30,13 @@ pub enum SampleSource {
     /// length), then again as the run takes the samples; memory holds a line, whatever the
     /// file's size. A pipe or a device cannot be read twice: it is read into memory, at most
     /// `count` rows, or [`PIPE_ROWS`] without a count (more is an error that asks for one).
-    Csv { path: PathBuf, count: Option<u64> },
+    Csv {
+        path: PathBuf,
+        count: Option<u64>,
+        /// Rows may carry exponents outside `1..=n_max` (`--out-of-range-n`).
+        #[serde(default)]
+        any_n: bool,
+    },
     /// Samples already read (a test passes its own).
     #[serde(skip)]
     Given(Vec<Sample>),
@@ -59,16 +65,16 @@ impl SampleSource {
                         .take(*count as usize),
                 ),
             ),
-            SampleSource::Csv { path, count } if is_regular(path) => {
+            SampleSource::Csv { path, count, any_n } if is_regular(path) => {
                 let mut n = 0u64;
-                for row in CsvRows::open(path, model, arg, n_max, *count)? {
+                for row in CsvRows::open(path, model, arg, n_max, *count)?.out_of_range_n(*any_n) {
                     row?;
                     n += 1;
                 }
                 // Checked just now: a row that fails on the second reading means the file
                 // changed in between, and the stream ends there (the run's sample count then
                 // falls short of `n`, which sim reports as lost samples).
-                let rows = CsvRows::open(path, model, arg, n_max, Some(n))?;
+                let rows = CsvRows::open(path, model, arg, n_max, Some(n))?.out_of_range_n(*any_n);
                 (n, Box::new(rows.map_while(|r| r.ok())))
             }
             SampleSource::Csv { .. } => {
@@ -82,7 +88,7 @@ impl SampleSource {
     /// The samples for `model`, `arg` and `n_max`, collected.
     pub fn load(&self, model: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
         Ok(match self {
-            SampleSource::Csv { path, count } => {
+            SampleSource::Csv { path, count, any_n } => {
                 // Held whole by the caller: never more than the count, or [`PIPE_ROWS`] from
                 // a pipe without one (a regular file without one is read to its end, as it
                 // always was).
@@ -91,7 +97,8 @@ impl SampleSource {
                     None if !is_regular(path) => Some(PIPE_ROWS + 1),
                     None => None,
                 };
-                let mut rows = CsvRows::open(path, model, arg, n_max, limit)?;
+                let mut rows =
+                    CsvRows::open(path, model, arg, n_max, limit)?.out_of_range_n(*any_n);
                 let v = rows.by_ref().collect::<Result<Vec<_>>>()?;
                 if count.is_none() && limit.is_some_and(|l| v.len() as u64 >= l) {
                     return Err(crate::Error::Inputs {

@@ -73,6 +73,9 @@ pub struct CsvRows<R> {
     header: &'static str,
     columns: Vec<&'static str>,
     n_max: u32,
+    /// Accept exponents outside `1..=n_max` (up to the `in_exp` port's range), for the
+    /// device's defined out-of-range behaviour (`--out-of-range-n`).
+    any_n: bool,
     limit: Option<u64>,
     /// The number of the last line read (1-based).
     line: usize,
@@ -98,6 +101,12 @@ impl CsvRows<BufReader<File>> {
 }
 
 impl<R: BufRead> CsvRows<R> {
+    /// Also accept exponents outside `1..=n_max`, up to the `in_exp` port's range.
+    pub fn out_of_range_n(mut self, yes: bool) -> Self {
+        self.any_n = yes;
+        self
+    }
+
     /// Reads and checks the header from `reader`; `path` names the file in errors.
     pub fn new(
         path: &Path,
@@ -115,6 +124,7 @@ impl<R: BufRead> CsvRows<R> {
             header,
             columns: header.split(',').collect(),
             n_max,
+            any_n: false,
             limit,
             line: 0,
             rows: 0,
@@ -271,7 +281,7 @@ impl<R: BufRead> CsvRows<R> {
             let v =
                 parse_finite(field).map_err(|m| self.err(line, format!("column `{col}`: {m}")))?;
             let range = if col == "n" {
-                check_exp(v, self.n_max)
+                check_exp(v, self.n_max, self.any_n)
             } else if col == "x" {
                 check_range(v, 0.0, 2.0, true, " radians")
             } else {
@@ -338,14 +348,27 @@ fn parse_finite(field: &str) -> std::result::Result<f64, String> {
     }
 }
 
-fn check_exp(v: f64, n_max: u32) -> std::result::Result<(), String> {
+fn check_exp(v: f64, n_max: u32, any_n: bool) -> std::result::Result<(), String> {
     if v.fract() != 0.0 {
         return Err("is not an integer (the exponent n must be)".into());
     }
-    if v < 1.0 || v > n_max as f64 {
-        return Err(format!("is outside 1..={n_max} (n_max)"));
+    if any_n {
+        let port = port_max(n_max);
+        if v < 0.0 || v > port as f64 {
+            return Err(format!("is outside 0..={port} (the in_exp port)"));
+        }
+    } else if v < 1.0 || v > n_max as f64 {
+        return Err(format!(
+            "is outside 1..={n_max} (n_max; --out-of-range-n takes 0 and the port's other codes)"
+        ));
     }
     Ok(())
+}
+
+/// The largest code of the `in_exp` port for `n_max`: `2^bits(n_max) - 1`.
+pub fn port_max(n_max: u32) -> u32 {
+    let bits = crate::device::config::bits_for(n_max as u64);
+    ((1u64 << bits) - 1) as u32
 }
 
 fn check_range(

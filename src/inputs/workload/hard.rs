@@ -8,7 +8,9 @@ use crate::inputs::vec3::{add, cross, normalize, scale};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// SPEC section 7's hard cases for the mode, in the order the `hard` workload cycles them
-/// (one pass of the list). Every exponent is in `1..=n_max`.
+/// (one pass of the list). Every exponent is in `1..=n_max`, but for two samples at the
+/// peak with `n = 0` and `n = n_max + 1` (where the `in_exp` port holds that code), whose
+/// defined output is 0.
 ///
 /// Vectors (blinn `N, H`; phong `N, L, V` with the same ideas through `R = 2 (L . N) N - L`):
 /// gamma = 0 exactly on the z axis for n = 1 and n_max; axis-aligned vectors (components
@@ -43,11 +45,19 @@ pub fn hard_cases(front: FrontEnd, arg: ArgMode, n_max: u32) -> Vec<Sample> {
         .map(|k| k as f64 / 8.0)
         .chain([4.5, 5.0, 5.5, 6.0])
         .collect();
-    match Shape::of(front, arg) {
+    let mut v = match Shape::of(front, arg) {
         Shape::Core => hard_core(&ns, &ends, &multiples),
         Shape::Blinn => hard_blinn(&ns, &ends, mid, &multiples),
         Shape::Phong => hard_phong(&ns, &ends, mid, &multiples),
+    };
+    // Exponents the table does not hold, at the peak: n = 0 and n_max + 1 (where the port
+    // has that code), whose defined output is 0, so that an exported hard set carries them.
+    let port = super::csv::port_max(n_max);
+    let peak = v[0].clone();
+    for n in [0, n_max + 1].into_iter().filter(|&n| n <= port) {
+        v.push(peak.with_exp(n));
     }
+    v
 }
 
 /// Components on rounding ties of formats with `f` fraction bits, both signs: the two

@@ -98,6 +98,16 @@ impl Sample {
             Sample::Blinn { exp, .. } | Sample::Phong { exp, .. } | Sample::Core { exp, .. } => exp,
         }
     }
+
+    /// The same sample with exponent `n`.
+    pub fn with_exp(mut self, n: u32) -> Sample {
+        match &mut self {
+            Sample::Blinn { exp, .. } | Sample::Phong { exp, .. } | Sample::Core { exp, .. } => {
+                *exp = n
+            }
+        }
+        self
+    }
 }
 
 /// Which generated workload.
