@@ -413,7 +413,16 @@ mod tests {
             }
             text += "\n  \n";
             let f = write(&text);
-            let back = read_csv(f.path(), front, arg, 1000).unwrap();
+            // The hard workload's n = 0 and n_max + 1 rows need the out-of-range reading.
+            let back = CsvRows::open(f.path(), front, arg, 1000, None)
+                .unwrap()
+                .out_of_range_n(true)
+                .collect::<Result<Vec<_>>>()
+                .unwrap();
+            assert!(
+                read_csv(f.path(), front, arg, 1000).is_err(),
+                "n = 0 refused by default"
+            );
             assert_eq!(back.len(), samples.len());
             // Bit for bit, signed zeros included.
             for (a, b) in samples.iter().zip(&back) {
