@@ -1,10 +1,10 @@
 //! The fits of the quadratic methods: the Remez exchange for the minimax quadratic on an
 //! interval ([`remez_quadratic`], used per segment by `piecewise-S`) and the best single
-//! clamped quadratic ([`minimax_clamped`], `minimax-quad`) by Nelder-Mead from Remez starts.
+//! clamped quadratic ([`minimax_clamped`], `minimax-quad`), which the exact search of
+//! `minimax` finds.
 
 use super::REMEZ_GRID;
-use crate::device::coeffs::{self, Quadratic, Variable};
-use std::f64::consts::FRAC_PI_2;
+use crate::device::coeffs::Quadratic;
 
 /// Solves the 4x4 system `m z = r` by Gaussian elimination with partial pivoting.
 fn solve4(mut m: [[f64; 4]; 4], mut r: [f64; 4]) -> Option<[f64; 4]> {
@@ -114,155 +114,19 @@ pub fn remez_quadratic(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (Quadratic, 
     (q, max_err)
 }
 
-/// Points of the grid in `u = x sqrt(n)` on which [`minimax_clamped`] measures the error,
-/// over `[0, min(8, sqrt(n) pi/2)]` (`cos^n` is below 1e-13 past `u = 8`), plus
-/// [`MINIMAX_TAIL`] points over the rest of `[0, pi/2]`.
-pub const MINIMAX_GRID: usize = 800;
-pub const MINIMAX_TAIL: usize = 64;
-
-/// The device-style output of a quadratic: clamped to `[0, 1]`, 0 from its first positive
-/// root on.
-fn clamped_cut(q: &Quadratic, cut: f64, x: f64) -> f64 {
-    if x >= cut {
-        0.0
-    } else {
-        q.eval(x).clamp(0.0, 1.0)
-    }
-}
-
-/// The best single quadratic for `n` in the angle: minimises
+/// The best single clamped quadratic for `n` in the angle: minimises
 /// `max_{x in [0, pi/2]} |clamp(q(x), 0, 1) - cos^n x|` (q cut to 0 from its first positive
-/// root), see the module docs. Returns the quadratic in `x` and its cut point.
+/// root) over every quadratic, either sign of `A` ([`super::minimax::minimax_fit`]). Returns
+/// the quadratic in `x` and its cut point.
 pub fn minimax_clamped(n: u32) -> (Quadratic, f64) {
-    let sn = f64::from(n).sqrt();
-    let u_top = FRAC_PI_2 * sn;
-    let u_end = u_top.min(8.0);
-    let mut us: Vec<f64> = (0..=MINIMAX_GRID)
-        .map(|i| u_end * i as f64 / MINIMAX_GRID as f64)
-        .collect();
-    if u_top > u_end {
-        us.extend(
-            (1..=MINIMAX_TAIL).map(|i| u_end + (u_top - u_end) * i as f64 / MINIMAX_TAIL as f64),
-        );
-    }
-    let gs: Vec<f64> = us
-        .iter()
-        .map(|&u| coeffs::target(Variable::Angle, n, u / sn))
-        .collect();
-    // The objective in u-space parameters (a, b, c): q(u) = (a u + b) u + c.
-    let objective = |p: &[f64; 3]| -> f64 {
-        let q = Quadratic {
-            a: p[0],
-            b: p[1],
-            c: p[2],
-        };
-        let cut = q.first_positive_root(u_top);
-        us.iter().zip(&gs).fold(0.0f64, |m, (&u, &g)| {
-            m.max((clamped_cut(&q, cut, u) - g).abs())
-        })
-    };
-    // Starts: Remez fits of the Gaussian-like target on [0, Z] for several Z, and the
-    // paper's Chebyshev fit.
-    let g_u = |u: f64| coeffs::target(Variable::Angle, n, u / sn);
-    let mut starts: Vec<[f64; 3]> = [1.5, 2.0, 2.5, 3.0, 3.5]
-        .iter()
-        .map(|&z: &f64| {
-            let q = remez_quadratic(&g_u, 0.0, z.min(u_top)).0;
-            [q.a, q.b, q.c]
-        })
-        .collect();
-    if let Ok(e) = coeffs::entry(Variable::Angle, coeffs::Source::Cheb, n, 0.02) {
-        starts.push([e.a / f64::from(n), e.b / sn, e.c]);
-    }
-    let mut best = starts
-        .iter()
-        .copied()
-        .min_by(|p, q| objective(p).total_cmp(&objective(q)))
-        .expect("non-empty starts");
-    let mut best_v = objective(&best);
-    for _ in 0..8 {
-        let (p, v) = nelder_mead(&objective, best, 0.05, 400);
-        let gain = best_v - v;
-        if v < best_v {
-            best = p;
-            best_v = v;
-        }
-        if gain < 1e-7 {
-            break;
-        }
-    }
-    // Back to x: u = x sqrt(n).
-    let nf = f64::from(n);
-    let q = Quadratic {
-        a: best[0] * nf,
-        b: best[1] * sn,
-        c: best[2],
-    };
-    (q, q.first_positive_root(FRAC_PI_2))
-}
-
-/// Nelder-Mead minimisation of `f` from `x0` with initial steps `step (|x0_i| + 0.1)`
-/// (standard coefficients 1, 2, 0.5, 0.5); returns the best point and value.
-fn nelder_mead(
-    f: &dyn Fn(&[f64; 3]) -> f64,
-    x0: [f64; 3],
-    step: f64,
-    iters: usize,
-) -> ([f64; 3], f64) {
-    let mut pts: Vec<([f64; 3], f64)> = (0..4)
-        .map(|i| {
-            let mut p = x0;
-            if i > 0 {
-                p[i - 1] += step * (x0[i - 1].abs() + 0.1);
-            }
-            (p, f(&p))
-        })
-        .collect();
-    for _ in 0..iters {
-        pts.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let centroid: [f64; 3] =
-            std::array::from_fn(|k| pts[..3].iter().map(|p| p.0[k]).sum::<f64>() / 3.0);
-        let along = |t: f64| -> [f64; 3] {
-            std::array::from_fn(|k| centroid[k] + t * (pts[3].0[k] - centroid[k]))
-        };
-        let xr = along(-1.0);
-        let fr = f(&xr);
-        if fr < pts[0].1 {
-            let xe = along(-2.0);
-            let fe = f(&xe);
-            pts[3] = if fe < fr { (xe, fe) } else { (xr, fr) };
-        } else if fr < pts[2].1 {
-            pts[3] = (xr, fr);
-        } else {
-            let xc = if fr < pts[3].1 {
-                along(-0.5)
-            } else {
-                along(0.5)
-            };
-            let fc = f(&xc);
-            if fc < pts[3].1.min(fr) {
-                pts[3] = (xc, fc);
-            } else {
-                let x_best = pts[0].0;
-                for p in pts.iter_mut().skip(1) {
-                    p.0 = std::array::from_fn(|k| x_best[k] + 0.5 * (p.0[k] - x_best[k]));
-                    p.1 = f(&p.0);
-                }
-            }
-        }
-        let spread = pts.iter().map(|p| p.1).fold(f64::MIN, f64::max)
-            - pts.iter().map(|p| p.1).fold(f64::MAX, f64::min);
-        if spread < 1e-12 {
-            break;
-        }
-    }
-    pts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    pts[0]
+    let f = super::minimax::minimax_fit(n, false);
+    (f.q, f.cut)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::device::coeffs::{self, Variable};
 
     #[test]
     fn remez_reproduces_a_quadratic_and_levels_a_cubic() {

@@ -198,6 +198,10 @@ fn fit(kind: Kind, n: u32) -> PerN {
             let (q, cut) = minimax_clamped(n);
             PerN::Quad { q, cut }
         }
+        Kind::MinimaxQuadConcave => {
+            let f = super::minimax::minimax_fit(n, true);
+            PerN::Quad { q: f.q, cut: f.cut }
+        }
         Kind::Piecewise(s) => {
             let end = half_lsb_angle(n);
             let bounds: Vec<f64> = (0..=s).map(|k| end * f64::from(k) / f64::from(s)).collect();

@@ -18,6 +18,7 @@
 //! | `table-M` | `cos^n` tabulated per n at M points of `t = 1 - c`, nearest cell |
 //! | `table-M-lerp` | the same with linear interpolation between M + 1 points |
 //! | `minimax-quad` | the best single quadratic in `x` per n (minimax absolute error, clamped) |
+//! | `minimax-quad-concave` | the same with `A <= 0` |
 //! | `piecewise-S` | S quadratics in `x` per n on equal segments, each minimax |
 //!
 //! Fitting. The piecewise segments are fitted by the Remez exchange ([`remez_quadratic`]) on a
@@ -25,12 +26,12 @@
 //! polynomial converges to the minimax fit in a few iterations. The single quadratic is not a
 //! linear problem: its output is clamped to `[0, 1]` and cut to 0 past its first root, and
 //! the best fit uses both (it overshoots 1 near the centre, where the clamp makes it exact,
-//! and it is cut where `cos^n` is still well above 0). [`minimax_clamped`] minimises the true
-//! objective `max_x |clamp(q(x)) - cos^n x|` by Nelder-Mead in the scaled variable
-//! `u = x sqrt(n)` (where `cos^n` is close to `exp(-u^2 / 2)` for every n), started from Remez
-//! fits on several intervals and restarted until it stops improving: the result is a
-//! feasible quadratic, so its error is an upper bound of the true minimax, and tight in
-//! practice (restarts move it by well under 1e-4).
+//! and it is cut where `cos^n` is still well above 0). With the cut fixed it is a linear
+//! program; [`minimax_fit`] solves one per candidate cut exactly on a grid of [`MINIMAX_GRID`]
+//! points and searches the cut, then checks the result on a grid of [`MINIMAX_CHECK`] points
+//! (module `minimax`). Either sign of `A`: at small n the best quadratic is convex. (The
+//! earlier Nelder-Mead search from concave Remez starts stopped in a local optimum several
+//! LSB worse, issue 14.)
 //!
 //! Operators. [`Ops`] lists the arithmetic units of a datapath for each method at the
 //! nominal widths of the device's defaults (16-bit argument and coefficients, 8-bit output,
@@ -40,18 +41,20 @@
 //!
 //! The files: this one holds the nominal widths and the list of methods ([`Kind`]);
 //! `float_models` the float model of each method ([`Method`], its per-n tables and fits);
-//! `fitting` the Remez exchange and the clamped minimax fit by Nelder-Mead; `op_costs` the
+//! `fitting` the Remez exchange; `minimax` the clamped minimax fit; `op_costs` the
 //! operators of each method's datapath and their cost ([`Ops`]); `device` the device itself
 //! as a method ([`Device`]).
 
 mod device;
 mod fitting;
 mod float_models;
+mod minimax;
 mod op_costs;
 
 pub use device::Device;
-pub use fitting::{MINIMAX_GRID, MINIMAX_TAIL, minimax_clamped, remez_quadratic};
+pub use fitting::{minimax_clamped, remez_quadratic};
 pub use float_models::{Method, kuijk_blake_ab, table_span};
+pub use minimax::{MINIMAX_CHECK, MINIMAX_GRID, MinimaxFit, dense_error, minimax_fit};
 pub use op_costs::{Estimate, Ops, Stage, Unit};
 
 use serde::Serialize;
@@ -102,13 +105,15 @@ pub enum Kind {
     },
     /// The best single clamped quadratic in the angle.
     MinimaxQuad,
+    /// The best one with `A <= 0` (what the angle datapath's monotone rounding assumes).
+    MinimaxQuadConcave,
     /// `segments` minimax quadratics in the angle.
     Piecewise(u32),
 }
 
 impl Kind {
     /// The methods of the report, in its order.
-    pub const ALL: [Kind; 14] = [
+    pub const ALL: [Kind; 15] = [
         Kind::Pow,
         Kind::Exp2Log2,
         Kind::Schlick,
@@ -129,6 +134,7 @@ impl Kind {
             lerp: true,
         },
         Kind::MinimaxQuad,
+        Kind::MinimaxQuadConcave,
         Kind::Piecewise(2),
         Kind::Piecewise(4),
         Kind::Piecewise(8),
@@ -138,7 +144,7 @@ impl Kind {
     pub fn needs_angle(&self) -> bool {
         matches!(
             self,
-            Kind::KuijkBlake | Kind::MinimaxQuad | Kind::Piecewise(_)
+            Kind::KuijkBlake | Kind::MinimaxQuad | Kind::MinimaxQuadConcave | Kind::Piecewise(_)
         )
     }
 }
@@ -160,6 +166,7 @@ impl fmt::Display for Kind {
                 lerp: true,
             } => write!(f, "table-{entries}-lerp"),
             Kind::MinimaxQuad => f.write_str("minimax-quad"),
+            Kind::MinimaxQuadConcave => f.write_str("minimax-quad-concave"),
             Kind::Piecewise(s) => write!(f, "piecewise-{s}"),
         }
     }

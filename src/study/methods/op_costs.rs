@@ -431,7 +431,7 @@ pub(super) fn ops_of(kind: Kind) -> Ops {
                 },
             }
         }
-        Kind::MinimaxQuad => {
+        Kind::MinimaxQuad | Kind::MinimaxQuadConcave => {
             let mut stages = angle_unit_stages(vec![Unit::Rom {
                 words: N_MAX,
                 width: 3 * w + 4 + w,
