@@ -135,6 +135,8 @@ fn quick_report_writes_its_directory() {
         "error_vs_width.png",
         "area_vs_error.svg",
         "area_vs_error.png",
+        "error_by_band.svg",
+        "error_by_band.png",
         "sphere_strip.png",
         "sphere_strip_explog.png",
     ] {
@@ -159,6 +161,25 @@ fn quick_report_writes_its_directory() {
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(json["samples"], 3 * 40);
+    // Per method, the max error per band of n; the devices also with float inputs.
+    let rows = json["rows"].as_array().unwrap();
+    for row in rows {
+        let bands = row["bands"].as_array().unwrap();
+        assert_eq!(bands.len(), report::BANDS.len());
+        let worst = bands
+            .iter()
+            .filter_map(|b| b["max_abs_lsb"].as_f64())
+            .fold(0.0, f64::max);
+        assert_eq!(
+            worst,
+            row["max_abs_lsb"].as_f64().unwrap(),
+            "{}",
+            row["name"]
+        );
+        let is_device = row["name"].as_str().unwrap().starts_with("device-");
+        assert_eq!(row["algorithm"].is_object(), is_device, "{}", row["name"]);
+    }
+    assert!(md.contains("### Error by band of n") && md.contains("* best for n 8-63: "));
     // A second run replaces it; a foreign directory is refused.
     report::run(&o, &out).unwrap();
     let foreign = t.path().join("mine");

@@ -128,6 +128,55 @@ fn axis_label(log: bool, v: f64) -> String {
     }
 }
 
+/// Where to put each point's label, as a pixel offset of the text's top-left corner from
+/// the point: greedily, the first of a ring of candidate places (right, left, above, below,
+/// then further out) whose box overlaps no label placed before it and no point; if every
+/// place overlaps, the one overlapping least. Text boxes are estimated from the font size
+/// (11 px DejaVu Sans: about 6.3 px a character, 13 px high).
+fn place_labels(anchors: &[(i32, i32)], labels: &[&str]) -> Vec<(i32, i32)> {
+    type Box4 = (i32, i32, i32, i32);
+    let overlap = |a: Box4, b: Box4| -> i64 {
+        let w = (a.2.min(b.2) - a.0.max(b.0)).max(0);
+        let h = (a.3.min(b.3) - a.1.max(b.1)).max(0);
+        i64::from(w) * i64::from(h)
+    };
+    let dots: Vec<Box4> = anchors
+        .iter()
+        .map(|&(x, y)| (x - 4, y - 4, x + 4, y + 4))
+        .collect();
+    let mut placed: Vec<Box4> = Vec::new();
+    let mut out = Vec::new();
+    for (&(x, y), l) in anchors.iter().zip(labels) {
+        let w = (l.chars().count() as f64 * 6.3).ceil() as i32;
+        let h = 13;
+        let mut cands = Vec::new();
+        for ring in 0..4 {
+            let d = 10 * ring;
+            cands.extend([
+                (7, -h / 2 - d),
+                (7, -h / 2 + d),
+                (-w - 8, -h / 2 - d),
+                (-w - 8, -h / 2 + d),
+                (-w / 2, -h - 6 - d),
+                (-w / 2, 6 + d),
+            ]);
+        }
+        let cost = |&(dx, dy): &(i32, i32)| -> i64 {
+            let b = (x + dx, y + dy, x + dx + w, y + dy + h);
+            placed.iter().chain(&dots).map(|&o| overlap(b, o)).sum()
+        };
+        let best = cands
+            .iter()
+            .find(|c| cost(c) == 0)
+            .or_else(|| cands.iter().min_by_key(|c| cost(c)))
+            .copied()
+            .expect("candidates");
+        placed.push((x + best.0, y + best.1, x + best.0 + w, y + best.1 + h));
+        out.push(best);
+    }
+    out
+}
+
 fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> Result<(), String> {
     let (x0, x1) = (tr(p.log_x, p.x_range.0), tr(p.log_x, p.x_range.1));
     let (y0, y1) = (tr(p.log_y, p.y_range.0), tr(p.log_y, p.y_range.1));
@@ -196,25 +245,30 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
                 .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
                 .map_err(|e| e.to_string())?,
             Style::Labelled(labels) => {
+                let shown: Vec<((f64, f64), &String)> = s
+                    .points
+                    .iter()
+                    .zip(labels)
+                    .filter(|&(&(x, y), _)| {
+                        x.is_finite() && y.is_finite() && (!lx || x > 0.0) && (!ly || y > 0.0)
+                    })
+                    .map(|(&(x, y), l)| ((tr(lx, x), tr(ly, y)), l))
+                    .collect();
+                let anchors: Vec<(i32, i32)> =
+                    shown.iter().map(|(q, _)| chart.backend_coord(q)).collect();
+                let offsets = place_labels(
+                    &anchors,
+                    &shown.iter().map(|(_, l)| l.as_str()).collect::<Vec<_>>(),
+                );
                 chart
-                    .draw_series(
-                        s.points
-                            .iter()
-                            .zip(labels)
-                            .filter(|&(&(x, y), _)| {
-                                x.is_finite()
-                                    && y.is_finite()
-                                    && (!lx || x > 0.0)
-                                    && (!ly || y > 0.0)
-                            })
-                            .map(|(&(x, y), l)| {
-                                Text::new(
-                                    l.clone(),
-                                    (tr(lx, x), tr(ly, y)),
-                                    ("sans-serif", 11).into_font().color(&RGBColor(40, 40, 40)),
-                                )
-                            }),
-                    )
+                    .draw_series(shown.iter().zip(offsets).map(|(&(q, l), off)| {
+                        EmptyElement::at(q)
+                            + Text::new(
+                                l.clone(),
+                                off,
+                                ("sans-serif", 11).into_font().color(&RGBColor(40, 40, 40)),
+                            )
+                    }))
                     .map_err(|e| e.to_string())?;
                 chart
                     .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))

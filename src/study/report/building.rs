@@ -3,7 +3,10 @@
 //! sweep) and [`build`], which runs them all and renders the scene.
 
 use super::figures::angle_panels;
-use super::{CutRow, Options, PERIOD_NS, Report, ReportError, Row, SHOW_NS, WidthPoint};
+use super::{
+    AlgorithmErr, BANDS, BandErr, CutRow, Options, PERIOD_NS, Report, ReportError, Row, SHOW_NS,
+    WidthPoint,
+};
 use crate::cost::Part;
 use crate::device::coeffs::{self, Source, Variable};
 use crate::device::config::{ArgMode, Config};
@@ -12,7 +15,7 @@ use crate::device::param::Param;
 use crate::inputs::vec3;
 use crate::inputs::workload::Sample;
 use crate::io::plot::DrawError;
-use crate::models::ideal::{cos_gamma, ideal};
+use crate::models::ideal::{algorithm, cos_gamma, ideal};
 use crate::runs::metrics::Acc;
 use crate::study::methods::{Device, Estimate, FULL, Kind, Method, Ops};
 use crate::study::render;
@@ -108,6 +111,23 @@ struct Errs {
     worst: (u32, f64),
     rel: f64,
     secs: f64,
+    /// Per band of [`BANDS`]: the max error and its n.
+    bands: [Option<(f64, u32)>; BANDS.len()],
+}
+
+impl Errs {
+    fn bands(&self) -> Vec<BandErr> {
+        BANDS
+            .iter()
+            .zip(&self.bands)
+            .map(|(&(n_lo, n_hi), b)| BandErr {
+                n_lo,
+                n_hi,
+                max_abs_lsb: b.map(|b| b.0),
+                worst_n: b.map(|b| b.1),
+            })
+            .collect()
+    }
 }
 
 /// Samples of the speed measurement (a prefix of the workload), and how many times it is
@@ -116,9 +136,9 @@ const SPEED_SAMPLES: usize = 100_000;
 const SPEED_RUNS: usize = 3;
 
 fn errors(work: &[Sample], ideals: &[f64], eval: impl Fn(&Sample) -> f64) -> Errs {
-    let vals: Vec<f64> = work.iter().map(&eval).collect();
+    let mut e = accuracy(work, ideals, &eval);
     let part = &work[..work.len().min(SPEED_SAMPLES)];
-    let secs = (0..SPEED_RUNS)
+    e.secs = (0..SPEED_RUNS)
         .map(|_| {
             let start = Instant::now();
             let acc: f64 = part.iter().map(&eval).sum();
@@ -126,11 +146,18 @@ fn errors(work: &[Sample], ideals: &[f64], eval: impl Fn(&Sample) -> f64) -> Err
             start.elapsed().as_secs_f64() / part.len().max(1) as f64
         })
         .fold(f64::INFINITY, f64::min);
+    e
+}
+
+/// The error figures of `eval` on `work` (no timing).
+fn accuracy(work: &[Sample], ideals: &[f64], eval: &impl Fn(&Sample) -> f64) -> Errs {
+    let vals: Vec<f64> = work.iter().map(eval).collect();
     let mut e = Errs {
         abs: Acc::default(),
         worst: (0, 0.0),
         rel: 0.0,
-        secs,
+        secs: 0.0,
+        bands: [None; BANDS.len()],
     };
     for ((s, &v), &id) in work.iter().zip(&vals).zip(ideals) {
         // v is in LSB already; the same expression as `sim::sample_err`.
@@ -143,6 +170,13 @@ fn errors(work: &[Sample], ideals: &[f64], eval: impl Fn(&Sample) -> f64) -> Err
         }
         if id >= 0.5 {
             e.rel = e.rel.max((v / FULL - id).abs() / id);
+        }
+        let n = s.exp();
+        if let Some(k) = BANDS.iter().position(|&(lo, hi)| (lo..=hi).contains(&n)) {
+            match &mut e.bands[k] {
+                Some(b) if b.0 >= err => {}
+                b => *b = Some((err, n)),
+            }
         }
     }
     e
@@ -166,6 +200,8 @@ fn row(name: String, ops: &Ops, est: Option<Estimate>, e: &Errs, rise: f64) -> R
         worst_gamma_deg: e.worst.1,
         mean_abs_lsb: e.abs.mean(),
         max_rel_epicentre: e.rel,
+        bands: e.bands(),
+        algorithm: None,
         max_rise_lsb: rise,
         multipliers: ops.multipliers(),
         adders: ops.adders(),
@@ -265,7 +301,9 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
             .fold(0.0, f64::max);
         let ops = m.ops();
         let est = match (m.kind, angle_cheb) {
-            (Kind::MinimaxQuad, Some(d)) => Some(d.estimate(period, part)),
+            (Kind::MinimaxQuad | Kind::MinimaxQuadConcave, Some(d)) => {
+                Some(d.estimate(period, part))
+            }
             _ => ops.estimate(period, part),
         };
         rows.push(row(m.name(), &ops, est, &e, rise));
@@ -284,13 +322,14 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
             })
             .fold(0.0, f64::max);
         let ops = d.ops();
-        rows.push(row(
-            d.name(),
-            &ops,
-            Some(d.estimate(period, part)),
-            &e,
-            rise,
-        ));
+        let mut r = row(d.name(), &ops, Some(d.estimate(period, part)), &e, rise);
+        let a = accuracy(work, &ideals, &|s| algorithm(&d.design, s) * FULL);
+        r.algorithm = Some(AlgorithmErr {
+            max_abs_lsb: a.abs.max(),
+            max_rel_epicentre: a.rel,
+            bands: a.bands(),
+        });
+        rows.push(r);
     }
     rows
 }
@@ -307,6 +346,13 @@ pub fn cut_rows(d: &Device, ns: &[u32], sweep: usize) -> Vec<CutRow> {
             };
             let q = e.quadratic();
             let inside = coeffs::max_abs_err(var, n, &q, 0.0, e.x_end) * FULL;
+            let rel_inside = (0..=4000)
+                .map(|i| {
+                    let x = e.x_end * f64::from(i) / 4000.0;
+                    let g = coeffs::target(var, n, x);
+                    (q.eval(x) - g).abs() / g
+                })
+                .fold(0.0, f64::max);
             let whole = (coeffs::max_abs_err(var, n, &q, 0.0, e.x_cut)
                 .max(coeffs::target(var, n, e.x_cut)))
                 * FULL;
@@ -324,6 +370,7 @@ pub fn cut_rows(d: &Device, ns: &[u32], sweep: usize) -> Vec<CutRow> {
                 ideal_at_cut_lsb: coeffs::target(var, n, e.x_cut) * FULL,
                 max_inside_lsb: inside,
                 max_whole_lsb: whole,
+                max_rel_inside: rel_inside,
                 over_1lsb_from_deg: over.first().map(|x| x.to_degrees()),
                 over_1lsb_to_deg: over.last().map(|x| x.to_degrees()),
             }
@@ -396,11 +443,13 @@ pub fn build(opts: &Options) -> Result<Report, ReportError> {
         .iter()
         .find(|d| d.design.cfg == Config::default())
         .expect("the default configuration is among the devices");
-    let cut = cut_rows(
-        default,
-        &[1, 2, 8, 32, 128, 512, 1000],
-        opts.sweep.max(2048),
-    );
+    const CUT_NS: [u32; 8] = [1, 2, 4, 8, 32, 128, 512, 1000];
+    let cut = cut_rows(default, &CUT_NS, opts.sweep.max(2048));
+    let cheb = devices
+        .iter()
+        .find(|d| d.design.cfg.arg == ArgMode::Angle && d.design.cfg.coef == Source::Cheb)
+        .expect("the angle cheb device is among the devices");
+    let cut_cheb = cut_rows(cheb, &CUT_NS, opts.sweep.max(2048));
     let wwork = highlight_workload(
         &opts.width_ns,
         opts.width_near,
@@ -433,6 +482,7 @@ pub fn build(opts: &Options) -> Result<Report, ReportError> {
         samples: work.len(),
         rows,
         cut,
+        cut_cheb,
         widths,
         widths_rejected,
         scene: r.shots.into_iter().map(|s| s.summary).collect(),

@@ -1,10 +1,10 @@
 //! The report's figures: error against angle (the plane sweep through the device in both
-//! modes), error against width and area against error, as [`Figure`]s drawn to SVG and PNG
+//! modes), error against width, area against error and error by band of n, as [`Figure`]s drawn to SVG and PNG
 //! by the caller.
 
 use super::building::{WIDTH_PARAMS, plane_sample};
 use super::markdown::workload_text;
-use super::{Options, Report, Row, SHOW_NS, WidthPoint};
+use super::{BANDS, BandErr, Options, Report, Row, SHOW_NS, WidthPoint};
 use crate::device::coeffs::Source;
 use crate::device::config::ArgMode;
 use crate::device::param::Param;
@@ -86,7 +86,7 @@ fn footnote(o: &Options, what: &str) -> String {
     format!("{what} | regenerate: {}", o.command)
 }
 
-/// The three figures.
+/// The four figures.
 pub fn figures(r: &Report) -> Vec<(&'static str, Figure)> {
     let o = &r.options;
     let mut figs = Vec::new();
@@ -192,16 +192,7 @@ pub fn figures(r: &Report) -> Vec<(&'static str, Figure)> {
                 .map(|e| (row, row.max_abs_lsb.max(0.001), e.cost.ge))
         })
         .collect();
-    let mut front: Vec<(f64, f64)> = Vec::new();
-    let mut sorted = pts.clone();
-    sorted.sort_by(|a, b| a.2.total_cmp(&b.2));
-    let mut best = f64::INFINITY;
-    for &(_, e, a) in &sorted {
-        if e < best {
-            best = e;
-            front.push((e, a));
-        }
-    }
+    let front = staircase(&pts.iter().map(|p| (p.1, p.2)).collect::<Vec<_>>());
     let (amin, amax) = pts.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| {
         (lo.min(p.2), hi.max(p.2))
     });
@@ -229,10 +220,10 @@ pub fn figures(r: &Report) -> Vec<(&'static str, Figure)> {
                 log_y: true,
                 series: vec![
                     Series {
-                        name: "Pareto front".into(),
+                        name: "Pareto front (least area for a given max error)".into(),
                         points: front,
                         color: PALETTE[1],
-                        style: Style::Dashed,
+                        style: Style::Line,
                     },
                     Series {
                         name: String::new(),
@@ -247,5 +238,101 @@ pub fn figures(r: &Report) -> Vec<(&'static str, Figure)> {
             }],
         },
     ));
+    figs.push(("error_by_band", band_figure(r)));
     figs
+}
+
+/// The Pareto front of `(error, area)` points as a staircase: for a tolerated error `x`,
+/// the least area of a design at or below `x`. It is a step function (constant between the
+/// front's designs, dropping at each), so it is drawn as one: a straight segment between two
+/// designs would read as designs in between that do not exist. The steps run from the
+/// panel's right edge (error 300) to the most accurate design, then up.
+fn staircase(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut sorted = pts.to_vec();
+    sorted.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)));
+    let mut front: Vec<(f64, f64)> = Vec::new();
+    for &(e, a) in &sorted {
+        if front.last().is_none_or(|l| e < l.0) {
+            front.push((e, a));
+        }
+    }
+    let mut out = Vec::new();
+    if let Some(&(e0, a0)) = front.first() {
+        out.push((300.0f64.max(e0), a0));
+    }
+    for w in front.windows(2) {
+        out.push((w[0].0, w[0].1));
+        out.push((w[0].0, w[1].1));
+    }
+    if let Some(&(e, a)) = front.last() {
+        out.push((e, a));
+        out.push((e, a * 1e3));
+    }
+    out
+}
+
+/// Every method's max error per band of n: the float methods on the left, the devices
+/// (bit-true, and dashed with float inputs through their algorithm) on the right.
+fn band_figure(r: &Report) -> Figure {
+    let xs: Vec<f64> = (1..=BANDS.len()).map(|k| k as f64).collect();
+    let pts = |b: &[BandErr]| -> Vec<(f64, f64)> {
+        xs.iter()
+            .zip(b)
+            .filter_map(|(&x, b)| b.max_abs_lsb.map(|e| (x, e.max(0.001))))
+            .collect()
+    };
+    let (mut methods, mut devices) = (Vec::new(), Vec::new());
+    for (k, row) in r.rows.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let style = if k < PALETTE.len() {
+            Style::Line
+        } else {
+            Style::Dashed
+        };
+        match &row.algorithm {
+            None => methods.push(Series {
+                name: row.name.clone(),
+                points: pts(&row.bands),
+                color,
+                style,
+            }),
+            Some(a) => {
+                let color = PALETTE[devices.len() / 2 % PALETTE.len()];
+                devices.push(Series {
+                    name: row.name.clone(),
+                    points: pts(&row.bands),
+                    color,
+                    style: Style::Line,
+                });
+                devices.push(Series {
+                    name: format!("{} (float inputs)", row.name),
+                    points: pts(&a.bands),
+                    color,
+                    style: Style::Dashed,
+                });
+            }
+        }
+    }
+    let bands: Vec<String> = BANDS
+        .iter()
+        .enumerate()
+        .map(|(k, (lo, hi))| format!("{} = n {lo}-{hi}", k + 1))
+        .collect();
+    let panel = |title: &str, series| Panel {
+        title: title.into(),
+        x_label: format!("band of n ({})", bands.join(", ")),
+        y_label: "max |error| (8-bit LSB)".into(),
+        x_range: (0.8, BANDS.len() as f64 + 1.6),
+        y_range: (0.001, 300.0),
+        log_y: true,
+        series,
+        ..Panel::default()
+    };
+    Figure {
+        caption: "Max error per band of n, every method".into(),
+        footnote: footnote(&r.options, &workload_text(&r.options, r.samples)),
+        grid: (1, 2),
+        size: (1400, 640),
+        panels: vec![panel("float methods", methods), panel("devices", devices)],
+    }
 }

@@ -1,8 +1,8 @@
 //! The report's text: the method, cut and scene tables in Markdown, the verdict on the
 //! paper's claims, and `report.md` itself.
 
-use super::{CutRow, Options, Report, Row};
-use crate::study::methods::N_MAX;
+use super::{BANDS, BandErr, CutRow, Options, Report, Row};
+use crate::study::methods::{FULL, N_MAX};
 use crate::study::render;
 use std::fmt::Write as _;
 
@@ -22,10 +22,19 @@ fn fmt_opt<T>(v: Option<T>, f: impl Fn(T) -> String) -> String {
     v.map_or("-".into(), f)
 }
 
+/// The epicentre figure; for a device, bit-true and (in brackets) with float inputs through
+/// its algorithm, which is the figure comparable with the float methods'.
+fn epicentre(r: &Row) -> String {
+    match &r.algorithm {
+        Some(a) => format!("{:.4} ({:.4})", r.max_rel_epicentre, a.max_rel_epicentre),
+        None => format!("{:.4}", r.max_rel_epicentre),
+    }
+}
+
 /// The method table in Markdown.
 pub fn method_table(rows: &[Row]) -> String {
     let mut t = String::from(
-        "| method | max abs err (LSB) | worst at (n, gamma) | max rel err, epicentre | monotone | mul | add | div | sqrt | ROM bits | area (GE) | iCE40 LUT4 / BRAM | latency (cycles) | model speed (Msample/s) |\n\
+        "| method | max abs err (LSB) | worst at (n, gamma) | max rel err, epicentre (device: bit-true (float inputs)) | monotone | mul | add | div | sqrt | ROM bits | area (GE) | iCE40 LUT4 / BRAM | latency (cycles) | model speed (Msample/s) |\n\
          |---|---:|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
@@ -38,7 +47,7 @@ pub fn method_table(rows: &[Row]) -> String {
         let cnt = |v: usize| if hw { v.to_string() } else { "-".into() };
         let _ = writeln!(
             t,
-            "| {} | {:.3} | {} | {:.4} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+            "| {} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
             r.name,
             r.max_abs_lsb,
             if r.max_abs_lsb > 0.0 {
@@ -46,7 +55,7 @@ pub fn method_table(rows: &[Row]) -> String {
             } else {
                 "-".into()
             },
-            r.max_rel_epicentre,
+            epicentre(r),
             mono,
             cnt(r.multipliers),
             cnt(r.adders),
@@ -67,6 +76,72 @@ pub fn method_table(rows: &[Row]) -> String {
         );
     }
     t
+}
+
+/// The band columns' heading, `n 1-7 | n 8-63 | ...`.
+fn band_heads() -> String {
+    BANDS
+        .iter()
+        .map(|(lo, hi)| format!("n {lo}-{hi}"))
+        .collect::<Vec<_>>()
+        .join(" | ")
+}
+
+fn band_cells(b: &[BandErr]) -> String {
+    b.iter()
+        .map(|b| fmt_opt(b.max_abs_lsb, |v| format!("{v:.3}")))
+        .collect::<Vec<_>>()
+        .join(" | ")
+}
+
+/// The max error per band of n and overall, one row per method; device rows twice, bit-true
+/// and with float inputs through the algorithm.
+pub fn band_table(rows: &[Row]) -> String {
+    let mut t = format!(
+        "| method | {} | overall |\n|---|{}---:|\n",
+        band_heads(),
+        "---:|".repeat(BANDS.len())
+    );
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "| {} | {} | {:.3} |",
+            r.name,
+            band_cells(&r.bands),
+            r.max_abs_lsb
+        );
+        if let Some(a) = &r.algorithm {
+            let _ = writeln!(
+                t,
+                "| {} (float inputs) | {} | {:.3} |",
+                r.name,
+                band_cells(&a.bands),
+                a.max_abs_lsb
+            );
+        }
+    }
+    t
+}
+
+/// A band of n and its most accurate methods, `(name, max error in LSB)`, best first.
+pub type BandBest = ((u32, u32), Vec<(String, f64)>);
+
+/// The most accurate methods of each band (the reference `pow` left out), best first.
+pub fn best_per_band(rows: &[Row], count: usize) -> Vec<BandBest> {
+    BANDS
+        .iter()
+        .enumerate()
+        .map(|(k, &band)| {
+            let mut v: Vec<(String, f64)> = rows
+                .iter()
+                .filter(|r| r.name != "pow")
+                .filter_map(|r| r.bands[k].max_abs_lsb.map(|e| (r.name.clone(), e)))
+                .collect();
+            v.sort_by(|a, b| a.1.total_cmp(&b.1));
+            v.truncate(count);
+            (band, v)
+        })
+        .collect()
 }
 
 /// The device's cut in Markdown.
@@ -125,18 +200,59 @@ pub fn verdict(r: &Report) -> String {
     let dev = r.rows.iter().find(|x| x.name == "device-angle-cheb-c1");
     let inside = r.cut.iter().map(|c| c.max_inside_lsb).fold(0.0, f64::max);
     let whole = r.cut.iter().map(|c| c.max_whole_lsb).fold(0.0, f64::max);
+    let max_of = |c: &[CutRow], f: fn(&CutRow) -> f64| c.iter().map(f).fold(0.0, f64::max);
+    let inside_cheb = max_of(&r.cut_cheb, |c| c.max_inside_lsb);
+    let rel_cheb = max_of(&r.cut_cheb, |c| c.max_rel_inside);
+    let rel = max_of(&r.cut, |c| c.max_rel_inside);
+    // The level at the cut: nearly constant for n >= 8, lower at the smallest n.
+    let big: Vec<f64> = r
+        .cut
+        .iter()
+        .filter(|c| c.n >= 8)
+        .map(|c| c.ideal_at_cut_lsb / FULL)
+        .collect();
+    let (big_lo, big_hi) = big
+        .iter()
+        .fold((f64::INFINITY, 0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    let small: Vec<String> = r
+        .cut
+        .iter()
+        .filter(|c| c.n < 8)
+        .map(|c| format!("{:.2} at n = {}", c.ideal_at_cut_lsb / FULL, c.n))
+        .collect();
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "**No, not over the whole highlight.** Inside the fit interval `[0, b(n)]` the paper's quadratic \
-         stays within its 2 % relative tolerance, which is at most {inside:.1} LSB of an 8-bit output \
-         (n in the cut table). But `b(n)` is not where the highlight ends: past it the parabola keeps \
-         falling, crosses zero at the cut while `cos^n` is still about {:.0} LSB (0.23 of full scale), and the \
-         device outputs 0 from there on. The worst error over the whole highlight is {whole:.1} LSB for the \
-         algorithm and {:.1} LSB for the bit-true device on the highlight workload.",
-        r.cut.iter().map(|c| c.ideal_at_cut_lsb).fold(0.0, f64::max),
+        "**No, not over the whole highlight.** Inside the fit interval `[0, b(n)]` the plain Chebyshev fit \
+         (`cheb`) stays within its 2 % relative tolerance (at most {:.1} %, {inside_cheb:.1} LSB of an 8-bit \
+         output); the default `cheb-c1`, which moves the coefficients to join the neighbouring exponents \
+         smoothly, reaches {:.1} % there ({inside:.1} LSB) (n in the cut table). But `b(n)` is not where the \
+         highlight ends: past it the parabola keeps falling, crosses zero at the cut while `cos^n` is still \
+         {:.2} to {:.2} of full scale for n >= 8 (about {:.0} LSB; {}), and the device outputs 0 from there on. \
+         The worst error over the whole highlight is {whole:.1} LSB for the algorithm and {:.1} LSB for the \
+         bit-true device on the highlight workload.",
+        100.0 * rel_cheb,
+        100.0 * rel,
+        big_lo,
+        big_hi,
+        big_hi * FULL,
+        if small.is_empty() {
+            "smaller n not in the table".to_string()
+        } else {
+            format!("lower at small n: {}", small.join(", "))
+        },
         dev.map_or(f64::NAN, |d| d.max_abs_lsb),
     );
+    if let Some((d, a)) = dev.and_then(|d| d.algorithm.as_ref().map(|a| (d, a))) {
+        let _ = writeln!(
+            t,
+            "\nAt the epicentre (`cos^n >= 0.5`) the default device is {:.2} % off bit-true on the highlight \
+             workload and {:.2} % with float inputs through its algorithm (the figure comparable with the \
+             float methods, which get an exact cosine).",
+            100.0 * d.max_rel_epicentre,
+            100.0 * a.max_rel_epicentre
+        );
+    }
     if let (Some(a), Some(b)) = (r.scene.first(), r.scene.last()) {
         let _ = writeln!(
             t,
@@ -244,6 +360,20 @@ pub fn markdown(r: &Report) -> String {
         r.period_ns,
         method_table(&r.rows)
     );
+    let _ = writeln!(
+        t,
+        "### Error by band of n\n\nMax abs error (LSB) over the exponents of each band of the workload: a \
+         single max over all n hides what a method is for.\n\n{}",
+        band_table(&r.rows)
+    );
+    for ((lo, hi), best) in best_per_band(&r.rows, 3) {
+        let names: Vec<String> = best
+            .iter()
+            .map(|(name, e)| format!("`{name}` ({e:.3} LSB)"))
+            .collect();
+        let _ = writeln!(t, "* best for n {lo}-{hi}: {}", names.join(", then "));
+    }
+    let _ = writeln!(t);
     let _ = writeln!(t, "Notes:\n");
     for row in &r.rows {
         let _ = writeln!(t, "* `{}`: {}", row.name, row.note);
@@ -257,8 +387,10 @@ pub fn markdown(r: &Report) -> String {
          Error against width: bit-true, one width at a time from the defaults, {} rejected configurations \
          left out (a width too narrow for a format). `{}`\n\n\
          ![area against error](area_vs_error.png)\n\n\
-         Area against max error with the Pareto front. `{}`\n",
-        o.command, r.widths_rejected, o.command, o.command
+         Area against max error with the Pareto front. `{}`\n\n\
+         ![error by band of n](error_by_band.png)\n\n\
+         Max error per band of n, every method (devices bit-true). `{}`\n",
+        o.command, r.widths_rejected, o.command, o.command, o.command
     );
     t
 }

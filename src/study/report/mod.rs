@@ -32,7 +32,7 @@
 //! count of cycles.
 //!
 //! The folder: `building` (the workloads, the measurements and [`build`]), `figures` (the
-//! three figures), `markdown` (the tables, the verdict, `report.md`); this file holds the
+//! four figures), `markdown` (the tables, the verdict, `report.md`); this file holds the
 //! options, the records of a report and the files it writes.
 
 mod building;
@@ -43,7 +43,9 @@ pub use building::{
     build, cut_rows, devices, highlight_workload, method_rows, plane_sample, width_sweep,
 };
 pub use figures::figures;
-pub use markdown::{cut_table, markdown, method_table, scene_table, verdict};
+pub use markdown::{
+    band_table, best_per_band, cut_table, markdown, method_table, scene_table, verdict,
+};
 
 use crate::cost;
 use crate::device::config::ArgMode;
@@ -57,6 +59,31 @@ use std::path::Path;
 pub const PERIOD_NS: f64 = 1000.0 / 40.0 - cost::T_REG_NS;
 /// The exponents of the angle figure and the scene.
 pub const SHOW_NS: [u32; 4] = [8, 32, 128, 512];
+
+/// The bands of n every method's error is also given for (issue 14): a single max over
+/// `1..=1000` hides what each method is for (Lyon's worst is at n = 1, Kuijk-Blake's at large
+/// n). Inclusive bounds.
+pub const BANDS: [(u32, u32); 4] = [(1, 7), (8, 63), (64, 255), (256, N_MAX)];
+
+/// A method's max error over the exponents of one band of the workload.
+#[derive(Clone, Debug, Serialize)]
+pub struct BandErr {
+    pub n_lo: u32,
+    pub n_hi: u32,
+    /// `None` when the workload has no exponent in the band.
+    pub max_abs_lsb: Option<f64>,
+    pub worst_n: Option<u32>,
+}
+
+/// The device's figures with float inputs through its algorithm (unquantised coefficients,
+/// exact arccos or cosine; `models::ideal::algorithm`), beside the bit-true row, so that the
+/// device is compared with the float methods on the same footing (issue 14).
+#[derive(Clone, Debug, Serialize)]
+pub struct AlgorithmErr {
+    pub max_abs_lsb: f64,
+    pub max_rel_epicentre: f64,
+    pub bands: Vec<BandErr>,
+}
 
 /// What can go wrong making the report.
 #[derive(Debug, thiserror::Error)]
@@ -153,6 +180,10 @@ pub struct Row {
     pub mean_abs_lsb: f64,
     /// Max relative error where `cos^n >= 0.5`.
     pub max_rel_epicentre: f64,
+    /// The max error per band of n ([`BANDS`]).
+    pub bands: Vec<BandErr>,
+    /// Device rows: the same figures for float inputs through the algorithm.
+    pub algorithm: Option<AlgorithmErr>,
     /// Largest rise of the output along increasing angle (plane sweep), LSB; 0 = monotone.
     pub max_rise_lsb: f64,
     pub multipliers: usize,
@@ -177,6 +208,8 @@ pub struct CutRow {
     /// Max |algorithm - ideal| inside `[0, b(n)]` and over the whole quarter circle.
     pub max_inside_lsb: f64,
     pub max_whole_lsb: f64,
+    /// Max relative error `|q - cos^n| / cos^n` inside `[0, b(n)]`.
+    pub max_rel_inside: f64,
     /// The angles between which the bit-true device is more than 1 LSB off (plane sweep).
     pub over_1lsb_from_deg: Option<f64>,
     pub over_1lsb_to_deg: Option<f64>,
@@ -199,6 +232,9 @@ pub struct Report {
     pub samples: usize,
     pub rows: Vec<Row>,
     pub cut: Vec<CutRow>,
+    /// The same for the plain Chebyshev fit (`angle`, `cheb`), which keeps to the 2 %
+    /// tolerance inside `[0, b(n)]` where `cheb-c1` trades some of it for continuity.
+    pub cut_cheb: Vec<CutRow>,
     pub widths: Vec<WidthPoint>,
     /// Configurations of the width sweep that were rejected (too narrow for a format).
     pub widths_rejected: usize,
