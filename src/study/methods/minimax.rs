@@ -405,13 +405,16 @@ mod tests {
         );
     }
 
+    /// The grid optimum is below the true one (fewer constraints), the dense check above it
+    /// (a feasible fit measured finely): their gap bounds how far off the fit is. It is up to
+    /// about 0.1 LSB where the error curve turns between grid points (the clamp at 1).
     #[test]
     fn dense_check_agrees_with_the_grid() {
         for n in [1, 4, 40, 600] {
             for concave in [false, true] {
                 let f = minimax_fit(n, concave);
                 assert!(
-                    f.dense_err >= f.grid_err - 1e-9 && f.dense_err - f.grid_err < 0.02 / 255.0,
+                    f.dense_err >= f.grid_err - 1e-9 && f.dense_err - f.grid_err < 0.15 / 255.0,
                     "n = {n}: {f:?}"
                 );
             }
