@@ -62,7 +62,42 @@ impl Layout {
 
     /// Appends the word of `values` (bit patterns, one per field, truncated to the field's
     /// width) as hex digits and a newline.
+    ///
+    /// The word is assembled in 64-bit limbs, a shift and an OR per field, and written a
+    /// nibble at a time from a table: the export writes one such line per cycle per file, so
+    /// this is its inner loop (the bit-by-bit [`Layout::push_hex_bitwise`] it replaces made
+    /// the export slower than Verilator). Words wider than [`WORD_LIMBS`] limbs, or fields
+    /// wider than 64 bits, take the bit-by-bit path; both give the same bytes (tests/export.rs
+    /// compares them on random words of every layout of several configurations).
     pub fn push_hex(&self, values: &[u64], out: &mut Vec<u8>) {
+        debug_assert_eq!(values.len(), self.fields.len());
+        let n = self.hex_digits as usize;
+        if n > WORD_LIMBS * 16 || self.fields.iter().any(|f| f.width > 64) {
+            return self.push_hex_bitwise(values, out);
+        }
+        let mut w = [0u64; WORD_LIMBS];
+        for (f, &v) in self.fields.iter().zip(values) {
+            let v = v & low_mask(f.width);
+            let (limb, sh) = ((f.lsb / 64) as usize, f.lsb % 64);
+            w[limb] |= v << sh;
+            // A field that straddles two limbs: its high part goes into the next one (which
+            // exists, since lsb + width <= width <= 64 * WORD_LIMBS).
+            if sh != 0 && sh + f.width > 64 {
+                w[limb + 1] |= v >> (64 - sh);
+            }
+        }
+        let start = out.len();
+        out.resize(start + n + 1, b'\n');
+        // Digit `p` counts nibbles from the least significant one; the line is MSB first.
+        for (j, o) in out[start..start + n].iter_mut().enumerate() {
+            let p = n - 1 - j;
+            *o = HEX_DIGITS[((w[p / 16] >> (4 * (p % 16))) & 0xf) as usize];
+        }
+    }
+
+    /// The original formatter, one bit at a time: the specification [`Layout::push_hex`]
+    /// is tested against, and its path for words it does not pack in limbs.
+    pub fn push_hex_bitwise(&self, values: &[u64], out: &mut Vec<u8>) {
         debug_assert_eq!(values.len(), self.fields.len());
         let n = self.hex_digits as usize;
         let start = out.len();
@@ -77,10 +112,21 @@ impl Layout {
             }
         }
         for d in digits.iter_mut() {
-            *d = b"0123456789abcdef"[*d as usize];
+            *d = HEX_DIGITS[*d as usize];
         }
         out.push(b'\n');
     }
+}
+
+/// Limbs of the word [`Layout::push_hex`] packs (256 bits: a Phong `stim.hex` line with
+/// 16-bit components is under 160).
+pub const WORD_LIMBS: usize = 4;
+
+const HEX_DIGITS: &[u8; 16] = b"0123456789abcdef";
+
+/// The low `w` bits set (all of them from 64 on).
+fn low_mask(w: u32) -> u64 {
+    if w >= 64 { !0 } else { (1u64 << w) - 1 }
 }
 
 const BIT: Format = Format::unsigned(1, 0);
@@ -125,12 +171,21 @@ pub fn rom_layout(d: &Design) -> Layout {
 
 /// The field values of a cycle's `stim.hex` line.
 pub fn stim_values(d: &Design, r: &CycleRecord) -> Vec<u64> {
-    let mut v = vec![
+    let mut v = Vec::new();
+    stim_values_into(d, r, &mut v);
+    v
+}
+
+/// [`stim_values`] into `v` (cleared first), so that the export reuses one buffer rather
+/// than allocating one per cycle.
+pub fn stim_values_into(d: &Design, r: &CycleRecord, v: &mut Vec<u64>) {
+    v.clear();
+    v.extend_from_slice(&[
         r.reset as u64,
         r.ce as u64,
         r.in_valid as u64,
         r.input.n as u64,
-    ];
+    ]);
     for i in 0..cycle::input_vectors(d).len() {
         for c in 0..3 {
             v.push(d.fmt.vin.to_bits(r.input.v[i][c]));
@@ -139,12 +194,16 @@ pub fn stim_values(d: &Design, r: &CycleRecord) -> Vec<u64> {
     if d.cfg.arg == ArgMode::Core {
         v.push(d.fmt.x.to_bits(r.input.x));
     }
-    v
 }
 
 /// The field values of a cycle's `expect.hex` line.
 pub fn expect_values(r: &CycleRecord) -> Vec<u64> {
-    vec![r.in_ready as u64, r.out_valid as u64, r.out as u64]
+    expect_array(r).to_vec()
+}
+
+/// [`expect_values`] without the allocation.
+pub fn expect_array(r: &CycleRecord) -> [u64; 3] {
+    [r.in_ready as u64, r.out_valid as u64, r.out as u64]
 }
 
 /// `rom.hex`: one word per n = 1..=n_max, the bits of `Rom::pack` (A first).

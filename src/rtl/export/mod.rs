@@ -22,14 +22,15 @@
 //! its counts), `manifest` (`manifest.json` and `params.vh`), `staged` (where the bytes go);
 //! this file holds the file names, the errors and the destination policy.
 
+mod drive;
 mod layout;
 mod manifest;
 mod run;
 mod staged;
 
 pub use layout::{
-    Field, Layout, expect_layout, expect_values, rom_hex, rom_layout, seg_hex, seg_layout,
-    stim_layout, stim_values,
+    Field, Layout, WORD_LIMBS, expect_array, expect_layout, expect_values, rom_hex, rom_layout,
+    seg_hex, seg_layout, stim_layout, stim_values, stim_values_into,
 };
 pub use manifest::{describe, params_vh};
 pub use run::{Counts, FileInfo, MidReset, Options, Summary, export, summary_text};

@@ -2,12 +2,13 @@
 //! its traffic (bubbles, stalls, resets), the lines of `stim.hex` and `expect.hex` streamed
 //! into the staged directory, the counts, and the one-line summary the CLI prints.
 
+use super::drive::{BatchFeed, FastDriver, note_sample};
 use super::layout::{
-    Layout, expect_layout, expect_values, rom_hex, rom_layout, seg_hex, seg_layout, stim_layout,
-    stim_values,
+    Layout, expect_array, expect_layout, rom_hex, rom_layout, seg_hex, seg_layout, stim_layout,
+    stim_values_into,
 };
 use super::manifest::{manifest_json, params_vh};
-use super::staged::StagedDir;
+use super::staged::{StagedDir, StagedFile};
 use super::{
     EXP_ROM_HEX, EXPECT_HEX, ExportError, LOG_ROM_HEX, MANIFEST, PARAMS_VH, ROM_HEX, Result,
     STIM_HEX, check_destination, io,
@@ -16,8 +17,10 @@ use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::hw::waveform::Waveform;
 use crate::inputs::source::SampleSource;
+use crate::inputs::workload::Sample;
 use crate::io::output::AtomicFile;
-use crate::models::cycle::{self, Driver, Traffic};
+use crate::models::cycle::{self, CycleRecord, Driver, Traffic};
+use crate::models::fast::FastOut;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -109,7 +112,7 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     check_destination(out, opts.force)?;
     let stage = StagedDir::new(out)?;
 
-    let (samples_total, mut iter) = opts.samples.open(d.cfg.model, d.cfg.arg, d.cfg.n_max)?;
+    let (samples_total, iter) = opts.samples.open(d.cfg.model, d.cfg.arg, d.cfg.n_max)?;
     let ii = crate::hw::clock::initiation_interval(&d) as u64;
     let mut traffic = Traffic::random(opts.seed);
     traffic.mid_reset_at = match opts.mid_reset {
@@ -118,73 +121,32 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
         MidReset::At(c) => Some(c),
     };
 
-    let mut counts = Counts::default();
-    let mut port_err: Option<ExportError> = None;
-    let n_limit = 1u64 << d.w_n();
-    let feed = std::iter::from_fn(|| {
-        let s = iter.next()?;
-        let input: Input = d.quantize_input(&s);
-        if input.n as u64 >= n_limit && port_err.is_none() {
-            port_err = Some(ExportError::PortRange {
-                index: counts.samples,
-                n: input.n,
-                w_n: d.w_n(),
-            });
-        }
-        let tok = d.eval(&input);
-        counts.samples += 1;
-        counts.saturations += tok.events.saturations as u64;
-        counts.wraps += tok.events.wraps as u64;
-        Some((input, tok.out))
-    });
-    let mut driver = Driver::new(d, feed, traffic);
-
-    let stim_l = stim_layout(d);
-    let exp_l = expect_layout(d);
-    let mut stim = stage.create(STIM_HEX)?;
-    let mut expect = stage.create(EXPECT_HEX)?;
+    let mut lines = Lines::new(d, &stage)?;
+    // Without a waveform only the ports are recorded: the fast models (see `drive`). The
+    // waveform needs every stage register, which only the reference pipeline has.
     let mut vcd_file = match &opts.vcd {
-        Some(p) => Some(AtomicFile::create(p)?),
+        Some(p) => Some((AtomicFile::create(p)?, p)),
         None => None,
     };
-    let mut wave = match vcd_file.as_mut() {
-        Some(f) => Some(
-            Waveform::new(f.writer(), "brdf_unit", &cycle::signals(d))
-                .map_err(io(opts.vcd.as_deref().unwrap_or(out)))?,
-        ),
-        None => None,
+    let driven = match vcd_file.as_mut() {
+        None => drive_fast(d, iter, traffic, &mut lines)?,
+        Some((f, p)) => {
+            let mut wave =
+                Waveform::new(f.writer(), "brdf_unit", &cycle::signals(d)).map_err(io(p))?;
+            let r = drive_reference(d, iter, traffic, &mut lines, &mut wave, p)?;
+            wave.finish().map_err(io(p))?;
+            r
+        }
     };
-    let (mut stim_buf, mut exp_buf) = (Vec::with_capacity(1 << 16), Vec::with_capacity(1 << 16));
-    let (mut stalls, mut bubbles, mut resets, mut waits) = (0u64, 0u64, 0u64, 0u64);
-    loop {
-        let regs = if wave.is_some() {
-            cycle::register_values(d, &driver.pipe)
-        } else {
-            Vec::new()
-        };
-        let Some(rec) = driver.next() else { break };
-        stalls += !rec.ce as u64;
-        bubbles += !rec.in_valid as u64;
-        resets += rec.reset as u64;
-        waits += (!rec.reset && rec.ce && rec.in_valid && !rec.in_ready) as u64;
-        stim_l.push_hex(&stim_values(d, &rec), &mut stim_buf);
-        exp_l.push_hex(&expect_values(&rec), &mut exp_buf);
-        if stim_buf.len() >= 1 << 16 {
-            stim.write(&stim_buf)?;
-            expect.write(&exp_buf)?;
-            stim_buf.clear();
-            exp_buf.clear();
-        }
-        if let Some(w) = wave.as_mut() {
-            w.sample(&cycle::values(d, &regs, &rec))
-                .map_err(io(opts.vcd.as_deref().unwrap_or(out)))?;
-        }
-    }
-    stim.write(&stim_buf)?;
-    expect.write(&exp_buf)?;
-    let (mism, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
-    let (cycles, conflicts) = (driver.pipe.cycle, driver.pipe.conflicts);
-    drop(driver);
+    let Driven {
+        mut counts,
+        port_err,
+        mismatches: mism,
+        compared,
+        flushed,
+        cycles,
+        conflicts,
+    } = driven;
     if let Some(e) = port_err {
         return Err(e);
     }
@@ -199,14 +161,11 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     counts.cycles = cycles;
     counts.outputs = compared;
     counts.flushed_by_reset = flushed;
-    counts.reset_cycles = resets;
-    counts.stall_cycles = stalls;
-    counts.bubble_cycles = bubbles;
-    counts.input_waits = waits;
+    let (stim_info, expect_info) = lines.finish(&mut counts)?;
 
     let mut files = BTreeMap::new();
-    files.insert(STIM_HEX.to_string(), stim.finish(Some(stim_l))?);
-    files.insert(EXPECT_HEX.to_string(), expect.finish(Some(exp_l))?);
+    files.insert(STIM_HEX.to_string(), stim_info);
+    files.insert(EXPECT_HEX.to_string(), expect_info);
     match &d.explog {
         // The explog unit has no per-n ROM: its two segment tables instead.
         Some(x) => {
@@ -238,14 +197,164 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     let manifest = manifest_json(d, opts, &traffic, &summary);
     stage.write(MANIFEST, &manifest, None)?;
 
-    if let Some(w) = wave {
-        w.finish().map_err(io(opts.vcd.as_deref().unwrap_or(out)))?;
-    }
     stage.commit(opts.force)?;
-    if let Some(f) = vcd_file {
+    if let Some((f, _)) = vcd_file {
         f.commit()?;
     }
     Ok(summary)
+}
+
+/// Bytes of `stim.hex` gathered before a write: large writes, few system calls.
+const WRITE_CHUNK: usize = 1 << 20;
+
+/// The lines of `stim.hex` and `expect.hex`, formatted into reused buffers as the cycles
+/// come, and the traffic counts of the records.
+struct Lines<'a> {
+    d: &'a Design,
+    stim_l: Layout,
+    exp_l: Layout,
+    stim: StagedFile,
+    expect: StagedFile,
+    stim_buf: Vec<u8>,
+    exp_buf: Vec<u8>,
+    values: Vec<u64>,
+    stalls: u64,
+    bubbles: u64,
+    resets: u64,
+    waits: u64,
+}
+
+impl<'a> Lines<'a> {
+    fn new(d: &'a Design, stage: &StagedDir) -> Result<Lines<'a>> {
+        Ok(Lines {
+            d,
+            stim_l: stim_layout(d),
+            exp_l: expect_layout(d),
+            stim: stage.create(STIM_HEX)?,
+            expect: stage.create(EXPECT_HEX)?,
+            stim_buf: Vec::with_capacity(WRITE_CHUNK + 256),
+            exp_buf: Vec::with_capacity(WRITE_CHUNK / 4),
+            values: Vec::with_capacity(16),
+            stalls: 0,
+            bubbles: 0,
+            resets: 0,
+            waits: 0,
+        })
+    }
+
+    fn record(&mut self, rec: &CycleRecord) -> Result<()> {
+        self.stalls += !rec.ce as u64;
+        self.bubbles += !rec.in_valid as u64;
+        self.resets += rec.reset as u64;
+        self.waits += (!rec.reset && rec.ce && rec.in_valid && !rec.in_ready) as u64;
+        stim_values_into(self.d, rec, &mut self.values);
+        self.stim_l.push_hex(&self.values, &mut self.stim_buf);
+        self.exp_l.push_hex(&expect_array(rec), &mut self.exp_buf);
+        if self.stim_buf.len() >= WRITE_CHUNK {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        self.stim.write(&self.stim_buf)?;
+        self.expect.write(&self.exp_buf)?;
+        self.stim_buf.clear();
+        self.exp_buf.clear();
+        Ok(())
+    }
+
+    /// Writes what is left, closes both files, and puts the traffic counts in `counts`.
+    fn finish(mut self, counts: &mut Counts) -> Result<(FileInfo, FileInfo)> {
+        self.flush()?;
+        counts.reset_cycles = self.resets;
+        counts.stall_cycles = self.stalls;
+        counts.bubble_cycles = self.bubbles;
+        counts.input_waits = self.waits;
+        Ok((
+            self.stim.finish(Some(self.stim_l))?,
+            self.expect.finish(Some(self.exp_l))?,
+        ))
+    }
+}
+
+/// What driving the model over the samples gave.
+struct Driven {
+    counts: Counts,
+    port_err: Option<ExportError>,
+    mismatches: u64,
+    compared: u64,
+    flushed: u64,
+    cycles: u64,
+    conflicts: u64,
+}
+
+/// The ports from the fast models ([`FastDriver`] on [`BatchFeed`]).
+fn drive_fast(
+    d: &Design,
+    iter: Box<dyn Iterator<Item = Sample> + '_>,
+    traffic: Traffic,
+    lines: &mut Lines,
+) -> Result<Driven> {
+    let mut driver = FastDriver::new(d, BatchFeed::new(d, iter), traffic);
+    for rec in driver.by_ref() {
+        lines.record(&rec)?;
+    }
+    Ok(Driven {
+        counts: std::mem::take(&mut driver.inputs.counts),
+        port_err: driver.inputs.port_err.take(),
+        mismatches: driver.mismatches,
+        compared: driver.compared,
+        flushed: driver.flushed,
+        cycles: driver.pipe.cycle,
+        conflicts: 0,
+    })
+}
+
+/// The ports and the waveform from the reference models (`cycle::Driver` on
+/// `Design::eval`), as the export always ran before the fast path.
+fn drive_reference(
+    d: &Design,
+    mut iter: Box<dyn Iterator<Item = Sample> + '_>,
+    traffic: Traffic,
+    lines: &mut Lines,
+    wave: &mut Waveform<impl std::io::Write>,
+    vcd: &Path,
+) -> Result<Driven> {
+    let mut counts = Counts::default();
+    let mut port_err: Option<ExportError> = None;
+    let feed = std::iter::from_fn(|| {
+        let s = iter.next()?;
+        let input: Input = d.quantize_input(&s);
+        let tok = d.eval(&input);
+        let o = FastOut {
+            out: tok.out,
+            events: tok.events,
+            flags: tok.flags,
+        };
+        note_sample(d, &input, &o, &mut counts, &mut port_err);
+        Some((input, tok.out))
+    });
+    let mut driver = Driver::new(d, feed, traffic);
+    loop {
+        let regs = cycle::register_values(d, &driver.pipe);
+        let Some(rec) = driver.next() else { break };
+        lines.record(&rec)?;
+        wave.sample(&cycle::values(d, &regs, &rec))
+            .map_err(io(vcd))?;
+    }
+    let (mismatches, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
+    let (cycles, conflicts) = (driver.pipe.cycle, driver.pipe.conflicts);
+    drop(driver);
+    Ok(Driven {
+        counts,
+        port_err,
+        mismatches,
+        compared,
+        flushed,
+        cycles,
+        conflicts,
+    })
 }
 
 /// The readable summary `export` prints.
