@@ -48,9 +48,11 @@ mod tests;
 pub use chebyshev::{chebyshev_fit, chebyshev_nodes, interval_end, max_abs_err, max_rel_err};
 pub use cut::cut_point;
 
+use std::collections::HashMap;
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 use std::str::FromStr;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::{Error, Result};
 
@@ -310,6 +312,49 @@ pub fn entry(var: Variable, source: Source, n: u32, tol: f64) -> Result<Entry> {
 
 /// Entries for `n` in `lo..=hi` (empty if `lo > hi`), in order of `n`; the first failing `n`
 /// is reported. About 0.25 ms per `n` in a release build (0.25 s for `1..=1000`).
+///
+/// Each distinct table is built once per process and then copied from a cache: a sweep
+/// builds a `Design` per point, and the points of a width sweep all want the same table
+/// (rebuilding it dominated a 300-point sweep). The table is a pure function of its
+/// arguments (fixed grids and iteration counts, above), so a cached one is the same bits.
+/// Concurrent callers of one key wait for the first to build it rather than each
+/// building their own.
 pub fn table(var: Variable, source: Source, lo: u32, hi: u32, tol: f64) -> Result<Vec<Entry>> {
+    type Key = (Variable, Source, u32, u32, u64);
+    type Cell = Arc<OnceLock<Option<Arc<Vec<Entry>>>>>;
+    static TABLES: OnceLock<Mutex<HashMap<Key, Cell>>> = OnceLock::new();
+    // A bound on what the cache keeps (a table of n = 1..=1000 is 56 KB): a sweep over
+    // n_max or tol has one table per value, and a long-lived caller must not grow forever.
+    const KEPT: usize = 64;
+    let key = (var, source, lo, hi, tol.to_bits());
+    let cell = {
+        let mut m = TABLES
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        if m.len() >= KEPT && !m.contains_key(&key) {
+            m.clear();
+        }
+        Arc::clone(m.entry(key).or_default())
+    };
+    let mut failed = None;
+    let built = cell.get_or_init(|| match build_table(var, source, lo, hi, tol) {
+        Ok(t) => Some(Arc::new(t)),
+        Err(e) => {
+            failed = Some(e);
+            None
+        }
+    });
+    match (built, failed) {
+        (_, Some(e)) => Err(e),
+        (Some(t), None) => Ok(t.as_ref().clone()),
+        // Another caller built this key and it failed: build again for the error itself
+        // (errors are not cached as values: `Error` is not `Clone`).
+        (None, None) => build_table(var, source, lo, hi, tol),
+    }
+}
+
+/// [`table`] without the cache.
+fn build_table(var: Variable, source: Source, lo: u32, hi: u32, tol: f64) -> Result<Vec<Entry>> {
     (lo..=hi).map(|n| entry(var, source, n, tol)).collect()
 }
