@@ -521,3 +521,151 @@ fn explog_sets_hold_the_segment_tables() {
         assert_eq!(read(&dir.join(f)), read(&again.join(f)), "{f}");
     }
 }
+
+/// The configurations the fast-writer tests run: both units, both front ends, every
+/// argument mode, both micro-architectures, odd widths.
+fn writer_configs() -> Vec<Config> {
+    use chebrdf::device::config::{FrontEnd, Unit};
+    let c = Config::default;
+    vec![
+        c(),
+        Config {
+            model: FrontEnd::Phong,
+            micro: Micro::Shared,
+            ..c()
+        },
+        Config {
+            arg: ArgMode::Cosine,
+            w_in: Some(26),
+            w_x: Some(25),
+            ..c()
+        },
+        Config {
+            arg: ArgMode::Core,
+            n_max: 70,
+            w_out: 11,
+            ..c()
+        },
+        Config {
+            unit: Unit::Explog,
+            ..c()
+        },
+        Config {
+            unit: Unit::Explog,
+            model: FrontEnd::Phong,
+            log_segments: Some(8),
+            ..c()
+        },
+    ]
+}
+
+/// `Layout::push_hex` (the word packed in limbs) writes the bytes of the original bit-by-bit
+/// formatter, `push_hex_bitwise`, on random words (all 64 bits random, so that truncation to
+/// each field's width is exercised) of every layout of the vector files of both units, and of
+/// random layouts up to past the limb path's limit.
+#[test]
+fn the_fast_hex_writer_writes_the_old_formatting() {
+    use chebrdf::hw::fixed_point::Format;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(13);
+    let mut layouts = Vec::new();
+    for cfg in writer_configs() {
+        let d = Design::new(&cfg).unwrap();
+        layouts.push(export::stim_layout(&d));
+        layouts.push(export::expect_layout(&d));
+        match &d.explog {
+            Some(x) => {
+                layouts.push(export::seg_layout(&x.log.table.layout));
+                layouts.push(export::seg_layout(&x.exp.table.layout));
+            }
+            None => layouts.push(export::rom_layout(&d)),
+        }
+    }
+    for _ in 0..200 {
+        let fields: Vec<(String, Format)> = (0..1 + rng.next_u64() % 20)
+            .map(|i| {
+                let w = 1 + (rng.next_u64() % 64) as u32;
+                let f = if rng.next_u64() & 1 == 1 {
+                    Format::signed(w - 1, 0)
+                } else {
+                    Format::unsigned(w, 0)
+                };
+                (format!("f{i}"), f)
+            })
+            .collect();
+        let refs: Vec<(&str, Format)> = fields.iter().map(|(n, f)| (n.as_str(), *f)).collect();
+        layouts.push(export::Layout::new(&refs));
+    }
+    assert!(
+        layouts
+            .iter()
+            .any(|l| l.hex_digits as usize > export::WORD_LIMBS * 16),
+        "some layout takes the bit-by-bit path"
+    );
+    for l in &layouts {
+        let (mut fast, mut slow) = (Vec::new(), Vec::new());
+        for _ in 0..300 {
+            let mut v: Vec<u64> = l.fields.iter().map(|_| rng.next_u64()).collect();
+            // Some all-zero and all-one words, the edges of every field.
+            match rng.next_u64() % 8 {
+                0 => v.iter_mut().for_each(|x| *x = 0),
+                1 => v.iter_mut().for_each(|x| *x = !0),
+                _ => {}
+            }
+            l.push_hex(&v, &mut fast);
+            l.push_hex_bitwise(&v, &mut slow);
+        }
+        assert_eq!(
+            String::from_utf8(fast).unwrap(),
+            String::from_utf8(slow).unwrap(),
+            "{l:?}"
+        );
+    }
+}
+
+/// The export's fast path (FastPipe fed by the fast bit-true model, taken without `--vcd`)
+/// writes the same files as its reference path (the stage-by-stage pipeline and
+/// `Design::eval`, taken with `--vcd`), on the configurations of both units, with and without
+/// the mid-run reset.
+#[test]
+fn the_fast_export_path_writes_the_reference_paths_bytes() {
+    let t = tempfile::tempdir().unwrap();
+    for (i, cfg) in writer_configs().into_iter().enumerate() {
+        let d = Design::new(&cfg).unwrap();
+        for (j, mid_reset) in [export::MidReset::Auto, export::MidReset::At(37)]
+            .into_iter()
+            .enumerate()
+        {
+            let opts = |vcd: Option<PathBuf>| export::Options {
+                samples: chebrdf::inputs::source::SampleSource::Generated {
+                    workload: chebrdf::inputs::workload::Workload::Random,
+                    count: 3000,
+                    seed: 5 + i as u64,
+                },
+                seed: 11 + j as u64,
+                mid_reset,
+                source: "random".into(),
+                vcd,
+                force: false,
+            };
+            let fast = t.path().join(format!("fast{i}_{j}"));
+            let reference = t.path().join(format!("ref{i}_{j}"));
+            let a = export::export(&d, &opts(None), &fast).unwrap();
+            let vcd = t.path().join(format!("w{i}_{j}.vcd"));
+            let b = export::export(&d, &opts(Some(vcd)), &reference).unwrap();
+            assert_eq!(a.counts, b.counts, "config {i}");
+            let mut names: Vec<String> = std::fs::read_dir(&reference)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            assert!(names.contains(&"stim.hex".to_string()), "{names:?}");
+            for f in &names {
+                assert!(
+                    read(&fast.join(f)) == read(&reference.join(f)),
+                    "config {i}, mid-run reset {mid_reset:?}: {f} differs between the fast and the reference path"
+                );
+            }
+        }
+    }
+}

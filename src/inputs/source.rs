@@ -41,7 +41,8 @@ pub enum SampleSource {
 pub const PIPE_ROWS: u64 = 100_000;
 
 /// The samples of a source as a stream, and how many it holds.
-pub type Stream<'a> = (u64, Box<dyn Iterator<Item = Sample> + 'a>);
+// `Send`: `export` generates (or reads) its samples on a thread of their own.
+pub type Stream<'a> = (u64, Box<dyn Iterator<Item = Sample> + Send + 'a>);
 
 impl SampleSource {
     /// The samples for `model`, `arg` and `n_max`, streamed: a generated workload is never

@@ -1,6 +1,6 @@
 //! The export's fast path: the same cycles as [`cycle::Driver`] on the reference pipeline,
 //! from the fast cycle-accurate model ([`FastPipe`]) fed by the fast bit-true model
-//! ([`Fast`]) in batches.
+//! ([`Fast`]) in batches, the samples made on a thread of their own ([`drive`]).
 //!
 //! Recording the ports through the reference pipeline (stage by stage, a `Token` per
 //! register) and the reference `Design::eval` per sample bounded the export at about 2 M
@@ -23,40 +23,46 @@ use crate::models::fast::{Fast, FastOut, FastPipe};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::VecDeque;
+use std::sync::mpsc::Receiver;
 
-/// Samples quantised and evaluated per batch: large enough for the lane path, small enough
-/// to stay in cache.
+/// Samples quantised and evaluated per batch: large enough for the lane path and to make
+/// the hand-over between threads rare, small enough to stay in cache.
 const BATCH: usize = 1024;
+
+/// Batches in flight between the sample thread and the driver.
+const BATCHES_QUEUED: usize = 8;
+
+/// A batch: the inputs and their bit-true output codes.
+type Batch = (Vec<Input>, Vec<i64>);
 
 /// The samples as `(input, bit-true output code)`, quantised and evaluated a batch at a time
 /// by [`Fast`], with the counts `export` keeps per sample (samples, overflow events, the
 /// first `n` that does not fit the port).
-pub(super) struct BatchFeed<'a, 's> {
+struct Producer<'a, 's> {
     d: &'a Design,
     fast: Fast,
-    src: Box<dyn Iterator<Item = Sample> + 's>,
+    src: Box<dyn Iterator<Item = Sample> + Send + 's>,
     inputs: Vec<Input>,
     outs: Vec<FastOut>,
-    pos: usize,
-    pub counts: Counts,
-    pub port_err: Option<ExportError>,
+    counts: Counts,
+    port_err: Option<ExportError>,
 }
 
-impl<'a, 's> BatchFeed<'a, 's> {
-    pub fn new(d: &'a Design, src: Box<dyn Iterator<Item = Sample> + 's>) -> Self {
-        BatchFeed {
+impl<'a, 's> Producer<'a, 's> {
+    fn new(d: &'a Design, src: Box<dyn Iterator<Item = Sample> + Send + 's>) -> Self {
+        Producer {
             d,
             fast: Fast::new(d),
             src,
             inputs: Vec::with_capacity(BATCH),
             outs: Vec::with_capacity(BATCH),
-            pos: 0,
             counts: Counts::default(),
             port_err: None,
         }
     }
 
-    fn refill(&mut self) {
+    /// The next batch; empty once the samples are exhausted.
+    fn batch(&mut self) -> Batch {
         self.inputs.clear();
         self.inputs.extend(
             self.src
@@ -70,7 +76,13 @@ impl<'a, 's> BatchFeed<'a, 's> {
         for (inp, o) in self.inputs.iter().zip(&self.outs) {
             note_sample(self.d, inp, o, &mut self.counts, &mut self.port_err);
         }
-        self.pos = 0;
+        let codes = self.outs.iter().map(|o| o.out).collect();
+        // The inputs move to the driver as they are (a fresh buffer for the next batch costs
+        // less than copying them).
+        (
+            std::mem::replace(&mut self.inputs, Vec::with_capacity(BATCH)),
+            codes,
+        )
     }
 }
 
@@ -95,29 +107,101 @@ pub(super) fn note_sample(
     counts.wraps += o.events.wraps as u64;
 }
 
-impl Iterator for BatchFeed<'_, '_> {
+/// The batches as they arrive from the sample thread, one sample at a time.
+struct Received {
+    rx: Receiver<Batch>,
+    cur: Batch,
+    pos: usize,
+}
+
+impl Iterator for Received {
     type Item = (Input, i64);
 
     fn next(&mut self) -> Option<(Input, i64)> {
-        if self.pos == self.inputs.len() {
-            self.refill();
-            if self.inputs.is_empty() {
-                return None;
-            }
+        if self.pos == self.cur.0.len() {
+            // A closed channel is the end of the samples (the producer sends no empty batch).
+            self.cur = self.rx.recv().ok()?;
+            self.pos = 0;
         }
         let i = self.pos;
         self.pos += 1;
-        Some((self.inputs[i], self.outs[i].out))
+        Some((self.cur.0[i], self.cur.1[i]))
     }
+}
+
+/// What [`drive`] returns: the driver's checks, the cycle count, the per-sample counts.
+pub(super) struct Driven {
+    pub counts: Counts,
+    pub port_err: Option<ExportError>,
+    pub mismatches: u64,
+    pub compared: u64,
+    pub flushed: u64,
+    pub cycles: u64,
+}
+
+/// Drives [`FastPipe`] over `src` with `traffic`, handing each cycle's record to `record`.
+///
+/// The samples are generated (or read), quantised and evaluated on a thread of their own,
+/// a batch at a time: that is about half of the work (the workload generator's
+/// trigonometry alone is a quarter), and the other half (the pipeline, the hex lines, the
+/// hash and the writes) stays on the calling thread. The order of the samples, and so every
+/// byte, does not depend on the threads. An error from `record` stops the run: dropping the
+/// receiver makes the sample thread's next send fail, and it ends.
+pub(super) fn drive<E>(
+    d: &Design,
+    src: Box<dyn Iterator<Item = Sample> + Send + '_>,
+    traffic: Traffic,
+    mut record: impl FnMut(&CycleRecord) -> std::result::Result<(), E>,
+) -> std::result::Result<Driven, E> {
+    std::thread::scope(|s| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(BATCHES_QUEUED);
+        let producer = s.spawn(move || {
+            let mut p = Producer::new(d, src);
+            loop {
+                let b = p.batch();
+                if b.0.is_empty() || tx.send(b).is_err() {
+                    break;
+                }
+            }
+            (p.counts, p.port_err)
+        });
+        let feed = Received {
+            rx,
+            cur: (Vec::new(), Vec::new()),
+            pos: 0,
+        };
+        let mut driver = FastDriver::new(d, feed, traffic);
+        let mut res = Ok(());
+        for rec in driver.by_ref() {
+            if let Err(e) = record(&rec) {
+                res = Err(e);
+                break;
+            }
+        }
+        let (mismatches, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
+        let cycles = driver.pipe.cycle;
+        drop(driver);
+        let (counts, port_err) = producer
+            .join()
+            .unwrap_or_else(|e| std::panic::resume_unwind(e));
+        res.map(|()| Driven {
+            counts,
+            port_err,
+            mismatches,
+            compared,
+            flushed,
+            cycles,
+        })
+    })
 }
 
 /// `cycle::Driver` on [`FastPipe`]: the same traffic, the same records, the same checks of
 /// every output against the bit-true code (no resource-conflict count: that is the
 /// reference pipeline's, and tests/fast.rs and tests/models.rs hold it at 0).
-pub(super) struct FastDriver<'a, I: Iterator<Item = (Input, i64)>> {
+struct FastDriver<'a, I: Iterator<Item = (Input, i64)>> {
     pub pipe: FastPipe,
     design: &'a Design,
-    pub inputs: I,
+    inputs: I,
     traffic: Traffic,
     rng: Xoshiro256PlusPlus,
     pending: Option<(Input, i64)>,

@@ -88,10 +88,20 @@ impl Layout {
         }
         let start = out.len();
         out.resize(start + n + 1, b'\n');
+        let digits = &mut out[start..start + n];
         // Digit `p` counts nibbles from the least significant one; the line is MSB first.
-        for (j, o) in out[start..start + n].iter_mut().enumerate() {
-            let p = n - 1 - j;
-            *o = HEX_DIGITS[((w[p / 16] >> (4 * (p % 16))) & 0xf) as usize];
+        // An odd count starts with a lone digit, then two digits (one byte of the word, which
+        // never straddles limbs) per table look-up.
+        let nibble = |p: usize| (w[p / 16] >> (4 * (p % 16))) & 0xff;
+        let mut j = 0;
+        if n % 2 == 1 {
+            digits[0] = HEX_DIGITS[(nibble(n - 1) & 0xf) as usize];
+            j = 1;
+        }
+        for pair in digits[j..].chunks_exact_mut(2) {
+            let p = n - j - 2;
+            pair.copy_from_slice(&HEX_PAIRS[nibble(p) as usize]);
+            j += 2;
         }
     }
 
@@ -123,6 +133,17 @@ impl Layout {
 pub const WORD_LIMBS: usize = 4;
 
 const HEX_DIGITS: &[u8; 16] = b"0123456789abcdef";
+
+/// The two hex digits of every byte.
+const HEX_PAIRS: [[u8; 2]; 256] = {
+    let mut t = [[0u8; 2]; 256];
+    let mut i = 0;
+    while i < 256 {
+        t[i] = [HEX_DIGITS[i >> 4], HEX_DIGITS[i & 0xf]];
+        i += 1;
+    }
+    t
+};
 
 /// The low `w` bits set (all of them from 64 on).
 fn low_mask(w: u32) -> u64 {
@@ -171,29 +192,35 @@ pub fn rom_layout(d: &Design) -> Layout {
 
 /// The field values of a cycle's `stim.hex` line.
 pub fn stim_values(d: &Design, r: &CycleRecord) -> Vec<u64> {
-    let mut v = Vec::new();
-    stim_values_into(d, r, &mut v);
-    v
+    let (v, k) = stim_values_into(d, r);
+    v[..k].to_vec()
 }
 
-/// [`stim_values`] into `v` (cleared first), so that the export reuses one buffer rather
-/// than allocating one per cycle.
-pub fn stim_values_into(d: &Design, r: &CycleRecord, v: &mut Vec<u64>) {
-    v.clear();
-    v.extend_from_slice(&[
+/// The most fields of a `stim.hex` line: four control fields, three vectors, `in_x`.
+pub const STIM_FIELDS_MAX: usize = 4 + 9 + 1;
+
+/// [`stim_values`] into a fixed array (the values and their count), so that the export
+/// does not allocate per cycle.
+pub fn stim_values_into(d: &Design, r: &CycleRecord) -> ([u64; STIM_FIELDS_MAX], usize) {
+    let mut v = [0u64; STIM_FIELDS_MAX];
+    v[..4].copy_from_slice(&[
         r.reset as u64,
         r.ce as u64,
         r.in_valid as u64,
         r.input.n as u64,
     ]);
+    let mut k = 4;
     for i in 0..cycle::input_vectors(d).len() {
         for c in 0..3 {
-            v.push(d.fmt.vin.to_bits(r.input.v[i][c]));
+            v[k] = d.fmt.vin.to_bits(r.input.v[i][c]);
+            k += 1;
         }
     }
     if d.cfg.arg == ArgMode::Core {
-        v.push(d.fmt.x.to_bits(r.input.x));
+        v[k] = d.fmt.x.to_bits(r.input.x);
+        k += 1;
     }
+    (v, k)
 }
 
 /// The field values of a cycle's `expect.hex` line.

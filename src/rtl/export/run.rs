@@ -2,7 +2,7 @@
 //! its traffic (bubbles, stalls, resets), the lines of `stim.hex` and `expect.hex` streamed
 //! into the staged directory, the counts, and the one-line summary the CLI prints.
 
-use super::drive::{BatchFeed, FastDriver, note_sample};
+use super::drive::{self, note_sample};
 use super::layout::{
     Layout, expect_array, expect_layout, rom_hex, rom_layout, seg_hex, seg_layout, stim_layout,
     stim_values_into,
@@ -217,7 +217,8 @@ struct Lines<'a> {
     expect: StagedFile,
     stim_buf: Vec<u8>,
     exp_buf: Vec<u8>,
-    values: Vec<u64>,
+    /// Records in the buffers (one line each).
+    buffered: u64,
     stalls: u64,
     bubbles: u64,
     resets: u64,
@@ -234,7 +235,7 @@ impl<'a> Lines<'a> {
             expect: stage.create(EXPECT_HEX)?,
             stim_buf: Vec::with_capacity(WRITE_CHUNK + 256),
             exp_buf: Vec::with_capacity(WRITE_CHUNK / 4),
-            values: Vec::with_capacity(16),
+            buffered: 0,
             stalls: 0,
             bubbles: 0,
             resets: 0,
@@ -247,9 +248,10 @@ impl<'a> Lines<'a> {
         self.bubbles += !rec.in_valid as u64;
         self.resets += rec.reset as u64;
         self.waits += (!rec.reset && rec.ce && rec.in_valid && !rec.in_ready) as u64;
-        stim_values_into(self.d, rec, &mut self.values);
-        self.stim_l.push_hex(&self.values, &mut self.stim_buf);
+        let (v, k) = stim_values_into(self.d, rec);
+        self.stim_l.push_hex(&v[..k], &mut self.stim_buf);
         self.exp_l.push_hex(&expect_array(rec), &mut self.exp_buf);
+        self.buffered += 1;
         if self.stim_buf.len() >= WRITE_CHUNK {
             self.flush()?;
         }
@@ -257,10 +259,12 @@ impl<'a> Lines<'a> {
     }
 
     fn flush(&mut self) -> Result<()> {
-        self.stim.write(&self.stim_buf)?;
-        self.expect.write(&self.exp_buf)?;
+        // One line per record in each buffer: no need to count the newlines again.
+        self.stim.write_lines(&self.stim_buf, self.buffered)?;
+        self.expect.write_lines(&self.exp_buf, self.buffered)?;
         self.stim_buf.clear();
         self.exp_buf.clear();
+        self.buffered = 0;
         Ok(())
     }
 
@@ -289,24 +293,22 @@ struct Driven {
     conflicts: u64,
 }
 
-/// The ports from the fast models ([`FastDriver`] on [`BatchFeed`]).
+/// The ports from the fast models (`drive`: FastPipe fed by the fast bit-true model).
 fn drive_fast(
     d: &Design,
-    iter: Box<dyn Iterator<Item = Sample> + '_>,
+    iter: Box<dyn Iterator<Item = Sample> + Send + '_>,
     traffic: Traffic,
     lines: &mut Lines,
 ) -> Result<Driven> {
-    let mut driver = FastDriver::new(d, BatchFeed::new(d, iter), traffic);
-    for rec in driver.by_ref() {
-        lines.record(&rec)?;
-    }
+    let r = drive::drive(d, iter, traffic, |rec| lines.record(rec))?;
     Ok(Driven {
-        counts: std::mem::take(&mut driver.inputs.counts),
-        port_err: driver.inputs.port_err.take(),
-        mismatches: driver.mismatches,
-        compared: driver.compared,
-        flushed: driver.flushed,
-        cycles: driver.pipe.cycle,
+        counts: r.counts,
+        port_err: r.port_err,
+        mismatches: r.mismatches,
+        compared: r.compared,
+        flushed: r.flushed,
+        cycles: r.cycles,
+        // Resource conflicts are the reference pipeline's count (see `drive::FastDriver`).
         conflicts: 0,
     })
 }
@@ -315,7 +317,7 @@ fn drive_fast(
 /// `Design::eval`), as the export always ran before the fast path.
 fn drive_reference(
     d: &Design,
-    mut iter: Box<dyn Iterator<Item = Sample> + '_>,
+    mut iter: Box<dyn Iterator<Item = Sample> + Send + '_>,
     traffic: Traffic,
     lines: &mut Lines,
     wave: &mut Waveform<impl std::io::Write>,

@@ -27,9 +27,17 @@ pub struct StagedFile {
 
 impl StagedFile {
     pub fn write(&mut self, b: &[u8]) -> Result<()> {
+        let lines = b.iter().filter(|&&c| c == b'\n').count() as u64;
+        self.write_lines(b, lines)
+    }
+
+    /// [`StagedFile::write`] of bytes known to hold `lines` newlines (the export's line
+    /// buffers: counting them again was a few percent of its time).
+    pub fn write_lines(&mut self, b: &[u8], lines: u64) -> Result<()> {
+        debug_assert_eq!(lines, b.iter().filter(|&&c| c == b'\n').count() as u64);
         self.hash.update(b);
         self.bytes += b.len() as u64;
-        self.lines += b.iter().filter(|&&c| c == b'\n').count() as u64;
+        self.lines += lines;
         self.w.write_all(b).map_err(io(&self.path))
     }
 
