@@ -247,3 +247,68 @@ fn shards_merge_into_the_whole_sweep() {
     let f0 = files[0].display().to_string();
     fails_with(&["sweep-merge", &f0, &f0], "twice");
 }
+
+/// docs/cluster.md's promise: the shards of a sweep (run as the SLURM and GNU parallel
+/// examples run them, `--shard K/N --json --out shard_K.json`), merged by `sweep-merge`,
+/// are exactly the unsharded sweep. Only the timing (`elapsed_s`) and the provenance of the
+/// result (`shards`: [1] for one run, every shard for a merge) may differ. The grid has
+/// invalid points (skipped, with reasons), a target, and a number of points that the shard
+/// count does not divide.
+#[test]
+fn merged_shards_are_exactly_the_unsharded_sweep() {
+    let dir = TempDir::new().unwrap();
+    let base = [
+        "sweep",
+        "--n-max",
+        "64",
+        "--count",
+        "400",
+        "--param",
+        "w_x=10..13",
+        "--param",
+        "w_coef=9,12,16",
+        "--param",
+        "micro=parallel,shared",
+        "--target-lsb",
+        "3",
+    ];
+    let whole = dir.path().join("whole.json");
+    let mut args = base.to_vec();
+    args.extend(["--json", "--out", whole.to_str().unwrap()]);
+    json_of(&args);
+    let n = 5;
+    let mut shards = Vec::new();
+    for k in 1..=n {
+        let f = dir.path().join(format!("shard_{k}.json"));
+        let shard = format!("{k}/{n}");
+        let mut args = base.to_vec();
+        args.extend(["--shard", &shard, "--json", "--out", f.to_str().unwrap()]);
+        json_of(&args);
+        shards.push(f.display().to_string());
+    }
+    let merged = dir.path().join("merged.json");
+    let mut args = vec!["sweep-merge", "--target-lsb", "3", "--json"];
+    args.extend(shards.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let printed = json_of(&args);
+
+    let strip = |mut v: Value| {
+        let o = v.as_object_mut().unwrap();
+        o.remove("elapsed_s");
+        o.remove("shards");
+        v
+    };
+    let read = |p: &std::path::Path| -> Value {
+        serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap()
+    };
+    let (whole, merged) = (read(&whole), read(&merged));
+    assert_eq!(printed, merged, "--json and --out hold the same result");
+    assert!(
+        whole["skipped_total"].as_u64().unwrap() > 0,
+        "the grid has invalid points"
+    );
+    assert_eq!(whole["shards"], serde_json::json!([1]));
+    let all: Vec<usize> = (1..=n).collect();
+    assert_eq!(merged["shards"], serde_json::json!(all));
+    assert_eq!(strip(merged), strip(whole));
+}
