@@ -1,6 +1,7 @@
 //! Where the bytes go: the vector set is written into a [`StagedDir`] beside the
 //! destination, each file hashed as it is written ([`StagedFile`]), and renamed into place
-//! only once complete, so a failed export never leaves a half-written set.
+//! only once complete and synced (all files at once, at the commit), so a failed export never
+//! leaves a half-written set.
 
 use super::layout::Layout;
 use super::run::FileInfo;
@@ -11,10 +12,19 @@ use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 /// The vector set being written: an [`output::StagedDir`] named `.NAME.partial-*` until
 /// it is complete, with the export's own policy on what it may replace and its errors.
-pub struct StagedDir(output::StagedDir);
+pub struct StagedDir {
+    dir: output::StagedDir,
+    /// Files written and flushed but not yet synced: [`StagedDir::commit`] syncs them all
+    /// at once, in parallel, rather than one `fsync` after another as each file is closed
+    /// (their latencies were about a sixth of a 200 000-sample export's wall time).
+    unsynced: Unsynced,
+}
+
+type Unsynced = Arc<Mutex<Vec<(PathBuf, File)>>>;
 
 /// A file of a staged directory, hashed as it is written.
 pub struct StagedFile {
@@ -23,6 +33,7 @@ pub struct StagedFile {
     hash: Sha256,
     bytes: u64,
     lines: u64,
+    unsynced: Unsynced,
 }
 
 impl StagedFile {
@@ -41,13 +52,17 @@ impl StagedFile {
         self.w.write_all(b).map_err(io(&self.path))
     }
 
-    /// Flushes and syncs; the file's entry for the manifest.
+    /// Flushes (the sync follows in [`StagedDir::commit`]); the file's entry for the
+    /// manifest.
     pub fn finish(self, layout: Option<Layout>) -> Result<FileInfo> {
         let f = self
             .w
             .into_inner()
             .map_err(|e| io(&self.path)(e.into_error()))?;
-        f.sync_all().map_err(io(&self.path))?;
+        self.unsynced
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push((self.path.clone(), f));
         Ok(FileInfo {
             sha256: hex(&self.hash.finalize()),
             bytes: self.bytes,
@@ -86,20 +101,24 @@ impl StagedDir {
             )));
         }
         output::StagedDir::new(dest, &format!(".{name}.partial-"))
-            .map(StagedDir)
+            .map(|dir| StagedDir {
+                dir,
+                unsynced: Unsynced::default(),
+            })
             .map_err(staged)
     }
 
     /// Starts a file of the set (streamed).
     pub fn create(&self, name: &str) -> Result<StagedFile> {
-        let path = self.0.path().join(name);
-        let f = self.0.create(name).map_err(io(&path))?;
+        let path = self.dir.path().join(name);
+        let f = self.dir.create(name).map_err(io(&path))?;
         Ok(StagedFile {
             path,
             w: BufWriter::new(f),
             hash: Sha256::new(),
             bytes: 0,
             lines: 0,
+            unsynced: Arc::clone(&self.unsynced),
         })
     }
 
@@ -114,10 +133,21 @@ impl StagedDir {
     /// existing vector set is replaced. Without it, losing a race to another export (the
     /// destination appeared meanwhile) is [`ExportError::Exists`].
     pub fn commit(self, replace: bool) -> Result<()> {
-        let dest = self.0.dest().to_path_buf();
+        // Every file on disk before the set is renamed into place; the syncs overlap.
+        let files = std::mem::take(&mut *self.unsynced.lock().unwrap_or_else(|e| e.into_inner()));
+        std::thread::scope(|s| {
+            let syncs: Vec<_> = files
+                .iter()
+                .map(|(p, f)| s.spawn(move || f.sync_all().map_err(io(p))))
+                .collect();
+            syncs
+                .into_iter()
+                .try_for_each(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+        })?;
+        let dest = self.dir.dest().to_path_buf();
         // Checked again: the destination may have appeared while the set was made.
         check_destination(&dest, replace)?;
-        self.0.commit(replace).map_err(|e| {
+        self.dir.commit(replace).map_err(|e| {
             if e.taken && is_vector_set(&dest) {
                 ExportError::Exists(dest)
             } else {
