@@ -24,6 +24,8 @@ use crate::models::fast::FastOut;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, SyncSender};
+use std::thread::JoinHandle;
 
 /// Where the mid-run reset pulse goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -208,13 +210,12 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
 const WRITE_CHUNK: usize = 1 << 20;
 
 /// The lines of `stim.hex` and `expect.hex`, formatted into reused buffers as the cycles
-/// come, and the traffic counts of the records.
+/// come, and the traffic counts of the records. Full buffers go to a [`Writer`] thread.
 struct Lines<'a> {
     d: &'a Design,
     stim_l: Layout,
     exp_l: Layout,
-    stim: StagedFile,
-    expect: StagedFile,
+    writer: Writer,
     stim_buf: Vec<u8>,
     exp_buf: Vec<u8>,
     /// Records in the buffers (one line each).
@@ -227,12 +228,12 @@ struct Lines<'a> {
 
 impl<'a> Lines<'a> {
     fn new(d: &'a Design, stage: &StagedDir) -> Result<Lines<'a>> {
+        let (stim, expect) = (stage.create(STIM_HEX)?, stage.create(EXPECT_HEX)?);
         Ok(Lines {
             d,
             stim_l: stim_layout(d),
             exp_l: expect_layout(d),
-            stim: stage.create(STIM_HEX)?,
-            expect: stage.create(EXPECT_HEX)?,
+            writer: Writer::new(stim, expect),
             stim_buf: Vec::with_capacity(WRITE_CHUNK + 256),
             exp_buf: Vec::with_capacity(WRITE_CHUNK / 4),
             buffered: 0,
@@ -259,13 +260,14 @@ impl<'a> Lines<'a> {
     }
 
     fn flush(&mut self) -> Result<()> {
-        // One line per record in each buffer: no need to count the newlines again.
-        self.stim.write_lines(&self.stim_buf, self.buffered)?;
-        self.expect.write_lines(&self.exp_buf, self.buffered)?;
-        self.stim_buf.clear();
-        self.exp_buf.clear();
+        let (s, e) = self.writer.spare();
+        let chunk = Chunk {
+            stim: std::mem::replace(&mut self.stim_buf, s),
+            expect: std::mem::replace(&mut self.exp_buf, e),
+            lines: self.buffered,
+        };
         self.buffered = 0;
-        Ok(())
+        self.writer.send(chunk)
     }
 
     /// Writes what is left, closes both files, and puts the traffic counts in `counts`.
@@ -275,10 +277,91 @@ impl<'a> Lines<'a> {
         counts.stall_cycles = self.stalls;
         counts.bubble_cycles = self.bubbles;
         counts.input_waits = self.waits;
+        let (stim, expect) = self.writer.finish()?;
         Ok((
-            self.stim.finish(Some(self.stim_l))?,
-            self.expect.finish(Some(self.exp_l))?,
+            stim.finish(Some(self.stim_l.clone()))?,
+            expect.finish(Some(self.exp_l.clone()))?,
         ))
+    }
+}
+
+/// Full line buffers of both files, with their line count (one line per record in each).
+struct Chunk {
+    stim: Vec<u8>,
+    expect: Vec<u8>,
+    lines: u64,
+}
+
+/// Chunks queued for the writer (each about [`WRITE_CHUNK`] bytes of `stim.hex`).
+const CHUNKS_QUEUED: usize = 2;
+
+/// The thread that hashes and writes `stim.hex` and `expect.hex` (SHA-256 and the writes
+/// were a fifth of the export's main thread), while the main thread formats the next lines.
+/// The emptied buffers come back for reuse. Dropping it without [`Writer::finish`] (an
+/// export that failed) stops the thread and waits for it.
+struct Writer {
+    tx: Option<SyncSender<Chunk>>,
+    back: Receiver<Chunk>,
+    handle: Option<JoinHandle<Result<(StagedFile, StagedFile)>>>,
+}
+
+impl Writer {
+    fn new(mut stim: StagedFile, mut expect: StagedFile) -> Writer {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Chunk>(CHUNKS_QUEUED);
+        let (back_tx, back) = std::sync::mpsc::channel();
+        let handle = std::thread::spawn(move || {
+            for mut c in rx {
+                // One line per record in each buffer: no need to count the newlines again.
+                stim.write_lines(&c.stim, c.lines)?;
+                expect.write_lines(&c.expect, c.lines)?;
+                c.stim.clear();
+                c.expect.clear();
+                // The main thread may have finished meanwhile: then the buffer is dropped.
+                let _ = back_tx.send(c);
+            }
+            Ok((stim, expect))
+        });
+        Writer {
+            tx: Some(tx),
+            back,
+            handle: Some(handle),
+        }
+    }
+
+    /// Empty buffers: ones the writer is done with, or new ones.
+    fn spare(&self) -> (Vec<u8>, Vec<u8>) {
+        match self.back.try_recv() {
+            Ok(c) => (c.stim, c.expect),
+            Err(_) => (
+                Vec::with_capacity(WRITE_CHUNK + 256),
+                Vec::with_capacity(WRITE_CHUNK / 4),
+            ),
+        }
+    }
+
+    fn send(&mut self, c: Chunk) -> Result<()> {
+        let sent = self.tx.as_ref().is_some_and(|tx| tx.send(c).is_ok());
+        if sent {
+            return Ok(());
+        }
+        // The writer stopped: its error says why.
+        self.finish().map(|_| ())
+    }
+
+    /// Waits for every chunk to be written; the two files, to finish.
+    fn finish(&mut self) -> Result<(StagedFile, StagedFile)> {
+        drop(self.tx.take());
+        let h = self.handle.take().expect("the writer is finished once");
+        h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))
+    }
+}
+
+impl Drop for Writer {
+    fn drop(&mut self) {
+        drop(self.tx.take());
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
     }
 }
 
