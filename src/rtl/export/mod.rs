@@ -3,8 +3,9 @@
 //! the configuration and a manifest (docs/vectors.md specifies every file).
 //!
 //! ```text
-//!   samples --quantize_input--> (input, bit-true out) --> cycle::Driver --CycleRecord--+
-//!                                                          (bubbles, stalls, resets)   |
+//!   samples --quantize_input--> (input, bit-true out) --> FastDriver ----CycleRecord--+
+//!   (on a thread of their own,     (bubbles, stalls, resets; with --vcd:              |
+//!    Fast in batches)               cycle::Driver and Design::eval)                   |
 //!        +----------------------------------------------------------------------------+
 //!        +--> stim.hex    reset, ce, in_valid, in_exp, in_* (one line per cycle)
 //!        +--> expect.hex  in_ready, out_valid, out      (one line per cycle)
@@ -19,8 +20,9 @@
 //! never leaves a half-written vector set under the user's name.
 //!
 //! The folder: `layout` (the packed words of the `.hex` files), `run` (the export itself and
-//! its counts), `manifest` (`manifest.json` and `params.vh`), `staged` (where the bytes go);
-//! this file holds the file names, the errors and the destination policy.
+//! its counts), `drive` (the fast models driven with `cycle::Driver`'s traffic), `manifest`
+//! (`manifest.json` and `params.vh`), `staged` (where the bytes go); this file holds the
+//! file names, the errors and the destination policy.
 
 mod drive;
 mod layout;
