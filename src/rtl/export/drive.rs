@@ -1,0 +1,298 @@
+//! The export's fast path: the same cycles as [`cycle::Driver`] on the reference pipeline,
+//! from the fast cycle-accurate model ([`FastPipe`]) fed by the fast bit-true model
+//! ([`Fast`]) in batches, the samples made on a thread of their own ([`drive`]).
+//!
+//! Recording the ports through the reference pipeline (stage by stage, a `Token` per
+//! register) and the reference `Design::eval` per sample bounded the export at about 2 M
+//! cycles/s once the hex formatting was fixed; the ports are all a vector set holds, and
+//! `FastPipe` is bit-exact with the reference on them (in_ready, out_valid, out, cycle by
+//! cycle: tests/fast.rs), as `Fast` is on codes and overflow events. [`FastDriver`] draws the
+//! traffic from the same random stream in the same order as `cycle::Driver` (a `random_bool`
+//! for the source's offer while it has nothing pending, one for `ce`, eleven words of
+//! garbage on a cycle without a valid input), so the files are the same bytes: tests/export.rs
+//! compares them with those of the reference path, which `--vcd` still takes (the waveform
+//! needs every stage register, which only the reference pipeline has).
+
+use super::ExportError;
+use super::run::Counts;
+use crate::device::datapath::Input;
+use crate::device::design::Design;
+use crate::inputs::workload::Sample;
+use crate::models::cycle::{CycleRecord, Traffic};
+use crate::models::fast::{Fast, FastOut, FastPipe};
+use rand::{Rng, RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::collections::VecDeque;
+use std::sync::mpsc::Receiver;
+
+/// Samples quantised and evaluated per batch: large enough for the lane path and to make
+/// the hand-over between threads rare, small enough to stay in cache.
+const BATCH: usize = 1024;
+
+/// Batches in flight between the sample thread and the driver.
+const BATCHES_QUEUED: usize = 8;
+
+/// A batch: the inputs and their bit-true output codes.
+type Batch = (Vec<Input>, Vec<i64>);
+
+/// The samples as `(input, bit-true output code)`, quantised and evaluated a batch at a time
+/// by [`Fast`], with the counts `export` keeps per sample (samples, overflow events, the
+/// first `n` that does not fit the port).
+struct Producer<'a, 's> {
+    d: &'a Design,
+    fast: Fast,
+    src: Box<dyn Iterator<Item = Sample> + Send + 's>,
+    inputs: Vec<Input>,
+    outs: Vec<FastOut>,
+    counts: Counts,
+    port_err: Option<ExportError>,
+}
+
+impl<'a, 's> Producer<'a, 's> {
+    fn new(d: &'a Design, src: Box<dyn Iterator<Item = Sample> + Send + 's>) -> Self {
+        Producer {
+            d,
+            fast: Fast::new(d),
+            src,
+            inputs: Vec::with_capacity(BATCH),
+            outs: Vec::with_capacity(BATCH),
+            counts: Counts::default(),
+            port_err: None,
+        }
+    }
+
+    /// The next batch; empty once the samples are exhausted.
+    fn batch(&mut self) -> Batch {
+        self.inputs.clear();
+        self.inputs.extend(
+            self.src
+                .by_ref()
+                .take(BATCH)
+                .map(|s| self.d.quantize_input(&s)),
+        );
+        self.outs.clear();
+        self.outs.resize(self.inputs.len(), FastOut::default());
+        self.fast.eval_batch(&self.inputs, &mut self.outs);
+        for (inp, o) in self.inputs.iter().zip(&self.outs) {
+            note_sample(self.d, inp, o, &mut self.counts, &mut self.port_err);
+        }
+        let codes = self.outs.iter().map(|o| o.out).collect();
+        // The inputs move to the driver as they are (a fresh buffer for the next batch costs
+        // less than copying them).
+        (
+            std::mem::replace(&mut self.inputs, Vec::with_capacity(BATCH)),
+            codes,
+        )
+    }
+}
+
+/// Counts one sample the way `export` reports it: the sample, its overflow events, and the
+/// first whose `n` does not fit the `in_exp` port.
+pub(super) fn note_sample(
+    d: &Design,
+    input: &Input,
+    o: &FastOut,
+    counts: &mut Counts,
+    port_err: &mut Option<ExportError>,
+) {
+    if input.n as u64 >= 1u64 << d.w_n() && port_err.is_none() {
+        *port_err = Some(ExportError::PortRange {
+            index: counts.samples,
+            n: input.n,
+            w_n: d.w_n(),
+        });
+    }
+    counts.samples += 1;
+    counts.saturations += o.events.saturations as u64;
+    counts.wraps += o.events.wraps as u64;
+}
+
+/// The batches as they arrive from the sample thread, one sample at a time.
+struct Received {
+    rx: Receiver<Batch>,
+    cur: Batch,
+    pos: usize,
+}
+
+impl Iterator for Received {
+    type Item = (Input, i64);
+
+    fn next(&mut self) -> Option<(Input, i64)> {
+        if self.pos == self.cur.0.len() {
+            // A closed channel is the end of the samples (the producer sends no empty batch).
+            self.cur = self.rx.recv().ok()?;
+            self.pos = 0;
+        }
+        let i = self.pos;
+        self.pos += 1;
+        Some((self.cur.0[i], self.cur.1[i]))
+    }
+}
+
+/// What [`drive`] returns: the driver's checks, the cycle count, the per-sample counts.
+pub(super) struct Driven {
+    pub counts: Counts,
+    pub port_err: Option<ExportError>,
+    pub mismatches: u64,
+    pub compared: u64,
+    pub flushed: u64,
+    pub cycles: u64,
+}
+
+/// Drives [`FastPipe`] over `src` with `traffic`, handing each cycle's record to `record`.
+///
+/// The samples are generated (or read), quantised and evaluated on a thread of their own,
+/// a batch at a time: that is about half of the work (the workload generator's
+/// trigonometry alone is a quarter), and the other half (the pipeline, the hex lines, the
+/// hash and the writes) stays on the calling thread. The order of the samples, and so every
+/// byte, does not depend on the threads. An error from `record` stops the run: dropping the
+/// receiver makes the sample thread's next send fail, and it ends.
+pub(super) fn drive<E>(
+    d: &Design,
+    src: Box<dyn Iterator<Item = Sample> + Send + '_>,
+    traffic: Traffic,
+    mut record: impl FnMut(&CycleRecord) -> std::result::Result<(), E>,
+) -> std::result::Result<Driven, E> {
+    std::thread::scope(|s| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(BATCHES_QUEUED);
+        let producer = s.spawn(move || {
+            let mut p = Producer::new(d, src);
+            loop {
+                let b = p.batch();
+                if b.0.is_empty() || tx.send(b).is_err() {
+                    break;
+                }
+            }
+            (p.counts, p.port_err)
+        });
+        let feed = Received {
+            rx,
+            cur: (Vec::new(), Vec::new()),
+            pos: 0,
+        };
+        let mut driver = FastDriver::new(d, feed, traffic);
+        let mut res = Ok(());
+        for rec in driver.by_ref() {
+            if let Err(e) = record(&rec) {
+                res = Err(e);
+                break;
+            }
+        }
+        let (mismatches, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
+        let cycles = driver.pipe.cycle;
+        drop(driver);
+        let (counts, port_err) = producer
+            .join()
+            .unwrap_or_else(|e| std::panic::resume_unwind(e));
+        res.map(|()| Driven {
+            counts,
+            port_err,
+            mismatches,
+            compared,
+            flushed,
+            cycles,
+        })
+    })
+}
+
+/// `cycle::Driver` on [`FastPipe`]: the same traffic, the same records, the same checks of
+/// every output against the bit-true code (no resource-conflict count: that is the
+/// reference pipeline's, and tests/fast.rs and tests/models.rs hold it at 0).
+struct FastDriver<'a, I: Iterator<Item = (Input, i64)>> {
+    pub pipe: FastPipe,
+    design: &'a Design,
+    inputs: I,
+    traffic: Traffic,
+    rng: Xoshiro256PlusPlus,
+    pending: Option<(Input, i64)>,
+    exhausted: bool,
+    expected: VecDeque<i64>,
+    pub compared: u64,
+    pub mismatches: u64,
+    pub flushed: u64,
+}
+
+impl<'a, I: Iterator<Item = (Input, i64)>> FastDriver<'a, I> {
+    pub fn new(design: &'a Design, inputs: I, traffic: Traffic) -> Self {
+        FastDriver {
+            pipe: FastPipe::new(design),
+            design,
+            inputs,
+            traffic,
+            // The seed and salt of `cycle::Driver`: the same stream.
+            rng: Xoshiro256PlusPlus::seed_from_u64(traffic.seed ^ Traffic::SALT),
+            pending: None,
+            exhausted: false,
+            expected: VecDeque::new(),
+            compared: 0,
+            mismatches: 0,
+            flushed: 0,
+        }
+    }
+
+    /// `cycle::Driver`'s garbage: nine vector components, then `x`, then `n`, in that order.
+    fn garbage(&mut self) -> Input {
+        let f = &self.design.fmt;
+        let mut v = [[0i64; 3]; 3];
+        for row in v.iter_mut() {
+            for c in row.iter_mut() {
+                *c = f.vin.from_bits(self.rng.next_u64());
+            }
+        }
+        let x = f.x.from_bits(self.rng.next_u64());
+        let n = (self.rng.next_u64() & ((1 << self.design.w_n()) - 1)) as u32;
+        Input { v, x, n }
+    }
+}
+
+impl<I: Iterator<Item = (Input, i64)>> Iterator for FastDriver<'_, I> {
+    type Item = CycleRecord;
+
+    /// One cycle, step for step as `cycle::Driver::next`.
+    fn next(&mut self) -> Option<CycleRecord> {
+        if self.pending.is_none() && !self.exhausted && self.rng.random_bool(self.traffic.p_valid) {
+            self.pending = self.inputs.next();
+            self.exhausted = self.pending.is_none();
+        }
+        if self.exhausted && self.pending.is_none() && self.expected.is_empty() {
+            return None;
+        }
+        let cycle = self.pipe.cycle;
+        let t = &self.traffic;
+        let reset =
+            cycle < t.reset_cycles || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
+        let ce = self.rng.random_bool(t.p_ce);
+        let in_valid = self.pending.is_some();
+        let input = match self.pending {
+            Some((i, _)) => i,
+            None => self.garbage(),
+        };
+        let accepted = !reset && ce && in_valid && self.pipe.in_ready();
+        let out = self.pipe.step(reset, ce, in_valid, &input);
+        let code = if out.out_valid { out.out } else { 0 };
+        if out.out_valid && ce {
+            self.compared += 1;
+            if self.expected.pop_front() != Some(code) {
+                self.mismatches += 1;
+            }
+        }
+        if reset {
+            self.flushed += self.expected.len() as u64;
+            self.expected.clear();
+        }
+        if accepted {
+            let (_, want) = self.pending.take().expect("in_valid");
+            self.expected.push_back(want);
+        }
+        Some(CycleRecord {
+            cycle,
+            reset,
+            ce,
+            in_valid,
+            input,
+            in_ready: out.in_ready,
+            out_valid: out.out_valid,
+            out: code,
+        })
+    }
+}
