@@ -86,6 +86,7 @@ fn run(cli: Cli) -> Result<()> {
                 dump: a.dump,
                 vcd: a.vcd,
                 progress: std::io::stderr().is_terminal(),
+                kernel: a.kernel.resolve().map_err(anyhow::Error::msg)?,
             };
             let report = sim::run(&design, &opts)?;
             if a.json {
@@ -139,6 +140,7 @@ fn run(cli: Cli) -> Result<()> {
                 threads: a.threads,
                 progress: std::io::stderr().is_terminal(),
                 reference: a.reference,
+                kernel: a.kernel.resolve().map_err(anyhow::Error::msg)?,
             };
             let report = verify::exhaustive(&design, &opts)?;
             if a.json {

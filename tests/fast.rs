@@ -2,17 +2,19 @@
 //! bit-true path against `Design::eval` (code, overflow events, flags), the Horner stages
 //! against `verify::horner_out`, the argument unit against the datapath's own stages, and
 //! the fast cycle-accurate pipeline against `clock::Pipeline<&Design>` port by port on
-//! every cycle. Random configurations across the accepted width range, every mode; and
+//! every cycle, and the port-level `TimingPipe` against both. Every batch kernel the CPU has
+//! (scalar, AVX2, AVX-512) is held bit-exact on its own. Random configurations across the accepted width range, every mode; and
 //! exhaustive over every argument code and every port value of `n` in core mode at small
 //! widths.
 
-use chebrdf::device::config::{ArgMode, Config, RoundingPoints};
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints, Unit};
 use chebrdf::device::datapath::{Input, Token, flag};
 use chebrdf::device::design::{Design, StageKind};
 use chebrdf::hw::clock::{Inputs, Pipeline};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
+use chebrdf::models::cycle::Driver;
 use chebrdf::models::cycle::Traffic;
-use chebrdf::models::fast::{Fast, FastOut, FastPipe};
+use chebrdf::models::fast::{Fast, FastOut, FastPipe, Kernel, TimingPipe};
 use chebrdf::runs::verify::horner_out;
 mod common;
 
@@ -45,6 +47,11 @@ proptest! {
         fast.eval_codes(&ins, &mut codes);
         fast.clone().scalar_only().eval_codes(&ins, &mut scalar);
         prop_assert_eq!(&codes, &scalar);
+        for k in kernels() {
+            let mut kc = vec![0u16; ins.len()];
+            fast.clone().with_kernel(k).unwrap().eval_codes(&ins, &mut kc);
+            prop_assert_eq!(&kc, &scalar, "kernel {}", k);
+        }
         for (i, inp) in ins.iter().enumerate() {
             let want = reference(&d, inp);
             prop_assert_eq!(fast.eval(inp), want, "input {:?}", inp);
@@ -143,6 +150,12 @@ proptest! {
             want_ev.add(one.events);
         }
         prop_assert_eq!(ev, want_ev);
+        for k in kernels() {
+            let mut kc = vec![0u16; len];
+            let kev = fast.clone().with_kernel(k).unwrap().explog_codes(n, d0, &mut kc);
+            prop_assert_eq!(&kc, &codes, "kernel {}", k);
+            prop_assert_eq!(kev, want_ev, "kernel {}", k);
+        }
     }
 
     #[test]
@@ -178,6 +191,54 @@ proptest! {
             }
         }
         prop_assert_eq!(reference.conflicts, 0);
+    }
+
+    /// The port-level model against the reference pipeline and `FastPipe`, port by port on
+    /// every cycle, with its codes from the batch kernel (`step_code`) and from the
+    /// one-sample path (`step`).
+    #[test]
+    fn timing_pipe_equals_reference_pipeline_every_cycle(
+        cfg in config(),
+        seed in any::<u64>(),
+        p_ce in 0.3f64..=1.0,
+        p_valid in 0.2f64..=1.0,
+        p_reset in 0.0f64..0.05,
+    ) {
+        let Ok(d) = Design::new(&cfg) else { return Ok(()) };
+        if let Err(e) = timing_every_cycle(&d, seed, p_ce, p_valid, p_reset, 800) {
+            prop_assert!(false, "{}", e);
+        }
+    }
+
+    /// `TimingPipe::drive` sees exactly what `FastPipe::drive` sees, on every kernel.
+    #[test]
+    fn timing_driver_equals_fast_driver(
+        cfg in config(),
+        seed in any::<u64>(),
+        p_ce in 0.3f64..=1.0,
+        p_valid in 0.2f64..=1.0,
+        mid_reset in proptest::option::of(10u64..400),
+    ) {
+        let Ok(d) = Design::new(&cfg) else { return Ok(()) };
+        let ins = inputs(&d, seed, 500);
+        let mut exp = vec![0u16; ins.len()];
+        Fast::new(&d).scalar_only().eval_codes(&ins, &mut exp);
+        let garbage = inputs(&d, seed ^ 2, 64);
+        let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
+        let want = FastPipe::new(&d).drive(&ins, &exp, &garbage, &t, 3000);
+        let mut bad = exp.clone();
+        for b in bad.iter_mut() {
+            *b ^= 1;
+        }
+        let want_bad = FastPipe::new(&d).drive(&ins, &bad, &garbage, &t, 3000);
+        prop_assert_eq!(want.mismatches, 0);
+        for k in kernels() {
+            let fast = Fast::new(&d).with_kernel(k).unwrap();
+            let got = TimingPipe::new(&d, fast.clone()).drive(&ins, &exp, &garbage, &t, 3000);
+            prop_assert_eq!(got, want, "kernel {}", k);
+            let got = TimingPipe::new(&d, fast).drive(&ins, &bad, &garbage, &t, 3000);
+            prop_assert_eq!(got, want_bad, "kernel {}", k);
+        }
     }
 
     #[test]
@@ -283,4 +344,228 @@ fn fast_model_of_another_rounding_disagrees() {
         .filter(|&(x, n)| fast_a.horner(x, n).out != horner_out(&b, x, n).out)
         .count();
     assert!(differ > 0);
+}
+
+/// The concrete kernels this CPU has (scalar everywhere; AVX2 and AVX-512 where present).
+fn kernels() -> Vec<Kernel> {
+    Kernel::CONCRETE
+        .into_iter()
+        .filter(|k| k.available())
+        .collect()
+}
+
+/// Runs `TimingPipe` (codes from the batch kernel, and from `step`'s one-sample path),
+/// `FastPipe` and the reference pipeline side by side on random traffic (`ce`, bubbles,
+/// resets mid-run) and compares every port on every cycle, and the valid bits.
+fn timing_every_cycle(
+    d: &Design,
+    seed: u64,
+    p_ce: f64,
+    p_valid: f64,
+    p_reset: f64,
+    cycles: usize,
+) -> Result<(), String> {
+    let ins = inputs(d, seed, cycles);
+    let fast = Fast::new(d);
+    let mut codes = vec![0u16; ins.len()];
+    fast.eval_codes(&ins, &mut codes);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 3);
+    let mut reference = Pipeline::new(d);
+    let mut stage = FastPipe::new(d);
+    let mut timing = TimingPipe::new(d, fast.clone());
+    let mut one = TimingPipe::new(d, fast.scalar_only());
+    if timing.latency() != reference.latency() {
+        return Err("latency".into());
+    }
+    let mut outs = 0;
+    for (c, inp) in ins.iter().enumerate() {
+        let reset = c < 2 || rng.random_bool(p_reset);
+        let ce = rng.random_bool(p_ce);
+        let in_valid = rng.random_bool(p_valid);
+        let want = reference.step(&Inputs {
+            reset,
+            ce,
+            in_valid,
+            data: Token {
+                input: *inp,
+                ..Token::default()
+            },
+        });
+        let s = stage.step(reset, ce, in_valid, inp);
+        let t = timing.step_code(reset, ce, in_valid, codes[c]);
+        let o = one.step(reset, ce, in_valid, inp);
+        let w = (want.in_ready, want.out_valid, want.data.out);
+        for (name, got) in [("FastPipe", s), ("TimingPipe", t), ("TimingPipe::step", o)] {
+            if (got.in_ready, got.out_valid, got.out) != w {
+                return Err(format!("{name} cycle {c}: {got:?}, reference {w:?}"));
+            }
+        }
+        outs += (want.out_valid && ce) as usize;
+        for i in 0..d.latency() {
+            if timing.valid(i) != reference.register(i).1 {
+                return Err(format!("cycle {c}: valid bit {i}"));
+            }
+        }
+    }
+    if reference.conflicts != 0 || (p_valid > 0.5 && p_ce > 0.5 && outs == 0) {
+        return Err(format!("conflicts {} outputs {outs}", reference.conflicts));
+    }
+    Ok(())
+}
+
+/// Named configurations of both units, parallel and shared micro-architecture (shared:
+/// interval 2, `in_ready` low after a take): `TimingPipe` = `FastPipe` = the reference
+/// pipeline every cycle, under heavy `ce` gaps, bubbles and frequent resets; and the
+/// reference driver (`cycle::Driver`) takes the same codes without a mismatch.
+#[test]
+fn timing_pipe_both_units_both_micro_architectures() {
+    let mut shared = 0;
+    for unit in [Unit::Paper, Unit::Explog] {
+        for micro in [Micro::Parallel, Micro::Shared] {
+            for (model, arg) in [
+                (FrontEnd::Blinn, ArgMode::Angle),
+                (FrontEnd::Phong, ArgMode::Angle),
+                (FrontEnd::Blinn, ArgMode::Cosine),
+                (FrontEnd::Blinn, ArgMode::Core),
+            ] {
+                let cfg = Config {
+                    unit,
+                    micro,
+                    model,
+                    arg,
+                    ..Config::default()
+                };
+                let Ok(d) = Design::new(&cfg) else { continue };
+                if micro == Micro::Shared {
+                    shared += 1;
+                    assert_eq!(chebrdf::hw::clock::initiation_interval(&&d), 2);
+                }
+                for (seed, p_ce, p_valid, p_reset) in [
+                    (1, 1.0, 1.0, 0.0),
+                    (2, 0.7, 0.8, 0.01),
+                    (3, 0.4, 0.3, 0.05),
+                    (4, 0.9, 1.0, 0.002),
+                ] {
+                    timing_every_cycle(&d, seed, p_ce, p_valid, p_reset, 3000)
+                        .unwrap_or_else(|e| panic!("{cfg:?} seed {seed}: {e}"));
+                }
+                // The reference driver on the same samples and the kernel's codes.
+                let ins = inputs(&d, 9, 400);
+                let mut codes = vec![0u16; ins.len()];
+                Fast::new(&d).eval_codes(&ins, &mut codes);
+                let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
+                let mut drv = Driver::new(&d, feed, Traffic::random(9));
+                while drv.next().is_some() {}
+                assert_eq!(drv.mismatches, 0, "{cfg:?}");
+            }
+        }
+    }
+    assert!(shared >= 4, "only {shared} shared configurations");
+}
+
+/// Every kernel the CPU has, on boundary inputs (the extreme port codes, `n` at 0, 1,
+/// `n_max`, past it and the largest port value, batch lengths off the lane count) of
+/// several configurations of both units: codes equal `Design::eval`.
+#[test]
+fn every_kernel_bit_exact_on_boundary_inputs() {
+    for unit in [Unit::Paper, Unit::Explog] {
+        for (model, arg, overflow, w_in) in [
+            (FrontEnd::Blinn, ArgMode::Angle, Overflow::Saturate, None),
+            (FrontEnd::Phong, ArgMode::Angle, Overflow::Wrap, Some(12)),
+            (FrontEnd::Blinn, ArgMode::Cosine, Overflow::Wrap, Some(26)),
+            (
+                FrontEnd::Phong,
+                ArgMode::Cosine,
+                Overflow::Saturate,
+                Some(6),
+            ),
+            (FrontEnd::Blinn, ArgMode::Core, Overflow::Wrap, None),
+        ] {
+            let cfg = Config {
+                unit,
+                model,
+                arg,
+                overflow,
+                w_in,
+                ..Config::default()
+            };
+            let Ok(d) = Design::new(&cfg) else { continue };
+            let (vin, x) = (d.fmt.vin, d.fmt.x);
+            let vs = [
+                vin.min_raw(),
+                vin.min_raw() + 1,
+                -1,
+                0,
+                1,
+                vin.max_raw() - 1,
+                vin.max_raw(),
+            ];
+            let xs = [
+                0,
+                1,
+                x.max_raw() / 2,
+                x.max_raw() - 1,
+                x.max_raw(),
+                x.min_raw(),
+            ];
+            let n_top = (1u32 << d.w_n()) - 1;
+            let ns = [0, 1, 2, d.cfg.n_max, d.cfg.n_max + 1, n_top];
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+            let mut pick = |a: &[i64]| a[(rng.next_u64() % a.len() as u64) as usize];
+            let mut ins = Vec::new();
+            for k in 0..4099 {
+                let mut v = [[0i64; 3]; 3];
+                for row in v.iter_mut() {
+                    for c in row.iter_mut() {
+                        *c = pick(&vs);
+                    }
+                }
+                // Some rows all one extreme (the largest dot products, both signs).
+                if k % 7 == 0 {
+                    let e = pick(&[vin.min_raw(), vin.max_raw()]);
+                    v = [[e; 3]; 3];
+                }
+                let n = ns[k % ns.len()];
+                ins.push(Input { v, x: pick(&xs), n });
+            }
+            let want: Vec<i64> = ins.iter().map(|i| d.eval(i).out).collect();
+            for k in kernels() {
+                let fast = Fast::new(&d).with_kernel(k).unwrap();
+                for len in [ins.len(), 8, 7, 1, 17] {
+                    let mut codes = vec![0u16; len];
+                    fast.eval_codes(&ins[..len], &mut codes);
+                    for (j, c) in codes.iter().enumerate() {
+                        assert_eq!(*c as i64, want[j], "{k} {cfg:?} {:?}", ins[j]);
+                    }
+                }
+                if d.explog.is_some() {
+                    // The unit from d on over both ends of the d format.
+                    let (lo, hi) = (d.fmt.d.min_raw(), d.fmt.d.max_raw());
+                    for (d0, n) in [(lo, 1), (hi - 1000, d.cfg.n_max), (hi - 1000, 0)] {
+                        let mut codes = vec![0u16; 1001];
+                        fast.explog_codes(n, d0, &mut codes);
+                        for (j, c) in codes.iter().enumerate() {
+                            let one = Fast::new(&d).scalar_only().explog_from_d(d0 + j as i64, n);
+                            assert_eq!(*c as i64, one.out, "{k} d {}", d0 + j as i64);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A forced kernel resolves to itself where the CPU has it and is refused with a message
+/// where it does not; `auto` is the widest the CPU has.
+#[test]
+fn kernel_choice_resolves_or_refuses() {
+    assert_eq!(Kernel::Auto.resolve().unwrap(), Kernel::detect());
+    for k in Kernel::CONCRETE {
+        match k.resolve() {
+            Ok(r) => assert!(r == k && k.available()),
+            Err(e) => assert!(!k.available() && e.contains(k.name()), "{e}"),
+        }
+        assert_eq!(k.name().parse::<Kernel>().unwrap(), k);
+    }
+    assert!("avx3".parse::<Kernel>().is_err());
 }

@@ -278,6 +278,7 @@ fn bit_exact_run(cfg: &Config) {
                 dump: None,
                 vcd: None,
                 progress: false,
+                kernel: chebrdf::models::fast::Kernel::Auto,
             },
         )
         .unwrap();

@@ -75,6 +75,7 @@ fn device_row_equals_sim_run() {
             dump: None,
             vcd: None,
             progress: false,
+            kernel: chebrdf::models::fast::Kernel::Auto,
         },
     )
     .unwrap();

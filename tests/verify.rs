@@ -14,6 +14,7 @@ fn opts() -> Options {
         threads: Some(2),
         progress: false,
         reference: true,
+        ..Options::default()
     }
 }
 

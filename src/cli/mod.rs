@@ -304,6 +304,10 @@ pub struct SimArgs {
     /// Write a waveform (VCD) of the ports and stage registers.
     #[arg(long, value_name = "FILE.vcd")]
     pub vcd: Option<PathBuf>,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
 }
 
 #[derive(Args)]
@@ -479,6 +483,10 @@ pub struct BenchArgs {
     /// Skip the Verilator measurement.
     #[arg(long)]
     pub no_verilator: bool,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -500,6 +508,7 @@ impl BenchArgs {
             run_s: self.run_secs,
             seed: self.seed,
             export_samples: self.export_samples,
+            kernel: self.kernel.resolve().map_err(anyhow::Error::msg)?,
             ..chebrdf::rtl::bench::Options::default()
         };
         if let Some(t) = self.threads {
@@ -536,6 +545,10 @@ pub struct VerifyArgs {
     /// besides the float golden model (slower; tests/fast.rs checks the fast model against it).
     #[arg(long)]
     pub reference: bool,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,

@@ -1,6 +1,6 @@
 //! A simulation run: samples from a workload (or a CSV) go through the bit-true model, the
-//! float golden model and the cycle-accurate model under random bubbles and stalls; every
-//! output is compared, and the error against the ideal and algorithm references is
+//! float golden model, the fast model on the chosen kernel (`--kernel`, in batches) and the
+//! cycle-accurate model under random bubbles and stalls; every output is compared, and the error against the ideal and algorithm references is
 //! summarised in a [`Report`].
 
 use crate::device::datapath::{Input, flag};
@@ -11,6 +11,7 @@ use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Sample, csv_fields, csv_header};
 use crate::io::output::AtomicFile;
 use crate::models::cycle::{self, Driver, Traffic};
+use crate::models::fast::{Fast, Kernel};
 use crate::models::golden;
 use crate::models::ideal::{algorithm_at_cut, ideal};
 use crate::runs::metrics::{Acc, ErrStats};
@@ -30,6 +31,8 @@ pub struct Options {
     pub vcd: Option<PathBuf>,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
+    /// The kernel of the fast model's cross-check (`Auto`: the widest the CPU has).
+    pub kernel: Kernel,
 }
 
 /// The outcome of a run (`sim --json` prints it).
@@ -44,6 +47,10 @@ pub struct Report {
     pub mismatches: u64,
     pub mismatches_golden: u64,
     pub mismatches_cycle: u64,
+    /// Samples where the fast model on `kernel` gives another code than the bit-true model.
+    pub mismatches_fast: u64,
+    /// The fast model's kernel (resolved).
+    pub kernel: Kernel,
     /// Against ideal `cos^n`, over samples with `n` in range.
     pub max_abs_err_lsb: f64,
     pub mean_abs_err_lsb: f64,
@@ -148,6 +155,8 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         mismatches: 0,
         mismatches_golden: 0,
         mismatches_cycle: 0,
+        mismatches_fast: 0,
+        kernel: Kernel::Auto,
         max_abs_err_lsb: 0.0,
         mean_abs_err_lsb: 0.0,
         max_rel_err_epicentre: 0.0,
@@ -173,6 +182,25 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let mut e_cross = Acc::default();
     let full = d.fmt.full_scale();
     let mut dump_err: Option<Error> = None;
+    // The fast model on the kernel, checked in batches of the samples and their codes.
+    let fast = Fast::new(d)
+        .with_kernel(opts.kernel)
+        .map_err(Error::Config)?;
+    r.kernel = fast.kernel();
+    const BATCH: usize = 4096;
+    let mut batch: Vec<(Input, i64)> = Vec::with_capacity(BATCH);
+    let mut mism_fast = 0u64;
+    let mut check_batch = |batch: &mut Vec<(Input, i64)>| {
+        let ins: Vec<Input> = batch.iter().map(|b| b.0).collect();
+        let mut codes = vec![0u16; ins.len()];
+        fast.eval_codes(&ins, &mut codes);
+        mism_fast += batch
+            .iter()
+            .zip(&codes)
+            .filter(|(b, c)| b.1 != **c as i64)
+            .count() as u64;
+        batch.clear();
+    };
 
     // The bit-true and golden checks and the error figures happen as each sample is handed
     // to the driver; the driver then checks the cycle-accurate model against the bit-true
@@ -223,6 +251,10 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
         if r.samples.is_multiple_of(4096) {
             bar.set_position(r.samples);
         }
+        batch.push((input, tok.out));
+        if batch.len() == BATCH {
+            check_batch(&mut batch);
+        }
         Some((input, tok.out))
     });
 
@@ -269,13 +301,15 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     );
     let (compared, flushed) = (driver.compared, driver.flushed);
     drop(driver);
+    check_batch(&mut batch);
+    r.mismatches_fast = mism_fast;
     r.initiation_interval = ii;
     r.input_waits = dropped;
     r.conflicts = conflicts;
     // Every sample must come out (or be flushed by a reset): a lost one is a mismatch too.
     r.mismatches_cycle = mism + r.samples.saturating_sub(compared + flushed);
     r.cycles = cycles;
-    r.mismatches = r.mismatches_golden + r.mismatches_cycle;
+    r.mismatches = r.mismatches_golden + r.mismatches_cycle + r.mismatches_fast;
     r.bit_exact = r.mismatches == 0 && r.conflicts == 0 && r.samples > 0;
     let s = e_ideal.stats();
     r.max_abs_err_lsb = s.max_abs_err_lsb;

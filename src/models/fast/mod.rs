@@ -11,20 +11,24 @@
 //!
 //!   bit-true:        Input --[dot|dot_ln,reflect,dot_vr]--> d --[angle|cosine|port]--> x
 //!                          --[ROM, horner1, horner2, clamp]--> out (+ events, flags)
-//!                    on one sample (L = i64) or on LANES samples at once (L = the
-//!                    AVX-512 lanes where the CPU has them)
+//!                    on one sample (L = i64) or on LANES samples at once (the kernel:
+//!                    L = the AVX-512 lanes, or the AVX2 lanes)
 //!   cycle-accurate:  FastPipe: the stage boundaries of `Design::stages`, a compact
 //!                    register per stage, valid bits in one mask, `ce`, reset, `in_ready`.
+//!                    TimingPipe: the same ports, each register only the code its token
+//!                    will leave with (computed beforehand in batches by the kernel).
 //! ```
 //!
 //! What is scheduled differently, and why it is still the same model:
 //!
 //! * The whole path is one function, the blocks called back to back in the order of the
 //!   stage list, with the flags and events kept in lanes.
-//! * The batch entry point (`eval_codes`) runs the path on [`LANES`] samples at a time in
-//!   AVX-512 lanes (`hw::lane::avx512`), compiled with its features (F, DQ, VL, BW) where the CPU has
-//!   them (detected at run time; the one-sample path otherwise). tests/fast.rs checks it
-//!   against the one-sample path and the reference.
+//! * The batch entry points (`eval_codes`, `explog_codes`) run the path on [`LANES`]
+//!   samples at a time on the kernel ([`Kernel`]): AVX-512 lanes (`hw::lane::avx512`)
+//!   compiled with F, DQ, VL, BW, or AVX2 lanes (`hw::lane::avx2`) compiled with AVX2,
+//!   chosen at run time (`--kernel` forces one; the one-sample path otherwise).
+//!   tests/fast.rs checks each kernel the CPU has against the one-sample path and the
+//!   reference.
 //! * `FastPipe` keeps per register only what the stages after it read (see [`Reg`]).
 
 use crate::device::blocks::clamp::clamp;
@@ -165,27 +169,12 @@ impl<L: Batch> Ports<L> {
 pub struct Fast {
     d: Design,
     kind: Kind,
-    /// The CPU runs the AVX-512 lane path.
-    lanes: bool,
-}
-
-/// Whether this CPU has what the AVX-512 lane path is compiled for.
-fn has_avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512dq")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-            && std::arch::is_x86_feature_detected!("avx512bw")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    /// The batch paths' kernel: concrete (never `Auto`), and one this CPU has.
+    kernel: Kernel,
 }
 
 impl Fast {
-    /// Compiles `d` into the fast model.
+    /// Compiles `d` into the fast model, with the widest kernel this CPU has.
     pub fn new(d: &Design) -> Fast {
         let kind = match (d.cfg.arg, d.cfg.model) {
             _ if d.explog.is_some() => match d.cfg.model {
@@ -201,20 +190,31 @@ impl Fast {
         Fast {
             d: d.clone(),
             kind,
-            lanes: has_avx512(),
+            kernel: Kernel::detect(),
         }
     }
 
-    /// The same model without the AVX-512 lane path (one sample at a time everywhere), to
-    /// compare the two.
+    /// The same model on kernel `k` (`Auto`: the widest this CPU has); an error line where
+    /// the CPU lacks it.
+    pub fn with_kernel(mut self, k: Kernel) -> Result<Fast, String> {
+        self.kernel = k.resolve()?;
+        Ok(self)
+    }
+
+    /// The same model without lanes (one sample at a time everywhere), to compare.
     pub fn scalar_only(mut self) -> Fast {
-        self.lanes = false;
+        self.kernel = Kernel::Scalar;
         self
     }
 
-    /// Whether `eval_codes` runs the AVX-512 lane path on this CPU.
+    /// Whether the batch paths run in lanes (a vector kernel) on this CPU.
     pub fn uses_lanes(&self) -> bool {
-        self.lanes
+        self.kernel != Kernel::Scalar
+    }
+
+    /// The kernel the batch paths run.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
     }
 
     /// Number of ROM words (`n_max`).
@@ -302,11 +302,17 @@ impl Fast {
         let mut done = 0;
         let mut lane_events = 0;
         #[cfg(target_arch = "x86_64")]
-        if self.lanes {
+        if self.kernel != Kernel::Scalar {
             done = out.len() / LANES * LANES;
-            // SAFETY: `lanes` is set only when the CPU has the features the function is
-            // compiled for (`has_avx512`).
-            lane_events = unsafe { self.explog_codes_avx512(n, d0, &mut out[..done]) };
+            let lanes = &mut out[..done];
+            // SAFETY: `kernel` holds a vector kernel only where the CPU has its features
+            // (`Kernel::resolve`, `Kernel::detect`).
+            lane_events = unsafe {
+                match self.kernel {
+                    Kernel::Avx512 => self.explog_codes_avx512(n, d0, lanes),
+                    _ => self.explog_codes_avx2(n, d0, lanes),
+                }
+            };
         }
         let mut ev = self.run_codes(&mut out[done..], |i, ev| {
             self.explog(d0 + done as i64 + i, n as i64, ev).0
@@ -315,18 +321,30 @@ impl Fast {
         ev
     }
 
-    /// [`Fast::explog_codes`] on [`LANES`] consecutive `d` codes per step (`out.len()` a
-    /// multiple of [`LANES`]); returns the count of events.
+    /// [`Fast::explog_codes_lanes`] compiled for AVX-512, in its registers.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
     fn explog_codes_avx512(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
-        use crate::hw::lane::avx512::V;
-        let mut ev = V::splat(0);
-        let step = V::from_array(std::array::from_fn(|j| j as i64));
-        let nv = V::splat(n as i64);
+        self.explog_codes_lanes::<crate::hw::lane::avx512::V>(n, d0, out)
+    }
+
+    /// [`Fast::explog_codes_lanes`] compiled for AVX2, in its registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn explog_codes_avx2(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        self.explog_codes_lanes::<crate::hw::lane::avx2::V>(n, d0, out)
+    }
+
+    /// [`Fast::explog_codes`] on [`LANES`] consecutive `d` codes per step in lanes of type
+    /// `L` (`out.len()` a multiple of [`LANES`]); returns the count of events.
+    #[inline(always)]
+    fn explog_codes_lanes<L: Batch>(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        let mut ev = L::splat(0);
+        let step = L::from_array(std::array::from_fn(|j| j as i64));
+        let nv = L::splat(n as i64);
         for (k, o) in out.chunks_exact_mut(LANES).enumerate() {
-            let d = V::splat(d0 + (k * LANES) as i64) + step;
-            let (code, _) = self.explog::<V>(d, nv, &mut ev);
+            let d = L::splat(d0 + (k * LANES) as i64) + step;
+            let (code, _) = self.explog::<L>(d, nv, &mut ev);
             for (o, c) in o.iter_mut().zip(code.to_array()) {
                 *o = c as u16;
             }
@@ -375,12 +393,16 @@ impl Fast {
         dispatch!(self, |FE, ARG| {
             let mut done = 0;
             #[cfg(target_arch = "x86_64")]
-            if self.lanes {
+            if self.kernel != Kernel::Scalar {
                 done = inputs.len() / LANES * LANES;
-                // SAFETY: `lanes` is set only when the CPU has the features the function is
-                // compiled for (`has_avx512`).
+                let (ins, outs) = (&inputs[..done], &mut out[..done]);
+                // SAFETY: `kernel` holds a vector kernel only where the CPU has its
+                // features (`Kernel::resolve`, `Kernel::detect`).
                 unsafe {
-                    self.codes_avx512::<FE, ARG>(&inputs[..done], &mut out[..done]);
+                    match self.kernel {
+                        Kernel::Avx512 => self.codes_avx512::<FE, ARG>(ins, outs),
+                        _ => self.codes_avx2::<FE, ARG>(ins, outs),
+                    }
                 }
             }
             for (i, o) in inputs[done..].iter().zip(out[done..].iter_mut()) {
@@ -395,6 +417,14 @@ impl Fast {
     #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
     fn codes_avx512<const FE: u8, const ARG: u8>(&self, inputs: &[Input], out: &mut [u16]) {
         self.codes_batch::<crate::hw::lane::avx512::V, FE, ARG>(inputs, out)
+    }
+
+    /// The lane path compiled for AVX2, in its registers (`hw::lane::avx2`: two per lane
+    /// value).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn codes_avx2<const FE: u8, const ARG: u8>(&self, inputs: &[Input], out: &mut [u16]) {
+        self.codes_batch::<crate::hw::lane::avx2::V, FE, ARG>(inputs, out)
     }
 
     /// [`LANES`] samples per step through [`Fast::path`] in lanes of type `L`.
@@ -471,6 +501,14 @@ impl Fast {
 // The fast cycle-accurate model: `pipe.rs`.
 mod pipe;
 pub use pipe::{DriveStats, FastPipe, PipeOut, Reg};
+
+// The kernels and their run-time choice: `kernel.rs`.
+mod kernel;
+pub use kernel::Kernel;
+
+// The port-level cycle-accurate model over precomputed codes: `timing.rs`.
+mod timing;
+pub use timing::TimingPipe;
 
 #[cfg(test)]
 mod tests {

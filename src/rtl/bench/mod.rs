@@ -4,7 +4,10 @@
 //! ```text
 //!   Design --Fast--------------> bit-true samples/s (one thread, every core; vectors in, code out)
 //!          --Fast (core twin)--> bit-true samples/s of the Horner core alone (x, n in)
-//!          --FastPipe::drive---> cycle-accurate cycles/s  (random valid / ce, every output checked)
+//!          --Fast, per kernel--> bit-true samples/s on scalar, AVX2, AVX-512 (those the CPU has)
+//!          --TimingPipe::drive-> cycle-accurate cycles/s, port level (random valid / ce,
+//!                                every output checked; codes in batches on the kernel)
+//!          --FastPipe::drive---> the same, stage by stage (`cycle_accurate_stage_cps`)
 //!          --cycle::Driver-----> the reference cycle model's cycles/s (same traffic shape)
 //!          --export::export----> vector export cycles/s and MB/s (into a temporary directory)
 //!          --verilator --------> the RTL's cycles/s: a generated C++ harness drives brdf_unit
@@ -34,7 +37,7 @@ pub use verilator::{harness_cpp, harness_stimulus, parameter_overrides};
 use crate::device::config::{ArgMode, Config};
 use crate::device::design::Design;
 use crate::models::cycle::{Driver, Traffic};
-use crate::models::fast::{Fast, FastPipe};
+use crate::models::fast::{Fast, FastPipe, Kernel, TimingPipe};
 use crate::runs::sim::describe;
 use crate::{Error, Result};
 use serde::Serialize;
@@ -59,6 +62,8 @@ pub struct Options {
     pub export_samples: u64,
     /// Threads of the all-cores figure (default: every core).
     pub threads: usize,
+    /// The kernel of the headline figures (`Auto`: the widest the CPU has).
+    pub kernel: Kernel,
 }
 
 impl Default for Options {
@@ -70,6 +75,7 @@ impl Default for Options {
             rtl: Some(crate::rtl::cosim::default_rtl_dir()),
             export_samples: 200_000,
             threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            kernel: Kernel::Auto,
         }
     }
 }
@@ -83,12 +89,22 @@ pub struct Report {
     pub threads: usize,
     pub date: String,
     pub runs: usize,
-    /// Fast cycle-accurate model (`FastPipe`), one thread, cycles per second.
+    /// The kernel of the headline figures (`bit_true_sps`, `core_sps`, `cycle_accurate_cps`).
+    pub kernel: Kernel,
+    /// The fastest port-level cycle-accurate model (`TimingPipe`: the timing per clock,
+    /// the codes in batches on the kernel), one thread, cycles per second.
     pub cycle_accurate_cps: f64,
+    /// The stage-by-stage cycle-accurate model (`FastPipe`), one thread.
+    pub cycle_accurate_stage_cps: f64,
     /// The reference cycle model (`cycle::Driver` on `clock::Pipeline<&Design>`).
     pub cycle_accurate_reference_cps: f64,
-    /// Fast bit-true model, one thread, samples per second (vectors in, code out).
+    /// Fast bit-true model, one thread, samples per second (vectors in, code out), on the
+    /// kernel.
     pub bit_true_sps: f64,
+    /// The same on each kernel (`None` where the CPU lacks it).
+    pub bit_true_sps_scalar: Option<f64>,
+    pub bit_true_sps_avx2: Option<f64>,
+    pub bit_true_sps_avx512: Option<f64>,
     /// The same on every core (`threads` threads).
     pub bit_true_sps_all_cores: f64,
     /// The reference bit-true model (`Design::eval`), one thread.
@@ -110,6 +126,7 @@ pub struct Report {
     pub verilator_note: Option<String>,
     /// Ratios against Verilator's cycles per second.
     pub cycle_accurate_vs_verilator: Option<f64>,
+    pub cycle_accurate_stage_vs_verilator: Option<f64>,
     pub cycle_accurate_reference_vs_verilator: Option<f64>,
     pub bit_true_vs_verilator: Option<f64>,
     pub export_vs_verilator: Option<f64>,
@@ -127,18 +144,27 @@ pub struct Report {
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct OnCpu {
     pub cycle_accurate_cps: Option<f64>,
+    pub cycle_accurate_stage_cps: Option<f64>,
+    pub bit_true_sps_scalar: Option<f64>,
+    pub bit_true_sps_avx2: Option<f64>,
+    pub bit_true_sps_avx512: Option<f64>,
     pub cycle_accurate_reference_cps: Option<f64>,
     pub bit_true_sps: Option<f64>,
     pub bit_true_reference_sps: Option<f64>,
     pub core_sps: Option<f64>,
     pub verilator_cps: Option<f64>,
     pub cycle_accurate_vs_verilator: Option<f64>,
+    pub cycle_accurate_stage_vs_verilator: Option<f64>,
 }
 
 /// Every timed run's rate, per figure.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct RunSamples {
     pub cycle_accurate_cps_cpu: Vec<f64>,
+    pub cycle_accurate_stage_cps_cpu: Vec<f64>,
+    pub cycle_accurate_stage_cps: Vec<f64>,
+    /// Per concrete kernel the CPU has: (kernel, wall-clock rates, on-CPU rates).
+    pub bit_true_sps_kernels: Vec<(Kernel, Vec<f64>, Vec<f64>)>,
     pub cycle_accurate_reference_cps_cpu: Vec<f64>,
     pub bit_true_sps_cpu: Vec<f64>,
     pub bit_true_reference_sps_cpu: Vec<f64>,
@@ -160,7 +186,8 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     let load_start = load_average();
     let mut rs = RunSamples::default();
     let ins = samples(d, o.seed, BUFFER);
-    let fast = Fast::new(d);
+    let kernel = o.kernel.resolve().map_err(Error::Config)?;
+    let fast = Fast::new(d).with_kernel(kernel).map_err(Error::Config)?;
     let mut codes = vec![0u16; ins.len()];
     fast.eval_codes(&ins, &mut codes);
     check_fast(d, &ins, &codes)?;
@@ -170,6 +197,21 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     rs.bit_true_sps = one;
     rs.bit_true_sps_cpu = one_cpu;
     rs.bit_true_sps_all_cores = all;
+    // Each kernel the CPU has, checked before it is timed.
+    for k in Kernel::CONCRETE.into_iter().filter(|k| k.available()) {
+        let kf = fast.clone().with_kernel(k).map_err(Error::Config)?;
+        let mut kc = vec![0u16; ins.len()];
+        kf.eval_codes(&ins, &mut kc);
+        check_fast(d, &ins, &kc)?;
+        let mut out = vec![0u16; ins.len()];
+        let (w, c) = time_runs(o.runs, o.run_s, ins.len() as f64, |reps| {
+            for _ in 0..reps {
+                kf.eval_codes(std::hint::black_box(&ins), &mut out);
+                std::hint::black_box(&out);
+            }
+        });
+        rs.bit_true_sps_kernels.push((k, w, c));
+    }
     let small = &ins[..2048];
     (rs.bit_true_reference_sps, rs.bit_true_reference_sps_cpu) =
         time_runs(o.runs, o.run_s, small.len() as f64, |reps| {
@@ -192,7 +234,9 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
             ..d.cfg.clone()
         };
         let core = Design::new(&core_cfg)?;
-        let core_fast = Fast::new(&core);
+        let core_fast = Fast::new(&core)
+            .with_kernel(kernel)
+            .map_err(Error::Config)?;
         let core_ins = samples(&core, o.seed, BUFFER);
         let mut core_codes = vec![0u16; core_ins.len()];
         core_fast.eval_codes(&core_ins, &mut core_codes);
@@ -203,11 +247,26 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         rs.core_sps_all_cores = all;
     }
 
-    // Cycle-accurate: the fast pipeline, every output checked.
+    // Cycle-accurate, port level: the timing per clock, the codes in batches on the
+    // kernel, every output checked against the codes checked above.
     let junk = garbage(d, o.seed, 1024);
     let traffic = drive_traffic(o.seed);
     let mut failed = None;
     (rs.cycle_accurate_cps, rs.cycle_accurate_cps_cpu) =
+        time_runs(o.runs, o.run_s, 65_536.0, |reps| {
+            let mut pipe = TimingPipe::new(d, fast.clone());
+            let st = pipe.drive(&ins, &codes, &junk, &traffic, reps * 65_536);
+            if st.mismatches != 0 || st.compared == 0 {
+                failed = Some(st.mismatches);
+            }
+        });
+    if let Some(m) = failed {
+        return Err(Error::Config(format!(
+            "bench: the port-level cycle-accurate model mismatched {m} outputs"
+        )));
+    }
+    // Cycle-accurate, stage by stage (the model `--vcd` uses), the same traffic.
+    (rs.cycle_accurate_stage_cps, rs.cycle_accurate_stage_cps_cpu) =
         time_runs(o.runs, o.run_s, 65_536.0, |reps| {
             let mut pipe = FastPipe::new(d);
             let st = pipe.drive(&ins, &codes, &junk, &traffic, reps * 65_536);
@@ -246,15 +305,27 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     let export_mb: Vec<f64> = export_cps.iter().map(|r| r.1 / 1e6).collect();
 
     // Verilator.
+    let med = |v: &[f64]| (!v.is_empty()).then(|| median(v));
+    let per_kernel = |k: Kernel, cpu: bool| {
+        rs.bit_true_sps_kernels
+            .iter()
+            .find(|r| r.0 == k)
+            .and_then(|r| med(if cpu { &r.2 } else { &r.1 }))
+    };
     let mut rep = Report {
         config: describe(d),
         machine: machine(),
         threads: o.threads,
         date: today(),
         runs: o.runs,
+        kernel,
         cycle_accurate_cps: median(&rs.cycle_accurate_cps),
+        cycle_accurate_stage_cps: median(&rs.cycle_accurate_stage_cps),
         cycle_accurate_reference_cps: median(&rs.cycle_accurate_reference_cps),
         bit_true_sps: median(&rs.bit_true_sps),
+        bit_true_sps_scalar: per_kernel(Kernel::Scalar, false),
+        bit_true_sps_avx2: per_kernel(Kernel::Avx2, false),
+        bit_true_sps_avx512: per_kernel(Kernel::Avx512, false),
         bit_true_sps_all_cores: median(&rs.bit_true_sps_all_cores),
         bit_true_reference_sps: median(&rs.bit_true_reference_sps),
         core_sps: median(&rs.core_sps),
@@ -267,6 +338,7 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         verilator_version: None,
         verilator_note: None,
         cycle_accurate_vs_verilator: None,
+        cycle_accurate_stage_vs_verilator: None,
         cycle_accurate_reference_vs_verilator: None,
         bit_true_vs_verilator: None,
         export_vs_verilator: None,
@@ -285,6 +357,7 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
                 rep.verilator_build_s = Some(v.build_s);
                 rep.verilator_version = Some(v.version);
                 rep.cycle_accurate_vs_verilator = Some(rep.cycle_accurate_cps / vc);
+                rep.cycle_accurate_stage_vs_verilator = Some(rep.cycle_accurate_stage_cps / vc);
                 rep.cycle_accurate_reference_vs_verilator =
                     Some(rep.cycle_accurate_reference_cps / vc);
                 rep.bit_true_vs_verilator = Some(rep.bit_true_sps / vc);
@@ -294,18 +367,24 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
             Err(Skip::Failed(e)) => return Err(e),
         },
     }
-    let med = |v: &[f64]| (!v.is_empty()).then(|| median(v));
     rep.on_cpu = OnCpu {
         cycle_accurate_cps: med(&rs.cycle_accurate_cps_cpu),
+        cycle_accurate_stage_cps: med(&rs.cycle_accurate_stage_cps_cpu),
+        bit_true_sps_scalar: per_kernel(Kernel::Scalar, true),
+        bit_true_sps_avx2: per_kernel(Kernel::Avx2, true),
+        bit_true_sps_avx512: per_kernel(Kernel::Avx512, true),
         cycle_accurate_reference_cps: med(&rs.cycle_accurate_reference_cps_cpu),
         bit_true_sps: med(&rs.bit_true_sps_cpu),
         bit_true_reference_sps: med(&rs.bit_true_reference_sps_cpu),
         core_sps: med(&rs.core_sps_cpu),
         verilator_cps: med(&rs.verilator_cps_cpu),
         cycle_accurate_vs_verilator: None,
+        cycle_accurate_stage_vs_verilator: None,
     };
-    if let (Some(a), Some(b)) = (rep.on_cpu.cycle_accurate_cps, rep.on_cpu.verilator_cps) {
-        rep.on_cpu.cycle_accurate_vs_verilator = Some(a / b);
+    if let Some(b) = rep.on_cpu.verilator_cps {
+        rep.on_cpu.cycle_accurate_vs_verilator = rep.on_cpu.cycle_accurate_cps.map(|a| a / b);
+        rep.on_cpu.cycle_accurate_stage_vs_verilator =
+            rep.on_cpu.cycle_accurate_stage_cps.map(|a| a / b);
     }
     rep.load_average.1 = load_average();
     rep.samples = rs;

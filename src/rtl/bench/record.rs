@@ -59,6 +59,11 @@ pub fn table(r: &Report) -> String {
         load(r.load_average.0),
         load(r.load_average.1)
     );
+    let _ = writeln!(
+        s,
+        "kernel: {} (the full path, core and port-level figures)",
+        r.kernel
+    );
     let _ = writeln!(s);
     let _ = writeln!(
         s,
@@ -78,11 +83,18 @@ pub fn table(r: &Report) -> String {
     type Row<'a> = (&'a str, String, Option<f64>, String, Option<f64>);
     let rows: Vec<Row> = vec![
         (
-            "cycle-accurate, fast (FastPipe), 1 thread",
+            "cycle-accurate, fast, port level (TimingPipe), 1 thread",
             opt(Some(r.cycle_accurate_cps), cyc),
             r.cycle_accurate_vs_verilator,
             opt(c.cycle_accurate_cps, cyc),
             c.cycle_accurate_vs_verilator,
+        ),
+        (
+            "cycle-accurate, fast, stage by stage (FastPipe), 1 thread",
+            opt(Some(r.cycle_accurate_stage_cps), cyc),
+            r.cycle_accurate_stage_vs_verilator,
+            opt(c.cycle_accurate_stage_cps, cyc),
+            c.cycle_accurate_stage_vs_verilator,
         ),
         (
             "cycle-accurate, reference (cycle::Driver), 1 thread",
@@ -104,6 +116,27 @@ pub fn table(r: &Report) -> String {
             r.bit_true_vs_verilator,
             opt(c.bit_true_sps, smp),
             vs_cpu(c.bit_true_sps),
+        ),
+        (
+            "bit-true, fast, full path, kernel scalar, 1 thread",
+            opt(r.bit_true_sps_scalar, smp),
+            r.bit_true_sps_scalar.and_then(vs),
+            opt(c.bit_true_sps_scalar, smp),
+            vs_cpu(c.bit_true_sps_scalar),
+        ),
+        (
+            "bit-true, fast, full path, kernel avx2, 1 thread",
+            opt(r.bit_true_sps_avx2, smp),
+            r.bit_true_sps_avx2.and_then(vs),
+            opt(c.bit_true_sps_avx2, smp),
+            vs_cpu(c.bit_true_sps_avx2),
+        ),
+        (
+            "bit-true, fast, full path, kernel avx512, 1 thread",
+            opt(r.bit_true_sps_avx512, smp),
+            r.bit_true_sps_avx512.and_then(vs),
+            opt(c.bit_true_sps_avx512, smp),
+            vs_cpu(c.bit_true_sps_avx512),
         ),
         (
             "bit-true, fast, full path, all cores",

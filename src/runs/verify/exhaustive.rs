@@ -25,6 +25,8 @@ pub struct Options {
     /// Also compare the reference model (`Design::eval`, the spec the fast model is checked
     /// against in tests/fast.rs) on every point, besides the float golden model.
     pub reference: bool,
+    /// The fast model's batch kernel (`Auto`: the widest the CPU has).
+    pub kernel: crate::models::fast::Kernel,
 }
 
 /// Per-n result of a Horner scan.
@@ -187,7 +189,9 @@ pub(super) fn out_of_range_zero(fast: &Fast, d: &Design, x_hi: i64) -> bool {
 }
 
 fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
-    let fast = Fast::new(d);
+    let fast = Fast::new(d)
+        .with_kernel(o.kernel)
+        .map_err(crate::Error::Config)?;
     let x_hi = d.fmt.x.max_raw();
     let n_max = d.cfg.n_max;
     let mut r = new_report(d);

@@ -30,7 +30,9 @@ use rayon::prelude::*;
 const MARGIN: i64 = 64;
 
 pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
-    let fast = Fast::new(d);
+    let fast = Fast::new(d)
+        .with_kernel(o.kernel)
+        .map_err(crate::Error::Config)?;
     let mut r = new_report(d);
     let fd = d.fmt.d.frac_bits;
     let one = 1i64 << fd;

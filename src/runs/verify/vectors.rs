@@ -42,7 +42,9 @@ pub fn input_for_d(d: &Design, dc: i64, n: u32) -> Option<Input> {
 }
 
 pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
-    let fast = Fast::new(d);
+    let fast = Fast::new(d)
+        .with_kernel(o.kernel)
+        .map_err(crate::Error::Config)?;
     let mut r = new_report(d);
     let fd = d.fmt.d.frac_bits;
     let one = 1i64 << fd;

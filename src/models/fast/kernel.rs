@@ -1,0 +1,120 @@
+//! The instruction sets the batch path of [`super::Fast`] is compiled for, and the run-time
+//! choice among them. The blocks exist once, generic over `hw::lane::Lane`; each kernel is
+//! the same `Fast::codes_batch` compiled again inside a function with other target features:
+//!
+//! ```text
+//!   Fast::codes_batch::<L, FE, ARG>   (one source)
+//!     |-- Scalar   L = i64 one sample at a time, no extra features (every CPU, ARM too)
+//!     |-- Avx2     L = avx2::V (two __m256i) inside #[target_feature(enable = "avx2")]
+//!     |-- Avx512   L = avx512::V (one __m512i) inside
+//!                  #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+//! ```
+//!
+//! `auto` picks the widest the CPU has; forcing one the CPU lacks is refused (the feature
+//! functions must never run there), so a `Fast` only ever holds a kernel that may run.
+
+use std::fmt;
+
+/// A kernel, or `Auto` (the widest this CPU has) as a request.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kernel {
+    #[default]
+    Auto,
+    Scalar,
+    Avx2,
+    Avx512,
+}
+
+impl Kernel {
+    /// The concrete kernels, narrowest first.
+    pub const CONCRETE: [Kernel; 3] = [Kernel::Scalar, Kernel::Avx2, Kernel::Avx512];
+
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Kernel::Auto => "auto",
+            Kernel::Scalar => "scalar",
+            Kernel::Avx2 => "avx2",
+            Kernel::Avx512 => "avx512",
+        }
+    }
+
+    /// Whether this CPU can run the kernel (`Auto` always can).
+    pub fn available(&self) -> bool {
+        match self {
+            Kernel::Auto | Kernel::Scalar => true,
+            Kernel::Avx2 => has_avx2(),
+            Kernel::Avx512 => has_avx512(),
+        }
+    }
+
+    /// The widest kernel this CPU has.
+    pub fn detect() -> Kernel {
+        if has_avx512() {
+            Kernel::Avx512
+        } else if has_avx2() {
+            Kernel::Avx2
+        } else {
+            Kernel::Scalar
+        }
+    }
+
+    /// The concrete kernel a request runs: `Auto` resolved, a forced kernel checked against
+    /// the CPU (the error says which feature is missing).
+    pub fn resolve(self) -> Result<Kernel, String> {
+        match self {
+            Kernel::Auto => Ok(Kernel::detect()),
+            k if k.available() => Ok(k),
+            Kernel::Avx2 => Err("--kernel avx2: this CPU has no AVX2".into()),
+            _ => Err("--kernel avx512: this CPU lacks AVX-512 (F, DQ, VL and BW needed)".into()),
+        }
+    }
+}
+
+impl fmt::Display for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Kernel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Kernel, String> {
+        match s {
+            "auto" => Ok(Kernel::Auto),
+            "scalar" => Ok(Kernel::Scalar),
+            "avx2" => Ok(Kernel::Avx2),
+            "avx512" => Ok(Kernel::Avx512),
+            _ => Err(format!(
+                "unknown kernel `{s}` (expected one of: auto, scalar, avx2, avx512)"
+            )),
+        }
+    }
+}
+
+/// Whether this CPU has what the AVX2 kernel is compiled for.
+pub(super) fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether this CPU has what the AVX-512 kernel is compiled for.
+pub(super) fn has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx512bw")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
