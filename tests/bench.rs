@@ -131,8 +131,18 @@ fn short_bench_runs_and_checks_every_model() {
             "export_cps",
             "verilator_cps",
             "cycle_accurate_vs_verilator",
+            "cycle_accurate_stage_cps",
+            "bit_true_sps_scalar",
+            "bit_true_sps_avx2",
+            "bit_true_sps_avx512",
         ] {
             assert!(j.get(k).is_some(), "--json lacks {k}");
         }
+        // Every kernel the CPU has is measured, the port-level model and the stage model.
+        assert!(r.bit_true_sps_scalar.is_some_and(|v| v > 0.0));
+        use chebrdf::models::fast::Kernel;
+        assert_eq!(r.bit_true_sps_avx2.is_some(), Kernel::Avx2.available());
+        assert_eq!(r.bit_true_sps_avx512.is_some(), Kernel::Avx512.available());
+        assert!(r.cycle_accurate_stage_cps > 0.0);
     }
 }

@@ -244,3 +244,44 @@ fn sim_writes_to_a_device_in_place() {
         .success();
     assert!(is_char_device(null), "/dev/null is no longer a device");
 }
+
+/// `--kernel` on sim, verify and bench: each kernel the CPU has runs (sim bit-exact, its
+/// fast cross-check on that kernel), one it lacks is refused with one `error:` line, and an
+/// unknown name is a usage error.
+#[test]
+fn kernel_switch_runs_each_kernel_the_cpu_has_and_refuses_the_rest() {
+    use chebrdf::models::fast::Kernel;
+    for k in Kernel::CONCRETE {
+        let name = k.name();
+        if k.available() {
+            for unit in ["paper", "explog"] {
+                let j = sim_json(&["--unit", unit, "--count", "3000", "--kernel", name]);
+                assert_eq!(j["bit_exact"], true, "{unit} {name}");
+                assert_eq!(j["kernel"], name);
+                assert_eq!(j["mismatches_fast"], 0);
+            }
+        } else {
+            for cmd in [
+                &["sim", "--count", "10"][..],
+                &["verify", "--exhaustive", "--arg", "core"],
+                &["bench", "--runs", "1", "--no-verilator"],
+            ] {
+                let out = chebrdf()
+                    .args(cmd)
+                    .args(["--kernel", name])
+                    .output()
+                    .unwrap();
+                let err = String::from_utf8_lossy(&out.stderr);
+                assert!(!out.status.success(), "{cmd:?} {name}");
+                assert!(err.starts_with("error: ") && err.contains(name), "{err}");
+                assert_eq!(err.lines().count(), 1, "{err}");
+            }
+        }
+    }
+    let out = chebrdf()
+        .args(["sim", "--count", "10", "--kernel", "avx3"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown kernel"));
+}
