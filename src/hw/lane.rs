@@ -694,14 +694,15 @@ pub mod avx2 {
         }
         #[inline(always)]
         unsafe fn load_strided(base: *const i64, stride: usize) -> V {
-            let s = stride as i64;
-            // SAFETY: the caller's contract; lane j reads `base[j * stride]` (the second
-            // register's lanes from `base + 4 * stride`).
+            // Scalar loads into the lanes rather than AVX2 gathers: with twenty gathers per
+            // batch (ten fields, two registers) the full path ran at 86-87 M samples/s on
+            // CPU time, with these loads at 90-97 (issue 13, a loaded machine).
+            // SAFETY: the caller's contract; lane j reads `base[j * stride]`.
             unsafe {
-                let idx = _mm256_setr_epi64x(0, s, 2 * s, 3 * s);
+                let l = |j: usize| *base.add(j * stride);
                 V([
-                    _mm256_i64gather_epi64::<8>(base, idx),
-                    _mm256_i64gather_epi64::<8>(base.add(4 * stride), idx),
+                    _mm256_setr_epi64x(l(0), l(1), l(2), l(3)),
+                    _mm256_setr_epi64x(l(4), l(5), l(6), l(7)),
                 ])
             }
         }
