@@ -311,6 +311,10 @@ pub struct SimArgs {
     /// Write a waveform (VCD) of the ports and stage registers.
     #[arg(long, value_name = "FILE.vcd")]
     pub vcd: Option<PathBuf>,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
 }
 
 #[derive(Args)]
@@ -486,6 +490,10 @@ pub struct BenchArgs {
     /// Skip the Verilator measurement.
     #[arg(long)]
     pub no_verilator: bool,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -507,6 +515,7 @@ impl BenchArgs {
             run_s: self.run_secs,
             seed: self.seed,
             export_samples: self.export_samples,
+            kernel: self.kernel.resolve().map_err(anyhow::Error::msg)?,
             ..chebrdf::rtl::bench::Options::default()
         };
         if let Some(t) = self.threads {
@@ -543,6 +552,10 @@ pub struct VerifyArgs {
     /// besides the float golden model (slower; tests/fast.rs checks the fast model against it).
     #[arg(long)]
     pub reference: bool,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
