@@ -1,5 +1,7 @@
 //! Command-line flags. This module only parses and validates flags and resolves them into
-//! the library's types; `main.rs` runs the commands.
+//! the library's types; `main.rs` runs the commands. It is one file of about 730 lines on
+//! purpose: every command's flags side by side, so that a flag shared by several commands
+//! is declared once (`ConfigArgs`, `InputArgs`) and `--help` reads the same everywhere.
 
 use anyhow::{Context, Result, bail};
 use chebrdf::device::coeffs::Source;

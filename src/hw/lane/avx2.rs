@@ -1,0 +1,289 @@
+//! The AVX2 lane type (`V`, eight `i64` in two ymm registers) and the 64-bit operations
+//! AVX2 lacks, built from the ones it has (formulas on the `pub mod avx2` declaration in
+//! `lane.rs`); apart from it because the intrinsics are a file of their own.
+
+use super::{Batch, LANES, Lane, Mask};
+use std::arch::x86_64::*;
+use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
+
+/// Eight `i64` lanes, four per register.
+#[derive(Clone, Copy, Debug)]
+pub struct V(pub [__m256i; 2]);
+
+/// Eight lane masks (all ones where set).
+#[derive(Clone, Copy, Debug)]
+pub struct M(pub [__m256i; 2]);
+
+/// The bits of the f64 `2^52`: below it an integer `v` is the f64 with these bits or `v`,
+/// minus `2^52`.
+const TWO52_BITS: i64 = 0x4330_0000_0000_0000;
+
+// SAFETY (every `unsafe` below): the intrinsics need AVX2 (and the AVX it implies),
+// which the module's contract guarantees wherever a `V` or an `M` exists.
+macro_rules! both {
+    ($a:expr, $b:expr, |$x:ident, $y:ident| $e:expr) => {{
+        let (a, b) = ($a, $b);
+        [
+            {
+                let ($x, $y) = (a[0], b[0]);
+                unsafe { $e }
+            },
+            {
+                let ($x, $y) = (a[1], b[1]);
+                unsafe { $e }
+            },
+        ]
+    }};
+}
+
+macro_rules! each {
+    ($a:expr, |$x:ident| $e:expr) => {{
+        let a = $a;
+        [
+            {
+                let $x = a[0];
+                unsafe { $e }
+            },
+            {
+                let $x = a[1];
+                unsafe { $e }
+            },
+        ]
+    }};
+}
+
+impl Default for V {
+    #[inline(always)]
+    fn default() -> V {
+        V::splat(0)
+    }
+}
+
+impl Default for M {
+    #[inline(always)]
+    fn default() -> M {
+        M(unsafe { [_mm256_setzero_si256(); 2] })
+    }
+}
+
+/// The 64 bytes of two registers as eight `i64`.
+#[inline(always)]
+fn array(r: [__m256i; 2]) -> [i64; LANES] {
+    // SAFETY: a plain reinterpretation of 64 bytes.
+    unsafe { std::mem::transmute::<[__m256i; 2], [i64; LANES]>(r) }
+}
+
+impl PartialEq for V {
+    fn eq(&self, o: &V) -> bool {
+        array(self.0) == array(o.0)
+    }
+}
+impl Eq for V {}
+
+impl PartialEq for M {
+    fn eq(&self, o: &M) -> bool {
+        array(self.0) == array(o.0)
+    }
+}
+impl Eq for M {}
+
+impl Batch for V {
+    #[inline(always)]
+    fn to_array(self) -> [i64; LANES] {
+        array(self.0)
+    }
+    #[inline(always)]
+    fn from_array(a: [i64; LANES]) -> V {
+        // SAFETY: a plain reinterpretation of 64 bytes.
+        V(unsafe { std::mem::transmute::<[i64; LANES], [__m256i; 2]>(a) })
+    }
+    #[inline(always)]
+    unsafe fn load_strided(base: *const i64, stride: usize) -> V {
+        // Scalar loads into the lanes rather than AVX2 gathers: with twenty gathers per
+        // batch (ten fields, two registers) the full path ran at 86-87 M samples/s on
+        // CPU time, with these loads at 90-97 (issue 13, a loaded machine).
+        // SAFETY: the caller's contract; lane j reads `base[j * stride]`.
+        unsafe {
+            let l = |j: usize| *base.add(j * stride);
+            V([
+                _mm256_setr_epi64x(l(0), l(1), l(2), l(3)),
+                _mm256_setr_epi64x(l(4), l(5), l(6), l(7)),
+            ])
+        }
+    }
+}
+
+#[inline(always)]
+fn count(s: u32) -> __m128i {
+    // SAFETY: SSE2, part of x86_64.
+    unsafe { _mm_set_epi64x(0, s as i64) }
+}
+
+macro_rules! op {
+    ($tr:ident, $f:ident, $intr:ident) => {
+        impl $tr for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                V(both!(self.0, o.0, |x, y| $intr(x, y)))
+            }
+        }
+    };
+}
+op!(Add, add, _mm256_add_epi64);
+op!(Sub, sub, _mm256_sub_epi64);
+op!(BitAnd, bitand, _mm256_and_si256);
+op!(BitOr, bitor, _mm256_or_si256);
+
+impl Mul for V {
+    type Output = V;
+    /// The low 64 bits of the product, from three 32 x 32 -> 64 multiplies (AVX2 has
+    /// no 64-bit multiply): `hi(a) hi(b)` only reaches the bits above 64.
+    #[inline(always)]
+    fn mul(self, o: V) -> V {
+        V(both!(self.0, o.0, |a, b| {
+            let lo = _mm256_mul_epu32(a, b);
+            let cross = _mm256_add_epi64(
+                _mm256_mul_epu32(_mm256_srli_epi64::<32>(a), b),
+                _mm256_mul_epu32(a, _mm256_srli_epi64::<32>(b)),
+            );
+            _mm256_add_epi64(lo, _mm256_slli_epi64::<32>(cross))
+        }))
+    }
+}
+
+impl Shl<u32> for V {
+    type Output = V;
+    #[inline(always)]
+    fn shl(self, s: u32) -> V {
+        let c = count(s);
+        V(each!(self.0, |x| _mm256_sll_epi64(x, c)))
+    }
+}
+
+impl Shr<u32> for V {
+    type Output = V;
+    /// Arithmetic: AVX2 shifts 64-bit lanes only logically, so the sign is folded in
+    /// and out with an xor (`!x >> s` logical is `!(x >> s)` arithmetic for `x < 0`).
+    #[inline(always)]
+    fn shr(self, s: u32) -> V {
+        let c = count(s);
+        V(each!(self.0, |x| {
+            let m = _mm256_cmpgt_epi64(_mm256_setzero_si256(), x);
+            _mm256_xor_si256(_mm256_srl_epi64(_mm256_xor_si256(x, m), c), m)
+        }))
+    }
+}
+
+impl BitOr for M {
+    type Output = M;
+    #[inline(always)]
+    fn bitor(self, o: M) -> M {
+        M(both!(self.0, o.0, |x, y| _mm256_or_si256(x, y)))
+    }
+}
+
+impl BitAnd for M {
+    type Output = M;
+    #[inline(always)]
+    fn bitand(self, o: M) -> M {
+        M(both!(self.0, o.0, |x, y| _mm256_and_si256(x, y)))
+    }
+}
+
+impl Mask for M {}
+
+/// `!m` lane by lane.
+#[inline(always)]
+fn not(m: [__m256i; 2]) -> [__m256i; 2] {
+    each!(m, |x| _mm256_xor_si256(x, _mm256_set1_epi64x(-1)))
+}
+
+impl Lane for V {
+    type Mask = M;
+    #[inline(always)]
+    fn splat(v: i64) -> V {
+        V(unsafe { [_mm256_set1_epi64x(v); 2] })
+    }
+    #[inline(always)]
+    fn vmin(self, o: V) -> V {
+        V(both!(self.0, o.0, |a, b| _mm256_blendv_epi8(
+            a,
+            b,
+            _mm256_cmpgt_epi64(a, b)
+        )))
+    }
+    #[inline(always)]
+    fn vmax(self, o: V) -> V {
+        V(both!(self.0, o.0, |a, b| _mm256_blendv_epi8(
+            b,
+            a,
+            _mm256_cmpgt_epi64(a, b)
+        )))
+    }
+    #[inline(always)]
+    fn lt(self, o: V) -> M {
+        M(both!(self.0, o.0, |a, b| _mm256_cmpgt_epi64(b, a)))
+    }
+    #[inline(always)]
+    fn le(self, o: V) -> M {
+        M(not(self.gt(o).0))
+    }
+    #[inline(always)]
+    fn gt(self, o: V) -> M {
+        M(both!(self.0, o.0, |a, b| _mm256_cmpgt_epi64(a, b)))
+    }
+    #[inline(always)]
+    fn ge(self, o: V) -> M {
+        M(not(self.lt(o).0))
+    }
+    #[inline(always)]
+    fn ne(self, o: V) -> M {
+        M(not(both!(self.0, o.0, |a, b| _mm256_cmpeq_epi64(a, b))))
+    }
+    #[inline(always)]
+    fn select(m: M, a: V, b: V) -> V {
+        // SAFETY: as above.
+        unsafe {
+            V([
+                _mm256_blendv_epi8(b.0[0], a.0[0], m.0[0]),
+                _mm256_blendv_epi8(b.0[1], a.0[1], m.0[1]),
+            ])
+        }
+    }
+    #[inline(always)]
+    fn shlv(self, by: V) -> V {
+        V(both!(self.0, by.0, |x, y| _mm256_sllv_epi64(x, y)))
+    }
+    #[inline(always)]
+    fn shr_logical(self, s: u32) -> V {
+        let c = count(s);
+        V(each!(self.0, |x| _mm256_srl_epi64(x, c)))
+    }
+    #[inline(always)]
+    unsafe fn gather(table: &[i64], i: V) -> V {
+        debug_assert!(i.to_array().iter().all(|&k| (k as usize) < table.len()));
+        // SAFETY: every index lies in the table (the caller's contract).
+        V(each!(i.0, |x| _mm256_i64gather_epi64::<8>(
+            table.as_ptr(),
+            x
+        )))
+    }
+    #[inline(always)]
+    fn isqrt(self) -> V {
+        // The f64 route of `Lane::isqrt`, exact below 2^52, with the conversions done
+        // through the bits of 2^52 (AVX2 has no 64-bit integer <-> f64 conversion).
+        V(each!(self.0, |x| {
+            let magic = _mm256_set1_epi64x(TWO52_BITS);
+            let two52 = _mm256_castsi256_pd(magic);
+            let f = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(x, magic)), two52);
+            let r =
+                _mm256_round_pd::<{ _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC }>(_mm256_sqrt_pd(f));
+            _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(r, two52)), magic)
+        }))
+    }
+    #[inline(always)]
+    fn ones(m: M) -> V {
+        V(each!(m.0, |x| _mm256_srli_epi64::<63>(x)))
+    }
+}
