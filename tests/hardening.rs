@@ -98,7 +98,9 @@ fn partials(parent: &Path, name: &str) -> Vec<PathBuf> {
 }
 
 /// Samples of the export that gets killed: long enough to kill part-way in release mode.
-const KILL_COUNT: &str = "60000";
+// Large enough that an export lasts a few hundred ms, so kills land part-way and two runs
+// overlap: 60 000 took 48 ms once export was made faster (issue 13).
+const KILL_COUNT: &str = "400000";
 
 fn export_args<'a>(out: &'a str, seed: &'a str, count: &'a str, force: bool) -> Vec<&'a str> {
     let mut a = vec![
