@@ -174,63 +174,14 @@ impl FastPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
-        let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
-        let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
-        let (mid, mid_end) = match t.mid_reset_at {
-            Some(m) => (m, m + 2),
-            None => (u64::MAX, u64::MAX),
-        };
-        // In flight: at most one per register plus the one taken this cycle.
-        const FIFO: usize = 16;
-        let mut fifo = [0u16; FIFO];
-        let (mut head, mut len) = (0usize, 0usize);
-        let mut st = DriveStats::default();
-        let mut pending: Option<usize> = None;
-        let mut next = 0usize;
-        for _ in 0..cycles {
-            let r = rng.next_u64();
-            if pending.is_none() && (r >> 32) < valid_thr {
-                pending = Some(next);
-                next += 1;
-                if next == samples.len() {
-                    next = 0;
-                }
-            }
-            let c = self.cycle;
-            let reset = c < t.reset_cycles || (c >= mid && c < mid_end);
-            let ce = (r & 0xffff_ffff) < ce_thr;
+        drive_ports(self.cycle, expected, t, cycles, |cycle, reset, ce, pending| {
             let input = match pending {
                 Some(i) => &samples[i],
-                None => &garbage[c as usize % garbage.len()],
+                None => &garbage[cycle as usize % garbage.len()],
             };
-            let accepted = !reset && ce && pending.is_some() && self.in_ready();
-            let o = self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input);
-            if o.out_valid && ce {
-                st.compared += 1;
-                if len == 0 || fifo[head] as i64 != o.out {
-                    st.mismatches += 1;
-                }
-                if len > 0 {
-                    head = (head + 1) % FIFO;
-                    len -= 1;
-                }
-            }
-            if reset {
-                st.flushed += len as u64;
-                len = 0;
-            }
-            if accepted {
-                let i = pending.take().expect("in_valid");
-                fifo[(head + len) % FIFO] = expected[i];
-                len += 1;
-                st.accepted += 1;
-            }
-        }
-        st.cycles = cycles;
-        st.in_flight = len as u64;
-        st
+            let ready = self.in_ready();
+            (ready, self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input))
+        })
     }
 
     #[inline(always)]
@@ -345,4 +296,75 @@ impl FastPipe {
         }
         o
     }
+}
+
+/// The driving loop of the fast port-level models (`FastPipe::drive`, `TimingPipe::drive`):
+/// the traffic of `t` drawn from its own stream (`ce` and the source's offer from one
+/// 64-bit draw a cycle, which the bench's Verilator harness reproduces), the source
+/// offering sample indices `0, 1, ...` round and round over `expected.len()` and holding
+/// each until it is taken, and every output taken (`out_valid` and `ce`) compared with the
+/// expected code through a FIFO that a reset flushes. `cycle` is called once per clock with
+/// the clock's number (counting from `start`, the model's own count), `reset`, `ce` and the
+/// offered index, and returns the model's `in_ready` before the edge and the outputs seen
+/// during the cycle.
+#[inline(always)]
+pub(super) fn drive_ports(
+    start: u64,
+    expected: &[u16],
+    t: &Traffic,
+    cycles: u64,
+    mut cycle: impl FnMut(u64, bool, bool, Option<usize>) -> (bool, PipeOut),
+) -> DriveStats {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
+    let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
+    let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
+    let (mid, mid_end) = match t.mid_reset_at {
+        Some(m) => (m, m + 2),
+        None => (u64::MAX, u64::MAX),
+    };
+    // In flight: at most one per register plus the one taken this cycle.
+    const FIFO: usize = 16;
+    let mut fifo = [0u16; FIFO];
+    let (mut head, mut len) = (0usize, 0usize);
+    let mut st = DriveStats::default();
+    let mut pending: Option<usize> = None;
+    let mut next = 0usize;
+    for c in start..start + cycles {
+        let r = rng.next_u64();
+        if pending.is_none() && (r >> 32) < valid_thr {
+            pending = Some(next);
+            next += 1;
+            if next == expected.len() {
+                next = 0;
+            }
+        }
+        let reset = c < t.reset_cycles || (c >= mid && c < mid_end);
+        let ce = (r & 0xffff_ffff) < ce_thr;
+        let (ready, o) = cycle(c, reset, ce, pending);
+        let accepted = !reset && ce && pending.is_some() && ready;
+        if o.out_valid && ce {
+            st.compared += 1;
+            if len == 0 || fifo[head] as i64 != o.out {
+                st.mismatches += 1;
+            }
+            if len > 0 {
+                head = (head + 1) % FIFO;
+                len -= 1;
+            }
+        }
+        if reset {
+            st.flushed += len as u64;
+            len = 0;
+        }
+        if accepted {
+            let i = pending.take().expect("in_valid");
+            fifo[(head + len) % FIFO] = expected[i];
+            len += 1;
+            st.accepted += 1;
+        }
+    }
+    st.cycles = cycles;
+    st.in_flight = len as u64;
+    st
 }

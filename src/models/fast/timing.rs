@@ -150,64 +150,15 @@ impl TimingPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        use rand::{Rng, SeedableRng};
         assert!(!samples.is_empty() && samples.len() == expected.len() && !garbage.is_empty());
         // The data ports carry garbage in bubble cycles, which is never taken: only the
         // samples' codes matter.
         let mut codes = vec![0u16; samples.len()];
         self.fast.eval_codes(samples, &mut codes);
-        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
-        let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
-        let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
-        let (mid, mid_end) = match t.mid_reset_at {
-            Some(m) => (m, m + 2),
-            None => (u64::MAX, u64::MAX),
-        };
-        // The checker's FIFO of expected codes, as in `FastPipe::drive`.
-        const FIFO: usize = 16;
-        let mut fifo = [0u16; FIFO];
-        let (mut head, mut len) = (0usize, 0usize);
-        let mut st = DriveStats::default();
-        let mut pending: Option<usize> = None;
-        let mut next = 0usize;
-        for _ in 0..cycles {
-            let r = rng.next_u64();
-            if pending.is_none() && (r >> 32) < valid_thr {
-                pending = Some(next);
-                next += 1;
-                if next == samples.len() {
-                    next = 0;
-                }
-            }
-            let c = self.cycle;
-            let reset = c < t.reset_cycles || (c >= mid && c < mid_end);
-            let ce = (r & 0xffff_ffff) < ce_thr;
-            let accepted = !reset && ce && pending.is_some() && self.in_ready();
+        super::pipe::drive_ports(self.cycle, expected, t, cycles, |_, reset, ce, pending| {
             let code = pending.map_or(0, |i| codes[i]);
-            let o = self.step_code(reset, ce, pending.is_some(), code);
-            if o.out_valid && ce {
-                st.compared += 1;
-                if len == 0 || fifo[head] as i64 != o.out {
-                    st.mismatches += 1;
-                }
-                if len > 0 {
-                    head = (head + 1) % FIFO;
-                    len -= 1;
-                }
-            }
-            if reset {
-                st.flushed += len as u64;
-                len = 0;
-            }
-            if accepted {
-                let i = pending.take().expect("in_valid");
-                fifo[(head + len) % FIFO] = expected[i];
-                len += 1;
-                st.accepted += 1;
-            }
-        }
-        st.cycles = cycles;
-        st.in_flight = len as u64;
-        st
+            let ready = self.in_ready();
+            (ready, self.step_code(reset, ce, pending.is_some(), code))
+        })
     }
 }
