@@ -68,8 +68,8 @@ pub struct CycleRecord {
 }
 
 /// Drives a pipeline with `(input, expected output code)` pairs and checks every output.
-pub struct Driver<'a, I: Iterator<Item = (Input, i64)>> {
-    pub pipe: Pipeline<&'a Design>,
+pub struct Driver<'a, I: Iterator<Item = (Input, i64)>, P: PortModel = Pipeline<&'a Design>> {
+    pub pipe: P,
     design: &'a Design,
     inputs: I,
     traffic: Traffic,
@@ -89,10 +89,64 @@ pub struct Driver<'a, I: Iterator<Item = (Input, i64)>> {
     pub accepted: u64,
 }
 
+/// What the driver steps: a port-level cycle-accurate model. The reference pipeline
+/// (`clock::Pipeline<&Design>`, the default, which the waveform reads) and the fast one
+/// (`models::fast::FastPipe`, which the export's fast path drives) both are.
+pub trait PortModel {
+    /// Cycles stepped so far.
+    fn cycle(&self) -> u64;
+    /// `in_ready` during the current cycle.
+    fn in_ready(&self) -> bool;
+    /// One clock: `(in_ready, out_valid, out)` as seen during it (`out` the last
+    /// register's code, whatever `out_valid`).
+    fn step_ports(
+        &mut self,
+        reset: bool,
+        ce: bool,
+        in_valid: bool,
+        input: &Input,
+    ) -> (bool, bool, i64);
+}
+
+impl PortModel for Pipeline<&Design> {
+    fn cycle(&self) -> u64 {
+        self.cycle
+    }
+    fn in_ready(&self) -> bool {
+        Pipeline::in_ready(self)
+    }
+    fn step_ports(
+        &mut self,
+        reset: bool,
+        ce: bool,
+        in_valid: bool,
+        input: &Input,
+    ) -> (bool, bool, i64) {
+        let out = self.step(&Inputs {
+            reset,
+            ce,
+            in_valid,
+            data: Token {
+                input: *input,
+                ..Token::default()
+            },
+        });
+        (out.in_ready, out.out_valid, out.data.out)
+    }
+}
+
 impl<'a, I: Iterator<Item = (Input, i64)>> Driver<'a, I> {
+    /// The driver on the reference pipeline.
     pub fn new(design: &'a Design, inputs: I, traffic: Traffic) -> Self {
+        Driver::with_pipe(design, Pipeline::new(design), inputs, traffic)
+    }
+}
+
+impl<'a, I: Iterator<Item = (Input, i64)>, P: PortModel> Driver<'a, I, P> {
+    /// The driver on another port-level model of `design`.
+    pub fn with_pipe(design: &'a Design, pipe: P, inputs: I, traffic: Traffic) -> Self {
         Driver {
-            pipe: Pipeline::new(design),
+            pipe,
             design,
             inputs,
             traffic,
@@ -125,7 +179,7 @@ impl<'a, I: Iterator<Item = (Input, i64)>> Driver<'a, I> {
     }
 }
 
-impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
+impl<I: Iterator<Item = (Input, i64)>, P: PortModel> Iterator for Driver<'_, I, P> {
     type Item = CycleRecord;
 
     /// Runs one cycle; `None` once every input has been taken and every output checked.
@@ -137,7 +191,7 @@ impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
         if self.exhausted && self.pending.is_none() && self.expected.is_empty() {
             return None;
         }
-        let cycle = self.pipe.cycle;
+        let cycle = self.pipe.cycle();
         let t = &self.traffic;
         let reset =
             cycle < t.reset_cycles || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
@@ -148,19 +202,11 @@ impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
             None => self.garbage(),
         };
         let accepted = !reset && ce && in_valid && self.pipe.in_ready();
-        let out = self.pipe.step(&Inputs {
-            reset,
-            ce,
-            in_valid,
-            data: Token {
-                input,
-                ..Token::default()
-            },
-        });
-        let code = if out.out_valid { out.data.out } else { 0 };
+        let (in_ready, out_valid, out) = self.pipe.step_ports(reset, ce, in_valid, &input);
+        let code = if out_valid { out } else { 0 };
         // An output is taken on a cycle with `ce` high (with `ce` low the output register
         // holds the same token, which the consumer must not take twice).
-        if out.out_valid && ce {
+        if out_valid && ce {
             self.compared += 1;
             if self.expected.pop_front() != Some(code) {
                 self.mismatches += 1;
@@ -182,8 +228,8 @@ impl<I: Iterator<Item = (Input, i64)>> Iterator for Driver<'_, I> {
             ce,
             in_valid,
             input,
-            in_ready: out.in_ready,
-            out_valid: out.out_valid,
+            in_ready,
+            out_valid,
             out: code,
         })
     }

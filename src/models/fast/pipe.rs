@@ -174,14 +174,23 @@ impl FastPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        drive_ports(self.cycle, expected, t, cycles, |cycle, reset, ce, pending| {
-            let input = match pending {
-                Some(i) => &samples[i],
-                None => &garbage[cycle as usize % garbage.len()],
-            };
-            let ready = self.in_ready();
-            (ready, self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input))
-        })
+        drive_ports(
+            self.cycle,
+            expected,
+            t,
+            cycles,
+            |cycle, reset, ce, pending| {
+                let input = match pending {
+                    Some(i) => &samples[i],
+                    None => &garbage[cycle as usize % garbage.len()],
+                };
+                let ready = self.in_ready();
+                (
+                    ready,
+                    self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input),
+                )
+            },
+        )
     }
 
     #[inline(always)]
@@ -295,6 +304,26 @@ impl FastPipe {
             }
         }
         o
+    }
+}
+
+/// `cycle::Driver` runs on the fast pipeline as on the reference one (the export's fast path).
+impl crate::models::cycle::PortModel for FastPipe {
+    fn cycle(&self) -> u64 {
+        self.cycle
+    }
+    fn in_ready(&self) -> bool {
+        FastPipe::in_ready(self)
+    }
+    fn step_ports(
+        &mut self,
+        reset: bool,
+        ce: bool,
+        in_valid: bool,
+        input: &Input,
+    ) -> (bool, bool, i64) {
+        let o = self.step(reset, ce, in_valid, input);
+        (o.in_ready, o.out_valid, o.out)
     }
 }
 

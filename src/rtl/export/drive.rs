@@ -6,10 +6,9 @@
 //! register) and the reference `Design::eval` per sample bounded the export at about 2 M
 //! cycles/s once the hex formatting was fixed; the ports are all a vector set holds, and
 //! `FastPipe` is bit-exact with the reference on them (in_ready, out_valid, out, cycle by
-//! cycle: tests/fast.rs), as `Fast` is on codes and overflow events. [`FastDriver`] draws the
-//! traffic from the same random stream in the same order as `cycle::Driver` (a `random_bool`
-//! for the source's offer while it has nothing pending, one for `ce`, eleven words of
-//! garbage on a cycle without a valid input), so the files are the same bytes: tests/export.rs
+//! cycle: tests/fast.rs), as `Fast` is on codes and overflow events. `cycle::Driver` runs on
+//! `FastPipe` (`Driver::with_pipe`): the same traffic from the same random stream, so the
+//! files are the same bytes: tests/export.rs
 //! compares them with those of the reference path, which `--vcd` still takes (the waveform
 //! needs every stage register, which only the reference pipeline has).
 
@@ -18,11 +17,8 @@ use super::run::Counts;
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::inputs::workload::Sample;
-use crate::models::cycle::{CycleRecord, Traffic};
+use crate::models::cycle::{CycleRecord, Driver, Traffic};
 use crate::models::fast::{Fast, FastOut, FastPipe};
-use rand::{Rng, RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
-use std::collections::VecDeque;
 use std::sync::mpsc::Receiver;
 
 /// Samples quantised and evaluated per batch: large enough for the lane path and to make
@@ -170,7 +166,7 @@ pub(super) fn drive<E>(
             cur: (Vec::new(), Vec::new()),
             pos: 0,
         };
-        let mut driver = FastDriver::new(d, feed, traffic);
+        let mut driver = Driver::with_pipe(d, FastPipe::new(d), feed, traffic);
         let mut res = Ok(());
         for rec in driver.by_ref() {
             if let Err(e) = record(&rec) {
@@ -193,106 +189,4 @@ pub(super) fn drive<E>(
             cycles,
         })
     })
-}
-
-/// `cycle::Driver` on [`FastPipe`]: the same traffic, the same records, the same checks of
-/// every output against the bit-true code (no resource-conflict count: that is the
-/// reference pipeline's, and tests/fast.rs and tests/models.rs hold it at 0).
-struct FastDriver<'a, I: Iterator<Item = (Input, i64)>> {
-    pub pipe: FastPipe,
-    design: &'a Design,
-    inputs: I,
-    traffic: Traffic,
-    rng: Xoshiro256PlusPlus,
-    pending: Option<(Input, i64)>,
-    exhausted: bool,
-    expected: VecDeque<i64>,
-    pub compared: u64,
-    pub mismatches: u64,
-    pub flushed: u64,
-}
-
-impl<'a, I: Iterator<Item = (Input, i64)>> FastDriver<'a, I> {
-    pub fn new(design: &'a Design, inputs: I, traffic: Traffic) -> Self {
-        FastDriver {
-            pipe: FastPipe::new(design),
-            design,
-            inputs,
-            traffic,
-            // The seed and salt of `cycle::Driver`: the same stream.
-            rng: Xoshiro256PlusPlus::seed_from_u64(traffic.seed ^ Traffic::SALT),
-            pending: None,
-            exhausted: false,
-            expected: VecDeque::new(),
-            compared: 0,
-            mismatches: 0,
-            flushed: 0,
-        }
-    }
-
-    /// `cycle::Driver`'s garbage: nine vector components, then `x`, then `n`, in that order.
-    fn garbage(&mut self) -> Input {
-        let f = &self.design.fmt;
-        let mut v = [[0i64; 3]; 3];
-        for row in v.iter_mut() {
-            for c in row.iter_mut() {
-                *c = f.vin.from_bits(self.rng.next_u64());
-            }
-        }
-        let x = f.x.from_bits(self.rng.next_u64());
-        let n = (self.rng.next_u64() & ((1 << self.design.w_n()) - 1)) as u32;
-        Input { v, x, n }
-    }
-}
-
-impl<I: Iterator<Item = (Input, i64)>> Iterator for FastDriver<'_, I> {
-    type Item = CycleRecord;
-
-    /// One cycle, step for step as `cycle::Driver::next`.
-    fn next(&mut self) -> Option<CycleRecord> {
-        if self.pending.is_none() && !self.exhausted && self.rng.random_bool(self.traffic.p_valid) {
-            self.pending = self.inputs.next();
-            self.exhausted = self.pending.is_none();
-        }
-        if self.exhausted && self.pending.is_none() && self.expected.is_empty() {
-            return None;
-        }
-        let cycle = self.pipe.cycle;
-        let t = &self.traffic;
-        let reset =
-            cycle < t.reset_cycles || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
-        let ce = self.rng.random_bool(t.p_ce);
-        let in_valid = self.pending.is_some();
-        let input = match self.pending {
-            Some((i, _)) => i,
-            None => self.garbage(),
-        };
-        let accepted = !reset && ce && in_valid && self.pipe.in_ready();
-        let out = self.pipe.step(reset, ce, in_valid, &input);
-        let code = if out.out_valid { out.out } else { 0 };
-        if out.out_valid && ce {
-            self.compared += 1;
-            if self.expected.pop_front() != Some(code) {
-                self.mismatches += 1;
-            }
-        }
-        if reset {
-            self.flushed += self.expected.len() as u64;
-            self.expected.clear();
-        }
-        if accepted {
-            let (_, want) = self.pending.take().expect("in_valid");
-            self.expected.push_back(want);
-        }
-        Some(CycleRecord {
-            cycle,
-            reset,
-            ce,
-            in_valid,
-            input,
-            in_ready: out.in_ready,
-            out_valid: out.out_valid,
-            out: code,
-        })
-    }
 }

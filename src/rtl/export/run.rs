@@ -391,7 +391,7 @@ fn drive_fast(
         compared: r.compared,
         flushed: r.flushed,
         cycles: r.cycles,
-        // Resource conflicts are the reference pipeline's count (see `drive::FastDriver`).
+        // Resource conflicts are the reference pipeline's count (`cycle::Driver` on `FastPipe` counts none).
         conflicts: 0,
     })
 }
