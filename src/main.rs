@@ -154,7 +154,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Cmd::Estimate(a) => {
             let design = Design::new(&a.config.resolve()?)?;
-            let e = chebrdf::cost::estimate::estimate(&design, a.part);
+            let e = chebrdf::cost::estimate::estimate(&design, design.cfg.part());
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&e)?);
             } else {
@@ -163,7 +163,7 @@ fn run(cli: Cli) -> Result<()> {
         }
         Cmd::Synth(a) => {
             let design = Design::new(&a.config.resolve()?)?;
-            let r = chebrdf::rtl::synth::synth(&design, &a.options())?;
+            let r = chebrdf::rtl::synth::synth(&design, &a.options(&design.cfg))?;
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&r)?);
             } else {

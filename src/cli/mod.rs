@@ -198,6 +198,15 @@ pub struct ConfigArgs {
     /// Overflow mode of every requantisation point: saturate or wrap (events are counted).
     #[arg(long)]
     pub overflow: Option<Overflow>,
+    /// Pipeline to this clock (MHz): every block whose estimated path is longer than a
+    /// period on the part is cut into clocked sub-stages (the latency grows, the interval
+    /// does not) [default: one register per stage].
+    #[arg(long, value_name = "MHZ")]
+    pub target_mhz: Option<f64>,
+    /// The part the design is timed (and --target-mhz met) on: hx8k (iCE40, ct256, the
+    /// default) or up5k (iCE40 UltraPlus, sg48).
+    #[arg(long)]
+    pub part: Option<chebrdf::cost::Part>,
 }
 
 impl ConfigArgs {
@@ -216,6 +225,7 @@ impl ConfigArgs {
         }
         set_opt!(w_in, w_d, w_x, w_coef);
         set_opt!(log_segments, log_frac, p_frac, exp_segments, exp_frac);
+        set_opt!(target_mhz, part);
         if let Some(v) = self.w_out {
             c.w_out = v;
         }
@@ -417,9 +427,6 @@ impl CosimArgs {
 pub struct EstimateArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// The iCE40 part the Fmax is for: hx8k (no DSPs, the default) or up5k.
-    #[arg(long, default_value = "hx8k")]
-    pub part: chebrdf::cost::Part,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -429,10 +436,6 @@ pub struct EstimateArgs {
 pub struct SynthArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// The iCE40 part: hx8k (ct256, no DSPs, the default) or up5k (sg48; its DSPs are not
-    /// used, so that the multipliers are LUTs as in the estimate).
-    #[arg(long, default_value = "hx8k")]
-    pub part: chebrdf::cost::Part,
     /// The RTL directory [default: the crate's rtl_model/].
     #[arg(long, value_name = "DIR")]
     pub rtl: Option<PathBuf>,
@@ -454,8 +457,9 @@ pub struct SynthArgs {
 }
 
 impl SynthArgs {
-    pub fn options(&self) -> chebrdf::rtl::synth::Options {
-        let mut o = chebrdf::rtl::synth::Options::new(self.part);
+    /// The options for `cfg` (its part: --part).
+    pub fn options(&self, cfg: &Config) -> chebrdf::rtl::synth::Options {
+        let mut o = chebrdf::rtl::synth::Options::new(cfg.part());
         if let Some(r) = &self.rtl {
             o.rtl = r.clone();
         }
@@ -664,9 +668,6 @@ pub struct SweepArgs {
     /// join the shards' --json outputs with `chebrdf sweep-merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// The part of the Fmax estimate: hx8k or up5k.
-    #[arg(long, default_value = "hx8k")]
-    pub part: chebrdf::cost::Part,
     /// Write one CSV row per point to FILE.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
@@ -703,10 +704,10 @@ impl SweepArgs {
             bail!("--target-lsb must be a non-negative number");
         }
         Ok(chebrdf::runs::sweep::Spec {
+            part: base.part(),
             base,
             params,
             samples,
-            part: self.part,
             shard,
         })
     }

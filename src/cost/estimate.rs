@@ -14,7 +14,7 @@
 //! output register is the block RAM's own. Its read delay and the bad-address mask are on
 //! the path of the stage after the read (`horner1`).
 
-use crate::cost::{self, Block, Cost, Part, RomKind};
+use crate::cost::{self, Cost, Part, RomKind, cuts};
 use crate::device::config::ArgMode;
 use crate::device::design::{Design, StageKind};
 use crate::hw::clock::initiation_interval;
@@ -57,6 +57,11 @@ pub struct StageEstimate {
     pub path_ns: f64,
     /// The clock this stage alone would allow on the part.
     pub fmax_mhz: f64,
+    /// Registers of the stage (1 + its cuts, `target_mhz`).
+    pub depth: usize,
+    /// A cut stage's sub-stage paths (HX8K ns), in order; empty when uncut.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sub_paths_ns: Vec<f64>,
 }
 
 /// The ROM as the estimate sees it.
@@ -132,26 +137,10 @@ fn register_bits(d: &Design, kind: StageKind, c_bits: u32) -> u32 {
         }
 }
 
-/// The estimate of `d` on `part`.
+/// The estimate of `d` on `part` (the cuts of `d` were chosen for `d.cfg.part()`; another
+/// part times the same structure).
 pub fn estimate(d: &Design, part: Part) -> Estimate {
-    let c = &d.cfg;
     let f = &d.fmt;
-    let r = &c.rounding;
-    let ovf = c.overflow;
-    let sat = ovf == crate::hw::fixed_point::Overflow::Saturate;
-    let xl = d.explog.as_ref().map(|x| {
-        let (ln, lt, ll) = x.log.cost(sat, r.log);
-        let (et, ey) = x.exp.cost(x.fmt.y, r.exp, r.out, sat);
-        let mn = x.mul.cost(x.fmt.l, d.w.w_n, x.fmt.p, r.p, sat);
-        let ey = ey.then(crate::device::blocks::clamp::cost(
-            x.fmt.y.width(),
-            f.out.width(),
-        ));
-        [ln, lt, ll, mn, et, ey]
-    });
-    let (angle1, angle2) = d.angle.cost(&d.fmt, r, ovf);
-    let max_e = d.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
-    let (h1, h2) = d.horner.cost(&d.fmt, c.micro, max_e, r, ovf);
     let (rom_kind, rom_block) = d.rom.cost(d.w.w_n);
     let live = d.rom.live_bits();
     let live_total: u32 = live.iter().sum();
@@ -163,28 +152,10 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
 
     let mut stages = Vec::new();
     let mut total = Cost::ZERO;
-    for &kind in &d.stages {
-        let mut b = match kind {
-            StageKind::Dot | StageKind::DotLn | StageKind::DotVr => {
-                crate::device::blocks::dot_product::cost(f.vin, f.d, r.dot, ovf)
-            }
-            StageKind::Reflect => crate::device::blocks::reflect::cost(f.d, f.vin, r.reflect, ovf),
-            StageKind::AngleRoot => angle1,
-            StageKind::AngleX => angle2,
-            StageKind::CosineT => crate::device::blocks::cosine_unit::cost(f.d, f.x, r.x, ovf),
-            StageKind::Fetch => Block::NONE,
-            StageKind::Horner1 => h1,
-            StageKind::Horner2 => h2.then(crate::device::blocks::clamp::cost(
-                f.y.width(),
-                f.out.width(),
-            )),
-            StageKind::LogNorm => xl.expect("explog")[0],
-            StageKind::LogT => xl.expect("explog")[1],
-            StageKind::LogL => xl.expect("explog")[2],
-            StageKind::MulN => xl.expect("explog")[3],
-            StageKind::ExpT => xl.expect("explog")[4],
-            StageKind::ExpY => xl.expect("explog")[5],
-        };
+    for (&kind, cut) in d.stages.iter().zip(&d.cuts) {
+        // The segments of the stage (the ROM's read delay on horner1's, `cuts::logic`).
+        let logic = cuts::logic(d, kind);
+        let mut b = logic.block();
         // The ROM is read by the argument stage; its output register starts horner1's path.
         if matches!(
             kind,
@@ -192,10 +163,13 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         ) {
             b.cost += rom_block.cost;
         }
-        if kind == StageKind::Horner1 {
-            b.delay_ns += rom_block.delay_ns;
+        let mut bits = register_bits(d, kind, c_bits);
+        let mut sub_paths_ns = Vec::new();
+        if cut.depth > 1 {
+            bits += cuts::added_register_bits(&logic, cut, cuts::through_bits(d, kind));
+            sub_paths_ns = cuts::sub_paths(&logic, cut);
+            b.delay_ns = sub_paths_ns.iter().copied().fold(0.0, f64::max);
         }
-        let bits = register_bits(d, kind, c_bits);
         let cost = b.cost + cost::reg(bits);
         total += cost;
         stages.push(StageEstimate {
@@ -205,6 +179,8 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
             register_bits: bits,
             path_ns: b.delay_ns,
             fmax_mhz: part.fmax_mhz(b.delay_ns),
+            depth: cut.depth,
+            sub_paths_ns,
         });
     }
     // Valid and handshake glue of the unit.

@@ -210,6 +210,23 @@ pub fn macc(a: Operand, b: Operand, addends: u32, w_sum: u32) -> Block {
     }
 }
 
+/// [`macc`] as two segments a pipeline register may go between: the product (with the
+/// whole `$macc`'s area) and the level its addends add. Chained, they are [`macc`].
+pub fn macc_split(a: Operand, b: Operand, addends: u32, w_sum: u32) -> (Block, Block) {
+    let m = macc(a, b, addends, w_sum);
+    let p = mul(a, b).delay_ns;
+    (
+        Block {
+            cost: m.cost,
+            delay_ns: p,
+        },
+        Block {
+            cost: Cost::ZERO,
+            delay_ns: m.delay_ns - p + T_MERGE_NS,
+        },
+    )
+}
+
 /// A left barrel shifter `x << e` of a `w`-bit value by `0..=max_shift`, result kept to
 /// `w_out` bits: one 2:1 mux level per bit of the shift amount.
 pub fn barrel_shift(w: u32, max_shift: u32, w_out: u32) -> Block {
@@ -305,21 +322,34 @@ pub fn rom(words: u64, width: u32) -> (RomKind, Block) {
 /// delay is the sum of the iterations', a carry chain and about three LUT levels and nets
 /// each (measured 5.7 ns per 18-bit iteration).
 pub fn isqrt(radicand: u32, round: bool) -> Block {
+    let (step, h, rounding) = isqrt_steps(radicand, round);
+    let b = Block {
+        cost: step.cost * h as f64,
+        delay_ns: step.delay_ns * h as f64,
+    };
+    b.then(rounding)
+}
+
+/// [`isqrt`] as the places a pipeline register can go between: one iteration (of `h`)
+/// and the rounding correction after them (`Block::NONE` without rounding).
+pub fn isqrt_steps(radicand: u32, round: bool) -> (Block, u32, Block) {
     let h = radicand.div_ceil(2).max(1);
-    let bits = (h * (h + 2)) as f64;
-    let mut b = Block {
+    let bits = (h + 2) as f64;
+    let step = Block {
         cost: Cost {
             ge: 6.0 * bits,
             lut4: 2.7 * bits,
             carry: 1.5 * bits,
             ..Cost::ZERO
         },
-        delay_ns: h as f64 * (3.0 + T_CARRY_NS * (h + 2) as f64),
+        delay_ns: 3.0 + T_CARRY_NS * (h + 2) as f64,
     };
-    if round {
-        b = b.then(cmp(h + 2)).then(add(h));
-    }
-    b
+    let rounding = if round {
+        cmp(h + 2).then(add(h))
+    } else {
+        Block::NONE
+    };
+    (step, h, rounding)
 }
 
 /// Restoring array divider, `n`-bit dividend by `d`-bit divisor to an `n`-bit quotient:

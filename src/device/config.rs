@@ -226,6 +226,12 @@ pub struct Config {
     /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub exp_frac: Option<u32>,
+    /// The clock (MHz) the pipeline is cut for (`cost::cuts`); none: one register per stage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_mhz: Option<f64>,
+    /// The part the cost model times (and `target_mhz` is met on); none: the HX8K.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub part: Option<crate::cost::Part>,
 }
 
 impl Default for Config {
@@ -250,6 +256,8 @@ impl Default for Config {
             p_frac: None,
             exp_segments: None,
             exp_frac: None,
+            target_mhz: None,
+            part: None,
         }
     }
 }
@@ -265,6 +273,10 @@ pub const W_OUT_MAX: u32 = 16;
 pub const N_MAX_LIMIT: u32 = 4096;
 /// Most segments of an explog table (`log_segments`, `exp_segments`; a power of two).
 pub const SEGMENTS_MAX: u32 = 256;
+/// Accepted target clocks (MHz): from a clock every stage meets uncut to one beyond what
+/// the parts' fastest register-to-register path allows.
+pub const TARGET_MHZ_MIN: f64 = 1.0;
+pub const TARGET_MHZ_MAX: f64 = 400.0;
 /// The f64 mantissa: no intermediate may be wider.
 pub const MANTISSA_BITS: u32 = 53;
 
@@ -281,6 +293,11 @@ pub struct Widths {
 }
 
 impl Config {
+    /// The part the design is costed and cut for.
+    pub fn part(&self) -> crate::cost::Part {
+        self.part.unwrap_or_default()
+    }
+
     /// Reads a JSON configuration file (keys as in this struct; unknown keys are errors).
     pub fn from_json_file(path: &Path) -> Result<Config> {
         let err = |msg: String| Error::ConfigFile {
@@ -358,6 +375,13 @@ impl Config {
             return Err(Error::Config(format!(
                 "n_max = {} is outside the accepted range 1..={N_MAX_LIMIT}",
                 self.n_max
+            )));
+        }
+        if let Some(f) = self.target_mhz
+            && !(f.is_finite() && (TARGET_MHZ_MIN..=TARGET_MHZ_MAX).contains(&f))
+        {
+            return Err(Error::Config(format!(
+                "target_mhz = {f} is outside the accepted range {TARGET_MHZ_MIN}..={TARGET_MHZ_MAX}"
             )));
         }
         if !(self.tol.is_finite() && self.tol > 0.0 && self.tol < 1.0) {

@@ -15,6 +15,8 @@
 //!
 //! Latency = number of stages: blinn/angle 5, phong/angle 7, blinn/cosine 4, phong/cosine 6,
 //! core 3, in both micro-architectures; the interval is 1 (`parallel`) or 2 (`shared`).
+//! With `target_mhz`, a stage's block may be cut into several registers (`cost::cuts`):
+//! the latency is then the number of registers, the interval does not change.
 
 use crate::device::blocks::angle_unit::Root;
 use crate::device::blocks::clamp::clamp;
@@ -225,19 +227,28 @@ impl Design {
     }
 }
 
+/// The clocked datapath: one register per entry of `Design::registers`. A cut stage's
+/// registers before its last carry the token along (the RTL's hold the block's partial
+/// results there, which no port shows); its last computes the stage, so that every value
+/// a port or a stage register shows appears on the cycle the RTL's does.
 impl Kernel for &Design {
     type Token = Token;
     fn depth(&self) -> usize {
-        self.stages.len()
+        self.registers.len()
     }
     #[inline]
-    fn eval(&self, stage: usize, input: &Token) -> Token {
-        self.eval_stage(self.stages[stage], input)
+    fn eval(&self, reg: usize, input: &Token) -> Token {
+        let mut o = *input;
+        self.eval_into(reg, input, &mut o);
+        o
     }
     #[inline]
-    fn eval_into(&self, stage: usize, input: &Token, out: &mut Token) {
+    fn eval_into(&self, reg: usize, input: &Token, out: &mut Token) {
         *out = *input;
-        self.run_stage(self.stages[stage], out);
+        let (stage, last) = self.registers[reg];
+        if last {
+            self.run_stage(self.stages[stage], out);
+        }
     }
     fn resource(&self, stage: usize) -> Option<&'static str> {
         Design::resource(self, stage)

@@ -83,8 +83,33 @@ impl StageKind {
     }
 }
 
-/// Largest pipeline depth of any configuration (phong, explog).
+/// Largest number of stages of any configuration (phong, explog).
 pub const MAX_DEPTH: usize = 9;
+
+/// Largest latency a configuration's cuts may reach (the port-level models keep a token's
+/// code per register in a ring of this many slots and the valid bits in a `u64`).
+pub const MAX_LATENCY: usize = 48;
+
+/// Where a stage's block is cut into clocked sub-stages (`../shared/SPEC.md` section 11):
+/// one bit mask per parallel path of the block (`cost::cuts` names the places each bit
+/// stands for; `rtl_model/` takes the masks as the `CUT_*` parameters), and the number of
+/// registers the stage then has. A stage without cuts has `depth` 1 and is today's stage.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Cut {
+    /// One mask per path: bit `i` set puts a register after the path's segment `i`.
+    pub masks: Vec<u64>,
+    /// Registers of the stage: 1 + the most cuts of any path.
+    pub depth: usize,
+}
+
+impl Cut {
+    pub fn none(paths: usize) -> Cut {
+        Cut {
+            masks: vec![0; paths],
+            depth: 1,
+        }
+    }
+}
 
 /// The stages of a configuration, in order, and their number. A `const fn`, so that the fast
 /// kernels can fix the stage list at compile time from the same definition.
@@ -153,6 +178,11 @@ pub struct Design {
     /// only the front end: `rom` is empty).
     pub explog: Option<Explog>,
     pub stages: Vec<StageKind>,
+    /// Each stage's cuts (parallel to `stages`; every depth 1 without `target_mhz`).
+    pub cuts: Vec<Cut>,
+    /// The registers in order: the stage each belongs to, and whether it is the stage's
+    /// last (the one that holds the stage's outputs; the others carry the token along).
+    pub registers: Vec<(usize, bool)>,
 }
 
 /// The explog unit's own blocks and formats.
@@ -227,7 +257,7 @@ impl Design {
         let fmt = Formats::new(cfg.arg, &w, &rom)?;
         let (r, ovf) = (&cfg.rounding, cfg.overflow);
         let (list, depth) = stage_list(cfg.unit, cfg.model, cfg.arg);
-        let design = Design {
+        let mut design = Design {
             cfg: cfg.clone(),
             w,
             dot: DotProduct::new(fmt.vin, fmt.d, r.dot, ovf),
@@ -239,8 +269,19 @@ impl Design {
             rom,
             explog,
             stages: list[..depth].to_vec(),
+            cuts: Vec::new(),
+            registers: Vec::new(),
         };
         design.check_intermediates()?;
+        let cuts = match cfg.target_mhz {
+            Some(f) => crate::cost::cuts::choose(&design, f, cfg.part())?,
+            None => design
+                .stages
+                .iter()
+                .map(|&k| Cut::none(crate::cost::cuts::paths(k)))
+                .collect(),
+        };
+        design.set_cuts(cuts)?;
         Ok(design)
     }
 
@@ -268,14 +309,52 @@ impl Design {
         Ok(())
     }
 
-    /// Pipeline depth: one register per stage, so the latency in cycles.
-    pub fn latency(&self) -> usize {
-        self.stages.len()
+    /// Installs `cuts` (one per stage) and the register list they give.
+    pub fn set_cuts(&mut self, cuts: Vec<Cut>) -> Result<()> {
+        assert_eq!(cuts.len(), self.stages.len());
+        if self.cfg.micro == Micro::Shared
+            && self.stages.iter().zip(&cuts).any(|(k, c)| {
+                matches!(k, StageKind::Horner1 | StageKind::Horner2) && c.depth > 1
+            })
+        {
+            return Err(crate::Error::Config(
+                "the shared micro-architecture's Horner stages cannot be cut (its one \
+                 multiplier serves both steps in adjacent cycles)"
+                    .into(),
+            ));
+        }
+        let registers: Vec<(usize, bool)> = cuts
+            .iter()
+            .enumerate()
+            .flat_map(|(i, c)| (0..c.depth).map(move |j| (i, j + 1 == c.depth)))
+            .collect();
+        if registers.len() > MAX_LATENCY {
+            return Err(crate::Error::Config(format!(
+                "the cuts give a latency of {} cycles, more than the {MAX_LATENCY} the models \
+                 support: lower target_mhz",
+                registers.len()
+            )));
+        }
+        self.cuts = cuts;
+        self.registers = registers;
+        Ok(())
     }
 
-    /// Which shared resource a stage uses, if any. In `shared`, both Horner stages use the
-    /// one multiplier; the initiation interval follows from this (see `clock`).
-    pub fn resource(&self, stage: usize) -> Option<&'static str> {
+    /// Whether any stage is cut (the vector files then carry the `CUT_*` parameters).
+    pub fn is_cut(&self) -> bool {
+        self.cuts.iter().any(|c| c.depth > 1)
+    }
+
+    /// Pipeline depth: one register per stage and one per cut, so the latency in cycles.
+    pub fn latency(&self) -> usize {
+        self.registers.len()
+    }
+
+    /// Which shared resource register `reg`'s logic uses, if any. In `shared`, both Horner
+    /// stages use the one multiplier; the initiation interval follows from this (see
+    /// `clock`).
+    pub fn resource(&self, reg: usize) -> Option<&'static str> {
+        let (stage, _) = self.registers[reg];
         match (self.cfg.micro, self.stages[stage]) {
             (Micro::Shared, StageKind::Horner1 | StageKind::Horner2) => Some("horner_mul"),
             _ => None,

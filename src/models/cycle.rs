@@ -254,8 +254,13 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
     }
     s.push(("out_valid".into(), 1));
     s.push(("out".into(), f.out.width()));
-    for k in &d.stages {
+    for (k, cut) in d.stages.iter().zip(&d.cuts) {
         let st = k.name();
+        // A cut stage's registers before its last: their valid bits (the data there is
+        // the block's partial results in the RTL, which the model does not form).
+        for c in 1..cut.depth {
+            s.push((format!("{st}_c{c}_valid"), 1));
+        }
         s.push((format!("{st}_valid"), 1));
         for (field, w) in stage_fields(d, *k) {
             s.push((format!("{st}_{field}"), w));
@@ -347,10 +352,13 @@ pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
 pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
     let mut v = Vec::new();
     let f = &d.fmt;
-    for (i, k) in d.stages.iter().enumerate() {
+    for (i, &(stage, last)) in d.registers.iter().enumerate() {
         let (t, valid) = pipe.register(i);
         v.push(valid as u64);
-        match k {
+        if !last {
+            continue;
+        }
+        match &d.stages[stage] {
             StageKind::Dot | StageKind::DotVr => v.push(f.d.to_bits(t.d)),
             StageKind::DotLn => v.push(f.d.to_bits(t.ln)),
             StageKind::Reflect => v.extend(t.r.map(|c| f.vin.to_bits(c))),

@@ -147,7 +147,8 @@ impl AngleUnit {
         f: &Formats,
         r: &RoundingPoints,
         ovf: Overflow,
-    ) -> (cost::Block, cost::Block) {
+    ) -> (cost::StageLogic, cost::StageLogic) {
+        use cost::Seg;
         let sat = ovf == Overflow::Saturate;
         let (fd, fs, fk, fq) = (f.d.frac_bits, f.s.frac_bits, f.k.frac_bits, f.q.frac_bits);
         let x = Format::unsigned(1, fs);
@@ -156,22 +157,52 @@ impl AngleUnit {
         let tests = cost::cmp_const(f.d.width())
             .beside(cost::logic((f.d.width() as f64 / 3.0).ceil(), 1.0));
         let u = cost::sub(uw).beside(tests).then(cost::mux(uw, 2));
-        let root = cost::isqrt(2 * fs + 2, r.sqrt != Rounding::Trunc);
-        let p = cost::mul_const(uw, self.k2 as u64)
-            .then(cost::add(pw))
-            .then(cost::requantize(pw, fd as i32 - 1, f.k, r.poly, sat));
-        let q = cost::mul(f.k.into(), cost::Operand::unsigned(uw)).then(cost::requantize(
-            pw,
-            (fk + fd - 1 - fq) as i32,
-            f.q,
-            r.poly,
-            sat,
-        ));
-        let stage1 = u.then(root.beside(p.then(q)));
+        // Stage 1's two paths from u (`CUT_SQRT`, `CUT_POLY`): the square root's
+        // iterations, and the polynomial's product, p, product, q.
+        let rw = 2 * fs + 2;
+        let (step, h, rounding) = cost::isqrt_steps(rw, r.sqrt != Rounding::Trunc);
+        let mut sqrt = vec![Seg::new(u, rw)];
+        for j in 1..=h {
+            // After the first, each iteration's boundary with the one before merges no
+            // LUT level (their sum is the unrolled recurrence's measured delay).
+            let mut it = step;
+            if j > 1 {
+                it.delay_ns += cost::T_MERGE_NS;
+            }
+            // The remainder, the root's j bits and the radicand's unread bit pairs.
+            sqrt.push(Seg::new(it, h + 2 + j + 2 * (h - j)));
+        }
+        // The rounding correction (empty when the root truncates); nothing follows it.
+        sqrt.push(Seg::new(rounding, f.s.width()));
+        let p_full = cost::mul_const(uw, self.k2 as u64).then(cost::add(pw));
+        // The polynomial path starts from u too; its area is booked on the root's path.
+        let p_first = cost::Block {
+            cost: p_full.cost,
+            delay_ns: u.then(p_full).delay_ns,
+        };
+        let poly = vec![
+            Seg::new(p_first, pw + uw),
+            Seg::new(cost::requantize(pw, fd as i32 - 1, f.k, r.poly, sat), f.k.width() + uw),
+            Seg::new(cost::mul(f.k.into(), cost::Operand::unsigned(uw)), pw),
+            Seg::new(
+                cost::requantize(pw, (fk + fd - 1 - fq) as i32, f.q, r.poly, sat),
+                f.q.width(),
+            ),
+        ];
+        let stage1 = cost::StageLogic {
+            paths: vec![sqrt, poly],
+        };
         let fw = f.s.width() + f.q.width() + 2;
-        let stage2 = cost::mul(f.s.into(), cost::Operand::unsigned(f.q.width() + 1)).then(
-            cost::requantize(fw, (fs + fq - x.frac_bits) as i32, x, r.x, sat),
-        );
+        let stage2 = cost::StageLogic::path(vec![
+            Seg::new(
+                cost::mul(f.s.into(), cost::Operand::unsigned(f.q.width() + 1)),
+                fw,
+            ),
+            Seg::new(
+                cost::requantize(fw, (fs + fq - x.frac_bits) as i32, x, r.x, sat),
+                x.width(),
+            ),
+        ]);
         (stage1, stage2)
     }
 }

@@ -48,20 +48,37 @@ pub const fn full_width(vin: Format) -> u32 {
 /// The unit's area and delay (`rtl_model/brdf_dot_product.v`): three `vin x vin` products
 /// summed in one compression tree (Yosys folds the two additions into the multipliers'
 /// trees: 12 % more LUTs than three products alone, and about 5 ns), then `dot`.
-pub fn cost(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+///
+/// Two segments (a pipeline cut, `CUT_DOT`, goes between them): the three products, then
+/// their sum and the requantisation.
+pub fn cost(
+    vin: Format,
+    d_fmt: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> cost::StageLogic {
     let m = cost::mul(vin.into(), vin.into());
-    let tree = cost::Block {
+    let products = cost::Block {
         cost: m.cost * (3.0 * 1.12),
-        delay_ns: m.delay_ns + 5.0,
+        delay_ns: m.delay_ns,
+    };
+    // The adder tree's 5 ns, and the merge `then` takes off at the products' boundary.
+    let sum = cost::Block {
+        cost: cost::Cost::ZERO,
+        delay_ns: 5.0 + cost::T_MERGE_NS,
     };
     let shift = 2 * vin.frac_bits as i32 - d_fmt.frac_bits as i32;
-    tree.then(cost::requantize(
+    let req = cost::requantize(
         full_width(vin),
         shift,
         d_fmt,
         rounding,
         overflow == Overflow::Saturate,
-    ))
+    );
+    cost::StageLogic::path(vec![
+        cost::Seg::new(products, 3 * (2 * vin.width() - 1)),
+        cost::Seg::new(sum.then(req), d_fmt.width()),
+    ])
 }
 
 #[cfg(test)]

@@ -134,8 +134,8 @@ impl Exp2Unit {
         r_exp: Rounding,
         r_out: Rounding,
         sat: bool,
-    ) -> (cost::Block, cost::Block) {
-        let (read, s1, s2) = self.table.cost(sat, r_exp);
+    ) -> (cost::StageLogic, cost::StageLogic) {
+        let (read, mut s1, s2) = self.table.cost(sat, r_exp);
         let l = &self.table.layout;
         let cmp = cost::cmp_const(crate::device::config::bits_for(self.i_max as u64 + 2));
         let we = l.y.width();
@@ -147,7 +147,11 @@ impl Exp2Unit {
             r_out,
             sat,
         );
-        (read.beside(cmp).then(s1), s2.then(shift).then(req))
+        s1[0].block = read.beside(cmp).then(s1[0].block);
+        (
+            cost::StageLogic::path(s1.to_vec()),
+            cost::StageLogic::path(s2.to_vec()).then(shift).then(req),
+        )
     }
 }
 

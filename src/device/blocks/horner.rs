@@ -98,7 +98,8 @@ impl Horner {
         max_e: u32,
         r: &RoundingPoints,
         ovf: Overflow,
-    ) -> (cost::Block, cost::Block) {
+    ) -> (cost::StageLogic, cost::StageLogic) {
+        use cost::{Seg, StageLogic};
         let sat = ovf == Overflow::Saturate;
         let (wx, wxs) = (f.x.width(), f.xs.width());
         let mw = f.ab.width().max(f.t.width());
@@ -114,9 +115,21 @@ impl Horner {
         let req_y = cost::requantize(pw, shift_y, f.y, r.out, sat);
         let xs_op = cost::Operand::unsigned(wxs);
         match micro {
+            // The cuts of `CUT_HORNER1` (after x', after the product) and `CUT_HORNER2`
+            // (after the product); B, C and x' travel to where they are added or used.
             Micro::Parallel => {
-                let s1 = arg.then(cost::macc(f.ab.into(), xs_op, 1, pw)).then(req_t);
-                let s2 = cost::macc(f.t.into(), xs_op, 1, pw).then(req_y);
+                let (p1, a1) = cost::macc_split(f.ab.into(), xs_op, 1, pw);
+                let (p2, a2) = cost::macc_split(f.t.into(), xs_op, 1, pw);
+                let (wab, wc) = (f.ab.width(), f.c.width());
+                let s1 = StageLogic::path(vec![
+                    Seg::new(arg, wxs + 1 + 2 * wab),
+                    Seg::new(p1, pw + wab + wxs + 1),
+                    Seg::new(a1.then(req_t), f.t.width() + wxs + 1),
+                ]);
+                let s2 = StageLogic::path(vec![
+                    Seg::new(p2, pw + wc),
+                    Seg::new(a2.then(req_y), f.y.width()),
+                ]);
                 (s1, s2)
             }
             Micro::Shared => {
@@ -136,7 +149,8 @@ impl Horner {
                     cost: add.cost + req_y.cost,
                     delay_ns: path2.delay_ns,
                 };
-                (s1, s2)
+                // Never cut: the one multiplier serves the two steps in adjacent cycles.
+                (StageLogic::whole(s1), StageLogic::whole(s2))
             }
         }
     }

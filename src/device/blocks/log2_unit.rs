@@ -161,7 +161,11 @@ impl Log2Unit {
     /// The three stages' area and delay: `(log_norm, log_t, log_l)`. The normaliser is a
     /// compare and a 2-way mux per step over `fd + 1` bits; the table is read in the same
     /// stage; `L = l - k` is an adder on the integer bits.
-    pub fn cost(&self, sat: bool, r: Rounding) -> (cost::Block, cost::Block, cost::Block) {
+    pub fn cost(
+        &self,
+        sat: bool,
+        r: Rounding,
+    ) -> (cost::StageLogic, cost::StageLogic, cost::StageLogic) {
         let w = self.fd + 1;
         let clamp = cost::cmp(w + 1)
             .beside(cost::cmp(w + 1))
@@ -173,7 +177,11 @@ impl Log2Unit {
         let (read, s1, s2) = self.table.cost(sat, r);
         let k_bits = crate::device::config::bits_for(self.fd as u64);
         let sub = cost::add(k_bits + 2);
-        (norm.then(read), s1, s2.then(sub))
+        (
+            cost::StageLogic::whole(norm.then(read)),
+            cost::StageLogic::path(s1.to_vec()),
+            cost::StageLogic::path(s2.to_vec()).then(sub),
+        )
     }
 }
 

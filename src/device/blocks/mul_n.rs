@@ -46,7 +46,17 @@ impl MulN {
     /// select fans out to every bit of the mux: placed (nextpnr, docs/calibration.md rows
     /// c17, c18) this stage was 9 ns slower than a LUT-tree compare predicts, as the shared
     /// Horner muxes were (the same 3.5 ns of fan-out, `horner::Horner::cost`).
-    pub fn cost(&self, l: Format, w_n: u32, p: Format, r: Rounding, sat: bool) -> cost::Block {
+    ///
+    /// Two segments (`CUT_MUL_N` between them): the product (and the range check of n
+    /// beside it), then the clamp and the requantisation.
+    pub fn cost(
+        &self,
+        l: Format,
+        w_n: u32,
+        p: Format,
+        r: Rounding,
+        sat: bool,
+    ) -> cost::StageLogic {
         let w = l.width() + w_n;
         let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
         let mut select = cost::mux(p.width() + 2, 2);
@@ -54,9 +64,13 @@ impl MulN {
         let clampb = cost::cmp(w).then(select);
         let shift = l.frac_bits as i32 - p.frac_bits as i32;
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
-        m.then(clampb)
-            .then(cost::requantize(w, shift, p, r, sat))
-            .beside(bad)
+        cost::StageLogic::path(vec![
+            cost::Seg::new(m.beside(bad), w + 1 + 1),
+            cost::Seg::new(
+                clampb.then(cost::requantize(w, shift, p, r, sat)),
+                p.width() + 1,
+            ),
+        ])
     }
 }
 

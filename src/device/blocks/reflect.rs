@@ -45,16 +45,28 @@ pub const fn full_width(d_fmt: Format, vin: Format) -> u32 {
 
 /// The step's area and delay (`rtl_model/brdf_reflect.v`): per component, one
 /// `ln x N_i` product with `L_i` subtracted in its tree, and `reflect`.
-pub fn cost(d_fmt: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+///
+/// Two segments (`CUT_REFLECT` between them): the products `ln N`, then `- L` and the
+/// requantisation (L travels to the second).
+pub fn cost(
+    d_fmt: Format,
+    vin: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> cost::StageLogic {
     let fw = full_width(d_fmt, vin);
-    let one = cost::macc(d_fmt.into(), vin.into(), 1, fw).then(cost::requantize(
+    let (prod, add) = cost::macc_split(d_fmt.into(), vin.into(), 1, fw);
+    let req = cost::requantize(
         fw,
         d_fmt.frac_bits as i32,
         vin,
         rounding,
         overflow == Overflow::Saturate,
-    ));
-    one.times(3)
+    );
+    cost::StageLogic::path(vec![
+        cost::Seg::new(prod.times(3), 3 * (d_fmt.width() + 2 * vin.width())),
+        cost::Seg::new(add.then(req).times(3), 3 * vin.width()),
+    ])
 }
 
 #[cfg(test)]

@@ -276,27 +276,34 @@ impl SegTable {
 
     /// The table's read port (a registered ROM: LUTs up to 64 words, as Yosys places it)
     /// and the two Horner steps, `(read, step1, step2)`.
-    pub fn cost(&self, sat: bool, r: Rounding) -> (cost::Block, cost::Block, cost::Block) {
+    ///
+    /// Each step is two segments (a cut, `CUT_LOG_T` and the like, goes between them): the
+    /// product, then the addend and the requantisation.
+    pub fn cost(&self, sat: bool, r: Rounding) -> (cost::Block, [cost::Seg; 2], [cost::Seg; 2]) {
+        use cost::Seg;
         let l = &self.layout;
         let read = cost::rom(self.words.len() as u64, l.word_bits()).1;
         let wr = cost::Operand::unsigned(l.fr);
         let p1 = l.w_a + l.fr + 1;
-        let s1 = cost::macc(
-            cost::Operand::signed(l.w_a),
-            wr,
-            1,
-            p1.max(l.w_b + l.fr) + 1,
-        )
-        .then(cost::requantize(p1 + 1, l.fr as i32, l.t, r, sat));
+        let (m1, a1) =
+            cost::macc_split(cost::Operand::signed(l.w_a), wr, 1, p1.max(l.w_b + l.fr) + 1);
+        let s1 = [
+            Seg::new(m1, p1 + l.w_b),
+            Seg::new(
+                a1.then(cost::requantize(p1 + 1, l.fr as i32, l.t, r, sat)),
+                l.t.width(),
+            ),
+        ];
         let p2 = l.t.width() + l.fr + 1;
         let shift2 = (l.t.frac_bits + l.fr) as i32 - l.y.frac_bits as i32;
-        let s2 = cost::macc(l.t.into(), wr, 1, p2.max(l.w_c + l.fr) + 1).then(cost::requantize(
-            p2 + 1,
-            shift2,
-            l.y,
-            r,
-            sat,
-        ));
+        let (m2, a2) = cost::macc_split(l.t.into(), wr, 1, p2.max(l.w_c + l.fr) + 1);
+        let s2 = [
+            Seg::new(m2, p2 + l.w_c),
+            Seg::new(
+                a2.then(cost::requantize(p2 + 1, shift2, l.y, r, sat)),
+                l.y.width(),
+            ),
+        ];
         (read, s1, s2)
     }
 }

@@ -84,7 +84,22 @@ pub struct FastPipe {
     valid: u32,
     /// Valid bits that hold `in_ready` low: the first `ii - 1` registers.
     busy_mask: u32,
+    /// A cut design's further registers (`Design::registers` beyond one per stage), as a
+    /// delay line after the last stage: the ports see the same (see `tail_step`).
+    tail: Tail,
     pub cycle: u64,
+}
+
+/// The registers a cut design has beyond one per stage. At the ports, a token's extra
+/// cycles inside cut stages are the same as extra registers after the last stage: every
+/// register moves on the same enabled edges, reset clears every valid bit, and `in_ready`
+/// reads the first register only, which the cuts do not move.
+#[derive(Clone, Debug)]
+struct Tail {
+    len: usize,
+    valid: u64,
+    /// Codes, register 0 first (the one after the last stage).
+    codes: Vec<i64>,
 }
 
 /// What [`FastPipe::drive`] saw.
@@ -108,12 +123,17 @@ impl FastPipe {
             regs: [Reg::default(); MAX_DEPTH],
             valid: 0,
             busy_mask: (1u32 << (ii - 1)) - 1,
+            tail: Tail {
+                len: d.latency() - d.stages.len(),
+                valid: 0,
+                codes: vec![0; d.latency() - d.stages.len()],
+            },
             cycle: 0,
         }
     }
 
     pub fn latency(&self) -> usize {
-        self.depth
+        self.depth + self.tail.len
     }
 
     /// `in_ready` during the current cycle.
@@ -126,11 +146,36 @@ impl FastPipe {
     #[inline]
     pub fn outputs(&self) -> PipeOut {
         let last = self.depth - 1;
+        if self.tail.len > 0 {
+            let t = self.tail.len - 1;
+            return PipeOut {
+                in_ready: self.in_ready(),
+                out_valid: self.tail.valid >> t & 1 == 1,
+                out: self.tail.codes[t],
+            };
+        }
         PipeOut {
             in_ready: self.in_ready(),
             out_valid: self.valid >> last & 1 == 1,
             out: self.regs[last].p0,
         }
+    }
+
+    /// The tail's enabled edge, from the last stage's register before the edge.
+    #[inline(always)]
+    fn tail_step(&mut self) {
+        let t = &mut self.tail;
+        let last = self.depth - 1;
+        for j in (1..t.len).rev() {
+            if t.valid >> (j - 1) & 1 == 1 {
+                t.codes[j] = t.codes[j - 1];
+            }
+        }
+        let v = self.valid >> last & 1;
+        if v == 1 {
+            t.codes[0] = self.regs[last].p0;
+        }
+        t.valid = ((t.valid << 1) | v as u64) & ((1u64 << t.len) - 1);
     }
 
     /// Register `i` and its valid bit.
@@ -206,10 +251,14 @@ impl FastPipe {
         self.cycle += 1;
         if reset {
             self.valid = 0;
+            self.tail.valid = 0;
             return out;
         }
         if !ce {
             return out;
+        }
+        if self.tail.len > 0 {
+            self.tail_step();
         }
         // From the last stage back, so each reads its predecessor's old value.
         for i in (1..depth).rev() {

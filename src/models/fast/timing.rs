@@ -28,19 +28,19 @@ use crate::device::design::Design;
 use crate::hw::clock::initiation_interval;
 use crate::models::cycle::Traffic;
 
-/// Ring slots: more than the at most `MAX_DEPTH - 1` tokens before the last register.
-const RING: usize = 16;
-const _: () = assert!(crate::device::design::MAX_DEPTH < RING);
+/// Ring slots: more than the at most `MAX_LATENCY - 1` tokens before the last register.
+const RING: usize = 64;
+const _: () = assert!(crate::device::design::MAX_LATENCY < RING);
 
 /// The port-level cycle-accurate model over precomputed codes (see the module).
 #[derive(Clone, Debug)]
 pub struct TimingPipe {
     fast: Fast,
     depth: usize,
-    /// Valid bit of register `i` at bit `i`.
-    valid: u32,
+    /// Valid bit of register `i` at bit `i` (every register of a cut stage counts).
+    valid: u64,
     /// Valid bits that hold `in_ready` low: the first `ii - 1` registers.
-    busy_mask: u32,
+    busy_mask: u64,
     /// Codes of the valid tokens in registers `0..depth - 1`, oldest at `head`.
     ring: [u16; RING],
     head: usize,
@@ -56,9 +56,9 @@ impl TimingPipe {
         let ii = initiation_interval(&d);
         TimingPipe {
             fast,
-            depth: d.stages.len(),
+            depth: d.latency(),
             valid: 0,
-            busy_mask: (1u32 << (ii - 1)) - 1,
+            busy_mask: (1u64 << (ii - 1)) - 1,
             ring: [0; RING],
             head: 0,
             len: 0,
@@ -136,7 +136,7 @@ impl TimingPipe {
                 self.len += 1;
             }
         }
-        self.valid = ((self.valid << 1) | take as u32) & ((1u32 << self.depth) - 1);
+        self.valid = ((self.valid << 1) | take as u64) & ((1u64 << self.depth) - 1);
         out
     }
 

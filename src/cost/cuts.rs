@@ -1,0 +1,279 @@
+//! Pipelining to a clock (`../shared/SPEC.md` section 11): where each stage's logic may be
+//! cut into clocked sub-stages, and the cuts that make every sub-stage's estimated path fit
+//! one period of `target_mhz` on the part, as FloPoCo's `frequency=` does for its operators.
+//!
+//! ```text
+//!   stage k:  |r| --[seg 0]--(cut?)--[seg 1]--(cut?)-- ... --[seg m]--> |r|
+//!             (the angle unit's stage 1: two such paths side by side, square root and
+//!              polynomial; the shorter is padded with registers at its end)
+//!
+//!   budget = 1000 / (target_mhz * part timing scale) - T_REG     (HX8K ns)
+//!   each path, greedily from its start: a cut before the segment that would overflow it
+//!   depth(k) = 1 + the most cuts of any path;   latency = sum of depths;   interval as before
+//! ```
+//!
+//! The segments are the blocks' own cost functions (`dot_product::cost`,
+//! `AngleUnit::cost`, ...), so an uncut stage costs what it did and a cut one what its
+//! pieces do. A cut is a register after a segment; [`Cut::masks`] carries one bit per
+//! segment boundary, in the order the RTL's `CUT_*` parameters read them
+//! (docs/design.md section 9 lists every bit).
+
+use crate::Result;
+use crate::cost::{Block, Part, StageLogic, T_REG_NS};
+use crate::device::config::Micro;
+use crate::device::design::{Cut, Design, StageKind};
+
+/// Number of parallel paths of a stage's logic (its masks).
+pub const fn paths(kind: StageKind) -> usize {
+    match kind {
+        StageKind::AngleRoot => 2,
+        _ => 1,
+    }
+}
+
+/// The logic of stage `kind` of `d` as segments (the ROM's read delay on horner1's first,
+/// the clamp on the last stage's last).
+pub fn logic(d: &Design, kind: StageKind) -> StageLogic {
+    let c = &d.cfg;
+    let f = &d.fmt;
+    let r = &c.rounding;
+    let ovf = c.overflow;
+    let sat = ovf == crate::hw::fixed_point::Overflow::Saturate;
+    let clamp = |w_y| crate::device::blocks::clamp::cost(w_y, f.out.width());
+    match kind {
+        StageKind::Dot | StageKind::DotLn | StageKind::DotVr => {
+            crate::device::blocks::dot_product::cost(f.vin, f.d, r.dot, ovf)
+        }
+        StageKind::Reflect => crate::device::blocks::reflect::cost(f.d, f.vin, r.reflect, ovf),
+        StageKind::AngleRoot => d.angle.cost(f, r, ovf).0,
+        StageKind::AngleX => d.angle.cost(f, r, ovf).1,
+        StageKind::CosineT => {
+            StageLogic::whole(crate::device::blocks::cosine_unit::cost(f.d, f.x, r.x, ovf))
+        }
+        StageKind::Fetch => StageLogic::whole(Block::NONE),
+        StageKind::Horner1 | StageKind::Horner2 => {
+            let max_e = d.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
+            let (h1, h2) = d.horner.cost(f, c.micro, max_e, r, ovf);
+            if kind == StageKind::Horner1 {
+                // The ROM's output register starts horner1's path.
+                let mut h1 = h1;
+                h1.paths[0][0].block.delay_ns += d.rom.cost(d.w.w_n).1.delay_ns;
+                h1
+            } else {
+                h2.then(clamp(f.y.width()))
+            }
+        }
+        StageKind::LogNorm | StageKind::LogT | StageKind::LogL => {
+            let (n, t, l) = d.xl().log.cost(sat, r.log);
+            match kind {
+                StageKind::LogNorm => n,
+                StageKind::LogT => t,
+                _ => l,
+            }
+        }
+        StageKind::MulN => {
+            let x = d.xl();
+            x.mul.cost(x.fmt.l, d.w.w_n, x.fmt.p, r.p, sat)
+        }
+        StageKind::ExpT | StageKind::ExpY => {
+            let x = d.xl();
+            let (t, y) = x.exp.cost(x.fmt.y, r.exp, r.out, sat);
+            if kind == StageKind::ExpT {
+                t
+            } else {
+                y.then(clamp(x.fmt.y.width()))
+            }
+        }
+    }
+}
+
+/// The combinational budget of one period at `target_mhz` on `part`, in HX8K ns.
+pub fn budget_ns(target_mhz: f64, part: Part) -> f64 {
+    1000.0 / (target_mhz * part.timing_scale()) - T_REG_NS
+}
+
+/// The cuts of every stage of `d` for `target_mhz` on `part`. Fails, naming the stage, when
+/// one segment alone is longer than the period (or the stage cannot be cut: the shared
+/// micro-architecture's Horner steps).
+pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
+    let budget = budget_ns(target_mhz, part);
+    let mut cuts = Vec::with_capacity(d.stages.len());
+    for &kind in &d.stages {
+        let l = logic(d, kind);
+        let shared_horner = d.cfg.micro == Micro::Shared
+            && matches!(kind, StageKind::Horner1 | StageKind::Horner2);
+        let mut masks = Vec::with_capacity(l.paths.len());
+        for (pi, path) in l.paths.iter().enumerate() {
+            let mut mask = 0u64;
+            let mut run = Block::NONE;
+            for (i, seg) in path.iter().enumerate() {
+                let with = run.then(seg.block);
+                if with.delay_ns > budget && run.delay_ns > 0.0 && !shared_horner {
+                    mask |= 1 << (i - 1);
+                    run = seg.block;
+                } else {
+                    run = with;
+                }
+                if run.delay_ns > budget {
+                    let fmax = part.fmax_mhz(run.delay_ns);
+                    return Err(crate::Error::Config(format!(
+                        "target_mhz = {target_mhz} cannot be met on the {part}: stage {} {} \
+                         takes {:.1} ns alone (at most {fmax:.1} MHz)",
+                        kind.name(),
+                        if shared_horner {
+                            "(the shared multiplier's step, which is not cut)".to_string()
+                        } else {
+                            format!("segment {i} of path {pi}")
+                        },
+                        run.delay_ns,
+                    )));
+                }
+            }
+            masks.push(mask);
+        }
+        let depth = 1 + masks.iter().map(|m| m.count_ones() as usize).max().unwrap_or(0);
+        cuts.push(Cut { masks, depth });
+    }
+    Ok(cuts)
+}
+
+/// Each sub-stage's path (HX8K ns) of a stage cut by `cut`: per register, the longest of
+/// the paths' runs of segments that end there (a padded path's last register has none).
+pub fn sub_paths(l: &StageLogic, cut: &Cut) -> Vec<f64> {
+    let mut out = vec![0.0f64; cut.depth];
+    for (path, &mask) in l.paths.iter().zip(&cut.masks) {
+        let mut sub = 0;
+        let mut run = Block::NONE;
+        for (i, seg) in path.iter().enumerate() {
+            run = run.then(seg.block);
+            if mask >> i & 1 == 1 {
+                out[sub] = out[sub].max(run.delay_ns);
+                sub += 1;
+                run = Block::NONE;
+            }
+        }
+        out[sub] = out[sub].max(run.delay_ns);
+    }
+    out
+}
+
+/// The bits of the registers a stage's cuts add: each path's live signals at its cuts and
+/// at its padding registers, and the fields that travel through the stage (`through`) with
+/// a valid bit per added register.
+pub fn added_register_bits(l: &StageLogic, cut: &Cut, through: u32) -> u32 {
+    let mut bits = 0;
+    for (path, &mask) in l.paths.iter().zip(&cut.masks) {
+        for (i, seg) in path.iter().enumerate() {
+            if mask >> i & 1 == 1 {
+                bits += seg.bits;
+            }
+        }
+        let pad = cut.depth - 1 - mask.count_ones() as usize;
+        bits += pad as u32 * path.last().map_or(0, |s| s.bits);
+    }
+    bits + (cut.depth as u32 - 1) * (through + 1)
+}
+
+/// The fields that pass through stage `kind` untouched (brdf_unit.v's side registers: the
+/// exponent until it is used, the flags, the vectors a later stage reads).
+pub fn through_bits(d: &Design, kind: StageKind) -> u32 {
+    let f = &d.fmt;
+    let (w_in, w_n) = (f.vin.width(), d.w.w_n);
+    match kind {
+        StageKind::Dot | StageKind::DotVr => w_n,
+        StageKind::DotLn => w_n + 9 * w_in,
+        StageKind::Reflect => w_n + 3 * w_in,
+        StageKind::AngleRoot | StageKind::AngleX => w_n + 1,
+        StageKind::CosineT | StageKind::Fetch | StageKind::LogNorm => 0,
+        StageKind::Horner1 => 1 + f.c.width(),
+        StageKind::Horner2 | StageKind::ExpT => 2,
+        StageKind::LogT => {
+            let x = &d.xl().fmt;
+            x.k.width() + x.r_log.width() + x.log.w_c + 1 + w_n
+        }
+        StageKind::LogL => d.xl().fmt.k.width() + 1 + w_n,
+        StageKind::MulN => 1,
+        StageKind::ExpY => 2 + d.xl().fmt.i.width(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::device::config::{ArgMode, Config, FrontEnd, Unit};
+
+    fn design(cfg: Config) -> Design {
+        Design::new(&cfg).unwrap()
+    }
+
+    /// Uncut, the segments chain to the stage's block; cut, every sub-stage fits the
+    /// budget and the deepest path sets the depth.
+    #[test]
+    fn every_sub_stage_fits_the_period_and_uncut_is_one_register() {
+        for unit in [Unit::Paper, Unit::Explog] {
+            for model in [FrontEnd::Blinn, FrontEnd::Phong] {
+                let base = Config {
+                    unit,
+                    model,
+                    ..Config::default()
+                };
+                let d = design(base.clone());
+                assert_eq!(d.latency(), d.stages.len());
+                for f in [10.0, 25.0, 40.0, 50.0] {
+                    let d = design(Config {
+                        target_mhz: Some(f),
+                        ..base.clone()
+                    });
+                    let budget = budget_ns(f, Part::Hx8k);
+                    for (k, c) in d.stages.iter().zip(&d.cuts) {
+                        let l = logic(&d, *k);
+                        let subs = sub_paths(&l, c);
+                        assert_eq!(subs.len(), c.depth);
+                        for s in &subs {
+                            assert!(*s <= budget + 1e-9, "{k:?} at {f} MHz: {s} > {budget}");
+                        }
+                        // No cut that was not needed: the whole stage would not fit.
+                        if c.depth > 1 {
+                            assert!(l.block().delay_ns > budget, "{k:?} cut needlessly");
+                        }
+                    }
+                    assert_eq!(d.latency(), d.cuts.iter().map(|c| c.depth).sum::<usize>());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_faster_clock_never_shortens_the_pipeline() {
+        let mut last = 0;
+        for f in [5.0, 10.0, 20.0, 30.0, 40.0, 45.0, 50.0] {
+            let d = design(Config {
+                target_mhz: Some(f),
+                ..Config::default()
+            });
+            assert!(d.latency() >= last, "{f} MHz: {} < {last}", d.latency());
+            last = d.latency();
+        }
+        assert!(last > 5);
+    }
+
+    #[test]
+    fn an_unreachable_clock_is_an_error_naming_the_stage() {
+        let e = Design::new(&Config {
+            target_mhz: Some(300.0),
+            ..Config::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("cannot be met"), "{e}");
+        let e = Design::new(&Config {
+            target_mhz: Some(40.0),
+            arg: ArgMode::Cosine,
+            micro: Micro::Shared,
+            ..Config::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("horner1") && e.contains("shared"), "{e}");
+    }
+}
