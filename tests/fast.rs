@@ -569,3 +569,127 @@ fn kernel_choice_resolves_or_refuses() {
     }
     assert!("avx3".parse::<Kernel>().is_err());
 }
+
+/// Pipelined configurations (`target_mhz`, both units, parallel and shared): the port-level
+/// models equal the reference pipeline every cycle, the reference driver finds no mismatch,
+/// and against the same design uncut (an independent reading of "cuts add registers and
+/// change nothing else") the ports show the same `in_ready` every cycle and the same
+/// outputs exactly `latency - stages` enabled edges later.
+#[test]
+fn pipelined_configurations_are_the_uncut_unit_delayed() {
+    let mut cut_designs = 0;
+    for (unit, micro, model, arg, mhz) in [
+        (
+            Unit::Paper,
+            Micro::Parallel,
+            FrontEnd::Blinn,
+            ArgMode::Angle,
+            40.0,
+        ),
+        (
+            Unit::Paper,
+            Micro::Parallel,
+            FrontEnd::Phong,
+            ArgMode::Angle,
+            50.0,
+        ),
+        (
+            Unit::Paper,
+            Micro::Parallel,
+            FrontEnd::Blinn,
+            ArgMode::Cosine,
+            45.0,
+        ),
+        (
+            Unit::Paper,
+            Micro::Shared,
+            FrontEnd::Blinn,
+            ArgMode::Angle,
+            30.0,
+        ),
+        (
+            Unit::Paper,
+            Micro::Parallel,
+            FrontEnd::Blinn,
+            ArgMode::Core,
+            50.0,
+        ),
+        (
+            Unit::Explog,
+            Micro::Parallel,
+            FrontEnd::Blinn,
+            ArgMode::Angle,
+            40.0,
+        ),
+        (
+            Unit::Explog,
+            Micro::Parallel,
+            FrontEnd::Phong,
+            ArgMode::Angle,
+            50.0,
+        ),
+    ] {
+        let base = Config {
+            unit,
+            micro,
+            model,
+            arg,
+            ..Config::default()
+        };
+        let cfg = Config {
+            target_mhz: Some(mhz),
+            ..base.clone()
+        };
+        let d = Design::new(&cfg).unwrap_or_else(|e| panic!("{cfg:?}: {e}"));
+        let u = Design::new(&base).unwrap();
+        assert_eq!(d.latency(), d.cuts.iter().map(|c| c.depth).sum::<usize>());
+        let extra = d.latency() - u.latency();
+        if extra > 0 {
+            cut_designs += 1;
+        }
+        for (seed, p_ce, p_valid, p_reset) in [(1, 1.0, 1.0, 0.0), (2, 0.7, 0.8, 0.01)] {
+            timing_every_cycle(&d, seed, p_ce, p_valid, p_reset, 2000)
+                .unwrap_or_else(|e| panic!("{cfg:?} seed {seed}: {e}"));
+        }
+        let ins = inputs(&d, 9, 400);
+        let mut codes = vec![0u16; ins.len()];
+        Fast::new(&d).eval_codes(&ins, &mut codes);
+        let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
+        let mut drv = Driver::new(&d, feed, Traffic::random(9));
+        while drv.next().is_some() {}
+        assert_eq!(drv.mismatches, 0, "{cfg:?}");
+        // Cut against uncut: outputs of the uncut pipeline `extra` enabled edges later.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        let (mut pc, mut pu) = (Pipeline::new(&d), Pipeline::new(&u));
+        let (mut seen_c, mut seen_u) = (Vec::new(), Vec::new());
+        let mut edge = 0u64;
+        for (c, inp) in ins.iter().enumerate() {
+            let ce = rng.random_bool(0.8);
+            let in_valid = rng.random_bool(0.7);
+            let i = Inputs {
+                reset: c < 2,
+                ce,
+                in_valid,
+                data: Token {
+                    input: *inp,
+                    ..Token::default()
+                },
+            };
+            let (a, b) = (pc.step(&i), pu.step(&i));
+            assert_eq!(a.in_ready, b.in_ready, "{cfg:?} cycle {c}");
+            if ce && c >= 2 {
+                edge += 1;
+            }
+            if a.out_valid && ce {
+                seen_c.push((edge, a.data.out));
+            }
+            if b.out_valid && ce {
+                seen_u.push((edge + extra as u64, b.data.out));
+            }
+        }
+        let n = seen_c.len();
+        assert!(n > 100, "{cfg:?}: {n} outputs");
+        assert_eq!(seen_c[..], seen_u[..n], "{cfg:?}");
+    }
+    assert!(cut_designs >= 6, "{cut_designs}");
+}

@@ -100,8 +100,8 @@ pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
     let mut cuts = Vec::with_capacity(d.stages.len());
     for &kind in &d.stages {
         let l = logic(d, kind);
-        let shared_horner = d.cfg.micro == Micro::Shared
-            && matches!(kind, StageKind::Horner1 | StageKind::Horner2);
+        let shared_horner =
+            d.cfg.micro == Micro::Shared && matches!(kind, StageKind::Horner1 | StageKind::Horner2);
         let mut masks = Vec::with_capacity(l.paths.len());
         for (pi, path) in l.paths.iter().enumerate() {
             let mut mask = 0u64;
@@ -131,7 +131,11 @@ pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
             }
             masks.push(mask);
         }
-        let depth = 1 + masks.iter().map(|m| m.count_ones() as usize).max().unwrap_or(0);
+        let depth = 1 + masks
+            .iter()
+            .map(|m| m.count_ones() as usize)
+            .max()
+            .unwrap_or(0);
         cuts.push(Cut { masks, depth });
     }
     Ok(cuts)

@@ -313,9 +313,11 @@ impl Design {
     pub fn set_cuts(&mut self, cuts: Vec<Cut>) -> Result<()> {
         assert_eq!(cuts.len(), self.stages.len());
         if self.cfg.micro == Micro::Shared
-            && self.stages.iter().zip(&cuts).any(|(k, c)| {
-                matches!(k, StageKind::Horner1 | StageKind::Horner2) && c.depth > 1
-            })
+            && self
+                .stages
+                .iter()
+                .zip(&cuts)
+                .any(|(k, c)| matches!(k, StageKind::Horner1 | StageKind::Horner2) && c.depth > 1)
         {
             return Err(crate::Error::Config(
                 "the shared micro-architecture's Horner stages cannot be cut (its one \

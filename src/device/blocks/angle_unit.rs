@@ -182,7 +182,10 @@ impl AngleUnit {
         };
         let poly = vec![
             Seg::new(p_first, pw + uw),
-            Seg::new(cost::requantize(pw, fd as i32 - 1, f.k, r.poly, sat), f.k.width() + uw),
+            Seg::new(
+                cost::requantize(pw, fd as i32 - 1, f.k, r.poly, sat),
+                f.k.width() + uw,
+            ),
             Seg::new(cost::mul(f.k.into(), cost::Operand::unsigned(uw)), pw),
             Seg::new(
                 cost::requantize(pw, (fk + fd - 1 - fq) as i32, f.q, r.poly, sat),

@@ -49,14 +49,7 @@ impl MulN {
     ///
     /// Two segments (`CUT_MUL_N` between them): the product (and the range check of n
     /// beside it), then the clamp and the requantisation.
-    pub fn cost(
-        &self,
-        l: Format,
-        w_n: u32,
-        p: Format,
-        r: Rounding,
-        sat: bool,
-    ) -> cost::StageLogic {
+    pub fn cost(&self, l: Format, w_n: u32, p: Format, r: Rounding, sat: bool) -> cost::StageLogic {
         let w = l.width() + w_n;
         let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
         let mut select = cost::mux(p.width() + 2, 2);

@@ -285,8 +285,12 @@ impl SegTable {
         let read = cost::rom(self.words.len() as u64, l.word_bits()).1;
         let wr = cost::Operand::unsigned(l.fr);
         let p1 = l.w_a + l.fr + 1;
-        let (m1, a1) =
-            cost::macc_split(cost::Operand::signed(l.w_a), wr, 1, p1.max(l.w_b + l.fr) + 1);
+        let (m1, a1) = cost::macc_split(
+            cost::Operand::signed(l.w_a),
+            wr,
+            1,
+            p1.max(l.w_b + l.fr) + 1,
+        );
         let s1 = [
             Seg::new(m1, p1 + l.w_b),
             Seg::new(

@@ -321,8 +321,8 @@ fn cut_params(d: &Design, s: &mut String) {
     );
     let _ = writeln!(s, "`define CHEBRDF_CUTS");
     let all = [
-        Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2,
-        LogNorm, LogT, LogL, MulN, ExpT, ExpY,
+        Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2, LogNorm,
+        LogT, LogL, MulN, ExpT, ExpY,
     ];
     for k in all {
         let cut = d
@@ -336,10 +336,22 @@ fn cut_params(d: &Design, s: &mut String) {
             let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
         };
         if k == AngleRoot {
-            p("CUT_SQRT".into(), cut.masks[0], "angle_root: square-root cuts");
-            p("CUT_POLY".into(), cut.masks[1], "angle_root: polynomial cuts");
+            p(
+                "CUT_SQRT".into(),
+                cut.masks[0],
+                "angle_root: square-root cuts",
+            );
+            p(
+                "CUT_POLY".into(),
+                cut.masks[1],
+                "angle_root: polynomial cuts",
+            );
         } else if !matches!(k, CosineT | Fetch | LogNorm) {
-            p(format!("CUT_{up}"), cut.masks[0], "cuts of the stage's block");
+            p(
+                format!("CUT_{up}"),
+                cut.masks[0],
+                "cuts of the stage's block",
+            );
         }
         p(format!("DEPTH_{up}"), cut.depth as u64, "its registers");
     }
