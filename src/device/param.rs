@@ -41,6 +41,10 @@ pub enum Param {
     PFrac,
     ExpSegments,
     ExpFrac,
+    /// The clock the pipeline is cut for (MHz; `none`: one register per stage).
+    TargetMhz,
+    /// The part the design is timed and cut for.
+    Part,
     /// One requantisation point: the index of its name in [`RoundingPoints::NAMES`].
     Round(usize),
 }
@@ -63,7 +67,7 @@ const ROUND_NAMES: [&str; 10] = [
 impl Param {
     /// Every parameter, in the order of messages and `--help`: the integers, the modes, then
     /// the requantisation points.
-    pub const ALL: [Param; 29] = [
+    pub const ALL: [Param; 31] = [
         Param::WIn,
         Param::WD,
         Param::WX,
@@ -83,6 +87,8 @@ impl Param {
         Param::Overflow,
         Param::Rounding,
         Param::Tol,
+        Param::TargetMhz,
+        Param::Part,
         Param::Round(0),
         Param::Round(1),
         Param::Round(2),
@@ -117,6 +123,8 @@ impl Param {
             Param::PFrac => "p_frac",
             Param::ExpSegments => "exp_segments",
             Param::ExpFrac => "exp_frac",
+            Param::TargetMhz => "target_mhz",
+            Param::Part => "part",
             Param::Round(i) => ROUND_NAMES[i],
         }
     }
@@ -196,6 +204,16 @@ impl Param {
                     .parse::<f64>()
                     .map_err(|_| format!("`{value}` is not a number"))?
             }
+            Param::TargetMhz => {
+                c.target_mhz = match value {
+                    "none" => None,
+                    v => Some(
+                        v.parse::<f64>()
+                            .map_err(|_| format!("`{v}` is not a number (MHz) or `none`"))?,
+                    ),
+                }
+            }
+            Param::Part => c.part = Some(value.parse::<crate::cost::Part>()?),
             Param::Round(i) => {
                 let r = value.parse::<Rounding>()?;
                 *c.rounding

@@ -159,7 +159,8 @@ pub fn run(
                 Ok(d) => {
                     let s = &samples[&(d.cfg.model, d.cfg.arg, d.cfg.n_max)];
                     let errors = errors(&d, s);
-                    let est = estimate(&d, spec.part);
+                    // The point's own part (a swept `part`), the base's otherwise.
+                    let est = estimate(&d, d.cfg.part());
                     progress();
                     Ok(Point {
                         index,
