@@ -1,0 +1,100 @@
+//! Pipelining to a clock (`--target-mhz`, SPEC section 11) on the command line: the
+//! estimate meets the clock with a longer latency and the same interval, each stage's
+//! sub-stage paths fit the period (a bound computed here from the clock, not read back),
+//! the vector set carries the cuts, and a clock the parts cannot reach is refused.
+
+mod common;
+
+use common::{chebrdf, json_of};
+use tempfile::TempDir;
+
+/// One period at `mhz` on the HX8K, less the register overhead (cost::T_REG_NS = 1.2 ns).
+fn budget_ns(mhz: f64) -> f64 {
+    1000.0 / mhz - 1.2
+}
+
+#[test]
+fn estimate_meets_40_mhz_with_a_longer_latency_and_the_same_interval() {
+    let base = json_of("estimate", &[]);
+    assert_eq!(base["latency_cycles"], 5);
+    assert!(base["fmax_mhz"].as_f64().unwrap() < 40.0);
+    for (mhz, unit) in [(40.0, "paper"), (50.0, "paper"), (40.0, "explog")] {
+        let e = json_of(
+            "estimate",
+            &["--target-mhz", &mhz.to_string(), "--unit", unit],
+        );
+        let fmax = e["fmax_mhz"].as_f64().unwrap();
+        assert!(fmax >= mhz, "{unit} at {mhz} MHz: Fmax {fmax}");
+        assert_eq!(e["initiation_interval"], 1);
+        let stages = e["stages"].as_array().unwrap();
+        let depths: u64 = stages.iter().map(|s| s["depth"].as_u64().unwrap()).sum();
+        assert_eq!(e["latency_cycles"].as_u64().unwrap(), depths);
+        assert!(depths > stages.len() as u64, "{unit} at {mhz}: nothing cut");
+        for s in stages {
+            let subs = s["sub_paths_ns"].as_array().map_or(vec![], |v| v.clone());
+            for p in &subs {
+                assert!(p.as_f64().unwrap() <= budget_ns(mhz) + 1e-9, "{s}");
+            }
+            if s["depth"].as_u64().unwrap() > 1 {
+                assert_eq!(subs.len() as u64, s["depth"].as_u64().unwrap(), "{s}");
+            }
+        }
+    }
+    let paper = json_of("estimate", &["--target-mhz", "40"]);
+    assert!(paper["latency_cycles"].as_u64().unwrap() > 5);
+}
+
+#[test]
+fn an_export_of_a_pipelined_unit_carries_its_cuts() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("v");
+    let st = chebrdf()
+        .args(["export", "--target-mhz", "40", "--count", "50", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let cuts = m["cuts"].as_array().expect("cuts in the manifest");
+    let depth: u64 = cuts.iter().map(|c| c["depth"].as_u64().unwrap()).sum();
+    assert_eq!(m["latency"].as_u64().unwrap(), depth);
+    assert_eq!(m["config"]["target_mhz"], 40.0);
+    let params = std::fs::read_to_string(out.join("params.vh")).unwrap();
+    assert!(params.contains("`define CHEBRDF_CUTS"));
+    assert!(params.contains(&format!("LATENCY          = {depth:>10}")));
+    // Without the flag the set has no trace of cuts (vectors/ stays byte for byte).
+    let plain = dir.path().join("p");
+    let st = chebrdf()
+        .args(["export", "--count", "50", "--out"])
+        .arg(&plain)
+        .output()
+        .unwrap();
+    assert!(st.status.success());
+    let p = std::fs::read_to_string(plain.join("params.vh")).unwrap();
+    assert!(!p.contains("CUT_") && !p.contains("DEPTH_"));
+    let m = std::fs::read_to_string(plain.join("manifest.json")).unwrap();
+    assert!(!m.contains("cuts") && !m.contains("target_mhz"));
+}
+
+#[test]
+fn an_unreachable_or_bad_clock_is_an_error() {
+    for (args, says) in [
+        (&["--target-mhz", "300"][..], "cannot be met"),
+        (&["--target-mhz", "0"][..], "target_mhz"),
+        (&["--target-mhz", "nan"][..], "target_mhz"),
+        (&["--target-mhz", "40", "--micro", "shared"][..], "shared"),
+    ] {
+        let out = chebrdf().arg("estimate").args(args).output().unwrap();
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with("error:") && err.contains(says),
+            "{args:?}: {err}"
+        );
+    }
+}
