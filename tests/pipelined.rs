@@ -98,3 +98,53 @@ fn an_unreachable_or_bad_clock_is_an_error() {
         );
     }
 }
+
+/// The sweep takes the clock and the part as parameters: the same errors at every clock
+/// (cuts change no value), a latency that grows with the clock, each point's Fmax at least
+/// its target, and the UP5K (slower fabric) needing more cuts for the same clock.
+#[test]
+fn the_sweep_reads_area_and_latency_at_a_clock() {
+    let r = json_of(
+        "sweep",
+        &[
+            "--param",
+            "target_mhz=none,20,40",
+            "--param",
+            "part=hx8k,up5k",
+            "--count",
+            "3000",
+        ],
+    );
+    let points = r["points"].as_array().unwrap();
+    // 40 MHz is beyond the UP5K's LUT multipliers (a product alone is longer than 25 ns
+    // there): that point is skipped, saying so.
+    assert_eq!(points.len(), 5);
+    let skipped = r["skipped"].as_array().unwrap();
+    assert_eq!(skipped.len(), 1);
+    assert!(
+        skipped[0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("cannot be met on the up5k")
+    );
+    let err0 = &points[0]["errors"]["max_abs_err_lsb"];
+    let mut lat = std::collections::BTreeMap::new();
+    for p in points {
+        assert_eq!(&p["errors"]["max_abs_err_lsb"], err0);
+        let v = &p["values"];
+        let (t, part) = (
+            v["target_mhz"].as_str().unwrap(),
+            v["part"].as_str().unwrap(),
+        );
+        if let Ok(f) = t.parse::<f64>() {
+            assert!(p["fmax_mhz"].as_f64().unwrap() >= f, "{p}");
+        }
+        lat.insert(
+            (part.to_string(), t.to_string()),
+            p["latency_cycles"].as_u64().unwrap(),
+        );
+    }
+    let l = |p: &str, t: &str| lat[&(p.to_string(), t.to_string())];
+    assert!(l("hx8k", "none") < l("hx8k", "20") && l("hx8k", "20") < l("hx8k", "40"));
+    assert!(l("up5k", "20") > l("hx8k", "20"));
+}

@@ -216,7 +216,7 @@ fn row(name: String, ops: &Ops, est: Option<Estimate>, e: &Errs, rise: f64) -> R
 
 /// The devices of the table: each coefficient source in the angle and cosine modes
 /// (`law` exists only in the angle variable), default widths otherwise.
-pub fn devices() -> Result<Vec<Device>, crate::Error> {
+pub fn devices(target_mhz: Option<f64>, part: Part) -> Result<Vec<Device>, crate::Error> {
     let mut v = Vec::new();
     for arg in [ArgMode::Angle, ArgMode::Cosine] {
         for coef in Source::ALL {
@@ -226,6 +226,8 @@ pub fn devices() -> Result<Vec<Device>, crate::Error> {
             let cfg = Config {
                 arg,
                 coef,
+                target_mhz,
+                part: (part != Part::default()).then_some(part),
                 ..Config::default()
             };
             v.push(cfg);
@@ -234,6 +236,8 @@ pub fn devices() -> Result<Vec<Device>, crate::Error> {
     // The second unit, at its defaults.
     v.push(Config {
         unit: crate::device::config::Unit::Explog,
+        target_mhz,
+        part: (part != Part::default()).then_some(part),
         ..Config::default()
     });
     v.into_par_iter()
@@ -253,7 +257,7 @@ fn unit_row(d: &Device, rows: &[Row], work: &[Sample]) -> super::UnitRow {
         .iter()
         .filter(|s| d.eval_code(s) as f64 == (ideal(s) * full).round())
         .count();
-    let e = crate::cost::estimate::estimate(&d.design, Part::default());
+    let e = crate::cost::estimate::estimate(&d.design, d.design.cfg.part());
     super::UnitRow {
         unit: if d.design.explog.is_some() {
             "explog (exp2(n log2 c))".into()
@@ -436,12 +440,19 @@ pub fn width_sweep(work: &[Sample], widths: &[u32]) -> (Vec<WidthPoint>, usize) 
 /// Builds the whole report.
 pub fn build(opts: &Options) -> Result<Report, ReportError> {
     let start = Instant::now();
-    let devices = devices()?;
+    let devices = devices(opts.target_mhz, opts.part)?;
     let work = highlight_workload(&opts.ns, opts.near, opts.far, opts.seed);
     let rows = method_rows(&work, &opts.ns, opts.sweep, &devices);
     let default = devices
         .iter()
-        .find(|d| d.design.cfg == Config::default())
+        .find(|d| {
+            // The default configuration, at the report's clock and part.
+            Config {
+                target_mhz: None,
+                part: None,
+                ..d.design.cfg.clone()
+            } == Config::default()
+        })
         .expect("the default configuration is among the devices");
     const CUT_NS: [u32; 8] = [1, 2, 4, 8, 32, 128, 512, 1000];
     let cut = cut_rows(default, &CUT_NS, opts.sweep.max(2048));

@@ -277,13 +277,18 @@ pub fn verdict(r: &Report) -> String {
 
 /// The side-by-side table of the two units, with the renders and which to build.
 pub fn units_table(r: &Report) -> String {
-    let mut t = String::from(
-        "Each unit at its default configuration, the whole unit (dot product included): error on the \
-         highlight workload below, monotone on the plane sweep, area, latency and clock from the design-level \
-         estimate on the iCE40 HX8K (synthesised figures: docs/results.md, `chebrdf synth --unit ...`), model \
-         speed of the bit-true reference model, one thread.\n\n\
+    let clock = match r.options.target_mhz {
+        Some(f) => format!(", pipelined to {f} MHz (`--target-mhz`)"),
+        None => String::new(),
+    };
+    let mut t = format!(
+        "Each unit at its default configuration{clock}, the whole unit (dot product included): error \
+         on the highlight workload below, monotone on the plane sweep, area, latency and clock from the \
+         design-level estimate on the iCE40 {} (synthesised figures: docs/results.md, `chebrdf synth \
+         --unit ...`), model speed of the bit-true reference model, one thread.\n\n\
          | unit | max abs err (LSB) | correctly rounded | monotone | cells (LUT4 + carry + DFF) | BRAM | GE | latency (cycles) | Fmax (MHz) | model speed (Msample/s) |\n\
          |---|---:|---:|---|---:|---:|---:|---:|---:|---:|\n",
+        r.options.part.name().to_uppercase()
     );
     for u in &r.units {
         let _ = writeln!(

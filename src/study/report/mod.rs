@@ -114,6 +114,10 @@ pub struct Options {
     pub seed: u64,
     /// Image size of the scene.
     pub scene_size: u32,
+    /// The clock the units are pipelined to, and the part they are estimated on
+    /// (`--target-mhz`, `--part`: the side-by-side table's area, latency and Fmax).
+    pub target_mhz: Option<f64>,
+    pub part: crate::cost::Part,
     /// The command line that regenerates the report (quoted under every figure).
     pub command: String,
 }
@@ -148,6 +152,8 @@ impl Options {
             widths: (8..=24).step_by(2).collect(),
             seed: 1,
             scene_size: 256,
+            target_mhz: None,
+            part: crate::cost::Part::default(),
             command: "chebrdf report --out DIR".into(),
         }
     }
@@ -164,6 +170,8 @@ impl Options {
             widths: vec![10, 14, 18],
             seed: 1,
             scene_size: 64,
+            target_mhz: None,
+            part: crate::cost::Part::default(),
             command: "chebrdf report --quick --out DIR".into(),
         }
     }
