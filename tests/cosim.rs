@@ -690,3 +690,84 @@ fn out_of_range_exponents_are_exported_and_pass() {
         }
     }
 }
+
+/// Pipelined sets (`--target-mhz`, docs/design.md section 8a): the RTL's generate-guarded
+/// cut registers against the model's latency, in both simulators. The set's manifest says
+/// which stages are cut; each test checks that something is.
+fn cosim_pipelined(name: &str, args: &[&str]) {
+    let (_t, dir, _) = cosim_both(name, args);
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let cuts = m["cuts"]
+        .as_array()
+        .expect("a pipelined set lists its cuts");
+    let stages = cuts.len() as u64;
+    assert!(
+        m["latency"].as_u64().unwrap() > stages,
+        "{name}: nothing cut"
+    );
+    let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+    assert!(params.contains("`define CHEBRDF_CUTS"));
+}
+
+#[test]
+fn pipelined_default_40_mhz() {
+    cosim_pipelined("pipe-default-40", &["--target-mhz", "40"]);
+}
+
+#[test]
+fn pipelined_phong_angle_50_mhz_half_even() {
+    cosim_pipelined(
+        "pipe-phong-50",
+        &[
+            "--target-mhz",
+            "50",
+            "--model",
+            "phong",
+            "--rounding",
+            "half-even",
+        ],
+    );
+}
+
+#[test]
+fn pipelined_blinn_angle_shared_25_mhz_wrap() {
+    cosim_pipelined(
+        "pipe-shared-25",
+        &[
+            "--target-mhz",
+            "25",
+            "--micro",
+            "shared",
+            "--overflow",
+            "wrap",
+        ],
+    );
+}
+
+#[test]
+fn pipelined_phong_cosine_shared_10_mhz_up5k() {
+    cosim_pipelined(
+        "pipe-cosine-shared-up5k",
+        &[
+            "--target-mhz",
+            "10",
+            "--part",
+            "up5k",
+            "--model",
+            "phong",
+            "--arg",
+            "cosine",
+            "--micro",
+            "shared",
+        ],
+    );
+}
+
+#[test]
+fn pipelined_core_50_mhz_trunc() {
+    cosim_pipelined(
+        "pipe-core-50",
+        &["--target-mhz", "50", "--arg", "core", "--rounding", "trunc"],
+    );
+}

@@ -444,3 +444,38 @@ fn cosim_checks_the_sets_unit() {
             && err.contains("explog unit, not paper")
     );
 }
+
+/// Pipelined explog sets (`--target-mhz`): the cut registers of brdf_explog against the
+/// model's latency in both simulators.
+fn cosim_pipelined(name: &str, args: &[&str]) {
+    let (_t, dir, _) = cosim_both(name, args);
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let cuts = m["cuts"]
+        .as_array()
+        .expect("a pipelined set lists its cuts");
+    assert!(
+        m["latency"].as_u64().unwrap() > cuts.len() as u64,
+        "{name}: nothing cut"
+    );
+}
+
+#[test]
+fn pipelined_blinn_40_mhz() {
+    cosim_pipelined("pipe-40", &["--target-mhz", "40"]);
+}
+
+#[test]
+fn pipelined_phong_50_mhz_trunc() {
+    cosim_pipelined(
+        "pipe-phong-50",
+        &[
+            "--target-mhz",
+            "50",
+            "--model",
+            "phong",
+            "--rounding",
+            "trunc",
+        ],
+    );
+}
