@@ -746,9 +746,9 @@ fn pipelined_blinn_angle_shared_25_mhz_wrap() {
 }
 
 #[test]
-fn pipelined_phong_cosine_shared_10_mhz_up5k() {
+fn pipelined_phong_angle_shared_10_mhz_up5k() {
     cosim_pipelined(
-        "pipe-cosine-shared-up5k",
+        "pipe-phong-shared-up5k",
         &[
             "--target-mhz",
             "10",
@@ -756,8 +756,6 @@ fn pipelined_phong_cosine_shared_10_mhz_up5k() {
             "up5k",
             "--model",
             "phong",
-            "--arg",
-            "cosine",
             "--micro",
             "shared",
         ],
