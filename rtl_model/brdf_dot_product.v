@@ -1,5 +1,5 @@
 // brdf_dot_product: the dot-product unit (dot_product::dot): three multipliers, an adder
-// tree and one requantisation point (`dot`). Combinational.
+// tree and one requantisation point (`dot`). Combinational when CUT = 0.
 //
 //   a_x --*--+
 //   b_x -/   |
@@ -7,6 +7,10 @@
 //   b_y -/   |
 //   a_z --*--+
 //   b_z -/
+//
+// CUT bit 0 (SPEC section 11, CUT_DOT / CUT_DOT_LN / CUT_DOT_VR): a register after the
+// three products (loading on every en = ce && !rst edge), before their sum and the
+// requantisation; the stage then takes two sub-stages.
 //
 // The products and their sum are exact: each |product| <= 2^(2 W_IN - 2), the sum of three
 // stays below 2^(2 W_IN).
@@ -17,8 +21,13 @@ module brdf_dot_product #(
     parameter integer W_D = 24,
     parameter integer F_D = 22,
     parameter integer ROUND = 1,
-    parameter integer OVF = 0
+    parameter integer OVF = 0,
+    parameter [31:0] CUT = 0
 ) (
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire            clk,  // used by the cut register only
+    input  wire            en,
+    /* verilator lint_on UNUSEDSIGNAL */
     input  wire [W_IN-1:0] a_x, a_y, a_z,
     input  wire [W_IN-1:0] b_x, b_y, b_z,
     output wire [W_D-1:0]  d
@@ -31,7 +40,18 @@ module brdf_dot_product #(
     wire signed [FW-1:0] bx = {{(FW - W_IN){b_x[W_IN-1]}}, b_x};
     wire signed [FW-1:0] by = {{(FW - W_IN){b_y[W_IN-1]}}, b_y};
     wire signed [FW-1:0] bz = {{(FW - W_IN){b_z[W_IN-1]}}, b_z};
-    wire signed [FW-1:0] full = ax * bx + ay * by + az * bz;  // frac 2 F_IN
+    wire signed [FW-1:0] px_n = ax * bx, py_n = ay * by, pz_n = az * bz;
+    wire signed [FW-1:0] px, py, pz;
+    generate
+        if (CUT[0]) begin : g_cut
+            reg signed [FW-1:0] px_q = 0, py_q = 0, pz_q = 0;
+            always @(posedge clk) if (en) {px_q, py_q, pz_q} <= {px_n, py_n, pz_n};
+            assign {px, py, pz} = {px_q, py_q, pz_q};
+        end else begin : g_comb
+            assign {px, py, pz} = {px_n, py_n, pz_n};
+        end
+    endgenerate
+    wire signed [FW-1:0] full = px + py + pz;  // frac 2 F_IN
 
     brdf_requant #(
         .IN_W(FW), .SHIFT(2 * F_IN - F_D), .OUT_W(W_D), .OUT_SIGNED(1), .ROUND(ROUND), .OVF(OVF)

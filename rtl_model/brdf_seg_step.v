@@ -1,5 +1,5 @@
 // brdf_seg_step: one Horner step of a segment table (horner::mac, seg_table step1/step2):
-// y = m r + (k << K_SHIFT), rounded by one requantisation point. Combinational.
+// y = m r + (k << K_SHIFT), rounded by one requantisation point. Combinational when CUT = 0.
 //
 //   m (sQ, W_M) ---*--(+)-- full (frac FM + FR) --[requant: SHIFT, ROUND, OVF]--> y  sQ, OUT_W
 //   r (uQ0.FR) ----/   |
@@ -11,6 +11,10 @@
 // so Yosys builds a W_M x (FR + 1) multiplier, not one of the sum's width); only the
 // requantiser drops bits. Step 1 (t = a r + b) and step 2 (l or 2^f = t r + c) of both tables
 // are instances of this module with their own widths.
+//
+// CUT bit 0 (SPEC section 11: CUT_LOG_T, CUT_LOG_L, CUT_EXP_T, CUT_EXP_Y): a register after
+// the product m r (k registered beside it; loading on every en = ce && !rst edge), before
+// the addend and the requantisation: two sub-stages.
 `timescale 1ns / 1ps
 module brdf_seg_step #(
     parameter integer W_M = 14,
@@ -20,8 +24,13 @@ module brdf_seg_step #(
     parameter integer SHIFT = 17,
     parameter integer OUT_W = 24,
     parameter integer ROUND = 1,
-    parameter integer OVF = 0
+    parameter integer OVF = 0,
+    parameter [31:0] CUT = 0
 ) (
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire             clk,  // used by the cut register only
+    input  wire             en,
+    /* verilator lint_on UNUSEDSIGNAL */
     input  wire [W_M-1:0]   m,
     input  wire [FR-1:0]    r,
     input  wire [W_K-1:0]   k,
@@ -33,9 +42,21 @@ module brdf_seg_step #(
     localparam integer FW = ((PW > KW) ? PW : KW) + 1;
     wire signed [W_M-1:0] ms = m;
     wire signed [FR:0] rs = {1'b0, r};  // unsigned r, a sign bit added
-    wire signed [PW-1:0] prod = ms * rs;
+    wire signed [PW-1:0] prod_n = ms * rs;
+    wire signed [PW-1:0] prod;
+    wire [W_K-1:0] kc;
+    generate
+        if (CUT[0]) begin : g_cut
+            reg signed [PW-1:0] prod_q = 0;
+            reg [W_K-1:0] k_q = 0;
+            always @(posedge clk) if (en) {prod_q, k_q} <= {prod_n, k};
+            assign {prod, kc} = {prod_q, k_q};
+        end else begin : g_comb
+            assign {prod, kc} = {prod_n, k};
+        end
+    endgenerate
     wire signed [FW-1:0] prod_x = {{(FW - PW){prod[PW-1]}}, prod};
-    wire signed [FW-1:0] k_x = {{(FW - W_K){k[W_K-1]}}, k};
+    wire signed [FW-1:0] k_x = {{(FW - W_K){kc[W_K-1]}}, kc};
     wire signed [FW-1:0] full = prod_x + (k_x <<< K_SHIFT);
 
     brdf_requant #(

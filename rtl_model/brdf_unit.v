@@ -16,6 +16,27 @@
 // phong/cosine 6, core 3. Interval 1 (MICRO parallel) or 2 (MICRO shared: one Horner
 // multiplier, in_ready = !first stage valid).
 //
+// Cuts (SPEC section 11): stage S may take DEPTH_S >= 1 sub-stages; the latency is then the
+// sum of DEPTH_S. The cut registers sit inside the blocks (CUT_* masks; bit meanings in
+// the parameter list and in each block's header), one |c| per set bit:
+//
+//   dot, dot_ln, dot_vr:  products --|c|-- sum, requant            (CUT_DOT, _DOT_LN, _DOT_VR)
+//   reflect:              ln n_i --|c|-- shift, subtract, requant  (CUT_REFLECT)
+//   angle_root:           u --|c|-- isqrt step 1 --|c|-- .. step H --|c|-- round   (CUT_SQRT)
+//                         u -- p_full --|c|-- p --|c|-- q_full --|c|-- q           (CUT_POLY)
+//                         the shorter path padded at its end to DEPTH_ANGLE_ROOT
+//   angle_x:              s (1 + q) --|c|-- requant; the ROM is read in the last sub-stage
+//   horner1:              xs, beyond --|c|-- a xs --|c|-- + b, requant   (CUT_HORNER1)
+//   horner2:              t xs --|c|-- + c, requant, clamp                (CUT_HORNER2)
+//
+// Each sub-stage but the last has a valid bit <S>_c<k>_valid (k = 1 .. DEPTH_S - 1 from the
+// stage's input; angle_root's, up to W_S + 1 of them, are the vector angle_root_c_valid[k]),
+// clocked as the other valid bits; the intermediate data registers (in the blocks, and
+// brdf_delay for the fields travelling along: exp, back, n, l, v) load on every enabled
+// edge, and the stage's final register <S>_* loads when the last of its valid bits is set.
+// In MICRO shared the Horner cuts must be 0, and in_ready = !(the first sub-stage's valid
+// bit). cosine_t, fetch have no cuts.
+//
 // Clocking (clock.rs): rst is synchronous and wins over ce; it clears the valid bits only.
 // With ce low every register holds. A data register loads only on an enabled edge with its
 // incoming valid bit set (the first stage: in_valid && in_ready), so bubbles leave it as it
@@ -64,7 +85,34 @@ module brdf_unit #(
     parameter integer K1 = 10158,     // angle unit constants, raw codes of uQ0.F_K
     parameter integer K2 = 2154,
     parameter integer ROM_W = 67,
-    parameter ROM_FILE = "rom.hex"    // "" leaves the ROM to be loaded from outside
+    parameter ROM_FILE = "rom.hex",   // "" leaves the ROM to be loaded from outside
+    // Pipeline cuts (SPEC section 11, params.vh CUT_* and DEPTH_*): 0 / 1 is the uncut unit.
+    // Typed [31:0] (bit masks), not integer: the cut-less vector sets' params.vh do not
+    // define them, and tests/cosim.rs sets every `parameter integer` from params.vh.
+    parameter [31:0] CUT_DOT = 0,     // bit 0: after the three products
+    parameter [31:0] CUT_DOT_LN = 0,
+    parameter [31:0] CUT_REFLECT = 0, // bit 0: after the products ln n_i
+    parameter [31:0] CUT_DOT_VR = 0,
+    parameter [31:0] CUT_SQRT = 0,    // W_S + 1 bits: after u's radicand, after each isqrt step
+    parameter [31:0] CUT_POLY = 0,    // 3 bits: after p_full, p, q_full
+    parameter [31:0] CUT_ANGLE_X = 0, // bit 0: after s (1 + q)
+    parameter [31:0] CUT_HORNER1 = 0, // bit 0: after xs, beyond; bit 1: after a xs (parallel only)
+    parameter [31:0] CUT_HORNER2 = 0, // bit 0: after t xs (parallel only)
+    // Sub-stages per stage: 1 + popcount of its mask (angle_root: 1 + the longer path's);
+    // the unit assumes them consistent with the masks.
+    parameter [31:0] DEPTH_DOT = 1,
+    parameter [31:0] DEPTH_DOT_LN = 1,
+    parameter [31:0] DEPTH_REFLECT = 1,
+    parameter [31:0] DEPTH_DOT_VR = 1,
+    parameter [31:0] DEPTH_ANGLE_ROOT = 1,
+    parameter [31:0] DEPTH_ANGLE_X = 1,
+    /* verilator lint_off UNUSEDPARAM */
+    // Stages without a cut: always 1, accepted so that params.vh can pass every stage's.
+    parameter [31:0] DEPTH_COSINE_T = 1,
+    parameter [31:0] DEPTH_FETCH = 1,
+    /* verilator lint_on UNUSEDPARAM */
+    parameter [31:0] DEPTH_HORNER1 = 1,
+    parameter [31:0] DEPTH_HORNER2 = 1
 ) (
     input  wire             clk,
     input  wire             rst,
@@ -158,6 +206,21 @@ module brdf_unit #(
     reg horner2_valid = 1'b0;
     reg [W_OUT-1:0] horner2_out = {W_OUT{1'b0}};
 
+    /* verilator lint_off UNUSEDSIGNAL */
+    // The valid bits of the intermediate sub-stages (SPEC section 11): <S>_c<k>_valid, k from
+    // the stage's input. Those a configuration does not use stay 0 (a constant register).
+    reg dot_c1_valid = 1'b0;
+    reg dot_ln_c1_valid = 1'b0;
+    reg reflect_c1_valid = 1'b0;
+    reg dot_vr_c1_valid = 1'b0;
+    localparam integer AR_CV = (DEPTH_ANGLE_ROOT > 1) ? DEPTH_ANGLE_ROOT - 1 : 1;
+    reg [AR_CV:1] angle_root_c_valid = {AR_CV{1'b0}};
+    reg angle_x_c1_valid = 1'b0;
+    reg horner1_c1_valid = 1'b0;
+    reg horner1_c2_valid = 1'b0;
+    reg horner2_c1_valid = 1'b0;
+    /* verilator lint_on UNUSEDSIGNAL */
+
     // What the front end hands to the argument unit: d and n with their valid bit (core
     // mode has no front end: tied to 0, not read).
     /* verilator lint_off UNUSEDSIGNAL */
@@ -180,18 +243,28 @@ module brdf_unit #(
         if (ARG != ARG_CORE && MODEL != MODEL_PHONG) begin : g_blinn
             wire [W_D-1:0] d_n;
             brdf_dot_product #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
+                .CUT(CUT_DOT)
             ) u_dot (
+                .clk(clk), .en(adv),
                 .a_x(in_n_x), .a_y(in_n_y), .a_z(in_n_z),
                 .b_x(in_h_x), .b_y(in_h_y), .b_z(in_h_z),
                 .d(d_n)
             );
+            // The final register's incoming valid bit, and n beside the cut.
+            wire v_last = (DEPTH_DOT > 1) ? dot_c1_valid : take;
+            wire [W_N-1:0] exp_last;
+            brdf_delay #(.W(W_N), .DEPTH(DEPTH_DOT)) u_exp_d (
+                .clk(clk), .en(adv), .din(in_exp), .dout(exp_last)
+            );
             always @(posedge clk) begin
+                if (rst || DEPTH_DOT <= 1) dot_c1_valid <= 1'b0;
+                else if (ce) dot_c1_valid <= take;
                 if (rst) dot_valid <= 1'b0;
-                else if (ce) dot_valid <= take;
-                if (adv && take) begin
+                else if (ce) dot_valid <= v_last;
+                if (adv && v_last) begin
                     dot_d <= d_n;
-                    dot_exp <= in_exp;
+                    dot_exp <= exp_last;
                 end
             end
             assign fe_valid = dot_valid;
@@ -199,6 +272,7 @@ module brdf_unit #(
             assign fe_exp = dot_exp;
         end else begin : g_no_blinn
             always @(posedge clk) begin
+                dot_c1_valid <= 1'b0;
                 dot_valid <= 1'b0;
                 dot_d <= {W_D{1'b0}};
                 dot_exp <= {W_N{1'b0}};
@@ -209,58 +283,93 @@ module brdf_unit #(
             wire [W_D-1:0] ln_n;
             // ln = L . N
             brdf_dot_product #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
+                .CUT(CUT_DOT_LN)
             ) u_dot_ln (
+                .clk(clk), .en(adv),
                 .a_x(in_l_x), .a_y(in_l_y), .a_z(in_l_z),
                 .b_x(in_n_x), .b_y(in_n_y), .b_z(in_n_z),
                 .d(ln_n)
             );
+            // n, N, L, V beside dot_ln's cut.
+            wire ln_v_last = (DEPTH_DOT_LN > 1) ? dot_ln_c1_valid : take;
+            wire [W_N-1:0] ln_exp_last;
+            wire [9*W_IN-1:0] ln_vec_last;
+            brdf_delay #(.W(W_N + 9 * W_IN), .DEPTH(DEPTH_DOT_LN)) u_ln_d (
+                .clk(clk), .en(adv),
+                .din({in_exp, in_n_x, in_n_y, in_n_z, in_l_x, in_l_y, in_l_z,
+                      in_v_x, in_v_y, in_v_z}),
+                .dout({ln_exp_last, ln_vec_last})
+            );
             always @(posedge clk) begin
+                if (rst || DEPTH_DOT_LN <= 1) dot_ln_c1_valid <= 1'b0;
+                else if (ce) dot_ln_c1_valid <= take;
                 if (rst) dot_ln_valid <= 1'b0;
-                else if (ce) dot_ln_valid <= take;
-                if (adv && take) begin
+                else if (ce) dot_ln_valid <= ln_v_last;
+                if (adv && ln_v_last) begin
                     dot_ln_ln <= ln_n;
-                    dot_ln_exp <= in_exp;
-                    {dot_ln_n_x, dot_ln_n_y, dot_ln_n_z} <= {in_n_x, in_n_y, in_n_z};
-                    {dot_ln_l_x, dot_ln_l_y, dot_ln_l_z} <= {in_l_x, in_l_y, in_l_z};
-                    {dot_ln_v_x, dot_ln_v_y, dot_ln_v_z} <= {in_v_x, in_v_y, in_v_z};
+                    dot_ln_exp <= ln_exp_last;
+                    {dot_ln_n_x, dot_ln_n_y, dot_ln_n_z, dot_ln_l_x, dot_ln_l_y, dot_ln_l_z,
+                     dot_ln_v_x, dot_ln_v_y, dot_ln_v_z} <= ln_vec_last;
                 end
             end
 
             wire [W_IN-1:0] r_x_n, r_y_n, r_z_n;
             brdf_reflect #(
-                .W_IN(W_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF)
+                .W_IN(W_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF),
+                .CUT(CUT_REFLECT)
             ) u_reflect (
+                .clk(clk), .en(adv),
                 .ln(dot_ln_ln),
                 .n_x(dot_ln_n_x), .n_y(dot_ln_n_y), .n_z(dot_ln_n_z),
                 .l_x(dot_ln_l_x), .l_y(dot_ln_l_y), .l_z(dot_ln_l_z),
                 .r_x(r_x_n), .r_y(r_y_n), .r_z(r_z_n)
             );
+            // n and V beside reflect's cut.
+            wire rf_v_last = (DEPTH_REFLECT > 1) ? reflect_c1_valid : dot_ln_valid;
+            wire [W_N-1:0] rf_exp_last;
+            wire [3*W_IN-1:0] rf_v_vec_last;
+            brdf_delay #(.W(W_N + 3 * W_IN), .DEPTH(DEPTH_REFLECT)) u_rf_d (
+                .clk(clk), .en(adv),
+                .din({dot_ln_exp, dot_ln_v_x, dot_ln_v_y, dot_ln_v_z}),
+                .dout({rf_exp_last, rf_v_vec_last})
+            );
             always @(posedge clk) begin
+                if (rst || DEPTH_REFLECT <= 1) reflect_c1_valid <= 1'b0;
+                else if (ce) reflect_c1_valid <= dot_ln_valid;
                 if (rst) reflect_valid <= 1'b0;
-                else if (ce) reflect_valid <= dot_ln_valid;
-                if (adv && dot_ln_valid) begin
+                else if (ce) reflect_valid <= rf_v_last;
+                if (adv && rf_v_last) begin
                     {reflect_r_x, reflect_r_y, reflect_r_z} <= {r_x_n, r_y_n, r_z_n};
-                    reflect_exp <= dot_ln_exp;
-                    {reflect_v_x, reflect_v_y, reflect_v_z} <= {dot_ln_v_x, dot_ln_v_y, dot_ln_v_z};
+                    reflect_exp <= rf_exp_last;
+                    {reflect_v_x, reflect_v_y, reflect_v_z} <= rf_v_vec_last;
                 end
             end
 
             wire [W_D-1:0] d_n;
             // d = V . R
             brdf_dot_product #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)
+                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
+                .CUT(CUT_DOT_VR)
             ) u_dot_vr (
+                .clk(clk), .en(adv),
                 .a_x(reflect_v_x), .a_y(reflect_v_y), .a_z(reflect_v_z),
                 .b_x(reflect_r_x), .b_y(reflect_r_y), .b_z(reflect_r_z),
                 .d(d_n)
             );
+            wire vr_v_last = (DEPTH_DOT_VR > 1) ? dot_vr_c1_valid : reflect_valid;
+            wire [W_N-1:0] vr_exp_last;
+            brdf_delay #(.W(W_N), .DEPTH(DEPTH_DOT_VR)) u_vr_d (
+                .clk(clk), .en(adv), .din(reflect_exp), .dout(vr_exp_last)
+            );
             always @(posedge clk) begin
+                if (rst || DEPTH_DOT_VR <= 1) dot_vr_c1_valid <= 1'b0;
+                else if (ce) dot_vr_c1_valid <= reflect_valid;
                 if (rst) dot_vr_valid <= 1'b0;
-                else if (ce) dot_vr_valid <= reflect_valid;
-                if (adv && reflect_valid) begin
+                else if (ce) dot_vr_valid <= vr_v_last;
+                if (adv && vr_v_last) begin
                     dot_vr_d <= d_n;
-                    dot_vr_exp <= reflect_exp;
+                    dot_vr_exp <= vr_exp_last;
                 end
             end
             assign fe_valid = dot_vr_valid;
@@ -268,6 +377,9 @@ module brdf_unit #(
             assign fe_exp = dot_vr_exp;
         end else begin : g_no_phong
             always @(posedge clk) begin
+                dot_ln_c1_valid <= 1'b0;
+                reflect_c1_valid <= 1'b0;
+                dot_vr_c1_valid <= 1'b0;
                 dot_ln_valid <= 1'b0;
                 dot_ln_ln <= {W_D{1'b0}};
                 dot_ln_exp <= {W_N{1'b0}};
@@ -300,43 +412,73 @@ module brdf_unit #(
             brdf_angle_root #(
                 .W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S), .W_K(W_K), .F_K(F_K),
                 .W_Q(W_Q), .F_Q(F_Q), .K1(K1), .K2(K2),
-                .R_SQRT(R_SQRT), .R_POLY(R_POLY), .OVF(OVF)
+                .R_SQRT(R_SQRT), .R_POLY(R_POLY), .OVF(OVF),
+                .CUT_SQRT(CUT_SQRT), .CUT_POLY(CUT_POLY), .DEPTH(DEPTH_ANGLE_ROOT)
             ) u_angle_root (
+                .clk(clk), .en(adv),
                 .d(fe_d), .s(s_n), .q(q_n), .back(back_n)
             );
+            // back travels inside brdf_angle_root; n beside it here.
+            wire ar_v_last = (DEPTH_ANGLE_ROOT > 1) ? angle_root_c_valid[AR_CV] : fe_valid;
+            wire [W_N-1:0] ar_exp_last;
+            brdf_delay #(.W(W_N), .DEPTH(DEPTH_ANGLE_ROOT)) u_ar_d (
+                .clk(clk), .en(adv), .din(fe_exp), .dout(ar_exp_last)
+            );
+            if (DEPTH_ANGLE_ROOT > 2) begin : g_ar_chain
+                always @(posedge clk)
+                    if (rst) angle_root_c_valid <= {AR_CV{1'b0}};
+                    else if (ce) angle_root_c_valid <= {angle_root_c_valid[AR_CV-1:1], fe_valid};
+            end else begin : g_ar_one
+                always @(posedge clk)
+                    if (rst || DEPTH_ANGLE_ROOT <= 1) angle_root_c_valid <= 1'b0;
+                    else if (ce) angle_root_c_valid <= fe_valid;
+            end
             always @(posedge clk) begin
                 if (rst) angle_root_valid <= 1'b0;
-                else if (ce) angle_root_valid <= fe_valid;
-                if (adv && fe_valid) begin
+                else if (ce) angle_root_valid <= ar_v_last;
+                if (adv && ar_v_last) begin
                     angle_root_s <= s_n;
                     angle_root_q <= q_n;
                     angle_root_back <= back_n;
-                    angle_root_exp <= fe_exp;
+                    angle_root_exp <= ar_exp_last;
                 end
             end
 
             wire [W_X-1:0] x_n;
             brdf_angle_x #(
                 .W_S(W_S), .F_S(F_S), .W_Q(W_Q), .F_Q(F_Q), .W_X(W_X), .F_X(F_X),
-                .R_X(R_X), .OVF(OVF)
+                .R_X(R_X), .OVF(OVF), .CUT(CUT_ANGLE_X)
             ) u_angle_x (
+                .clk(clk), .en(adv),
                 .s(angle_root_s), .q(angle_root_q), .x(x_n)
             );
+            // back and n beside angle_x's cut: the ROM is read in its last sub-stage.
+            wire ax_v_last = (DEPTH_ANGLE_X > 1) ? angle_x_c1_valid : angle_root_valid;
+            wire ax_back_last;
+            wire [W_N-1:0] ax_exp_last;
+            brdf_delay #(.W(1 + W_N), .DEPTH(DEPTH_ANGLE_X)) u_ax_d (
+                .clk(clk), .en(adv), .din({angle_root_back, angle_root_exp}),
+                .dout({ax_back_last, ax_exp_last})
+            );
             always @(posedge clk) begin
+                if (rst || DEPTH_ANGLE_X <= 1) angle_x_c1_valid <= 1'b0;
+                else if (ce) angle_x_c1_valid <= angle_root_valid;
                 if (rst) angle_x_valid <= 1'b0;
-                else if (ce) angle_x_valid <= angle_root_valid;
-                if (adv && angle_root_valid) begin
+                else if (ce) angle_x_valid <= ax_v_last;
+                if (adv && ax_v_last) begin
                     angle_x_x <= x_n;
-                    angle_x_back <= angle_root_back;
+                    angle_x_back <= ax_back_last;
                 end
             end
-            assign rom_en = adv && angle_root_valid;
-            assign rom_n = angle_root_exp;
+            assign rom_en = adv && ax_v_last;
+            assign rom_n = ax_exp_last;
             assign ag_valid = angle_x_valid;
             assign ag_x = angle_x_x;
             assign ag_back = angle_x_back;
         end else begin : g_no_angle
             always @(posedge clk) begin
+                angle_root_c_valid <= {AR_CV{1'b0}};
+                angle_x_c1_valid <= 1'b0;
                 angle_root_valid <= 1'b0;
                 angle_root_s <= {W_S{1'b0}};
                 angle_root_q <= {W_Q{1'b0}};
@@ -394,7 +536,12 @@ module brdf_unit #(
                 fetch_valid <= 1'b0;
                 fetch_x <= {W_X{1'b0}};
             end
-            assign first_valid = (MODEL == MODEL_PHONG) ? dot_ln_valid : dot_valid;
+            // The first sub-stage's valid bit: a token was taken on the last enabled edge.
+            if (MODEL == MODEL_PHONG) begin : g_first_phong
+                assign first_valid = (DEPTH_DOT_LN > 1) ? dot_ln_c1_valid : dot_ln_valid;
+            end else begin : g_first_blinn
+                assign first_valid = (DEPTH_DOT > 1) ? dot_c1_valid : dot_valid;
+            end
         end
     endgenerate
 
@@ -414,36 +561,61 @@ module brdf_unit #(
     // ---------------------------------------------------------------- Horner and clamp
     wire [W_XS-1:0] xs_n;
     wire beyond_n;
+    wire [W_C-1:0] c_n;
     wire [W_T-1:0] t_n;
     wire [W_Y-1:0] y_n;
+    // In MICRO shared the cuts must be 0 (the shared multiplier's timing); they are
+    // forced so there.
+    localparam [31:0] CUT_H1 = (MICRO == 0) ? CUT_HORNER1 : 0;
+    localparam [31:0] CUT_H2 = (MICRO == 0) ? CUT_HORNER2 : 0;
     brdf_horner #(
         .MICRO(MICRO), .REFLECTED(REFLECTED), .W_X(W_X), .F_X(F_X), .W_XS(W_XS),
         .W_AB(W_AB), .F_AB(F_AB), .W_C(W_C), .C_SIGNED(C_SIGNED), .W_E(W_E), .W_T(W_T),
-        .W_Y(W_Y), .W_OUT(W_OUT), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF)
+        .W_Y(W_Y), .W_OUT(W_OUT), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF),
+        .CUT1(CUT_H1), .CUT2(CUT_H2)
     ) u_horner (
-        .sel(ag_valid),
-        .x(ag_x), .a(rom_a), .b(rom_b), .e(rom_e), .x_cut(rom_x_cut),
-        .xs(xs_n), .beyond(beyond_n), .t(t_n),
+        .clk(clk), .en(adv), .sel(ag_valid),
+        .x(ag_x), .a(rom_a), .b(rom_b), .c(rom_c), .e(rom_e), .x_cut(rom_x_cut),
+        .xs(xs_n), .beyond(beyond_n), .c_o(c_n), .t(t_n),
         .t_q(horner1_t), .xs_q(horner1_xs), .c_q(horner1_c), .y(y_n)
+    );
+    // back beside horner1's cuts (xs, beyond, c travel inside brdf_horner), the kill flag
+    // beside horner2's.
+    wire h1_back_last;
+    brdf_delay #(.W(1), .DEPTH(DEPTH_HORNER1)) u_h1_d (
+        .clk(clk), .en(adv), .din(ag_back), .dout(h1_back_last)
+    );
+    wire h2_kill_last;
+    brdf_delay #(.W(1), .DEPTH(DEPTH_HORNER2)) u_h2_d (
+        .clk(clk), .en(adv), .din(horner1_back | horner1_beyond), .dout(h2_kill_last)
     );
     wire [W_OUT-1:0] out_n;
     brdf_clamp #(.W_Y(W_Y), .W_OUT(W_OUT)) u_clamp (
-        .y(y_n), .kill(horner1_back | horner1_beyond), .out(out_n)
+        .y(y_n), .kill(h2_kill_last), .out(out_n)
     );
+    wire h1_v_last = (DEPTH_HORNER1 > 2) ? horner1_c2_valid
+                   : (DEPTH_HORNER1 > 1) ? horner1_c1_valid : ag_valid;
+    wire h2_v_last = (DEPTH_HORNER2 > 1) ? horner2_c1_valid : horner1_valid;
 
     always @(posedge clk) begin
+        if (rst || DEPTH_HORNER1 <= 1) horner1_c1_valid <= 1'b0;
+        else if (ce) horner1_c1_valid <= ag_valid;
+        if (rst || DEPTH_HORNER1 <= 2) horner1_c2_valid <= 1'b0;
+        else if (ce) horner1_c2_valid <= horner1_c1_valid;
         if (rst) horner1_valid <= 1'b0;
-        else if (ce) horner1_valid <= ag_valid;
-        if (adv && ag_valid) begin
+        else if (ce) horner1_valid <= h1_v_last;
+        if (adv && h1_v_last) begin
             horner1_xs <= xs_n;
             horner1_t <= t_n;
             horner1_beyond <= beyond_n;
-            horner1_back <= ag_back;
-            horner1_c <= rom_c;
+            horner1_back <= h1_back_last;
+            horner1_c <= c_n;
         end
+        if (rst || DEPTH_HORNER2 <= 1) horner2_c1_valid <= 1'b0;
+        else if (ce) horner2_c1_valid <= horner1_valid;
         if (rst) horner2_valid <= 1'b0;
-        else if (ce) horner2_valid <= horner1_valid;
-        if (adv && horner1_valid) horner2_out <= out_n;
+        else if (ce) horner2_valid <= h2_v_last;
+        if (adv && h2_v_last) horner2_out <= out_n;
     end
 
     // ---------------------------------------------------------------- ports

@@ -10,6 +10,9 @@
 //   DIR/expect.hex --[one word per cycle]--> compare in_ready, out_valid, out <----+
 //                                              every cycle --> RESULT: PASS | FAIL
 //
+// A set with pipeline cuts (SPEC section 11) has params.vh define CHEBRDF_CUTS and the
+// CUT_* / DEPTH_* localparams, passed on to the unit; sets without them compile as before.
+//
 // Timing: cycle k lasts from 10k to 10k + 10 ns. Its inputs are on the ports from 10k
 // (the stim word is selected by a counter that the rising edge at 10k advances, after the
 // unit has sampled the previous cycle's), its outputs are compared at 10k + 7, and the
@@ -80,6 +83,15 @@ module tb_brdf;
         .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T), .F_EXP_T(F_EXP_T),
         .W_EXP_E(W_EXP_E), .F_EXP_E(F_EXP_E), .W_EXP_I(W_EXP_I), .W_EXP_Y(W_EXP_Y),
         .I_MAX(I_MAX), .LOG_ROM_FILE(""), .EXP_ROM_FILE("")
+`ifdef CHEBRDF_CUTS
+        // The pipeline cuts (SPEC section 11) of a set whose params.vh defines them.
+        , .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
+        .CUT_DOT_VR(CUT_DOT_VR), .CUT_LOG_T(CUT_LOG_T), .CUT_LOG_L(CUT_LOG_L),
+        .CUT_MUL_N(CUT_MUL_N), .CUT_EXP_T(CUT_EXP_T), .CUT_EXP_Y(CUT_EXP_Y),
+        .DEPTH_DOT(DEPTH_DOT), .DEPTH_DOT_LN(DEPTH_DOT_LN), .DEPTH_REFLECT(DEPTH_REFLECT),
+        .DEPTH_DOT_VR(DEPTH_DOT_VR), .DEPTH_LOG_T(DEPTH_LOG_T), .DEPTH_LOG_L(DEPTH_LOG_L),
+        .DEPTH_MUL_N(DEPTH_MUL_N), .DEPTH_EXP_T(DEPTH_EXP_T), .DEPTH_EXP_Y(DEPTH_EXP_Y)
+`endif
     ) dut (
 `else
     brdf_unit #(
@@ -91,6 +103,17 @@ module tb_brdf;
         .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .R_SQRT(R_SQRT), .R_POLY(R_POLY),
         .R_X(R_X), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF), .K1(K1), .K2(K2),
         .ROM_W(ROM_W), .ROM_FILE("")
+`ifdef CHEBRDF_CUTS
+        // The pipeline cuts (SPEC section 11) of a set whose params.vh defines them; the
+        // stages without a cut (cosine_t, fetch) keep their depth 1.
+        , .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
+        .CUT_DOT_VR(CUT_DOT_VR), .CUT_SQRT(CUT_SQRT), .CUT_POLY(CUT_POLY),
+        .CUT_ANGLE_X(CUT_ANGLE_X), .CUT_HORNER1(CUT_HORNER1), .CUT_HORNER2(CUT_HORNER2),
+        .DEPTH_DOT(DEPTH_DOT), .DEPTH_DOT_LN(DEPTH_DOT_LN), .DEPTH_REFLECT(DEPTH_REFLECT),
+        .DEPTH_DOT_VR(DEPTH_DOT_VR), .DEPTH_ANGLE_ROOT(DEPTH_ANGLE_ROOT),
+        .DEPTH_ANGLE_X(DEPTH_ANGLE_X), .DEPTH_HORNER1(DEPTH_HORNER1),
+        .DEPTH_HORNER2(DEPTH_HORNER2)
+`endif
     ) dut (
 `endif
         .clk(clk), .rst(rst), .ce(ce), .in_valid(in_valid), .in_ready(in_ready),
