@@ -31,29 +31,29 @@ module brdf_isqrt #(
     localparam integer H = W / 2;
     // rem <= 2 r < 2^(H+1) after each step; 4 rem + 3 before the subtraction needs H + 2 bits.
     localparam integer RMW = H + 2;
-    // The state after step j (j = 0: before the first) at slice j of each vector.
-    /* verilator lint_off UNUSEDSIGNAL */
-    // Slice 0's rem and r are constant 0; a step's v keeps bit pairs already used.
-    // split_var: each slice is its own signal to Verilator (one vector read by step j and
-    // written by step j - 1 is not a combinational loop).
-    wire [RMW*(H+1)-1:0] rem_s /* verilator split_var */;
-    wire [H*(H+1)-1:0] r_s /* verilator split_var */;
-    wire [W*(H+1)-1:0] v_s /* verilator split_var */;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign rem_s[0 +: RMW] = {RMW{1'b0}};
-    assign r_s[0 +: H] = {H{1'b0}};
-    assign v_s[0 +: W] = v;
 
+    // Step j reads step j - 1's state (rem, r and v after it: the g_step[j - 1] outputs, or
+    // 0, 0, v before the first step). Per-step signals rather than one vector sliced by
+    // step: an event simulator then re-evaluates only the steps downstream of a change.
     genvar j;
     generate
         for (j = 1; j <= H; j = j + 1) begin : g_step
             localparam integer I = H - j;  // the bit pair this step brings down
             /* verilator lint_off UNUSEDSIGNAL */
-            // The shift keeps rem's low H bits (rem <= 2 r fits them before the last step).
-            wire [RMW-1:0] rem_p = rem_s[(j-1)*RMW +: RMW];
+            // The shift keeps rem's low H bits; v keeps the bit pairs already brought down.
+            wire [RMW-1:0] rem_p;
+            wire [H-1:0] r_p;
+            wire [W-1:0] v_p;
             /* verilator lint_on UNUSEDSIGNAL */
-            wire [H-1:0] r_p = r_s[(j-1)*H +: H];
-            wire [W-1:0] v_p = v_s[(j-1)*W +: W];
+            if (j == 1) begin : g_first
+                assign rem_p = {RMW{1'b0}};
+                assign r_p = {H{1'b0}};
+                assign v_p = v;
+            end else begin : g_next
+                assign rem_p = g_step[j-1].rem_o;
+                assign r_p = g_step[j-1].r_o;
+                assign v_p = g_step[j-1].v_o;
+            end
             wire [RMW-1:0] rem_a = {rem_p[H-1:0], v_p[2*I+1], v_p[2*I]};
             wire [RMW-1:0] trial = {r_p, 2'b01};
             wire ge = rem_a >= trial;
@@ -64,23 +64,25 @@ module brdf_isqrt #(
             end else begin : g_one
                 assign r_n = ge;
             end
+            wire [RMW-1:0] rem_o;
+            wire [H-1:0] r_o;
+            wire [W-1:0] v_o;
             if (CUT[j-1]) begin : g_cut
                 reg [RMW-1:0] rem_q = {RMW{1'b0}};
                 reg [H-1:0] r_q = {H{1'b0}};
                 reg [W-1:0] v_q = {W{1'b0}};
                 always @(posedge clk) if (en) {rem_q, r_q, v_q} <= {rem_n, r_n, v_p};
-                assign rem_s[j*RMW +: RMW] = rem_q;
-                assign r_s[j*H +: H] = r_q;
-                assign v_s[j*W +: W] = v_q;
+                assign {rem_o, r_o, v_o} = {rem_q, r_q, v_q};
             end else begin : g_comb
-                assign rem_s[j*RMW +: RMW] = rem_n;
-                assign r_s[j*H +: H] = r_n;
-                assign v_s[j*W +: W] = v_p;
+                assign {rem_o, r_o, v_o} = {rem_n, r_n, v_p};
             end
         end
     endgenerate
 
-    wire [RMW-1:0] rem = rem_s[H*RMW +: RMW];
-    wire [H-1:0] r = r_s[H*H +: H];
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [W-1:0] v_last = g_step[H].v_o;  // every bit pair used
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [RMW-1:0] rem = g_step[H].rem_o;
+    wire [H-1:0] r = g_step[H].r_o;
     assign root = (ROUND != 0 && rem > {2'b00, r}) ? r + 1'b1 : r;
 endmodule
