@@ -16,7 +16,8 @@
 // the same order, D_i enabled edges later, and a reset flushes the same tokens (those taken
 // within the last latency + D_i enabled edges). The check is thus cycle by cycle, through
 // stalls and resets; on the opening ce = 1 run the distance of the first outputs is checked
-// to be D_i cycles as well.
+// to be D_i cycles as well. -DTB_CUTS_BREAK makes set 0 expect one edge too few (a
+// negative control: the bench must then fail).
 //
 // Run it with the vector directory as the working directory (the units load rom.hex,
 // log_rom.hex, exp_rom.hex and this bench stim.hex from there by their default names) and
@@ -221,15 +222,22 @@ module tb_cuts;
 `endif
             // The uncut unit's output through EXTRA enabled edges (valid bits: rst clears,
             // ce moves; data: every enabled edge).
+            // TB_CUTS_BREAK (the negative control of tests/rtl_cuts.rs): set 0 expects one
+            // edge too few, so the bench must fail.
+`ifdef TB_CUTS_BREAK
+            localparam integer LINE = (i == 0) ? EXTRA - 1 : EXTRA;
+`else
+            localparam integer LINE = EXTRA;
+`endif
             wire exp_valid;
             wire [W_OUT-1:0] exp_out;
-            if (EXTRA == 0) begin : g_direct
+            if (LINE == 0) begin : g_direct
                 assign exp_valid = ref_valid;
                 assign exp_out = ref_out;
             end else begin : g_line
-                reg [EXTRA-1:0] lv = {EXTRA{1'b0}};
-                reg [W_OUT*EXTRA-1:0] ld = {(W_OUT * EXTRA){1'b0}};
-                if (EXTRA == 1) begin : g_one
+                reg [LINE-1:0] lv = {LINE{1'b0}};
+                reg [W_OUT*LINE-1:0] ld = {(W_OUT * LINE){1'b0}};
+                if (LINE == 1) begin : g_one
                     always @(posedge clk) begin
                         if (rst) lv <= 1'b0;
                         else if (ce) lv <= ref_valid;
@@ -237,13 +245,13 @@ module tb_cuts;
                     end
                 end else begin : g_many
                     always @(posedge clk) begin
-                        if (rst) lv <= {EXTRA{1'b0}};
-                        else if (ce) lv <= {lv[EXTRA-2:0], ref_valid};
-                        if (ce && !rst) ld <= {ld[W_OUT*(EXTRA-1)-1:0], ref_out};
+                        if (rst) lv <= {LINE{1'b0}};
+                        else if (ce) lv <= {lv[LINE-2:0], ref_valid};
+                        if (ce && !rst) ld <= {ld[W_OUT*(LINE-1)-1:0], ref_out};
                     end
                 end
-                assign exp_valid = lv[EXTRA-1];
-                assign exp_out = exp_valid ? ld[W_OUT*EXTRA-1 -: W_OUT] : {W_OUT{1'b0}};
+                assign exp_valid = lv[LINE-1];
+                assign exp_out = exp_valid ? ld[W_OUT*LINE-1 -: W_OUT] : {W_OUT{1'b0}};
             end
 
             integer bad = 0, outs = 0, nonzero = 0, first = -1;

@@ -1,0 +1,206 @@
+//! The pipeline cuts of the reference RTL (SPEC section 11, issue 12), checked without a
+//! Rust model of them: tests/rtl/tb_cuts.v runs the uncut unit and several cut ones on the
+//! same random traffic (stalls, bubbles, resets) and requires each cut unit to behave as the
+//! uncut one followed by its extra depth, cycle by cycle (see its header). Icarus covers
+//! every front end, argument mode and micro-architecture of the paper unit and both explog
+//! front ends; Verilator the default paper configuration and explog phong, on longer runs.
+//! Also: `verilator --lint-only -Wall` is clean with the cuts at 0 and with masks set, and
+//! the bench fails when its expected depth is off by one. A missing simulator fails these
+//! tests, it does not skip them.
+
+use chebrdf::rtl::cosim;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn bench() -> PathBuf {
+    repo().join("tests/rtl/tb_cuts.v")
+}
+
+/// rtl_model/*.v but the vector testbench (tb_brdf.v).
+fn sources() -> Vec<PathBuf> {
+    cosim::rtl_sources(&cosim::default_rtl_dir())
+        .unwrap()
+        .into_iter()
+        .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with("tb_"))
+        .collect()
+}
+
+/// Runs `cmd`; a simulator that cannot be started fails the test, naming its package.
+fn run(mut cmd: Command, package: &str) -> Output {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{cmd:?} could not run ({e}): apt-get install {package}"));
+    out
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// A small vector set of `args` (its params.vh, tables and stimulus data are what the bench
+/// needs; the data repeat over the run).
+fn export(dir: &Path, args: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["export", "--out", dir.to_str().unwrap(), "--count", "600"])
+        .args(args)
+        .output()
+        .expect("chebrdf runs");
+    assert!(out.status.success(), "export {args:?}: {}", text(&out));
+}
+
+/// Builds tb_cuts for the set in `vectors` with Icarus, runs it for `cycles`, returns the
+/// bench's report (its `SET` and `RESULT` lines).
+fn icarus(vectors: &Path, cycles: u32, defines: &[&str]) -> (bool, String) {
+    let t = tempfile::tempdir().unwrap();
+    let exe = t.path().join("tb");
+    let mut c = Command::new("iverilog");
+    c.args(["-g2012", "-s", "tb_cuts", "-I"])
+        .arg(vectors)
+        .arg("-o")
+        .arg(&exe)
+        .args(defines.iter().map(|d| format!("-D{d}")))
+        .arg(bench())
+        .args(sources());
+    let out = run(c, "iverilog");
+    assert!(out.status.success(), "iverilog: {}", text(&out));
+    let mut c = Command::new("vvp");
+    c.arg("-n")
+        .arg(&exe)
+        .arg(format!("+cycles={cycles}"))
+        .current_dir(vectors);
+    verdict(run(c, "iverilog"))
+}
+
+fn verilator(vectors: &Path, cycles: u32) -> (bool, String) {
+    let t = tempfile::tempdir().unwrap();
+    let mdir = t.path().join("obj");
+    let mut c = Command::new("verilator");
+    c.args(["--binary", "--timing", "-j", "2"])
+        .arg(format!("-I{}", vectors.display()))
+        .args(["--top-module", "tb_cuts", "-o", "tb", "--Mdir"])
+        .arg(&mdir)
+        .arg(bench())
+        .args(sources());
+    let out = run(c, "verilator");
+    assert!(out.status.success(), "verilator: {}", text(&out));
+    let mut c = Command::new(mdir.join("tb"));
+    c.arg(format!("+cycles={cycles}")).current_dir(vectors);
+    verdict(run(c, "verilator"))
+}
+
+fn verdict(out: Output) -> (bool, String) {
+    let s = text(&out);
+    let report: Vec<&str> = s
+        .lines()
+        .filter(|l| l.starts_with("SET") || l.starts_with("RESULT") || l.starts_with("MISMATCH"))
+        .collect();
+    let pass = report.iter().any(|l| l.starts_with("RESULT: PASS"));
+    assert!(
+        pass || report.iter().any(|l| l.starts_with("RESULT: FAIL")),
+        "no verdict:\n{s}"
+    );
+    (pass, report.join("\n"))
+}
+
+/// The sets the bench runs on: the repository's default set and exports of every mode.
+fn sets(t: &Path) -> Vec<(&'static str, PathBuf)> {
+    let modes: [(&str, &[&str]); 7] = [
+        ("phong-angle-shared", &["--model", "phong", "--micro", "shared"]),
+        ("phong-angle", &["--model", "phong", "--rounding", "half-even"]),
+        ("blinn-cosine-shared", &["--arg", "cosine", "--micro", "shared"]),
+        (
+            "phong-cosine-wrap",
+            &["--model", "phong", "--arg", "cosine", "--overflow", "wrap"],
+        ),
+        ("core-shared", &["--arg", "core", "--micro", "shared"]),
+        ("explog-blinn", &["--unit", "explog"]),
+        ("explog-phong-trunc", &["--unit", "explog", "--model", "phong", "--rounding", "trunc"]),
+    ];
+    let mut v = vec![("default", repo().join("vectors"))];
+    for (name, args) in modes {
+        let dir = t.join(name);
+        export(&dir, args);
+        v.push((name, dir));
+    }
+    v
+}
+
+#[test]
+fn icarus_every_mode_and_a_failing_control() {
+    let t = tempfile::tempdir().unwrap();
+    for (name, dir) in sets(t.path()) {
+        let (pass, report) = icarus(&dir, 3000, &[]);
+        eprintln!("icarus {name}:\n{report}");
+        assert!(pass, "icarus {name}:\n{report}");
+    }
+    // The bench can fail: set 0 expecting one edge too few.
+    let (pass, report) = icarus(&repo().join("vectors"), 1000, &["TB_CUTS_BREAK"]);
+    assert!(!pass, "a wrong depth passed:\n{report}");
+    assert!(report.contains("MISMATCH set=0"), "{report}");
+    assert!(!report.contains("MISMATCH set=1"), "{report}");
+}
+
+#[test]
+fn verilator_default_and_explog_phong() {
+    let t = tempfile::tempdir().unwrap();
+    let explog = t.path().join("explog-phong");
+    export(&explog, &["--unit", "explog", "--model", "phong"]);
+    for (name, dir) in [("default", repo().join("vectors")), ("explog-phong", explog)] {
+        let (pass, report) = verilator(&dir, 20_000);
+        eprintln!("verilator {name}:\n{report}");
+        assert!(pass, "verilator {name}:\n{report}");
+    }
+}
+
+/// `verilator --lint-only -Wall` on both units, cuts at 0 and with masks (-G overrides).
+#[test]
+fn lint_clean_with_and_without_cuts() {
+    let front = "-GCUT_DOT=1 -GDEPTH_DOT=2 -GCUT_DOT_LN=1 -GDEPTH_DOT_LN=2 -GCUT_REFLECT=1 \
+                 -GDEPTH_REFLECT=2 -GCUT_DOT_VR=1 -GDEPTH_DOT_VR=2";
+    let horner = "-GCUT_HORNER1=3 -GDEPTH_HORNER1=3 -GCUT_HORNER2=1 -GDEPTH_HORNER2=2";
+    // W_S = 16 by default: 17 sqrt bits.
+    let all = format!(
+        "{front} -GCUT_SQRT=131071 -GCUT_POLY=7 -GDEPTH_ANGLE_ROOT=18 -GCUT_ANGLE_X=1 \
+         -GDEPTH_ANGLE_X=2"
+    );
+    let sparse = "-GCUT_SQRT=65537 -GCUT_POLY=4 -GDEPTH_ANGLE_ROOT=3 -GCUT_HORNER1=2 \
+                  -GDEPTH_HORNER1=2";
+    let mut runs: Vec<(String, String)> = Vec::new();
+    for (arg, model, micro) in [(0, 0, 0), (0, 1, 1), (1, 1, 0), (1, 0, 1), (2, 0, 0), (2, 1, 1)] {
+        let mode = format!("-GARG={arg} -GMODEL={model} -GMICRO={micro}");
+        runs.push(("brdf_unit".into(), mode.clone()));
+        let h = if micro == 0 { horner } else { "" };
+        runs.push(("brdf_unit".into(), format!("{mode} {all} {h}")));
+        if micro == 0 {
+            runs.push(("brdf_unit".into(), format!("{mode} {sparse}")));
+        }
+    }
+    let explog = format!(
+        "{front} -GCUT_LOG_T=1 -GDEPTH_LOG_T=2 -GCUT_LOG_L=1 -GDEPTH_LOG_L=2 -GCUT_MUL_N=1 \
+         -GDEPTH_MUL_N=2 -GCUT_EXP_T=1 -GDEPTH_EXP_T=2 -GCUT_EXP_Y=1 -GDEPTH_EXP_Y=2"
+    );
+    for model in [0, 1] {
+        runs.push(("brdf_explog".into(), format!("-GMODEL={model}")));
+        runs.push(("brdf_explog".into(), format!("-GMODEL={model} {explog}")));
+    }
+    for (top, g) in runs {
+        let mut c = Command::new("verilator");
+        c.args(["--lint-only", "-Wall", "--top-module", &top])
+            .args(g.split_whitespace())
+            .args(sources());
+        let out = run(c, "verilator");
+        assert!(
+            out.status.success() && text(&out).trim().is_empty(),
+            "{top} {g}:\n{}",
+            text(&out)
+        );
+    }
+}
