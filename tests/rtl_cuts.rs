@@ -110,37 +110,56 @@ fn verdict(out: Output) -> (bool, String) {
     (pass, report.join("\n"))
 }
 
-/// The sets the bench runs on: the repository's default set and exports of every mode.
-fn sets(t: &Path) -> Vec<(&'static str, PathBuf)> {
-    let modes: [(&str, &[&str]); 7] = [
-        ("phong-angle-shared", &["--model", "phong", "--micro", "shared"]),
-        ("phong-angle", &["--model", "phong", "--rounding", "half-even"]),
-        ("blinn-cosine-shared", &["--arg", "cosine", "--micro", "shared"]),
-        (
-            "phong-cosine-wrap",
-            &["--model", "phong", "--arg", "cosine", "--overflow", "wrap"],
-        ),
-        ("core-shared", &["--arg", "core", "--micro", "shared"]),
-        ("explog-blinn", &["--unit", "explog"]),
-        ("explog-phong-trunc", &["--unit", "explog", "--model", "phong", "--rounding", "trunc"]),
-    ];
-    let mut v = vec![("default", repo().join("vectors"))];
+/// Exports `modes` under `t` and runs the bench on each set in Icarus.
+fn icarus_modes(t: &Path, modes: &[(&str, &[&str])]) {
     for (name, args) in modes {
         let dir = t.join(name);
         export(&dir, args);
-        v.push((name, dir));
-    }
-    v
-}
-
-#[test]
-fn icarus_every_mode_and_a_failing_control() {
-    let t = tempfile::tempdir().unwrap();
-    for (name, dir) in sets(t.path()) {
-        let (pass, report) = icarus(&dir, 3000, &[]);
+        let (pass, report) = icarus(&dir, ICARUS_CYCLES, &[]);
         eprintln!("icarus {name}:\n{report}");
         assert!(pass, "icarus {name}:\n{report}");
     }
+}
+
+/// Icarus runs the paper unit at about 1 000 cycles a second with five units in the bench.
+const ICARUS_CYCLES: u32 = 2000;
+
+#[test]
+fn icarus_paper_every_mode() {
+    // The repository's default set (blinn, angle, parallel), then every other mode.
+    let (pass, report) = icarus(&repo().join("vectors"), ICARUS_CYCLES, &[]);
+    eprintln!("icarus default:\n{report}");
+    assert!(pass, "icarus default:\n{report}");
+    let t = tempfile::tempdir().unwrap();
+    icarus_modes(
+        t.path(),
+        &[
+            ("phong-angle-shared", &["--model", "phong", "--micro", "shared"]),
+            ("phong-angle", &["--model", "phong", "--rounding", "half-even"]),
+            ("blinn-cosine-shared", &["--arg", "cosine", "--micro", "shared"]),
+            (
+                "phong-cosine-wrap",
+                &["--model", "phong", "--arg", "cosine", "--overflow", "wrap"],
+            ),
+            // core: only the Horner cuts (parallel) apply.
+            ("core", &["--arg", "core", "--rounding", "half-even"]),
+        ],
+    );
+}
+
+#[test]
+fn icarus_explog_and_a_failing_control() {
+    let t = tempfile::tempdir().unwrap();
+    icarus_modes(
+        t.path(),
+        &[
+            ("explog-blinn", &["--unit", "explog"]),
+            (
+                "explog-phong-trunc",
+                &["--unit", "explog", "--model", "phong", "--rounding", "trunc"],
+            ),
+        ],
+    );
     // The bench can fail: set 0 expecting one edge too few.
     let (pass, report) = icarus(&repo().join("vectors"), 1000, &["TB_CUTS_BREAK"]);
     assert!(!pass, "a wrong depth passed:\n{report}");
