@@ -40,18 +40,18 @@ module brdf_dot_product #(
     wire signed [FW-1:0] bx = {{(FW - W_IN){b_x[W_IN-1]}}, b_x};
     wire signed [FW-1:0] by = {{(FW - W_IN){b_y[W_IN-1]}}, b_y};
     wire signed [FW-1:0] bz = {{(FW - W_IN){b_z[W_IN-1]}}, b_z};
-    wire signed [FW-1:0] px_n = ax * bx, py_n = ay * by, pz_n = az * bz;
-    wire signed [FW-1:0] px, py, pz;
+    wire signed [FW-1:0] full;  // frac 2 F_IN
     generate
         if (CUT[0]) begin : g_cut
             reg signed [FW-1:0] px_q = 0, py_q = 0, pz_q = 0;
-            always @(posedge clk) if (en) {px_q, py_q, pz_q} <= {px_n, py_n, pz_n};
-            assign {px, py, pz} = {px_q, py_q, pz_q};
+            always @(posedge clk) if (en) {px_q, py_q, pz_q} <= {ax * bx, ay * by, az * bz};
+            assign full = px_q + py_q + pz_q;
         end else begin : g_comb
-            assign {px, py, pz} = {px_n, py_n, pz_n};
+            // Uncut: the sum of products in one expression, as before the cuts (Yosys maps
+            // it to one multiply-accumulate).
+            assign full = ax * bx + ay * by + az * bz;
         end
     endgenerate
-    wire signed [FW-1:0] full = px + py + pz;  // frac 2 F_IN
 
     brdf_requant #(
         .IN_W(FW), .SHIFT(2 * F_IN - F_D), .OUT_W(W_D), .OUT_SIGNED(1), .ROUND(ROUND), .OVF(OVF)

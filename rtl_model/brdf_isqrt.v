@@ -37,52 +37,76 @@ module brdf_isqrt #(
     // step: an event simulator then re-evaluates only the steps downstream of a change.
     genvar j;
     generate
-        for (j = 1; j <= H; j = j + 1) begin : g_step
-            localparam integer I = H - j;  // the bit pair this step brings down
+        if (CUT == 0) begin : g_comb_all
+            // Uncut: the recurrence as one combinational loop (the netlist of the RTL before
+            // the cuts).
+            reg [H+1:0] rem;
+            reg [H+1:0] trial;
+            reg [H-1:0] r;
+            integer i;
+            always @* begin
+                rem = {(H + 2){1'b0}};
+                r = {H{1'b0}};
+                for (i = H - 1; i >= 0; i = i - 1) begin
+                    rem = {rem[H-1:0], v[2*i+1], v[2*i]};
+                    trial = {r, 2'b01};
+                    if (rem >= trial) begin
+                        rem = rem - trial;
+                        r = {r[H-2:0], 1'b1};
+                    end else begin
+                        r = {r[H-2:0], 1'b0};
+                    end
+                end
+            end
+            assign root = (ROUND != 0 && rem > {2'b00, r}) ? r + 1'b1 : r;
+        end else begin : g_cuts
+            for (j = 1; j <= H; j = j + 1) begin : g_step
+                localparam integer I = H - j;  // the bit pair this step brings down
+                /* verilator lint_off UNUSEDSIGNAL */
+                // The shift keeps rem's low H bits; v keeps the bit pairs already brought down.
+                wire [RMW-1:0] rem_p;
+                wire [H-1:0] r_p;
+                wire [W-1:0] v_p;
+                /* verilator lint_on UNUSEDSIGNAL */
+                if (j == 1) begin : g_first
+                    assign rem_p = {RMW{1'b0}};
+                    assign r_p = {H{1'b0}};
+                    assign v_p = v;
+                end else begin : g_next
+                    assign rem_p = g_step[j-1].rem_o;
+                    assign r_p = g_step[j-1].r_o;
+                    assign v_p = g_step[j-1].v_o;
+                end
+                wire [RMW-1:0] rem_a = {rem_p[H-1:0], v_p[2*I+1], v_p[2*I]};
+                wire [RMW-1:0] trial = {r_p, 2'b01};
+                wire ge = rem_a >= trial;
+                wire [RMW-1:0] rem_n = ge ? rem_a - trial : rem_a;
+                wire [H-1:0] r_n;
+                if (H > 1) begin : g_shift
+                    assign r_n = {r_p[H-2:0], ge};
+                end else begin : g_one
+                    assign r_n = ge;
+                end
+                wire [RMW-1:0] rem_o;
+                wire [H-1:0] r_o;
+                wire [W-1:0] v_o;
+                if (CUT[j-1]) begin : g_cut
+                    reg [RMW-1:0] rem_q = {RMW{1'b0}};
+                    reg [H-1:0] r_q = {H{1'b0}};
+                    reg [W-1:0] v_q = {W{1'b0}};
+                    always @(posedge clk) if (en) {rem_q, r_q, v_q} <= {rem_n, r_n, v_p};
+                    assign {rem_o, r_o, v_o} = {rem_q, r_q, v_q};
+                end else begin : g_comb
+                    assign {rem_o, r_o, v_o} = {rem_n, r_n, v_p};
+                end
+            end
+
             /* verilator lint_off UNUSEDSIGNAL */
-            // The shift keeps rem's low H bits; v keeps the bit pairs already brought down.
-            wire [RMW-1:0] rem_p;
-            wire [H-1:0] r_p;
-            wire [W-1:0] v_p;
+            wire [W-1:0] v_last = g_step[H].v_o;  // every bit pair used
             /* verilator lint_on UNUSEDSIGNAL */
-            if (j == 1) begin : g_first
-                assign rem_p = {RMW{1'b0}};
-                assign r_p = {H{1'b0}};
-                assign v_p = v;
-            end else begin : g_next
-                assign rem_p = g_step[j-1].rem_o;
-                assign r_p = g_step[j-1].r_o;
-                assign v_p = g_step[j-1].v_o;
-            end
-            wire [RMW-1:0] rem_a = {rem_p[H-1:0], v_p[2*I+1], v_p[2*I]};
-            wire [RMW-1:0] trial = {r_p, 2'b01};
-            wire ge = rem_a >= trial;
-            wire [RMW-1:0] rem_n = ge ? rem_a - trial : rem_a;
-            wire [H-1:0] r_n;
-            if (H > 1) begin : g_shift
-                assign r_n = {r_p[H-2:0], ge};
-            end else begin : g_one
-                assign r_n = ge;
-            end
-            wire [RMW-1:0] rem_o;
-            wire [H-1:0] r_o;
-            wire [W-1:0] v_o;
-            if (CUT[j-1]) begin : g_cut
-                reg [RMW-1:0] rem_q = {RMW{1'b0}};
-                reg [H-1:0] r_q = {H{1'b0}};
-                reg [W-1:0] v_q = {W{1'b0}};
-                always @(posedge clk) if (en) {rem_q, r_q, v_q} <= {rem_n, r_n, v_p};
-                assign {rem_o, r_o, v_o} = {rem_q, r_q, v_q};
-            end else begin : g_comb
-                assign {rem_o, r_o, v_o} = {rem_n, r_n, v_p};
-            end
+            wire [RMW-1:0] rem = g_step[H].rem_o;
+            wire [H-1:0] r = g_step[H].r_o;
+            assign root = (ROUND != 0 && rem > {2'b00, r}) ? r + 1'b1 : r;
         end
     endgenerate
-
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [W-1:0] v_last = g_step[H].v_o;  // every bit pair used
-    /* verilator lint_on UNUSEDSIGNAL */
-    wire [RMW-1:0] rem = g_step[H].rem_o;
-    wire [H-1:0] r = g_step[H].r_o;
-    assign root = (ROUND != 0 && rem > {2'b00, r}) ? r + 1'b1 : r;
 endmodule
