@@ -2,8 +2,9 @@
 //! Rust model of them: tests/rtl/tb_cuts.v runs the uncut unit and several cut ones on the
 //! same random traffic (stalls, bubbles, resets) and requires each cut unit to behave as the
 //! uncut one followed by its extra depth, cycle by cycle (see its header). Icarus covers
-//! every front end, argument mode and micro-architecture of the paper unit and both explog
-//! front ends; Verilator the default paper configuration and explog phong, on longer runs.
+//! every front end, argument mode and micro-architecture of the paper unit (and its narrowest
+//! and widest widths) and both explog front ends; Verilator the default paper configuration
+//! and explog phong, on longer runs.
 //! Also: `verilator --lint-only -Wall` is clean with the cuts at 0 and with masks set, and
 //! the bench fails when its expected depth is off by one. A missing simulator fails these
 //! tests, it does not skip them.
@@ -141,6 +142,14 @@ fn icarus_paper_every_mode() {
                 "phong-cosine-wrap",
                 &["--model", "phong", "--arg", "cosine", "--overflow", "wrap"],
             ),
+            // The narrowest widths: W_S = 4, a 5-bit CUT_SQRT.
+            (
+                "narrow-blinn-angle",
+                &[
+                    "--w-in", "4", "--w-d", "4", "--w-x", "5", "--w-coef", "4", "--w-out", "1",
+                    "--n-max", "64",
+                ],
+            ),
             // core: only the Horner cuts (parallel) apply.
             ("core", &["--arg", "core", "--rounding", "half-even"]),
         ],
@@ -148,7 +157,7 @@ fn icarus_paper_every_mode() {
 }
 
 #[test]
-fn icarus_explog_and_a_failing_control() {
+fn icarus_explog_widest_paper_and_a_failing_control() {
     let t = tempfile::tempdir().unwrap();
     icarus_modes(
         t.path(),
@@ -160,6 +169,19 @@ fn icarus_explog_and_a_failing_control() {
             ),
         ],
     );
+    // The widest widths (W_S = 26: a 27-bit CUT_SQRT, 34 extra sub-stages in set 0), on a
+    // shorter run (this bench is the slowest in Icarus).
+    let wide = t.path().join("wide-phong-angle");
+    export(
+        &wide,
+        &[
+            "--model", "phong", "--w-in", "26", "--w-d", "26", "--w-x", "26", "--w-coef", "26",
+            "--w-out", "16", "--rounding", "half-even",
+        ],
+    );
+    let (pass, report) = icarus(&wide, 1000, &[]);
+    eprintln!("icarus wide-phong-angle:\n{report}");
+    assert!(pass, "icarus wide-phong-angle:\n{report}");
     // The bench can fail: set 0 expecting one edge too few.
     let (pass, report) = icarus(&repo().join("vectors"), 1000, &["TB_CUTS_BREAK"]);
     assert!(!pass, "a wrong depth passed:\n{report}");
