@@ -32,10 +32,8 @@ fn sources() -> Vec<PathBuf> {
 
 /// Runs `cmd`; a simulator that cannot be started fails the test, naming its package.
 fn run(mut cmd: Command, package: &str) -> Output {
-    let out = cmd
-        .output()
-        .unwrap_or_else(|e| panic!("{cmd:?} could not run ({e}): apt-get install {package}"));
-    out
+    cmd.output()
+        .unwrap_or_else(|e| panic!("{cmd:?} could not run ({e}): apt-get install {package}"))
 }
 
 fn text(out: &Output) -> String {
@@ -135,9 +133,18 @@ fn icarus_paper_every_mode() {
     icarus_modes(
         t.path(),
         &[
-            ("phong-angle-shared", &["--model", "phong", "--micro", "shared"]),
-            ("phong-angle", &["--model", "phong", "--rounding", "half-even"]),
-            ("blinn-cosine-shared", &["--arg", "cosine", "--micro", "shared"]),
+            (
+                "phong-angle-shared",
+                &["--model", "phong", "--micro", "shared"],
+            ),
+            (
+                "phong-angle",
+                &["--model", "phong", "--rounding", "half-even"],
+            ),
+            (
+                "blinn-cosine-shared",
+                &["--arg", "cosine", "--micro", "shared"],
+            ),
             (
                 "phong-cosine-wrap",
                 &["--model", "phong", "--arg", "cosine", "--overflow", "wrap"],
@@ -165,7 +172,14 @@ fn icarus_explog_widest_paper_and_a_failing_control() {
             ("explog-blinn", &["--unit", "explog"]),
             (
                 "explog-phong-trunc",
-                &["--unit", "explog", "--model", "phong", "--rounding", "trunc"],
+                &[
+                    "--unit",
+                    "explog",
+                    "--model",
+                    "phong",
+                    "--rounding",
+                    "trunc",
+                ],
             ),
         ],
     );
@@ -175,8 +189,20 @@ fn icarus_explog_widest_paper_and_a_failing_control() {
     export(
         &wide,
         &[
-            "--model", "phong", "--w-in", "26", "--w-d", "26", "--w-x", "26", "--w-coef", "26",
-            "--w-out", "16", "--rounding", "half-even",
+            "--model",
+            "phong",
+            "--w-in",
+            "26",
+            "--w-d",
+            "26",
+            "--w-x",
+            "26",
+            "--w-coef",
+            "26",
+            "--w-out",
+            "16",
+            "--rounding",
+            "half-even",
         ],
     );
     let (pass, report) = icarus(&wide, 1000, &[]);
@@ -194,7 +220,10 @@ fn verilator_default_and_explog_phong() {
     let t = tempfile::tempdir().unwrap();
     let explog = t.path().join("explog-phong");
     export(&explog, &["--unit", "explog", "--model", "phong"]);
-    for (name, dir) in [("default", repo().join("vectors")), ("explog-phong", explog)] {
+    for (name, dir) in [
+        ("default", repo().join("vectors")),
+        ("explog-phong", explog),
+    ] {
         let (pass, report) = verilator(&dir, 20_000);
         eprintln!("verilator {name}:\n{report}");
         assert!(pass, "verilator {name}:\n{report}");
@@ -215,7 +244,14 @@ fn lint_clean_with_and_without_cuts() {
     let sparse = "-GCUT_SQRT=65537 -GCUT_POLY=4 -GDEPTH_ANGLE_ROOT=3 -GCUT_HORNER1=2 \
                   -GDEPTH_HORNER1=2";
     let mut runs: Vec<(String, String)> = Vec::new();
-    for (arg, model, micro) in [(0, 0, 0), (0, 1, 1), (1, 1, 0), (1, 0, 1), (2, 0, 0), (2, 1, 1)] {
+    for (arg, model, micro) in [
+        (0, 0, 0),
+        (0, 1, 1),
+        (1, 1, 0),
+        (1, 0, 1),
+        (2, 0, 0),
+        (2, 1, 1),
+    ] {
         let mode = format!("-GARG={arg} -GMODEL={model} -GMICRO={micro}");
         runs.push(("brdf_unit".into(), mode.clone()));
         let h = if micro == 0 { horner } else { "" };
