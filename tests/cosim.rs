@@ -708,6 +708,40 @@ fn cosim_pipelined(name: &str, args: &[&str]) {
     );
     let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
     assert!(params.contains("`define CHEBRDF_CUTS"));
+    // The RTL's VCD names every signal of the model's waveform, the cut stages' valid bits
+    // included.
+    let vcd = dir.join("rtl.vcd");
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["cosim", "--sim", "icarus", "--vcd"])
+        .arg(&vcd)
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&vcd).unwrap();
+    let names: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("$var"))
+        .filter_map(|l| l.split_whitespace().nth(4))
+        .collect();
+    let cfg: chebrdf::device::config::Config = serde_json::from_value(m["config"].clone()).unwrap();
+    let d = chebrdf::device::design::Design::new(&cfg).unwrap();
+    let mut cut_signals = 0;
+    for (name, _) in chebrdf::models::cycle::signals(&d) {
+        assert!(
+            names.contains(&name.as_str()),
+            "{name} missing from the RTL VCD"
+        );
+        cut_signals += (name.contains("_c") && name.ends_with("_valid")) as usize;
+    }
+    assert!(
+        cut_signals > 0,
+        "{name}: no sub-stage valid bit in the waveform"
+    );
 }
 
 #[test]

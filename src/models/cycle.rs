@@ -257,9 +257,14 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
     for (k, cut) in d.stages.iter().zip(&d.cuts) {
         let st = k.name();
         // A cut stage's registers before its last: their valid bits (the data there is
-        // the block's partial results in the RTL, which the model does not form).
-        for c in 1..cut.depth {
-            s.push((format!("{st}_c{c}_valid"), 1));
+        // the block's partial results in the RTL, which the model does not form);
+        // angle_root's, up to w_s + 1 of them, as one vector (bit k - 1: c<k>).
+        if *k == StageKind::AngleRoot && cut.depth > 1 {
+            s.push((format!("{st}_c_valid"), cut.depth as u32 - 1));
+        } else {
+            for c in 1..cut.depth {
+                s.push((format!("{st}_c{c}_valid"), 1));
+            }
         }
         s.push((format!("{st}_valid"), 1));
         for (field, w) in stage_fields(d, *k) {
@@ -352,8 +357,22 @@ pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
 pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
     let mut v = Vec::new();
     let f = &d.fmt;
+    let mut vector = 0u64;
     for (i, &(stage, last)) in d.registers.iter().enumerate() {
         let (t, valid) = pipe.register(i);
+        if d.stages[stage] == StageKind::AngleRoot && d.cuts[stage].depth > 1 {
+            // The c_valid vector, then the last register's bit.
+            let k = i - d
+                .registers
+                .iter()
+                .position(|r| r.0 == stage)
+                .expect("a register");
+            if !last {
+                vector |= (valid as u64) << k;
+                continue;
+            }
+            v.push(vector);
+        }
         v.push(valid as u64);
         if !last {
             continue;
