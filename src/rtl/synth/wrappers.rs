@@ -24,6 +24,15 @@ module synth_top (input wire clk, input wire sin, output reg sout);
         .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .R_SQRT(R_SQRT), .R_POLY(R_POLY), .R_X(R_X),
         .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF), .K1(K1), .K2(K2), .ROM_W(ROM_W),
         .ROM_FILE(`ROM_PATH)
+`ifdef CHEBRDF_CUTS
+        , .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
+        .CUT_DOT_VR(CUT_DOT_VR), .CUT_SQRT(CUT_SQRT), .CUT_POLY(CUT_POLY),
+        .CUT_ANGLE_X(CUT_ANGLE_X), .CUT_HORNER1(CUT_HORNER1), .CUT_HORNER2(CUT_HORNER2),
+        .DEPTH_DOT(DEPTH_DOT), .DEPTH_DOT_LN(DEPTH_DOT_LN), .DEPTH_REFLECT(DEPTH_REFLECT),
+        .DEPTH_DOT_VR(DEPTH_DOT_VR), .DEPTH_ANGLE_ROOT(DEPTH_ANGLE_ROOT),
+        .DEPTH_ANGLE_X(DEPTH_ANGLE_X), .DEPTH_HORNER1(DEPTH_HORNER1),
+        .DEPTH_HORNER2(DEPTH_HORNER2)
+`endif
     ) u (
         .clk(clk), .rst(sh[0]), .ce(sh[1]), .in_valid(sh[2]), .in_ready(in_ready),
         .in_exp(sh[3 +: W_N]),
@@ -64,6 +73,14 @@ module synth_top (input wire clk, input wire sin, output reg sout);
         .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T), .F_EXP_T(F_EXP_T),
         .W_EXP_E(W_EXP_E), .F_EXP_E(F_EXP_E), .W_EXP_I(W_EXP_I), .W_EXP_Y(W_EXP_Y),
         .I_MAX(I_MAX), .LOG_ROM_FILE(`LOG_ROM_PATH), .EXP_ROM_FILE(`EXP_ROM_PATH)
+`ifdef CHEBRDF_CUTS
+        , .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
+        .CUT_DOT_VR(CUT_DOT_VR), .CUT_LOG_T(CUT_LOG_T), .CUT_LOG_L(CUT_LOG_L),
+        .CUT_MUL_N(CUT_MUL_N), .CUT_EXP_T(CUT_EXP_T), .CUT_EXP_Y(CUT_EXP_Y),
+        .DEPTH_DOT(DEPTH_DOT), .DEPTH_DOT_LN(DEPTH_DOT_LN), .DEPTH_REFLECT(DEPTH_REFLECT),
+        .DEPTH_DOT_VR(DEPTH_DOT_VR), .DEPTH_LOG_T(DEPTH_LOG_T), .DEPTH_LOG_L(DEPTH_LOG_L),
+        .DEPTH_MUL_N(DEPTH_MUL_N), .DEPTH_EXP_T(DEPTH_EXP_T), .DEPTH_EXP_Y(DEPTH_EXP_Y)
+`endif
     ) u (
         .clk(clk), .rst(sh[0]), .ce(sh[1]), .in_valid(sh[2]), .in_ready(in_ready),
         .in_exp(sh[3 +: W_N]),
