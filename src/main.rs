@@ -78,7 +78,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Sim(a) => {
-            let cfg = a.config.resolve()?;
+            let cfg = a.config.resolve_with(Some(&a.input))?;
             let design = Design::new(&cfg)?;
             let opts = sim::Options {
                 samples: a.input.samples(&cfg)?,
@@ -104,7 +104,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Cmd::Export(a) => {
-            let cfg = a.config.resolve()?;
+            let cfg = a.config.resolve_with(Some(&a.input))?;
             let design = Design::new(&cfg)?;
             let summary = export::export(&design, &a.options(&cfg)?, &a.out)?;
             println!("{}", export::summary_text(&summary));

@@ -155,6 +155,12 @@ pub struct ConfigArgs {
     /// Largest exponent in the ROM.
     #[arg(long)]
     pub n_max: Option<u32>,
+    /// The exponents the ROM holds, N[,N...] (distinct, each in 1..=n_max): word i holds the
+    /// i-th, and the in_exp port carries that material index (ceil(log2 k) bits, at least
+    /// 1; an index >= k gives 0, counted as n out of range). `auto`: the distinct n of
+    /// --inputs, in increasing order (an error without --inputs). Paper unit only.
+    #[arg(long, value_name = "N,N,...|auto")]
+    pub n_set: Option<String>,
     /// Vector component width, sQ1.(w_in-2) [default: 20; explog 22].
     #[arg(long)]
     pub w_in: Option<u32>,
@@ -203,6 +209,39 @@ pub struct ConfigArgs {
 impl ConfigArgs {
     /// The configuration: the file (or the defaults), then each flag given.
     pub fn resolve(&self) -> Result<Config> {
+        self.resolve_with(None)
+    }
+
+    /// [`ConfigArgs::resolve`], with the inputs CSV that `--n-set auto` takes its set from
+    /// (`None`: the command has no inputs, and `auto` is an error).
+    pub fn resolve_with(&self, inputs: Option<&InputArgs>) -> Result<Config> {
+        let mut c = self.resolve_flags()?;
+        match self.n_set.as_deref().map(str::trim) {
+            None => {}
+            Some("auto") => {
+                let Some(path) = inputs.and_then(|i| i.inputs.as_deref()) else {
+                    bail!(
+                        "--n-set auto takes the set from the distinct n of --inputs FILE.csv, and this run has none (give the exponents, e.g. --n-set 8,32,128,512)"
+                    );
+                };
+                let count = inputs.and_then(|i| i.count);
+                let set = chebrdf::inputs::source::distinct_exponents(
+                    path, c.model, c.arg, c.n_max, count,
+                )?;
+                c.n_set = Some(set);
+            }
+            Some(list) => {
+                c.n_set =
+                    Some(chebrdf::device::config::parse_n_set(list).map_err(anyhow::Error::msg)?);
+            }
+        }
+        if let Some(set) = &c.n_set {
+            chebrdf::device::config::check_n_set(set, c.n_max)?;
+        }
+        Ok(c)
+    }
+
+    fn resolve_flags(&self) -> Result<Config> {
         let mut c = match &self.config {
             Some(p) => Config::from_json_file(p)?,
             None => Config::default(),
@@ -680,7 +719,7 @@ pub struct SweepArgs {
 
 impl SweepArgs {
     pub fn spec(&self) -> Result<chebrdf::runs::sweep::Spec> {
-        let base = self.config.resolve()?;
+        let base = self.config.resolve_with(Some(&self.input))?;
         let params = self
             .params
             .iter()

@@ -197,6 +197,12 @@ pub struct Config {
     pub coef: Source,
     pub micro: Micro,
     pub n_max: u32,
+    /// The exponents the coefficient ROM holds (`--n-set`), in the order of their material
+    /// index (the `in_exp` port then carries the index, ceil(log2 k) bits, at least 1);
+    /// `None` is the full range `1..=n_max`, addressed by `n` (not written then, so that the
+    /// files of a full-range configuration stay as they were).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub n_set: Option<Vec<u32>>,
     /// Vector component width (sQ1.(w_in-2): +1.0 is representable).
     pub w_in: Option<u32>,
     /// Dot-product result width (sQ1.(w_d-2)).
@@ -236,6 +242,7 @@ impl Default for Config {
             coef: Source::ChebC1,
             micro: Micro::Parallel,
             n_max: 1000,
+            n_set: None,
             w_in: None,
             w_d: None,
             w_x: None,
@@ -327,7 +334,10 @@ impl Config {
             w_x: self.w_x.unwrap_or(w_x_default),
             w_coef: self.w_coef.unwrap_or(16),
             w_out: self.w_out,
-            w_n: bits_for(self.n_max as u64),
+            w_n: match &self.n_set {
+                Some(set) => index_bits(set.len()),
+                None => bits_for(self.n_max as u64),
+            },
         }
     }
 
@@ -359,6 +369,14 @@ impl Config {
                 "n_max = {} is outside the accepted range 1..={N_MAX_LIMIT}",
                 self.n_max
             )));
+        }
+        if let Some(set) = &self.n_set {
+            check_n_set(set, self.n_max)?;
+            if self.unit == Unit::Explog {
+                return Err(Error::Config(
+                    "n_set is a setting of the paper unit's coefficient ROM: the explog unit has no per-n table (its exponent is a multiplier operand), so --unit explog takes no --n-set".into(),
+                ));
+            }
         }
         if !(self.tol.is_finite() && self.tol > 0.0 && self.tol < 1.0) {
             return Err(Error::Config(format!(
@@ -514,6 +532,52 @@ impl Config {
 /// Bits needed to hold `v` as an unsigned number (at least 1).
 pub fn bits_for(v: u64) -> u32 {
     (64 - v.leading_zeros()).max(1)
+}
+
+/// Width of the `in_exp` port that carries a material index `0..k`: ceil(log2 k), at least 1.
+pub fn index_bits(k: usize) -> u32 {
+    if k <= 2 {
+        1
+    } else {
+        bits_for(k as u64 - 1)
+    }
+}
+
+/// Checks an exponent set: not empty, every exponent in `1..=n_max`, no duplicates.
+pub fn check_n_set(set: &[u32], n_max: u32) -> Result<()> {
+    if set.is_empty() {
+        return Err(Error::Config(
+            "n_set is empty: give at least one exponent".into(),
+        ));
+    }
+    for (i, &n) in set.iter().enumerate() {
+        if !(1..=n_max).contains(&n) {
+            return Err(Error::Config(format!(
+                "n_set: exponent {n} is outside 1..={n_max} (n_max; raise --n-max up to {N_MAX_LIMIT} for larger exponents)"
+            )));
+        }
+        if set[..i].contains(&n) {
+            return Err(Error::Config(format!("n_set: exponent {n} is given twice")));
+        }
+    }
+    Ok(())
+}
+
+/// Parses an exponent list `8,32,128,512` (the `--n-set` flag's text; `auto` is the
+/// command line's, resolved from the inputs before this).
+pub fn parse_n_set(text: &str) -> std::result::Result<Vec<u32>, String> {
+    let t = text.trim();
+    if t.is_empty() {
+        return Err("--n-set is empty: give exponents such as 8,32,128,512 (or auto)".into());
+    }
+    t.split(',')
+        .map(|f| {
+            let f = f.trim();
+            f.parse::<u32>().map_err(|_| {
+                format!("--n-set: `{f}` is not an exponent (a positive integer; the list is comma-separated, e.g. 8,32,128,512)")
+            })
+        })
+        .collect()
 }
 
 /// Rejects a signal wider than the f64 mantissa, naming it.

@@ -223,7 +223,14 @@ impl Design {
             Unit::Explog => Vec::new(),
         };
         let reflected = cfg.arg == ArgMode::Cosine;
-        let rom = Rom::build(&table, front.x, w.w_coef, w.w_out, reflected)?;
+        let rom = match &cfg.n_set {
+            // The set's words are the full table's, in the order of their index.
+            Some(set) => {
+                let t: Vec<_> = set.iter().map(|&n| table[n as usize - 1]).collect();
+                Rom::build(&t, front.x, w.w_coef, w.w_out, reflected)?.indexed()
+            }
+            None => Rom::build(&table, front.x, w.w_coef, w.w_out, reflected)?,
+        };
         let fmt = Formats::new(cfg.arg, &w, &rom)?;
         let (r, ovf) = (&cfg.rounding, cfg.overflow);
         let (list, depth) = stage_list(cfg.unit, cfg.model, cfg.arg);
@@ -285,6 +292,56 @@ impl Design {
     /// Width of the `n` port.
     pub fn w_n(&self) -> u32 {
         self.w.w_n
+    }
+
+    /// The exponents the ROM holds, in the order of their `in_exp` code: the set
+    /// (`--n-set`, code = index) or `1..=n_max` (code = n).
+    pub fn exponents(&self) -> Vec<u32> {
+        match &self.cfg.n_set {
+            Some(set) => set.clone(),
+            None => (1..=self.cfg.n_max).collect(),
+        }
+    }
+
+    /// The `in_exp` code of exponent `n`: `n` itself for the full range; with a set, its
+    /// index, and for an `n` not in the set the first code past it (`k`, which reads the
+    /// zero word: output 0, counted as out of range).
+    pub fn exp_code(&self, n: u32) -> u32 {
+        match &self.cfg.n_set {
+            Some(set) => set
+                .iter()
+                .position(|&m| m == n)
+                .unwrap_or(set.len()) as u32,
+            None => n,
+        }
+    }
+
+    /// The ROM word that holds exponent `n`, if any.
+    pub fn word_index(&self, n: u32) -> Option<usize> {
+        match &self.cfg.n_set {
+            Some(set) => set.iter().position(|&m| m == n),
+            None => (1..=self.cfg.n_max).contains(&n).then(|| n as usize - 1),
+        }
+    }
+
+    /// The exponent an `in_exp` code stands for, `None` where the ROM holds no word for it.
+    pub fn exp_of_code(&self, code: u32) -> Option<u32> {
+        match &self.cfg.n_set {
+            Some(set) => set.get(code as usize).copied(),
+            None => (1..=self.cfg.n_max).contains(&code).then_some(code),
+        }
+    }
+
+    /// The `in_exp` codes (within the port) that the ROM holds no word for, at most `extra`
+    /// past the last word: full range `0` and `n_max + 1..`, with a set `k..`.
+    pub fn bad_codes(&self, extra: u32) -> Vec<u32> {
+        let port = (1u64 << self.w_n()) - 1;
+        let (mut v, first) = match &self.cfg.n_set {
+            Some(set) => (Vec::new(), set.len() as u64),
+            None => (vec![0], self.cfg.n_max as u64 + 1),
+        };
+        v.extend((first..=port.min(first + extra as u64 - 1)).map(|c| c as u32));
+        v
     }
 
     /// The explog unit's blocks; panics on the paper unit (callers match on the unit).

@@ -54,6 +54,19 @@ impl SampleSource {
     /// The samples for `model`, `arg` and `n_max`, streamed: a generated workload is never
     /// held in memory whole.
     pub fn open(&self, model: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Stream<'_>> {
+        self.open_set(model, arg, n_max, None)
+    }
+
+    /// [`SampleSource::open`] for a unit whose ROM holds the exponent set `set` (`--n-set`):
+    /// generated exponents are drawn from the set, and a CSV row's `n` must be in it.
+    pub fn open_set(
+        &self,
+        model: FrontEnd,
+        arg: ArgMode,
+        n_max: u32,
+        set: Option<&[u32]>,
+    ) -> Result<Stream<'_>> {
+        let n_set = set.map(|s| s.to_vec());
         Ok(match self {
             SampleSource::Generated {
                 workload,
@@ -63,23 +76,29 @@ impl SampleSource {
                 *count,
                 Box::new(
                     Generator::new(*workload, model, arg, n_max.max(1), *seed)
+                        .with_set(n_set)
                         .take(*count as usize),
                 ),
             ),
             SampleSource::Csv { path, count, any_n } if is_regular(path) => {
                 let mut n = 0u64;
-                for row in CsvRows::open(path, model, arg, n_max, *count)?.out_of_range_n(*any_n) {
+                for row in CsvRows::open(path, model, arg, n_max, *count)?
+                    .out_of_range_n(*any_n)
+                    .n_set(n_set.clone())
+                {
                     row?;
                     n += 1;
                 }
                 // Checked just now: a row that fails on the second reading means the file
                 // changed in between, and the stream ends there (the run's sample count then
                 // falls short of `n`, which sim reports as lost samples).
-                let rows = CsvRows::open(path, model, arg, n_max, Some(n))?.out_of_range_n(*any_n);
+                let rows = CsvRows::open(path, model, arg, n_max, Some(n))?
+                    .out_of_range_n(*any_n)
+                    .n_set(n_set);
                 (n, Box::new(rows.map_while(|r| r.ok())))
             }
             SampleSource::Csv { .. } => {
-                let v = self.load(model, arg, n_max)?;
+                let v = self.load_set(model, arg, n_max, set)?;
                 (v.len() as u64, Box::new(v.into_iter()))
             }
             SampleSource::Given(v) => (v.len() as u64, Box::new(v.iter().cloned())),
@@ -88,6 +107,17 @@ impl SampleSource {
 
     /// The samples for `model`, `arg` and `n_max`, collected.
     pub fn load(&self, model: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
+        self.load_set(model, arg, n_max, None)
+    }
+
+    /// [`SampleSource::load`] for an exponent set (see [`SampleSource::open_set`]).
+    pub fn load_set(
+        &self,
+        model: FrontEnd,
+        arg: ArgMode,
+        n_max: u32,
+        set: Option<&[u32]>,
+    ) -> Result<Vec<Sample>> {
         Ok(match self {
             SampleSource::Csv { path, count, any_n } => {
                 // Held whole by the caller: never more than the count, or [`PIPE_ROWS`] from
@@ -98,8 +128,9 @@ impl SampleSource {
                     None if !is_regular(path) => Some(PIPE_ROWS + 1),
                     None => None,
                 };
-                let mut rows =
-                    CsvRows::open(path, model, arg, n_max, limit)?.out_of_range_n(*any_n);
+                let mut rows = CsvRows::open(path, model, arg, n_max, limit)?
+                    .out_of_range_n(*any_n)
+                    .n_set(set.map(|s| s.to_vec()));
                 let v = rows.by_ref().collect::<Result<Vec<_>>>()?;
                 if count.is_none() && limit.is_some_and(|l| v.len() as u64 >= l) {
                     return Err(crate::Error::Inputs {
@@ -113,7 +144,7 @@ impl SampleSource {
                 v
             }
             SampleSource::Given(v) => v.clone(),
-            SampleSource::Generated { .. } => self.open(model, arg, n_max)?.1.collect(),
+            SampleSource::Generated { .. } => self.open_set(model, arg, n_max, set)?.1.collect(),
         })
     }
 }
@@ -121,4 +152,19 @@ impl SampleSource {
 /// Whether `path` is a regular file (which can be read twice), not a pipe or a device.
 fn is_regular(path: &Path) -> bool {
     std::fs::metadata(path).is_ok_and(|m| m.is_file())
+}
+
+/// The distinct exponents of a CSV of inputs, in increasing order (`--n-set auto`).
+pub fn distinct_exponents(
+    path: &Path,
+    model: FrontEnd,
+    arg: ArgMode,
+    n_max: u32,
+    count: Option<u64>,
+) -> Result<Vec<u32>> {
+    let mut set = std::collections::BTreeSet::new();
+    for row in CsvRows::open(path, model, arg, n_max, count)? {
+        set.insert(row?.exp());
+    }
+    Ok(set.into_iter().collect())
 }

@@ -65,9 +65,9 @@ pub fn algorithm(design: &Design, s: &Sample) -> f64 {
 /// unit).
 pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
     let n = s.exp();
-    if n == 0 || n > design.cfg.n_max {
+    let Some(i) = design.word_index(n) else {
         return (0.0, None);
-    }
+    };
     if let Some(xl) = &design.explog {
         return match cos_gamma(s) {
             // No cut to place the argument against: the explog unit has none.
@@ -75,8 +75,8 @@ pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
             _ => (0.0, None),
         };
     }
-    let e: &Entry = &design.rom.entries[n as usize - 1];
-    let cut = design.fmt.x.to_f64(design.rom.words[n as usize - 1].x_cut);
+    let e: &Entry = &design.rom.entries[i];
+    let cut = design.fmt.x.to_f64(design.rom.words[i].x_cut);
     let x = match (design.cfg.arg, s) {
         (ArgMode::Core, Sample::Core { x, .. }) => *x,
         (arg, _) => match cos_gamma(s) {

@@ -79,6 +79,9 @@ pub struct Rom {
     /// `A_u = A`, `B_u = -(2 A x_cut + B) >= 0` (the cut never lies past the vertex) make
     /// `t = A_u u + B_u >= 0` and `t u` both rise with `u`: monotone, for one subtractor.
     pub reflected: bool,
+    /// Addressed by a material index (`--n-set`): word `i` is read at code `i` and codes
+    /// `k..` read the zero word. Otherwise word `n - 1` at code `n`, and code 0 reads zero.
+    pub indexed: bool,
 }
 
 /// Fraction bits below which a coefficient word is useless (and the config rejected).
@@ -187,7 +190,14 @@ impl Rom {
             x,
             out_scale: k,
             reflected,
+            indexed: false,
         })
+    }
+
+    /// The same words addressed by a material index (code `i` reads word `i`).
+    pub fn indexed(mut self) -> Rom {
+        self.indexed = true;
+        self
     }
 
     /// The largest Horner argument code (before the scale) of a word short of its cut.
@@ -202,7 +212,8 @@ impl Rom {
     /// The ROM read: the word of exponent `n`, or the all-zero word outside `1..=n_max`.
     #[inline]
     pub fn read(&self, n: u32) -> RomWord {
-        match (n as usize).checked_sub(1).and_then(|i| self.words.get(i)) {
+        let addr = if self.indexed { Some(n as usize) } else { (n as usize).checked_sub(1) };
+        match addr.and_then(|i| self.words.get(i)) {
             Some(w) => *w,
             None => RomWord::default(),
         }
@@ -214,6 +225,8 @@ impl Rom {
     #[inline(always)]
     pub fn read_lanes<L: Lane>(&self, n: L) -> (Word<L>, L::Mask) {
         let n_max = self.words.len() as i64;
+        // Indexed: code i reads column entry i + 1 (word i).
+        let n = if self.indexed { n + L::splat(1) } else { n };
         let bad = n.lt(L::splat(1)) | n.gt(L::splat(n_max));
         let addr = n.vmax(L::splat(0)).vmin(L::splat(n_max + 1));
         let [a, b, c, e, x_cut] = &self.columns;
@@ -306,9 +319,14 @@ impl Rom {
     pub fn cost(&self, w_n: u32) -> (cost::RomKind, cost::Block) {
         let live: u32 = self.live_bits().iter().sum();
         let (kind, mem) = cost::rom(self.words.len() as u64, live.max(1));
-        let addr = cost::cmp_const(w_n)
-            .beside(cost::sub(w_n))
-            .then(cost::mux(w_n, 2));
+        let addr = if self.indexed {
+            // The index is the address: only the check `i < k`.
+            cost::cmp_const(w_n)
+        } else {
+            cost::cmp_const(w_n)
+                .beside(cost::sub(w_n))
+                .then(cost::mux(w_n, 2))
+        };
         let mask = cost::logic(live as f64, 1.0);
         let mut b = addr.then(mem).then(mask);
         // The `bad` flag's register.

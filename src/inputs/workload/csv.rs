@@ -76,6 +76,8 @@ pub struct CsvRows<R> {
     /// Accept exponents outside `1..=n_max` (up to the `in_exp` port's range), for the
     /// device's defined out-of-range behaviour (`--out-of-range-n`).
     any_n: bool,
+    /// The exponents the ROM holds (`--n-set`): a row's `n` must be one of them.
+    n_set: Option<Vec<u32>>,
     limit: Option<u64>,
     /// The number of the last line read (1-based).
     line: usize,
@@ -107,6 +109,14 @@ impl<R: BufRead> CsvRows<R> {
         self
     }
 
+    /// Accept only the exponents of `set` (a unit built with `--n-set`); with
+    /// [`CsvRows::out_of_range_n`], any other integer exponent too (the device gets the
+    /// first index past the set, which reads the zero word).
+    pub fn n_set(mut self, set: Option<Vec<u32>>) -> Self {
+        self.n_set = set;
+        self
+    }
+
     /// Reads and checks the header from `reader`; `path` names the file in errors.
     pub fn new(
         path: &Path,
@@ -125,6 +135,7 @@ impl<R: BufRead> CsvRows<R> {
             columns: header.split(',').collect(),
             n_max,
             any_n: false,
+            n_set: None,
             limit,
             line: 0,
             rows: 0,
@@ -281,7 +292,10 @@ impl<R: BufRead> CsvRows<R> {
             let v =
                 parse_finite(field).map_err(|m| self.err(line, format!("column `{col}`: {m}")))?;
             let range = if col == "n" {
-                check_exp(v, self.n_max, self.any_n)
+                match &self.n_set {
+                    Some(set) => check_exp_in_set(v, set, self.any_n),
+                    None => check_exp(v, self.n_max, self.any_n),
+                }
             } else if col == "x" {
                 check_range(v, 0.0, 2.0, true, " radians")
             } else {
@@ -363,6 +377,30 @@ fn check_exp(v: f64, n_max: u32, any_n: bool) -> std::result::Result<(), String>
         ));
     }
     Ok(())
+}
+
+fn check_exp_in_set(v: f64, set: &[u32], any_n: bool) -> std::result::Result<(), String> {
+    if v.fract() != 0.0 {
+        return Err("is not an integer (the exponent n must be)".into());
+    }
+    if v >= 0.0 && v <= u32::MAX as f64 && set.contains(&(v as u32)) {
+        return Ok(());
+    }
+    let list = set.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",");
+    let k = set.len();
+    let full = 1usize << crate::device::config::index_bits(k) == k;
+    if any_n && !full && (0.0..=u32::MAX as f64).contains(&v) {
+        return Ok(());
+    }
+    if any_n {
+        Err(format!(
+            "is not in the n set {list}, and its {k} exponents fill every in_exp code: the port has no out-of-range index"
+        ))
+    } else {
+        Err(format!(
+            "is not in the n set {list} (--n-set; --out-of-range-n sends it as index {k}, past the set)"
+        ))
+    }
 }
 
 /// The largest code of the `in_exp` port for `n_max`: `2^bits(n_max) - 1`.

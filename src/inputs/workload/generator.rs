@@ -31,6 +31,8 @@ pub struct Generator {
     index: u64,
     /// The hard cases (empty for the other workloads).
     hard: Vec<Sample>,
+    /// The exponents of a unit built for a set (`--n-set`): every sample's `n` is one.
+    set: Option<Vec<u32>>,
 }
 
 impl Generator {
@@ -49,7 +51,42 @@ impl Generator {
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             index: 0,
             hard,
+            set: None,
         }
+    }
+
+    /// The workload for a unit whose ROM holds only `set` (`None`: the full range). Random
+    /// exponents are drawn uniformly from the set, the sphere cycles through it, and each
+    /// hard case's `n` becomes the set's nearest exponent (in `ln n`); the hard cases' out-of-
+    /// range exponents stay out of the set (`n = 0`, sent as index `k`) where the port has
+    /// such a code, and are left out where the set fills the port.
+    pub fn with_set(mut self, set: Option<Vec<u32>>) -> Generator {
+        if let Some(set) = &set {
+            let full = 1usize << crate::device::config::index_bits(set.len()) == set.len();
+            let n_max = self.n_max;
+            let nearest = |n: u32| {
+                *set.iter()
+                    .min_by(|&&a, &&b| {
+                        let d = |m: u32| ((m as f64).ln() - (n as f64).ln()).abs();
+                        d(a).total_cmp(&d(b))
+                    })
+                    .expect("a set is not empty")
+            };
+            self.hard = self
+                .hard
+                .iter()
+                .filter_map(|h| {
+                    let n = h.exp();
+                    if n == 0 || n > n_max {
+                        (!full).then(|| h.with_exp(0))
+                    } else {
+                        Some(h.with_exp(nearest(n)))
+                    }
+                })
+                .collect();
+        }
+        self.set = set;
+        self
     }
 
     /// Uniform in `[0, 1)` from the top 53 bits of one word: every value a multiple of 2^-53.
@@ -97,6 +134,12 @@ impl Generator {
     /// Log-uniform exponent: `floor(exp(U ln(n_max + 1)))`, so `P(n = k)` is proportional to
     /// `ln((k + 1) / k)` and each decade of n gets about the same share.
     fn log_uniform_exp(&mut self) -> u32 {
+        if let Some(set) = &self.set {
+            let k = set.len();
+            let i = ((self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64) * k as f64)
+                as usize;
+            return set[i.min(k - 1)];
+        }
         let n = (self.unit() * (self.n_max as f64 + 1.0).ln()).exp().floor();
         (n as u32).clamp(1, self.n_max)
     }
@@ -142,7 +185,10 @@ impl Generator {
 
     fn sphere_sample(&mut self) -> Sample {
         let top = SPHERE_EXPONENTS[(self.index % SPHERE_EXPONENTS.len() as u64) as usize];
-        let exp = top.min(self.n_max);
+        let exp = match &self.set {
+            Some(set) => set[(self.index % set.len() as u64) as usize],
+            None => top.min(self.n_max),
+        };
         // A uniform pixel strictly inside the disc, so N.z > 0.
         let (px, py) = loop {
             let (a, b) = (self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0));

@@ -75,17 +75,17 @@ impl Design {
             Sample::Blinn { n, h, exp } => Input {
                 v: [qv(n), qv(h), [0; 3]],
                 x: 0,
-                n: *exp,
+                n: self.exp_code(*exp),
             },
             Sample::Phong { n, l, v, exp } => Input {
                 v: [qv(n), qv(l), qv(v)],
                 x: 0,
-                n: *exp,
+                n: self.exp_code(*exp),
             },
             Sample::Core { x, exp } => Input {
                 v: [[0; 3]; 3],
                 x: q(*x, self.fmt.x),
-                n: *exp,
+                n: self.exp_code(*exp),
             },
         }
     }

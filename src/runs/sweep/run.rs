@@ -69,11 +69,11 @@ type Built = (
 );
 
 /// The samples for one (front end, argument mode, n_max): generated or read.
-type SampleKey = (FrontEnd, ArgMode, u32);
+type SampleKey = (FrontEnd, ArgMode, u32, Option<Vec<u32>>);
 
 fn load_samples(src: &SampleSource, key: SampleKey) -> Result<Vec<Sample>> {
-    let (model, arg, n_max) = key;
-    Ok(src.load(model, arg, n_max)?)
+    let (model, arg, n_max, set) = key;
+    Ok(src.load_set(model, arg, n_max, set.as_deref())?)
 }
 
 /// Sample sets kept between chunks: each is up to `--count` samples, and a sweep over
@@ -135,7 +135,7 @@ pub fn run(
         let mut keys: Vec<SampleKey> = built
             .iter()
             .filter_map(|(_, _, d)| d.as_ref().ok())
-            .map(|d| (d.cfg.model, d.cfg.arg, d.cfg.n_max))
+            .map(|d| (d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.clone()))
             .collect();
         keys.sort_by_key(|k| (k.0 as u8, k.1 as u8, k.2));
         keys.dedup();
@@ -143,7 +143,7 @@ pub fn run(
             samples.retain(|k, _| keys.contains(k));
         }
         for k in keys {
-            if let std::collections::hash_map::Entry::Vacant(e) = samples.entry(k) {
+            if let std::collections::hash_map::Entry::Vacant(e) = samples.entry(k.clone()) {
                 e.insert(Arc::new(load_samples(&spec.samples, k)?));
             }
         }
@@ -157,7 +157,7 @@ pub fn run(
                     reason,
                 }),
                 Ok(d) => {
-                    let s = &samples[&(d.cfg.model, d.cfg.arg, d.cfg.n_max)];
+                    let s = &samples[&(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.clone())];
                     let errors = errors(&d, s);
                     let est = estimate(&d, spec.part);
                     progress();
