@@ -64,7 +64,9 @@ module brdf_unit #(
     parameter integer K1 = 10158,     // angle unit constants, raw codes of uQ0.F_K
     parameter integer K2 = 2154,
     parameter integer ROM_W = 67,
-    parameter ROM_FILE = "rom.hex"    // "" leaves the ROM to be loaded from outside
+    parameter ROM_FILE = "rom.hex",   // "" leaves the ROM to be loaded from outside
+    parameter integer N_WORDS = N_MAX, // ROM words; an exponent set (--n-set): k
+    parameter integer N_BASE = 1      // in_exp code of word 0: 1 (n), 0 (a material index)
 ) (
     input  wire             clk,
     input  wire             rst,
@@ -401,7 +403,8 @@ module brdf_unit #(
     // ---------------------------------------------------------------- coefficient ROM
     wire [ROM_W-1:0] rom_word;
     brdf_coeff_rom #(
-        .N_MAX(N_MAX), .W_N(W_N), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE)
+        .N_MAX(N_MAX), .W_N(W_N), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE),
+        .N_WORDS(N_WORDS), .N_BASE(N_BASE)
     ) u_rom (
         .clk(clk), .en(rom_en), .n(rom_n), .word(rom_word)
     );

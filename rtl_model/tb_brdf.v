@@ -27,6 +27,14 @@ module tb_brdf;
     // params.vh describes the whole configuration; the testbench needs only part of it.
 `include "params.vh"
     /* verilator lint_on UNUSEDPARAM */
+`ifndef CHEBRDF_NSET
+    // A full-range set: one word per n in 1..N_MAX (an exponent set's params.vh defines
+    // CHEBRDF_NSET and gives N_WORDS = k, N_BASE = 0).
+    /* verilator lint_off UNUSEDPARAM */
+    localparam integer N_WORDS = N_MAX;
+    localparam integer N_BASE = 1;
+    /* verilator lint_on UNUSEDPARAM */
+`endif
 
     // The vector memories are wider than the words: absent fields are read at position 0
     // and stay in range, and the top bit (never set by a file) marks a missing line.
@@ -90,7 +98,7 @@ module tb_brdf;
         .W_Y(W_Y), .W_OUT(W_OUT), .REFLECTED(REFLECTED),
         .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .R_SQRT(R_SQRT), .R_POLY(R_POLY),
         .R_X(R_X), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF), .K1(K1), .K2(K2),
-        .ROM_W(ROM_W), .ROM_FILE("")
+        .ROM_W(ROM_W), .ROM_FILE(""), .N_WORDS(N_WORDS), .N_BASE(N_BASE)
     ) dut (
 `endif
         .clk(clk), .rst(rst), .ce(ce), .in_valid(in_valid), .in_ready(in_ready),

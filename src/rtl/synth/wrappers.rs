@@ -9,6 +9,12 @@ pub(super) const WRAPPER: &str = r#"// synth_top: the synthesis wrapper of brdf_
 // not limit the configuration and every path starts and ends at a register.
 module synth_top (input wire clk, input wire sin, output reg sout);
 `include "params.vh"
+`ifndef CHEBRDF_NSET
+    // A full-range set: one word per n in 1..N_MAX (an exponent set's params.vh defines
+    // CHEBRDF_NSET and gives N_WORDS = k, N_BASE = 0).
+    localparam integer N_WORDS = N_MAX;
+    localparam integer N_BASE = 1;
+`endif
     localparam integer NIN = 3 + W_N + 12 * W_IN + W_X;
     reg [NIN-1:0] sh = {NIN{1'b0}};
     always @(posedge clk) sh <= {sh[NIN-2:0], sin};
@@ -23,7 +29,7 @@ module synth_top (input wire clk, input wire sin, output reg sout);
         .W_Y(W_Y), .W_OUT(W_OUT), .REFLECTED(REFLECTED),
         .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .R_SQRT(R_SQRT), .R_POLY(R_POLY), .R_X(R_X),
         .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF), .K1(K1), .K2(K2), .ROM_W(ROM_W),
-        .ROM_FILE(`ROM_PATH)
+        .ROM_FILE(`ROM_PATH), .N_WORDS(N_WORDS), .N_BASE(N_BASE)
     ) u (
         .clk(clk), .rst(sh[0]), .ce(sh[1]), .in_valid(sh[2]), .in_ready(in_ready),
         .in_exp(sh[3 +: W_N]),
@@ -99,7 +105,9 @@ module brdf_coeff_rom #(
     parameter integer N_MAX = 1000,
     parameter integer W_N = 10,
     parameter integer ROM_W = 67,
-    parameter ROM_FILE = "rom.hex"
+    parameter ROM_FILE = "rom.hex",
+    parameter integer N_WORDS = N_MAX,
+    parameter integer N_BASE = 1
 ) (
     input  wire             clk,
     input  wire             en,
