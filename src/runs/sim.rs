@@ -408,8 +408,15 @@ pub fn describe(d: &Design) -> String {
             c.overflow
         );
     }
+    let set = match &c.n_set {
+        Some(set) => {
+            let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
+            format!(" n_set={}", list.join(","))
+        }
+        None => String::new(),
+    };
     format!(
-        "config: {} {} coef={} {} n_max={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
+        "config: {} {} coef={} {} n_max={}{set} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
         c.model,
         c.arg,
         c.coef,
