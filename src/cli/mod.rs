@@ -609,9 +609,20 @@ pub struct RenderArgs {
     /// The scene: `sphere` (procedural, no file) or a Wavefront FILE.obj.
     #[arg(long, default_value = "sphere", value_name = "sphere|FILE.obj")]
     pub scene: chebrdf::study::render::Scene,
-    /// Specular exponents, comma-separated (one column of the strip each).
-    #[arg(long, value_delimiter = ',', required = true, value_name = "N[,N...]")]
+    /// Specular exponents, comma-separated (one column of the strip each) [default: the
+    /// --exponents].
+    #[arg(long, value_delimiter = ',', required_unless_present = "exponents", value_name = "N[,N...]")]
     pub n: Vec<u32>,
+    /// Materials for --samples: the object's screen extent is cut into one horizontal band
+    /// per exponent, the first at the top (on the teapot with four: lid and top, upper body
+    /// with spout and handle, lower body, base).
+    #[arg(long, value_delimiter = ',', value_name = "N[,N...]")]
+    pub exponents: Vec<u32>,
+    /// Write the device inputs (N, H, n; phong: N, L, V, n) of every lit pixel (N.L > 0) to
+    /// FILE.csv in the --inputs format: with --exponents one row per pixel at its band's
+    /// exponent, otherwise one per pixel for each --n.
+    #[arg(long, value_name = "FILE.csv")]
+    pub samples: Option<PathBuf>,
     /// Image width and height in pixels.
     #[arg(long, default_value_t = 256)]
     pub size: u32,
@@ -643,7 +654,14 @@ impl RenderArgs {
             up: self.up,
             azimuth_deg: self.azimuth,
             elevation_deg: self.elevation,
-            ..chebrdf::study::render::Options::new(self.scene.clone(), self.n.clone())
+            ..chebrdf::study::render::Options::new(
+                self.scene.clone(),
+                if self.n.is_empty() {
+                    self.exponents.clone()
+                } else {
+                    self.n.clone()
+                },
+            )
         }
     }
 }

@@ -34,7 +34,10 @@
 
 mod output;
 mod raster;
+mod samples;
 mod shot;
+
+pub use samples::{lit_samples, material_rows, samples_csv};
 
 pub use output::{files, run, strip, summary_text};
 pub use raster::{GBuffer, Geom, mesh_gbuffer, sphere_gbuffer};
@@ -218,11 +221,14 @@ pub fn render(d: &Design, opts: &Options) -> Result<Render, RenderError> {
     if opts.ns.is_empty() {
         return Err(RenderError::Usage("--n needs at least one exponent".into()));
     }
-    if let Some(&n) = opts.ns.iter().find(|&&n| n == 0 || n > d.cfg.n_max) {
-        return Err(RenderError::Usage(format!(
-            "--n {n} is outside the device's range 1..={}",
-            d.cfg.n_max
-        )));
+    if let Some(&n) = opts.ns.iter().find(|&&n| d.word_index(n).is_none()) {
+        return Err(RenderError::Usage(match &d.cfg.n_set {
+            Some(set) => format!("--n {n} is not in the device's n set {set:?}"),
+            None => format!(
+                "--n {n} is outside the device's range 1..={}",
+                d.cfg.n_max
+            ),
+        }));
     }
     if !(16..=2048).contains(&opts.size) {
         return Err(RenderError::Usage(format!(

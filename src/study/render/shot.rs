@@ -110,10 +110,7 @@ pub fn shoot(d: &Design, g: &GBuffer, n: u32) -> Shot {
         fit_end_deg: f64::NAN,
         cut_deg: f64::NAN,
     };
-    if let Some(e) = (n as usize)
-        .checked_sub(1)
-        .and_then(|i| d.rom.entries.get(i))
-    {
+    if let Some(e) = d.word_index(n).and_then(|i| d.rom.entries.get(i)) {
         s.fit_end_deg = arg_to_deg(d.cfg.arg, e.x_end);
         s.cut_deg = arg_to_deg(d.cfg.arg, e.x_cut);
     }
