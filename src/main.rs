@@ -194,16 +194,23 @@ fn run(cli: Cli) -> Result<()> {
         Cmd::Render(a) => {
             let design = Design::new(&a.config.resolve()?)?;
             let opts = a.options();
-            if let Some(&n) = a.exponents.iter().find(|&&n| design.word_index(n).is_none()) {
-                bail!("--exponents {n} is not an exponent the device holds (1..={}, or its --n-set)", design.cfg.n_max);
+            if let Some(&n) = a
+                .exponents
+                .iter()
+                .find(|&&n| design.word_index(n).is_none())
+            {
+                bail!(
+                    "--exponents {n} is not an exponent the device holds (1..={}, or its --n-set)",
+                    design.cfg.n_max
+                );
             }
             let r = chebrdf::study::render::run(&design, &opts, &a.out)?;
             if let Some(path) = &a.samples {
                 let g = chebrdf::study::render::gbuffer(&opts)?;
                 let materials = (!a.exponents.is_empty()).then_some(a.exponents.as_slice());
-                let v = chebrdf::study::render::lit_samples(&g, design.cfg.model, materials, &opts.ns);
-                let csv =
-                    chebrdf::study::render::samples_csv(&v, design.cfg.model, design.cfg.arg);
+                let v =
+                    chebrdf::study::render::lit_samples(&g, design.cfg.model, materials, &opts.ns);
+                let csv = chebrdf::study::render::samples_csv(&v, design.cfg.model, design.cfg.arg);
                 chebrdf::io::output::write_atomic(path, &csv)?;
                 eprintln!("wrote {} ({} lit-pixel samples)", path.display(), v.len());
             }

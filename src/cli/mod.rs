@@ -611,7 +611,12 @@ pub struct RenderArgs {
     pub scene: chebrdf::study::render::Scene,
     /// Specular exponents, comma-separated (one column of the strip each) [default: the
     /// --exponents].
-    #[arg(long, value_delimiter = ',', required_unless_present = "exponents", value_name = "N[,N...]")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        required_unless_present = "exponents",
+        value_name = "N[,N...]"
+    )]
     pub n: Vec<u32>,
     /// Materials for --samples: the object's screen extent is cut into one horizontal band
     /// per exponent, the first at the top (on the teapot with four: lid and top, upper body

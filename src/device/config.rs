@@ -536,11 +536,7 @@ pub fn bits_for(v: u64) -> u32 {
 
 /// Width of the `in_exp` port that carries a material index `0..k`: ceil(log2 k), at least 1.
 pub fn index_bits(k: usize) -> u32 {
-    if k <= 2 {
-        1
-    } else {
-        bits_for(k as u64 - 1)
-    }
+    if k <= 2 { 1 } else { bits_for(k as u64 - 1) }
 }
 
 /// Checks an exponent set: not empty, every exponent in `1..=n_max`, no duplicates.

@@ -308,10 +308,7 @@ impl Design {
     /// zero word: output 0, counted as out of range).
     pub fn exp_code(&self, n: u32) -> u32 {
         match &self.cfg.n_set {
-            Some(set) => set
-                .iter()
-                .position(|&m| m == n)
-                .unwrap_or(set.len()) as u32,
+            Some(set) => set.iter().position(|&m| m == n).unwrap_or(set.len()) as u32,
             None => n,
         }
     }

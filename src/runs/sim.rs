@@ -127,7 +127,9 @@ pub fn sample_err(d: &Design, s: &Sample, out: i64, flags: u8) -> SampleErr {
 /// Runs the simulation.
 pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let start = Instant::now();
-    let (total, mut iter) = opts.samples.open_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
+    let (total, mut iter) =
+        opts.samples
+            .open_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
 
     // A short run is over before a bar would be worth drawing.
     let bar = crate::io::progress::bar(opts.progress && total >= 100_000, total, "samples", true);

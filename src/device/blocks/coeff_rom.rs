@@ -212,7 +212,11 @@ impl Rom {
     /// The ROM read: the word of exponent `n`, or the all-zero word outside `1..=n_max`.
     #[inline]
     pub fn read(&self, n: u32) -> RomWord {
-        let addr = if self.indexed { Some(n as usize) } else { (n as usize).checked_sub(1) };
+        let addr = if self.indexed {
+            Some(n as usize)
+        } else {
+            (n as usize).checked_sub(1)
+        };
         match addr.and_then(|i| self.words.get(i)) {
             Some(w) => *w,
             None => RomWord::default(),

@@ -386,7 +386,11 @@ fn check_exp_in_set(v: f64, set: &[u32], any_n: bool) -> std::result::Result<(),
     if v >= 0.0 && v <= u32::MAX as f64 && set.contains(&(v as u32)) {
         return Ok(());
     }
-    let list = set.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",");
+    let list = set
+        .iter()
+        .map(|n| n.to_string())
+        .collect::<Vec<_>>()
+        .join(",");
     let k = set.len();
     let full = 1usize << crate::device::config::index_bits(k) == k;
     if any_n && !full && (0.0..=u32::MAX as f64).contains(&v) {

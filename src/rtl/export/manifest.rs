@@ -168,10 +168,22 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
     p("W_N", d.w_n() as i64, "in_exp port width");
     if let Some(set) = &c.n_set {
-        p("N_WORDS", set.len() as i64, "ROM words: the exponent set's k");
-        p("N_BASE", 0, "in_exp carries the material index (word i at code i)");
+        p(
+            "N_WORDS",
+            set.len() as i64,
+            "ROM words: the exponent set's k",
+        );
+        p(
+            "N_BASE",
+            0,
+            "in_exp carries the material index (word i at code i)",
+        );
         for (i, n) in set.iter().enumerate() {
-            p(&format!("N_SET_{i}"), *n as i64, &format!("exponent of index {i}"));
+            p(
+                &format!("N_SET_{i}"),
+                *n as i64,
+                &format!("exponent of index {i}"),
+            );
         }
     }
     let mut pf = |name: &str, x: &Format| {

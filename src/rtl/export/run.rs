@@ -114,7 +114,9 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     check_destination(out, opts.force)?;
     let stage = StagedDir::new(out)?;
 
-    let (samples_total, iter) = opts.samples.open_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
+    let (samples_total, iter) =
+        opts.samples
+            .open_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
     let ii = crate::hw::clock::initiation_interval(&d) as u64;
     let mut traffic = Traffic::random(opts.seed);
     traffic.mid_reset_at = match opts.mid_reset {

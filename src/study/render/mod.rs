@@ -224,10 +224,7 @@ pub fn render(d: &Design, opts: &Options) -> Result<Render, RenderError> {
     if let Some(&n) = opts.ns.iter().find(|&&n| d.word_index(n).is_none()) {
         return Err(RenderError::Usage(match &d.cfg.n_set {
             Some(set) => format!("--n {n} is not in the device's n set {set:?}"),
-            None => format!(
-                "--n {n} is outside the device's range 1..={}",
-                d.cfg.n_max
-            ),
+            None => format!("--n {n} is outside the device's range 1..={}", d.cfg.n_max),
         }));
     }
     if !(16..=2048).contains(&opts.size) {

@@ -35,7 +35,12 @@ pub fn material_rows(g: &GBuffer, materials: &[u32]) -> Vec<Option<u32>> {
 
 /// The samples of every lit pixel: with `materials`, one per pixel at its band's exponent;
 /// otherwise one per pixel for each of `ns`.
-pub fn lit_samples(g: &GBuffer, front: FrontEnd, materials: Option<&[u32]>, ns: &[u32]) -> Vec<Sample> {
+pub fn lit_samples(
+    g: &GBuffer,
+    front: FrontEnd,
+    materials: Option<&[u32]>,
+    ns: &[u32],
+) -> Vec<Sample> {
     let w = g.width as usize;
     let mut v = Vec::new();
     let rows = materials.map(|m| material_rows(g, m));
