@@ -313,6 +313,15 @@ impl Design {
         }
     }
 
+    /// The `in_exp` codes that address a word, in word order: `0..k` with a set, `1..=n_max`
+    /// otherwise.
+    pub fn codes(&self) -> Vec<u32> {
+        match &self.cfg.n_set {
+            Some(set) => (0..set.len() as u32).collect(),
+            None => (1..=self.cfg.n_max).collect(),
+        }
+    }
+
     /// The ROM word that holds exponent `n`, if any.
     pub fn word_index(&self, n: u32) -> Option<usize> {
         match &self.cfg.n_set {
@@ -337,7 +346,15 @@ impl Design {
             Some(set) => (Vec::new(), set.len() as u64),
             None => (vec![0], self.cfg.n_max as u64 + 1),
         };
-        v.extend((first..=port.min(first + extra as u64 - 1)).map(|c| c as u32));
+        // Full range: n_max + 1 is always checked, as it always was (the models take it even
+        // where the port cannot carry it).
+        let top = port.min(first + extra as u64 - 1);
+        let top = if self.cfg.n_set.is_none() {
+            top.max(first)
+        } else {
+            top
+        };
+        v.extend((first..=top).map(|c| c as u32));
         v
     }
 

@@ -102,6 +102,8 @@ pub(super) fn scan_n(
     };
     s.events = fast.horner_codes(n, 0, &mut s.codes);
     let full = d.fmt.full_scale();
+    // `n` is the in_exp code; the exponent it stands for (a set's index -> n).
+    let n_exp = d.exp_of_code(n).unwrap_or(n);
     let mut prev = i64::MAX;
     for x in 0..=x_hi {
         let c = s.codes[x as usize] as i64;
@@ -137,7 +139,7 @@ pub(super) fn scan_n(
         }
         prev = c;
         if let Some(cos) = core_error {
-            let e = (c as f64 - ideal_lsb(cos[x as usize], n, full)).abs();
+            let e = (c as f64 - ideal_lsb(cos[x as usize], n_exp, full)).abs();
             if e > s.max_err {
                 s.max_err = e;
                 s.at = x;
@@ -150,8 +152,9 @@ pub(super) fn scan_n(
 
 /// Folds the per-n scans into the report.
 pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
-    for (i, s) in scans.iter().enumerate() {
-        let n = i as u32 + 1;
+    let codes = d.codes();
+    for (s, &code) in scans.iter().zip(&codes) {
+        let n = d.exp_of_code(code).unwrap_or(code);
         r.horner_points += s.points;
         r.golden_points += s.golden_points;
         r.reference_mismatches += s.ref_mism;
@@ -166,7 +169,7 @@ pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
         r.wraps += s.events.wraps as u64;
         r.per_n.push(PerN {
             n,
-            x_cut: d.rom.read(n).x_cut,
+            x_cut: d.rom.read(code).x_cut,
             points: s.points,
             max_abs_err_lsb: s.max_err,
             at: s.at,
@@ -178,9 +181,7 @@ pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
 /// `n = 0` and every `n` past `n_max` up to the port's range give 0 on every code in
 /// `0..=x_hi` (the ROM's zero word).
 pub(super) fn out_of_range_zero(fast: &Fast, d: &Design, x_hi: i64) -> bool {
-    let top = ((1u64 << d.w_n()) - 1).min(d.cfg.n_max as u64 + 2) as u32;
-    let mut ns = vec![0u32];
-    ns.extend(d.cfg.n_max + 1..=top.max(d.cfg.n_max + 1));
+    let ns = d.bad_codes(2);
     ns.par_iter().all(|&n| {
         let mut buf = vec![0u16; (x_hi + 1) as usize];
         fast.horner_codes(n, 0, &mut buf);
@@ -206,7 +207,8 @@ fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
     let lsb = d.fmt.x.lsb();
     let cos: Vec<f64> = (0..=x_hi).map(|x| (x as f64 * lsb).cos()).collect();
     let pb = bar(o.progress, n_max as u64, "exponents");
-    let scans: Vec<NScan> = (1..=n_max)
+    let scans: Vec<NScan> = d
+        .codes()
         .into_par_iter()
         .map(|n| {
             let mut s = scan_n(d, &fast, Some(d), n, x_hi, Some(&cos), o.reference);

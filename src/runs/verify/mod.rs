@@ -61,7 +61,7 @@ pub fn horner_out(d: &Design, x: i64, n: u32) -> Token {
 pub fn monotone(d: &Design, beyond: i64) -> Scan {
     let mut scan = Scan::default();
     let x_max = d.fmt.x.max_raw();
-    for n in 1..=d.cfg.n_max {
+    for n in d.codes() {
         let cut = d.rom.read(n).x_cut.min(x_max);
         let mut prev = i64::MAX;
         for x in 0..=(cut + beyond).min(x_max) {

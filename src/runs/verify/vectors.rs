@@ -84,6 +84,14 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
         edges_ok: bool,
     }
     let x_one = fast.argument(one).0;
+    // The in_exp codes (a) cycles through: the ROM's words' and the out-of-range ones (full
+    // range: 0..=n_max + 1; a set: 0..k and k where the port has it).
+    let cycle: Vec<u32> = {
+        let mut v = d.codes();
+        v.extend(d.bad_codes(1));
+        v.sort_unstable();
+        v
+    };
     let sweeps: Vec<DSweep> = chunks
         .par_iter()
         .map(|&(a, b)| {
@@ -92,7 +100,7 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
                 ..DSweep::default()
             };
             for dc in a..=b {
-                let n = ((dc - d_lo) as u64 % (n_max as u64 + 2)) as u32;
+                let n = cycle[((dc - d_lo) as u64 % cycle.len() as u64) as usize];
                 let Some(inp) = input_for_d(d, dc, n) else {
                     s.misses += 1;
                     continue;
@@ -153,7 +161,9 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
             (false, _) => ": fast = reference (the golden model is compared in (a))",
         }
     ));
-    let scans: Vec<NScan> = (1..=n_max)
+    let codes = d.codes();
+    let scans: Vec<NScan> = codes
+        .clone()
         .into_par_iter()
         .map(|n| {
             let x_hi = if cosine {
@@ -196,7 +206,7 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
         .par_iter()
         .enumerate()
         .map(|(i, s)| {
-            let n = i as u32 + 1;
+            let n = d.exp_of_code(codes[i]).unwrap_or(codes[i]);
             let mut worst = (0.0f64, 0i64);
             let mut beyond_best: Option<i64> = None;
             for (x, &(a, b)) in interval.iter().enumerate() {
