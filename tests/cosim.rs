@@ -542,11 +542,13 @@ fn a_missing_simulator_names_its_package() {
 fn yosys_synthesises_every_mode() {
     let rtl = rtl();
     let unit = std::fs::read_to_string(rtl.join("brdf_unit.v")).unwrap();
-    // brdf_unit's integer parameters, set from params.vh.
+    // brdf_unit's integer parameters, set from params.vh (but an exponent set's N_WORDS and
+    // N_BASE, which a full-range set's params.vh leaves to their defaults).
     let names: Vec<&str> = unit
         .lines()
         .filter_map(|l| l.trim().strip_prefix("parameter integer "))
         .filter_map(|l| l.split_whitespace().next())
+        .filter(|n| !["N_WORDS", "N_BASE"].contains(n))
         .collect();
     assert!(names.len() > 30, "{names:?}");
     let sources: Vec<String> = cosim::rtl_sources(&rtl)

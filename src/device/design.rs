@@ -322,6 +322,22 @@ impl Design {
         }
     }
 
+    /// The exponents the ROM holds, as text: `1..=n_max`, or the set with its indices
+    /// (`{8, 32} (in_exp = index 0..=1)`).
+    pub fn exponents_text(&self) -> String {
+        match &self.cfg.n_set {
+            Some(set) => {
+                let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
+                format!(
+                    "{{{}}} (in_exp = index 0..={})",
+                    list.join(", "),
+                    set.len() - 1
+                )
+            }
+            None => format!("1..={}", self.cfg.n_max),
+        }
+    }
+
     /// The ROM word that holds exponent `n`, if any.
     pub fn word_index(&self, n: u32) -> Option<usize> {
         match &self.cfg.n_set {

@@ -425,6 +425,28 @@ mod tests {
     }
 
     #[test]
+    fn an_indexed_rom_reads_word_i_at_code_i_and_zero_past_the_set() {
+        let full = rom(Variable::Angle, 20, Format::unsigned(1, 15));
+        let t = coeffs::table(Variable::Angle, Source::Cheb, 1, 20, 0.02).unwrap();
+        let set: Vec<_> = [7usize, 2, 19].iter().map(|&n| t[n - 1]).collect();
+        let r = Rom::build(&set, Format::unsigned(1, 15), 16, 8, false)
+            .unwrap()
+            .indexed();
+        for (i, n) in [7u32, 2, 19].into_iter().enumerate() {
+            assert_eq!(r.read(i as u32), full.read(n));
+            let (w, bad) = r.read_lanes(i as i64);
+            assert!(!bad);
+            assert_eq!(w.x_cut, full.read(n).x_cut);
+        }
+        for code in [3u32, 4, 100] {
+            assert_eq!(r.read(code), RomWord::default());
+            let (w, bad) = r.read_lanes(code as i64);
+            assert!(bad);
+            assert_eq!(w.x_cut, 0);
+        }
+    }
+
+    #[test]
     fn narrow_coefficient_width_is_rejected() {
         let t = coeffs::table(Variable::Angle, Source::Cheb, 1, 100, 0.02).unwrap();
         let err = Rom::build(&t, Format::unsigned(1, 15), 2, 8, false).unwrap_err();

@@ -36,6 +36,7 @@ pub(super) const BUFFER: usize = 16_384;
 /// The bench's samples: the `random` workload quantised to port codes.
 pub(super) fn samples(d: &Design, seed: u64, count: usize) -> Vec<Input> {
     Generator::new(Workload::Random, d.cfg.model, d.cfg.arg, d.cfg.n_max, seed)
+        .with_set(d.cfg.n_set.clone())
         .take(count)
         .map(|s| d.quantize_input(&s))
         .collect()

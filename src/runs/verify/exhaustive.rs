@@ -194,11 +194,12 @@ fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
         .with_kernel(o.kernel)
         .map_err(crate::Error::Config)?;
     let x_hi = d.fmt.x.max_raw();
-    let n_max = d.cfg.n_max;
+    let n_max = d.codes().len() as u32;
     let mut r = new_report(d);
     r.space.push(format!(
-        "core: every argument code 0..={x_hi} ({}) for every n in 1..={n_max}: {} points; fast = float golden{}, non-increasing in x, error against cos^n(x)",
+        "core: every argument code 0..={x_hi} ({}) for every n in {}: {} points; fast = float golden{}, non-increasing in x, error against cos^n(x)",
         d.fmt.x,
+        d.exponents_text(),
         (x_hi + 1) * n_max as i64,
         if o.reference { " = reference (Design::eval)" } else { "" }
     ));

@@ -149,12 +149,13 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
         !cosine && t.rom.words == d.rom.words && t.fmt.x == d.fmt.x && t.horner == d.horner
     });
     r.space.push(format!(
-        "(b) every argument code {} for every n in 1..={n_max} through the Horner stages{}; non-increasing in x",
+        "(b) every argument code {} for every n in {} through the Horner stages{}; non-increasing in x",
         if cosine {
             format!("0..=min(x_cut + {margin}, {x_max}) (past it the cut comparator gives 0)")
         } else {
             format!("0..={x_max}")
         },
+        d.exponents_text(),
         match (twin.is_some(), o.reference) {
             (true, true) => ": fast = reference = float golden of the core-mode twin (same ROM)",
             (true, false) => ": fast = float golden of the core-mode twin (same ROM)",
