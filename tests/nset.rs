@@ -372,3 +372,24 @@ fn render_samples_read_back_as_inputs() {
     assert!(text.starts_with("nx,ny,nz,lx,ly,lz,vx,vy,vz,n\n"));
     parse_csv(&csv2, &text, FrontEnd::Phong, ArgMode::Angle, 1000).unwrap();
 }
+
+#[test]
+fn verify_exhaustive_scans_the_set() {
+    for args in [
+        &["--n-set", "3,17,200"][..],
+        &["--n-set", "3,17,200,999", "--arg", "core"][..],
+    ] {
+        let mut a = vec!["verify", "--exhaustive", "--json"];
+        a.extend_from_slice(args);
+        let r = json(&a);
+        assert_eq!(r["pass"], true, "{args:?}: {r}");
+        let ns: Vec<u64> = r["per_n"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["n"].as_u64().unwrap())
+            .collect();
+        assert_eq!(ns[..3], [3, 17, 200], "{args:?}");
+        assert_eq!(r["n_out_of_range_zero"], true);
+    }
+}

@@ -297,7 +297,8 @@ pub struct InputArgs {
     pub seed: u64,
     /// With --inputs: accept rows whose n is 0 or above n_max (up to the in_exp port's
     /// largest code), to exercise the device's defined out-of-range behaviour (output 0,
-    /// counted as "n out of range").
+    /// counted as "n out of range"); with --n-set, an n outside the set, sent as the index
+    /// past the set (k), when the port has that code.
     #[arg(long, requires = "inputs")]
     pub out_of_range_n: bool,
 }
