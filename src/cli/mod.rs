@@ -620,8 +620,7 @@ pub struct RenderArgs {
     )]
     pub n: Vec<u32>,
     /// Materials for --samples: the object's screen extent is cut into one horizontal band
-    /// per exponent, the first at the top (on the teapot with four: lid and top, upper body
-    /// with spout and handle, lower body, base).
+    /// per exponent, of equal height, the first at the top.
     #[arg(long, value_delimiter = ',', value_name = "N[,N...]")]
     pub exponents: Vec<u32>,
     /// Write the device inputs (N, H, n; phong: N, L, V, n) of every lit pixel (N.L > 0) to

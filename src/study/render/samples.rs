@@ -3,9 +3,8 @@
 //!
 //! Materials (`render --exponents N,N,...`): the object's screen extent, from its top row of
 //! pixels to its bottom row, is cut into `k` horizontal bands of equal height, and band `i`
-//! (from the top) has exponent `N_i`: on the teapot at the default view with four
-//! exponents, the lid's knob and the top of the body, the body's upper half with the spout
-//! and the handle, its lower half, and the base. Without materials each `--n` gives one row
+//! (from the top) has exponent `N_i` (on the teapot with four exponents: four bands of its
+//! height, the lid at the first). Without materials each `--n` gives one row
 //! per lit pixel (the whole scene at that exponent, as the strip draws it).
 //!
 //! A pixel is lit where `N . L > 0`, the render's gate on the specular term; an unlit pixel
