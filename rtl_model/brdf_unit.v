@@ -112,7 +112,9 @@ module brdf_unit #(
     parameter [31:0] DEPTH_FETCH = 1,
     /* verilator lint_on UNUSEDPARAM */
     parameter [31:0] DEPTH_HORNER1 = 1,
-    parameter [31:0] DEPTH_HORNER2 = 1
+    parameter [31:0] DEPTH_HORNER2 = 1,
+    parameter integer N_WORDS = N_MAX, // ROM words; an exponent set (--n-set): k
+    parameter integer N_BASE = 1      // in_exp code of word 0: 1 (n), 0 (a material index)
 ) (
     input  wire             clk,
     input  wire             rst,
@@ -548,7 +550,8 @@ module brdf_unit #(
     // ---------------------------------------------------------------- coefficient ROM
     wire [ROM_W-1:0] rom_word;
     brdf_coeff_rom #(
-        .N_MAX(N_MAX), .W_N(W_N), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE)
+        .N_MAX(N_MAX), .W_N(W_N), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE),
+        .N_WORDS(N_WORDS), .N_BASE(N_BASE)
     ) u_rom (
         .clk(clk), .en(rom_en), .n(rom_n), .word(rom_word)
     );

@@ -155,6 +155,12 @@ pub struct ConfigArgs {
     /// Largest exponent in the ROM.
     #[arg(long)]
     pub n_max: Option<u32>,
+    /// The exponents the ROM holds, N[,N...] (distinct, each in 1..=n_max): word i holds the
+    /// i-th, and the in_exp port carries that material index (ceil(log2 k) bits, at least
+    /// 1; an index >= k gives 0, counted as n out of range). `auto`: the distinct n of
+    /// --inputs, in increasing order (an error without --inputs). Paper unit only.
+    #[arg(long, value_name = "N,N,...|auto")]
+    pub n_set: Option<String>,
     /// Vector component width, sQ1.(w_in-2) [default: 20; explog 22].
     #[arg(long)]
     pub w_in: Option<u32>,
@@ -212,6 +218,39 @@ pub struct ConfigArgs {
 impl ConfigArgs {
     /// The configuration: the file (or the defaults), then each flag given.
     pub fn resolve(&self) -> Result<Config> {
+        self.resolve_with(None)
+    }
+
+    /// [`ConfigArgs::resolve`], with the inputs CSV that `--n-set auto` takes its set from
+    /// (`None`: the command has no inputs, and `auto` is an error).
+    pub fn resolve_with(&self, inputs: Option<&InputArgs>) -> Result<Config> {
+        let mut c = self.resolve_flags()?;
+        match self.n_set.as_deref().map(str::trim) {
+            None => {}
+            Some("auto") => {
+                let Some(path) = inputs.and_then(|i| i.inputs.as_deref()) else {
+                    bail!(
+                        "--n-set auto takes the set from the distinct n of --inputs FILE.csv, and this run has none (give the exponents, e.g. --n-set 8,32,128,512)"
+                    );
+                };
+                let count = inputs.and_then(|i| i.count);
+                let set = chebrdf::inputs::source::distinct_exponents(
+                    path, c.model, c.arg, c.n_max, count,
+                )?;
+                c.n_set = Some(set);
+            }
+            Some(list) => {
+                c.n_set =
+                    Some(chebrdf::device::config::parse_n_set(list).map_err(anyhow::Error::msg)?);
+            }
+        }
+        if let Some(set) = &c.n_set {
+            chebrdf::device::config::check_n_set(set, c.n_max)?;
+        }
+        Ok(c)
+    }
+
+    fn resolve_flags(&self) -> Result<Config> {
         let mut c = match &self.config {
             Some(p) => Config::from_json_file(p)?,
             None => Config::default(),
@@ -268,7 +307,8 @@ pub struct InputArgs {
     pub seed: u64,
     /// With --inputs: accept rows whose n is 0 or above n_max (up to the in_exp port's
     /// largest code), to exercise the device's defined out-of-range behaviour (output 0,
-    /// counted as "n out of range").
+    /// counted as "n out of range"); with --n-set, an n outside the set, sent as the index
+    /// past the set (k), when the port has that code.
     #[arg(long, requires = "inputs")]
     pub out_of_range_n: bool,
 }
@@ -574,9 +614,24 @@ pub struct RenderArgs {
     /// The scene: `sphere` (procedural, no file) or a Wavefront FILE.obj.
     #[arg(long, default_value = "sphere", value_name = "sphere|FILE.obj")]
     pub scene: chebrdf::study::render::Scene,
-    /// Specular exponents, comma-separated (one column of the strip each).
-    #[arg(long, value_delimiter = ',', required = true, value_name = "N[,N...]")]
+    /// Specular exponents, comma-separated (one column of the strip each) [default: the
+    /// --exponents].
+    #[arg(
+        long,
+        value_delimiter = ',',
+        required_unless_present = "exponents",
+        value_name = "N[,N...]"
+    )]
     pub n: Vec<u32>,
+    /// Materials for --samples: the object's screen extent is cut into one horizontal band
+    /// per exponent, of equal height, the first at the top.
+    #[arg(long, value_delimiter = ',', value_name = "N[,N...]")]
+    pub exponents: Vec<u32>,
+    /// Write the device inputs (N, H, n; phong: N, L, V, n) of every lit pixel (N.L > 0) to
+    /// FILE.csv in the --inputs format: with --exponents one row per pixel at its band's
+    /// exponent, otherwise one per pixel for each --n.
+    #[arg(long, value_name = "FILE.csv")]
+    pub samples: Option<PathBuf>,
     /// Image width and height in pixels.
     #[arg(long, default_value_t = 256)]
     pub size: u32,
@@ -608,7 +663,14 @@ impl RenderArgs {
             up: self.up,
             azimuth_deg: self.azimuth,
             elevation_deg: self.elevation,
-            ..chebrdf::study::render::Options::new(self.scene.clone(), self.n.clone())
+            ..chebrdf::study::render::Options::new(
+                self.scene.clone(),
+                if self.n.is_empty() {
+                    self.exponents.clone()
+                } else {
+                    self.n.clone()
+                },
+            )
         }
     }
 }
@@ -696,7 +758,7 @@ pub struct SweepArgs {
 
 impl SweepArgs {
     pub fn spec(&self) -> Result<chebrdf::runs::sweep::Spec> {
-        let base = self.config.resolve()?;
+        let base = self.config.resolve_with(Some(&self.input))?;
         let params = self
             .params
             .iter()

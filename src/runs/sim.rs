@@ -127,7 +127,9 @@ pub fn sample_err(d: &Design, s: &Sample, out: i64, flags: u8) -> SampleErr {
 /// Runs the simulation.
 pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     let start = Instant::now();
-    let (total, mut iter) = opts.samples.open(d.cfg.model, d.cfg.arg, d.cfg.n_max)?;
+    let (total, mut iter) =
+        opts.samples
+            .open_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
 
     // A short run is over before a bar would be worth drawing.
     let bar = crate::io::progress::bar(opts.progress && total >= 100_000, total, "samples", true);
@@ -408,8 +410,15 @@ pub fn describe(d: &Design) -> String {
             c.overflow
         );
     }
+    let set = match &c.n_set {
+        Some(set) => {
+            let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
+            format!(" n_set={}", list.join(","))
+        }
+        None => String::new(),
+    };
     format!(
-        "config: {} {} coef={} {} n_max={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
+        "config: {} {} coef={} {} n_max={}{set} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
         c.model,
         c.arg,
         c.coef,

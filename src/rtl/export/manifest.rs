@@ -42,6 +42,13 @@ struct ExplogInfo<'a> {
     i_max: u32,
 }
 
+/// One word of an exponent set's ROM: the `in_exp` code and the exponent it stands for.
+#[derive(Serialize)]
+struct SetEntry {
+    index: u32,
+    n: u32,
+}
+
 #[derive(Serialize)]
 struct Manifest<'a> {
     format: &'static str,
@@ -53,6 +60,10 @@ struct Manifest<'a> {
     /// The explog unit's widths and formats; absent in the paper unit's sets.
     #[serde(skip_serializing_if = "Option::is_none")]
     explog: Option<ExplogInfo<'a>>,
+    /// The exponent set (`--n-set`): the ROM's words in index order, index -> n; absent in
+    /// a full-range set, whose `in_exp` carries n itself.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    n_set: Option<Vec<SetEntry>>,
     /// The ROM words hold the quadratic in `u = x_cut - x` (cosine mode).
     rom_reflected: bool,
     angle: AngleInfo,
@@ -88,6 +99,12 @@ pub(super) fn manifest_json(d: &Design, opts: &Options, traffic: &Traffic, s: &S
             widths: &x.w,
             formats: &x.fmt,
             i_max: x.exp.i_max,
+        }),
+        n_set: d.cfg.n_set.as_ref().map(|set| {
+            set.iter()
+                .enumerate()
+                .map(|(i, &n)| SetEntry { index: i as u32, n })
+                .collect()
         }),
         rom_reflected: d.rom.reflected,
         angle: AngleInfo {
@@ -172,6 +189,25 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     p("MICRO", micro, c.micro.name());
     p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
     p("W_N", d.w_n() as i64, "in_exp port width");
+    if let Some(set) = &c.n_set {
+        p(
+            "N_WORDS",
+            set.len() as i64,
+            "ROM words: the exponent set's k",
+        );
+        p(
+            "N_BASE",
+            0,
+            "in_exp carries the material index (word i at code i)",
+        );
+        for (i, n) in set.iter().enumerate() {
+            p(
+                &format!("N_SET_{i}"),
+                *n as i64,
+                &format!("exponent of index {i}"),
+            );
+        }
+    }
     let mut pf = |name: &str, x: &Format| {
         let _ = writeln!(
             s,
@@ -298,6 +334,13 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     }
     if d.is_cut() {
         cut_params(d, &mut s);
+    }
+    if c.n_set.is_some() {
+        let _ = writeln!(
+            s,
+            "// An exponent set (n_set): the ROM holds N_WORDS words, in_exp is the material index."
+        );
+        let _ = writeln!(s, "`define CHEBRDF_NSET");
     }
     let mut head = format!(
         "// params.vh: the configuration of a chebrdf vector set (docs/vectors.md).\n\
@@ -454,6 +497,10 @@ fn explog_params(d: &Design, s: &mut String) {
 /// One line naming the configuration (every setting, so that a params.vh tells its config).
 pub fn describe(d: &Design) -> String {
     let mut s = describe_paper(d);
+    if let Some(set) = &d.cfg.n_set {
+        let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
+        s += &format!(" n_set={}", list.join(","));
+    }
     if let Some(x) = &d.explog {
         let (w, r) = (&x.w, &d.cfg.rounding);
         let _ = write!(
