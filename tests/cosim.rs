@@ -805,3 +805,11 @@ fn pipelined_core_50_mhz_trunc() {
         &["--target-mhz", "50", "--arg", "core", "--rounding", "trunc"],
     );
 }
+
+#[test]
+fn pipelined_40_mhz_with_an_exponent_set() {
+    cosim_pipelined(
+        "pipe-nset-40",
+        &["--target-mhz", "40", "--n-set", "3,17,200,999"],
+    );
+}
