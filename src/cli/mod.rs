@@ -417,7 +417,8 @@ impl CosimArgs {
 pub struct EstimateArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// The iCE40 part the Fmax is for: hx8k (no DSPs, the default) or up5k.
+    /// The part: hx8k (iCE40, no DSPs, the default), up5k (iCE40, multipliers in its
+    /// eight SB_MAC16) or ecp5 (LFE5U-25F, MULT18X18D; cells only, no Fmax model).
     #[arg(long, default_value = "hx8k")]
     pub part: chebrdf::cost::Part,
     /// Print one JSON object instead of the table.
@@ -429,10 +430,16 @@ pub struct EstimateArgs {
 pub struct SynthArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
-    /// The iCE40 part: hx8k (ct256, no DSPs, the default) or up5k (sg48; its DSPs are not
-    /// used, so that the multipliers are LUTs as in the estimate).
+    /// The part: hx8k (iCE40 ct256, no DSPs, the default), up5k (iCE40 sg48: multipliers
+    /// in its eight SB_MAC16, `synth_ice40 -dsp`) or ecp5 (LFE5U-25F, `synth_ecp5`:
+    /// resource counts only, no place and route: nextpnr-ecp5 is not installed).
     #[arg(long, default_value = "hx8k")]
     pub part: chebrdf::cost::Part,
+    /// Also place and route each pipeline stage alone and report its Fmax beside the
+    /// estimate's; when the whole unit does not fit the part, `fmax_mhz` is the slowest
+    /// stage's (routing between stages left out).
+    #[arg(long)]
+    pub per_stage: bool,
     /// The RTL directory [default: the crate's rtl_model/].
     #[arg(long, value_name = "DIR")]
     pub rtl: Option<PathBuf>,
@@ -462,6 +469,7 @@ impl SynthArgs {
         o.transistors = !self.no_transistors;
         o.place_and_route = !self.no_pnr;
         o.seed = self.seed;
+        o.per_stage = self.per_stage;
         o.keep = self.keep.clone();
         o
     }

@@ -27,6 +27,8 @@ pub struct Ice40 {
     pub carry: u64,
     pub dff: u64,
     pub bram: u64,
+    /// DSP blocks (SB_MAC16 on the UP5K, MULT18X18D on the ECP5; 0 on the HX8K).
+    pub dsp: u64,
 }
 
 impl Ice40 {
@@ -36,6 +38,7 @@ impl Ice40 {
             carry: c.carry.round() as u64,
             dff: c.dff.round() as u64,
             bram: c.bram.round() as u64,
+            dsp: 0,
         }
     }
     /// LUT4 + CARRY + DFF, the figure the calibration compares.
@@ -201,7 +204,7 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         stages.push(StageEstimate {
             stage: kind.name(),
             ge: cost.ge,
-            ice40: Ice40::of(&cost),
+            ice40: part.cells(&cost),
             register_bits: bits,
             path_ns: b.delay_ns,
             fmax_mhz: part.fmax_mhz(b.delay_ns),
@@ -213,7 +216,10 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         .iter()
         .max_by(|a, b| a.path_ns.total_cmp(&b.path_ns))
         .expect("a design has stages");
-    let ice40 = Ice40::of(&total);
+    let mut ice40 = part.cells(&total);
+    if part == Part::Ecp5 && d.explog.is_none() && rom_kind == RomKind::Bram {
+        ice40.bram = cost::dp16kd_blocks(d.rom.words.len() as u64, live_total);
+    }
     let (lut_cap, bram_cap) = part.capacity();
     Estimate {
         part,
@@ -225,7 +231,9 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         critical_stage: crit.stage,
         critical_path_ns: crit.path_ns,
         fmax_mhz: part.fmax_mhz(crit.path_ns),
-        fits: ice40.lut4 <= lut_cap as u64 && ice40.bram <= bram_cap as u64,
+        fits: ice40.lut4 <= lut_cap as u64
+            && ice40.bram <= bram_cap as u64
+            && ice40.dsp <= part.dsp_capacity() as u64,
         rom: match &d.explog {
             // The two segment tables, in LUTs.
             Some(x) => RomEstimate {
@@ -241,7 +249,7 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
                 word_bits: d.rom.word_bits(),
                 live_bits: live_total,
                 kind: rom_kind,
-                bram: rom_block.cost.bram.round() as u64,
+                bram: ice40.bram,
                 ge: rom_ge_array,
             },
         },
@@ -249,32 +257,57 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
     }
 }
 
+/// The cell counts of the part, by the names its synthesis reports them under.
+fn cell_line(part: Part, c: &Ice40) -> String {
+    match part {
+        Part::Hx8k => format!(
+            "{} SB_LUT4, {} SB_CARRY, {} SB_DFF, {} SB_RAM40_4K",
+            c.lut4, c.carry, c.dff, c.bram
+        ),
+        Part::Up5k => format!(
+            "{} SB_LUT4, {} SB_CARRY, {} SB_DFF, {} SB_RAM40_4K, {} SB_MAC16",
+            c.lut4, c.carry, c.dff, c.bram, c.dsp
+        ),
+        Part::Ecp5 => format!(
+            "{} LUT4, {} CCU2C, {} TRELLIS_FF, {} DP16KD, {} MULT18X18D",
+            c.lut4, c.carry, c.dff, c.bram, c.dsp
+        ),
+    }
+}
+
 /// The readable form of an estimate.
 pub fn summary(d: &Design, e: &Estimate) -> String {
     let mut s = format!(
-        "{}\nestimate on iCE40 {}: {:.0} GE ({:.0} logic + {:.0} ROM array)\n\
-         cells: {} SB_LUT4, {} SB_CARRY, {} SB_DFF, {} SB_RAM40_4K ({} logic cells){}\n\
+        "{}\nestimate on {} {}: {:.0} GE ({:.0} logic + {:.0} ROM array)\n\
+         cells: {} {}{}\n\
          ROM: {} words x {} bits ({} live columns) in {}\n\
          pipeline: latency {} cycles, initiation interval {}\n\
          critical path: {:.1} ns in stage {} -> Fmax {:.1} MHz\n\n",
         crate::runs::sim::describe(d),
+        if e.part.is_ice40() { "iCE40" } else { "ECP5" },
         e.part,
         e.ge,
         e.ge_logic,
         e.rom.ge,
-        e.ice40.lut4,
-        e.ice40.carry,
-        e.ice40.dff,
-        e.ice40.bram,
-        e.ice40.cells(),
+        cell_line(e.part, &e.ice40),
+        format_args!("({} logic cells)", e.ice40.cells()),
         if e.fits {
             String::new()
         } else {
             format!(
-                "\n  (does NOT fit the {}: {} LUT4 and {} BRAM available)",
+                "\n  (does NOT fit the {}: {} LUT4, {} BRAM and {} DSP available{})",
                 e.part,
                 e.part.capacity().0,
-                e.part.capacity().1
+                e.part.capacity().1,
+                e.part.dsp_capacity(),
+                if e.ice40.dsp > e.part.dsp_capacity() as u64 {
+                    format!(
+                        "; the multipliers need {} DSPs (Yosys maps them all, so the netlist does not place)",
+                        e.ice40.dsp
+                    )
+                } else {
+                    String::new()
+                }
             )
         },
         e.rom.words,
@@ -291,18 +324,19 @@ pub fn summary(d: &Design, e: &Estimate) -> String {
         e.fmax_mhz,
     );
     s += &format!(
-        "{:<11} {:>9} {:>7} {:>7} {:>6} {:>5} {:>6} {:>9} {:>9}\n",
-        "stage", "GE", "LUT4", "CARRY", "DFF", "BRAM", "reg", "path ns", "Fmax MHz"
+        "{:<11} {:>9} {:>7} {:>7} {:>6} {:>5} {:>4} {:>6} {:>9} {:>9}\n",
+        "stage", "GE", "LUT4", "CARRY", "DFF", "BRAM", "DSP", "reg", "path ns", "Fmax MHz"
     );
     for st in &e.stages {
         s += &format!(
-            "{:<11} {:>9.0} {:>7} {:>7} {:>6} {:>5} {:>6} {:>9.2} {:>9.1}\n",
+            "{:<11} {:>9.0} {:>7} {:>7} {:>6} {:>5} {:>4} {:>6} {:>9.2} {:>9.1}\n",
             st.stage,
             st.ge,
             st.ice40.lut4,
             st.ice40.carry,
             st.ice40.dff,
             st.ice40.bram,
+            st.ice40.dsp,
             st.register_bits,
             st.path_ns,
             st.fmax_mhz

@@ -36,6 +36,7 @@
 //! the eight DSPs would absorb the widest products and hide their width from the sweep).
 //! The UP5K is slower per LUT level; its delays are the HX8K's times [`Part::timing_scale`].
 
+pub mod dsp;
 pub mod estimate;
 
 use crate::hw::fixed_point::Format;
@@ -57,6 +58,45 @@ pub struct Cost {
     pub dff: f64,
     /// SB_RAM40_4K blocks (4 kbit each).
     pub bram: f64,
+    /// What the multipliers of this area become on a part with 16x16 DSPs (SB_MAC16).
+    #[serde(skip)]
+    pub dsp16: DspAlt,
+    /// ... and with 18x18 DSPs (ECP5 MULT18X18D).
+    #[serde(skip)]
+    pub dsp18: DspAlt,
+}
+
+/// The multipliers of an area mapped to DSP blocks by Yosys's `mul2dsp` rule
+/// ([`dsp::slices`]): the blocks they take and the LUT4 and CARRY this saves (the LUT
+/// array less what stays in LUTs: the adders that sum the slices, the slices too small for
+/// a DSP).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DspAlt {
+    pub blocks: f64,
+    pub lut4_saved: f64,
+    pub carry_saved: f64,
+}
+
+impl DspAlt {
+    pub const ZERO: DspAlt = DspAlt {
+        blocks: 0.0,
+        lut4_saved: 0.0,
+        carry_saved: 0.0,
+    };
+    fn add(self, o: DspAlt) -> DspAlt {
+        DspAlt {
+            blocks: self.blocks + o.blocks,
+            lut4_saved: self.lut4_saved + o.lut4_saved,
+            carry_saved: self.carry_saved + o.carry_saved,
+        }
+    }
+    fn scale(self, k: f64) -> DspAlt {
+        DspAlt {
+            blocks: self.blocks * k,
+            lut4_saved: self.lut4_saved * k,
+            carry_saved: self.carry_saved * k,
+        }
+    }
 }
 
 impl Cost {
@@ -66,11 +106,21 @@ impl Cost {
         carry: 0.0,
         dff: 0.0,
         bram: 0.0,
+        dsp16: DspAlt::ZERO,
+        dsp18: DspAlt::ZERO,
     };
 
     /// The three logic-cell counts the calibration compares: LUT4 + CARRY + DFF.
     pub fn cells(&self) -> f64 {
         self.lut4 + self.carry + self.dff
+    }
+
+    /// `self` with the DSP blocks of `n` copies of `of`'s multipliers (where an area was
+    /// scaled by a fitted factor, the blocks stay whole).
+    pub fn with_dsp_blocks_of(mut self, of: Cost, n: f64) -> Cost {
+        self.dsp16.blocks = of.dsp16.blocks * n;
+        self.dsp18.blocks = of.dsp18.blocks * n;
+        self
     }
 
     /// Rounded to whole cells (for display).
@@ -81,6 +131,7 @@ impl Cost {
             carry: self.carry.round(),
             dff: self.dff.round(),
             bram: self.bram.round(),
+            ..*self
         }
     }
 }
@@ -94,6 +145,8 @@ impl Add for Cost {
             carry: self.carry + o.carry,
             dff: self.dff + o.dff,
             bram: self.bram + o.bram,
+            dsp16: self.dsp16.add(o.dsp16),
+            dsp18: self.dsp18.add(o.dsp18),
         }
     }
 }
@@ -113,6 +166,8 @@ impl Mul<f64> for Cost {
             carry: self.carry * k,
             dff: self.dff * k,
             bram: self.bram * k,
+            dsp16: self.dsp16.scale(k),
+            dsp18: self.dsp18.scale(k),
         }
     }
 }
@@ -199,32 +254,50 @@ impl From<Format> for Operand {
     }
 }
 
-/// The iCE40 devices the estimate and `synth` know.
+/// The devices the estimate and `synth` know.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Part {
     /// iCE40 HX8K (ct256): 7680 LUT4, 32 BRAM, no DSP. The default.
     #[default]
     Hx8k,
-    /// iCE40 UP5K (sg48): 5280 LUT4, 30 BRAM, 8 SB_MAC16 (not used: see the module docs).
+    /// iCE40 UP5K (sg48): 5280 LUT4, 30 BRAM, 8 SB_MAC16 (multipliers mapped to them,
+    /// `synth_ice40 -dsp`).
     Up5k,
+    /// Lattice ECP5 LFE5U-25F: 24 288 LUT4, 56 DP16KD, 28 MULT18X18D (`synth_ecp5`;
+    /// resource counts only: no nextpnr-ecp5 is packaged here, and no timing model).
+    Ecp5,
 }
 
+/// ECP5 LUT4 per iCE40 LUT4 of the same logic (the multipliers already in DSPs): ABC
+/// maps to the same 4-input LUTs, but the ECP5's slice muxes (PFUMX, L6MUX21) absorb part
+/// of the wide multiplexers. Fitted on the default configuration and the explog unit
+/// (docs/calibration.md, "ECP5").
+pub const ECP5_LUT4_PER_ICE40: f64 = 0.845;
+/// ECP5 CCU2C per SB_CARRY: a CCU2C holds two carry bits.
+pub const ECP5_CCU2C_PER_CARRY: f64 = 0.705;
+
 impl Part {
-    pub const ALL: [Part; 2] = [Part::Hx8k, Part::Up5k];
+    pub const ALL: [Part; 3] = [Part::Hx8k, Part::Up5k, Part::Ecp5];
 
     pub const fn name(&self) -> &'static str {
         match self {
             Part::Hx8k => "hx8k",
             Part::Up5k => "up5k",
+            Part::Ecp5 => "ecp5",
         }
     }
 
-    /// nextpnr-ice40 flags selecting the device and package.
+    /// Whether the part is an iCE40 (placed with nextpnr-ice40).
+    pub const fn is_ice40(&self) -> bool {
+        matches!(self, Part::Hx8k | Part::Up5k)
+    }
+
+    /// nextpnr-ice40 flags selecting the device and package (the ECP5 has none here).
     pub const fn nextpnr_args(&self) -> [&'static str; 3] {
         match self {
             Part::Hx8k => ["--hx8k", "--package", "ct256"],
-            Part::Up5k => ["--up5k", "--package", "sg48"],
+            Part::Up5k | Part::Ecp5 => ["--up5k", "--package", "sg48"],
         }
     }
 
@@ -233,23 +306,79 @@ impl Part {
         match self {
             Part::Hx8k => (7680, 32),
             Part::Up5k => (5280, 30),
+            Part::Ecp5 => (24288, 56),
+        }
+    }
+
+    /// DSP blocks of the device.
+    pub const fn dsp_capacity(&self) -> u32 {
+        match self {
+            Part::Hx8k => 0,
+            Part::Up5k => 8,
+            Part::Ecp5 => 28,
         }
     }
 
     /// Delay of the part relative to the HX8K, measured with nextpnr on the same netlists
-    /// (a 16-bit comparator, an 8x8 multiplier, a 16-bit square root: 2.5, 2.7, 2.5).
+    /// (a 16-bit comparator, an 8x8 multiplier, a 16-bit square root: 2.5, 2.7, 2.5). The
+    /// ECP5 has no measured figure (no nextpnr-ecp5 here): NaN, reported as no Fmax.
     pub const fn timing_scale(&self) -> f64 {
         match self {
             Part::Hx8k => 1.0,
             Part::Up5k => 2.55,
+            Part::Ecp5 => f64::NAN,
         }
     }
 
     /// The clock rate a stage of combinational delay `comb_ns` (HX8K ns) allows:
-    /// clock-to-out, setup and the last net added, scaled to the part.
+    /// clock-to-out, setup and the last net added, scaled to the part. On the UP5K the
+    /// multipliers in SB_MAC16 keep the LUT array's delay (not calibrated: see
+    /// docs/calibration.md).
     pub fn fmax_mhz(&self, comb_ns: f64) -> f64 {
         1000.0 / ((comb_ns + T_REG_NS) * self.timing_scale())
     }
+
+    /// The part's cells of an area: on the HX8K the LUT arrays as they are; on the UP5K
+    /// the multipliers in SB_MAC16 (the LUTs and carries they save taken off); on the
+    /// ECP5 in MULT18X18D, and LUT4, CCU2C, TRELLIS_FF in the `lut4`, `carry`, `dff`
+    /// fields (`bram` stays the 4 kbit count: [`dp16kd_blocks`] counts the ROM's).
+    pub fn cells(&self, c: &Cost) -> estimate::Ice40 {
+        let mut e = estimate::Ice40::of(c);
+        match self {
+            Part::Hx8k => {}
+            Part::Up5k => {
+                let a = c.dsp16;
+                e.lut4 = (c.lut4 - a.lut4_saved).max(0.0).round() as u64;
+                e.carry = (c.carry - a.carry_saved).max(0.0).round() as u64;
+                e.dsp = a.blocks.round() as u64;
+            }
+            Part::Ecp5 => {
+                let a = c.dsp18;
+                e.lut4 = ((c.lut4 - a.lut4_saved).max(0.0) * ECP5_LUT4_PER_ICE40).round() as u64;
+                e.carry =
+                    ((c.carry - a.carry_saved).max(0.0) * ECP5_CCU2C_PER_CARRY).round() as u64;
+                e.dsp = a.blocks.round() as u64;
+            }
+        }
+        e
+    }
+}
+
+/// ECP5 DP16KD blocks (18 kbit) holding `words` x `width`, over the block's shapes
+/// 16384x1, 8192x2, 4096x4, 2048x9, 1024x18, 512x36.
+pub fn dp16kd_blocks(words: u64, width: u32) -> u64 {
+    [
+        (16384u64, 1u64),
+        (8192, 2),
+        (4096, 4),
+        (2048, 9),
+        (1024, 18),
+        (512, 36),
+    ]
+    .iter()
+    .map(|&(d, w)| words.div_ceil(d) * (width as u64).div_ceil(w))
+    .min()
+    .unwrap_or(0)
 }
 
 impl fmt::Display for Part {
@@ -264,7 +393,8 @@ impl std::str::FromStr for Part {
         match s {
             "hx8k" => Ok(Part::Hx8k),
             "up5k" => Ok(Part::Up5k),
-            _ => Err(format!("unknown part `{s}` (expected hx8k or up5k)")),
+            "ecp5" => Ok(Part::Ecp5),
+            _ => Err(format!("unknown part `{s}` (expected hx8k, up5k or ecp5)")),
         }
     }
 }

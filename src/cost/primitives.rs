@@ -4,7 +4,7 @@
 //! from `mod.rs` (the types they return and the part) because these are the fitted numbers
 //! docs/calibration.md tunes, and they change together.
 
-use super::{Block, Cost, Operand};
+use super::{Block, Cost, DspAlt, Operand, dsp};
 use crate::hw::fixed_point::{Format, Rounding};
 use serde::Serialize;
 
@@ -143,14 +143,52 @@ pub fn mul(a: Operand, b: Operand) -> Block {
     let carry = (wa + wb - 8.0).max(2.0);
     // 0.88: the whole-design fit of docs/calibration.md (ABC shares more in context).
     let ge = 0.88 * ((11.7 * ab - 9.9 * (wa + wb) + 34.0) * sign).max(6.0 * ab);
+    let (ra, rb) = dsp::rtl_operands(a, b);
     Block {
         cost: Cost {
             ge,
             lut4: lut,
             carry,
+            dsp16: dsp_alt(&dsp::MAC16, ra, rb, lut, carry),
+            dsp18: dsp_alt(&dsp::MULT18, ra, rb, lut, carry),
             ..Cost::ZERO
         },
         delay_ns: 0.8 + 1.69 * wa.min(wb).log2() + 0.17 * (wa + wb),
+    }
+}
+
+/// LUT4 of a soft (LUT-array) signed product of `a` x `b` bits, as [`mul`] counts it.
+fn soft_lut4(a: u32, b: u32) -> f64 {
+    let (wa, wb) = (a.max(1) as f64, b.max(1) as f64);
+    if wa.min(wb) <= 1.0 {
+        return wa.max(wb);
+    }
+    let ab = wa * wb;
+    (3.2 * ab - 3.2 * (wa + wb) + 21.0).max(ab)
+}
+
+/// The DSP mapping of an `a` x `b` product (RTL widths) whose LUT array costs `lut`
+/// LUT4 and `carry` SB_CARRY: the blocks of [`dsp::slices`]; what stays in LUTs is a
+/// carry-chain adder over the bits above one block when it is split (one LUT4 and one
+/// CARRY per bit), and the slices too small for a DSP as soft products. Fitted on single
+/// products (`synth_ice40 -dsp`: 20x20 72 LUT4 27 CARRY, modelled 71 and 24; 24x24 32 and
+/// 31, modelled 32 and 32).
+fn dsp_alt(rule: &dsp::DspRule, a: u32, b: u32, lut: f64, carry: f64) -> DspAlt {
+    let sl = dsp::slices(rule, a, b);
+    let blocks = sl.iter().filter(|s| s.dsp).count();
+    if blocks == 0 {
+        return DspAlt::ZERO;
+    }
+    let adder = if sl.len() > 1 {
+        (a + b).saturating_sub(rule.max_a) as f64
+    } else {
+        0.0
+    };
+    let soft: f64 = sl.iter().filter(|s| !s.dsp).map(|s| soft_lut4(s.a, s.b)).sum();
+    DspAlt {
+        blocks: blocks as f64,
+        lut4_saved: lut - adder - soft,
+        carry_saved: carry - adder,
     }
 }
 
@@ -164,11 +202,17 @@ pub fn mul_const(w: u32, k: u64) -> Block {
     }
     let width = w + 64 - k.leading_zeros();
     let terms = (ones - 1) as f64;
+    // In a DSP the constant is an operand of its significant bits (Yosys's `wreduce`
+    // drops the trailing zeros).
+    let kbits = 64 - (k >> k.trailing_zeros()).leading_zeros();
+    let (lut, carry) = (2.0 * terms * w as f64, width as f64);
     Block {
         cost: Cost {
             ge: 16.0 * terms * w as f64,
-            lut4: 2.0 * terms * w as f64,
-            carry: width as f64,
+            lut4: lut,
+            carry,
+            dsp16: dsp_alt(&dsp::MAC16, kbits, w, lut, carry),
+            dsp18: dsp_alt(&dsp::MULT18, kbits, w, lut, carry),
             ..Cost::ZERO
         },
         delay_ns: T_LUT_NS * levels(ones, 3) + add(width).delay_ns,
@@ -204,6 +248,9 @@ pub fn macc(a: Operand, b: Operand, addends: u32, w_sum: u32) -> Block {
     let _ = w_sum;
     let mut cost = m.cost * 0.95;
     cost.ge = m.cost.ge + 2.0 * extra * w_sum as f64;
+    // The same multiplier's DSP blocks (the LUTs they save scale with the array's).
+    cost.dsp16.blocks = m.cost.dsp16.blocks;
+    cost.dsp18.blocks = m.cost.dsp18.blocks;
     Block {
         cost,
         delay_ns: m.delay_ns + T_LUT_NS * extra,

@@ -51,7 +51,8 @@ pub const fn full_width(vin: Format) -> u32 {
 pub fn cost(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
     let m = cost::mul(vin.into(), vin.into());
     let tree = cost::Block {
-        cost: m.cost * (3.0 * 1.12),
+        // Three multipliers' DSP blocks (the 12 % are LUTs of the tree).
+        cost: (m.cost * (3.0 * 1.12)).with_dsp_blocks_of(m.cost, 3.0),
         delay_ns: m.delay_ns + 5.0,
     };
     let shift = 2 * vin.frac_bits as i32 - d_fmt.frac_bits as i32;

@@ -79,6 +79,8 @@ pub struct Options {
     pub place_and_route: bool,
     /// nextpnr's placer seed.
     pub seed: u64,
+    /// Also place and route each pipeline stage alone (`stages.rs`).
+    pub per_stage: bool,
     /// Copy the work directory (scripts, netlist, logs, reports) here.
     pub keep: Option<PathBuf>,
 }
@@ -91,6 +93,7 @@ impl Options {
             transistors: true,
             place_and_route: true,
             seed: 1,
+            per_stage: false,
             keep: None,
         }
     }
@@ -115,6 +118,7 @@ pub struct Ratios {
     pub carry: Option<f64>,
     pub dff: Option<f64>,
     pub bram: Option<f64>,
+    pub dsp: Option<f64>,
     /// transistors / 4 against `ge_logic`.
     pub ge_logic: Option<f64>,
     pub fmax: Option<f64>,
@@ -135,14 +139,38 @@ pub struct SynthReport {
     pub ge_logic: Option<f64>,
     /// nextpnr's Fmax of the clock; `None` when not placed (or it did not fit).
     pub fmax_mhz: Option<f64>,
-    /// Why there is no Fmax, when there is none.
+    /// Why there is no Fmax, when there is none; where it comes from when it is the
+    /// per-stage figure.
     pub fmax_note: Option<String>,
+    /// nextpnr's Fmax of the whole unit (`fmax_mhz` unless it did not fit and the
+    /// per-stage figure stands in).
+    pub whole_fmax_mhz: Option<f64>,
+    /// `--per-stage`: each stage placed and routed alone.
+    pub per_stage: Option<Vec<StageSynth>>,
     pub estimate: Estimate,
     /// measured / estimate.
     pub ratio: Ratios,
     pub timings: Timings,
 }
 
+/// One stage of `--per-stage`: nextpnr's Fmax of the stage alone beside the estimate's.
+#[derive(Clone, Debug, Serialize)]
+pub struct StageSynth {
+    pub stage: &'static str,
+    pub fmax_mhz: Option<f64>,
+    pub estimate_fmax_mhz: f64,
+    /// The estimate's path of the stage (HX8K ns).
+    pub estimate_path_ns: f64,
+    /// Cells of the stage's logic and register (`stage_unit`).
+    pub cells: Ice40,
+    pub estimate_cells: Ice40,
+    /// What the stage's wrapper does differently from the unit.
+    pub note: Option<&'static str>,
+    pub yosys_s: f64,
+    pub nextpnr_s: f64,
+}
+
+pub mod stages;
 mod wrappers;
 use wrappers::{ROM_STUB, SEG_ROM_STUB, WRAPPER, WRAPPER_EXPLOG};
 
@@ -185,7 +213,7 @@ fn run(tool: Tool, cmd: &mut Command, log: &Path) -> Result<Output> {
 /// Checks that the tools the options need are installed, before any work.
 pub fn check_tools(opts: &Options) -> Result<()> {
     let mut tools = vec![YOSYS];
-    if opts.place_and_route {
+    if opts.place_and_route && opts.part.is_ice40() {
         tools.push(NEXTPNR);
     }
     for t in tools {
@@ -295,7 +323,6 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
 
     // Cells.
     let netlist = dir.join("netlist.json");
-    let stat_ice = dir.join("stat_ice40.json");
     let read_all = |files: &[PathBuf]| -> String {
         // Yosys keeps quotes in an -I path, and elaborates the ROM once with its default file
         // name: run in the vector directory.
@@ -305,41 +332,17 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
         }
         s
     };
-    let script = format!(
-        "{}synth_ice40 -top synth_top -json ../netlist.json; tee -q -o ../stat_ice40.json stat -json",
-        read_all(&sources),
-    );
     let t0 = Instant::now();
-    let o = run(
-        YOSYS,
-        Command::new("yosys")
-            .current_dir(&vectors)
-            .arg("-q")
-            .arg("-p")
-            .arg(&script),
+    let (cells_by_type, ice40) = yosys_cells(
+        opts.part,
+        &vectors,
+        &read_all(&sources),
+        unit.module(),
+        "netlist.json",
+        "stat_ice40.json",
         &dir.join("yosys_ice40.log"),
     )?;
     t.yosys_ice40_s = t0.elapsed().as_secs_f64();
-    if !o.status.success() {
-        return Err(SynthError::ToolFailed {
-            tool: "yosys synth_ice40",
-            log: tail(&o),
-        });
-    }
-    let cells_by_type = unit_cells(&stat_ice, unit.module())?;
-    let count = |pred: &dyn Fn(&str) -> bool| -> u64 {
-        cells_by_type
-            .iter()
-            .filter(|(k, _)| pred(k))
-            .map(|(_, v)| *v)
-            .sum()
-    };
-    let ice40 = Ice40 {
-        lut4: count(&|k| k == "SB_LUT4"),
-        carry: count(&|k| k == "SB_CARRY"),
-        dff: count(&|k| k.starts_with("SB_DFF")),
-        bram: count(&|k| k.starts_with("SB_RAM40")),
-    };
 
     // Transistors, the ROM a black box.
     let transistors = if opts.transistors {
@@ -383,46 +386,48 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     };
 
     // Fmax.
-    let (fmax_mhz, fmax_note) = if opts.place_and_route {
-        let report = dir.join("nextpnr_report.json");
+    let est = estimate(d, opts.part);
+    let (whole_fmax, mut fmax_note) = if !opts.place_and_route {
+        (None, Some("place and route not run".to_string()))
+    } else if !opts.part.is_ice40() {
+        (None, Some(NO_NEXTPNR_ECP5.to_string()))
+    } else {
         let t0 = Instant::now();
-        let o = run(
-            NEXTPNR,
-            Command::new("nextpnr-ice40")
-                .args(opts.part.nextpnr_args())
-                .arg("--json")
-                .arg(&netlist)
-                .arg("--report")
-                .arg(&report)
-                .args(["--freq", "1", "--seed", &opts.seed.to_string(), "-q"]),
+        let r = nextpnr(
+            opts,
+            &netlist,
+            &dir.join("nextpnr_report.json"),
             &dir.join("nextpnr.log"),
         )?;
         t.nextpnr_s = t0.elapsed().as_secs_f64();
-        if o.status.success() {
-            (Some(report_fmax(&report)?), None)
-        } else {
-            let log = tail(&o);
-            if log.contains("Unable to place")
-                || log.contains("more")
-                || log.contains("available")
-                || log.contains("exceeds")
-            {
-                (None, Some(format!("does not fit the {}: {log}", opts.part)))
-            } else {
-                return Err(SynthError::ToolFailed {
-                    tool: "nextpnr-ice40",
-                    log,
-                });
-            }
+        r
+    };
+    let mut fmax_mhz = whole_fmax;
+    let per_stage = if opts.per_stage {
+        let st = per_stage(d, opts, &est, &dir, &sources)?;
+        let slowest = st
+            .iter()
+            .filter_map(|s| s.fmax_mhz)
+            .reduce(f64::min)
+            .filter(|_| st.iter().all(|s| s.fmax_mhz.is_some()));
+        if fmax_mhz.is_none()
+            && let Some(f) = slowest
+        {
+            fmax_mhz = Some(f);
+            fmax_note = Some(format!(
+                "the whole unit: {}; fmax_mhz is the slowest stage placed alone (routing \
+                 between stages and the whole placement's congestion left out)",
+                fmax_note.unwrap_or_default()
+            ));
         }
+        Some(st)
     } else {
-        (None, Some("place and route not run".into()))
+        None
     };
 
     if let Some(k) = &opts.keep {
         copy_dir(&dir, k)?;
     }
-    let est = estimate(d, opts.part);
     let ratio = |m: f64, e: f64| (m > 0.0 && e > 0.0).then(|| m / e);
     let ge_logic = transistors.map(|t| t as f64 / 4.0);
     let ratios = Ratios {
@@ -431,6 +436,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
         carry: ratio(ice40.carry as f64, est.ice40.carry as f64),
         dff: ratio(ice40.dff as f64, est.ice40.dff as f64),
         bram: ratio(ice40.bram as f64, est.ice40.bram as f64),
+        dsp: ratio(ice40.dsp as f64, est.ice40.dsp as f64),
         ge_logic: ge_logic.and_then(|g| ratio(g, est.ge_logic)),
         fmax: fmax_mhz.and_then(|f| ratio(f, est.fmax_mhz)),
     };
@@ -444,10 +450,194 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
         ge_logic,
         fmax_mhz,
         fmax_note,
+        whole_fmax_mhz: whole_fmax,
+        per_stage,
         estimate: est,
         ratio: ratios,
         timings: t,
     })
+}
+
+/// The report's note where the ECP5 has no place and route.
+const NO_NEXTPNR_ECP5: &str =
+    "no place and route on the ECP5: nextpnr-ecp5 (and prjtrellis) are not installed; resource counts only";
+
+/// Runs Yosys's synthesis for `part` on what `read` reads (in `vectors`, the directory of
+/// params.vh), writes the netlist and `stat -json` under `dir` (the parent of `vectors`),
+/// and returns the cells of `module`: every type, and the counts the estimate compares.
+fn yosys_cells(
+    part: Part,
+    vectors: &Path,
+    read: &str,
+    module: &str,
+    netlist: &str,
+    stat: &str,
+    log: &Path,
+) -> Result<(std::collections::BTreeMap<String, u64>, Ice40)> {
+    let synth = match part {
+        Part::Hx8k => "synth_ice40 -top synth_top",
+        // The multipliers to SB_MAC16 (the issue's "parts with multipliers").
+        Part::Up5k => "synth_ice40 -dsp -top synth_top",
+        Part::Ecp5 => "synth_ecp5 -top synth_top",
+    };
+    let script = format!("{read}{synth} -json ../{netlist}; tee -q -o ../{stat} stat -json");
+    let o = run(
+        YOSYS,
+        Command::new("yosys")
+            .current_dir(vectors)
+            .arg("-q")
+            .arg("-p")
+            .arg(&script),
+        log,
+    )?;
+    if !o.status.success() {
+        return Err(SynthError::ToolFailed {
+            tool: if part.is_ice40() {
+                "yosys synth_ice40"
+            } else {
+                "yosys synth_ecp5"
+            },
+            log: tail(&o),
+        });
+    }
+    let stat_path = vectors.parent().unwrap_or(vectors).join(stat);
+    let cells_by_type = unit_cells(&stat_path, module)?;
+    let count = |pred: &dyn Fn(&str) -> bool| -> u64 {
+        cells_by_type
+            .iter()
+            .filter(|(k, _)| pred(k))
+            .map(|(_, v)| *v)
+            .sum()
+    };
+    let ice40 = if part.is_ice40() {
+        Ice40 {
+            lut4: count(&|k| k == "SB_LUT4"),
+            carry: count(&|k| k == "SB_CARRY"),
+            dff: count(&|k| k.starts_with("SB_DFF")),
+            bram: count(&|k| k.starts_with("SB_RAM40")),
+            dsp: count(&|k| k == "SB_MAC16"),
+        }
+    } else {
+        // The ECP5's counterparts, field by field.
+        Ice40 {
+            lut4: count(&|k| k == "LUT4"),
+            carry: count(&|k| k == "CCU2C"),
+            dff: count(&|k| k == "TRELLIS_FF"),
+            bram: count(&|k| k == "DP16KD"),
+            dsp: count(&|k| k == "MULT18X18D"),
+        }
+    };
+    Ok((cells_by_type, ice40))
+}
+
+/// nextpnr-ice40 on `netlist`: the Fmax, or why there is none when it does not fit.
+fn nextpnr(
+    opts: &Options,
+    netlist: &Path,
+    report: &Path,
+    log: &Path,
+) -> Result<(Option<f64>, Option<String>)> {
+    let o = run(
+        NEXTPNR,
+        Command::new("nextpnr-ice40")
+            .args(opts.part.nextpnr_args())
+            .arg("--json")
+            .arg(netlist)
+            .arg("--report")
+            .arg(report)
+            .args(["--freq", "1", "--seed", &opts.seed.to_string(), "-q"]),
+        log,
+    )?;
+    if o.status.success() {
+        return Ok((Some(report_fmax(report)?), None));
+    }
+    let log = tail(&o);
+    if log.contains("Unable to place")
+        || log.contains("more")
+        || log.contains("available")
+        || log.contains("exceeds")
+    {
+        Ok((None, Some(format!("does not fit the {}: {log}", opts.part))))
+    } else {
+        Err(SynthError::ToolFailed {
+            tool: "nextpnr-ice40",
+            log,
+        })
+    }
+}
+
+/// `--per-stage`: every stage of `d` in its own wrapper ([`stages::wrapper`]), synthesised
+/// and (on an iCE40) placed and routed alone, each in `dir/stage_<name>/`.
+fn per_stage(
+    d: &Design,
+    opts: &Options,
+    est: &Estimate,
+    dir: &Path,
+    sources: &[PathBuf],
+) -> Result<Vec<StageSynth>> {
+    if !stages::supported(d) {
+        return Err(SynthError::Parse {
+            what: "--per-stage".into(),
+            msg: "the explog unit's stages have no per-stage wrapper yet".into(),
+        });
+    }
+    let vectors = dir.join("vectors");
+    let mut out = Vec::new();
+    for (i, &kind) in d.stages.iter().enumerate() {
+        let sd = dir.join(format!("stage_{}", kind.name()));
+        std::fs::create_dir_all(&sd).map_err(io(&sd))?;
+        let text = stages::wrapper(kind).expect("supported");
+        let wrapper = sd.join("synth_top.v");
+        std::fs::write(
+            &wrapper,
+            format!(
+                "`define ROM_PATH \"{}\"\n{text}",
+                vectors.join(export::ROM_HEX).display()
+            ),
+        )
+        .map_err(io(&wrapper))?;
+        let mut read = format!("read_verilog -I. {}; ", q(&wrapper));
+        for f in sources {
+            read += &format!("read_verilog {}; ", q(f));
+        }
+        let rel = format!("stage_{}", kind.name());
+        let t0 = Instant::now();
+        let (_, cells) = yosys_cells(
+            opts.part,
+            &vectors,
+            &read,
+            "stage_unit",
+            &format!("{rel}/netlist.json"),
+            &format!("{rel}/stat.json"),
+            &sd.join("yosys.log"),
+        )?;
+        let yosys_s = t0.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let fmax = if opts.part.is_ice40() {
+            nextpnr(
+                opts,
+                &sd.join("netlist.json"),
+                &sd.join("report.json"),
+                &sd.join("nextpnr.log"),
+            )?
+            .0
+        } else {
+            None
+        };
+        let e = &est.stages[i];
+        out.push(StageSynth {
+            stage: kind.name(),
+            fmax_mhz: fmax,
+            estimate_fmax_mhz: e.fmax_mhz,
+            estimate_path_ns: e.path_ns,
+            cells,
+            estimate_cells: e.ice40,
+            note: stages::note(d, kind),
+            yosys_s,
+            nextpnr_s: t0.elapsed().as_secs_f64(),
+        });
+    }
+    Ok(out)
 }
 
 /// The configuration line of the report: `sim`'s (which names the explog unit's settings).
@@ -573,9 +763,14 @@ pub fn summary(r: &SynthReport) -> String {
     let e = &r.estimate;
     let ratio = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
     let opt = |x: Option<f64>, p: usize| x.map_or("-".to_string(), |v| format!("{v:.p$}"));
+    let part = match r.part {
+        Part::Hx8k => "iCE40 hx8k (no DSPs)".to_string(),
+        Part::Up5k => "iCE40 up5k (multipliers in SB_MAC16, synth_ice40 -dsp)".to_string(),
+        Part::Ecp5 => "ECP5 LFE5U-25F (synth_ecp5; LUT4, CCU2C, TRELLIS_FF, DP16KD, MULT18X18D in the rows below)".to_string(),
+    };
     let mut s = format!(
-        "{}\npart: iCE40 {} (no DSPs used)\n\n{:<22} {:>12} {:>12} {:>9}\n",
-        r.config, r.part, "", "measured", "estimate", "ratio"
+        "{}\npart: {part}\n\n{:<22} {:>12} {:>12} {:>9}\n",
+        r.config, "", "measured", "estimate", "ratio"
     );
     let mut row = |name: &str, m: String, est: String, rt: Option<f64>| {
         s += &format!("{name:<22} {m:>12} {est:>12} {:>9}\n", ratio(rt));
@@ -611,6 +806,12 @@ pub fn summary(r: &SynthReport) -> String {
         r.ratio.bram,
     );
     row(
+        "DSP",
+        r.ice40.dsp.to_string(),
+        e.ice40.dsp.to_string(),
+        r.ratio.dsp,
+    );
+    row(
         "GE (logic)",
         opt(r.ge_logic, 0),
         format!("{:.0}", e.ge_logic),
@@ -627,6 +828,27 @@ pub fn summary(r: &SynthReport) -> String {
     }
     if let Some(n) = &r.fmax_note {
         s += &format!("Fmax: {n}\n");
+    }
+    if let Some(st) = &r.per_stage {
+        s += &format!(
+            "\nper stage, each placed alone:\n{:<11} {:>9} {:>9} {:>7} {:>9} {:>7} {:>7} {:>5} {:>4}\n",
+            "stage", "Fmax MHz", "est. MHz", "ratio", "path ns", "LUT4", "est.", "DSP", "est."
+        );
+        for x in st {
+            s += &format!(
+                "{:<11} {:>9} {:>9.1} {:>7} {:>9.2} {:>7} {:>7} {:>5} {:>4}{}\n",
+                x.stage,
+                opt(x.fmax_mhz, 1),
+                x.estimate_fmax_mhz,
+                ratio(x.fmax_mhz.map(|f| f / x.estimate_fmax_mhz)),
+                x.estimate_path_ns,
+                x.cells.lut4,
+                x.estimate_cells.lut4,
+                x.cells.dsp,
+                x.estimate_cells.dsp,
+                x.note.map_or(String::new(), |n| format!("  ({n})")),
+            );
+        }
     }
     s += &format!(
         "time: export {:.1} s, yosys ice40 {:.1} s, yosys cmos {:.1} s, nextpnr {:.1} s, total {:.1} s\n",

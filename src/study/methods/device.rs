@@ -49,6 +49,7 @@ impl Device {
                 carry: s.ice40.carry as f64,
                 dff: s.ice40.dff as f64,
                 bram: s.ice40.bram as f64,
+                ..cost::Cost::ZERO
             } + cost::reg(s.register_bits) * (k - 1.0);
             cycles += k as usize;
             worst = worst.max(s.path_ns / k);

@@ -1,0 +1,167 @@
+//! How Yosys 0.23 maps a multiplier to DSP blocks: `techmap -map +/mul2dsp.v` splits a
+//! `$mul` wider than the block into slices of the block's width (a cascade of shifted
+//! partial products summed by adders), and each slice that is at least `min_a` x `min_b`
+//! with a product of at least `min_y` bits becomes one DSP; the smaller ones stay soft
+//! multipliers (LUTs). [`slices`] follows `mul2dsp.v` step by step, so that the count is
+//! Yosys's, not a rounded `ceil(a / 16) ceil(b / 16)`: a 18x18 signed product takes three
+//! SB_MAC16 (16x16, 16x2, 2x16 and a 2x2 in LUTs), a 24x24 four, a 20x20 three.
+//!
+//! Yosys does not know how many DSPs the part has: every product that fits the rule
+//! becomes DSPs, and the netlist does not place when they are more than the part's.
+//!
+//! The operands are those of the RTL after `wreduce`: an unsigned operand of a signed
+//! product is zero-extended by one bit (`{1'b0, x}`, as `rtl_model/` writes it), so it is
+//! a signed operand one bit wider ([`rtl_operands`]).
+
+use super::Operand;
+
+/// A DSP family as `mul2dsp.v` is parameterised for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DspRule {
+    pub max_a: u32,
+    pub max_b: u32,
+    pub min_a: u32,
+    pub min_b: u32,
+    pub min_y: u32,
+}
+
+/// iCE40 UP5K SB_MAC16 (`synth_ice40 -dsp`): 16x16, at least 2x2 and an 11-bit product.
+pub const MAC16: DspRule = DspRule {
+    max_a: 16,
+    max_b: 16,
+    min_a: 2,
+    min_b: 2,
+    min_y: 11,
+};
+
+/// ECP5 MULT18X18D (`synth_ecp5`): 18x18, at least 2x2, no product minimum.
+pub const MULT18: DspRule = DspRule {
+    max_a: 18,
+    max_b: 18,
+    min_a: 2,
+    min_b: 2,
+    min_y: 0,
+};
+
+/// One slice of a split product: its operand widths and whether it became a DSP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Slice {
+    pub a: u32,
+    pub b: u32,
+    pub dsp: bool,
+}
+
+/// The slices `mul2dsp.v` cuts an `a` x `b` product of `y` result bits into. `top`: the
+/// cell is the original `$mul` (only it is swapped so that `a >= b`; the slices are
+/// `$__mul` cells, mapped again by the same rules).
+fn split(rule: &DspRule, a: u32, b: u32, y: u32, top: bool, out: &mut Vec<Slice>) {
+    if a < rule.min_a || b < rule.min_b || y < rule.min_y {
+        out.push(Slice { a, b, dsp: false });
+    } else if top && a < b {
+        split(rule, b, a, y, false, out);
+    } else if a > rule.max_a {
+        let p = rule.max_a;
+        let n = (a - rule.max_a + p - 1) / p;
+        let partial_y = y.min(b + p);
+        for _ in 0..n {
+            split(rule, p, b, partial_y, false, out);
+        }
+        let last_a = a - n * p;
+        split(rule, last_a, b, b + last_a, false, out);
+    } else if b > rule.max_b {
+        let p = rule.max_b;
+        let n = (b - rule.max_b + p - 1) / p;
+        let partial_y = y.min(a + p);
+        for _ in 0..n {
+            split(rule, a, p, partial_y, false, out);
+        }
+        let last_b = b - n * p;
+        split(rule, a, last_b, a + last_b, false, out);
+    } else {
+        out.push(Slice { a, b, dsp: true });
+    }
+}
+
+/// The slices of a full-width `a` x `b` product (widths as Yosys sees them).
+pub fn slices(rule: &DspRule, a: u32, b: u32) -> Vec<Slice> {
+    let mut v = Vec::new();
+    split(rule, a, b, a + b, true, &mut v);
+    v
+}
+
+/// DSP blocks of a full-width `a` x `b` product.
+pub fn blocks(rule: &DspRule, a: u32, b: u32) -> u32 {
+    slices(rule, a, b).iter().filter(|s| s.dsp).count() as u32
+}
+
+/// The operand widths of `a * b` in the RTL: in a product with a signed operand, an
+/// unsigned one carries a zero sign bit.
+pub fn rtl_operands(a: Operand, b: Operand) -> (u32, u32) {
+    if a.signed || b.signed {
+        (a.width + !a.signed as u32, b.width + !b.signed as u32)
+    } else {
+        (a.width, b.width)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What Yosys 0.23 made of one registered signed `a * b` (full width), measured with
+    /// `synth_ice40 -dsp` (SB_MAC16) and `synth_ecp5` (MULT18X18D).
+    const MEASURED: &[(u32, u32, u32, u32)] = &[
+        // a, b, SB_MAC16, MULT18X18D
+        (8, 8, 1, 1),
+        (16, 16, 1, 1),
+        (17, 17, 1, 1),
+        (18, 18, 3, 1),
+        (20, 16, 2, 2),
+        (20, 20, 3, 4),
+        (24, 24, 4, 4),
+        (32, 32, 4, 4),
+    ];
+
+    #[test]
+    fn the_rule_counts_what_yosys_mapped() {
+        for &(a, b, mac, m18) in MEASURED {
+            assert_eq!(blocks(&MAC16, a, b), mac, "{a}x{b} SB_MAC16");
+            assert_eq!(blocks(&MULT18, a, b), m18, "{a}x{b} MULT18X18D");
+        }
+    }
+
+    #[test]
+    fn the_slices_cover_the_product() {
+        // Brute force over widths: the slices' areas add up to the product's, none is
+        // wider than the block, and a product that fits is one DSP.
+        for rule in [MAC16, MULT18] {
+            for a in 1..=40 {
+                for b in 1..=40 {
+                    let s = slices(&rule, a, b);
+                    let area: u32 = s.iter().map(|s| s.a * s.b).sum();
+                    assert_eq!(area, a * b, "{a}x{b}");
+                    assert!(s.iter().all(|s| !s.dsp || (s.a.max(s.b) <= rule.max_a)));
+                    let fits = a.max(b) <= rule.max_a
+                        && a.min(b) >= rule.min_a
+                        && a + b >= rule.min_y;
+                    assert_eq!(fits, s.len() == 1 && s[0].dsp, "{a}x{b}");
+                    // Never more DSPs than the slices of a grid of full blocks and edges.
+                    let grid = a.div_ceil(rule.max_a) * b.div_ceil(rule.max_b);
+                    assert!(blocks(&rule, a, b) <= grid, "{a}x{b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_unsigned_operand_of_a_signed_product_has_a_sign_bit() {
+        assert_eq!(
+            rtl_operands(Operand::signed(16), Operand::unsigned(17)),
+            (16, 18)
+        );
+        assert_eq!(
+            rtl_operands(Operand::unsigned(8), Operand::unsigned(9)),
+            (8, 9)
+        );
+    }
+}
