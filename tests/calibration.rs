@@ -293,3 +293,65 @@ fn regenerate() {
     std::fs::write(doc_path(), new).unwrap();
     print!("{t}");
 }
+
+/// The cheap configuration the DSP and per-stage checks synthesise (c01: core mode, 10-bit
+/// coefficients, well inside every part).
+const SMALL: &str = "--arg core --w-x 10 --w-coef 10";
+
+#[test]
+fn up5k_synthesis_maps_the_multipliers_to_as_many_dsps_as_estimated() {
+    // `synth --part up5k` runs `synth_ice40 -dsp`; its SB_MAC16 count must be the
+    // estimate's (Yosys's mul2dsp rule, src/cost/dsp.rs), exactly. Needs yosys, fails
+    // without it. The explog unit's multipliers on the ECP5 (MULT18X18D) in the same run.
+    let explog = "--unit explog --w-in 12 --w-d 14 --log-segments 8 --log-frac 12 --p-frac 10 --exp-segments 4 --exp-frac 8 --w-out 6";
+    for (f, part) in [(SMALL, "up5k"), (explog, "ecp5")] {
+        let mut args = vec![
+            "synth",
+            "--json",
+            "--no-transistors",
+            "--no-pnr",
+            "--part",
+            part,
+        ];
+        args.extend(flags(f));
+        let r = chebrdf_json(&args);
+        let (m, e) = (&r["ice40"], &r["estimate"]["ice40"]);
+        assert!(m["dsp"].as_u64().unwrap() > 0, "{part} {f}: no DSP mapped");
+        assert_eq!(m["dsp"], e["dsp"], "{part} {f}: DSPs synthesised / estimated");
+        assert_eq!(m["bram"], e["bram"], "{part} {f}: BRAMs");
+        let cells = (m["lut4"].as_u64().unwrap()
+            + m["carry"].as_u64().unwrap()
+            + m["dff"].as_u64().unwrap()) as f64;
+        let est = est_cells(e);
+        assert!(
+            within(cells, est, CELLS_TOL),
+            "{part} {f}: {est} estimated, {cells} synthesised"
+        );
+    }
+}
+
+#[test]
+fn per_stage_synthesis_reports_one_fmax_per_stage() {
+    // Each stage placed and routed alone (nextpnr-ice40), beside the estimate's figure;
+    // the whole unit fits, so `fmax_mhz` stays the whole unit's.
+    let mut args = vec!["synth", "--json", "--no-transistors", "--per-stage"];
+    args.extend(flags(SMALL));
+    let r = chebrdf_json(&args);
+    let st = r["per_stage"].as_array().expect("per_stage");
+    let names: Vec<&str> = st.iter().map(|s| s["stage"].as_str().unwrap()).collect();
+    assert_eq!(names, ["fetch", "horner1", "horner2"]);
+    for s in st {
+        let f = s["fmax_mhz"].as_f64().expect("every stage placed");
+        let e = s["estimate_fmax_mhz"].as_f64().unwrap();
+        assert!(f > 0.0 && e > 0.0);
+    }
+    // horner1 holds the ROM (its block RAM's clock-to-out is on the path).
+    assert!(st[1]["cells"]["bram"].as_u64().unwrap() > 0);
+    assert_eq!(r["fmax_mhz"], r["whole_fmax_mhz"]);
+    let slowest = st
+        .iter()
+        .map(|s| s["fmax_mhz"].as_f64().unwrap())
+        .fold(f64::MAX, f64::min);
+    // A stage alone is never slower than the unit it is part of, give or take the placer.
+    assert!(slowest >= 0.8 * r["fmax_mhz"].as_f64().unwrap());
+}

@@ -206,8 +206,8 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
             ge: cost.ge,
             ice40: part.cells(&cost),
             register_bits: bits,
-            path_ns: b.delay_ns,
-            fmax_mhz: part.fmax_mhz(b.delay_ns),
+            path_ns: part.path_ns(&b),
+            fmax_mhz: part.fmax_mhz(part.path_ns(&b)),
         });
     }
     // Valid and handshake glue of the unit.

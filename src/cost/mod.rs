@@ -75,6 +75,10 @@ pub struct DspAlt {
     pub blocks: f64,
     pub lut4_saved: f64,
     pub carry_saved: f64,
+    /// The delay the largest of the multipliers saves in a DSP (its LUT array's, and the
+    /// addend the DSP's accumulator takes): combined by `max`, since an area does not know
+    /// which multipliers are in series (conservative where two are).
+    pub ns_saved: f64,
 }
 
 impl DspAlt {
@@ -82,12 +86,14 @@ impl DspAlt {
         blocks: 0.0,
         lut4_saved: 0.0,
         carry_saved: 0.0,
+        ns_saved: 0.0,
     };
     fn add(self, o: DspAlt) -> DspAlt {
         DspAlt {
             blocks: self.blocks + o.blocks,
             lut4_saved: self.lut4_saved + o.lut4_saved,
             carry_saved: self.carry_saved + o.carry_saved,
+            ns_saved: self.ns_saved.max(o.ns_saved),
         }
     }
     fn scale(self, k: f64) -> DspAlt {
@@ -95,6 +101,7 @@ impl DspAlt {
             blocks: self.blocks * k,
             lut4_saved: self.lut4_saved * k,
             carry_saved: self.carry_saved * k,
+            ns_saved: if k > 0.0 { self.ns_saved } else { 0.0 },
         }
     }
 }
@@ -336,6 +343,19 @@ impl Part {
     /// docs/calibration.md).
     pub fn fmax_mhz(&self, comb_ns: f64) -> f64 {
         1000.0 / ((comb_ns + T_REG_NS) * self.timing_scale())
+    }
+
+    /// The combinational delay of a block on the part, in HX8K ns (before
+    /// [`Part::timing_scale`]): on the UP5K the multipliers in SB_MAC16 take their LUT
+    /// arrays' delay off the path (fitted on two configurations, docs/calibration.md).
+    pub fn path_ns(&self, b: &Block) -> f64 {
+        match self {
+            Part::Up5k if b.cost.dsp16.ns_saved > 0.0 => {
+                (b.delay_ns - b.cost.dsp16.ns_saved).max(T_LUT_NS)
+            }
+            Part::Up5k => b.delay_ns,
+            Part::Hx8k | Part::Ecp5 => b.delay_ns,
+        }
     }
 
     /// The part's cells of an area: on the HX8K the LUT arrays as they are; on the UP5K

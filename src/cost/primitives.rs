@@ -144,7 +144,8 @@ pub fn mul(a: Operand, b: Operand) -> Block {
     // 0.88: the whole-design fit of docs/calibration.md (ABC shares more in context).
     let ge = 0.88 * ((11.7 * ab - 9.9 * (wa + wb) + 34.0) * sign).max(6.0 * ab);
     let (ra, rb) = dsp::rtl_operands(a, b);
-    Block {
+    let delay_ns = 0.8 + 1.69 * wa.min(wb).log2() + 0.17 * (wa + wb);
+    let mut b = Block {
         cost: Cost {
             ge,
             lut4: lut,
@@ -153,8 +154,12 @@ pub fn mul(a: Operand, b: Operand) -> Block {
             dsp18: dsp_alt(&dsp::MULT18, ra, rb, lut, carry),
             ..Cost::ZERO
         },
-        delay_ns: 0.8 + 1.69 * wa.min(wb).log2() + 0.17 * (wa + wb),
+        delay_ns,
+    };
+    if b.cost.dsp16.blocks > 0.0 {
+        b.cost.dsp16.ns_saved = delay_ns;
     }
+    b
 }
 
 /// LUT4 of a soft (LUT-array) signed product of `a` x `b` bits, as [`mul`] counts it.
@@ -189,6 +194,7 @@ fn dsp_alt(rule: &dsp::DspRule, a: u32, b: u32, lut: f64, carry: f64) -> DspAlt 
         blocks: blocks as f64,
         lut4_saved: lut - adder - soft,
         carry_saved: carry - adder,
+        ns_saved: 0.0,
     }
 }
 
@@ -251,6 +257,10 @@ pub fn macc(a: Operand, b: Operand, addends: u32, w_sum: u32) -> Block {
     // The same multiplier's DSP blocks (the LUTs they save scale with the array's).
     cost.dsp16.blocks = m.cost.dsp16.blocks;
     cost.dsp18.blocks = m.cost.dsp18.blocks;
+    // The SB_MAC16's adder takes the addend as well.
+    if cost.dsp16.blocks > 0.0 {
+        cost.dsp16.ns_saved += T_LUT_NS * extra;
+    }
     Block {
         cost,
         delay_ns: m.delay_ns + T_LUT_NS * extra,

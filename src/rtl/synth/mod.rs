@@ -411,6 +411,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
             .reduce(f64::min)
             .filter(|_| st.iter().all(|s| s.fmax_mhz.is_some()));
         if fmax_mhz.is_none()
+            && opts.place_and_route
             && let Some(f) = slowest
         {
             fmax_mhz = Some(f);
@@ -613,7 +614,7 @@ fn per_stage(
         )?;
         let yosys_s = t0.elapsed().as_secs_f64();
         let t0 = Instant::now();
-        let fmax = if opts.part.is_ice40() {
+        let fmax = if opts.part.is_ice40() && opts.place_and_route {
             nextpnr(
                 opts,
                 &sd.join("netlist.json"),

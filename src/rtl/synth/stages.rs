@@ -345,7 +345,7 @@ pub(super) fn wrapper(kind: StageKind) -> Option<String> {
         w.join(" + ")
     };
     let mut u = String::from(
-        "module stage_unit (input wire clk, input wire [NIN-1:0] din, output reg [NOUT-1:0] q);\n\
+        "module stage_unit (input wire clk, input wire [NIN-1:0] din, output reg [NOUT-1:0] stage_q);\n\
          `include \"params.vh\"\n",
     );
     // din[0] is the register's load enable; the inputs follow.
@@ -369,7 +369,7 @@ pub(super) fn wrapper(kind: StageKind) -> Option<String> {
     u += &s.body;
     let outs: Vec<&str> = s.outputs.iter().map(|o| o.name).collect();
     u += &format!(
-        "    initial q = {{NOUT{{1'b0}}}};\n    always @(posedge clk) if (ld) q <= {{{}}};\nendmodule\n",
+        "    initial stage_q = {{NOUT{{1'b0}}}};\n    always @(posedge clk) if (ld) stage_q <= {{{}}};\nendmodule\n",
         outs.join(", ")
     );
     let u = u
@@ -387,7 +387,7 @@ pub(super) fn wrapper(kind: StageKind) -> Option<String> {
          \x20   always @(posedge clk) sh <= {{sh[NIN-2:0], sin}};\n\
          \x20   wire [NOUT-1:0] q;\n\
          \x20   (* keep_hierarchy *)\n\
-         \x20   stage_unit u (.clk(clk), .din(sh), .q(q));\n\
+         \x20   stage_unit u (.clk(clk), .din(sh), .stage_q(q));\n\
          \x20   always @(posedge clk) sout <= ^q;\n\
          endmodule\n\n{u}",
         kind.name()
