@@ -317,7 +317,10 @@ fn up5k_synthesis_maps_the_multipliers_to_as_many_dsps_as_estimated() {
         let r = chebrdf_json(&args);
         let (m, e) = (&r["ice40"], &r["estimate"]["ice40"]);
         assert!(m["dsp"].as_u64().unwrap() > 0, "{part} {f}: no DSP mapped");
-        assert_eq!(m["dsp"], e["dsp"], "{part} {f}: DSPs synthesised / estimated");
+        assert_eq!(
+            m["dsp"], e["dsp"],
+            "{part} {f}: DSPs synthesised / estimated"
+        );
         assert_eq!(m["bram"], e["bram"], "{part} {f}: BRAMs");
         let cells = (m["lut4"].as_u64().unwrap()
             + m["carry"].as_u64().unwrap()

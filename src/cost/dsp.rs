@@ -84,8 +84,13 @@ fn split(rule: &DspRule, a: u32, b: u32, y: u32, top: bool, out: &mut Vec<Slice>
 
 /// The slices of a full-width `a` x `b` product (widths as Yosys sees them).
 pub fn slices(rule: &DspRule, a: u32, b: u32) -> Vec<Slice> {
+    slices_y(rule, a, b, a + b)
+}
+
+/// The slices of an `a` x `b` product kept to `y` result bits.
+pub fn slices_y(rule: &DspRule, a: u32, b: u32, y: u32) -> Vec<Slice> {
     let mut v = Vec::new();
-    split(rule, a, b, a + b, true, &mut v);
+    split(rule, a, b, y, true, &mut v);
     v
 }
 
@@ -141,9 +146,8 @@ mod tests {
                     let area: u32 = s.iter().map(|s| s.a * s.b).sum();
                     assert_eq!(area, a * b, "{a}x{b}");
                     assert!(s.iter().all(|s| !s.dsp || (s.a.max(s.b) <= rule.max_a)));
-                    let fits = a.max(b) <= rule.max_a
-                        && a.min(b) >= rule.min_a
-                        && a + b >= rule.min_y;
+                    let fits =
+                        a.max(b) <= rule.max_a && a.min(b) >= rule.min_a && a + b >= rule.min_y;
                     assert_eq!(fits, s.len() == 1 && s[0].dsp, "{a}x{b}");
                     // Never more DSPs than the slices of a grid of full blocks and edges.
                     let grid = a.div_ceil(rule.max_a) * b.div_ceil(rule.max_b);
@@ -151,6 +155,16 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_shared_horner_multiplier_is_split_as_yosys_splits_it() {
+        // brdf_horner.v, MICRO = 1, default widths: `wreduce` leaves the muxed signed
+        // operand at PW = 35 bits and the other at 18, the product at 35: Yosys 0.23 maps it
+        // to 5 SB_MAC16 (and 2 with --w-x 10 --w-coef 10: 23 x 12 -> 23 bits).
+        let n = |a, b, y| slices_y(&MAC16, a, b, y).iter().filter(|s| s.dsp).count();
+        assert_eq!(n(35, 18, 35), 5);
+        assert_eq!(n(23, 12, 23), 2);
     }
 
     #[test]

@@ -29,12 +29,14 @@
 //! divided by 4 (a NAND2 is four transistors), so that `ge` is checkable against
 //! `stat -tech cmos`; a DFF counts 16 transistors there, 4 GE.
 //!
-//! Choice of part. The HX8K has no DSP blocks; the UP5K has eight SB_MAC16. The default is
-//! the HX8K (ct256 package), and synthesis never passes `-dsp`, on either part: multipliers
-//! are LUT arrays in both the estimate and the synthesis, so the figures are comparable
-//! across parts and the cell counts measure the datapath itself (on the UP5K with `-dsp`,
-//! the eight DSPs would absorb the widest products and hide their width from the sweep).
-//! The UP5K is slower per LUT level; its delays are the HX8K's times [`Part::timing_scale`].
+//! Choice of part. The HX8K (ct256) is the default and has no DSP blocks: every
+//! multiplier is a LUT array. On the UP5K the multipliers go to its eight SB_MAC16 as
+//! `synth_ice40 -dsp` maps them ([`dsp`]: Yosys's `mul2dsp` slicing, counted exactly), the
+//! LUTs and carries they save taken off ([`Part::cells`]) and their LUT delay off the path
+//! ([`Part::path_ns`]); its other delays are the HX8K's times [`Part::timing_scale`]. The
+//! ECP5 (LFE5U-25F) counts LUT4, CCU2C, TRELLIS_FF, DP16KD and MULT18X18D, scaled from the
+//! iCE40 figures ([`ECP5_LUT4_PER_ICE40`], [`ECP5_CCU2C_PER_CARRY`]); it has no timing
+//! model (no nextpnr-ecp5 here to fit one on): its Fmax is NaN, `null` in JSON.
 
 pub mod dsp;
 pub mod estimate;

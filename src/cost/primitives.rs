@@ -162,6 +162,21 @@ pub fn mul(a: Operand, b: Operand) -> Block {
     b
 }
 
+/// [`mul`] whose RTL product Yosys sees as `rtl_a` x `rtl_b` signed bits kept to `rtl_y`
+/// (where the RTL does not narrow the operands to the formats' widths, e.g. the shared
+/// Horner multiplier's muxed operand): the LUT array as [`mul`], the DSP slicing of the
+/// RTL's widths.
+pub fn mul_rtl(a: Operand, b: Operand, rtl_a: u32, rtl_b: u32, rtl_y: u32) -> Block {
+    let mut m = mul(a, b);
+    let (lut, carry) = (m.cost.lut4, m.cost.carry);
+    m.cost.dsp16 = dsp_alt_y(&dsp::MAC16, rtl_a, rtl_b, rtl_y, lut, carry);
+    m.cost.dsp18 = dsp_alt_y(&dsp::MULT18, rtl_a, rtl_b, rtl_y, lut, carry);
+    if m.cost.dsp16.blocks > 0.0 {
+        m.cost.dsp16.ns_saved = m.delay_ns;
+    }
+    m
+}
+
 /// LUT4 of a soft (LUT-array) signed product of `a` x `b` bits, as [`mul`] counts it.
 fn soft_lut4(a: u32, b: u32) -> f64 {
     let (wa, wb) = (a.max(1) as f64, b.max(1) as f64);
@@ -179,17 +194,26 @@ fn soft_lut4(a: u32, b: u32) -> f64 {
 /// products (`synth_ice40 -dsp`: 20x20 72 LUT4 27 CARRY, modelled 71 and 24; 24x24 32 and
 /// 31, modelled 32 and 32).
 fn dsp_alt(rule: &dsp::DspRule, a: u32, b: u32, lut: f64, carry: f64) -> DspAlt {
-    let sl = dsp::slices(rule, a, b);
+    dsp_alt_y(rule, a, b, a + b, lut, carry)
+}
+
+/// [`dsp_alt`] of a product kept to `y` bits.
+fn dsp_alt_y(rule: &dsp::DspRule, a: u32, b: u32, y: u32, lut: f64, carry: f64) -> DspAlt {
+    let sl = dsp::slices_y(rule, a, b, y);
     let blocks = sl.iter().filter(|s| s.dsp).count();
     if blocks == 0 {
         return DspAlt::ZERO;
     }
     let adder = if sl.len() > 1 {
-        (a + b).saturating_sub(rule.max_a) as f64
+        y.min(a + b).saturating_sub(rule.max_a) as f64
     } else {
         0.0
     };
-    let soft: f64 = sl.iter().filter(|s| !s.dsp).map(|s| soft_lut4(s.a, s.b)).sum();
+    let soft: f64 = sl
+        .iter()
+        .filter(|s| !s.dsp)
+        .map(|s| soft_lut4(s.a, s.b))
+        .sum();
     DspAlt {
         blocks: blocks as f64,
         lut4_saved: lut - adder - soft,

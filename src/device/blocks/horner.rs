@@ -125,17 +125,21 @@ impl Horner {
                 // level predicts (docs/calibration.md), hence the extra 3.5 ns.
                 let mut muxes = cost::mux(mw + wxs, 2);
                 muxes.delay_ns += 3.5;
-                let m = cost::mul(cost::Operand::signed(mw), xs_op);
+                // Yosys keeps the muxed signed operand at the full `pw` bits (the mux
+                // hides its sign extension from `wreduce`): that is what it slices into DSPs.
+                let m = cost::mul_rtl(cost::Operand::signed(mw), xs_op, pw, wxs + 1, pw);
                 // The addend `B << fx` (`C << fx`) has fx zero low bits: the adder starts
                 // above them.
                 let add = cost::add(pw - f.x.frac_bits);
                 let s1 = arg.then(muxes).then(m).then(add).then(req_t);
                 // Stage 2 runs through the same muxes and multiplier (booked above).
                 let path2 = muxes.then(m).then(add).then(req_y);
-                let s2 = cost::Block {
+                let mut s2 = cost::Block {
                     cost: add.cost + req_y.cost,
                     delay_ns: path2.delay_ns,
                 };
+                // On a part with DSPs the shared multiplier is off this path too.
+                s2.cost.dsp16.ns_saved = m.cost.dsp16.ns_saved;
                 (s1, s2)
             }
         }

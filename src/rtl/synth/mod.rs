@@ -17,8 +17,9 @@
 //! from the wrapper's. In the CMOS run the coefficient ROM is a black box: an array of
 //! constants would become logic there, and its block RAM has no transistor count; the
 //! estimate's `ge_logic` is the comparable figure (the explog unit's two segment tables
-//! are black boxes there in the same way). No `-dsp` (see `cost`): multipliers are
-//! LUT arrays on both parts.
+//! are black boxes there in the same way). `--part up5k` adds `-dsp` (multipliers in
+//! SB_MAC16); `--part ecp5` runs `synth_ecp5` instead, without place and route (no
+//! nextpnr-ecp5 here). `--per-stage` also places each stage alone (`stages.rs`).
 //!
 //! Everything happens in a temporary directory (removed afterwards unless `keep` names a
 //! directory to copy it to), never in the current directory.
@@ -460,8 +461,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
 }
 
 /// The report's note where the ECP5 has no place and route.
-const NO_NEXTPNR_ECP5: &str =
-    "no place and route on the ECP5: nextpnr-ecp5 (and prjtrellis) are not installed; resource counts only";
+const NO_NEXTPNR_ECP5: &str = "no place and route on the ECP5: nextpnr-ecp5 (and prjtrellis) are not installed; resource counts only";
 
 /// Runs Yosys's synthesis for `part` on what `read` reads (in `vectors`, the directory of
 /// params.vh), writes the netlist and `stat -json` under `dir` (the parent of `vectors`),

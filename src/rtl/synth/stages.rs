@@ -360,8 +360,8 @@ pub(super) fn wrapper(kind: StageKind) -> Option<String> {
         off = format!("{off} + ({})", i.width);
     }
     for o in &s.outputs {
-        let declared = s.body.contains(&format!(" {};", o.name))
-            || s.body.contains(&format!(" {} =", o.name));
+        let declared =
+            s.body.contains(&format!(" {};", o.name)) || s.body.contains(&format!(" {} =", o.name));
         if !s.inputs.iter().any(|i| i.name == o.name) && !declared {
             u += &format!("    wire [({})-1:0] {};\n", o.width, o.name);
         }
