@@ -302,9 +302,10 @@ const SMALL: &str = "--arg core --w-x 10 --w-coef 10";
 fn up5k_synthesis_maps_the_multipliers_to_as_many_dsps_as_estimated() {
     // `synth --part up5k` runs `synth_ice40 -dsp`; its SB_MAC16 count must be the
     // estimate's (Yosys's mul2dsp rule, src/cost/dsp.rs), exactly. Needs yosys, fails
-    // without it. The explog unit's multipliers on the ECP5 (MULT18X18D) in the same run.
-    let explog = "--unit explog --w-in 12 --w-d 14 --log-segments 8 --log-frac 12 --p-frac 10 --exp-segments 4 --exp-frac 8 --w-out 6";
-    for (f, part) in [(SMALL, "up5k"), (explog, "ecp5")] {
+    // without it. And on the ECP5 (`synth_ecp5`, MULT18X18D and DP16KD).
+    // c05 (cosine, 10-bit inputs): three dot-product multipliers and the Horner pair.
+    let cosine = "--arg cosine --w-in 10 --w-d 12 --w-x 14 --w-coef 12";
+    for (f, part) in [(SMALL, "up5k"), (cosine, "ecp5")] {
         let mut args = vec![
             "synth",
             "--json",
@@ -325,7 +326,7 @@ fn up5k_synthesis_maps_the_multipliers_to_as_many_dsps_as_estimated() {
         let cells = (m["lut4"].as_u64().unwrap()
             + m["carry"].as_u64().unwrap()
             + m["dff"].as_u64().unwrap()) as f64;
-        let est = est_cells(e);
+        let est = est_cells(&r["estimate"]);
         assert!(
             within(cells, est, CELLS_TOL),
             "{part} {f}: {est} estimated, {cells} synthesised"

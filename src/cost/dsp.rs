@@ -61,7 +61,8 @@ fn split(rule: &DspRule, a: u32, b: u32, y: u32, top: bool, out: &mut Vec<Slice>
         split(rule, b, a, y, false, out);
     } else if a > rule.max_a {
         let p = rule.max_a;
-        let n = (a - rule.max_a + p - 1) / p;
+        // mul2dsp.v: (A_WIDTH - MAXWIDTH + PARTIAL - 1) / PARTIAL.
+        let n = (a - rule.max_a).div_ceil(p);
         let partial_y = y.min(b + p);
         for _ in 0..n {
             split(rule, p, b, partial_y, false, out);
@@ -70,7 +71,7 @@ fn split(rule: &DspRule, a: u32, b: u32, y: u32, top: bool, out: &mut Vec<Slice>
         split(rule, last_a, b, b + last_a, false, out);
     } else if b > rule.max_b {
         let p = rule.max_b;
-        let n = (b - rule.max_b + p - 1) / p;
+        let n = (b - rule.max_b).div_ceil(p);
         let partial_y = y.min(a + p);
         for _ in 0..n {
             split(rule, a, p, partial_y, false, out);
