@@ -411,3 +411,22 @@ pub(super) fn note(d: &Design, kind: StageKind) -> Option<&'static str> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_paper_stage_has_a_wrapper_and_horner1_reads_the_rom() {
+        use StageKind::*;
+        for k in [
+            Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2,
+        ] {
+            let v = wrapper(k).unwrap();
+            assert_eq!(v.matches("module synth_top").count(), 1, "{k:?}");
+            assert_eq!(v.matches("module stage_unit").count(), 1, "{k:?}");
+            assert_eq!(v.contains("brdf_coeff_rom"), k == Horner1, "{k:?}");
+        }
+        assert!(wrapper(MulN).is_none());
+    }
+}
