@@ -672,7 +672,7 @@ pub struct SweepArgs {
     /// join the shards' --json outputs with `chebrdf sweep-merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// The part of the Fmax estimate: hx8k or up5k.
+    /// The part of the estimate: hx8k, up5k (multipliers in SB_MAC16) or ecp5 (no Fmax).
     #[arg(long, default_value = "hx8k")]
     pub part: chebrdf::cost::Part,
     /// Write one CSV row per point to FILE.
