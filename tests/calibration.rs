@@ -7,6 +7,9 @@
 //! * The configurations marked `ci`: synthesis, place and route are run again, now, and
 //!   the fresh measurements must meet the same bounds against the estimate. This needs
 //!   yosys and nextpnr-ice40 and FAILS without them (the error names the package).
+//! * Parts with DSPs: `synth --part up5k` (c01) and `synth --part ecp5` (c05) must map
+//!   exactly the DSPs and block RAMs the estimate counts, cells within 15 %; and
+//!   `synth --per-stage` on c01 reports one nextpnr Fmax per stage (about 35 s in all).
 //! * `regenerate` (ignored: more than an hour on two cores) synthesises every configuration
 //!   and rewrites the table in docs/calibration.md:
 //!   `cargo test --release --test calibration -- --ignored regenerate --nocapture`

@@ -282,7 +282,7 @@ pub fn summary(d: &Design, e: &Estimate) -> String {
          cells: {} {}{}\n\
          ROM: {} words x {} bits ({} live columns) in {}\n\
          pipeline: latency {} cycles, initiation interval {}\n\
-         critical path: {:.1} ns in stage {} -> Fmax {:.1} MHz\n\n",
+         critical path: {:.1} ns in stage {} -> Fmax {}\n\n",
         crate::runs::sim::describe(d),
         if e.part.is_ice40() { "iCE40" } else { "ECP5" },
         e.part,
@@ -321,7 +321,11 @@ pub fn summary(d: &Design, e: &Estimate) -> String {
         e.initiation_interval,
         e.critical_path_ns,
         e.critical_stage,
-        e.fmax_mhz,
+        if e.fmax_mhz.is_nan() {
+            "- (no timing model for the part)".to_string()
+        } else {
+            format!("{:.1} MHz", e.fmax_mhz)
+        },
     );
     s += &format!(
         "{:<11} {:>9} {:>7} {:>7} {:>6} {:>5} {:>4} {:>6} {:>9} {:>9}\n",

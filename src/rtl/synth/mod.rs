@@ -767,7 +767,12 @@ pub fn summary(r: &SynthReport) -> String {
     let part = match r.part {
         Part::Hx8k => "iCE40 hx8k (no DSPs)".to_string(),
         Part::Up5k => "iCE40 up5k (multipliers in SB_MAC16, synth_ice40 -dsp)".to_string(),
-        Part::Ecp5 => "ECP5 LFE5U-25F (synth_ecp5; LUT4, CCU2C, TRELLIS_FF, DP16KD, MULT18X18D in the rows below)".to_string(),
+        Part::Ecp5 => "ECP5 LFE5U-25F (synth_ecp5; DSP = MULT18X18D)".to_string(),
+    };
+    let names = if r.part.is_ice40() {
+        ["SB_LUT4", "SB_CARRY", "SB_DFF*", "SB_RAM40_4K"]
+    } else {
+        ["LUT4", "CCU2C", "TRELLIS_FF", "DP16KD"]
     };
     let mut s = format!(
         "{}\npart: {part}\n\n{:<22} {:>12} {:>12} {:>9}\n",
@@ -777,19 +782,19 @@ pub fn summary(r: &SynthReport) -> String {
         s += &format!("{name:<22} {m:>12} {est:>12} {:>9}\n", ratio(rt));
     };
     row(
-        "SB_LUT4",
+        names[0],
         r.ice40.lut4.to_string(),
         e.ice40.lut4.to_string(),
         r.ratio.lut4,
     );
     row(
-        "SB_CARRY",
+        names[1],
         r.ice40.carry.to_string(),
         e.ice40.carry.to_string(),
         r.ratio.carry,
     );
     row(
-        "SB_DFF*",
+        names[2],
         r.ice40.dff.to_string(),
         e.ice40.dff.to_string(),
         r.ratio.dff,
@@ -801,7 +806,7 @@ pub fn summary(r: &SynthReport) -> String {
         r.ratio.cells,
     );
     row(
-        "SB_RAM40_4K",
+        names[3],
         r.ice40.bram.to_string(),
         e.ice40.bram.to_string(),
         r.ratio.bram,
