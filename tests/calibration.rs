@@ -7,6 +7,9 @@
 //! * The configurations marked `ci`: synthesis, place and route are run again, now, and
 //!   the fresh measurements must meet the same bounds against the estimate. This needs
 //!   yosys and nextpnr-ice40 and FAILS without them (the error names the package).
+//! * Parts with DSPs: `synth --part up5k` (c01) and `synth --part ecp5` (c05) must map
+//!   exactly the DSPs and block RAMs the estimate counts, cells within 15 %; and
+//!   `synth --per-stage` on c01 reports one nextpnr Fmax per stage (about 35 s in all).
 //! * `regenerate` (ignored: more than an hour on two cores) synthesises every configuration
 //!   and rewrites the table in docs/calibration.md:
 //!   `cargo test --release --test calibration -- --ignored regenerate --nocapture`
@@ -292,4 +295,70 @@ fn regenerate() {
     let new = format!("{}\n{t}{}", &doc[..a], &doc[b..]);
     std::fs::write(doc_path(), new).unwrap();
     print!("{t}");
+}
+
+/// The cheap configuration the DSP and per-stage checks synthesise (c01: core mode, 10-bit
+/// coefficients, well inside every part).
+const SMALL: &str = "--arg core --w-x 10 --w-coef 10";
+
+#[test]
+fn up5k_synthesis_maps_the_multipliers_to_as_many_dsps_as_estimated() {
+    // `synth --part up5k` runs `synth_ice40 -dsp`; its SB_MAC16 count must be the
+    // estimate's (Yosys's mul2dsp rule, src/cost/dsp.rs), exactly. Needs yosys, fails
+    // without it. And on the ECP5 (`synth_ecp5`, MULT18X18D and DP16KD).
+    // c05 (cosine, 10-bit inputs): three dot-product multipliers and the Horner pair.
+    let cosine = "--arg cosine --w-in 10 --w-d 12 --w-x 14 --w-coef 12";
+    for (f, part) in [(SMALL, "up5k"), (cosine, "ecp5")] {
+        let mut args = vec![
+            "synth",
+            "--json",
+            "--no-transistors",
+            "--no-pnr",
+            "--part",
+            part,
+        ];
+        args.extend(flags(f));
+        let r = chebrdf_json(&args);
+        let (m, e) = (&r["ice40"], &r["estimate"]["ice40"]);
+        assert!(m["dsp"].as_u64().unwrap() > 0, "{part} {f}: no DSP mapped");
+        assert_eq!(
+            m["dsp"], e["dsp"],
+            "{part} {f}: DSPs synthesised / estimated"
+        );
+        assert_eq!(m["bram"], e["bram"], "{part} {f}: BRAMs");
+        let cells = (m["lut4"].as_u64().unwrap()
+            + m["carry"].as_u64().unwrap()
+            + m["dff"].as_u64().unwrap()) as f64;
+        let est = est_cells(&r["estimate"]);
+        assert!(
+            within(cells, est, CELLS_TOL),
+            "{part} {f}: {est} estimated, {cells} synthesised"
+        );
+    }
+}
+
+#[test]
+fn per_stage_synthesis_reports_one_fmax_per_stage() {
+    // Each stage placed and routed alone (nextpnr-ice40), beside the estimate's figure;
+    // the whole unit fits, so `fmax_mhz` stays the whole unit's.
+    let mut args = vec!["synth", "--json", "--no-transistors", "--per-stage"];
+    args.extend(flags(SMALL));
+    let r = chebrdf_json(&args);
+    let st = r["per_stage"].as_array().expect("per_stage");
+    let names: Vec<&str> = st.iter().map(|s| s["stage"].as_str().unwrap()).collect();
+    assert_eq!(names, ["fetch", "horner1", "horner2"]);
+    for s in st {
+        let f = s["fmax_mhz"].as_f64().expect("every stage placed");
+        let e = s["estimate_fmax_mhz"].as_f64().unwrap();
+        assert!(f > 0.0 && e > 0.0);
+    }
+    // horner1 holds the ROM (its block RAM's clock-to-out is on the path).
+    assert!(st[1]["cells"]["bram"].as_u64().unwrap() > 0);
+    assert_eq!(r["fmax_mhz"], r["whole_fmax_mhz"]);
+    let slowest = st
+        .iter()
+        .map(|s| s["fmax_mhz"].as_f64().unwrap())
+        .fold(f64::MAX, f64::min);
+    // A stage alone is never slower than the unit it is part of, give or take the placer.
+    assert!(slowest >= 0.8 * r["fmax_mhz"].as_f64().unwrap());
 }

@@ -209,8 +209,10 @@ pub struct ConfigArgs {
     /// does not) [default: one register per stage].
     #[arg(long, value_name = "MHZ")]
     pub target_mhz: Option<f64>,
-    /// The part the design is timed (and --target-mhz met) on: hx8k (iCE40, ct256, the
-    /// default) or up5k (iCE40 UltraPlus, sg48).
+    /// The part the design is costed, timed (and --target-mhz met) on: hx8k (iCE40 ct256,
+    /// no DSPs, the default), up5k (iCE40 sg48: multipliers in its eight SB_MAC16, `synth
+    /// -dsp`) or ecp5 (LFE5U-25F, MULT18X18D: resource counts only, no Fmax model, no
+    /// place and route: nextpnr-ecp5 is not installed).
     #[arg(long)]
     pub part: Option<chebrdf::cost::Part>,
 }
@@ -476,6 +478,11 @@ pub struct EstimateArgs {
 pub struct SynthArgs {
     #[command(flatten)]
     pub config: ConfigArgs,
+    /// Also place and route each pipeline stage alone and report its Fmax beside the
+    /// estimate's; when the whole unit does not fit the part, `fmax_mhz` is the slowest
+    /// stage's (routing between stages left out).
+    #[arg(long)]
+    pub per_stage: bool,
     /// The RTL directory [default: the crate's rtl_model/].
     #[arg(long, value_name = "DIR")]
     pub rtl: Option<PathBuf>,
@@ -506,6 +513,7 @@ impl SynthArgs {
         o.transistors = !self.no_transistors;
         o.place_and_route = !self.no_pnr;
         o.seed = self.seed;
+        o.per_stage = self.per_stage;
         o.keep = self.keep.clone();
         o
     }

@@ -96,6 +96,12 @@ pub fn budget_ns(target_mhz: f64, part: Part) -> f64 {
 /// one segment alone is longer than the period (or the stage cannot be cut: the shared
 /// micro-architecture's Horner steps).
 pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
+    if !part.timing_scale().is_finite() {
+        return Err(crate::Error::Config(format!(
+            "target_mhz needs a timing model of the part, and the {part} has none (resource \
+             counts only): cut for an iCE40 part"
+        )));
+    }
     let budget = budget_ns(target_mhz, part);
     let mut cuts = Vec::with_capacity(d.stages.len());
     for &kind in &d.stages {
@@ -107,15 +113,17 @@ pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
             let mut mask = 0u64;
             let mut run = Block::NONE;
             for (i, seg) in path.iter().enumerate() {
+                // The part's path: a DSP multiplier is faster than the LUT array.
                 let with = run.then(seg.block);
-                if with.delay_ns > budget && run.delay_ns > 0.0 && !shared_horner {
+                if part.path_ns(&with) > budget && run.delay_ns > 0.0 && !shared_horner {
                     mask |= 1 << (i - 1);
                     run = seg.block;
                 } else {
                     run = with;
                 }
-                if run.delay_ns > budget {
-                    let fmax = part.fmax_mhz(run.delay_ns);
+                let p = part.path_ns(&run);
+                if p > budget {
+                    let fmax = part.fmax_mhz(p);
                     return Err(crate::Error::Config(format!(
                         "target_mhz = {target_mhz} cannot be met on the {part}: stage {} {} \
                          takes {:.1} ns alone (at most {fmax:.1} MHz)",
@@ -125,7 +133,7 @@ pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
                         } else {
                             format!("segment {i} of path {pi}")
                         },
-                        run.delay_ns,
+                        p,
                     )));
                 }
             }
@@ -143,7 +151,7 @@ pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
 
 /// Each sub-stage's path (HX8K ns) of a stage cut by `cut`: per register, the longest of
 /// the paths' runs of segments that end there (a padded path's last register has none).
-pub fn sub_paths(l: &StageLogic, cut: &Cut) -> Vec<f64> {
+pub fn sub_paths(l: &StageLogic, cut: &Cut, part: Part) -> Vec<f64> {
     let mut out = vec![0.0f64; cut.depth];
     for (path, &mask) in l.paths.iter().zip(&cut.masks) {
         let mut sub = 0;
@@ -151,12 +159,12 @@ pub fn sub_paths(l: &StageLogic, cut: &Cut) -> Vec<f64> {
         for (i, seg) in path.iter().enumerate() {
             run = run.then(seg.block);
             if mask >> i & 1 == 1 {
-                out[sub] = out[sub].max(run.delay_ns);
+                out[sub] = out[sub].max(part.path_ns(&run));
                 sub += 1;
                 run = Block::NONE;
             }
         }
-        out[sub] = out[sub].max(run.delay_ns);
+        out[sub] = out[sub].max(part.path_ns(&run));
     }
     out
 }
@@ -231,7 +239,7 @@ mod tests {
                     let budget = budget_ns(f, Part::Hx8k);
                     for (k, c) in d.stages.iter().zip(&d.cuts) {
                         let l = logic(&d, *k);
-                        let subs = sub_paths(&l, c);
+                        let subs = sub_paths(&l, c, Part::Hx8k);
                         assert_eq!(subs.len(), c.depth);
                         for s in &subs {
                             assert!(*s <= budget + 1e-9, "{k:?} at {f} MHz: {s} > {budget}");

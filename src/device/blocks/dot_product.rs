@@ -59,7 +59,8 @@ pub fn cost(
 ) -> cost::StageLogic {
     let m = cost::mul(vin.into(), vin.into());
     let products = cost::Block {
-        cost: m.cost * (3.0 * 1.12),
+        // Three multipliers' DSP blocks (the 12 % are LUTs of the tree).
+        cost: (m.cost * (3.0 * 1.12)).with_dsp_blocks_of(m.cost, 3.0),
         delay_ns: m.delay_ns,
     };
     // The adder tree's 5 ns, and the merge `then` takes off at the products' boundary.
