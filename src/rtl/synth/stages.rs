@@ -50,13 +50,30 @@ fn instance(module: &str, params: &str, name: &str, ports: &[(&str, &str)]) -> S
     )
 }
 
+/// A cuttable block's instance (`CUT_*` of a pipelined set, docs/design.md section 8a): its
+/// parameters, then `cuts` (`.CUT(CUT_DOT)`, ...) when params.vh defines them, and the
+/// clock of its cut registers (enabled every cycle, as the stage is timed alone).
+fn cut_instance(
+    module: &str,
+    params: &str,
+    cuts: &str,
+    name: &str,
+    ports: &[(&str, &str)],
+) -> String {
+    let params = format!("{params}\n`ifdef CHEBRDF_CUTS\n        , {cuts}\n`endif");
+    let mut all = vec![("clk", "clk"), ("en", "1'b1")];
+    all.extend_from_slice(ports);
+    instance(module, &params, name, &all)
+}
+
 const DOT_PARAMS: &str = ".W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)";
 const HORNER_PARAMS: &str = ".MICRO(MICRO), .REFLECTED(REFLECTED), .W_X(W_X), .F_X(F_X), .W_XS(W_XS),\n        .W_AB(W_AB), .F_AB(F_AB), .W_C(W_C), .C_SIGNED(C_SIGNED), .W_E(W_E), .W_T(W_T),\n        .W_Y(W_Y), .W_OUT(W_OUT), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF)";
 
-fn dot(a: [&str; 3], b: [&str; 3]) -> String {
-    instance(
+fn dot(cut: &str, a: [&str; 3], b: [&str; 3]) -> String {
+    cut_instance(
         "brdf_dot_product",
         DOT_PARAMS,
+        &format!(".CUT({cut})"),
         "u_dot",
         &[
             ("a_x", a[0]),
@@ -80,19 +97,20 @@ const VEC_IN: [Port; 6] = [
 ];
 
 /// Blinn `d = N . H`, Phong `d = V . R`: a dot product, the exponent carried along.
-fn stage_dot() -> StageRtl {
+/// `cut`: the stage's mask in params.vh (`CUT_DOT`, `CUT_DOT_VR`, `CUT_DOT_LN`).
+fn stage_dot(cut: &str) -> StageRtl {
     let mut inputs: Vec<Port> = VEC_IN.into_iter().collect();
     inputs.push(p("exp", "W_N"));
     StageRtl {
         inputs,
-        body: dot(["a_x", "a_y", "a_z"], ["b_x", "b_y", "b_z"]),
+        body: dot(cut, ["a_x", "a_y", "a_z"], ["b_x", "b_y", "b_z"]),
         outputs: vec![p("d_n", "W_D"), p("exp", "W_N")],
     }
 }
 
 /// Phong `ln = L . N`: the dot product, N, L, V and the exponent carried along.
 fn stage_dot_ln() -> StageRtl {
-    let mut s = stage_dot();
+    let mut s = stage_dot("CUT_DOT_LN");
     s.inputs.extend([p("v_all", "3 * W_IN")]);
     s.outputs.extend([
         p("a_x", "W_IN"),
@@ -119,9 +137,10 @@ fn stage_reflect() -> StageRtl {
         p("v_all", "3 * W_IN"),
         p("exp", "W_N"),
     ];
-    let body = instance(
+    let body = cut_instance(
         "brdf_reflect",
         ".W_IN(W_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF)",
+        ".CUT(CUT_REFLECT)",
         "u_reflect",
         &[
             ("ln", "ln"),
@@ -151,9 +170,10 @@ fn stage_reflect() -> StageRtl {
 
 /// Angle unit stage 1: clamp, square root, correction polynomial.
 fn stage_angle_root() -> StageRtl {
-    let body = instance(
+    let body = cut_instance(
         "brdf_angle_root",
         ".W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S), .W_K(W_K), .F_K(F_K),\n        .W_Q(W_Q), .F_Q(F_Q), .K1(K1), .K2(K2),\n        .R_SQRT(R_SQRT), .R_POLY(R_POLY), .OVF(OVF)",
+        ".CUT_SQRT(CUT_SQRT), .CUT_POLY(CUT_POLY), .DEPTH(DEPTH_ANGLE_ROOT)",
         "u_angle_root",
         &[("d", "d"), ("s", "s_n"), ("q", "q_n"), ("back", "back_n")],
     );
@@ -172,9 +192,10 @@ fn stage_angle_root() -> StageRtl {
 /// Angle unit stage 2: `x = s (1 + q)` (the ROM read's address is a register: its path is
 /// horner1's).
 fn stage_angle_x() -> StageRtl {
-    let body = instance(
+    let body = cut_instance(
         "brdf_angle_x",
         ".W_S(W_S), .F_S(F_S), .W_Q(W_Q), .F_Q(F_Q), .W_X(W_X), .F_X(F_X),\n        .R_X(R_X), .OVF(OVF)",
+        ".CUT(CUT_ANGLE_X)",
         "u_angle_x",
         &[("s", "s"), ("q", "q"), ("x", "x_n")],
     );
@@ -211,16 +232,18 @@ fn stage_fetch() -> StageRtl {
 
 /// The Horner instance of both steps (in the shared micro-architecture the multiplier's
 /// operand mux is on both stages' paths).
-fn horner(step1: [&str; 5]) -> String {
-    instance(
+fn horner(step1: [&str; 6]) -> String {
+    cut_instance(
         "brdf_horner",
         HORNER_PARAMS,
+        ".CUT1(CUT_HORNER1), .CUT2(CUT_HORNER2)",
         "u_horner",
         &[
             ("sel", "sel"),
             ("x", step1[0]),
             ("a", step1[1]),
             ("b", step1[2]),
+            ("c", step1[5]),
             ("e", step1[3]),
             ("x_cut", step1[4]),
             ("xs", "xs_n"),
@@ -256,7 +279,7 @@ fn stage_horner1() -> StageRtl {
              \x20   wire [W_AB-1:0] rom_b = rom_word[W_X + W_E + W_C +: W_AB];\n\
              \x20   wire [W_AB-1:0] rom_a = rom_word[W_X + W_E + W_C + W_AB +: W_AB];\n\
              \x20   wire [W_Y-1:0] y_n;\n";
-    body += &horner(["x", "rom_a", "rom_b", "rom_e", "rom_x_cut"]);
+    body += &horner(["x", "rom_a", "rom_b", "rom_e", "rom_x_cut", "rom_c"]);
     StageRtl {
         inputs: vec![
             p("rom_en", "1"),
@@ -286,7 +309,7 @@ fn stage_horner2() -> StageRtl {
     let mut body = String::from(
         "    wire [W_XS-1:0] xs_n;\n    wire beyond_n;\n    wire [W_T-1:0] t_n;\n    wire [W_Y-1:0] y_n;\n",
     );
-    body += &horner(["x", "a", "b", "e", "x_cut"]);
+    body += &horner(["x", "a", "b", "e", "x_cut", "c_q"]);
     body += &instance(
         "brdf_clamp",
         ".W_Y(W_Y), .W_OUT(W_OUT)",
@@ -314,7 +337,8 @@ fn stage_horner2() -> StageRtl {
 /// The wrapper of one stage kind, `None` for the explog unit's stages (not generated yet).
 fn stage_rtl(kind: StageKind) -> Option<StageRtl> {
     Some(match kind {
-        StageKind::Dot | StageKind::DotVr => stage_dot(),
+        StageKind::Dot => stage_dot("CUT_DOT"),
+        StageKind::DotVr => stage_dot("CUT_DOT_VR"),
         StageKind::DotLn => stage_dot_ln(),
         StageKind::Reflect => stage_reflect(),
         StageKind::AngleRoot => stage_angle_root(),
