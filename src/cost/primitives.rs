@@ -395,13 +395,19 @@ pub fn rom(words: u64, width: u32) -> (RomKind, Block) {
     (kind, b)
 }
 
+/// The LUT levels and nets of one square-root iteration beside its carry chain: 3.6 ns,
+/// fitted on the default unit's `angle_root` placed alone uncut (8.9 MHz) and cut into
+/// 3, 4, 6 and 6 sub-stages (17.8, 29.5, 41.1, 43.3 MHz at 20, 30, 40 and 50 MHz
+/// targets); 3.0 before, which left every angle-mode row 7-11 % optimistic.
+pub const T_ISQRT_STEP_NS: f64 = 3.6;
+
 /// Restoring square root of a `radicand`-bit unsigned integer as `rtl_model/brdf_isqrt.v`
 /// unrolls it: `H = radicand / 2` iterations, each an `(H + 2)`-bit comparison and
 /// subtraction and a restore mux (Yosys trims little of the constant-zero upper bits of the
 /// early iterations: 1.68 SB_CARRY and 3.2 SB_LUT4 per iteration bit, measured at H = 16),
 /// and with `round` the correction `r + (rem > r)`. Combinational (one pipeline stage): the
 /// delay is the sum of the iterations', a carry chain and about three LUT levels and nets
-/// each (measured 5.7 ns per 18-bit iteration).
+/// each (6.3 ns per 18-bit iteration, `T_ISQRT_STEP_NS`).
 pub fn isqrt(radicand: u32, round: bool) -> Block {
     let (step, h, rounding) = isqrt_steps(radicand, round);
     let b = Block {
@@ -423,7 +429,7 @@ pub fn isqrt_steps(radicand: u32, round: bool) -> (Block, u32, Block) {
             carry: 1.5 * bits,
             ..Cost::ZERO
         },
-        delay_ns: 3.0 + T_CARRY_NS * (h + 2) as f64,
+        delay_ns: T_ISQRT_STEP_NS + T_CARRY_NS * (h + 2) as f64,
     };
     let rounding = if round {
         cmp(h + 2).then(add(h))
