@@ -108,45 +108,90 @@ pub fn choose(d: &Design, target_mhz: f64, part: Part) -> Result<Vec<Cut>> {
         let l = logic(d, kind);
         let shared_horner =
             d.cfg.micro == Micro::Shared && matches!(kind, StageKind::Horner1 | StageKind::Horner2);
-        let mut masks = Vec::with_capacity(l.paths.len());
+        // The fewest cuts that fit the budget, path by path.
+        let mut fewest = Vec::with_capacity(l.paths.len());
         for (pi, path) in l.paths.iter().enumerate() {
-            let mut mask = 0u64;
-            let mut run = Block::NONE;
-            for (i, seg) in path.iter().enumerate() {
-                // The part's path: a DSP multiplier is faster than the LUT array.
-                let with = run.then(seg.block);
-                if part.path_ns(&with) > budget && run.delay_ns > 0.0 && !shared_horner {
-                    mask |= 1 << (i - 1);
-                    run = seg.block;
-                } else {
-                    run = with;
-                }
-                let p = part.path_ns(&run);
-                if p > budget {
-                    let fmax = part.fmax_mhz(p);
+            match greedy(path, budget, part, !shared_horner) {
+                Ok(mask) => fewest.push(mask),
+                Err((i, p)) => {
                     return Err(crate::Error::Config(format!(
                         "target_mhz = {target_mhz} cannot be met on the {part}: stage {} {} \
-                         takes {:.1} ns alone (at most {fmax:.1} MHz)",
+                         takes {p:.1} ns alone (at most {:.1} MHz)",
                         kind.name(),
                         if shared_horner {
                             "(the shared multiplier's step, which is not cut)".to_string()
                         } else {
                             format!("segment {i} of path {pi}")
                         },
-                        p,
+                        part.fmax_mhz(p),
                     )));
                 }
             }
-            masks.push(mask);
         }
-        let depth = 1 + masks
+        let depth = 1 + fewest.iter().map(|m| m.count_ones()).max().unwrap_or(0);
+        // Then as even as that depth allows: the smallest budget that still needs no more
+        // registers (greedy cuts fill the first sub-stages to the brim, where any error of
+        // the model shows first).
+        let masks = l
+            .paths
             .iter()
-            .map(|m| m.count_ones() as usize)
-            .max()
-            .unwrap_or(0);
-        cuts.push(Cut { masks, depth });
+            .zip(fewest)
+            .map(|(path, mask)| balance(path, mask, depth - 1, budget, part))
+            .collect();
+        cuts.push(Cut {
+            masks,
+            depth: depth as usize,
+        });
     }
     Ok(cuts)
+}
+
+/// The cuts of one path, from its start: a register before the segment that would take the
+/// run past `budget` (none when `cut` is false). `Err((segment, ns))` when a segment alone
+/// is longer.
+fn greedy(
+    path: &[crate::cost::Seg],
+    budget: f64,
+    part: Part,
+    cut: bool,
+) -> std::result::Result<u64, (usize, f64)> {
+    let mut mask = 0u64;
+    let mut run = Block::NONE;
+    for (i, seg) in path.iter().enumerate() {
+        // The part's path: a DSP multiplier is faster than the LUT array.
+        let with = run.then(seg.block);
+        if part.path_ns(&with) > budget && run.delay_ns > 0.0 && cut {
+            mask |= 1 << (i - 1);
+            run = seg.block;
+        } else {
+            run = with;
+        }
+        let p = part.path_ns(&run);
+        if p > budget {
+            return Err((i, p));
+        }
+    }
+    Ok(mask)
+}
+
+/// The greedy cuts of `path` at the smallest budget (within 0.05 ns) that needs at most
+/// `cuts` of them; `mask` (the cuts at `budget`) when nothing smaller does.
+fn balance(path: &[crate::cost::Seg], mask: u64, cuts: u32, budget: f64, part: Part) -> u64 {
+    if mask == 0 {
+        return 0;
+    }
+    let (mut lo, mut hi, mut best) = (0.0f64, budget, mask);
+    while hi - lo > 0.05 {
+        let mid = 0.5 * (lo + hi);
+        match greedy(path, mid, part, true) {
+            Ok(m) if m.count_ones() <= cuts => {
+                best = m;
+                hi = mid;
+            }
+            _ => lo = mid,
+        }
+    }
+    best
 }
 
 /// Each sub-stage's path (HX8K ns) of a stage cut by `cut`: per register, the longest of
@@ -252,6 +297,41 @@ mod tests {
                     assert_eq!(d.latency(), d.cuts.iter().map(|c| c.depth).sum::<usize>());
                 }
             }
+        }
+    }
+
+    /// The cuts are as even as the depth allows: no single cut moved one segment either
+    /// way lowers the stage's longest sub-stage (checked by brute force over every mask
+    /// of the same count on the default unit's square root at 10 and 20 MHz).
+    #[test]
+    fn cuts_are_balanced() {
+        for f in [10.0, 20.0] {
+            let d = design(Config {
+                target_mhz: Some(f),
+                ..Config::default()
+            });
+            let i = d.stages.iter().position(|k| *k == StageKind::AngleRoot).unwrap();
+            let l = logic(&d, StageKind::AngleRoot);
+            let c = &d.cuts[i];
+            let worst = |m: u64| {
+                let one = StageLogic {
+                    paths: vec![l.paths[0].clone()],
+                };
+                let cut = Cut {
+                    masks: vec![m],
+                    depth: 1 + m.count_ones() as usize,
+                };
+                sub_paths(&one, &cut, Part::Hx8k)
+                    .into_iter()
+                    .fold(0.0, f64::max)
+            };
+            let n = l.paths[0].len() - 1;
+            let k = c.masks[0].count_ones();
+            let best = (0u64..1 << n)
+                .filter(|m| m.count_ones() == k)
+                .map(worst)
+                .fold(f64::MAX, f64::min);
+            assert!(worst(c.masks[0]) <= best + 0.1, "{f} MHz: {} > {best}", worst(c.masks[0]));
         }
     }
 
