@@ -310,7 +310,11 @@ mod tests {
                 target_mhz: Some(f),
                 ..Config::default()
             });
-            let i = d.stages.iter().position(|k| *k == StageKind::AngleRoot).unwrap();
+            let i = d
+                .stages
+                .iter()
+                .position(|k| *k == StageKind::AngleRoot)
+                .unwrap();
             let l = logic(&d, StageKind::AngleRoot);
             let c = &d.cuts[i];
             let worst = |m: u64| {
@@ -331,7 +335,11 @@ mod tests {
                 .filter(|m| m.count_ones() == k)
                 .map(worst)
                 .fold(f64::MAX, f64::min);
-            assert!(worst(c.masks[0]) <= best + 0.1, "{f} MHz: {} > {best}", worst(c.masks[0]));
+            assert!(
+                worst(c.masks[0]) <= best + 0.1,
+                "{f} MHz: {} > {best}",
+                worst(c.masks[0])
+            );
         }
     }
 
