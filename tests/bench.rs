@@ -61,6 +61,23 @@ fn parameters_come_from_params_vh_for_what_the_unit_declares() {
     assert!(g.contains(&"-GN_MAX=77".to_string()), "{g:?}");
     // Only what the unit declares: params.vh has many more localparams.
     assert_eq!(g.len(), 2, "{g:?}");
+    // A pipelined design's cut masks, ranged parameters in the unit (`[31:0]`).
+    let cut = Design::new(&Config {
+        target_mhz: Some(40.0),
+        ..Config::default()
+    })
+    .unwrap();
+    let src = "module brdf_unit #(\n parameter integer W_IN = 20,\n parameter [31:0] CUT_SQRT = 0,\n parameter [31:0] DEPTH_ANGLE_ROOT = 1\n) ();";
+    let g = parameter_overrides(&cut, src);
+    let depth = cut.cuts[cut
+        .stages
+        .iter()
+        .position(|k| k.name() == "angle_root")
+        .unwrap()]
+    .depth;
+    assert!(g.contains(&format!("-GDEPTH_ANGLE_ROOT={depth}")), "{g:?}");
+    assert!(g.iter().any(|a| a.starts_with("-GCUT_SQRT=")), "{g:?}");
+    assert_eq!(g.len(), 3, "{g:?}");
 }
 
 #[test]

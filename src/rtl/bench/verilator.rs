@@ -222,6 +222,12 @@ pub fn parameter_overrides(d: &Design, unit_src: &str) -> Vec<String> {
         .skip(1)
         .filter_map(|rest| {
             let rest = rest.trim_start().strip_prefix("integer").unwrap_or(rest);
+            // A ranged parameter (`parameter [31:0] CUT_DOT`, the cut masks): its name
+            // follows the range.
+            let rest = match rest.trim_start().strip_prefix('[') {
+                Some(r) => r.split_once(']').map_or(r, |(_, after)| after),
+                None => rest,
+            };
             rest.split(|c: char| !(c.is_alphanumeric() || c == '_'))
                 .find(|w| !w.is_empty())
         })
