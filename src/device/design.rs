@@ -1,6 +1,7 @@
 //! The resolved device: a validated configuration with the format of every signal, the
-//! quantised coefficient ROM, every block compiled for its formats, and the list of
-//! pipeline stages.
+//! quantised coefficient ROM, every block compiled for its formats, the list of pipeline
+//! stages and, pipelined to a clock (`target_mhz`), where each stage's block is cut into
+//! clocked sub-stages (`Cut`, chosen by `cost::cuts`; `registers` lists them in order).
 //! Every model (bit-true, cycle-accurate, float golden, exporters, cost) works from a
 //! `Design`, so they cannot disagree about a format.
 
