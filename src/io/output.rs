@@ -256,7 +256,10 @@ impl StagedDir {
                 }
             }
         }
-        let old = if dest.exists() {
+        // Only a replacing commit moves an existing destination aside: without `replace`
+        // one that appeared meanwhile (another export finished first) stays, and the
+        // rename below fails on it.
+        let old = if replace && dest.exists() {
             let aside = PathBuf::from(format!("{}.old", tmp.display()));
             if let Err(e) = std::fs::rename(&dest, &aside) {
                 let _ = std::fs::remove_dir_all(&tmp);
