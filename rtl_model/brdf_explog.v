@@ -140,42 +140,15 @@ module brdf_explog #(
     output wire             out_valid,
     output wire [W_OUT-1:0] out
 );
-    localparam integer MODEL_PHONG = 1;
 
     // Interval 1: the input port is always ready.
     wire take = in_valid;
     // An edge that moves tokens: not in reset, clock enabled.
     wire adv = ce && !rst;
 
-    /* verilator lint_off UNUSEDSIGNAL */
-    // Front-end registers, as in brdf_unit; those of the absent front end are tied to 0.
-    reg dot_valid = 1'b0;
-    reg [W_D-1:0] dot_d = {W_D{1'b0}};
-    reg [W_N-1:0] dot_exp = {W_N{1'b0}};
-
-    reg dot_ln_valid = 1'b0;
-    reg [W_D-1:0] dot_ln_ln = {W_D{1'b0}};
-    reg [W_N-1:0] dot_ln_exp = {W_N{1'b0}};
-    reg [W_IN-1:0] dot_ln_n_x = 0, dot_ln_n_y = 0, dot_ln_n_z = 0;
-    reg [W_IN-1:0] dot_ln_l_x = 0, dot_ln_l_y = 0, dot_ln_l_z = 0;
-    reg [W_IN-1:0] dot_ln_v_x = 0, dot_ln_v_y = 0, dot_ln_v_z = 0;
-
-    reg reflect_valid = 1'b0;
-    reg [W_IN-1:0] reflect_r_x = 0, reflect_r_y = 0, reflect_r_z = 0;
-    reg [W_N-1:0] reflect_exp = {W_N{1'b0}};
-    reg [W_IN-1:0] reflect_v_x = 0, reflect_v_y = 0, reflect_v_z = 0;
-
-    reg dot_vr_valid = 1'b0;
-    reg [W_D-1:0] dot_vr_d = {W_D{1'b0}};
-    reg [W_N-1:0] dot_vr_exp = {W_N{1'b0}};
-    /* verilator lint_on UNUSEDSIGNAL */
 
     /* verilator lint_off UNUSEDSIGNAL */
     // The valid bits of the intermediate sub-stages (SPEC section 11); unused ones stay 0.
-    reg dot_c1_valid = 1'b0;
-    reg dot_ln_c1_valid = 1'b0;
-    reg reflect_c1_valid = 1'b0;
-    reg dot_vr_c1_valid = 1'b0;
     reg log_t_c1_valid = 1'b0;
     reg log_l_c1_valid = 1'b0;
     reg mul_n_c1_valid = 1'b0;
@@ -189,159 +162,25 @@ module brdf_explog #(
     wire [W_N-1:0] fe_exp;
 
     // ---------------------------------------------------------------- front end
-    generate
-        if (MODEL != MODEL_PHONG) begin : g_blinn
-            wire [W_D-1:0] d_n;
-            brdf_dot_product #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
-                .CUT(CUT_DOT)
-            ) u_dot (
-                .clk(clk), .en(adv),
-                .a_x(in_n_x), .a_y(in_n_y), .a_z(in_n_z),
-                .b_x(in_h_x), .b_y(in_h_y), .b_z(in_h_z),
-                .d(d_n)
-            );
-            // The final register's incoming valid bit, and n beside the cut.
-            wire v_last = (DEPTH_DOT > 1) ? dot_c1_valid : take;
-            wire [W_N-1:0] exp_last;
-            brdf_delay #(.W(W_N), .DEPTH(DEPTH_DOT)) u_exp_d (
-                .clk(clk), .en(adv), .din(in_exp), .dout(exp_last)
-            );
-            always @(posedge clk) begin
-                if (rst || DEPTH_DOT <= 1) dot_c1_valid <= 1'b0;
-                else if (ce) dot_c1_valid <= take;
-                if (rst) dot_valid <= 1'b0;
-                else if (ce) dot_valid <= v_last;
-                if (adv && v_last) begin
-                    dot_d <= d_n;
-                    dot_exp <= exp_last;
-                end
-            end
-            assign fe_valid = dot_valid;
-            assign fe_d = dot_d;
-            assign fe_exp = dot_exp;
-            always @(posedge clk) begin
-                dot_ln_c1_valid <= 1'b0;
-                reflect_c1_valid <= 1'b0;
-                dot_vr_c1_valid <= 1'b0;
-                dot_ln_valid <= 1'b0;
-                dot_ln_ln <= {W_D{1'b0}};
-                dot_ln_exp <= {W_N{1'b0}};
-                {dot_ln_n_x, dot_ln_n_y, dot_ln_n_z} <= {(3 * W_IN){1'b0}};
-                {dot_ln_l_x, dot_ln_l_y, dot_ln_l_z} <= {(3 * W_IN){1'b0}};
-                {dot_ln_v_x, dot_ln_v_y, dot_ln_v_z} <= {(3 * W_IN){1'b0}};
-                reflect_valid <= 1'b0;
-                {reflect_r_x, reflect_r_y, reflect_r_z} <= {(3 * W_IN){1'b0}};
-                reflect_exp <= {W_N{1'b0}};
-                {reflect_v_x, reflect_v_y, reflect_v_z} <= {(3 * W_IN){1'b0}};
-                dot_vr_valid <= 1'b0;
-                dot_vr_d <= {W_D{1'b0}};
-                dot_vr_exp <= {W_N{1'b0}};
-            end
-        end else begin : g_phong
-            wire [W_D-1:0] ln_n;
-            // ln = L . N
-            brdf_dot_product #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
-                .CUT(CUT_DOT_LN)
-            ) u_dot_ln (
-                .clk(clk), .en(adv),
-                .a_x(in_l_x), .a_y(in_l_y), .a_z(in_l_z),
-                .b_x(in_n_x), .b_y(in_n_y), .b_z(in_n_z),
-                .d(ln_n)
-            );
-            // n, N, L, V beside dot_ln's cut.
-            wire ln_v_last = (DEPTH_DOT_LN > 1) ? dot_ln_c1_valid : take;
-            wire [W_N-1:0] ln_exp_last;
-            wire [9*W_IN-1:0] ln_vec_last;
-            brdf_delay #(.W(W_N + 9 * W_IN), .DEPTH(DEPTH_DOT_LN)) u_ln_d (
-                .clk(clk), .en(adv),
-                .din({in_exp, in_n_x, in_n_y, in_n_z, in_l_x, in_l_y, in_l_z,
-                      in_v_x, in_v_y, in_v_z}),
-                .dout({ln_exp_last, ln_vec_last})
-            );
-            always @(posedge clk) begin
-                if (rst || DEPTH_DOT_LN <= 1) dot_ln_c1_valid <= 1'b0;
-                else if (ce) dot_ln_c1_valid <= take;
-                if (rst) dot_ln_valid <= 1'b0;
-                else if (ce) dot_ln_valid <= ln_v_last;
-                if (adv && ln_v_last) begin
-                    dot_ln_ln <= ln_n;
-                    dot_ln_exp <= ln_exp_last;
-                    {dot_ln_n_x, dot_ln_n_y, dot_ln_n_z, dot_ln_l_x, dot_ln_l_y, dot_ln_l_z,
-                     dot_ln_v_x, dot_ln_v_y, dot_ln_v_z} <= ln_vec_last;
-                end
-            end
-
-            wire [W_IN-1:0] r_x_n, r_y_n, r_z_n;
-            brdf_reflect #(
-                .W_IN(W_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_REFLECT), .OVF(OVF),
-                .CUT(CUT_REFLECT)
-            ) u_reflect (
-                .clk(clk), .en(adv),
-                .ln(dot_ln_ln),
-                .n_x(dot_ln_n_x), .n_y(dot_ln_n_y), .n_z(dot_ln_n_z),
-                .l_x(dot_ln_l_x), .l_y(dot_ln_l_y), .l_z(dot_ln_l_z),
-                .r_x(r_x_n), .r_y(r_y_n), .r_z(r_z_n)
-            );
-            // n and V beside reflect's cut.
-            wire rf_v_last = (DEPTH_REFLECT > 1) ? reflect_c1_valid : dot_ln_valid;
-            wire [W_N-1:0] rf_exp_last;
-            wire [3*W_IN-1:0] rf_v_vec_last;
-            brdf_delay #(.W(W_N + 3 * W_IN), .DEPTH(DEPTH_REFLECT)) u_rf_d (
-                .clk(clk), .en(adv),
-                .din({dot_ln_exp, dot_ln_v_x, dot_ln_v_y, dot_ln_v_z}),
-                .dout({rf_exp_last, rf_v_vec_last})
-            );
-            always @(posedge clk) begin
-                if (rst || DEPTH_REFLECT <= 1) reflect_c1_valid <= 1'b0;
-                else if (ce) reflect_c1_valid <= dot_ln_valid;
-                if (rst) reflect_valid <= 1'b0;
-                else if (ce) reflect_valid <= rf_v_last;
-                if (adv && rf_v_last) begin
-                    {reflect_r_x, reflect_r_y, reflect_r_z} <= {r_x_n, r_y_n, r_z_n};
-                    reflect_exp <= rf_exp_last;
-                    {reflect_v_x, reflect_v_y, reflect_v_z} <= rf_v_vec_last;
-                end
-            end
-
-            wire [W_D-1:0] d_n;
-            // d = V . R
-            brdf_dot_product #(
-                .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
-                .CUT(CUT_DOT_VR)
-            ) u_dot_vr (
-                .clk(clk), .en(adv),
-                .a_x(reflect_v_x), .a_y(reflect_v_y), .a_z(reflect_v_z),
-                .b_x(reflect_r_x), .b_y(reflect_r_y), .b_z(reflect_r_z),
-                .d(d_n)
-            );
-            wire vr_v_last = (DEPTH_DOT_VR > 1) ? dot_vr_c1_valid : reflect_valid;
-            wire [W_N-1:0] vr_exp_last;
-            brdf_delay #(.W(W_N), .DEPTH(DEPTH_DOT_VR)) u_vr_d (
-                .clk(clk), .en(adv), .din(reflect_exp), .dout(vr_exp_last)
-            );
-            always @(posedge clk) begin
-                if (rst || DEPTH_DOT_VR <= 1) dot_vr_c1_valid <= 1'b0;
-                else if (ce) dot_vr_c1_valid <= reflect_valid;
-                if (rst) dot_vr_valid <= 1'b0;
-                else if (ce) dot_vr_valid <= vr_v_last;
-                if (adv && vr_v_last) begin
-                    dot_vr_d <= d_n;
-                    dot_vr_exp <= vr_exp_last;
-                end
-            end
-            assign fe_valid = dot_vr_valid;
-            assign fe_d = dot_vr_d;
-            assign fe_exp = dot_vr_exp;
-            always @(posedge clk) begin
-                dot_c1_valid <= 1'b0;
-                dot_valid <= 1'b0;
-                dot_d <= {W_D{1'b0}};
-                dot_exp <= {W_N{1'b0}};
-            end
-        end
-    endgenerate
+    // (brdf_front, shared with brdf_unit: its registers are dot_*, dot_ln_*, reflect_*,
+    // dot_vr_* inside u_front.)
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire fe_first_valid;  // in_ready is always 1 here
+    /* verilator lint_on UNUSEDSIGNAL */
+    brdf_front #(
+        .ENABLE(1), .MODEL(MODEL), .W_N(W_N), .W_IN(W_IN), .F_IN(F_IN),
+        .W_D(W_D), .F_D(F_D), .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .OVF(OVF),
+        .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
+        .CUT_DOT_VR(CUT_DOT_VR), .DEPTH_DOT(DEPTH_DOT), .DEPTH_DOT_LN(DEPTH_DOT_LN),
+        .DEPTH_REFLECT(DEPTH_REFLECT), .DEPTH_DOT_VR(DEPTH_DOT_VR)
+    ) u_front (
+        .clk(clk), .rst(rst), .ce(ce), .take(take), .in_exp(in_exp),
+        .in_n_x(in_n_x), .in_n_y(in_n_y), .in_n_z(in_n_z),
+        .in_h_x(in_h_x), .in_h_y(in_h_y), .in_h_z(in_h_z),
+        .in_l_x(in_l_x), .in_l_y(in_l_y), .in_l_z(in_l_z),
+        .in_v_x(in_v_x), .in_v_y(in_v_y), .in_v_z(in_v_z),
+        .fe_valid(fe_valid), .fe_d(fe_d), .fe_exp(fe_exp), .first_valid(fe_first_valid)
+    );
 
     // ---------------------------------------------------------------- log_norm
     reg log_norm_valid = 1'b0;
