@@ -413,6 +413,18 @@ fn timing_every_cycle(
     Ok(())
 }
 
+/// The reference driver (`cycle::Driver`, random traffic of `seed`) on 400 samples and the
+/// batch kernel's codes for them: its mismatches.
+fn reference_driver_mismatches(d: &Design, seed: u64) -> u64 {
+    let ins = inputs(d, seed, 400);
+    let mut codes = vec![0u16; ins.len()];
+    Fast::new(d).eval_codes(&ins, &mut codes);
+    let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
+    let mut drv = Driver::new(d, feed, Traffic::random(seed));
+    while drv.next().is_some() {}
+    drv.mismatches
+}
+
 /// Named configurations of both units, parallel and shared micro-architecture (shared:
 /// interval 2, `in_ready` low after a take): `TimingPipe` = `FastPipe` = the reference
 /// pipeline every cycle, under heavy `ce` gaps, bubbles and frequent resets; and the
@@ -449,14 +461,7 @@ fn timing_pipe_both_units_both_micro_architectures() {
                     timing_every_cycle(&d, seed, p_ce, p_valid, p_reset, 3000)
                         .unwrap_or_else(|e| panic!("{cfg:?} seed {seed}: {e}"));
                 }
-                // The reference driver on the same samples and the kernel's codes.
-                let ins = inputs(&d, 9, 400);
-                let mut codes = vec![0u16; ins.len()];
-                Fast::new(&d).eval_codes(&ins, &mut codes);
-                let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
-                let mut drv = Driver::new(&d, feed, Traffic::random(9));
-                while drv.next().is_some() {}
-                assert_eq!(drv.mismatches, 0, "{cfg:?}");
+                assert_eq!(reference_driver_mismatches(&d, 9), 0, "{cfg:?}");
             }
         }
     }
@@ -651,13 +656,8 @@ fn pipelined_configurations_are_the_uncut_unit_delayed() {
             timing_every_cycle(&d, seed, p_ce, p_valid, p_reset, 2000)
                 .unwrap_or_else(|e| panic!("{cfg:?} seed {seed}: {e}"));
         }
+        assert_eq!(reference_driver_mismatches(&d, 9), 0, "{cfg:?}");
         let ins = inputs(&d, 9, 400);
-        let mut codes = vec![0u16; ins.len()];
-        Fast::new(&d).eval_codes(&ins, &mut codes);
-        let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
-        let mut drv = Driver::new(&d, feed, Traffic::random(9));
-        while drv.next().is_some() {}
-        assert_eq!(drv.mismatches, 0, "{cfg:?}");
         // Cut against uncut: outputs of the uncut pipeline `extra` enabled edges later.
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
         let (mut pc, mut pu) = (Pipeline::new(&d), Pipeline::new(&u));
