@@ -1,0 +1,61 @@
+//! `chebrdf export`: a vector set for an RTL implementation written into a directory
+//! (docs/vectors.md).
+
+use super::config_flags::ConfigArgs;
+use super::input_flags::InputArgs;
+use anyhow::Result;
+use chebrdf::device::config::Config;
+use chebrdf::device::design::Design;
+use chebrdf::rtl::export;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+#[command(mut_arg("count", |a| a.help("Number of samples [default: 10000]; with --inputs, at most this many rows [default: every row of a file]")))]
+pub struct ExportArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// The vector directory to write (created atomically).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace DIR if it already holds a vector set (a directory that is not one is never replaced).
+    #[arg(long)]
+    pub force: bool,
+    /// Cycle at which a 2-cycle reset pulse is inserted: a cycle number, `none`, or `auto`
+    /// (at reset cycles + interval * samples / 3, about a third of the way).
+    #[arg(long, value_name = "CYCLE|auto|none", default_value = "auto")]
+    pub mid_reset: chebrdf::rtl::export::MidReset,
+    /// Also write the cycle-accurate model's waveform (VCD) of exactly these cycles.
+    #[arg(long, value_name = "FILE.vcd")]
+    pub vcd: Option<PathBuf>,
+}
+
+impl ExportArgs {
+    /// The export options for `cfg`.
+    pub fn options(&self, cfg: &Config) -> Result<chebrdf::rtl::export::Options> {
+        let mut input = self.input.clone();
+        input.count = input.count.or(Some(chebrdf::rtl::export::DEFAULT_COUNT));
+        let source = match &input.inputs {
+            Some(p) => format!("csv {}", p.display()),
+            None => input.workload.to_string(),
+        };
+        Ok(chebrdf::rtl::export::Options {
+            samples: input.samples(cfg)?,
+            seed: input.seed,
+            mid_reset: self.mid_reset,
+            source,
+            vcd: self.vcd.clone(),
+            force: self.force,
+        })
+    }
+}
+
+pub fn run(a: ExportArgs) -> Result<()> {
+    let cfg = a.config.resolve_with(Some(&a.input))?;
+    let design = Design::new(&cfg)?;
+    let summary = export::export(&design, &a.options(&cfg)?, &a.out)?;
+    println!("{}", export::summary_text(&summary));
+    Ok(())
+}

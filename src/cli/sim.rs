@@ -1,0 +1,60 @@
+//! `chebrdf sim`: the device on a workload, bit-true against the float golden and the
+//! cycle-accurate models; a non-zero exit when they disagree.
+
+use super::config_flags::ConfigArgs;
+use super::input_flags::InputArgs;
+use anyhow::{Result, bail};
+use chebrdf::device::design::Design;
+use chebrdf::runs::sim;
+use clap::Args;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct SimArgs {
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write one CSV row per sample: the inputs, the output code `out` and the `ideal` value.
+    #[arg(long, value_name = "FILE.csv")]
+    pub dump: Option<PathBuf>,
+    /// Write a waveform (VCD) of the ports and stage registers.
+    #[arg(long, value_name = "FILE.vcd")]
+    pub vcd: Option<PathBuf>,
+    /// The batch kernel: the widest the CPU has (auto), or one forced (refused where the CPU
+    /// lacks it).
+    #[arg(long, default_value = "auto", value_name = "auto|scalar|avx2|avx512")]
+    pub kernel: chebrdf::models::fast::Kernel,
+}
+
+pub fn run(a: SimArgs) -> Result<()> {
+    let cfg = a.config.resolve_with(Some(&a.input))?;
+    let design = Design::new(&cfg)?;
+    let opts = sim::Options {
+        samples: a.input.samples(&cfg)?,
+        seed: a.input.seed,
+        dump: a.dump,
+        vcd: a.vcd,
+        progress: std::io::stderr().is_terminal(),
+        kernel: a.kernel.resolve().map_err(anyhow::Error::msg)?,
+    };
+    let report = sim::run(&design, &opts)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!("{}", sim::summary(&design, &report));
+    }
+    if !report.bit_exact {
+        bail!(
+            "the models disagree: {} mismatches ({} golden, {} cycle)",
+            report.mismatches,
+            report.mismatches_golden,
+            report.mismatches_cycle
+        );
+    }
+    Ok(())
+}
