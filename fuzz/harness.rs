@@ -11,7 +11,7 @@
 //! | `config_json` | `Config::from_json_str`, `check`, `Design::new` | JSON round trip; a design that evaluates |
 //! | `inputs_csv`  | `workload::parse_csv`                    | ranges; `--dump` text reads back the same; bit-true = golden |
 //! | `obj`         | `obj::parse`                             | indices in range, unit finite normals |
-//! | `vectors`     | `export::is_vector_manifest`, `cosim::parse_result` | a verdict agrees with its counts |
+//! | `vectors`     | `export::is_vector_manifest`, `Manifest::from_json`, `cosim::parse_result` | a manifest read writes back what it read; a verdict agrees with its counts |
 //!
 //! An error is always an acceptable answer (the binary prints it as its `error:` line), as
 //! long as its message is not empty.
@@ -220,12 +220,22 @@ pub fn obj(data: &[u8]) {
 }
 
 /// A vector directory's `manifest.json` (read by `export --force` to decide whether a
-/// directory may be replaced) and a testbench log (read by `cosim` for its verdict).
+/// directory may be replaced, and by `cosim --unit` for the set's unit) and a testbench log
+/// (read by `cosim` for its verdict).
 pub fn vectors(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
     let _ = chebrdf::rtl::export::is_vector_manifest(text);
+    match chebrdf::rtl::export::Manifest::from_json(text) {
+        Ok(m) => {
+            let again = m.to_json();
+            let back =
+                chebrdf::rtl::export::Manifest::from_json(std::str::from_utf8(&again).unwrap());
+            assert_eq!(back.as_ref().ok(), Some(&m), "manifest round trip");
+        }
+        Err(e) => assert!(!e.is_empty()),
+    }
     if let Some((pass, _cycles, mismatches, _first, line)) = chebrdf::rtl::cosim::parse_result(text)
     {
         assert!(line.starts_with("RESULT:"), "verdict from `{line}`");

@@ -669,3 +669,78 @@ fn the_fast_export_path_writes_the_reference_paths_bytes() {
         }
     }
 }
+
+/// The typed `Manifest` reads every manifest `export` writes (both units, an exponent set, a
+/// pipelined set, and the committed sample) and writes it again to the same bytes; what it
+/// reads is the design's (unit, latency, cuts), and a manifest of another format, version or
+/// with a key it does not know is refused with the reason.
+#[test]
+fn the_manifest_reads_back_as_written() {
+    use chebrdf::rtl::export::Manifest;
+    let t = tempfile::tempdir().unwrap();
+    let mut cfgs = writer_configs();
+    cfgs.push(Config {
+        n_set: Some(vec![8, 32, 128]),
+        ..Config::default()
+    });
+    cfgs.push(Config {
+        target_mhz: Some(40.0),
+        ..Config::default()
+    });
+    let mut dirs = vec![PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("vectors")];
+    for (i, cfg) in cfgs.iter().enumerate() {
+        let d = Design::new(cfg).unwrap();
+        let dir = t.path().join(format!("m{i}"));
+        let opts = export::Options {
+            samples: chebrdf::inputs::source::SampleSource::Generated {
+                workload: chebrdf::inputs::workload::Workload::Random,
+                count: 200,
+                seed: 3,
+            },
+            seed: 3,
+            mid_reset: export::MidReset::Auto,
+            source: "random".into(),
+            vcd: None,
+            force: false,
+        };
+        export::export(&d, &opts, &dir).unwrap();
+        let m = Manifest::read(&dir).unwrap();
+        assert_eq!(m.unit(), cfg.unit, "config {i}");
+        assert_eq!(&m.config, cfg, "config {i}");
+        assert_eq!(m.latency, d.latency(), "config {i}");
+        assert_eq!(m.cuts.is_some(), cfg.target_mhz.is_some(), "config {i}");
+        assert_eq!(
+            m.n_set.map(|s| s.iter().map(|e| e.n).collect::<Vec<_>>()),
+            cfg.n_set,
+            "config {i}"
+        );
+        dirs.push(dir);
+    }
+    for dir in &dirs {
+        let bytes = read(&dir.join(MANIFEST));
+        let m = Manifest::from_json(std::str::from_utf8(&bytes).unwrap()).unwrap();
+        assert!(
+            m.to_json() == bytes,
+            "{}: the manifest read back does not write the same bytes",
+            dir.display()
+        );
+    }
+    let text = String::from_utf8(read(&dirs[0].join(MANIFEST))).unwrap();
+    for (bad, why) in [
+        (
+            text.replacen("chebrdf-vectors", "other", 1),
+            "is not `chebrdf-vectors`",
+        ),
+        (
+            text.replacen("\"format_version\": 1", "\"format_version\": 9", 1),
+            "format version 9",
+        ),
+        (
+            text.replacen("\"seed\": 1,", "\"seed\": 1, \"extra\": 0,", 1),
+            "unknown field `extra`",
+        ),
+    ] {
+        let e = Manifest::from_json(&bad).unwrap_err();
+        assert!(e.contains(why), "{e}");
+    }
+}

@@ -1,7 +1,7 @@
 //! `chebrdf cosim`: the reference RTL testbench run on a vector set in Icarus Verilog or
 //! Verilator; the exit status is its verdict.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use chebrdf::device::config::Unit;
 use chebrdf::rtl::cosim;
 use clap::Args;
@@ -32,17 +32,7 @@ impl CosimArgs {
         let Some(want) = self.unit else {
             return Ok(());
         };
-        let path = self.dir.join("manifest.json");
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        let m: serde_json::Value = serde_json::from_str(&text)
-            .with_context(|| format!("{} is not JSON", path.display()))?;
-        let have = match m["config"]["unit"].as_str() {
-            None => Unit::Paper, // not written for the paper unit
-            Some(u) => u
-                .parse::<Unit>()
-                .map_err(|e| anyhow::anyhow!("{}: unit: {e}", path.display()))?,
-        };
+        let have = chebrdf::rtl::export::Manifest::read(&self.dir)?.unit();
         if have != want {
             bail!(
                 "{}: the vector set is of the {have} unit, not {want} (--unit {want})",

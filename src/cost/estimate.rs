@@ -260,7 +260,7 @@ pub fn summary(d: &Design, e: &Estimate) -> String {
          ROM: {} words x {} bits ({} live columns) in {}\n\
          pipeline: latency {} cycles, initiation interval {}\n\
          critical path: {:.1} ns in stage {} -> Fmax {}\n\n",
-        crate::runs::sim::describe(d),
+        crate::device::describe::short(d),
         if e.part.is_ice40() { "iCE40" } else { "ECP5" },
         e.part,
         e.ge,

@@ -6,6 +6,7 @@ pub mod blocks;
 pub mod coeffs;
 pub mod config;
 pub mod datapath;
+pub mod describe;
 pub mod design;
 pub mod formats;
 pub mod param;

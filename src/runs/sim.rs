@@ -360,7 +360,7 @@ pub fn summary(d: &Design, r: &Report) -> String {
          cut crossings (quantised argument on the other side of the cut): {cc} samples, max {ccx:.3} LSB\n\
          events: saturations {sat}, wraps {wr}; back-facing {bf}, d clamped {dc}, beyond cut {bc}, n out of range {nb}\n\
          time: {t:.2} s",
-        cfg = describe(d),
+        cfg = crate::device::describe::short(d),
         lat = r.latency_cycles,
         ii = r.initiation_interval,
         cyc = r.cycles,
@@ -386,49 +386,5 @@ pub fn summary(d: &Design, r: &Report) -> String {
         bc = r.beyond_cut,
         nb = r.n_out_of_range,
         t = r.elapsed_s,
-    )
-}
-
-/// One line naming the configuration.
-pub fn describe(d: &Design) -> String {
-    let c = &d.cfg;
-    let w = &d.w;
-    if let Some(x) = &d.explog {
-        let e = &x.w;
-        return format!(
-            "config: explog {} n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
-            c.model,
-            c.n_max,
-            w.w_in,
-            w.w_d,
-            e.log_segments,
-            e.log_frac,
-            e.p_frac,
-            e.exp_segments,
-            e.exp_frac,
-            w.w_out,
-            c.overflow
-        );
-    }
-    let set = match &c.n_set {
-        Some(set) => {
-            let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
-            format!(" n_set={}", list.join(","))
-        }
-        None => String::new(),
-    };
-    format!(
-        "config: {} {} coef={} {} n_max={}{set} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}",
-        c.model,
-        c.arg,
-        c.coef,
-        c.micro,
-        c.n_max,
-        w.w_in,
-        w.w_d,
-        w.w_x,
-        w.w_coef,
-        w.w_out,
-        c.overflow
     )
 }

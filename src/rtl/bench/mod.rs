@@ -35,10 +35,10 @@ pub use timing::{load_average, median, thread_cpu_s};
 pub use verilator::{harness_cpp, harness_stimulus, parameter_overrides};
 
 use crate::device::config::{ArgMode, Config};
+use crate::device::describe::short as describe;
 use crate::device::design::Design;
 use crate::models::cycle::{Driver, Traffic};
 use crate::models::fast::{Fast, FastPipe, Kernel, TimingPipe};
-use crate::runs::sim::describe;
 use crate::{Error, Result};
 use serde::Serialize;
 use std::path::PathBuf;

@@ -5,10 +5,10 @@
 use super::Options;
 use crate::Error;
 use crate::device::datapath::Input;
+use crate::device::describe::short as describe;
 use crate::device::design::Design;
 use crate::models::cycle::Traffic;
 use crate::rtl::export;
-use crate::runs::sim::describe;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;

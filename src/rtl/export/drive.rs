@@ -13,7 +13,7 @@
 //! needs every stage register, which only the reference pipeline has).
 
 use super::ExportError;
-use super::run::Counts;
+use super::set::Counts;
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::inputs::workload::Sample;

@@ -7,10 +7,10 @@ use crate::device::config::ArgMode;
 use crate::device::design::Design;
 use crate::hw::fixed_point::Format;
 use crate::models::cycle::{self, CycleRecord};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One field of a packed word.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Field {
     pub name: String,
     pub width: u32,
@@ -23,7 +23,7 @@ pub struct Field {
 
 /// A packed word: fields most significant first, written as `hex_digits` hex digits
 /// (the word zero-extended to a multiple of 4 bits).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Layout {
     pub width: u32,
     pub hex_digits: u32,

@@ -1,542 +1,350 @@
-//! The two files that describe a vector set: `manifest.json` (the configuration, traffic,
-//! counts and the SHA-256 of every file) and `params.vh` (the Verilog `localparam`s the
-//! testbench passes on to `brdf_unit`), with the one-line description of a configuration.
+//! `manifest.json`, the description of a vector set: the configuration, the derived widths
+//! and formats, traffic, counts and the SHA-256 of every file (docs/vectors.md, "manifest").
+//!
+//! [`Manifest`] is the file's one definition, written by `export` and read back by whoever
+//! takes a set (`cosim --unit`, the tests): its sections are types of their own, mirroring
+//! the JSON key for key, rather than the device's internal structs, so that reworking those
+//! cannot change the file unnoticed (the round-trip test in tests/export.rs reads every
+//! exported manifest and writes it again byte for byte).
 
-use super::layout::{expect_layout, rom_layout, seg_layout, stim_layout};
-use super::run::{Counts, FileInfo, Options, Summary};
-use super::{FORMAT_NAME, FORMAT_VERSION};
-use crate::device::config::ExplogWidths;
-use crate::device::config::{ArgMode, Config, FrontEnd, Micro, Widths};
+use super::set::{Counts, FileInfo, Options, Summary};
+use super::{ExportError, FORMAT_NAME, FORMAT_VERSION, MANIFEST, io};
+use crate::device::blocks::seg_table::SegLayout;
+use crate::device::config::{Config, ExplogWidths, Unit, Widths};
 use crate::device::design::Design;
 use crate::device::formats::{ExplogFormats, Formats};
-use crate::hw::fixed_point::{Format, Overflow};
+use crate::hw::fixed_point::Format;
 use crate::models::cycle::Traffic;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
+use std::path::Path;
 
-#[derive(Serialize)]
-struct TrafficInfo {
-    p_ce: f64,
-    p_valid: f64,
-    reset_cycles: u64,
-    mid_reset_at: Option<u64>,
-    /// Length of the mid-run reset pulse in cycles.
-    mid_reset_len: u64,
-    seed: u64,
-}
-
-#[derive(Serialize)]
-struct AngleInfo {
-    /// The angle unit's constants as raw codes of format `k`.
-    k1: i64,
-    k2: i64,
-}
-
-/// The explog unit's own widths and formats (explog sets only).
-#[derive(Serialize)]
-struct ExplogInfo<'a> {
-    widths: &'a ExplogWidths,
-    formats: &'a ExplogFormats,
-    /// The largest integer part of `-P` with a visible output (`w_out + 1`).
-    i_max: u32,
-}
-
-/// One word of an exponent set's ROM: the `in_exp` code and the exponent it stands for.
-#[derive(Serialize)]
-struct SetEntry {
-    index: u32,
-    n: u32,
-}
-
-#[derive(Serialize)]
-struct Manifest<'a> {
-    format: &'static str,
-    format_version: u32,
-    crate_version: &'static str,
-    config: &'a Config,
-    widths: &'a Widths,
-    formats: &'a Formats,
+/// `manifest.json`, key for key in the order written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// [`FORMAT_NAME`]: what makes a directory a vector set (`export --force` replaces only one).
+    pub format: String,
+    pub format_version: u32,
+    pub crate_version: String,
+    /// The configuration as given (keys as `--config` takes them).
+    pub config: Config,
+    pub widths: WidthsInfo,
+    pub formats: FormatsInfo,
     /// The explog unit's widths and formats; absent in the paper unit's sets.
     #[serde(skip_serializing_if = "Option::is_none")]
-    explog: Option<ExplogInfo<'a>>,
+    pub explog: Option<ExplogInfo>,
     /// The exponent set (`--n-set`): the ROM's words in index order, index -> n; absent in
     /// a full-range set, whose `in_exp` carries n itself.
     #[serde(skip_serializing_if = "Option::is_none")]
-    n_set: Option<Vec<SetEntry>>,
+    pub n_set: Option<Vec<SetEntry>>,
     /// The ROM words hold the quadratic in `u = x_cut - x` (cosine mode).
-    rom_reflected: bool,
-    angle: AngleInfo,
-    latency: usize,
-    interval: usize,
+    pub rom_reflected: bool,
+    pub angle: AngleInfo,
+    pub latency: usize,
+    pub interval: usize,
     /// Where the stages are cut (`target_mhz`); absent when every stage is one register.
     #[serde(skip_serializing_if = "Option::is_none")]
-    cuts: Option<Vec<CutInfo>>,
-    seed: u64,
-    inputs: &'a str,
-    traffic: TrafficInfo,
-    counts: &'a Counts,
-    files: &'a BTreeMap<String, FileInfo>,
+    pub cuts: Option<Vec<CutInfo>>,
+    pub seed: u64,
+    /// Where the samples came from (`random`, `csv PATH`).
+    pub inputs: String,
+    pub traffic: TrafficInfo,
+    pub counts: Counts,
+    /// Every other file of the set by name.
+    pub files: BTreeMap<String, FileInfo>,
 }
+
+/// The widths after the mode's defaults (`Config::widths`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WidthsInfo {
+    pub w_in: u32,
+    pub w_d: u32,
+    pub w_x: u32,
+    pub w_coef: u32,
+    pub w_out: u32,
+    /// The `in_exp` port's width.
+    pub w_n: u32,
+}
+
+/// The format of every paper-unit signal (docs/design.md, "Signal formats").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FormatsInfo {
+    pub vin: Format,
+    pub d: Format,
+    pub u: Format,
+    pub s: Format,
+    pub k: Format,
+    pub q: Format,
+    pub x: Format,
+    pub xs: Format,
+    pub ab: Format,
+    pub c: Format,
+    pub e: Format,
+    pub t: Format,
+    pub y: Format,
+    pub out: Format,
+}
+
+/// The explog unit's own widths and formats (explog sets only).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplogInfo {
+    pub widths: ExplogWidthsInfo,
+    pub formats: ExplogFormatsInfo,
+    /// The largest integer part of `-P` with a visible output (`w_out + 1`).
+    pub i_max: u32,
+}
+
+/// The explog widths after defaults (`Config::explog_widths`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplogWidthsInfo {
+    pub log_segments: u32,
+    pub log_frac: u32,
+    pub p_frac: u32,
+    pub exp_segments: u32,
+    pub exp_frac: u32,
+}
+
+/// The explog unit's signals (docs/design.md, "The explog unit").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplogFormatsInfo {
+    pub c: Format,
+    pub k: Format,
+    pub r_log: Format,
+    pub log: SegInfo,
+    pub l: Format,
+    pub p: Format,
+    pub r_exp: Format,
+    pub exp: SegInfo,
+    pub i: Format,
+    pub y: Format,
+    pub out: Format,
+}
+
+/// One segment table's word layout and the formats of its two Horner steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegInfo {
+    pub seg_bits: u32,
+    pub fr: u32,
+    pub fc: u32,
+    pub w_a: u32,
+    pub w_b: u32,
+    pub w_c: u32,
+    pub t: Format,
+    pub y: Format,
+}
+
+/// One word of an exponent set's ROM: the `in_exp` code and the exponent it stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetEntry {
+    pub index: u32,
+    pub n: u32,
+}
+
+/// The angle unit's constants as raw codes of format `k`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AngleInfo {
+    pub k1: i64,
+    pub k2: i64,
+}
+
 /// One stage's cuts, as params.vh's `CUT_*` and `DEPTH_*` carry them.
-#[derive(Serialize)]
-struct CutInfo {
-    stage: &'static str,
-    depth: usize,
-    masks: Vec<u64>,
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutInfo {
+    pub stage: String,
+    pub depth: usize,
+    pub masks: Vec<u64>,
 }
 
-/// `manifest.json`: pretty JSON with a final newline.
-pub(super) fn manifest_json(d: &Design, opts: &Options, traffic: &Traffic, s: &Summary) -> Vec<u8> {
-    let m = Manifest {
-        format: FORMAT_NAME,
-        format_version: FORMAT_VERSION,
-        crate_version: env!("CARGO_PKG_VERSION"),
-        config: &d.cfg,
-        widths: &d.w,
-        formats: &d.fmt,
-        explog: d.explog.as_ref().map(|x| ExplogInfo {
-            widths: &x.w,
-            formats: &x.fmt,
-            i_max: x.exp.i_max,
-        }),
-        n_set: d.cfg.n_set.as_ref().map(|set| {
-            set.iter()
-                .enumerate()
-                .map(|(i, &n)| SetEntry { index: i as u32, n })
-                .collect()
-        }),
-        rom_reflected: d.rom.reflected,
-        angle: AngleInfo {
-            k1: d.angle.k1,
-            k2: d.angle.k2,
-        },
-        latency: s.latency,
-        interval: s.interval,
-        cuts: d.is_cut().then(|| {
-            d.stages
-                .iter()
-                .zip(&d.cuts)
-                .map(|(k, c)| CutInfo {
-                    stage: k.name(),
-                    depth: c.depth,
-                    masks: c.masks.clone(),
-                })
-                .collect()
-        }),
-        seed: opts.seed,
-        inputs: &opts.source,
-        traffic: TrafficInfo {
-            p_ce: traffic.p_ce,
-            p_valid: traffic.p_valid,
-            reset_cycles: traffic.reset_cycles,
-            mid_reset_at: traffic.mid_reset_at,
-            mid_reset_len: 2,
-            seed: traffic.seed,
-        },
-        counts: &s.counts,
-        files: &s.files,
-    };
-    let mut v = serde_json::to_vec_pretty(&m).expect("manifest serialises");
-    v.push(b'\n');
-    v
+/// The traffic the vectors were driven with (`models::cycle::Traffic`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrafficInfo {
+    pub p_ce: f64,
+    pub p_valid: f64,
+    pub reset_cycles: u64,
+    pub mid_reset_at: Option<u64>,
+    /// Length of the mid-run reset pulse in cycles.
+    pub mid_reset_len: u64,
+    pub seed: u64,
 }
 
-/// `params.vh`: `localparam`s to include inside a module (the testbench passes them on to
-/// `brdf_unit`). Every number the RTL needs, from the design's formats.
-pub fn params_vh(d: &Design, counts: &Counts) -> String {
-    let f = &d.fmt;
-    let c = &d.cfg;
-    let r = &c.rounding;
-    let stim = stim_layout(d);
-    let exp = expect_layout(d);
-    let rom = rom_layout(d);
-    let mut s = String::new();
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = if what.is_empty() {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};")
-        } else {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
-        };
-    };
-    p("ARG_ANGLE", 0, "mode codes");
-    p("ARG_COSINE", 1, "");
-    p("ARG_CORE", 2, "");
-    p("MODEL_BLINN", 0, "front-end codes");
-    p("MODEL_PHONG", 1, "");
-    p("MICRO_PARALLEL", 0, "micro-architecture codes");
-    p("MICRO_SHARED", 1, "");
-    p("ROUND_TRUNC", 0, "rounding codes (Rounding::code)");
-    p("ROUND_HALF_UP", 1, "");
-    p("ROUND_HALF_EVEN", 2, "");
-    p("OVF_SATURATE", 0, "overflow codes");
-    p("OVF_WRAP", 1, "");
-    let arg = match c.arg {
-        ArgMode::Angle => 0,
-        ArgMode::Cosine => 1,
-        ArgMode::Core => 2,
-    };
-    let model = match c.model {
-        FrontEnd::Blinn => 0,
-        FrontEnd::Phong => 1,
-    };
-    let micro = match c.micro {
-        Micro::Parallel => 0,
-        Micro::Shared => 1,
-    };
-    p("ARG", arg, c.arg.name());
-    p("MODEL", model, c.model.name());
-    p("MICRO", micro, c.micro.name());
-    p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
-    p("W_N", d.w_n() as i64, "in_exp port width");
-    if let Some(set) = &c.n_set {
-        p(
-            "N_WORDS",
-            set.len() as i64,
-            "ROM words: the exponent set's k",
-        );
-        p(
-            "N_BASE",
-            0,
-            "in_exp carries the material index (word i at code i)",
-        );
-        for (i, n) in set.iter().enumerate() {
-            p(
-                &format!("N_SET_{i}"),
-                *n as i64,
-                &format!("exponent of index {i}"),
-            );
+impl Manifest {
+    /// The manifest of the set `export` wrote for `d` with `opts`, driven with `traffic`.
+    pub(super) fn new(d: &Design, opts: &Options, traffic: &Traffic, s: &Summary) -> Manifest {
+        Manifest {
+            format: FORMAT_NAME.into(),
+            format_version: FORMAT_VERSION,
+            crate_version: env!("CARGO_PKG_VERSION").into(),
+            config: d.cfg.clone(),
+            widths: WidthsInfo::new(&d.w),
+            formats: FormatsInfo::new(&d.fmt),
+            explog: d.explog.as_ref().map(|x| ExplogInfo {
+                widths: ExplogWidthsInfo::new(&x.w),
+                formats: ExplogFormatsInfo::new(&x.fmt),
+                i_max: x.exp.i_max,
+            }),
+            n_set: d.cfg.n_set.as_ref().map(|set| {
+                set.iter()
+                    .enumerate()
+                    .map(|(i, &n)| SetEntry { index: i as u32, n })
+                    .collect()
+            }),
+            rom_reflected: d.rom.reflected,
+            angle: AngleInfo {
+                k1: d.angle.k1,
+                k2: d.angle.k2,
+            },
+            latency: s.latency,
+            interval: s.interval,
+            cuts: d.is_cut().then(|| {
+                d.stages
+                    .iter()
+                    .zip(&d.cuts)
+                    .map(|(k, c)| CutInfo {
+                        stage: k.name().into(),
+                        depth: c.depth,
+                        masks: c.masks.clone(),
+                    })
+                    .collect()
+            }),
+            seed: opts.seed,
+            inputs: opts.source.clone(),
+            traffic: TrafficInfo {
+                p_ce: traffic.p_ce,
+                p_valid: traffic.p_valid,
+                reset_cycles: traffic.reset_cycles,
+                mid_reset_at: traffic.mid_reset_at,
+                mid_reset_len: 2,
+                seed: traffic.seed,
+            },
+            counts: s.counts.clone(),
+            files: s.files.clone(),
         }
     }
-    let mut pf = |name: &str, x: &Format| {
-        let _ = writeln!(
-            s,
-            "localparam integer W_{name:<14} = {:>10};  // {x}",
-            x.width()
-        );
-        let _ = writeln!(s, "localparam integer F_{name:<14} = {:>10};", x.frac_bits);
-    };
-    pf("IN", &f.vin);
-    pf("D", &f.d);
-    pf("U", &f.u);
-    pf("S", &f.s);
-    pf("K", &f.k);
-    pf("Q", &f.q);
-    pf("X", &f.x);
-    pf("XS", &f.xs);
-    pf("AB", &f.ab);
-    pf("C", &f.c);
-    pf("E", &f.e);
-    pf("T", &f.t);
-    pf("Y", &f.y);
-    pf("OUT", &f.out);
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = if what.is_empty() {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};")
-        } else {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
-        };
-    };
-    p("C_SIGNED", f.c.signed as i64, "ROM field C is signed");
-    p(
-        "REFLECTED",
-        d.rom.reflected as i64,
-        "Horner variable u = x_cut - x (cosine mode)",
-    );
-    for (name, mode) in [
-        ("R_DOT", r.dot),
-        ("R_REFLECT", r.reflect),
-        ("R_SQRT", r.sqrt),
-        ("R_POLY", r.poly),
-        ("R_X", r.x),
-        ("R_T", r.t),
-        ("R_OUT", r.out),
-    ] {
-        p(name, mode.code() as i64, mode.name());
-    }
-    p(
-        "OVF",
-        match c.overflow {
-            Overflow::Saturate => 0,
-            Overflow::Wrap => 1,
-        },
-        c.overflow.name(),
-    );
-    p("K1", d.angle.k1, "angle unit constant k1, format k");
-    p("K2", d.angle.k2, "angle unit constant k2, format k");
-    p(
-        "ROM_W",
-        rom.width as i64,
-        "ROM word bits: a | b | c | e | x_cut",
-    );
-    p(
-        "ROM_DIGITS",
-        rom.hex_digits as i64,
-        "hex digits per rom.hex line",
-    );
-    p("LATENCY", d.latency() as i64, "cycles from input to output");
-    p(
-        "INTERVAL",
-        crate::hw::clock::initiation_interval(&d) as i64,
-        "initiation interval",
-    );
-    p(
-        "CYCLES",
-        counts.cycles as i64,
-        "lines of stim.hex and expect.hex",
-    );
-    p("SAMPLES", counts.samples as i64, "samples offered");
-    p(
-        "OUTPUTS",
-        counts.outputs as i64,
-        "outputs taken (flushed ones excluded)",
-    );
-    p("STIM_W", stim.width as i64, "stim.hex word bits");
-    p(
-        "STIM_DIGITS",
-        stim.hex_digits as i64,
-        "hex digits per stim.hex line",
-    );
-    p("EXPECT_W", exp.width as i64, "expect.hex word bits");
-    p(
-        "EXPECT_DIGITS",
-        exp.hex_digits as i64,
-        "hex digits per expect.hex line",
-    );
-    // Field positions; the testbench reads absent fields from position 0 and ignores them.
-    for port in [
-        "rst", "ce", "in_valid", "in_exp", "in_n_x", "in_n_y", "in_n_z", "in_h_x", "in_h_y",
-        "in_h_z", "in_l_x", "in_l_y", "in_l_z", "in_v_x", "in_v_y", "in_v_z", "in_x",
-    ] {
-        let field = stim.field(port);
-        let up = port.to_uppercase();
-        p(
-            &format!("HAS_{up}"),
-            field.is_some() as i64,
-            "field present in stim.hex",
-        );
-        p(
-            &format!("POS_{up}"),
-            field.map_or(0, |f| f.lsb) as i64,
-            "its lsb in the stim word",
-        );
-    }
-    for port in ["in_ready", "out_valid", "out"] {
-        let f = exp.field(port).expect("expect field");
-        p(
-            &format!("POS_{}", port.to_uppercase()),
-            f.lsb as i64,
-            "its lsb in the expect word",
-        );
-    }
-    if d.explog.is_some() {
-        explog_params(d, &mut s);
-    }
-    if d.is_cut() {
-        cut_params(d, &mut s);
-    }
-    if c.n_set.is_some() {
-        let _ = writeln!(
-            s,
-            "// An exponent set (n_set): the ROM holds N_WORDS words, in_exp is the material index."
-        );
-        let _ = writeln!(s, "`define CHEBRDF_NSET");
-    }
-    let mut head = format!(
-        "// params.vh: the configuration of a chebrdf vector set (docs/vectors.md).\n\
-         // Generated by chebrdf {} export; include it inside a module.\n\
-         // {}\n",
-        env!("CARGO_PKG_VERSION"),
-        describe(d)
-    );
-    head.push_str(&s);
-    head
-}
 
-/// The cuts' part of `params.vh` (docs/vectors.md, "Pipelined sets"): the define that
-/// makes `tb_brdf` pass them on, and every stage's `CUT_*` mask(s) and `DEPTH_*` (the
-/// stages the configuration does not have: 0 and 1).
-fn cut_params(d: &Design, s: &mut String) {
-    use crate::device::design::StageKind::*;
-    let _ = writeln!(
-        s,
-        "// The pipeline's cuts (target_mhz): registers inside the blocks (cost::cuts)."
-    );
-    let _ = writeln!(s, "`define CHEBRDF_CUTS");
-    let all = [
-        Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2, LogNorm,
-        LogT, LogL, MulN, ExpT, ExpY,
-    ];
-    for k in all {
-        let cut = d
-            .stages
-            .iter()
-            .position(|s| *s == k)
-            .map(|i| d.cuts[i].clone())
-            .unwrap_or_else(|| crate::device::design::Cut::none(crate::cost::cuts::paths(k)));
-        let up = k.name().to_uppercase();
-        let mut p = |name: String, v: u64, what: &str| {
-            let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
-        };
-        if k == AngleRoot {
-            p(
-                "CUT_SQRT".into(),
-                cut.masks[0],
-                "angle_root: square-root cuts",
-            );
-            p(
-                "CUT_POLY".into(),
-                cut.masks[1],
-                "angle_root: polynomial cuts",
-            );
-        } else if !matches!(k, CosineT | Fetch | LogNorm) {
-            p(
-                format!("CUT_{up}"),
-                cut.masks[0],
-                "cuts of the stage's block",
-            );
+    /// The file's bytes: pretty JSON with a final newline.
+    pub fn to_json(&self) -> Vec<u8> {
+        let mut v = serde_json::to_vec_pretty(self).expect("manifest serialises");
+        v.push(b'\n');
+        v
+    }
+
+    /// Parses the text of a `manifest.json`; the error says what is wrong with it.
+    pub fn from_json(text: &str) -> std::result::Result<Manifest, String> {
+        let m: Manifest = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        if m.format != FORMAT_NAME {
+            return Err(format!(
+                "format `{}` is not `{FORMAT_NAME}`: not a chebrdf vector set",
+                m.format
+            ));
         }
-        p(format!("DEPTH_{up}"), cut.depth as u64, "its registers");
+        if m.format_version != FORMAT_VERSION {
+            return Err(format!(
+                "format version {} (this chebrdf reads {FORMAT_VERSION})",
+                m.format_version
+            ));
+        }
+        Ok(m)
+    }
+
+    /// Reads `dir/manifest.json`.
+    pub fn read(dir: &Path) -> std::result::Result<Manifest, ExportError> {
+        let path = dir.join(MANIFEST);
+        let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+        Manifest::from_json(&text).map_err(|reason| ExportError::BadManifest { path, reason })
+    }
+
+    /// The unit the set is of.
+    pub fn unit(&self) -> Unit {
+        self.config.unit
     }
 }
 
-/// The explog unit's part of `params.vh` (docs/vectors.md, "Explog sets"): the define that
-/// makes `tb_brdf` instantiate `brdf_explog`, and the formats of its signals and tables. The
-/// paper unit's parameters above stay, for the front end, the ports and the vector files.
-fn explog_params(d: &Design, s: &mut String) {
-    let x = d.xl();
-    let f = &x.fmt;
-    let r = &d.cfg.rounding;
-    let _ = writeln!(
-        s,
-        "// The explog unit (unit = explog): tb_brdf instantiates brdf_explog."
-    );
-    let _ = writeln!(s, "`define CHEBRDF_EXPLOG");
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
-    };
-    let fields = |t: &crate::device::blocks::seg_table::SegLayout| {
-        [t.seg_bits, t.fr, t.fc, t.w_a, t.w_b, t.w_c]
-    };
-    for (pre, t, file) in [
-        ("LOG", &f.log, super::LOG_ROM_HEX),
-        ("EXP", &f.exp, super::EXP_ROM_HEX),
-    ] {
-        let [seg_bits, fr, fc, w_a, w_b, w_c] = fields(t);
-        let word = seg_layout(t);
-        p(
-            &format!("{pre}_SEG_BITS"),
-            seg_bits as i64,
-            &format!("{file}: 2^this segments"),
-        );
-        p(
-            &format!("{pre}_SEGMENTS"),
-            1i64 << seg_bits,
-            &format!("lines of {file}"),
-        );
-        p(
-            &format!("{pre}_FR"),
-            fr as i64,
-            "fraction bits of the Horner variable r",
-        );
-        p(
-            &format!("{pre}_FC"),
-            fc as i64,
-            "the coefficients' grid: a, b, c have FC fraction bits (t: F_<pre>_T >= FC)",
-        );
-        p(
-            &format!("{pre}_W_A"),
-            w_a as i64,
-            "stored width of a (two's complement)",
-        );
-        p(&format!("{pre}_W_B"), w_b as i64, "stored width of b");
-        p(&format!("{pre}_W_C"), w_c as i64, "stored width of c");
-        p(
-            &format!("{pre}_ROM_W"),
-            word.width as i64,
-            &format!("{file} word bits: a | b | c"),
-        );
-        p(
-            &format!("{pre}_ROM_DIGITS"),
-            word.hex_digits as i64,
-            &format!("hex digits per {file} line"),
-        );
-    }
-    let mut pf = |name: &str, v: &Format, what: &str| {
-        let _ = writeln!(
-            s,
-            "localparam integer W_{name:<14} = {:>10};  // {v} {what}",
-            v.width()
-        );
-        let _ = writeln!(s, "localparam integer F_{name:<14} = {:>10};", v.frac_bits);
-    };
-    pf("LOG_K", &f.k, "normalising shift k: c = m 2^-k");
-    pf("LOG_R", &f.r_log, "log Horner variable r (low bits of m)");
-    pf("LOG_T", &f.log.t, "log Horner step 1, t = a r + b");
-    pf("LOG_L", &f.log.y, "log Horner step 2, l = t r + c = log2 m");
-    pf("L", &f.l, "L = l - k = log2 c");
-    pf("P", &f.p, "P = n L, clamped at -(I_MAX + 1)");
-    pf("EXP_R", &f.r_exp, "exp Horner variable r (low bits of P)");
-    pf("EXP_T", &f.exp.t, "exp Horner step 1, t = a r + b");
-    pf("EXP_E", &f.exp.y, "exp Horner step 2, e = t r + c = 2^f");
-    pf("EXP_I", &f.i, "integer part I = -floor(P)");
-    pf("EXP_Y", &f.y, "y = e 2^-I rounded, before the clamp");
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
-    };
-    p(
-        "I_MAX",
-        x.exp.i_max as i64,
-        "largest I with a visible output: w_out + 1",
-    );
-    for (name, mode) in [("R_LOG", r.log), ("R_P", r.p), ("R_EXP", r.exp)] {
-        p(name, mode.code() as i64, mode.name());
+impl WidthsInfo {
+    fn new(w: &Widths) -> WidthsInfo {
+        WidthsInfo {
+            w_in: w.w_in,
+            w_d: w.w_d,
+            w_x: w.w_x,
+            w_coef: w.w_coef,
+            w_out: w.w_out,
+            w_n: w.w_n,
+        }
     }
 }
 
-/// One line naming the configuration (every setting, so that a params.vh tells its config).
-pub fn describe(d: &Design) -> String {
-    let mut s = describe_paper(d);
-    if let Some(set) = &d.cfg.n_set {
-        let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
-        s += &format!(" n_set={}", list.join(","));
+impl FormatsInfo {
+    fn new(f: &Formats) -> FormatsInfo {
+        FormatsInfo {
+            vin: f.vin,
+            d: f.d,
+            u: f.u,
+            s: f.s,
+            k: f.k,
+            q: f.q,
+            x: f.x,
+            xs: f.xs,
+            ab: f.ab,
+            c: f.c,
+            e: f.e,
+            t: f.t,
+            y: f.y,
+            out: f.out,
+        }
     }
-    if let Some(x) = &d.explog {
-        let (w, r) = (&x.w, &d.cfg.rounding);
-        let _ = write!(
-            s,
-            " unit=explog log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} log={} p={} exp={}",
-            w.log_segments, w.log_frac, w.p_frac, w.exp_segments, w.exp_frac, r.log, r.p, r.exp
-        );
-    }
-    s
 }
 
-/// [`describe`] of the paper unit's settings (the whole line of its sets).
-fn describe_paper(d: &Design) -> String {
-    let c = &d.cfg;
-    let w = &d.w;
-    let r = &c.rounding;
-    format!(
-        "config: model={} arg={} coef={} micro={} n_max={} tol={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={} rounding: dot={} reflect={} sqrt={} poly={} x={} t={} out={}",
-        c.model,
-        c.arg,
-        c.coef,
-        c.micro,
-        c.n_max,
-        c.tol,
-        w.w_in,
-        w.w_d,
-        w.w_x,
-        w.w_coef,
-        w.w_out,
-        c.overflow,
-        r.dot,
-        r.reflect,
-        r.sqrt,
-        r.poly,
-        r.x,
-        r.t,
-        r.out
-    )
+impl ExplogWidthsInfo {
+    fn new(w: &ExplogWidths) -> ExplogWidthsInfo {
+        ExplogWidthsInfo {
+            log_segments: w.log_segments,
+            log_frac: w.log_frac,
+            p_frac: w.p_frac,
+            exp_segments: w.exp_segments,
+            exp_frac: w.exp_frac,
+        }
+    }
+}
+
+impl ExplogFormatsInfo {
+    fn new(f: &ExplogFormats) -> ExplogFormatsInfo {
+        ExplogFormatsInfo {
+            c: f.c,
+            k: f.k,
+            r_log: f.r_log,
+            log: SegInfo::new(&f.log),
+            l: f.l,
+            p: f.p,
+            r_exp: f.r_exp,
+            exp: SegInfo::new(&f.exp),
+            i: f.i,
+            y: f.y,
+            out: f.out,
+        }
+    }
+}
+
+impl SegInfo {
+    fn new(t: &SegLayout) -> SegInfo {
+        SegInfo {
+            seg_bits: t.seg_bits,
+            fr: t.fr,
+            fc: t.fc,
+            w_a: t.w_a,
+            w_b: t.w_b,
+            w_c: t.w_c,
+            t: t.t,
+            y: t.y,
+        }
+    }
 }

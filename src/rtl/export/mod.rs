@@ -19,23 +19,32 @@
 //! destination, renamed into place once every file is complete, so a failed or killed export
 //! never leaves a half-written vector set under the user's name.
 //!
-//! The folder: `layout` (the packed words of the `.hex` files), `run` (the export itself and
-//! its counts), `drive` (the fast models driven with `cycle::Driver`'s traffic), `manifest`
-//! (`manifest.json` and `params.vh`), `staged` (where the bytes go); this file holds the
-//! file names, the errors and the destination policy.
+//! The folder, from the top down: `run` (the export itself), which uses `drive` (the fast
+//! models driven with `cycle::Driver`'s traffic), `manifest` (the typed `manifest.json`,
+//! written and read), `params` (`params.vh`), `staged` (where the bytes go) and `layout`
+//! (the packed words of the `.hex` files); all of them use `set` (the options and counts of
+//! an export, its summary). This file holds the file names, the errors and the destination
+//! policy.
 
 mod drive;
 mod layout;
 mod manifest;
+mod params;
 mod run;
+mod set;
 mod staged;
 
 pub use layout::{
     Field, Layout, WORD_LIMBS, expect_array, expect_layout, expect_values, rom_hex, rom_layout,
     seg_hex, seg_layout, stim_layout, stim_values, stim_values_into,
 };
-pub use manifest::{describe, params_vh};
-pub use run::{Counts, FileInfo, MidReset, Options, Summary, export, summary_text};
+pub use manifest::{
+    AngleInfo, CutInfo, ExplogFormatsInfo, ExplogInfo, ExplogWidthsInfo, FormatsInfo, Manifest,
+    SegInfo, SetEntry, TrafficInfo, WidthsInfo,
+};
+pub use params::params_vh;
+pub use run::export;
+pub use set::{Counts, FileInfo, MidReset, Options, Summary, summary_text};
 pub use staged::{StagedDir, StagedFile};
 
 use std::path::{Path, PathBuf};
@@ -72,6 +81,9 @@ pub enum ExportError {
         "{0} exists and is not a chebrdf vector set (no {MANIFEST} of format `{FORMAT_NAME}`); refusing to replace it"
     )]
     NotAVectorSet(PathBuf),
+    /// A `manifest.json` that is not one of this format (`reason` says where it differs).
+    #[error("{path}: not a chebrdf vector manifest: {reason}")]
+    BadManifest { path: PathBuf, reason: String },
     #[error("{0} already holds a vector set; pass --force to replace it")]
     Exists(PathBuf),
     #[error("{0} exists and is not a directory")]

@@ -4,7 +4,7 @@
 //! leaves a half-written set.
 
 use super::layout::Layout;
-use super::run::FileInfo;
+use super::set::FileInfo;
 use super::{ExportError, Result, check_destination, io, is_vector_set};
 use crate::io::output;
 use sha2::{Digest, Sha256};

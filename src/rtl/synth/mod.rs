@@ -643,7 +643,7 @@ fn per_stage(
 
 /// The configuration line of the report: `sim`'s (which names the explog unit's settings).
 fn describe(d: &Design) -> String {
-    crate::runs::sim::describe(d)
+    crate::device::describe::short(d)
 }
 
 /// Which unit a design synthesises: its top module and the wrapper around it.

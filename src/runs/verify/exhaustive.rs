@@ -1,63 +1,15 @@
-//! `verify --exhaustive`: the entry point (thread pool, dispatch on the argument mode), the
-//! per-exponent scan of every argument code through the Horner stages that both modes use,
-//! and the core-mode run. The checks are listed in the note at the end of `verify/mod.rs`.
+//! `verify --exhaustive`: the entry point (thread pool, dispatch on the unit and the
+//! argument mode) and the core-mode run. The checks are listed in the note at the end of
+//! `verify/mod.rs`; the scan the modes share is in `scan.rs`.
 
-use super::report::{Exhaustive, Mismatch, PerN, finish, new_report};
+use super::report::{Exhaustive, finish, new_report};
+use super::scan::{NScan, Options, bar, fold_scans, out_of_range_zero, scan_n};
 use super::vectors::exhaustive_vectors;
-use super::{Violation, horner_out};
 use crate::device::config::ArgMode;
-use crate::device::datapath::Input;
 use crate::device::design::Design;
-use crate::hw::fixed_point::Events;
 use crate::models::fast::Fast;
-use crate::models::golden;
-use indicatif::ProgressBar;
 use rayon::prelude::*;
 use std::time::Instant;
-
-/// How `exhaustive` runs.
-#[derive(Clone, Debug, Default)]
-pub struct Options {
-    /// Worker threads (default: every core).
-    pub threads: Option<usize>,
-    /// Show a progress bar (on a terminal).
-    pub progress: bool,
-    /// Also compare the reference model (`Design::eval`, the spec the fast model is checked
-    /// against in tests/fast.rs) on every point, besides the float golden model.
-    pub reference: bool,
-    /// The fast model's batch kernel (`Auto`: the widest the CPU has).
-    pub kernel: crate::models::fast::Kernel,
-}
-
-/// Per-n result of a Horner scan.
-#[derive(Clone, Debug, Default)]
-pub(super) struct NScan {
-    points: u64,
-    golden_points: u64,
-    ref_mism: u64,
-    golden_mism: u64,
-    first: Option<Mismatch>,
-    violation: Option<Violation>,
-    events: Events,
-    max_err: f64,
-    at: i64,
-    /// The codes, kept for the composition of the vector modes.
-    pub(super) codes: Vec<u16>,
-}
-
-pub(super) fn bar(progress: bool, len: u64, what: &str) -> ProgressBar {
-    crate::io::progress::bar(progress, len, what, false)
-}
-
-/// `cos^n(x)` in output LSBs, 0 where `cos x <= 0`.
-#[inline]
-pub(super) fn ideal_lsb(c: f64, n: u32, full: f64) -> f64 {
-    if c > 0.0 {
-        c.powi(n as i32) * full
-    } else {
-        0.0
-    }
-}
 
 /// Runs the exhaustive checks of the design's mode.
 pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
@@ -82,111 +34,6 @@ pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
     r.threads = threads;
     r.elapsed_s = start.elapsed().as_secs_f64();
     Ok(r)
-}
-
-/// Scans argument codes `0..=x_hi` at exponent `n`: fast codes, checked against the
-/// reference (`reference(x)`) and, where given, the golden model of `golden_design`.
-pub(super) fn scan_n(
-    d: &Design,
-    fast: &Fast,
-    golden_design: Option<&Design>,
-    n: u32,
-    x_hi: i64,
-    core_error: Option<&[f64]>,
-    with_reference: bool,
-) -> NScan {
-    let len = (x_hi + 1) as usize;
-    let mut s = NScan {
-        codes: vec![0u16; len],
-        ..NScan::default()
-    };
-    s.events = fast.horner_codes(n, 0, &mut s.codes);
-    let full = d.fmt.full_scale();
-    // `n` is the in_exp code; the exponent it stands for (a set's index -> n).
-    let n_exp = d.exp_of_code(n).unwrap_or(n);
-    let mut prev = i64::MAX;
-    for x in 0..=x_hi {
-        let c = s.codes[x as usize] as i64;
-        let inp = Input {
-            x,
-            n,
-            ..Input::default()
-        };
-        let reference = if !with_reference {
-            c
-        } else if d.cfg.arg == ArgMode::Core {
-            d.eval(&inp).out
-        } else {
-            horner_out(d, x, n).out
-        };
-        let g = golden_design.map(|gd| golden::eval(gd, &inp));
-        s.golden_points += g.is_some() as u64;
-        let bad_ref = reference != c;
-        let bad_golden = g.is_some_and(|g| g != c);
-        s.ref_mism += bad_ref as u64;
-        s.golden_mism += bad_golden as u64;
-        if (bad_ref || bad_golden) && s.first.is_none() {
-            s.first = Some(Mismatch {
-                n,
-                code: x,
-                fast: c,
-                reference,
-                golden: g,
-            });
-        }
-        if c > prev && s.violation.is_none() {
-            s.violation = Some(Violation { n, x, prev, out: c });
-        }
-        prev = c;
-        if let Some(cos) = core_error {
-            let e = (c as f64 - ideal_lsb(cos[x as usize], n_exp, full)).abs();
-            if e > s.max_err {
-                s.max_err = e;
-                s.at = x;
-            }
-        }
-    }
-    s.points = len as u64;
-    s
-}
-
-/// Folds the per-n scans into the report.
-pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
-    let codes = d.codes();
-    for (s, &code) in scans.iter().zip(&codes) {
-        let n = d.exp_of_code(code).unwrap_or(code);
-        r.horner_points += s.points;
-        r.golden_points += s.golden_points;
-        r.reference_mismatches += s.ref_mism;
-        r.golden_mismatches += s.golden_mism;
-        if r.first_mismatch.is_none() {
-            r.first_mismatch = s.first;
-        }
-        if r.violation.is_none() {
-            r.violation = s.violation;
-        }
-        r.saturations += s.events.saturations as u64;
-        r.wraps += s.events.wraps as u64;
-        r.per_n.push(PerN {
-            n,
-            x_cut: d.rom.read(code).x_cut,
-            points: s.points,
-            max_abs_err_lsb: s.max_err,
-            at: s.at,
-        });
-    }
-    r.monotone = r.violation.is_none();
-}
-
-/// `n = 0` and every `n` past `n_max` up to the port's range give 0 on every code in
-/// `0..=x_hi` (the ROM's zero word).
-pub(super) fn out_of_range_zero(fast: &Fast, d: &Design, x_hi: i64) -> bool {
-    let ns = d.bad_codes(2);
-    ns.par_iter().all(|&n| {
-        let mut buf = vec![0u16; (x_hi + 1) as usize];
-        fast.horner_codes(n, 0, &mut buf);
-        buf.iter().all(|&c| c == 0)
-    })
 }
 
 fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {

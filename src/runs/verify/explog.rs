@@ -17,8 +17,8 @@
 //!   (d) n = 0 and n in n_max+1..=n_max+2 give 0 on every d code in (0, 1]
 //! ```
 
-use super::exhaustive::{Options, bar, ideal_lsb};
 use super::report::{Exhaustive, PerN, Tally, finish, new_report};
+use super::scan::{Options, bar, ideal_lsb};
 use super::{Violation, input_for_d};
 use crate::device::datapath::Token;
 use crate::device::design::{Design, StageKind};

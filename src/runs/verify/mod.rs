@@ -10,10 +10,12 @@
 mod exhaustive;
 mod explog;
 mod report;
+mod scan;
 mod vectors;
 
-pub use exhaustive::{Options, exhaustive};
+pub use exhaustive::exhaustive;
 pub use report::{Exhaustive, Mismatch, PerN, summary};
+pub use scan::Options;
 pub use vectors::input_for_d;
 
 use crate::device::datapath::{Input, Token};
@@ -84,7 +86,8 @@ pub fn monotone(d: &Design, beyond: i64) -> Scan {
 
 // ---------------------------------------------------------------------------------------
 // `verify --exhaustive` (exhaustive.rs: the entry point and core mode; vectors.rs: the
-// angle and cosine modes; report.rs: the report and its verdict).
+// angle and cosine modes; explog.rs: the explog unit; scan.rs: what they share; report.rs:
+// the report and its verdict).
 //
 //   core:    every x code (0 ..= 2^w_x - 1) x every n (1 ..= n_max), plus n = 0 and
 //            n = n_max + 1 on every code:  fast = reference (`Design::eval`) = golden,

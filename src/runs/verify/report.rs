@@ -125,7 +125,7 @@ impl Tally {
 
 pub(super) fn new_report(d: &Design) -> Exhaustive {
     Exhaustive {
-        config: crate::runs::sim::describe(d),
+        config: crate::device::describe::short(d),
         space: Vec::new(),
         horner_points: 0,
         d_codes: 0,

@@ -2,8 +2,8 @@
 //! dot-product code, (a) the sweep of every d code through the whole device, (b) the Horner
 //! scan, and (c) the error of the composition over every (d, n).
 
-use super::exhaustive::{NScan, Options, bar, fold_scans, ideal_lsb, out_of_range_zero, scan_n};
 use super::report::{Exhaustive, Tally, finish, new_report};
+use super::scan::{NScan, Options, bar, fold_scans, ideal_lsb, out_of_range_zero, scan_n};
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;

@@ -248,7 +248,7 @@ pub fn render(d: &Design, opts: &Options) -> Result<Render, RenderError> {
     Ok(Render {
         scene: opts.scene.name(),
         camera: opts.camera(),
-        config: crate::runs::sim::describe(d),
+        config: crate::device::describe::short(d),
         shots,
         elapsed_s: start.elapsed().as_secs_f64(),
     })

@@ -2,8 +2,8 @@
 //! modes), error against width, area against error and error by band of n, as [`Figure`]s drawn to SVG and PNG
 //! by the caller.
 
-use super::building::{WIDTH_PARAMS, plane_sample};
 use super::markdown::workload_text;
+use super::workload::{WIDTH_PARAMS, plane_sample};
 use super::{BANDS, BandErr, Options, Report, Row, SHOW_NS, WidthPoint};
 use crate::device::coeffs::Source;
 use crate::device::config::ArgMode;

@@ -31,21 +31,22 @@
 //! cycles of at most [`PERIOD_NS`] of logic (40 MHz on the iCE40 HX8K): latency is that
 //! count of cycles.
 //!
-//! The folder: `building` (the workloads, the measurements and [`build`]), `figures` (the
-//! four figures), `markdown` (the tables, the verdict, `report.md`); this file holds the
-//! options, the records of a report and the files it writes.
+//! The folder: `building` (the measurements and [`build`]), `figures` (the four figures),
+//! `markdown` (the tables, the verdict, `report.md`), `workload` (the workloads, which
+//! `building` and `figures` share); this file holds the options, the records of a report
+//! and the files it writes.
 
 mod building;
 mod figures;
 mod markdown;
+mod workload;
 
-pub use building::{
-    build, cut_rows, devices, highlight_workload, method_rows, plane_sample, width_sweep,
-};
+pub use building::{build, cut_rows, devices, method_rows, width_sweep};
 pub use figures::figures;
 pub use markdown::{
     band_table, best_per_band, cut_table, markdown, method_table, scene_table, verdict,
 };
+pub use workload::{highlight_workload, plane_sample};
 
 use crate::cost;
 use crate::device::config::ArgMode;
