@@ -108,11 +108,25 @@ fn rel_err_at(var: Variable, n: u32, q: &Quadratic, x: f64) -> f64 {
 /// [`GRID`] cells: grid scan (both ends included), then golden-section refinement of the
 /// [`REFINED_PEAKS`] largest grid local maxima within their two neighbouring cells.
 fn max_on(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    max_on_until(lo, hi, f64::INFINITY, f)
+}
+
+/// [`max_on`], except that it returns the first value above `stop` as soon as it sees one:
+/// the maximum is then above `stop` too, which is all a caller asking `max <= stop` needs
+/// (the search for `b(n)`: most of its rejected intervals show the excess at the first
+/// point). Every point's value is the same whatever the order, so the grid is scanned
+/// from `hi` down, where the relative error of a fit on `[0, b]` is largest (`g` smallest);
+/// the maximum of the values is order-independent (`f64::max` skips NaN either way). With
+/// `stop = inf` (never exceeded) it computes exactly what [`max_on`] always did.
+fn max_on_until(lo: f64, hi: f64, stop: f64, f: impl Fn(f64) -> f64) -> f64 {
     let h = (hi - lo) / GRID as f64;
     let x_at = |i: usize| if i == GRID { hi } else { lo + h * i as f64 };
     let mut v = [0.0; GRID + 1];
-    for (i, vi) in v.iter_mut().enumerate() {
-        *vi = f(x_at(i));
+    for i in (0..=GRID).rev() {
+        v[i] = f(x_at(i));
+        if v[i] > stop {
+            return v[i];
+        }
     }
     let mut best = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if !best.is_finite() || hi <= lo {
@@ -126,14 +140,17 @@ fn max_on(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     for &i in peaks.iter().take(REFINED_PEAKS) {
         let l = x_at(i.saturating_sub(1));
         let r = x_at((i + 1).min(GRID));
-        best = best.max(golden_max(l, r, &f));
+        best = best.max(golden_max(l, r, stop, &f));
+        if best > stop {
+            return best;
+        }
     }
     best
 }
 
 /// Golden-section search for the maximum of a unimodal `f` on `[l, r]`; returns the largest
-/// value seen.
-fn golden_max(mut l: f64, mut r: f64, f: &impl Fn(f64) -> f64) -> f64 {
+/// value seen, or the first one above `stop` (as [`max_on_until`]).
+fn golden_max(mut l: f64, mut r: f64, stop: f64, f: &impl Fn(f64) -> f64) -> f64 {
     const INV_PHI: f64 = 0.618_033_988_749_894_9;
     let mut x1 = r - INV_PHI * (r - l);
     let mut x2 = l + INV_PHI * (r - l);
@@ -141,6 +158,9 @@ fn golden_max(mut l: f64, mut r: f64, f: &impl Fn(f64) -> f64) -> f64 {
     let mut f2 = f(x2);
     let mut best = f1.max(f2);
     for _ in 0..GOLDEN_ITERS {
+        if best > stop {
+            return best;
+        }
         if f1 >= f2 {
             r = x2;
             x2 = x1;
@@ -165,10 +185,16 @@ fn golden_max(mut l: f64, mut r: f64, f: &impl Fn(f64) -> f64) -> f64 {
 /// relative). Differences within the rounding error of evaluating `g` and `q` in `f64` are not
 /// counted; where `g = 0` the error is 0 if `q` is 0 to rounding level, else infinite.
 pub fn max_rel_err(var: Variable, n: u32, q: &Quadratic, b: f64) -> f64 {
+    max_rel_err_until(var, n, q, b, f64::INFINITY)
+}
+
+/// [`max_rel_err`], or the first value above `stop` it meets ([`max_on_until`]): the same
+/// verdict on `max_rel_err <= stop`, sooner when it is false.
+fn max_rel_err_until(var: Variable, n: u32, q: &Quadratic, b: f64, stop: f64) -> f64 {
     if b <= 0.0 {
         return rel_err_at(var, n, q, 0.0);
     }
-    max_on(0.0, b, |x| rel_err_at(var, n, q, x))
+    max_on_until(0.0, b, stop, |x| rel_err_at(var, n, q, x))
 }
 
 /// The absolute error of the device output (the quadratic clamped to `[0, 1]`) against `g`.
@@ -221,14 +247,26 @@ const BISECT_REL: f64 = 1e-10;
 /// returns 1 without a search: only rounding noise, amplified by `1/g` near `t = 1`, could
 /// make the error exceed a tiny `tol` there).
 ///
+/// The ends of the default tolerance (0.02) for `n = 1..=1000`, both variables, were found
+/// by this same search when the crate was built ([`super::built`]); they are read from there.
+///
 /// Errors: `n = 0`, `tol` not finite or not in `(0, 1)`, or no `b >= 1e-12` meets `tol`.
 pub fn interval_end(var: Variable, n: u32, tol: f64) -> Result<f64> {
     check_args(n, tol)?;
+    match super::built::interval_end(var, n, tol) {
+        Some(b) => Ok(b),
+        None => search_interval_end(var, n, tol),
+    }
+}
+
+/// [`interval_end`]'s search itself (build.rs runs it for the built table; the tests check
+/// that table against it). `n` and `tol` are checked by the caller.
+pub(super) fn search_interval_end(var: Variable, n: u32, tol: f64) -> Result<f64> {
     let bound = var.upper_bound();
     if var == Variable::Cosine && n <= 2 {
         return Ok(bound);
     }
-    let ok = |b: f64| max_rel_err(var, n, &chebyshev_fit(var, n, b), b) <= tol;
+    let ok = |b: f64| max_rel_err_until(var, n, &chebyshev_fit(var, n, b), b, tol) <= tol;
     let scale = match var {
         Variable::Angle => 1.0 / f64::from(n).sqrt(),
         Variable::Cosine => 1.0 / f64::from(n),

@@ -36,9 +36,12 @@
 //!
 //! The files: this one holds the types ([`Variable`], [`Source`], [`Quadratic`]), the target
 //! `g`, the paper's laws and the table rows ([`Entry`], [`entry`], [`table`]); `chebyshev`
-//! the fit, its error measures and the search for `b(n)`; `cut` the cut point. The unit tests
-//! are in `tests.rs` (they share one cached table of `n = 1..=1000`).
+//! the fit, its error measures and the search for `b(n)`; `built` the ends of the default
+//! tolerance, searched at build time (build.rs compiles this folder on its own, so it
+//! uses nothing of the crate but `crate::{Error, Result}`); `cut` the cut point. The unit
+//! tests are in `tests.rs` (they share one cached table of `n = 1..=1000`).
 
+pub mod built;
 mod chebyshev;
 mod cut;
 pub mod segments;
@@ -218,7 +221,27 @@ pub fn target(var: Variable, n: u32, x: f64) -> f64 {
         Variable::Angle => x.cos(),
         Variable::Cosine => 1.0 - x,
     };
-    base.max(0.0).powi(n.min(i32::MAX as u32) as i32)
+    pow_n(base.max(0.0), n.min(i32::MAX as u32))
+}
+
+/// `x^n` by binary powering, in the order of products of the runtime's `__powidf2`
+/// (compiler-builtins and libgcc alike: `y = x` if `n` is odd else 1, then square `x` and
+/// multiply it in per set bit), written out because `f64::powi` is documented as
+/// non-deterministic: where inlining makes `n` a constant, LLVM expands it into a chain of
+/// products of its own, and the table's last bits then depended on the caller (an
+/// `entry(.., 42, ..)` in a test differed from the same row of `table`). Written out, the
+/// products are these everywhere: in the library, in its tests and in build.rs.
+fn pow_n(mut x: f64, mut n: u32) -> f64 {
+    let mut y = if n & 1 == 1 { x } else { 1.0 };
+    n >>= 1;
+    while n != 0 {
+        x *= x;
+        if n & 1 == 1 {
+            y *= x;
+        }
+        n >>= 1;
+    }
+    y
 }
 
 /// The paper's fitted laws (its Figures 3-5), exact, no fitting:
@@ -311,7 +334,9 @@ pub fn entry(var: Variable, source: Source, n: u32, tol: f64) -> Result<Entry> {
 }
 
 /// Entries for `n` in `lo..=hi` (empty if `lo > hi`), in order of `n`; the first failing `n`
-/// is reported. About 0.25 ms per `n` in a release build (0.25 s for `1..=1000`).
+/// is reported. The `n` are fitted in parallel ([`map_parallel`]). Where the interval end is
+/// stored ([`built`]: the default tolerance, `n <= 1000`) an entry takes about 15 us in a
+/// release build; where it must be searched, about 0.35 ms.
 ///
 /// Each distinct table is built once per process and then copied from a cache: a sweep
 /// builds a `Design` per point, and the points of a width sweep all want the same table
@@ -356,5 +381,52 @@ pub fn table(var: Variable, source: Source, lo: u32, hi: u32, tol: f64) -> Resul
 
 /// [`table`] without the cache.
 fn build_table(var: Variable, source: Source, lo: u32, hi: u32, tol: f64) -> Result<Vec<Entry>> {
-    (lo..=hi).map(|n| entry(var, source, n, tol)).collect()
+    map_parallel(lo, hi, |n| entry(var, source, n, tol))
+        .into_iter()
+        .collect()
+}
+
+/// `f(n)` for `n` in `lo..=hi` (empty if `lo > hi`), in order of `n`, computed on one
+/// scoped thread per core, each taking every `threads`-th `n` (neighbouring `n` cost about
+/// the same). Plain threads rather than rayon: [`table`] runs this inside its cache's
+/// `OnceLock` initialiser, and a rayon worker waiting there could steal a job that asks
+/// for the same table and re-enter that initialiser (a deadlock); scoped threads steal
+/// nothing. The result is the same whatever the thread count (each `f(n)` is independent).
+fn map_parallel<T: Send>(lo: u32, hi: u32, f: impl Fn(u32) -> T + Sync) -> Vec<T> {
+    if lo > hi {
+        return Vec::new();
+    }
+    let len = (hi - lo) as usize + 1;
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |t| t.get())
+        .min(len.div_ceil(64));
+    if threads <= 1 {
+        return (lo..=hi).map(f).collect();
+    }
+    let f = &f;
+    let parts: Vec<Vec<T>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                s.spawn(move || {
+                    (lo as usize + t..=hi as usize)
+                        .step_by(threads)
+                        .map(|n| f(n as u32))
+                        .collect()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    });
+    // Interleave back into order of n: thread t holds lo + t, lo + t + threads, ...
+    let mut iters: Vec<_> = parts.into_iter().map(Vec::into_iter).collect();
+    (0..len)
+        .map(|i| {
+            iters[i % threads]
+                .next()
+                .expect("each thread returns its share")
+        })
+        .collect()
 }

@@ -401,3 +401,85 @@ fn names_round_trip() {
     let e = "gamma".parse::<Variable>().unwrap_err();
     assert!(e.contains("angle, cosine"), "{e}");
 }
+
+/// The ends stored at build time are the search's, bit for bit, for every stored `n`; and
+/// this build has them (else the default design would search them on every start).
+#[test]
+fn stored_interval_ends_equal_the_search() {
+    assert!(built::stored(), "build.rs stored no interval ends");
+    for var in Variable::ALL {
+        let searched = built::search_all(var).unwrap();
+        for (i, b) in searched.iter().enumerate() {
+            let n = i as u32 + 1;
+            let stored = built::interval_end(var, n, built::TOL).unwrap();
+            assert_eq!(stored.to_bits(), b.to_bits(), "{var} n = {n}");
+            assert_eq!(interval_end(var, n, TOL).unwrap().to_bits(), b.to_bits());
+        }
+        // Outside the key: searched at run time.
+        assert!(built::interval_end(var, built::N_MAX + 1, built::TOL).is_none());
+        assert!(built::interval_end(var, 10, 0.02000000001).is_none());
+    }
+}
+
+/// The stored key is the configuration's default: the default design reads the table.
+#[test]
+fn stored_interval_ends_are_the_defaults() {
+    let cfg = crate::device::config::Config::default();
+    assert_eq!(cfg.tol.to_bits(), built::TOL.to_bits());
+    assert_eq!(cfg.n_max, built::N_MAX);
+}
+
+/// The search as it was before its predicate stopped at the first point above the
+/// tolerance: the full `max_rel_err` of every probed interval. The early stop must not
+/// change a single bit of `b(n)`, for stored and searched tolerances alike.
+#[test]
+fn early_stopping_search_equals_the_full_one() {
+    fn full_search(var: Variable, n: u32, tol: f64) -> f64 {
+        let bound = var.upper_bound();
+        if var == Variable::Cosine && n <= 2 {
+            return bound;
+        }
+        let ok = |b: f64| max_rel_err(var, n, &chebyshev_fit(var, n, b), b) <= tol;
+        let scale = match var {
+            Variable::Angle => 1.0 / f64::from(n).sqrt(),
+            Variable::Cosine => 1.0 / f64::from(n),
+        };
+        let mut lo = (0.05 * scale).min(0.5 * bound);
+        while !ok(lo) {
+            lo *= 0.5;
+        }
+        let mut hi;
+        loop {
+            hi = lo * 1.2;
+            if hi >= bound {
+                if ok(bound) {
+                    return bound;
+                }
+                hi = bound;
+                break;
+            }
+            if !ok(hi) {
+                break;
+            }
+            lo = hi;
+        }
+        while hi - lo > 1e-10 * hi {
+            let mid = 0.5 * (lo + hi);
+            if ok(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+    for var in Variable::ALL {
+        for tol in [0.02, 0.005, 0.1] {
+            for n in (1..=1000).step_by(37).chain([2, 3, 999, 1000]) {
+                let want = full_search(var, n, tol);
+                let got = chebyshev::search_interval_end(var, n, tol).unwrap();
+                assert_eq!(got.to_bits(), want.to_bits(), "{var} n = {n} tol = {tol}");
+            }
+        }
+    }
+}
