@@ -155,3 +155,54 @@ fn built_inputs_hit_every_d_code_exactly() {
         }
     }
 }
+
+/// The report is the same whatever the thread count (the scans are collected in order of
+/// n and folded sequentially): only `threads` and `elapsed_s` may differ. Each mode's
+/// walk (core, the vector front end, the explog unit) at 1, 2 and 3 threads.
+#[test]
+fn report_does_not_depend_on_the_thread_count() {
+    use chebrdf::device::config::Unit;
+    let cfgs = [
+        Config {
+            arg: ArgMode::Core,
+            n_max: 30,
+            w_x: Some(11),
+            ..Config::default()
+        },
+        Config {
+            n_max: 12,
+            w_in: Some(10),
+            w_d: Some(12),
+            w_x: Some(10),
+            ..Config::default()
+        },
+        Config {
+            unit: Unit::Explog,
+            n_max: 16,
+            w_in: Some(12),
+            w_d: Some(13),
+            ..Config::default()
+        },
+    ];
+    for cfg in cfgs {
+        let d = Design::new(&cfg).unwrap();
+        let json = |threads| {
+            let o = Options {
+                threads: Some(threads),
+                ..opts()
+            };
+            let rep = verify::exhaustive(&d, &o).unwrap();
+            assert_eq!(rep.threads, threads);
+            let mut v = serde_json::to_value(&rep).unwrap();
+            let m = v.as_object_mut().unwrap();
+            m.remove("threads");
+            m.remove("elapsed_s");
+            v
+        };
+        let one = json(1);
+        assert!(one["per_n"].as_array().is_some_and(|p| !p.is_empty()));
+        for t in [2, 3] {
+            assert_eq!(json(t), one, "{:?} {:?} at {t} threads", cfg.unit, cfg.arg);
+        }
+    }
+}
