@@ -82,8 +82,16 @@ const TABLE: &[(&str, &str, bool)] = &[
     ),
     ("c15", "", false),
     // The explog unit.
-    ("c16", "--unit explog", false),
-    ("c17", "--unit explog --w-in 18 --w-d 20", false),
+    (
+        "c16",
+        "--unit explog --w-in 22 --w-d 23 --log-frac 20 --p-frac 13 --exp-frac 12",
+        false,
+    ),
+    (
+        "c17",
+        "--unit explog --w-in 18 --w-d 20 --log-frac 20 --p-frac 13 --exp-frac 12",
+        false,
+    ),
     (
         "c18",
         "--unit explog --w-in 12 --w-d 14 --log-segments 8 --log-frac 12 --p-frac 10 --exp-segments 4 --exp-frac 8 --w-out 6",
@@ -99,12 +107,12 @@ const TABLE: &[(&str, &str, bool)] = &[
     ("c21", "--arg cosine --target-mhz 50", false),
     (
         "c22",
-        "--unit explog --w-in 18 --w-d 20 --target-mhz 40",
+        "--unit explog --w-in 18 --w-d 20 --log-frac 20 --p-frac 13 --exp-frac 12 --target-mhz 40",
         false,
     ),
     (
         "c23",
-        "--unit explog --w-in 18 --w-d 20 --target-mhz 50",
+        "--unit explog --w-in 18 --w-d 20 --log-frac 20 --p-frac 13 --exp-frac 12 --target-mhz 50",
         false,
     ),
     (

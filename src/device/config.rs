@@ -346,8 +346,14 @@ impl Config {
             ArgMode::Angle | ArgMode::Core => 16,
         };
         Widths {
-            w_in: self.w_in.unwrap_or(if explog { EXPLOG_W_IN } else { 20 }),
-            w_d: self.w_d.unwrap_or(if explog { EXPLOG_W_D } else { 24 }),
+            w_in: self
+                .w_in
+                .unwrap_or(if explog { explog_w_in(self.model) } else { 20 }),
+            w_d: self.w_d.unwrap_or(if explog {
+                explog_w_in(self.model) + 1
+            } else {
+                24
+            }),
             w_x: self.w_x.unwrap_or(w_x_default),
             w_coef: self.w_coef.unwrap_or(16),
             w_out: self.w_out,
@@ -436,11 +442,18 @@ impl Config {
     }
 }
 
-/// Explog defaults (docs/design.md, "The explog unit", gives the sweep that chose them). The
-/// inputs are wider than the paper unit's: at n = 1000 an error `e` of `c` moves the output
-/// by up to `n e`, so `w_in` 22 keeps the vectors' own rounding near a third of an LSB.
-pub const EXPLOG_W_IN: u32 = 22;
-pub const EXPLOG_W_D: u32 = 23;
+/// The explog unit's default input width, per front end (`w_d` is one more), chosen by the
+/// certified bound (docs/design.md section 12; `chebrdf verify --certify`): at n = 1000 an
+/// error `e` of the cosine moves the output by up to `n e`, and the front end's proven `e`
+/// is `sqrt3 q` in Blinn but about `6 q` in Phong (its reflect step multiplies the normal's
+/// rounding by up to 4), for `q` the input LSB. Blinn needs 23 bits, Phong 24, for a
+/// certified bound within 1 LSB at 8 bits over every n in 1..=1000.
+pub const fn explog_w_in(model: FrontEnd) -> u32 {
+    match model {
+        FrontEnd::Blinn => 23,
+        FrontEnd::Phong => 24,
+    }
+}
 
 /// The explog unit's own widths, after defaults.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -462,10 +475,10 @@ impl Config {
     pub fn explog_widths(&self) -> ExplogWidths {
         ExplogWidths {
             log_segments: self.log_segments.unwrap_or(32),
-            log_frac: self.log_frac.unwrap_or(20),
-            p_frac: self.p_frac.unwrap_or(13),
+            log_frac: self.log_frac.unwrap_or(23),
+            p_frac: self.p_frac.unwrap_or(15),
             exp_segments: self.exp_segments.unwrap_or(16),
-            exp_frac: self.exp_frac.unwrap_or(12),
+            exp_frac: self.exp_frac.unwrap_or(15),
         }
     }
 

@@ -1,7 +1,8 @@
-//! Runs of a design on samples: `sim` (errors against ideal and algorithm), `verify`
+//! Runs of a design on samples: `certify` (the proven error bound over every input), `sim` (errors against ideal and algorithm), `verify`
 //! (exhaustive and model-agreement checks), `sweep` (width grids, Pareto front, target), and
 //! the error accumulator they and the report share (`metrics`).
 
+pub mod certify;
 pub mod metrics;
 pub mod sim;
 pub mod sweep;

@@ -87,33 +87,9 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
 
     // (b) Monotone by composition: L over every d code, 2^P over every P code.
     let xl = d.xl();
-    let log_of = |dc: i64| {
-        let mut t = Token {
-            d: dc,
-            ..Token::default()
-        };
-        for k in [StageKind::LogNorm, StageKind::LogT, StageKind::LogL] {
-            t = d.eval_stage(k, &t);
-        }
-        t.xl.l
-    };
-    let l_rises = (1..one + 1)
-        .into_par_iter()
-        .find_first(|&dc| dc > 1 && log_of(dc) < log_of(dc - 1));
-    pb.inc(1);
+    let (l_rises, e_falls) = composition_breaks(d);
+    pb.inc(2);
     let p_lo = -((xl.exp.i_max as i64 + 1) << xl.fmt.p.frac_bits);
-    let exp_of = |p: i64| {
-        let mut t = Token::default();
-        t.xl.p = p;
-        for k in [StageKind::ExpT, StageKind::ExpY] {
-            t = d.eval_stage(k, &t);
-        }
-        t.out
-    };
-    let e_falls = (p_lo + 1..1)
-        .into_par_iter()
-        .find_first(|&p| exp_of(p) < exp_of(p - 1));
-    pb.inc(1);
     r.space.push(format!(
         "(b) monotone by composition: L = log2 c non-decreasing over every d code in 1..={one}, 2^P non-decreasing over every P code in {p_lo}..=0 ({}); P = n L monotone in L for n >= 0",
         xl.fmt.p
@@ -123,15 +99,15 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
         r.violation = Some(Violation {
             n: 0,
             x: dc,
-            prev: log_of(dc - 1),
-            out: log_of(dc),
+            prev: log_of(d, dc - 1),
+            out: log_of(d, dc),
         });
     } else if let Some(p) = e_falls {
         r.violation = Some(Violation {
             n: 0,
             x: p,
-            prev: exp_of(p - 1),
-            out: exp_of(p),
+            prev: exp_of(d, p - 1),
+            out: exp_of(d, p),
         });
     }
 
@@ -234,4 +210,61 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
     pb.finish_and_clear();
     finish(&mut r);
     Ok(r)
+}
+
+/// `L = log2 c` of `d` code `dc`, through the log stages.
+fn log_of(d: &Design, dc: i64) -> i64 {
+    let mut t = Token {
+        d: dc,
+        ..Token::default()
+    };
+    for k in [StageKind::LogNorm, StageKind::LogT, StageKind::LogL] {
+        t = d.eval_stage(k, &t);
+    }
+    t.xl.l
+}
+
+/// The output code of `P` code `p`, through the exp stages.
+fn exp_of(d: &Design, p: i64) -> i64 {
+    let mut t = Token::default();
+    t.xl.p = p;
+    for k in [StageKind::ExpT, StageKind::ExpY] {
+        t = d.eval_stage(k, &t);
+    }
+    t.out
+}
+
+/// Where the monotone composition breaks, if it does: the first `d` code in `2..=one` at
+/// which `L` falls, and the first `P` code in `(-(i_max + 1), 0]` at which `2^P` falls.
+/// Both `None` proves the output non-increasing as `d` falls for every `n >= 0` (check (b);
+/// the certificate's walk stops on it where the output has reached 0).
+pub(crate) fn composition_breaks(d: &Design) -> (Option<i64>, Option<i64>) {
+    let xl = d.xl();
+    let one = 1i64 << d.fmt.d.frac_bits;
+    // The log stages' blocks on one code (what `log_of` runs through the stage functions,
+    // without a token per call: this walks every d code).
+    let l_of = |dc: i64| {
+        let mut ev = 0;
+        let nm = xl.log.norm(dc);
+        let t = xl.log.step1(&nm, &mut ev);
+        xl.log.step2(t, nm.r, nm.seg.c, nm.k, &mut ev)
+    };
+    const CHUNK: i64 = 1 << 14;
+    let l_rises = (0..(one + CHUNK - 1) / CHUNK)
+        .into_par_iter()
+        .find_map_first(|c| {
+            let (a, b) = ((c * CHUNK).max(1), ((c + 1) * CHUNK).min(one));
+            let mut prev = l_of(a);
+            (a + 1..=b).find(|&dc| {
+                let l = l_of(dc);
+                let fell = l < prev;
+                prev = l;
+                fell
+            })
+        });
+    let p_lo = -((xl.exp.i_max as i64 + 1) << xl.fmt.p.frac_bits);
+    let e_falls = (p_lo + 1..1)
+        .into_par_iter()
+        .find_first(|&p| exp_of(d, p) < exp_of(d, p - 1));
+    (l_rises, e_falls)
 }

@@ -14,6 +14,7 @@ mod scan;
 mod vectors;
 
 pub use exhaustive::exhaustive;
+pub(crate) use explog::composition_breaks;
 pub use report::{Exhaustive, Mismatch, PerN, summary};
 pub use scan::Options;
 pub use vectors::input_for_d;
