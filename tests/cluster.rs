@@ -82,8 +82,7 @@ fn whole(dir: &Path) -> Value {
             .arg("sweep")
             .args(SWEEP)
             .arg(TARGET)
-            .args(["--json", "--out"])
-            .arg(&out)
+            .args(["--json", "--out", "whole.json"])
             .current_dir(dir),
         "the unsharded sweep",
     );
@@ -197,10 +196,22 @@ fn gnu_parallel_merges_to_the_unsharded_sweep() {
     check_merge(work.path(), "GNU parallel");
 }
 
-/// docs/cluster.md shows the scripts the tests run, each whole in one code block.
+/// docs/cluster.md shows the scripts the tests run, each whole in one code block, and the
+/// command lines they run them with.
 #[test]
 fn the_doc_shows_the_scripts_that_run() {
     let doc = std::fs::read_to_string(root().join("docs/cluster.md")).unwrap();
+    let sweep = format!("{} {TARGET}", SWEEP.join(" "));
+    for line in [
+        format!("chebrdf sweep {sweep} --json --out whole.json\n"),
+        format!("scripts/cluster/slurm-sweep {SHARDS} {sweep}\n"),
+        format!("scripts/cluster/parallel-sweep {SHARDS} : {sweep}\n"),
+    ] {
+        assert!(
+            doc.contains(&line),
+            "docs/cluster.md lacks the test's command {line}"
+        );
+    }
     for f in [
         "sweep.sbatch",
         "slurm-sweep",
