@@ -1023,6 +1023,11 @@ const CASES: &[Case] = &[
         "--threads must be at least 1",
     ),
     case(
+        "verify --threads 0",
+        &["verify", "--exhaustive", "--n-max", "4", "--threads", "0"],
+        "--threads must be at least 1",
+    ),
+    case(
         "bench --export-samples 0",
         &["bench", "--n-max", "64", "--export-samples", "0"],
         "--export-samples must be at least 1",

@@ -206,3 +206,32 @@ fn report_does_not_depend_on_the_thread_count() {
         }
     }
 }
+
+/// Without --threads, verify takes RAYON_NUM_THREADS (what a SLURM task sets to its CPUs),
+/// and says how many it ran on.
+#[test]
+fn verify_takes_rayon_num_threads_by_default() {
+    let out = assert_cmd::Command::cargo_bin("chebrdf")
+        .unwrap()
+        .args([
+            "verify",
+            "--exhaustive",
+            "--arg",
+            "core",
+            "--n-max",
+            "8",
+            "--w-x",
+            "9",
+        ])
+        .arg("--json")
+        .env("RAYON_NUM_THREADS", "3")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["threads"], 3);
+}

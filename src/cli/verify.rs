@@ -16,7 +16,8 @@ pub struct VerifyArgs {
     /// front ends (every d code into the argument unit, composed with every argument code).
     #[arg(long)]
     pub exhaustive: bool,
-    /// Worker threads [default: every core].
+    /// Worker threads; the report is the same for any count [default: RAYON_NUM_THREADS if
+    /// set, else every core].
     #[arg(long)]
     pub threads: Option<usize>,
     /// Also compare the reference model (Design::eval) on every point of the core scan,
@@ -36,6 +37,9 @@ pub fn run(a: VerifyArgs) -> Result<()> {
     let design = Design::new(&a.config.resolve()?)?;
     if !a.exhaustive {
         bail!("verify needs --exhaustive (the only mode so far)");
+    }
+    if a.threads == Some(0) {
+        bail!("--threads must be at least 1");
     }
     let opts = verify::Options {
         threads: a.threads,

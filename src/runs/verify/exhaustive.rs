@@ -13,14 +13,16 @@ use std::time::Instant;
 
 /// Runs the exhaustive checks of the design's mode.
 pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
-    let threads = o
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+    // No count given: rayon's own default, RAYON_NUM_THREADS if set (as a SLURM task sets
+    // it to its CPUs), else every core.
+    let builder = match o.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new().num_threads(t.max(1)),
+        None => rayon::ThreadPoolBuilder::new(),
+    };
+    let pool = builder
         .build()
         .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
+    let threads = pool.current_num_threads();
     let start = Instant::now();
     let mut r = pool.install(|| match d.cfg.arg {
         _ if d.explog.is_some() => super::explog::exhaustive_explog(d, o),

@@ -125,8 +125,13 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
         events: Events,
         zero_at: i64,
     }
-    let scans: Vec<NScan> = (1..=n_max)
+    // One job per n: a scan's length falls from every d code (n = 1) to a few hundred
+    // (n = n_max), and rayon's halving split of the range left one thread the heavy low n
+    // (1.7 : 1 CPU between the two threads on the defaults); single-n jobs are stolen
+    // one by one and even out.
+    let scans: Vec<NScan> = (1..n_max + 1)
         .into_par_iter()
+        .with_max_len(1)
         .map(|n| {
             const BLOCK: usize = 4096;
             let mut buf = [0u16; BLOCK];

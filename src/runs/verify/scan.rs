@@ -16,7 +16,7 @@ use rayon::prelude::*;
 /// How `exhaustive` runs.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
-    /// Worker threads (default: every core).
+    /// Worker threads (default: `RAYON_NUM_THREADS` if set, else every core).
     pub threads: Option<usize>,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
