@@ -264,7 +264,7 @@ fn t_finer_than_the_coefficient_grid() {
         ..Default::default()
     })
     .unwrap();
-    let f = &d.xl().fmt;
+    let f = &d.back.explog().expect("an explog design").fmt;
     assert!(f.log.t.frac_bits > f.log.fc && f.exp.t.frac_bits > f.exp.fc);
     cosim_both("t-finer", &["--log-frac", "18", "--exp-frac", "10"]);
 }

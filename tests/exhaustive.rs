@@ -5,7 +5,7 @@
 use chebrdf::device::coeffs::Source;
 use chebrdf::device::config::{ArgMode, Config};
 use chebrdf::device::design::Design;
-use chebrdf::runs::verify::{horner_out, monotone};
+use chebrdf::runs::verify::{horner_out, monotone, paper};
 
 fn check(cfg: Config) {
     let d = Design::new(&cfg).unwrap();
@@ -22,7 +22,7 @@ fn check(cfg: Config) {
         "overflow inside the Horner stages"
     );
     // The scan really covered the highlight of every n: at least the codes up to the cut.
-    let covered: i64 = (1..=d.cfg.n_max).map(|n| d.rom.read(n).x_cut).sum();
+    let covered: i64 = (1..=d.cfg.n_max).map(|n| paper(&d).rom.read(n).x_cut).sum();
     assert!(scan.points as i64 >= covered);
 }
 
@@ -57,8 +57,8 @@ fn every_code_past_the_cut_gives_zero_in_core_mode() {
     })
     .unwrap();
     for n in [1, 2, 7, 50, 333, 999, 1000] {
-        let cut = d.rom.read(n).x_cut;
-        for x in cut..=d.fmt.x.max_raw() {
+        let cut = paper(&d).rom.read(n).x_cut;
+        for x in cut..=paper(&d).fmt.x.max_raw() {
             assert_eq!(horner_out(&d, x, n).out, 0, "n {n} x {x}");
         }
         assert!(

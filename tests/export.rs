@@ -5,7 +5,9 @@
 
 use chebrdf::device::config::{ArgMode, Config, Micro};
 use chebrdf::device::design::Design;
+use chebrdf::device::units::Back;
 use chebrdf::rtl::export::{self, MANIFEST};
+use chebrdf::runs::verify::paper;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -236,13 +238,13 @@ fn rom_hex_holds_the_packed_words() {
     let layout = &m["files"]["rom.hex"]["layout"];
     let text = String::from_utf8(read(&dir.join("rom.hex"))).unwrap();
     assert_eq!(text.lines().count(), 64);
-    for (line, w) in text.lines().zip(&d.rom.words) {
+    for (line, w) in text.lines().zip(&paper(&d).rom.words) {
         let f = decode(line, layout);
-        let packed = d.rom.pack(w);
+        let packed = paper(&d).rom.pack(w);
         assert_eq!(packed.len() as u64, layout["width"].as_u64().unwrap());
-        assert_eq!(get(&f, "a"), d.rom.ab.to_bits(w.a));
-        assert_eq!(get(&f, "b"), d.rom.ab.to_bits(w.b));
-        assert_eq!(get(&f, "c"), d.rom.c.to_bits(w.c));
+        assert_eq!(get(&f, "a"), paper(&d).rom.ab.to_bits(w.a));
+        assert_eq!(get(&f, "b"), paper(&d).rom.ab.to_bits(w.b));
+        assert_eq!(get(&f, "c"), paper(&d).rom.c.to_bits(w.c));
         assert_eq!(get(&f, "e"), w.e as u64);
         assert_eq!(get(&f, "x_cut"), w.x_cut as u64);
         // the line is Rom::pack's bit string
@@ -251,8 +253,8 @@ fn rom_hex_holds_the_packed_words() {
         assert_eq!(u128::from_str_radix(line, 16).unwrap(), value);
     }
     assert_eq!(param(&dir, "REFLECTED"), 1);
-    assert_eq!(param(&dir, "C_SIGNED"), d.fmt.c.signed as i64);
-    assert_eq!(param(&dir, "ROM_W"), d.rom.word_bits() as i64);
+    assert_eq!(param(&dir, "C_SIGNED"), paper(&d).fmt.c.signed as i64);
+    assert_eq!(param(&dir, "ROM_W"), paper(&d).rom.word_bits() as i64);
 }
 
 #[test]
@@ -476,7 +478,7 @@ fn explog_sets_hold_the_segment_tables() {
         ..Config::default()
     };
     let d = Design::new(&cfg).unwrap();
-    let xl = d.xl();
+    let xl = d.back.explog().expect("an explog design");
     for (file, table, pre) in [
         ("log_rom.hex", &xl.log.table, "LOG"),
         ("exp_rom.hex", &xl.exp.table, "EXP"),
@@ -573,12 +575,12 @@ fn the_fast_hex_writer_writes_the_old_formatting() {
         let d = Design::new(&cfg).unwrap();
         layouts.push(export::stim_layout(&d));
         layouts.push(export::expect_layout(&d));
-        match &d.explog {
-            Some(x) => {
+        match &d.back {
+            Back::Explog(x) => {
                 layouts.push(export::seg_layout(&x.log.table.layout));
                 layouts.push(export::seg_layout(&x.exp.table.layout));
             }
-            None => layouts.push(export::rom_layout(&d)),
+            Back::Paper(p) => layouts.push(export::rom_layout(&p.rom)),
         }
     }
     for _ in 0..200 {

@@ -8,8 +8,9 @@
 //! widths.
 
 use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, RoundingPoints, Unit};
+use chebrdf::device::datapath::StageKind;
 use chebrdf::device::datapath::{Input, Token, flag};
-use chebrdf::device::design::{Design, StageKind};
+use chebrdf::device::design::Design;
 use chebrdf::hw::clock::{Inputs, Pipeline};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use chebrdf::models::cycle::Driver;
@@ -64,10 +65,10 @@ proptest! {
     fn fast_horner_equals_reference_stages(cfg in config(), seed in any::<u64>()) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
         // The paper unit's stages (the explog unit's are held by `explog_from_d` below).
-        if d.explog.is_some() { return Ok(()) }
+        if d.back.explog().is_some() { return Ok(()) }
         let fast = Fast::new(&d);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let x_max = d.fmt.x.max_raw();
+        let x_max = d.back.paper().unwrap().fmt.x.max_raw();
         for _ in 0..2000 {
             let n = (rng.next_u64() % (d.cfg.n_max as u64 + 2)) as u32;
             let x = (rng.next_u64() % (x_max as u64 + 1)) as i64;
@@ -95,7 +96,7 @@ proptest! {
     fn fast_argument_unit_equals_reference_stages(cfg in config(), seed in any::<u64>()) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
         // The paper unit's stages (the explog unit's are held by `explog_from_d` below).
-        if d.explog.is_some() { return Ok(()) }
+        if d.back.explog().is_some() { return Ok(()) }
         if d.cfg.arg == ArgMode::Core {
             return Ok(());
         }
@@ -120,7 +121,7 @@ proptest! {
     #[test]
     fn fast_explog_equals_reference_stages(cfg in config(), seed in any::<u64>()) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
-        if d.explog.is_none() { return Ok(()) }
+        if d.back.paper().is_some() { return Ok(()) }
         let fast = Fast::new(&d);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let (lo, hi) = (d.fmt.d.min_raw(), d.fmt.d.max_raw());
@@ -297,7 +298,7 @@ fn core_mode_exhaustive_at_small_widths() {
                     let fast = Fast::new(&d);
                     let mut all = Vec::new();
                     for n in 0..(1u32 << d.w_n()) {
-                        for x in 0..=d.fmt.x.max_raw() {
+                        for x in 0..=d.back.paper().unwrap().fmt.x.max_raw() {
                             let inp = Input {
                                 x,
                                 n,
@@ -495,7 +496,7 @@ fn every_kernel_bit_exact_on_boundary_inputs() {
                 ..Config::default()
             };
             let Ok(d) = Design::new(&cfg) else { continue };
-            let (vin, x) = (d.fmt.vin, d.fmt.x);
+            let (vin, x) = (d.fmt.vin, d.back.paper().map_or(d.fmt.vin, |p| p.fmt.x));
             let vs = [
                 vin.min_raw(),
                 vin.min_raw() + 1,
@@ -543,7 +544,7 @@ fn every_kernel_bit_exact_on_boundary_inputs() {
                         assert_eq!(*c as i64, want[j], "{k} {cfg:?} {:?}", ins[j]);
                     }
                 }
-                if d.explog.is_some() {
+                if d.back.explog().is_some() {
                     // The unit from d on over both ends of the d format.
                     let (lo, hi) = (d.fmt.d.min_raw(), d.fmt.d.max_raw());
                     for (d0, n) in [(lo, 1), (hi - 1000, d.cfg.n_max), (hi - 1000, 0)] {

@@ -9,7 +9,7 @@ use chebrdf::inputs::source::SampleSource;
 use chebrdf::inputs::workload::{Sample, Workload};
 use chebrdf::models::{golden, ideal};
 use chebrdf::runs::sim;
-use chebrdf::runs::verify::{horner_out, monotone};
+use chebrdf::runs::verify::{horner_out, monotone, paper};
 
 fn design(model: FrontEnd, arg: ArgMode) -> Design {
     Design::new(&Config {
@@ -185,13 +185,13 @@ fn the_output_clamps_to_zero_at_the_parabola_crossing_never_wraps() {
     })
     .unwrap();
     for n in [1, 10, 100, 1000] {
-        let w = d.rom.read(n);
+        let w = paper(&d).rom.read(n);
         assert_eq!(horner_out(&d, w.x_cut, n).out, 0);
         assert!(horner_out(&d, w.x_cut - 1, n).out <= 2, "n {n}");
         // and the crossing is the float parabola's root (to a code).
-        let e = &d.rom.entries[n as usize - 1];
+        let e = &paper(&d).rom.entries[n as usize - 1];
         assert!(
-            (d.fmt.x.to_f64(w.x_cut) - e.x_cut).abs() <= d.fmt.x.lsb(),
+            (paper(&d).fmt.x.to_f64(w.x_cut) - e.x_cut).abs() <= paper(&d).fmt.x.lsb(),
             "n {n}"
         );
     }
@@ -208,7 +208,7 @@ fn at_the_interval_end_the_device_tracks_the_algorithm() {
     })
     .unwrap();
     for n in [1, 10, 100, 1000] {
-        let e = d.rom.entries[n as usize - 1];
+        let e = paper(&d).rom.entries[n as usize - 1];
         let s = Sample::Core { x: e.x_end, exp: n };
         let (out, _) = run(&d, &s);
         let alg = ideal::algorithm(&d, &s) * 255.0;
@@ -234,12 +234,15 @@ fn largest_exponent_and_coefficient_fit_their_formats() {
         ..Config::default()
     };
     let d = Design::new(&cfg).unwrap();
-    let w = d.rom.read(cfg.n_max);
+    let w = paper(&d).rom.read(cfg.n_max);
     let s = (w.e as f64).exp2();
-    let a = d.rom.ab.to_f64(w.a) * s * s / d.rom.out_scale;
-    let want = d.rom.entries.last().unwrap().a;
+    let a = paper(&d).rom.ab.to_f64(w.a) * s * s / paper(&d).rom.out_scale;
+    let want = paper(&d).rom.entries.last().unwrap().a;
     assert!(want < -1000.0);
-    assert!((a - want).abs() <= d.rom.ab.lsb() * s * s, "{a} vs {want}");
+    assert!(
+        (a - want).abs() <= paper(&d).rom.ab.lsb() * s * s,
+        "{a} vs {want}"
+    );
     let scan = monotone(&d, 4);
     assert!(scan.violation.is_none());
     assert_eq!(scan.events.saturations, 0);

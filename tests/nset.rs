@@ -11,6 +11,7 @@ use chebrdf::device::config::{ArgMode, Config, FrontEnd};
 use chebrdf::device::design::Design;
 use chebrdf::inputs::workload::parse_csv;
 use chebrdf::rtl::cosim::{self, Simulator};
+use chebrdf::runs::verify::paper;
 use std::path::{Path, PathBuf};
 
 fn chebrdf() -> Command {
@@ -168,9 +169,9 @@ fn sim_on_a_set_is_bit_exact_and_counts_an_index_past_the_set() {
         ..Config::default()
     })
     .unwrap();
-    assert_eq!(set.fmt.ab, full.fmt.ab);
+    assert_eq!(paper(&set).fmt.ab, paper(&full).fmt.ab);
     for (i, n) in [8u32, 32, 128, 512, 1000].into_iter().enumerate() {
-        assert_eq!(set.rom.read(i as u32), full.rom.read(n));
+        assert_eq!(paper(&set).rom.read(i as u32), paper(&full).rom.read(n));
     }
 }
 

@@ -7,7 +7,7 @@ use chebrdf::device::config::{ArgMode, Config, FrontEnd, RoundingPoints};
 use chebrdf::device::datapath::Input;
 use chebrdf::device::design::Design;
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
-use chebrdf::runs::verify::{self, Options, input_for_d};
+use chebrdf::runs::verify::{self, Options, input_for_d, paper};
 
 fn opts() -> Options {
     Options {
@@ -35,7 +35,7 @@ fn core_mode_report_equals_brute_force() {
         .unwrap();
         let rep = verify::exhaustive(&d, &opts()).unwrap();
         assert!(rep.pass, "{:?}", rep.failures);
-        let codes = d.fmt.x.max_raw() + 1;
+        let codes = paper(&d).fmt.x.max_raw() + 1;
         assert_eq!(rep.horner_points, codes as u64 * 30);
         assert_eq!(rep.golden_points, rep.horner_points);
         assert_eq!(rep.per_n.len(), 30);
@@ -53,7 +53,7 @@ fn core_mode_report_equals_brute_force() {
                     .out;
                 assert!(out <= prev, "the reference itself rose: n {} x {x}", p.n);
                 prev = out;
-                let c = (x as f64 * d.fmt.x.lsb()).cos();
+                let c = (x as f64 * paper(&d).fmt.x.lsb()).cos();
                 let ideal = if c > 0.0 { c.powi(p.n as i32) } else { 0.0 };
                 e_n = e_n.max((out as f64 - ideal * full(&d)).abs());
             }

@@ -21,7 +21,8 @@
 use crate::Result;
 use crate::cost::{Block, Part, StageLogic, T_REG_NS};
 use crate::device::config::Micro;
-use crate::device::design::{Cut, Design, StageKind};
+use crate::device::datapath::StageKind;
+use crate::device::design::{Cut, Design};
 
 /// Number of parallel paths of a stage's logic (its masks).
 pub const fn paths(kind: StageKind) -> usize {
@@ -32,59 +33,9 @@ pub const fn paths(kind: StageKind) -> usize {
 }
 
 /// The logic of stage `kind` of `d` as segments (the ROM's read delay on horner1's first,
-/// the clamp on the last stage's last).
+/// the clamp on the last stage's last): the front end's or the unit's own.
 pub fn logic(d: &Design, kind: StageKind) -> StageLogic {
-    let c = &d.cfg;
-    let f = &d.fmt;
-    let r = &c.rounding;
-    let ovf = c.overflow;
-    let sat = ovf == crate::hw::fixed_point::Overflow::Saturate;
-    let clamp = |w_y| crate::device::blocks::clamp::cost(w_y, f.out.width());
-    match kind {
-        StageKind::Dot | StageKind::DotLn | StageKind::DotVr => {
-            crate::device::blocks::dot_product::cost(f.vin, f.d, r.dot, ovf)
-        }
-        StageKind::Reflect => crate::device::blocks::reflect::cost(f.d, f.vin, r.reflect, ovf),
-        StageKind::AngleRoot => d.angle.cost(f, r, ovf).0,
-        StageKind::AngleX => d.angle.cost(f, r, ovf).1,
-        StageKind::CosineT => {
-            StageLogic::whole(crate::device::blocks::cosine_unit::cost(f.d, f.x, r.x, ovf))
-        }
-        StageKind::Fetch => StageLogic::whole(Block::NONE),
-        StageKind::Horner1 | StageKind::Horner2 => {
-            let max_e = d.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
-            let (h1, h2) = d.horner.cost(f, c.micro, max_e, r, ovf);
-            if kind == StageKind::Horner1 {
-                // The ROM's output register starts horner1's path.
-                let mut h1 = h1;
-                h1.paths[0][0].block.delay_ns += d.rom.cost(d.w.w_n).1.delay_ns;
-                h1
-            } else {
-                h2.then(clamp(f.y.width()))
-            }
-        }
-        StageKind::LogNorm | StageKind::LogT | StageKind::LogL => {
-            let (n, t, l) = d.xl().log.cost(sat, r.log);
-            match kind {
-                StageKind::LogNorm => n,
-                StageKind::LogT => t,
-                _ => l,
-            }
-        }
-        StageKind::MulN => {
-            let x = d.xl();
-            x.mul.cost(x.fmt.l, d.w.w_n, x.fmt.p, r.p, sat)
-        }
-        StageKind::ExpT | StageKind::ExpY => {
-            let x = d.xl();
-            let (t, y) = x.exp.cost(x.fmt.y, r.exp, r.out, sat);
-            if kind == StageKind::ExpT {
-                t
-            } else {
-                y.then(clamp(x.fmt.y.width()))
-            }
-        }
-    }
+    d.stage_logic(kind)
 }
 
 /// The combinational budget of one period at `target_mhz` on `part`, in HX8K ns.
@@ -231,27 +182,9 @@ pub fn added_register_bits(l: &StageLogic, cut: &Cut, through: u32) -> u32 {
     bits + (cut.depth as u32 - 1) * (through + 1)
 }
 
-/// The fields that pass through stage `kind` untouched (brdf_unit.v's side registers: the
-/// exponent until it is used, the flags, the vectors a later stage reads).
+/// The fields that pass through stage `kind` untouched (the RTL's side registers).
 pub fn through_bits(d: &Design, kind: StageKind) -> u32 {
-    let f = &d.fmt;
-    let (w_in, w_n) = (f.vin.width(), d.w.w_n);
-    match kind {
-        StageKind::Dot | StageKind::DotVr => w_n,
-        StageKind::DotLn => w_n + 9 * w_in,
-        StageKind::Reflect => w_n + 3 * w_in,
-        StageKind::AngleRoot | StageKind::AngleX => w_n + 1,
-        StageKind::CosineT | StageKind::Fetch | StageKind::LogNorm => 0,
-        StageKind::Horner1 => 1 + f.c.width(),
-        StageKind::Horner2 | StageKind::ExpT => 2,
-        StageKind::LogT => {
-            let x = &d.xl().fmt;
-            x.k.width() + x.r_log.width() + x.log.w_c + 1 + w_n
-        }
-        StageKind::LogL => d.xl().fmt.k.width() + 1 + w_n,
-        StageKind::MulN => 1,
-        StageKind::ExpY => 2 + d.xl().fmt.i.width(),
-    }
+    d.through_bits(kind)
 }
 
 #[cfg(test)]

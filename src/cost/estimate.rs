@@ -15,8 +15,8 @@
 //! the path of the stage after the read (`horner1`).
 
 use crate::cost::{self, Cost, Part, RomKind, cuts};
-use crate::device::config::ArgMode;
-use crate::device::design::{Design, StageKind};
+use crate::device::design::Design;
+use crate::device::units::{Back, Paper};
 use crate::hw::clock::initiation_interval;
 use serde::Serialize;
 
@@ -102,56 +102,17 @@ pub struct Estimate {
     pub stages: Vec<StageEstimate>,
 }
 
-/// Bits of the register that ends `kind` (brdf_unit.v's `<stage>_*` registers). `c_bits`:
-/// the live bits of C that `horner1` carries to `horner2`.
-fn register_bits(d: &Design, kind: StageKind, c_bits: u32) -> u32 {
-    let f = &d.fmt;
-    let (w_in, w_d, w_n) = (f.vin.width(), f.d.width(), d.w.w_n);
-    let valid = 1;
-    valid
-        + match kind {
-            StageKind::Dot | StageKind::DotVr => w_d + w_n,
-            StageKind::DotLn => w_d + w_n + 9 * w_in,
-            StageKind::Reflect => 6 * w_in + w_n,
-            StageKind::AngleRoot => f.s.width() + f.q.width() + 1 + w_n,
-            StageKind::AngleX | StageKind::CosineT => f.x.width() + 1,
-            StageKind::Fetch => f.x.width(),
-            // xs, t, beyond, back (constant in core mode), C.
-            StageKind::Horner1 => {
-                f.xs.width() + f.t.width() + 1 + (d.cfg.arg != ArgMode::Core) as u32 + c_bits
-            }
-            StageKind::Horner2 | StageKind::ExpY => f.out.width(),
-            // The explog registers (rtl_model/brdf_explog.v): each stage's fields, `n` until
-            // mul_n, the kill flags after it.
-            StageKind::LogNorm => {
-                let x = &d.xl().fmt;
-                x.k.width() + x.r_log.width() + x.log.word_bits() + 2 + w_n
-            }
-            StageKind::LogT => {
-                let x = &d.xl().fmt;
-                x.log.t.width() + x.k.width() + x.r_log.width() + x.log.w_c + 1 + w_n
-            }
-            StageKind::LogL => d.xl().fmt.l.width() + 1 + w_n,
-            StageKind::MulN => d.xl().fmt.p.width() + 2,
-            StageKind::ExpT => {
-                let x = &d.xl().fmt;
-                x.i.width() + x.r_exp.width() + x.exp.w_c + x.exp.t.width() + 1
-            }
-        }
-}
-
 /// The estimate of `d` on `part` (the cuts of `d` were chosen for `d.cfg.part()`; another
 /// part times the same structure).
 pub fn estimate(d: &Design, part: Part) -> Estimate {
-    let f = &d.fmt;
-    let (rom_kind, rom_block) = d.rom.cost(d.w.w_n);
-    let live = d.rom.live_bits();
-    let live_total: u32 = live.iter().sum();
-    // C's register: its live bits, and one for a constant-one bit masked by `bad`.
-    let c_bits = live[2] + (live[2] < f.c.width()) as u32;
-    // The ROM (array, address check, mask) is reported apart from the logic: Yosys's CMOS
-    // count sees it as a black box.
-    let rom_ge_array = rom_block.cost.ge;
+    // The paper unit's ROM (array, address check, mask) is reported apart from the logic:
+    // Yosys's CMOS count sees it as a black box. The explog unit's tables are LUTs inside
+    // its stages.
+    let paper = match &d.back {
+        Back::Paper(p) => Some((p, p.rom.cost(d.w.w_n))),
+        Back::Explog(_) => None,
+    };
+    let rom_ge_array = paper.as_ref().map_or(0.0, |(_, (_, b))| b.cost.ge);
 
     let mut stages = Vec::new();
     let mut total = Cost::ZERO;
@@ -160,13 +121,12 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         let logic = cuts::logic(d, kind);
         let mut b = logic.block();
         // The ROM is read by the argument stage; its output register starts horner1's path.
-        if matches!(
-            kind,
-            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch
-        ) {
-            b.cost += rom_block.cost;
+        if let Some((_, (_, rom))) = &paper
+            && Paper::reads_rom(kind)
+        {
+            b.cost += rom.cost;
         }
-        let mut bits = register_bits(d, kind, c_bits);
+        let mut bits = d.register_bits(kind);
         let mut sub_paths_ns = Vec::new();
         let mut path = part.path_ns(&b);
         if cut.depth > 1 {
@@ -194,8 +154,10 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         .max_by(|a, b| a.path_ns.total_cmp(&b.path_ns))
         .expect("a design has stages");
     let mut ice40 = part.cells(&total);
-    if part == Part::Ecp5 && d.explog.is_none() && rom_kind == RomKind::Bram {
-        ice40.bram = cost::dp16kd_blocks(d.rom.words.len() as u64, live_total);
+    if let Some((p, (RomKind::Bram, _))) = &paper
+        && part == Part::Ecp5
+    {
+        ice40.bram = cost::dp16kd_blocks(p.rom.words.len() as u64, p.rom.live_bits().iter().sum());
     }
     let (lut_cap, bram_cap) = part.capacity();
     Estimate {
@@ -211,9 +173,9 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         fits: ice40.lut4 <= lut_cap as u64
             && ice40.bram <= bram_cap as u64
             && ice40.dsp <= part.dsp_capacity() as u64,
-        rom: match &d.explog {
+        rom: match &d.back {
             // The two segment tables, in LUTs.
-            Some(x) => RomEstimate {
+            Back::Explog(x) => RomEstimate {
                 words: (x.log.table.words.len() + x.exp.table.words.len()) as u64,
                 word_bits: x.fmt.log.word_bits().max(x.fmt.exp.word_bits()),
                 live_bits: x.fmt.log.word_bits() + x.fmt.exp.word_bits(),
@@ -221,11 +183,11 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
                 bram: 0,
                 ge: 0.0,
             },
-            None => RomEstimate {
-                words: d.rom.words.len() as u64,
-                word_bits: d.rom.word_bits(),
-                live_bits: live_total,
-                kind: rom_kind,
+            Back::Paper(p) => RomEstimate {
+                words: p.rom.words.len() as u64,
+                word_bits: p.rom.word_bits(),
+                live_bits: p.rom.live_bits().iter().sum(),
+                kind: p.rom.cost(d.w.w_n).0,
                 bram: ice40.bram,
                 ge: rom_ge_array,
             },
@@ -329,7 +291,7 @@ pub fn summary(d: &Design, e: &Estimate) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::device::config::{Config, Micro};
+    use crate::device::config::{ArgMode, Config, Micro};
 
     fn est(cfg: Config) -> Estimate {
         estimate(&Design::new(&cfg).unwrap(), Part::Hx8k)

@@ -1,6 +1,8 @@
-//! The device's datapath: the blocks in pipeline order, each stage a pure function of the
-//! token in the register before it. The bit-true model runs the stages back to back; the
-//! cycle-accurate model (`cycle`) runs the same stages through the clocking machinery.
+//! The device's datapath: its stages in pipeline order ([`StageKind`], [`stage_list`]),
+//! each a pure function of the token in the register before it ([`Token`]; the
+//! evaluation is `Design::eval_stage`, from the front end's and the unit's blocks). The
+//! bit-true model runs the stages back to back; the cycle-accurate model (`cycle`) runs the
+//! same stages through the clocking machinery.
 //!
 //! ```text
 //!  blinn:  N,H,n --[dot]--|r|--+
@@ -19,15 +21,13 @@
 //! the latency is then the number of registers, the interval does not change.
 
 use crate::device::blocks::angle_unit::Root;
-use crate::device::blocks::clamp::clamp;
 use crate::device::blocks::coeff_rom::Word;
 use crate::device::blocks::exp2_unit::Split;
 use crate::device::blocks::horner::Step1;
 use crate::device::blocks::log2_unit::Norm;
-use crate::device::config::{ArgMode, FrontEnd};
-use crate::device::design::{Design, StageKind};
-use crate::hw::clock::Kernel;
-use crate::hw::fixed_point::{Events, Overflow};
+use crate::device::config::{ArgMode, FrontEnd, Unit};
+use crate::hw::fixed_point::Events;
+use serde::Serialize;
 
 /// The input port values, as codes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -109,148 +109,116 @@ pub struct ExplogSignals {
     pub et: i64,
 }
 
-impl Design {
-    /// One stage's logic, on one sample: the blocks of `device::blocks`, compiled in
-    /// `Design::new`, with the flags and events the token collects.
-    #[inline]
-    pub fn eval_stage(&self, kind: StageKind, t: &Token) -> Token {
-        let mut o = *t;
-        self.run_stage(kind, &mut o);
-        o
-    }
+/// One pipeline stage: a block of combinational logic followed by its register.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StageKind {
+    /// Blinn: `d = N . H`.
+    Dot,
+    /// Phong: `ln = L . N`.
+    DotLn,
+    /// Phong: `R = 2 ln N - L`.
+    Reflect,
+    /// Phong: `d = V . R`.
+    DotVr,
+    /// Angle unit stage 1: clamp, square root, correction polynomial.
+    AngleRoot,
+    /// Angle unit stage 2: `x = s (1 + q)`, and the ROM read.
+    AngleX,
+    /// Cosine unit: `t = 1 - d`, and the ROM read.
+    CosineT,
+    /// Core mode: registers the `x` port, and the ROM read.
+    Fetch,
+    /// Horner step 1: cut comparator, scale, `t = A x' + B`.
+    Horner1,
+    /// Horner step 2: `y = t x' + C`, output rounding and clamp.
+    Horner2,
+    /// Explog: clamp, normalise `c = m 2^-k`, read the log2 segment.
+    LogNorm,
+    /// Explog: the log2 table's Horner step 1.
+    LogT,
+    /// Explog: its step 2, and `L = l - k`.
+    LogL,
+    /// Explog: `P = n L`.
+    MulN,
+    /// Explog: split `P`, read the exp2 segment, Horner step 1.
+    ExpT,
+    /// Explog: Horner step 2, the shift by the integer part, output rounding and clamp.
+    ExpY,
+}
 
-    /// [`Design::eval_stage`] in place: a stage writes only its own outputs (and ORs its
-    /// flags), so the token it reads and the one it writes can be the same.
-    #[inline]
-    fn run_stage(&self, kind: StageKind, o: &mut Token) {
-        let mut ev = 0i64;
-        let v = &o.input.v;
-        match kind {
-            StageKind::Dot => o.d = self.dot.eval(&v[0], &v[1], &mut ev),
-            StageKind::DotLn => o.ln = self.dot.eval(&v[1], &v[0], &mut ev),
-            StageKind::Reflect => o.r = self.reflect.eval(o.ln, &v[0], &v[1], &mut ev),
-            StageKind::DotVr => o.d = self.dot.eval(&v[2], &o.r, &mut ev),
-            StageKind::AngleRoot => {
-                o.root = self.angle.root(o.d, &mut ev);
-                o.flags |=
-                    flag::one(o.root.back, flag::BACK) | flag::one(o.root.clamped, flag::D_CLAMPED);
-            }
-            StageKind::AngleX => {
-                o.x = self.angle.angle(o.root.s, o.root.q, &mut ev);
-                self.read_rom(o);
-            }
-            StageKind::CosineT => {
-                let c = self.cosine.eval(o.d, &mut ev);
-                o.x = c.t;
-                o.flags |= flag::one(c.back, flag::BACK) | flag::one(c.clamped, flag::D_CLAMPED);
-                self.read_rom(o);
-            }
-            StageKind::Fetch => {
-                o.x = o.input.x;
-                self.read_rom(o);
-            }
-            StageKind::Horner1 => {
-                o.step1 = self.horner.step1(o.x, &o.rom, &mut ev);
-                o.flags |= flag::one(o.step1.beyond, flag::BEYOND);
-            }
-            StageKind::Horner2 => {
-                o.y = self.horner.step2(&o.step1, o.rom.c, &mut ev);
-                let kill = o.flags & (flag::BACK | flag::BEYOND) != 0;
-                o.out = clamp(o.y, kill, self.w.w_out);
-            }
-            StageKind::LogNorm => {
-                let n = self.xl().log.norm(o.d);
-                o.flags |= flag::one(n.back, flag::BACK) | flag::one(n.clamped, flag::D_CLAMPED);
-                o.xl.norm = n;
-            }
-            StageKind::LogT => o.xl.lt = self.xl().log.step1(&o.xl.norm, &mut ev),
-            StageKind::LogL => {
-                let n = &o.xl.norm;
-                o.xl.l = self.xl().log.step2(o.xl.lt, n.r, n.seg.c, n.k, &mut ev);
-            }
-            StageKind::MulN => {
-                let (p, bad) = self.xl().mul.eval(o.xl.l, o.input.n as i64, &mut ev);
-                o.xl.p = p;
-                o.flags |= flag::one(bad, flag::N_BAD);
-            }
-            StageKind::ExpT => {
-                let s = self.xl().exp.split(o.xl.p);
-                o.xl.et = self.xl().exp.step1(&s, &mut ev);
-                o.flags |= flag::one(s.beyond, flag::BEYOND);
-                o.xl.split = s;
-            }
-            StageKind::ExpY => {
-                let s = &o.xl.split;
-                o.y = self.xl().exp.step2(o.xl.et, s.r, s.seg.c, s.i, &mut ev);
-                let kill = o.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
-                o.out = clamp(o.y, kill, self.w.w_out);
-            }
-        }
-        o.events.add(Events::of(ev as u32, self.wraps()));
-    }
-
-    /// Whether the design's requantisation points wrap (else they saturate).
-    pub fn wraps(&self) -> bool {
-        self.cfg.overflow == Overflow::Wrap
-    }
-
-    fn read_rom(&self, o: &mut Token) {
-        let (word, bad) = self.rom.read_lanes(o.input.n as i64);
-        o.rom = word;
-        o.flags |= flag::one(bad, flag::N_BAD);
-    }
-
-    /// The bit-true model: every stage in order, no timing.
-    pub fn eval(&self, input: &Input) -> Token {
-        let mut t = Token {
-            input: *input,
-            ..Token::default()
-        };
-        for &k in &self.stages {
-            self.run_stage(k, &mut t);
-        }
-        t
-    }
-
-    /// Whether the front end is used (not in the paper unit's core mode).
-    pub fn has_vectors(&self) -> bool {
-        self.explog.is_some() || self.cfg.arg != ArgMode::Core
-    }
-
-    /// Number of input vectors on the port (0 in core mode).
-    pub fn input_vectors(&self) -> usize {
-        match (self.cfg.arg, self.cfg.model) {
-            (ArgMode::Core, _) if self.explog.is_none() => 0,
-            (_, FrontEnd::Blinn) => 2,
-            (_, FrontEnd::Phong) => 3,
+impl StageKind {
+    pub const fn name(&self) -> &'static str {
+        match self {
+            StageKind::Dot => "dot",
+            StageKind::DotLn => "dot_ln",
+            StageKind::Reflect => "reflect",
+            StageKind::DotVr => "dot_vr",
+            StageKind::AngleRoot => "angle_root",
+            StageKind::AngleX => "angle_x",
+            StageKind::CosineT => "cosine_t",
+            StageKind::Fetch => "fetch",
+            StageKind::Horner1 => "horner1",
+            StageKind::Horner2 => "horner2",
+            StageKind::LogNorm => "log_norm",
+            StageKind::LogT => "log_t",
+            StageKind::LogL => "log_l",
+            StageKind::MulN => "mul_n",
+            StageKind::ExpT => "exp_t",
+            StageKind::ExpY => "exp_y",
         }
     }
 }
 
-/// The clocked datapath: one register per entry of `Design::registers`. A cut stage's
-/// registers before its last carry the token along (the RTL's hold the block's partial
-/// results there, which no port shows); its last computes the stage, so that every value
-/// a port or a stage register shows appears on the cycle the RTL's does.
-impl Kernel for &Design {
-    type Token = Token;
-    fn depth(&self) -> usize {
-        self.registers.len()
-    }
-    #[inline]
-    fn eval(&self, reg: usize, input: &Token) -> Token {
-        let mut o = *input;
-        self.eval_into(reg, input, &mut o);
-        o
-    }
-    #[inline]
-    fn eval_into(&self, reg: usize, input: &Token, out: &mut Token) {
-        *out = *input;
-        let (stage, last) = self.registers[reg];
-        if last {
-            self.run_stage(self.stages[stage], out);
+/// Largest number of stages of any configuration (phong, explog).
+pub const MAX_DEPTH: usize = 9;
+
+/// The stages of a configuration, in order, and their number. A `const fn`, so that the fast
+/// kernels can fix the stage list at compile time from the same definition.
+pub const fn stage_list(
+    unit: Unit,
+    model: FrontEnd,
+    arg: ArgMode,
+) -> ([StageKind; MAX_DEPTH], usize) {
+    use StageKind::*;
+    let mut s = [Fetch; MAX_DEPTH];
+    let mut n = 0;
+    if matches!(unit, Unit::Explog) || !matches!(arg, ArgMode::Core) {
+        if matches!(model, FrontEnd::Phong) {
+            s[0] = DotLn;
+            s[1] = Reflect;
+            s[2] = DotVr;
+            n = 3;
+        } else {
+            s[0] = Dot;
+            n = 1;
         }
     }
-    fn resource(&self, stage: usize) -> Option<&'static str> {
-        Design::resource(self, stage)
+    if matches!(unit, Unit::Explog) {
+        let tail = [LogNorm, LogT, LogL, MulN, ExpT, ExpY];
+        let mut i = 0;
+        while i < tail.len() {
+            s[n + i] = tail[i];
+            i += 1;
+        }
+        return (s, n + tail.len());
     }
+    match arg {
+        ArgMode::Angle => {
+            s[n] = AngleRoot;
+            s[n + 1] = AngleX;
+            n += 2;
+        }
+        ArgMode::Cosine => {
+            s[n] = CosineT;
+            n += 1;
+        }
+        ArgMode::Core => {
+            s[n] = Fetch;
+            n += 1;
+        }
+    }
+    s[n] = Horner1;
+    s[n + 1] = Horner2;
+    (s, n + 2)
 }

@@ -5,13 +5,14 @@
 //! estimate as much as the runs and the RTL tools) names a design the same way.
 
 use crate::device::design::Design;
+use crate::device::units::Back;
 use std::fmt::Write as _;
 
 /// One line naming the configuration.
 pub fn short(d: &Design) -> String {
     let c = &d.cfg;
     let w = &d.w;
-    if let Some(x) = &d.explog {
+    if let Back::Explog(x) = &d.back {
         let e = &x.w;
         return format!(
             "config: explog {} n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
@@ -58,7 +59,7 @@ pub fn every_setting(d: &Design) -> String {
         let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
         s += &format!(" n_set={}", list.join(","));
     }
-    if let Some(x) = &d.explog {
+    if let Back::Explog(x) = &d.back {
         let (w, r) = (&x.w, &d.cfg.rounding);
         let _ = write!(
             s,

@@ -1,91 +1,20 @@
-//! The resolved device: a validated configuration with the format of every signal, the
-//! quantised coefficient ROM, every block compiled for its formats, the list of pipeline
-//! stages and, pipelined to a clock (`target_mhz`), where each stage's block is cut into
-//! clocked sub-stages (`Cut`, chosen by `cost::cuts`; `registers` lists them in order).
-//! Every model (bit-true, cycle-accurate, float golden, exporters, cost) works from a
-//! `Design`, so they cannot disagree about a format.
+//! The resolved device: a validated configuration with the shared formats, the front end
+//! (`front`), the unit behind it (`units::Back`: the paper unit's ROM and blocks, or the
+//! explog unit's), the list of pipeline stages and, pipelined to a clock (`target_mhz`),
+//! where each stage's block is cut into clocked sub-stages (`Cut`, chosen by `cost::cuts`;
+//! `registers` lists them in order). Every model (bit-true, cycle-accurate, float golden,
+//! exporters, cost) works from a `Design`, so they cannot disagree about a format.
 
 use crate::Result;
-use crate::device::blocks::angle_unit::AngleUnit;
-use crate::device::blocks::coeff_rom::Rom;
-use crate::device::blocks::cosine_unit::CosineUnit;
-use crate::device::blocks::dot_product::{self, DotProduct};
-use crate::device::blocks::exp2_unit::Exp2Unit;
-use crate::device::blocks::horner::Horner;
-use crate::device::blocks::log2_unit::Log2Unit;
-use crate::device::blocks::mul_n::MulN;
-use crate::device::blocks::reflect::{self, Reflect};
-use crate::device::coeffs;
-use crate::device::config::{
-    ArgMode, Config, ExplogWidths, FrontEnd, Micro, Unit, Widths, bits_for, check_mantissa,
-};
-use crate::device::formats::{ExplogFormats, Formats, bits_of};
-use crate::hw::fixed_point::Format;
+use crate::cost::StageLogic;
+use crate::device::config::{Config, FrontEnd, Micro, Widths};
+use crate::device::datapath::{Input, StageKind, Token, stage_list};
+use crate::device::formats::Formats;
+use crate::device::front::Front;
+use crate::device::units::Back;
+use crate::hw::clock::Kernel;
+use crate::hw::fixed_point::{Events, Format, Overflow};
 use serde::Serialize;
-
-/// One pipeline stage: a block of combinational logic followed by its register.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StageKind {
-    /// Blinn: `d = N . H`.
-    Dot,
-    /// Phong: `ln = L . N`.
-    DotLn,
-    /// Phong: `R = 2 ln N - L`.
-    Reflect,
-    /// Phong: `d = V . R`.
-    DotVr,
-    /// Angle unit stage 1: clamp, square root, correction polynomial.
-    AngleRoot,
-    /// Angle unit stage 2: `x = s (1 + q)`, and the ROM read.
-    AngleX,
-    /// Cosine unit: `t = 1 - d`, and the ROM read.
-    CosineT,
-    /// Core mode: registers the `x` port, and the ROM read.
-    Fetch,
-    /// Horner step 1: cut comparator, scale, `t = A x' + B`.
-    Horner1,
-    /// Horner step 2: `y = t x' + C`, output rounding and clamp.
-    Horner2,
-    /// Explog: clamp, normalise `c = m 2^-k`, read the log2 segment.
-    LogNorm,
-    /// Explog: the log2 table's Horner step 1.
-    LogT,
-    /// Explog: its step 2, and `L = l - k`.
-    LogL,
-    /// Explog: `P = n L`.
-    MulN,
-    /// Explog: split `P`, read the exp2 segment, Horner step 1.
-    ExpT,
-    /// Explog: Horner step 2, the shift by the integer part, output rounding and clamp.
-    ExpY,
-}
-
-impl StageKind {
-    pub const fn name(&self) -> &'static str {
-        match self {
-            StageKind::Dot => "dot",
-            StageKind::DotLn => "dot_ln",
-            StageKind::Reflect => "reflect",
-            StageKind::DotVr => "dot_vr",
-            StageKind::AngleRoot => "angle_root",
-            StageKind::AngleX => "angle_x",
-            StageKind::CosineT => "cosine_t",
-            StageKind::Fetch => "fetch",
-            StageKind::Horner1 => "horner1",
-            StageKind::Horner2 => "horner2",
-            StageKind::LogNorm => "log_norm",
-            StageKind::LogT => "log_t",
-            StageKind::LogL => "log_l",
-            StageKind::MulN => "mul_n",
-            StageKind::ExpT => "exp_t",
-            StageKind::ExpY => "exp_y",
-        }
-    }
-}
-
-/// Largest number of stages of any configuration (phong, explog).
-pub const MAX_DEPTH: usize = 9;
 
 /// Largest latency a configuration's cuts may reach (the port-level models keep a token's
 /// code per register in a ring of this many slots and the valid bits in a `u64`).
@@ -112,72 +41,16 @@ impl Cut {
     }
 }
 
-/// The stages of a configuration, in order, and their number. A `const fn`, so that the fast
-/// kernels can fix the stage list at compile time from the same definition.
-pub const fn stage_list(
-    unit: Unit,
-    model: FrontEnd,
-    arg: ArgMode,
-) -> ([StageKind; MAX_DEPTH], usize) {
-    use StageKind::*;
-    let mut s = [Fetch; MAX_DEPTH];
-    let mut n = 0;
-    if matches!(unit, Unit::Explog) || !matches!(arg, ArgMode::Core) {
-        if matches!(model, FrontEnd::Phong) {
-            s[0] = DotLn;
-            s[1] = Reflect;
-            s[2] = DotVr;
-            n = 3;
-        } else {
-            s[0] = Dot;
-            n = 1;
-        }
-    }
-    if matches!(unit, Unit::Explog) {
-        let tail = [LogNorm, LogT, LogL, MulN, ExpT, ExpY];
-        let mut i = 0;
-        while i < tail.len() {
-            s[n + i] = tail[i];
-            i += 1;
-        }
-        return (s, n + tail.len());
-    }
-    match arg {
-        ArgMode::Angle => {
-            s[n] = AngleRoot;
-            s[n + 1] = AngleX;
-            n += 2;
-        }
-        ArgMode::Cosine => {
-            s[n] = CosineT;
-            n += 1;
-        }
-        ArgMode::Core => {
-            s[n] = Fetch;
-            n += 1;
-        }
-    }
-    s[n] = Horner1;
-    s[n + 1] = Horner2;
-    (s, n + 2)
-}
-
-/// A validated, resolved configuration: its formats, its ROM, and every block compiled for
-/// them. Every model runs these blocks; none holds a format of its own.
+/// A validated, resolved configuration: its formats, its front end and its unit, every
+/// block compiled for them. Every model runs these blocks; none holds a format of its own.
 #[derive(Clone, Debug)]
 pub struct Design {
     pub cfg: Config,
     pub w: Widths,
+    /// The formats every unit shares (`vin`, `d`, `out`); the unit's own are in `back`.
     pub fmt: Formats,
-    pub rom: Rom,
-    pub dot: DotProduct,
-    pub reflect: Reflect,
-    pub angle: AngleUnit,
-    pub cosine: CosineUnit,
-    pub horner: Horner,
-    /// The explog unit's blocks (`unit = explog`; the paper unit's fields above then hold
-    /// only the front end: `rom` is empty).
-    pub explog: Option<Explog>,
+    pub front: Front,
+    pub back: Back,
     pub stages: Vec<StageKind>,
     /// Each stage's cuts (parallel to `stages`; every depth 1 without `target_mhz`).
     pub cuts: Vec<Cut>,
@@ -186,101 +59,28 @@ pub struct Design {
     pub registers: Vec<(usize, bool)>,
 }
 
-/// The explog unit's own blocks and formats.
-#[derive(Clone, Debug)]
-pub struct Explog {
-    pub w: ExplogWidths,
-    pub fmt: ExplogFormats,
-    pub log: Log2Unit,
-    pub mul: MulN,
-    pub exp: Exp2Unit,
-}
-
-impl Explog {
-    fn new(cfg: &Config, w: &Widths) -> Result<Explog> {
-        let ew = cfg.explog_widths();
-        let (r, ovf) = (&cfg.rounding, cfg.overflow);
-        let fd = w.w_d - 2;
-        let log_bits = ew.log_segments.trailing_zeros();
-        let exp_bits = ew.exp_segments.trailing_zeros();
-        let log = Log2Unit::new(fd, log_bits, ew.log_frac, r.log, ovf)?;
-        let y = Format::signed(1, w.w_out);
-        let exp = Exp2Unit::new(ew.p_frac, exp_bits, ew.exp_frac, y, r.exp, r.out, ovf)?;
-        let l = Log2Unit::l_format(fd, ew.log_frac);
-        let p = Exp2Unit::p_format(w.w_out, ew.p_frac);
-        let mul = MulN::new(ew.log_frac, p, exp.i_max, cfg.n_max, r.p, ovf);
-        let fmt = ExplogFormats {
-            c: Format::unsigned(1, fd),
-            k: Format::unsigned(bits_for(fd as u64), 0),
-            r_log: Format::unsigned(0, fd - log_bits),
-            log: log.table.layout,
-            l,
-            p,
-            r_exp: Format::unsigned(0, ew.p_frac - exp_bits),
-            exp: exp.table.layout,
-            i: Format::unsigned(bits_for(exp.i_max as u64 + 1), 0),
-            y,
-            out: Format::unsigned(0, w.w_out),
-        };
-        // The widest full-width sums: the Horner steps and the product n L.
-        for (name, t) in [("log2", &fmt.log), ("exp2", &fmt.exp)] {
-            check_mantissa(&format!("{name} Horner t r"), t.t.width() + t.fr + 1)?;
-            check_mantissa(&format!("{name} Horner a r"), t.w_a + t.fr + 1)?;
-        }
-        check_mantissa("n L", l.width() + w.w_n)?;
-        check_mantissa("2^f << (i_max - I)", fmt.exp.y.width() + exp.i_max)?;
-        Ok(Explog {
-            w: ew,
-            fmt,
-            log,
-            mul,
-            exp,
-        })
-    }
-}
-
 impl Design {
-    /// Validates `cfg`, builds the ROM, derives every format and compiles the blocks. Fails
-    /// with a message that names the parameter at fault.
+    /// Validates `cfg`, builds the unit (its ROM or tables), derives every format and
+    /// compiles the blocks. Fails with a message that names the parameter at fault.
     pub fn new(cfg: &Config) -> Result<Design> {
         let w = cfg.check()?;
-        let front = Formats::front(cfg.arg, &w);
-        let explog = match cfg.unit {
-            Unit::Explog => Some(Explog::new(cfg, &w)?),
-            Unit::Paper => None,
-        };
-        let table = match cfg.unit {
-            Unit::Paper => coeffs::table(cfg.arg.variable(), cfg.coef, 1, cfg.n_max, cfg.tol)?,
-            Unit::Explog => Vec::new(),
-        };
-        let reflected = cfg.arg == ArgMode::Cosine;
-        let rom = match &cfg.n_set {
-            // The set's words are the full table's, in the order of their index.
-            Some(set) => {
-                let t: Vec<_> = set.iter().map(|&n| table[n as usize - 1]).collect();
-                Rom::build(&t, front.x, w.w_coef, w.w_out, reflected)?.indexed()
-            }
-            None => Rom::build(&table, front.x, w.w_coef, w.w_out, reflected)?,
-        };
-        let fmt = Formats::new(cfg.arg, &w, &rom)?;
-        let (r, ovf) = (&cfg.rounding, cfg.overflow);
+        let fmt = Formats::new(&w);
+        let back = Back::new(cfg, &w, &fmt)?;
+        if back.has_vectors() {
+            Front::check_intermediates(cfg.model, &fmt)?;
+        }
+        back.check_intermediates()?;
         let (list, depth) = stage_list(cfg.unit, cfg.model, cfg.arg);
         let mut design = Design {
             cfg: cfg.clone(),
             w,
-            dot: DotProduct::new(fmt.vin, fmt.d, r.dot, ovf),
-            reflect: Reflect::new(fmt.d, fmt.vin, r.reflect, ovf),
-            angle: AngleUnit::new(&fmt, r, ovf),
-            cosine: CosineUnit::new(fmt.d, fmt.x, r.x, ovf),
-            horner: Horner::new(&fmt, reflected, r, ovf),
+            front: Front::new(cfg, &fmt),
             fmt,
-            rom,
-            explog,
+            back,
             stages: list[..depth].to_vec(),
             cuts: Vec::new(),
             registers: Vec::new(),
         };
-        design.check_intermediates()?;
         let cuts = match cfg.target_mhz {
             Some(f) => crate::cost::cuts::choose(&design, f, cfg.part())?,
             None => design
@@ -293,28 +93,66 @@ impl Design {
         Ok(design)
     }
 
-    /// Every full-width intermediate must fit the f64 mantissa (the golden model is then
-    /// exact); the widest ones are named here.
-    fn check_intermediates(&self) -> Result<()> {
-        let f = &self.fmt;
-        if self.has_vectors() {
-            check_mantissa("dot-product sum", dot_product::full_width(f.vin))?;
-            if self.cfg.model == FrontEnd::Phong {
-                check_mantissa("reflect 2 (L.N) N - L", reflect::full_width(f.d, f.vin))?;
-            }
+    /// One stage's logic, on one sample: the blocks of `device::blocks`, compiled in
+    /// `Design::new`, with the flags and events the token collects.
+    #[inline]
+    pub fn eval_stage(&self, kind: StageKind, t: &Token) -> Token {
+        let mut o = *t;
+        self.run_stage(kind, &mut o);
+        o
+    }
+
+    /// [`Design::eval_stage`] in place: a stage writes only its own outputs (and ORs its
+    /// flags), so the token it reads and the one it writes can be the same.
+    #[inline]
+    fn run_stage(&self, kind: StageKind, o: &mut Token) {
+        let mut ev = 0i64;
+        if Front::owns(kind) {
+            self.front.run_stage(kind, o, &mut ev);
+        } else {
+            self.back.run_stage(kind, o, &mut ev);
         }
-        if self.cfg.arg == ArgMode::Angle && self.explog.is_none() {
-            check_mantissa("square-root radicand", 2 * f.s.frac_bits + 2)?;
-            // From the constants' actual codes (k2 is small): p's and q's full-width sums.
-            let a = &self.angle;
-            let u_max = (1i64 << f.u.frac_bits) as f64; // u <= 1
-            let p_full = (a.k1 << (f.u.frac_bits - 1)) as f64 + a.k2 as f64 * u_max;
-            let p_max = a.k1 as f64 + 2.0 * a.k2 as f64 + 1.0; // p = k1 + k2 s^2, s^2 <= 2
-            check_mantissa("angle polynomial k1 + k2 s^2", bits_of(p_full))?;
-            check_mantissa("angle polynomial p s^2", bits_of(p_max * u_max))?;
-            check_mantissa("angle s (1 + q)", f.s.width() + f.q.width() + 1)?;
+        o.events.add(Events::of(ev as u32, self.wraps()));
+    }
+
+    /// Whether the design's requantisation points wrap (else they saturate).
+    pub fn wraps(&self) -> bool {
+        self.cfg.overflow == Overflow::Wrap
+    }
+
+    /// The bit-true model: every stage in order, no timing.
+    pub fn eval(&self, input: &Input) -> Token {
+        let mut t = Token {
+            input: *input,
+            ..Token::default()
+        };
+        for &k in &self.stages {
+            self.run_stage(k, &mut t);
         }
-        Ok(())
+        t
+    }
+
+    /// Whether the front end is used (not in the paper unit's core mode).
+    pub fn has_vectors(&self) -> bool {
+        self.back.has_vectors()
+    }
+
+    /// The format of the `in_x` port: the paper unit's argument in core mode; `None` where
+    /// the port does not exist.
+    pub fn x_port(&self) -> Option<Format> {
+        match &self.back {
+            Back::Paper(p) if !self.has_vectors() => Some(p.fmt.x),
+            _ => None,
+        }
+    }
+
+    /// Number of input vectors on the port (0 in core mode).
+    pub fn input_vectors(&self) -> usize {
+        match self.cfg.model {
+            _ if !self.has_vectors() => 0,
+            FrontEnd::Blinn => 2,
+            FrontEnd::Phong => 3,
+        }
     }
 
     /// Installs `cuts` (one per stage) and the register list they give.
@@ -455,11 +293,82 @@ impl Design {
         v.extend((first..=top).map(|c| c as u32));
         v
     }
+}
 
-    /// The explog unit's blocks; panics on the paper unit (callers match on the unit).
-    pub fn xl(&self) -> &Explog {
-        self.explog
-            .as_ref()
-            .expect("an explog stage in a paper-unit design")
+/// What each stage is for the cost model (`cost::estimate`), the cut chooser (`cost::cuts`)
+/// and the waveform (`models::cycle`): the front end's or the unit's.
+impl Design {
+    /// The stage's logic as cost segments.
+    pub fn stage_logic(&self, kind: StageKind) -> StageLogic {
+        if Front::owns(kind) {
+            Front::logic(kind, &self.cfg, &self.fmt)
+        } else {
+            self.back.logic(kind, &self.cfg)
+        }
+    }
+
+    /// Bits of the register that ends the stage, its valid bit included.
+    pub fn register_bits(&self, kind: StageKind) -> u32 {
+        1 + if Front::owns(kind) {
+            Front::register_bits(kind, &self.fmt, self.w.w_n)
+        } else {
+            self.back.register_bits(kind, &self.cfg)
+        }
+    }
+
+    /// The fields that pass through the stage untouched (the RTL's side registers: the
+    /// exponent until it is used, the flags, the vectors a later stage reads).
+    pub fn through_bits(&self, kind: StageKind) -> u32 {
+        if Front::owns(kind) {
+            Front::through_bits(kind, &self.fmt, self.w.w_n)
+        } else {
+            self.back.through_bits(kind)
+        }
+    }
+
+    /// The data fields of the stage's register, with their widths.
+    pub fn stage_fields(&self, kind: StageKind) -> Vec<(&'static str, u32)> {
+        if Front::owns(kind) {
+            Front::fields(kind, &self.fmt)
+        } else {
+            self.back.fields(kind)
+        }
+    }
+
+    /// The values of [`Design::stage_fields`] in token `t`, as bits, appended to `v`.
+    pub fn stage_values(&self, kind: StageKind, t: &Token, v: &mut Vec<u64>) {
+        if Front::owns(kind) {
+            Front::values(kind, &self.fmt, t, v)
+        } else {
+            self.back.values(kind, t, v)
+        }
+    }
+}
+
+/// The clocked datapath: one register per entry of `Design::registers`. A cut stage's
+/// registers before its last carry the token along (the RTL's hold the block's partial
+/// results there, which no port shows); its last computes the stage, so that every value
+/// a port or a stage register shows appears on the cycle the RTL's does.
+impl Kernel for &Design {
+    type Token = Token;
+    fn depth(&self) -> usize {
+        self.registers.len()
+    }
+    #[inline]
+    fn eval(&self, reg: usize, input: &Token) -> Token {
+        let mut o = *input;
+        self.eval_into(reg, input, &mut o);
+        o
+    }
+    #[inline]
+    fn eval_into(&self, reg: usize, input: &Token, out: &mut Token) {
+        *out = *input;
+        let (stage, last) = self.registers[reg];
+        if last {
+            self.run_stage(self.stages[stage], out);
+        }
+    }
+    fn resource(&self, stage: usize) -> Option<&'static str> {
+        Design::resource(self, stage)
     }
 }

@@ -3,11 +3,14 @@
 //! compiled from them in `design` (their requantisers) and borrow them for their cost.
 //!
 //! ```text
-//!   Config --check--> Widths --Formats::front--> vin, d, u, s, k, q, x, xs, out
+//!   Config --check--> Widths --Formats::new--> vin, d, out           (every unit)
+//!
+//!   paper:   Widths --PaperFormats::argument--> u, s, k, q, x, xs
 //!                                               |
 //!           coefficient table --Rom::build(x)--> ab, c, e (the ROM's word layout)
 //!                                               |
-//!             ranges of t, y over every word --> t, y      = Formats::new
+//!             ranges of t, y over every word --> t, y      = PaperFormats::new
+//!   explog:  Widths, the two tables --> ExplogFormats (units::explog)
 //! ```
 
 use crate::Result;
@@ -17,13 +20,37 @@ use crate::device::config::{ArgMode, Widths, check_mantissa};
 use crate::hw::fixed_point::Format;
 use serde::Serialize;
 
-/// The format of every datapath signal (docs/design.md, "Signal formats").
+/// The formats every unit shares: the input vectors, the front end's dot products and the
+/// output code (docs/design.md, "Signal formats").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Formats {
     /// Vector components N, H, L, V and the mirror vector R.
     pub vin: Format,
     /// The dot products `d` and `L . N`.
     pub d: Format,
+    /// The output code.
+    pub out: Format,
+}
+
+impl Formats {
+    pub fn new(w: &Widths) -> Formats {
+        Formats {
+            vin: Format::signed(1, w.w_in - 2),
+            d: Format::signed(1, w.w_d - 2),
+            out: Format::unsigned(0, w.w_out),
+        }
+    }
+
+    /// The output's full scale, `2^w_out - 1`: the code of 1.0 (UNORM).
+    pub fn full_scale(&self) -> f64 {
+        self.out.max_raw() as f64
+    }
+}
+
+/// The paper unit's signals beyond the shared [`Formats`] (docs/design.md, "Signal
+/// formats").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct PaperFormats {
     /// Angle unit: `u = 1 - d` after the clamp to [0, 1] (1.0 only when back-facing).
     pub u: Format,
     /// Angle unit: the chord length `s = sqrt(2 u)`.
@@ -46,20 +73,18 @@ pub struct Formats {
     pub t: Format,
     /// Horner's second step, before the clamp: `y = t x' + C` with `w_out` fraction bits.
     pub y: Format,
-    /// The output code.
-    pub out: Format,
 }
 
-impl Formats {
-    /// The formats that do not depend on the coefficients: the front end, the argument, the
-    /// angle unit's and the output. The ROM fields and Horner's `t`, `y` are left as
-    /// `uQ0.0` until [`Formats::new`] fills them.
+impl PaperFormats {
+    /// The formats that do not depend on the coefficients: the argument's and the angle
+    /// unit's. The ROM fields and Horner's `t`, `y` are left as `uQ0.0` until
+    /// [`PaperFormats::new`] fills them.
     ///
     /// The angle unit's: `u` has one integer bit (1.0 when back-facing); `k` keeps three
     /// more fraction bits than `s` (the constants' error, times `s^3 <= 2.8`, stays below an
     /// LSB of x); `q` keeps one more (its rounding error, times `s <= 1.42`, stays below half
     /// an LSB of x).
-    pub fn front(arg: ArgMode, w: &Widths) -> Formats {
+    pub fn argument(arg: ArgMode, w: &Widths) -> PaperFormats {
         let d = Format::signed(1, w.w_d - 2);
         let x = match arg {
             ArgMode::Cosine => Format::unsigned(0, w.w_x),
@@ -68,9 +93,7 @@ impl Formats {
         // The angle unit works in radians, uQ1.(w_x-1), whatever the argument mode.
         let fs = w.w_x - 1;
         let none = Format::unsigned(0, 0);
-        Formats {
-            vin: Format::signed(1, w.w_in - 2),
-            d,
+        PaperFormats {
             u: Format::unsigned(1, d.frac_bits),
             s: Format::unsigned(1, fs),
             k: Format::unsigned(0, fs + 3),
@@ -82,16 +105,15 @@ impl Formats {
             e: none,
             t: none,
             y: none,
-            out: Format::unsigned(0, w.w_out),
         }
     }
 
-    /// Every format: [`Formats::front`], the ROM's fields, and `t`, `y` wide enough for the
-    /// range of the two Horner steps over every word short of its cut. Also checks that the
-    /// two full-width Horner sums fit the f64 mantissa (from the words' actual magnitudes,
-    /// tighter than adding the operand widths).
-    pub fn new(arg: ArgMode, w: &Widths, rom: &Rom) -> Result<Formats> {
-        let mut f = Formats::front(arg, w);
+    /// Every format: [`PaperFormats::argument`], the ROM's fields, and `t`, `y` wide enough
+    /// for the range of the two Horner steps over every word short of its cut. Also checks
+    /// that the two full-width Horner sums fit the f64 mantissa (from the words' actual
+    /// magnitudes, tighter than adding the operand widths).
+    pub fn new(arg: ArgMode, w: &Widths, rom: &Rom) -> Result<PaperFormats> {
+        let mut f = PaperFormats::argument(arg, w);
         let (x, xs) = (f.x, f.xs);
         let (mut t_max, mut y_max) = (0f64, 0f64);
         let (mut h1_raw, mut h2_raw) = (0f64, 0f64);
@@ -132,11 +154,6 @@ impl Formats {
             w.w_out,
         );
         Ok(f)
-    }
-
-    /// The output's full scale, `2^w_out - 1`: the code of 1.0 (UNORM).
-    pub fn full_scale(&self) -> f64 {
-        self.out.max_raw() as f64
     }
 }
 

@@ -1,6 +1,10 @@
 //! The device: its configuration, the format of every signal, the Chebyshev coefficients,
-//! the hardware blocks, and their composition into a [`design::Design`] whose
-//! [`datapath`] every model runs.
+//! the hardware blocks, the shared front end and the units behind it, and their
+//! composition into a [`design::Design`] whose [`datapath`] every model runs.
+//!
+//! Inside the folder the imports run down this list: `design` (and `param`) use `units`
+//! and `front`, which use `datapath` (stages, tokens), `formats`, `blocks`, `coeffs` and
+//! `config`.
 
 pub mod blocks;
 pub mod coeffs;
@@ -9,4 +13,6 @@ pub mod datapath;
 pub mod describe;
 pub mod design;
 pub mod formats;
+pub mod front;
 pub mod param;
+pub mod units;

@@ -14,9 +14,10 @@
 //! invalid data through would show it. A reset flushes the tokens in flight; their expected
 //! outputs are dropped from the FIFO and counted.
 
-use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::config::FrontEnd;
+use crate::device::datapath::StageKind;
 use crate::device::datapath::{Input, Token};
-use crate::device::design::{Design, StageKind};
+use crate::device::design::Design;
 use crate::hw::clock::{Inputs, Pipeline};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -173,7 +174,11 @@ impl<'a, I: Iterator<Item = (Input, i64)>, P: PortModel> Driver<'a, I, P> {
         }
         Input {
             v,
-            x: f.x.from_bits(self.rng.next_u64()),
+            // Drawn in every mode, so that the stream of random numbers does not depend on it.
+            x: {
+                let bits = self.rng.next_u64();
+                self.design.x_port().map_or(0, |x| x.from_bits(bits))
+            },
             n: (self.rng.next_u64() & ((1 << self.design.w_n()) - 1)) as u32,
         }
     }
@@ -249,8 +254,8 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
             s.push((format!("in_{v}_{c}"), f.vin.width()));
         }
     }
-    if !d.has_vectors() {
-        s.push(("in_x".into(), f.x.width()));
+    if let Some(x) = d.x_port() {
+        s.push(("in_x".into(), x.width()));
     }
     s.push(("out_valid".into(), 1));
     s.push(("out".into(), f.out.width()));
@@ -267,7 +272,7 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
             }
         }
         s.push((format!("{st}_valid"), 1));
-        for (field, w) in stage_fields(d, *k) {
+        for (field, w) in d.stage_fields(*k) {
             s.push((format!("{st}_{field}"), w));
         }
     }
@@ -276,55 +281,10 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
 
 /// The vector ports a configuration uses.
 pub fn input_vectors(d: &Design) -> &'static [&'static str] {
-    match (d.cfg.arg, d.cfg.model) {
-        (ArgMode::Core, _) if d.explog.is_none() => &[],
-        (_, FrontEnd::Blinn) => &["n", "h"],
-        (_, FrontEnd::Phong) => &["n", "l", "v"],
-    }
-}
-
-/// The data fields of a stage's register, with their widths.
-fn stage_fields(d: &Design, k: StageKind) -> Vec<(&'static str, u32)> {
-    let f = &d.fmt;
-    match k {
-        StageKind::Dot | StageKind::DotVr => vec![("d", f.d.width())],
-        StageKind::DotLn => vec![("ln", f.d.width())],
-        StageKind::Reflect => vec![
-            ("r_x", f.vin.width()),
-            ("r_y", f.vin.width()),
-            ("r_z", f.vin.width()),
-        ],
-        StageKind::AngleRoot => vec![("s", f.s.width()), ("q", f.q.width()), ("back", 1)],
-        StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => vec![("x", f.x.width())],
-        StageKind::Horner1 => vec![("xs", f.xs.width()), ("t", f.t.width()), ("beyond", 1)],
-        StageKind::Horner2 | StageKind::ExpY => vec![("out", f.out.width())],
-        StageKind::LogNorm => {
-            let x = &d.xl().fmt;
-            let (k, r) = (x.k.width(), x.r_log.width());
-            let l = &x.log;
-            vec![
-                ("k", k),
-                ("r", r),
-                ("a", l.w_a),
-                ("b", l.w_b),
-                ("c", l.w_c),
-                ("back", 1),
-            ]
-        }
-        StageKind::LogT => vec![("t", d.xl().fmt.log.t.width())],
-        StageKind::LogL => vec![("l", d.xl().fmt.l.width())],
-        StageKind::MulN => vec![("p", d.xl().fmt.p.width()), ("bad", 1)],
-        StageKind::ExpT => {
-            let x = &d.xl().fmt;
-            let (i, r, e) = (x.i.width(), x.r_exp.width(), &x.exp);
-            vec![
-                ("i", i),
-                ("r", r),
-                ("c", e.w_c),
-                ("t", e.t.width()),
-                ("beyond", 1),
-            ]
-        }
+    match d.cfg.model {
+        _ if !d.has_vectors() => &[],
+        FrontEnd::Blinn => &["n", "h"],
+        FrontEnd::Phong => &["n", "l", "v"],
     }
 }
 
@@ -344,8 +304,8 @@ pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
             v.push(vin.to_bits(r.input.v[i][c]));
         }
     }
-    if !d.has_vectors() {
-        v.push(d.fmt.x.to_bits(r.input.x));
+    if let Some(x) = d.x_port() {
+        v.push(x.to_bits(r.input.x));
     }
     v.push(r.out_valid as u64);
     v.push(r.out as u64);
@@ -356,7 +316,6 @@ pub fn values(d: &Design, regs: &[u64], r: &CycleRecord) -> Vec<u64> {
 /// The stage registers' values, in the order of [`signals`].
 pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
     let mut v = Vec::new();
-    let f = &d.fmt;
     let mut vector = 0u64;
     for (i, &(stage, last)) in d.registers.iter().enumerate() {
         let (t, valid) = pipe.register(i);
@@ -377,53 +336,7 @@ pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
         if !last {
             continue;
         }
-        match &d.stages[stage] {
-            StageKind::Dot | StageKind::DotVr => v.push(f.d.to_bits(t.d)),
-            StageKind::DotLn => v.push(f.d.to_bits(t.ln)),
-            StageKind::Reflect => v.extend(t.r.map(|c| f.vin.to_bits(c))),
-            StageKind::AngleRoot => {
-                v.extend([t.root.s as u64, t.root.q as u64, t.root.back as u64])
-            }
-            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => v.push(t.x as u64),
-            StageKind::Horner1 => v.extend([
-                t.step1.xs as u64,
-                f.t.to_bits(t.step1.t),
-                t.step1.beyond as u64,
-            ]),
-            StageKind::Horner2 | StageKind::ExpY => v.push(t.out as u64),
-            StageKind::LogNorm => {
-                let (x, n) = (&d.xl().fmt, &t.xl.norm);
-                v.extend([
-                    n.k as u64,
-                    n.r as u64,
-                    bits(n.seg.a, x.log.w_a),
-                    bits(n.seg.b, x.log.w_b),
-                    bits(n.seg.c, x.log.w_c),
-                    n.back as u64,
-                ])
-            }
-            StageKind::LogT => v.push(d.xl().fmt.log.t.to_bits(t.xl.lt)),
-            StageKind::LogL => v.push(d.xl().fmt.l.to_bits(t.xl.l)),
-            StageKind::MulN => v.extend([
-                d.xl().fmt.p.to_bits(t.xl.p),
-                (t.flags & crate::device::datapath::flag::N_BAD != 0) as u64,
-            ]),
-            StageKind::ExpT => {
-                let (x, s) = (&d.xl().fmt, &t.xl.split);
-                v.extend([
-                    s.i as u64,
-                    s.r as u64,
-                    bits(s.seg.c, x.exp.w_c),
-                    x.exp.t.to_bits(t.xl.et),
-                    s.beyond as u64,
-                ])
-            }
-        }
+        d.stage_values(d.stages[stage], t, &mut v);
     }
     v
-}
-
-/// The low `w` bits of `v` (two's complement), as a VCD vector shows a signed field.
-fn bits(v: i64, w: u32) -> u64 {
-    (v as u64) & ((1u64 << w) - 1)
 }

@@ -6,9 +6,10 @@
 //! (`Design::new` rejects the others), so this model is exact and must agree with the
 //! bit-true model bit for bit.
 
-use crate::device::config::{ArgMode, FrontEnd};
+use crate::device::config::FrontEnd;
 use crate::device::datapath::Input;
 use crate::device::design::Design;
+use crate::device::units::{Back, Explog};
 use crate::hw::fixed_point::{Format, Overflow, Rounding};
 
 /// Rounds real `v` to `fmt`'s grid by `r` and handles overflow by `o`; returns the real value.
@@ -93,8 +94,7 @@ fn segment(
 }
 
 /// The explog unit from the real `d` on.
-fn explog(dz: &Design, d: f64, n: u32) -> i64 {
-    let x = dz.xl();
+fn explog(dz: &Design, x: &Explog, d: f64, n: u32) -> i64 {
     let r = &dz.cfg.rounding;
     let o = dz.cfg.overflow;
     let fd = dz.fmt.d.frac_bits;
@@ -122,35 +122,35 @@ fn explog(dz: &Design, d: f64, n: u32) -> i64 {
 
 /// The golden model's output code for one input.
 pub fn eval(dz: &Design, inp: &Input) -> i64 {
-    let f = &dz.fmt;
     let r = &dz.cfg.rounding;
     let o = dz.cfg.overflow;
-    if dz.explog.is_some() {
-        return explog(dz, front(dz, inp), inp.n);
-    }
+    let pu = match &dz.back {
+        Back::Explog(x) => return explog(dz, x, front(dz, inp), inp.n),
+        Back::Paper(p) => p,
+    };
+    let f = &pu.fmt;
     let mut back = false;
-    let x = if dz.cfg.arg == ArgMode::Core {
-        f.x.to_f64(inp.x)
+    let x = if let Some(xp) = dz.x_port() {
+        xp.to_f64(inp.x)
     } else {
         let d = front(dz, inp);
         back = d <= 0.0;
         let u = 1.0 - d.clamp(0.0, 1.0);
-        match dz.cfg.arg {
-            ArgMode::Angle => {
-                let a = &dz.angle;
+        match pu.angle() {
+            Some(a) => {
                 let s2 = 2.0 * u;
                 let s = sqrt_q(s2, f.s.frac_bits, r.sqrt);
                 let p = q(f.k.to_f64(a.k1) + f.k.to_f64(a.k2) * s2, f.k, r.poly, o);
                 let qq = q(p * s2, f.q, r.poly, o);
                 q(s * (1.0 + qq), f.x, r.x, o)
             }
-            _ => q(if back { 0.0 } else { u }, f.x, r.x, o),
+            None => q(if back { 0.0 } else { u }, f.x, r.x, o),
         }
     };
     // Horner in the scaled argument.
-    let w = dz.rom.read(inp.n);
+    let w = pu.rom.read(inp.n);
     let beyond = x >= f.x.to_f64(w.x_cut);
-    let u = if dz.rom.reflected {
+    let u = if pu.rom.reflected {
         f.x.to_f64(w.x_cut) - x
     } else {
         x

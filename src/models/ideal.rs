@@ -17,6 +17,7 @@
 use crate::device::coeffs::Entry;
 use crate::device::config::ArgMode;
 use crate::device::design::Design;
+use crate::device::units::{Back, Explog};
 use crate::inputs::workload::Sample;
 
 fn norm(v: &[f64; 3]) -> f64 {
@@ -68,15 +69,18 @@ pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
     let Some(i) = design.word_index(n) else {
         return (0.0, None);
     };
-    if let Some(xl) = &design.explog {
-        return match cos_gamma(s) {
-            // No cut to place the argument against: the explog unit has none.
-            Some(c) if c > 0.0 => (explog_algorithm(xl, c, n), None),
-            _ => (0.0, None),
-        };
-    }
-    let e: &Entry = &design.rom.entries[i];
-    let cut = design.fmt.x.to_f64(design.rom.words[i].x_cut);
+    let p = match &design.back {
+        Back::Explog(xl) => {
+            return match cos_gamma(s) {
+                // No cut to place the argument against: the explog unit has none.
+                Some(c) if c > 0.0 => (explog_algorithm(xl, c, n), None),
+                _ => (0.0, None),
+            };
+        }
+        Back::Paper(p) => p,
+    };
+    let e: &Entry = &p.rom.entries[i];
+    let cut = p.fmt.x.to_f64(p.rom.words[i].x_cut);
     let x = match (design.cfg.arg, s) {
         (ArgMode::Core, Sample::Core { x, .. }) => *x,
         (arg, _) => match cos_gamma(s) {
@@ -96,7 +100,7 @@ pub fn algorithm_at_cut(design: &Design, s: &Sample) -> (f64, Option<bool>) {
 /// The explog unit's algorithm: `2^(n log2 c)` with the two tables' float fits in place of
 /// `log2` and `exp2`, in real arithmetic (no rounding anywhere), in [0, 1]. Its error against
 /// [`ideal`] is the fits' alone.
-fn explog_algorithm(xl: &crate::device::design::Explog, c: f64, n: u32) -> f64 {
+fn explog_algorithm(xl: &Explog, c: f64, n: u32) -> f64 {
     use crate::device::coeffs::segments::eval;
     let fit = |t: &crate::device::blocks::seg_table::SegTable, v: f64| {
         let scaled = v * t.fit.len() as f64;

@@ -92,7 +92,11 @@ pub fn random_input(d: &Design, rng: &mut Xoshiro256PlusPlus) -> Input {
     }
     Input {
         v,
-        x: f.x.from_bits(rng.next_u64()),
+        // The paper unit's argument format (read in core mode only).
+        x: d.back
+            .paper()
+            .map_or(f.vin, |p| p.fmt.x)
+            .from_bits(rng.next_u64()),
         n: (rng.next_u64() & ((1 << d.w_n()) - 1)) as u32,
     }
 }

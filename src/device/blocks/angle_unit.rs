@@ -22,7 +22,7 @@
 
 use crate::cost;
 use crate::device::config::RoundingPoints;
-use crate::device::formats::Formats;
+use crate::device::formats::PaperFormats;
 use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding, quantize_f64};
 use crate::hw::lane::Lane;
 
@@ -31,7 +31,7 @@ use crate::hw::lane::Lane;
 pub const K1: f64 = 0.038_750_23;
 pub const K2: f64 = 0.008_216_04;
 
-/// The unit compiled for its formats (`Formats`: `d`, `u`, `s`, `k`, `q`, `x`): its
+/// The unit compiled for its formats (`d`; `PaperFormats`: `u`, `s`, `k`, `q`, `x`): its
 /// quantised constants and its requantisation points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct AngleUnit {
@@ -66,15 +66,19 @@ pub struct Root<L: Lane> {
     pub clamped: L::Mask,
 }
 
+/// `K1`, `K2` quantised to format `k` (the codes params.vh and the manifest carry).
+pub fn constants(k: Format) -> (i64, i64) {
+    let k1 = quantize_f64(K1, k, Rounding::HalfEven).expect("k1 < 1");
+    let k2 = quantize_f64(K2, k, Rounding::HalfEven).expect("k2 < 1");
+    (k1, k2)
+}
+
 impl AngleUnit {
-    /// The unit for the formats `f` (only the angle unit's are read) with the rounding modes
-    /// of its points `sqrt`, `poly` and `x`.
-    pub fn new(f: &Formats, r: &RoundingPoints, ovf: Overflow) -> AngleUnit {
-        let (fd, fs, fk, fq) = (f.d.frac_bits, f.s.frac_bits, f.k.frac_bits, f.q.frac_bits);
-        let k1 = quantize_f64(K1, f.k, Rounding::HalfEven).expect("k1 < 1");
-        let k2 = quantize_f64(K2, f.k, Rounding::HalfEven).expect("k2 < 1");
-        // In the other modes these shifts may be meaningless (w_d wider than the angle unit
-        // accepts); the unit is then never run.
+    /// The unit for `d` and the formats `f` (only the angle unit's are read) with the
+    /// rounding modes of its points `sqrt`, `poly` and `x`. Built in angle mode only.
+    pub fn new(d: Format, f: &PaperFormats, r: &RoundingPoints, ovf: Overflow) -> AngleUnit {
+        let (fd, fs, fk, fq) = (d.frac_bits, f.s.frac_bits, f.k.frac_bits, f.q.frac_bits);
+        let (k1, k2) = constants(f.k);
         let fd1 = fd.max(1) - 1;
         AngleUnit {
             k1,
@@ -144,18 +148,19 @@ impl AngleUnit {
     /// multiplier), `poly`. Stage 2: `s (1 + q)` and `x`.
     pub fn cost(
         &self,
-        f: &Formats,
+        d: Format,
+        f: &PaperFormats,
         r: &RoundingPoints,
         ovf: Overflow,
     ) -> (cost::StageLogic, cost::StageLogic) {
         use cost::Seg;
         let sat = ovf == Overflow::Saturate;
-        let (fd, fs, fk, fq) = (f.d.frac_bits, f.s.frac_bits, f.k.frac_bits, f.q.frac_bits);
+        let (fd, fs, fk, fq) = (d.frac_bits, f.s.frac_bits, f.k.frac_bits, f.q.frac_bits);
         let x = Format::unsigned(1, fs);
         let uw = fd + 1;
         let pw = fk + fd + 2;
-        let tests = cost::cmp_const(f.d.width())
-            .beside(cost::logic((f.d.width() as f64 / 3.0).ceil(), 1.0));
+        let tests =
+            cost::cmp_const(d.width()).beside(cost::logic((d.width() as f64 / 3.0).ceil(), 1.0));
         let u = cost::sub(uw).beside(tests).then(cost::mux(uw, 2));
         // Stage 1's two paths from u (`CUT_SQRT`, `CUT_POLY`): the square root's
         // iterations, and the polynomial's product, p, product, q.
@@ -215,7 +220,7 @@ mod tests {
     use super::*;
     use crate::device::config::{ArgMode, Widths};
 
-    fn unit_r(w_d: u32, w_x: u32, r: Rounding) -> (AngleUnit, Formats) {
+    fn unit_r(w_d: u32, w_x: u32, r: Rounding) -> (AngleUnit, Fmts) {
         let w = Widths {
             w_in: 20,
             w_d,
@@ -224,14 +229,23 @@ mod tests {
             w_out: 8,
             w_n: 10,
         };
-        let f = Formats::front(ArgMode::Angle, &w);
+        let p = PaperFormats::argument(ArgMode::Angle, &w);
+        let d = Format::signed(1, w_d - 2);
+        let f = Fmts { d, s: p.s, x: p.x };
         (
-            AngleUnit::new(&f, &RoundingPoints::all(r), Overflow::Saturate),
+            AngleUnit::new(d, &p, &RoundingPoints::all(r), Overflow::Saturate),
             f,
         )
     }
 
-    fn unit(w_d: u32, w_x: u32) -> (AngleUnit, Formats) {
+    /// The formats the tests read.
+    struct Fmts {
+        d: Format,
+        s: Format,
+        x: Format,
+    }
+
+    fn unit(w_d: u32, w_x: u32) -> (AngleUnit, Fmts) {
         unit_r(w_d, w_x, Rounding::HalfEven)
     }
 

@@ -22,11 +22,11 @@
 use crate::cost;
 use crate::device::blocks::coeff_rom::Word;
 use crate::device::config::{Micro, RoundingPoints};
-use crate::device::formats::Formats;
+use crate::device::formats::PaperFormats;
 use crate::hw::fixed_point::{Overflow, Requant};
 use crate::hw::lane::Lane;
 
-/// The two steps compiled for their formats (`Formats`: `x`, `ab`, `t`, `y`).
+/// The two steps compiled for their formats (`PaperFormats`: `x`, `ab`, `t`, `y`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Horner {
     /// Fraction bits of `x` (and `x'`): `B_m`, `C_m` are aligned to the products by this.
@@ -47,7 +47,7 @@ pub struct Step1<L: Lane> {
 }
 
 impl Horner {
-    pub fn new(f: &Formats, reflected: bool, r: &RoundingPoints, ovf: Overflow) -> Horner {
+    pub fn new(f: &PaperFormats, reflected: bool, r: &RoundingPoints, ovf: Overflow) -> Horner {
         let from = f.ab.frac_bits + f.x.frac_bits;
         Horner {
             fx: f.x.frac_bits,
@@ -93,7 +93,7 @@ impl Horner {
     /// two carry-chain adders behind it. The shared multiplier's area is booked to stage 1.
     pub fn cost(
         &self,
-        f: &Formats,
+        f: &PaperFormats,
         micro: Micro,
         max_e: u32,
         r: &RoundingPoints,

@@ -84,7 +84,8 @@ impl Design {
             },
             Sample::Core { x, exp } => Input {
                 v: [[0; 3]; 3],
-                x: q(*x, self.fmt.x),
+                // Only core mode has the port (elsewhere the field is not read).
+                x: self.x_port().map_or(0, |f| q(*x, f)),
                 n: self.exp_code(*exp),
             },
         }

@@ -35,6 +35,7 @@ use crate::device::blocks::clamp::clamp;
 use crate::device::config::{ArgMode, FrontEnd, Unit};
 use crate::device::datapath::{Input, flag};
 use crate::device::design::Design;
+use crate::device::units::{Argument, Back, Explog, Paper};
 use crate::hw::fixed_point::Events;
 use crate::hw::lane::{Batch, LANES, Lane};
 
@@ -177,7 +178,7 @@ impl Fast {
     /// Compiles `d` into the fast model, with the widest kernel this CPU has.
     pub fn new(d: &Design) -> Fast {
         let kind = match (d.cfg.arg, d.cfg.model) {
-            _ if d.explog.is_some() => match d.cfg.model {
+            _ if matches!(d.back, Back::Explog(_)) => match d.cfg.model {
                 FrontEnd::Blinn => Kind::BlinnExplog,
                 FrontEnd::Phong => Kind::PhongExplog,
             },
@@ -229,51 +230,60 @@ impl Fast {
     /// The whole path, the blocks in the order of the stage list: `(code, events, flags)`.
     #[inline(always)]
     fn path<L: Lane, const FE: u8, const ARG: u8>(&self, p: &Ports<L>) -> (L, L, L) {
-        let d = &self.d;
         let mut ev = L::splat(0);
-        let mut flags = L::splat(0);
-        let (x, back) = if ARG == ARG_CORE {
-            (p.x, L::Mask::default())
-        } else {
-            let v = &p.v;
-            let dd = if FE == FE_PHONG {
-                let ln = d.dot.eval(&v[1], &v[0], &mut ev);
-                let r = d.reflect.eval(ln, &v[0], &v[1], &mut ev);
-                d.dot.eval(&v[2], &r, &mut ev)
-            } else {
-                d.dot.eval(&v[0], &v[1], &mut ev)
-            };
-            if ARG == ARG_EXPLOG {
-                let (out, f) = self.explog(dd, p.n, &mut ev);
-                return (out, ev, f);
+        match (&self.d.back, ARG == ARG_EXPLOG) {
+            (Back::Explog(x), true) => {
+                let dd = self.front_end::<L, FE>(&p.v, &mut ev);
+                let (out, f) = self.explog(x, dd, p.n, &mut ev);
+                (out, ev, f)
             }
-            let (x, back, clamped) = self.argument_unit(arg_mode(ARG), dd, &mut ev);
-            flags = flags
-                | flag::lanes::<L>(back, flag::BACK)
-                | flag::lanes::<L>(clamped, flag::D_CLAMPED);
-            (x, back)
-        };
-        let (out, f) = self.tail(x, p.n, back, &mut ev);
-        (out, ev, flags | f)
+            (Back::Paper(u), false) => {
+                let mut flags = L::splat(0);
+                let (x, back) = if ARG == ARG_CORE {
+                    (p.x, L::Mask::default())
+                } else {
+                    let dd = self.front_end::<L, FE>(&p.v, &mut ev);
+                    let (x, back, clamped) = argument_unit(u, arg_mode(ARG), dd, &mut ev);
+                    flags = flags
+                        | flag::lanes::<L>(back, flag::BACK)
+                        | flag::lanes::<L>(clamped, flag::D_CLAMPED);
+                    (x, back)
+                };
+                let (out, f) = self.tail(u, x, p.n, back, &mut ev);
+                (out, ev, flags | f)
+            }
+            _ => unreachable!("Fast::new gives each unit its own paths"),
+        }
+    }
+
+    /// The front end: the vectors' dot product(s) to `d`.
+    #[inline(always)]
+    fn front_end<L: Lane, const FE: u8>(&self, v: &[[L; 3]; 3], ev: &mut L) -> L {
+        let f = &self.d.front;
+        if FE == FE_PHONG {
+            let ln = f.dot.eval(&v[1], &v[0], ev);
+            let r = f.reflect.eval(ln, &v[0], &v[1], ev);
+            f.dot.eval(&v[2], &r, ev)
+        } else {
+            f.dot.eval(&v[0], &v[1], ev)
+        }
     }
 
     /// The ROM read, the Horner stages and the clamp, from argument code `x`: `(code,
     /// flags)`, the overflow events added to `ev`.
     #[inline(always)]
-    fn tail<L: Lane>(&self, x: L, n: L, back: L::Mask, ev: &mut L) -> (L, L) {
-        let d = &self.d;
-        let (w, bad) = d.rom.read_lanes(n);
-        let s1 = d.horner.step1(x, &w, ev);
-        let y = d.horner.step2(&s1, w.c, ev);
-        let out = clamp(y, back | s1.beyond, d.w.w_out);
+    fn tail<L: Lane>(&self, u: &Paper, x: L, n: L, back: L::Mask, ev: &mut L) -> (L, L) {
+        let (w, bad) = u.rom.read_lanes(n);
+        let s1 = u.horner.step1(x, &w, ev);
+        let y = u.horner.step2(&s1, w.c, ev);
+        let out = clamp(y, back | s1.beyond, self.d.w.w_out);
         let flags = flag::lanes::<L>(bad, flag::N_BAD) | flag::lanes::<L>(s1.beyond, flag::BEYOND);
         (out, flags)
     }
 
     /// The explog unit after the dot product, from `d`: `(code, flags)`.
     #[inline(always)]
-    fn explog<L: Lane>(&self, d: L, n: L, ev: &mut L) -> (L, L) {
-        let x = self.d.xl();
+    fn explog<L: Lane>(&self, x: &Explog, d: L, n: L, ev: &mut L) -> (L, L) {
         let nm = x.log.norm(d);
         let t = x.log.step1(&nm, ev);
         let l = x.log.step2(t, nm.r, nm.seg.c, nm.k, ev);
@@ -289,10 +299,34 @@ impl Fast {
         (out, flags)
     }
 
+    /// The explog unit's blocks (the explog-only entry points below).
+    ///
+    /// # Panics
+    ///
+    /// On a paper-unit design: those entry points are the explog unit's.
+    fn xl(&self) -> &Explog {
+        match &self.d.back {
+            Back::Explog(x) => x,
+            Back::Paper(_) => panic!("an explog entry point of the fast model on a paper design"),
+        }
+    }
+
+    /// The paper unit's blocks (the paper-only entry points below).
+    ///
+    /// # Panics
+    ///
+    /// On an explog design: those entry points are the paper unit's.
+    fn paper(&self) -> &Paper {
+        match &self.d.back {
+            Back::Paper(p) => p,
+            Back::Explog(_) => panic!("a paper entry point of the fast model on an explog design"),
+        }
+    }
+
     /// The explog unit from the dot product's output `d` on: what `verify --exhaustive`
     /// runs over every `d` code.
     pub fn explog_from_d(&self, d: i64, n: u32) -> FastOut {
-        self.one_out(|ev| self.explog(d, n as i64, ev))
+        self.one_out(|ev| self.explog(self.xl(), d, n as i64, ev))
     }
 
     /// Output codes of the explog unit for the `d` codes `d0, d0 + 1, ...` at exponent `n`
@@ -314,8 +348,9 @@ impl Fast {
                 }
             };
         }
+        let x = self.xl();
         let mut ev = self.run_codes(&mut out[done..], |i, ev| {
-            self.explog(d0 + done as i64 + i, n as i64, ev).0
+            self.explog(x, d0 + done as i64 + i, n as i64, ev).0
         });
         ev.add(self.events(lane_events));
         ev
@@ -342,9 +377,10 @@ impl Fast {
         let mut ev = L::splat(0);
         let step = L::from_array(std::array::from_fn(|j| j as i64));
         let nv = L::splat(n as i64);
+        let x = self.xl();
         for (k, o) in out.chunks_exact_mut(LANES).enumerate() {
             let d = L::splat(d0 + (k * LANES) as i64) + step;
-            let (code, _) = self.explog::<L>(d, nv, &mut ev);
+            let (code, _) = self.explog::<L>(x, d, nv, &mut ev);
             for (o, c) in o.iter_mut().zip(code.to_array()) {
                 *o = c as u16;
             }
@@ -462,39 +498,45 @@ impl Fast {
     /// feeds them; in the vector modes, what the argument unit feeds them):
     /// `verify::horner_out(design, x, n)`.
     pub fn horner(&self, x: i64, n: u32) -> FastOut {
-        self.one_out(|ev| self.tail(x, n as i64, false, ev))
+        self.one_out(|ev| self.tail(self.paper(), x, n as i64, false, ev))
     }
 
     /// Output codes for the argument codes `x0, x0 + 1, ...` (one per slot of `out`) at
     /// exponent `n`; returns the overflow events met.
     pub fn horner_codes(&self, n: u32, x0: i64, out: &mut [u16]) -> Events {
-        self.run_codes(out, |i, ev| self.tail(x0 + i, n as i64, false, ev).0)
+        let u = self.paper();
+        self.run_codes(out, |i, ev| self.tail(u, x0 + i, n as i64, false, ev).0)
     }
 
     /// The argument unit alone (angle or cosine mode): `d` code in, `(x code, flags)` out.
     /// In core mode the argument is the port itself and `d` is returned unchanged.
     pub fn argument(&self, d: i64) -> (i64, u8) {
-        if self.d.cfg.arg == ArgMode::Core {
+        let u = self.paper();
+        if u.arg == Argument::Core {
             return (d, 0);
         }
-        let (x, back, clamped) = self.argument_unit(self.d.cfg.arg, d, &mut 0);
+        let (x, back, clamped) = argument_unit(u, self.d.cfg.arg, d, &mut 0);
         (
             x,
             flag::one(back, flag::BACK) | flag::one(clamped, flag::D_CLAMPED),
         )
     }
+}
 
-    /// The angle unit's two stages or the cosine unit: `(x, back, clamped)`. `arg` is a
-    /// constant in [`Fast::path`], so the choice folds away there.
-    #[inline(always)]
-    fn argument_unit<L: Lane>(&self, arg: ArgMode, d: L, ev: &mut L) -> (L, L::Mask, L::Mask) {
-        if arg == ArgMode::Angle {
-            let r = self.d.angle.root(d, ev);
-            (self.d.angle.angle(r.s, r.q, ev), r.back, r.clamped)
-        } else {
-            let c = self.d.cosine.eval(d, ev);
+/// The angle unit's two stages or the cosine unit: `(x, back, clamped)`. `arg` is a
+/// constant in [`Fast::path`], so the choice folds to one test of the unit's mode.
+#[inline(always)]
+fn argument_unit<L: Lane>(u: &Paper, arg: ArgMode, d: L, ev: &mut L) -> (L, L::Mask, L::Mask) {
+    match (&u.arg, arg) {
+        (Argument::Angle(a), ArgMode::Angle) => {
+            let r = a.root(d, ev);
+            (a.angle(r.s, r.q, ev), r.back, r.clamped)
+        }
+        (Argument::Cosine(c), ArgMode::Cosine) => {
+            let c = c.eval(d, ev);
             (c.t, c.back, c.clamped)
         }
+        _ => unreachable!("Fast::new gives each argument mode its own path"),
     }
 }
 
@@ -544,7 +586,7 @@ mod tests {
             })
             .unwrap();
             let fast = Fast::new(&d);
-            let (vin, x) = (d.fmt.vin, d.fmt.x);
+            let (vin, x) = (d.fmt.vin, d.x_port().unwrap_or(d.fmt.vin));
             let ins: Vec<Input> = (0..LANES * 64)
                 .map(|_| Input {
                     v: std::array::from_fn(|_| {

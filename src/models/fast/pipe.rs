@@ -11,7 +11,9 @@ use super::{
 use crate::device::blocks::clamp::clamp;
 use crate::device::blocks::horner::Step1;
 use crate::device::datapath::{Input, flag};
-use crate::device::design::{Design, MAX_DEPTH, StageKind, stage_list};
+use crate::device::datapath::{MAX_DEPTH, StageKind, stage_list};
+use crate::device::design::Design;
+use crate::device::units::{Argument, Back, Explog, Paper};
 use crate::hw::clock::initiation_interval;
 use crate::models::cycle::Traffic;
 /// A pipeline register of [`FastPipe`]: what the stages after it need, in a few slots.
@@ -283,76 +285,95 @@ impl FastPipe {
         let mut o = *r;
         let mut ev = 0i64;
         let v = &r.v;
-        match kind {
-            StageKind::Dot => o.p0 = d.dot.eval(&v[0], &v[1], &mut ev),
-            StageKind::DotLn => o.p0 = d.dot.eval(&v[1], &v[0], &mut ev),
-            StageKind::Reflect => o.v[1] = d.reflect.eval(r.p0, &v[0], &v[1], &mut ev),
-            StageKind::DotVr => o.p0 = d.dot.eval(&v[2], &v[1], &mut ev),
-            StageKind::AngleRoot => {
-                let root = d.angle.root(r.p0, &mut ev);
-                o.flags |= flag::one(root.back, flag::BACK);
-                o.p0 = root.s;
-                o.p1 = root.q;
-            }
-            StageKind::AngleX => o.p0 = d.angle.angle(r.p0, r.p1, &mut ev),
-            StageKind::CosineT => {
-                let c = d.cosine.eval(r.p0, &mut ev);
-                o.flags |= flag::one(c.back, flag::BACK);
-                o.p0 = c.t;
-            }
-            StageKind::Fetch => {}
-            StageKind::Horner1 => {
-                let (w, _) = d.rom.read_lanes(r.n as i64);
-                let s1 = d.horner.step1(r.p0, &w, &mut ev);
-                o.flags |= flag::one(s1.beyond, flag::BEYOND);
-                o.p0 = s1.xs;
-                o.p2 = s1.t;
-            }
-            StageKind::Horner2 => {
-                let (w, _) = d.rom.read_lanes(r.n as i64);
-                let s1 = Step1 {
-                    xs: r.p0,
-                    t: r.p2,
-                    beyond: false,
-                };
-                let y = d.horner.step2(&s1, w.c, &mut ev);
-                let kill = r.flags & (flag::BACK | flag::BEYOND) != 0;
-                o.p0 = clamp(y, kill, d.w.w_out);
-            }
-            StageKind::LogNorm => {
-                let nm = d.xl().log.norm(r.p0);
-                o.flags |= flag::one(nm.back, flag::BACK);
-                (o.p0, o.p1, o.p2) = (nm.k, nm.r, nm.idx);
-            }
-            StageKind::LogT => {
-                let nm = d.xl().log.reread(r.p0, r.p1, r.p2);
-                o.p3 = d.xl().log.step1(&nm, &mut ev);
-            }
-            StageKind::LogL => {
-                let x = &d.xl().log;
-                let c = x.table.read(r.p2).c;
-                o.p0 = x.step2(r.p3, r.p1, c, r.p0, &mut ev);
-            }
-            StageKind::MulN => {
-                let (p, bad) = d.xl().mul.eval(r.p0, r.n as i64, &mut ev);
-                o.flags |= flag::one(bad, flag::N_BAD);
-                o.p0 = p;
-            }
-            StageKind::ExpT => {
-                let s = d.xl().exp.split(r.p0);
-                o.flags |= flag::one(s.beyond, flag::BEYOND);
-                o.p3 = d.xl().exp.step1(&s, &mut ev);
-                (o.p0, o.p1, o.p2) = (s.i, s.r, s.idx);
-            }
-            StageKind::ExpY => {
-                let x = &d.xl().exp;
-                let c = x.table.read(r.p2).c;
-                let y = x.step2(r.p3, r.p1, c, r.p0, &mut ev);
-                let kill = r.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
-                o.p0 = clamp(y, kill, d.w.w_out);
-            }
+        let f = &d.front;
+        match (kind, &d.back) {
+            (StageKind::Dot, _) => o.p0 = f.dot.eval(&v[0], &v[1], &mut ev),
+            (StageKind::DotLn, _) => o.p0 = f.dot.eval(&v[1], &v[0], &mut ev),
+            (StageKind::Reflect, _) => o.v[1] = f.reflect.eval(r.p0, &v[0], &v[1], &mut ev),
+            (StageKind::DotVr, _) => o.p0 = f.dot.eval(&v[2], &v[1], &mut ev),
+            (_, Back::Paper(p)) => paper_stage(p, kind, r, &mut o, d.w.w_out),
+            (_, Back::Explog(x)) => explog_stage(x, kind, r, &mut o, d.w.w_out),
         }
         o
+    }
+}
+
+/// A paper-unit stage of [`FastPipe::stage`].
+#[inline(always)]
+fn paper_stage(p: &Paper, kind: StageKind, r: &Reg, o: &mut Reg, w_out: u32) {
+    let mut ev = 0i64;
+    match (kind, &p.arg) {
+        (StageKind::AngleRoot, Argument::Angle(a)) => {
+            let root = a.root(r.p0, &mut ev);
+            o.flags |= flag::one(root.back, flag::BACK);
+            o.p0 = root.s;
+            o.p1 = root.q;
+        }
+        (StageKind::AngleX, Argument::Angle(a)) => o.p0 = a.angle(r.p0, r.p1, &mut ev),
+        (StageKind::CosineT, Argument::Cosine(c)) => {
+            let c = c.eval(r.p0, &mut ev);
+            o.flags |= flag::one(c.back, flag::BACK);
+            o.p0 = c.t;
+        }
+        (StageKind::Horner1, _) => {
+            let (w, _) = p.rom.read_lanes(r.n as i64);
+            let s1 = p.horner.step1(r.p0, &w, &mut ev);
+            o.flags |= flag::one(s1.beyond, flag::BEYOND);
+            o.p0 = s1.xs;
+            o.p2 = s1.t;
+        }
+        (StageKind::Horner2, _) => {
+            let (w, _) = p.rom.read_lanes(r.n as i64);
+            let s1 = Step1 {
+                xs: r.p0,
+                t: r.p2,
+                beyond: false,
+            };
+            let y = p.horner.step2(&s1, w.c, &mut ev);
+            let kill = r.flags & (flag::BACK | flag::BEYOND) != 0;
+            o.p0 = clamp(y, kill, w_out);
+        }
+        // Fetch: the port's x is already in p0.
+        _ => {}
+    }
+}
+
+/// An explog-unit stage of [`FastPipe::stage`].
+#[inline(always)]
+fn explog_stage(x: &Explog, kind: StageKind, r: &Reg, o: &mut Reg, w_out: u32) {
+    let mut ev = 0i64;
+    match kind {
+        StageKind::LogNorm => {
+            let nm = x.log.norm(r.p0);
+            o.flags |= flag::one(nm.back, flag::BACK);
+            (o.p0, o.p1, o.p2) = (nm.k, nm.r, nm.idx);
+        }
+        StageKind::LogT => {
+            let nm = x.log.reread(r.p0, r.p1, r.p2);
+            o.p3 = x.log.step1(&nm, &mut ev);
+        }
+        StageKind::LogL => {
+            let c = x.log.table.read(r.p2).c;
+            o.p0 = x.log.step2(r.p3, r.p1, c, r.p0, &mut ev);
+        }
+        StageKind::MulN => {
+            let (p, bad) = x.mul.eval(r.p0, r.n as i64, &mut ev);
+            o.flags |= flag::one(bad, flag::N_BAD);
+            o.p0 = p;
+        }
+        StageKind::ExpT => {
+            let s = x.exp.split(r.p0);
+            o.flags |= flag::one(s.beyond, flag::BEYOND);
+            o.p3 = x.exp.step1(&s, &mut ev);
+            (o.p0, o.p1, o.p2) = (s.i, s.r, s.idx);
+        }
+        StageKind::ExpY => {
+            let c = x.exp.table.read(r.p2).c;
+            let y = x.exp.step2(r.p3, r.p1, c, r.p0, &mut ev);
+            let kill = r.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
+            o.p0 = clamp(y, kill, w_out);
+        }
+        _ => {}
     }
 }
 

@@ -37,6 +37,7 @@ pub use verilator::{harness_cpp, harness_stimulus, parameter_overrides};
 use crate::device::config::{ArgMode, Config};
 use crate::device::describe::short as describe;
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::models::cycle::{Driver, Traffic};
 use crate::models::fast::{Fast, FastPipe, Kernel, TimingPipe};
 use crate::{Error, Result};
@@ -223,7 +224,7 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         });
 
     // Core mode at the same widths (the explog unit: the unit from d on).
-    if d.explog.is_some() {
+    if let Back::Explog(_) = d.back {
         let ((one, one_cpu), all) = explog_core_rates(&fast, d, o);
         rs.core_sps = one;
         rs.core_sps_cpu = one_cpu;

@@ -56,7 +56,10 @@ pub(super) fn garbage(d: &Design, seed: u64, count: usize) -> Vec<Input> {
             }
             Input {
                 v,
-                x: f.x.from_bits(rng.next_u64()),
+                x: {
+                    let bits = rng.next_u64();
+                    d.x_port().map_or(0, |x| x.from_bits(bits))
+                },
                 n: (rng.next_u64() & ((1 << d.w_n()) - 1)) as u32,
             }
         })

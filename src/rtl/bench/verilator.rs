@@ -7,6 +7,7 @@ use crate::Error;
 use crate::device::datapath::Input;
 use crate::device::describe::short as describe;
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::models::cycle::Traffic;
 use crate::rtl::export;
 use std::fmt::Write as _;
@@ -192,7 +193,7 @@ pub fn harness_stimulus(d: &Design, ins: &[Input], codes: &[u16], junk: &[Input]
                     w[1 + r * 3 + c] = d.fmt.vin.to_bits(i.v[r][c]) as u32;
                 }
             }
-            w[10] = d.fmt.x.to_bits(i.x) as u32;
+            w[10] = d.x_port().map_or(0, |x| x.to_bits(i.x)) as u32;
             w[11] = exp.map_or(0, |e| e[k] as u32);
             for x in w {
                 b.extend_from_slice(&x.to_le_bytes());
@@ -206,10 +207,9 @@ pub fn harness_stimulus(d: &Design, ins: &[Input], codes: &[u16], junk: &[Input]
 
 /// The unit's top module: `brdf_unit`, or `brdf_explog` for the explog unit.
 pub fn top_module(d: &Design) -> &'static str {
-    if d.explog.is_some() {
-        "brdf_explog"
-    } else {
-        "brdf_unit"
+    match d.back {
+        Back::Explog(_) => "brdf_explog",
+        Back::Paper(_) => "brdf_unit",
     }
 }
 
@@ -295,12 +295,12 @@ pub(super) fn verilator(
     w("bench_main.cpp", harness_cpp(d).as_bytes())?;
     // The unit's tables, loaded by the RTL itself from absolute paths.
     let mut tables = Vec::new();
-    match &d.explog {
-        None => {
-            w("rom.hex", &export::rom_hex(d))?;
+    match &d.back {
+        Back::Paper(p) => {
+            w("rom.hex", &export::rom_hex(p))?;
             tables.push(("ROM_FILE", "rom.hex"));
         }
-        Some(x) => {
+        Back::Explog(x) => {
             w(export::LOG_ROM_HEX, &export::seg_hex(&x.log.table))?;
             w(export::EXP_ROM_HEX, &export::seg_hex(&x.exp.table))?;
             tables.push(("LOG_ROM_FILE", export::LOG_ROM_HEX));

@@ -2,9 +2,12 @@
 //! first, for `stim.hex`, `expect.hex` and `rom.hex`, and the field values of one cycle or
 //! one ROM word. Pure functions of the design and the records, apart from the run.
 
+use crate::device::blocks::angle_unit;
+use crate::device::blocks::coeff_rom::Rom;
 use crate::device::blocks::seg_table::{SegLayout, SegTable};
-use crate::device::config::ArgMode;
 use crate::device::design::Design;
+use crate::device::formats::PaperFormats;
+use crate::device::units::{Back, Paper};
 use crate::hw::fixed_point::Format;
 use crate::models::cycle::{self, CycleRecord};
 use serde::{Deserialize, Serialize};
@@ -166,8 +169,8 @@ pub fn stim_layout(d: &Design) -> Layout {
             names.push((format!("in_{v}_{c}"), d.fmt.vin));
         }
     }
-    if d.cfg.arg == ArgMode::Core {
-        names.push(("in_x".into(), d.fmt.x));
+    if let Some(x) = d.x_port() {
+        names.push(("in_x".into(), x));
     }
     let refs: Vec<(&str, Format)> = names.iter().map(|(n, f)| (n.as_str(), *f)).collect();
     Layout::new(&refs)
@@ -178,9 +181,44 @@ pub fn expect_layout(d: &Design) -> Layout {
     Layout::new(&[("in_ready", BIT), ("out_valid", BIT), ("out", d.fmt.out)])
 }
 
+/// The paper unit's part of a set: its formats, its ROM's word layout and the angle
+/// constants. An explog set carries them too, as the paper unit at the set's widths with an
+/// empty ROM gives them (the values the explog sets have always shown; #23's point 4 is to
+/// drop them from the explog sets, with the testbench's use of them).
+pub(super) struct PaperPart {
+    pub fmt: PaperFormats,
+    pub rom: Layout,
+    pub reflected: bool,
+    pub k: (i64, i64),
+}
+
+impl PaperPart {
+    pub fn of(d: &Design) -> PaperPart {
+        match &d.back {
+            Back::Paper(p) => PaperPart {
+                fmt: p.fmt,
+                rom: rom_layout(&p.rom),
+                reflected: p.rom.reflected,
+                k: angle_unit::constants(p.fmt.k),
+            },
+            Back::Explog(_) => {
+                let x = PaperFormats::argument(d.cfg.arg, &d.w).x;
+                let rom =
+                    Rom::build(&[], x, d.w.w_coef, d.w.w_out, false).expect("an empty ROM builds");
+                let fmt = PaperFormats::new(d.cfg.arg, &d.w, &rom).expect("no words to check");
+                PaperPart {
+                    fmt,
+                    rom: rom_layout(&rom),
+                    reflected: false,
+                    k: angle_unit::constants(fmt.k),
+                }
+            }
+        }
+    }
+}
+
 /// `rom.hex`: the word layout of [`crate::device::blocks::coeff_rom::Rom::pack`].
-pub fn rom_layout(d: &Design) -> Layout {
-    let r = &d.rom;
+pub fn rom_layout(r: &Rom) -> Layout {
     Layout::new(&[
         ("a", r.ab),
         ("b", r.ab),
@@ -216,8 +254,8 @@ pub fn stim_values_into(d: &Design, r: &CycleRecord) -> ([u64; STIM_FIELDS_MAX],
             k += 1;
         }
     }
-    if d.cfg.arg == ArgMode::Core {
-        v[k] = d.fmt.x.to_bits(r.input.x);
+    if let Some(x) = d.x_port() {
+        v[k] = x.to_bits(r.input.x);
         k += 1;
     }
     (v, k)
@@ -234,11 +272,11 @@ pub fn expect_array(r: &CycleRecord) -> [u64; 3] {
 }
 
 /// `rom.hex`: one word per n = 1..=n_max, the bits of `Rom::pack` (A first).
-pub fn rom_hex(d: &Design) -> Vec<u8> {
-    let layout = rom_layout(d);
+pub fn rom_hex(p: &Paper) -> Vec<u8> {
+    let layout = rom_layout(&p.rom);
     let mut out = Vec::new();
-    for w in &d.rom.words {
-        let bits = d.rom.pack(w);
+    for w in &p.rom.words {
+        let bits = p.rom.pack(w);
         // The packed bit vector, MSB first, back into one value per field.
         let mut pos = 0usize;
         let values: Vec<u64> = layout

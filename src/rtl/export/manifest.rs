@@ -7,12 +7,13 @@
 //! cannot change the file unnoticed (the round-trip test in tests/export.rs reads every
 //! exported manifest and writes it again byte for byte).
 
+use super::layout::PaperPart;
 use super::set::{Counts, FileInfo, Options, Summary};
 use super::{ExportError, FORMAT_NAME, FORMAT_VERSION, MANIFEST, io};
 use crate::device::blocks::seg_table::SegLayout;
 use crate::device::config::{Config, ExplogWidths, Unit, Widths};
 use crate::device::design::Design;
-use crate::device::formats::{ExplogFormats, Formats};
+use crate::device::formats::{ExplogFormats, Formats, PaperFormats};
 use crate::hw::fixed_point::Format;
 use crate::models::cycle::Traffic;
 use serde::{Deserialize, Serialize};
@@ -181,14 +182,15 @@ pub struct TrafficInfo {
 impl Manifest {
     /// The manifest of the set `export` wrote for `d` with `opts`, driven with `traffic`.
     pub(super) fn new(d: &Design, opts: &Options, traffic: &Traffic, s: &Summary) -> Manifest {
+        let pp = PaperPart::of(d);
         Manifest {
             format: FORMAT_NAME.into(),
             format_version: FORMAT_VERSION,
             crate_version: env!("CARGO_PKG_VERSION").into(),
             config: d.cfg.clone(),
             widths: WidthsInfo::new(&d.w),
-            formats: FormatsInfo::new(&d.fmt),
-            explog: d.explog.as_ref().map(|x| ExplogInfo {
+            formats: FormatsInfo::new(&d.fmt, &pp.fmt),
+            explog: d.back.explog().map(|x| ExplogInfo {
                 widths: ExplogWidthsInfo::new(&x.w),
                 formats: ExplogFormatsInfo::new(&x.fmt),
                 i_max: x.exp.i_max,
@@ -199,10 +201,10 @@ impl Manifest {
                     .map(|(i, &n)| SetEntry { index: i as u32, n })
                     .collect()
             }),
-            rom_reflected: d.rom.reflected,
+            rom_reflected: pp.reflected,
             angle: AngleInfo {
-                k1: d.angle.k1,
-                k2: d.angle.k2,
+                k1: pp.k.0,
+                k2: pp.k.1,
             },
             latency: s.latency,
             interval: s.interval,
@@ -284,10 +286,10 @@ impl WidthsInfo {
 }
 
 impl FormatsInfo {
-    fn new(f: &Formats) -> FormatsInfo {
+    fn new(sh: &Formats, f: &PaperFormats) -> FormatsInfo {
         FormatsInfo {
-            vin: f.vin,
-            d: f.d,
+            vin: sh.vin,
+            d: sh.d,
             u: f.u,
             s: f.s,
             k: f.k,
@@ -299,7 +301,7 @@ impl FormatsInfo {
             e: f.e,
             t: f.t,
             y: f.y,
-            out: f.out,
+            out: sh.out,
         }
     }
 }

@@ -3,22 +3,24 @@
 //! format, the file layouts, the counts, and (pipelined or explog sets) the cuts and the
 //! explog unit's tables (docs/vectors.md, "params.vh").
 
-use super::layout::{expect_layout, rom_layout, seg_layout, stim_layout};
+use super::layout::{PaperPart, expect_layout, seg_layout, stim_layout};
 use super::set::Counts;
 use crate::device::config::{ArgMode, FrontEnd, Micro};
 use crate::device::design::Design;
+use crate::device::units::{Back, Explog};
 use crate::hw::fixed_point::{Format, Overflow};
 use std::fmt::Write as _;
 
 /// `params.vh`: `localparam`s to include inside a module (the testbench passes them on to
 /// `brdf_unit`). Every number the RTL needs, from the design's formats.
 pub fn params_vh(d: &Design, counts: &Counts) -> String {
-    let f = &d.fmt;
+    let pp = PaperPart::of(d);
+    let (f, pf_) = (&d.fmt, &pp.fmt);
     let c = &d.cfg;
     let r = &c.rounding;
     let stim = stim_layout(d);
     let exp = expect_layout(d);
-    let rom = rom_layout(d);
+    let rom = &pp.rom;
     let mut s = String::new();
     let mut p = |name: &str, v: i64, what: &str| {
         let _ = if what.is_empty() {
@@ -86,17 +88,17 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     };
     pf("IN", &f.vin);
     pf("D", &f.d);
-    pf("U", &f.u);
-    pf("S", &f.s);
-    pf("K", &f.k);
-    pf("Q", &f.q);
-    pf("X", &f.x);
-    pf("XS", &f.xs);
-    pf("AB", &f.ab);
-    pf("C", &f.c);
-    pf("E", &f.e);
-    pf("T", &f.t);
-    pf("Y", &f.y);
+    pf("U", &pf_.u);
+    pf("S", &pf_.s);
+    pf("K", &pf_.k);
+    pf("Q", &pf_.q);
+    pf("X", &pf_.x);
+    pf("XS", &pf_.xs);
+    pf("AB", &pf_.ab);
+    pf("C", &pf_.c);
+    pf("E", &pf_.e);
+    pf("T", &pf_.t);
+    pf("Y", &pf_.y);
     pf("OUT", &f.out);
     let mut p = |name: &str, v: i64, what: &str| {
         let _ = if what.is_empty() {
@@ -105,10 +107,10 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
             writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
         };
     };
-    p("C_SIGNED", f.c.signed as i64, "ROM field C is signed");
+    p("C_SIGNED", pf_.c.signed as i64, "ROM field C is signed");
     p(
         "REFLECTED",
-        d.rom.reflected as i64,
+        pp.reflected as i64,
         "Horner variable u = x_cut - x (cosine mode)",
     );
     for (name, mode) in [
@@ -130,8 +132,8 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         },
         c.overflow.name(),
     );
-    p("K1", d.angle.k1, "angle unit constant k1, format k");
-    p("K2", d.angle.k2, "angle unit constant k2, format k");
+    p("K1", pp.k.0, "angle unit constant k1, format k");
+    p("K2", pp.k.1, "angle unit constant k2, format k");
     p(
         "ROM_W",
         rom.width as i64,
@@ -197,8 +199,8 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
             "its lsb in the expect word",
         );
     }
-    if d.explog.is_some() {
-        explog_params(d, &mut s);
+    if let Back::Explog(x) = &d.back {
+        explog_params(d, x, &mut s);
     }
     if d.is_cut() {
         cut_params(d, &mut s);
@@ -225,7 +227,7 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
 /// makes `tb_brdf` pass them on, and every stage's `CUT_*` mask(s) and `DEPTH_*` (the
 /// stages the configuration does not have: 0 and 1).
 fn cut_params(d: &Design, s: &mut String) {
-    use crate::device::design::StageKind::*;
+    use crate::device::datapath::StageKind::*;
     let _ = writeln!(
         s,
         "// The pipeline's cuts (target_mhz): registers inside the blocks (cost::cuts)."
@@ -271,8 +273,7 @@ fn cut_params(d: &Design, s: &mut String) {
 /// The explog unit's part of `params.vh` (docs/vectors.md, "Explog sets"): the define that
 /// makes `tb_brdf` instantiate `brdf_explog`, and the formats of its signals and tables. The
 /// paper unit's parameters above stay, for the front end, the ports and the vector files.
-fn explog_params(d: &Design, s: &mut String) {
-    let x = d.xl();
+fn explog_params(d: &Design, x: &Explog, s: &mut String) {
     let f = &x.fmt;
     let r = &d.cfg.rounding;
     let _ = writeln!(

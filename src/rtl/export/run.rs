@@ -17,6 +17,7 @@ use super::{
 };
 use crate::device::datapath::Input;
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::hw::waveform::Waveform;
 use crate::inputs::workload::Sample;
 use crate::io::output::AtomicFile;
@@ -88,18 +89,18 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     let mut files = BTreeMap::new();
     files.insert(STIM_HEX.to_string(), stim_info);
     files.insert(EXPECT_HEX.to_string(), expect_info);
-    match &d.explog {
+    match &d.back {
         // The explog unit has no per-n ROM: its two segment tables instead.
-        Some(x) => {
+        Back::Explog(x) => {
             for (name, t) in [(LOG_ROM_HEX, &x.log.table), (EXP_ROM_HEX, &x.exp.table)] {
                 let info = stage.write(name, &seg_hex(t), Some(seg_layout(&t.layout)))?;
                 files.insert(name.to_string(), info);
             }
         }
-        None => {
+        Back::Paper(p) => {
             files.insert(
                 ROM_HEX.to_string(),
-                stage.write(ROM_HEX, &rom_hex(d), Some(rom_layout(d)))?,
+                stage.write(ROM_HEX, &rom_hex(p), Some(rom_layout(&p.rom)))?,
             );
         }
     }

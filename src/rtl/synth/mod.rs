@@ -27,6 +27,7 @@
 use crate::cost::Part;
 use crate::cost::estimate::{Estimate, Ice40, estimate};
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Workload;
 use crate::rtl::export;
@@ -655,10 +656,9 @@ enum Unit {
 
 impl Unit {
     fn of(d: &Design) -> Unit {
-        if d.explog.is_some() {
-            Unit::Explog
-        } else {
-            Unit::Paper
+        match d.back {
+            Back::Explog(_) => Unit::Explog,
+            Back::Paper(_) => Unit::Paper,
         }
     }
 

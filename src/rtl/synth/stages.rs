@@ -21,7 +21,8 @@
 //! parameters of pipelined blocks (`.clk(clk), .en(1'b1), .CUT_*(..)`) are to be passed.
 
 use crate::device::config::Micro;
-use crate::device::design::{Design, StageKind};
+use crate::device::datapath::StageKind;
+use crate::device::design::Design;
 
 /// A port of the stage: a name and its width (a Verilog expression over params.vh).
 struct Port {

@@ -72,9 +72,9 @@ const SLACK: f64 = 1.0 + 1e-9;
 /// `Design::quantize_input` does).
 pub fn bound(design: &Design) -> FrontBound {
     let s3 = 3f64.sqrt();
-    if design.cfg.arg == crate::device::config::ArgMode::Core && design.explog.is_none() {
+    if let Some(x) = design.x_port() {
         return FrontBound {
-            e_in: 0.5 * design.fmt.x.lsb() * SLACK,
+            e_in: 0.5 * x.lsb() * SLACK,
             lo: 0.0,
             hi: 0.0,
             e_ln: None,

@@ -131,27 +131,27 @@ pub fn certify(design: &Design, o: &CertifyOptions) -> crate::Result<Certificate
 fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate> {
     let fast = Fast::new(d);
     let fb = front::bound(d);
-    let core = d.cfg.arg == ArgMode::Core && d.explog.is_none();
+    let core = d.x_port().is_some();
     let full = d.fmt.full_scale();
     let codes = d.codes();
     let pb = crate::io::progress::bar(o.progress, codes.len() as u64, "exponents", false);
     let mut domain = Vec::new();
     let (walks, sp, exact_count) = if core {
         let sp = Space {
-            lsb: d.fmt.x.lsb(),
+            lsb: crate::runs::verify::paper(d).fmt.x.lsb(),
             lo: -fb.e_in,
             hi: fb.e_in,
             v_min: 0.0,
             v_max: 2.0,
-            top: d.fmt.x.max_raw(),
+            top: crate::runs::verify::paper(d).fmt.x.max_raw(),
             angle: true,
             dp_lo: 0,
-            dp_hi: d.fmt.x.max_raw(),
+            dp_hi: crate::runs::verify::paper(d).fmt.x.max_raw(),
             full,
         };
         domain.push(format!(
             "core: every angle x in [0, 2) rounded to nearest to {} (|error| <= {:.3e}); every x code through the Horner stages for every n in {}",
-            d.fmt.x,
+            crate::runs::verify::paper(d).fmt.x,
             fb.e_in,
             d.exponents_text()
         ));
@@ -159,8 +159,8 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
     } else {
         let sp = vector_space(d, &fb, full);
         domain.push(vector_domain(d, &fb));
-        if d.explog.is_some() {
-            let (l, e) = crate::runs::verify::composition_breaks(d);
+        if let Some(xl) = d.back.explog() {
+            let (l, e) = crate::runs::verify::composition_breaks(d, xl);
             let proven = l.is_none() && e.is_none();
             domain.push(format!(
                 "explog: every d code from {} down, for every n in 1..={}, through the whole unit{}",
@@ -232,7 +232,7 @@ fn walk_core(
     codes: &[u32],
     pb: &indicatif::ProgressBar,
 ) -> Vec<NWalk> {
-    let x_max = d.fmt.x.max_raw();
+    let x_max = crate::runs::verify::paper(d).fmt.x.max_raw();
     codes
         .par_iter()
         .map(|&code| {
@@ -270,7 +270,7 @@ fn walk_paper_vectors(
     for x in (0..hull.len()).rev() {
         suffix_top[x] = suffix_top[x + 1].max(hull[x].1);
     }
-    let x_max = d.fmt.x.max_raw();
+    let x_max = crate::runs::verify::paper(d).fmt.x.max_raw();
     let cosine = d.cfg.arg == ArgMode::Cosine;
     let walks = codes
         .par_iter()
@@ -278,7 +278,11 @@ fn walk_paper_vectors(
             let n = d.exp_of_code(code).unwrap_or(code);
             // Past the cut the comparator forces 0 (clamp's `beyond`): scan to it.
             let x_hi = if cosine {
-                d.rom.read(code).x_cut.min(x_max)
+                crate::runs::verify::paper(d)
+                    .rom
+                    .read(code)
+                    .x_cut
+                    .min(x_max)
             } else {
                 x_max
             };
@@ -438,7 +442,7 @@ fn assemble(
     exact_count: bool,
     domain: Vec<String>,
 ) -> Certificate {
-    let ns: Vec<u32> = if d.explog.is_some() {
+    let ns: Vec<u32> = if d.back.explog().is_some() {
         (1..=d.cfg.n_max).collect()
     } else {
         codes

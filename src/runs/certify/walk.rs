@@ -201,7 +201,7 @@ fn count_rounded_to(sp: &Space, n: u32, a: i64, b: i64, y: i64) -> u64 {
 
 /// The codes the argument unit maps to each `x`: `hull[x] = (first d, last d, count)`.
 pub(super) fn x_hulls(d: &Design, xs: &[i64], d_lo: i64) -> Vec<(i64, i64, u64)> {
-    let x_max = d.fmt.x.max_raw();
+    let x_max = crate::runs::verify::paper(d).fmt.x.max_raw();
     let mut hull = vec![(i64::MAX, i64::MIN, 0u64); (x_max + 1) as usize];
     for (i, &x) in xs.iter().enumerate() {
         if (0..=x_max).contains(&x) {

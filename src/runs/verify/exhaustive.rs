@@ -5,8 +5,8 @@
 use super::report::{Exhaustive, finish, new_report};
 use super::scan::{NScan, Options, bar, fold_scans, out_of_range_zero, scan_n};
 use super::vectors::exhaustive_vectors;
-use crate::device::config::ArgMode;
 use crate::device::design::Design;
+use crate::device::units::{Argument, Back, Paper};
 use crate::models::fast::Fast;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -24,10 +24,10 @@ pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
         .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
     let threads = pool.current_num_threads();
     let start = Instant::now();
-    let mut r = pool.install(|| match d.cfg.arg {
-        _ if d.explog.is_some() => super::explog::exhaustive_explog(d, o),
-        ArgMode::Core => exhaustive_core(d, o),
-        ArgMode::Angle | ArgMode::Cosine => exhaustive_vectors(d, o),
+    let mut r = pool.install(|| match &d.back {
+        Back::Explog(x) => super::explog::exhaustive_explog(d, x, o),
+        Back::Paper(p) if p.arg == Argument::Core => exhaustive_core(d, p, o),
+        Back::Paper(p) => exhaustive_vectors(d, p, o),
     })?;
     // Ctrl-C during the scans: their results are partial. (The scans do not poll; the
     // handler ends a long one after its grace, with nothing to clean up: verify writes no
@@ -38,23 +38,23 @@ pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
     Ok(r)
 }
 
-fn exhaustive_core(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
+fn exhaustive_core(d: &Design, p: &Paper, o: &Options) -> crate::Result<Exhaustive> {
     let fast = Fast::new(d)
         .with_kernel(o.kernel)
         .map_err(crate::Error::Config)?;
-    let x_hi = d.fmt.x.max_raw();
+    let x_hi = p.fmt.x.max_raw();
     let n_max = d.codes().len() as u32;
     let mut r = new_report(d);
     r.space.push(format!(
         "core: every argument code 0..={x_hi} ({}) for every n in {}: {} points; fast = float golden{}, non-increasing in x, error against cos^n(x)",
-        d.fmt.x,
+        p.fmt.x,
         d.exponents_text(),
         (x_hi + 1) * n_max as i64,
         if o.reference { " = reference (Design::eval)" } else { "" }
     ));
     r.space
         .push("n = 0 and n in n_max+1..=n_max+2 (within the port) on every code: output 0".into());
-    let lsb = d.fmt.x.lsb();
+    let lsb = p.fmt.x.lsb();
     let cos: Vec<f64> = (0..=x_hi).map(|x| (x as f64 * lsb).cos()).collect();
     let pb = bar(o.progress, n_max as u64, "exponents");
     let scans: Vec<NScan> = d

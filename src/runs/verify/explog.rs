@@ -20,8 +20,10 @@
 use super::report::{Exhaustive, PerN, Tally, finish, new_report};
 use super::scan::{Options, bar, ideal_lsb};
 use super::{Violation, input_for_d};
+use crate::device::datapath::StageKind;
 use crate::device::datapath::Token;
-use crate::device::design::{Design, StageKind};
+use crate::device::design::Design;
+use crate::device::units::Explog;
 use crate::hw::fixed_point::Events;
 use crate::models::fast::Fast;
 use crate::models::golden;
@@ -29,7 +31,7 @@ use rayon::prelude::*;
 
 const MARGIN: i64 = 64;
 
-pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
+pub(super) fn exhaustive_explog(d: &Design, xl: &Explog, o: &Options) -> crate::Result<Exhaustive> {
     let fast = Fast::new(d)
         .with_kernel(o.kernel)
         .map_err(crate::Error::Config)?;
@@ -86,8 +88,7 @@ pub(super) fn exhaustive_explog(d: &Design, o: &Options) -> crate::Result<Exhaus
     r.d_edges_ok = Some(sweep.edges_bad == 0);
 
     // (b) Monotone by composition: L over every d code, 2^P over every P code.
-    let xl = d.xl();
-    let (l_rises, e_falls) = composition_breaks(d);
+    let (l_rises, e_falls) = composition_breaks(d, xl);
     pb.inc(2);
     let p_lo = -((xl.exp.i_max as i64 + 1) << xl.fmt.p.frac_bits);
     r.space.push(format!(
@@ -243,8 +244,7 @@ fn exp_of(d: &Design, p: i64) -> i64 {
 /// which `L` falls, and the first `P` code in `(-(i_max + 1), 0]` at which `2^P` falls.
 /// Both `None` proves the output non-increasing as `d` falls for every `n >= 0` (check (b);
 /// the certificate's walk stops on it where the output has reached 0).
-pub(crate) fn composition_breaks(d: &Design) -> (Option<i64>, Option<i64>) {
-    let xl = d.xl();
+pub(crate) fn composition_breaks(d: &Design, xl: &Explog) -> (Option<i64>, Option<i64>) {
     let one = 1i64 << d.fmt.d.frac_bits;
     // The log stages' blocks on one code (what `log_of` runs through the stage functions,
     // without a token per call: this walks every d code).

@@ -19,8 +19,10 @@ pub use report::{Exhaustive, Mismatch, PerN, summary};
 pub use scan::Options;
 pub use vectors::input_for_d;
 
+use crate::device::datapath::StageKind;
 use crate::device::datapath::{Input, Token};
-use crate::device::design::{Design, StageKind};
+use crate::device::design::Design;
+use crate::device::units::{Back, Paper};
 use crate::hw::fixed_point::Events;
 
 /// The first violation found, if any.
@@ -43,7 +45,20 @@ pub struct Scan {
     pub violation: Option<Violation>,
 }
 
-/// The output code for argument code `x` and exponent `n`, through the Horner stages only.
+/// The paper unit of `d`, for the checks of its Horner stages.
+///
+/// # Panics
+///
+/// On an explog design, which has none (those checks are the paper unit's).
+pub fn paper(d: &Design) -> &Paper {
+    match &d.back {
+        Back::Paper(p) => p,
+        Back::Explog(_) => panic!("a check of the paper unit's Horner stages on an explog design"),
+    }
+}
+
+/// The output code for argument code `x` and exponent `n`, through the Horner stages only
+/// (a paper-unit design: see [`paper`]).
 #[inline]
 pub fn horner_out(d: &Design, x: i64, n: u32) -> Token {
     let mut t = Token {
@@ -53,7 +68,7 @@ pub fn horner_out(d: &Design, x: i64, n: u32) -> Token {
             ..Input::default()
         },
         x,
-        rom: d.rom.read_lanes(n as i64).0,
+        rom: paper(d).rom.read_lanes(n as i64).0,
         ..Token::default()
     };
     t = d.eval_stage(StageKind::Horner1, &t);
@@ -63,9 +78,10 @@ pub fn horner_out(d: &Design, x: i64, n: u32) -> Token {
 /// Scans every argument code up to the cut (plus `beyond` codes past it) for every `n`.
 pub fn monotone(d: &Design, beyond: i64) -> Scan {
     let mut scan = Scan::default();
-    let x_max = d.fmt.x.max_raw();
+    let p = paper(d);
+    let x_max = p.fmt.x.max_raw();
     for n in d.codes() {
-        let cut = d.rom.read(n).x_cut.min(x_max);
+        let cut = p.rom.read(n).x_cut.min(x_max);
         let mut prev = i64::MAX;
         for x in 0..=(cut + beyond).min(x_max) {
             let t = horner_out(d, x, n);

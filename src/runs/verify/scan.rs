@@ -142,7 +142,7 @@ pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
         r.wraps += s.events.wraps as u64;
         r.per_n.push(PerN {
             n,
-            x_cut: d.rom.read(code).x_cut,
+            x_cut: super::paper(d).rom.read(code).x_cut,
             points: s.points,
             max_abs_err_lsb: s.max_err,
             at: s.at,

@@ -7,6 +7,7 @@ use super::scan::{NScan, Options, bar, fold_scans, ideal_lsb, out_of_range_zero,
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
+use crate::device::units::Paper;
 use crate::models::fast::Fast;
 use crate::models::golden;
 use rayon::prelude::*;
@@ -41,7 +42,7 @@ pub fn input_for_d(d: &Design, dc: i64, n: u32) -> Option<Input> {
     Some(Input { v, x: 0, n })
 }
 
-pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
+pub(super) fn exhaustive_vectors(d: &Design, p: &Paper, o: &Options) -> crate::Result<Exhaustive> {
     let fast = Fast::new(d)
         .with_kernel(o.kernel)
         .map_err(crate::Error::Config)?;
@@ -50,7 +51,7 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
     let one = 1i64 << fd;
     let margin = 64i64;
     let n_max = d.cfg.n_max;
-    let x_max = d.fmt.x.max_raw();
+    let x_max = p.fmt.x.max_raw();
     let cosine = d.cfg.arg == ArgMode::Cosine;
 
     // (a) Every d code through the whole device.
@@ -146,7 +147,8 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
     })
     .ok()
     .filter(|t| {
-        !cosine && t.rom.words == d.rom.words && t.fmt.x == d.fmt.x && t.horner == d.horner
+        let t = super::paper(t);
+        !cosine && t.rom.words == p.rom.words && t.fmt.x == p.fmt.x && t.horner == p.horner
     });
     r.space.push(format!(
         "(b) every argument code {} for every n in {} through the Horner stages{}; non-increasing in x",
@@ -168,7 +170,7 @@ pub(super) fn exhaustive_vectors(d: &Design, o: &Options) -> crate::Result<Exhau
         .into_par_iter()
         .map(|n| {
             let x_hi = if cosine {
-                (d.rom.read(n).x_cut + margin).min(x_max)
+                (p.rom.read(n).x_cut + margin).min(x_max)
             } else {
                 x_max
             };

@@ -5,6 +5,7 @@ use super::op_costs::{Estimate, Ops, Stage, Unit};
 use crate::cost;
 use crate::device::config::ArgMode;
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::inputs::workload::Sample;
 
 /// The device as a comparison method: the bit-true model of a [`Design`].
@@ -19,7 +20,7 @@ impl Device {
 
     /// `device-<arg>-<coef>` (the paper unit), `device-explog`.
     pub fn name(&self) -> String {
-        if self.design.explog.is_some() {
+        if let Back::Explog(_) = self.design.back {
             return "device-explog".into();
         }
         format!("device-{}-{}", self.design.cfg.arg, self.design.cfg.coef)
@@ -64,15 +65,16 @@ impl Device {
     /// The datapath's operators from the design's formats, the front end's dot product left
     /// out (as for every method).
     pub fn ops(&self) -> Ops {
-        if let Some(x) = &self.design.explog {
-            return explog_ops(x, self.design.w_n());
-        }
         let d = &self.design;
-        let f = &d.fmt;
+        let p = match &d.back {
+            Back::Explog(x) => return explog_ops(x, d.w_n()),
+            Back::Paper(p) => p,
+        };
+        let f = &p.fmt;
         let (wx, wc) = (f.x.width(), f.ab.width());
         let rom = Unit::Rom {
-            words: d.rom.n_max(),
-            width: d.rom.word_bits(),
+            words: p.rom.n_max(),
+            width: p.rom.word_bits(),
         };
         let mut stages = match d.cfg.arg {
             ArgMode::Angle => vec![
@@ -120,7 +122,7 @@ impl Device {
             ArgMode::Core => vec![Stage::new("fetch", vec![vec![rom]], wx + 1)],
         };
         let mut pre = Vec::new();
-        if d.rom.reflected {
+        if p.rom.reflected {
             pre.push(Unit::Add { w: wx });
         }
         let mut h1 = Vec::new();
@@ -156,7 +158,7 @@ impl Device {
                 }],
                 vec![Unit::Add { w: f.y.width() }],
             ],
-            f.out.width(),
+            d.fmt.out.width(),
         ));
         Ops {
             stages,
@@ -166,7 +168,7 @@ impl Device {
 }
 
 /// The explog unit's operators, stage by stage, from its formats (the front end left out).
-fn explog_ops(x: &crate::device::design::Explog, w_n: u32) -> Ops {
+fn explog_ops(x: &crate::device::units::Explog, w_n: u32) -> Ops {
     let f = &x.fmt;
     let table = |l: &crate::device::blocks::seg_table::SegLayout| Unit::Rom {
         words: 1 << l.seg_bits,

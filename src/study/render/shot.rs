@@ -110,7 +110,9 @@ pub fn shoot(d: &Design, g: &GBuffer, n: u32) -> Shot {
         fit_end_deg: f64::NAN,
         cut_deg: f64::NAN,
     };
-    if let Some(e) = d.word_index(n).and_then(|i| d.rom.entries.get(i)) {
+    // The explog unit has no ROM, hence no entry.
+    let entries = d.back.paper().map_or(&[][..], |p| &p.rom.entries[..]);
+    if let Some(e) = d.word_index(n).and_then(|i| entries.get(i)) {
         s.fit_end_deg = arg_to_deg(d.cfg.arg, e.x_end);
         s.cut_deg = arg_to_deg(d.cfg.arg, e.x_cut);
     }

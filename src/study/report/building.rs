@@ -176,7 +176,7 @@ fn unit_row(d: &Device, rows: &[Row], work: &[Sample]) -> super::UnitRow {
         .count();
     let e = crate::cost::estimate::estimate(&d.design, d.design.cfg.part());
     super::UnitRow {
-        unit: if d.design.explog.is_some() {
+        unit: if d.design.back.explog().is_some() {
             "explog (exp2(n log2 c))".into()
         } else {
             "paper (angle, cheb-c1)".into()
@@ -259,7 +259,8 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
 pub fn cut_rows(d: &Device, ns: &[u32], sweep: usize) -> Vec<CutRow> {
     ns.iter()
         .map(|&n| {
-            let e = &d.design.rom.entries[n as usize - 1];
+            let rom = &d.design.back.paper().expect("cut rows of a paper unit").rom;
+            let e = &rom.entries[n as usize - 1];
             let var = d.design.cfg.arg.variable();
             let to_deg = |x: f64| match var {
                 Variable::Angle => x.to_degrees(),
@@ -391,7 +392,7 @@ pub fn build(opts: &Options) -> Result<Report, ReportError> {
     })?;
     let explog = devices
         .iter()
-        .find(|d| d.design.explog.is_some())
+        .find(|d| d.design.back.explog().is_some())
         .expect("the explog unit is among the devices");
     let rx = render::render(&explog.design, &ropts)?;
     let explog_strip_png = render::strip(&rx)?.png().map_err(|msg| DrawError {

@@ -33,7 +33,8 @@ pub(super) fn angle_panels(devices: &[Device]) -> Vec<Panel> {
             };
             let id = |x: f64| ideal(&plane_sample(x, n)) * FULL;
             let dev = |d: &Device, x: f64| d.eval_code(&plane_sample(x, n)) as f64;
-            let e = &da.design.rom.entries[n as usize - 1];
+            let rom = &da.design.back.paper().expect("the angle-mode device").rom;
+            let e = &rom.entries[n as usize - 1];
             Panel {
                 title: format!("n = {n}"),
                 x_label: "angle gamma (degrees)".into(),
