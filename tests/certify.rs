@@ -1,4 +1,4 @@
-//! The certified bound (`runs::certify`, docs/design.md section 12) is sound: no input from
+//! The certified bound (`runs::certify`, docs/design.md section 8c) is sound: no input from
 //! the project's workloads (random, hard cases) nor from dense angle grids built here, apart
 //! from any generator of the crate (exact rotations of random unit vectors, over the whole
 //! highlight of each exponent, and near-worst-case orientations), exceeds the bound of its

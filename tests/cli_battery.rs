@@ -434,7 +434,7 @@ const CASES: &[Case] = &[
             "sim", "--n-max", "64", "--inputs", "in.csv", "--dump", "out.csv",
         ],
         &[("in.csv", "nx,ny,nz,hx,hy,hz,n\n0,0,3.0,0,0,1,5\n")],
-        "column `nz`: `3.0` is outside [-2, 2]",
+        "column `nz`: `3.0` is outside [-2, 2)",
     ),
     with_file(
         "inputs phong component -3",
@@ -445,7 +445,7 @@ const CASES: &[Case] = &[
             "in.csv",
             "nx,ny,nz,lx,ly,lz,vx,vy,vz,n\n0,0,1,0,0,1,0,0,-3,5\n",
         )],
-        "column `vz`: `-3` is outside [-2, 2]",
+        "column `vz`: `-3` is outside [-2, 2)",
     ),
     with_file(
         "inputs core x out of range",

@@ -40,10 +40,10 @@ pub struct ConfigArgs {
     /// --inputs, in increasing order (an error without --inputs). Paper unit only.
     #[arg(long, value_name = "N,N,...|auto")]
     pub n_set: Option<String>,
-    /// Vector component width, sQ1.(w_in-2) [default: 20; explog 22].
+    /// Vector component width, sQ1.(w_in-2) [default: 20; explog 23 blinn, 24 phong: the certified defaults].
     #[arg(long)]
     pub w_in: Option<u32>,
-    /// Dot-product width, sQ1.(w_d-2) [default: 24; explog 23].
+    /// Dot-product width, sQ1.(w_d-2) [default: 24; explog w_in + 1].
     #[arg(long)]
     pub w_d: Option<u32>,
     /// Argument width [default: 16; 22 in cosine mode].
@@ -64,16 +64,16 @@ pub struct ConfigArgs {
     /// Explog: segments of the log2 table, a power of two [default: 32].
     #[arg(long)]
     pub log_segments: Option<u32>,
-    /// Explog: fraction bits of L = log2 c [default: 20].
+    /// Explog: fraction bits of L = log2 c [default: 23].
     #[arg(long)]
     pub log_frac: Option<u32>,
-    /// Explog: fraction bits of P = n L [default: 13].
+    /// Explog: fraction bits of P = n L [default: 15].
     #[arg(long)]
     pub p_frac: Option<u32>,
     /// Explog: segments of the exp2 table, a power of two [default: 16].
     #[arg(long)]
     pub exp_segments: Option<u32>,
-    /// Explog: fraction bits of 2^f [default: 12].
+    /// Explog: fraction bits of 2^f [default: 15].
     #[arg(long)]
     pub exp_frac: Option<u32>,
     /// Rounding mode of one point, POINT=MODE (paper: dot, reflect, sqrt, poly, x, t, out;

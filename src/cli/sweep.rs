@@ -39,6 +39,12 @@ pub struct SweepArgs {
     /// (the unquantised quadratic: the quantisation error alone).
     #[arg(long, default_value = "ideal")]
     pub against: chebrdf::runs::sweep::Against,
+    /// Judge every point by its certified bound (`verify --certify`, docs/design.md
+    /// section 8c: proven over every exact unit input) instead of the samples' maximum: the
+    /// target and the Pareto front against ideal use it. About 2 s per point on 2 cores (the
+    /// explog unit's runs by binary search, the paper unit's every code).
+    #[arg(long)]
+    pub certified: bool,
     /// Run only the K-th of N slices of the points (every N-th point from the K-th, 1-based);
     /// join the shards' --json outputs with `chebrdf sweep-merge`.
     #[arg(long, value_name = "K/N")]
@@ -78,7 +84,11 @@ impl SweepArgs {
         {
             bail!("--target-lsb must be a non-negative number");
         }
+        if self.certified && self.against != chebrdf::runs::sweep::Against::Ideal {
+            bail!("--certified bounds the error against ideal cos^n: use it with --against ideal");
+        }
         Ok(chebrdf::runs::sweep::Spec {
+            certified: self.certified,
             part: base.part(),
             base,
             params,

@@ -4,7 +4,7 @@
 use super::config_flags::ConfigArgs;
 use anyhow::{Result, bail};
 use chebrdf::device::design::Design;
-use chebrdf::runs::verify;
+use chebrdf::runs::{certify, verify};
 use clap::Args;
 use std::io::IsTerminal;
 
@@ -16,6 +16,19 @@ pub struct VerifyArgs {
     /// front ends (every d code into the argument unit, composed with every argument code).
     #[arg(long)]
     pub exhaustive: bool,
+    /// The certified error bound (docs/design.md section 8c): the largest error any exact
+    /// unit input can produce against ideal cos^n, proven (the front end's rounding bound
+    /// composed with every code of the datapath for every n), its parts, and the observed
+    /// maximum of a sampled workload beside it. With --exhaustive, both run.
+    #[arg(long)]
+    pub certify: bool,
+    /// Samples of the random workload (plus the hard cases) whose observed maximum
+    /// --certify prints beside the bound.
+    #[arg(long, default_value_t = 200_000, value_name = "N")]
+    pub observe: usize,
+    /// Seed of that workload.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Worker threads; the report is the same for any count [default: RAYON_NUM_THREADS if
     /// set, else every core].
     #[arg(long)]
@@ -35,11 +48,14 @@ pub struct VerifyArgs {
 
 pub fn run(a: VerifyArgs) -> Result<()> {
     let design = Design::new(&a.config.resolve()?)?;
-    if !a.exhaustive {
-        bail!("verify needs --exhaustive (the only mode so far)");
+    if !a.exhaustive && !a.certify {
+        bail!("verify needs --exhaustive or --certify");
     }
     if a.threads == Some(0) {
         bail!("--threads must be at least 1");
+    }
+    if !a.exhaustive {
+        return run_certify(&a, &design, None);
     }
     let opts = verify::Options {
         threads: a.threads,
@@ -48,13 +64,58 @@ pub fn run(a: VerifyArgs) -> Result<()> {
         kernel: a.kernel.resolve().map_err(anyhow::Error::msg)?,
     };
     let report = verify::exhaustive(&design, &opts)?;
-    if a.json {
+    if a.certify {
+        run_certify(&a, &design, Some(&report))?;
+    } else if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         println!("{}", verify::summary(&report));
     }
     if !report.pass {
         bail!("verify --exhaustive failed: {}", report.failures.join("; "));
+    }
+    Ok(())
+}
+
+/// `--certify`: the bound, its parts and the observed maximum (with `--exhaustive`'s report
+/// beside them under `exhaustive` in the JSON); a non-zero exit if a sample exceeds it.
+fn run_certify(a: &VerifyArgs, design: &Design, ex: Option<&verify::Exhaustive>) -> Result<()> {
+    let opts = certify::CertifyOptions {
+        threads: a.threads,
+        progress: std::io::stderr().is_terminal(),
+        code_by_code: false,
+    };
+    let c = certify::certify(design, &opts)?;
+    let o = certify::observe(design, &c, a.observe, a.seed);
+    if a.json {
+        let mut v = serde_json::json!({
+            "config": chebrdf::device::describe::short(design),
+            "certified_max_err_lsb": c.certified_max_err_lsb,
+            "parts": {
+                "datapath_lsb": c.datapath_max_err_lsb,
+                "input_rounding_lsb": c.input_rounding_lsb,
+                "output_rounding_lsb": c.output_rounding_lsb,
+            },
+            "observed_max_err_lsb": o.max_abs_err_lsb,
+            "observed": o,
+            "certificate": c,
+        });
+        if let Some(ex) = ex {
+            v["exhaustive"] = serde_json::to_value(ex)?;
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        if let Some(ex) = ex {
+            println!("{}", verify::summary(ex));
+        }
+        println!("{}", chebrdf::device::describe::short(design));
+        print!("{}", certify::summary(&c, Some(&o)));
+    }
+    if o.past_bound > 0 {
+        bail!(
+            "{} samples exceed their certified bound: the proof does not hold",
+            o.past_bound
+        );
     }
     Ok(())
 }

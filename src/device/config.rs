@@ -443,7 +443,7 @@ impl Config {
 }
 
 /// The explog unit's default input width, per front end (`w_d` is one more), chosen by the
-/// certified bound (docs/design.md section 12; `chebrdf verify --certify`): at n = 1000 an
+/// certified bound (docs/design.md section 8c; `chebrdf verify --certify`): at n = 1000 an
 /// error `e` of the cosine moves the output by up to `n e`, and the front end's proven `e`
 /// is `sqrt3 q` in Blinn but about `6 q` in Phong (its reflect step multiplies the normal's
 /// rounding by up to 4), for `q` the input LSB. Blinn needs 23 bits, Phong 24, for a

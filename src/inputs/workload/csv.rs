@@ -38,8 +38,9 @@ pub fn csv_fields(s: &Sample) -> String {
 ///
 /// Whitespace around fields is allowed, and empty lines at the end; `#` comment lines, empty
 /// lines before the last row, and a file with a header but no rows are errors. Values must be
-/// finite; vector components within `[-2, 2]` (the input format holds `[-2, 2)`: 2 itself
-/// saturates, which is the quantiser's business); core `x` within `[0, 2)` radians; `n` an
+/// finite; vector components within `[-2, 2)`, the input format's range (its largest code is
+/// `2 - 1 LSB`: a component of 2 would only reach the device saturated); core `x` within
+/// `[0, 2)` radians; `n` an
 /// integer (`3` or `3.0`) in `1..=n_max`. Every error is `Error::Inputs` with the 1-based line
 /// and a message naming the column or the problem.
 pub fn read_csv(path: &Path, front: FrontEnd, arg: ArgMode, n_max: u32) -> Result<Vec<Sample>> {
@@ -299,7 +300,7 @@ impl<R: BufRead> CsvRows<R> {
             } else if col == "x" {
                 check_range(v, 0.0, 2.0, true, " radians")
             } else {
-                check_range(v, -2.0, 2.0, false, "")
+                check_range(v, -2.0, 2.0, true, "")
             };
             range.map_err(|m| self.err(line, format!("column `{col}`: `{field}` {m}")))?;
             values.push(v);
@@ -573,12 +574,12 @@ mod tests {
             (
                 format!("{bh}0,0,2.5,0,0,1,5\n"),
                 2,
-                &["`nz`", "outside [-2, 2]"],
+                &["`nz`", "outside [-2, 2)"],
             ),
             (
                 format!("{bh}0,0,1,-2.000001,0,1,5\n"),
                 2,
-                &["`hx`", "outside [-2, 2]"],
+                &["`hx`", "outside [-2, 2)"],
             ),
             (format!("{bh}# a comment\n{ok}"), 2, &["comment"]),
             (format!("{bh}{ok}\n{ok}"), 3, &["empty line"]),

@@ -1,7 +1,7 @@
 //! The front end's part of the certificate: how far the rounding of the input vectors and
 //! the dot-product / reflect arithmetic can move the dot-product code's value from the exact
 //! cosine of the exact unit vectors. A proven worst case over every unit vector, written
-//! out below (and in docs/design.md section 12).
+//! out below (and in docs/design.md section 8c).
 //!
 //! ```text
 //!   exact unit N, H (L, V) --[source: round to nearest, |delta_i| <= h = 2^-f_in / 2]--> codes

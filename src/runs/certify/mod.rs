@@ -1,4 +1,4 @@
-//! The certified error bound (docs/design.md section 12): the largest error the device's
+//! The certified error bound (docs/design.md section 8c): the largest error the device's
 //! output can have against ideal `cos^n` of the **exact** unit input vectors, for every
 //! input, proven rather than sampled.
 //!
@@ -16,9 +16,11 @@
 //! on the same code.
 
 mod front;
+mod report;
 mod walk;
 
 pub use front::{FrontBound, bound as front_bound};
+pub use report::{Observed, in_domain, observe, summary};
 pub use walk::Worst;
 
 use crate::device::config::ArgMode;
@@ -124,6 +126,16 @@ pub fn certify(design: &Design, o: &CertifyOptions) -> crate::Result<Certificate
     let mut c = pool.install(|| certify_in_pool(design, o))?;
     crate::io::interrupt::check()?;
     c.threads = threads;
+    c.elapsed_s = start.elapsed().as_secs_f64();
+    Ok(c)
+}
+
+/// [`certify`] in the caller's rayon pool (a sweep's points run side by side in theirs),
+/// without a progress bar.
+pub fn certify_here(design: &Design) -> crate::Result<Certificate> {
+    let start = Instant::now();
+    let mut c = certify_in_pool(design, &CertifyOptions::default())?;
+    c.threads = rayon::current_num_threads();
     c.elapsed_s = start.elapsed().as_secs_f64();
     Ok(c)
 }

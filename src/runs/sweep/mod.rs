@@ -113,13 +113,19 @@ pub struct Point {
     pub fits: bool,
     /// On the Pareto front of GE against the max error of `against`.
     pub pareto: bool,
+    /// The certified bound (`sweep --certified`): proven over every exact unit input.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub certified_max_err_lsb: Option<f64>,
 }
 
 impl Point {
-    /// The max error the target and the front use.
+    /// The max error the target and the front use: against ideal, the certified bound
+    /// where the sweep computed one.
     pub fn max_err(&self, against: Against) -> f64 {
         match against {
-            Against::Ideal => self.errors.max_abs_err_lsb,
+            Against::Ideal => self
+                .certified_max_err_lsb
+                .unwrap_or(self.errors.max_abs_err_lsb),
             Against::Algorithm => self.errors.max_err_vs_algorithm_lsb,
         }
     }

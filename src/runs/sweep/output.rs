@@ -35,7 +35,9 @@ const CSV_COLUMNS: &[&str] = &[
 pub fn to_csv(r: &SweepResult) -> Vec<u8> {
     let names: Vec<&str> = r.spec.params.iter().map(|p| p.name.as_str()).collect();
     let mut s = names.join(",");
-    for c in CSV_COLUMNS {
+    // The certified column only in a certified sweep (the file is unchanged otherwise).
+    let cert_col = r.spec.certified.then_some("certified_max_err_lsb");
+    for c in CSV_COLUMNS.iter().copied().chain(cert_col) {
         if !s.is_empty() {
             s.push(',');
         }
@@ -70,6 +72,12 @@ pub fn to_csv(r: &SweepResult) -> Vec<u8> {
             p.fits.to_string(),
             p.pareto.to_string(),
         ]);
+        if r.spec.certified {
+            row.push(
+                p.certified_max_err_lsb
+                    .map_or(String::new(), |c| format!("{c:.4}")),
+            );
+        }
         s += &row.join(",");
         s.push('\n');
     }
@@ -121,6 +129,9 @@ pub fn table(r: &SweepResult) -> String {
         "lat",
         "II"
     );
+    if r.spec.certified {
+        let _ = write!(head, " {:>9}", "certified");
+    }
     s += &head;
     s.push('\n');
     for p in &r.points {
@@ -147,6 +158,9 @@ pub fn table(r: &SweepResult) -> String {
             p.latency_cycles,
             p.initiation_interval
         );
+        if let Some(c) = p.certified_max_err_lsb {
+            let _ = write!(line, " {c:>9.3}");
+        }
         s += &line;
         s.push('\n');
     }
@@ -174,8 +188,13 @@ pub fn target_text(r: &SweepResult, t: &Target) -> String {
             let p = &r.points[i];
             let vals: Vec<String> = p.values.iter().map(|(a, b)| format!("{a}={b}")).collect();
             format!(
-                "target: max error against {} <= {} LSB: cheapest point {} (index {}): {:.0} GE, {} cells, {} BRAM, Fmax {:.1} MHz; max error {:.3} LSB against {}, {:.3} against ideal ({:.3} in the epicentre)\n",
+                "target: max error against {}{} <= {} LSB: cheapest point {} (index {}): {:.0} GE, {} cells, {} BRAM, Fmax {:.1} MHz; max error {:.3} LSB against {}, {:.3} against ideal on the samples ({:.3} in the epicentre)\n",
                 t.against,
+                if p.certified_max_err_lsb.is_some() {
+                    " (certified, over every input)"
+                } else {
+                    ""
+                },
                 t.lsb,
                 vals.join(" "),
                 p.index,

@@ -159,6 +159,18 @@ pub fn run(
                 Ok(d) => {
                     let s = &samples[&(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.clone())];
                     let errors = errors(&d, s);
+                    // In this pool, beside the other points (no pool of its own).
+                    let certified = spec
+                        .certified
+                        .then(|| {
+                            crate::runs::certify::certify_here(&d).map(|c| c.certified_max_err_lsb)
+                        })
+                        .transpose()
+                        .map_err(|e| Skipped {
+                            index,
+                            values: values.clone(),
+                            reason: format!("certify: {e}"),
+                        })?;
                     // The point's own part (a swept `part`), the base's otherwise.
                     let est = estimate(&d, d.cfg.part());
                     progress();
@@ -177,6 +189,7 @@ pub fn run(
                         initiation_interval: est.initiation_interval,
                         fits: est.fits,
                         pareto: false,
+                        certified_max_err_lsb: certified,
                     })
                 }
             })
@@ -339,6 +352,7 @@ mod tests {
             initiation_interval: 0,
             fits: true,
             pareto: false,
+            certified_max_err_lsb: None,
         }
     }
 

@@ -198,6 +198,10 @@ pub struct Spec {
     pub samples: SampleSource,
     pub part: Part,
     pub shard: Option<(usize, usize)>,
+    /// Judge the points by their certified bound (`runs::certify`) rather than by the
+    /// samples' maximum: the target and the front against ideal use it.
+    #[serde(default)]
+    pub certified: bool,
 }
 /// The point `index` of the grid (`index < grid_len(params)`): the swept values, the first
 /// parameter outermost (a mixed-radix number whose last digit is the last parameter's).

@@ -225,8 +225,8 @@ pub fn verdict(r: &Report) -> String {
         t,
         "**No, not over the whole highlight.** Inside the fit interval `[0, b(n)]` the plain Chebyshev fit \
          (`cheb`) stays within its 2 % relative tolerance (at most {:.1} %, {inside_cheb:.1} LSB of an 8-bit \
-         output); the default `cheb-c1`, which moves the coefficients to join the neighbouring exponents \
-         smoothly, reaches {:.1} % there ({inside:.1} LSB) (n in the cut table). But `b(n)` is not where the \
+         output); the default `cheb-c1`, the same A and B with C forced to 1 (the paper's exact peak), \
+         reaches {:.1} % there ({inside:.1} LSB) (n in the cut table). But `b(n)` is not where the \
          highlight ends: past it the parabola keeps falling, crosses zero at the cut while `cos^n` is still \
          {:.2} to {:.2} of full scale for n >= 8 (about {:.0} LSB; {}), and the device outputs 0 from there on. \
          The worst error over the whole highlight is {whole:.1} LSB for the algorithm and {:.1} LSB for the \

@@ -1,0 +1,125 @@
+//! The certificate for people (a table) and the observed maximum printed beside it: the
+//! largest error a sampled workload (the random workload and the hard cases, the unit
+//! vectors among them: the bound's domain) actually shows.
+
+use super::Certificate;
+use crate::device::design::Design;
+use crate::inputs::workload::{Generator, Sample, Workload};
+use crate::models::fast::Fast;
+use crate::models::ideal;
+
+/// The largest error seen on a workload, and where.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Observed {
+    pub workload: String,
+    pub seed: u64,
+    pub samples: u64,
+    pub max_abs_err_lsb: f64,
+    /// The exponent of the worst sample, and its error against its own n's bound.
+    pub n_at: u32,
+    /// Samples past their exponent's certified bound: 0, or the proof is wrong.
+    pub past_bound: u64,
+}
+
+fn is_unit(v: &[f64; 3]) -> bool {
+    ((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() - 1.0).abs() < 1e-12
+}
+
+/// In the bound's domain: unit vectors (the hard cases also hold zero and not-quite-unit
+/// vectors) and an exponent of the design's table; core mode: any angle in `[0, 2)`.
+pub fn in_domain(d: &Design, s: &Sample) -> bool {
+    d.word_index(s.exp()).is_some()
+        && match s {
+            Sample::Blinn { n, h, .. } => is_unit(n) && is_unit(h),
+            Sample::Phong { n, l, v, .. } => is_unit(n) && is_unit(l) && is_unit(v),
+            Sample::Core { x, .. } => (0.0..2.0).contains(x),
+        }
+}
+
+/// `count` samples of the random workload (seed `seed`) and the hard list, those in the
+/// domain, through the fast model against ideal `cos^n`.
+pub fn observe(d: &Design, c: &Certificate, count: usize, seed: u64) -> Observed {
+    let (model, arg, n_max) = (d.cfg.model, d.cfg.arg, d.cfg.n_max);
+    let mut samples: Vec<Sample> = Generator::new(Workload::Random, model, arg, n_max, seed)
+        .with_set(d.cfg.n_set.clone())
+        .take(count)
+        .filter(|s| in_domain(d, s))
+        .collect();
+    let hard = crate::inputs::workload::hard_cases(model, arg, n_max);
+    samples.extend(hard.into_iter().filter(|s| in_domain(d, s)));
+    let fast = Fast::new(d);
+    let inputs: Vec<_> = samples.iter().map(|s| d.quantize_input(s)).collect();
+    let mut out = vec![0u16; inputs.len()];
+    fast.eval_codes(&inputs, &mut out);
+    let full = d.fmt.full_scale();
+    let mut o = Observed {
+        workload: "random + hard (unit vectors)".into(),
+        seed,
+        samples: samples.len() as u64,
+        ..Observed::default()
+    };
+    for (s, &y) in samples.iter().zip(&out) {
+        let e = (y as f64 - ideal::ideal(s) * full).abs();
+        let i = d.word_index(s.exp()).unwrap_or(0);
+        if c.per_n.get(i).is_some_and(|p| e > p.certified_max_err_lsb) {
+            o.past_bound += 1;
+        }
+        if e > o.max_abs_err_lsb {
+            o.max_abs_err_lsb = e;
+            o.n_at = s.exp();
+        }
+    }
+    o
+}
+
+/// The certificate as a table: the bound, its parts, per band, where reached, the
+/// correctly rounded share, and the observed maximum beside it when given.
+pub fn summary(c: &Certificate, observed: Option<&Observed>) -> String {
+    let mut s = String::from("certified error bound (docs/design.md section 8c)\n");
+    for line in &c.domain {
+        s += &format!("  {line}\n");
+    }
+    s += &format!(
+        "certified max |error| vs ideal cos^n: {:.4} LSB (n = {}, code {}, exact value {:.9}: out {} against {:.4})\n",
+        c.certified_max_err_lsb, c.at.n, c.at.code, c.at.value, c.at.out, c.at.ideal_lsb
+    );
+    s += &format!(
+        "  parts: datapath {:.4} (every code against the ideal of its own value), input rounding {:.4} (e_in = {:.3e}, {:.2} codes), output rounding {:.1}\n",
+        c.datapath_max_err_lsb,
+        c.input_rounding_lsb,
+        c.front.e_in,
+        c.e_in_codes,
+        c.output_rounding_lsb
+    );
+    if let Some(o) = observed {
+        s += &format!(
+            "observed max |error|: {:.4} LSB (n = {}) over {} samples ({}, seed {}); {} past their bound\n",
+            o.max_abs_err_lsb, o.n_at, o.samples, o.workload, o.seed, o.past_bound
+        );
+    }
+    s += "  n band        certified  datapath  at n\n";
+    for b in &c.bands {
+        s += &format!(
+            "  {:>4}..={:<4}   {:>9.4} {:>9.4}  {}\n",
+            b.n_lo, b.n_hi, b.certified_max_err_lsb, b.datapath_max_err_lsb, b.n_at
+        );
+    }
+    let r = &c.correctly_rounded;
+    s += &format!(
+        "correctly rounded (code, n) pairs: {:.4} % of {} ({:.4} % of the {} in the highlight, where the output or the rounded ideal is not 0){}\n",
+        100.0 * r.share,
+        r.pairs,
+        100.0 * r.highlight_share,
+        r.highlight_pairs,
+        if r.exact_count {
+            ""
+        } else {
+            " (over hulls: the argument map is not monotone)"
+        }
+    );
+    s += &format!(
+        "monotone over every code walked: {}; {} (code, n) pairs covered in {:.2} s on {} threads\n",
+        c.monotone, c.codes_walked, c.elapsed_s, c.threads
+    );
+    s
+}
