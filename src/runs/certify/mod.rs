@@ -33,7 +33,7 @@ use walk::{NWalk, Space};
 /// How [`certify`] runs.
 #[derive(Clone, Debug, Default)]
 pub struct CertifyOptions {
-    /// Worker threads (default: every core).
+    /// Worker threads (default: `RAYON_NUM_THREADS` if set, else every core).
     pub threads: Option<usize>,
     /// Show a progress bar (on a terminal).
     pub progress: bool,
@@ -114,14 +114,15 @@ const EVAL_SLACK_LSB: f64 = 1e-9;
 
 /// Certifies `design`: every exponent (or the set's), every code, exactly.
 pub fn certify(design: &Design, o: &CertifyOptions) -> crate::Result<Certificate> {
-    let threads = o
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+    // No count given: rayon's default (RAYON_NUM_THREADS if set, else every core), as verify.
+    let builder = match o.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new().num_threads(t.max(1)),
+        None => rayon::ThreadPoolBuilder::new(),
+    };
+    let pool = builder
         .build()
         .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
+    let threads = pool.current_num_threads();
     let start = Instant::now();
     let mut c = pool.install(|| certify_in_pool(design, o))?;
     crate::io::interrupt::check()?;
