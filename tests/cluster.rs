@@ -161,8 +161,12 @@ fn slurm_job_array_merges_to_the_unsharded_sweep() {
         "starting the one-node SLURM cluster",
     );
     let work = TempDir::new().unwrap();
+    // Bounded: a job that never leaves the queue (a daemon gone) must fail the test, not
+    // hang CI; the whole run takes about 10 s.
     run(
-        Command::new(root().join("scripts/cluster/slurm-sweep"))
+        Command::new("timeout")
+            .arg("300")
+            .arg(root().join("scripts/cluster/slurm-sweep"))
             .arg(SHARDS)
             .args(SWEEP)
             .arg(TARGET)
