@@ -610,8 +610,18 @@ mod tests {
         assert!(msg.contains("expected `x,n`"), "{msg}");
         let (_, msg) = read_err(&format!("{bh}{ok}"), FrontEnd::Phong, ArgMode::Angle);
         assert!(msg.contains("nx,ny,nz,lx,ly,lz,vx,vy,vz,n"), "{msg}");
-        // Edges that are allowed: |v| = 2 and n = n_max.
-        let f = write(&format!("{bh}-2,0,2,0,0,1,1000\n"));
+        // Edges that are allowed: -2, the largest value below 2, and n = n_max; 2 itself is
+        // past the input format's range [-2, 2).
+        let (_, msg) = read_err(
+            &format!("{bh}0,0,2,0,0,1,5\n"),
+            FrontEnd::Blinn,
+            ArgMode::Angle,
+        );
+        assert!(
+            msg.contains("`nz`") && msg.contains("outside [-2, 2)"),
+            "{msg}"
+        );
+        let f = write(&format!("{bh}-2,0,1.9999999999999998,0,0,1,1000\n"));
         assert_eq!(
             read_csv(f.path(), FrontEnd::Blinn, ArgMode::Angle, 1000)
                 .unwrap()
