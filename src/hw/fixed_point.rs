@@ -376,8 +376,18 @@ impl Requant {
     /// where the value did not fit (a saturation or a wrap, by the mode).
     #[inline(always)]
     pub fn apply<L: Lane>(&self, raw: L, events: &mut L) -> L {
-        let v = ((raw << self.l) + L::splat(self.bias) + ((raw >> self.s) & L::splat(self.odd)))
-            >> self.s;
+        // The branches test constants of the design (the same in every call of a batch, so
+        // predicted): a point that drops bits has `l = 0`, one that rounds by truncation no
+        // bias. The half-even correction needs bit `s` of `raw` alone, which a logical shift
+        // gives as well as an arithmetic one (cheaper on 64-bit lanes without AVX-512).
+        let mut v = if self.l != 0 { raw << self.l } else { raw };
+        if self.bias != 0 {
+            v = v + L::splat(self.bias);
+        }
+        if self.odd != 0 {
+            v = v + (raw.shr_logical(self.s) & L::splat(self.odd));
+        }
+        let v = if self.s != 0 { v >> self.s } else { v };
         let w = if !self.wrap {
             v.vmax(L::splat(self.min)).vmin(L::splat(self.max))
         } else if self.signed {
@@ -404,13 +414,26 @@ pub fn quantize_f64(v: f64, to: Format, rounding: Rounding) -> Option<i64> {
     if !v.is_finite() {
         return None;
     }
-    let scaled = v * (to.frac_bits as f64).exp2();
+    // 2^frac_bits from its bits (what `exp2` returns for an integer, without the call: the
+    // export quantises every component of every sample through here).
+    let scale = if to.frac_bits <= 1000 {
+        f64::from_bits((1023 + to.frac_bits as u64) << 52)
+    } else {
+        (to.frac_bits as f64).exp2()
+    };
+    let scaled = v * scale;
+    // Below 2^51, adding and taking away 1.5 * 2^52 rounds to the nearest integer, ties to
+    // even (the FPU's default rounding), as `round_ties_even` does, which is a library call
+    // on the baseline x86_64 target.
+    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
     let r = match rounding {
         Rounding::Trunc => scaled.floor(),
         Rounding::HalfUp => (scaled + 0.5).floor(),
+        Rounding::HalfEven if scaled.abs() < 2_251_799_813_685_248.0 => (scaled + MAGIC) - MAGIC,
         Rounding::HalfEven => scaled.round_ties_even(),
     };
-    if r.abs() > 2f64.powi(62) {
+    if r.abs() > 4_611_686_018_427_387_904.0 {
+        // 2^62 (`powi` is a library call, even on a constant).
         return None;
     }
     let raw = r as i64;
@@ -504,6 +527,20 @@ mod tests {
         fn any_bit_pattern_reads_as_a_value_of_the_format(bits in any::<u64>(), w in 1u32..40, signed in any::<bool>()) {
             let f = Format { signed, int_bits: w - signed as u32, frac_bits: 0 };
             prop_assert!(f.contains(f.from_bits(bits)));
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn quantize_rounds_half_even_as_the_library_does(v in -1e16f64..1e16, frac in 0u32..40) {
+            // The 1.5 * 2^52 route of `quantize_f64` against `round_ties_even`, on either
+            // side of 2^51 and at ties.
+            let f = Format::signed(62 - frac.min(61), frac);
+            for x in [v, v.trunc() + 0.5, -(v.trunc() + 0.5), v / 1e6] {
+                let want = (x * (frac as f64).exp2()).round_ties_even();
+                let want = (want.abs() <= 2f64.powi(62)).then_some(want as i64).filter(|&r| f.contains(r));
+                prop_assert_eq!(quantize_f64(x, f, Rounding::HalfEven), want, "{} at {}", x, frac);
+            }
         }
     }
 

@@ -22,6 +22,14 @@
 //! shifts (as Rust operators), `vmin`/`vmax`, comparisons into a [`Lane::Mask`], a select, a
 //! variable left shift (the per-n scale), a table read (the ROM) and the integer square
 //! root. Nothing here knows about BRDFs.
+//!
+//! The vector lane types are the crate's own (their operators run instructions the CPU
+//! may lack, so only code that checked the CPU may make them); from outside they do not
+//! exist:
+//!
+//! ```compile_fail
+//! let v = <chebrdf::hw::lane::avx2::V as chebrdf::hw::lane::Lane>::splat(1);
+//! ```
 
 use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
 
@@ -354,7 +362,7 @@ mod tests {
         }
         #[target_feature(enable = "avx2")]
         fn check(a: [i64; LANES], b: [i64; LANES]) {
-            use avx2::V;
+            type V = avx2::V<false>;
             let (va, vb) = (V::from_array(a), V::from_array(b));
             for s in [0u32, 1, 7, 31, 32, 63] {
                 let (l, r, sh) = (
@@ -389,6 +397,23 @@ mod tests {
                 assert_eq!(g[i], 100 - y.rem_euclid(8));
             }
         }
+        /// `V<true>`'s multiply on operands in the `i32` range, the extremes included.
+        #[target_feature(enable = "avx2")]
+        fn check_narrow(a: [i64; LANES], b: [i64; LANES]) {
+            let m = (avx2::V::<true>::from_array(a) * avx2::V::<true>::from_array(b)).to_array();
+            for i in 0..LANES {
+                assert_eq!(m[i], a[i] * b[i], "{} * {}", a[i], b[i]);
+            }
+        }
+        let lo = i32::MIN as i64;
+        let hi = i32::MAX as i64;
+        // SAFETY: the CPU has AVX2 (checked above).
+        unsafe {
+            check_narrow(
+                [lo, lo, hi, hi, -1, 0, 12345, -(1 << 20)],
+                [lo, hi, hi, -7, lo, hi, -54321, 1 << 30],
+            );
+        }
         let a = [-9, -1, 0, 1, (1 << 52) - 1, 7, 1 << 40, -(1 << 40) - 3];
         let b = [3, 3, -2, 1, 9, -7, 5 << 30, i64::MIN + 5];
         // SAFETY: the CPU has AVX2 (checked above).
@@ -410,8 +435,13 @@ mod tests {
 /// those features (`#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]`)
 /// that runs only on a CPU that has them (`models::fast` checks at run time). Its methods
 /// are `#[inline(always)]`, so that they become part of such a function.
+///
+/// The contract cannot be written in the types (`Lane`'s operators are safe trait methods),
+/// so the module is `pub(crate)` and its types' fields are private: no code outside the
+/// crate can make a value of them, and inside it only `models::fast`'s
+/// `#[target_feature]` functions do, behind the run-time check of `models::fast::Kernel`.
 #[cfg(target_arch = "x86_64")]
-pub mod avx512;
+pub(crate) mod avx512;
 
 /// [`LANES`] samples in two AVX2 registers (lanes 0-3 and 4-7): the lane type of the AVX2
 /// kernel. AVX2 lacks several of the 64-bit operations AVX-512 has; each is built from
@@ -430,6 +460,7 @@ pub mod avx512;
 /// Safety contract: as `avx512`'s, with AVX2: a value of this type may be made only inside
 /// a function compiled with `#[target_feature(enable = "avx2")]` that runs only on a CPU
 /// with AVX2 (`models::fast::Kernel` checks at run time). The methods are
-/// `#[inline(always)]`, so that they become part of such a function.
+/// `#[inline(always)]`, so that they become part of such a function. `pub(crate)`, its
+/// fields private, for the reason given on `avx512`.
 #[cfg(target_arch = "x86_64")]
-pub mod avx2;
+pub(crate) mod avx2;

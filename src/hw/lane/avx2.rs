@@ -8,11 +8,11 @@ use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
 
 /// Eight `i64` lanes, four per register.
 #[derive(Clone, Copy, Debug)]
-pub struct V(pub [__m256i; 2]);
+pub struct V<const NARROW: bool = false>([__m256i; 2]);
 
 /// Eight lane masks (all ones where set).
 #[derive(Clone, Copy, Debug)]
-pub struct M(pub [__m256i; 2]);
+pub struct M([__m256i; 2]);
 
 /// The bits of the f64 `2^52`: below it an integer `v` is the f64 with these bits or `v`,
 /// minus `2^52`.
@@ -52,10 +52,10 @@ macro_rules! each {
     }};
 }
 
-impl Default for V {
+impl<const N: bool> Default for V<N> {
     #[inline(always)]
-    fn default() -> V {
-        V::splat(0)
+    fn default() -> V<N> {
+        V::<N>::splat(0)
     }
 }
 
@@ -73,12 +73,12 @@ fn array(r: [__m256i; 2]) -> [i64; LANES] {
     unsafe { std::mem::transmute::<[__m256i; 2], [i64; LANES]>(r) }
 }
 
-impl PartialEq for V {
-    fn eq(&self, o: &V) -> bool {
+impl<const N: bool> PartialEq for V<N> {
+    fn eq(&self, o: &V<N>) -> bool {
         array(self.0) == array(o.0)
     }
 }
-impl Eq for V {}
+impl<const N: bool> Eq for V<N> {}
 
 impl PartialEq for M {
     fn eq(&self, o: &M) -> bool {
@@ -87,25 +87,25 @@ impl PartialEq for M {
 }
 impl Eq for M {}
 
-impl Batch for V {
+impl<const N: bool> Batch for V<N> {
     #[inline(always)]
     fn to_array(self) -> [i64; LANES] {
         array(self.0)
     }
     #[inline(always)]
-    fn from_array(a: [i64; LANES]) -> V {
+    fn from_array(a: [i64; LANES]) -> V<N> {
         // SAFETY: a plain reinterpretation of 64 bytes.
-        V(unsafe { std::mem::transmute::<[i64; LANES], [__m256i; 2]>(a) })
+        V::<N>(unsafe { std::mem::transmute::<[i64; LANES], [__m256i; 2]>(a) })
     }
     #[inline(always)]
-    unsafe fn load_strided(base: *const i64, stride: usize) -> V {
+    unsafe fn load_strided(base: *const i64, stride: usize) -> V<N> {
         // Scalar loads into the lanes rather than AVX2 gathers: with twenty gathers per
         // batch (ten fields, two registers) the full path ran at 86-87 M samples/s on
         // CPU time, with these loads at 90-97 (issue 13, a loaded machine).
         // SAFETY: the caller's contract; lane j reads `base[j * stride]`.
         unsafe {
             let l = |j: usize| *base.add(j * stride);
-            V([
+            V::<N>([
                 _mm256_setr_epi64x(l(0), l(1), l(2), l(3)),
                 _mm256_setr_epi64x(l(4), l(5), l(6), l(7)),
             ])
@@ -121,11 +121,11 @@ fn count(s: u32) -> __m128i {
 
 macro_rules! op {
     ($tr:ident, $f:ident, $intr:ident) => {
-        impl $tr for V {
-            type Output = V;
+        impl<const N: bool> $tr for V<N> {
+            type Output = V<N>;
             #[inline(always)]
-            fn $f(self, o: V) -> V {
-                V(both!(self.0, o.0, |x, y| $intr(x, y)))
+            fn $f(self, o: V<N>) -> V<N> {
+                V::<N>(both!(self.0, o.0, |x, y| $intr(x, y)))
             }
         }
     };
@@ -135,13 +135,18 @@ op!(Sub, sub, _mm256_sub_epi64);
 op!(BitAnd, bitand, _mm256_and_si256);
 op!(BitOr, bitor, _mm256_or_si256);
 
-impl Mul for V {
-    type Output = V;
+impl<const N: bool> Mul for V<N> {
+    type Output = V<N>;
     /// The low 64 bits of the product, from three 32 x 32 -> 64 multiplies (AVX2 has
-    /// no 64-bit multiply): `hi(a) hi(b)` only reaches the bits above 64.
+    /// no 64-bit multiply): `hi(a) hi(b)` only reaches the bits above 64. `V<true>`: every
+    /// operand is known to lie in the `i32` range, so one signed 32 x 32 -> 64 multiply of
+    /// the low halves is the product.
     #[inline(always)]
-    fn mul(self, o: V) -> V {
-        V(both!(self.0, o.0, |a, b| {
+    fn mul(self, o: V<N>) -> V<N> {
+        if N {
+            return V::<N>(both!(self.0, o.0, |a, b| _mm256_mul_epi32(a, b)));
+        }
+        V::<N>(both!(self.0, o.0, |a, b| {
             let lo = _mm256_mul_epu32(a, b);
             let cross = _mm256_add_epi64(
                 _mm256_mul_epu32(_mm256_srli_epi64::<32>(a), b),
@@ -152,23 +157,23 @@ impl Mul for V {
     }
 }
 
-impl Shl<u32> for V {
-    type Output = V;
+impl<const N: bool> Shl<u32> for V<N> {
+    type Output = V<N>;
     #[inline(always)]
-    fn shl(self, s: u32) -> V {
+    fn shl(self, s: u32) -> V<N> {
         let c = count(s);
-        V(each!(self.0, |x| _mm256_sll_epi64(x, c)))
+        V::<N>(each!(self.0, |x| _mm256_sll_epi64(x, c)))
     }
 }
 
-impl Shr<u32> for V {
-    type Output = V;
+impl<const N: bool> Shr<u32> for V<N> {
+    type Output = V<N>;
     /// Arithmetic: AVX2 shifts 64-bit lanes only logically, so the sign is folded in
     /// and out with an xor (`!x >> s` logical is `!(x >> s)` arithmetic for `x < 0`).
     #[inline(always)]
-    fn shr(self, s: u32) -> V {
+    fn shr(self, s: u32) -> V<N> {
         let c = count(s);
-        V(each!(self.0, |x| {
+        V::<N>(each!(self.0, |x| {
             let m = _mm256_cmpgt_epi64(_mm256_setzero_si256(), x);
             _mm256_xor_si256(_mm256_srl_epi64(_mm256_xor_si256(x, m), c), m)
         }))
@@ -199,81 +204,81 @@ fn not(m: [__m256i; 2]) -> [__m256i; 2] {
     each!(m, |x| _mm256_xor_si256(x, _mm256_set1_epi64x(-1)))
 }
 
-impl Lane for V {
+impl<const N: bool> Lane for V<N> {
     type Mask = M;
     #[inline(always)]
-    fn splat(v: i64) -> V {
-        V(unsafe { [_mm256_set1_epi64x(v); 2] })
+    fn splat(v: i64) -> V<N> {
+        V::<N>(unsafe { [_mm256_set1_epi64x(v); 2] })
     }
     #[inline(always)]
-    fn vmin(self, o: V) -> V {
-        V(both!(self.0, o.0, |a, b| _mm256_blendv_epi8(
+    fn vmin(self, o: V<N>) -> V<N> {
+        V::<N>(both!(self.0, o.0, |a, b| _mm256_blendv_epi8(
             a,
             b,
             _mm256_cmpgt_epi64(a, b)
         )))
     }
     #[inline(always)]
-    fn vmax(self, o: V) -> V {
-        V(both!(self.0, o.0, |a, b| _mm256_blendv_epi8(
+    fn vmax(self, o: V<N>) -> V<N> {
+        V::<N>(both!(self.0, o.0, |a, b| _mm256_blendv_epi8(
             b,
             a,
             _mm256_cmpgt_epi64(a, b)
         )))
     }
     #[inline(always)]
-    fn lt(self, o: V) -> M {
+    fn lt(self, o: V<N>) -> M {
         M(both!(self.0, o.0, |a, b| _mm256_cmpgt_epi64(b, a)))
     }
     #[inline(always)]
-    fn le(self, o: V) -> M {
+    fn le(self, o: V<N>) -> M {
         M(not(self.gt(o).0))
     }
     #[inline(always)]
-    fn gt(self, o: V) -> M {
+    fn gt(self, o: V<N>) -> M {
         M(both!(self.0, o.0, |a, b| _mm256_cmpgt_epi64(a, b)))
     }
     #[inline(always)]
-    fn ge(self, o: V) -> M {
+    fn ge(self, o: V<N>) -> M {
         M(not(self.lt(o).0))
     }
     #[inline(always)]
-    fn ne(self, o: V) -> M {
+    fn ne(self, o: V<N>) -> M {
         M(not(both!(self.0, o.0, |a, b| _mm256_cmpeq_epi64(a, b))))
     }
     #[inline(always)]
-    fn select(m: M, a: V, b: V) -> V {
+    fn select(m: M, a: V<N>, b: V<N>) -> V<N> {
         // SAFETY: as above.
         unsafe {
-            V([
+            V::<N>([
                 _mm256_blendv_epi8(b.0[0], a.0[0], m.0[0]),
                 _mm256_blendv_epi8(b.0[1], a.0[1], m.0[1]),
             ])
         }
     }
     #[inline(always)]
-    fn shlv(self, by: V) -> V {
-        V(both!(self.0, by.0, |x, y| _mm256_sllv_epi64(x, y)))
+    fn shlv(self, by: V<N>) -> V<N> {
+        V::<N>(both!(self.0, by.0, |x, y| _mm256_sllv_epi64(x, y)))
     }
     #[inline(always)]
-    fn shr_logical(self, s: u32) -> V {
+    fn shr_logical(self, s: u32) -> V<N> {
         let c = count(s);
-        V(each!(self.0, |x| _mm256_srl_epi64(x, c)))
+        V::<N>(each!(self.0, |x| _mm256_srl_epi64(x, c)))
     }
     #[inline(always)]
-    unsafe fn gather(table: &[i64], i: V) -> V {
+    unsafe fn gather(table: &[i64], i: V<N>) -> V<N> {
         debug_assert!(i.to_array().iter().all(|&k| (k as usize) < table.len()));
         // SAFETY: every index lies in the table (the caller's contract).
-        V(each!(i.0, |x| _mm256_i64gather_epi64::<8>(
+        V::<N>(each!(i.0, |x| _mm256_i64gather_epi64::<8>(
             table.as_ptr(),
             x
         )))
     }
     #[inline(always)]
-    fn isqrt(self) -> V {
+    fn isqrt(self) -> V<N> {
         // The f64 route of `Lane::isqrt`, exact below 2^52, with the conversions done
         // through the bits of 2^52 (AVX2 has no 64-bit integer <-> f64 conversion).
-        V(each!(self.0, |x| {
+        V::<N>(each!(self.0, |x| {
             let magic = _mm256_set1_epi64x(TWO52_BITS);
             let two52 = _mm256_castsi256_pd(magic);
             let f = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(x, magic)), two52);
@@ -283,7 +288,7 @@ impl Lane for V {
         }))
     }
     #[inline(always)]
-    fn ones(m: M) -> V {
-        V(each!(m.0, |x| _mm256_srli_epi64::<63>(x)))
+    fn ones(m: M) -> V<N> {
+        V::<N>(each!(m.0, |x| _mm256_srli_epi64::<63>(x)))
     }
 }

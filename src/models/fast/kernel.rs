@@ -118,3 +118,41 @@ pub(super) fn has_avx512() -> bool {
         false
     }
 }
+
+/// Whether every multiply of `d`'s datapath has both operands in the `i32` range for every
+/// input of its port formats, so that the 64-bit lanes may multiply by one signed
+/// 32 x 32 -> 64 instruction (`hw::lane::avx2::V<true>`, `avx512::V<true>`). Decided once
+/// per design from the formats its blocks were compiled from; the operands, block by block:
+///
+/// ```text
+///   dot        vin x vin, vin x R (R in vin)         reflect   d x vin
+///   angle      k2 x u, p x u (p in k), r x r (r = isqrt(u << rad_shift)), s x (1 + q)
+///   horner     A x x', t x x' (x' in xs)             cosine    (no multiply)
+///   log2, exp2 a x r, t x r (their tables' a and t)  mul_n     L x n (n any port code)
+/// ```
+///
+/// tests/fast.rs runs the kernels on configurations beyond this bound too (where it answers
+/// `false`), against the reference.
+pub(super) fn products_fit_i32(d: &crate::device::design::Design) -> bool {
+    use crate::hw::fixed_point::Format;
+    let fits = |f: Format| f.width() <= if f.signed { 32 } else { 31 };
+    let bits = |b: u32| b <= 31;
+    let f = &d.fmt;
+    let front = fits(f.vin) && fits(f.d);
+    let Some(x) = &d.explog else {
+        let (fd, fs) = (f.d.frac_bits, f.s.frac_bits);
+        // r <= sqrt(u << rad_shift) < 2^((fd + 1 + rad_shift) / 2 + 1); 1 + q <= 2^(fq + 1).
+        let rad_bits = fd + 1 + (2 * fs + 1).saturating_sub(fd);
+        let angle = fits(f.u)
+            && fits(f.k)
+            && fits(f.s)
+            && bits(rad_bits / 2 + 1)
+            && bits(f.q.frac_bits + 2);
+        let horner = fits(f.ab) && fits(f.t) && fits(f.xs);
+        return front && angle && horner;
+    };
+    let table = |l: &crate::device::blocks::seg_table::SegLayout| {
+        bits(l.w_a + 1) && fits(l.t) && bits(l.fr + 1)
+    };
+    front && table(&x.fmt.log) && table(&x.fmt.exp) && fits(x.fmt.l) && bits(d.w_n() + 1)
+}

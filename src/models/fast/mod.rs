@@ -172,6 +172,9 @@ pub struct Fast {
     kind: Kind,
     /// The batch paths' kernel: concrete (never `Auto`), and one this CPU has.
     kernel: Kernel,
+    /// Every multiply's operands lie in the `i32` range (`kernel::products_fit_i32`): the
+    /// vector kernels then run on the lanes that multiply 32 x 32 -> 64 (`V<true>`).
+    narrow: bool,
 }
 
 impl Fast {
@@ -192,6 +195,7 @@ impl Fast {
             d: d.clone(),
             kind,
             kernel: Kernel::detect(),
+            narrow: kernel::products_fit_i32(d),
         }
     }
 
@@ -342,9 +346,11 @@ impl Fast {
             // SAFETY: `kernel` holds a vector kernel only where the CPU has its features
             // (`Kernel::resolve`, `Kernel::detect`).
             lane_events = unsafe {
-                match self.kernel {
-                    Kernel::Avx512 => self.explog_codes_avx512(n, d0, lanes),
-                    _ => self.explog_codes_avx2(n, d0, lanes),
+                match (self.kernel, self.narrow) {
+                    (Kernel::Avx512, false) => self.explog_codes_avx512::<false>(n, d0, lanes),
+                    (Kernel::Avx512, true) => self.explog_codes_avx512::<true>(n, d0, lanes),
+                    (_, false) => self.explog_codes_avx2::<false>(n, d0, lanes),
+                    (_, true) => self.explog_codes_avx2::<true>(n, d0, lanes),
                 }
             };
         }
@@ -359,15 +365,15 @@ impl Fast {
     /// [`Fast::explog_codes_lanes`] compiled for AVX-512, in its registers.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
-    fn explog_codes_avx512(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
-        self.explog_codes_lanes::<crate::hw::lane::avx512::V>(n, d0, out)
+    fn explog_codes_avx512<const NARROW: bool>(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        self.explog_codes_lanes::<crate::hw::lane::avx512::V<NARROW>>(n, d0, out)
     }
 
     /// [`Fast::explog_codes_lanes`] compiled for AVX2, in its registers.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn explog_codes_avx2(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
-        self.explog_codes_lanes::<crate::hw::lane::avx2::V>(n, d0, out)
+    fn explog_codes_avx2<const NARROW: bool>(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        self.explog_codes_lanes::<crate::hw::lane::avx2::V<NARROW>>(n, d0, out)
     }
 
     /// [`Fast::explog_codes`] on [`LANES`] consecutive `d` codes per step in lanes of type
@@ -425,25 +431,45 @@ impl Fast {
 
     /// Output codes of a batch (the path is chosen once per batch).
     pub fn eval_codes(&self, inputs: &[Input], out: &mut [u16]) {
+        self.codes_on_kernel::<false>(inputs, out);
+    }
+
+    /// [`Fast::eval_codes`], and the overflow events of the whole batch (what the export
+    /// counts; the per-sample events and flags are [`Fast::eval_batch`]'s).
+    pub fn eval_codes_events(&self, inputs: &[Input], out: &mut [u16]) -> Events {
+        self.events(self.codes_on_kernel::<true>(inputs, out))
+    }
+
+    /// The batch on the kernel, the tail one sample at a time; `EV`: the count of events
+    /// (else 0, and the events are not computed).
+    fn codes_on_kernel<const EV: bool>(&self, inputs: &[Input], out: &mut [u16]) -> i64 {
         assert_eq!(inputs.len(), out.len());
         dispatch!(self, |FE, ARG| {
             let mut done = 0;
+            let mut ev = 0;
             #[cfg(target_arch = "x86_64")]
             if self.kernel != Kernel::Scalar {
                 done = inputs.len() / LANES * LANES;
                 let (ins, outs) = (&inputs[..done], &mut out[..done]);
                 // SAFETY: `kernel` holds a vector kernel only where the CPU has its
                 // features (`Kernel::resolve`, `Kernel::detect`).
-                unsafe {
-                    match self.kernel {
-                        Kernel::Avx512 => self.codes_avx512::<FE, ARG>(ins, outs),
-                        _ => self.codes_avx2::<FE, ARG>(ins, outs),
+                ev = unsafe {
+                    match (self.kernel, self.narrow) {
+                        (Kernel::Avx512, false) => {
+                            self.codes_avx512::<FE, ARG, false, EV>(ins, outs)
+                        }
+                        (Kernel::Avx512, true) => self.codes_avx512::<FE, ARG, true, EV>(ins, outs),
+                        (_, false) => self.codes_avx2::<FE, ARG, false, EV>(ins, outs),
+                        (_, true) => self.codes_avx2::<FE, ARG, true, EV>(ins, outs),
                     }
-                }
+                };
             }
             for (i, o) in inputs[done..].iter().zip(out[done..].iter_mut()) {
-                *o = self.path::<i64, FE, ARG>(&Ports::one(i)).0 as u16;
+                let (code, e, _) = self.path::<i64, FE, ARG>(&Ports::one(i));
+                *o = code as u16;
+                ev += if EV { e } else { 0 };
             }
+            ev
         })
     }
 
@@ -451,32 +477,46 @@ impl Fast {
     /// [`LANES`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
-    fn codes_avx512<const FE: u8, const ARG: u8>(&self, inputs: &[Input], out: &mut [u16]) {
-        self.codes_batch::<crate::hw::lane::avx512::V, FE, ARG>(inputs, out)
+    fn codes_avx512<const FE: u8, const ARG: u8, const NARROW: bool, const EV: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) -> i64 {
+        self.codes_batch::<crate::hw::lane::avx512::V<NARROW>, FE, ARG, EV>(inputs, out)
     }
 
     /// The lane path compiled for AVX2, in its registers (`hw::lane::avx2`: two per lane
     /// value).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn codes_avx2<const FE: u8, const ARG: u8>(&self, inputs: &[Input], out: &mut [u16]) {
-        self.codes_batch::<crate::hw::lane::avx2::V, FE, ARG>(inputs, out)
-    }
-
-    /// [`LANES`] samples per step through [`Fast::path`] in lanes of type `L`.
-    #[inline(always)]
-    fn codes_batch<L: Batch, const FE: u8, const ARG: u8>(
+    fn codes_avx2<const FE: u8, const ARG: u8, const NARROW: bool, const EV: bool>(
         &self,
         inputs: &[Input],
         out: &mut [u16],
-    ) {
+    ) -> i64 {
+        self.codes_batch::<crate::hw::lane::avx2::V<NARROW>, FE, ARG, EV>(inputs, out)
+    }
+
+    /// [`LANES`] samples per step through [`Fast::path`] in lanes of type `L`; the count of
+    /// events where `EV` (else 0: unused, the compiler drops their arithmetic).
+    #[inline(always)]
+    fn codes_batch<L: Batch, const FE: u8, const ARG: u8, const EV: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) -> i64 {
         debug_assert_eq!(inputs.len() % LANES, 0);
+        let mut events = L::splat(0);
         for (chunk, o) in inputs.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES)) {
-            let code = self.path::<L, FE, ARG>(&Ports::batch(chunk)).0;
+            let (code, ev, _) = self.path::<L, FE, ARG>(&Ports::batch(chunk));
+            if EV {
+                events = events + ev;
+            }
             for (o, c) in o.iter_mut().zip(code.to_array()) {
                 *o = c as u16;
             }
         }
+        events.to_array().iter().sum()
     }
 
     /// Codes, events and flags of a batch.
@@ -559,6 +599,75 @@ mod tests {
     use crate::hw::fixed_point::Overflow;
     use crate::hw::lane::Wide;
     use rand::{Rng, SeedableRng};
+
+    /// Both AVX2 lane types (`V<false>`: the full 64-bit multiply; `V<true>`: the
+    /// 32 x 32 -> 64 one that `products_fit_i32` allows) run the path as one sample at a
+    /// time does, where the CPU has AVX2, on the default units and on the narrowest and
+    /// widest accepted widths.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn both_avx2_lane_types_equal_one_sample_at_a_time() {
+        if !kernel::has_avx2() {
+            return;
+        }
+        use crate::hw::lane::avx2::V;
+        #[target_feature(enable = "avx2")]
+        fn run<const N: bool>(fast: &Fast, ins: &[Input]) {
+            dispatch!(fast, |FE, ARG| {
+                for chunk in ins.chunks_exact(LANES) {
+                    let (code, ev, flags) = fast.path::<V<N>, FE, ARG>(&Ports::batch(chunk));
+                    let (code, ev, flags) = (code.to_array(), ev.to_array(), flags.to_array());
+                    for (j, inp) in chunk.iter().enumerate() {
+                        let one = fast.path::<i64, FE, ARG>(&Ports::one(inp));
+                        assert_eq!((code[j], ev[j], flags[j]), one, "{inp:?}");
+                    }
+                }
+            });
+        }
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+        for (unit, model, arg, w) in [
+            (Unit::Paper, FrontEnd::Blinn, ArgMode::Angle, None),
+            (Unit::Paper, FrontEnd::Phong, ArgMode::Cosine, Some(26)),
+            (Unit::Paper, FrontEnd::Blinn, ArgMode::Angle, Some(26)),
+            (Unit::Paper, FrontEnd::Phong, ArgMode::Angle, Some(6)),
+            (Unit::Explog, FrontEnd::Blinn, ArgMode::Angle, None),
+            (Unit::Explog, FrontEnd::Phong, ArgMode::Angle, Some(26)),
+        ] {
+            let wx = if unit == Unit::Explog { None } else { w };
+            let d = Design::new(&Config {
+                unit,
+                model,
+                arg,
+                w_in: w,
+                w_d: w,
+                w_x: wx,
+                w_coef: wx,
+                n_max: 300,
+                ..Config::default()
+            })
+            .unwrap();
+            let fast = Fast::new(&d);
+            assert!(
+                fast.narrow,
+                "{unit:?} {w:?}: every product fits i32 at these widths"
+            );
+            let (vin, x) = (d.fmt.vin, d.fmt.x);
+            let ins: Vec<Input> = (0..LANES * 64)
+                .map(|_| Input {
+                    v: std::array::from_fn(|_| {
+                        std::array::from_fn(|_| vin.from_bits(rng.next_u64()))
+                    }),
+                    x: x.from_bits(rng.next_u64()),
+                    n: (rng.next_u64() % 320) as u32,
+                })
+                .collect();
+            // SAFETY: the CPU has AVX2 (checked above).
+            unsafe {
+                run::<false>(&fast, &ins);
+                run::<true>(&fast, &ins);
+            }
+        }
+    }
 
     /// The portable lane type runs the same path as one sample at a time, lane for lane, on
     /// codes drawn over the whole port range (out-of-range `n`, non-unit vectors, wraps).

@@ -155,10 +155,167 @@ impl TimingPipe {
         // samples' codes matter.
         let mut codes = vec![0u16; samples.len()];
         self.fast.eval_codes(samples, &mut codes);
-        super::pipe::drive_ports(self.cycle, expected, t, cycles, |_, reset, ce, pending| {
-            let code = pending.map_or(0, |i| codes[i]);
-            let ready = self.in_ready();
-            (ready, self.step_code(reset, ce, pending.is_some(), code))
-        })
+        if self.depth < 2 {
+            return super::pipe::drive_ports(self.cycle, expected, t, cycles, |_, reset, ce, p| {
+                let code = p.map_or(0, |i| codes[i]);
+                let ready = self.in_ready();
+                (ready, self.step_code(reset, ce, p.is_some(), code))
+            });
+        }
+        self.drive_flat(&codes, expected, t, cycles)
+    }
+
+    /// [`TimingPipe::drive`]'s clock loop for `depth >= 2`: `drive_ports` and
+    /// [`TimingPipe::step_code`] fused, in blocks of up to 64 cycles. A first pass draws the
+    /// block's random numbers (the same stream, in the same order) into two masks, `ce` and
+    /// the source's offer; a second runs the clocks from the masks without data-dependent
+    /// branches: every decision a mask or a conditional move. The model's ring and the
+    /// checker's FIFO share one array of slots, one per token taken (its code, and the code
+    /// expected of it in the high half): the model reads the code of the token entering the
+    /// last register at `rh`, the checker the expected code of the next output at `fh`, and
+    /// a take writes the slot at the shared tail (every cycle, a slot past the tail when
+    /// nothing is taken). A reset empties both, so all three ends meet again at the tail.
+    /// With `drive_ports` and `step_code` in one loop the state did not fit the registers
+    /// (150 instructions a clock, most of them spills). The reset cycles (the first ones and
+    /// the mid-run pulse) run one at a time apart. The same machine, register by register:
+    /// tests/fast.rs holds it equal to `FastPipe::drive` (the stats) and to the reference
+    /// pipeline.
+    fn drive_flat(
+        &mut self,
+        codes: &[u16],
+        expected: &[u16],
+        t: &Traffic,
+        cycles: u64,
+    ) -> DriveStats {
+        if self.busy_mask == 0 {
+            self.drive_blocks::<false>(codes, expected, t, cycles)
+        } else {
+            self.drive_blocks::<true>(codes, expected, t, cycles)
+        }
+    }
+
+    /// [`TimingPipe::drive_flat`] for one micro-architecture: `SHARED`, `in_ready` follows
+    /// the busy mask; otherwise it is always high.
+    #[inline(always)]
+    fn drive_blocks<const SHARED: bool>(
+        &mut self,
+        codes: &[u16],
+        expected: &[u16],
+        t: &Traffic,
+        cycles: u64,
+    ) -> DriveStats {
+        use rand::{Rng, SeedableRng};
+        const MASK: usize = RING - 1;
+        const _: () = assert!(RING.is_power_of_two());
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
+        let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
+        let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
+        let (mid, mid_end) = t.mid_reset_at.map_or((u64::MAX, u64::MAX), |m| (m, m + 2));
+        let is_reset = |c: u64| c < t.reset_cycles || (c >= mid && c < mid_end);
+        // The first reset cycle from `c` on (or `u64::MAX`).
+        let next_reset = |c: u64| {
+            if c < t.reset_cycles {
+                c
+            } else if c < mid_end {
+                mid.max(c)
+            } else {
+                u64::MAX
+            }
+        };
+        let pairs: Vec<u32> = codes
+            .iter()
+            .zip(expected)
+            .map(|(&c, &e)| c as u32 | (e as u32) << 16)
+            .collect();
+        let (depth, busy) = (self.depth as u32, self.busy_mask);
+        let keep = (1u64 << depth) - 1;
+        // The slots: the model's ring (`rh..tail`, the tokens before the last register)
+        // and the checker's FIFO (`fh..tail`, the tokens not yet seen at `out`).
+        let mut slots = [0u32; RING];
+        let (mut valid, mut last) = (self.valid, self.last);
+        let mut tail = self.len;
+        for (k, s) in slots.iter_mut().take(self.len).enumerate() {
+            // What the pipe holds already, with no expected code: the checker's FIFO starts
+            // empty, as `drive_ports`'s does.
+            *s = self.ring[(self.head + k) % RING] as u32;
+        }
+        let (mut rh, mut fh) = (0usize, tail);
+        let (mut accepted, mut compared, mut mismatches, mut flushed) = (0u64, 0u64, 0u64, 0u64);
+        let (mut pending, mut idx, mut next) = (false, 0usize, 0usize);
+        let n = pairs.len();
+        let (mut c, end) = (self.cycle, self.cycle + cycles);
+        while c < end {
+            if is_reset(c) {
+                // A reset cycle: the outputs are seen, the valid bits clear, nothing moves.
+                let r = rng.next_u64();
+                if !pending && (r >> 32) < valid_thr {
+                    (pending, idx, next) = (true, next, if next + 1 == n { 0 } else { next + 1 });
+                }
+                let ce = (r & 0xffff_ffff) < ce_thr;
+                if (valid >> (depth - 1)) & 1 == 1 && ce {
+                    compared += 1;
+                    mismatches += (fh == tail || slots[fh & MASK] >> 16 != last as u32) as u64;
+                    fh += (fh != tail) as usize;
+                }
+                flushed += (tail - fh) as u64;
+                (rh, fh, valid) = (tail, tail, 0);
+                c += 1;
+                continue;
+            }
+            let len = (end - c).min(64).min(next_reset(c) - c) as u32;
+            let (mut ce_bits, mut offer_bits) = (0u64, 0u64);
+            for i in 0..len {
+                let r = rng.next_u64();
+                offer_bits |= (((r >> 32) < valid_thr) as u64) << i;
+                ce_bits |= (((r & 0xffff_ffff) < ce_thr) as u64) << i;
+            }
+            for _ in 0..len {
+                let ce = ce_bits & 1 == 1;
+                let offer = !pending & (offer_bits & 1 == 1);
+                (ce_bits, offer_bits) = (ce_bits >> 1, offer_bits >> 1);
+                // The source: offers its next sample when it has none pending.
+                idx = if offer { next } else { idx };
+                next += offer as usize;
+                next = if next == n { 0 } else { next };
+                pending |= offer;
+                // The outputs during the cycle, checked against the expected codes.
+                let seen = ce & ((valid >> (depth - 1)) & 1 == 1);
+                let empty = fh == tail;
+                compared += seen as u64;
+                let wrong = empty | (slots[fh & MASK] >> 16 != last as u32);
+                mismatches += (seen & wrong) as u64;
+                fh += (seen & !empty) as usize;
+                // The edge.
+                let ready = !SHARED || valid & busy == 0;
+                let take = ce & pending & ready;
+                let moves = ce & ((valid >> (depth - 2)) & 1 == 1);
+                let entering = slots[rh & MASK] as u16;
+                last = if moves { entering } else { last };
+                rh += moves as usize;
+                slots[tail & MASK] = pairs[idx];
+                tail += take as usize;
+                accepted += take as u64;
+                let shifted = ((valid << 1) | take as u64) & keep;
+                valid = if ce { shifted } else { valid };
+                pending &= !take;
+            }
+            c += len as u64;
+        }
+        self.valid = valid;
+        self.last = last;
+        self.len = tail - rh;
+        for k in 0..self.len {
+            self.ring[k] = slots[(rh + k) & MASK] as u16;
+        }
+        self.head = 0;
+        self.cycle = end;
+        DriveStats {
+            cycles,
+            accepted,
+            compared,
+            mismatches,
+            flushed,
+            in_flight: (tail - fh) as u64,
+        }
     }
 }

@@ -1,13 +1,14 @@
 //! The export's fast path: the same cycles as [`cycle::Driver`] on the reference pipeline,
-//! from the fast cycle-accurate model ([`FastPipe`]) fed by the fast bit-true model
-//! ([`Fast`]) in batches, the samples made on a thread of their own ([`drive`]).
+//! from the port-level cycle-accurate model ([`TimingPipe`], its codes from the fast
+//! bit-true model [`Fast`] in batches on the vector kernel), the samples made on a thread
+//! of their own ([`drive`]).
 //!
 //! Recording the ports through the reference pipeline (stage by stage, a `Token` per
 //! register) and the reference `Design::eval` per sample bounded the export at about 2 M
 //! cycles/s once the hex formatting was fixed; the ports are all a vector set holds, and
-//! `FastPipe` is bit-exact with the reference on them (in_ready, out_valid, out, cycle by
+//! `TimingPipe` is bit-exact with the reference on them (in_ready, out_valid, out, cycle by
 //! cycle: tests/fast.rs), as `Fast` is on codes and overflow events. `cycle::Driver` runs on
-//! `FastPipe` (`Driver::with_pipe`): the same traffic from the same random stream, so the
+//! `TimingPipe` (`Driver::with_pipe`): the same traffic from the same random stream, so the
 //! files are the same bytes: tests/export.rs
 //! compares them with those of the reference path, which `--vcd` still takes (the waveform
 //! needs every stage register, which only the reference pipeline has).
@@ -17,8 +18,10 @@ use super::set::Counts;
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::inputs::workload::Sample;
-use crate::models::cycle::{CycleRecord, Driver, Traffic};
-use crate::models::fast::{Fast, FastOut, FastPipe};
+use crate::models::cycle::{CycleRecord, Driver, PortModel, Traffic};
+use crate::models::fast::{Fast, FastOut, TimingPipe};
+use std::cell::Cell;
+use std::rc::Rc;
 use std::sync::mpsc::Receiver;
 
 /// Samples quantised and evaluated per batch: large enough for the lane path and to make
@@ -39,7 +42,7 @@ struct Producer<'a, 's> {
     fast: Fast,
     src: Box<dyn Iterator<Item = Sample> + Send + 's>,
     inputs: Vec<Input>,
-    outs: Vec<FastOut>,
+    codes: Vec<u16>,
     counts: Counts,
     port_err: Option<ExportError>,
 }
@@ -51,7 +54,7 @@ impl<'a, 's> Producer<'a, 's> {
             fast: Fast::new(d),
             src,
             inputs: Vec::with_capacity(BATCH),
-            outs: Vec::with_capacity(BATCH),
+            codes: Vec::with_capacity(BATCH),
             counts: Counts::default(),
             port_err: None,
         }
@@ -66,13 +69,17 @@ impl<'a, 's> Producer<'a, 's> {
                 .take(BATCH)
                 .map(|s| self.d.quantize_input(&s)),
         );
-        self.outs.clear();
-        self.outs.resize(self.inputs.len(), FastOut::default());
-        self.fast.eval_batch(&self.inputs, &mut self.outs);
-        for (inp, o) in self.inputs.iter().zip(&self.outs) {
-            note_sample(self.d, inp, o, &mut self.counts, &mut self.port_err);
+        // The codes on the vector kernel, the batch's events counted there: the export
+        // keeps only their totals (and the first `n` that does not fit the port).
+        self.codes.clear();
+        self.codes.resize(self.inputs.len(), 0);
+        let ev = self.fast.eval_codes_events(&self.inputs, &mut self.codes);
+        for inp in &self.inputs {
+            note_port(self.d, inp, &mut self.counts, &mut self.port_err);
         }
-        let codes = self.outs.iter().map(|o| o.out).collect();
+        self.counts.saturations += ev.saturations as u64;
+        self.counts.wraps += ev.wraps as u64;
+        let codes = self.codes.iter().map(|&c| c as i64).collect();
         // The inputs move to the driver as they are (a fresh buffer for the next batch costs
         // less than copying them).
         (
@@ -91,6 +98,14 @@ pub(super) fn note_sample(
     counts: &mut Counts,
     port_err: &mut Option<ExportError>,
 ) {
+    note_port(d, input, counts, port_err);
+    counts.saturations += o.events.saturations as u64;
+    counts.wraps += o.events.wraps as u64;
+}
+
+/// [`note_sample`] without the events: the sample, and the first whose `n` does not fit
+/// the `in_exp` port.
+fn note_port(d: &Design, input: &Input, counts: &mut Counts, port_err: &mut Option<ExportError>) {
     if input.n as u64 >= 1u64 << d.w_n() && port_err.is_none() {
         *port_err = Some(ExportError::PortRange {
             index: counts.samples,
@@ -99,15 +114,46 @@ pub(super) fn note_sample(
         });
     }
     counts.samples += 1;
-    counts.saturations += o.events.saturations as u64;
-    counts.wraps += o.events.wraps as u64;
 }
 
-/// The batches as they arrive from the sample thread, one sample at a time.
+/// The batches as they arrive from the sample thread, one sample at a time; the code of
+/// the last one handed out also goes to `code`, which [`Timed`] reads.
 struct Received {
     rx: Receiver<Batch>,
     cur: Batch,
     pos: usize,
+    code: Rc<Cell<u16>>,
+}
+
+/// [`TimingPipe`] as the driver's port model: the code of the sample on the data ports is
+/// the one the sample thread computed (the driver offers the samples in the order it
+/// receives them, and takes the next only once the pending one is taken, so the last one
+/// received is the one on the ports). The values are the fast bit-true model's, held
+/// equal to the reference by tests/fast.rs; what the driver checks here is the timing:
+/// every output in order, at its cycle, none lost or invented. `FastPipe` (the stages one
+/// by one) took a quarter of the export's time for the same ports.
+struct Timed {
+    pipe: TimingPipe,
+    code: Rc<Cell<u16>>,
+}
+
+impl PortModel for Timed {
+    fn cycle(&self) -> u64 {
+        self.pipe.cycle
+    }
+    fn in_ready(&self) -> bool {
+        self.pipe.in_ready()
+    }
+    fn step_ports(
+        &mut self,
+        reset: bool,
+        ce: bool,
+        in_valid: bool,
+        _input: &Input,
+    ) -> (bool, bool, i64) {
+        let o = self.pipe.step_code(reset, ce, in_valid, self.code.get());
+        (o.in_ready, o.out_valid, o.out)
+    }
 }
 
 impl Iterator for Received {
@@ -121,6 +167,7 @@ impl Iterator for Received {
         }
         let i = self.pos;
         self.pos += 1;
+        self.code.set(self.cur.1[i] as u16);
         Some((self.cur.0[i], self.cur.1[i]))
     }
 }
@@ -135,7 +182,7 @@ pub(super) struct Driven {
     pub cycles: u64,
 }
 
-/// Drives [`FastPipe`] over `src` with `traffic`, handing each cycle's record to `record`.
+/// Drives [`TimingPipe`] over `src` with `traffic`, handing each cycle's record to `record`.
 ///
 /// The samples are generated (or read), quantised and evaluated on a thread of their own,
 /// a batch at a time: that is about half of the work (the workload generator's
@@ -161,12 +208,18 @@ pub(super) fn drive<E>(
             }
             (p.counts, p.port_err)
         });
+        let code = Rc::new(Cell::new(0));
         let feed = Received {
             rx,
             cur: (Vec::new(), Vec::new()),
             pos: 0,
+            code: code.clone(),
         };
-        let mut driver = Driver::with_pipe(d, FastPipe::new(d), feed, traffic);
+        let pipe = Timed {
+            pipe: TimingPipe::new(d, Fast::new(d)),
+            code,
+        };
+        let mut driver = Driver::with_pipe(d, pipe, feed, traffic);
         let mut res = Ok(());
         for rec in driver.by_ref() {
             if let Err(e) = record(&rec) {
@@ -175,7 +228,7 @@ pub(super) fn drive<E>(
             }
         }
         let (mismatches, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
-        let cycles = driver.pipe.cycle;
+        let cycles = driver.pipe.pipe.cycle;
         drop(driver);
         let (counts, port_err) = producer
             .join()

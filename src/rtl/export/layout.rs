@@ -66,45 +66,17 @@ impl Layout {
     /// Appends the word of `values` (bit patterns, one per field, truncated to the field's
     /// width) as hex digits and a newline.
     ///
-    /// The word is assembled in 64-bit limbs, a shift and an OR per field, and written a
-    /// nibble at a time from a table: the export writes one such line per cycle per file, so
+    /// The word is assembled in 64-bit limbs, a shift and an OR per field, and written eight
+    /// digits at a time ([`hex8`]), by a [`Packer`] (the export compiles one per layout and
+    /// calls it directly): the export writes one such line per cycle per file, so
     /// this is its inner loop (the bit-by-bit [`Layout::push_hex_bitwise`] it replaces made
     /// the export slower than Verilator). Words wider than [`WORD_LIMBS`] limbs, or fields
     /// wider than 64 bits, take the bit-by-bit path; both give the same bytes (tests/export.rs
     /// compares them on random words of every layout of several configurations).
     pub fn push_hex(&self, values: &[u64], out: &mut Vec<u8>) {
-        debug_assert_eq!(values.len(), self.fields.len());
-        let n = self.hex_digits as usize;
-        if n > WORD_LIMBS * 16 || self.fields.iter().any(|f| f.width > 64) {
-            return self.push_hex_bitwise(values, out);
-        }
-        let mut w = [0u64; WORD_LIMBS];
-        for (f, &v) in self.fields.iter().zip(values) {
-            let v = v & low_mask(f.width);
-            let (limb, sh) = ((f.lsb / 64) as usize, f.lsb % 64);
-            w[limb] |= v << sh;
-            // A field that straddles two limbs: its high part goes into the next one (which
-            // exists, since lsb + width <= width <= 64 * WORD_LIMBS).
-            if sh != 0 && sh + f.width > 64 {
-                w[limb + 1] |= v >> (64 - sh);
-            }
-        }
-        let start = out.len();
-        out.resize(start + n + 1, b'\n');
-        let digits = &mut out[start..start + n];
-        // Digit `p` counts nibbles from the least significant one; the line is MSB first.
-        // An odd count starts with a lone digit, then two digits (one byte of the word, which
-        // never straddles limbs) per table look-up.
-        let nibble = |p: usize| (w[p / 16] >> (4 * (p % 16))) & 0xff;
-        let mut j = 0;
-        if n % 2 == 1 {
-            digits[0] = HEX_DIGITS[(nibble(n - 1) & 0xf) as usize];
-            j = 1;
-        }
-        for pair in digits[j..].chunks_exact_mut(2) {
-            let p = n - j - 2;
-            pair.copy_from_slice(&HEX_PAIRS[nibble(p) as usize]);
-            j += 2;
+        match Packer::new(self) {
+            Some(p) => p.push_hex(values, out),
+            None => self.push_hex_bitwise(values, out),
         }
     }
 
@@ -131,22 +103,78 @@ impl Layout {
     }
 }
 
+/// A [`Layout`] compiled for [`Layout::push_hex`]'s fast path (what the export formats
+/// every cycle): each field's limb, shift and mask, the limbs and digits of the line. A
+/// field that straddles two limbs puts its high bits into the next with `(v >> 1) >> (63 -
+/// sh)`, which is 0 for one that does not (so no branch, and no shift by 64).
+#[derive(Clone, Debug)]
+pub struct Packer {
+    fields: Vec<(usize, u32, u64)>,
+    limbs: usize,
+    digits: usize,
+}
+
+impl Packer {
+    /// The packer of `l`, or `None` where `push_hex` takes the bit-by-bit path.
+    pub fn new(l: &Layout) -> Option<Packer> {
+        let n = l.hex_digits as usize;
+        if n > WORD_LIMBS * 16 || l.fields.iter().any(|f| f.width > 64) {
+            return None;
+        }
+        let fields = l
+            .fields
+            .iter()
+            .map(|f| ((f.lsb / 64) as usize, f.lsb % 64, low_mask(f.width)))
+            .collect();
+        Some(Packer {
+            fields,
+            limbs: n.div_ceil(16),
+            digits: n,
+        })
+    }
+
+    /// [`Layout::push_hex`] of the layout this packer was made from.
+    #[inline]
+    pub fn push_hex(&self, values: &[u64], out: &mut Vec<u8>) {
+        debug_assert_eq!(values.len(), self.fields.len());
+        let mut w = [0u64; WORD_LIMBS + 1];
+        for (&(limb, sh, mask), &v) in self.fields.iter().zip(values) {
+            let v = v & mask;
+            w[limb] |= v << sh;
+            w[limb + 1] |= (v >> 1) >> (63 - sh);
+        }
+        // Each limb's 16 digits, most significant limb first, then the line's last digits.
+        let mut line = [0u8; WORD_LIMBS * 16 + 1];
+        for (k, limb) in w[..self.limbs].iter().enumerate() {
+            let at = (WORD_LIMBS - 1 - k) * 16;
+            line[at..at + 8].copy_from_slice(&hex8((limb >> 32) as u32));
+            line[at + 8..at + 16].copy_from_slice(&hex8(*limb as u32));
+        }
+        line[WORD_LIMBS * 16] = b'\n';
+        out.extend_from_slice(&line[WORD_LIMBS * 16 - self.digits..]);
+    }
+}
+
 /// Limbs of the word [`Layout::push_hex`] packs (256 bits: a Phong `stim.hex` line with
 /// 16-bit components is under 160).
 pub const WORD_LIMBS: usize = 4;
 
 const HEX_DIGITS: &[u8; 16] = b"0123456789abcdef";
 
-/// The two hex digits of every byte.
-const HEX_PAIRS: [[u8; 2]; 256] = {
-    let mut t = [[0u8; 2]; 256];
-    let mut i = 0;
-    while i < 256 {
-        t[i] = [HEX_DIGITS[i >> 4], HEX_DIGITS[i & 0xf]];
-        i += 1;
-    }
-    t
-};
+/// The eight hex digits of `v`, most significant first, lower case: the nibbles spread one
+/// to a byte of a `u64` (nibble k in byte k), then each byte made ASCII at once, `'0' + d`,
+/// plus 39 where `d > 9` (`d + 6` carries into bit 4 exactly then; no byte overflows).
+/// Twelve operations for eight digits, where a table look-up per pair of digits took about
+/// a thousand instructions a cycle for the two lines of the export.
+#[inline(always)]
+fn hex8(v: u32) -> [u8; 8] {
+    let mut x = v as u64;
+    x = (x | (x << 16)) & 0x0000_ffff_0000_ffff;
+    x = (x | (x << 8)) & 0x00ff_00ff_00ff_00ff;
+    x = (x | (x << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+    let letters = ((x + 0x0606_0606_0606_0606) >> 4) & 0x0101_0101_0101_0101;
+    (x + 0x3030_3030_3030_3030 + letters * 39).to_be_bytes()
+}
 
 /// The low `w` bits set (all of them from 64 on).
 fn low_mask(w: u32) -> u64 {
@@ -325,6 +353,30 @@ pub fn seg_hex(t: &SegTable) -> Vec<u8> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn hex8_is_the_lower_case_hex_of_every_nibble_pattern() {
+        let mut x = 0x0123_4567u32;
+        for v in [
+            0,
+            1,
+            9,
+            10,
+            15,
+            16,
+            0x9a9a_9a9a,
+            0xffff_ffff,
+            0xdead_beef,
+            0x8000_0000,
+        ] {
+            assert_eq!(hex8(v), *format!("{v:08x}").as_bytes(), "{v:#x}");
+        }
+        for _ in 0..10_000 {
+            x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            assert_eq!(hex8(x), *format!("{x:08x}").as_bytes());
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -3,7 +3,7 @@
 //! the configuration and a manifest (docs/vectors.md specifies every file).
 //!
 //! ```text
-//!   samples --quantize_input--> (input, bit-true out) --> Driver<FastPipe> -CycleRecord--+
+//!   samples --quantize_input--> (input, bit-true out) --> Driver<TimingPipe> -CycleRecord--+
 //!   (on a thread of their own,     (bubbles, stalls, resets; with --vcd:              |
 //!    Fast in batches)               cycle::Driver and Design::eval)                   |
 //!        +----------------------------------------------------------------------------+

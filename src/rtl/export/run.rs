@@ -4,8 +4,8 @@
 
 use super::drive::{self, note_sample};
 use super::layout::{
-    Layout, expect_array, expect_layout, rom_hex, rom_layout, seg_hex, seg_layout, stim_layout,
-    stim_values_into,
+    Layout, Packer, expect_array, expect_layout, rom_hex, rom_layout, seg_hex, seg_layout,
+    stim_layout, stim_values_into,
 };
 use super::manifest::Manifest;
 use super::params::params_vh;
@@ -136,6 +136,9 @@ struct Lines<'a> {
     d: &'a Design,
     stim_l: Layout,
     exp_l: Layout,
+    /// The two layouts compiled for the line formatter (`None`: the bit-by-bit path).
+    stim_p: Option<Packer>,
+    exp_p: Option<Packer>,
     writer: Writer,
     stim_buf: Vec<u8>,
     exp_buf: Vec<u8>,
@@ -150,10 +153,13 @@ struct Lines<'a> {
 impl<'a> Lines<'a> {
     fn new(d: &'a Design, stage: &StagedDir) -> Result<Lines<'a>> {
         let (stim, expect) = (stage.create(STIM_HEX)?, stage.create(EXPECT_HEX)?);
+        let (stim_l, exp_l) = (stim_layout(d), expect_layout(d));
         Ok(Lines {
             d,
-            stim_l: stim_layout(d),
-            exp_l: expect_layout(d),
+            stim_p: Packer::new(&stim_l),
+            exp_p: Packer::new(&exp_l),
+            stim_l,
+            exp_l,
             writer: Writer::new(stim, expect),
             stim_buf: Vec::with_capacity(WRITE_CHUNK + 256),
             exp_buf: Vec::with_capacity(WRITE_CHUNK / 4),
@@ -171,8 +177,14 @@ impl<'a> Lines<'a> {
         self.resets += rec.reset as u64;
         self.waits += (!rec.reset && rec.ce && rec.in_valid && !rec.in_ready) as u64;
         let (v, k) = stim_values_into(self.d, rec);
-        self.stim_l.push_hex(&v[..k], &mut self.stim_buf);
-        self.exp_l.push_hex(&expect_array(rec), &mut self.exp_buf);
+        match &self.stim_p {
+            Some(p) => p.push_hex(&v[..k], &mut self.stim_buf),
+            None => self.stim_l.push_hex(&v[..k], &mut self.stim_buf),
+        }
+        match &self.exp_p {
+            Some(p) => p.push_hex(&expect_array(rec), &mut self.exp_buf),
+            None => self.exp_l.push_hex(&expect_array(rec), &mut self.exp_buf),
+        }
         self.buffered += 1;
         if self.stim_buf.len() >= WRITE_CHUNK {
             self.flush()?;
@@ -297,7 +309,7 @@ struct Driven {
     conflicts: u64,
 }
 
-/// The ports from the fast models (`drive`: FastPipe fed by the fast bit-true model).
+/// The ports from the fast models (`drive`: TimingPipe over the fast bit-true model's codes).
 fn drive_fast(
     d: &Design,
     iter: Box<dyn Iterator<Item = Sample> + Send + '_>,
@@ -312,7 +324,7 @@ fn drive_fast(
         compared: r.compared,
         flushed: r.flushed,
         cycles: r.cycles,
-        // Resource conflicts are the reference pipeline's count (`cycle::Driver` on `FastPipe` counts none).
+        // Resource conflicts are the reference pipeline's count (`cycle::Driver` on `TimingPipe` counts none).
         conflicts: 0,
     })
 }
