@@ -11,7 +11,9 @@
 //!          --cycle::Driver-----> the reference cycle model's cycles/s (same traffic shape)
 //!          --export::export----> vector export cycles/s and MB/s (into a temporary directory)
 //!          --verilator --------> the RTL's cycles/s: a generated C++ harness drives brdf_unit
-//!                                with the same traffic from memory (tracing off, -O3)
+//!                                with the same traffic from memory (tracing off, -O3), and
+//!                                the same binary streaming every cycle's ports from memory
+//!                                (only the outputs compared: `verilator_stream_cps`)
 //! ```
 //!
 //! Every figure is the median of `runs` timed runs. The traffic and the samples come from
@@ -118,8 +120,12 @@ pub struct Report {
     pub export_mb_per_s: f64,
     /// Bytes one export run wrote.
     pub export_bytes: u64,
-    /// Verilator on `rtl_model/`, one thread, cycles per second.
+    /// Verilator on `rtl_model/`, one thread, cycles per second (the project's harness:
+    /// the traffic generated in C++ as the model's driver does, a FIFO of expected codes).
     pub verilator_cps: Option<f64>,
+    /// The same RTL through the streaming harness (every cycle's ports replayed from memory,
+    /// only the outputs compared: `verilator::stream_file`), one thread.
+    pub verilator_stream_cps: Option<f64>,
     /// Seconds to generate and build the harness (not part of `verilator_cps`).
     pub verilator_build_s: Option<f64>,
     pub verilator_version: Option<String>,
@@ -127,6 +133,8 @@ pub struct Report {
     pub verilator_note: Option<String>,
     /// Ratios against Verilator's cycles per second.
     pub cycle_accurate_vs_verilator: Option<f64>,
+    /// `cycle_accurate_cps` against the streaming harness.
+    pub cycle_accurate_vs_verilator_stream: Option<f64>,
     pub cycle_accurate_stage_vs_verilator: Option<f64>,
     pub cycle_accurate_reference_vs_verilator: Option<f64>,
     pub bit_true_vs_verilator: Option<f64>,
@@ -154,7 +162,9 @@ pub struct OnCpu {
     pub bit_true_reference_sps: Option<f64>,
     pub core_sps: Option<f64>,
     pub verilator_cps: Option<f64>,
+    pub verilator_stream_cps: Option<f64>,
     pub cycle_accurate_vs_verilator: Option<f64>,
+    pub cycle_accurate_vs_verilator_stream: Option<f64>,
     pub cycle_accurate_stage_vs_verilator: Option<f64>,
 }
 
@@ -171,6 +181,8 @@ pub struct RunSamples {
     pub bit_true_reference_sps_cpu: Vec<f64>,
     pub core_sps_cpu: Vec<f64>,
     pub verilator_cps_cpu: Vec<f64>,
+    pub verilator_stream_cps: Vec<f64>,
+    pub verilator_stream_cps_cpu: Vec<f64>,
     pub cycle_accurate_cps: Vec<f64>,
     pub cycle_accurate_reference_cps: Vec<f64>,
     pub bit_true_sps: Vec<f64>,
@@ -335,10 +347,12 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         export_mb_per_s: median(&export_mb),
         export_bytes: bytes,
         verilator_cps: None,
+        verilator_stream_cps: None,
         verilator_build_s: None,
         verilator_version: None,
         verilator_note: None,
         cycle_accurate_vs_verilator: None,
+        cycle_accurate_vs_verilator_stream: None,
         cycle_accurate_stage_vs_verilator: None,
         cycle_accurate_reference_vs_verilator: None,
         bit_true_vs_verilator: None,
@@ -353,8 +367,13 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
             Ok(v) => {
                 rs.verilator_cps = v.cps;
                 rs.verilator_cps_cpu = v.cps_cpu;
+                rs.verilator_stream_cps = v.stream_cps;
+                rs.verilator_stream_cps_cpu = v.stream_cps_cpu;
                 let vc = median(&rs.verilator_cps);
                 rep.verilator_cps = Some(vc);
+                rep.verilator_stream_cps = med(&rs.verilator_stream_cps);
+                rep.cycle_accurate_vs_verilator_stream =
+                    rep.verilator_stream_cps.map(|s| rep.cycle_accurate_cps / s);
                 rep.verilator_build_s = Some(v.build_s);
                 rep.verilator_version = Some(v.version);
                 rep.cycle_accurate_vs_verilator = Some(rep.cycle_accurate_cps / vc);
@@ -379,9 +398,17 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         bit_true_reference_sps: med(&rs.bit_true_reference_sps_cpu),
         core_sps: med(&rs.core_sps_cpu),
         verilator_cps: med(&rs.verilator_cps_cpu),
+        verilator_stream_cps: med(&rs.verilator_stream_cps_cpu),
         cycle_accurate_vs_verilator: None,
+        cycle_accurate_vs_verilator_stream: None,
         cycle_accurate_stage_vs_verilator: None,
     };
+    if let (Some(a), Some(b)) = (
+        rep.on_cpu.cycle_accurate_cps,
+        rep.on_cpu.verilator_stream_cps,
+    ) {
+        rep.on_cpu.cycle_accurate_vs_verilator_stream = Some(a / b);
+    }
     if let Some(b) = rep.on_cpu.verilator_cps {
         rep.on_cpu.cycle_accurate_vs_verilator = rep.on_cpu.cycle_accurate_cps.map(|a| a / b);
         rep.on_cpu.cycle_accurate_stage_vs_verilator =

@@ -111,6 +111,20 @@ pub fn table(r: &Report) -> String {
             c.verilator_cps.map(|_| 1.0),
         ),
         (
+            "Verilator, streaming harness (ports from memory, outputs compared), 1 thread",
+            opt(r.verilator_stream_cps, cyc),
+            None,
+            opt(c.verilator_stream_cps, cyc),
+            None,
+        ),
+        (
+            "TimingPipe against the streaming harness",
+            "-".into(),
+            r.cycle_accurate_vs_verilator_stream,
+            "-".into(),
+            c.cycle_accurate_vs_verilator_stream,
+        ),
+        (
             "bit-true, fast, full path, 1 thread",
             opt(Some(r.bit_true_sps), smp),
             r.bit_true_vs_verilator,

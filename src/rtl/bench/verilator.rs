@@ -26,6 +26,9 @@ pub(super) enum Skip {
 pub(super) struct VerilatorRuns {
     pub(super) cps: Vec<f64>,
     pub(super) cps_cpu: Vec<f64>,
+    /// The streaming harness's runs.
+    pub(super) stream_cps: Vec<f64>,
+    pub(super) stream_cps_cpu: Vec<f64>,
     pub(super) build_s: f64,
     pub(super) version: String,
 }
@@ -39,6 +42,11 @@ fn fail(msg: String) -> Skip {
 /// [`FastPipe::drive`] (a xoshiro256++ stream, `ce` and the source's offer from one 64-bit
 /// draw), comparing every output taken with the expected FIFO. Two `eval`s per cycle (inputs
 /// settle with `clk` low, then the rising edge). Only the loop is timed.
+///
+/// With a sixth argument (a file from [`stream_file`]) it runs the streaming harness
+/// instead: the ports of every cycle replayed from memory, no traffic generated and no
+/// source or FIFO kept in C++, only the outputs compared with the model's list: the
+/// cheapest way to drive the RTL, so the harder yardstick.
 pub fn harness_cpp(d: &Design) -> String {
     let vectors = crate::models::cycle::input_vectors(d);
     let mut set = String::new();
@@ -92,8 +100,53 @@ static std::vector<Sample> load(FILE* f) {{
     return v;
 }}
 
+// The streaming mode: the ports of every cycle replayed from memory (the model's own
+// stream: reset, ce, in_valid and the index of the sample on the data ports), only the
+// outputs compared (out when out_valid and ce, against the model's list of outputs).
+static int stream(V{top}* top, const std::vector<Sample>& samples, const std::vector<Sample>& junk, const char* path) {{
+    FILE* f = fopen(path, "rb");
+    if (!f) {{ perror(path); return 2; }}
+    uint64_t n = 0, m = 0;
+    if (fread(&n, 8, 1, f) != 1) {{ fprintf(stderr, "short file\n"); exit(2); }}
+    std::vector<uint64_t> rec(n);
+    if (n && fread(rec.data(), 8, n, f) != n) {{ fprintf(stderr, "short file\n"); exit(2); }}
+    if (fread(&m, 8, 1, f) != 1) {{ fprintf(stderr, "short file\n"); exit(2); }}
+    std::vector<uint16_t> outs(m);
+    if (m && fread(outs.data(), 2, m, f) != m) {{ fprintf(stderr, "short file\n"); exit(2); }}
+    fclose(f);
+    uint64_t compared = 0, mismatches = 0;
+    const double c0 = cpu_seconds();
+    auto t0 = std::chrono::steady_clock::now();
+    for (uint64_t c = 0; c < n; c++) {{
+        const uint64_t r = rec[c];
+        const uint32_t i = (uint32_t)(r >> 32);
+        const Sample& s = i < samples.size() ? samples[i] : junk[i - samples.size()];
+        const bool ce = (r >> 1) & 1;
+        top->clk = 0;
+        top->rst = r & 1;
+        top->ce = ce;
+        top->in_valid = (r >> 2) & 1;
+        top->in_exp = s.n;
+{set}        top->eval();
+        if (top->out_valid && ce) {{
+            if (compared >= m || outs[compared] != top->out) mismatches++;
+            compared++;
+        }}
+        top->clk = 1;
+        top->eval();
+    }}
+    auto t1 = std::chrono::steady_clock::now();
+    const double c1 = cpu_seconds();
+    const double secs = std::chrono::duration<double>(t1 - t0).count();
+    if (compared != m) mismatches++;
+    printf("BENCH cycles=%llu seconds=%.9f cpu_seconds=%.9f compared=%llu mismatches=%llu accepted=0\n",
+           (unsigned long long)n, secs, c0 < 0 || c1 < 0 ? -1.0 : c1 - c0, (unsigned long long)compared,
+           (unsigned long long)mismatches);
+    return mismatches ? 1 : 0;
+}}
+
 int main(int argc, char** argv) {{
-    if (argc < 6) {{ fprintf(stderr, "usage: %s STIM.bin CYCLES P_CE P_VALID SEED\n", argv[0]); return 2; }}
+    if (argc < 6) {{ fprintf(stderr, "usage: %s STIM.bin CYCLES P_CE P_VALID SEED [STREAM.bin]\n", argv[0]); return 2; }}
     FILE* f = fopen(argv[1], "rb");
     if (!f) {{ perror(argv[1]); return 2; }}
     std::vector<Sample> samples = load(f);
@@ -118,6 +171,13 @@ int main(int argc, char** argv) {{
     top->ce = 1;
     top->in_valid = 0;
     top->eval();
+    if (argc > 6) {{
+        const int rc = stream(top, samples, junk, argv[6]);
+        top->final();
+        delete top;
+        delete ctx;
+        return rc;
+    }}
 
     uint32_t fifo[16];
     unsigned head = 0, len = 0;
@@ -202,6 +262,60 @@ pub fn harness_stimulus(d: &Design, ins: &[Input], codes: &[u16], junk: &[Input]
     };
     put(ins, Some(codes));
     put(junk, None);
+    b
+}
+
+/// The streaming harness's file: `cycles` cycles of the bench's traffic as the port-level
+/// model sees them, one `u64` a cycle (bit 0 `rst`, bit 1 `ce`, bit 2 `in_valid`, bits
+/// 32.. the index of the sample on the data ports: `ins` first, then `junk`), then the
+/// outputs taken (`out` where `out_valid` and `ce`), in order. The traffic is
+/// `drive_ports`'s (the same stream of random numbers; the source holds a sample until it
+/// is taken, by the model's `in_ready`).
+pub fn stream_file(
+    d: &Design,
+    codes: &[u16],
+    junk_len: usize,
+    t: &Traffic,
+    cycles: u64,
+) -> Vec<u8> {
+    use crate::models::fast::{Fast, TimingPipe};
+    use rand::{Rng, SeedableRng};
+    let mut pipe = TimingPipe::new(d, Fast::new(d));
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
+    let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
+    let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
+    let (mut pending, mut next) = (None, 0usize);
+    let mut recs = Vec::with_capacity(cycles as usize);
+    let mut outs: Vec<u16> = Vec::new();
+    for c in 0..cycles {
+        let r = rng.next_u64();
+        if pending.is_none() && (r >> 32) < valid_thr {
+            pending = Some(next);
+            next = (next + 1) % codes.len();
+        }
+        let reset = c < t.reset_cycles;
+        let ce = (r & 0xffff_ffff) < ce_thr;
+        let ready = pipe.in_ready();
+        let code = pending.map_or(0, |i| codes[i]);
+        let o = pipe.step_code(reset, ce, pending.is_some(), code);
+        let at = pending.unwrap_or(codes.len() + c as usize % junk_len) as u64;
+        recs.push(reset as u64 | (ce as u64) << 1 | (pending.is_some() as u64) << 2 | at << 32);
+        if o.out_valid && ce {
+            outs.push(o.out as u16);
+        }
+        if !reset && ce && ready {
+            pending = None;
+        }
+    }
+    let mut b = Vec::with_capacity(16 + 8 * recs.len() + 2 * outs.len());
+    b.extend_from_slice(&(recs.len() as u64).to_le_bytes());
+    for r in recs {
+        b.extend_from_slice(&r.to_le_bytes());
+    }
+    b.extend_from_slice(&(outs.len() as u64).to_le_bytes());
+    for o in outs {
+        b.extend_from_slice(&o.to_le_bytes());
+    }
     b
 }
 
@@ -333,34 +447,37 @@ pub(super) fn verilator(
     }
     let build_s = t0.elapsed().as_secs_f64();
     let exe = dir.join("obj").join("Vbench");
-    let run = |cycles: u64| -> std::result::Result<(f64, f64, f64), Skip> {
-        let out = Command::new(&exe)
-            .arg(dir.join("stim.bin"))
-            .arg(cycles.to_string())
-            .arg(traffic.p_ce.to_string())
-            .arg(traffic.p_valid.to_string())
-            .arg(traffic.seed.to_string())
-            .output()
-            .map_err(|e| fail(e.to_string()))?;
-        let text = String::from_utf8_lossy(&out.stdout);
-        let line = text
-            .lines()
-            .find(|l| l.starts_with("BENCH "))
-            .ok_or_else(|| fail(format!("no BENCH line ({}): {text}", out.status)))?;
-        let field = |k: &str| -> f64 {
-            line.split_whitespace()
-                .find_map(|kv| kv.strip_prefix(k)?.strip_prefix('=')?.parse().ok())
-                .unwrap_or(f64::NAN)
+    let run_with =
+        |cycles: u64, stream: Option<&Path>| -> std::result::Result<(f64, f64, f64), Skip> {
+            let out = Command::new(&exe)
+                .arg(dir.join("stim.bin"))
+                .arg(cycles.to_string())
+                .arg(traffic.p_ce.to_string())
+                .arg(traffic.p_valid.to_string())
+                .arg(traffic.seed.to_string())
+                .args(stream)
+                .output()
+                .map_err(|e| fail(e.to_string()))?;
+            let text = String::from_utf8_lossy(&out.stdout);
+            let line = text
+                .lines()
+                .find(|l| l.starts_with("BENCH "))
+                .ok_or_else(|| fail(format!("no BENCH line ({}): {text}", out.status)))?;
+            let field = |k: &str| -> f64 {
+                line.split_whitespace()
+                    .find_map(|kv| kv.strip_prefix(k)?.strip_prefix('=')?.parse().ok())
+                    .unwrap_or(f64::NAN)
+            };
+            let (secs, mism, compared) = (field("seconds"), field("mismatches"), field("compared"));
+            if mism != 0.0 || compared.is_nan() || compared == 0.0 {
+                return Err(fail(format!(
+                    "the RTL disagreed with the model: {line} (run `chebrdf cosim` to find where)"
+                )));
+            }
+            let cpu = field("cpu_seconds");
+            Ok((cycles as f64 / secs, secs, cycles as f64 / cpu))
         };
-        let (secs, mism, compared) = (field("seconds"), field("mismatches"), field("compared"));
-        if mism != 0.0 || compared.is_nan() || compared == 0.0 {
-            return Err(fail(format!(
-                "the RTL disagreed with the model: {line} (run `chebrdf cosim` to find where)"
-            )));
-        }
-        let cpu = field("cpu_seconds");
-        Ok((cycles as f64 / secs, secs, cycles as f64 / cpu))
-    };
+    let run = |cycles: u64| run_with(cycles, None);
     // Calibrate to about run_s per run.
     let (_, s, _) = run(200_000)?;
     let cycles = ((200_000.0 * o.run_s / s.max(1e-6)) as u64).max(100_000);
@@ -372,9 +489,26 @@ pub(super) fn verilator(
             cps_cpu.push(cpu);
         }
     }
+    // The streaming harness, as many cycles (at most 4 M: 8 bytes each in memory).
+    let stream_cycles = cycles.min(4 << 20);
+    let stream_path = dir.join("stream.bin");
+    w(
+        "stream.bin",
+        &stream_file(d, codes, junk.len(), traffic, stream_cycles),
+    )?;
+    let (mut stream_cps, mut stream_cps_cpu) = (Vec::new(), Vec::new());
+    for _ in 0..o.runs {
+        let (wall, _, cpu) = run_with(stream_cycles, Some(&stream_path))?;
+        stream_cps.push(wall);
+        if cpu.is_finite() && cpu > 0.0 {
+            stream_cps_cpu.push(cpu);
+        }
+    }
     Ok(VerilatorRuns {
         cps,
         cps_cpu,
+        stream_cps,
+        stream_cps_cpu,
         build_s,
         version,
     })
