@@ -137,22 +137,26 @@ pub(super) fn products_fit_i32(d: &crate::device::design::Design) -> bool {
     use crate::hw::fixed_point::Format;
     let fits = |f: Format| f.width() <= if f.signed { 32 } else { 31 };
     let bits = |b: u32| b <= 31;
-    let f = &d.fmt;
-    let front = fits(f.vin) && fits(f.d);
-    let Some(x) = &d.explog else {
-        let (fd, fs) = (f.d.frac_bits, f.s.frac_bits);
-        // r <= sqrt(u << rad_shift) < 2^((fd + 1 + rad_shift) / 2 + 1); 1 + q <= 2^(fq + 1).
-        let rad_bits = fd + 1 + (2 * fs + 1).saturating_sub(fd);
-        let angle = fits(f.u)
-            && fits(f.k)
-            && fits(f.s)
-            && bits(rad_bits / 2 + 1)
-            && bits(f.q.frac_bits + 2);
-        let horner = fits(f.ab) && fits(f.t) && fits(f.xs);
-        return front && angle && horner;
-    };
-    let table = |l: &crate::device::blocks::seg_table::SegLayout| {
-        bits(l.w_a + 1) && fits(l.t) && bits(l.fr + 1)
-    };
-    front && table(&x.fmt.log) && table(&x.fmt.exp) && fits(x.fmt.l) && bits(d.w_n() + 1)
+    let front = fits(d.fmt.vin) && fits(d.fmt.d);
+    match &d.back {
+        crate::device::units::Back::Paper(p) => {
+            let f = &p.fmt;
+            let (fd, fs) = (d.fmt.d.frac_bits, f.s.frac_bits);
+            // r <= sqrt(u << rad_shift) < 2^((fd + 1 + rad_shift) / 2 + 1); 1 + q <= 2^(fq + 1).
+            let rad_bits = fd + 1 + (2 * fs + 1).saturating_sub(fd);
+            let angle = fits(f.u)
+                && fits(f.k)
+                && fits(f.s)
+                && bits(rad_bits / 2 + 1)
+                && bits(f.q.frac_bits + 2);
+            let horner = fits(f.ab) && fits(f.t) && fits(f.xs);
+            front && angle && horner
+        }
+        crate::device::units::Back::Explog(x) => {
+            let table = |l: &crate::device::blocks::seg_table::SegLayout| {
+                bits(l.w_a + 1) && fits(l.t) && bits(l.fr + 1)
+            };
+            front && table(&x.fmt.log) && table(&x.fmt.exp) && fits(x.fmt.l) && bits(d.w_n() + 1)
+        }
+    }
 }

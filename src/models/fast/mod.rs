@@ -651,7 +651,7 @@ mod tests {
                 fast.narrow,
                 "{unit:?} {w:?}: every product fits i32 at these widths"
             );
-            let (vin, x) = (d.fmt.vin, d.fmt.x);
+            let (vin, x) = (d.fmt.vin, d.x_port().unwrap_or(d.fmt.vin));
             let ins: Vec<Input> = (0..LANES * 64)
                 .map(|_| Input {
                     v: std::array::from_fn(|_| {
