@@ -78,7 +78,11 @@ module tb_brdf;
     wire in_ready, out_valid;
     wire [W_OUT-1:0] out;
 
-`ifdef CHEBRDF_EXPLOG
+`ifdef CHEBRDF_NETLIST
+    // A netlist already elaborated for this set's configuration (chebrdf mutate writes one
+    // per mutant; the define names its top module): it has no parameters left to pass.
+    `CHEBRDF_NETLIST dut (
+`elsif CHEBRDF_EXPLOG
     // An explog set (its params.vh defines CHEBRDF_EXPLOG): the second unit, same ports.
     brdf_explog #(
         .MODEL(MODEL), .N_MAX(N_MAX), .W_N(W_N), .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D),
@@ -137,6 +141,7 @@ module tb_brdf;
     integer cycle;
     integer mismatches = 0;
     integer first_mismatch = -1;
+    integer stop_early = 0;
     reg [EW-1:0] ew;
     reg exp_ready, exp_valid;
     reg [W_OUT-1:0] exp_out;
@@ -181,7 +186,9 @@ module tb_brdf;
         expect_mem[CYCLES-1] = {EW{1'b1}};
         $readmemh({dir, "/stim.hex"}, stim_mem);
         $readmemh({dir, "/expect.hex"}, expect_mem);
-`ifdef CHEBRDF_EXPLOG
+`ifdef CHEBRDF_NETLIST
+        // The netlist holds its tables already (a mutant may have changed a bit of them).
+`elsif CHEBRDF_EXPLOG
         $readmemh({dir, "/log_rom.hex"}, dut.u_log2.u_rom.mem);
         $readmemh({dir, "/exp_rom.hex"}, dut.u_exp2.u_rom.mem);
 `else
@@ -196,7 +203,10 @@ module tb_brdf;
             $dumpfile(vcd_file);
             $dumpvars(0, dut);
         end
-        for (cycle = 0; cycle < CYCLES; cycle = cycle + 1) begin
+        // +stop_on_mismatch ends the run at the first mismatch (chebrdf mutate only needs
+        // to know that a mutant fails).
+        stop_early = $test$plusargs("stop_on_mismatch");
+        for (cycle = 0; cycle < CYCLES && !(stop_early && mismatches > 0); cycle = cycle + 1) begin
             #5 clk = 1'b0;
             #2 check(cycle);
             if (cycle + 1 < CYCLES) #3 clk = 1'b1;

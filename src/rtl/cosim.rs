@@ -202,9 +202,52 @@ pub struct Verdict {
 /// Builds the testbench of `rtl` for the configuration of `vectors` (its `params.vh`).
 /// `trace` enables waveform dumping in Verilator (Icarus always can).
 pub fn build(sim: Simulator, rtl: &Path, vectors: &Path, trace: bool) -> Result<Build> {
+    let sources = rtl_sources(&absolute(rtl)?)?;
+    let flags = BuildFlags {
+        trace,
+        ..BuildFlags::default()
+    };
+    build_sources(sim, &sources, vectors, &flags)
+}
+
+/// How a testbench is built beyond its sources.
+#[derive(Clone, Debug, Default)]
+pub struct BuildFlags {
+    /// Verilator: waveform dumping (`--trace`).
+    pub trace: bool,
+    /// Verilator: line and toggle coverage (`--coverage`), written by the run.
+    pub coverage: bool,
+    /// `NAME=VALUE` macro definitions (`-D`).
+    pub defines: Vec<String>,
+}
+
+/// Builds the testbench `tb` around a netlist already elaborated for the configuration of
+/// `vectors` (`top` its module name, `tb_brdf.v`'s `CHEBRDF_NETLIST`): `chebrdf mutate`'s
+/// mutants. The netlist holds the tables; the testbench does not load them.
+pub fn build_netlist(
+    sim: Simulator,
+    tb: &Path,
+    netlist: &Path,
+    top: &str,
+    vectors: &Path,
+) -> Result<Build> {
+    let sources = [absolute(tb)?, absolute(netlist)?];
+    let flags = BuildFlags {
+        defines: vec![format!("CHEBRDF_NETLIST={top}")],
+        ..BuildFlags::default()
+    };
+    build_sources(sim, &sources, vectors, &flags)
+}
+
+/// Builds the testbench from `sources` (one of them `tb_brdf.v`) for the set `vectors`.
+pub fn build_sources(
+    sim: Simulator,
+    sources: &[PathBuf],
+    vectors: &Path,
+    flags: &BuildFlags,
+) -> Result<Build> {
     check_vectors(vectors)?;
     let vectors = absolute(vectors)?;
-    let sources = rtl_sources(&absolute(rtl)?)?;
     let dir = tempfile::Builder::new()
         .prefix("chebrdf-cosim-")
         .tempdir()
@@ -218,6 +261,9 @@ pub fn build(sim: Simulator, rtl: &Path, vectors: &Path, trace: bool) -> Result<
                 .arg(&vectors)
                 .arg("-o")
                 .arg(&exe);
+            for d in &flags.defines {
+                c.arg(format!("-D{d}"));
+            }
             (c, exe)
         }
         Simulator::Verilator => {
@@ -227,13 +273,19 @@ pub fn build(sim: Simulator, rtl: &Path, vectors: &Path, trace: bool) -> Result<
                 .arg(format!("-I{}", vectors.display()))
                 .args(["--top-module", "tb_brdf", "--Mdir"])
                 .arg(&mdir);
-            if trace {
+            if flags.trace {
                 c.arg("--trace");
+            }
+            if flags.coverage {
+                c.args(["--coverage-line", "--coverage-toggle"]);
+            }
+            for d in &flags.defines {
+                c.arg(format!("-D{d}"));
             }
             (c, mdir.join("Vtb_brdf"))
         }
     };
-    cmd.args(&sources).current_dir(dir.path());
+    cmd.args(sources).current_dir(dir.path());
     let out = run_cmd(sim, &mut cmd)?;
     if !out.status.success() || !exe.is_file() {
         return Err(CosimError::Build {
@@ -254,6 +306,16 @@ impl Build {
     /// Runs the testbench on `vectors` (of the configuration it was built for), optionally
     /// dumping a VCD.
     pub fn run(&self, vectors: &Path, vcd: Option<&Path>) -> Result<Verdict> {
+        self.run_with(vectors, vcd, &[])
+    }
+
+    /// The build directory (a Verilator coverage run writes `coverage.dat` there).
+    pub fn dir(&self) -> &Path {
+        self.dir.path()
+    }
+
+    /// [`Build::run`] with more plusargs (`stop_on_mismatch`: end at the first mismatch).
+    pub fn run_with(&self, vectors: &Path, vcd: Option<&Path>, plusargs: &[&str]) -> Result<Verdict> {
         check_vectors(vectors)?;
         let vectors = absolute(vectors)?;
         let mut cmd = match self.sim {
@@ -265,6 +327,9 @@ impl Build {
             Simulator::Verilator => Command::new(&self.exe),
         };
         cmd.arg(format!("+vectors={}", vectors.display()));
+        for p in plusargs {
+            cmd.arg(format!("+{p}"));
+        }
         if let Some(v) = vcd {
             // The VCD path is taken relative to the caller's directory, not the build's.
             let v = if v.is_absolute() {

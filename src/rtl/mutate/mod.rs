@@ -1,0 +1,265 @@
+//! Mutation testing of a vector set: how many small bugs in the reference RTL the set
+//! catches. Yosys's `mutate` pass (the one YosysHQ's MCY is built on) makes N mutants of
+//! the RTL elaborated for the set's configuration; each runs through the project's
+//! testbench (`tb_brdf.v`, as `chebrdf cosim`) on all cores; every survivor is then put to
+//! an equivalence proof of its mutated module and, if it has none, to further vector sets.
+//!
+//! ```text
+//!   DIR/params.vh --yosys: chparam, prep--> design.il --mutate -list N -seed S--> mutations
+//!        |                                                    |  (one netlist each)
+//!        v                                                    v
+//!   tb_brdf.v + mutant_k.v --iverilog | verilator--> run on DIR --> killed | survived
+//!   survived --miter -equiv of the module, sat -tempinduct--> equivalent | differs | unknown
+//!   not equivalent --run on each --expose set--> exposed (set, cycle) | undecided
+//! ```
+//!
+//! A mutant whose netlist is byte for byte the original's (a constant written over the
+//! same constant) is a no-op. The proof is of the mutated module alone, for every input
+//! (the module's parameters are the configuration's): a proof is sound for the whole unit,
+//! but a module that differs for some input may still be equivalent in the unit, where
+//! that input never comes; such a survivor that no set exposes is undecided, listed with
+//! why. `report` has the figures, the table and the JSON.
+
+mod report;
+mod yosys;
+
+pub use report::{Class, ModuleRow, MutantResult, Report, table};
+pub use yosys::{Mutation, Proof, parameter_names, params_vh_values, parse_mutation};
+
+use crate::rtl::cosim::{self, CosimError, Simulator};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Why a mutation run could not give a verdict.
+#[derive(Debug, thiserror::Error)]
+pub enum MutateError {
+    #[error("`{program}` not found: mutation testing needs it (Debian package `{package}`: apt-get install {package})")]
+    Missing {
+        program: &'static str,
+        package: &'static str,
+    },
+    #[error(transparent)]
+    Cosim(#[from] CosimError),
+    #[error("yosys failed in {step}:\n{log}")]
+    Yosys { step: &'static str, log: String },
+    #[error(
+        "the unmutated netlist fails {0} ({1}); the set does not match the RTL, so no mutant can be judged"
+    )]
+    OriginalFails(PathBuf, String),
+    #[error(
+        "{0} is of another configuration than the set under test (its parameter {1} differs); --expose sets must share the configuration"
+    )]
+    OtherConfig(PathBuf, String),
+    #[error("--count must be at least 1")]
+    NoMutants,
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+type Result<T> = std::result::Result<T, MutateError>;
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> MutateError + '_ {
+    move |source| MutateError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Mutants (besides the `none` one Yosys lists first, which is not counted).
+    pub count: usize,
+    pub seed: u64,
+    /// The RTL directory (`rtl_model/`, its `tb_brdf.v` included).
+    pub rtl: PathBuf,
+    pub sim: Simulator,
+    /// Further vector sets of the same configuration that survivors are run on.
+    pub expose: Vec<PathBuf>,
+    /// Time for each equivalence proof.
+    pub prove_timeout: Duration,
+    /// Induction depth of each proof (at least the module's register depth).
+    pub prove_steps: usize,
+    pub progress: bool,
+}
+
+impl Options {
+    /// The defaults of `chebrdf mutate` for the set's RTL directory.
+    pub fn new(rtl: PathBuf) -> Options {
+        Options {
+            count: 200,
+            seed: 1,
+            rtl,
+            sim: Simulator::Icarus,
+            expose: Vec::new(),
+            prove_timeout: Duration::from_secs(60),
+            prove_steps: 12,
+            progress: false,
+        }
+    }
+}
+
+/// The parameters of the top module as the set's `params.vh` gives them (what a netlist
+/// is elaborated for).
+fn configuration(rtl: &Path, vectors: &Path) -> Result<Vec<(String, i64)>> {
+    let params_path = vectors.join("params.vh");
+    let text = std::fs::read_to_string(&params_path).map_err(io(&params_path))?;
+    let top = if text.contains("`define CHEBRDF_EXPLOG") {
+        "brdf_explog"
+    } else {
+        "brdf_unit"
+    };
+    let top_path = rtl.join(format!("{top}.v"));
+    let src = std::fs::read_to_string(&top_path).map_err(io(&top_path))?;
+    let values = params_vh_values(&text);
+    Ok(parameter_names(&src)
+        .into_iter()
+        .filter_map(|n| values.iter().find(|(v, _)| *v == n).cloned())
+        .collect())
+}
+
+/// Runs the testbench around `netlist` on `vectors`: `None` if it passes, else the first
+/// mismatching cycle.
+fn simulate(
+    sim: Simulator,
+    tb: &Path,
+    netlist: &Path,
+    top: &str,
+    vectors: &Path,
+) -> Result<Option<u64>> {
+    let b = cosim::build_netlist(sim, tb, netlist, top, vectors)?;
+    let v = b.run_with(vectors, None, &["stop_on_mismatch"])?;
+    Ok(if v.pass {
+        None
+    } else {
+        Some(v.first_mismatch.unwrap_or(0))
+    })
+}
+
+/// Mutates the RTL for the configuration of the set `vectors` and runs every mutant on it.
+pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
+    if opts.count == 0 {
+        return Err(MutateError::NoMutants);
+    }
+    let start = Instant::now();
+    let rtl = std::fs::canonicalize(&opts.rtl).map_err(io(&opts.rtl))?;
+    let vectors = std::fs::canonicalize(vectors).map_err(io(vectors))?;
+    let tb = rtl.join("tb_brdf.v");
+    let config = configuration(&rtl, &vectors)?;
+    let mut expose = Vec::new();
+    for set in &opts.expose {
+        let set = std::fs::canonicalize(set).map_err(io(set))?;
+        let other = configuration(&rtl, &set)?;
+        if let Some((name, _)) = config.iter().find(|p| !other.contains(p)) {
+            return Err(MutateError::OtherConfig(set, name.clone()));
+        }
+        expose.push(set);
+    }
+    let work = tempfile::Builder::new()
+        .prefix("chebrdf-mutate-")
+        .tempdir()
+        .map_err(io(Path::new("temporary work directory")))?;
+    let e = yosys::elaborate(&rtl, &vectors, work.path())?;
+
+    // The unmutated netlist must pass, or no verdict on a mutant means anything.
+    for set in std::iter::once(&vectors).chain(&expose) {
+        if let Some(c) = simulate(opts.sim, &tb, &e.original, e.top, set)? {
+            return Err(MutateError::OriginalFails(
+                set.clone(),
+                format!("first mismatch at cycle {c}"),
+            ));
+        }
+    }
+    let mutations: Vec<Mutation> = yosys::list(&e, opts.count, opts.seed)?
+        .into_iter()
+        .filter(|m| m.mode != "none")
+        .collect();
+    yosys::write_mutants(&e, &mutations)?;
+    let original = std::fs::read(&e.original).map_err(io(&e.original))?;
+    let elaborate_s = start.elapsed().as_secs_f64();
+
+    let t_sim = Instant::now();
+    let bar = crate::io::progress::bar(opts.progress, mutations.len() as u64, "mutants", false);
+    let mut results: Vec<MutantResult> = mutations
+        .par_iter()
+        .enumerate()
+        .map(|(k, m)| -> Result<MutantResult> {
+            let path = yosys::mutant_path(&e, k);
+            let text = std::fs::read(&path).map_err(io(&path))?;
+            let mut r = MutantResult::new(k, m);
+            if text == original {
+                r.class = Class::NoOp;
+            } else if let Some(c) = simulate(opts.sim, &tb, &path, e.top, &vectors)? {
+                r.class = Class::Killed;
+                r.cycle = Some(c);
+            }
+            bar.inc(1);
+            Ok(r)
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let simulate_s = t_sim.elapsed().as_secs_f64();
+
+    // Survivors: the proof, then the other sets for those it does not settle.
+    let t_prove = Instant::now();
+    let survivors: Vec<usize> = results
+        .iter()
+        .filter(|r| r.class == Class::Survived)
+        .map(|r| r.index)
+        .collect();
+    let bar = crate::io::progress::bar(opts.progress, survivors.len() as u64, "survivors", false);
+    let settled: Vec<(usize, Class, String, Option<(String, u64)>, f64)> = survivors
+        .par_iter()
+        .map(|&k| -> Result<_> {
+            let m = &mutations[k];
+            let (proof, secs) = yosys::prove(&e, k, m, opts.prove_steps, opts.prove_timeout)?;
+            let out = if proof == Proof::Equivalent {
+                (k, Class::Equivalent, "sat-induction".into(), None, secs)
+            } else {
+                let path = yosys::mutant_path(&e, k);
+                let mut hit = None;
+                for set in &expose {
+                    if let Some(c) = simulate(opts.sim, &tb, &path, e.top, set)? {
+                        hit = Some((set.display().to_string(), c));
+                        break;
+                    }
+                }
+                let why = match proof {
+                    Proof::Differs => "the module differs from the original for some input (SAT), which the unit may never give it",
+                    _ => "no proof within the time and induction depth",
+                };
+                match hit {
+                    Some(h) => (k, Class::Exposed, why.into(), Some(h), secs),
+                    None => (k, Class::Undecided, why.into(), None, secs),
+                }
+            };
+            bar.inc(1);
+            Ok(out)
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    for (k, class, why, hit, secs) in settled {
+        let r = &mut results[k];
+        r.class = class;
+        r.why = Some(why);
+        r.prove_s = Some(secs);
+        if let Some((set, c)) = hit {
+            r.exposed_by = Some(set);
+            r.cycle = Some(c);
+        }
+    }
+    let prove_s = t_prove.elapsed().as_secs_f64();
+    Ok(Report::new(
+        &vectors,
+        e.top,
+        opts,
+        results,
+        [elaborate_s, simulate_s, prove_s],
+        start.elapsed().as_secs_f64(),
+    ))
+}

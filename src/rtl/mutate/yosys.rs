@@ -1,0 +1,332 @@
+//! The Yosys side of `mutate`: the reference RTL elaborated for one vector set's
+//! configuration (its `params.vh`), the list of mutations (`mutate -list`), one Verilog
+//! netlist per mutant, and the equivalence proof of a mutated module against the original.
+//!
+//! ```text
+//!   rtl_model/brdf_*.v + params.vh values --chparam, prep--> design.il, original.v
+//!   design.il --mutate -list N -seed S -none--> mutations.txt (one `mutate -mode ...` a line)
+//!   design.il + line k --mutate, write_verilog--> mutant_k.v      (one Yosys run for all)
+//!   design.il + line k --miter -equiv of the module, sat--> proven | differs | timeout
+//! ```
+//!
+//! The scripts are those of YosysHQ's MCY (`mutate -list N -seed S -none -cfg
+//! pick_cover_prcnt 0`, then the listed `mutate -mode ...` per mutant), run in the work
+//! directory, which holds copies of the set's tables: the RTL's default `ROM_FILE` names
+//! (`rom.hex`, `log_rom.hex`, `exp_rom.hex`) are read there, so each netlist carries its tables
+//! and a mutation may change a bit of them.
+
+use super::{MutateError, Result, io};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// The elaborated design of one configuration, in its work directory.
+pub struct Elaborated {
+    /// The top module: `brdf_unit` or `brdf_explog`.
+    pub top: &'static str,
+    pub work: PathBuf,
+    /// The netlist of the unmutated design (`original.v`).
+    pub original: PathBuf,
+}
+
+/// One line of `mutate -list`: a mutation and where it lies.
+#[derive(Clone, Debug)]
+pub struct Mutation {
+    /// The `mutate -mode ...` command as Yosys listed it.
+    pub command: String,
+    pub mode: String,
+    /// The module as Yosys names it (`$paramod$...\brdf_requant` for a parametrised one).
+    pub module: String,
+    /// The Verilog module it comes from (`brdf_requant`); empty for the `none` mutation.
+    pub base_module: String,
+    pub cell: String,
+    /// The first `-src` location (file:line.col-line.col), without the directory.
+    pub src: String,
+}
+
+/// Runs Yosys on a script file in `work`; its log goes to `log`.
+fn yosys(work: &Path, script: &str, name: &str) -> Result<(bool, String)> {
+    let path = work.join(format!("{name}.ys"));
+    std::fs::write(&path, script).map_err(io(&path))?;
+    let out = Command::new("yosys")
+        .arg("-q")
+        .arg("-l")
+        .arg(format!("{name}.log"))
+        .arg(&path)
+        .current_dir(work)
+        .output()
+        .map_err(|e| {
+            if e.kind() == std::io::ErrorKind::NotFound {
+                MutateError::Missing {
+                    program: "yosys",
+                    package: "yosys",
+                }
+            } else {
+                io(Path::new("yosys"))(e)
+            }
+        })?;
+    let log = std::fs::read_to_string(work.join(format!("{name}.log"))).unwrap_or_default();
+    Ok((out.status.success(), log))
+}
+
+/// The `parameter` names of a module's source file, in order.
+pub fn parameter_names(src: &str) -> Vec<String> {
+    src.lines()
+        .filter_map(|l| l.trim_start().strip_prefix("parameter "))
+        .map(|rest| {
+            let rest = rest.trim_start();
+            let rest = rest.strip_prefix("integer ").unwrap_or(rest).trim_start();
+            rest.chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect::<String>()
+        })
+        .filter(|n| !n.is_empty())
+        .collect()
+}
+
+/// The integer `localparam`s of a `params.vh`, by name.
+pub fn params_vh_values(text: &str) -> Vec<(String, i64)> {
+    text.lines()
+        .filter_map(|l| l.trim_start().strip_prefix("localparam integer "))
+        .filter_map(|rest| {
+            let (name, v) = rest.split_once('=')?;
+            let v = v.split(';').next()?.trim().parse().ok()?;
+            Some((name.trim().to_string(), v))
+        })
+        .collect()
+}
+
+/// Elaborates the RTL of `rtl` for the configuration of the set `vectors` in `work`.
+pub fn elaborate(rtl: &Path, vectors: &Path, work: &Path) -> Result<Elaborated> {
+    let params_path = vectors.join("params.vh");
+    let params = std::fs::read_to_string(&params_path).map_err(io(&params_path))?;
+    let explog = params.contains("`define CHEBRDF_EXPLOG");
+    let top = if explog { "brdf_explog" } else { "brdf_unit" };
+    let tables: &[&str] = if explog {
+        &["log_rom.hex", "exp_rom.hex"]
+    } else {
+        &["rom.hex"]
+    };
+    for t in tables {
+        let from = vectors.join(t);
+        std::fs::copy(&from, work.join(t)).map_err(io(&from))?;
+    }
+    let sources: Vec<PathBuf> = crate::rtl::cosim::rtl_sources(rtl)
+        .map_err(MutateError::Cosim)?
+        .into_iter()
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| !n.starts_with("tb_"))
+        })
+        .collect();
+    let top_path = rtl.join(format!("{top}.v"));
+    let top_src = std::fs::read_to_string(&top_path).map_err(io(&top_path))?;
+    let values = params_vh_values(&params);
+    let mut chparam = String::new();
+    for name in parameter_names(&top_src) {
+        // String parameters (the table files) keep their defaults, read in `work`.
+        if let Some((_, v)) = values.iter().find(|(n, _)| *n == name) {
+            chparam += &format!(" -set {name} {v}");
+        }
+    }
+    let files: Vec<String> = sources
+        .iter()
+        .map(|p| format!("\"{}\"", p.display()))
+        .collect();
+    let script = format!(
+        "read_verilog -defer {files}\n\
+         chparam{chparam} {top}\n\
+         hierarchy -top {top}\n\
+         prep -top {top}\n\
+         write_rtlil design.il\n\
+         write_verilog -noattr original.v\n",
+        files = files.join(" "),
+    );
+    let (ok, log) = yosys(work, &script, "elaborate")?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step: "elaboration",
+            log: tail(&log),
+        });
+    }
+    Ok(Elaborated {
+        top,
+        work: work.to_path_buf(),
+        original: work.join("original.v"),
+    })
+}
+
+/// The last lines of a log, for an error message.
+fn tail(log: &str) -> String {
+    let lines: Vec<&str> = log.lines().filter(|l| !l.trim().is_empty()).collect();
+    lines[lines.len().saturating_sub(6)..].join("\n")
+}
+
+/// The value after `flag` in a `mutate` command line.
+fn arg_of<'a>(line: &'a str, flag: &str) -> Option<&'a str> {
+    let mut words = line.split_whitespace();
+    while let Some(w) = words.next() {
+        if w == flag {
+            return words.next();
+        }
+    }
+    None
+}
+
+/// Parses one line of `mutate -list`.
+pub fn parse_mutation(line: &str) -> Option<Mutation> {
+    let line = line.trim();
+    if !line.starts_with("mutate ") {
+        return None;
+    }
+    let module = arg_of(line, "-module").unwrap_or("").to_string();
+    // `$paramod$<hash>\brdf_requant` (or `$paramod\brdf_requant\W=8...`): the name after
+    // the first backslash, up to the next one.
+    let base_module = match module.split_once('\\') {
+        Some((_, rest)) => rest.split('\\').next().unwrap_or(rest).to_string(),
+        None => module.clone(),
+    };
+    let src = arg_of(line, "-src")
+        .map(|s| s.rsplit('/').next().unwrap_or(s).to_string())
+        .unwrap_or_default();
+    Some(Mutation {
+        command: line.to_string(),
+        mode: arg_of(line, "-mode")?.to_string(),
+        module,
+        base_module,
+        cell: arg_of(line, "-cell").unwrap_or("").to_string(),
+        src,
+    })
+}
+
+/// `count` mutations (plus the `none` one, first) from `seed`, sampled evenly over the
+/// design by Yosys.
+pub fn list(e: &Elaborated, count: usize, seed: u64) -> Result<Vec<Mutation>> {
+    let script = format!(
+        "read_rtlil design.il\n\
+         mutate -list {count} -seed {seed} -none -cfg pick_cover_prcnt 0 -o mutations.txt\n"
+    );
+    let (ok, log) = yosys(&e.work, &script, "list")?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step: "mutate -list",
+            log: tail(&log),
+        });
+    }
+    let path = e.work.join("mutations.txt");
+    let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+    Ok(text.lines().filter_map(parse_mutation).collect())
+}
+
+/// The netlist file of mutant `k`.
+pub fn mutant_path(e: &Elaborated, k: usize) -> PathBuf {
+    e.work.join(format!("mutant_{k:04}.v"))
+}
+
+/// Writes every mutant's netlist in one Yosys run (the design is loaded once and restored
+/// before each mutation).
+pub fn write_mutants(e: &Elaborated, ms: &[Mutation]) -> Result<()> {
+    let mut script = String::from("read_rtlil design.il\ndesign -save original\n");
+    for (k, m) in ms.iter().enumerate() {
+        script += &format!(
+            "design -load original\n{}\nwrite_verilog -noattr mutant_{k:04}.v\n",
+            m.command
+        );
+    }
+    let (ok, log) = yosys(&e.work, &script, "mutants")?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step: "writing the mutants",
+            log: tail(&log),
+        });
+    }
+    Ok(())
+}
+
+/// What the equivalence proof of one mutated module gave.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Proof {
+    /// The mutated module equals the original for every input (and, with registers, every
+    /// cycle from power-up: temporal induction).
+    Equivalent,
+    /// Some input of the module tells them apart (its other instances' contexts may never
+    /// produce it).
+    Differs,
+    /// Neither within the time and the steps.
+    Unknown,
+}
+
+/// Proves `m`'s module equivalent to the original (a miter of the two, flattened, `sat
+/// -tempinduct` from power-up with all registers zero), within `timeout`.
+pub fn prove(
+    e: &Elaborated,
+    k: usize,
+    m: &Mutation,
+    steps: usize,
+    timeout: Duration,
+) -> Result<(Proof, f64)> {
+    let start = Instant::now();
+    let secs = timeout.as_secs().max(1);
+    let script = format!(
+        "read_rtlil design.il\n\
+         design -save original\n\
+         {cmd}\n\
+         rename {module} chebrdf_mutant\n\
+         design -copy-from original -as chebrdf_gold {module}\n\
+         miter -equiv -flatten -make_assert -ignore_gold_x chebrdf_gold chebrdf_mutant chebrdf_miter\n\
+         hierarchy -top chebrdf_miter\n\
+         memory_map\n\
+         opt -fast\n\
+         sat -prove-asserts -set-init-zero -tempinduct -seq 1 -maxsteps {steps} -timeout {secs} chebrdf_miter\n",
+        cmd = m.command,
+        module = m.module,
+    );
+    let (ok, log) = yosys(&e.work, &script, &format!("prove_{k:04}"))?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step: "the equivalence proof",
+            log: tail(&log),
+        });
+    }
+    let proof = if log.contains("Induction step proven: SUCCESS!") {
+        Proof::Equivalent
+    } else if log.contains("model found for base case") {
+        Proof::Differs
+    } else {
+        // A timeout, or an induction that did not close within the steps.
+        Proof::Unknown
+    };
+    Ok((proof, start.elapsed().as_secs_f64()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mutation_lines_parse() {
+        let l = r"mutate -mode inv -module $paramod$eedf\brdf_requant -cell $ternary$/x/brdf_requant.v:61$159 -port Y -portbit 11 -wire sat -wirebit 11 -src /x/rtl_model/brdf_requant.v:61.30-61.33 -src /x/brdf_requant.v:61.36-61.77";
+        let m = parse_mutation(l).unwrap();
+        assert_eq!(m.mode, "inv");
+        assert_eq!(m.base_module, "brdf_requant");
+        assert_eq!(m.module, r"$paramod$eedf\brdf_requant");
+        assert_eq!(m.src, "brdf_requant.v:61.30-61.33");
+        let n = parse_mutation("mutate -mode none").unwrap();
+        assert_eq!((n.mode.as_str(), n.base_module.as_str()), ("none", ""));
+        let top = parse_mutation("mutate -mode const0 -module brdf_unit -cell x").unwrap();
+        assert_eq!(top.base_module, "brdf_unit");
+        assert!(parse_mutation("# comment").is_none());
+    }
+
+    #[test]
+    fn parameters_and_values_parse() {
+        let src = "module m #(\n    parameter integer N_MAX = 1000,\n    parameter ROM_FILE = \"rom.hex\",\n  parameter integer W_N=10\n) ();\nlocalparam integer X = 1;";
+        assert_eq!(parameter_names(src), ["N_MAX", "ROM_FILE", "W_N"]);
+        let vh = "localparam integer N_MAX            =       1000;  // x\nlocalparam integer K = -3;\n`define CHEBRDF_CUTS\n";
+        assert_eq!(
+            params_vh_values(vh),
+            [("N_MAX".to_string(), 1000), ("K".to_string(), -3)]
+        );
+    }
+}
