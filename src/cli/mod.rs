@@ -25,6 +25,7 @@ mod cosim;
 mod estimate;
 mod export;
 mod input_flags;
+mod mutate;
 mod render;
 mod report;
 mod sim;
@@ -60,6 +61,10 @@ pub enum Cmd {
     /// Build and run the reference RTL testbench (rtl_model/tb_brdf.v) on a vector directory
     /// in Icarus Verilog or Verilator; the exit status is its verdict.
     Cosim(cosim::CosimArgs),
+    /// Measure how many bugs a vector set catches: mutants of the reference RTL (Yosys
+    /// `mutate`) run through the testbench on all cores, survivors put to an equivalence
+    /// proof; non-zero exit if one survives that is not proven equivalent.
+    Mutate(mutate::MutateArgs),
     /// Measure the simulator's speed (cycle-accurate, bit-true, export) against Verilator on
     /// the reference RTL at the same configuration; medians of several runs.
     Bench(bench::BenchArgs),
@@ -94,6 +99,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Cmd::Sim(a) => sim::run(a),
         Cmd::Export(a) => export::run(a),
         Cmd::Cosim(a) => cosim::run(a),
+        Cmd::Mutate(a) => mutate::run(a),
         Cmd::Bench(a) => bench::run(a),
         Cmd::Verify(a) => verify::run(a),
         Cmd::Estimate(a) => estimate::run(a),

@@ -315,7 +315,12 @@ impl Build {
     }
 
     /// [`Build::run`] with more plusargs (`stop_on_mismatch`: end at the first mismatch).
-    pub fn run_with(&self, vectors: &Path, vcd: Option<&Path>, plusargs: &[&str]) -> Result<Verdict> {
+    pub fn run_with(
+        &self,
+        vectors: &Path,
+        vcd: Option<&Path>,
+        plusargs: &[&str],
+    ) -> Result<Verdict> {
         check_vectors(vectors)?;
         let vectors = absolute(vectors)?;
         let mut cmd = match self.sim {

@@ -13,8 +13,8 @@
 //!   not equivalent --run on each --expose set--> exposed (set, cycle) | undecided
 //! ```
 //!
-//! A mutant whose netlist is byte for byte the original's (a constant written over the
-//! same constant) is a no-op. The proof is of the mutated module alone, for every input
+//! A mutant whose netlist, as written or flattened and optimised by Yosys, is byte for byte
+//! the original's (a constant written over the same constant, an unused port) is a no-op. The proof is of the mutated module alone, for every input
 //! (the module's parameters are the configuration's): a proof is sound for the whole unit,
 //! but a module that differs for some input may still be equivalent in the unit, where
 //! that input never comes; such a survivor that no set exposes is undecided, listed with
@@ -34,7 +34,9 @@ use std::time::{Duration, Instant};
 /// Why a mutation run could not give a verdict.
 #[derive(Debug, thiserror::Error)]
 pub enum MutateError {
-    #[error("`{program}` not found: mutation testing needs it (Debian package `{package}`: apt-get install {package})")]
+    #[error(
+        "`{program}` not found: mutation testing needs it (Debian package `{package}`: apt-get install {package})"
+    )]
     Missing {
         program: &'static str,
         package: &'static str,
@@ -181,6 +183,8 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         .collect();
     yosys::write_mutants(&e, &mutations)?;
     let original = std::fs::read(&e.original).map_err(io(&e.original))?;
+    let original_flat = yosys::write_flat(&e, None, None)?;
+    let original_flat = std::fs::read(&original_flat).map_err(io(&original_flat))?;
     let elaborate_s = start.elapsed().as_secs_f64();
 
     let t_sim = Instant::now();
@@ -191,9 +195,16 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         .map(|(k, m)| -> Result<MutantResult> {
             let path = yosys::mutant_path(&e, k);
             let text = std::fs::read(&path).map_err(io(&path))?;
+            let flat = yosys::write_flat(&e, Some(k), Some(m))?;
+            let flat = std::fs::read(&flat).map_err(io(&flat))?;
             let mut r = MutantResult::new(k, m);
             if text == original {
                 r.class = Class::NoOp;
+                r.why = Some("the mutated netlist is the original's".into());
+            } else if flat == original_flat {
+                r.class = Class::NoOp;
+                r.why =
+                    Some("flattened and optimised, the mutated netlist is the original's".into());
             } else if let Some(c) = simulate(opts.sim, &tb, &path, e.top, &vectors)? {
                 r.class = Class::Killed;
                 r.cycle = Some(c);

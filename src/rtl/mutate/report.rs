@@ -159,7 +159,11 @@ impl Report {
             simulator: opts.sim.name().to_string(),
             seed: opts.seed,
             count: mutants.len(),
-            expose: opts.expose.iter().map(|p| p.display().to_string()).collect(),
+            expose: opts
+                .expose
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect(),
             prove_timeout_s: opts.prove_timeout.as_secs(),
             prove_steps: opts.prove_steps,
             score: total.score(),

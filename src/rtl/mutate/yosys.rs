@@ -44,11 +44,37 @@ pub struct Mutation {
     pub src: String,
 }
 
-/// Runs Yosys on a script file in `work`; its log goes to `log`.
+/// Runs Yosys on a script file in `work`; its log goes to `NAME.log`.
 fn yosys(work: &Path, script: &str, name: &str) -> Result<(bool, String)> {
+    yosys_limited(work, script, name, None)
+}
+
+/// The most memory one proof may take (kB): the whole unit's miter can grow past a few GB.
+const PROOF_MEMORY_KB: u64 = 2_000_000;
+
+/// [`yosys`], killed after `limit` (wall time) and kept under [`PROOF_MEMORY_KB`] when given.
+fn yosys_limited(
+    work: &Path,
+    script: &str,
+    name: &str,
+    limit: Option<Duration>,
+) -> Result<(bool, String)> {
     let path = work.join(format!("{name}.ys"));
     std::fs::write(&path, script).map_err(io(&path))?;
-    let out = Command::new("yosys")
+    let mut cmd = match limit {
+        None => Command::new("yosys"),
+        Some(t) => {
+            let mut c = Command::new("sh");
+            c.arg("-c")
+                .arg(format!(
+                    "ulimit -v {PROOF_MEMORY_KB}; exec timeout -k 5 {} yosys \"$@\"",
+                    t.as_secs().max(1)
+                ))
+                .arg("sh");
+            c
+        }
+    };
+    let out = cmd
         .arg("-q")
         .arg("-l")
         .arg(format!("{name}.log"))
@@ -224,6 +250,17 @@ pub fn mutant_path(e: &Elaborated, k: usize) -> PathBuf {
     e.work.join(format!("mutant_{k:04}.v"))
 }
 
+/// The flattened and optimised netlist of mutant `k` (of the original: `k = None`).
+pub fn flat_path(e: &Elaborated, k: Option<usize>) -> PathBuf {
+    match k {
+        Some(k) => e.work.join(format!("mutant_{k:04}.flat.v")),
+        None => e.work.join("original.flat.v"),
+    }
+}
+
+/// Flattens and optimises the design in Yosys, then writes it.
+const FLAT: &str = "flatten\nopt -full\nopt_clean -purge\nwrite_verilog -noattr";
+
 /// Writes every mutant's netlist in one Yosys run (the design is loaded once and restored
 /// before each mutation).
 pub fn write_mutants(e: &Elaborated, ms: &[Mutation]) -> Result<()> {
@@ -242,6 +279,30 @@ pub fn write_mutants(e: &Elaborated, ms: &[Mutation]) -> Result<()> {
         });
     }
     Ok(())
+}
+
+/// Writes the flattened and optimised netlist of mutant `k` (the original for `None`),
+/// each in a Yosys run of its own from `design.il`, so that the names Yosys makes up come
+/// out alike: a mutant whose flat netlist is the original's changes nothing (an unused
+/// port, a constant written over itself). Names that still come out otherwise only make a
+/// no-op look like a change, never the other way round.
+pub fn write_flat(e: &Elaborated, k: Option<usize>, m: Option<&Mutation>) -> Result<PathBuf> {
+    let path = flat_path(e, k);
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("flat.v");
+    let cmd = m.map(|m| m.command.as_str()).unwrap_or("");
+    let script = format!("read_rtlil design.il\n{cmd}\n{FLAT} {name}\n");
+    let stem = name.trim_end_matches(".v").replace('.', "_");
+    let (ok, log) = yosys(&e.work, &script, &stem)?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step: "flattening a mutant",
+            log: tail(&log),
+        });
+    }
+    Ok(path)
 }
 
 /// What the equivalence proof of one mutated module gave.
@@ -282,13 +343,9 @@ pub fn prove(
         cmd = m.command,
         module = m.module,
     );
-    let (ok, log) = yosys(&e.work, &script, &format!("prove_{k:04}"))?;
-    if !ok {
-        return Err(MutateError::Yosys {
-            step: "the equivalence proof",
-            log: tail(&log),
-        });
-    }
+    // Killed at the time limit or out of memory: no proof.
+    let limit = timeout + Duration::from_secs(30);
+    let (_, log) = yosys_limited(&e.work, &script, &format!("prove_{k:04}"), Some(limit))?;
     let proof = if log.contains("Induction step proven: SUCCESS!") {
         Proof::Equivalent
     } else if log.contains("model found for base case") {
