@@ -141,7 +141,7 @@ module tb_brdf;
     integer cycle;
     integer mismatches = 0;
     integer first_mismatch = -1;
-    integer stop_early = 0;
+    reg stop_early = 1'b0;
     reg [EW-1:0] ew;
     reg exp_ready, exp_valid;
     reg [W_OUT-1:0] exp_out;
@@ -206,7 +206,7 @@ module tb_brdf;
         // +stop_on_mismatch ends the run at the first mismatch (chebrdf mutate only needs
         // to know that a mutant fails).
         stop_early = $test$plusargs("stop_on_mismatch");
-        for (cycle = 0; cycle < CYCLES && !(stop_early && mismatches > 0); cycle = cycle + 1) begin
+        for (cycle = 0; cycle < CYCLES && !(stop_early && mismatches != 0); cycle = cycle + 1) begin
             #5 clk = 1'b0;
             #2 check(cycle);
             if (cycle + 1 < CYCLES) #3 clk = 1'b1;

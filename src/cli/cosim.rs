@@ -1,5 +1,6 @@
 //! `chebrdf cosim`: the reference RTL testbench run on a vector set in Icarus Verilog or
-//! Verilator; the exit status is its verdict.
+//! Verilator; the exit status is its verdict. With `--coverage`, Verilator's line and toggle
+//! coverage of the unit per module.
 
 use anyhow::{Result, bail};
 use chebrdf::device::config::Unit;
@@ -9,9 +10,9 @@ use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct CosimArgs {
-    /// The simulator: icarus or verilator.
-    #[arg(long, default_value = "icarus")]
-    pub sim: chebrdf::rtl::cosim::Simulator,
+    /// The simulator: icarus or verilator [default: icarus; verilator with --coverage].
+    #[arg(long)]
+    pub sim: Option<chebrdf::rtl::cosim::Simulator>,
     /// The RTL directory [default: the crate's rtl_model/].
     #[arg(long, value_name = "DIR")]
     pub rtl: Option<PathBuf>,
@@ -22,6 +23,13 @@ pub struct CosimArgs {
     /// set's manifest says otherwise. The testbench takes the unit from the set itself.
     #[arg(long)]
     pub unit: Option<Unit>,
+    /// Build under Verilator with line and toggle coverage and report, per module of the
+    /// unit, the lines never reached and the bits that never toggled both ways.
+    #[arg(long, conflicts_with = "vcd")]
+    pub coverage: bool,
+    /// With --coverage: print the report as JSON.
+    #[arg(long, requires = "coverage")]
+    pub json: bool,
     /// The vector directory (from `chebrdf export`).
     pub dir: PathBuf,
 }
@@ -51,7 +59,23 @@ impl CosimArgs {
 
 pub fn run(a: CosimArgs) -> Result<()> {
     a.check_unit()?;
-    let verdict = cosim::cosim(a.sim, &a.rtl_dir(), &a.dir, a.vcd.as_deref())?;
+    if a.coverage {
+        if a.sim == Some(cosim::Simulator::Icarus) {
+            bail!("--coverage runs in Verilator (Icarus has no coverage): leave out --sim icarus");
+        }
+        let c = chebrdf::rtl::coverage::run(&a.rtl_dir(), &a.dir)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&c)?);
+        } else {
+            print!("{}", chebrdf::rtl::coverage::table(&c));
+        }
+        if !c.pass {
+            bail!("the RTL disagrees with the vectors ({})", c.verdict);
+        }
+        return Ok(());
+    }
+    let sim = a.sim.unwrap_or(cosim::Simulator::Icarus);
+    let verdict = cosim::cosim(sim, &a.rtl_dir(), &a.dir, a.vcd.as_deref())?;
     for line in &verdict.report {
         println!("{line}");
     }

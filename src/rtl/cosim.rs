@@ -215,7 +215,8 @@ pub fn build(sim: Simulator, rtl: &Path, vectors: &Path, trace: bool) -> Result<
 pub struct BuildFlags {
     /// Verilator: waveform dumping (`--trace`).
     pub trace: bool,
-    /// Verilator: line and toggle coverage (`--coverage`), written by the run.
+    /// Verilator: line and toggle coverage; the sources then include a C++ main that writes
+    /// the counts (`rtl::coverage`), built with `--cc --exe --build` instead of `--binary`.
     pub coverage: bool,
     /// `NAME=VALUE` macro definitions (`-D`).
     pub defines: Vec<String>,
@@ -269,7 +270,13 @@ pub fn build_sources(
         Simulator::Verilator => {
             let mdir = dir.path().join("obj_dir");
             let mut c = Command::new("verilator");
-            c.args(["--binary", "--timing", "-j", "2"])
+            if flags.coverage {
+                // A main of the caller's among the sources (one that writes the counts).
+                c.args(["--cc", "--exe", "--build"]);
+            } else {
+                c.arg("--binary");
+            }
+            c.args(["--timing", "-j", "2"])
                 .arg(format!("-I{}", vectors.display()))
                 .args(["--top-module", "tb_brdf", "--Mdir"])
                 .arg(&mdir);

@@ -1,9 +1,10 @@
 //! The bridge to the Verilog of `rtl_model/`: vector files (`export`), co-simulation under
 //! Icarus and Verilator (`cosim`), Yosys and nextpnr (`synth`), the speed bench, and the
-//! mutation score of a vector set (`mutate`).
+//! strength of a vector set: its mutation score (`mutate`) and coverage (`coverage`).
 
 pub mod bench;
 pub mod cosim;
+pub mod coverage;
 pub mod export;
 pub mod mutate;
 pub mod synth;

@@ -14,11 +14,12 @@
 //! ```
 //!
 //! A mutant whose netlist, as written or flattened and optimised by Yosys, is byte for byte
-//! the original's (a constant written over the same constant, an unused port) is a no-op. The proof is of the mutated module alone, for every input
-//! (the module's parameters are the configuration's): a proof is sound for the whole unit,
-//! but a module that differs for some input may still be equivalent in the unit, where
-//! that input never comes; such a survivor that no set exposes is undecided, listed with
-//! why. `report` has the figures, the table and the JSON.
+//! the original's (a constant written over the same constant, an unused port) is a no-op.
+//! The proof is of the mutated module alone, for every input and, with registers, every
+//! cycle from power-up (the module's parameters are the configuration's): a proof is sound
+//! for the whole unit, but a module that differs for some input may still be equivalent in
+//! the unit, where that input never comes; such a survivor that no set exposes is
+//! undecided, listed with why. `report` has the figures, the table and the JSON.
 
 mod report;
 mod yosys;
@@ -143,6 +144,16 @@ fn simulate(
     })
 }
 
+/// What the proof and the further sets made of survivor `k`.
+struct Settled {
+    k: usize,
+    class: Class,
+    why: String,
+    /// The set that exposes it and the first failing cycle there.
+    hit: Option<(String, u64)>,
+    secs: f64,
+}
+
 /// Mutates the RTL for the configuration of the set `vectors` and runs every mutant on it.
 pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
     if opts.count == 0 {
@@ -195,19 +206,22 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         .map(|(k, m)| -> Result<MutantResult> {
             let path = yosys::mutant_path(&e, k);
             let text = std::fs::read(&path).map_err(io(&path))?;
-            let flat = yosys::write_flat(&e, Some(k), Some(m))?;
-            let flat = std::fs::read(&flat).map_err(io(&flat))?;
             let mut r = MutantResult::new(k, m);
             if text == original {
                 r.class = Class::NoOp;
                 r.why = Some("the mutated netlist is the original's".into());
-            } else if flat == original_flat {
-                r.class = Class::NoOp;
-                r.why =
-                    Some("flattened and optimised, the mutated netlist is the original's".into());
             } else if let Some(c) = simulate(opts.sim, &tb, &path, e.top, &vectors)? {
                 r.class = Class::Killed;
                 r.cycle = Some(c);
+            } else {
+                // Only a survivor is worth flattening (a second or two of Yosys each).
+                let flat = yosys::write_flat(&e, Some(k), Some(m))?;
+                if std::fs::read(&flat).map_err(io(&flat))? == original_flat {
+                    r.class = Class::NoOp;
+                    r.why = Some(
+                        "flattened and optimised, the mutated netlist is the original's".into(),
+                    );
+                }
             }
             bar.inc(1);
             Ok(r)
@@ -224,13 +238,19 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         .map(|r| r.index)
         .collect();
     let bar = crate::io::progress::bar(opts.progress, survivors.len() as u64, "survivors", false);
-    let settled: Vec<(usize, Class, String, Option<(String, u64)>, f64)> = survivors
+    let settled: Vec<Settled> = survivors
         .par_iter()
         .map(|&k| -> Result<_> {
             let m = &mutations[k];
             let (proof, secs) = yosys::prove(&e, k, m, opts.prove_steps, opts.prove_timeout)?;
             let out = if proof == Proof::Equivalent {
-                (k, Class::Equivalent, "sat-induction".into(), None, secs)
+                Settled {
+                    k,
+                    class: Class::Equivalent,
+                    why: "its module is proven equivalent (miter, sat -tempinduct)".into(),
+                    hit: None,
+                    secs,
+                }
             } else {
                 let path = yosys::mutant_path(&e, k);
                 let mut hit = None;
@@ -244,9 +264,17 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
                     Proof::Differs => "the module differs from the original for some input (SAT), which the unit may never give it",
                     _ => "no proof within the time and induction depth",
                 };
-                match hit {
-                    Some(h) => (k, Class::Exposed, why.into(), Some(h), secs),
-                    None => (k, Class::Undecided, why.into(), None, secs),
+                let class = if hit.is_some() {
+                    Class::Exposed
+                } else {
+                    Class::Undecided
+                };
+                Settled {
+                    k,
+                    class,
+                    why: why.into(),
+                    hit,
+                    secs,
                 }
             };
             bar.inc(1);
@@ -254,12 +282,12 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
-    for (k, class, why, hit, secs) in settled {
-        let r = &mut results[k];
-        r.class = class;
-        r.why = Some(why);
-        r.prove_s = Some(secs);
-        if let Some((set, c)) = hit {
+    for st in settled {
+        let r = &mut results[st.k];
+        r.class = st.class;
+        r.why = Some(st.why);
+        r.prove_s = Some(st.secs);
+        if let Some((set, c)) = st.hit {
             r.exposed_by = Some(set);
             r.cycle = Some(c);
         }

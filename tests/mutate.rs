@@ -1,0 +1,129 @@
+//! Mutation testing and coverage of vector sets (`chebrdf mutate`, `chebrdf cosim
+//! --coverage`). The CI sample: a few dozen Yosys mutants of the default configuration's
+//! RTL on the committed `vectors/` (200 samples, so each mutant simulates in well under a
+//! second). The full runs (`--count 200` on 10 000-sample sets) are docs/vectors.md's
+//! command, not a test. A missing tool (yosys, iverilog, verilator) fails these tests.
+
+use chebrdf::rtl::cosim;
+use chebrdf::rtl::mutate::{self, Class};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn vectors() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("vectors")
+}
+
+/// Copies the committed set into a temporary directory.
+fn copy_of_vectors() -> tempfile::TempDir {
+    let t = tempfile::tempdir().unwrap();
+    for e in std::fs::read_dir(vectors()).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, t.path().join(p.file_name().unwrap())).unwrap();
+    }
+    t
+}
+
+#[test]
+fn a_sample_of_mutants_on_the_default_set() {
+    let mut opts = mutate::Options::new(cosim::default_rtl_dir());
+    opts.count = 24;
+    opts.seed = 1;
+    opts.prove_timeout = std::time::Duration::from_secs(30);
+    let r = mutate::run(&vectors(), &opts).expect("the mutation run");
+    assert_eq!(r.count, r.mutants.len());
+    assert!(
+        r.count >= 20,
+        "Yosys listed {} mutants of 24 asked for",
+        r.count
+    );
+    let t = &r.total;
+    assert_eq!(
+        t.killed + t.no_op + t.equivalent + t.exposed + t.undecided,
+        t.mutants
+    );
+    // The per-module rows add up to the total.
+    let sum: usize = r.modules.iter().map(|m| m.mutants).sum();
+    assert_eq!(sum, t.mutants);
+    for m in &r.mutants {
+        match m.class {
+            // A killed mutant fails at a cycle of the set (278 lines).
+            Class::Killed => assert!(m.cycle.is_some_and(|c| c < 278), "{m:?}"),
+            Class::Survived => panic!("a survivor left unjudged: {m:?}"),
+            _ => assert!(m.why.is_some(), "{m:?}"),
+        }
+    }
+    // Most mutants of a datapath are visible on 200 samples; the survivors are listed.
+    assert!(r.kill_rate > 0.5, "kill rate {}", r.kill_rate);
+    assert_eq!(r.survivors.len(), t.mutants - t.killed);
+    // The table names every survivor.
+    let table = mutate::table(&r);
+    for s in &r.survivors {
+        assert!(table.contains(&format!("#{}", s.index)), "{table}");
+    }
+}
+
+#[test]
+fn a_set_the_rtl_fails_is_refused() {
+    // With one expect word flipped, the unmutated netlist fails: no mutant can be judged.
+    let t = copy_of_vectors();
+    let path = t.path().join("expect.hex");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let k = 100;
+    let last = lines[k].pop().unwrap();
+    let flipped = char::from_digit(last.to_digit(16).unwrap() ^ 1, 16).unwrap();
+    lines[k].push(flipped);
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["mutate", "--count", "4"])
+        .arg(t.path())
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("the unmutated netlist fails") && err.contains("cycle 100"),
+        "{err}"
+    );
+}
+
+#[test]
+fn coverage_of_the_default_set() {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["cosim", "--coverage", "--json"])
+        .arg(vectors())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let c: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(c["pass"].as_bool().unwrap());
+    let modules = c["modules"].as_array().unwrap();
+    let names: Vec<&str> = modules
+        .iter()
+        .map(|m| m["module"].as_str().unwrap())
+        .collect();
+    for m in ["brdf_unit", "brdf_front", "brdf_horner", "brdf_coeff_rom"] {
+        assert!(names.contains(&m), "{names:?}");
+    }
+    let (hit, points) = (
+        c["lines_hit"].as_u64().unwrap(),
+        c["line_points"].as_u64().unwrap(),
+    );
+    assert!(hit > 0 && hit <= points);
+    // The blinn unit never sees L or V: the testbench ties those ports to 0, so none of
+    // their bits can toggle, and the report must say so.
+    let untoggled: Vec<&str> = modules
+        .iter()
+        .flat_map(|m| m["untoggled"].as_array().unwrap())
+        .map(|b| b.as_str().unwrap())
+        .collect();
+    for bit in ["dut.in_l_x[0]", "dut.in_v_z[19]"] {
+        assert!(untoggled.contains(&bit), "{bit} not listed");
+    }
+    // The front end's valid bit does toggle (bubbles, resets).
+    assert!(!untoggled.contains(&"dut.fe_valid"));
+}
