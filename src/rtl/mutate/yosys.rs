@@ -229,9 +229,11 @@ pub fn parse_mutation(line: &str) -> Option<Mutation> {
 /// `count` mutations (plus the `none` one, first) from `seed`, sampled evenly over the
 /// design by Yosys.
 pub fn list(e: &Elaborated, count: usize, seed: u64) -> Result<Vec<Mutation>> {
+    // `-none` puts the `none` mutation among the N listed: ask for one more.
     let script = format!(
         "read_rtlil design.il\n\
-         mutate -list {count} -seed {seed} -none -cfg pick_cover_prcnt 0 -o mutations.txt\n"
+         mutate -list {} -seed {seed} -none -cfg pick_cover_prcnt 0 -o mutations.txt\n",
+        count + 1
     );
     let (ok, log) = yosys(&e.work, &script, "list")?;
     if !ok {
