@@ -16,10 +16,12 @@
 //! * [`runs`]: what runs a design on samples (sim, verify, sweep);
 //! * [`rtl`]: the bridge to the Verilog (vectors, co-simulation, synthesis, bench);
 //! * [`study`]: the comparison with other methods, the report, renders;
+//! * [`flow`]: flows over all of the above (`design`: from a requirement to an RTL package);
 //! * [`io`]: atomic output files and plots.
 
 pub mod cost;
 pub mod device;
+pub mod flow;
 pub mod error;
 pub mod hw;
 pub mod inputs;

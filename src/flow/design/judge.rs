@@ -1,0 +1,129 @@
+//! The error a requirement is judged by. Two figures per point:
+//!
+//! * the **screen**: the largest error of the bit-true model on the screening samples (the
+//!   scene's, or a generated highlight workload), cheap (milliseconds). Every sample is an
+//!   input the certificate covers, so the screen never exceeds the certified bound: a point
+//!   whose screen misses the target is rejected without certifying it.
+//! * the **bound**: what the requirement is judged by, [`Bound`]. Against ideal it is the
+//!   certificate (`runs::certify`, proven over every input and every served exponent);
+//!   against the algorithm, or when the user asks for it (`--observed`), it is the screen
+//!   itself, labelled [`Basis::Observed`].
+//!
+//! ```text
+//!   Design --screen(samples)--> max |err| seen --(> target: rejected)
+//!                   \--bound--> certified bound (or the screen, labelled observed)
+//! ```
+
+use super::{Basis, Requirement, Serve};
+use crate::device::config::ArgMode;
+use crate::device::design::Design;
+use crate::inputs::source::SampleSource;
+use crate::inputs::workload::{Sample, Workload};
+use crate::runs::sweep::{Against, errors};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+/// Samples of a generated workload when the requirement gives no scene.
+pub const SCREEN_SAMPLES: u64 = 20_000;
+
+/// The figure a point is judged by, and how it was obtained.
+pub type Bound = dyn Fn(&Design, &[u32]) -> crate::Result<(f64, Basis)> + Sync;
+
+/// The judge of one requirement: the samples (per argument mode and ROM kind, loaded
+/// once each) and the bound.
+pub struct Judge {
+    source: SampleSource,
+    against: Against,
+    served: Vec<u32>,
+    bound: Box<Bound>,
+    samples: Mutex<HashMap<(ArgMode, bool, u32), Arc<Vec<Sample>>>>,
+}
+
+impl Judge {
+    /// The requirement's judge: its scene's samples (or a generated workload), and the
+    /// certificate against ideal unless `observed` is asked for.
+    pub fn new(r: &Requirement) -> Judge {
+        let source = match &r.inputs {
+            Some(p) => SampleSource::Csv {
+                path: p.clone(),
+                count: None,
+                any_n: false,
+            },
+            None => SampleSource::Generated {
+                workload: Workload::Random,
+                count: SCREEN_SAMPLES,
+                seed: 1,
+            },
+        };
+        let bound: Box<Bound> = if r.observed || r.against == Against::Algorithm {
+            Box::new(|_, _| Ok((f64::NAN, Basis::Observed)))
+        } else {
+            Box::new(certified)
+        };
+        Judge::with(source, r.against, &r.serve, bound)
+    }
+
+    /// A judge with its own samples and bound (tests).
+    pub fn with(source: SampleSource, against: Against, serve: &Serve, bound: Box<Bound>) -> Judge {
+        Judge {
+            source,
+            against,
+            served: serve.exponents(),
+            bound,
+            samples: Mutex::new(HashMap::new()),
+        }
+    }
+
+    fn samples_for(&self, d: &Design) -> crate::Result<Arc<Vec<Sample>>> {
+        let key = (d.cfg.arg, d.cfg.n_set.is_some(), d.cfg.n_max);
+        if let Some(s) = self.samples.lock().expect("not poisoned").get(&key) {
+            return Ok(s.clone());
+        }
+        let s = Arc::new(self.source.load_set(
+            d.cfg.model,
+            d.cfg.arg,
+            d.cfg.n_max,
+            d.cfg.n_set.as_deref(),
+        )?);
+        self.samples
+            .lock()
+            .expect("not poisoned")
+            .insert(key, s.clone());
+        Ok(s)
+    }
+
+    /// The largest error on the screening samples, against the requirement's reference.
+    pub fn screen(&self, d: &Design) -> crate::Result<f64> {
+        let s = self.samples_for(d)?;
+        let e = errors(d, &s);
+        Ok(match self.against {
+            Against::Ideal => e.max_abs_err_lsb,
+            Against::Algorithm => e.max_err_vs_algorithm_lsb,
+        })
+    }
+
+    /// The figure the requirement is judged by (`screen` already known).
+    pub fn bound(&self, d: &Design, screen: f64) -> crate::Result<(f64, Basis)> {
+        let (b, basis) = (self.bound)(d, &self.served)?;
+        Ok(match basis {
+            Basis::Observed => (screen, Basis::Observed),
+            Basis::Certified => (b, Basis::Certified),
+        })
+    }
+
+    pub fn samples_source(&self) -> &SampleSource {
+        &self.source
+    }
+}
+
+/// The certified bound over the served exponents. Until the certificate of issue 22 is in
+/// the library this is the screen, labelled observed.
+pub fn certified(_d: &Design, _served: &[u32]) -> crate::Result<(f64, Basis)> {
+    Ok((f64::NAN, Basis::Observed))
+}
+
+/// The certificate of `d` as JSON, for design.json (none until the certificate is in the
+/// library).
+pub fn certificate_json(_d: &Design) -> crate::Result<Option<serde_json::Value>> {
+    Ok(None)
+}

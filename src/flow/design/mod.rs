@@ -1,0 +1,255 @@
+//! `chebrdf design`: from a requirement (what the unit serves, the error it may make, the
+//! clock, the part, the budgets) to the cheapest unit that meets it, confirmed by synthesis
+//! and written as a package an RTL team can take as it is.
+//!
+//! ```text
+//!   Requirement --space::spaces--> one Space per unit (axes: widths, segments, rounding
+//!        |                         per point, n-set or n_max, arg, micro; cuts follow the clock)
+//!        v
+//!   search::run: per space, a feasible start (every width raised together), then descent
+//!        |       one axis at a time (neighbours ranked by the estimate, the cheapest judged
+//!        |       first), then refinement (pairs of axes, steps of two) until nothing improves
+//!        |       judge: screen on samples (a lower bound of the certificate), then the bound
+//!        v
+//!   confirm: the best few through Yosys + nextpnr (rtl::synth; per stage if it does not fit)
+//!        v
+//!   package::write: rtl/ (wrapper top, unit, tables), vectors/ (+ testbench), design.json,
+//!                   design.md (+ Pareto plot), Makefile (Icarus and Verilator)
+//! ```
+//!
+//! The folder: `space` (the axes of each unit and a point's configuration), `judge` (the
+//! error a requirement is judged by), `search` (the descent and the exhaustive grid it is
+//! tested against), `confirm` (synthesis of the finalists), `package` and `wrapper` (the
+//! files); this file holds the requirement, the records and the error type.
+
+pub mod confirm;
+pub mod judge;
+pub mod package;
+pub mod run;
+pub mod search;
+pub mod space;
+pub mod wrapper;
+
+use crate::cost::Part;
+use crate::device::config::{Config, FrontEnd};
+use crate::runs::sweep::Against;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// What the search minimises among the points that meet the requirement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    /// Fewest logic cells (LUT4 + CARRY + DFF; GE breaks ties).
+    #[default]
+    Cells,
+    /// Fewest cells times latency (cycles).
+    CellsLatency,
+    /// The lowest error within the cell budget (`max_cells`, required).
+    Error,
+}
+
+impl std::str::FromStr for Objective {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "cells" => Ok(Objective::Cells),
+            "cells-latency" => Ok(Objective::CellsLatency),
+            "error" => Ok(Objective::Error),
+            _ => Err(format!(
+                "unknown objective `{s}` (expected cells, cells-latency or error)"
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Objective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Objective::Cells => "cells",
+            Objective::CellsLatency => "cells-latency",
+            Objective::Error => "error",
+        })
+    }
+}
+
+/// The exponents the unit must serve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Serve {
+    /// Every n in `lo..=hi` (the unit is built for `1..=hi`).
+    Range { lo: u32, hi: u32 },
+    /// These materials' exponents (increasing, distinct).
+    Set(Vec<u32>),
+}
+
+impl Serve {
+    /// The exponents, in increasing order.
+    pub fn exponents(&self) -> Vec<u32> {
+        match self {
+            Serve::Range { lo, hi } => (*lo..=*hi).collect(),
+            Serve::Set(v) => v.clone(),
+        }
+    }
+
+    pub fn n_max(&self) -> u32 {
+        match self {
+            Serve::Range { hi, .. } => *hi,
+            Serve::Set(v) => v.iter().copied().max().unwrap_or(1),
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            Serve::Range { lo, hi } => format!("n in {lo}..={hi}"),
+            Serve::Set(v) => {
+                let s: Vec<String> = v.iter().map(u32::to_string).collect();
+                format!("n in {{{}}}", s.join(","))
+            }
+        }
+    }
+}
+
+/// The requirement, as `chebrdf design` takes it (flags, or a JSON file with these keys).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Requirement {
+    /// A scene's samples (`render --samples`): the front end's inputs and the exponents.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<PathBuf>,
+    #[serde(default)]
+    pub model: FrontEnd,
+    pub serve: Serve,
+    pub w_out: u32,
+    pub target_lsb: f64,
+    #[serde(default)]
+    pub against: Against,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_mhz: Option<f64>,
+    #[serde(default)]
+    pub part: Part,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_latency: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_cells: Option<u64>,
+    #[serde(default)]
+    pub objective: Objective,
+    /// Judge by the observed error on the samples instead of the certificate (labelled so).
+    #[serde(default)]
+    pub observed: bool,
+}
+
+/// Why `design` could not give a unit.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignError {
+    #[error("requirement: {0}")]
+    Requirement(String),
+    /// Nothing meets the requirement: the constraint that excluded the most promising
+    /// points, and the closest point found.
+    #[error("no unit meets the requirement: {tightest}; closest: {closest}")]
+    Infeasible { tightest: String, closest: String },
+    #[error(transparent)]
+    Model(#[from] crate::Error),
+    #[error(transparent)]
+    Synth(#[from] crate::rtl::synth::SynthError),
+    #[error(transparent)]
+    Export(#[from] crate::rtl::export::ExportError),
+    #[error(transparent)]
+    Draw(#[from] crate::io::plot::DrawError),
+}
+
+pub type Result<T> = std::result::Result<T, DesignError>;
+
+/// A constraint of the requirement (the reason a point is not a solution).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Limit {
+    /// The error bound above `target_lsb`.
+    Error,
+    /// More cells than `max_cells`.
+    Cells,
+    /// More cycles than `max_latency`.
+    Latency,
+    /// The estimated clock below `target_mhz`.
+    Clock,
+    /// More LUT4, BRAM or DSP than the part holds.
+    Fit,
+}
+
+impl Limit {
+    pub fn describe(self, r: &Requirement) -> String {
+        match self {
+            Limit::Error => format!(
+                "max error against {} <= {} LSB",
+                r.against,
+                fmt_num(r.target_lsb)
+            ),
+            Limit::Cells => format!("cells <= {}", r.max_cells.unwrap_or(0)),
+            Limit::Latency => format!("latency <= {} cycles", r.max_latency.unwrap_or(0)),
+            Limit::Clock => format!("Fmax >= {} MHz", fmt_num(r.target_mhz.unwrap_or(0.0))),
+            Limit::Fit => format!("fits the {}", r.part),
+        }
+    }
+}
+
+fn fmt_num(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// How a point's error figure was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Basis {
+    /// The certified bound (`runs::certify`): proven over every input and served n.
+    Certified,
+    /// The largest error seen on the samples: an observation, not a bound.
+    Observed,
+}
+
+/// One evaluated point of a search.
+#[derive(Clone, Debug, Serialize)]
+pub struct Candidate {
+    /// The unit's space (`paper` or `explog`) and the point's values on its axes.
+    pub space: String,
+    pub values: Vec<(String, String)>,
+    pub config: Config,
+    pub cells: u64,
+    pub ge: f64,
+    pub bram: u64,
+    pub dsp: u64,
+    pub latency: usize,
+    pub fmax_mhz: f64,
+    /// The largest error seen on the screening samples (against the requirement's
+    /// reference), when screened.
+    pub screen_lsb: Option<f64>,
+    /// The figure the requirement is judged by, when judged.
+    pub err_lsb: Option<f64>,
+    pub basis: Option<Basis>,
+    /// The constraints it breaks (empty: a solution).
+    pub fails: Vec<Limit>,
+}
+
+impl Candidate {
+    pub fn feasible(&self) -> bool {
+        self.fails.is_empty() && self.err_lsb.is_some()
+    }
+
+    /// The values as `name=value` words.
+    pub fn label(&self) -> String {
+        let v: Vec<String> = self.values.iter().map(|(a, b)| format!("{a}={b}")).collect();
+        format!("{} {}", self.space, v.join(" "))
+    }
+
+    /// The objective's value (smaller is better): `err` for the error objective.
+    pub fn score(&self, o: Objective) -> f64 {
+        match o {
+            Objective::Cells => self.cells as f64 + self.ge * 1e-7,
+            Objective::CellsLatency => (self.cells * self.latency as u64) as f64 + self.ge * 1e-7,
+            Objective::Error => {
+                self.err_lsb.or(self.screen_lsb).unwrap_or(f64::INFINITY)
+                    + self.cells as f64 * 1e-9
+            }
+        }
+    }
+}

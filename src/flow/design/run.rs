@@ -1,0 +1,295 @@
+//! The whole flow of `design` up to the files: both units searched, the finalists
+//! synthesised, the choice, the runners-up and why they lost, or the error naming the
+//! tightest constraint and the closest point when nothing meets the requirement.
+
+use super::confirm::{Synthesised, confirm};
+use super::judge::Judge;
+use super::search::{Progress, search};
+use super::space::spaces;
+use super::{Candidate, DesignError, Limit, Objective, Requirement, Result};
+use serde::Serialize;
+use std::time::Instant;
+
+/// How the flow runs.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Finalists confirmed by synthesis (0: none, the estimate decides).
+    pub confirm: usize,
+    /// nextpnr's placer seed.
+    pub seed: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            confirm: 3,
+            seed: 1,
+        }
+    }
+}
+
+/// One unit's search, in short.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpaceSummary {
+    pub space: String,
+    /// Points of the whole grid (the search visits a small part).
+    pub grid_points: f64,
+    pub built: usize,
+    pub invalid: usize,
+    pub screened: usize,
+    pub bounded: usize,
+    /// The best point of this unit (its label), if any meets the requirement.
+    pub best: Option<String>,
+}
+
+/// A finalist: its point, its synthesis (when confirmed) and, for runners-up, why it lost.
+#[derive(Clone, Debug, Serialize)]
+pub struct Finalist {
+    pub candidate: Candidate,
+    pub synth: Option<Synthesised>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why_not: Option<String>,
+}
+
+/// What the flow decided (design.json holds it, with the certificate and files).
+#[derive(Clone, Debug, Serialize)]
+pub struct Decision {
+    pub requirement: Requirement,
+    pub chosen: Finalist,
+    pub runners_up: Vec<Finalist>,
+    pub spaces: Vec<SpaceSummary>,
+    /// Every point built (the Pareto plot's).
+    pub candidates: Vec<Candidate>,
+    /// Notes a reader must see (a placed clock below the target, an observed basis).
+    pub warnings: Vec<String>,
+    pub search_s: f64,
+    pub synth_s: f64,
+}
+
+/// Runs the search over both units and confirms the best few.
+pub fn decide(req: &Requirement, opts: &Options, progress: &Progress) -> Result<Decision> {
+    check(req)?;
+    let judge = Judge::new(req);
+    let t0 = Instant::now();
+    let mut all: Vec<Candidate> = vec![];
+    let mut summaries = vec![];
+    for sp in spaces(req) {
+        let o = search(&sp, req, &judge, progress)?;
+        summaries.push(SpaceSummary {
+            space: sp.name.clone(),
+            grid_points: sp.size() as f64,
+            built: o.candidates.len(),
+            invalid: o.invalid,
+            screened: o.screened,
+            bounded: o.bounded,
+            best: o.best.map(|i| o.candidates[i].label()),
+        });
+        all.extend(o.candidates);
+    }
+    let search_s = t0.elapsed().as_secs_f64();
+    let rank = |c: &Candidate| c.score(req.objective);
+    let mut feasible: Vec<&Candidate> = all.iter().filter(|c| c.feasible()).collect();
+    feasible.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
+    if feasible.is_empty() {
+        return Err(infeasible(req, &all));
+    }
+    // The finalists: the best of each unit first, then the next best overall.
+    let mut finalists: Vec<Candidate> = vec![];
+    for space in ["explog", "paper"] {
+        if let Some(c) = feasible.iter().find(|c| c.space == space) {
+            finalists.push((*c).clone());
+        }
+    }
+    for c in &feasible {
+        if finalists.len() >= opts.confirm.max(1) {
+            break;
+        }
+        if !finalists.iter().any(|f| f.config == c.config) {
+            finalists.push((*c).clone());
+        }
+    }
+    finalists.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
+    finalists.truncate(opts.confirm.max(1));
+
+    let t1 = Instant::now();
+    let mut done: Vec<Finalist> = vec![];
+    for (k, c) in finalists.into_iter().enumerate() {
+        let synth = if k < opts.confirm {
+            progress(&format!(
+                "synthesis {}/{}: {} (Yosys, nextpnr)",
+                k + 1,
+                opts.confirm,
+                c.label()
+            ));
+            Some(confirm(&c, req, opts.seed)?)
+        } else {
+            None
+        };
+        done.push(Finalist {
+            candidate: c,
+            synth,
+            why_not: None,
+        });
+    }
+    let synth_s = t1.elapsed().as_secs_f64();
+    let (chosen, runners_up, warnings) = choose(req, done);
+    Ok(Decision {
+        requirement: req.clone(),
+        chosen,
+        runners_up,
+        spaces: summaries,
+        candidates: all,
+        warnings,
+        search_s,
+        synth_s,
+    })
+}
+
+fn check(r: &Requirement) -> Result<()> {
+    let bad = |m: String| Err(DesignError::Requirement(m));
+    if !(r.target_lsb.is_finite() && r.target_lsb > 0.0) {
+        return bad(format!(
+            "--target-lsb {} must be a positive number",
+            r.target_lsb
+        ));
+    }
+    if r.objective == Objective::Error && r.max_cells.is_none() {
+        return bad("--objective error minimises the error within a cell budget: give --max-cells".into());
+    }
+    if let super::Serve::Set(v) = &r.serve
+        && v.is_empty()
+    {
+        return bad("the set of exponents is empty".into());
+    }
+    Ok(())
+}
+
+/// The synthesised cells of a finalist (the estimate's when not synthesised).
+fn cells(f: &Finalist) -> u64 {
+    f.synth.as_ref().map_or(f.candidate.cells, |s| s.cells)
+}
+
+/// Whether a finalist meets the budgets and the clock as synthesised.
+fn synth_fails(r: &Requirement, f: &Finalist) -> Vec<String> {
+    let mut v = vec![];
+    let Some(s) = &f.synth else { return v };
+    if let Some(m) = r.max_cells
+        && s.cells > m
+    {
+        v.push(format!("{} cells synthesised, over --max-cells {m}", s.cells));
+    }
+    if let (Some(t), Some(p)) = (r.target_mhz, s.fmax_mhz)
+        && p < t
+    {
+        v.push(format!("placed at {p:.1} MHz, below --target-mhz {t}"));
+    }
+    if !s.fits {
+        v.push(format!("does not fit the {} as synthesised", r.part));
+    }
+    v
+}
+
+/// The choice among the finalists: those that meet everything as synthesised, by the
+/// objective (synthesised cells where known); the others lose with their reason.
+fn choose(r: &Requirement, mut v: Vec<Finalist>) -> (Finalist, Vec<Finalist>, Vec<String>) {
+    let score = |f: &Finalist| match r.objective {
+        Objective::Cells => cells(f) as f64,
+        Objective::CellsLatency => (cells(f) * f.candidate.latency as u64) as f64,
+        Objective::Error => f.candidate.err_lsb.unwrap_or(f64::INFINITY),
+    };
+    v.sort_by(|a, b| {
+        (!synth_fails(r, a).is_empty())
+            .cmp(&!synth_fails(r, b).is_empty())
+            .then(score(a).total_cmp(&score(b)))
+    });
+    let mut it = v.into_iter();
+    let chosen = it.next().expect("at least one finalist");
+    let mut warnings = vec![];
+    let f = synth_fails(r, &chosen);
+    if !f.is_empty() {
+        warnings.push(format!(
+            "the chosen unit {}: no finalist met the requirement as synthesised",
+            f.join(", ")
+        ));
+    }
+    if chosen.candidate.basis == Some(super::Basis::Observed) {
+        warnings.push(
+            "the error is the largest seen on the samples (observed), not a certified bound"
+                .into(),
+        );
+    }
+    let runners: Vec<Finalist> = it
+        .map(|mut f| {
+            let fails = synth_fails(r, &f);
+            f.why_not = Some(if !fails.is_empty() {
+                fails.join("; ")
+            } else {
+                match r.objective {
+                    Objective::Error => format!(
+                        "larger error: {:.3} LSB against {:.3}",
+                        f.candidate.err_lsb.unwrap_or(f64::NAN),
+                        chosen.candidate.err_lsb.unwrap_or(f64::NAN)
+                    ),
+                    _ => format!(
+                        "larger: {} cells{} against {}",
+                        cells(&f),
+                        if r.objective == Objective::CellsLatency {
+                            format!(" x {} cycles", f.candidate.latency)
+                        } else {
+                            String::new()
+                        },
+                        cells(&chosen)
+                    ),
+                }
+            });
+            f
+        })
+        .collect();
+    (chosen, runners, warnings)
+}
+
+/// The error when nothing meets the requirement: the constraint that stopped the closest
+/// point (the one that breaks the fewest constraints, by the least), and that point.
+fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
+    let over = |c: &Candidate, l: Limit| -> f64 {
+        match l {
+            Limit::Error => c
+                .err_lsb
+                .or(c.screen_lsb)
+                .map_or(f64::INFINITY, |e| e / r.target_lsb - 1.0),
+            Limit::Cells => c.cells as f64 / r.max_cells.unwrap_or(1).max(1) as f64 - 1.0,
+            Limit::Latency => c.latency as f64 / r.max_latency.unwrap_or(1).max(1) as f64 - 1.0,
+            Limit::Clock => r.target_mhz.unwrap_or(0.0) / c.fmax_mhz - 1.0,
+            Limit::Fit => 1.0,
+        }
+        .max(0.0)
+    };
+    let judged = all.iter().filter(|c| c.screen_lsb.is_some());
+    let closest = judged.min_by(|a, b| {
+        let ka = (a.fails.len(), a.fails.iter().map(|&l| over(a, l)).sum::<f64>());
+        let kb = (b.fails.len(), b.fails.iter().map(|&l| over(b, l)).sum::<f64>());
+        ka.partial_cmp(&kb).expect("finite or infinite, never NaN")
+    });
+    let Some(c) = closest else {
+        return DesignError::Infeasible {
+            tightest: "no configuration could be built and judged (every point invalid or off the part or the clock)".into(),
+            closest: "none".into(),
+        };
+    };
+    let tightest: Vec<String> = c.fails.iter().map(|l| l.describe(r)).collect();
+    DesignError::Infeasible {
+        tightest: tightest.join(" and "),
+        closest: format!(
+            "{} ({} cells, {} cycles, {:.1} MHz estimated, max error {:.3} LSB {})",
+            c.label(),
+            c.cells,
+            c.latency,
+            c.fmax_mhz,
+            c.err_lsb.or(c.screen_lsb).unwrap_or(f64::NAN),
+            match (c.err_lsb, c.basis) {
+                (Some(_), Some(super::Basis::Certified)) => "certified",
+                _ => "observed on the samples",
+            }
+        ),
+    }
+}

@@ -1,0 +1,402 @@
+//! The search of one unit's space, and the exhaustive grid it is checked against.
+//!
+//! ```text
+//!   start: the unit's defaults; while they miss a hard limit (error, fit, clock), every
+//!          ordered axis one step up together (the widest point last)
+//!   descend: the neighbours one step away on one axis (any value of a mode axis), each
+//!          built and estimated (in parallel); those that rank better, cheapest first, are
+//!          judged (screen, then bound) until one meets the hard limits: move there; repeat
+//!   refine: the same over pairs of axes (one down, another up) and steps of two; a move
+//!          found there goes back to descending; the end when neither improves
+//! ```
+//!
+//! A point's rank is (how far it exceeds the budgets `max_cells` and `max_latency`,
+//! relative; the objective): a search that starts over budget first moves toward it, and
+//! one within it never leaves it. The error, the part's capacity and the clock are hard:
+//! a move must keep them. Every point built is kept (the package's plot and runners-up).
+
+use super::judge::Judge;
+use super::space::{Point, Space};
+use super::{Candidate, Limit, Objective, Requirement};
+use crate::cost::estimate::estimate;
+use crate::device::design::Design;
+use crate::io::interrupt;
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+/// What the search of one space found.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// Every point built (valid configurations), in the order they were evaluated.
+    pub candidates: Vec<Candidate>,
+    /// The best point meeting the hard limits (index in `candidates`), if any.
+    pub best: Option<usize>,
+    /// Points refused by `Design::new` (invalid combinations), and the first reason.
+    pub invalid: usize,
+    pub first_invalid: Option<String>,
+    /// Points judged (screened), and bounds computed.
+    pub screened: usize,
+    pub bounded: usize,
+}
+
+/// Progress: a line of status (points tried, best so far).
+pub type Progress = dyn Fn(&str) + Sync;
+
+/// The relative excess of a point over the budgets (0 within them).
+fn excess(c: &Candidate, r: &Requirement) -> f64 {
+    let mut e = 0.0;
+    if let Some(m) = r.max_cells {
+        e += (c.cells as f64 / m.max(1) as f64 - 1.0).max(0.0);
+    }
+    if let Some(m) = r.max_latency {
+        e += (c.latency as f64 / m.max(1) as f64 - 1.0).max(0.0);
+    }
+    e
+}
+
+/// The hard limits a point breaks that need no judging (fit, clock).
+fn cheap_fails(c: &Candidate, r: &Requirement, fits: bool) -> Vec<Limit> {
+    let mut f = vec![];
+    if !fits {
+        f.push(Limit::Fit);
+    }
+    if let Some(t) = r.target_mhz
+        && !(c.fmax_mhz >= t * (1.0 - 1e-9))
+    {
+        f.push(Limit::Clock);
+    }
+    if r.max_cells.is_some_and(|m| c.cells > m) {
+        f.push(Limit::Cells);
+    }
+    if r.max_latency.is_some_and(|m| c.latency > m) {
+        f.push(Limit::Latency);
+    }
+    f
+}
+
+fn is_hard(l: Limit) -> bool {
+    matches!(l, Limit::Error | Limit::Fit | Limit::Clock)
+}
+
+struct Searcher<'a> {
+    space: &'a Space,
+    req: &'a Requirement,
+    judge: &'a Judge,
+    progress: &'a Progress,
+    index: HashMap<Point, Option<usize>>,
+    out: Outcome,
+}
+
+impl<'a> Searcher<'a> {
+    /// Builds and estimates `pts` (those not seen yet, in parallel); their indices.
+    fn estimate_all(&mut self, pts: &[Point]) -> Vec<Option<usize>> {
+        let fresh: Vec<Point> = {
+            let mut v: Vec<Point> = pts
+                .iter()
+                .filter(|p| !self.index.contains_key(*p))
+                .cloned()
+                .collect();
+            v.sort();
+            v.dedup();
+            v
+        };
+        let built: Vec<(Point, std::result::Result<(Candidate, bool), String>)> = fresh
+            .into_par_iter()
+            .map(|p| {
+                let r = self.build(&p);
+                (p, r)
+            })
+            .collect();
+        for (p, r) in built {
+            let i = match r {
+                Ok((mut c, fits)) => {
+                    c.fails = cheap_fails(&c, self.req, fits);
+                    self.out.candidates.push(c);
+                    Some(self.out.candidates.len() - 1)
+                }
+                Err(e) => {
+                    self.out.invalid += 1;
+                    self.out.first_invalid.get_or_insert(e);
+                    None
+                }
+            };
+            self.index.insert(p, i);
+        }
+        pts.iter().map(|p| self.index[p]).collect()
+    }
+
+    fn build(&self, p: &Point) -> std::result::Result<(Candidate, bool), String> {
+        let cfg = self.space.config(p);
+        let d = Design::new(&cfg).map_err(|e| e.to_string())?;
+        let e = estimate(&d, self.req.part);
+        Ok((
+            Candidate {
+                space: self.space.name.clone(),
+                values: self.space.values(p),
+                config: cfg,
+                cells: e.ice40.cells(),
+                ge: e.ge,
+                bram: e.ice40.bram,
+                dsp: e.ice40.dsp,
+                latency: e.latency_cycles,
+                fmax_mhz: e.fmax_mhz,
+                screen_lsb: None,
+                err_lsb: None,
+                basis: None,
+                fails: vec![],
+            },
+            e.fits,
+        ))
+    }
+
+    /// Judges candidate `i` (once): the screen, then the bound if the screen meets the
+    /// target. Whether it meets the hard limits.
+    fn judge(&mut self, i: usize) -> crate::Result<bool> {
+        let c = &self.out.candidates[i];
+        if c.fails.iter().any(|&l| l == Limit::Fit || l == Limit::Clock) {
+            return Ok(false);
+        }
+        if c.screen_lsb.is_none() {
+            let d = Design::new(&c.config)?;
+            let s = self.judge.screen(&d)?;
+            self.out.screened += 1;
+            let mut bound = None;
+            if s <= self.req.target_lsb {
+                bound = Some(self.judge.bound(&d, s)?);
+                self.out.bounded += 1;
+            }
+            let c = &mut self.out.candidates[i];
+            c.screen_lsb = Some(s);
+            match bound {
+                Some((b, basis)) => {
+                    c.err_lsb = Some(b);
+                    c.basis = Some(basis);
+                    if b > self.req.target_lsb {
+                        c.fails.push(Limit::Error);
+                    }
+                }
+                None => c.fails.push(Limit::Error),
+            }
+            c.fails.sort();
+        }
+        let c = &self.out.candidates[i];
+        Ok(c.err_lsb.is_some() && !c.fails.iter().any(|&l| is_hard(l)))
+    }
+
+    fn rank(&self, i: usize) -> (f64, f64) {
+        let c = &self.out.candidates[i];
+        (excess(c, self.req), c.score(self.req.objective))
+    }
+
+    fn status(&self, phase: &str, cur: Option<usize>) {
+        let best = match cur {
+            Some(i) => {
+                let c = &self.out.candidates[i];
+                format!(
+                    "best {} cells, {} cycles, {:.3} LSB",
+                    c.cells,
+                    c.latency,
+                    c.err_lsb.unwrap_or(f64::NAN)
+                )
+            }
+            None => "no point meets the requirement yet".into(),
+        };
+        (self.progress)(&format!(
+            "{} {phase}: {} points built, {} judged, {} bounds; {best}",
+            self.space.name,
+            self.out.candidates.len(),
+            self.out.screened,
+            self.out.bounded
+        ));
+    }
+
+    /// A feasible start: the defaults, then every ordered axis raised together.
+    fn start(&mut self) -> crate::Result<Option<Point>> {
+        let mut p = self.space.start.clone();
+        loop {
+            interrupt::check()?;
+            if let Some(i) = self.estimate_all(std::slice::from_ref(&p))[0]
+                && self.judge(i)?
+            {
+                return Ok(Some(p));
+            }
+            let mut raised = false;
+            for (k, a) in self.space.axes.iter().enumerate() {
+                if a.ordered && p[k] + 1 < a.values.len() {
+                    p[k] += 1;
+                    raised = true;
+                }
+            }
+            self.status("start", None);
+            if !raised {
+                return Ok(None);
+            }
+        }
+    }
+
+    /// The points one step from `p` on one axis (every other value on a mode axis), and,
+    /// `wide`, the pairs (one ordered axis down, another up, or both down) and steps of two.
+    fn neighbours(&self, p: &Point, wide: bool) -> Vec<Point> {
+        let axes = &self.space.axes;
+        let mut v = vec![];
+        let step = |p: &Point, k: usize, d: i64| -> Option<Point> {
+            let j = p[k] as i64 + d;
+            (j >= 0 && (j as usize) < axes[k].values.len()).then(|| {
+                let mut q = p.clone();
+                q[k] = j as usize;
+                q
+            })
+        };
+        for (k, a) in axes.iter().enumerate() {
+            if a.ordered {
+                let ds: &[i64] = if wide { &[-2, 2] } else { &[-1, 1] };
+                v.extend(ds.iter().filter_map(|&d| step(p, k, d)));
+            } else if !wide {
+                for j in 0..a.values.len() {
+                    if j != p[k] {
+                        let mut q = p.clone();
+                        q[k] = j;
+                        v.push(q);
+                    }
+                }
+            }
+        }
+        if wide {
+            for k in 0..axes.len() {
+                for l in 0..axes.len() {
+                    if k == l || !axes[k].ordered || !axes[l].ordered {
+                        continue;
+                    }
+                    for dl in [1, -1] {
+                        if dl == -1 && l < k {
+                            continue;
+                        }
+                        if let Some(q) = step(p, k, -1).and_then(|q| step(&q, l, dl)) {
+                            v.push(q);
+                        }
+                    }
+                }
+            }
+        }
+        v
+    }
+
+    /// One improving move from `cur` among its neighbours, cheapest first.
+    fn improve(&mut self, cur: usize, cur_p: &Point, wide: bool) -> crate::Result<Option<Point>> {
+        let nb = self.neighbours(cur_p, wide);
+        let idx = self.estimate_all(&nb);
+        let here = self.rank(cur);
+        let by_error = self.req.objective == Objective::Error;
+        let mut better: Vec<(usize, Point)> = nb
+            .into_iter()
+            .zip(idx)
+            .filter_map(|(p, i)| i.map(|i| (i, p)))
+            .filter(|&(i, _)| {
+                let c = &self.out.candidates[i];
+                // The error objective's rank is known only once judged: every point within
+                // the budgets is a contender.
+                let r = self.rank(i);
+                !c.fails.iter().any(|&l| l == Limit::Fit || l == Limit::Clock)
+                    && if by_error { r.0 <= here.0 } else { r < here }
+            })
+            .collect();
+        // The error objective's rank needs the bound: judge them all, best kept.
+        if by_error {
+            let mut found: Option<(usize, Point)> = None;
+            for (i, p) in better {
+                interrupt::check()?;
+                if self.judge(i)?
+                    && self.rank(i) < here
+                    && found.as_ref().is_none_or(|(f, _)| self.rank(i) < self.rank(*f))
+                {
+                    found = Some((i, p));
+                }
+            }
+            return Ok(found.map(|f| f.1));
+        }
+        better.sort_by(|a, b| self.rank(a.0).partial_cmp(&self.rank(b.0)).expect("finite"));
+        for (i, p) in better {
+            interrupt::check()?;
+            if self.judge(i)? {
+                return Ok(Some(p));
+            }
+        }
+        Ok(None)
+    }
+
+    fn run(&mut self) -> crate::Result<()> {
+        let Some(mut p) = self.start()? else {
+            return Ok(());
+        };
+        loop {
+            let cur = self.index[&p].expect("a judged point");
+            self.out.best = Some(cur);
+            self.status("descent", Some(cur));
+            if let Some(q) = self.improve(cur, &p, false)? {
+                p = q;
+                continue;
+            }
+            self.status("refinement", Some(cur));
+            match self.improve(cur, &p, true)? {
+                Some(q) => p = q,
+                None => return Ok(()),
+            }
+        }
+    }
+}
+
+/// Searches one space for the best point meeting the requirement.
+pub fn search(
+    space: &Space,
+    req: &Requirement,
+    judge: &Judge,
+    progress: &Progress,
+) -> crate::Result<Outcome> {
+    let mut s = Searcher {
+        space,
+        req,
+        judge,
+        progress,
+        index: HashMap::new(),
+        out: Outcome {
+            candidates: vec![],
+            best: None,
+            invalid: 0,
+            first_invalid: None,
+            screened: 0,
+            bounded: 0,
+        },
+    };
+    s.run()?;
+    Ok(s.out)
+}
+
+/// Every point of the space built and judged: the best meeting the hard limits, ranked as
+/// the search ranks (the reference the search is tested against; only for small spaces).
+pub fn exhaustive(space: &Space, req: &Requirement, judge: &Judge) -> crate::Result<Outcome> {
+    let mut s = Searcher {
+        space,
+        req,
+        judge,
+        progress: &|_| {},
+        index: HashMap::new(),
+        out: Outcome {
+            candidates: vec![],
+            best: None,
+            invalid: 0,
+            first_invalid: None,
+            screened: 0,
+            bounded: 0,
+        },
+    };
+    let grid = space.grid();
+    let idx = s.estimate_all(&grid);
+    let mut best: Option<usize> = None;
+    for i in idx.into_iter().flatten() {
+        if s.judge(i)? && best.is_none_or(|b| s.rank(i) < s.rank(b)) {
+            best = Some(i);
+        }
+    }
+    s.out.best = best;
+    Ok(s.out)
+}
