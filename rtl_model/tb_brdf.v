@@ -10,6 +10,9 @@
 //   DIR/expect.hex --[one word per cycle]--> compare in_ready, out_valid, out <----+
 //                                              every cycle --> RESULT: PASS | FAIL
 //
+// With CHEBRDF_TOP defined (a `chebrdf design` package's Makefile), the unit under test is
+// the package's chebrdf_top, whose tables come from its own files.
+//
 // A set with pipeline cuts (SPEC section 11) has params.vh define CHEBRDF_CUTS and the
 // CUT_* / DEPTH_* localparams, passed on to the unit; sets without them compile as before.
 //
@@ -82,6 +85,10 @@ module tb_brdf;
     // A netlist already elaborated for this set's configuration (chebrdf mutate writes one
     // per mutant; the define names its top module): it has no parameters left to pass.
     `CHEBRDF_NETLIST dut (
+`elsif CHEBRDF_TOP
+    // A `chebrdf design` package: its wrapper (the unit with the set's parameters fixed),
+    // which loads its own tables from the working directory.
+    chebrdf_top dut (
 `elsif CHEBRDF_EXPLOG
     // An explog set (its params.vh defines CHEBRDF_EXPLOG): the second unit, same ports.
     brdf_explog #(
@@ -188,6 +195,8 @@ module tb_brdf;
         $readmemh({dir, "/expect.hex"}, expect_mem);
 `ifdef CHEBRDF_NETLIST
         // The netlist holds its tables already (a mutant may have changed a bit of them).
+`elsif CHEBRDF_TOP
+        // The wrapper's tables load themselves.
 `elsif CHEBRDF_EXPLOG
         $readmemh({dir, "/log_rom.hex"}, dut.u_log2.u_rom.mem);
         $readmemh({dir, "/exp_rom.hex"}, dut.u_exp2.u_rom.mem);

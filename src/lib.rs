@@ -21,8 +21,8 @@
 
 pub mod cost;
 pub mod device;
-pub mod flow;
 pub mod error;
+pub mod flow;
 pub mod hw;
 pub mod inputs;
 pub mod io;

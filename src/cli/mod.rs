@@ -22,6 +22,7 @@ mod bench;
 mod coeffs;
 mod config_flags;
 mod cosim;
+mod design;
 mod estimate;
 mod export;
 mod input_flags;
@@ -90,6 +91,11 @@ pub enum Cmd {
     /// Write the speed-against-error report (report.md, figures as SVG and PNG, report.json)
     /// into a directory: every comparison method and the device on one workload.
     Report(report::ReportArgs),
+    /// From a requirement (a scene's samples or a range of exponents, the error allowed, the
+    /// clock, the part, budgets) to the cheapest unit that meets it: both units searched with
+    /// the estimate, judged by the certified bound, the best few synthesised, and with --out
+    /// a package (RTL with its parameters fixed, vectors, testbench, Makefile, design.md).
+    Design(design::DesignArgs),
 }
 
 /// Runs the command.
@@ -108,6 +114,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Cmd::SweepMerge(a) => sweep_merge::run(a),
         Cmd::Render(a) => render::run(a),
         Cmd::Report(a) => report::run(a),
+        Cmd::Design(a) => design::run(a),
     }
 }
 

@@ -207,6 +207,17 @@ pub enum Basis {
     Observed,
 }
 
+/// What a block RAM or a DSP block counts for in the objective, in logic cells: about what
+/// it replaces (a 4-kbit table is 256 LUT4 of 16 bits; a 16 x 16 multiplier some 300 cells).
+/// Without it the fewest cells would move every table into block RAM, which the part has
+/// but the designer may want for something else.
+pub const HARD_BLOCK_CELLS: f64 = 256.0;
+
+/// Cells with each hard block counted at [`HARD_BLOCK_CELLS`].
+pub fn weighted_cells(cells: u64, bram: u64, dsp: u64) -> f64 {
+    cells as f64 + HARD_BLOCK_CELLS * (bram + dsp) as f64
+}
+
 /// One evaluated point of a search.
 #[derive(Clone, Debug, Serialize)]
 pub struct Candidate {
@@ -220,6 +231,8 @@ pub struct Candidate {
     pub dsp: u64,
     pub latency: usize,
     pub fmax_mhz: f64,
+    /// How far the estimate exceeds the part's LUT4, BRAM and DSP (relative; 0 when it fits).
+    pub fit_excess: f64,
     /// The largest error seen on the screening samples (against the requirement's
     /// reference), when screened.
     pub screen_lsb: Option<f64>,
@@ -237,18 +250,27 @@ impl Candidate {
 
     /// The values as `name=value` words.
     pub fn label(&self) -> String {
-        let v: Vec<String> = self.values.iter().map(|(a, b)| format!("{a}={b}")).collect();
+        let v: Vec<String> = self
+            .values
+            .iter()
+            .map(|(a, b)| format!("{a}={b}"))
+            .collect();
         format!("{} {}", self.space, v.join(" "))
+    }
+
+    /// The cells the objective counts: the logic cells and each hard block at
+    /// [`HARD_BLOCK_CELLS`].
+    pub fn weighted_cells(&self) -> f64 {
+        weighted_cells(self.cells, self.bram, self.dsp)
     }
 
     /// The objective's value (smaller is better): `err` for the error objective.
     pub fn score(&self, o: Objective) -> f64 {
         match o {
-            Objective::Cells => self.cells as f64 + self.ge * 1e-7,
-            Objective::CellsLatency => (self.cells * self.latency as u64) as f64 + self.ge * 1e-7,
+            Objective::Cells => self.weighted_cells() + self.ge * 1e-7,
+            Objective::CellsLatency => self.weighted_cells() * self.latency as f64 + self.ge * 1e-7,
             Objective::Error => {
-                self.err_lsb.or(self.screen_lsb).unwrap_or(f64::INFINITY)
-                    + self.cells as f64 * 1e-9
+                self.err_lsb.or(self.screen_lsb).unwrap_or(f64::INFINITY) + self.cells as f64 * 1e-9
             }
         }
     }

@@ -79,7 +79,12 @@ clean:
 "#;
 
 /// Writes the package of `decision` to `out`; the files' names.
-pub fn write(decision: &Decision, samples: &SampleSource, out: &Path, command: &str) -> Result<Vec<String>> {
+pub fn write(
+    decision: &Decision,
+    samples: &SampleSource,
+    out: &Path,
+    command: &str,
+) -> Result<Vec<String>> {
     let c = &decision.chosen.candidate;
     let d = Design::new(&c.config)?;
     let explog = d.cfg.unit == Unit::Explog;
@@ -319,11 +324,18 @@ fn markdown(j: &DesignJson, describe: &str) -> String {
         r.w_out,
         r.against,
         r.target_lsb,
-        if r.observed { " (judged on the samples, observed)" } else { "" },
-        r.target_mhz.map_or("none".to_string(), |f| format!("{f} MHz")),
+        if r.observed {
+            " (judged on the samples, observed)"
+        } else {
+            ""
+        },
+        r.target_mhz
+            .map_or("none".to_string(), |f| format!("{f} MHz")),
         r.part,
-        r.max_latency.map_or(String::new(), |m| format!(", latency <= {m}")),
-        r.max_cells.map_or(String::new(), |m| format!(", cells <= {m}")),
+        r.max_latency
+            .map_or(String::new(), |m| format!(", latency <= {m}")),
+        r.max_cells
+            .map_or(String::new(), |m| format!(", cells <= {m}")),
         r.objective
     );
     let _ = writeln!(s, "## Chosen unit\n\n`{}`\n\n{describe}\n", c.label());
@@ -347,7 +359,10 @@ fn markdown(j: &DesignJson, describe: &str) -> String {
     for w in &d.warnings {
         let _ = writeln!(s, "**Note:** {w}\n");
     }
-    let _ = writeln!(s, "## Runners-up\n\n| point | estimate | synthesised | why not |\n|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "## Runners-up\n\n| point | estimate | synthesised | why not |\n|---|---|---|---|"
+    );
     for f in &d.runners_up {
         let _ = writeln!(
             s,
@@ -359,7 +374,10 @@ fn markdown(j: &DesignJson, describe: &str) -> String {
             f.why_not.as_deref().unwrap_or("")
         );
     }
-    let _ = writeln!(s, "\n## Search\n\n| unit | grid | built | invalid | screened | bounds | best |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "\n## Search\n\n| unit | grid | built | invalid | screened | bounds | best |\n|---|---|---|---|---|---|---|"
+    );
     for sp in &d.spaces {
         let _ = writeln!(
             s,

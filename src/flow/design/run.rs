@@ -67,7 +67,7 @@ pub struct Decision {
 }
 
 /// Runs the search over both units and confirms the best few.
-pub fn decide(req: &Requirement, opts: &Options, progress: &Progress) -> Result<Decision> {
+pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Result<Decision> {
     check(req)?;
     let judge = Judge::new(req);
     let t0 = Instant::now();
@@ -154,7 +154,9 @@ fn check(r: &Requirement) -> Result<()> {
         ));
     }
     if r.objective == Objective::Error && r.max_cells.is_none() {
-        return bad("--objective error minimises the error within a cell budget: give --max-cells".into());
+        return bad(
+            "--objective error minimises the error within a cell budget: give --max-cells".into(),
+        );
     }
     if let super::Serve::Set(v) = &r.serve
         && v.is_empty()
@@ -176,7 +178,10 @@ fn synth_fails(r: &Requirement, f: &Finalist) -> Vec<String> {
     if let Some(m) = r.max_cells
         && s.cells > m
     {
-        v.push(format!("{} cells synthesised, over --max-cells {m}", s.cells));
+        v.push(format!(
+            "{} cells synthesised, over --max-cells {m}",
+            s.cells
+        ));
     }
     if let (Some(t), Some(p)) = (r.target_mhz, s.fmax_mhz)
         && p < t
@@ -192,9 +197,13 @@ fn synth_fails(r: &Requirement, f: &Finalist) -> Vec<String> {
 /// The choice among the finalists: those that meet everything as synthesised, by the
 /// objective (synthesised cells where known); the others lose with their reason.
 fn choose(r: &Requirement, mut v: Vec<Finalist>) -> (Finalist, Vec<Finalist>, Vec<String>) {
+    let hard = |f: &Finalist| match &f.synth {
+        Some(s) => super::weighted_cells(s.cells, s.bram, s.dsp),
+        None => f.candidate.weighted_cells(),
+    };
     let score = |f: &Finalist| match r.objective {
-        Objective::Cells => cells(f) as f64,
-        Objective::CellsLatency => (cells(f) * f.candidate.latency as u64) as f64,
+        Objective::Cells => hard(f),
+        Objective::CellsLatency => hard(f) * f.candidate.latency as f64,
         Objective::Error => f.candidate.err_lsb.unwrap_or(f64::INFINITY),
     };
     v.sort_by(|a, b| {
@@ -214,8 +223,7 @@ fn choose(r: &Requirement, mut v: Vec<Finalist>) -> (Finalist, Vec<Finalist>, Ve
     }
     if chosen.candidate.basis == Some(super::Basis::Observed) {
         warnings.push(
-            "the error is the largest seen on the samples (observed), not a certified bound"
-                .into(),
+            "the error is the largest seen on the samples (observed), not a certified bound".into(),
         );
     }
     let runners: Vec<Finalist> = it
@@ -266,8 +274,14 @@ fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
     };
     let judged = all.iter().filter(|c| c.screen_lsb.is_some());
     let closest = judged.min_by(|a, b| {
-        let ka = (a.fails.len(), a.fails.iter().map(|&l| over(a, l)).sum::<f64>());
-        let kb = (b.fails.len(), b.fails.iter().map(|&l| over(b, l)).sum::<f64>());
+        let ka = (
+            a.fails.len(),
+            a.fails.iter().map(|&l| over(a, l)).sum::<f64>(),
+        );
+        let kb = (
+            b.fails.len(),
+            b.fails.iter().map(|&l| over(b, l)).sum::<f64>(),
+        );
         ka.partial_cmp(&kb).expect("finite or infinite, never NaN")
     });
     let Some(c) = closest else {
@@ -292,4 +306,91 @@ fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
             }
         ),
     }
+}
+
+/// The decision in words: the chosen unit, its figures, the runners-up, the search.
+pub fn summary(d: &Decision) -> String {
+    use std::fmt::Write as _;
+    let r = &d.requirement;
+    let c = &d.chosen.candidate;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "requirement: {}, max error against {} <= {} LSB, {}{}{}{}; objective {}",
+        r.serve.describe(),
+        r.against,
+        r.target_lsb,
+        r.part,
+        r.target_mhz
+            .map_or(String::new(), |f| format!(" at {f} MHz")),
+        r.max_latency
+            .map_or(String::new(), |m| format!(", latency <= {m}")),
+        r.max_cells
+            .map_or(String::new(), |m| format!(", cells <= {m}")),
+        r.objective
+    );
+    for sp in &d.spaces {
+        let _ = writeln!(
+            s,
+            "search {}: {} points built ({} invalid), {} screened, {} bounds; best: {}",
+            sp.space,
+            sp.built,
+            sp.invalid,
+            sp.screened,
+            sp.bounded,
+            sp.best.as_deref().unwrap_or("none meets the requirement")
+        );
+    }
+    let line = |f: &Finalist| -> String {
+        let c = &f.candidate;
+        format!(
+            "{}\n    estimate {} cells, {} BRAM, {} DSP, {:.1} MHz, latency {}; max error {:.3} LSB ({}){}",
+            c.label(),
+            c.cells,
+            c.bram,
+            c.dsp,
+            c.fmax_mhz,
+            c.latency,
+            c.err_lsb.unwrap_or(f64::NAN),
+            match c.basis {
+                Some(super::Basis::Certified) => "certified",
+                _ => "observed on the samples",
+            },
+            match &f.synth {
+                Some(y) => format!(
+                    "\n    synthesised {} cells ({} LUT4, {} CARRY, {} DFF), {} BRAM, {} DSP, placed {} ({:.0} s)",
+                    y.cells,
+                    y.lut4,
+                    y.carry,
+                    y.dff,
+                    y.bram,
+                    y.dsp,
+                    y.fmax_mhz
+                        .map_or("-".to_string(), |f| format!("{f:.1} MHz")),
+                    y.seconds
+                ),
+                None => String::new(),
+            }
+        )
+    };
+    let _ = writeln!(s, "chosen: {}", line(&d.chosen));
+    for f in &d.runners_up {
+        let _ = writeln!(
+            s,
+            "runner-up: {}\n    lost: {}",
+            line(f),
+            f.why_not.as_deref().unwrap_or("")
+        );
+    }
+    for w in &d.warnings {
+        let _ = writeln!(s, "note: {w}");
+    }
+    let _ = writeln!(
+        s,
+        "search {:.1} s, synthesis {:.1} s; chosen config: {}",
+        d.search_s,
+        d.synth_s,
+        serde_json::to_string(&c.config).unwrap_or_default()
+    );
+    s
 }

@@ -10,10 +10,10 @@
 //!          found there goes back to descending; the end when neither improves
 //! ```
 //!
-//! A point's rank is (how far it exceeds the budgets `max_cells` and `max_latency`,
-//! relative; the objective): a search that starts over budget first moves toward it, and
-//! one within it never leaves it. The error, the part's capacity and the clock are hard:
-//! a move must keep them. Every point built is kept (the package's plot and runners-up).
+//! A point's rank is (how far it exceeds the part's capacity, the clock and the budgets
+//! `max_cells`, `max_latency`, relative; the objective): a search that starts over them
+//! first moves toward them, and one within them never leaves them. The error is hard: a
+//! move must keep it within the target. Every point built is kept (the package's plot and runners-up).
 
 use super::judge::Judge;
 use super::space::{Point, Space};
@@ -40,11 +40,14 @@ pub struct Outcome {
 }
 
 /// Progress: a line of status (points tried, best so far).
-pub type Progress = dyn Fn(&str) + Sync;
+pub type Progress<'a> = dyn Fn(&str) + Sync + 'a;
 
-/// The relative excess of a point over the budgets (0 within them).
+/// The relative excess of a point over the budgets, the part and the clock (0 within them).
 fn excess(c: &Candidate, r: &Requirement) -> f64 {
-    let mut e = 0.0;
+    let mut e = c.fit_excess;
+    if let Some(t) = r.target_mhz {
+        e += (t / c.fmax_mhz - 1.0).max(0.0);
+    }
     if let Some(m) = r.max_cells {
         e += (c.cells as f64 / m.max(1) as f64 - 1.0).max(0.0);
     }
@@ -74,15 +77,11 @@ fn cheap_fails(c: &Candidate, r: &Requirement, fits: bool) -> Vec<Limit> {
     f
 }
 
-fn is_hard(l: Limit) -> bool {
-    matches!(l, Limit::Error | Limit::Fit | Limit::Clock)
-}
-
 struct Searcher<'a> {
     space: &'a Space,
     req: &'a Requirement,
     judge: &'a Judge,
-    progress: &'a Progress,
+    progress: &'a Progress<'a>,
     index: HashMap<Point, Option<usize>>,
     out: Outcome,
 }
@@ -129,6 +128,11 @@ impl<'a> Searcher<'a> {
         let cfg = self.space.config(p);
         let d = Design::new(&cfg).map_err(|e| e.to_string())?;
         let e = estimate(&d, self.req.part);
+        let (lut_cap, bram_cap) = self.req.part.capacity();
+        let over = |used: u64, cap: u32| (used as f64 / (cap as f64).max(0.5) - 1.0).max(0.0);
+        let fit_excess = over(e.ice40.lut4, lut_cap)
+            + over(e.ice40.bram, bram_cap)
+            + over(e.ice40.dsp, self.req.part.dsp_capacity());
         Ok((
             Candidate {
                 space: self.space.name.clone(),
@@ -140,6 +144,7 @@ impl<'a> Searcher<'a> {
                 dsp: e.ice40.dsp,
                 latency: e.latency_cycles,
                 fmax_mhz: e.fmax_mhz,
+                fit_excess,
                 screen_lsb: None,
                 err_lsb: None,
                 basis: None,
@@ -153,9 +158,6 @@ impl<'a> Searcher<'a> {
     /// target. Whether it meets the hard limits.
     fn judge(&mut self, i: usize) -> crate::Result<bool> {
         let c = &self.out.candidates[i];
-        if c.fails.iter().any(|&l| l == Limit::Fit || l == Limit::Clock) {
-            return Ok(false);
-        }
         if c.screen_lsb.is_none() {
             let d = Design::new(&c.config)?;
             let s = self.judge.screen(&d)?;
@@ -180,7 +182,7 @@ impl<'a> Searcher<'a> {
             c.fails.sort();
         }
         let c = &self.out.candidates[i];
-        Ok(c.err_lsb.is_some() && !c.fails.iter().any(|&l| is_hard(l)))
+        Ok(c.err_lsb.is_some() && !c.fails.contains(&Limit::Error))
     }
 
     fn rank(&self, i: usize) -> (f64, f64) {
@@ -210,7 +212,8 @@ impl<'a> Searcher<'a> {
         ));
     }
 
-    /// A feasible start: the defaults, then every ordered axis raised together.
+    /// A start within the error target: the defaults, then every ordered axis raised
+    /// together.
     fn start(&mut self) -> crate::Result<Option<Point>> {
         let mut p = self.space.start.clone();
         loop {
@@ -292,12 +295,10 @@ impl<'a> Searcher<'a> {
             .zip(idx)
             .filter_map(|(p, i)| i.map(|i| (i, p)))
             .filter(|&(i, _)| {
-                let c = &self.out.candidates[i];
                 // The error objective's rank is known only once judged: every point within
                 // the budgets is a contender.
                 let r = self.rank(i);
-                !c.fails.iter().any(|&l| l == Limit::Fit || l == Limit::Clock)
-                    && if by_error { r.0 <= here.0 } else { r < here }
+                if by_error { r.0 <= here.0 } else { r < here }
             })
             .collect();
         // The error objective's rank needs the bound: judge them all, best kept.
@@ -307,7 +308,9 @@ impl<'a> Searcher<'a> {
                 interrupt::check()?;
                 if self.judge(i)?
                     && self.rank(i) < here
-                    && found.as_ref().is_none_or(|(f, _)| self.rank(i) < self.rank(*f))
+                    && found
+                        .as_ref()
+                        .is_none_or(|(f, _)| self.rank(i) < self.rank(*f))
                 {
                     found = Some((i, p));
                 }
@@ -350,7 +353,7 @@ pub fn search(
     space: &Space,
     req: &Requirement,
     judge: &Judge,
-    progress: &Progress,
+    progress: &Progress<'_>,
 ) -> crate::Result<Outcome> {
     let mut s = Searcher {
         space,
