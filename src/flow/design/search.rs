@@ -237,56 +237,35 @@ impl<'a> Searcher<'a> {
         }
     }
 
-    /// The points one step from `p` on one axis (every other value on a mode axis), and,
-    /// `wide`, the pairs (one ordered axis down, another up, or both down) and steps of two.
-    fn neighbours(&self, p: &Point, wide: bool) -> Vec<Point> {
-        let axes = &self.space.axes;
+    /// The points one step from `p` on one axis (every other value on a mode axis), the
+    /// `frozen` axis left as it is.
+    fn neighbours(&self, p: &Point, frozen: Option<usize>) -> Vec<Point> {
         let mut v = vec![];
-        let step = |p: &Point, k: usize, d: i64| -> Option<Point> {
-            let j = p[k] as i64 + d;
-            (j >= 0 && (j as usize) < axes[k].values.len()).then(|| {
-                let mut q = p.clone();
-                q[k] = j as usize;
-                q
-            })
-        };
-        for (k, a) in axes.iter().enumerate() {
-            if a.ordered {
-                let ds: &[i64] = if wide { &[-2, 2] } else { &[-1, 1] };
-                v.extend(ds.iter().filter_map(|&d| step(p, k, d)));
-            } else if !wide {
-                for j in 0..a.values.len() {
-                    if j != p[k] {
-                        let mut q = p.clone();
-                        q[k] = j;
-                        v.push(q);
-                    }
-                }
+        for (k, a) in self.space.axes.iter().enumerate() {
+            if Some(k) == frozen {
+                continue;
             }
-        }
-        if wide {
-            for k in 0..axes.len() {
-                for l in 0..axes.len() {
-                    if k == l || !axes[k].ordered || !axes[l].ordered {
-                        continue;
-                    }
-                    for dl in [1, -1] {
-                        if dl == -1 && l < k {
-                            continue;
-                        }
-                        if let Some(q) = step(p, k, -1).and_then(|q| step(&q, l, dl)) {
-                            v.push(q);
-                        }
-                    }
-                }
+            let others: Vec<usize> = if a.ordered {
+                [p[k].wrapping_sub(1), p[k] + 1]
+                    .into_iter()
+                    .filter(|&j| j < a.values.len())
+                    .collect()
+            } else {
+                (0..a.values.len()).filter(|&j| j != p[k]).collect()
+            };
+            for j in others {
+                let mut q = p.clone();
+                q[k] = j;
+                v.push(q);
             }
         }
         v
     }
 
-    /// One improving move from `cur` among its neighbours, cheapest first.
-    fn improve(&mut self, cur: usize, cur_p: &Point, wide: bool) -> crate::Result<Option<Point>> {
-        let nb = self.neighbours(cur_p, wide);
+    /// One improving move from `p` among its neighbours, cheapest first.
+    fn improve(&mut self, p: &Point, frozen: Option<usize>) -> crate::Result<Option<Point>> {
+        let cur = self.index[p].expect("a built point");
+        let nb = self.neighbours(p, frozen);
         let idx = self.estimate_all(&nb);
         let here = self.rank(cur);
         let by_error = self.req.objective == Objective::Error;
@@ -327,26 +306,101 @@ impl<'a> Searcher<'a> {
         Ok(None)
     }
 
-    fn run(&mut self) -> crate::Result<()> {
-        let Some(mut p) = self.start()? else {
-            return Ok(());
-        };
+    /// Descends from `p` (within the error target) until no neighbour improves.
+    fn descend(&mut self, mut p: Point, frozen: Option<usize>) -> crate::Result<Point> {
         loop {
-            let cur = self.index[&p].expect("a judged point");
-            self.out.best = Some(cur);
-            self.status("descent", Some(cur));
-            if let Some(q) = self.improve(cur, &p, false)? {
-                p = q;
-                continue;
-            }
-            self.status("refinement", Some(cur));
-            match self.improve(cur, &p, true)? {
+            self.status("descent", self.index[&p]);
+            match self.improve(&p, frozen)? {
                 Some(q) => p = q,
-                None => return Ok(()),
+                None => return Ok(p),
             }
         }
     }
+
+    /// From `q` (which may miss the target), raises one ordered axis at a time, the one
+    /// whose step lowers the screened error most (`frozen` stays), until the target is met;
+    /// at most `REPAIR_STEPS` steps.
+    fn repair(&mut self, mut q: Point, frozen: usize) -> crate::Result<Option<Point>> {
+        for _ in 0..REPAIR_STEPS {
+            interrupt::check()?;
+            let Some(i) = self.estimate_all(std::slice::from_ref(&q))[0] else {
+                return Ok(None);
+            };
+            if self.judge(i)? {
+                return Ok(Some(q));
+            }
+            let ups: Vec<Point> = (0..q.len())
+                .filter(|&l| l != frozen && self.space.axes[l].ordered)
+                .filter(|&l| q[l] + 1 < self.space.axes[l].values.len())
+                .map(|l| {
+                    let mut r = q.clone();
+                    r[l] += 1;
+                    r
+                })
+                .collect();
+            let idx = self.estimate_all(&ups);
+            let mut best: Option<(f64, f64, Point)> = None;
+            for (r, i) in ups.into_iter().zip(idx) {
+                let Some(i) = i else { continue };
+                self.judge(i)?;
+                let c = &self.out.candidates[i];
+                let key = (c.screen_lsb.unwrap_or(f64::INFINITY), self.rank(i).1);
+                if best.as_ref().is_none_or(|b| key < (b.0, b.1)) {
+                    best = Some((key.0, key.1, r));
+                }
+            }
+            match best {
+                Some((_, _, r)) => q = r,
+                None => return Ok(None),
+            }
+        }
+        Ok(None)
+    }
+
+    /// Refinement: each ordered axis one or two steps down, the others repaired to the
+    /// target, a descent with that axis held, then a free one; the first that ends better
+    /// than `p`.
+    fn refine(&mut self, p: &Point) -> crate::Result<Option<Point>> {
+        let here = self.rank(self.index[p].expect("a built point"));
+        for k in 0..p.len() {
+            if !self.space.axes[k].ordered {
+                continue;
+            }
+            for d in 1..=2 {
+                if p[k] < d {
+                    continue;
+                }
+                let mut q = p.clone();
+                q[k] -= d;
+                self.status("refinement", self.index[p]);
+                let Some(r) = self.repair(q, k)? else {
+                    continue;
+                };
+                let r = self.descend(r, Some(k))?;
+                let r = self.descend(r, None)?;
+                if self.rank(self.index[&r].expect("a built point")) < here {
+                    return Ok(Some(r));
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    fn run(&mut self) -> crate::Result<()> {
+        let Some(p) = self.start()? else {
+            return Ok(());
+        };
+        let mut p = self.descend(p, None)?;
+        while let Some(q) = self.refine(&p)? {
+            p = q;
+        }
+        self.out.best = self.index[&p];
+        Ok(())
+    }
 }
+
+/// The most steps a repair takes (each raises one axis by one step).
+const REPAIR_STEPS: usize = 8;
 
 /// Searches one space for the best point meeting the requirement.
 pub fn search(

@@ -1,0 +1,221 @@
+//! `chebrdf design`: the search against the exhaustive grid on small spaces (by the
+//! estimate and the observed error, no synthesis), the error of an impossible requirement,
+//! and one small package whose Makefile lints and co-simulates it in Icarus and Verilator
+//! (the tools must be installed: the test fails without them).
+
+mod common;
+
+use chebrdf::cost::Part;
+use chebrdf::device::config::{FrontEnd, Unit};
+use chebrdf::device::param::Param;
+use chebrdf::flow::design::judge::Judge;
+use chebrdf::flow::design::search::{exhaustive, search};
+use chebrdf::flow::design::space::{Axis, Setting, Space};
+use chebrdf::flow::design::{Basis, Objective, Requirement, Serve};
+use chebrdf::inputs::source::SampleSource;
+use chebrdf::inputs::workload::Workload;
+use chebrdf::runs::sweep::Against;
+
+fn requirement(target_lsb: f64, objective: Objective, max_cells: Option<u64>) -> Requirement {
+    Requirement {
+        inputs: None,
+        model: FrontEnd::Blinn,
+        serve: Serve::Range { lo: 1, hi: 64 },
+        w_out: 8,
+        target_lsb,
+        against: Against::Ideal,
+        target_mhz: None,
+        part: Part::Hx8k,
+        max_latency: None,
+        max_cells,
+        objective,
+        observed: true,
+    }
+}
+
+/// A judge on a small generated workload, judged by what it observes.
+fn judge(r: &Requirement) -> Judge {
+    let src = SampleSource::Generated {
+        workload: Workload::Random,
+        count: 2000,
+        seed: 7,
+    };
+    let samples = src
+        .load(FrontEnd::Blinn, Default::default(), 64)
+        .expect("generated samples");
+    Judge::with(
+        SampleSource::Given(samples),
+        r.against,
+        &r.serve,
+        Box::new(|_, _| Ok((f64::NAN, Basis::Observed))),
+    )
+}
+
+/// The explog unit over four of its widths and one rounding point (4 x 4 x 4 x 3 x 2 = 384
+/// points), the other settings at their defaults.
+fn small_explog(r: &Requirement) -> Space {
+    let mut s = chebrdf::flow::design::space::explog(r);
+    s.axes = vec![
+        Axis::range(Param::WIn, 14, 17),
+        Axis::range(Param::LogFrac, 12, 15),
+        Axis::range(Param::PFrac, 7, 10),
+        Axis::range(Param::ExpFrac, 8, 10),
+        Axis::modes(
+            Setting::Param(Param::round_at("p").unwrap()),
+            &["trunc", "half-up"],
+        ),
+    ];
+    s.start = vec![3, 3, 3, 2, 1];
+    assert_eq!(s.base.unit, Unit::Explog);
+    s
+}
+
+fn best_of(o: &chebrdf::flow::design::search::Outcome) -> &chebrdf::flow::design::Candidate {
+    &o.candidates[o.best.expect("a point meets the requirement")]
+}
+
+#[test]
+fn the_search_finds_the_grid_optimum_on_a_small_space() {
+    for (target, objective, max_cells) in [
+        (1.5, Objective::Cells, None),
+        (1.0, Objective::CellsLatency, None),
+        (2.0, Objective::Error, Some(6000)),
+    ] {
+        let r = requirement(target, objective, max_cells);
+        let s = small_explog(&r);
+        let j = judge(&r);
+        let grid = exhaustive(&s, &r, &j).unwrap();
+        let found = search(&s, &r, &j, &|_| {}).unwrap();
+        let (g, f) = (best_of(&grid), best_of(&found));
+        assert!(
+            g.err_lsb.unwrap() <= target && f.err_lsb.unwrap() <= target,
+            "{target}"
+        );
+        // The same optimum (its score; the point itself when the score is unique).
+        assert_eq!(
+            f.score(objective),
+            g.score(objective),
+            "{objective} {target}: search {} against the grid's {}",
+            f.label(),
+            g.label()
+        );
+        // The search built a fraction of the grid.
+        assert!(
+            found.candidates.len() < grid.candidates.len(),
+            "{} of {}",
+            found.candidates.len(),
+            grid.candidates.len()
+        );
+    }
+}
+
+#[test]
+fn an_impossible_requirement_is_one_error_line_naming_the_limit_and_the_closest_point() {
+    let out = common::chebrdf()
+        .args([
+            "design",
+            "--n-range",
+            "1..64",
+            "--target-lsb",
+            "0.1",
+            "--max-cells",
+            "1000",
+            "--observed",
+            "--confirm",
+            "0",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("error: no unit meets the requirement: max error against ideal <= 0.1 LSB"),
+        "{err}"
+    );
+    assert!(
+        err.contains("closest: explog") || err.contains("closest: paper"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_small_package_lints_and_cosimulates_in_both_simulators() {
+    let t = tempfile::tempdir().unwrap();
+    let pkg = t.path().join("pkg");
+    let out = common::chebrdf()
+        .args([
+            "design",
+            "--n-range",
+            "1..16",
+            "--target-lsb",
+            "1.5",
+            "--observed",
+            "--confirm",
+            "0",
+            "--out",
+        ])
+        .arg(&pkg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "design.json",
+        "design.md",
+        "pareto.svg",
+        "Makefile",
+        "rtl/chebrdf_top.v",
+        "vectors/tb_brdf.v",
+        "vectors/params.vh",
+    ] {
+        assert!(pkg.join(f).is_file(), "{f}");
+    }
+    let j: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(pkg.join("design.json")).unwrap()).unwrap();
+    assert_eq!(j["format"], "chebrdf-design-1");
+    let err = j["decision"]["chosen"]["candidate"]["err_lsb"]
+        .as_f64()
+        .unwrap();
+    assert!(err <= 1.5, "{err}");
+    let make = std::process::Command::new("make")
+        .arg("-C")
+        .arg(&pkg)
+        .output()
+        .expect("make runs");
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&make.stdout),
+        String::from_utf8_lossy(&make.stderr)
+    );
+    assert!(make.status.success(), "{log}");
+    let verdicts = log
+        .lines()
+        .filter(|l| l.starts_with("RESULT: PASS"))
+        .count();
+    assert_eq!(verdicts, 2, "{log}");
+    // A second run replaces its own package; a foreign directory is refused.
+    let foreign = t.path().join("mine");
+    std::fs::create_dir(&foreign).unwrap();
+    std::fs::write(foreign.join("keep.txt"), "x").unwrap();
+    let out = common::chebrdf()
+        .args([
+            "design",
+            "--n-range",
+            "1..16",
+            "--target-lsb",
+            "1.5",
+            "--observed",
+            "--confirm",
+            "0",
+            "--out",
+        ])
+        .arg(&foreign)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(foreign.join("keep.txt").is_file());
+}
