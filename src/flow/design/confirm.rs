@@ -34,6 +34,8 @@ pub fn confirm(c: &Candidate, r: &Requirement, seed: u64) -> Result<Synthesised>
     let mut o = Options::new(r.part);
     o.transistors = false;
     o.seed = seed;
+    // Placed for the clock it must meet: nextpnr's timing-driven placement then works for it.
+    o.freq_mhz = r.target_mhz;
     // nextpnr places only what fits: a unit over the part's LUTs is placed stage by stage.
     o.per_stage = c.fails.contains(&super::Limit::Fit);
     // The ECP5 has no nextpnr here: resource counts only.

@@ -19,6 +19,7 @@ use crate::device::config::ArgMode;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Sample, Workload};
+use crate::runs::certify::{Certificate, CertifyOptions, certify};
 use crate::runs::sweep::{Against, errors};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -116,14 +117,42 @@ impl Judge {
     }
 }
 
-/// The certified bound over the served exponents. Until the certificate of issue 22 is in
-/// the library this is the screen, labelled observed.
-pub fn certified(_d: &Design, _served: &[u32]) -> crate::Result<(f64, Basis)> {
-    Ok((f64::NAN, Basis::Observed))
+/// The certified bound over the served exponents (`runs::certify`): the largest of the
+/// certificate's per-n bounds over them (an explog certificate covers every n up to its
+/// `n_max`; the served ones are what the requirement asks about).
+pub fn certified(d: &Design, served: &[u32]) -> crate::Result<(f64, Basis)> {
+    let c = certify(d, &CertifyOptions::default())?;
+    Ok((served_bound(&c, served), Basis::Certified))
 }
 
-/// The certificate of `d` as JSON, for design.json (none until the certificate is in the
-/// library).
-pub fn certificate_json(_d: &Design) -> crate::Result<Option<serde_json::Value>> {
-    Ok(None)
+fn served_bound(c: &Certificate, served: &[u32]) -> f64 {
+    let set: std::collections::HashSet<u32> = served.iter().copied().collect();
+    c.per_n
+        .iter()
+        .filter(|p| set.contains(&p.n))
+        .map(|p| p.certified_max_err_lsb)
+        .reduce(f64::max)
+        .unwrap_or(c.certified_max_err_lsb)
+}
+
+/// The certificate of `d` as JSON, for design.json, with the bound over the served
+/// exponents beside it.
+pub fn certificate_json(d: &Design, served: &[u32]) -> crate::Result<Option<serde_json::Value>> {
+    let c = certify(d, &CertifyOptions::default())?;
+    let mut v = serde_json::to_value(&c).expect("a certificate serialises");
+    if let Some(o) = v.as_object_mut() {
+        o.insert(
+            "served_max_err_lsb".into(),
+            serde_json::json!(served_bound(&c, served)),
+        );
+        // The per-n rows of an explog certificate run to n_max: keep the served ones.
+        if let Some(rows) = o.get_mut("per_n").and_then(|r| r.as_array_mut()) {
+            rows.retain(|r| {
+                r["n"]
+                    .as_u64()
+                    .is_some_and(|n| served.contains(&(n as u32)))
+            });
+        }
+    }
+    Ok(Some(v))
 }

@@ -155,7 +155,7 @@ pub fn write(
             files.push((format!("rtl/{name}"), read(&p)?));
         }
     }
-    let describe = crate::runs::sim::describe(&d);
+    let describe = crate::device::describe::short(&d);
     let top = super::wrapper::top(&params_vh, explog, &describe.replace('\n', " "))
         .map_err(DesignError::Requirement)?;
     files.push(("rtl/chebrdf_top.v".into(), top.into_bytes()));
@@ -166,7 +166,9 @@ pub fn write(
     files.push(("pareto.svg".into(), fig.svg()?));
     let est = estimate(&d, decision.requirement.part);
     let certificate = match c.basis {
-        Some(Basis::Certified) => super::judge::certificate_json(&d)?,
+        Some(Basis::Certified) => {
+            super::judge::certificate_json(&d, &decision.requirement.serve.exponents())?
+        }
         _ => None,
     };
     let mut names: Vec<String> = files.iter().map(|f| f.0.clone()).collect();

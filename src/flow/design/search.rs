@@ -1,13 +1,15 @@
 //! The search of one unit's space, and the exhaustive grid it is checked against.
 //!
 //! ```text
-//!   start: the unit's defaults; while they miss a hard limit (error, fit, clock), every
-//!          ordered axis one step up together (the widest point last)
+//!   start: the unit's defaults; while they miss the error target, every ordered axis
+//!          one step up together (the widest point last)
 //!   descend: the neighbours one step away on one axis (any value of a mode axis), each
 //!          built and estimated (in parallel); those that rank better, cheapest first, are
-//!          judged (screen, then bound) until one meets the hard limits: move there; repeat
-//!   refine: the same over pairs of axes (one down, another up) and steps of two; a move
-//!          found there goes back to descending; the end when neither improves
+//!          judged (screen, then bound) until one is within the target: move there; repeat
+//!   refine: each ordered axis one or two steps down, the others repaired (raised one step
+//!          at a time, the step that lowers the screened error most) until the target is
+//!          met, a descent with that axis held, then a free one; a better end is the new
+//!          point, and refinement starts again; the end when no axis gives one
 //! ```
 //!
 //! A point's rank is (how far it exceeds the part's capacity, the clock and the budgets
@@ -29,7 +31,7 @@ use std::collections::HashMap;
 pub struct Outcome {
     /// Every point built (valid configurations), in the order they were evaluated.
     pub candidates: Vec<Candidate>,
-    /// The best point meeting the hard limits (index in `candidates`), if any.
+    /// The best point within the error target (index in `candidates`), if any.
     pub best: Option<usize>,
     /// Points refused by `Design::new` (invalid combinations), and the first reason.
     pub invalid: usize,
@@ -428,7 +430,7 @@ pub fn search(
     Ok(s.out)
 }
 
-/// Every point of the space built and judged: the best meeting the hard limits, ranked as
+/// Every point of the space built and judged: the best within the error target, ranked as
 /// the search ranks (the reference the search is tested against; only for small spaces).
 pub fn exhaustive(space: &Space, req: &Requirement, judge: &Judge) -> crate::Result<Outcome> {
     let mut s = Searcher {

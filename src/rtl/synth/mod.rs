@@ -81,6 +81,9 @@ pub struct Options {
     pub place_and_route: bool,
     /// nextpnr's placer seed.
     pub seed: u64,
+    /// The clock nextpnr places for (`--freq`, timing-driven toward it); none: 1 MHz, so
+    /// that the placement is not steered and the Fmax is the netlist's as it falls.
+    pub freq_mhz: Option<f64>,
     /// Also place and route each pipeline stage alone (`stages.rs`).
     pub per_stage: bool,
     /// Copy the work directory (scripts, netlist, logs, reports) here.
@@ -95,6 +98,7 @@ impl Options {
             transistors: true,
             place_and_route: true,
             seed: 1,
+            freq_mhz: None,
             per_stage: false,
             keep: None,
         }
@@ -547,7 +551,9 @@ fn nextpnr(
             .arg(netlist)
             .arg("--report")
             .arg(report)
-            .args(["--freq", "1", "--seed", &opts.seed.to_string(), "-q"]),
+            .arg("--freq")
+            .arg(opts.freq_mhz.map_or("1".to_string(), |f| format!("{f}")))
+            .args(["--seed", &opts.seed.to_string(), "-q"]),
         log,
     )?;
     if o.status.success() {
