@@ -30,6 +30,9 @@ pub const SCREEN_SAMPLES: u64 = 20_000;
 /// The figure a point is judged by, and how it was obtained.
 pub type Bound = dyn Fn(&Design, &[u32]) -> crate::Result<(f64, Basis)> + Sync;
 
+/// The samples of one argument mode, ROM kind (a set or not) and `n_max`.
+type SampleKey = (ArgMode, bool, u32);
+
 /// The judge of one requirement: the samples (per argument mode and ROM kind, loaded
 /// once each) and the bound.
 pub struct Judge {
@@ -37,7 +40,7 @@ pub struct Judge {
     against: Against,
     served: Vec<u32>,
     bound: Box<Bound>,
-    samples: Mutex<HashMap<(ArgMode, bool, u32), Arc<Vec<Sample>>>>,
+    samples: Mutex<HashMap<SampleKey, Arc<Vec<Sample>>>>,
 }
 
 impl Judge {

@@ -44,6 +44,9 @@ pub struct Outcome {
 /// Progress: a line of status (points tried, best so far).
 pub type Progress<'a> = dyn Fn(&str) + Sync + 'a;
 
+/// A point built and estimated (with whether it fits the part), or why it is invalid.
+type Built = std::result::Result<(Candidate, bool), String>;
+
 /// The relative excess of a point over the budgets, the part and the clock (0 within them).
 fn excess(c: &Candidate, r: &Requirement) -> f64 {
     let mut e = c.fit_excess;
@@ -66,7 +69,7 @@ fn cheap_fails(c: &Candidate, r: &Requirement, fits: bool) -> Vec<Limit> {
         f.push(Limit::Fit);
     }
     if let Some(t) = r.target_mhz
-        && !(c.fmax_mhz >= t * (1.0 - 1e-9))
+        && c.fmax_mhz < t * (1.0 - 1e-9)
     {
         f.push(Limit::Clock);
     }
@@ -101,7 +104,7 @@ impl<'a> Searcher<'a> {
             v.dedup();
             v
         };
-        let built: Vec<(Point, std::result::Result<(Candidate, bool), String>)> = fresh
+        let built: Vec<(Point, Built)> = fresh
             .into_par_iter()
             .map(|p| {
                 let r = self.build(&p);
@@ -126,7 +129,7 @@ impl<'a> Searcher<'a> {
         pts.iter().map(|p| self.index[p]).collect()
     }
 
-    fn build(&self, p: &Point) -> std::result::Result<(Candidate, bool), String> {
+    fn build(&self, p: &Point) -> Built {
         let cfg = self.space.config(p);
         let d = Design::new(&cfg).map_err(|e| e.to_string())?;
         let e = estimate(&d, self.req.part);
