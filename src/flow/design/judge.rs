@@ -40,6 +40,8 @@ pub struct Judge {
     against: Against,
     served: Vec<u32>,
     bound: Box<Bound>,
+    /// Whether the bound costs more than a screen (the certificate).
+    costly: bool,
     samples: Mutex<HashMap<SampleKey, Arc<Vec<Sample>>>>,
 }
 
@@ -64,7 +66,14 @@ impl Judge {
         } else {
             Box::new(certified)
         };
-        Judge::with(source, r.against, &r.serve, bound)
+        let mut j = Judge::with(source, r.against, &r.serve, bound);
+        j.costly = !(r.observed || r.against == Against::Algorithm);
+        j
+    }
+
+    /// Whether the bound costs more than a screen (the search then runs on the screen).
+    pub fn costly(&self) -> bool {
+        self.costly
     }
 
     /// A judge with its own samples and bound (tests).
@@ -74,6 +83,7 @@ impl Judge {
             against,
             served: serve.exponents(),
             bound,
+            costly: false,
             samples: Mutex::new(HashMap::new()),
         }
     }

@@ -272,7 +272,11 @@ fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
         }
         .max(0.0)
     };
-    let judged = all.iter().filter(|c| c.screen_lsb.is_some());
+    // Points whose error is known to be within the target or not (a screen within it
+    // without a bound says nothing).
+    let judged = all
+        .iter()
+        .filter(|c| c.err_lsb.is_some() || c.fails.contains(&Limit::Error));
     let closest = judged.min_by(|a, b| {
         let ka = (
             a.fails.len(),

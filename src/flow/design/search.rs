@@ -89,6 +89,12 @@ struct Searcher<'a> {
     progress: &'a Progress<'a>,
     index: HashMap<Point, Option<usize>>,
     out: Outcome,
+    /// The largest screen a point may have to count as within the target.
+    limit: f64,
+    /// Whether judging computes the bound (else the screen alone decides).
+    certify: bool,
+    /// Bounds the current phase may still compute.
+    bounds_left: usize,
 }
 
 impl<'a> Searcher<'a> {
@@ -159,35 +165,64 @@ impl<'a> Searcher<'a> {
         ))
     }
 
-    /// Judges candidate `i` (once): the screen, then the bound if the screen meets the
-    /// target. Whether it meets the hard limits.
+    /// Judges candidate `i`: its screen (once), then, when the search certifies and the
+    /// screen is within the limit, its bound (once). Whether it counts as within the target
+    /// in the current phase (by the screen alone while the search runs on the surrogate).
     fn judge(&mut self, i: usize) -> crate::Result<bool> {
-        let c = &self.out.candidates[i];
-        if c.screen_lsb.is_none() {
-            let d = Design::new(&c.config)?;
+        if self.out.candidates[i].screen_lsb.is_none() {
+            let d = Design::new(&self.out.candidates[i].config)?;
             let s = self.judge.screen(&d)?;
             self.out.screened += 1;
-            let mut bound = None;
-            if s <= self.req.target_lsb {
-                bound = Some(self.judge.bound(&d, s)?);
-                self.out.bounded += 1;
-            }
             let c = &mut self.out.candidates[i];
             c.screen_lsb = Some(s);
-            match bound {
-                Some((b, basis)) => {
-                    c.err_lsb = Some(b);
-                    c.basis = Some(basis);
-                    if b > self.req.target_lsb {
-                        c.fails.push(Limit::Error);
-                    }
-                }
-                None => c.fails.push(Limit::Error),
+            if s > self.req.target_lsb {
+                c.fails.push(Limit::Error);
+                c.fails.sort();
             }
-            c.fails.sort();
         }
         let c = &self.out.candidates[i];
-        Ok(c.err_lsb.is_some() && !c.fails.contains(&Limit::Error))
+        let s = c.screen_lsb.expect("screened above");
+        if s > self.limit.min(self.req.target_lsb) {
+            return Ok(false);
+        }
+        if c.err_lsb.is_none() {
+            if !self.certify {
+                return Ok(true);
+            }
+            if self.bounds_left == 0 {
+                return Ok(false);
+            }
+            self.bounds_left -= 1;
+            let d = Design::new(&c.config)?;
+            let (b, basis) = self.judge.bound(&d, s)?;
+            self.out.bounded += 1;
+            let c = &mut self.out.candidates[i];
+            c.err_lsb = Some(b);
+            c.basis = Some(basis);
+            if b > self.req.target_lsb {
+                c.fails.push(Limit::Error);
+                c.fails.sort();
+            }
+        }
+        let c = &self.out.candidates[i];
+        Ok(c.err_lsb.is_some_and(|b| b <= self.req.target_lsb))
+    }
+
+    /// The bound of a point within the screen limit (computed now if the surrogate phase
+    /// skipped it): whether it is within the target.
+    fn certified(&mut self, p: &Point) -> crate::Result<bool> {
+        let (certify, left, limit) = (self.certify, self.bounds_left, self.limit);
+        self.certify = true;
+        self.bounds_left = self.bounds_left.max(1);
+        self.limit = self.req.target_lsb;
+        let ok = match self.index[p] {
+            Some(i) => self.judge(i)?,
+            None => false,
+        };
+        self.certify = certify;
+        self.bounds_left = left.saturating_sub(1);
+        self.limit = limit;
+        Ok(ok)
     }
 
     fn rank(&self, i: usize) -> (f64, f64) {
@@ -391,18 +426,79 @@ impl<'a> Searcher<'a> {
         Ok(None)
     }
 
-    fn run(&mut self) -> crate::Result<()> {
+    /// Start, descend, refine: the best point under the current judging.
+    fn local(&mut self) -> crate::Result<Option<Point>> {
         let Some(p) = self.start()? else {
-            return Ok(());
+            return Ok(None);
         };
         let mut p = self.descend(p, None)?;
         while let Some(q) = self.refine(&p)? {
             p = q;
         }
-        self.out.best = self.index[&p];
+        Ok(Some(p))
+    }
+
+    fn better(&self, a: Option<Point>, b: Point) -> Option<Point> {
+        match a {
+            Some(a)
+                if self.rank(self.index[&a].expect("built"))
+                    <= self.rank(self.index[&b].expect("built")) =>
+            {
+                Some(a)
+            }
+            _ => Some(b),
+        }
+    }
+
+    /// With a cheap bound (observed), or for the error objective, the search judges every
+    /// point by its bound. With the certificate (seconds a point) it runs on the screen as a
+    /// surrogate: the best point by the screen is certified; if its bound misses the
+    /// target, the screen's limit is lowered by the gap between the two and the search
+    /// runs again (at most `SURROGATE_ROUNDS` times). A final descent by the certificate
+    /// (at most `POLISH_BOUNDS` bounds) takes back what the lowered limit gave away.
+    fn run(&mut self) -> crate::Result<()> {
+        if !self.judge.costly() || self.req.objective == Objective::Error {
+            self.certify = true;
+            self.out.best = match self.local()? {
+                Some(p) => self.index[&p],
+                None => None,
+            };
+            return Ok(());
+        }
+        let target = self.req.target_lsb;
+        let mut best: Option<Point> = None;
+        self.certify = false;
+        for _ in 0..SURROGATE_ROUNDS {
+            let Some(p) = self.local()? else { break };
+            let i = self.index[&p].expect("built");
+            if self.certified(&p)? {
+                best = self.better(best, p);
+                break;
+            }
+            let c = &self.out.candidates[i];
+            let gap = c.err_lsb.unwrap_or(target) - c.screen_lsb.unwrap_or(0.0);
+            let limit = (target - gap).min(self.limit - 0.05 * target);
+            if limit <= 0.0 {
+                break;
+            }
+            self.limit = limit;
+        }
+        self.limit = target;
+        self.certify = true;
+        self.bounds_left = POLISH_BOUNDS;
+        let p = match best {
+            Some(b) => Some(self.descend(b, None)?),
+            None => self.start()?.map(|p| self.descend(p, None)).transpose()?,
+        };
+        self.out.best = p.and_then(|p| self.index[&p]);
         Ok(())
     }
 }
+
+/// Rounds of the surrogate search (each a start, descent and refinement on the screen).
+const SURROGATE_ROUNDS: usize = 4;
+/// Bounds the final descent by the certificate may compute.
+const POLISH_BOUNDS: usize = 200;
 
 /// The most steps a repair takes (each raises one axis by one step).
 const REPAIR_STEPS: usize = 8;
@@ -420,6 +516,9 @@ pub fn search(
         judge,
         progress,
         index: HashMap::new(),
+        limit: req.target_lsb,
+        certify: true,
+        bounds_left: usize::MAX,
         out: Outcome {
             candidates: vec![],
             best: None,
@@ -442,6 +541,9 @@ pub fn exhaustive(space: &Space, req: &Requirement, judge: &Judge) -> crate::Res
         judge,
         progress: &|_| {},
         index: HashMap::new(),
+        limit: req.target_lsb,
+        certify: true,
+        bounds_left: usize::MAX,
         out: Outcome {
             candidates: vec![],
             best: None,
