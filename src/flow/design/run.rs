@@ -268,7 +268,7 @@ fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
             Limit::Cells => c.cells as f64 / r.max_cells.unwrap_or(1).max(1) as f64 - 1.0,
             Limit::Latency => c.latency as f64 / r.max_latency.unwrap_or(1).max(1) as f64 - 1.0,
             Limit::Clock => r.target_mhz.unwrap_or(0.0) / c.fmax_mhz - 1.0,
-            Limit::Fit => 1.0,
+            Limit::Fit => c.fit_excess,
         }
         .max(0.0)
     };
