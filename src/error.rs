@@ -19,6 +19,10 @@ pub enum Error {
         line: usize,
         msg: String,
     },
+    /// Codes or float inputs handed to the bit-true model from another language
+    /// (`interop`) that the unit's ports or the CLI's inputs checks refuse.
+    #[error("inputs: {0}")]
+    Ports(String),
     /// A numeric procedure (coefficient fit, interval search) did not reach its target.
     #[error("coefficients for n = {n}: {msg}")]
     Coeffs { n: u32, msg: String },

@@ -17,6 +17,8 @@
 //! * [`rtl`]: the bridge to the Verilog (vectors, co-simulation, synthesis, bench);
 //! * [`study`]: the comparison with other methods, the report, renders;
 //! * [`flow`]: flows over all of the above (`design`: from a requirement to an RTL package);
+//! * [`interop`]: the bit-true model on rows of port codes, as the Python package and the
+//!   C ABI (`bindings/`) call it;
 //! * [`io`]: atomic output files and plots.
 
 pub mod cost;
@@ -25,6 +27,7 @@ pub mod error;
 pub mod flow;
 pub mod hw;
 pub mod inputs;
+pub mod interop;
 pub mod io;
 pub mod models;
 pub mod rtl;

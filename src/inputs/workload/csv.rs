@@ -292,16 +292,7 @@ impl<R: BufRead> CsvRows<R> {
         for (&col, &field) in columns.iter().zip(&fields) {
             let v =
                 parse_finite(field).map_err(|m| self.err(line, format!("column `{col}`: {m}")))?;
-            let range = if col == "n" {
-                match &self.n_set {
-                    Some(set) => check_exp_in_set(v, set, self.any_n),
-                    None => check_exp(v, self.n_max, self.any_n),
-                }
-            } else if col == "x" {
-                check_range(v, 0.0, 2.0, true, " radians")
-            } else {
-                check_range(v, -2.0, 2.0, true, "")
-            };
+            let range = check_field(col, v, self.n_max, self.n_set.as_deref(), self.any_n);
             range.map_err(|m| self.err(line, format!("column `{col}`: `{field}` {m}")))?;
             values.push(v);
         }
@@ -360,6 +351,29 @@ fn parse_finite(field: &str) -> std::result::Result<f64, String> {
         Ok(_) => Err(format!("`{field}` is not finite")),
         Err(_) if field.is_empty() => Err("empty field is not a number".into()),
         Err(_) => Err(format!("`{field}` is not a number")),
+    }
+}
+
+/// Checks one value of column `col` (`n`, `x` or a vector component) as an inputs row's
+/// field is checked; the error is the text after the field (`is outside [-2, 2]`). The
+/// bindings (`interop`) check float arrays with it, so that they refuse what the CLI refuses.
+pub fn check_field(
+    col: &str,
+    v: f64,
+    n_max: u32,
+    n_set: Option<&[u32]>,
+    any_n: bool,
+) -> std::result::Result<(), String> {
+    if !v.is_finite() {
+        return Err("is not finite".into());
+    }
+    match col {
+        "n" => match n_set {
+            Some(set) => check_exp_in_set(v, set, any_n),
+            None => check_exp(v, n_max, any_n),
+        },
+        "x" => check_range(v, 0.0, 2.0, true, " radians"),
+        _ => check_range(v, -2.0, 2.0, true, ""),
     }
 }
 

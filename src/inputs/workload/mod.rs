@@ -30,7 +30,7 @@ mod csv;
 mod generator;
 mod hard;
 
-pub use csv::{CsvRows, csv_fields, csv_header, parse_csv, read_csv};
+pub use csv::{CsvRows, check_field, csv_fields, csv_header, parse_csv, read_csv};
 pub use generator::{Generator, SPHERE_EXPONENTS, SPHERE_VIEW, sphere_light};
 pub use hard::hard_cases;
 
