@@ -21,7 +21,7 @@ use crate::hw::fixed_point::Format;
 use crate::inputs::workload::{Sample, check_field};
 use crate::models::fast::{Fast, FastOut, Kernel};
 use crate::models::{golden, ideal};
-use crate::rtl::export::{Counts, is_vector_manifest, params_vh};
+use crate::rtl::export::{Counts, Manifest, is_vector_manifest, params_vh};
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -81,12 +81,7 @@ impl Model {
             msg,
         };
         if is_vector_manifest(text) {
-            let v: serde_json::Value =
-                serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
-            let cfg = v
-                .get("config")
-                .ok_or_else(|| err("the manifest has no `config` object".into()))?;
-            return serde_json::from_value(cfg.clone()).map_err(|e| err(e.to_string()));
+            return Manifest::from_json(text).map(|m| m.config).map_err(err);
         }
         Config::from_json_str(text).map_err(err)
     }

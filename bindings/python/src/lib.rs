@@ -425,7 +425,7 @@ impl Unit {
     fn __repr__(&self) -> String {
         format!(
             "chebrdf.Unit({})",
-            chebrdf::rtl::export::describe(self.m.design())
+            chebrdf::device::describe::every_setting(self.m.design())
         )
     }
 }
