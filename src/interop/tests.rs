@@ -130,7 +130,7 @@ fn quantise_rounds_half_even_and_checks_like_the_cli() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("row 0, column `nx`: `2.5` is outside [-2, 2]"),
+        e.contains("row 0, column `nx`: `2.5` is outside [-2, 2)"),
         "{e}"
     );
     let e = m
