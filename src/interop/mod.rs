@@ -14,7 +14,7 @@
 //! Every code is checked against its port's format before it reaches the model: a row the
 //! RTL's ports could not carry is an error ([`Error::Ports`]), never a silent wrap.
 
-use crate::device::config::{ArgMode, Config, FrontEnd};
+use crate::device::config::{Config, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::hw::fixed_point::Format;
@@ -61,7 +61,7 @@ impl Model {
         let design = Design::new(cfg)?;
         let fast = Fast::new(&design);
         let shape = match (design.cfg.arg, design.cfg.model) {
-            (ArgMode::Core, _) if design.explog.is_none() => Shape::Core,
+            _ if !design.has_vectors() => Shape::Core,
             (_, FrontEnd::Blinn) => Shape::Blinn,
             (_, FrontEnd::Phong) => Shape::Phong,
         };
@@ -162,8 +162,8 @@ impl Model {
         let p = self.ports().len();
         if i + 1 == p {
             Format::unsigned(self.design.w_n(), 0)
-        } else if self.shape == Shape::Core {
-            self.design.fmt.x
+        } else if let Some(x) = self.design.x_port() {
+            x
         } else {
             self.design.fmt.vin
         }
@@ -271,11 +271,7 @@ impl Model {
     fn fill(&self, rows: &[i64], buf: &mut Vec<Input>) -> Result<()> {
         buf.clear();
         let p = self.ports().len();
-        let f = if self.shape == Shape::Core {
-            self.design.fmt.x
-        } else {
-            self.design.fmt.vin
-        };
+        let f = self.design.x_port().unwrap_or(self.design.fmt.vin);
         let (lo, hi) = (f.min_raw(), f.max_raw());
         let n_max = (1u64 << self.design.w_n()) - 1;
         let ok = |row: &[i64]| {

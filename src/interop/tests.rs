@@ -1,5 +1,5 @@
 use super::*;
-use crate::device::config::Unit;
+use crate::device::config::{ArgMode, Unit};
 use rand::{Rng, SeedableRng};
 
 fn model(cfg: Config) -> Model {
