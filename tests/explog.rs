@@ -165,3 +165,191 @@ fn the_other_units_settings_are_errors() {
         );
     }
 }
+
+/// docs/vectors.md's `requant` of a sum `v` of `from` fraction bits to `to` fraction bits
+/// in a `w`-bit signed field: rounding `mode` (0 trunc, 1 half-up, 2 half-even) off the
+/// `from - to` dropped bits (a left shift when negative), then saturation.
+fn doc_requant(v: i64, from: i64, to: i64, w: i64, mode: i64) -> i64 {
+    let k = from - to;
+    let r = if k <= 0 {
+        v << -k
+    } else {
+        let half = 1i64 << (k - 1);
+        match mode {
+            0 => v >> k,
+            1 => (v + half) >> k,
+            _ => (v + half - 1 + ((v >> k) & 1)) >> k,
+        }
+    };
+    r.clamp(-(1i64 << (w - 1)), (1i64 << (w - 1)) - 1)
+}
+
+/// A segment table read from its `.hex` file: `(a, b, c)` per line, the fields two's
+/// complement of `w_a | w_b | w_c` bits, most significant first.
+fn doc_table(path: &std::path::Path, w: [i64; 3]) -> Vec<[i64; 3]> {
+    let sext = |v: i64, bits: i64| (v << (64 - bits)) >> (64 - bits);
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let word = u128::from_str_radix(l, 16).unwrap();
+            let c = (word & ((1 << w[2]) - 1)) as i64;
+            let b = ((word >> w[2]) & ((1 << w[1]) - 1)) as i64;
+            let a = ((word >> (w[1] + w[2])) & ((1 << w[0]) - 1)) as i64;
+            [sext(a, w[0]), sext(b, w[1]), sext(c, w[2])]
+        })
+        .collect()
+}
+
+/// The explog unit as docs/vectors.md ("Explog sets") states it, from `d` on, written apart
+/// from the model from nothing but an exported set's params.vh and its two tables, on every
+/// configuration where a table's Horner step keeps more fraction bits than its coefficients
+/// (`F_<pre>_T > <pre>_FC`: `--w-d 24`, `--log-frac 18`, `--p-frac 14`), where the documented
+/// shifts differ from the plain `FR`: every d code of a stride over `[-64 LSB, 1 + 64 LSB]`
+/// and exponents across the range, output for output against the model (`Design::eval`).
+#[test]
+fn the_documented_explog_formulas_hold_where_f_t_is_not_fc() {
+    let t = tempfile::tempdir().unwrap();
+    let configs: [&[&str]; 5] = [
+        &[],
+        &["--w-d", "24"],
+        &["--log-frac", "18"],
+        &["--p-frac", "14"],
+        &[
+            "--p-frac",
+            "15",
+            "--rounding",
+            "half-even",
+            "--model",
+            "phong",
+        ],
+    ];
+    for (i, args) in configs.iter().enumerate() {
+        let dir = t.path().join(format!("s{i}"));
+        let mut a = vec!["export", "--unit", "explog", "--count", "10", "--out"];
+        a.push(dir.to_str().unwrap());
+        a.extend_from_slice(args);
+        let o = common::chebrdf().args(&a).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let params: std::collections::HashMap<String, i64> =
+            std::fs::read_to_string(dir.join("params.vh"))
+                .unwrap()
+                .lines()
+                .filter_map(|l| l.strip_prefix("localparam integer "))
+                .map(|r| {
+                    let (n, v) = r.split_once('=').unwrap();
+                    let v = v.split(';').next().unwrap().trim().parse().unwrap();
+                    (n.trim().to_string(), v)
+                })
+                .collect();
+        let p = |n: &str| *params.get(n).unwrap_or_else(|| panic!("{n}"));
+        let differs = p("F_LOG_T") != p("LOG_FC") || p("F_EXP_T") != p("EXP_FC");
+        assert_eq!(differs, i > 0, "{args:?}: F_T against FC");
+        let log = doc_table(
+            &dir.join("log_rom.hex"),
+            [p("LOG_W_A"), p("LOG_W_B"), p("LOG_W_C")],
+        );
+        let exp = doc_table(
+            &dir.join("exp_rom.hex"),
+            [p("EXP_W_A"), p("EXP_W_B"), p("EXP_W_C")],
+        );
+        // Horner's two steps of one table, as documented: t drops FR + FC - F_T bits, the
+        // second step aligns c by FR + F_T - FC and drops FR + F_T - F_y.
+        let horner = |w: [i64; 3], r: i64, pre: &str, fy: i64, wy: i64, mode: i64| {
+            let (fr, fc, ft) = (
+                p(&format!("{pre}_FR")),
+                p(&format!("{pre}_FC")),
+                p(&format!("F_{pre}_T")),
+            );
+            let t = doc_requant(
+                w[0] * r + (w[1] << fr),
+                fr + fc,
+                ft,
+                p(&format!("W_{pre}_T")),
+                mode,
+            );
+            doc_requant(t * r + (w[2] << (fr + ft - fc)), fr + ft, fy, wy, mode)
+        };
+        let fd = p("F_D");
+        let documented = |dc: i64, n: i64| -> i64 {
+            // 1. log_norm
+            let back = dc <= 0;
+            let mut c = if back { 1 } else { dc.min(1 << fd) };
+            let mut k = 0;
+            for s in [16, 8, 4, 2, 1] {
+                if s <= fd && c < 1 << (fd + 1 - s) {
+                    c <<= s;
+                    k += s;
+                }
+            }
+            let (fr, seg_bits) = (p("LOG_FR"), p("LOG_SEG_BITS"));
+            let seg = ((c >> fr) & ((1 << seg_bits) - 1)) as usize;
+            let r = c & ((1 << fr) - 1);
+            // 2, 3. log_t, log_l; L = l - k 2^F_L
+            let l = horner(log[seg], r, "LOG", p("F_LOG_L"), p("W_LOG_L"), p("R_LOG"));
+            let big_l = l - (k << p("F_L"));
+            // 4. mul_n
+            let bad = n == 0 || n > p("N_MAX");
+            let i_max = p("I_MAX");
+            let prod = (big_l * n).max(-(i_max + 1) << p("F_L"));
+            let pp = doc_requant(prod, p("F_L"), p("F_P"), p("W_P"), p("R_P"));
+            // 5. exp_t
+            let i = -(pp >> p("F_P"));
+            let beyond = i > i_max;
+            let (efr, eseg_bits) = (p("EXP_FR"), p("EXP_SEG_BITS"));
+            let seg = ((pp >> efr) & ((1 << eseg_bits) - 1)) as usize;
+            let r = pp & ((1 << efr) - 1);
+            // 6. exp_y
+            let e = horner(exp[seg], r, "EXP", p("F_EXP_E"), p("W_EXP_E"), p("R_EXP"));
+            let y = doc_requant(
+                e << (i_max - i.min(i_max)),
+                p("F_EXP_E") + i_max,
+                p("W_OUT"),
+                p("W_EXP_Y"),
+                p("R_OUT"),
+            );
+            if back || bad || beyond {
+                0
+            } else {
+                y.clamp(0, (1 << p("W_OUT")) - 1)
+            }
+        };
+        let mut cfg = Config {
+            unit: Unit::Explog,
+            ..Config::default()
+        };
+        for pair in args.chunks(2) {
+            let v = pair[1];
+            match pair[0] {
+                "--w-d" => cfg.w_d = Some(v.parse().unwrap()),
+                "--log-frac" => cfg.log_frac = Some(v.parse().unwrap()),
+                "--p-frac" => cfg.p_frac = Some(v.parse().unwrap()),
+                "--rounding" => {
+                    cfg.rounding = chebrdf::device::config::RoundingPoints::all(v.parse().unwrap())
+                }
+                "--model" => cfg.model = v.parse().unwrap(),
+                other => panic!("{other}"),
+            }
+        }
+        let d = Design::new(&cfg).unwrap();
+        assert_eq!(d.fmt.d.frac_bits as i64, fd, "{args:?}");
+        let (lo, hi) = (-64, (1i64 << fd) + 64);
+        let stride = ((hi - lo) / 20_000).max(1) | 1;
+        let mut checked = 0;
+        for dc in (lo..=hi).step_by(stride as usize).chain([0, 1, 1 << fd]) {
+            for n in [1, 2, 3, 17, 100, 255, 999, 1000, 0, 1001] {
+                let Some(input) = chebrdf::runs::verify::input_for_d(&d, dc, n) else {
+                    continue;
+                };
+                let model = d.eval(&input).out;
+                assert_eq!(
+                    model,
+                    documented(dc, n as i64),
+                    "{args:?}: d code {dc}, n {n}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 100_000, "{args:?}: {checked} points");
+    }
+}

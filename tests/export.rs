@@ -746,3 +746,119 @@ fn the_manifest_reads_back_as_written() {
         assert!(e.contains(why), "{e}");
     }
 }
+
+/// The `parameter integer NAME = V` defaults in the `#( ... )` header of `module` in `file`.
+fn rtl_defaults(file: &str, module: &str) -> Vec<(String, i64)> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("rtl_model")
+        .join(file);
+    let text = String::from_utf8(read(&path)).unwrap();
+    let start = text
+        .find(&format!("module {module} #("))
+        .unwrap_or_else(|| panic!("no module {module} in {file}"));
+    let mut out = Vec::new();
+    for line in text[start..].lines().skip(1) {
+        let l = line.trim();
+        if l.starts_with(')') {
+            break;
+        }
+        let Some(rest) = l.strip_prefix("parameter integer ") else {
+            continue;
+        };
+        let (name, v) = rest.split_once('=').unwrap();
+        // A default written as an expression (`N_WORDS = N_MAX`) follows the one it names.
+        if let Ok(v) = v.trim().split([',', ' ']).next().unwrap().parse() {
+            out.push((name.trim().to_string(), v));
+        }
+    }
+    assert!(out.len() > 20, "{file}: {} parameters read", out.len());
+    out
+}
+
+/// A user who instantiates `brdf_unit` or `brdf_explog` without parameters gets the default
+/// configuration of that unit: every default in the module's header that params.vh names
+/// is the value `chebrdf export` (no flags but `--unit`) writes there.
+#[test]
+fn the_rtl_tops_default_to_the_default_configurations() {
+    let t = tempfile::tempdir().unwrap();
+    for (unit, file, module) in [
+        ("paper", "brdf_unit.v", "brdf_unit"),
+        ("explog", "brdf_explog.v", "brdf_explog"),
+    ] {
+        let dir = t.path().join(unit);
+        export_ok(&dir, &["--unit", unit, "--count", "10"]);
+        let mut named = 0;
+        for (name, v) in rtl_defaults(file, module) {
+            let text = String::from_utf8(read(&dir.join("params.vh"))).unwrap();
+            if !text.contains(&format!("localparam integer {name} ")) {
+                continue;
+            }
+            named += 1;
+            assert_eq!(v, param(&dir, &name), "{module}: default of {name}");
+        }
+        assert!(named > 20, "{module}: {named} defaults compared");
+    }
+}
+
+/// Every `parameter` name in the `#( ... )` header of `module` in `file`.
+fn rtl_parameter_names(file: &str, module: &str) -> Vec<String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("rtl_model")
+        .join(file);
+    let text = String::from_utf8(read(&path)).unwrap();
+    let start = text.find(&format!("module {module} #(")).unwrap();
+    let mut out = Vec::new();
+    for line in text[start..].lines().skip(1) {
+        let l = line.trim();
+        if l.starts_with(')') {
+            break;
+        }
+        let Some(rest) = l.strip_prefix("parameter ") else {
+            continue;
+        };
+        let before_eq = rest.split('=').next().unwrap();
+        out.push(before_eq.split_whitespace().last().unwrap().to_string());
+    }
+    out
+}
+
+/// docs/vectors.md's lists "Which names are parameters of `brdf_unit`" and "... of
+/// `brdf_explog`" name exactly the parameters of each RTL top (the cuts' `CUT_*`/`DEPTH_*`,
+/// the `*_FILE` paths and an exponent set's `N_WORDS`/`N_BASE` are documented apart).
+#[test]
+fn the_documented_parameter_lists_are_the_rtl_tops() {
+    let docs = String::from_utf8(read(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/vectors.md"),
+    ))
+    .unwrap();
+    for (file, module) in [
+        ("brdf_unit.v", "brdf_unit"),
+        ("brdf_explog.v", "brdf_explog"),
+    ] {
+        let head = format!("Which names are **parameters of `{module}`**:");
+        let at = docs
+            .find(&head)
+            .unwrap_or_else(|| panic!("docs/vectors.md: no list for {module}"));
+        let list = &docs[at + head.len()..];
+        let list = &list[..list.find("(and").unwrap()];
+        let mut documented: Vec<String> = list
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect();
+        let mut rtl: Vec<String> = rtl_parameter_names(file, module)
+            .into_iter()
+            .filter(|n| {
+                !n.starts_with("CUT_")
+                    && !n.starts_with("DEPTH_")
+                    && !n.ends_with("_FILE")
+                    && n != "N_WORDS"
+                    && n != "N_BASE"
+            })
+            .collect();
+        documented.sort();
+        rtl.sort();
+        assert_eq!(documented, rtl, "{module}");
+    }
+}

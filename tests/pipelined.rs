@@ -1,7 +1,8 @@
 //! Pipelining to a clock (`--target-mhz`, SPEC section 11) on the command line: the
 //! estimate meets the clock with a longer latency and the same interval, each stage's
 //! sub-stage paths fit the period (a bound computed here from the clock, not read back),
-//! the vector set carries the cuts, and a clock the parts cannot reach is refused.
+//! the vector set carries the cuts (also where the clock needs none), and a clock the parts
+//! cannot reach is refused.
 
 mod common;
 
@@ -79,6 +80,73 @@ fn an_export_of_a_pipelined_unit_carries_its_cuts() {
     assert!(!p.contains("CUT_") && !p.contains("DEPTH_"));
     let m = std::fs::read_to_string(plain.join("manifest.json")).unwrap();
     assert!(!m.contains("cuts") && !m.contains("target_mhz"));
+}
+
+/// A clock every stage meets without a cut (`--target-mhz 5`) still makes a pipelined set:
+/// params.vh defines CHEBRDF_CUTS with every `CUT_*` 0 and every `DEPTH_*` 1, the manifest
+/// lists `cuts` (one register a stage: the latency is the stage count), and the RTL passes
+/// it (Icarus), for both units.
+#[test]
+fn a_clock_that_needs_no_cut_still_writes_the_cuts() {
+    let dir = TempDir::new().unwrap();
+    for unit in ["paper", "explog"] {
+        let out = dir.path().join(unit);
+        let st = chebrdf()
+            .args([
+                "export",
+                "--target-mhz",
+                "5",
+                "--count",
+                "40",
+                "--unit",
+                unit,
+            ])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+                .unwrap();
+        let cuts = m["cuts"].as_array().expect("cuts in the manifest");
+        assert!(cuts.iter().all(|c| c["depth"] == 1), "{unit}: {cuts:?}");
+        assert_eq!(m["latency"].as_u64().unwrap(), cuts.len() as u64, "{unit}");
+        let params = std::fs::read_to_string(out.join("params.vh")).unwrap();
+        assert!(params.contains("`define CHEBRDF_CUTS"), "{unit}");
+        let mut names = 0;
+        for line in params.lines() {
+            let Some(rest) = line.strip_prefix("localparam integer ") else {
+                continue;
+            };
+            let (name, v) = rest.split_once('=').unwrap();
+            let v: i64 = v.split(';').next().unwrap().trim().parse().unwrap();
+            let name = name.trim();
+            if name.starts_with("CUT_") {
+                assert_eq!(v, 0, "{unit}: {name}");
+                names += 1;
+            } else if name.starts_with("DEPTH_") {
+                assert_eq!(v, 1, "{unit}: {name}");
+                names += 1;
+            }
+        }
+        assert!(names > 10, "{unit}: {names} CUT_/DEPTH_ names");
+        let st = chebrdf()
+            .args(["cosim", "--sim", "icarus"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            st.status.success(),
+            "{unit}: {}{}",
+            String::from_utf8_lossy(&st.stdout),
+            String::from_utf8_lossy(&st.stderr)
+        );
+    }
 }
 
 #[test]

@@ -24,7 +24,9 @@ pub struct SimArgs {
     /// (which is observed, on this run's samples) in the JSON.
     #[arg(long)]
     pub certify: bool,
-    /// Write one CSV row per sample: the inputs, the output code `out` and the `ideal` value.
+    /// Write one CSV row per sample: the inputs (as --inputs takes them: `n` is the exponent,
+    /// not the in_exp code, which with --n-set is its index in the set), the output code
+    /// `out` and the `ideal` value.
     #[arg(long, value_name = "FILE.csv")]
     pub dump: Option<PathBuf>,
     /// Write a waveform (VCD) of the ports and stage registers.

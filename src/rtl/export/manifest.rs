@@ -44,7 +44,8 @@ pub struct Manifest {
     pub angle: AngleInfo,
     pub latency: usize,
     pub interval: usize,
-    /// Where the stages are cut (`target_mhz`); absent when every stage is one register.
+    /// Where the stages are cut (`target_mhz`, even where no stage needs a cut); absent
+    /// without `target_mhz`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cuts: Option<Vec<CutInfo>>,
     pub seed: u64,
@@ -208,7 +209,7 @@ impl Manifest {
             },
             latency: s.latency,
             interval: s.interval,
-            cuts: d.is_cut().then(|| {
+            cuts: super::has_cuts(d).then(|| {
                 d.stages
                     .iter()
                     .zip(&d.cuts)

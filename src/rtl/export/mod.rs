@@ -133,6 +133,14 @@ pub fn check_destination(out: &Path, force: bool) -> Result<()> {
     Ok(())
 }
 
+/// Whether a set carries the pipeline's cuts (params.vh's `CHEBRDF_CUTS`, `CUT_*`,
+/// `DEPTH_*`; the manifest's `cuts`): whenever the configuration names a clock, even one
+/// that needs no cut (every mask 0, every depth 1), so that such a set says how it was
+/// pipelined rather than looking like a set that never asked.
+fn has_cuts(d: &crate::device::design::Design) -> bool {
+    d.is_cut() || d.cfg.target_mhz.is_some()
+}
+
 /// Whether `dir` holds a `manifest.json` of this format.
 pub fn is_vector_set(dir: &Path) -> bool {
     std::fs::read_to_string(dir.join(MANIFEST)).is_ok_and(|text| is_vector_manifest(&text))

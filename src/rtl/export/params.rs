@@ -202,7 +202,7 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     if let Back::Explog(x) = &d.back {
         explog_params(d, x, &mut s);
     }
-    if d.is_cut() {
+    if super::has_cuts(d) {
         cut_params(d, &mut s);
     }
     if c.n_set.is_some() {
