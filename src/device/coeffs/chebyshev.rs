@@ -150,34 +150,8 @@ fn max_on_until(lo: f64, hi: f64, stop: f64, f: impl Fn(f64) -> f64) -> f64 {
 
 /// Golden-section search for the maximum of a unimodal `f` on `[l, r]`; returns the largest
 /// value seen, or the first one above `stop` (as [`max_on_until`]).
-fn golden_max(mut l: f64, mut r: f64, stop: f64, f: &impl Fn(f64) -> f64) -> f64 {
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let mut x1 = r - INV_PHI * (r - l);
-    let mut x2 = l + INV_PHI * (r - l);
-    let mut f1 = f(x1);
-    let mut f2 = f(x2);
-    let mut best = f1.max(f2);
-    for _ in 0..GOLDEN_ITERS {
-        if best > stop {
-            return best;
-        }
-        if f1 >= f2 {
-            r = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = r - INV_PHI * (r - l);
-            f1 = f(x1);
-            best = best.max(f1);
-        } else {
-            l = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = l + INV_PHI * (r - l);
-            f2 = f(x2);
-            best = best.max(f2);
-        }
-    }
-    best
+fn golden_max(l: f64, r: f64, stop: f64, f: &impl Fn(f64) -> f64) -> f64 {
+    crate::hw::search::maximum_until(l, r, GOLDEN_ITERS, stop, f)
 }
 
 /// `max_{x in [0, b]} |g(x) - q(x)| / g(x)`: a [`GRID`]-cell grid including both ends, then a

@@ -77,27 +77,8 @@ pub fn cut_point(var: Variable, n: u32, q: &Quadratic, x_end: f64) -> f64 {
             .fold(base, f64::max);
         tail.max(g(c))
     };
-    let (mut l, mut r) = (l0, r0);
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let mut x1 = r - INV_PHI * (r - l);
-    let mut x2 = l + INV_PHI * (r - l);
-    let (mut f1, mut f2) = (cost(x1), cost(x2));
-    for _ in 0..40 {
-        if f1 <= f2 {
-            r = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = r - INV_PHI * (r - l);
-            f1 = cost(x1);
-        } else {
-            l = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = l + INV_PHI * (r - l);
-            f2 = cost(x2);
-        }
-    }
-    let refined = 0.5 * (l + r);
+    let b = crate::hw::search::minimise(l0, r0, 40, 0.0, crate::hw::search::Ties::Left, &cost);
+    let refined = 0.5 * (b.l + b.r);
     if cost(refined) <= cost_at(best) {
         refined
     } else {

@@ -325,29 +325,15 @@ fn search(n: u32, concave: bool) -> MinimaxFit {
         .min_by(|&i, &j| vs[i].total_cmp(&vs[j]))
         .expect("non-empty scan");
     // Golden section between the best point's neighbours.
-    let (mut a, mut b) = (rs[kb.saturating_sub(1)], rs[(kb + 1).min(SCAN)]);
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - phi * (b - a), a + phi * (b - a));
-    let (mut fc, mut fd) = (eval(c), eval(d));
-    for _ in 0..30 {
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - phi * (b - a);
-            fc = eval(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + phi * (b - a);
-            fd = eval(d);
-        }
-        if b - a < 1e-7 {
-            break;
-        }
-    }
-    let mut cands = [(rs[kb], vs[kb]), (c, fc), (d, fd)];
+    let g = crate::hw::search::minimise(
+        rs[kb.saturating_sub(1)],
+        rs[(kb + 1).min(SCAN)],
+        30,
+        1e-7,
+        crate::hw::search::Ties::Right,
+        &mut eval,
+    );
+    let mut cands = [(rs[kb], vs[kb]), (g.x1, g.f1), (g.x2, g.f2)];
     cands.sort_by(|x, y| x.1.total_cmp(&y.1));
     let r = cands[0].0;
     let (grid_err, [pp, s]) = p
