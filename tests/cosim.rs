@@ -8,7 +8,10 @@
 //! Also: the testbench can fail (a corrupted expect word and a corrupted ROM word give
 //! `RESULT: FAIL`), and `chebrdf cosim` passes the verdict on as its exit status.
 
-use chebrdf::rtl::cosim::{self, Build, Simulator, Verdict};
+mod common;
+
+use chebrdf::rtl::cosim::{self, Build, Simulator};
+use common::cosim::{build_and_pass_both, check_traffic, manifest, overrange_csv, pass};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -18,62 +21,8 @@ fn rtl() -> PathBuf {
     cosim::default_rtl_dir()
 }
 
-/// Exports `args` into `dir` with the binary (so the CLI flags are what is tested).
 fn export(dir: &Path, args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-        .args(["export", "--out", dir.to_str().unwrap(), "--count", SAMPLES])
-        .args(args)
-        .output()
-        .expect("chebrdf runs");
-    assert!(
-        out.status.success(),
-        "export {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
-}
-
-/// A CSV of over-range vectors (components uniform in [-2, 2], so dot products and mirror
-/// vectors leave their formats): exercises saturation and wrap-around in every unit.
-fn overrange_csv(path: &Path, components: usize, n_max: u32) {
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
-    let names = ["nx", "ny", "nz", "hx", "hy", "hz"];
-    let phong = ["nx", "ny", "nz", "lx", "ly", "lz", "vx", "vy", "vz"];
-    let header = if components == 6 {
-        names.join(",")
-    } else {
-        phong.join(",")
-    };
-    let mut s = format!("{header},n\n");
-    for _ in 0..10_000 {
-        for _ in 0..components {
-            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
-            s += &format!("{:.6},", -2.0 + 4.0 * u);
-        }
-        s += &format!("{}\n", 1 + next() % n_max as u64);
-    }
-    std::fs::write(path, s).unwrap();
-}
-
-fn pass(b: &Build, dir: &Path) -> Verdict {
-    let v = b
-        .run(dir, None)
-        .unwrap_or_else(|e| panic!("{}: {e}", b.sim));
-    assert!(
-        v.pass,
-        "{} on {}: {}\n{}",
-        b.sim,
-        dir.display(),
-        v.result_line,
-        v.report.join("\n")
-    );
-    v
+    common::cosim::export(dir, SAMPLES, args)
 }
 
 /// Exports, builds in both simulators, runs, and checks the traffic the vectors hold.
@@ -85,31 +34,9 @@ fn cosim_both(name: &str, args: &[&str]) -> (tempfile::TempDir, PathBuf, Vec<Bui
         .unwrap();
     let dir = t.path().join("v");
     let m = export(&dir, args);
-    let c = &m["counts"];
-    let cycles = c["cycles"].as_u64().unwrap();
-    assert!(c["samples"].as_u64().unwrap() >= 10_000);
-    assert!(c["bubble_cycles"].as_u64().unwrap() > 0, "no bubbles");
-    assert!(c["stall_cycles"].as_u64().unwrap() > 0, "no stalls");
-    assert_eq!(c["reset_cycles"], 4, "start reset and mid-run reset");
-    assert!(
-        c["flushed_by_reset"].as_u64().unwrap() > 0,
-        "the mid-run reset flushed nothing"
-    );
-    let mut builds = Vec::new();
-    for sim in Simulator::ALL {
-        let b = cosim::build(sim, &rtl(), &dir, false)
-            .unwrap_or_else(|e| panic!("{name}: {sim} build: {e}"));
-        let v = pass(&b, &dir);
-        assert_eq!(v.cycles, cycles);
-        assert_eq!(v.mismatches, 0);
-        eprintln!(
-            "{name}: {sim}: {} (build {:.1} s, run {:.1} s)",
-            v.result_line,
-            b.build_time.as_secs_f64(),
-            v.run_time.as_secs_f64()
-        );
-        builds.push(b);
-    }
+    assert!(m["counts"]["samples"].as_u64().unwrap() >= 10_000);
+    check_traffic(&m);
+    let builds = build_and_pass_both(name, &dir, &m);
     (t, dir, builds)
 }
 
@@ -153,8 +80,7 @@ fn flip_lsb(line: &str) -> String {
 #[test]
 fn default_config_passes_and_corrupted_vectors_fail() {
     let (t, dir, builds) = cosim_both("default", &[]);
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     let out_valid_bit = m["files"]["expect.hex"]["layout"]["fields"][1]["lsb"]
         .as_u64()
         .unwrap();
@@ -389,7 +315,7 @@ fn widest_core_shared_wrap() {
 fn overrange_phong_vectors_wrap() {
     let t = tempfile::tempdir().unwrap();
     let csv = t.path().join("phong.csv");
-    overrange_csv(&csv, 9, 255);
+    overrange_csv(&csv, 9, 255, 10_000, 0x2545_f491_4f6c_dd1d);
     let (_t, dir, _) = cosim_both(
         "overrange-phong-wrap",
         &[
@@ -403,8 +329,7 @@ fn overrange_phong_vectors_wrap() {
             csv.to_str().unwrap(),
         ],
     );
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     assert!(
         m["counts"]["wraps"].as_u64().unwrap() > 1000,
         "{}",
@@ -416,7 +341,7 @@ fn overrange_phong_vectors_wrap() {
 fn overrange_blinn_vectors_saturate_cosine_shared() {
     let t = tempfile::tempdir().unwrap();
     let csv = t.path().join("blinn.csv");
-    overrange_csv(&csv, 6, 1000);
+    overrange_csv(&csv, 6, 1000, 10_000, 0x2545_f491_4f6c_dd1d);
     let (_t, dir, _) = cosim_both(
         "overrange-blinn-saturate",
         &[
@@ -428,8 +353,7 @@ fn overrange_blinn_vectors_saturate_cosine_shared() {
             csv.to_str().unwrap(),
         ],
     );
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     assert!(
         m["counts"]["saturations"].as_u64().unwrap() > 1000,
         "{}",
@@ -698,8 +622,7 @@ fn out_of_range_exponents_are_exported_and_pass() {
 /// which stages are cut; each test checks that something is.
 fn cosim_pipelined(name: &str, args: &[&str]) {
     let (_t, dir, _) = cosim_both(name, args);
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     let cuts = m["cuts"]
         .as_array()
         .expect("a pipelined set lists its cuts");

@@ -10,25 +10,19 @@
 //! Also: a corrupted table word gives `RESULT: FAIL`, and the RTL's VCD has every signal of
 //! the model's explog waveform.
 
-use chebrdf::rtl::cosim::{self, Simulator};
+mod common;
+
+use chebrdf::rtl::cosim;
+use common::cosim::{build_and_pass_both, check_traffic, manifest, overrange_csv};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const SAMPLES: &str = "400";
 
 fn export(dir: &Path, args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-        .args(["export", "--unit", "explog", "--out", dir.to_str().unwrap()])
-        .args(["--count", SAMPLES])
-        .args(args)
-        .output()
-        .expect("chebrdf runs");
-    assert!(
-        out.status.success(),
-        "export {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+    let mut all = vec!["--unit", "explog"];
+    all.extend_from_slice(args);
+    common::cosim::export(dir, SAMPLES, &all)
 }
 
 /// Exports an explog set, checks its traffic and files, and co-simulates it in both
@@ -40,14 +34,7 @@ fn cosim_both(name: &str, args: &[&str]) -> (tempfile::TempDir, PathBuf, Vec<cos
         .unwrap();
     let dir = t.path().join("v");
     let m = export(&dir, args);
-    let c = &m["counts"];
-    assert!(c["bubble_cycles"].as_u64().unwrap() > 0, "no bubbles");
-    assert!(c["stall_cycles"].as_u64().unwrap() > 0, "no stalls");
-    assert_eq!(c["reset_cycles"], 4, "start reset and mid-run reset");
-    assert!(
-        c["flushed_by_reset"].as_u64().unwrap() > 0,
-        "nothing flushed"
-    );
+    check_traffic(&m);
     assert!(m["explog"]["formats"]["log"]["w_a"].as_u64().unwrap() >= 1);
     assert!(
         !dir.join("rom.hex").exists(),
@@ -61,29 +48,7 @@ fn cosim_both(name: &str, args: &[&str]) -> (tempfile::TempDir, PathBuf, Vec<cos
     }
     let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
     assert!(params.contains("`define CHEBRDF_EXPLOG"));
-    let cycles = c["cycles"].as_u64().unwrap();
-    let mut builds = Vec::new();
-    for sim in Simulator::ALL {
-        let b = cosim::build(sim, &cosim::default_rtl_dir(), &dir, false)
-            .unwrap_or_else(|e| panic!("{name}: {sim} build: {e}"));
-        let v = b
-            .run(&dir, None)
-            .unwrap_or_else(|e| panic!("{name}: {sim}: {e}"));
-        assert!(
-            v.pass,
-            "{name}: {sim}: {}\n{}",
-            v.result_line,
-            v.report.join("\n")
-        );
-        assert_eq!((v.cycles, v.mismatches), (cycles, 0));
-        eprintln!(
-            "{name}: {sim}: {} (build {:.1} s, run {:.1} s)",
-            v.result_line,
-            b.build_time.as_secs_f64(),
-            v.run_time.as_secs_f64()
-        );
-        builds.push(b);
-    }
+    let builds = build_and_pass_both(name, &dir, &m);
     (t, dir, builds)
 }
 
@@ -105,8 +70,7 @@ fn default_blinn_passes_and_a_corrupted_table_fails() {
     }
     // Every segment's c set to 0: every output with d in (0, 1) changes.
     let text = std::fs::read_to_string(dir.join("log_rom.hex")).unwrap();
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     let w_c = m["explog"]["formats"]["log"]["w_c"].as_u64().unwrap() as u32;
     let lines: Vec<String> = text
         .lines()
@@ -290,22 +254,7 @@ fn single_segment_tables_phong() {
 fn overrange_phong_wrap() {
     let t = tempfile::tempdir().unwrap();
     let csv = t.path().join("phong.csv");
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
-    let mut s = String::from("nx,ny,nz,lx,ly,lz,vx,vy,vz,n\n");
-    for _ in 0..400 {
-        for _ in 0..9 {
-            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
-            s += &format!("{:.6},", -2.0 + 4.0 * u);
-        }
-        s += &format!("{}\n", 1 + next() % 1000);
-    }
-    std::fs::write(&csv, s).unwrap();
+    overrange_csv(&csv, 9, 1000, 400, 0x9e37_79b9_7f4a_7c15);
     let (_t, dir, _) = cosim_both(
         "overrange-phong-wrap",
         &[
@@ -317,8 +266,7 @@ fn overrange_phong_wrap() {
             csv.to_str().unwrap(),
         ],
     );
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     assert!(
         m["counts"]["wraps"].as_u64().unwrap() > 10,
         "{}",
@@ -449,8 +397,7 @@ fn cosim_checks_the_sets_unit() {
 /// model's latency in both simulators.
 fn cosim_pipelined(name: &str, args: &[&str]) {
     let (_t, dir, _) = cosim_both(name, args);
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     let cuts = m["cuts"]
         .as_array()
         .expect("a pipelined set lists its cuts");

@@ -2,8 +2,11 @@
 //! tests/models.rs and tests/fast.rs (random configurations across the accepted widths and
 //! every mode, and input codes that mix scene samples, hard cases and arbitrary port
 //! values), and the command-line helpers of tests/cli_*.rs (the binary, a directory's
-//! listing, the character-device check, a command's JSON).
+//! listing, the character-device check, a command's JSON); `cosim` holds the co-simulation
+//! helpers of tests/cosim.rs and tests/cosim_explog.rs.
 #![allow(dead_code)]
+
+pub mod cosim;
 
 use assert_cmd::Command;
 use chebrdf::device::coeffs::Source;

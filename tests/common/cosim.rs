@@ -1,0 +1,106 @@
+//! The co-simulation helpers of tests/cosim.rs (the paper unit) and tests/cosim_explog.rs
+//! (the explog unit), written once: export a set with the binary, check the traffic its
+//! counts record, build it in both simulators and run it to a passing verdict, read its
+//! manifest, and write a CSV of over-range vectors.
+
+use chebrdf::rtl::cosim::{self, Build, Simulator, Verdict};
+use std::path::Path;
+use std::process::Command;
+
+/// Exports `count` samples of `args` into `dir` with the binary (so the CLI flags are what
+/// is tested); returns the set's manifest.
+pub fn export(dir: &Path, count: &str, args: &[&str]) -> serde_json::Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["export", "--out", dir.to_str().unwrap(), "--count", count])
+        .args(args)
+        .output()
+        .expect("chebrdf runs");
+    assert!(
+        out.status.success(),
+        "export {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    manifest(dir)
+}
+
+/// The set's `manifest.json` as JSON.
+pub fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+/// The traffic every co-simulated set must hold: bubbles, stalls, the start and the
+/// mid-run reset, and outputs that the mid-run reset flushed.
+pub fn check_traffic(m: &serde_json::Value) {
+    let c = &m["counts"];
+    assert!(c["bubble_cycles"].as_u64().unwrap() > 0, "no bubbles");
+    assert!(c["stall_cycles"].as_u64().unwrap() > 0, "no stalls");
+    assert_eq!(c["reset_cycles"], 4, "start reset and mid-run reset");
+    assert!(
+        c["flushed_by_reset"].as_u64().unwrap() > 0,
+        "the mid-run reset flushed nothing"
+    );
+}
+
+/// Runs a build on `dir`; panics with the testbench's report unless it passes.
+pub fn pass(b: &Build, dir: &Path) -> Verdict {
+    let v = b
+        .run(dir, None)
+        .unwrap_or_else(|e| panic!("{}: {e}", b.sim));
+    assert!(
+        v.pass,
+        "{} on {}: {}\n{}",
+        b.sim,
+        dir.display(),
+        v.result_line,
+        v.report.join("\n")
+    );
+    v
+}
+
+/// Builds the set in `dir` in both simulators and runs it: every cycle of the manifest's
+/// `m` checked, no mismatch. Returns the builds (for further runs on copies).
+pub fn build_and_pass_both(name: &str, dir: &Path, m: &serde_json::Value) -> Vec<Build> {
+    let cycles = m["counts"]["cycles"].as_u64().unwrap();
+    let mut builds = Vec::new();
+    for sim in Simulator::ALL {
+        let b = cosim::build(sim, &cosim::default_rtl_dir(), dir, false)
+            .unwrap_or_else(|e| panic!("{name}: {sim} build: {e}"));
+        let v = pass(&b, dir);
+        assert_eq!((v.cycles, v.mismatches), (cycles, 0), "{name}: {sim}");
+        eprintln!(
+            "{name}: {sim}: {} (build {:.1} s, run {:.1} s)",
+            v.result_line,
+            b.build_time.as_secs_f64(),
+            v.run_time.as_secs_f64()
+        );
+        builds.push(b);
+    }
+    builds
+}
+
+/// A CSV of `rows` over-range vectors (components uniform in [-2, 2] from a xorshift seeded
+/// with `seed`, so dot products and mirror vectors leave their formats) with `n` in
+/// `1..=n_max`: exercises saturation and wrap-around. `components`: 6 (blinn) or 9 (phong).
+pub fn overrange_csv(path: &Path, components: usize, n_max: u32, rows: usize, seed: u64) {
+    let mut state = seed;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let header = if components == 6 {
+        "nx,ny,nz,hx,hy,hz"
+    } else {
+        "nx,ny,nz,lx,ly,lz,vx,vy,vz"
+    };
+    let mut s = format!("{header},n\n");
+    for _ in 0..rows {
+        for _ in 0..components {
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            s += &format!("{:.6},", -2.0 + 4.0 * u);
+        }
+        s += &format!("{}\n", 1 + next() % n_max as u64);
+    }
+    std::fs::write(path, s).unwrap();
+}
