@@ -4,11 +4,19 @@
 //!
 //! It compiles `src/device/coeffs/` itself, unchanged, as its own module: the search that
 //! runs here is the very code the library runs. That module tree needs only
-//! `crate::{Error, Result}` from the crate, given below with the one variant it builds.
+//! `crate::{Error, Result}` from the crate, given below with the one variant it builds, and
+//! the golden-section search `crate::hw::search` (src/hw/search.rs, compiled here as well).
 
 #[allow(dead_code, unused_imports)]
 #[path = "src/device/coeffs/mod.rs"]
 mod coeffs;
+
+/// `crate::hw::search` (src/hw/search.rs), at the path the coefficient fits name it by.
+#[path = "src/hw"]
+mod hw {
+    #[allow(dead_code)]
+    pub mod search;
+}
 
 /// The crate's error (src/error.rs), reduced to the variant `coeffs` constructs.
 #[derive(Debug)]
@@ -22,6 +30,7 @@ type Result<T> = std::result::Result<T, Error>;
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-changed=src/device/coeffs");
+    println!("cargo::rerun-if-changed=src/hw/search.rs");
     // A cross build stores nothing: the target's `cos` may round differently from the
     // host's, and then the ends searched here would not be the ones the target finds.
     if std::env::var("HOST").ok() != std::env::var("TARGET").ok() {

@@ -52,10 +52,10 @@ module brdf_explog #(
     parameter integer MODEL = 0,        // 0 blinn, 1 phong
     parameter integer N_MAX = 1000,
     parameter integer W_N = 10,
-    parameter integer W_IN = 22,        // vector components sQ1.F_IN
-    parameter integer F_IN = 20,
-    parameter integer W_D = 23,         // dot products sQ1.F_D
-    parameter integer F_D = 21,
+    parameter integer W_IN = 23,        // vector components sQ1.F_IN
+    parameter integer F_IN = 21,
+    parameter integer W_D = 24,         // dot products sQ1.F_D
+    parameter integer F_D = 22,
     parameter integer W_X = 16,         // the unused in_x port
     parameter integer W_OUT = 8,        // output code uQ0.W_OUT
     parameter integer R_DOT = 1,        // rounding per point: 0 trunc, 1 half-up, 2 half-even
@@ -67,32 +67,32 @@ module brdf_explog #(
     parameter integer OVF = 0,          // 0 saturate, 1 wrap
     // log2 table and its signals (params.vh: LOG_*, W_LOG_*, W_L)
     parameter integer LOG_SEG_BITS = 5,
-    parameter integer LOG_FR = 16,
-    parameter integer LOG_FC = 22,
-    parameter integer LOG_W_A = 13,
-    parameter integer LOG_W_B = 19,
-    parameter integer LOG_W_C = 23,
-    parameter integer LOG_ROM_W = 55,
+    parameter integer LOG_FR = 17,
+    parameter integer LOG_FC = 25,
+    parameter integer LOG_W_A = 16,
+    parameter integer LOG_W_B = 22,
+    parameter integer LOG_W_C = 26,
+    parameter integer LOG_ROM_W = 64,
     parameter integer W_LOG_K = 5,      // k uQ.0
-    parameter integer W_LOG_T = 23,     // t sQ.F_LOG_T
-    parameter integer F_LOG_T = 22,     // >= LOG_FC (seg_table::SegTable::build)
-    parameter integer W_LOG_L = 22,     // l sQ1.F_L
-    parameter integer W_L = 26,         // L sQ.F_L
-    parameter integer F_L = 20,
+    parameter integer W_LOG_T = 26,     // t sQ.F_LOG_T
+    parameter integer F_LOG_T = 25,     // >= LOG_FC (seg_table::SegTable::build)
+    parameter integer W_LOG_L = 25,     // l sQ1.F_L
+    parameter integer W_L = 29,         // L sQ.F_L
+    parameter integer F_L = 23,
     // P and the exp2 table (params.vh: W_P, EXP_*, W_EXP_*, I_MAX)
-    parameter integer W_P = 18,         // P sQ.F_P
-    parameter integer F_P = 13,
+    parameter integer W_P = 20,         // P sQ.F_P
+    parameter integer F_P = 15,
     parameter integer EXP_SEG_BITS = 4,
-    parameter integer EXP_FR = 9,
-    parameter integer EXP_FC = 14,
-    parameter integer EXP_W_A = 6,
-    parameter integer EXP_W_B = 12,
-    parameter integer EXP_W_C = 16,
-    parameter integer EXP_ROM_W = 34,
-    parameter integer W_EXP_T = 15,     // t sQ.F_EXP_T
-    parameter integer F_EXP_T = 14,     // >= EXP_FC
-    parameter integer W_EXP_E = 14,     // e = 2^f sQ1.F_EXP_E
-    parameter integer F_EXP_E = 12,
+    parameter integer EXP_FR = 11,
+    parameter integer EXP_FC = 17,
+    parameter integer EXP_W_A = 9,
+    parameter integer EXP_W_B = 15,
+    parameter integer EXP_W_C = 19,
+    parameter integer EXP_ROM_W = 43,
+    parameter integer W_EXP_T = 18,     // t sQ.F_EXP_T
+    parameter integer F_EXP_T = 17,     // >= EXP_FC
+    parameter integer W_EXP_E = 17,     // e = 2^f sQ1.F_EXP_E
+    parameter integer F_EXP_E = 15,
     parameter integer W_EXP_I = 4,      // I uQ.0
     parameter integer W_EXP_Y = 10,     // y sQ1.W_OUT
     parameter integer I_MAX = 9,

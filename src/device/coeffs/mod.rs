@@ -38,7 +38,8 @@
 //! `g`, the paper's laws and the table rows ([`Entry`], [`entry`], [`table`]); `chebyshev`
 //! the fit, its error measures and the search for `b(n)`; `built` the ends of the default
 //! tolerance, searched at build time (build.rs compiles this folder on its own, so it
-//! uses nothing of the crate but `crate::{Error, Result}`); `cut` the cut point. The unit
+//! uses nothing of the crate but `crate::{Error, Result}` and the golden-section search
+//! `crate::hw::search`, which build.rs compiles beside it); `cut` the cut point. The unit
 //! tests are in `tests.rs` (they share one cached table of `n = 1..=1000`).
 
 pub mod built;
