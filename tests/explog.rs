@@ -212,9 +212,9 @@ fn the_documented_explog_formulas_hold_where_f_t_is_not_fc() {
     let t = tempfile::tempdir().unwrap();
     let configs: [&[&str]; 5] = [
         &[],
-        &["--w-d", "24"],
+        &["--log-frac", "20"],
         &["--log-frac", "18"],
-        &["--p-frac", "14"],
+        &["--p-frac", "17"],
         &[
             "--p-frac",
             "15",
@@ -224,6 +224,7 @@ fn the_documented_explog_formulas_hold_where_f_t_is_not_fc() {
             "phong",
         ],
     ];
+    let mut n_differ = 0;
     for (i, args) in configs.iter().enumerate() {
         let dir = t.path().join(format!("s{i}"));
         let mut a = vec!["export", "--unit", "explog", "--count", "10", "--out"];
@@ -244,7 +245,9 @@ fn the_documented_explog_formulas_hold_where_f_t_is_not_fc() {
                 .collect();
         let p = |n: &str| *params.get(n).unwrap_or_else(|| panic!("{n}"));
         let differs = p("F_LOG_T") != p("LOG_FC") || p("F_EXP_T") != p("EXP_FC");
-        assert_eq!(differs, i > 0, "{args:?}: F_T against FC");
+        // Which of these has F_T != FC follows the defaults' widths (issue 22 re-chose them);
+        // the test only needs some that do, counted below.
+        n_differ += usize::from(differs);
         let log = doc_table(
             &dir.join("log_rom.hex"),
             [p("LOG_W_A"), p("LOG_W_B"), p("LOG_W_C")],
@@ -352,4 +355,8 @@ fn the_documented_explog_formulas_hold_where_f_t_is_not_fc() {
         }
         assert!(checked > 100_000, "{args:?}: {checked} points");
     }
+    assert!(
+        n_differ >= 3,
+        "only {n_differ} of the configurations have F_T != FC"
+    );
 }
