@@ -299,8 +299,8 @@ fn the_estimate_puts_a_small_set_in_luts() {
     })
     .unwrap();
     let full = Design::new(&Config::default()).unwrap();
-    let es = chebrdf::cost::estimate::estimate(&set, chebrdf::cost::Part::Hx8k);
-    let ef = chebrdf::cost::estimate::estimate(&full, chebrdf::cost::Part::Hx8k);
+    let es = chebrdf::models::estimate::estimate(&set, chebrdf::cost::Part::Hx8k);
+    let ef = chebrdf::models::estimate::estimate(&full, chebrdf::cost::Part::Hx8k);
     assert_eq!(es.ice40.bram, 0);
     assert!(ef.ice40.bram > 0);
     assert!(es.ge < ef.ge);

@@ -16,11 +16,11 @@ pub struct EstimateArgs {
 
 pub fn run(a: EstimateArgs) -> Result<()> {
     let design = Design::new(&a.config.resolve()?)?;
-    let e = chebrdf::cost::estimate::estimate(&design, design.cfg.part());
+    let e = chebrdf::models::estimate::estimate(&design, design.cfg.part());
     if a.json {
         println!("{}", serde_json::to_string_pretty(&e)?);
     } else {
-        print!("{}", chebrdf::cost::estimate::summary(&design, &e));
+        print!("{}", chebrdf::models::estimate::summary(&design, &e));
     }
     Ok(())
 }

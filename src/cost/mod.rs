@@ -1,8 +1,9 @@
 //! The cost model: area and delay of the datapath's primitives as functions of their operand
 //! widths, in NAND2 gate equivalents (GE) and in iCE40 cells, with the combinational delay
-//! on an iCE40 that sets the clock rate. Nothing here knows about BRDFs: the units cost
-//! themselves from their formats with these functions (`dot_product::cost`,
-//! `AngleUnit::cost`, `Horner::cost`, ...), and `estimate` sums them per pipeline stage.
+//! on an iCE40 that sets the clock rate. Nothing here knows about BRDFs (the layer lies
+//! below `device`): the blocks cost themselves from what they were compiled for with these
+//! functions (`DotProduct::cost`, `AngleUnit::cost`, `Horner::cost`, ...), [`cuts`] cuts a
+//! stage's segments to a clock, and `models::estimate` sums them per pipeline stage.
 //!
 //! # API
 //!
@@ -40,7 +41,6 @@
 
 pub mod cuts;
 pub mod dsp;
-pub mod estimate;
 
 use crate::hw::fixed_point::Format;
 use serde::Serialize;
@@ -319,6 +319,33 @@ impl From<Format> for Operand {
     }
 }
 
+/// iCE40 cell counts (rounded to whole cells).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Ice40 {
+    pub lut4: u64,
+    pub carry: u64,
+    pub dff: u64,
+    pub bram: u64,
+    /// DSP blocks (SB_MAC16 on the UP5K, MULT18X18D on the ECP5; 0 on the HX8K).
+    pub dsp: u64,
+}
+
+impl Ice40 {
+    pub fn of(c: &Cost) -> Ice40 {
+        Ice40 {
+            lut4: c.lut4.round() as u64,
+            carry: c.carry.round() as u64,
+            dff: c.dff.round() as u64,
+            bram: c.bram.round() as u64,
+            dsp: 0,
+        }
+    }
+    /// LUT4 + CARRY + DFF, the figure the calibration compares.
+    pub fn cells(&self) -> u64 {
+        self.lut4 + self.carry + self.dff
+    }
+}
+
 /// The devices the estimate and `synth` know.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -420,8 +447,8 @@ impl Part {
     /// the multipliers in SB_MAC16 (the LUTs and carries they save taken off); on the
     /// ECP5 in MULT18X18D, and LUT4, CCU2C, TRELLIS_FF in the `lut4`, `carry`, `dff`
     /// fields (`bram` stays the 4 kbit count: [`dp16kd_blocks`] counts the ROM's).
-    pub fn cells(&self, c: &Cost) -> estimate::Ice40 {
-        let mut e = estimate::Ice40::of(c);
+    pub fn cells(&self, c: &Cost) -> Ice40 {
+        let mut e = Ice40::of(c);
         match self {
             Part::Hx8k => {}
             Part::Up5k => {

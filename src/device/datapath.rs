@@ -148,6 +148,15 @@ pub enum StageKind {
 }
 
 impl StageKind {
+    /// Number of parallel paths of the stage's logic (its cut masks): the angle unit's
+    /// square root and polynomial side by side, one path elsewhere.
+    pub const fn paths(&self) -> usize {
+        match self {
+            StageKind::AngleRoot => 2,
+            _ => 1,
+        }
+    }
+
     pub const fn name(&self) -> &'static str {
         match self {
             StageKind::Dot => "dot",

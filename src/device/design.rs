@@ -7,6 +7,7 @@
 
 use crate::Result;
 use crate::cost::StageLogic;
+use crate::cost::cuts::{self, Cut};
 use crate::device::config::{Config, FrontEnd, Micro, Widths};
 use crate::device::datapath::{Input, StageKind, Token, stage_list};
 use crate::device::formats::Formats;
@@ -14,32 +15,10 @@ use crate::device::front::Front;
 use crate::device::units::Back;
 use crate::hw::clock::Kernel;
 use crate::hw::fixed_point::{Events, Format, Overflow};
-use serde::Serialize;
 
 /// Largest latency a configuration's cuts may reach (the port-level models keep a token's
 /// code per register in a ring of this many slots and the valid bits in a `u64`).
 pub const MAX_LATENCY: usize = 48;
-
-/// Where a stage's block is cut into clocked sub-stages (`../shared/SPEC.md` section 11):
-/// one bit mask per parallel path of the block (`cost::cuts` names the places each bit
-/// stands for; `rtl_model/` takes the masks as the `CUT_*` parameters), and the number of
-/// registers the stage then has. A stage without cuts has `depth` 1 and is today's stage.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct Cut {
-    /// One mask per path: bit `i` set puts a register after the path's segment `i`.
-    pub masks: Vec<u64>,
-    /// Registers of the stage: 1 + the most cuts of any path.
-    pub depth: usize,
-}
-
-impl Cut {
-    pub fn none(paths: usize) -> Cut {
-        Cut {
-            masks: vec![0; paths],
-            depth: 1,
-        }
-    }
-}
 
 /// A validated, resolved configuration: its formats, its front end and its unit, every
 /// block compiled for them. Every model runs these blocks; none holds a format of its own.
@@ -82,12 +61,8 @@ impl Design {
             registers: Vec::new(),
         };
         let cuts = match cfg.target_mhz {
-            Some(f) => crate::cost::cuts::choose(&design, f, cfg.part())?,
-            None => design
-                .stages
-                .iter()
-                .map(|&k| Cut::none(crate::cost::cuts::paths(k)))
-                .collect(),
+            Some(f) => cuts::choose(&design.cut_stages(), f, cfg.part())?,
+            None => design.stages.iter().map(|k| Cut::none(k.paths())).collect(),
         };
         design.set_cuts(cuts)?;
         Ok(design)
@@ -153,6 +128,20 @@ impl Design {
             FrontEnd::Blinn => 2,
             FrontEnd::Phong => 3,
         }
+    }
+
+    /// The stages as the cut chooser sees them: their logic, and which may not be cut.
+    fn cut_stages(&self) -> Vec<cuts::Stage<'static>> {
+        self.stages
+            .iter()
+            .map(|&k| cuts::Stage {
+                name: k.name(),
+                logic: self.stage_logic(k),
+                uncut: (self.cfg.micro == Micro::Shared
+                    && matches!(k, StageKind::Horner1 | StageKind::Horner2))
+                .then_some("the shared multiplier's step, which is not cut"),
+            })
+            .collect()
     }
 
     /// Installs `cuts` (one per stage) and the register list they give.
@@ -301,9 +290,9 @@ impl Design {
     /// The stage's logic as cost segments.
     pub fn stage_logic(&self, kind: StageKind) -> StageLogic {
         if Front::owns(kind) {
-            Front::logic(kind, &self.cfg, &self.fmt)
+            self.front.logic(kind)
         } else {
-            self.back.logic(kind, &self.cfg)
+            self.back.logic(kind)
         }
     }
 
@@ -312,7 +301,7 @@ impl Design {
         1 + if Front::owns(kind) {
             Front::register_bits(kind, &self.fmt, self.w.w_n)
         } else {
-            self.back.register_bits(kind, &self.cfg)
+            self.back.register_bits(kind)
         }
     }
 
@@ -370,5 +359,132 @@ impl Kernel for &Design {
     }
     fn resource(&self, stage: usize) -> Option<&'static str> {
         Design::resource(self, stage)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The pipelining to a clock (`Design::new` with `target_mhz`, `cost::cuts::choose`).
+    use super::*;
+    use crate::cost::cuts::{budget_ns, sub_paths};
+    use crate::cost::{Part, StageLogic};
+    use crate::device::config::{ArgMode, Config, FrontEnd, Unit};
+
+    fn design(cfg: Config) -> Design {
+        Design::new(&cfg).unwrap()
+    }
+
+    /// Uncut, the segments chain to the stage's block; cut, every sub-stage fits the
+    /// budget and the deepest path sets the depth.
+    #[test]
+    fn every_sub_stage_fits_the_period_and_uncut_is_one_register() {
+        for unit in [Unit::Paper, Unit::Explog] {
+            for model in [FrontEnd::Blinn, FrontEnd::Phong] {
+                let base = Config {
+                    unit,
+                    model,
+                    ..Config::default()
+                };
+                let d = design(base.clone());
+                assert_eq!(d.latency(), d.stages.len());
+                for f in [10.0, 25.0, 40.0, 50.0] {
+                    let d = design(Config {
+                        target_mhz: Some(f),
+                        ..base.clone()
+                    });
+                    let budget = budget_ns(f, Part::Hx8k);
+                    for (k, c) in d.stages.iter().zip(&d.cuts) {
+                        let l = d.stage_logic(*k);
+                        let subs = sub_paths(&l, c, Part::Hx8k);
+                        assert_eq!(subs.len(), c.depth);
+                        for s in &subs {
+                            assert!(*s <= budget + 1e-9, "{k:?} at {f} MHz: {s} > {budget}");
+                        }
+                        // No cut that was not needed: the whole stage would not fit.
+                        if c.depth > 1 {
+                            assert!(l.block().delay_ns > budget, "{k:?} cut needlessly");
+                        }
+                    }
+                    assert_eq!(d.latency(), d.cuts.iter().map(|c| c.depth).sum::<usize>());
+                }
+            }
+        }
+    }
+
+    /// The cuts are as even as the depth allows: no single cut moved one segment either
+    /// way lowers the stage's longest sub-stage (checked by brute force over every mask
+    /// of the same count on the default unit's square root at 10 and 20 MHz).
+    #[test]
+    fn cuts_are_balanced() {
+        for f in [10.0, 20.0] {
+            let d = design(Config {
+                target_mhz: Some(f),
+                ..Config::default()
+            });
+            let i = d
+                .stages
+                .iter()
+                .position(|k| *k == StageKind::AngleRoot)
+                .unwrap();
+            let l = d.stage_logic(StageKind::AngleRoot);
+            let c = &d.cuts[i];
+            let worst = |m: u64| {
+                let one = StageLogic {
+                    paths: vec![l.paths[0].clone()],
+                };
+                let cut = Cut {
+                    masks: vec![m],
+                    depth: 1 + m.count_ones() as usize,
+                };
+                sub_paths(&one, &cut, Part::Hx8k)
+                    .into_iter()
+                    .fold(0.0, f64::max)
+            };
+            let n = l.paths[0].len() - 1;
+            let k = c.masks[0].count_ones();
+            let best = (0u64..1 << n)
+                .filter(|m| m.count_ones() == k)
+                .map(worst)
+                .fold(f64::MAX, f64::min);
+            assert!(
+                worst(c.masks[0]) <= best + 0.1,
+                "{f} MHz: {} > {best}",
+                worst(c.masks[0])
+            );
+        }
+    }
+
+    #[test]
+    fn a_faster_clock_never_shortens_the_pipeline() {
+        let mut last = 0;
+        for f in [5.0, 10.0, 20.0, 30.0, 40.0, 45.0, 50.0] {
+            let d = design(Config {
+                target_mhz: Some(f),
+                ..Config::default()
+            });
+            assert!(d.latency() >= last, "{f} MHz: {} < {last}", d.latency());
+            last = d.latency();
+        }
+        assert!(last > 5);
+    }
+
+    #[test]
+    fn an_unreachable_clock_is_an_error_naming_the_stage() {
+        let e = Design::new(&Config {
+            target_mhz: Some(300.0),
+            ..Config::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("cannot be met"), "{e}");
+        let e = Design::new(&Config {
+            target_mhz: Some(40.0),
+            arg: ArgMode::Cosine,
+            micro: Micro::Shared,
+            ..Config::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("horner1") && e.contains("shared"), "{e}");
     }
 }

@@ -10,14 +10,13 @@
 //!           coefficient table --Rom::build(x)--> ab, c, e (the ROM's word layout)
 //!                                               |
 //!             ranges of t, y over every word --> t, y      = PaperFormats::new
-//!   explog:  Widths, the two tables --> ExplogFormats (units::explog)
+//!   explog:  Widths, the two tables --> units::explog::ExplogFormats
 //! ```
 
 use crate::Result;
 use crate::device::blocks::coeff_rom::Rom;
-use crate::device::blocks::seg_table::SegLayout;
 use crate::device::config::{ArgMode, Widths, check_mantissa};
-use crate::hw::fixed_point::Format;
+use crate::hw::fixed_point::{Format, bits_of, int_bits_for};
 use serde::Serialize;
 
 /// The formats every unit shares: the input vectors, the front end's dot products and the
@@ -155,46 +154,4 @@ impl PaperFormats {
         );
         Ok(f)
     }
-}
-
-/// The explog unit's signals beyond the front end's `vin`, `d` (docs/design.md, "The
-/// explog unit"): derived once in `Design::new` from the widths and the two tables.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct ExplogFormats {
-    /// `c`: `d` clamped to `(0, 1]`, and the normalised `m` in `[1, 2)`.
-    pub c: Format,
-    /// The normalising shift `k` (`c = m 2^-k`).
-    pub k: Format,
-    /// The log table's Horner variable `r`, the low bits of `m`.
-    pub r_log: Format,
-    /// The log2 table: its word layout and its steps `t`, `l`.
-    pub log: SegLayout,
-    /// `L = log2 c`.
-    pub l: Format,
-    /// `P = n L`, clamped at `-(i_max + 1)`.
-    pub p: Format,
-    /// The exp table's Horner variable `r`, the low bits of `P`.
-    pub r_exp: Format,
-    /// The exp2 table: its word layout and its steps `t`, `2^f`.
-    pub exp: SegLayout,
-    /// The integer part `I` of `-P`.
-    pub i: Format,
-    /// The shifted, rounded value before the clamp (`w_out` fraction bits).
-    pub y: Format,
-    /// The output code.
-    pub out: Format,
-}
-
-/// Bits (with a sign bit) of a signed integer of magnitude up to `v`.
-pub fn bits_of(v: f64) -> u32 {
-    int_bits_for(v) + 1
-}
-
-/// Integer bits (beside a sign bit) to hold magnitudes up to `v`.
-fn int_bits_for(v: f64) -> u32 {
-    let mut i = 0;
-    while (i as f64).exp2() <= v {
-        i += 1;
-    }
-    i
 }

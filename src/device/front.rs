@@ -61,11 +61,10 @@ impl Front {
     }
 
     /// The stage's logic as cost segments (`cost::cuts`).
-    pub fn logic(kind: StageKind, cfg: &Config, f: &Formats) -> StageLogic {
-        let (r, ovf) = (&cfg.rounding, cfg.overflow);
+    pub fn logic(&self, kind: StageKind) -> StageLogic {
         match kind {
-            StageKind::Reflect => reflect::cost(f.d, f.vin, r.reflect, ovf),
-            _ => dot_product::cost(f.vin, f.d, r.dot, ovf),
+            StageKind::Reflect => self.reflect.cost(),
+            _ => self.dot.cost(),
         }
     }
 

@@ -440,6 +440,20 @@ pub fn quantize_f64(v: f64, to: Format, rounding: Rounding) -> Option<i64> {
     to.contains(raw).then_some(raw)
 }
 
+/// Bits (with a sign bit) of a signed integer of magnitude up to `v`.
+pub fn bits_of(v: f64) -> u32 {
+    int_bits_for(v) + 1
+}
+
+/// Integer bits (beside a sign bit) to hold magnitudes up to `v`.
+pub fn int_bits_for(v: f64) -> u32 {
+    let mut i = 0;
+    while (i as f64).exp2() <= v {
+        i += 1;
+    }
+    i
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,6 +4,7 @@
 //! evaluators (`fast`).
 
 pub mod cycle;
+pub mod estimate;
 pub mod fast;
 pub mod golden;
 pub mod ideal;

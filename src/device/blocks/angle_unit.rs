@@ -53,6 +53,11 @@ pub struct AngleUnit {
     p: Requant,
     q: Requant,
     x: Requant,
+    /// What the unit was compiled for (its cost reads them).
+    d_fmt: Format,
+    fmt: PaperFormats,
+    rounding: RoundingPoints,
+    ovf: Overflow,
 }
 
 /// What stage 1 hands to stage 2.
@@ -91,6 +96,10 @@ impl AngleUnit {
             p: Requant::new(fk + fd1, f.k, r.poly, ovf),
             q: Requant::new(fk + fd1, f.q, r.poly, ovf),
             x: Requant::new(fs + fq, Format::unsigned(1, fs), r.x, ovf),
+            d_fmt: d,
+            fmt: *f,
+            rounding: *r,
+            ovf,
         }
     }
 
@@ -146,14 +155,9 @@ impl AngleUnit {
     /// in parallel the square root of the `2 fs + 2`-bit radicand (`fs + 1` iterations) and
     /// the polynomial: `k2 u` (a constant multiplier) plus `k1`, `poly`, `p u` (a variable
     /// multiplier), `poly`. Stage 2: `s (1 + q)` and `x`.
-    pub fn cost(
-        &self,
-        d: Format,
-        f: &PaperFormats,
-        r: &RoundingPoints,
-        ovf: Overflow,
-    ) -> (cost::StageLogic, cost::StageLogic) {
+    pub fn cost(&self) -> (cost::StageLogic, cost::StageLogic) {
         use cost::Seg;
+        let (d, f, r, ovf) = (self.d_fmt, &self.fmt, &self.rounding, self.ovf);
         let sat = ovf == Overflow::Saturate;
         let (fd, fs, fk, fq) = (d.frac_bits, f.s.frac_bits, f.k.frac_bits, f.q.frac_bits);
         let x = Format::unsigned(1, fs);

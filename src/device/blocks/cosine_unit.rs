@@ -19,6 +19,11 @@ pub struct CosineUnit {
     one: i64,
     /// The point `x`: from `fd` fraction bits to `x`.
     rq: Requant,
+    /// What the unit was compiled for (its cost reads them).
+    d: Format,
+    x: Format,
+    rounding: Rounding,
+    overflow: Overflow,
 }
 
 /// What the unit hands on: the argument and the two flags.
@@ -36,7 +41,16 @@ impl CosineUnit {
         CosineUnit {
             one: 1i64 << d.frac_bits,
             rq: Requant::new(d.frac_bits, x, rounding, overflow),
+            d,
+            x,
+            rounding,
+            overflow,
         }
+    }
+
+    /// The unit's area and delay, from the formats it was compiled for ([`logic`]).
+    pub fn cost(&self) -> cost::Block {
+        logic(self.d, self.x, self.rounding, self.overflow)
     }
 
     /// `t = 1 - clamp(d, 0, 1)`, with the back-facing and clamp flags.
@@ -58,7 +72,7 @@ impl CosineUnit {
 
 /// The unit's area and delay (`rtl_model/brdf_cosine_unit.v`): the back-facing and `d > 1`
 /// tests, `1 - d` with its mux, and the requantisation point `x`.
-pub fn cost(d_fmt: Format, x_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
+fn logic(d_fmt: Format, x_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::Block {
     let uw = d_fmt.frac_bits + 2;
     let tests = cost::cmp_const(d_fmt.width())
         .beside(cost::logic((d_fmt.width() as f64 / 3.0).ceil(), 1.0));

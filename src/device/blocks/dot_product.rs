@@ -22,13 +22,27 @@ use crate::hw::lane::Lane;
 pub struct DotProduct {
     /// The point `dot`: from `2 f_in` fraction bits to `d`.
     rq: Requant,
+    /// What the unit was compiled for (its cost reads them).
+    vin: Format,
+    d: Format,
+    rounding: Rounding,
+    overflow: Overflow,
 }
 
 impl DotProduct {
     pub fn new(vin: Format, d: Format, rounding: Rounding, overflow: Overflow) -> DotProduct {
         DotProduct {
             rq: Requant::new(2 * vin.frac_bits, d, rounding, overflow),
+            vin,
+            d,
+            rounding,
+            overflow,
         }
+    }
+
+    /// The unit's area and delay, from the formats it was compiled for ([`logic`]).
+    pub fn cost(&self) -> cost::StageLogic {
+        logic(self.vin, self.d, self.rounding, self.overflow)
     }
 
     /// `a . b`, rounded once; overflow events are added to `ev`.
@@ -51,12 +65,7 @@ pub const fn full_width(vin: Format) -> u32 {
 ///
 /// Two segments (a pipeline cut, `CUT_DOT`, goes between them): the three products, then
 /// their sum and the requantisation.
-pub fn cost(
-    vin: Format,
-    d_fmt: Format,
-    rounding: Rounding,
-    overflow: Overflow,
-) -> cost::StageLogic {
+fn logic(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::StageLogic {
     let m = cost::mul(vin.into(), vin.into());
     let products = cost::Block {
         // Three multipliers' DSP blocks (the 12 % are LUTs of the tree).

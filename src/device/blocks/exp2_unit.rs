@@ -37,6 +37,10 @@ pub struct Exp2Unit {
     pub table: SegTable,
     /// The point `out`: from `fe + i_max` fraction bits to `y`.
     out: Requant,
+    /// What the unit was compiled for (its cost reads them).
+    y: Format,
+    r_out: Rounding,
+    ovf: Overflow,
 }
 
 /// What stage exp_t hands on.
@@ -87,6 +91,9 @@ impl Exp2Unit {
             i_max,
             table,
             out: Requant::new(fe + i_max, y, r_out, ovf),
+            y,
+            r_out,
+            ovf,
         })
     }
 
@@ -128,14 +135,10 @@ impl Exp2Unit {
 
     /// The two stages' area and delay, `(exp_t, exp_y)`: the table read (LUTs) and step 1;
     /// step 2, the shifter over `i_max + 1` positions, the requantiser `out`.
-    pub fn cost(
-        &self,
-        y: Format,
-        r_exp: Rounding,
-        r_out: Rounding,
-        sat: bool,
-    ) -> (cost::StageLogic, cost::StageLogic) {
-        let (read, mut s1, s2) = self.table.cost(sat, r_exp);
+    pub fn cost(&self) -> (cost::StageLogic, cost::StageLogic) {
+        let (y, r_out) = (self.y, self.r_out);
+        let sat = self.ovf == Overflow::Saturate;
+        let (read, mut s1, s2) = self.table.cost();
         let l = &self.table.layout;
         let cmp = cost::cmp_const(crate::device::config::bits_for(self.i_max as u64 + 2));
         let we = l.y.width();

@@ -36,6 +36,11 @@ pub struct Horner {
     /// The points `t` and `out`: from `fc + fx` fraction bits to `t`, `y`.
     t: Requant,
     y: Requant,
+    /// What the steps were compiled for (their cost reads them).
+    fmt: PaperFormats,
+    micro: Micro,
+    rounding: RoundingPoints,
+    ovf: Overflow,
 }
 
 /// What stage horner1 hands to horner2.
@@ -47,13 +52,23 @@ pub struct Step1<L: Lane> {
 }
 
 impl Horner {
-    pub fn new(f: &PaperFormats, reflected: bool, r: &RoundingPoints, ovf: Overflow) -> Horner {
+    pub fn new(
+        f: &PaperFormats,
+        reflected: bool,
+        micro: Micro,
+        r: &RoundingPoints,
+        ovf: Overflow,
+    ) -> Horner {
         let from = f.ab.frac_bits + f.x.frac_bits;
         Horner {
             fx: f.x.frac_bits,
             reflected,
             t: Requant::new(from, f.t, r.t, ovf),
             y: Requant::new(from, f.y, r.out, ovf),
+            fmt: *f,
+            micro,
+            rounding: *r,
+            ovf,
         }
     }
 
@@ -91,15 +106,9 @@ impl Horner {
     /// `t`; stage 2 `t x' + C` with `out`. `parallel` gives each stage a multiplier (the
     /// addend folded into its tree); `shared` has one, with operand muxes in front, and
     /// two carry-chain adders behind it. The shared multiplier's area is booked to stage 1.
-    pub fn cost(
-        &self,
-        f: &PaperFormats,
-        micro: Micro,
-        max_e: u32,
-        r: &RoundingPoints,
-        ovf: Overflow,
-    ) -> (cost::StageLogic, cost::StageLogic) {
+    pub fn cost(&self, max_e: u32) -> (cost::StageLogic, cost::StageLogic) {
         use cost::{Seg, StageLogic};
+        let (f, micro, r, ovf) = (&self.fmt, self.micro, &self.rounding, self.ovf);
         let sat = ovf == Overflow::Saturate;
         let (wx, wxs) = (f.x.width(), f.xs.width());
         let mw = f.ab.width().max(f.t.width());

@@ -161,11 +161,7 @@ impl Log2Unit {
     /// The three stages' area and delay: `(log_norm, log_t, log_l)`. The normaliser is a
     /// compare and a 2-way mux per step over `fd + 1` bits; the table is read in the same
     /// stage; `L = l - k` is an adder on the integer bits.
-    pub fn cost(
-        &self,
-        sat: bool,
-        r: Rounding,
-    ) -> (cost::StageLogic, cost::StageLogic, cost::StageLogic) {
+    pub fn cost(&self) -> (cost::StageLogic, cost::StageLogic, cost::StageLogic) {
         let w = self.fd + 1;
         let clamp = cost::cmp(w + 1)
             .beside(cost::cmp(w + 1))
@@ -174,7 +170,7 @@ impl Log2Unit {
         for &s in self.steps.iter().filter(|s| **s > 0) {
             norm = norm.then(cost::cmp_const(s.min(w)).then(cost::mux(w, 2)));
         }
-        let (read, s1, s2) = self.table.cost(sat, r);
+        let (read, s1, s2) = self.table.cost();
         let k_bits = crate::device::config::bits_for(self.fd as u64);
         let sub = cost::add(k_bits + 2);
         (

@@ -20,15 +20,35 @@ pub struct MulN {
     /// `-(i_max + 1)` on `L`'s grid.
     lo: i64,
     p: Requant,
+    /// What the block was compiled for (its cost reads them).
+    l_fmt: Format,
+    w_n: u32,
+    p_fmt: Format,
+    rounding: Rounding,
+    ovf: Overflow,
+}
+
+/// What [`MulN::new`] is compiled for: `L`'s and `P`'s formats, the `n` port's width.
+#[derive(Clone, Copy, Debug)]
+pub struct MulNFormats {
+    pub l: Format,
+    pub w_n: u32,
+    pub p: Format,
 }
 
 impl MulN {
-    /// `L` has `fl` fraction bits; `P` is `p`; `i_max` the largest visible integer part.
-    pub fn new(fl: u32, p: Format, i_max: u32, n_max: u32, r: Rounding, ovf: Overflow) -> MulN {
+    /// `L` times the `w_n`-bit `n` into `P`; `i_max` the largest visible integer part.
+    pub fn new(f: MulNFormats, i_max: u32, n_max: u32, r: Rounding, ovf: Overflow) -> MulN {
+        let fl = f.l.frac_bits;
         MulN {
             n_max: n_max as i64,
             lo: -((i_max as i64 + 1) << fl),
-            p: Requant::new(fl, p, r, ovf),
+            p: Requant::new(fl, f.p, r, ovf),
+            l_fmt: f.l,
+            w_n: f.w_n,
+            p_fmt: f.p,
+            rounding: r,
+            ovf,
         }
     }
 
@@ -49,7 +69,9 @@ impl MulN {
     ///
     /// Two segments (`CUT_MUL_N` between them): the product (and the range check of n
     /// beside it), then the clamp and the requantisation.
-    pub fn cost(&self, l: Format, w_n: u32, p: Format, r: Rounding, sat: bool) -> cost::StageLogic {
+    pub fn cost(&self) -> cost::StageLogic {
+        let (l, w_n, p, r) = (self.l_fmt, self.w_n, self.p_fmt, self.rounding);
+        let sat = self.ovf == Overflow::Saturate;
         let w = l.width() + w_n;
         let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
         let mut select = cost::mux(p.width() + 2, 2);
@@ -74,7 +96,9 @@ mod tests {
     #[test]
     fn product_clamp_and_range() {
         let p = Format::signed(4, 6);
-        let m = MulN::new(8, p, 9, 1000, Rounding::HalfUp, Overflow::Saturate);
+        let l = Format::signed(4, 8);
+        let f = MulNFormats { l, w_n: 10, p };
+        let m = MulN::new(f, 9, 1000, Rounding::HalfUp, Overflow::Saturate);
         let mut ev = 0;
         // L = -0.5, n = 3: P = -1.5.
         assert_eq!(m.eval(-128i64, 3, &mut ev), (-96, false));

@@ -20,6 +20,11 @@ pub struct Reflect {
     fd: u32,
     /// The point `reflect`: from `fd + f_in` fraction bits to `vin`.
     rq: Requant,
+    /// What the step was compiled for (its cost reads them).
+    d: Format,
+    vin: Format,
+    rounding: Rounding,
+    overflow: Overflow,
 }
 
 impl Reflect {
@@ -27,7 +32,16 @@ impl Reflect {
         Reflect {
             fd: d.frac_bits,
             rq: Requant::new(d.frac_bits + vin.frac_bits, vin, rounding, overflow),
+            d,
+            vin,
+            rounding,
+            overflow,
         }
+    }
+
+    /// The step's area and delay, from the formats it was compiled for ([`logic`]).
+    pub fn cost(&self) -> cost::StageLogic {
+        logic(self.d, self.vin, self.rounding, self.overflow)
     }
 
     /// The mirror vector, each component rounded once.
@@ -48,12 +62,7 @@ pub const fn full_width(d_fmt: Format, vin: Format) -> u32 {
 ///
 /// Two segments (`CUT_REFLECT` between them): the products `ln N`, then `- L` and the
 /// requantisation (L travels to the second).
-pub fn cost(
-    d_fmt: Format,
-    vin: Format,
-    rounding: Rounding,
-    overflow: Overflow,
-) -> cost::StageLogic {
+fn logic(d_fmt: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> cost::StageLogic {
     let fw = full_width(d_fmt, vin);
     let (prod, add) = cost::macc_split(d_fmt.into(), vin.into(), 1, fw);
     let req = cost::requantize(

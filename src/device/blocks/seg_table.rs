@@ -25,8 +25,7 @@
 use crate::cost;
 use crate::device::blocks::horner;
 use crate::device::coeffs::segments;
-use crate::device::formats::bits_of;
-use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding, quantize_f64};
+use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding, bits_of, quantize_f64};
 use crate::hw::lane::Lane;
 use crate::{Error, Result};
 use serde::Serialize;
@@ -91,6 +90,9 @@ pub struct SegTable {
     columns: [Vec<i64>; 3],
     t: Requant,
     y: Requant,
+    /// The steps' rounding and overflow modes (the cost reads them).
+    rounding: Rounding,
+    ovf: Overflow,
 }
 
 impl SegTable {
@@ -154,6 +156,8 @@ impl SegTable {
             columns: Default::default(),
             t: Requant::new(fc + fr, t, rounding, ovf),
             y: Requant::new(ft + fr, y, rounding, ovf),
+            rounding,
+            ovf,
         };
         table.repair(name, wrap)?;
         table.check_monotone(name)?;
@@ -279,8 +283,9 @@ impl SegTable {
     ///
     /// Each step is two segments (a cut, `CUT_LOG_T` and the like, goes between them): the
     /// product, then the addend and the requantisation.
-    pub fn cost(&self, sat: bool, r: Rounding) -> (cost::Block, [cost::Seg; 2], [cost::Seg; 2]) {
+    pub fn cost(&self) -> (cost::Block, [cost::Seg; 2], [cost::Seg; 2]) {
         use cost::Seg;
+        let (sat, r) = (self.ovf == Overflow::Saturate, self.rounding);
         let l = &self.layout;
         let read = cost::rom(self.words.len() as u64, l.word_bits()).1;
         let wr = cost::Operand::unsigned(l.fr);

@@ -11,11 +11,40 @@ use crate::cost::StageLogic;
 use crate::device::blocks::clamp::{self, clamp};
 use crate::device::blocks::exp2_unit::Exp2Unit;
 use crate::device::blocks::log2_unit::Log2Unit;
-use crate::device::blocks::mul_n::MulN;
+use crate::device::blocks::mul_n::{MulN, MulNFormats};
+use crate::device::blocks::seg_table::SegLayout;
 use crate::device::config::{Config, ExplogWidths, Widths, bits_for, check_mantissa};
 use crate::device::datapath::{StageKind, Token, flag};
-use crate::device::formats::ExplogFormats;
 use crate::hw::fixed_point::Format;
+use serde::Serialize;
+
+/// The explog unit's signals beyond the front end's `vin`, `d` (docs/design.md, "The
+/// explog unit"): derived once in `Explog::new` from the widths and the two tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ExplogFormats {
+    /// `c`: `d` clamped to `(0, 1]`, and the normalised `m` in `[1, 2)`.
+    pub c: Format,
+    /// The normalising shift `k` (`c = m 2^-k`).
+    pub k: Format,
+    /// The log table's Horner variable `r`, the low bits of `m`.
+    pub r_log: Format,
+    /// The log2 table: its word layout and its steps `t`, `l`.
+    pub log: SegLayout,
+    /// `L = log2 c`.
+    pub l: Format,
+    /// `P = n L`, clamped at `-(i_max + 1)`.
+    pub p: Format,
+    /// The exp table's Horner variable `r`, the low bits of `P`.
+    pub r_exp: Format,
+    /// The exp2 table: its word layout and its steps `t`, `2^f`.
+    pub exp: SegLayout,
+    /// The integer part `I` of `-P`.
+    pub i: Format,
+    /// The shifted, rounded value before the clamp (`w_out` fraction bits).
+    pub y: Format,
+    /// The output code.
+    pub out: Format,
+}
 
 /// The explog unit's own blocks and formats.
 #[derive(Clone, Debug)]
@@ -42,7 +71,13 @@ impl Explog {
         let exp = Exp2Unit::new(ew.p_frac, exp_bits, ew.exp_frac, y, r.exp, r.out, ovf)?;
         let l = Log2Unit::l_format(fd, ew.log_frac);
         let p = Exp2Unit::p_format(w.w_out, ew.p_frac);
-        let mul = MulN::new(ew.log_frac, p, exp.i_max, cfg.n_max, r.p, ovf);
+        let mul = MulN::new(
+            MulNFormats { l, w_n: w.w_n, p },
+            exp.i_max,
+            cfg.n_max,
+            r.p,
+            ovf,
+        );
         let fmt = ExplogFormats {
             c: Format::unsigned(1, fd),
             k: Format::unsigned(bits_for(fd as u64), 0),
@@ -112,22 +147,20 @@ impl Explog {
 /// What each of the unit's stages is for the cost model, the cut chooser and the VCD.
 impl Explog {
     /// The stage's logic as cost segments (the clamp on exp_y's last).
-    pub fn logic(&self, kind: StageKind, cfg: &Config) -> StageLogic {
-        let r = &cfg.rounding;
-        let sat = cfg.overflow == crate::hw::fixed_point::Overflow::Saturate;
+    pub fn logic(&self, kind: StageKind) -> StageLogic {
         let x = &self.fmt;
         match kind {
             StageKind::LogNorm | StageKind::LogT | StageKind::LogL => {
-                let (n, t, l) = self.log.cost(sat, r.log);
+                let (n, t, l) = self.log.cost();
                 match kind {
                     StageKind::LogNorm => n,
                     StageKind::LogT => t,
                     _ => l,
                 }
             }
-            StageKind::MulN => self.mul.cost(x.l, self.w_n, x.p, r.p, sat),
+            StageKind::MulN => self.mul.cost(),
             StageKind::ExpT | StageKind::ExpY => {
-                let (t, y) = self.exp.cost(x.y, r.exp, r.out, sat);
+                let (t, y) = self.exp.cost();
                 if kind == StageKind::ExpT {
                     t
                 } else {

@@ -20,7 +20,7 @@ use crate::device::config::{Config, Unit, Widths};
 use crate::device::datapath::{StageKind, Token};
 use crate::device::formats::Formats;
 
-pub use explog::Explog;
+pub use explog::{Explog, ExplogFormats};
 pub use paper::{Argument, Paper};
 
 /// The unit of a design, with its own blocks and formats.
@@ -94,16 +94,16 @@ impl Back {
 /// The unit's stages as the cost model, the cut chooser and the VCD see them (each unit's
 /// own file says what its stages are).
 impl Back {
-    pub fn logic(&self, kind: StageKind, cfg: &Config) -> StageLogic {
+    pub fn logic(&self, kind: StageKind) -> StageLogic {
         match self {
-            Back::Paper(p) => p.logic(kind, cfg),
-            Back::Explog(x) => x.logic(kind, cfg),
+            Back::Paper(p) => p.logic(kind),
+            Back::Explog(x) => x.logic(kind),
         }
     }
 
-    pub fn register_bits(&self, kind: StageKind, cfg: &Config) -> u32 {
+    pub fn register_bits(&self, kind: StageKind) -> u32 {
         match self {
-            Back::Paper(p) => p.register_bits(kind, cfg),
+            Back::Paper(p) => p.register_bits(kind),
             Back::Explog(x) => x.register_bits(kind),
         }
     }

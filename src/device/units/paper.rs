@@ -13,14 +13,17 @@ use crate::cost::{Block, StageLogic};
 use crate::device::blocks::angle_unit::AngleUnit;
 use crate::device::blocks::clamp::{self, clamp};
 use crate::device::blocks::coeff_rom::Rom;
-use crate::device::blocks::cosine_unit::{self, CosineUnit};
+use crate::device::blocks::cosine_unit::CosineUnit;
 use crate::device::blocks::horner::Horner;
 use crate::device::coeffs;
 use crate::device::config::{ArgMode, Config, Widths, check_mantissa};
 use crate::device::datapath::{StageKind, Token, flag};
-use crate::device::formats::{Formats, PaperFormats, bits_of};
+use crate::device::formats::{Formats, PaperFormats};
+use crate::hw::fixed_point::bits_of;
 
 /// How the argument is formed: each mode builds only its own block.
+// A unit holds one `Argument`: the size difference costs nothing (as for `units::Back`).
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Argument {
     /// `x = arccos d` (the paper).
@@ -67,7 +70,7 @@ impl Paper {
             ArgMode::Core => Argument::Core,
         };
         Ok(Paper {
-            horner: Horner::new(&fmt, reflected, r, ovf),
+            horner: Horner::new(&fmt, reflected, cfg.micro, r, ovf),
             fmt,
             rom,
             arg,
@@ -148,17 +151,16 @@ impl Paper {
 impl Paper {
     /// The stage's logic as cost segments (the ROM's read delay on horner1's first, the
     /// clamp on horner2's last).
-    pub fn logic(&self, kind: StageKind, cfg: &Config) -> StageLogic {
-        let (f, d) = (&self.fmt, self.shared.d);
-        let (r, ovf) = (&cfg.rounding, cfg.overflow);
+    pub fn logic(&self, kind: StageKind) -> StageLogic {
+        let f = &self.fmt;
         match (kind, &self.arg) {
-            (StageKind::AngleRoot, Argument::Angle(a)) => a.cost(d, f, r, ovf).0,
-            (StageKind::AngleX, Argument::Angle(a)) => a.cost(d, f, r, ovf).1,
-            (StageKind::CosineT, _) => StageLogic::whole(cosine_unit::cost(d, f.x, r.x, ovf)),
+            (StageKind::AngleRoot, Argument::Angle(a)) => a.cost().0,
+            (StageKind::AngleX, Argument::Angle(a)) => a.cost().1,
+            (StageKind::CosineT, Argument::Cosine(c)) => StageLogic::whole(c.cost()),
             (StageKind::Fetch, _) => StageLogic::whole(Block::NONE),
             (StageKind::Horner1 | StageKind::Horner2, _) => {
                 let max_e = self.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
-                let (h1, h2) = self.horner.cost(f, cfg.micro, max_e, r, ovf);
+                let (h1, h2) = self.horner.cost(max_e);
                 if kind == StageKind::Horner1 {
                     // The ROM's output register starts horner1's path.
                     let mut h1 = h1;
@@ -182,7 +184,7 @@ impl Paper {
 
     /// Bits of the register that ends the stage beside its valid bit (brdf_unit.v's
     /// `<stage>_*` registers; horner1 carries C's live bits to horner2).
-    pub fn register_bits(&self, kind: StageKind, cfg: &Config) -> u32 {
+    pub fn register_bits(&self, kind: StageKind) -> u32 {
         let f = &self.fmt;
         match kind {
             StageKind::AngleRoot => f.s.width() + f.q.width() + 1 + self.w_n,
@@ -190,7 +192,7 @@ impl Paper {
             StageKind::Fetch => f.x.width(),
             // xs, t, beyond, back (constant in core mode), C.
             StageKind::Horner1 => {
-                f.xs.width() + f.t.width() + 1 + (cfg.arg != ArgMode::Core) as u32 + self.c_bits()
+                f.xs.width() + f.t.width() + 1 + (self.arg != Argument::Core) as u32 + self.c_bits()
             }
             _ => self.shared.out.width(),
         }

@@ -14,11 +14,11 @@
 
 use super::run::Decision;
 use super::{Basis, Candidate, DesignError, Result};
-use crate::cost::estimate::{Estimate, estimate};
 use crate::device::config::Unit;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::io::plot::{Figure, PALETTE, Panel, Series, Style};
+use crate::models::estimate::{Estimate, estimate};
 use crate::rtl::{cosim, export};
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -20,9 +20,9 @@
 use super::judge::Judge;
 use super::space::{Point, Space};
 use super::{Candidate, Limit, Objective, Requirement};
-use crate::cost::estimate::estimate;
 use crate::device::design::Design;
 use crate::io::interrupt;
+use crate::models::estimate::estimate;
 use rayon::prelude::*;
 use std::collections::HashMap;
 

@@ -243,7 +243,7 @@ fn cut_params(d: &Design, s: &mut String) {
             .iter()
             .position(|s| *s == k)
             .map(|i| d.cuts[i].clone())
-            .unwrap_or_else(|| crate::device::design::Cut::none(crate::cost::cuts::paths(k)));
+            .unwrap_or_else(|| crate::cost::cuts::Cut::none(k.paths()));
         let up = k.name().to_uppercase();
         let mut p = |name: String, v: u64, what: &str| {
             let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");

@@ -1,5 +1,5 @@
 //! Synthesis of the reference RTL (`rtl_model/`) for one configuration, with the real tools,
-//! to measure what [`crate::cost::estimate`] predicts:
+//! to measure what [`crate::models::estimate`] predicts:
 //!
 //! ```text
 //!   Design --export (params.vh, rom.hex)--> tmp/vectors/
@@ -24,12 +24,13 @@
 //! Everything happens in a temporary directory (removed afterwards unless `keep` names a
 //! directory to copy it to), never in the current directory.
 
+use crate::cost::Ice40;
 use crate::cost::Part;
-use crate::cost::estimate::{Estimate, Ice40, estimate};
 use crate::device::design::Design;
 use crate::device::units::Back;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Workload;
+use crate::models::estimate::{Estimate, estimate};
 use crate::rtl::export;
 use serde::Serialize;
 use std::path::{Path, PathBuf};

@@ -6,13 +6,13 @@ use super::spec::{Against, Spec, config_of, grid_len, grid_point};
 use super::{
     Errors, FORMAT, Point, Result, SKIPPED_KEPT, Skipped, SweepError, SweepResult, Target,
 };
-use crate::cost::estimate::estimate;
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::flag;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Sample;
 use crate::io::interrupt;
+use crate::models::estimate::estimate;
 use crate::runs::metrics::Acc;
 use crate::runs::sim::sample_err;
 use rayon::prelude::*;

@@ -32,11 +32,11 @@ impl Device {
     }
 
     /// The device's area, latency and clock from the design-level estimate
-    /// ([`crate::cost::estimate`]), the front end's stages left out (as for every method), each
+    /// ([`crate::models::estimate`]), the front end's stages left out (as for every method), each
     /// stage cut into as many cycles of `period_ns` as its path needs (as
     /// [`Ops::estimate`] does).
     pub fn estimate(&self, period_ns: f64, part: cost::Part) -> Estimate {
-        let e = crate::cost::estimate::estimate(&self.design, part);
+        let e = crate::models::estimate::estimate(&self.design, part);
         let (mut c, mut cycles, mut worst) = (cost::Cost::ZERO, 0usize, 0f64);
         for s in e
             .stages

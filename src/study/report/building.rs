@@ -174,7 +174,7 @@ fn unit_row(d: &Device, rows: &[Row], work: &[Sample]) -> super::UnitRow {
         .iter()
         .filter(|s| d.eval_code(s) as f64 == (ideal(s) * full).round())
         .count();
-    let e = crate::cost::estimate::estimate(&d.design, d.design.cfg.part());
+    let e = crate::models::estimate::estimate(&d.design, d.design.cfg.part());
     super::UnitRow {
         unit: if d.design.back.explog().is_some() {
             "explog (exp2(n log2 c))".into()

@@ -26,7 +26,7 @@
 //! `chebrdf sim --inputs` would report on the same samples.
 //!
 //! Areas: every method's datapath is costed with the cost model's primitives
-//! ([`crate::cost`]); the device's by the design-level estimate ([`crate::cost::estimate`]). The
+//! ([`crate::cost`]); the device's by the design-level estimate ([`crate::models::estimate`]). The
 //! N . H dot product in front, common to all, is left out. Every datapath is cut into
 //! cycles of at most [`PERIOD_NS`] of logic (40 MHz on the iCE40 HX8K): latency is that
 //! count of cycles.

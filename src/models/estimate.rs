@@ -1,7 +1,7 @@
-//! The analytic estimate of a design: each unit costs itself from its formats (the `cost`
-//! functions beside `dot_product`, `reflect`, `AngleUnit`, `cosine_unit`, `Rom`, `Horner`,
-//! `clamp`), each stage adds the register that ends it, and the longest stage sets the
-//! clock.
+//! The analytic estimate of a design: each stage's logic is its blocks' own cost
+//! (`Design::stage_logic`: `DotProduct::cost`, `AngleUnit::cost`, `Rom::cost`,
+//! `Horner::cost`, `clamp::cost`, ...), each stage adds the register that ends it
+//! (`Design::register_bits`), and the longest stage sets the clock.
 //!
 //! ```text
 //!   stage k:   |r(k-1)| --[ unit(s) of stage k: Block { cost, delay_ns } ]--> |r(k)|
@@ -14,38 +14,11 @@
 //! output register is the block RAM's own. Its read delay and the bad-address mask are on
 //! the path of the stage after the read (`horner1`).
 
-use crate::cost::{self, Cost, Part, RomKind, cuts};
+use crate::cost::{self, Cost, Ice40, Part, RomKind, cuts};
 use crate::device::design::Design;
 use crate::device::units::{Back, Paper};
 use crate::hw::clock::initiation_interval;
 use serde::Serialize;
-
-/// iCE40 cell counts (rounded to whole cells).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct Ice40 {
-    pub lut4: u64,
-    pub carry: u64,
-    pub dff: u64,
-    pub bram: u64,
-    /// DSP blocks (SB_MAC16 on the UP5K, MULT18X18D on the ECP5; 0 on the HX8K).
-    pub dsp: u64,
-}
-
-impl Ice40 {
-    pub fn of(c: &Cost) -> Ice40 {
-        Ice40 {
-            lut4: c.lut4.round() as u64,
-            carry: c.carry.round() as u64,
-            dff: c.dff.round() as u64,
-            bram: c.bram.round() as u64,
-            dsp: 0,
-        }
-    }
-    /// LUT4 + CARRY + DFF, the figure the calibration compares.
-    pub fn cells(&self) -> u64 {
-        self.lut4 + self.carry + self.dff
-    }
-}
 
 /// One stage of the estimate.
 #[derive(Clone, Debug, Serialize)]
@@ -117,8 +90,8 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
     let mut stages = Vec::new();
     let mut total = Cost::ZERO;
     for (&kind, cut) in d.stages.iter().zip(&d.cuts) {
-        // The segments of the stage (the ROM's read delay on horner1's, `cuts::logic`).
-        let logic = cuts::logic(d, kind);
+        // The segments of the stage (the ROM's read delay on horner1's: `Design::stage_logic`).
+        let logic = d.stage_logic(kind);
         let mut b = logic.block();
         // The ROM is read by the argument stage; its output register starts horner1's path.
         if let Some((_, (_, rom))) = &paper
@@ -130,7 +103,7 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         let mut sub_paths_ns = Vec::new();
         let mut path = part.path_ns(&b);
         if cut.depth > 1 {
-            bits += cuts::added_register_bits(&logic, cut, cuts::through_bits(d, kind));
+            bits += cuts::added_register_bits(&logic, cut, d.through_bits(kind));
             sub_paths_ns = cuts::sub_paths(&logic, cut, part);
             path = sub_paths_ns.iter().copied().fold(0.0, f64::max);
         }
