@@ -227,19 +227,13 @@ fn errors_have_codes_and_the_librarys_messages() {
 #[test]
 fn a_c_program_builds_and_runs_against_the_header() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    // This test runs from target/<profile>/deps; the cdylib sits in target/<profile>.
-    let lib = std::env::current_exe()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .to_path_buf();
-    assert!(
-        lib.join("libchebrdf_capi.so").exists(),
-        "no libchebrdf_capi.so in {}",
-        lib.display()
-    );
+    // This test runs from target/<profile>/deps. `cargo test` leaves the cdylib beside it in
+    // deps/; `cargo build` also copies it up to target/<profile>. Either will do.
+    let deps = std::env::current_exe().unwrap().parent().unwrap().to_path_buf();
+    let lib = [deps.clone(), deps.parent().unwrap().to_path_buf()]
+        .into_iter()
+        .find(|d| d.join("libchebrdf_capi.so").exists())
+        .unwrap_or_else(|| panic!("no libchebrdf_capi.so in {} or its parent", deps.display()));
     let exe = tempfile::NamedTempFile::new().unwrap().into_temp_path();
     let o = Command::new("cc")
         .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-I"])
