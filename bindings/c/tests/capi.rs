@@ -229,7 +229,11 @@ fn a_c_program_builds_and_runs_against_the_header() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     // This test runs from target/<profile>/deps. `cargo test` leaves the cdylib beside it in
     // deps/; `cargo build` also copies it up to target/<profile>. Either will do.
-    let deps = std::env::current_exe().unwrap().parent().unwrap().to_path_buf();
+    let deps = std::env::current_exe()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .to_path_buf();
     let lib = [deps.clone(), deps.parent().unwrap().to_path_buf()]
         .into_iter()
         .find(|d| d.join("libchebrdf_capi.so").exists())
