@@ -4,10 +4,7 @@
 //! Apart from `fast/mod.rs` (the bit-true paths) because it schedules the same blocks by
 //! the clock rather than by the sample.
 
-use super::{
-    ARG_ANGLE, ARG_CORE, ARG_COSINE, ARG_EXPLOG, FE_BLINN, FE_PHONG, Fast, arg_mode, front_end,
-    unit,
-};
+use super::{Fast, arg_mode, front_end, unit};
 use crate::device::blocks::clamp::clamp;
 use crate::device::blocks::horner::Step1;
 use crate::device::datapath::{Input, flag};

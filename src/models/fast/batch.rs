@@ -1,0 +1,196 @@
+//! The batch entry points of [`Fast`]: [`LANES`] samples per step on the vector kernel
+//! (AVX-512 or AVX2 lanes, chosen once in `Fast::new` or by `--kernel`), the tail of a batch
+//! one sample at a time. Each is the same `Fast::path` (or `Fast::explog`) as the one-sample
+//! entry points, compiled again inside a function with the kernel's target features so that
+//! the lane operations inline into its registers; what is here is only that scheduling: the
+//! loads of the inputs into lanes, the loop over chunks, the stores of the codes.
+
+use super::{Fast, Kernel, Ports};
+use crate::device::datapath::Input;
+use crate::hw::fixed_point::Events;
+use crate::hw::lane::{Batch, LANES};
+
+impl<L: Batch> Ports<L> {
+    /// [`LANES`] inputs side by side: each `i64` field loaded from the records at a stride
+    /// of one `Input` (a gather instruction in AVX-512 lanes). Written out field by field:
+    /// built with `std::array::from_fn`, the loads were not inlined and the batch path ran at
+    /// half its speed; a scalar transpose through arrays cost a tenth.
+    #[inline(always)]
+    pub(super) fn batch(chunk: &[Input]) -> Ports<L> {
+        const STRIDE: usize = std::mem::size_of::<Input>() / 8;
+        const _: () = assert!(std::mem::size_of::<Input>().is_multiple_of(8));
+        let chunk = &chunk[..LANES];
+        let base = chunk.as_ptr().cast::<u8>();
+        // SAFETY: `off` is the byte offset of an `i64` field of `Input` (8-aligned); the same
+        // field of record j lies `j * STRIDE` `i64`s further, inside `chunk` (whose pointer
+        // covers all LANES records) for every j < LANES.
+        let f = |off: usize| unsafe { L::load_strided(base.add(off).cast::<i64>(), STRIDE) };
+        let v = |k: usize, c: usize| f(std::mem::offset_of!(Input, v) + 8 * (3 * k + c));
+        let mut n = [0i64; LANES];
+        for (n, inp) in n.iter_mut().zip(chunk) {
+            *n = inp.n as i64; // a u32 beside padding: not an i64 field
+        }
+        Ports {
+            v: [
+                [v(0, 0), v(0, 1), v(0, 2)],
+                [v(1, 0), v(1, 1), v(1, 2)],
+                [v(2, 0), v(2, 1), v(2, 2)],
+            ],
+            x: f(std::mem::offset_of!(Input, x)),
+            n: L::from_array(n),
+        }
+    }
+}
+
+impl Fast {
+    /// Output codes of the explog unit for the `d` codes `d0, d0 + 1, ...` at exponent `n`
+    /// (one per slot of `out`, in AVX-512 lanes where the CPU has them); returns the events
+    /// met.
+    pub fn explog_codes(&self, n: u32, d0: i64, out: &mut [u16]) -> Events {
+        let mut done = 0;
+        let mut lane_events = 0;
+        #[cfg(target_arch = "x86_64")]
+        if self.kernel != Kernel::Scalar {
+            done = out.len() / LANES * LANES;
+            let lanes = &mut out[..done];
+            // SAFETY: `kernel` holds a vector kernel only where the CPU has its features
+            // (`Kernel::resolve`, `Kernel::detect`).
+            lane_events = unsafe {
+                match (self.kernel, self.narrow) {
+                    (Kernel::Avx512, false) => self.explog_codes_avx512::<false>(n, d0, lanes),
+                    (Kernel::Avx512, true) => self.explog_codes_avx512::<true>(n, d0, lanes),
+                    (_, false) => self.explog_codes_avx2::<false>(n, d0, lanes),
+                    (_, true) => self.explog_codes_avx2::<true>(n, d0, lanes),
+                }
+            };
+        }
+        let x = self.xl();
+        let mut ev = self.run_codes(&mut out[done..], |i, ev| {
+            self.explog(x, d0 + done as i64 + i, n as i64, ev).0
+        });
+        ev.add(self.events(lane_events));
+        ev
+    }
+
+    /// [`Fast::explog_codes_lanes`] compiled for AVX-512, in its registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+    fn explog_codes_avx512<const NARROW: bool>(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        self.explog_codes_lanes::<crate::hw::lane::avx512::V<NARROW>>(n, d0, out)
+    }
+
+    /// [`Fast::explog_codes_lanes`] compiled for AVX2, in its registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn explog_codes_avx2<const NARROW: bool>(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        self.explog_codes_lanes::<crate::hw::lane::avx2::V<NARROW>>(n, d0, out)
+    }
+
+    /// [`Fast::explog_codes`] on [`LANES`] consecutive `d` codes per step in lanes of type
+    /// `L` (`out.len()` a multiple of [`LANES`]); returns the count of events.
+    #[inline(always)]
+    fn explog_codes_lanes<L: Batch>(&self, n: u32, d0: i64, out: &mut [u16]) -> i64 {
+        let mut ev = L::splat(0);
+        let step = L::from_array(std::array::from_fn(|j| j as i64));
+        let nv = L::splat(n as i64);
+        let x = self.xl();
+        for (k, o) in out.chunks_exact_mut(LANES).enumerate() {
+            let d = L::splat(d0 + (k * LANES) as i64) + step;
+            let (code, _) = self.explog::<L>(x, d, nv, &mut ev);
+            for (o, c) in o.iter_mut().zip(code.to_array()) {
+                *o = c as u16;
+            }
+        }
+        ev.to_array().iter().sum()
+    }
+
+    /// Output codes of a batch (the path is chosen once per batch).
+    pub fn eval_codes(&self, inputs: &[Input], out: &mut [u16]) {
+        self.codes_on_kernel::<false>(inputs, out);
+    }
+
+    /// [`Fast::eval_codes`], and the overflow events of the whole batch (what the export
+    /// counts; the per-sample events and flags are [`Fast::eval_batch`]'s).
+    pub fn eval_codes_events(&self, inputs: &[Input], out: &mut [u16]) -> Events {
+        self.events(self.codes_on_kernel::<true>(inputs, out))
+    }
+
+    /// The batch on the kernel, the tail one sample at a time; `EV`: the count of events
+    /// (else 0, and the events are not computed).
+    fn codes_on_kernel<const EV: bool>(&self, inputs: &[Input], out: &mut [u16]) -> i64 {
+        assert_eq!(inputs.len(), out.len());
+        dispatch!(self, |FE, ARG| {
+            let mut done = 0;
+            let mut ev = 0;
+            #[cfg(target_arch = "x86_64")]
+            if self.kernel != Kernel::Scalar {
+                done = inputs.len() / LANES * LANES;
+                let (ins, outs) = (&inputs[..done], &mut out[..done]);
+                // SAFETY: `kernel` holds a vector kernel only where the CPU has its
+                // features (`Kernel::resolve`, `Kernel::detect`).
+                ev = unsafe {
+                    match (self.kernel, self.narrow) {
+                        (Kernel::Avx512, false) => {
+                            self.codes_avx512::<FE, ARG, false, EV>(ins, outs)
+                        }
+                        (Kernel::Avx512, true) => self.codes_avx512::<FE, ARG, true, EV>(ins, outs),
+                        (_, false) => self.codes_avx2::<FE, ARG, false, EV>(ins, outs),
+                        (_, true) => self.codes_avx2::<FE, ARG, true, EV>(ins, outs),
+                    }
+                };
+            }
+            for (i, o) in inputs[done..].iter().zip(out[done..].iter_mut()) {
+                let (code, e, _) = self.path::<i64, FE, ARG>(&Ports::one(i));
+                *o = code as u16;
+                ev += if EV { e } else { 0 };
+            }
+            ev
+        })
+    }
+
+    /// The lane path compiled for AVX-512, in its registers (`inputs.len()` a multiple of
+    /// [`LANES`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+    fn codes_avx512<const FE: u8, const ARG: u8, const NARROW: bool, const EV: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) -> i64 {
+        self.codes_batch::<crate::hw::lane::avx512::V<NARROW>, FE, ARG, EV>(inputs, out)
+    }
+
+    /// The lane path compiled for AVX2, in its registers (`hw::lane::avx2`: two per lane
+    /// value).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn codes_avx2<const FE: u8, const ARG: u8, const NARROW: bool, const EV: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) -> i64 {
+        self.codes_batch::<crate::hw::lane::avx2::V<NARROW>, FE, ARG, EV>(inputs, out)
+    }
+
+    /// [`LANES`] samples per step through [`Fast::path`] in lanes of type `L`; the count of
+    /// events where `EV` (else 0: unused, the compiler drops their arithmetic).
+    #[inline(always)]
+    fn codes_batch<L: Batch, const FE: u8, const ARG: u8, const EV: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) -> i64 {
+        debug_assert_eq!(inputs.len() % LANES, 0);
+        let mut events = L::splat(0);
+        for (chunk, o) in inputs.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES)) {
+            let (code, ev, _) = self.path::<L, FE, ARG>(&Ports::batch(chunk));
+            if EV {
+                events = events + ev;
+            }
+            for (o, c) in o.iter_mut().zip(code.to_array()) {
+                *o = c as u16;
+            }
+        }
+        events.to_array().iter().sum()
+    }
+}
