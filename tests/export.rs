@@ -217,9 +217,14 @@ fn lines_decode_to_the_documented_traffic() {
     assert_eq!(c["outputs"], outputs);
     assert_eq!(m["traffic"]["mid_reset_at"], 500);
     assert!(c["flushed_by_reset"].as_u64().unwrap() > 0);
+    // Every sample offered (the 3000 random ones and the directed part after them) is
+    // either taken or flushed.
+    let directed = m["directed"].as_u64().unwrap();
+    assert!(directed > 1000, "{directed}");
+    assert_eq!(c["samples"].as_u64().unwrap(), 3000 + directed);
     assert_eq!(
         c["outputs"].as_u64().unwrap() + c["flushed_by_reset"].as_u64().unwrap(),
-        3000
+        3000 + directed
     );
 }
 
@@ -276,6 +281,7 @@ fn library_export_reports_the_pipeline() {
         source: "random".into(),
         vcd: Some(t.path().join("model.vcd")),
         force: false,
+        directed: false,
     };
     let s = export::export(&d, &opts, &t.path().join("v")).unwrap();
     assert_eq!(s.latency, 5);
@@ -649,6 +655,7 @@ fn the_fast_export_path_writes_the_reference_paths_bytes() {
                 source: "random".into(),
                 vcd,
                 force: false,
+                directed: false,
             };
             let fast = t.path().join(format!("fast{i}_{j}"));
             let reference = t.path().join(format!("ref{i}_{j}"));
@@ -704,6 +711,7 @@ fn the_manifest_reads_back_as_written() {
             source: "random".into(),
             vcd: None,
             force: false,
+            directed: false,
         };
         export::export(&d, &opts, &dir).unwrap();
         let m = Manifest::read(&dir).unwrap();

@@ -23,6 +23,13 @@ fn copy_of_vectors() -> tempfile::TempDir {
     t
 }
 
+/// The set's cycle count (its manifest's `counts.cycles`).
+fn cycles_of(dir: &Path) -> u64 {
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    m["counts"]["cycles"].as_u64().unwrap()
+}
+
 #[test]
 fn a_sample_of_mutants_on_the_default_set() {
     let mut opts = mutate::Options::new(cosim::default_rtl_dir());
@@ -30,6 +37,7 @@ fn a_sample_of_mutants_on_the_default_set() {
     opts.seed = 1;
     opts.prove_timeout = std::time::Duration::from_secs(30);
     let r = mutate::run(&vectors(), &opts).expect("the mutation run");
+    let cycles = cycles_of(&vectors());
     assert_eq!(r.count, r.mutants.len());
     assert!(
         r.count >= 20,
@@ -46,8 +54,8 @@ fn a_sample_of_mutants_on_the_default_set() {
     assert_eq!(sum, t.mutants);
     for m in &r.mutants {
         match m.class {
-            // A killed mutant fails at a cycle of the set (278 lines).
-            Class::Killed => assert!(m.cycle.is_some_and(|c| c < 278), "{m:?}"),
+            // A killed mutant fails at a cycle of the set.
+            Class::Killed => assert!(m.cycle.is_some_and(|c| c < cycles), "{m:?}"),
             Class::Survived => panic!("a survivor left unjudged: {m:?}"),
             _ => assert!(m.why.is_some(), "{m:?}"),
         }

@@ -30,6 +30,11 @@ pub struct ExportArgs {
     /// Also write the cycle-accurate model's waveform (VCD) of exactly these cycles.
     #[arg(long, value_name = "FILE.vcd")]
     pub vcd: Option<PathBuf>,
+    /// Leave out the directed samples that follow the random ones (the hard list,
+    /// saturating vectors, out-of-range n, each ROM word's cut and levels, the square
+    /// root's ties: docs/vectors.md). Only the random workload carries them.
+    #[arg(long)]
+    pub no_directed: bool,
 }
 
 impl ExportArgs {
@@ -48,6 +53,9 @@ impl ExportArgs {
             source,
             vcd: self.vcd.clone(),
             force: self.force,
+            directed: !self.no_directed
+                && input.inputs.is_none()
+                && input.workload == chebrdf::inputs::workload::Workload::Random,
         })
     }
 }

@@ -118,6 +118,7 @@ pub fn write(
             source: "chebrdf design".into(),
             vcd: None,
             force: false,
+            directed: false,
         },
         &vec_dir,
     )?;

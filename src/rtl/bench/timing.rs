@@ -228,6 +228,7 @@ pub(super) fn export_rates(d: &Design, o: &Options) -> Result<(Vec<(f64, f64)>, 
             source: "random".into(),
             vcd: None,
             force: false,
+            directed: false,
         };
         let t = Instant::now();
         let s = export::export(d, &opts, &dir)

@@ -52,6 +52,10 @@ pub struct Manifest {
     pub seed: u64,
     /// Where the samples came from (`random`, `csv PATH`).
     pub inputs: String,
+    /// Directed samples after those (docs/vectors.md, "The directed part"); absent when
+    /// the export has none (`--no-directed`, `--inputs`, the sphere and hard workloads).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub directed: Option<u64>,
     pub traffic: TrafficInfo,
     pub counts: Counts,
     /// Every other file of the set by name.
@@ -223,6 +227,7 @@ impl Manifest {
             }),
             seed: opts.seed,
             inputs: opts.source.clone(),
+            directed: None,
             traffic: TrafficInfo {
                 p_ce: traffic.p_ce,
                 p_valid: traffic.p_valid,

@@ -26,6 +26,7 @@
 //! an export, its summary). This file holds the file names, the errors and the destination
 //! policy.
 
+mod directed;
 mod drive;
 mod layout;
 mod manifest;
@@ -34,6 +35,7 @@ mod run;
 mod set;
 mod staged;
 
+pub use directed::samples as directed_samples;
 pub use layout::{
     Field, Layout, WORD_LIMBS, expect_array, expect_layout, expect_values, rom_hex, rom_layout,
     seg_hex, seg_layout, stim_layout, stim_values, stim_values_into,

@@ -36,6 +36,20 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
     let (samples_total, iter) =
         opts.samples
             .open_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
+    // The directed samples follow the others under the same traffic, and the mid-run
+    // reset stays where the others alone put it: the cycles before the directed part are
+    // those of the same export without it.
+    let directed = if opts.directed {
+        super::directed::samples(d)
+    } else {
+        Vec::new()
+    };
+    let directed_count = directed.len() as u64;
+    let iter: Box<dyn Iterator<Item = Sample> + Send + '_> = if directed.is_empty() {
+        iter
+    } else {
+        Box::new(iter.chain(directed))
+    };
     let ii = crate::hw::clock::initiation_interval(&d) as u64;
     let mut traffic = Traffic::random(opts.seed);
     traffic.mid_reset_at = match opts.mid_reset {
@@ -117,7 +131,9 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
         counts,
         files,
     };
-    let manifest = Manifest::new(d, opts, &traffic, &summary).to_json();
+    let mut manifest = Manifest::new(d, opts, &traffic, &summary);
+    manifest.directed = opts.directed.then_some(directed_count);
+    let manifest = manifest.to_json();
     stage.write(MANIFEST, &manifest, None)?;
 
     stage.commit(opts.force)?;

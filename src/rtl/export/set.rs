@@ -47,6 +47,8 @@ pub struct Options {
     pub vcd: Option<PathBuf>,
     /// Replace an existing vector set.
     pub force: bool,
+    /// Append the directed samples (`directed`) after `samples`.
+    pub directed: bool,
 }
 
 /// What the vectors contain (`manifest.json`, `counts`).

@@ -310,6 +310,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
             source: "chebrdf synth".into(),
             vcd: None,
             force: false,
+            directed: false,
         },
         &vectors,
     )?;
