@@ -7,7 +7,8 @@
 //! ```text
 //!   JSON config | manifest.json --Model::from_json--> Model { Design, Fast }
 //!   rows of port codes (k x P, the order of Model::ports) --eval_rows--> k output codes
-//!        (chunks of CHUNK rows into `Input`s, then the fast kernel: AVX-512, AVX2 or scalar)
+//!        (read in place by the fast kernel: AVX-512, AVX2 or scalar; with flags, chunks
+//!        of CHUNK rows into `Input`s, one sample at a time)
 //!   float vectors + exponents --quantise (half-even, saturated: the CLI's)--> rows
 //! ```
 //!
@@ -25,8 +26,8 @@ use crate::rtl::export::{Counts, Manifest, is_vector_manifest, params_vh};
 use crate::{Error, Result};
 use std::path::Path;
 
-/// Rows converted to `Input`s per step of a batch: small enough to stay in the L2 cache
-/// (88 bytes a row: 88 KiB), large enough that the kernel's set-up is amortised.
+/// Rows converted to `Input`s per step of a batch with flags: small enough to stay in the
+/// L2 cache (88 bytes a row: 88 KiB), large enough that the set-up is amortised.
 pub const CHUNK: usize = 1024;
 
 /// The RTL's input data ports in the order of the C ABI's `chebrdf_eval_rtl` (every
@@ -232,35 +233,41 @@ impl Model {
     }
 
     /// The rows of `codes` (row-major, [`Model::ports`] codes a row) into `out`, one code a
-    /// row, on the fast kernel; with `flags`, each row's flags too (the one-sample path,
-    /// which forms them). Nothing is written past the first bad row, which is the error.
+    /// row, on the fast kernel, which reads the rows in place (`Fast::eval_rows`); with
+    /// `flags`, each row's flags too (the one-sample path, which forms them, over chunks of
+    /// [`CHUNK`] `Input`s). Nothing is written past the first bad row, which is the error.
     pub fn eval_rows(
         &self,
         codes: &[i64],
         out: &mut [u16],
-        mut flags: Option<&mut [u8]>,
+        flags: Option<&mut [u8]>,
     ) -> Result<()> {
         let p = self.ports().len();
         self.check_rows(codes, out.len())?;
+        let Some(fl) = flags else {
+            debug_assert_eq!(
+                self.fast.row_ports(),
+                p,
+                "Model::ports is Fast's row layout"
+            );
+            return self
+                .fast
+                .eval_rows(codes, out)
+                .or_else(|i| self.input(&codes[i * p..(i + 1) * p]).map(|_| ()));
+        };
         let mut buf: Vec<Input> = Vec::with_capacity(CHUNK.min(out.len()));
         let mut outs: Vec<FastOut> = Vec::new();
-        for (k, (rows, o)) in codes
+        for ((rows, o), fl) in codes
             .chunks(CHUNK * p)
             .zip(out.chunks_mut(CHUNK))
-            .enumerate()
+            .zip(fl.chunks_mut(CHUNK))
         {
             self.fill(rows, &mut buf)?;
-            match flags.as_deref_mut() {
-                None => self.fast.eval_codes(&buf, o),
-                Some(fl) => {
-                    outs.resize(buf.len(), FastOut::default());
-                    self.fast.eval_batch(&buf, &mut outs);
-                    let fl = &mut fl[k * CHUNK..k * CHUNK + buf.len()];
-                    for ((o, f), r) in o.iter_mut().zip(fl).zip(&outs) {
-                        *o = r.out as u16;
-                        *f = r.flags;
-                    }
-                }
+            outs.resize(buf.len(), FastOut::default());
+            self.fast.eval_batch(&buf, &mut outs);
+            for ((o, f), r) in o.iter_mut().zip(fl).zip(&outs) {
+                *o = r.out as u16;
+                *f = r.flags;
             }
         }
         Ok(())

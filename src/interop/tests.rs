@@ -1,5 +1,6 @@
 use super::*;
 use crate::device::config::{ArgMode, Unit};
+use crate::models::fast::Kernel;
 use rand::{Rng, SeedableRng};
 
 fn model(cfg: Config) -> Model {
@@ -55,6 +56,12 @@ fn rows_agree_with_the_reference_model() {
         let (mut out, mut out2, mut flags) = (vec![0u16; k], vec![0u16; k], vec![0u8; k]);
         m.eval_rows(&codes, &mut out, None).unwrap();
         m.eval_rows(&codes, &mut out2, Some(&mut flags)).unwrap();
+        for kernel in Kernel::CONCRETE.into_iter().filter(|k| k.available()) {
+            let mut other = vec![0u16; k];
+            let mk = m.clone().with_kernel(kernel).unwrap();
+            mk.eval_rows(&codes, &mut other, None).unwrap();
+            assert_eq!(other, out, "kernel {kernel}");
+        }
         let mut gold = vec![0u16; k];
         m.golden_rows(&codes, &mut gold).unwrap();
         for (i, row) in codes.chunks_exact(m.ports().len()).enumerate() {
@@ -106,6 +113,56 @@ fn bad_rows_are_errors() {
     let mut out = vec![0u16; 2];
     let e = m.eval_rows(&row, &mut out, None).unwrap_err().to_string();
     assert!(e.contains("7 codes for 2 rows of 7"), "{e}");
+}
+
+/// A bad code in a batch is the error of its row, wherever it lies (in a block the kernel
+/// runs, or in the tail): the rows before it get the reference's codes, nothing after it
+/// is written, on every kernel the CPU has.
+#[test]
+fn a_bad_row_in_a_batch_stops_the_batch_there() {
+    for cfg in [
+        Config::default(),
+        Config {
+            model: FrontEnd::Phong,
+            unit: Unit::Explog,
+            ..Config::default()
+        },
+        Config {
+            arg: ArgMode::Core,
+            ..Config::default()
+        },
+    ] {
+        let m = model(cfg);
+        let (k, p) = (300, m.ports().len());
+        let good = rows(&m, k, 5);
+        let f = m.port_format(0);
+        for kernel in Kernel::CONCRETE.into_iter().filter(|k| k.available()) {
+            let mk = m.clone().with_kernel(kernel).unwrap();
+            for (row, col, code) in [
+                (5, 0, f.max_raw() + 1),
+                (130, p - 2, f.min_raw() - 1),
+                (200, p - 1, 1 << m.design().w_n()),
+                (201, p - 1, -1),
+                (290, 0, i64::MIN),
+            ] {
+                let mut codes = good.clone();
+                codes[row * p + col] = code;
+                let mut out = vec![u16::MAX; k];
+                let e = mk.eval_rows(&codes, &mut out, None).unwrap_err();
+                let want = m.input(&codes[row * p..(row + 1) * p]).unwrap_err();
+                assert_eq!(e.to_string(), want.to_string(), "{kernel} row {row}");
+                assert!(
+                    e.to_string().contains(&format!("= {code} is outside")),
+                    "{e}"
+                );
+                for (i, r) in codes.chunks_exact(p).take(row).enumerate() {
+                    let t = m.design().eval(&m.input(r).unwrap());
+                    assert_eq!(out[i] as i64, t.out, "{kernel}: row {i} before {row}");
+                }
+                assert!(out[row..].iter().all(|&o| o == u16::MAX), "{kernel} {row}");
+            }
+        }
+    }
 }
 
 /// Quantisation rounds half to even at 2^-18 and saturates, as an independent formula

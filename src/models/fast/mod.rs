@@ -404,6 +404,9 @@ mod batch;
 mod pipe;
 pub use pipe::{DriveStats, FastPipe, PipeOut, Reg};
 
+// The batch path on rows of port codes (the bindings' arrays): `rows.rs`.
+mod rows;
+
 // The kernels and their run-time choice: `kernel.rs`.
 mod kernel;
 pub use kernel::Kernel;
