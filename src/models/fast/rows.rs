@@ -14,8 +14,7 @@
 //! order of `interop::Model::ports`. The batch has the codes of [`Fast::eval_codes`] on the
 //! same inputs (tests/fast.rs).
 
-// The path consts are named by `dispatch!`.
-use super::{ARG_ANGLE, ARG_CORE, ARG_COSINE, ARG_EXPLOG, FE_BLINN, FE_PHONG, Fast, Kernel, Ports};
+use super::{ARG_CORE, FE_PHONG, Fast, Kernel, Ports};
 use crate::hw::lane::{Batch, LANES, Lane};
 
 /// Rows per block: the codes of a block go to a buffer on the stack and out only once the
