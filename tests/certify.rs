@@ -302,3 +302,61 @@ fn a_narrower_input_raises_the_bound() {
     assert!(narrow.front.e_in > 4.0 * base.front.e_in);
     assert!(narrow.certified_max_err_lsb > base.certified_max_err_lsb + 1.0);
 }
+
+/// A certificate over listed exponents (what `chebrdf design` judges a set by, and its
+/// probe's lower bound) holds the whole certificate's rows for those n, bit for bit, and
+/// its bound is their largest: each exponent's walk is its own.
+#[test]
+fn a_certificate_over_listed_exponents_is_the_whole_ones_rows() {
+    let explog = Config {
+        unit: Unit::Explog,
+        n_max: 64,
+        w_in: Some(14),
+        w_d: Some(15),
+        ..Config::default()
+    };
+    let paper = Config {
+        n_max: 64,
+        ..Config::default()
+    };
+    for cfg in [explog, paper] {
+        let d = Design::new(&cfg).unwrap();
+        let whole = certify(&d, &CertifyOptions::default()).unwrap();
+        let listed = vec![3u32, 17, 40, 64];
+        let part = certify(
+            &d,
+            &CertifyOptions {
+                exponents: Some(listed.clone()),
+                ..CertifyOptions::default()
+            },
+        )
+        .unwrap();
+        let ns: Vec<u32> = part.per_n.iter().map(|p| p.n).collect();
+        assert_eq!(ns, listed, "{:?}", cfg.unit);
+        let mut top = 0f64;
+        for p in &part.per_n {
+            let w = whole.per_n.iter().find(|w| w.n == p.n).unwrap();
+            assert_eq!(
+                p.certified_max_err_lsb, w.certified_max_err_lsb,
+                "n {}",
+                p.n
+            );
+            assert_eq!(p.datapath_max_err_lsb, w.datapath_max_err_lsb, "n {}", p.n);
+            assert_eq!(p.at, w.at, "n {}", p.n);
+            top = top.max(p.certified_max_err_lsb);
+        }
+        assert_eq!(part.certified_max_err_lsb, top);
+        assert!(part.certified_max_err_lsb <= whole.certified_max_err_lsb);
+        // An exponent the design does not serve is an error, not an empty certificate.
+        assert!(
+            certify(
+                &d,
+                &CertifyOptions {
+                    exponents: Some(vec![65]),
+                    ..CertifyOptions::default()
+                },
+            )
+            .is_err()
+        );
+    }
+}

@@ -219,3 +219,81 @@ fn a_small_package_lints_and_cosimulates_in_both_simulators() {
     assert!(!out.status.success());
     assert!(foreign.join("keep.txt").is_file());
 }
+
+/// The explog unit over w_in (whose input rounding the samples barely see) and two
+/// fraction widths, for 1..=64 against ideal judged by the certificate.
+fn small_certified(r: &Requirement) -> Space {
+    let mut s = chebrdf::flow::design::space::explog(r);
+    s.axes = vec![
+        Axis::range(Param::WIn, 12, 19),
+        Axis::range(Param::PFrac, 7, 10),
+        Axis::range(Param::ExpFrac, 8, 10),
+    ];
+    s.base.w_d = Some(19);
+    s.start = vec![7, 3, 2];
+    s
+}
+
+#[test]
+fn the_certified_search_is_steered_by_a_sound_lower_bound_to_the_grid_optimum() {
+    let mut r = requirement(1.5, Objective::Cells, None);
+    r.observed = false;
+    let s = small_certified(&r);
+    let src = || {
+        let samples = SampleSource::Generated {
+            workload: Workload::Random,
+            count: 2000,
+            seed: 7,
+        }
+        .load(FrontEnd::Blinn, Default::default(), 64)
+        .expect("generated samples");
+        SampleSource::Given(samples)
+    };
+    let certifying = || Judge::certifying(src(), Against::Ideal, &r.serve);
+    let grid = exhaustive(&s, &r, &certifying()).unwrap();
+    let found = search(&s, &r, &certifying(), &|_| {}).unwrap();
+    let (g, f) = (best_of(&grid), best_of(&found));
+    assert_eq!(g.basis, Some(Basis::Certified));
+    assert!(f.err_lsb.unwrap() <= 1.5, "{}", f.label());
+    assert_eq!(
+        f.score(Objective::Cells),
+        g.score(Objective::Cells),
+        "search {} against the grid's {}",
+        f.label(),
+        g.label()
+    );
+    // The lower bound is sound: never above the certificate wherever both were computed.
+    let both: Vec<_> = grid
+        .candidates
+        .iter()
+        .filter_map(|c| Some((c.lower_lsb?, c.err_lsb?, c)))
+        .collect();
+    assert!(both.len() > 5, "{}", both.len());
+    for (l, e, c) in both {
+        assert!(
+            l <= e + 1e-12,
+            "{}: lower {l} above the bound {e}",
+            c.label()
+        );
+    }
+    // The search certified few points: the lower bound refused the others.
+    assert!(
+        found.bounded * 4 <= grid.bounded,
+        "{} bounds against the grid's {}",
+        found.bounded,
+        grid.bounded
+    );
+    // Where steering matters: the cheapest point by the samples alone is not certified.
+    let mut o = r.clone();
+    o.observed = true;
+    let by_samples = exhaustive(&s, &o, &judge(&o)).unwrap();
+    let b = best_of(&by_samples);
+    let d = chebrdf::device::design::Design::new(&b.config).unwrap();
+    let c = chebrdf::runs::certify::certify(&d, &Default::default()).unwrap();
+    assert!(
+        c.certified_max_err_lsb > 1.5,
+        "{}: certified {} (the samples' choice meets the target: the space does not test the steering)",
+        b.label(),
+        c.certified_max_err_lsb
+    );
+}

@@ -84,6 +84,7 @@ fn run_certify(a: &VerifyArgs, design: &Design, ex: Option<&verify::Exhaustive>)
         threads: a.threads,
         progress: std::io::stderr().is_terminal(),
         code_by_code: false,
+        exponents: None,
     };
     let c = certify::certify(design, &opts)?;
     let o = certify::observe(design, &c, a.observe, a.seed);

@@ -1,17 +1,27 @@
-//! The error a requirement is judged by. Two figures per point:
+//! The error a requirement is judged by. Three figures per point, cheapest first:
 //!
 //! * the **screen**: the largest error of the bit-true model on the screening samples (the
-//!   scene's, or a generated highlight workload), cheap (milliseconds). Every sample is an
-//!   input the certificate covers, so the screen never exceeds the certified bound: a point
-//!   whose screen misses the target is rejected without certifying it.
+//!   scene's, or a generated highlight workload), milliseconds. Every sample is an input the
+//!   certificate covers, so the screen never exceeds the certified bound: a point whose
+//!   screen misses the target is rejected without certifying it.
+//! * the **probe** (when the bound is the certificate): the certificate over a few of the
+//!   served exponents ([`Judge::probe`]: all of them up to 48, else the top 32 and a
+//!   geometric spread, plus the four worst exponents of every full certificate computed). Each
+//!   exponent's certified bound does not depend on the others, so the probe's maximum is a
+//!   sound lower bound of the whole certificate, and it holds the input-rounding term (the
+//!   front end's `e_in` through the ideal's slope at each probed n) that the samples miss:
+//!   the search is steered and pruned by `max(screen, probe)`, tens of milliseconds.
 //! * the **bound**: what the requirement is judged by, [`Bound`]. Against ideal it is the
-//!   certificate (`runs::certify`, proven over every input and every served exponent);
-//!   against the algorithm, or when the user asks for it (`--observed`), it is the screen
-//!   itself, labelled [`Basis::Observed`].
+//!   certificate (`runs::certify`, proven over every input and every served exponent, and
+//!   only those); against the algorithm, or when the user asks for it (`--observed`), it is
+//!   the screen itself, labelled [`Basis::Observed`]. The exponents where a certificate is
+//!   largest join the probe, so the next lower bounds hold them exactly.
 //!
 //! ```text
-//!   Design --screen(samples)--> max |err| seen --(> target: rejected)
-//!                   \--bound--> certified bound (or the screen, labelled observed)
+//!   Design --screen(samples)----------> max |err| seen     (> target: rejected)
+//!          --probe(certify, few n)-----> lower bound        (> target: rejected)
+//!          --bound(certify, served n)--> certified bound (or the screen, labelled observed)
+//!                                          \--its worst n join the probe
 //! ```
 
 use super::{Basis, Requirement, Serve};
@@ -19,7 +29,7 @@ use crate::device::config::ArgMode;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Sample, Workload};
-use crate::runs::certify::{Certificate, CertifyOptions, certify};
+use crate::runs::certify::{Certificate, CertifyOptions, certify, certify_in};
 use crate::runs::sweep::{Against, errors};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -33,16 +43,43 @@ pub type Bound = dyn Fn(&Design, &[u32]) -> crate::Result<(f64, Basis)> + Sync;
 /// The samples of one argument mode, ROM kind (a set or not) and `n_max`.
 type SampleKey = (ArgMode, bool, u32);
 
+/// Exponents the probe starts from when the requirement serves more: the top
+/// [`PROBE_TOP`] and a geometric spread.
+const PROBE_START: usize = 48;
+const PROBE_TOP: usize = 32;
+/// The exponents of a full certificate's largest per-n bounds that join the probe.
+const PROBE_JOIN: usize = 4;
+
 /// The judge of one requirement: the samples (per argument mode and ROM kind, loaded
-/// once each) and the bound.
+/// once each), the bound, and the probe's exponents.
 pub struct Judge {
     source: SampleSource,
     against: Against,
     served: Vec<u32>,
-    bound: Box<Bound>,
-    /// Whether the bound costs more than a screen (the certificate).
-    costly: bool,
+    /// `None`: the bound is the certificate over the served exponents (with the probe).
+    bound: Option<Box<Bound>>,
+    /// The probe's exponents and their version (bumped when one joins).
+    probe: Mutex<(u64, Vec<u32>)>,
     samples: Mutex<HashMap<SampleKey, Arc<Vec<Sample>>>>,
+}
+
+/// The probe's first exponents: every served one up to [`PROBE_START`], else the top
+/// [`PROBE_TOP`] (the input-rounding term grows with n) and a geometric spread from the
+/// lowest.
+pub fn probe_start(served: &[u32]) -> Vec<u32> {
+    if served.len() <= PROBE_START {
+        return served.to_vec();
+    }
+    let mut v: Vec<u32> = served[served.len() - PROBE_TOP..].to_vec();
+    let m = PROBE_START - PROBE_TOP;
+    for k in 0..m {
+        // Index k of m along the served list, spaced geometrically in position.
+        let f = (served.len() as f64).powf(k as f64 / (m - 1) as f64) - 1.0;
+        v.push(served[(f as usize).min(served.len() - 1)]);
+    }
+    v.sort_unstable();
+    v.dedup();
+    v
 }
 
 impl Judge {
@@ -61,31 +98,63 @@ impl Judge {
                 seed: 1,
             },
         };
-        let bound: Box<Bound> = if r.observed || r.against == Against::Algorithm {
-            Box::new(|_, _| Ok((f64::NAN, Basis::Observed)))
+        if r.observed || r.against == Against::Algorithm {
+            Judge::with(
+                source,
+                r.against,
+                &r.serve,
+                Box::new(|_, _| Ok((f64::NAN, Basis::Observed))),
+            )
         } else {
-            Box::new(certified)
-        };
-        let mut j = Judge::with(source, r.against, &r.serve, bound);
-        j.costly = !(r.observed || r.against == Against::Algorithm);
-        j
+            Judge::certifying(source, r.against, &r.serve)
+        }
     }
 
-    /// Whether the bound costs more than a screen (the search then runs on the screen).
+    /// Whether the bound is the certificate (seconds a point: the search then runs on the
+    /// screen and the probe, and certifies the points it ends at).
     pub fn costly(&self) -> bool {
-        self.costly
+        self.bound.is_none()
     }
 
     /// A judge with its own samples and bound (tests).
     pub fn with(source: SampleSource, against: Against, serve: &Serve, bound: Box<Bound>) -> Judge {
+        let mut j = Judge::certifying(source, against, serve);
+        j.bound = Some(bound);
+        j
+    }
+
+    /// A judge with its own samples, judging by the certificate over the served exponents.
+    pub fn certifying(source: SampleSource, against: Against, serve: &Serve) -> Judge {
+        let served = serve.exponents();
         Judge {
             source,
             against,
-            served: serve.exponents(),
-            bound,
-            costly: false,
+            probe: Mutex::new((0, probe_start(&served))),
+            served,
+            bound: None,
             samples: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// The probe's version (it changes when an exponent joins) and exponents.
+    pub fn probe(&self) -> (u64, Vec<u32>) {
+        self.probe.lock().expect("not poisoned").clone()
+    }
+
+    /// The certificate over the probe's exponents: a sound lower bound of the certified
+    /// bound over the served ones (the largest of a subset of the same per-n bounds), and
+    /// the probe's version it was computed with. In the caller's thread pool, as a sweep's
+    /// points are: a probe is small.
+    pub fn lower(&self, d: &Design) -> crate::Result<(f64, u64)> {
+        let (version, ns) = self.probe();
+        let c = certify_in(
+            d,
+            &CertifyOptions {
+                exponents: Some(ns.clone()),
+                ..CertifyOptions::default()
+            },
+        )?;
+        Ok((served_bound(&c, &ns), version))
     }
 
     fn samples_for(&self, d: &Design) -> crate::Result<Arc<Vec<Sample>>> {
@@ -116,26 +185,52 @@ impl Judge {
         })
     }
 
-    /// The figure the requirement is judged by (`screen` already known).
+    /// The figure the requirement is judged by (`screen` already known). A certificate's
+    /// worst exponents join the probe.
     pub fn bound(&self, d: &Design, screen: f64) -> crate::Result<(f64, Basis)> {
-        let (b, basis) = (self.bound)(d, &self.served)?;
+        let (b, basis) = match &self.bound {
+            Some(f) => f(d, &self.served)?,
+            None => {
+                let c = certify(d, &self.options())?;
+                // The exponents of its largest per-n bounds (the worst first).
+                let mut worst: Vec<(f64, u32)> = c
+                    .per_n
+                    .iter()
+                    .map(|p| (p.certified_max_err_lsb, p.n))
+                    .collect();
+                worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+                let mut p = self.probe.lock().expect("not poisoned");
+                let mut grew = false;
+                for &(_, n) in worst.iter().take(PROBE_JOIN) {
+                    if !p.1.contains(&n) {
+                        p.1.push(n);
+                        grew = true;
+                    }
+                }
+                if grew {
+                    p.1.sort_unstable();
+                    p.0 += 1;
+                }
+                (served_bound(&c, &self.served), Basis::Certified)
+            }
+        };
         Ok(match basis {
             Basis::Observed => (screen, Basis::Observed),
             Basis::Certified => (b, Basis::Certified),
         })
     }
 
+    /// The certificate's options: the served exponents only.
+    fn options(&self) -> CertifyOptions {
+        CertifyOptions {
+            exponents: Some(self.served.clone()),
+            ..CertifyOptions::default()
+        }
+    }
+
     pub fn samples_source(&self) -> &SampleSource {
         &self.source
     }
-}
-
-/// The certified bound over the served exponents (`runs::certify`): the largest of the
-/// certificate's per-n bounds over them (an explog certificate covers every n up to its
-/// `n_max`; the served ones are what the requirement asks about).
-pub fn certified(d: &Design, served: &[u32]) -> crate::Result<(f64, Basis)> {
-    let c = certify(d, &CertifyOptions::default())?;
-    Ok((served_bound(&c, served), Basis::Certified))
 }
 
 fn served_bound(c: &Certificate, served: &[u32]) -> f64 {

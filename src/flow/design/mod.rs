@@ -226,6 +226,8 @@ pub struct Candidate {
     pub values: Vec<(String, String)>,
     pub config: Config,
     pub cells: u64,
+    /// LUT4 of the estimate (what the part's capacity counts).
+    pub lut4: u64,
     pub ge: f64,
     pub bram: u64,
     pub dsp: u64,
@@ -236,6 +238,13 @@ pub struct Candidate {
     /// The largest error seen on the screening samples (against the requirement's
     /// reference), when screened.
     pub screen_lsb: Option<f64>,
+    /// A sound lower bound of the certified bound, when the bound is the certificate and
+    /// the screen is within the target: the larger of the screen and the certificate over
+    /// the probe's exponents (`judge::Judge::lower`). What the search is steered by.
+    pub lower_lsb: Option<f64>,
+    /// The probe's version `lower_lsb` was computed with (a newer probe holds more n).
+    #[serde(skip)]
+    pub probe_version: u64,
     /// The figure the requirement is judged by, when judged.
     pub err_lsb: Option<f64>,
     pub basis: Option<Basis>,
@@ -270,7 +279,11 @@ impl Candidate {
             Objective::Cells => self.weighted_cells() + self.ge * 1e-7,
             Objective::CellsLatency => self.weighted_cells() * self.latency as f64 + self.ge * 1e-7,
             Objective::Error => {
-                self.err_lsb.or(self.screen_lsb).unwrap_or(f64::INFINITY) + self.cells as f64 * 1e-9
+                self.err_lsb
+                    .or(self.lower_lsb)
+                    .or(self.screen_lsb)
+                    .unwrap_or(f64::INFINITY)
+                    + self.cells as f64 * 1e-9
             }
         }
     }

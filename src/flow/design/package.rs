@@ -216,7 +216,7 @@ pub fn pareto(all: &[Candidate]) -> Vec<&Candidate> {
 /// and the target.
 fn pareto_figure(d: &Decision) -> Figure {
     let r = &d.requirement;
-    let err = |c: &Candidate| c.err_lsb.or(c.screen_lsb);
+    let err = |c: &Candidate| c.err_lsb.or(c.lower_lsb).or(c.screen_lsb);
     let pts = |space: &str| -> Vec<(f64, f64)> {
         d.candidates
             .iter()
@@ -379,24 +379,25 @@ fn markdown(j: &DesignJson, describe: &str) -> String {
     }
     let _ = writeln!(
         s,
-        "\n## Search\n\n| unit | grid | built | invalid | screened | bounds | best |\n|---|---|---|---|---|---|---|"
+        "\n## Search\n\n| unit | grid | built | invalid | screened | probed | bounds | best |\n|---|---|---|---|---|---|---|---|"
     );
     for sp in &d.spaces {
         let _ = writeln!(
             s,
-            "| {} | {:.2e} | {} | {} | {} | {} | {} |",
+            "| {} | {:.2e} | {} | {} | {} | {} | {} | {} |",
             sp.space,
             sp.grid_points,
             sp.built,
             sp.invalid,
             sp.screened,
+            sp.probed,
             sp.bounded,
             sp.best.as_deref().unwrap_or("none meets the requirement")
         );
     }
     let _ = writeln!(
         s,
-        "\nSearch {:.1} s, synthesis {:.1} s. The plot: every point judged, cells (estimated) against error.\n\n![Pareto](pareto.svg)\n",
+        "\nSearch {:.1} s, synthesis {:.1} s. The plot: every point judged, cells (estimated) against error (the certified bound where it was computed, else the sound lower bound of it, else the largest error on the samples).\n\n![Pareto](pareto.svg)\n",
         d.search_s, d.synth_s
     );
     let _ = writeln!(

@@ -37,6 +37,8 @@ pub struct SpaceSummary {
     pub built: usize,
     pub invalid: usize,
     pub screened: usize,
+    /// Points whose lower bound (the certificate over the probe's exponents) was computed.
+    pub probed: usize,
     pub bounded: usize,
     /// The best point of this unit (its label), if any meets the requirement.
     pub best: Option<String>,
@@ -73,14 +75,19 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
     let t0 = Instant::now();
     let mut all: Vec<Candidate> = vec![];
     let mut summaries = vec![];
+    let mut first_invalid: Option<String> = None;
     for sp in spaces(req) {
         let o = search(&sp, req, &judge, progress)?;
+        if first_invalid.is_none() {
+            first_invalid = o.first_invalid.clone();
+        }
         summaries.push(SpaceSummary {
             space: sp.name.clone(),
             grid_points: sp.size() as f64,
             built: o.candidates.len(),
             invalid: o.invalid,
             screened: o.screened,
+            probed: o.probed,
             bounded: o.bounded,
             best: o.best.map(|i| o.candidates[i].label()),
         });
@@ -91,7 +98,7 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
     let mut feasible: Vec<&Candidate> = all.iter().filter(|c| c.feasible()).collect();
     feasible.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
     if feasible.is_empty() {
-        return Err(infeasible(req, &all));
+        return Err(infeasible(req, &all, first_invalid.as_deref()));
     }
     // The finalists: the best of each unit first, then the next best overall.
     let mut finalists: Vec<Candidate> = vec![];
@@ -257,12 +264,14 @@ fn choose(r: &Requirement, mut v: Vec<Finalist>) -> (Finalist, Vec<Finalist>, Ve
 }
 
 /// The error when nothing meets the requirement: the constraint that stopped the closest
-/// point (the one that breaks the fewest constraints, by the least), and that point.
-fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
+/// point (the one that breaks the fewest constraints, by the least), and that point; when
+/// no point could be built, why the first one was refused.
+fn infeasible(r: &Requirement, all: &[Candidate], invalid: Option<&str>) -> DesignError {
     let over = |c: &Candidate, l: Limit| -> f64 {
         match l {
             Limit::Error => c
                 .err_lsb
+                .or(c.lower_lsb)
                 .or(c.screen_lsb)
                 .map_or(f64::INFINITY, |e| e / r.target_lsb - 1.0),
             Limit::Cells => c.cells as f64 / r.max_cells.unwrap_or(1).max(1) as f64 - 1.0,
@@ -290,23 +299,55 @@ fn infeasible(r: &Requirement, all: &[Candidate]) -> DesignError {
     });
     let Some(c) = closest else {
         return DesignError::Infeasible {
-            tightest: "no configuration could be built and judged (every point invalid or off the part or the clock)".into(),
+            tightest: match invalid {
+                Some(why) if all.is_empty() => format!("no configuration can be built ({why})"),
+                _ => "no configuration could be built and judged (every point invalid or off the part or the clock)".into(),
+            },
             closest: "none".into(),
         };
     };
-    let tightest: Vec<String> = c.fails.iter().map(|l| l.describe(r)).collect();
+    let tightest: Vec<String> = c
+        .fails
+        .iter()
+        .map(|&l| match l {
+            // Which of the part's resources it overflows.
+            Limit::Fit => {
+                let (lut, bram) = r.part.capacity();
+                let dsp = r.part.dsp_capacity();
+                let mut over = vec![];
+                if c.lut4 > lut as u64 {
+                    over.push(format!("{} LUT4 of {lut}", c.lut4));
+                }
+                if c.bram > bram as u64 {
+                    over.push(format!("{} BRAM of {bram}", c.bram));
+                }
+                if c.dsp > dsp as u64 {
+                    over.push(format!("{} DSP of {dsp}", c.dsp));
+                }
+                format!("{} ({} needed)", l.describe(r), over.join(", "))
+            }
+            _ => l.describe(r),
+        })
+        .collect();
     DesignError::Infeasible {
         tightest: tightest.join(" and "),
         closest: format!(
-            "{} ({} cells, {} cycles, {:.1} MHz estimated, max error {:.3} LSB {})",
+            "{} ({} cells, {} cycles, {:.1} MHz estimated, {})",
             c.label(),
             c.cells,
             c.latency,
             c.fmax_mhz,
-            c.err_lsb.or(c.screen_lsb).unwrap_or(f64::NAN),
-            match (c.err_lsb, c.basis) {
-                (Some(_), Some(super::Basis::Certified)) => "certified",
-                _ => "observed on the samples",
+            match (c.err_lsb, c.basis, c.lower_lsb, c.screen_lsb) {
+                (Some(e), Some(super::Basis::Certified), _, _) =>
+                    format!("max error {e:.3} LSB certified"),
+                (Some(e), _, _, _) => format!("max error {e:.3} LSB observed on the samples"),
+                (None, _, Some(l), _) => format!(
+                    "max error at least {l:.3} LSB (its certificate over the probe's exponents)"
+                ),
+                (None, _, None, s) => format!(
+                    "max error {:.3} LSB observed on the samples",
+                    s.unwrap_or(f64::NAN)
+                ),
             }
         ),
     }
@@ -336,11 +377,12 @@ pub fn summary(d: &Decision) -> String {
     for sp in &d.spaces {
         let _ = writeln!(
             s,
-            "search {}: {} points built ({} invalid), {} screened, {} bounds; best: {}",
+            "search {}: {} points built ({} invalid), {} screened, {} probed, {} bounds; best: {}",
             sp.space,
             sp.built,
             sp.invalid,
             sp.screened,
+            sp.probed,
             sp.bounded,
             sp.best.as_deref().unwrap_or("none meets the requirement")
         );

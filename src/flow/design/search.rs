@@ -5,11 +5,15 @@
 //!          one step up together (the widest point last)
 //!   descend: the neighbours one step away on one axis (any value of a mode axis), each
 //!          built and estimated (in parallel); those that rank better, cheapest first, are
-//!          judged (screen, then bound) until one is within the target: move there; repeat
+//!          judged (screen, lower bound, then bound) until one is within the target: move
+//!          there; repeat
 //!   refine: each ordered axis one or two steps down, the others repaired (raised one step
-//!          at a time, the step that lowers the screened error most) until the target is
+//!          at a time, the step that lowers the steering error most) until the target is
 //!          met, a descent with that axis held, then a free one; a better end is the new
 //!          point, and refinement starts again; the end when no axis gives one
+//!   certified requirement: the above on the lower bound (screen and probe, judge.rs),
+//!          the end certified; missed: its worst n join the probe, again from the end
+//!          repaired (raised until the new lower bound meets the target)
 //! ```
 //!
 //! A point's rank is (how far it exceeds the part's capacity, the clock and the budgets
@@ -25,6 +29,7 @@ use crate::io::interrupt;
 use crate::models::estimate::estimate;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// What the search of one space found.
 #[derive(Clone, Debug)]
@@ -36,16 +41,18 @@ pub struct Outcome {
     /// Points refused by `Design::new` (invalid combinations), and the first reason.
     pub invalid: usize,
     pub first_invalid: Option<String>,
-    /// Points judged (screened), and bounds computed.
+    /// Points judged (screened), probed (the lower bound), and bounds computed.
     pub screened: usize,
+    pub probed: usize,
     pub bounded: usize,
 }
 
 /// Progress: a line of status (points tried, best so far).
 pub type Progress<'a> = dyn Fn(&str) + Sync + 'a;
 
-/// A point built and estimated (with whether it fits the part), or why it is invalid.
-type Built = std::result::Result<(Candidate, bool), String>;
+/// A point built and estimated (its design, and whether it fits the part), or why it is
+/// invalid.
+type Built = std::result::Result<(Candidate, Arc<Design>, bool), String>;
 
 /// The relative excess of a point over the budgets, the part and the clock (0 within them).
 fn excess(c: &Candidate, r: &Requirement) -> f64 {
@@ -88,6 +95,9 @@ struct Searcher<'a> {
     judge: &'a Judge,
     progress: &'a Progress<'a>,
     index: HashMap<Point, Option<usize>>,
+    /// The design of each candidate, built once (building the explog unit's tables walks
+    /// every code of each, a large part of judging a point).
+    designs: Vec<Arc<Design>>,
     out: Outcome,
     /// The largest screen a point may have to count as within the target.
     limit: f64,
@@ -119,9 +129,10 @@ impl<'a> Searcher<'a> {
             .collect();
         for (p, r) in built {
             let i = match r {
-                Ok((mut c, fits)) => {
+                Ok((mut c, d, fits)) => {
                     c.fails = cheap_fails(&c, self.req, fits);
                     self.out.candidates.push(c);
+                    self.designs.push(d);
                     Some(self.out.candidates.len() - 1)
                 }
                 Err(e) => {
@@ -137,7 +148,7 @@ impl<'a> Searcher<'a> {
 
     fn build(&self, p: &Point) -> Built {
         let cfg = self.space.config(p);
-        let d = Design::new(&cfg).map_err(|e| e.to_string())?;
+        let d = Arc::new(Design::new(&cfg).map_err(|e| e.to_string())?);
         let e = estimate(&d, self.req.part);
         let (lut_cap, bram_cap) = self.req.part.capacity();
         let over = |used: u64, cap: u32| (used as f64 / (cap as f64).max(0.5) - 1.0).max(0.0);
@@ -150,6 +161,7 @@ impl<'a> Searcher<'a> {
                 values: self.space.values(p),
                 config: cfg,
                 cells: e.ice40.cells(),
+                lut4: e.ice40.lut4,
                 ge: e.ge,
                 bram: e.ice40.bram,
                 dsp: e.ice40.dsp,
@@ -157,20 +169,26 @@ impl<'a> Searcher<'a> {
                 fmax_mhz: e.fmax_mhz,
                 fit_excess,
                 screen_lsb: None,
+                lower_lsb: None,
+                probe_version: 0,
                 err_lsb: None,
                 basis: None,
                 fails: vec![],
             },
+            d,
             e.fits,
         ))
     }
 
-    /// Judges candidate `i`: its screen (once), then, when the search certifies and the
-    /// screen is within the limit, its bound (once). Whether it counts as within the target
-    /// in the current phase (by the screen alone while the search runs on the surrogate).
+    /// Judges candidate `i`: its screen (once); when the bound is the certificate and the
+    /// screen is within the limit, its lower bound (the probe; again when the probe has
+    /// grown); then, when the search certifies and the lower bound is within the limit, its
+    /// bound (once). Whether it counts as within the target in the current phase (by the
+    /// lower bound alone while the search runs on the surrogate).
     fn judge(&mut self, i: usize) -> crate::Result<bool> {
+        let cap = self.limit.min(self.req.target_lsb);
         if self.out.candidates[i].screen_lsb.is_none() {
-            let d = Design::new(&self.out.candidates[i].config)?;
+            let d = self.designs[i].clone();
             let s = self.judge.screen(&d)?;
             self.out.screened += 1;
             let c = &mut self.out.candidates[i];
@@ -182,7 +200,27 @@ impl<'a> Searcher<'a> {
         }
         let c = &self.out.candidates[i];
         let s = c.screen_lsb.expect("screened above");
-        if s > self.limit.min(self.req.target_lsb) {
+        if s > cap {
+            return Ok(false);
+        }
+        if self.judge.costly() && c.err_lsb.is_none() {
+            let version = self.judge.probe().0;
+            if c.lower_lsb.is_none() || c.probe_version != version {
+                let d = self.designs[i].clone();
+                let (l, v) = self.judge.lower(&d)?;
+                self.out.probed += 1;
+                let c = &mut self.out.candidates[i];
+                c.lower_lsb = Some(l.max(s));
+                c.probe_version = v;
+                // A lower bound past the target: the certificate is too (sound rejection).
+                if l > self.req.target_lsb && !c.fails.contains(&Limit::Error) {
+                    c.fails.push(Limit::Error);
+                    c.fails.sort();
+                }
+            }
+        }
+        let c = &self.out.candidates[i];
+        if c.lower_lsb.is_some_and(|l| l > cap) {
             return Ok(false);
         }
         if c.err_lsb.is_none() {
@@ -193,19 +231,29 @@ impl<'a> Searcher<'a> {
                 return Ok(false);
             }
             self.bounds_left -= 1;
-            let d = Design::new(&c.config)?;
+            let d = self.designs[i].clone();
             let (b, basis) = self.judge.bound(&d, s)?;
             self.out.bounded += 1;
             let c = &mut self.out.candidates[i];
             c.err_lsb = Some(b);
             c.basis = Some(basis);
-            if b > self.req.target_lsb {
+            if b > self.req.target_lsb && !c.fails.contains(&Limit::Error) {
                 c.fails.push(Limit::Error);
                 c.fails.sort();
             }
         }
         let c = &self.out.candidates[i];
         Ok(c.err_lsb.is_some_and(|b| b <= self.req.target_lsb))
+    }
+
+    /// The error figure the search steers by: the bound when known, else the lower bound,
+    /// else the screen.
+    fn steer(&self, i: usize) -> f64 {
+        let c = &self.out.candidates[i];
+        c.err_lsb
+            .or(c.lower_lsb)
+            .or(c.screen_lsb)
+            .unwrap_or(f64::INFINITY)
     }
 
     /// The bound of a point within the screen limit (computed now if the surrogate phase
@@ -235,19 +283,24 @@ impl<'a> Searcher<'a> {
             Some(i) => {
                 let c = &self.out.candidates[i];
                 format!(
-                    "best {} cells, {} cycles, {:.3} LSB",
+                    "best {} cells, {} cycles, {}",
                     c.cells,
                     c.latency,
-                    c.err_lsb.unwrap_or(f64::NAN)
+                    match (c.err_lsb, c.lower_lsb) {
+                        (Some(e), _) => format!("{e:.3} LSB"),
+                        (None, Some(l)) => format!(">= {l:.3} LSB (lower bound)"),
+                        _ => format!("{:.3} LSB on the samples", c.screen_lsb.unwrap_or(f64::NAN)),
+                    }
                 )
             }
             None => "no point meets the requirement yet".into(),
         };
         (self.progress)(&format!(
-            "{} {phase}: {} points built, {} judged, {} bounds; {best}",
+            "{} {phase}: {} points built, {} judged, {} probed, {} bounds; {best}",
             self.space.name,
             self.out.candidates.len(),
             self.out.screened,
+            self.out.probed,
             self.out.bounded
         ));
     }
@@ -383,8 +436,7 @@ impl<'a> Searcher<'a> {
             for (r, i) in ups.into_iter().zip(idx) {
                 let Some(i) = i else { continue };
                 self.judge(i)?;
-                let c = &self.out.candidates[i];
-                let key = (c.screen_lsb.unwrap_or(f64::INFINITY), self.rank(i).1);
+                let key = (self.steer(i), self.rank(i).1);
                 if best.as_ref().is_none_or(|b| key < (b.0, b.1)) {
                     best = Some((key.0, key.1, r));
                 }
@@ -426,10 +478,19 @@ impl<'a> Searcher<'a> {
         Ok(None)
     }
 
-    /// Start, descend, refine: the best point under the current judging.
-    fn local(&mut self) -> crate::Result<Option<Point>> {
-        let Some(p) = self.start()? else {
-            return Ok(None);
+    /// Start, descend, refine: the best point under the current judging; from `from` (a
+    /// point that met the target under an earlier judging: kept or repaired) when given.
+    fn local(&mut self, from: Option<Point>) -> crate::Result<Option<Point>> {
+        let from = match from {
+            Some(q) => self.repair(q, usize::MAX)?,
+            None => None,
+        };
+        let p = match from {
+            Some(p) => p,
+            None => match self.start()? {
+                Some(p) => p,
+                None => return Ok(None),
+            },
         };
         let mut p = self.descend(p, None)?;
         while let Some(q) = self.refine(&p)? {
@@ -451,15 +512,19 @@ impl<'a> Searcher<'a> {
     }
 
     /// With a cheap bound (observed), or for the error objective, the search judges every
-    /// point by its bound. With the certificate (seconds a point) it runs on the screen as a
-    /// surrogate: the best point by the screen is certified; if its bound misses the
-    /// target, the screen's limit is lowered by the gap between the two and the search
-    /// runs again (at most `SURROGATE_ROUNDS` times). A final descent by the certificate
-    /// (at most `POLISH_BOUNDS` bounds) takes back what the lowered limit gave away.
+    /// point by its bound. With the certificate (seconds a point) it runs on the lower
+    /// bound (the screen and the probe) as a surrogate, and certifies the point it ends at.
+    /// Every better neighbour of that point was refused by a sound lower bound, so a
+    /// certified end is the certified search's end too. If its bound misses the target,
+    /// the exponent where it is reached has joined the probe (the lower bound now holds it
+    /// exactly at that point) and the search runs again from that end, repaired (at most
+    /// `SURROGATE_ROUNDS` rounds); should the probe not have grown, the limit is lowered by
+    /// the gap between bound and lower bound instead. A final descent by the certificate (at
+    /// most `POLISH_BOUNDS` bounds) takes back what a lowered limit gave away.
     fn run(&mut self) -> crate::Result<()> {
         if !self.judge.costly() || self.req.objective == Objective::Error {
             self.certify = true;
-            self.out.best = match self.local()? {
+            self.out.best = match self.local(None)? {
                 Some(p) => self.index[&p],
                 None => None,
             };
@@ -468,20 +533,34 @@ impl<'a> Searcher<'a> {
         let target = self.req.target_lsb;
         let mut best: Option<Point> = None;
         self.certify = false;
-        for _ in 0..SURROGATE_ROUNDS {
-            let Some(p) = self.local()? else { break };
+        let mut from: Option<Point> = None;
+        for round in 1..=SURROGATE_ROUNDS {
+            let Some(p) = self.local(from.take())? else {
+                break;
+            };
             let i = self.index[&p].expect("built");
+            let before = self.judge.probe().0;
             if self.certified(&p)? {
                 best = self.better(best, p);
                 break;
             }
             let c = &self.out.candidates[i];
-            let gap = c.err_lsb.unwrap_or(target) - c.screen_lsb.unwrap_or(0.0);
-            let limit = (target - gap).min(self.limit - 0.05 * target);
-            if limit <= 0.0 {
-                break;
+            (self.progress)(&format!(
+                "{} round {round}: the end certifies at {:.3} LSB (lower bound {:.3}); probe now {} exponents",
+                self.space.name,
+                c.err_lsb.unwrap_or(f64::NAN),
+                c.lower_lsb.unwrap_or(f64::NAN),
+                self.judge.probe().1.len()
+            ));
+            from = Some(p.clone());
+            if self.judge.probe().0 == before {
+                let gap = c.err_lsb.unwrap_or(target) - c.lower_lsb.or(c.screen_lsb).unwrap_or(0.0);
+                let limit = (target - gap).min(self.limit - 0.05 * target);
+                if limit <= 0.0 {
+                    break;
+                }
+                self.limit = limit;
             }
-            self.limit = limit;
         }
         self.limit = target;
         self.certify = true;
@@ -496,9 +575,9 @@ impl<'a> Searcher<'a> {
 }
 
 /// Rounds of the surrogate search (each a start, descent and refinement on the screen).
-const SURROGATE_ROUNDS: usize = 4;
+const SURROGATE_ROUNDS: usize = 12;
 /// Bounds the final descent by the certificate may compute.
-const POLISH_BOUNDS: usize = 200;
+const POLISH_BOUNDS: usize = 60;
 
 /// The most steps a repair takes (each raises one axis by one step).
 const REPAIR_STEPS: usize = 8;
@@ -516,6 +595,7 @@ pub fn search(
         judge,
         progress,
         index: HashMap::new(),
+        designs: vec![],
         limit: req.target_lsb,
         certify: true,
         bounds_left: usize::MAX,
@@ -525,6 +605,7 @@ pub fn search(
             invalid: 0,
             first_invalid: None,
             screened: 0,
+            probed: 0,
             bounded: 0,
         },
     };
@@ -541,6 +622,7 @@ pub fn exhaustive(space: &Space, req: &Requirement, judge: &Judge) -> crate::Res
         judge,
         progress: &|_| {},
         index: HashMap::new(),
+        designs: vec![],
         limit: req.target_lsb,
         certify: true,
         bounds_left: usize::MAX,
@@ -550,6 +632,7 @@ pub fn exhaustive(space: &Space, req: &Requirement, judge: &Judge) -> crate::Res
             invalid: 0,
             first_invalid: None,
             screened: 0,
+            probed: 0,
             bounded: 0,
         },
     };

@@ -40,6 +40,11 @@ pub struct CertifyOptions {
     /// Walk every code even where a monotone output lets binary search find the runs (the
     /// explog unit): slower, the same certificate; the tests' cross-check.
     pub code_by_code: bool,
+    /// Only these exponents (`None`: every exponent the design serves). Each exponent's
+    /// walk is independent of the others, so the per-n bounds are the full certificate's
+    /// and the overall bound is their maximum over the list: the bound for a requirement
+    /// that serves only these (`chebrdf design`), and a lower bound of the whole one.
+    pub exponents: Option<Vec<u32>>,
 }
 
 /// One exponent's certificate.
@@ -134,8 +139,17 @@ pub fn certify(design: &Design, o: &CertifyOptions) -> crate::Result<Certificate
 /// [`certify`] in the caller's rayon pool (a sweep's points run side by side in theirs),
 /// without a progress bar.
 pub fn certify_here(design: &Design) -> crate::Result<Certificate> {
+    certify_in(design, &CertifyOptions::default())
+}
+
+/// [`certify`] with options in the caller's rayon pool (`threads` and `progress` unused).
+pub fn certify_in(design: &Design, o: &CertifyOptions) -> crate::Result<Certificate> {
     let start = Instant::now();
-    let mut c = certify_in_pool(design, &CertifyOptions::default())?;
+    let o = CertifyOptions {
+        progress: false,
+        ..o.clone()
+    };
+    let mut c = certify_in_pool(design, &o)?;
     c.threads = rayon::current_num_threads();
     c.elapsed_s = start.elapsed().as_secs_f64();
     Ok(c)
@@ -146,7 +160,20 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
     let fb = front::bound(d);
     let core = d.x_port().is_some();
     let full = d.fmt.full_scale();
-    let codes = d.codes();
+    let listed = |n: u32| o.exponents.as_ref().is_none_or(|v| v.contains(&n));
+    let codes: Vec<u32> = d
+        .codes()
+        .into_iter()
+        .filter(|&c| listed(d.exp_of_code(c).unwrap_or(c)))
+        .collect();
+    let explog_ns: Vec<u32> = (1..=d.cfg.n_max).filter(|&n| listed(n)).collect();
+    if codes.is_empty() || (d.back.explog().is_some() && explog_ns.is_empty()) {
+        return Err(crate::Error::Config(format!(
+            "certify: none of the exponents {:?} is served by the design ({})",
+            o.exponents.as_deref().unwrap_or(&[]),
+            d.exponents_text()
+        )));
+    }
     let pb = crate::io::progress::bar(o.progress, codes.len() as u64, "exponents", false);
     let mut domain = Vec::new();
     let (walks, sp, exact_count) = if core {
@@ -186,7 +213,7 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
                 }
             ));
             (
-                walk_explog(d, &fast, &sp, proven, o.code_by_code, &pb),
+                walk_explog(&fast, &sp, &explog_ns, proven, o.code_by_code, &pb),
                 sp,
                 true,
             )
@@ -202,7 +229,23 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
         }
     };
     pb.finish_and_clear();
-    Ok(assemble(d, &fb, &sp, &codes, walks, exact_count, domain))
+    if let Some(v) = &o.exponents {
+        domain.push(format!(
+            "restricted to the listed exponents ({} of them, {}..={}): the bound holds for those n only",
+            v.len(),
+            v.iter().min().unwrap_or(&0),
+            v.iter().max().unwrap_or(&0)
+        ));
+    }
+    let ns: Vec<u32> = if d.back.explog().is_some() {
+        explog_ns
+    } else {
+        codes
+            .iter()
+            .map(|&c| d.exp_of_code(c).unwrap_or(c))
+            .collect()
+    };
+    Ok(assemble(&fb, &sp, &ns, walks, exact_count, domain))
 }
 
 /// The cosine axis of the vector modes: code `k` is reached from `[k lsb + lo - e_in,
@@ -338,17 +381,17 @@ fn walk_paper_vectors(
 /// the code-by-code walk, which `code_by_code` forces and tests/certify.rs compares).
 /// Otherwise every d code from the top down, in blocks through the fast kernel.
 fn walk_explog(
-    d: &Design,
     fast: &Fast,
     sp: &Space,
+    ns: &[u32],
     proven: bool,
     code_by_code: bool,
     pb: &indicatif::ProgressBar,
 ) -> Vec<NWalk> {
     if proven && !code_by_code {
-        return (1..=d.cfg.n_max)
-            .into_par_iter()
-            .map(|n| {
+        return ns
+            .par_iter()
+            .map(|&n| {
                 let w = explog_levels(fast, sp, n);
                 pb.inc(1);
                 w
@@ -356,9 +399,8 @@ fn walk_explog(
             .collect();
     }
     const BLOCK: i64 = 4096;
-    (1..=d.cfg.n_max)
-        .into_par_iter()
-        .map(|n| {
+    ns.par_iter()
+        .map(|&n| {
             let mut buf = vec![0u16; BLOCK as usize];
             let mut w = NWalk::default();
             let mut hi = sp.top;
@@ -447,22 +489,13 @@ fn input_part(sp: &Space, n: u32) -> f64 {
 const BANDS: [(u32, u32); 4] = [(1, 31), (32, 63), (64, 255), (256, u32::MAX)];
 
 fn assemble(
-    d: &Design,
     fb: &FrontBound,
     sp: &Space,
-    codes: &[u32],
+    ns: &[u32],
     walks: Vec<NWalk>,
     exact_count: bool,
     domain: Vec<String>,
 ) -> Certificate {
-    let ns: Vec<u32> = if d.back.explog().is_some() {
-        (1..=d.cfg.n_max).collect()
-    } else {
-        codes
-            .iter()
-            .map(|&c| d.exp_of_code(c).unwrap_or(c))
-            .collect()
-    };
     let mut per_n = Vec::with_capacity(walks.len());
     let mut r = Rounded {
         exact_count,
@@ -470,7 +503,7 @@ fn assemble(
     };
     let (mut at, mut dp, mut inp, mut walked, mut monotone) =
         (Worst::default(), 0f64, 0f64, 0, true);
-    for (w, &n) in walks.iter().zip(&ns) {
+    for (w, &n) in walks.iter().zip(ns) {
         let ip = input_part(sp, n) + EVAL_SLACK_LSB;
         per_n.push(CertPerN {
             n,

@@ -28,6 +28,8 @@ use crate::hw::fixed_point::Events;
 use crate::models::fast::Fast;
 use crate::models::golden;
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 const MARGIN: i64 = 64;
 
@@ -244,7 +246,44 @@ fn exp_of(d: &Design, p: i64) -> i64 {
 /// which `L` falls, and the first `P` code in `(-(i_max + 1), 0]` at which `2^P` falls.
 /// Both `None` proves the output non-increasing as `d` falls for every `n >= 0` (check (b);
 /// the certificate's walk stops on it where the output has reached 0).
+///
+/// Each half is a function of its block alone (the log2 block and the d width; the exp2
+/// block, P's format and the output's: what `exp_of` reads), so each is kept per block,
+/// keyed by the block's full `Debug` form (its tables, formats and roundings, every value
+/// printed exactly): a search that moves the front end's widths (`chebrdf design`) walks
+/// each block once.
 pub(crate) fn composition_breaks(d: &Design, xl: &Explog) -> (Option<i64>, Option<i64>) {
+    static L_SEEN: Memo = Mutex::new(None);
+    static E_SEEN: Memo = Mutex::new(None);
+    let l_key = format!("{:?} {:?}", xl.log, d.fmt.d);
+    let e_key = format!("{:?} {:?} {:?}", xl.exp, xl.fmt.p, xl.fmt.out);
+    let l = memo(&L_SEEN, l_key, || l_breaks(d, xl));
+    let e = memo(&E_SEEN, e_key, || e_breaks(d, xl));
+    (l, e)
+}
+
+type Memo = Mutex<Option<HashMap<String, Option<i64>>>>;
+
+/// The memo's value for `key`, computed by `f` when absent (outside the lock).
+fn memo(m: &Memo, key: String, f: impl FnOnce() -> Option<i64>) -> Option<i64> {
+    if let Some(v) = m
+        .lock()
+        .expect("not poisoned")
+        .as_ref()
+        .and_then(|h| h.get(&key))
+    {
+        return *v;
+    }
+    let v = f();
+    m.lock()
+        .expect("not poisoned")
+        .get_or_insert_with(HashMap::new)
+        .insert(key, v);
+    v
+}
+
+/// The first `d` code in `2..=one` at which `L` falls.
+fn l_breaks(d: &Design, xl: &Explog) -> Option<i64> {
     let one = 1i64 << d.fmt.d.frac_bits;
     // The log stages' blocks on one code (what `log_of` runs through the stage functions,
     // without a token per call: this walks every d code).
@@ -255,7 +294,7 @@ pub(crate) fn composition_breaks(d: &Design, xl: &Explog) -> (Option<i64>, Optio
         xl.log.step2(t, nm.r, nm.seg.c, nm.k, &mut ev)
     };
     const CHUNK: i64 = 1 << 14;
-    let l_rises = (0..(one + CHUNK - 1) / CHUNK)
+    (0..(one + CHUNK - 1) / CHUNK)
         .into_par_iter()
         .find_map_first(|c| {
             let (a, b) = ((c * CHUNK).max(1), ((c + 1) * CHUNK).min(one));
@@ -266,10 +305,13 @@ pub(crate) fn composition_breaks(d: &Design, xl: &Explog) -> (Option<i64>, Optio
                 prev = l;
                 fell
             })
-        });
+        })
+}
+
+/// The first `P` code in `(-(i_max + 1), 0]` at which `2^P` falls.
+fn e_breaks(d: &Design, xl: &Explog) -> Option<i64> {
     let p_lo = -((xl.exp.i_max as i64 + 1) << xl.fmt.p.frac_bits);
-    let e_falls = (p_lo + 1..1)
+    (p_lo + 1..1)
         .into_par_iter()
-        .find_first(|&p| exp_of(d, p) < exp_of(d, p - 1));
-    (l_rises, e_falls)
+        .find_first(|&p| exp_of(d, p) < exp_of(d, p - 1))
 }
