@@ -9,8 +9,15 @@
 //! Nothing here knows about BRDFs. Raw values are `i64`; the configuration keeps every
 //! intermediate within 53 bits (so that the float golden model is exact), which leaves
 //! ample headroom for the shifts below.
+//!
+//! The folder: this file holds the formats, the modes, the events and the scalar
+//! [`requantize`] (the definition the tests hold against the `fixed` crate);
+//! `requant.rs` holds [`Requant`], the same point compiled once for its formats and run on
+//! lanes, which every model calls.
 
-use crate::hw::lane::Lane;
+mod requant;
+pub use requant::Requant;
+
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -318,96 +325,6 @@ pub fn fit(v: i64, to: Format, overflow: Overflow) -> (i64, Events) {
     }
 }
 
-/// A requantisation point compiled once for its formats, rounding and overflow: the form in
-/// which every model runs [`requantize`], on one sample or on many lanes ([`Lane`]).
-///
-/// `((raw << l) + bias + ((raw >> s) & odd)) >> s`, then the range fit: truncation is
-/// `bias = 0`, half-up `bias = 2^(s-1)`, half-even `bias = 2^(s-1) - 1` plus the kept LSB
-/// (`odd = 1`), which rounds up exactly when the dropped part exceeds a half, or equals it
-/// with an odd quotient. No branch on the rounding mode; the overflow mode is one uniform
-/// branch. The tests below hold it against [`requantize`], which they hold against `fixed`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Requant {
-    l: u32,
-    s: u32,
-    bias: i64,
-    odd: i64,
-    min: i64,
-    max: i64,
-    /// `64 - width`: the wrap keeps the low `width` bits by shifting them up and back.
-    ws: u32,
-    signed: bool,
-    wrap: bool,
-}
-
-impl Requant {
-    /// The point that brings a value with `from_frac` fraction bits into `to`. `to` is at
-    /// least one bit wide (every signal of the datapath is): the wrap's shift by
-    /// `64 - width` must stay below 64.
-    pub fn new(from_frac: u32, to: Format, rounding: Rounding, overflow: Overflow) -> Requant {
-        assert!(
-            to.width() >= 1,
-            "a requantisation point into a zero-width format"
-        );
-        let (l, s) = if from_frac >= to.frac_bits {
-            (0, from_frac - to.frac_bits)
-        } else {
-            (to.frac_bits - from_frac, 0)
-        };
-        let (bias, odd) = match (s, rounding) {
-            (0, _) | (_, Rounding::Trunc) => (0, 0),
-            (_, Rounding::HalfUp) => (1i64 << (s - 1), 0),
-            (_, Rounding::HalfEven) => ((1i64 << (s - 1)) - 1, 1),
-        };
-        Requant {
-            l,
-            s,
-            bias,
-            odd,
-            min: to.min_raw(),
-            max: to.max_raw(),
-            ws: 64 - to.width().min(64),
-            signed: to.signed,
-            wrap: overflow == Overflow::Wrap,
-        }
-    }
-
-    /// Rounds, then fits the range by the overflow mode; adds 1 to `events` in each lane
-    /// where the value did not fit (a saturation or a wrap, by the mode).
-    #[inline(always)]
-    pub fn apply<L: Lane>(&self, raw: L, events: &mut L) -> L {
-        // The branches test constants of the design (the same in every call of a batch, so
-        // predicted): a point that drops bits has `l = 0`, one that rounds by truncation no
-        // bias. The half-even correction needs bit `s` of `raw` alone, which a logical shift
-        // gives as well as an arithmetic one (cheaper on 64-bit lanes without AVX-512).
-        let mut v = if self.l != 0 { raw << self.l } else { raw };
-        if self.bias != 0 {
-            v = v + L::splat(self.bias);
-        }
-        if self.odd != 0 {
-            v = v + (raw.shr_logical(self.s) & L::splat(self.odd));
-        }
-        let v = if self.s != 0 { v >> self.s } else { v };
-        let w = if !self.wrap {
-            v.vmax(L::splat(self.min)).vmin(L::splat(self.max))
-        } else if self.signed {
-            (v << self.ws) >> self.ws
-        } else {
-            (v << self.ws).shr_logical(self.ws)
-        };
-        *events = *events + L::ones(w.ne(v));
-        w
-    }
-
-    /// [`Requant::apply`] on one value, with its event.
-    #[inline]
-    pub fn one(&self, raw: i64) -> (i64, Events) {
-        let mut ev = 0;
-        let v = self.apply(raw, &mut ev);
-        (v, Events::of(ev as u32, self.wrap))
-    }
-}
-
 /// Quantises a real value into `to` (used to build ROM words and constants, never inside the
 /// datapath). Returns `None` when the value is not finite or does not fit.
 pub fn quantize_f64(v: f64, to: Format, rounding: Rounding) -> Option<i64> {
@@ -511,23 +428,6 @@ mod tests {
             let (got, ev) = requantize(bits as i64, 8, Format::unsigned(8, 8), Rounding::Trunc, Overflow::Saturate);
             prop_assert_eq!(got, want);
             prop_assert_eq!(ev.saturations == 1, bits < 0);
-        }
-
-        #[test]
-        fn compiled_requant_matches_requantize(
-            raw in -(1i64 << 32)..(1i64 << 32),
-            from_frac in 0u32..30,
-            int_bits in 0u32..20,
-            frac_bits in 0u32..30,
-            signed in any::<bool>(),
-            r in 0usize..3,
-            wrap in any::<bool>(),
-        ) {
-            let to = Format { signed, int_bits, frac_bits };
-            prop_assume!(to.width() >= 1);
-            let o = if wrap { Overflow::Wrap } else { Overflow::Saturate };
-            let want = requantize(raw, from_frac, to, Rounding::ALL[r], o);
-            prop_assert_eq!(Requant::new(from_frac, to, Rounding::ALL[r], o).one(raw), want);
         }
 
         #[test]
