@@ -52,7 +52,7 @@ pub fn hard_cases(front: FrontEnd, arg: ArgMode, n_max: u32) -> Vec<Sample> {
     };
     // Exponents the table does not hold, at the peak: n = 0 and n_max + 1 (where the port
     // has that code), whose defined output is 0, so that an exported hard set carries them.
-    let port = super::csv::port_max(n_max);
+    let port = super::field::port_max(n_max);
     let peak = v[0];
     for n in [0, n_max + 1].into_iter().filter(|&n| n <= port) {
         v.push(peak.with_exp(n));
@@ -339,7 +339,7 @@ mod tests {
             }
             // In the table's range, but for the last two (n = 0 and n_max + 1, at the peak,
             // where the port has the code).
-            let port = super::super::csv::port_max(n_max);
+            let port = super::super::field::port_max(n_max);
             for v in [&b, &p, &c] {
                 let extra: Vec<u32> = [0, n_max + 1].into_iter().filter(|&n| n <= port).collect();
                 let (body, tail) = v.split_at(v.len() - extra.len());

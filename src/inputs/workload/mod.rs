@@ -23,14 +23,17 @@
 //! last bit between platforms.
 //!
 //! The folder: `generator` (the [`Generator`] and the sphere scene), `hard` (SPEC section
-//! 7's hard cases), `csv` (reading and writing inputs CSV); this file holds the [`Sample`],
-//! the [`Workload`] names and the limits they share.
+//! 7's hard cases), `csv` (reading and writing inputs CSV), `field` (the check of one field,
+//! which the bindings share); this file holds the [`Sample`], the [`Workload`] names and the
+//! limits they share.
 
 mod csv;
+mod field;
 mod generator;
 mod hard;
 
-pub use csv::{CsvRows, check_field, csv_fields, csv_header, parse_csv, read_csv};
+pub use csv::{CsvRows, csv_fields, csv_header, parse_csv, read_csv};
+pub use field::check_field;
 pub use generator::{Generator, SPHERE_EXPONENTS, SPHERE_VIEW, sphere_light};
 pub use hard::hard_cases;
 
