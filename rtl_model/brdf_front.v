@@ -5,8 +5,12 @@
 // cannot drift apart.
 //
 //  blinn:  N,H,n --[dot]--|r|--> d, n
-//  phong:  N,L,V,n --[dot_ln]--|r|--[reflect]--|r|--[dot_vr]--|r|--> d, n
+//  phong:  N,L,V,n --[dot_ln]--|r|--[reflect, behind = ln <= 0]--|r|--[dot_vr, behind ? 0]--|r|--> d, n
 //  ENABLE 0 (the paper unit's core mode): no front end, its outputs tied to 0.
+//
+// Phong, a light behind the surface (ln = L.N <= 0: its sign bit, or all bits 0) lights
+// nothing: reflect registers the flag beside R (reflect_behind), and dot_vr gives d = 0 for
+// it, the back-facing code, so either unit outputs 0 (front.rs, datapath::flag::LIGHT_BEHIND).
 //
 // Clocking as the units': rst is synchronous and wins over ce and clears the valid bits;
 // ce low holds every register; a data register loads only on an enabled edge with its
@@ -71,6 +75,7 @@ module brdf_front #(
     reg [W_IN-1:0] reflect_r_x = 0, reflect_r_y = 0, reflect_r_z = 0;
     reg [W_N-1:0] reflect_exp = {W_N{1'b0}};
     reg [W_IN-1:0] reflect_v_x = 0, reflect_v_y = 0, reflect_v_z = 0;
+    reg reflect_behind = 1'b0;
 
     reg dot_vr_valid = 1'b0;
     reg [W_D-1:0] dot_vr_d = {W_D{1'b0}};
@@ -169,14 +174,17 @@ module brdf_front #(
                 .l_x(dot_ln_l_x), .l_y(dot_ln_l_y), .l_z(dot_ln_l_z),
                 .r_x(r_x_n), .r_y(r_y_n), .r_z(r_z_n)
             );
-            // n and V beside reflect's cut.
+            // The light's side: ln <= 0.
+            wire behind_n = dot_ln_ln[W_D-1] || (dot_ln_ln == {W_D{1'b0}});
+            // n, the flag and V beside reflect's cut.
             wire rf_v_last = (DEPTH_REFLECT > 1) ? reflect_c1_valid : dot_ln_valid;
             wire [W_N-1:0] rf_exp_last;
+            wire rf_behind_last;
             wire [3*W_IN-1:0] rf_v_vec_last;
-            brdf_delay #(.W(W_N + 3 * W_IN), .DEPTH(DEPTH_REFLECT)) u_rf_d (
+            brdf_delay #(.W(W_N + 1 + 3 * W_IN), .DEPTH(DEPTH_REFLECT)) u_rf_d (
                 .clk(clk), .en(adv),
-                .din({dot_ln_exp, dot_ln_v_x, dot_ln_v_y, dot_ln_v_z}),
-                .dout({rf_exp_last, rf_v_vec_last})
+                .din({dot_ln_exp, behind_n, dot_ln_v_x, dot_ln_v_y, dot_ln_v_z}),
+                .dout({rf_exp_last, rf_behind_last, rf_v_vec_last})
             );
             always @(posedge clk) begin
                 if (rst || DEPTH_REFLECT <= 1) reflect_c1_valid <= 1'b0;
@@ -186,6 +194,7 @@ module brdf_front #(
                 if (adv && rf_v_last) begin
                     {reflect_r_x, reflect_r_y, reflect_r_z} <= {r_x_n, r_y_n, r_z_n};
                     reflect_exp <= rf_exp_last;
+                    reflect_behind <= rf_behind_last;
                     {reflect_v_x, reflect_v_y, reflect_v_z} <= rf_v_vec_last;
                 end
             end
@@ -203,8 +212,10 @@ module brdf_front #(
             );
             wire vr_v_last = (DEPTH_DOT_VR > 1) ? dot_vr_c1_valid : reflect_valid;
             wire [W_N-1:0] vr_exp_last;
-            brdf_delay #(.W(W_N), .DEPTH(DEPTH_DOT_VR)) u_vr_d (
-                .clk(clk), .en(adv), .din(reflect_exp), .dout(vr_exp_last)
+            wire vr_behind_last;
+            brdf_delay #(.W(W_N + 1), .DEPTH(DEPTH_DOT_VR)) u_vr_d (
+                .clk(clk), .en(adv), .din({reflect_exp, reflect_behind}),
+                .dout({vr_exp_last, vr_behind_last})
             );
             always @(posedge clk) begin
                 if (rst || DEPTH_DOT_VR <= 1) dot_vr_c1_valid <= 1'b0;
@@ -212,7 +223,7 @@ module brdf_front #(
                 if (rst) dot_vr_valid <= 1'b0;
                 else if (ce) dot_vr_valid <= vr_v_last;
                 if (adv && vr_v_last) begin
-                    dot_vr_d <= d_n;
+                    dot_vr_d <= vr_behind_last ? {W_D{1'b0}} : d_n;
                     dot_vr_exp <= vr_exp_last;
                 end
             end
@@ -234,6 +245,7 @@ module brdf_front #(
                 {reflect_r_x, reflect_r_y, reflect_r_z} <= {(3 * W_IN){1'b0}};
                 reflect_exp <= {W_N{1'b0}};
                 {reflect_v_x, reflect_v_y, reflect_v_z} <= {(3 * W_IN){1'b0}};
+                reflect_behind <= 1'b0;
                 dot_vr_valid <= 1'b0;
                 dot_vr_d <= {W_D{1'b0}};
                 dot_vr_exp <= {W_N{1'b0}};

@@ -15,6 +15,8 @@ FLAG_N_BAD: int
 """The exponent code addresses no ROM word: output 0."""
 FLAG_BEYOND: int
 """The argument lies at or past the cut point: output 0."""
+FLAG_LIGHT_BEHIND: int
+"""Phong: L . N <= 0, the light is behind the surface: d = 0 (FLAG_BACK too), output 0."""
 
 class Error(ValueError):
     """A configuration or input the model refuses; the message is the CLI's error line."""

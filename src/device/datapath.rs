@@ -50,6 +50,10 @@ pub mod flag {
     pub const N_BAD: u8 = 4;
     /// The argument lies at or past the cut point: output 0.
     pub const BEYOND: u8 = 8;
+    /// Phong: `L . N <= 0` (the code `ln` of stage `dot_ln`), the light is behind the
+    /// surface: set by `reflect`, carried in its register, and `dot_vr` gives `d = 0`, so the
+    /// sample is back-facing (`BACK` too) and its output 0 whatever `V . R` is.
+    pub const LIGHT_BEHIND: u8 = 16;
 
     /// `bit` in the lanes where `m` is set, 0 elsewhere (flags kept in lanes).
     #[inline(always)]

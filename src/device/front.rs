@@ -1,9 +1,11 @@
 //! The front end every unit shares: the dot product(s) and, in phong, the reflection, from
-//! the input vectors to `d` (the stages `dot`, or `dot_ln`, `reflect`, `dot_vr`).
+//! the input vectors to `d` (the stages `dot`, or `dot_ln`, `reflect`, `dot_vr`). In phong a
+//! light behind the surface (`ln <= 0`) is flagged at `reflect` and gives `d = 0` at
+//! `dot_vr`: back-facing, output 0 in every unit.
 //!
 //! ```text
 //!  blinn:  N,H --[dot]--|r|--> d
-//!  phong:  N,L,V --[dot_ln]--|r|--[reflect]--|r|--[dot_vr]--|r|--> d
+//!  phong:  N,L,V --[dot_ln]--|r|--[reflect, behind = ln <= 0]--|r|--[dot_vr, behind ? 0]--|r|--> d
 //! ```
 
 use crate::Result;
@@ -11,7 +13,7 @@ use crate::cost::StageLogic;
 use crate::device::blocks::dot_product::{self, DotProduct};
 use crate::device::blocks::reflect::{self, Reflect};
 use crate::device::config::{Config, FrontEnd, check_mantissa};
-use crate::device::datapath::{StageKind, Token};
+use crate::device::datapath::{StageKind, Token, flag};
 use crate::device::formats::Formats;
 
 /// The front end's blocks, compiled for the shared formats.
@@ -54,8 +56,14 @@ impl Front {
         match kind {
             StageKind::Dot => o.d = self.dot.eval(&v[0], &v[1], ev),
             StageKind::DotLn => o.ln = self.dot.eval(&v[1], &v[0], ev),
-            StageKind::Reflect => o.r = self.reflect.eval(o.ln, &v[0], &v[1], ev),
-            StageKind::DotVr => o.d = self.dot.eval(&v[2], &o.r, ev),
+            StageKind::Reflect => {
+                o.r = self.reflect.eval(o.ln, &v[0], &v[1], ev);
+                o.flags |= flag::one(Reflect::behind(o.ln), flag::LIGHT_BEHIND);
+            }
+            StageKind::DotVr => {
+                let behind = o.flags & flag::LIGHT_BEHIND != 0;
+                o.d = Reflect::cull(behind, self.dot.eval(&v[2], &o.r, ev));
+            }
             k => unreachable!("stage {} is not the front end's", k.name()),
         }
     }
@@ -64,28 +72,31 @@ impl Front {
     pub fn logic(&self, kind: StageKind) -> StageLogic {
         match kind {
             StageKind::Reflect => self.reflect.cost(),
+            StageKind::DotVr => self.dot.cost().then(self.reflect.cull_cost()),
             _ => self.dot.cost(),
         }
     }
 
     /// Bits of the register that ends the stage beside its valid bit (brdf_front.v): the
-    /// stage's outputs, the exponent and the vectors a later stage reads.
+    /// stage's outputs, the exponent and the vectors a later stage reads (after `reflect`,
+    /// also the flag `behind`).
     pub fn register_bits(kind: StageKind, f: &Formats, w_n: u32) -> u32 {
         let (w_in, w_d) = (f.vin.width(), f.d.width());
         match kind {
             StageKind::DotLn => w_d + w_n + 9 * w_in,
-            StageKind::Reflect => 6 * w_in + w_n,
+            StageKind::Reflect => 6 * w_in + w_n + 1,
             _ => w_d + w_n,
         }
     }
 
     /// The fields that pass through the stage untouched (the exponent, the vectors a later
-    /// stage reads).
+    /// stage reads, the flag `behind` from `reflect`'s start to `dot_vr`'s end).
     pub fn through_bits(kind: StageKind, f: &Formats, w_n: u32) -> u32 {
         let w_in = f.vin.width();
         match kind {
             StageKind::DotLn => w_n + 9 * w_in,
-            StageKind::Reflect => w_n + 3 * w_in,
+            StageKind::Reflect => w_n + 3 * w_in + 1,
+            StageKind::DotVr => w_n + 1,
             _ => w_n,
         }
     }
@@ -98,6 +109,7 @@ impl Front {
                 ("r_x", f.vin.width()),
                 ("r_y", f.vin.width()),
                 ("r_z", f.vin.width()),
+                ("behind", 1),
             ],
             _ => vec![("d", f.d.width())],
         }
@@ -107,7 +119,10 @@ impl Front {
     pub fn values(kind: StageKind, f: &Formats, t: &Token, v: &mut Vec<u64>) {
         match kind {
             StageKind::DotLn => v.push(f.d.to_bits(t.ln)),
-            StageKind::Reflect => v.extend(t.r.map(|c| f.vin.to_bits(c))),
+            StageKind::Reflect => {
+                v.extend(t.r.map(|c| f.vin.to_bits(c)));
+                v.push((t.flags & flag::LIGHT_BEHIND != 0) as u64);
+            }
             _ => v.push(f.d.to_bits(t.d)),
         }
     }

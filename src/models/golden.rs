@@ -71,7 +71,12 @@ fn front(dz: &Design, inp: &Input) -> f64 {
             let (nv, lv, vv) = (vec(0), vec(1), vec(2));
             let ln = q(dot3(&lv, &nv), f.d, r.dot, o);
             let rv = [0, 1, 2].map(|i| q(2.0 * ln * nv[i] - lv[i], f.vin, r.reflect, o));
-            q(dot3(&vv, &rv), f.d, r.dot, o)
+            // The light behind the surface (or grazing it) lights nothing: d = 0, back-facing.
+            if ln <= 0.0 {
+                0.0
+            } else {
+                q(dot3(&vv, &rv), f.d, r.dot, o)
+            }
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The two accuracy references, in f64 from the float inputs:
 //!
 //! * **ideal**: `cos^n(gamma)` itself, `gamma` the true angle between the (normalised)
-//!   vectors, 0 when `cos gamma <= 0` or a vector is zero;
+//!   vectors, 0 when `cos gamma <= 0` or a vector is zero, and in Phong 0 when the light is
+//!   behind the surface (`L . N <= 0`, as renderers and the device decide it);
 //! * **algorithm**: the device's approximation without quantisation: the float quadratic
 //!   `A x^2 + B x + C` with unquantised coefficients, exact `arccos` (or exact `t = 1 - cos`),
 //!   the device's cut point and the clamp to [0, 1]. `|algorithm - ideal|` is the
@@ -33,8 +34,19 @@ fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-/// `cos gamma` of a vector sample (None for a zero vector, or in core mode).
+/// `cos gamma` of a vector sample, the cosine the specular term is raised from (None for a
+/// zero vector). Phong: `V . R`, and 0 when the light is behind the surface or grazing it
+/// (`L . N <= 0`: back-facing, no highlight whatever `V . R` is).
 pub fn cos_gamma(s: &Sample) -> Option<f64> {
+    match s {
+        Sample::Phong { n, l, .. } if light_behind(n, l) == Some(true) => Some(0.0),
+        _ => geometric_cos_gamma(s),
+    }
+}
+
+/// `cos gamma` without the light's side: Phong's `V . R` even for a light behind the
+/// surface (the certificate's front-end test compares the dot product's code with it).
+pub fn geometric_cos_gamma(s: &Sample) -> Option<f64> {
     match s {
         Sample::Blinn { n, h, .. } => Some(dot(&unit(n)?, &unit(h)?).clamp(-1.0, 1.0)),
         Sample::Phong { n, l, v, .. } => {
@@ -45,6 +57,17 @@ pub fn cos_gamma(s: &Sample) -> Option<f64> {
         }
         Sample::Core { x, .. } => Some(x.cos()),
     }
+}
+
+/// `L . N` of the normalised vectors (None for a zero vector).
+pub fn light_cos(n: &[f64; 3], l: &[f64; 3]) -> Option<f64> {
+    Some(dot(&unit(l)?, &unit(n)?))
+}
+
+/// Whether the light is behind the surface or grazing it, `L . N <= 0` (None for a zero
+/// vector).
+pub fn light_behind(n: &[f64; 3], l: &[f64; 3]) -> Option<bool> {
+    light_cos(n, l).map(|c| c <= 0.0)
 }
 
 /// The ideal specular factor in [0, 1].

@@ -238,7 +238,8 @@ pub unsafe extern "C" fn chebrdf_port_name(unit: *const ChebrdfUnit, i: u32) -> 
 
 /// One transaction: the output code of a row of `len` port codes (signed codes, in the
 /// order of `chebrdf_port_name`) in `*out`, and its flags (bit 0 back-facing, 1 d clamped,
-/// 2 n outside the ROM, 3 beyond the cut) in `*flags` unless `flags` is null.
+/// 2 n outside the ROM, 3 beyond the cut, 4 phong's light behind the surface: L.N <= 0,
+/// back-facing too) in `*flags` unless `flags` is null.
 ///
 /// # Safety
 /// `unit` is null or a live unit; `row` is null or points to `len` readable `int64_t`;

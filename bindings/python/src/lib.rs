@@ -453,6 +453,7 @@ fn chebrdf_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FLAG_D_CLAMPED", flag::D_CLAMPED)?;
     m.add("FLAG_N_BAD", flag::N_BAD)?;
     m.add("FLAG_BEYOND", flag::BEYOND)?;
+    m.add("FLAG_LIGHT_BEHIND", flag::LIGHT_BEHIND)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

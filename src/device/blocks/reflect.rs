@@ -1,11 +1,14 @@
 //! The reflect step of the Phong front end: the mirror vector `R = 2 (L . N) N - L`, from the
 //! dot product `ln = L . N` and the two vectors. Three multipliers, three subtractors, no
-//! normalisation (for unit `N`, `L`, `R` is a unit vector).
+//! normalisation (for unit `N`, `L`, `R` is a unit vector). Beside it, the sign of `ln`: a
+//! light behind the surface (`ln <= 0`) lights nothing, so the flag `behind` travels in the
+//! stage's register and `dot_vr` gives `d = 0` for it (section 4 of docs/design.md).
 //!
 //! ```text
 //!   ln (sQ1.fd) --*-- <<1 --(-)-- full sQ3.(fd+f_in) --[requantize `reflect`]--> R_i  sQ1.f_in
 //!   N_i (vin) ----/         |
 //!   L_i (vin) --<< fd ------+
+//!   ln --[<= 0]--> behind (1 bit)          and in dot_vr:  d = behind ? 0 : V . R
 //! ```
 
 use crate::cost;
@@ -44,11 +47,29 @@ impl Reflect {
         logic(self.d, self.vin, self.rounding, self.overflow)
     }
 
+    /// The cull at the end of `dot_vr`: `d` or 0, one 2:1 mux per bit of `d`.
+    pub fn cull_cost(&self) -> cost::Block {
+        cost::mux(self.d.width(), 2)
+    }
+
     /// The mirror vector, each component rounded once.
     #[inline(always)]
     pub fn eval<L: Lane>(&self, ln: L, n: &[L; 3], l: &[L; 3], ev: &mut L) -> [L; 3] {
         // frac fd + f_in
         [0, 1, 2].map(|i| self.rq.apply(((ln * n[i]) << 1) - (l[i] << self.fd), ev))
+    }
+
+    /// The light is behind the surface (or grazing it): `ln = L . N <= 0`. The sign bit and a
+    /// zero test of `ln`, no arithmetic.
+    #[inline(always)]
+    pub fn behind<L: Lane>(ln: L) -> L::Mask {
+        ln.le(L::splat(0))
+    }
+
+    /// `d` of stage `dot_vr` for a light on side `behind`: 0 (back-facing) when behind.
+    #[inline(always)]
+    pub fn cull<L: Lane>(behind: L::Mask, d: L) -> L {
+        L::select(behind, L::splat(0), d)
     }
 }
 
@@ -60,8 +81,8 @@ pub const fn full_width(d_fmt: Format, vin: Format) -> u32 {
 /// The step's area and delay (`rtl_model/brdf_reflect.v`): per component, one
 /// `ln x N_i` product with `L_i` subtracted in its tree, and `reflect`.
 ///
-/// Two segments (`CUT_REFLECT` between them): the products `ln N`, then `- L` and the
-/// requantisation (L travels to the second).
+/// Two segments (`CUT_REFLECT` between them): the products `ln N` beside the test
+/// `ln <= 0`, then `- L` and the requantisation (L and the flag travel to the second).
 fn logic(d_fmt: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> cost::StageLogic {
     let fw = full_width(d_fmt, vin);
     let (prod, add) = cost::macc_split(d_fmt.into(), vin.into(), 1, fw);
@@ -73,7 +94,10 @@ fn logic(d_fmt: Format, vin: Format, rounding: Rounding, overflow: Overflow) -> 
         overflow == Overflow::Saturate,
     );
     cost::StageLogic::path(vec![
-        cost::Seg::new(prod.times(3), 3 * (d_fmt.width() + 2 * vin.width())),
+        cost::Seg::new(
+            prod.times(3).beside(cost::cmp_const(d_fmt.width())),
+            3 * (d_fmt.width() + 2 * vin.width()),
+        ),
         cost::Seg::new(add.then(req).times(3), 3 * vin.width()),
     ])
 }

@@ -188,11 +188,13 @@ fn hard_phong(ns: &[u32], ends: &[u32], mid: u32, multiples: &[f64]) -> Vec<Samp
         for a in AXES {
             push(a, a, a, e);
         }
-        // L . N = 0: R = -L, so V = -L gives d = 1 and V = L gives d = -1.
+        // L . N = 0: R = -L, so V = -L gives V . R = 1 and V = L gives -1; the light grazes
+        // the surface, which counts as behind it: output 0 either way.
         push(Z, [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], e);
         push(Z, [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], e);
         push([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0], e);
-        // L = -N: R = -N; V = N is back-facing (d = -1), V = -N gives d = 1 from behind.
+        // L = -N: R = -N; V = N is back-facing (V . R = -1), V = -N has V . R = 1 but the
+        // light is behind the surface: output 0.
         push(Z, scale(Z, -1.0), Z, e);
         push(Z, scale(Z, -1.0), scale(Z, -1.0), e);
         push(n0, scale(n0, -1.0), n0, e);
@@ -217,6 +219,13 @@ fn hard_phong(ns: &[u32], ends: &[u32], mid: u32, multiples: &[f64]) -> Vec<Samp
                 e,
             );
             push(scale(n0, 1.0 + k), scale(l0, 1.0 - k), r0, e);
+        }
+        // The light just below and just above the horizon, the viewer on its mirror vector
+        // (V . R = 1): 0 below, full scale above; 1e-6 lies within the input rounding of
+        // the horizon at the default widths (the terminator band, docs/design.md 8c).
+        for t in [-1e-3, -1e-6, 1e-6, 1e-3] {
+            let l = turn(n0, w0, FRAC_PI_2 - t);
+            push(n0, l, reflect(n0, l), e);
         }
         // Back-facing and the terminator around V . R = 0.
         push(n0, l0, scale(r0, -1.0), e);

@@ -32,6 +32,7 @@
 //! * `FastPipe` keeps per register only what the stages after it read (see [`Reg`]).
 
 use crate::device::blocks::clamp::clamp;
+use crate::device::blocks::reflect::Reflect;
 use crate::device::config::{ArgMode, FrontEnd, Unit};
 use crate::device::datapath::{Input, flag};
 use crate::device::design::Design;
@@ -205,18 +206,18 @@ impl Fast {
         let mut ev = L::splat(0);
         match (&self.d.back, ARG == ARG_EXPLOG) {
             (Back::Explog(x), true) => {
-                let dd = self.front_end::<L, FE>(&p.v, &mut ev);
+                let (dd, fe) = self.front_end::<L, FE>(&p.v, &mut ev);
                 let (out, f) = self.explog(x, dd, p.n, &mut ev);
-                (out, ev, f)
+                (out, ev, fe | f)
             }
             (Back::Paper(u), false) => {
                 let mut flags = L::splat(0);
                 let (x, back) = if ARG == ARG_CORE {
                     (p.x, L::Mask::default())
                 } else {
-                    let dd = self.front_end::<L, FE>(&p.v, &mut ev);
+                    let (dd, fe) = self.front_end::<L, FE>(&p.v, &mut ev);
                     let (x, back, clamped) = argument_unit(u, arg_mode(ARG), dd, &mut ev);
-                    flags = flags
+                    flags = fe
                         | flag::lanes::<L>(back, flag::BACK)
                         | flag::lanes::<L>(clamped, flag::D_CLAMPED);
                     (x, back)
@@ -228,16 +229,19 @@ impl Fast {
         }
     }
 
-    /// The front end: the vectors' dot product(s) to `d`.
+    /// The front end: the vectors' dot product(s) to `d`, and its flags (phong: a light
+    /// behind the surface gives `d = 0`, flagged `LIGHT_BEHIND`).
     #[inline(always)]
-    fn front_end<L: Lane, const FE: u8>(&self, v: &[[L; 3]; 3], ev: &mut L) -> L {
+    fn front_end<L: Lane, const FE: u8>(&self, v: &[[L; 3]; 3], ev: &mut L) -> (L, L) {
         let f = &self.d.front;
         if FE == FE_PHONG {
             let ln = f.dot.eval(&v[1], &v[0], ev);
+            let behind = Reflect::behind(ln);
             let r = f.reflect.eval(ln, &v[0], &v[1], ev);
-            f.dot.eval(&v[2], &r, ev)
+            let d = Reflect::cull(behind, f.dot.eval(&v[2], &r, ev));
+            (d, flag::lanes::<L>(behind, flag::LIGHT_BEHIND))
         } else {
-            f.dot.eval(&v[0], &v[1], ev)
+            (f.dot.eval(&v[0], &v[1], ev), L::splat(0))
         }
     }
 

@@ -7,6 +7,7 @@
 use super::{Fast, arg_mode, front_end, unit};
 use crate::device::blocks::clamp::clamp;
 use crate::device::blocks::horner::Step1;
+use crate::device::blocks::reflect::Reflect;
 use crate::device::datapath::{Input, flag};
 use crate::device::datapath::{MAX_DEPTH, StageKind, stage_list};
 use crate::device::design::Design;
@@ -19,7 +20,7 @@ use crate::models::cycle::Traffic;
 /// |---|---|---|---|---|
 /// | dot | inputs | d | | |
 /// | dot_ln | inputs | ln | | |
-/// | reflect | `v[1]` = R | | | |
+/// | reflect | `v[1]` = R (and in `flags`, `LIGHT_BEHIND`) | | | |
 /// | dot_vr | | d | | |
 /// | angle_root | | s | q | |
 /// | angle_x, cosine_t, fetch | | x | | |
@@ -286,8 +287,14 @@ impl FastPipe {
         match (kind, &d.back) {
             (StageKind::Dot, _) => o.p0 = f.dot.eval(&v[0], &v[1], &mut ev),
             (StageKind::DotLn, _) => o.p0 = f.dot.eval(&v[1], &v[0], &mut ev),
-            (StageKind::Reflect, _) => o.v[1] = f.reflect.eval(r.p0, &v[0], &v[1], &mut ev),
-            (StageKind::DotVr, _) => o.p0 = f.dot.eval(&v[2], &v[1], &mut ev),
+            (StageKind::Reflect, _) => {
+                o.v[1] = f.reflect.eval(r.p0, &v[0], &v[1], &mut ev);
+                o.flags |= flag::one(Reflect::behind(r.p0), flag::LIGHT_BEHIND);
+            }
+            (StageKind::DotVr, _) => {
+                let behind = r.flags & flag::LIGHT_BEHIND != 0;
+                o.p0 = Reflect::cull(behind, f.dot.eval(&v[2], &v[1], &mut ev));
+            }
             (_, Back::Paper(p)) => paper_stage(p, kind, r, &mut o, d.w.w_out),
             (_, Back::Explog(x)) => explog_stage(x, kind, r, &mut o, d.w.w_out),
         }

@@ -109,6 +109,16 @@ fn stage_dot(cut: &str) -> StageRtl {
     }
 }
 
+/// Phong `d = V . R`, or 0 where reflect flagged the light behind the surface
+/// (`brdf_front.v`'s cull).
+fn stage_dot_vr() -> StageRtl {
+    let mut s = stage_dot("CUT_DOT_VR");
+    s.inputs.push(p("behind", "1"));
+    s.body += "    wire [W_D-1:0] d_c = behind ? {W_D{1'b0}} : d_n;\n";
+    s.outputs[0] = p("d_c", "W_D");
+    s
+}
+
 /// Phong `ln = L . N`: the dot product, N, L, V and the exponent carried along.
 fn stage_dot_ln() -> StageRtl {
     let mut s = stage_dot("CUT_DOT_LN");
@@ -125,7 +135,7 @@ fn stage_dot_ln() -> StageRtl {
     s
 }
 
-/// Phong `R = 2 ln N - L`, V and the exponent carried along.
+/// Phong `R = 2 ln N - L` and the flag `ln <= 0`, V and the exponent carried along.
 fn stage_reflect() -> StageRtl {
     let inputs = vec![
         p("ln", "W_D"),
@@ -155,11 +165,12 @@ fn stage_reflect() -> StageRtl {
             ("r_y", "r_y_n"),
             ("r_z", "r_z_n"),
         ],
-    );
+    ) + "    wire behind_n = ln[W_D-1] || (ln == {W_D{1'b0}});\n";
     StageRtl {
         inputs,
         body,
         outputs: vec![
+            p("behind_n", "1"),
             p("r_x_n", "W_IN"),
             p("r_y_n", "W_IN"),
             p("r_z_n", "W_IN"),
@@ -339,7 +350,7 @@ fn stage_horner2() -> StageRtl {
 fn stage_rtl(kind: StageKind) -> Option<StageRtl> {
     Some(match kind {
         StageKind::Dot => stage_dot("CUT_DOT"),
-        StageKind::DotVr => stage_dot("CUT_DOT_VR"),
+        StageKind::DotVr => stage_dot_vr(),
         StageKind::DotLn => stage_dot_ln(),
         StageKind::Reflect => stage_reflect(),
         StageKind::AngleRoot => stage_angle_root(),
