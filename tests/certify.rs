@@ -116,13 +116,19 @@ fn is_unit(v: &[f64; 3]) -> bool {
 }
 
 /// Inside the certificate's domain: unit vectors (the hard cases also hold zero and
-/// not-quite-unit vectors, which the bound does not cover) and an exponent of the table.
-fn in_domain(s: &Sample, n_max: u32) -> bool {
+/// not-quite-unit vectors, which the bound does not cover), an exponent of the table, and
+/// in phong a light outside the terminator band `|L.N| <= e_ln` (section 8c).
+fn in_domain(s: &Sample, n_max: u32, e_ln: Option<f64>) -> bool {
     let n = s.exp();
     (1..=n_max).contains(&n)
         && match s {
             Sample::Blinn { n, h, .. } => is_unit(n) && is_unit(h),
-            Sample::Phong { n, l, v, .. } => is_unit(n) && is_unit(l) && is_unit(v),
+            Sample::Phong { n, l, v, .. } => {
+                is_unit(n)
+                    && is_unit(l)
+                    && is_unit(v)
+                    && (0..3).map(|k| l[k] * n[k]).sum::<f64>().abs() > e_ln.unwrap()
+            }
             Sample::Core { .. } => false,
         }
 }
@@ -160,12 +166,12 @@ fn check(cfg: Config, what: &str) -> Certificate {
     let n_max = d.cfg.n_max;
     let mut samples: Vec<Sample> = Generator::new(Workload::Random, cfg.model, cfg.arg, n_max, 11)
         .take(1_000_000)
-        .filter(|s| in_domain(s, n_max))
+        .filter(|s| in_domain(s, n_max, c.front.e_ln))
         .collect();
     samples.extend(
         Generator::new(Workload::Hard, cfg.model, cfg.arg, n_max, 0)
             .take(20_000)
-            .filter(|s| in_domain(s, n_max)),
+            .filter(|s| in_domain(s, n_max, c.front.e_ln)),
     );
     let seen_w = assert_within(&d, &c, &samples, &format!("{what}, workloads"));
     let grid = angle_grid(cfg.model, &NS, 40_000, d.fmt.full_scale(), 5);
@@ -358,5 +364,109 @@ fn a_certificate_over_listed_exponents_is_the_whole_ones_rows() {
             )
             .is_err()
         );
+    }
+}
+
+/// Phong near the terminator, the viewer on the mirror vector (the ideal is 1 wherever the
+/// light is lit): just outside the band `|L.N| <= e_ln` every sample is within its bound (lit:
+/// near full scale; behind: exactly 0); inside it the rounded `ln` does flip the light's side
+/// (some lit samples give 0), which is why the band is reported apart, with full scale as
+/// its bound. A narrow `w_in` makes the band wide enough to aim at.
+#[test]
+fn phong_terminator_band_is_reported_apart_and_its_edges_hold() {
+    for cfg in [
+        Config {
+            model: FrontEnd::Phong,
+            w_in: Some(12),
+            w_d: Some(14),
+            ..Config::default()
+        },
+        Config {
+            w_in: Some(12),
+            w_d: Some(13),
+            ..explog(FrontEnd::Phong)
+        },
+    ] {
+        let d = Design::new(&cfg).unwrap();
+        let c = certify(&d, &CertifyOptions::default()).unwrap();
+        let e_ln = c.front.e_ln.unwrap();
+        let band = c
+            .terminator
+            .as_ref()
+            .expect("phong reports its terminator band");
+        assert_eq!(band.e_ln, e_ln);
+        assert_eq!(band.bound_lsb, d.fmt.full_scale());
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
+        let (mut edge, mut inside) = (Vec::new(), Vec::new());
+        for i in 0..60_000 {
+            let nv = if i % 2 == 0 {
+                random_unit(&mut rng)
+            } else {
+                diagonal_unit(&mut rng)
+            };
+            // L at L.N = t: outside the band (1 to 3 e_ln either side) or inside it.
+            let t = match i % 3 {
+                0 => e_ln * (1.0 + 1e-6 + 2.0 * uni(&mut rng)),
+                1 => -e_ln * (1.0 + 1e-6 + 2.0 * uni(&mut rng)),
+                _ => e_ln * 0.5 * uni(&mut rng),
+            };
+            let p = norm(cross(nv, random_unit(&mut rng)));
+            let s = (1.0 - t * t).sqrt();
+            let l = norm(std::array::from_fn(|k| t * nv[k] + s * p[k]));
+            let ln: f64 = (0..3).map(|k| l[k] * nv[k]).sum();
+            let r = norm(std::array::from_fn(|k| 2.0 * ln * nv[k] - l[k]));
+            let smp = Sample::Phong {
+                n: nv,
+                l,
+                v: r,
+                exp: [1, 10, 100, 1000][i % 4],
+            };
+            if ln.abs() > e_ln {
+                edge.push(smp);
+            } else {
+                inside.push(smp);
+            }
+        }
+        assert!(edge.len() > 30_000 && inside.len() > 15_000);
+        assert!(edge.iter().all(|s| in_domain(s, d.cfg.n_max, Some(e_ln))));
+        assert!(
+            edge.iter()
+                .all(|s| chebrdf::runs::certify::in_domain(&d, s))
+        );
+        assert!(
+            inside
+                .iter()
+                .all(|s| chebrdf::runs::certify::in_terminator(&d, s))
+        );
+        let worst = assert_within(&d, &c, &edge, "the terminator band's edges");
+        // Outside the band the rounded ln's sign is the exact one's (the bound e_ln itself,
+        // which the bound above needs at every n, also at n = 1000 where w_in 12 allows
+        // nearly full scale): lit samples are never culled, those behind always are.
+        for s in &edge {
+            let Sample::Phong { n, l, .. } = s else {
+                unreachable!()
+            };
+            let ln: f64 = (0..3).map(|k| l[k] * n[k]).sum();
+            let t = d.eval(&d.quantize_input(s));
+            let culled = t.flags & chebrdf::device::datapath::flag::LIGHT_BEHIND != 0;
+            assert_eq!(culled, ln < 0.0, "{s:?}: ln code {}", t.ln);
+            if culled {
+                assert_eq!(t.out, 0);
+            }
+        }
+        eprintln!(
+            "{}: e_ln {e_ln:.3e}, band edges seen {worst:.3}",
+            d.cfg.unit
+        );
+        // Inside: lit in exact arithmetic (t > 0), culled by the rounded ln on some samples.
+        let fast = Fast::new(&d);
+        let culled = inside
+            .iter()
+            .filter(|s| {
+                let t = d.eval(&d.quantize_input(s));
+                ideal::ideal(s) > 0.99 && t.out == 0 && fast.eval(&d.quantize_input(s)).out == 0
+            })
+            .count();
+        assert!(culled > 100, "{}: {culled} culled in the band", d.cfg.unit);
     }
 }

@@ -179,8 +179,19 @@ mod tests {
                     exp: 1,
                 },
             };
-            let c = crate::models::ideal::cos_gamma(&s).unwrap();
+            let c = crate::models::ideal::geometric_cos_gamma(&s).unwrap();
             let tok = d.eval(&d.quantize_input(&s));
+            if let Sample::Phong { n, l, .. } = &s {
+                // ln against the exact L.N: within e_ln (the terminator band's width); a
+                // light behind the surface gives d = 0, no dot product to compare.
+                let e_ln = b.e_ln.unwrap();
+                let off_ln = crate::models::ideal::light_cos(n, l).unwrap() - tok.ln as f64 * dl;
+                assert!(off_ln.abs() <= e_ln, "ln off by {off_ln}, e_ln {e_ln}");
+                if tok.flags & crate::device::datapath::flag::LIGHT_BEHIND != 0 {
+                    assert_eq!(tok.d, 0);
+                    continue;
+                }
+            }
             // The code's value against c: within [lo - e_in, hi + e_in] of it.
             let off = c - tok.d as f64 * dl;
             assert!(

@@ -14,13 +14,21 @@
 //! the width of a code's reachable interval), and the output rounding's 0.5 LSB floor. The
 //! bound is at most datapath + input rounding, and usually below: the two are not largest
 //! on the same code.
+//!
+//! Phong's light behind the surface (`L . N <= 0`) gives 0 in the device (decided on the
+//! rounded `ln`) and in the ideal (on the exact `L . N`). Where the two signs can differ,
+//! the terminator band `|L . N| <= e_ln` ([`FrontBound::e_ln`]), one side is 0 and the other
+//! may be near full scale (`R . N = L . N`, so a viewer on the grazing `R` sees `V . R ~ 1`):
+//! no bound below full scale holds there, so the band is left out of the domain and
+//! reported apart ([`Terminator`]). Outside it the device's side is the exact one's: the
+//! samples behind are 0 = 0, the lit ones the walk's.
 
 mod front;
 mod report;
 mod walk;
 
 pub use front::{FrontBound, bound as front_bound};
-pub use report::{Observed, in_domain, observe, summary};
+pub use report::{Observed, in_domain, in_terminator, observe, summary};
 pub use walk::Worst;
 
 use crate::device::config::ArgMode;
@@ -84,6 +92,21 @@ pub struct Rounded {
     pub exact_count: bool,
 }
 
+/// Phong's terminator band, outside the certified domain: exact `|L . N| <= e_ln`, where the
+/// rounded `ln`'s sign may differ from the exact one's.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Terminator {
+    /// The band's half-width, the front end's bound on `|ln - L . N|`.
+    pub e_ln: f64,
+    /// The light's angle from the horizon that the band spans, in degrees (`asin e_ln`).
+    pub degrees: f64,
+    /// What holds inside it: the output is in `[0, 2^w_out - 1]` and the ideal in `[0, 1]`,
+    /// so the error is at most full scale, and full scale can be reached (the device culls
+    /// a light the exact vectors have lit, with the viewer on the grazing mirror vector).
+    pub bound_lsb: f64,
+    pub reason: String,
+}
+
 /// The certificate of a design.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Certificate {
@@ -98,6 +121,9 @@ pub struct Certificate {
     pub output_rounding_lsb: f64,
     /// The front end's proven bound, and `e_in` in LSBs of the code.
     pub front: FrontBound,
+    /// Phong: the terminator band left out of the domain, and why.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terminator: Option<Terminator>,
     pub e_in_codes: f64,
     pub at: Worst,
     pub per_n: Vec<CertPerN>,
@@ -270,8 +296,14 @@ fn vector_space(d: &Design, fb: &FrontBound, full: f64) -> Space {
 }
 
 fn vector_domain(d: &Design, fb: &FrontBound) -> String {
+    let what = match fb.e_ln {
+        Some(e) => format!(
+            "every triple of exact unit vectors N, L, V with |L.N| > {e:.4e} (L.N <= 0: the light behind the surface, output 0 and ideal 0; the terminator band |L.N| <= e_ln is outside, bounded only by full scale)"
+        ),
+        None => "every pair of exact unit vectors".into(),
+    };
     format!(
-        "{}: every pair of exact unit vectors, components rounded to nearest to {} by the source; the dot product's value is within {:.4e} ({:.2} codes of {}) of the exact cosine, by the bound of runs/certify/front.rs",
+        "{}: {what}, components rounded to nearest to {} by the source; the dot product's value is within {:.4e} ({:.2} codes of {}) of the exact cosine, by the bound of runs/certify/front.rs",
         d.cfg.model,
         d.fmt.vin,
         fb.e_in,
@@ -486,6 +518,16 @@ fn input_part(sp: &Space, n: u32) -> f64 {
     }
 }
 
+/// The terminator band of a phong design whose `ln` is good to `e_ln`.
+fn terminator(e_ln: f64, full: f64) -> Terminator {
+    Terminator {
+        e_ln,
+        degrees: e_ln.min(1.0).asin().to_degrees(),
+        bound_lsb: full,
+        reason: "the light's side is decided on the rounded L.N: within e_ln of the horizon it may be culled while the exact vectors light the surface (the ideal up to 1 where V lies on the grazing R) or lit while they do not; the error there is bounded only by full scale".into(),
+    }
+}
+
 const BANDS: [(u32, u32); 4] = [(1, 31), (32, 63), (64, 255), (256, u32::MAX)];
 
 fn assemble(
@@ -551,6 +593,7 @@ fn assemble(
         input_rounding_lsb: inp,
         output_rounding_lsb: 0.5,
         front: *fb,
+        terminator: fb.e_ln.map(|e| terminator(e, sp.full)),
         e_in_codes: fb.e_in / sp.lsb,
         at,
         per_n,

@@ -26,14 +26,28 @@ fn is_unit(v: &[f64; 3]) -> bool {
 }
 
 /// In the bound's domain: unit vectors (the hard cases also hold zero and not-quite-unit
-/// vectors) and an exponent of the design's table; core mode: any angle in `[0, 2)`.
+/// vectors) and an exponent of the design's table, and in phong the light outside the
+/// terminator band ([`in_terminator`]); core mode: any angle in `[0, 2)`.
 pub fn in_domain(d: &Design, s: &Sample) -> bool {
     d.word_index(s.exp()).is_some()
         && match s {
             Sample::Blinn { n, h, .. } => is_unit(n) && is_unit(h),
-            Sample::Phong { n, l, v, .. } => is_unit(n) && is_unit(l) && is_unit(v),
+            Sample::Phong { n, l, v, .. } => {
+                is_unit(n) && is_unit(l) && is_unit(v) && !in_terminator(d, s)
+            }
             Sample::Core { x, .. } => (0.0..2.0).contains(x),
         }
+}
+
+/// A phong sample whose exact `|L . N|` lies within the front end's `e_ln` of 0: the light's
+/// side may be decided either way (`Certificate::terminator`).
+pub fn in_terminator(d: &Design, s: &Sample) -> bool {
+    match (s, super::front_bound(d).e_ln) {
+        (Sample::Phong { n, l, .. }, Some(e)) => {
+            ideal::light_cos(n, l).is_some_and(|c| c.abs() <= e)
+        }
+        _ => false,
+    }
 }
 
 /// `count` samples of the random workload (seed `seed`) and the hard list, those in the
@@ -53,7 +67,11 @@ pub fn observe(d: &Design, c: &Certificate, count: usize, seed: u64) -> Observed
     fast.eval_codes(&inputs, &mut out);
     let full = d.fmt.full_scale();
     let mut o = Observed {
-        workload: "random + hard (unit vectors)".into(),
+        workload: if c.terminator.is_some() {
+            "random + hard (unit vectors, outside the terminator band)".into()
+        } else {
+            "random + hard (unit vectors)".into()
+        },
         seed,
         samples: samples.len() as u64,
         ..Observed::default()
@@ -83,6 +101,12 @@ pub fn summary(c: &Certificate, observed: Option<&Observed>) -> String {
         "certified max |error| vs ideal cos^n: {:.4} LSB (n = {}, code {}, exact value {:.9}: out {} against {:.4})\n",
         c.certified_max_err_lsb, c.at.n, c.at.code, c.at.value, c.at.out, c.at.ideal_lsb
     );
+    if let Some(t) = &c.terminator {
+        s += &format!(
+            "  outside the bound: the terminator band |L.N| <= {:.3e} (the light within {:.2e} degrees of the horizon), where the light's side may be decided either way: error up to full scale ({:.0} LSB)\n",
+            t.e_ln, t.degrees, t.bound_lsb
+        );
+    }
     s += &format!(
         "  parts: datapath {:.4} (every code against the ideal of its own value), input rounding {:.4} (e_in = {:.3e}, {:.2} codes), output rounding {:.1}\n",
         c.datapath_max_err_lsb,
