@@ -19,7 +19,7 @@ pub struct ConfigArgs {
     /// (exp2(n log2 c) from two segment tables; meets 1 LSB at 8 bits).
     #[arg(long)]
     pub unit: Option<Unit>,
-    /// Front end: blinn (N.H) or phong (V.R).
+    /// Front end: blinn (N.H) or phong (V.R; 0 when the light is behind the surface, L.N <= 0).
     #[arg(long)]
     pub model: Option<FrontEnd>,
     /// Argument: angle (x = arccos d, the paper), cosine (t = 1 - d), core (x is an input).

@@ -22,7 +22,7 @@ pub struct DesignArgs {
     /// screen every candidate.
     #[arg(long, value_name = "FILE.csv")]
     pub inputs: Option<PathBuf>,
-    /// Front end: blinn (N.H) or phong (V.R) [default: blinn].
+    /// Front end: blinn (N.H) or phong (V.R; 0 when the light is behind the surface, L.N <= 0) [default: blinn].
     #[arg(long)]
     pub model: Option<FrontEnd>,
     /// The exponents served, LO..HI [default without --inputs: 1..1000].
