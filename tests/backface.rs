@@ -274,6 +274,10 @@ fn every_model_gives_0_behind_the_surface_and_not_above_it() {
         m.quantise(&vecs, None, &exps, &mut rows).unwrap();
         let (mut out, mut fl) = (vec![0u16; k], vec![0u8; k]);
         m.eval_rows(&rows, &mut out, Some(&mut fl)).unwrap();
+        // Without flags the rows run on the batch kernel instead.
+        let mut batch = vec![0u16; k];
+        m.eval_rows(&rows, &mut batch, None).unwrap();
+        assert_eq!(batch, out, "{name}: interop batch rows");
         for (i, (s, want)) in set.iter().enumerate() {
             assert_eq!(out[i] as i64, reference[i], "{name}: interop on {s:?}");
             assert_eq!(
