@@ -1,6 +1,6 @@
 //! The interval ends `b(n)` of the default tolerance, found when the crate is built.
 //!
-//! The search for `b(n)` ([`super::interval_end`]) evaluates the fit's error at about 17 000
+//! The search for `b(n)` (`chebyshev::search_interval_end`) evaluates the fit's error at about 17 000
 //! points per `n`, so the default paper design (`n = 1..=1000`) spent 0.35 s in it on every
 //! start. The ends of the default tolerance are therefore searched once, at build time:
 //! `build.rs` compiles this module tree (`src/device/coeffs/`, unchanged) and runs
@@ -21,6 +21,10 @@
 //! from it at run time. A cross build (host differs from target, whose `cos` may round
 //! differently) stores nothing. The unit tests check the stored ends against the search,
 //! bit for bit.
+//!
+//! This file is also where [`interval_end`], the one entry point, chooses between the
+//! stored end and the search, so that `chebyshev.rs` (the search) does not reach back
+//! into the table built from it.
 
 use super::Variable;
 use super::chebyshev::search_interval_end;
@@ -36,8 +40,22 @@ mod ends {
     include!(concat!(env!("OUT_DIR"), "/interval_ends.rs"));
 }
 
+/// The interval end `b(n)`: the largest `b` for which the Chebyshev fit on `[0, b]` keeps
+/// the relative error `<= tol` on `[0, b]`. The ends of the default tolerance ([`TOL`]) for
+/// `n = 1..=N_MAX` are read from the stored table; any other is searched
+/// (`chebyshev::search_interval_end`, whose documentation says how), and so is every
+/// request of a cross build.
+///
+/// Errors: `n = 0`, `tol` not finite or not in `(0, 1)`, or no `b >= 1e-12` meets `tol`.
+pub fn interval_end(var: Variable, n: u32, tol: f64) -> crate::Result<f64> {
+    match stored_end(var, n, tol) {
+        Some(b) => Ok(b),
+        None => search_interval_end(var, n, tol),
+    }
+}
+
 /// The stored end for `(var, n, tol)`, if it is stored.
-pub(super) fn interval_end(var: Variable, n: u32, tol: f64) -> Option<f64> {
+pub(super) fn stored_end(var: Variable, n: u32, tol: f64) -> Option<f64> {
     #[cfg(chebrdf_built_ends)]
     if tol.to_bits() == TOL.to_bits() && (1..=N_MAX).contains(&n) {
         let t = match var {

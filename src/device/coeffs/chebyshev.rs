@@ -202,14 +202,14 @@ fn check_args(n: u32, tol: f64) -> Result<()> {
     Ok(())
 }
 
-/// Growth factor of the upward scan in [`interval_end`]: small enough not to jump over a short
+/// Growth factor of the upward scan in [`search_interval_end`]: small enough not to jump over a short
 /// excursion above the tolerance, large enough to keep the scan to ~20 steps.
 const SCAN_FACTOR: f64 = 1.2;
 /// Relative width at which the bisection stops.
 const BISECT_REL: f64 = 1e-10;
 
-/// The interval end `b(n)`: the largest `b` for which the [`chebyshev_fit`] on `[0, b]` keeps
-/// [`max_rel_err`] `<= tol` on `[0, b]`.
+/// The search for the interval end `b(n)`: the largest `b` for which the [`chebyshev_fit`]
+/// on `[0, b]` keeps [`max_rel_err`] `<= tol` on `[0, b]`.
 ///
 /// The scan starts at `0.05 s`, with `s` the width over which `g` falls (`g ~ exp(-n x^2 / 2)`
 /// gives `s = 1/sqrt(n)` for the angle, `g ~ exp(-n t)` gives `s = 1/n` for the cosine), so
@@ -221,21 +221,13 @@ const BISECT_REL: f64 = 1e-10;
 /// returns 1 without a search: only rounding noise, amplified by `1/g` near `t = 1`, could
 /// make the error exceed a tiny `tol` there).
 ///
-/// The ends of the default tolerance (0.02) for `n = 1..=1000`, both variables, were found
-/// by this same search when the crate was built ([`super::built`]); they are read from there.
+/// Callers go through [`super::interval_end`] (`built.rs`), which reads the ends of the
+/// default tolerance from the table build.rs made with this same search and calls it for
+/// any other; the tests check that table against it.
 ///
 /// Errors: `n = 0`, `tol` not finite or not in `(0, 1)`, or no `b >= 1e-12` meets `tol`.
-pub fn interval_end(var: Variable, n: u32, tol: f64) -> Result<f64> {
-    check_args(n, tol)?;
-    match super::built::interval_end(var, n, tol) {
-        Some(b) => Ok(b),
-        None => search_interval_end(var, n, tol),
-    }
-}
-
-/// [`interval_end`]'s search itself (build.rs runs it for the built table; the tests check
-/// that table against it). `n` and `tol` are checked by the caller.
 pub(super) fn search_interval_end(var: Variable, n: u32, tol: f64) -> Result<f64> {
+    check_args(n, tol)?;
     let bound = var.upper_bound();
     if var == Variable::Cosine && n <= 2 {
         return Ok(bound);

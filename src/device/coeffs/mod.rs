@@ -49,7 +49,8 @@ pub mod segments;
 #[cfg(test)]
 mod tests;
 
-pub use chebyshev::{chebyshev_fit, chebyshev_nodes, interval_end, max_abs_err, max_rel_err};
+pub use built::interval_end;
+pub use chebyshev::{chebyshev_fit, chebyshev_nodes, max_abs_err, max_rel_err};
 pub use cut::cut_point;
 
 use std::collections::HashMap;

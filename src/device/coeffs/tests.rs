@@ -411,13 +411,13 @@ fn stored_interval_ends_equal_the_search() {
         let searched = built::search_all(var).unwrap();
         for (i, b) in searched.iter().enumerate() {
             let n = i as u32 + 1;
-            let stored = built::interval_end(var, n, built::TOL).unwrap();
+            let stored = built::stored_end(var, n, built::TOL).unwrap();
             assert_eq!(stored.to_bits(), b.to_bits(), "{var} n = {n}");
             assert_eq!(interval_end(var, n, TOL).unwrap().to_bits(), b.to_bits());
         }
         // Outside the key: searched at run time.
-        assert!(built::interval_end(var, built::N_MAX + 1, built::TOL).is_none());
-        assert!(built::interval_end(var, 10, 0.02000000001).is_none());
+        assert!(built::stored_end(var, built::N_MAX + 1, built::TOL).is_none());
+        assert!(built::stored_end(var, 10, 0.02000000001).is_none());
     }
 }
 
