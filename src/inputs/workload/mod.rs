@@ -40,7 +40,7 @@ pub use hard::hard_cases;
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
-use crate::hw::fixed_point::{Rounding, quantize_f64};
+use crate::hw::fixed_point::SatQuantizer;
 use crate::inputs::vec3::{dot, scale, sub};
 use std::fmt;
 
@@ -65,15 +65,8 @@ impl Design {
     /// even) and saturated to the input format, as the scene's vertex hardware would deliver
     /// them. The argument port in core mode likewise.
     pub fn quantize_input(&self, s: &Sample) -> Input {
-        let q = |v: f64, f| {
-            quantize_f64(v, f, Rounding::HalfEven).unwrap_or(if v > 0.0 {
-                f.max_raw()
-            } else {
-                f.min_raw()
-            })
-        };
-        let vin = self.fmt.vin;
-        let qv = |a: &[f64; 3]| [q(a[0], vin), q(a[1], vin), q(a[2], vin)];
+        let q = SatQuantizer::new(self.fmt.vin);
+        let qv = |a: &[f64; 3]| q.apply3(a);
         match s {
             Sample::Blinn { n, h, exp } => Input {
                 v: [qv(n), qv(h), [0; 3]],
@@ -88,7 +81,7 @@ impl Design {
             Sample::Core { x, exp } => Input {
                 v: [[0; 3]; 3],
                 // Only core mode has the port (elsewhere the field is not read).
-                x: self.x_port().map_or(0, |f| q(*x, f)),
+                x: self.x_port().map_or(0, |f| SatQuantizer::new(f).apply(*x)),
                 n: self.exp_code(*exp),
             },
         }
