@@ -6,6 +6,13 @@
 //! same keys in snake_case); [`Config::check`] fills the mode-dependent defaults and checks
 //! every limit that needs no coefficient table, returning the concrete [`Widths`]. The
 //! format of each signal follows from them in `formats`.
+//!
+//! The folder: this file holds the settings, their shared limits and the paper unit's
+//! checks; `explog.rs` the explog unit's own widths, their defaults and its checks (the
+//! paper unit's settings it refuses by name).
+
+mod explog;
+pub use explog::{ExplogWidths, explog_w_in};
 
 use crate::device::coeffs::{Source, Variable};
 use crate::hw::fixed_point::{Overflow, Rounding};
@@ -439,130 +446,6 @@ impl Config {
             }
         }
         Ok(w)
-    }
-}
-
-/// The explog unit's default input width, per front end (`w_d` is one more), chosen by the
-/// certified bound (docs/design.md section 8c; `chebrdf verify --certify`): at n = 1000 an
-/// error `e` of the cosine moves the output by up to `n e`, and the front end's proven `e`
-/// is `sqrt3 q` in Blinn but about `6 q` in Phong (its reflect step multiplies the normal's
-/// rounding by up to 4), for `q` the input LSB. Blinn needs 23 bits, Phong 24, for a
-/// certified bound within 1 LSB at 8 bits over every n in 1..=1000.
-pub const fn explog_w_in(model: FrontEnd) -> u32 {
-    match model {
-        FrontEnd::Blinn => 23,
-        FrontEnd::Phong => 24,
-    }
-}
-
-/// The explog unit's own widths, after defaults.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct ExplogWidths {
-    /// Segments of the log2 table, a power of two.
-    pub log_segments: u32,
-    /// Fraction bits of `L = log2 c`.
-    pub log_frac: u32,
-    /// Fraction bits of `P = n L`.
-    pub p_frac: u32,
-    /// Segments of the exp2 table, a power of two.
-    pub exp_segments: u32,
-    /// Fraction bits of `2^f`.
-    pub exp_frac: u32,
-}
-
-impl Config {
-    /// The explog widths after defaults (meaningful only for `unit = explog`).
-    pub fn explog_widths(&self) -> ExplogWidths {
-        ExplogWidths {
-            log_segments: self.log_segments.unwrap_or(32),
-            log_frac: self.log_frac.unwrap_or(23),
-            p_frac: self.p_frac.unwrap_or(15),
-            exp_segments: self.exp_segments.unwrap_or(16),
-            exp_frac: self.exp_frac.unwrap_or(15),
-        }
-    }
-
-    /// The first explog-only key that is set, if any.
-    fn explog_key(&self) -> Option<&'static str> {
-        [
-            ("log_segments", self.log_segments.is_some()),
-            ("log_frac", self.log_frac.is_some()),
-            ("p_frac", self.p_frac.is_some()),
-            ("exp_segments", self.exp_segments.is_some()),
-            ("exp_frac", self.exp_frac.is_some()),
-        ]
-        .into_iter()
-        .find(|(_, set)| *set)
-        .map(|(k, _)| k)
-    }
-
-    /// The explog unit's limits: its own widths, and the paper unit's settings it has no
-    /// use for rejected by name rather than ignored.
-    fn check_explog(&self) -> Result<()> {
-        let bad = |m: String| Err(Error::Config(m));
-        for (k, set) in [
-            ("w_x", self.w_x.is_some()),
-            ("w_coef", self.w_coef.is_some()),
-        ] {
-            if set {
-                return bad(format!(
-                    "{k} is a width of the paper unit; the explog unit takes log_frac, p_frac and exp_frac"
-                ));
-            }
-        }
-        if self.arg != ArgMode::Angle {
-            return bad(format!(
-                "arg = {} is a mode of the paper unit; the explog unit forms its own argument (leave arg out)",
-                self.arg
-            ));
-        }
-        if self.micro != Micro::Parallel {
-            return bad(
-                "micro = shared is a variant of the paper unit's Horner stages; the explog unit is built parallel only".into(),
-            );
-        }
-        if self.coef != Source::ChebC1 {
-            return bad(format!(
-                "coef = {} selects the paper unit's per-n coefficients; the explog unit fits its own segment tables",
-                self.coef
-            ));
-        }
-        let e = self.explog_widths();
-        let fd = self.widths().w_d - 2;
-        for (k, v, lo, hi) in [
-            ("log_segments", e.log_segments, 1, SEGMENTS_MAX),
-            ("exp_segments", e.exp_segments, 1, SEGMENTS_MAX),
-        ] {
-            if !(lo..=hi).contains(&v) || !v.is_power_of_two() {
-                return bad(format!("{k} = {v} must be a power of two in {lo}..={hi}"));
-            }
-        }
-        let log_bits = e.log_segments.trailing_zeros();
-        if log_bits >= fd {
-            return bad(format!(
-                "log_segments = {} needs more than the {fd} fraction bits of d (w_d = {}): fewer segments or a wider w_d",
-                e.log_segments,
-                fd + 2
-            ));
-        }
-        for (k, v) in [
-            ("log_frac", e.log_frac),
-            ("p_frac", e.p_frac),
-            ("exp_frac", e.exp_frac),
-        ] {
-            if !(W_MIN..=W_MAX).contains(&v) {
-                return bad(format!(
-                    "{k} = {v} is outside the accepted range {W_MIN}..={W_MAX}"
-                ));
-            }
-        }
-        if e.exp_segments.trailing_zeros() >= e.p_frac {
-            return bad(format!(
-                "exp_segments = {} needs more than the p_frac = {} fraction bits of P: fewer segments or a larger p_frac",
-                e.exp_segments, e.p_frac
-            ));
-        }
-        Ok(())
     }
 }
 
