@@ -1,7 +1,8 @@
 //! Mutation testing and coverage of vector sets (`chebrdf mutate`, `chebrdf cosim
-//! --coverage`). The CI sample: a few dozen Yosys mutants of the default configuration's
-//! RTL on the committed `vectors/` (200 samples, so each mutant simulates in well under a
-//! second). The full runs (`--count 200` on 10 000-sample sets) are docs/vectors.md's
+//! --coverage`). The CI sample: 30 Yosys mutants of the default configuration's RTL on
+//! the committed `vectors/` (200 random samples and the directed part, 10 674 cycles), its
+//! survivors also run on two larger sets without the directed part, which must expose none
+//! of them. The full runs (`--count 200` on 10 000-sample sets) are docs/vectors.md's
 //! command, not a test. A missing tool (yosys, iverilog, verilator) fails these tests.
 
 use chebrdf::rtl::cosim;
@@ -30,18 +31,43 @@ fn cycles_of(dir: &Path) -> u64 {
     m["counts"]["cycles"].as_u64().unwrap()
 }
 
+/// Exports a set of the default configuration into `dir` with the binary.
+fn export(dir: &Path, args: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["export", "--out"])
+        .arg(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn a_sample_of_mutants_on_the_default_set() {
+    // The survivors also run on the sets without the directed part that caught the holes
+    // before it existed (issue 25): 10 000 random samples and the hard workload. A survivor
+    // either of them kills is a hole of the committed set (exposed): the test fails on it.
+    let t = tempfile::tempdir().unwrap();
+    let (random, hard) = (t.path().join("random"), t.path().join("hard"));
+    export(&random, &["--no-directed"]);
+    export(&hard, &["--workload", "hard"]);
     let mut opts = mutate::Options::new(cosim::default_rtl_dir());
-    opts.count = 24;
+    opts.count = 30;
     opts.seed = 1;
     opts.prove_timeout = std::time::Duration::from_secs(30);
+    opts.expose = vec![random, hard];
     let r = mutate::run(&vectors(), &opts).expect("the mutation run");
+    eprintln!("{}", mutate::table(&r));
+    assert_eq!(r.total.exposed, 0, "holes of vectors/: {:?}", r.survivors);
     let cycles = cycles_of(&vectors());
     assert_eq!(r.count, r.mutants.len());
     assert!(
-        r.count >= 20,
-        "Yosys listed {} mutants of 24 asked for",
+        r.count >= 25,
+        "Yosys listed {} mutants of 30 asked for",
         r.count
     );
     let t = &r.total;
@@ -134,4 +160,41 @@ fn coverage_of_the_default_set() {
     }
     // The front end's valid bit does toggle (bubbles, resets).
     assert!(!untoggled.contains(&"dut.fe_valid"));
+}
+
+#[test]
+fn a_regression_set_keeps_the_kills_in_fewer_cycles() {
+    let t = tempfile::tempdir().unwrap();
+    let reg = t.path().join("reg");
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["export", "--regression", "--regression-mutants", "6"])
+        .args(["--n-max", "16", "--count", "100", "--out"])
+        .arg(&reg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(reg.join("manifest.json")).unwrap()).unwrap();
+    let r = &m["regression"];
+    let n = |k: &str| r[k].as_u64().unwrap();
+    assert!(n("cycles") < n("full_cycles"), "{r}");
+    assert_eq!(n("cycles"), m["counts"]["cycles"].as_u64().unwrap());
+    assert_eq!(n("killed"), n("killed_full"), "{r}");
+    assert!(n("lines_hit") >= n("lines_hit_full"), "{r}");
+    assert!(n("toggled") >= n("toggled_full"), "{r}");
+    // The set is a vector set like any other: the reference RTL passes it.
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .arg("cosim")
+        .arg(&reg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }

@@ -35,6 +35,14 @@ pub struct ExportArgs {
     /// root's ties: docs/vectors.md). Only the random workload carries them.
     #[arg(long)]
     pub no_directed: bool,
+    /// Write the smallest set found that keeps this export's mutant kills and its
+    /// coverage instead (runs `chebrdf mutate` and `cosim --coverage`: minutes to an hour;
+    /// the manifest's `regression` key says how it was chosen and what it keeps).
+    #[arg(long)]
+    pub regression: bool,
+    /// Mutants whose kills the regression set must keep (`mutate --count`).
+    #[arg(long, value_name = "N", default_value_t = 200, requires = "regression")]
+    pub regression_mutants: usize,
 }
 
 impl ExportArgs {
@@ -63,7 +71,33 @@ impl ExportArgs {
 pub fn run(a: ExportArgs) -> Result<()> {
     let cfg = a.config.resolve_with(Some(&a.input))?;
     let design = Design::new(&cfg)?;
-    let summary = export::export(&design, &a.options(&cfg)?, &a.out)?;
+    let opts = a.options(&cfg)?;
+    if a.regression {
+        if a.vcd.is_some() {
+            anyhow::bail!("--regression writes no waveform: leave out --vcd");
+        }
+        let mut m = chebrdf::rtl::mutate::Options::new(chebrdf::rtl::cosim::default_rtl_dir());
+        m.count = a.regression_mutants;
+        m.progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
+        let r = chebrdf::rtl::regression::regression(&design, &opts, &m, &a.out)?;
+        println!(
+            "wrote {}: regression set of {} cycles, {} samples (full set {} cycles, {} samples); kills {} of the full set's {} ({} mutants); lines {} of {}, toggles {} of {}",
+            a.out.display(),
+            r.cycles,
+            r.samples,
+            r.full_cycles,
+            r.full_samples,
+            r.killed,
+            r.killed_full,
+            r.mutants,
+            r.lines_hit,
+            r.lines_hit_full,
+            r.toggled,
+            r.toggled_full
+        );
+        return Ok(());
+    }
+    let summary = export::export(&design, &opts, &a.out)?;
     println!("{}", export::summary_text(&summary));
     Ok(())
 }

@@ -56,10 +56,34 @@ pub struct Manifest {
     /// the export has none (`--no-directed`, `--inputs`, the sphere and hard workloads).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub directed: Option<u64>,
+    /// How a regression set (`export --regression`) was chosen and what it keeps; absent
+    /// in every other set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regression: Option<RegressionInfo>,
     pub traffic: TrafficInfo,
     pub counts: Counts,
     /// Every other file of the set by name.
     pub files: BTreeMap<String, FileInfo>,
+}
+
+/// A regression set's choice (`export --regression`, src/rtl/regression.rs): the cycles and
+/// samples beside the full set's, the kills kept of the full set's, the coverage of both.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegressionInfo {
+    pub method: String,
+    pub mutants: usize,
+    pub mutate_seed: u64,
+    pub killed_full: usize,
+    pub killed: usize,
+    pub full_cycles: u64,
+    pub full_samples: u64,
+    pub cycles: u64,
+    pub samples: u64,
+    pub lines_hit_full: usize,
+    pub lines_hit: usize,
+    pub toggled_full: usize,
+    pub toggled: usize,
 }
 
 /// The widths after the mode's defaults (`Config::widths`).
@@ -228,6 +252,7 @@ impl Manifest {
             seed: opts.seed,
             inputs: opts.source.clone(),
             directed: None,
+            regression: None,
             traffic: TrafficInfo {
                 p_ce: traffic.p_ce,
                 p_valid: traffic.p_valid,

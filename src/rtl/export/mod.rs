@@ -42,7 +42,7 @@ pub use layout::{
 };
 pub use manifest::{
     AngleInfo, CutInfo, ExplogFormatsInfo, ExplogInfo, ExplogWidthsInfo, FormatsInfo, Manifest,
-    SegInfo, SetEntry, TrafficInfo, WidthsInfo,
+    RegressionInfo, SegInfo, SetEntry, TrafficInfo, WidthsInfo,
 };
 pub use params::params_vh;
 pub use run::export;

@@ -302,3 +302,39 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         start.elapsed().as_secs_f64(),
     ))
 }
+
+/// Runs the mutants `which` of a run with `opts` (their indices in its report) on another
+/// set of the same configuration: each one's first failing cycle there, `None` if it
+/// passes. No proofs: `export --regression` asks only whether a smaller set keeps the kills.
+pub fn kills(vectors: &Path, opts: &Options, which: &[usize]) -> Result<Vec<Option<u64>>> {
+    let rtl = std::fs::canonicalize(&opts.rtl).map_err(io(&opts.rtl))?;
+    let vectors = std::fs::canonicalize(vectors).map_err(io(vectors))?;
+    let tb = rtl.join("tb_brdf.v");
+    let work = tempfile::Builder::new()
+        .prefix("chebrdf-mutate-")
+        .tempdir()
+        .map_err(io(Path::new("temporary work directory")))?;
+    let e = yosys::elaborate(&rtl, &vectors, work.path())?;
+    if let Some(c) = simulate(opts.sim, &tb, &e.original, e.top, &vectors)? {
+        return Err(MutateError::OriginalFails(
+            vectors.clone(),
+            format!("first mismatch at cycle {c}"),
+        ));
+    }
+    let mutations: Vec<Mutation> = yosys::list(&e, opts.count, opts.seed)?
+        .into_iter()
+        .filter(|m| m.mode != "none")
+        .collect();
+    yosys::write_mutants(&e, &mutations)?;
+    let bar = crate::io::progress::bar(opts.progress, which.len() as u64, "mutants", false);
+    let out = which
+        .par_iter()
+        .map(|&k| {
+            let r = simulate(opts.sim, &tb, &yosys::mutant_path(&e, k), e.top, &vectors);
+            bar.inc(1);
+            r
+        })
+        .collect::<Result<Vec<_>>>()?;
+    bar.finish_and_clear();
+    Ok(out)
+}

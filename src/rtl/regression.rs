@@ -1,0 +1,248 @@
+//! `export --regression`: the smallest vector set (fewest cycles) found that keeps the full
+//! set's mutant kills and its coverage, for users whose simulator time is costly.
+//!
+//! ```text
+//!   full set (export) --mutate--> killed mutants, each with its first failing cycle
+//!        |                          |  cycle -> the sample whose output (or whose transfer)
+//!        |                          v  the testbench was checking then
+//!        |                  cover: one sample per killed mutant (every mutant's first kill)
+//!        v                          |
+//!   coverage (Verilator) ---------> + the full set's first K samples while REG misses a line
+//!                                   |   or a toggle that the full set reaches (K = 64, 256, ..)
+//!                                   v
+//!                  REG = those samples, in order, under the same traffic --mutate--> kills
+//!                  a kill lost (traffic around it) --> its neighbours added, again (3 rounds)
+//! ```
+//!
+//! Each mutant's kill set is known only by its first failing cycle (the mutants run with
+//! `+stop_on_mismatch`), so the cover takes that one sample per mutant: a greedy set cover
+//! over singletons. The manifest's `regression` key says how the set was chosen and what it
+//! keeps, measured on the set written (not assumed).
+
+use crate::device::design::Design;
+use crate::inputs::source::SampleSource;
+use crate::inputs::workload::Sample;
+use crate::rtl::cosim::CosimError;
+use crate::rtl::coverage::{self, Coverage};
+use crate::rtl::export::{self, ExportError, Manifest, RegressionInfo};
+use crate::rtl::mutate::{self, Class, MutateError};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// Why a regression set could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum RegressionError {
+    #[error(transparent)]
+    Export(#[from] ExportError),
+    #[error(transparent)]
+    Mutate(#[from] MutateError),
+    #[error(transparent)]
+    Cosim(#[from] CosimError),
+}
+
+type Result<T> = std::result::Result<T, RegressionError>;
+
+/// Rounds of adding the neighbours of kills the smaller set lost.
+const ROUNDS: usize = 3;
+/// Samples either side of a lost kill's sample added in a round.
+const WINDOW: usize = 4;
+
+/// Writes the regression set of the export `opts` of `d` to `out`; `mopts` are the mutation
+/// run's options (its count and seed choose the mutants that must stay killed).
+pub fn regression(
+    d: &Design,
+    opts: &export::Options,
+    mopts: &mutate::Options,
+    out: &Path,
+) -> Result<RegressionInfo> {
+    export::check_destination(out, opts.force)?;
+    let work = tempfile::Builder::new()
+        .prefix("chebrdf-regression-")
+        .tempdir()
+        .map_err(|e| ExportError::Io {
+            path: "temporary directory".into(),
+            source: e,
+        })?;
+    let full_dir = work.path().join("full");
+    let full = export::export(
+        d,
+        &scratch(opts, opts.samples.clone(), opts.directed),
+        &full_dir,
+    )?;
+    let (samples, random) = all_samples(d, opts)?;
+    let report = mutate::run(&full_dir, mopts)?;
+    let killed: Vec<(usize, u64)> = report
+        .mutants
+        .iter()
+        .filter(|m| m.class == Class::Killed)
+        .filter_map(|m| Some((m.index, m.cycle?)))
+        .collect();
+    let shown = shown_samples(d, &full_dir)?;
+    let at = |c: u64| shown.get(c as usize).copied().unwrap_or(0);
+    let mut chosen: BTreeSet<usize> = killed.iter().map(|&(_, c)| at(c)).collect();
+
+    let cov_full = coverage::run(&mopts.rtl, &full_dir)?;
+    let mut prefix = 0usize;
+    let mut rounds = 0;
+    let reg_dir = work.path().join("reg");
+    let (cov, kept) = loop {
+        let given: Vec<Sample> = chosen.iter().map(|&j| samples[j]).collect();
+        let _ = std::fs::remove_dir_all(&reg_dir);
+        export::export(
+            d,
+            &scratch(opts, SampleSource::Given(given), false),
+            &reg_dir,
+        )?;
+        let cov = coverage::run(&mopts.rtl, &reg_dir)?;
+        if !covers(&cov, &cov_full) && prefix < samples.len() {
+            // More of the set from its start: the random part first, which reaches most
+            // data bits' toggles, then the directed part.
+            prefix = (prefix.max(16) * 4).min(samples.len());
+            chosen.extend(0..prefix);
+            continue;
+        }
+        let which: Vec<usize> = killed.iter().map(|&(k, _)| k).collect();
+        let got = mutate::kills(&reg_dir, mopts, &which)?;
+        let lost: Vec<u64> = killed
+            .iter()
+            .zip(&got)
+            .filter(|(_, g)| g.is_none())
+            .map(|(&(_, c), _)| c)
+            .collect();
+        if lost.is_empty() || rounds == ROUNDS {
+            break (cov, killed.len() - lost.len());
+        }
+        rounds += 1;
+        for c in lost {
+            let j = at(c);
+            chosen.extend(
+                j.saturating_sub(WINDOW * rounds)..(j + WINDOW * rounds + 1).min(samples.len()),
+            );
+        }
+    };
+
+    let reg = Manifest::read(&reg_dir)?;
+    let info = RegressionInfo {
+        method: format!(
+            "first-kill cover of {} mutants (chebrdf mutate --count {} --seed {}): the sample each killed mutant first fails on, plus the first {prefix} samples of the full set ({random} random, then the directed part) for coverage, plus {rounds} round(s) of the neighbours of kills lost to the traffic",
+            report.count, mopts.count, mopts.seed
+        ),
+        mutants: report.count,
+        mutate_seed: mopts.seed,
+        killed_full: killed.len(),
+        killed: kept,
+        full_cycles: full.counts.cycles,
+        full_samples: full.counts.samples,
+        cycles: reg.counts.cycles,
+        samples: reg.counts.samples,
+        lines_hit_full: cov_full.lines_hit,
+        lines_hit: cov.lines_hit,
+        toggled_full: cov_full.toggled,
+        toggled: cov.toggled,
+    };
+    let mut m = reg;
+    m.regression = Some(info.clone());
+    m.inputs = format!("regression of {}", opts.source);
+    // The set goes into place as an export does: staged beside `out`, renamed when whole.
+    let stage = export::StagedDir::new(out)?;
+    for name in m.files.keys() {
+        let p = reg_dir.join(name);
+        let bytes = std::fs::read(&p).map_err(|e| ExportError::Io { path: p, source: e })?;
+        stage.write(name, &bytes, None)?;
+    }
+    stage.write(export::MANIFEST, &m.to_json(), None)?;
+    stage.commit(opts.force)?;
+    Ok(info)
+}
+
+/// The export options for a scratch set of `samples`.
+fn scratch(opts: &export::Options, samples: SampleSource, directed: bool) -> export::Options {
+    export::Options {
+        samples,
+        seed: opts.seed,
+        mid_reset: opts.mid_reset,
+        source: opts.source.clone(),
+        vcd: None,
+        force: false,
+        directed,
+    }
+}
+
+/// The full set's samples in the order offered (the directed part after the others), and
+/// how many come before the directed part.
+fn all_samples(d: &Design, opts: &export::Options) -> Result<(Vec<Sample>, usize)> {
+    let c = &d.cfg;
+    let mut v = opts
+        .samples
+        .load_set(c.model, c.arg, c.n_max, c.n_set.as_deref())
+        .map_err(ExportError::from)?;
+    let random = v.len();
+    if opts.directed {
+        v.extend(export::directed_samples(d));
+    }
+    Ok((v, random))
+}
+
+/// Whether `reg` reaches every line and toggles every bit that `full` does.
+fn covers(reg: &Coverage, full: &Coverage) -> bool {
+    let set =
+        |c: &Coverage, f: fn(&coverage::ModuleCoverage) -> &Vec<String>| -> BTreeSet<String> {
+            c.modules
+                .iter()
+                .flat_map(|m| f(m).iter().cloned())
+                .collect()
+        };
+    let (lr, lf) = (
+        set(reg, |m| &m.missed_lines),
+        set(full, |m| &m.missed_lines),
+    );
+    let (tr, tf) = (set(reg, |m| &m.untoggled), set(full, |m| &m.untoggled));
+    lr.is_subset(&lf) && tr.is_subset(&tf)
+}
+
+/// For each cycle of the set in `dir`, the index of the sample the testbench checks then:
+/// the one whose output is shown, else the last one taken (a control mutant fails on
+/// `in_ready` or `out_valid` near it), read back from `stim.hex` and `expect.hex` with the
+/// transfer rules of docs/vectors.md.
+fn shown_samples(d: &Design, dir: &Path) -> Result<Vec<usize>> {
+    let read = |name: &str| {
+        let p = dir.join(name);
+        std::fs::read_to_string(&p).map_err(|e| ExportError::Io { path: p, source: e })
+    };
+    let (stim, expect) = (read(export::STIM_HEX)?, read(export::EXPECT_HEX)?);
+    let (sl, el) = (export::stim_layout(d), export::expect_layout(d));
+    let pos = |l: &export::Layout, n: &str| l.fields.iter().find(|f| f.name == n).map(|f| f.lsb);
+    let bit = |line: &str, p: Option<u32>| -> bool {
+        let Some(p) = p else { return false };
+        let b = line.as_bytes();
+        let k = (p / 4) as usize;
+        k < b.len()
+            && (char::from(b[b.len() - 1 - k]).to_digit(16).unwrap_or(0) >> (p % 4)) & 1 == 1
+    };
+    let (p_rst, p_ce, p_iv) = (pos(&sl, "rst"), pos(&sl, "ce"), pos(&sl, "in_valid"));
+    let (p_ir, p_ov) = (pos(&el, "in_ready"), pos(&el, "out_valid"));
+    let mut queue = std::collections::VecDeque::new();
+    let (mut taken, mut last) = (0usize, 0usize);
+    let mut shown = Vec::new();
+    for (s, e) in stim.lines().zip(expect.lines()) {
+        let (rst, ce, iv) = (bit(s, p_rst), bit(s, p_ce), bit(s, p_iv));
+        let (ir, ov) = (bit(e, p_ir), bit(e, p_ov));
+        shown.push(if ov {
+            *queue.front().unwrap_or(&last)
+        } else {
+            last
+        });
+        if ov && ce {
+            queue.pop_front();
+        }
+        if rst {
+            queue.clear();
+        }
+        if !rst && ce && iv && ir {
+            queue.push_back(taken);
+            last = taken;
+            taken += 1;
+        }
+    }
+    Ok(shown)
+}
