@@ -160,6 +160,26 @@ fn coverage_of_the_default_set() {
     }
     // The front end's valid bit does toggle (bubbles, resets).
     assert!(!untoggled.contains(&"dut.fe_valid"));
+    // Bits Yosys proves constant under the configuration are listed apart, and none of
+    // them toggled in the run (Verilator's count is the independent side here): the angle
+    // constant k1's bits among them.
+    let constant: Vec<&str> = modules
+        .iter()
+        .flat_map(|m| m["constant"].as_array().unwrap())
+        .map(|b| b.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        c["constant_bits"].as_u64().unwrap() as usize,
+        constant.len()
+    );
+    assert!(
+        constant.contains(&"dut.g_angle.u_angle_root.k1[0]"),
+        "{constant:?}"
+    );
+    assert!(constant.iter().all(|b| !untoggled.contains(b)));
+    let toggled = c["toggled"].as_u64().unwrap();
+    let bits = c["toggle_bits"].as_u64().unwrap();
+    assert!(toggled + untoggled.len() as u64 + constant.len() as u64 == bits);
 }
 
 #[test]
@@ -184,8 +204,9 @@ fn a_regression_set_keeps_the_kills_in_fewer_cycles() {
     assert!(n("cycles") < n("full_cycles"), "{r}");
     assert_eq!(n("cycles"), m["counts"]["cycles"].as_u64().unwrap());
     assert_eq!(n("killed"), n("killed_full"), "{r}");
-    assert!(n("lines_hit") >= n("lines_hit_full"), "{r}");
-    assert!(n("toggled") >= n("toggled_full"), "{r}");
+    // Coverage not asked for: not measured (the Verilator runs of --regression-coverage
+    // take minutes each).
+    assert!(r["toggled"].is_null(), "{r}");
     // The set is a vector set like any other: the reference RTL passes it.
     let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
         .arg("cosim")

@@ -63,7 +63,9 @@ pub fn run(a: CosimArgs) -> Result<()> {
         if a.sim == Some(cosim::Simulator::Icarus) {
             bail!("--coverage runs in Verilator (Icarus has no coverage): leave out --sim icarus");
         }
-        let c = chebrdf::rtl::coverage::run(&a.rtl_dir(), &a.dir)?;
+        let mut c = chebrdf::rtl::coverage::run(&a.rtl_dir(), &a.dir)?;
+        let constant = chebrdf::rtl::mutate::constant_bits(&a.rtl_dir(), &a.dir)?;
+        chebrdf::rtl::coverage::with_constants(&mut c, &constant);
         if a.json {
             println!("{}", serde_json::to_string_pretty(&c)?);
         } else {

@@ -43,6 +43,10 @@ pub struct ExportArgs {
     /// Mutants whose kills the regression set must keep (`mutate --count`).
     #[arg(long, value_name = "N", default_value_t = 200, requires = "regression")]
     pub regression_mutants: usize,
+    /// With --regression: also keep the full set's line and toggle coverage (Verilator
+    /// coverage runs; samples of the full set are added until nothing is missed).
+    #[arg(long, requires = "regression")]
+    pub regression_coverage: bool,
 }
 
 impl ExportArgs {
@@ -79,9 +83,21 @@ pub fn run(a: ExportArgs) -> Result<()> {
         let mut m = chebrdf::rtl::mutate::Options::new(chebrdf::rtl::cosim::default_rtl_dir());
         m.count = a.regression_mutants;
         m.progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
-        let r = chebrdf::rtl::regression::regression(&design, &opts, &m, &a.out)?;
+        let r = chebrdf::rtl::regression::regression(
+            &design,
+            &opts,
+            &m,
+            a.regression_coverage,
+            &a.out,
+        )?;
+        let coverage = match (r.lines_hit, r.lines_hit_full, r.toggled, r.toggled_full) {
+            (Some(l), Some(lf), Some(t), Some(tf)) => {
+                format!("lines {l} of the full set's {lf}, toggles {t} of {tf}")
+            }
+            _ => "coverage not kept (--regression-coverage)".to_string(),
+        };
         println!(
-            "wrote {}: regression set of {} cycles, {} samples (full set {} cycles, {} samples); kills {} of the full set's {} ({} mutants); lines {} of {}, toggles {} of {}",
+            "wrote {}: regression set of {} cycles, {} samples (full set {} cycles, {} samples); kills {} of the full set's {} ({} mutants); {coverage}",
             a.out.display(),
             r.cycles,
             r.samples,
@@ -90,10 +106,6 @@ pub fn run(a: ExportArgs) -> Result<()> {
             r.killed,
             r.killed_full,
             r.mutants,
-            r.lines_hit,
-            r.lines_hit_full,
-            r.toggled,
-            r.toggled_full
         );
         return Ok(());
     }

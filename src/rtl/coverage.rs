@@ -49,8 +49,12 @@ pub struct ModuleCoverage {
     pub toggled: usize,
     /// `file:line` of each line point never reached.
     pub missed_lines: Vec<String>,
-    /// `instance.signal[bit]` of each bit that never toggled both ways.
+    /// `instance.signal[bit]` of each bit that never toggled both ways (and is not among
+    /// `constant`).
     pub untoggled: Vec<String>,
+    /// Bits that never toggled and that Yosys proves constant under the configuration
+    /// ([`with_constants`]): no set can toggle them.
+    pub constant: Vec<String>,
 }
 
 /// A whole coverage run.
@@ -64,9 +68,15 @@ pub struct Coverage {
     pub lines_hit: usize,
     pub toggle_bits: usize,
     pub toggled: usize,
+    /// Toggle bits proven constant ([`with_constants`]; 0 before).
+    pub constant_bits: usize,
 }
 
 impl Coverage {
+    /// Toggled of the bits not proven constant: the reachable-toggle coverage.
+    pub fn reachable_toggle_fraction(&self) -> f64 {
+        self.toggled as f64 / (self.toggle_bits - self.constant_bits).max(1) as f64
+    }
     pub fn line_fraction(&self) -> f64 {
         self.lines_hit as f64 / self.line_points.max(1) as f64
     }
@@ -206,8 +216,22 @@ pub fn run(rtl: &Path, vectors: &Path) -> Result<Coverage, CosimError> {
         lines_hit: sum(|m| m.lines_hit),
         toggle_bits: sum(|m| m.toggle_bits),
         toggled: sum(|m| m.toggled),
+        constant_bits: 0,
         modules,
     })
+}
+
+/// Moves the untoggled bits that are in `constant` (`mutate::constant_bits`: proven
+/// constant under the configuration) from each module's `untoggled` to its `constant`.
+pub fn with_constants(c: &mut Coverage, constant: &std::collections::BTreeSet<String>) {
+    for m in &mut c.modules {
+        let (k, u): (Vec<String>, Vec<String>) = std::mem::take(&mut m.untoggled)
+            .into_iter()
+            .partition(|b| constant.contains(b));
+        m.constant = k;
+        m.untoggled = u;
+    }
+    c.constant_bits = c.modules.iter().map(|m| m.constant.len()).sum();
 }
 
 /// The readable report: per module, lines and toggles, then what was missed.
@@ -224,6 +248,15 @@ pub fn table(c: &Coverage) -> String {
         c.toggle_bits,
         pct(c.toggled, c.toggle_bits)
     );
+    if c.constant_bits > 0 {
+        s += &format!(
+            "{} bits proven constant under the configuration; reachable toggle bits {}/{} ({:.1} %)\n\n",
+            c.constant_bits,
+            c.toggled,
+            c.toggle_bits - c.constant_bits,
+            100.0 * c.reachable_toggle_fraction()
+        );
+    }
     s += &format!(
         "{:<18} {:>11} {:>7} {:>15} {:>7}\n",
         "module", "lines", "%", "toggle bits", "%"
@@ -250,6 +283,15 @@ pub fn table(c: &Coverage) -> String {
         if !m.untoggled.is_empty() {
             s += &format!("\n{}: bits that never toggled both ways:\n", m.module);
             for b in &m.untoggled {
+                s += &format!("  {b}\n");
+            }
+        }
+        if !m.constant.is_empty() {
+            s += &format!(
+                "\n{}: bits proven constant under the configuration (Yosys):\n",
+                m.module
+            );
+            for b in &m.constant {
                 s += &format!("  {b}\n");
             }
         }

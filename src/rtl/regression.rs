@@ -7,8 +7,8 @@
 //!        |                          v  the testbench was checking then
 //!        |                  cover: one sample per killed mutant (every mutant's first kill)
 //!        v                          |
-//!   coverage (Verilator) ---------> + the full set's first K samples while REG misses a line
-//!                                   |   or a toggle that the full set reaches (K = 64, 256, ..)
+//!   coverage (Verilator, with        + every 16th, 4th, then every sample of the full set while
+//!   --regression-coverage) -------->  |   REG misses a line or a toggle that the full set reaches
 //!                                   v
 //!                  REG = those samples, in order, under the same traffic --mutate--> kills
 //!                  a kill lost (traffic around it) --> its neighbours added, again (3 rounds)
@@ -53,6 +53,7 @@ pub fn regression(
     d: &Design,
     opts: &export::Options,
     mopts: &mutate::Options,
+    keep_coverage: bool,
     out: &Path,
 ) -> Result<RegressionInfo> {
     export::check_destination(out, opts.force)?;
@@ -81,8 +82,13 @@ pub fn regression(
     let at = |c: u64| shown.get(c as usize).copied().unwrap_or(0);
     let mut chosen: BTreeSet<usize> = killed.iter().map(|&(_, c)| at(c)).collect();
 
-    let cov_full = coverage::run(&mopts.rtl, &full_dir)?;
-    let mut prefix = 0usize;
+    let cov_full = match keep_coverage {
+        true => Some(coverage::run(&mopts.rtl, &full_dir)?),
+        false => None,
+    };
+    // Coverage: every `stride`-th sample of the full set joins while the smaller set misses
+    // a line or a toggle that the full set reaches (16, 4, then 1: the whole set).
+    let mut stride = usize::MAX;
     let mut rounds = 0;
     let reg_dir = work.path().join("reg");
     let (cov, kept) = loop {
@@ -93,14 +99,18 @@ pub fn regression(
             &scratch(opts, SampleSource::Given(given), false),
             &reg_dir,
         )?;
-        let cov = coverage::run(&mopts.rtl, &reg_dir)?;
-        if !covers(&cov, &cov_full) && prefix < samples.len() {
-            // More of the set from its start: the random part first, which reaches most
-            // data bits' toggles, then the directed part.
-            prefix = (prefix.max(16) * 4).min(samples.len());
-            chosen.extend(0..prefix);
-            continue;
-        }
+        let cov = match &cov_full {
+            Some(full) => {
+                let cov = coverage::run(&mopts.rtl, &reg_dir)?;
+                if !covers(&cov, full) && stride > 1 {
+                    stride = if stride == usize::MAX { 16 } else { stride / 4 };
+                    chosen.extend((0..samples.len()).step_by(stride.max(1)));
+                    continue;
+                }
+                Some(cov)
+            }
+            None => None,
+        };
         let which: Vec<usize> = killed.iter().map(|&(k, _)| k).collect();
         let got = mutate::kills(&reg_dir, mopts, &which)?;
         let lost: Vec<u64> = killed
@@ -124,8 +134,19 @@ pub fn regression(
     let reg = Manifest::read(&reg_dir)?;
     let info = RegressionInfo {
         method: format!(
-            "first-kill cover of {} mutants (chebrdf mutate --count {} --seed {}): the sample each killed mutant first fails on, plus the first {prefix} samples of the full set ({random} random, then the directed part) for coverage, plus {rounds} round(s) of the neighbours of kills lost to the traffic",
-            report.count, mopts.count, mopts.seed
+            "first-kill cover of {} mutants (chebrdf mutate --count {} --seed {}): the sample each killed mutant first fails on{}, plus {rounds} round(s) of the neighbours of kills lost to the traffic",
+            report.count,
+            mopts.count,
+            mopts.seed,
+            match (&cov_full, stride) {
+                (None, _) => ", coverage not kept (not measured)".to_string(),
+                (Some(_), usize::MAX) =>
+                    ", which kept the full set's coverage as it was".to_string(),
+                (Some(_), s) => format!(
+                    ", plus every {s}th sample of the full set's {} ({random} random, then the directed part) for its coverage",
+                    samples.len()
+                ),
+            }
         ),
         mutants: report.count,
         mutate_seed: mopts.seed,
@@ -135,10 +156,10 @@ pub fn regression(
         full_samples: full.counts.samples,
         cycles: reg.counts.cycles,
         samples: reg.counts.samples,
-        lines_hit_full: cov_full.lines_hit,
-        lines_hit: cov.lines_hit,
-        toggled_full: cov_full.toggled,
-        toggled: cov.toggled,
+        lines_hit_full: cov_full.as_ref().map(|c| c.lines_hit),
+        lines_hit: cov.as_ref().map(|c| c.lines_hit),
+        toggled_full: cov_full.as_ref().map(|c| c.toggled),
+        toggled: cov.as_ref().map(|c| c.toggled),
     };
     let mut m = reg;
     m.regression = Some(info.clone());

@@ -80,10 +80,12 @@ pub struct RegressionInfo {
     pub full_samples: u64,
     pub cycles: u64,
     pub samples: u64,
-    pub lines_hit_full: usize,
-    pub lines_hit: usize,
-    pub toggled_full: usize,
-    pub toggled: usize,
+    /// Line points hit and toggle bits toggled, of the full set and of this one; null
+    /// unless the coverage was kept (`--regression-coverage`), which measures them.
+    pub lines_hit_full: Option<usize>,
+    pub lines_hit: Option<usize>,
+    pub toggled_full: Option<usize>,
+    pub toggled: Option<usize>,
 }
 
 /// The widths after the mode's defaults (`Config::widths`).

@@ -338,3 +338,20 @@ pub fn kills(vectors: &Path, opts: &Options, which: &[usize]) -> Result<Vec<Opti
     bar.finish_and_clear();
     Ok(out)
 }
+
+/// The bits of the unit that Yosys proves constant under the configuration of the set
+/// `vectors` (flattened, `opt -full`: a wire bit driven by a constant after constant
+/// propagation through the configuration's parameters), named as the coverage report
+/// names a toggle point (`dut.INSTANCE.SIGNAL[BIT]`, a one-bit signal without the index).
+/// Constant propagation is sound but not complete: a bit missing here may still be
+/// constant (one fixed by the ROM's contents, say).
+pub fn constant_bits(rtl: &Path, vectors: &Path) -> Result<std::collections::BTreeSet<String>> {
+    let rtl = std::fs::canonicalize(rtl).map_err(io(rtl))?;
+    let vectors = std::fs::canonicalize(vectors).map_err(io(vectors))?;
+    let work = tempfile::Builder::new()
+        .prefix("chebrdf-constants-")
+        .tempdir()
+        .map_err(io(Path::new("temporary work directory")))?;
+    let e = yosys::elaborate(&rtl, &vectors, work.path())?;
+    yosys::constant_bits(&e)
+}

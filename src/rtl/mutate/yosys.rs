@@ -359,6 +359,47 @@ pub fn prove(
     Ok((proof, start.elapsed().as_secs_f64()))
 }
 
+/// The flattened design's wire bits that are constants after `opt -full` (see
+/// `mutate::constant_bits`), as `dut.NAME[BIT]` (`dut.NAME` for one-bit wires).
+pub fn constant_bits(e: &Elaborated) -> Result<std::collections::BTreeSet<String>> {
+    let script = "read_rtlil design.il\nflatten\nopt -full\nwrite_json constants.json\n";
+    let (ok, log) = yosys(&e.work, script, "constants")?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step: "constant propagation",
+            log: tail(&log),
+        });
+    }
+    let path = e.work.join("constants.json");
+    let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|err| MutateError::Yosys {
+        step: "reading constants.json",
+        log: err.to_string(),
+    })?;
+    let mut out = std::collections::BTreeSet::new();
+    let nets = v["modules"][e.top]["netnames"].as_object();
+    for (name, net) in nets.into_iter().flatten() {
+        if net["hide_name"].as_u64() == Some(1) {
+            continue;
+        }
+        let bits = net["bits"].as_array().map(Vec::as_slice).unwrap_or(&[]);
+        let offset = net["offset"].as_i64().unwrap_or(0);
+        let upto = net["upto"].as_u64() == Some(1);
+        for (i, b) in bits.iter().enumerate() {
+            if !matches!(b.as_str(), Some("0" | "1")) {
+                continue;
+            }
+            if bits.len() == 1 {
+                out.insert(format!("dut.{name}"));
+            } else {
+                let k = if upto { bits.len() - 1 - i } else { i } as i64 + offset;
+                out.insert(format!("dut.{name}[{k}]"));
+            }
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
