@@ -128,10 +128,10 @@ impl<'a> Builder<'a> {
     /// A sample whose front end gives exactly the code `dc` of `d`, at exponent `n`.
     ///
     /// Blinn: `N = (1, 2^-k, 0)`, `H = (hi, lo, 0)` with `k = f_d - f_in`, so `N . H =
-    /// hi + lo 2^-k` is `dc` with no rounding. Phong: `N = (1, 0, 0)` makes the mirror
-    /// vector `2 (L . N) N - L = (Lx, -Ly, -Lz)` exactly, and `V = (1, 2^-k, 0)`,
-    /// `L = (hi, -lo, 0)`. `None` if the bit-true model does not give `dc` (a format too
-    /// narrow for the construction).
+    /// hi + lo 2^-k` is `dc` with no rounding. Phong: `N = (1, 0, 0)` and `L = (1, -hi,
+    /// -lo)` make `L . N = 1` (the light in front, whatever `dc`) and the mirror vector
+    /// `2 (L . N) N - L = (1, hi, lo)` exactly, and `V = (0, 1, 2^-k)`. `None` if the
+    /// bit-true model does not give `dc` (a format too narrow for the construction).
     fn at_d(&self, dc: i64, n: u32) -> Option<Sample> {
         let k = self.f_d.saturating_sub(self.f_in);
         if k > self.f_in {
@@ -160,8 +160,8 @@ impl<'a> Builder<'a> {
             },
             FrontEnd::Phong => Sample::Phong {
                 n: [one, 0.0, 0.0],
-                l: [self.comp(hi), -self.comp(lo), 0.0],
-                v: [one, tiny, 0.0],
+                l: [one, -self.comp(hi), -self.comp(lo)],
+                v: [0.0, one, tiny],
                 exp: n,
             },
         };
@@ -245,10 +245,12 @@ impl<'a> Builder<'a> {
             for (a, b) in cases {
                 v.push(match self.d.cfg.model {
                     FrontEnd::Blinn => Sample::Blinn { n: a, h: b, exp: n },
+                    // L = N keeps the light in front (L . N > 0, saturating); V = b
+                    // sends R's saturated components to d with either sign.
                     FrontEnd::Phong => Sample::Phong {
                         n: a,
-                        l: b,
-                        v: a,
+                        l: a,
+                        v: b,
                         exp: n,
                     },
                 });
