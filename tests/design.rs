@@ -137,6 +137,32 @@ fn an_impossible_requirement_is_one_error_line_naming_the_limit_and_the_closest_
         err.contains("closest: explog") || err.contains("closest: paper"),
         "{err}"
     );
+    // Judged by the certificate, a target under half an LSB is named impossible: some
+    // exact input's ideal lies halfway between two codes.
+    let out = common::chebrdf()
+        .args([
+            "design",
+            "--n-range",
+            "1..64",
+            "--target-lsb",
+            "0.1",
+            "--max-cells",
+            "1000",
+            "--confirm",
+            "0",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with(
+            "error: no unit meets the requirement: max error against ideal <= 0.1 LSB (impossible"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("; closest: "), "{err}");
 }
 
 #[test]

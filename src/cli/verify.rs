@@ -22,6 +22,10 @@ pub struct VerifyArgs {
     /// maximum of a sampled workload beside it. With --exhaustive, both run.
     #[arg(long)]
     pub certify: bool,
+    /// --certify over these exponents only (the bound for a unit that serves only them, as
+    /// `design` judges a scene's materials; the observed maximum is over them too).
+    #[arg(long, value_name = "N,N,...", requires = "certify")]
+    pub exponents: Option<String>,
     /// Samples of the random workload (plus the hard cases) whose observed maximum
     /// --certify prints beside the bound.
     #[arg(long, default_value_t = 200_000, value_name = "N")]
@@ -84,7 +88,18 @@ fn run_certify(a: &VerifyArgs, design: &Design, ex: Option<&verify::Exhaustive>)
         threads: a.threads,
         progress: std::io::stderr().is_terminal(),
         code_by_code: false,
-        exponents: None,
+        exponents: match &a.exponents {
+            Some(list) => Some(
+                list.split(',')
+                    .map(|v| {
+                        v.trim()
+                            .parse::<u32>()
+                            .map_err(|_| anyhow::anyhow!("--exponents: `{v}` is not an integer"))
+                    })
+                    .collect::<Result<Vec<u32>>>()?,
+            ),
+            None => None,
+        },
     };
     let c = certify::certify(design, &opts)?;
     let o = certify::observe(design, &c, a.observe, a.seed);

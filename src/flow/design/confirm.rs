@@ -1,6 +1,6 @@
 //! The finalists through Yosys and nextpnr (`rtl::synth`): the whole unit placed when the
-//! estimate says it fits the part, each stage placed alone otherwise (as `synth
-//! --per-stage` does), and the figures the choice uses.
+//! estimate says it fits the part or nearly (`Candidate::near_fit`), each stage placed
+//! alone otherwise (as `synth --per-stage` does), and the figures the choice uses.
 
 use super::{Candidate, Requirement, Result};
 use crate::device::design::Design;
@@ -36,8 +36,9 @@ pub fn confirm(c: &Candidate, r: &Requirement, seed: u64) -> Result<Synthesised>
     o.seed = seed;
     // Placed for the clock it must meet: nextpnr's timing-driven placement then works for it.
     o.freq_mhz = r.target_mhz;
-    // nextpnr places only what fits: a unit over the part's LUTs is placed stage by stage.
-    o.per_stage = c.fails.contains(&super::Limit::Fit);
+    // nextpnr places only what fits: a unit over the part's LUTs is placed stage by stage,
+    // unless it is near enough for the placement to decide (`Candidate::near_fit`).
+    o.per_stage = c.fails.contains(&super::Limit::Fit) && !c.near_fit(r);
     // The ECP5 has no nextpnr here: resource counts only.
     o.place_and_route = r.part.is_ice40();
     let s = synth::synth(&d, &o)?;

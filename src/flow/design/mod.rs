@@ -252,9 +252,27 @@ pub struct Candidate {
     pub fails: Vec<Limit>,
 }
 
+/// How far over the part's LUT4 (relative) the estimate may put a point that is otherwise
+/// a solution for synthesis to decide (placed whole): the estimate runs 5 to 10 % above
+/// Yosys on the explog unit (docs/calibration.md), so a point the estimate puts just over
+/// the part may place.
+pub const NEAR_FIT: f64 = 0.10;
+
 impl Candidate {
     pub fn feasible(&self) -> bool {
         self.fails.is_empty() && self.err_lsb.is_some()
+    }
+
+    /// Within the error target (judged) and every budget, over the part only by its LUT4
+    /// and by at most [`NEAR_FIT`] (its BRAM and DSP counts are exact, and within the part):
+    /// synthesis decides.
+    pub fn near_fit(&self, r: &Requirement) -> bool {
+        let (lut, bram) = r.part.capacity();
+        self.err_lsb.is_some_and(|e| e <= r.target_lsb)
+            && self.fails == [Limit::Fit]
+            && self.bram <= bram as u64
+            && self.dsp <= r.part.dsp_capacity() as u64
+            && self.lut4 as f64 <= lut as f64 * (1.0 + NEAR_FIT)
     }
 
     /// The values as `name=value` words.

@@ -96,6 +96,12 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
     let search_s = t0.elapsed().as_secs_f64();
     let rank = |c: &Candidate| c.score(req.objective);
     let mut feasible: Vec<&Candidate> = all.iter().filter(|c| c.feasible()).collect();
+    // None fits by the estimate: the ones just over the part's LUT4 go to synthesis, which
+    // decides (placed whole; those that do not place lose).
+    let near = feasible.is_empty() && opts.confirm > 0;
+    if near {
+        feasible = all.iter().filter(|c| c.near_fit(req)).collect();
+    }
     feasible.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
     if feasible.is_empty() {
         return Err(infeasible(req, &all, first_invalid.as_deref()));
@@ -139,7 +145,30 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
         });
     }
     let synth_s = t1.elapsed().as_secs_f64();
-    let (chosen, runners_up, warnings) = choose(req, done);
+    let (chosen, runners_up, mut warnings) = choose(req, done);
+    if near {
+        let f = synth_fails(req, &chosen);
+        if !f.is_empty() {
+            let c = &chosen.candidate;
+            return Err(DesignError::Infeasible {
+                tightest: format!(
+                    "{} (no point fits by the estimate; the nearest, synthesised, {})",
+                    Limit::Fit.describe(req),
+                    f.join(", ")
+                ),
+                closest: format!(
+                    "{} ({} cells synthesised, max error {:.3} LSB certified)",
+                    c.label(),
+                    cells(&chosen),
+                    c.err_lsb.unwrap_or(f64::NAN)
+                ),
+            });
+        }
+        warnings.push(format!(
+            "no point fits the {} by the estimate ({} LUT4 for this one); synthesis placed it whole",
+            req.part, chosen.candidate.lut4
+        ));
+    }
     Ok(Decision {
         requirement: req.clone(),
         chosen,
@@ -197,6 +226,13 @@ fn synth_fails(r: &Requirement, f: &Finalist) -> Vec<String> {
     }
     if !s.fits {
         v.push(format!("does not fit the {} as synthesised", r.part));
+    } else if r.part.is_ice40() && !s.per_stage && s.fmax_mhz.is_none() {
+        v.push(format!(
+            "nextpnr did not place it{}",
+            s.fmax_note
+                .as_deref()
+                .map_or(String::new(), |n| format!(" ({n})"))
+        ));
     }
     v
 }
@@ -306,6 +342,25 @@ fn infeasible(r: &Requirement, all: &[Candidate], invalid: Option<&str>) -> Desi
             closest: "none".into(),
         };
     };
+    // The cheapest point within the error target (certified), when the closest is not one:
+    // what relaxing the other constraints would give.
+    let within = all
+        .iter()
+        .filter(|o| {
+            o.err_lsb.is_some_and(|e| e <= r.target_lsb) && !o.fails.contains(&Limit::Error)
+        })
+        .min_by(|a, b| {
+            let ka = (
+                a.fails.iter().map(|&l| over(a, l)).sum::<f64>(),
+                a.score(r.objective),
+            );
+            let kb = (
+                b.fails.iter().map(|&l| over(b, l)).sum::<f64>(),
+                b.score(r.objective),
+            );
+            ka.partial_cmp(&kb).expect("finite")
+        })
+        .filter(|o| c.fails.contains(&Limit::Error) && !std::ptr::eq(*o, c));
     let tightest: Vec<String> = c
         .fails
         .iter()
@@ -325,6 +380,18 @@ fn infeasible(r: &Requirement, all: &[Candidate], invalid: Option<&str>) -> Desi
                     over.push(format!("{} DSP of {dsp}", c.dsp));
                 }
                 format!("{} ({} needed)", l.describe(r), over.join(", "))
+            }
+            // Exact unit inputs reach every ideal value, some halfway between two codes: no
+            // unit is within less than half an LSB of ideal over every input.
+            Limit::Error
+                if r.against == crate::runs::sweep::Against::Ideal
+                    && !r.observed
+                    && r.target_lsb < 0.5 =>
+            {
+                format!(
+                    "{} (impossible: certified over every input no unit is within less than 0.5 LSB, as some exact input's ideal lies halfway between two codes)",
+                    l.describe(r)
+                )
             }
             _ => l.describe(r),
         })
@@ -349,7 +416,19 @@ fn infeasible(r: &Requirement, all: &[Candidate], invalid: Option<&str>) -> Desi
                     s.unwrap_or(f64::NAN)
                 ),
             }
-        ),
+        ) + &within.map_or(String::new(), |o| {
+            format!(
+                "; within the error: {} ({} cells, {} LUT4, {} BRAM, {} DSP, {:.1} MHz estimated, max error {:.3} LSB, breaks {})",
+                o.label(),
+                o.cells,
+                o.lut4,
+                o.bram,
+                o.dsp,
+                o.fmax_mhz,
+                o.err_lsb.unwrap_or(f64::NAN),
+                o.fails.iter().map(|l| l.describe(r)).collect::<Vec<_>>().join(" and ")
+            )
+        }),
     }
 }
 

@@ -54,13 +54,21 @@ pub fn in_terminator(d: &Design, s: &Sample) -> bool {
 /// domain, through the fast model against ideal `cos^n`.
 pub fn observe(d: &Design, c: &Certificate, count: usize, seed: u64) -> Observed {
     let (model, arg, n_max) = (d.cfg.model, d.cfg.arg, d.cfg.n_max);
+    // Each sample against its exponent's bound; a certificate over listed exponents
+    // (`CertifyOptions::exponents`) is observed on those only.
+    let bound_of: std::collections::HashMap<u32, f64> = c
+        .per_n
+        .iter()
+        .map(|p| (p.n, p.certified_max_err_lsb))
+        .collect();
+    let listed = |s: &Sample| bound_of.contains_key(&s.exp());
     let mut samples: Vec<Sample> = Generator::new(Workload::Random, model, arg, n_max, seed)
         .with_set(d.cfg.n_set.clone())
         .take(count)
-        .filter(|s| in_domain(d, s))
+        .filter(|s| in_domain(d, s) && listed(s))
         .collect();
     let hard = crate::inputs::workload::hard_cases(model, arg, n_max);
-    samples.extend(hard.into_iter().filter(|s| in_domain(d, s)));
+    samples.extend(hard.into_iter().filter(|s| in_domain(d, s) && listed(s)));
     let fast = Fast::new(d);
     let inputs: Vec<_> = samples.iter().map(|s| d.quantize_input(s)).collect();
     let mut out = vec![0u16; inputs.len()];
@@ -78,8 +86,7 @@ pub fn observe(d: &Design, c: &Certificate, count: usize, seed: u64) -> Observed
     };
     for (s, &y) in samples.iter().zip(&out) {
         let e = (y as f64 - ideal::ideal(s) * full).abs();
-        let i = d.word_index(s.exp()).unwrap_or(0);
-        if c.per_n.get(i).is_some_and(|p| e > p.certified_max_err_lsb) {
+        if bound_of.get(&s.exp()).is_some_and(|&b| e > b) {
             o.past_bound += 1;
         }
         if e > o.max_abs_err_lsb {
