@@ -306,3 +306,54 @@ impl Candidate {
         }
     }
 }
+
+/// What the search of one space found.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// Every point built (valid configurations), in the order they were evaluated.
+    pub candidates: Vec<Candidate>,
+    /// The best point within the error target (index in `candidates`), if any.
+    pub best: Option<usize>,
+    /// Points refused by `Design::new` (invalid combinations), and the first reason.
+    pub invalid: usize,
+    pub first_invalid: Option<String>,
+    /// Points judged (screened), probed (the lower bound), and bounds computed.
+    pub screened: usize,
+    pub probed: usize,
+    pub bounded: usize,
+}
+
+/// The relative excess of a point over the budgets, the part and the clock (0 within them).
+pub(super) fn excess(c: &Candidate, r: &Requirement) -> f64 {
+    let mut e = c.fit_excess;
+    if let Some(t) = r.target_mhz {
+        e += (t / c.fmax_mhz - 1.0).max(0.0);
+    }
+    if let Some(m) = r.max_cells {
+        e += (c.cells as f64 / m.max(1) as f64 - 1.0).max(0.0);
+    }
+    if let Some(m) = r.max_latency {
+        e += (c.latency as f64 / m.max(1) as f64 - 1.0).max(0.0);
+    }
+    e
+}
+
+/// The hard limits a point breaks that need no judging (fit, clock).
+pub(super) fn cheap_fails(c: &Candidate, r: &Requirement, fits: bool) -> Vec<Limit> {
+    let mut f = vec![];
+    if !fits {
+        f.push(Limit::Fit);
+    }
+    if let Some(t) = r.target_mhz
+        && c.fmax_mhz < t * (1.0 - 1e-9)
+    {
+        f.push(Limit::Clock);
+    }
+    if r.max_cells.is_some_and(|m| c.cells > m) {
+        f.push(Limit::Cells);
+    }
+    if r.max_latency.is_some_and(|m| c.latency > m) {
+        f.push(Limit::Latency);
+    }
+    f
+}

@@ -21,9 +21,10 @@
 //! first moves toward them, and one within them never leaves them. The error is hard: a
 //! move must keep it within the target. Every point built is kept (the package's plot and runners-up).
 
+pub use super::Outcome;
 use super::judge::Judge;
 use super::space::{Point, Space};
-use super::{Candidate, Limit, Objective, Requirement};
+use super::{Candidate, Limit, Objective, Requirement, cheap_fails, excess};
 use crate::device::design::Design;
 use crate::io::interrupt;
 use crate::models::estimate::estimate;
@@ -31,63 +32,12 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-/// What the search of one space found.
-#[derive(Clone, Debug)]
-pub struct Outcome {
-    /// Every point built (valid configurations), in the order they were evaluated.
-    pub candidates: Vec<Candidate>,
-    /// The best point within the error target (index in `candidates`), if any.
-    pub best: Option<usize>,
-    /// Points refused by `Design::new` (invalid combinations), and the first reason.
-    pub invalid: usize,
-    pub first_invalid: Option<String>,
-    /// Points judged (screened), probed (the lower bound), and bounds computed.
-    pub screened: usize,
-    pub probed: usize,
-    pub bounded: usize,
-}
-
 /// Progress: a line of status (points tried, best so far).
 pub type Progress<'a> = dyn Fn(&str) + Sync + 'a;
 
 /// A point built and estimated (its design, and whether it fits the part), or why it is
 /// invalid.
 type Built = std::result::Result<(Candidate, Arc<Design>, bool), String>;
-
-/// The relative excess of a point over the budgets, the part and the clock (0 within them).
-fn excess(c: &Candidate, r: &Requirement) -> f64 {
-    let mut e = c.fit_excess;
-    if let Some(t) = r.target_mhz {
-        e += (t / c.fmax_mhz - 1.0).max(0.0);
-    }
-    if let Some(m) = r.max_cells {
-        e += (c.cells as f64 / m.max(1) as f64 - 1.0).max(0.0);
-    }
-    if let Some(m) = r.max_latency {
-        e += (c.latency as f64 / m.max(1) as f64 - 1.0).max(0.0);
-    }
-    e
-}
-
-/// The hard limits a point breaks that need no judging (fit, clock).
-fn cheap_fails(c: &Candidate, r: &Requirement, fits: bool) -> Vec<Limit> {
-    let mut f = vec![];
-    if !fits {
-        f.push(Limit::Fit);
-    }
-    if let Some(t) = r.target_mhz
-        && c.fmax_mhz < t * (1.0 - 1e-9)
-    {
-        f.push(Limit::Clock);
-    }
-    if r.max_cells.is_some_and(|m| c.cells > m) {
-        f.push(Limit::Cells);
-    }
-    if r.max_latency.is_some_and(|m| c.latency > m) {
-        f.push(Limit::Latency);
-    }
-    f
-}
 
 struct Searcher<'a> {
     space: &'a Space,
@@ -108,6 +58,35 @@ struct Searcher<'a> {
 }
 
 impl<'a> Searcher<'a> {
+    /// A search of `space` that has built nothing yet.
+    fn new(
+        space: &'a Space,
+        req: &'a Requirement,
+        judge: &'a Judge,
+        progress: &'a Progress<'a>,
+    ) -> Self {
+        Searcher {
+            space,
+            req,
+            judge,
+            progress,
+            index: HashMap::new(),
+            designs: vec![],
+            limit: req.target_lsb,
+            certify: true,
+            bounds_left: usize::MAX,
+            out: Outcome {
+                candidates: vec![],
+                best: None,
+                invalid: 0,
+                first_invalid: None,
+                screened: 0,
+                probed: 0,
+                bounded: 0,
+            },
+        }
+    }
+
     /// Builds and estimates `pts` (those not seen yet, in parallel); their indices.
     fn estimate_all(&mut self, pts: &[Point]) -> Vec<Option<usize>> {
         let fresh: Vec<Point> = {
@@ -589,26 +568,7 @@ pub fn search(
     judge: &Judge,
     progress: &Progress<'_>,
 ) -> crate::Result<Outcome> {
-    let mut s = Searcher {
-        space,
-        req,
-        judge,
-        progress,
-        index: HashMap::new(),
-        designs: vec![],
-        limit: req.target_lsb,
-        certify: true,
-        bounds_left: usize::MAX,
-        out: Outcome {
-            candidates: vec![],
-            best: None,
-            invalid: 0,
-            first_invalid: None,
-            screened: 0,
-            probed: 0,
-            bounded: 0,
-        },
-    };
+    let mut s = Searcher::new(space, req, judge, progress);
     s.run()?;
     Ok(s.out)
 }
@@ -616,26 +576,7 @@ pub fn search(
 /// Every point of the space built and judged: the best within the error target, ranked as
 /// the search ranks (the reference the search is tested against; only for small spaces).
 pub fn exhaustive(space: &Space, req: &Requirement, judge: &Judge) -> crate::Result<Outcome> {
-    let mut s = Searcher {
-        space,
-        req,
-        judge,
-        progress: &|_| {},
-        index: HashMap::new(),
-        designs: vec![],
-        limit: req.target_lsb,
-        certify: true,
-        bounds_left: usize::MAX,
-        out: Outcome {
-            candidates: vec![],
-            best: None,
-            invalid: 0,
-            first_invalid: None,
-            screened: 0,
-            probed: 0,
-            bounded: 0,
-        },
-    };
+    let mut s = Searcher::new(space, req, judge, &|_| {});
     let grid = space.grid();
     let idx = s.estimate_all(&grid);
     let mut best: Option<usize> = None;
