@@ -165,22 +165,25 @@ fn an_impossible_requirement_is_one_error_line_naming_the_limit_and_the_closest_
     assert!(err.contains("; closest: "), "{err}");
 }
 
+/// A small requirement (n 1..16, 1.5 LSB observed, no synthesis) whose package is quick to make.
+const SMALL_PACKAGE: [&str; 9] = [
+    "design",
+    "--n-range",
+    "1..16",
+    "--target-lsb",
+    "1.5",
+    "--observed",
+    "--confirm",
+    "0",
+    "--out",
+];
+
 #[test]
 fn a_small_package_lints_and_cosimulates_in_both_simulators() {
     let t = tempfile::tempdir().unwrap();
     let pkg = t.path().join("pkg");
     let out = common::chebrdf()
-        .args([
-            "design",
-            "--n-range",
-            "1..16",
-            "--target-lsb",
-            "1.5",
-            "--observed",
-            "--confirm",
-            "0",
-            "--out",
-        ])
+        .args(SMALL_PACKAGE)
         .arg(&pkg)
         .output()
         .unwrap();
@@ -228,17 +231,7 @@ fn a_small_package_lints_and_cosimulates_in_both_simulators() {
     std::fs::create_dir(&foreign).unwrap();
     std::fs::write(foreign.join("keep.txt"), "x").unwrap();
     let out = common::chebrdf()
-        .args([
-            "design",
-            "--n-range",
-            "1..16",
-            "--target-lsb",
-            "1.5",
-            "--observed",
-            "--confirm",
-            "0",
-            "--out",
-        ])
+        .args(SMALL_PACKAGE)
         .arg(&foreign)
         .output()
         .unwrap();
