@@ -3,7 +3,7 @@
 //! directory), refuse to replace what is not a vector set, and the committed sample in
 //! `vectors/` is what the documented command makes.
 
-use chebrdf::device::config::{ArgMode, Config, Micro};
+use chebrdf::device::config::{ArgMode, Config, Micro, Unit};
 use chebrdf::device::design::Design;
 use chebrdf::device::units::Back;
 use chebrdf::rtl::export::{self, MANIFEST};
@@ -513,6 +513,80 @@ fn explog_sets_hold_the_segment_tables() {
     }
     let params = String::from_utf8(read(&dir.join("params.vh"))).unwrap();
     assert!(params.contains("`define CHEBRDF_EXPLOG"));
+    // The set names only what the explog unit has (issue 23, points 4 and 7): none of the
+    // paper unit's modes, argument, angle, ROM or Horner names, formats or points.
+    let names: Vec<&str> = params
+        .lines()
+        .filter_map(|l| l.strip_prefix("localparam integer "))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    for paper in [
+        "ARG",
+        "ARG_ANGLE",
+        "MICRO",
+        "MICRO_SHARED",
+        "W_U",
+        "W_S",
+        "W_K",
+        "W_Q",
+        "W_XS",
+        "W_AB",
+        "W_C",
+        "W_E",
+        "W_T",
+        "W_Y",
+        "F_AB",
+        "C_SIGNED",
+        "REFLECTED",
+        "R_SQRT",
+        "R_POLY",
+        "R_X",
+        "R_T",
+        "K1",
+        "K2",
+        "ROM_W",
+        "ROM_DIGITS",
+    ] {
+        assert!(!names.contains(&paper), "{paper} in an explog params.vh");
+    }
+    for shared in [
+        "W_IN",
+        "W_D",
+        "W_X",
+        "F_X",
+        "W_OUT",
+        "R_DOT",
+        "R_REFLECT",
+        "R_OUT",
+        "OVF",
+    ] {
+        assert!(names.contains(&shared), "{shared} missing");
+    }
+    let head = params.lines().nth(2).unwrap();
+    assert!(
+        head.contains("unit=explog") && !head.contains("w_coef"),
+        "{head}"
+    );
+    let m_obj = m.as_object().unwrap();
+    for paper in ["formats", "angle", "rom_reflected"] {
+        assert!(!m_obj.contains_key(paper), "manifest key {paper}");
+    }
+    assert!(m["widths"].get("w_coef").is_none());
+    assert!(m["explog"]["formats"]["vin"]["frac_bits"].as_u64() == Some(22));
+    let config = m["config"].as_object().unwrap();
+    for paper in ["arg", "coef", "micro", "w_x", "w_coef", "tol"] {
+        assert!(!config.contains_key(paper), "config key {paper}");
+    }
+    // The explog widths and points are listed even where they took their defaults.
+    assert_eq!(m["config"]["log_segments"], 8);
+    assert_eq!(m["config"]["p_frac"], 15);
+    // The points in the unit's datapath order, as the file has them (the parsed JSON
+    // object sorts its keys).
+    let text = String::from_utf8(read(&dir.join(MANIFEST))).unwrap();
+    let at = text.find("\"rounding\": {").unwrap();
+    let block = &text[at..at + text[at..].find('}').unwrap()];
+    let points: Vec<&str> = block.split('"').skip(3).step_by(4).collect();
+    assert_eq!(points, ["dot", "reflect", "log", "p", "exp", "out"]);
     assert_eq!(param(&dir, "LOG_SEG_BITS"), 3);
     assert_eq!(param(&dir, "W_L"), xl.fmt.l.width() as i64);
     assert_eq!(param(&dir, "LATENCY"), 9);
@@ -716,7 +790,18 @@ fn the_manifest_reads_back_as_written() {
         export::export(&d, &opts, &dir).unwrap();
         let m = Manifest::read(&dir).unwrap();
         assert_eq!(m.unit(), cfg.unit, "config {i}");
-        assert_eq!(&m.config, cfg, "config {i}");
+        // An explog set lists its widths after defaults: the same configuration, given.
+        let mut given = cfg.clone();
+        if cfg.unit == Unit::Explog {
+            let e = cfg.explog_widths();
+            given.log_segments = Some(e.log_segments);
+            given.log_frac = Some(e.log_frac);
+            given.p_frac = Some(e.p_frac);
+            given.exp_segments = Some(e.exp_segments);
+            given.exp_frac = Some(e.exp_frac);
+        }
+        assert_eq!(m.config, given, "config {i}");
+        assert_eq!(m.formats.is_some(), cfg.unit == Unit::Paper, "config {i}");
         assert_eq!(m.latency, d.latency(), "config {i}");
         assert_eq!(m.cuts.is_some(), cfg.target_mhz.is_some(), "config {i}");
         assert_eq!(

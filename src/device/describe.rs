@@ -52,22 +52,38 @@ pub fn short(d: &Design) -> String {
     )
 }
 
-/// One line naming the configuration (every setting, so that a params.vh tells its config).
+/// One line naming the configuration (every setting, so that a params.vh tells its config):
+/// the unit's own settings only (an explog set's line names no paper width or point).
 pub fn every_setting(d: &Design) -> String {
-    let mut s = describe_paper(d);
-    if let Some(set) = &d.cfg.n_set {
-        let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
-        s += &format!(" n_set={}", list.join(","));
-    }
-    if let Back::Explog(x) = &d.back {
-        let (w, r) = (&x.w, &d.cfg.rounding);
-        let _ = write!(
-            s,
-            " unit=explog log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} log={} p={} exp={}",
-            w.log_segments, w.log_frac, w.p_frac, w.exp_segments, w.exp_frac, r.log, r.p, r.exp
-        );
-    }
-    s
+    let Back::Explog(x) = &d.back else {
+        let mut s = describe_paper(d);
+        if let Some(set) = &d.cfg.n_set {
+            let list: Vec<String> = set.iter().map(|n| n.to_string()).collect();
+            let _ = write!(s, " n_set={}", list.join(","));
+        }
+        return s;
+    };
+    let (c, w, e, r) = (&d.cfg, &d.w, &x.w, &d.cfg.rounding);
+    format!(
+        "config: unit=explog model={} n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={} rounding: dot={} reflect={} log={} p={} exp={} out={}",
+        c.model,
+        c.n_max,
+        w.w_in,
+        w.w_d,
+        e.log_segments,
+        e.log_frac,
+        e.p_frac,
+        e.exp_segments,
+        e.exp_frac,
+        w.w_out,
+        c.overflow,
+        r.dot,
+        r.reflect,
+        r.log,
+        r.p,
+        r.exp,
+        r.out
+    )
 }
 
 /// [`every_setting`] of the paper unit's settings (the whole line of its sets).

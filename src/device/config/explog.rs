@@ -5,6 +5,7 @@
 
 use super::{ArgMode, Config, FrontEnd, Micro, SEGMENTS_MAX, W_MAX, W_MIN};
 use crate::device::coeffs::Source;
+use crate::hw::fixed_point::Rounding;
 use crate::{Error, Result};
 use serde::Serialize;
 
@@ -129,5 +130,74 @@ impl Config {
             ));
         }
         Ok(())
+    }
+}
+
+/// An explog configuration as the explog unit's own keys (what an explog vector set's
+/// manifest writes as its `config`): the shared settings, its rounding points and its five
+/// widths after defaults, and none of the paper unit's (`arg`, `coef`, `micro`, `n_set`,
+/// `w_x`, `w_coef`, `tol`, the points `sqrt`, `poly`, `x`, `t`). Read back as a [`Config`],
+/// it is the same configuration (the widths then given rather than defaulted).
+#[derive(Serialize)]
+pub struct ExplogKeys {
+    unit: super::Unit,
+    model: FrontEnd,
+    n_max: u32,
+    w_in: Option<u32>,
+    w_d: Option<u32>,
+    w_out: u32,
+    rounding: ExplogRounding,
+    overflow: crate::hw::fixed_point::Overflow,
+    log_segments: u32,
+    log_frac: u32,
+    p_frac: u32,
+    exp_segments: u32,
+    exp_frac: u32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    target_mhz: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    part: Option<crate::cost::Part>,
+}
+
+/// The explog unit's rounding points, in its datapath's order.
+#[derive(Serialize)]
+struct ExplogRounding {
+    dot: Rounding,
+    reflect: Rounding,
+    log: Rounding,
+    p: Rounding,
+    exp: Rounding,
+    out: Rounding,
+}
+
+impl Config {
+    /// This configuration as the explog unit's keys ([`ExplogKeys`]).
+    pub fn explog_keys(&self) -> ExplogKeys {
+        let e = self.explog_widths();
+        let r = &self.rounding;
+        ExplogKeys {
+            unit: self.unit,
+            model: self.model,
+            n_max: self.n_max,
+            w_in: self.w_in,
+            w_d: self.w_d,
+            w_out: self.w_out,
+            rounding: ExplogRounding {
+                dot: r.dot,
+                reflect: r.reflect,
+                log: r.log,
+                p: r.p,
+                exp: r.exp,
+                out: r.out,
+            },
+            overflow: self.overflow,
+            log_segments: e.log_segments,
+            log_frac: e.log_frac,
+            p_frac: e.p_frac,
+            exp_segments: e.exp_segments,
+            exp_frac: e.exp_frac,
+            target_mhz: self.target_mhz,
+            part: self.part,
+        }
     }
 }

@@ -12,7 +12,7 @@
 //! paper unit's settings it refuses by name).
 
 mod explog;
-pub use explog::{ExplogWidths, explog_w_in};
+pub use explog::{ExplogKeys, ExplogWidths, explog_w_in};
 
 use crate::device::coeffs::{Source, Variable};
 use crate::hw::fixed_point::{Overflow, Rounding};

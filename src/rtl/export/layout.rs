@@ -210,9 +210,7 @@ pub fn expect_layout(d: &Design) -> Layout {
 }
 
 /// The paper unit's part of a set: its formats, its ROM's word layout and the angle
-/// constants. An explog set carries them too, as the paper unit at the set's widths with an
-/// empty ROM gives them (the values the explog sets have always shown; #23's point 4 is to
-/// drop them from the explog sets, with the testbench's use of them).
+/// constants (what only a paper set's params.vh and manifest carry).
 pub(super) struct PaperPart {
     pub fmt: PaperFormats,
     pub rom: Layout,
@@ -221,27 +219,25 @@ pub(super) struct PaperPart {
 }
 
 impl PaperPart {
-    pub fn of(d: &Design) -> PaperPart {
-        match &d.back {
-            Back::Paper(p) => PaperPart {
-                fmt: p.fmt,
-                rom: rom_layout(&p.rom),
-                reflected: p.rom.reflected,
-                k: angle_unit::constants(p.fmt.k),
-            },
-            Back::Explog(_) => {
-                let x = PaperFormats::argument(d.cfg.arg, &d.w).x;
-                let rom =
-                    Rom::build(&[], x, d.w.w_coef, d.w.w_out, false).expect("an empty ROM builds");
-                let fmt = PaperFormats::new(d.cfg.arg, &d.w, &rom).expect("no words to check");
-                PaperPart {
-                    fmt,
-                    rom: rom_layout(&rom),
-                    reflected: false,
-                    k: angle_unit::constants(fmt.k),
-                }
-            }
-        }
+    /// The paper unit's part of `d`; `None` for a design of another unit.
+    pub fn of(d: &Design) -> Option<PaperPart> {
+        let p = d.back.paper()?;
+        Some(PaperPart {
+            fmt: p.fmt,
+            rom: rom_layout(&p.rom),
+            reflected: p.rom.reflected,
+            k: angle_unit::constants(p.fmt.k),
+        })
+    }
+}
+
+/// The format of the `in_x` port as the vector files and the testbench declare it: the
+/// paper unit's argument `x`, or, in a unit without an argument port (explog), the angle
+/// format at `w_x` that the port has always had there (it is tied off and never read).
+pub fn in_x_format(d: &Design) -> Format {
+    match &d.back {
+        Back::Paper(p) => p.fmt.x,
+        Back::Explog(_) => Format::unsigned(1, d.w.w_x - 1),
     }
 }
 

@@ -29,20 +29,27 @@ pub struct Manifest {
     pub format: String,
     pub format_version: u32,
     pub crate_version: String,
-    /// The configuration as given (keys as `--config` takes them).
+    /// The configuration as given (keys as `--config` takes them), the settings of the
+    /// set's unit only ([`set_config`]).
+    #[serde(with = "set_config")]
     pub config: Config,
     pub widths: WidthsInfo,
-    pub formats: FormatsInfo,
+    /// The paper unit's signal formats; absent in the explog unit's sets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formats: Option<FormatsInfo>,
     /// The explog unit's widths and formats; absent in the paper unit's sets.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explog: Option<ExplogInfo>,
     /// The exponent set (`--n-set`): the ROM's words in index order, index -> n; absent in
     /// a full-range set, whose `in_exp` carries n itself.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub n_set: Option<Vec<SetEntry>>,
-    /// The ROM words hold the quadratic in `u = x_cut - x` (cosine mode).
-    pub rom_reflected: bool,
-    pub angle: AngleInfo,
+    /// The ROM words hold the quadratic in `u = x_cut - x` (cosine mode); paper sets only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rom_reflected: Option<bool>,
+    /// The angle unit's constants; paper sets only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<AngleInfo>,
     pub latency: usize,
     pub interval: usize,
     /// Where the stages are cut (`target_mhz`, even where no stage needs a cut); absent
@@ -88,14 +95,36 @@ pub struct RegressionInfo {
     pub toggled: Option<usize>,
 }
 
+/// A set's `config` key: the configuration as the set's unit has it. A paper set writes
+/// [`Config`] as it is (its bytes as they always were); an explog set writes the explog
+/// unit's own keys, [`Config::explog_keys`]. Both read back as a [`Config`].
+mod set_config {
+    use crate::device::config::{Config, Unit};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(c: &Config, s: S) -> Result<S::Ok, S::Error> {
+        match c.unit {
+            Unit::Paper => c.serialize(s),
+            Unit::Explog => c.explog_keys().serialize(s),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Config, D::Error> {
+        Config::deserialize(d)
+    }
+}
+
 /// The widths after the mode's defaults (`Config::widths`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WidthsInfo {
     pub w_in: u32,
     pub w_d: u32,
+    /// The `in_x` port's width (the paper unit's argument; tied off in the explog unit).
     pub w_x: u32,
-    pub w_coef: u32,
+    /// The paper unit's coefficient width; absent in the explog unit's sets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub w_coef: Option<u32>,
     pub w_out: u32,
     /// The `in_exp` port's width.
     pub w_n: u32,
@@ -142,10 +171,14 @@ pub struct ExplogWidthsInfo {
     pub exp_frac: u32,
 }
 
-/// The explog unit's signals (docs/design.md, "The explog unit").
+/// The explog unit's signals (docs/design.md, "The explog unit"), after the front end's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExplogFormatsInfo {
+    /// The vector components (the front end's, as the paper unit's `formats.vin`).
+    pub vin: Format,
+    /// The dot products.
+    pub d: Format,
     pub c: Format,
     pub k: Format,
     pub r_log: Format,
@@ -220,11 +253,11 @@ impl Manifest {
             format_version: FORMAT_VERSION,
             crate_version: env!("CARGO_PKG_VERSION").into(),
             config: d.cfg.clone(),
-            widths: WidthsInfo::new(&d.w),
-            formats: FormatsInfo::new(&d.fmt, &pp.fmt),
+            widths: WidthsInfo::new(&d.w, pp.is_some()),
+            formats: pp.as_ref().map(|p| FormatsInfo::new(&d.fmt, &p.fmt)),
             explog: d.back.explog().map(|x| ExplogInfo {
                 widths: ExplogWidthsInfo::new(&x.w),
-                formats: ExplogFormatsInfo::new(&x.fmt),
+                formats: ExplogFormatsInfo::new(&d.fmt, &x.fmt),
                 i_max: x.exp.i_max,
             }),
             n_set: d.cfg.n_set.as_ref().map(|set| {
@@ -233,11 +266,11 @@ impl Manifest {
                     .map(|(i, &n)| SetEntry { index: i as u32, n })
                     .collect()
             }),
-            rom_reflected: pp.reflected,
-            angle: AngleInfo {
-                k1: pp.k.0,
-                k2: pp.k.1,
-            },
+            rom_reflected: pp.as_ref().map(|p| p.reflected),
+            angle: pp.as_ref().map(|p| AngleInfo {
+                k1: p.k.0,
+                k2: p.k.1,
+            }),
             latency: s.latency,
             interval: s.interval,
             cuts: super::has_cuts(d).then(|| {
@@ -307,12 +340,13 @@ impl Manifest {
 }
 
 impl WidthsInfo {
-    fn new(w: &Widths) -> WidthsInfo {
+    /// The widths; `w_coef` only where the unit has it (`paper`).
+    fn new(w: &Widths, paper: bool) -> WidthsInfo {
         WidthsInfo {
             w_in: w.w_in,
             w_d: w.w_d,
             w_x: w.w_x,
-            w_coef: w.w_coef,
+            w_coef: paper.then_some(w.w_coef),
             w_out: w.w_out,
             w_n: w.w_n,
         }
@@ -353,8 +387,10 @@ impl ExplogWidthsInfo {
 }
 
 impl ExplogFormatsInfo {
-    fn new(f: &ExplogFormats) -> ExplogFormatsInfo {
+    fn new(sh: &Formats, f: &ExplogFormats) -> ExplogFormatsInfo {
         ExplogFormatsInfo {
+            vin: sh.vin,
+            d: sh.d,
             c: f.c,
             k: f.k,
             r_log: f.r_log,

@@ -3,7 +3,7 @@
 //! format, the file layouts, the counts, and (pipelined or explog sets) the cuts and the
 //! explog unit's tables (docs/vectors.md, "params.vh").
 
-use super::layout::{PaperPart, expect_layout, seg_layout, stim_layout};
+use super::layout::{PaperPart, expect_layout, in_x_format, seg_layout, stim_layout};
 use super::set::Counts;
 use crate::device::config::{ArgMode, FrontEnd, Micro};
 use crate::device::design::Design;
@@ -12,15 +12,18 @@ use crate::hw::fixed_point::{Format, Overflow};
 use std::fmt::Write as _;
 
 /// `params.vh`: `localparam`s to include inside a module (the testbench passes them on to
-/// `brdf_unit`). Every number the RTL needs, from the design's formats.
+/// the unit's top). Every number the RTL needs, from the design's formats. Each unit's set
+/// names only what that unit has: the front end, the ports and the vector files both units
+/// share; the paper unit's modes, argument, angle constants, ROM and Horner names in a
+/// paper set only; the explog unit's tables and signals ([`explog_params`]) in an explog
+/// set only (docs/vectors.md lists both).
 pub fn params_vh(d: &Design, counts: &Counts) -> String {
     let pp = PaperPart::of(d);
-    let (f, pf_) = (&d.fmt, &pp.fmt);
+    let f = &d.fmt;
     let c = &d.cfg;
     let r = &c.rounding;
     let stim = stim_layout(d);
     let exp = expect_layout(d);
-    let rom = &pp.rom;
     let mut s = String::new();
     let mut p = |name: &str, v: i64, what: &str| {
         let _ = if what.is_empty() {
@@ -29,13 +32,17 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
             writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
         };
     };
-    p("ARG_ANGLE", 0, "mode codes");
-    p("ARG_COSINE", 1, "");
-    p("ARG_CORE", 2, "");
+    if pp.is_some() {
+        p("ARG_ANGLE", 0, "mode codes");
+        p("ARG_COSINE", 1, "");
+        p("ARG_CORE", 2, "");
+    }
     p("MODEL_BLINN", 0, "front-end codes");
     p("MODEL_PHONG", 1, "");
-    p("MICRO_PARALLEL", 0, "micro-architecture codes");
-    p("MICRO_SHARED", 1, "");
+    if pp.is_some() {
+        p("MICRO_PARALLEL", 0, "micro-architecture codes");
+        p("MICRO_SHARED", 1, "");
+    }
     p("ROUND_TRUNC", 0, "rounding codes (Rounding::code)");
     p("ROUND_HALF_UP", 1, "");
     p("ROUND_HALF_EVEN", 2, "");
@@ -54,10 +61,21 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         Micro::Parallel => 0,
         Micro::Shared => 1,
     };
-    p("ARG", arg, c.arg.name());
+    if pp.is_some() {
+        p("ARG", arg, c.arg.name());
+    }
     p("MODEL", model, c.model.name());
-    p("MICRO", micro, c.micro.name());
-    p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
+    match &pp {
+        Some(_) => {
+            p("MICRO", micro, c.micro.name());
+            p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
+        }
+        None => p(
+            "N_MAX",
+            c.n_max as i64,
+            "largest exponent (in_exp above it gives 0)",
+        ),
+    }
     p("W_N", d.w_n() as i64, "in_exp port width");
     if let Some(set) = &c.n_set {
         p(
@@ -78,6 +96,7 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
             );
         }
     }
+    let x = in_x_format(d);
     let mut pf = |name: &str, x: &Format| {
         let _ = writeln!(
             s,
@@ -88,17 +107,26 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     };
     pf("IN", &f.vin);
     pf("D", &f.d);
-    pf("U", &pf_.u);
-    pf("S", &pf_.s);
-    pf("K", &pf_.k);
-    pf("Q", &pf_.q);
-    pf("X", &pf_.x);
-    pf("XS", &pf_.xs);
-    pf("AB", &pf_.ab);
-    pf("C", &pf_.c);
-    pf("E", &pf_.e);
-    pf("T", &pf_.t);
-    pf("Y", &pf_.y);
+    match &pp {
+        Some(pp) => {
+            let q = &pp.fmt;
+            for (name, x) in [("U", &q.u), ("S", &q.s), ("K", &q.k), ("Q", &q.q)] {
+                pf(name, x);
+            }
+            pf("X", &x);
+            for (name, x) in [
+                ("XS", &q.xs),
+                ("AB", &q.ab),
+                ("C", &q.c),
+                ("E", &q.e),
+                ("T", &q.t),
+                ("Y", &q.y),
+            ] {
+                pf(name, x);
+            }
+        }
+        None => pf("X", &x),
+    }
     pf("OUT", &f.out);
     let mut p = |name: &str, v: i64, what: &str| {
         let _ = if what.is_empty() {
@@ -107,21 +135,27 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
             writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
         };
     };
-    p("C_SIGNED", pf_.c.signed as i64, "ROM field C is signed");
-    p(
-        "REFLECTED",
-        pp.reflected as i64,
-        "Horner variable u = x_cut - x (cosine mode)",
-    );
-    for (name, mode) in [
-        ("R_DOT", r.dot),
-        ("R_REFLECT", r.reflect),
-        ("R_SQRT", r.sqrt),
-        ("R_POLY", r.poly),
-        ("R_X", r.x),
-        ("R_T", r.t),
-        ("R_OUT", r.out),
-    ] {
+    if let Some(pp) = &pp {
+        p("C_SIGNED", pp.fmt.c.signed as i64, "ROM field C is signed");
+        p(
+            "REFLECTED",
+            pp.reflected as i64,
+            "Horner variable u = x_cut - x (cosine mode)",
+        );
+    }
+    let points: &[(&str, _)] = match &pp {
+        Some(_) => &[
+            ("R_DOT", r.dot),
+            ("R_REFLECT", r.reflect),
+            ("R_SQRT", r.sqrt),
+            ("R_POLY", r.poly),
+            ("R_X", r.x),
+            ("R_T", r.t),
+            ("R_OUT", r.out),
+        ],
+        None => &[("R_DOT", r.dot), ("R_REFLECT", r.reflect), ("R_OUT", r.out)],
+    };
+    for (name, mode) in points {
         p(name, mode.code() as i64, mode.name());
     }
     p(
@@ -132,18 +166,20 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         },
         c.overflow.name(),
     );
-    p("K1", pp.k.0, "angle unit constant k1, format k");
-    p("K2", pp.k.1, "angle unit constant k2, format k");
-    p(
-        "ROM_W",
-        rom.width as i64,
-        "ROM word bits: a | b | c | e | x_cut",
-    );
-    p(
-        "ROM_DIGITS",
-        rom.hex_digits as i64,
-        "hex digits per rom.hex line",
-    );
+    if let Some(pp) = &pp {
+        p("K1", pp.k.0, "angle unit constant k1, format k");
+        p("K2", pp.k.1, "angle unit constant k2, format k");
+        p(
+            "ROM_W",
+            pp.rom.width as i64,
+            "ROM word bits: a | b | c | e | x_cut",
+        );
+        p(
+            "ROM_DIGITS",
+            pp.rom.hex_digits as i64,
+            "hex digits per rom.hex line",
+        );
+    }
     p("LATENCY", d.latency() as i64, "cycles from input to output");
     p(
         "INTERVAL",
@@ -224,20 +260,27 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
 }
 
 /// The cuts' part of `params.vh` (docs/vectors.md, "Pipelined sets"): the define that
-/// makes `tb_brdf` pass them on, and every stage's `CUT_*` mask(s) and `DEPTH_*` (the
-/// stages the configuration does not have: 0 and 1).
+/// makes `tb_brdf` pass them on, and the `CUT_*` mask(s) and `DEPTH_*` of every stage the
+/// unit can have (those this configuration does not have: 0 and 1). A paper set names
+/// the explog unit's stages too, as it always has (its bytes stay as they were); an explog
+/// set names the front end's and its own only.
 fn cut_params(d: &Design, s: &mut String) {
-    use crate::device::datapath::StageKind::*;
+    use crate::device::datapath::StageKind::{self, *};
     let _ = writeln!(
         s,
         "// The pipeline's cuts (target_mhz): registers inside the blocks (cost::cuts)."
     );
     let _ = writeln!(s, "`define CHEBRDF_CUTS");
-    let all = [
-        Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2, LogNorm,
-        LogT, LogL, MulN, ExpT, ExpY,
-    ];
-    for k in all {
+    let all: &[StageKind] = match &d.back {
+        Back::Paper(_) => &[
+            Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2,
+            LogNorm, LogT, LogL, MulN, ExpT, ExpY,
+        ],
+        Back::Explog(_) => &[
+            Dot, DotLn, Reflect, DotVr, LogNorm, LogT, LogL, MulN, ExpT, ExpY,
+        ],
+    };
+    for &k in all {
         let cut = d
             .stages
             .iter()
@@ -271,8 +314,8 @@ fn cut_params(d: &Design, s: &mut String) {
 }
 
 /// The explog unit's part of `params.vh` (docs/vectors.md, "Explog sets"): the define that
-/// makes `tb_brdf` instantiate `brdf_explog`, and the formats of its signals and tables. The
-/// paper unit's parameters above stay, for the front end, the ports and the vector files.
+/// makes `tb_brdf` instantiate `brdf_explog`, the formats of its signals and tables, and the
+/// rounding of its own points (the front end's, the ports' and the vector files' are above).
 fn explog_params(d: &Design, x: &Explog, s: &mut String) {
     let f = &x.fmt;
     let r = &d.cfg.rounding;
