@@ -2,7 +2,7 @@
 //! synthesised, the choice, the runners-up and why they lost, or the error naming the
 //! tightest constraint and the closest point when nothing meets the requirement.
 
-use super::confirm::{Synthesised, confirm};
+use super::confirm::{Synthesised, confirm_all};
 use super::judge::Judge;
 use super::search::{Progress, search};
 use super::space::spaces;
@@ -125,23 +125,26 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
     finalists.truncate(opts.confirm.max(1));
 
     let t1 = Instant::now();
+    let confirmed = if opts.confirm > 0 {
+        confirm_all(
+            &finalists[..opts.confirm.min(finalists.len())],
+            req,
+            opts.seed,
+            progress,
+        )?
+    } else {
+        vec![]
+    };
     let mut done: Vec<Finalist> = vec![];
     for (k, c) in finalists.into_iter().enumerate() {
-        let synth = if k < opts.confirm {
-            progress(&format!(
-                "synthesis {}/{}: {} (Yosys, nextpnr)",
-                k + 1,
-                opts.confirm,
-                c.label()
-            ));
-            Some(confirm(&c, req, opts.seed)?)
-        } else {
-            None
+        let (synth, skipped) = match confirmed.get(k) {
+            Some(x) => (x.synth.clone(), x.skipped.clone()),
+            None => (None, None),
         };
         done.push(Finalist {
             candidate: c,
             synth,
-            why_not: None,
+            why_not: skipped,
         });
     }
     let synth_s = t1.elapsed().as_secs_f64();
@@ -210,7 +213,10 @@ fn cells(f: &Finalist) -> u64 {
 /// Whether a finalist meets the budgets and the clock as synthesised.
 fn synth_fails(r: &Requirement, f: &Finalist) -> Vec<String> {
     let mut v = vec![];
-    let Some(s) = &f.synth else { return v };
+    // Not synthesised: the reason it was skipped (none when confirmation is off).
+    let Some(s) = &f.synth else {
+        return f.why_not.iter().cloned().collect();
+    };
     if let Some(m) = r.max_cells
         && s.cells > m
     {
@@ -226,6 +232,8 @@ fn synth_fails(r: &Requirement, f: &Finalist) -> Vec<String> {
     }
     if !s.fits {
         v.push(format!("does not fit the {} as synthesised", r.part));
+    } else if let Some(why) = &s.not_placed {
+        v.push(why.clone());
     } else if r.part.is_ice40() && !s.per_stage && s.fmax_mhz.is_none() {
         v.push(format!(
             "nextpnr did not place it{}",

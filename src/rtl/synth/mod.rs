@@ -227,6 +227,22 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     })
 }
 
+/// nextpnr alone on the netlist of an earlier [`synth`] (run with `place_and_route` off and
+/// `keep` set: `netlist.json` in the kept directory): the Fmax, or why there is none, and
+/// nextpnr's wall time. `chebrdf design` counts every finalist with Yosys first and places
+/// only those that can still win.
+pub fn place(kept: &Path, opts: &Options) -> Result<(Option<f64>, Option<String>, f64)> {
+    check_tools(opts)?;
+    let t0 = Instant::now();
+    let (f, note) = nextpnr(
+        opts,
+        &kept.join("netlist.json"),
+        &kept.join("nextpnr_report.json"),
+        &kept.join("nextpnr.log"),
+    )?;
+    Ok((f, note, t0.elapsed().as_secs_f64()))
+}
+
 /// The unit's RTL files in `opts.rtl` (`brdf_*.v`), sorted, as absolute paths.
 fn sources(opts: &Options, unit: Unit) -> Result<Vec<PathBuf>> {
     let mut sources: Vec<PathBuf> = crate::rtl::cosim::rtl_sources(&opts.rtl)
