@@ -251,7 +251,7 @@ fn every_model_gives_0_behind_the_surface_and_not_above_it() {
         let mut drv = Driver::new(&d, feed, traffic);
         for _ in drv.by_ref() {}
         assert_eq!(
-            (drv.mismatches, drv.compared),
+            (drv.check.mismatches, drv.check.compared),
             (0, set.len() as u64),
             "{name}: cycle-accurate pipeline"
         );

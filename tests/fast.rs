@@ -423,7 +423,7 @@ fn reference_driver_mismatches(d: &Design, seed: u64) -> u64 {
     let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
     let mut drv = Driver::new(d, feed, Traffic::random(seed));
     while drv.next().is_some() {}
-    drv.mismatches
+    drv.check.mismatches
 }
 
 /// Named configurations of both units, parallel and shared micro-architecture (shared:

@@ -43,12 +43,12 @@ proptest! {
         let traffic = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
         let mut drv = Driver::new(&d, feed, traffic);
         for _ in drv.by_ref() {}
-        prop_assert_eq!(drv.mismatches, 0);
-        prop_assert_eq!(drv.compared + drv.flushed, count, "every sample came out or was flushed");
-        prop_assert_eq!(drv.accepted, count);
+        prop_assert_eq!(drv.check.mismatches, 0);
+        prop_assert_eq!(drv.check.compared + drv.check.flushed, count, "every sample came out or was flushed");
+        prop_assert_eq!(drv.check.accepted, count);
         prop_assert_eq!(drv.pipe.conflicts, 0);
         if mid_reset.is_none() {
-            prop_assert_eq!(drv.flushed, 0);
+            prop_assert_eq!(drv.check.flushed, 0);
         }
     }
 }
@@ -141,7 +141,7 @@ fn throughput_follows_the_interval() {
         };
         let mut drv = Driver::new(&d, feed, traffic);
         let cycles = drv.by_ref().count() as u64;
-        assert_eq!(drv.mismatches, 0);
+        assert_eq!(drv.check.mismatches, 0);
         // n items at one per ii cycles, plus the pipeline's fill.
         assert!(
             cycles >= ii * (n - 1) + d.latency() as u64

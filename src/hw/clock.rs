@@ -20,6 +20,11 @@
 //! * Latency is the number of stages. The initiation interval is the largest number of
 //!   stages that use one shared resource; `in_ready` is low while an accepted token is
 //!   younger than that, so two tokens never need the resource in the same cycle.
+//!
+//! These rules (the valid bits, the busy mask behind `in_ready`, the reset that kills the
+//! tokens in flight, the hold on `ce = 0`) are written once, in [`Valid`]: the reference
+//! [`Pipeline`] and the fast port-level models (`models::fast::FastPipe`, `TimingPipe`)
+//! all move their valid bits with [`Valid::edge`] and load a register where it says.
 
 /// The combinational content of a pipeline.
 pub trait Kernel {
@@ -53,6 +58,104 @@ pub fn initiation_interval<K: Kernel>(k: &K) -> usize {
         .max(1)
 }
 
+/// The valid bits of a pipeline of at most [`Valid::MAX_DEPTH`] registers (bit `i`:
+/// register `i`), and the one rule that moves them on a rising edge. Every pipeline model
+/// of the crate keeps its valid bits in one of these, so the models cannot disagree about
+/// when a token is taken, moves, is held or is killed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Valid {
+    bits: u64,
+    /// The registers whose valid bit holds `in_ready` low: the first `ii - 1`.
+    busy: u64,
+    /// The registers that exist (`depth` low bits).
+    keep: u64,
+}
+
+impl Valid {
+    /// The most registers one mask holds.
+    pub const MAX_DEPTH: usize = 64;
+
+    /// Every valid bit clear (the power-up state), for `depth` registers and initiation
+    /// interval `ii`.
+    pub fn new(depth: usize, ii: usize) -> Valid {
+        assert!((1..=Self::MAX_DEPTH).contains(&depth), "depth {depth}");
+        assert!((1..=depth.max(1)).contains(&ii), "interval {ii}");
+        Valid {
+            bits: 0,
+            busy: (1u64 << (ii - 1)) - 1,
+            keep: u64::MAX >> (64 - depth),
+        }
+    }
+
+    /// `in_ready`: no valid token in the first `ii - 1` registers.
+    #[inline(always)]
+    pub fn in_ready(&self) -> bool {
+        self.bits & self.busy == 0
+    }
+
+    /// Whether `in_ready` can ever be low (an initiation interval above 1).
+    #[inline(always)]
+    pub fn can_stall(&self) -> bool {
+        self.busy != 0
+    }
+
+    /// Register `i`'s valid bit.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> bool {
+        self.bits >> i & 1 == 1
+    }
+
+    /// The last register's valid bit (`out_valid`).
+    #[inline(always)]
+    pub fn last(&self) -> bool {
+        // The bits lie within `keep`: above `keep >> 1` only with the top one set.
+        self.bits > self.keep >> 1
+    }
+
+    /// The valid bits, register 0 at bit 0.
+    #[inline(always)]
+    pub fn bits(&self) -> u64 {
+        self.bits
+    }
+
+    /// One rising edge: a synchronous `reset` (priority over `ce`) clears every valid bit,
+    /// killing the tokens in flight (the data registers keep what they hold); `ce = 0`
+    /// holds every bit; otherwise the input is taken when `in_valid` and `in_ready`, and
+    /// every valid bit moves one register on. Returns the registers that load on this
+    /// edge: bit 0 where the input is taken, bit `i` where register `i` takes register
+    /// `i - 1`'s token (a register loads only from a valid predecessor, so these are the
+    /// new valid bits; 0 on a reset or a held edge).
+    #[inline(always)]
+    pub fn edge(&mut self, reset: bool, ce: bool, in_valid: bool) -> u64 {
+        if reset {
+            self.bits = 0;
+            return 0;
+        }
+        if !ce {
+            return 0;
+        }
+        let take = in_valid && self.in_ready();
+        self.shift(take)
+    }
+
+    /// The enabled edge of [`Valid::edge`], `take` whether the input is taken (the caller
+    /// has checked `in_ready`): the loads, which are the new valid bits.
+    #[inline(always)]
+    pub fn shift(&mut self, take: bool) -> u64 {
+        self.bits = ((self.bits << 1) | take as u64) & self.keep;
+        self.bits
+    }
+
+    /// [`Valid::shift`] where `ce` is high, a hold where it is low, without a branch (for
+    /// loops that run many edges from masks): the loads, 0 on a held edge.
+    #[inline(always)]
+    pub fn shift_if(&mut self, ce: bool, take: bool) -> u64 {
+        let shifted = ((self.bits << 1) | take as u64) & self.keep;
+        self.bits = if ce { shifted } else { self.bits };
+        if ce { shifted } else { 0 }
+    }
+}
+
 /// The input ports for one cycle.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Inputs<T> {
@@ -76,7 +179,7 @@ pub struct Outputs<T> {
 pub struct Pipeline<K: Kernel> {
     pub kernel: K,
     regs: Vec<K::Token>,
-    valid: Vec<bool>,
+    valid: Valid,
     ii: usize,
     /// Cycles stepped so far.
     pub cycle: u64,
@@ -95,7 +198,7 @@ impl<K: Kernel> Pipeline<K> {
         Pipeline {
             kernel,
             regs: vec![K::Token::default(); depth],
-            valid: vec![false; depth],
+            valid: Valid::new(depth, ii),
             ii,
             cycle: 0,
             dropped: 0,
@@ -113,7 +216,7 @@ impl<K: Kernel> Pipeline<K> {
 
     /// `in_ready`: no accepted token is younger than the initiation interval.
     pub fn in_ready(&self) -> bool {
-        !self.valid[..self.ii - 1].iter().any(|&v| v)
+        self.valid.in_ready()
     }
 
     /// The outputs during the current cycle.
@@ -121,45 +224,35 @@ impl<K: Kernel> Pipeline<K> {
         let last = self.regs.len() - 1;
         Outputs {
             in_ready: self.in_ready(),
-            out_valid: self.valid[last],
+            out_valid: self.valid.last(),
             data: self.regs[last],
         }
     }
 
     /// Register `i` and its valid bit (for waveforms).
     pub fn register(&self, i: usize) -> (&K::Token, bool) {
-        (&self.regs[i], self.valid[i])
+        (&self.regs[i], self.valid.get(i))
     }
 
     /// One clock cycle: returns the outputs seen during it, then applies the rising edge.
     pub fn step(&mut self, inp: &Inputs<K::Token>) -> Outputs<K::Token> {
         let out = self.outputs();
         self.cycle += 1;
-        if inp.reset {
-            self.valid.iter_mut().for_each(|v| *v = false);
-            return out;
+        if !inp.reset && inp.ce {
+            self.dropped += (inp.in_valid && !out.in_ready) as u64;
+            self.check_sharing();
         }
-        if !inp.ce {
-            return out;
-        }
-        let ready = out.in_ready;
-        if inp.in_valid && !ready {
-            self.dropped += 1;
-        }
-        self.check_sharing();
+        let load = self.valid.edge(inp.reset, inp.ce, inp.in_valid);
         // From the last stage back, so each reads its predecessor's old value.
         for i in (1..self.regs.len()).rev() {
-            if self.valid[i - 1] {
+            if load >> i & 1 == 1 {
                 let (before, from) = self.regs.split_at_mut(i);
                 self.kernel.eval_into(i, &before[i - 1], &mut from[0]);
             }
-            self.valid[i] = self.valid[i - 1];
         }
-        let take = inp.in_valid && ready;
-        if take {
+        if load & 1 == 1 {
             self.kernel.eval_into(0, &inp.data, &mut self.regs[0]);
         }
-        self.valid[0] = take;
         out
     }
 
@@ -169,7 +262,7 @@ impl<K: Kernel> Pipeline<K> {
             return;
         }
         let busy: Vec<&'static str> = (1..self.regs.len())
-            .filter(|&i| self.valid[i - 1])
+            .filter(|&i| self.valid.get(i - 1))
             .filter_map(|i| self.kernel.resource(i))
             .collect();
         if busy.iter().enumerate().any(|(i, a)| busy[..i].contains(a)) {
@@ -260,6 +353,46 @@ mod tests {
         });
         assert!(!p.outputs().out_valid);
         assert!(!p.register(0).1);
+    }
+
+    /// [`Valid::edge`] against the rule written out on a vector of bits (reset clears,
+    /// `ce = 0` holds, a take needs `in_ready`, every bit moves one on), on a pseudo-random
+    /// sequence of ports, for each depth and interval; `shift_if` is the same enabled edge.
+    #[test]
+    fn the_valid_rule_equals_the_rule_on_a_vector_of_bits() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for depth in [1, 2, 5, 48, 64] {
+            for ii in [1, 2, 3].into_iter().filter(|&i| i <= depth) {
+                let mut v = Valid::new(depth, ii);
+                let mut w = v;
+                let mut bits = vec![false; depth];
+                for _ in 0..2000 {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    let (reset, ce, in_valid) = (x & 31 == 0, x & 6 != 0, x & 8 != 0);
+                    let ready = !bits[..ii - 1].iter().any(|&b| b);
+                    assert_eq!(v.in_ready(), ready);
+                    let load = v.edge(reset, ce, in_valid);
+                    if reset {
+                        bits.iter_mut().for_each(|b| *b = false);
+                        w = v;
+                    } else {
+                        let got = w.shift_if(ce, ce && in_valid && w.in_ready());
+                        assert_eq!(got, load);
+                        if ce {
+                            bits.rotate_right(1);
+                            bits[0] = in_valid && ready;
+                        }
+                    }
+                    let want: u64 = bits.iter().enumerate().map(|(i, &b)| (b as u64) << i).sum();
+                    assert_eq!(v.bits(), want);
+                    assert_eq!(load, if reset || !ce { 0 } else { want });
+                    assert_eq!(w, v);
+                    assert_eq!(v.last(), bits[depth - 1]);
+                }
+            }
+        }
     }
 
     #[test]

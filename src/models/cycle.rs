@@ -12,47 +12,19 @@
 //! either direction happens on a cycle with `ce` high. On cycles without
 //! a valid input the data ports carry random codes, so that a model or an RTL that let
 //! invalid data through would show it. A reset flushes the tokens in flight; their expected
-//! outputs are dropped from the FIFO and counted.
+//! outputs are dropped from the FIFO and counted. The pattern and the check are
+//! `models::traffic`'s; this driver's order of drawing from the stream defines the bytes of
+//! the exported vector files.
 
 use crate::device::config::FrontEnd;
 use crate::device::datapath::StageKind;
 use crate::device::datapath::{Input, Token};
 use crate::device::design::Design;
 use crate::hw::clock::{Inputs, Pipeline};
-use rand::{Rng, RngExt, SeedableRng};
+pub use crate::models::traffic::Traffic;
+use crate::models::traffic::{Checker, Resets};
+use rand::{Rng, RngExt};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use std::collections::VecDeque;
-
-/// How the driver shapes the traffic.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Traffic {
-    /// Probability that `ce` is high in a cycle.
-    pub p_ce: f64,
-    /// Probability that the source offers its next input in a cycle when it has none pending.
-    pub p_valid: f64,
-    /// Cycles of reset at the start.
-    pub reset_cycles: u64,
-    /// A reset pulse of two cycles starting at this cycle, if any (mid-run reset).
-    pub mid_reset_at: Option<u64>,
-    pub seed: u64,
-}
-
-impl Traffic {
-    /// Mixed into the seed of every traffic stream (this driver's, `FastPipe::drive`'s and
-    /// the bench's Verilator harness's), so that they never share a stream with a workload.
-    pub const SALT: u64 = 0x7261_6666_6963;
-
-    /// The default pattern: 10 % stalls, 20 % bubbles, two reset cycles at the start.
-    pub fn random(seed: u64) -> Traffic {
-        Traffic {
-            p_ce: 0.9,
-            p_valid: 0.8,
-            reset_cycles: 2,
-            mid_reset_at: None,
-            seed,
-        }
-    }
-}
 
 /// The ports during one cycle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -74,20 +46,13 @@ pub struct Driver<'a, I: Iterator<Item = (Input, i64)>, P: PortModel = Pipeline<
     design: &'a Design,
     inputs: I,
     traffic: Traffic,
+    resets: Resets,
     rng: Xoshiro256PlusPlus,
     pending: Option<(Input, i64)>,
     exhausted: bool,
-    expected: VecDeque<i64>,
-    /// Outputs compared with the bit-true model.
-    pub compared: u64,
-    /// Outputs that differed (or appeared with no expected value).
-    pub mismatches: u64,
-    /// The cycle of the first mismatch.
-    pub first_mismatch: Option<u64>,
-    /// Expected outputs dropped by a reset.
-    pub flushed: u64,
-    /// Inputs the pipeline accepted.
-    pub accepted: u64,
+    /// The outputs checked against the bit-true codes: compared, mismatches, flushed,
+    /// accepted.
+    pub check: Checker,
 }
 
 /// What the driver steps: a port-level cycle-accurate model. The reference pipeline
@@ -151,15 +116,11 @@ impl<'a, I: Iterator<Item = (Input, i64)>, P: PortModel> Driver<'a, I, P> {
             design,
             inputs,
             traffic,
-            rng: Xoshiro256PlusPlus::seed_from_u64(traffic.seed ^ Traffic::SALT),
+            resets: traffic.resets(),
+            rng: traffic.stream(),
             pending: None,
             exhausted: false,
-            expected: VecDeque::new(),
-            compared: 0,
-            mismatches: 0,
-            first_mismatch: None,
-            flushed: 0,
-            accepted: 0,
+            check: Checker::default(),
         }
     }
 
@@ -193,14 +154,12 @@ impl<I: Iterator<Item = (Input, i64)>, P: PortModel> Iterator for Driver<'_, I, 
             self.pending = self.inputs.next();
             self.exhausted = self.pending.is_none();
         }
-        if self.exhausted && self.pending.is_none() && self.expected.is_empty() {
+        if self.exhausted && self.pending.is_none() && self.check.in_flight() == 0 {
             return None;
         }
         let cycle = self.pipe.cycle();
-        let t = &self.traffic;
-        let reset =
-            cycle < t.reset_cycles || t.mid_reset_at.is_some_and(|m| cycle >= m && cycle < m + 2);
-        let ce = self.rng.random_bool(t.p_ce);
+        let reset = self.resets.at(cycle);
+        let ce = self.rng.random_bool(self.traffic.p_ce);
         let in_valid = self.pending.is_some();
         let input = match self.pending {
             Some((i, _)) => i,
@@ -209,24 +168,9 @@ impl<I: Iterator<Item = (Input, i64)>, P: PortModel> Iterator for Driver<'_, I, 
         let accepted = !reset && ce && in_valid && self.pipe.in_ready();
         let (in_ready, out_valid, out) = self.pipe.step_ports(reset, ce, in_valid, &input);
         let code = if out_valid { out } else { 0 };
-        // An output is taken on a cycle with `ce` high (with `ce` low the output register
-        // holds the same token, which the consumer must not take twice).
-        if out_valid && ce {
-            self.compared += 1;
-            if self.expected.pop_front() != Some(code) {
-                self.mismatches += 1;
-                self.first_mismatch.get_or_insert(cycle);
-            }
-        }
-        if reset {
-            self.flushed += self.expected.len() as u64;
-            self.expected.clear();
-        }
-        if accepted {
-            let (_, want) = self.pending.take().expect("in_valid");
-            self.expected.push_back(want);
-            self.accepted += 1;
-        }
+        let want = if accepted { self.pending.take() } else { None };
+        self.check
+            .cycle(reset, ce, (out_valid, code), want.map(|(_, w)| w));
         Some(CycleRecord {
             cycle,
             reset,

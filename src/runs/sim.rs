@@ -297,11 +297,11 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     bar.finish_and_clear();
     let ii = driver.pipe.initiation_interval();
     let (mism, dropped, conflicts) = (
-        driver.mismatches,
+        driver.check.mismatches,
         driver.pipe.dropped,
         driver.pipe.conflicts,
     );
-    let (compared, flushed) = (driver.compared, driver.flushed);
+    let (compared, flushed) = (driver.check.compared, driver.check.flushed);
     drop(driver);
     check_batch(&mut batch);
     r.mismatches_fast = mism_fast;

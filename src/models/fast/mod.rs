@@ -406,7 +406,8 @@ mod batch;
 
 // The fast cycle-accurate model: `pipe.rs`.
 mod pipe;
-pub use pipe::{DriveStats, FastPipe, PipeOut, Reg};
+pub use crate::models::traffic::DriveStats;
+pub use pipe::{FastPipe, PipeOut, Reg};
 
 // The batch path on rows of port codes (the bindings' arrays): `rows.rs`.
 mod rows;

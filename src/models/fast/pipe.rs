@@ -12,8 +12,8 @@ use crate::device::datapath::{Input, flag};
 use crate::device::datapath::{MAX_DEPTH, StageKind, stage_list};
 use crate::device::design::Design;
 use crate::device::units::{Argument, Back, Explog, Paper};
-use crate::hw::clock::initiation_interval;
-use crate::models::cycle::Traffic;
+use crate::hw::clock::{Valid, initiation_interval};
+use crate::models::traffic::{DriveStats, Traffic, drive_packed};
 /// A pipeline register of [`FastPipe`]: what the stages after it need, in a few slots.
 ///
 /// | after stage | `v` | `p0` | `p1` | `p2` |
@@ -70,48 +70,25 @@ pub struct PipeOut {
 }
 
 /// The cycle-accurate model with the fast stage functions: the stage boundaries of
-/// `Design::stages`, one [`Reg`] per stage, the valid bits in a mask. One [`FastPipe::step`]
-/// is one clock, with the semantics of `clock::Pipeline::step` (outputs from the registers,
-/// then the edge: synchronous reset clears the valid bits, `ce = 0` holds everything, a
-/// register loads only when its incoming valid bit is set, `in_ready` is low while an
-/// accepted token is younger than the initiation interval). Resource conflicts are not
-/// counted: the reference pipeline checks those.
+/// `Design::stages`, one [`Reg`] per stage. One [`FastPipe::step`] is one clock, with the
+/// semantics of `clock::Pipeline::step`, from the same rule ([`Valid::edge`]: outputs from
+/// the registers, then the edge). Resource conflicts are not counted: the reference
+/// pipeline checks those.
 #[derive(Clone, Debug)]
 pub struct FastPipe {
     fast: Fast,
     depth: usize,
     regs: [Reg; MAX_DEPTH],
-    valid: u32,
-    /// Valid bits that hold `in_ready` low: the first `ii - 1` registers.
-    busy_mask: u32,
+    /// The valid bits of every register: the stages' (`0..depth`), then the tail's.
+    valid: Valid,
     /// A cut design's further registers (`Design::registers` beyond one per stage), as a
-    /// delay line after the last stage: the ports see the same (see `tail_step`).
-    tail: Tail,
+    /// delay line after the last stage, the codes register 0 first. At the ports, a token's
+    /// extra cycles inside cut stages are the same as extra registers after the last stage:
+    /// every register moves on the same enabled edges, reset clears every valid bit, and
+    /// `in_ready` reads the first `ii - 1` valid bits, which in any order of the registers
+    /// are the takes of the last `ii - 1` enabled edges.
+    tail: Vec<i64>,
     pub cycle: u64,
-}
-
-/// The registers a cut design has beyond one per stage. At the ports, a token's extra
-/// cycles inside cut stages are the same as extra registers after the last stage: every
-/// register moves on the same enabled edges, reset clears every valid bit, and `in_ready`
-/// reads the first register only, which the cuts do not move.
-#[derive(Clone, Debug)]
-struct Tail {
-    len: usize,
-    valid: u64,
-    /// Codes, register 0 first (the one after the last stage).
-    codes: Vec<i64>,
-}
-
-/// What [`FastPipe::drive`] saw.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct DriveStats {
-    pub cycles: u64,
-    pub accepted: u64,
-    pub compared: u64,
-    pub mismatches: u64,
-    pub flushed: u64,
-    /// Expected outputs still in flight at the end.
-    pub in_flight: u64,
 }
 
 impl FastPipe {
@@ -121,66 +98,53 @@ impl FastPipe {
             fast: Fast::new(d),
             depth: d.stages.len(),
             regs: [Reg::default(); MAX_DEPTH],
-            valid: 0,
-            busy_mask: (1u32 << (ii - 1)) - 1,
-            tail: Tail {
-                len: d.latency() - d.stages.len(),
-                valid: 0,
-                codes: vec![0; d.latency() - d.stages.len()],
-            },
+            valid: Valid::new(d.latency(), ii),
+            tail: vec![0; d.latency() - d.stages.len()],
             cycle: 0,
         }
     }
 
     pub fn latency(&self) -> usize {
-        self.depth + self.tail.len
+        self.depth + self.tail.len()
     }
 
     /// `in_ready` during the current cycle.
     #[inline]
     pub fn in_ready(&self) -> bool {
-        self.valid & self.busy_mask == 0
+        self.valid.in_ready()
     }
 
     /// The outputs during the current cycle.
     #[inline]
     pub fn outputs(&self) -> PipeOut {
-        let last = self.depth - 1;
-        if self.tail.len > 0 {
-            let t = self.tail.len - 1;
-            return PipeOut {
-                in_ready: self.in_ready(),
-                out_valid: self.tail.valid >> t & 1 == 1,
-                out: self.tail.codes[t],
-            };
-        }
         PipeOut {
             in_ready: self.in_ready(),
-            out_valid: self.valid >> last & 1 == 1,
-            out: self.regs[last].p0,
+            out_valid: self.valid.last(),
+            out: match self.tail.last() {
+                Some(&c) => c,
+                None => self.regs[self.depth - 1].p0,
+            },
         }
     }
 
-    /// The tail's enabled edge, from the last stage's register before the edge.
+    /// The tail's loads of an edge (`load`, from [`Valid::edge`]), from the last stage's
+    /// register before the edge.
     #[inline(always)]
-    fn tail_step(&mut self) {
-        let t = &mut self.tail;
-        let last = self.depth - 1;
-        for j in (1..t.len).rev() {
-            if t.valid >> (j - 1) & 1 == 1 {
-                t.codes[j] = t.codes[j - 1];
+    fn tail_step(&mut self, load: u64) {
+        let load = load >> self.depth;
+        for j in (1..self.tail.len()).rev() {
+            if load >> j & 1 == 1 {
+                self.tail[j] = self.tail[j - 1];
             }
         }
-        let v = self.valid >> last & 1;
-        if v == 1 {
-            t.codes[0] = self.regs[last].p0;
+        if load & 1 == 1 {
+            self.tail[0] = self.regs[self.depth - 1].p0;
         }
-        t.valid = ((t.valid << 1) | v as u64) & ((1u64 << t.len) - 1);
     }
 
     /// Register `i` and its valid bit.
     pub fn register(&self, i: usize) -> (&Reg, bool) {
-        (&self.regs[i], self.valid >> i & 1 == 1)
+        (&self.regs[i], self.valid.get(i))
     }
 
     /// One clock cycle; returns the outputs seen during it.
@@ -189,13 +153,11 @@ impl FastPipe {
             .step_mono::<FE, ARG>(reset, ce, in_valid, input))
     }
 
-    /// Drives the pipeline for `cycles` cycles with the traffic `traffic` (its own draw of
-    /// the random stream: `ce` and the source's offer from one 64-bit draw a cycle, which the
-    /// bench's Verilator harness reproduces), from memory: the source offers `samples` in
-    /// order (round and round) with bubbles and holds each until it is taken, the data ports
-    /// carry `garbage` codes while `in_valid` is low, and every output taken (`out_valid` and
-    /// `ce`) is compared with `expected` (the bit-true codes of `samples`) through a FIFO that
-    /// a reset flushes.
+    /// Drives the pipeline for `cycles` cycles with the traffic `traffic` in the packed
+    /// order (`traffic::drive_packed`), from memory: the source offers `samples` in order
+    /// (round and round) with bubbles and holds each until it is taken, the data ports
+    /// carry `garbage` codes while `in_valid` is low, and every output taken is compared
+    /// with `expected` (the bit-true codes of `samples`).
     pub fn drive(
         &mut self,
         samples: &[Input],
@@ -219,7 +181,7 @@ impl FastPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        drive_ports(
+        drive_packed(
             self.cycle,
             expected,
             t,
@@ -230,10 +192,8 @@ impl FastPipe {
                     None => &garbage[cycle as usize % garbage.len()],
                 };
                 let ready = self.in_ready();
-                (
-                    ready,
-                    self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input),
-                )
+                let o = self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input);
+                (ready, (o.out_valid, o.out))
             },
         )
     }
@@ -249,37 +209,32 @@ impl FastPipe {
         let (stages, depth) = const { stage_list(unit(ARG), front_end(FE), arg_mode(ARG)) };
         let out = self.outputs();
         self.cycle += 1;
-        if reset {
-            self.valid = 0;
-            self.tail.valid = 0;
+        let load = self.valid.edge(reset, ce, in_valid);
+        if load == 0 {
             return out;
         }
-        if !ce {
-            return out;
+        if !self.tail.is_empty() {
+            self.tail_step(load);
         }
-        if self.tail.len > 0 {
-            self.tail_step();
-        }
-        // From the last stage back, so each reads its predecessor's old value.
+        // From the last stage back, so each reads its predecessor's old value (in place:
+        // the register before is borrowed, not copied).
         for i in (1..depth).rev() {
-            if self.valid >> (i - 1) & 1 == 1 {
-                let prev = self.regs[i - 1];
-                self.regs[i] = self.stage(stages[i], &prev);
+            if load >> i & 1 == 1 {
+                let (before, from) = self.regs.split_at_mut(i);
+                from[0] = Self::stage(&self.fast, stages[i], &before[i - 1]);
             }
         }
-        let take = in_valid && out.in_ready;
-        if take {
-            self.regs[0] = self.stage(stages[0], &Reg::from_input(input));
+        if load & 1 == 1 {
+            self.regs[0] = Self::stage(&self.fast, stages[0], &Reg::from_input(input));
         }
-        self.valid = ((self.valid << 1) | take as u32) & ((1u32 << depth) - 1);
         out
     }
 
     /// One stage's logic on the compact register (see [`Reg`] for the slots): the blocks
     /// of `Design::eval_stage`. Overflow events are not kept: the ports do not show them.
     #[inline(always)]
-    fn stage(&self, kind: StageKind, r: &Reg) -> Reg {
-        let d = &self.fast.d;
+    fn stage(fast: &Fast, kind: StageKind, r: &Reg) -> Reg {
+        let d = &fast.d;
         let mut o = *r;
         let mut ev = 0i64;
         let v = &r.v;
@@ -399,75 +354,4 @@ impl crate::models::cycle::PortModel for FastPipe {
         let o = self.step(reset, ce, in_valid, input);
         (o.in_ready, o.out_valid, o.out)
     }
-}
-
-/// The driving loop of the fast port-level models (`FastPipe::drive`, `TimingPipe::drive`):
-/// the traffic of `t` drawn from its own stream (`ce` and the source's offer from one
-/// 64-bit draw a cycle, which the bench's Verilator harness reproduces), the source
-/// offering sample indices `0, 1, ...` round and round over `expected.len()` and holding
-/// each until it is taken, and every output taken (`out_valid` and `ce`) compared with the
-/// expected code through a FIFO that a reset flushes. `cycle` is called once per clock with
-/// the clock's number (counting from `start`, the model's own count), `reset`, `ce` and the
-/// offered index, and returns the model's `in_ready` before the edge and the outputs seen
-/// during the cycle.
-#[inline(always)]
-pub(super) fn drive_ports(
-    start: u64,
-    expected: &[u16],
-    t: &Traffic,
-    cycles: u64,
-    mut cycle: impl FnMut(u64, bool, bool, Option<usize>) -> (bool, PipeOut),
-) -> DriveStats {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
-    let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
-    let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
-    let (mid, mid_end) = match t.mid_reset_at {
-        Some(m) => (m, m + 2),
-        None => (u64::MAX, u64::MAX),
-    };
-    // In flight: at most one per register plus the one taken this cycle.
-    const FIFO: usize = 16;
-    let mut fifo = [0u16; FIFO];
-    let (mut head, mut len) = (0usize, 0usize);
-    let mut st = DriveStats::default();
-    let mut pending: Option<usize> = None;
-    let mut next = 0usize;
-    for c in start..start + cycles {
-        let r = rng.next_u64();
-        if pending.is_none() && (r >> 32) < valid_thr {
-            pending = Some(next);
-            next += 1;
-            if next == expected.len() {
-                next = 0;
-            }
-        }
-        let reset = c < t.reset_cycles || (c >= mid && c < mid_end);
-        let ce = (r & 0xffff_ffff) < ce_thr;
-        let (ready, o) = cycle(c, reset, ce, pending);
-        let accepted = !reset && ce && pending.is_some() && ready;
-        if o.out_valid && ce {
-            st.compared += 1;
-            if len == 0 || fifo[head] as i64 != o.out {
-                st.mismatches += 1;
-            }
-            if len > 0 {
-                head = (head + 1) % FIFO;
-                len -= 1;
-            }
-        }
-        if reset {
-            st.flushed += len as u64;
-            len = 0;
-        }
-        if accepted {
-            let i = pending.take().expect("in_valid");
-            fifo[(head + len) % FIFO] = expected[i];
-            len += 1;
-            st.accepted += 1;
-        }
-    }
-    st.cycles = cycles;
-    st.in_flight = len as u64;
-    st
 }

@@ -25,8 +25,8 @@
 use super::{DriveStats, Fast, PipeOut};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
-use crate::hw::clock::initiation_interval;
-use crate::models::cycle::Traffic;
+use crate::hw::clock::{Valid, initiation_interval};
+use crate::models::traffic::{Traffic, drive_packed};
 
 /// Ring slots: more than the at most `MAX_LATENCY - 1` tokens before the last register.
 const RING: usize = 64;
@@ -37,10 +37,8 @@ const _: () = assert!(crate::device::design::MAX_LATENCY < RING);
 pub struct TimingPipe {
     fast: Fast,
     depth: usize,
-    /// Valid bit of register `i` at bit `i` (every register of a cut stage counts).
-    valid: u64,
-    /// Valid bits that hold `in_ready` low: the first `ii - 1` registers.
-    busy_mask: u64,
+    /// The valid bits (every register of a cut stage counts).
+    valid: Valid,
     /// Codes of the valid tokens in registers `0..depth - 1`, oldest at `head`.
     ring: [u16; RING],
     head: usize,
@@ -57,8 +55,7 @@ impl TimingPipe {
         TimingPipe {
             fast,
             depth: d.latency(),
-            valid: 0,
-            busy_mask: (1u64 << (ii - 1)) - 1,
+            valid: Valid::new(d.latency(), ii),
             ring: [0; RING],
             head: 0,
             len: 0,
@@ -74,7 +71,7 @@ impl TimingPipe {
     /// `in_ready` during the current cycle.
     #[inline(always)]
     pub fn in_ready(&self) -> bool {
-        self.valid & self.busy_mask == 0
+        self.valid.in_ready()
     }
 
     /// The outputs during the current cycle.
@@ -82,14 +79,14 @@ impl TimingPipe {
     pub fn outputs(&self) -> PipeOut {
         PipeOut {
             in_ready: self.in_ready(),
-            out_valid: self.valid >> (self.depth - 1) & 1 == 1,
+            out_valid: self.valid.last(),
             out: self.last as i64,
         }
     }
 
     /// Register `i`'s valid bit.
     pub fn valid(&self, i: usize) -> bool {
-        self.valid >> i & 1 == 1
+        self.valid.get(i)
     }
 
     /// One clock cycle with the sample `input` on the data ports (its code computed by
@@ -111,32 +108,27 @@ impl TimingPipe {
         let out = self.outputs();
         self.cycle += 1;
         if reset {
-            // The valid bits clear; the data stays, and only the last register's shows.
-            self.valid = 0;
+            // The tokens in flight are killed; the data stays, and only the last
+            // register's shows.
             self.len = 0;
-            return out;
         }
-        if !ce {
-            return out;
-        }
-        let take = in_valid && out.in_ready;
+        let load = self.valid.edge(reset, ce, in_valid);
         if self.depth == 1 {
-            if take {
+            if load & 1 == 1 {
                 self.last = code;
             }
         } else {
-            if self.valid >> (self.depth - 2) & 1 == 1 {
+            if load >> (self.depth - 1) & 1 == 1 {
                 // The oldest token moves into the last register.
                 self.last = self.ring[self.head];
                 self.head = (self.head + 1) % RING;
                 self.len -= 1;
             }
-            if take {
+            if load & 1 == 1 {
                 self.ring[(self.head + self.len) % RING] = code;
                 self.len += 1;
             }
         }
-        self.valid = ((self.valid << 1) | take as u64) & ((1u64 << self.depth) - 1);
         out
     }
 
@@ -156,16 +148,17 @@ impl TimingPipe {
         let mut codes = vec![0u16; samples.len()];
         self.fast.eval_codes(samples, &mut codes);
         if self.depth < 2 {
-            return super::pipe::drive_ports(self.cycle, expected, t, cycles, |_, reset, ce, p| {
+            return drive_packed(self.cycle, expected, t, cycles, |_, reset, ce, p| {
                 let code = p.map_or(0, |i| codes[i]);
                 let ready = self.in_ready();
-                (ready, self.step_code(reset, ce, p.is_some(), code))
+                let o = self.step_code(reset, ce, p.is_some(), code);
+                (ready, (o.out_valid, o.out))
             });
         }
         self.drive_flat(&codes, expected, t, cycles)
     }
 
-    /// [`TimingPipe::drive`]'s clock loop for `depth >= 2`: `drive_ports` and
+    /// [`TimingPipe::drive`]'s clock loop for `depth >= 2`: `traffic::drive_packed` and
     /// [`TimingPipe::step_code`] fused, in blocks of up to 64 cycles. A first pass draws the
     /// block's random numbers (the same stream, in the same order) into two masks, `ce` and
     /// the source's offer; a second runs the clocks from the masks without data-dependent
@@ -175,7 +168,7 @@ impl TimingPipe {
     /// last register at `rh`, the checker the expected code of the next output at `fh`, and
     /// a take writes the slot at the shared tail (every cycle, a slot past the tail when
     /// nothing is taken). A reset empties both, so all three ends meet again at the tail.
-    /// With `drive_ports` and `step_code` in one loop the state did not fit the registers
+    /// With `drive_packed` and `step_code` in one loop the state did not fit the registers
     /// (150 instructions a clock, most of them spills). The reset cycles (the first ones and
     /// the mid-run pulse) run one at a time apart. The same machine, register by register:
     /// tests/fast.rs holds it equal to `FastPipe::drive` (the stats) and to the reference
@@ -187,7 +180,7 @@ impl TimingPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        if self.busy_mask == 0 {
+        if !self.valid.can_stall() {
             self.drive_blocks::<false>(codes, expected, t, cycles)
         } else {
             self.drive_blocks::<true>(codes, expected, t, cycles)
@@ -204,31 +197,18 @@ impl TimingPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        use rand::{Rng, SeedableRng};
+        use rand::Rng;
         const MASK: usize = RING - 1;
         const _: () = assert!(RING.is_power_of_two());
-        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
-        let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
-        let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
-        let (mid, mid_end) = t.mid_reset_at.map_or((u64::MAX, u64::MAX), |m| (m, m + 2));
-        let is_reset = |c: u64| c < t.reset_cycles || (c >= mid && c < mid_end);
-        // The first reset cycle from `c` on (or `u64::MAX`).
-        let next_reset = |c: u64| {
-            if c < t.reset_cycles {
-                c
-            } else if c < mid_end {
-                mid.max(c)
-            } else {
-                u64::MAX
-            }
-        };
+        let mut rng = t.stream();
+        let packed = t.packed();
+        let resets = t.resets();
         let pairs: Vec<u32> = codes
             .iter()
             .zip(expected)
             .map(|(&c, &e)| c as u32 | (e as u32) << 16)
             .collect();
-        let (depth, busy) = (self.depth as u32, self.busy_mask);
-        let keep = (1u64 << depth) - 1;
+        let depth = self.depth as u32;
         // The slots: the model's ring (`rh..tail`, the tokens before the last register)
         // and the checker's FIFO (`fh..tail`, the tokens not yet seen at `out`).
         let mut slots = [0u32; RING];
@@ -236,7 +216,7 @@ impl TimingPipe {
         let mut tail = self.len;
         for (k, s) in slots.iter_mut().take(self.len).enumerate() {
             // What the pipe holds already, with no expected code: the checker's FIFO starts
-            // empty, as `drive_ports`'s does.
+            // empty, as `drive_packed`'s does.
             *s = self.ring[(self.head + k) % RING] as u32;
         }
         let (mut rh, mut fh) = (0usize, tail);
@@ -245,29 +225,29 @@ impl TimingPipe {
         let n = pairs.len();
         let (mut c, end) = (self.cycle, self.cycle + cycles);
         while c < end {
-            if is_reset(c) {
+            if resets.at(c) {
                 // A reset cycle: the outputs are seen, the valid bits clear, nothing moves.
-                let r = rng.next_u64();
-                if !pending && (r >> 32) < valid_thr {
+                let (offer, ce) = packed.draw(rng.next_u64());
+                if !pending && offer {
                     (pending, idx, next) = (true, next, if next + 1 == n { 0 } else { next + 1 });
                 }
-                let ce = (r & 0xffff_ffff) < ce_thr;
-                if (valid >> (depth - 1)) & 1 == 1 && ce {
+                if valid.get(depth as usize - 1) && ce {
                     compared += 1;
                     mismatches += (fh == tail || slots[fh & MASK] >> 16 != last as u32) as u64;
                     fh += (fh != tail) as usize;
                 }
                 flushed += (tail - fh) as u64;
-                (rh, fh, valid) = (tail, tail, 0);
+                (rh, fh) = (tail, tail);
+                valid.edge(true, ce, false);
                 c += 1;
                 continue;
             }
-            let len = (end - c).min(64).min(next_reset(c) - c) as u32;
+            let len = (end - c).min(64).min(resets.next(c) - c) as u32;
             let (mut ce_bits, mut offer_bits) = (0u64, 0u64);
             for i in 0..len {
-                let r = rng.next_u64();
-                offer_bits |= (((r >> 32) < valid_thr) as u64) << i;
-                ce_bits |= (((r & 0xffff_ffff) < ce_thr) as u64) << i;
+                let (offer, ce) = packed.draw(rng.next_u64());
+                offer_bits |= (offer as u64) << i;
+                ce_bits |= (ce as u64) << i;
             }
             for _ in 0..len {
                 let ce = ce_bits & 1 == 1;
@@ -279,24 +259,23 @@ impl TimingPipe {
                 next = if next == n { 0 } else { next };
                 pending |= offer;
                 // The outputs during the cycle, checked against the expected codes.
-                let seen = ce & ((valid >> (depth - 1)) & 1 == 1);
+                let seen = ce & ((valid.bits() >> (depth - 1)) & 1 == 1);
                 let empty = fh == tail;
                 compared += seen as u64;
                 let wrong = empty | (slots[fh & MASK] >> 16 != last as u32);
                 mismatches += (seen & wrong) as u64;
                 fh += (seen & !empty) as usize;
                 // The edge.
-                let ready = !SHARED || valid & busy == 0;
+                let ready = !SHARED || valid.in_ready();
                 let take = ce & pending & ready;
-                let moves = ce & ((valid >> (depth - 2)) & 1 == 1);
+                let load = valid.shift_if(ce, take);
+                let moves = (load >> (depth - 1)) & 1 == 1;
                 let entering = slots[rh & MASK] as u16;
                 last = if moves { entering } else { last };
                 rh += moves as usize;
                 slots[tail & MASK] = pairs[idx];
                 tail += take as usize;
                 accepted += take as u64;
-                let shifted = ((valid << 1) | take as u64) & keep;
-                valid = if ce { shifted } else { valid };
                 pending &= !take;
             }
             c += len as u64;

@@ -269,8 +269,8 @@ pub fn harness_stimulus(d: &Design, ins: &[Input], codes: &[u16], junk: &[Input]
 /// model sees them, one `u64` a cycle (bit 0 `rst`, bit 1 `ce`, bit 2 `in_valid`, bits
 /// 32.. the index of the sample on the data ports: `ins` first, then `junk`), then the
 /// outputs taken (`out` where `out_valid` and `ce`), in order. The traffic is
-/// `drive_ports`'s (the same stream of random numbers; the source holds a sample until it
-/// is taken, by the model's `in_ready`).
+/// `traffic::drive_packed`'s, which also runs the model (the same stream of random
+/// numbers; the source holds a sample until it is taken, by the model's `in_ready`).
 pub fn stream_file(
     d: &Design,
     codes: &[u16],
@@ -279,22 +279,10 @@ pub fn stream_file(
     cycles: u64,
 ) -> Vec<u8> {
     use crate::models::fast::{Fast, TimingPipe};
-    use rand::{Rng, SeedableRng};
     let mut pipe = TimingPipe::new(d, Fast::new(d));
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::SALT);
-    let thr = |p: f64| (p.clamp(0.0, 1.0) * 4_294_967_296.0) as u64;
-    let (ce_thr, valid_thr) = (thr(t.p_ce), thr(t.p_valid));
-    let (mut pending, mut next) = (None, 0usize);
     let mut recs = Vec::with_capacity(cycles as usize);
     let mut outs: Vec<u16> = Vec::new();
-    for c in 0..cycles {
-        let r = rng.next_u64();
-        if pending.is_none() && (r >> 32) < valid_thr {
-            pending = Some(next);
-            next = (next + 1) % codes.len();
-        }
-        let reset = c < t.reset_cycles;
-        let ce = (r & 0xffff_ffff) < ce_thr;
+    crate::models::traffic::drive_packed(0, codes, t, cycles, |c, reset, ce, pending| {
         let ready = pipe.in_ready();
         let code = pending.map_or(0, |i| codes[i]);
         let o = pipe.step_code(reset, ce, pending.is_some(), code);
@@ -303,10 +291,8 @@ pub fn stream_file(
         if o.out_valid && ce {
             outs.push(o.out as u16);
         }
-        if !reset && ce && ready {
-            pending = None;
-        }
-    }
+        (ready, (o.out_valid, o.out))
+    });
     let mut b = Vec::with_capacity(16 + 8 * recs.len() + 2 * outs.len());
     b.extend_from_slice(&(recs.len() as u64).to_le_bytes());
     for r in recs {

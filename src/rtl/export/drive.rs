@@ -227,7 +227,11 @@ pub(super) fn drive<E>(
                 break;
             }
         }
-        let (mismatches, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
+        let (mismatches, compared, flushed) = (
+            driver.check.mismatches,
+            driver.check.compared,
+            driver.check.flushed,
+        );
         let cycles = driver.pipe.pipe.cycle;
         drop(driver);
         let (counts, port_err) = producer

@@ -377,7 +377,11 @@ fn drive_reference(
         wave.sample(&cycle::values(d, &regs, &rec))
             .map_err(io(vcd))?;
     }
-    let (mismatches, compared, flushed) = (driver.mismatches, driver.compared, driver.flushed);
+    let (mismatches, compared, flushed) = (
+        driver.check.mismatches,
+        driver.check.compared,
+        driver.check.flushed,
+    );
     let (cycles, conflicts) = (driver.pipe.cycle, driver.pipe.conflicts);
     drop(driver);
     Ok(Driven {
