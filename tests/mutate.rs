@@ -2,7 +2,8 @@
 //! --coverage`). The CI sample: 30 Yosys mutants of the default configuration's RTL on
 //! the committed `vectors/` (200 random samples and the directed part, 10 674 cycles), its
 //! survivors also run on two larger sets without the directed part, which must expose none
-//! of them. The full runs (`--count 200` on 10 000-sample sets) are docs/vectors.md's
+//! of them; a sample of them run the way before the bank (each mutant's own netlist, in
+//! Icarus) must get the same verdicts. The full runs (`--count 200` on 10 000-sample sets) are docs/vectors.md's
 //! command, not a test. A missing tool (yosys, iverilog, verilator) fails these tests.
 
 use chebrdf::rtl::cosim;
@@ -93,6 +94,32 @@ fn a_sample_of_mutants_on_the_default_set() {
     let table = mutate::table(&r);
     for s in &r.survivors {
         assert!(table.contains(&format!("#{}", s.index)), "{table}");
+    }
+
+    // The bank (every mutant in one netlist, selected by mutsel, built once by Verilator)
+    // gives each mutant the verdict and first failing cycle of the way before it: the
+    // mutant's own netlist, built and run by Icarus. On every survivor and every third
+    // killed mutant.
+    assert_eq!(r.method, "bank");
+    let sample: Vec<usize> = r
+        .mutants
+        .iter()
+        .filter(|m| m.class != Class::Killed || m.index % 3 == 0)
+        .map(|m| m.index)
+        .collect();
+    assert!(sample.len() >= 10, "{sample:?}");
+    let mut own = opts.clone();
+    own.per_mutant = true;
+    own.sim = cosim::Simulator::Icarus;
+    let got = mutate::kills(&vectors(), &own, &sample).expect("the mutants' own netlists");
+    for (&k, g) in sample.iter().zip(&got) {
+        let m = &r.mutants[k];
+        let bank = if m.class == Class::Killed {
+            m.cycle
+        } else {
+            None
+        };
+        assert_eq!(*g, bank, "mutant #{k} ({}): own netlist vs bank", m.command);
     }
 }
 

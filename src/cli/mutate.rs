@@ -18,10 +18,14 @@ pub struct MutateArgs {
     /// Seed of the sampling (`mutate -list -seed`).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// The simulator of the mutants: icarus (about a second to build each) or verilator
-    /// (about half a minute).
-    #[arg(long, default_value = "icarus")]
+    /// The simulator of the mutants: verilator or icarus. All mutants are in one netlist
+    /// (Yosys `mutate -ctrl`, as MCY does), built once; each mutant is a run of it.
+    #[arg(long, default_value = "verilator")]
     pub sim: chebrdf::rtl::cosim::Simulator,
+    /// Build each mutant's own netlist instead of the one netlist of all (the slower way,
+    /// about a second of Icarus or half a minute of Verilator per mutant).
+    #[arg(long)]
+    pub per_mutant: bool,
     /// The RTL directory [default: the crate's rtl_model/].
     #[arg(long, value_name = "DIR")]
     pub rtl: Option<PathBuf>,
@@ -51,6 +55,7 @@ pub fn run(a: MutateArgs) -> Result<()> {
     opts.count = a.count;
     opts.seed = a.seed;
     opts.sim = a.sim;
+    opts.per_mutant = a.per_mutant;
     opts.expose = a.expose;
     opts.prove_timeout = Duration::from_secs(a.prove_timeout);
     opts.prove_steps = a.prove_steps;

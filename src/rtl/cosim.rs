@@ -220,6 +220,10 @@ pub struct BuildFlags {
     pub coverage: bool,
     /// `NAME=VALUE` macro definitions (`-D`).
     pub defines: Vec<String>,
+    /// Verilator: the sources include a netlist written by Yosys, whose width and
+    /// combinational-loop warnings (a vector assigned in pieces) are not the RTL's; they are
+    /// not fatal there.
+    pub netlist: bool,
 }
 
 /// Builds the testbench `tb` around a netlist already elaborated for the configuration of
@@ -235,6 +239,7 @@ pub fn build_netlist(
     let sources = [absolute(tb)?, absolute(netlist)?];
     let flags = BuildFlags {
         defines: vec![format!("CHEBRDF_NETLIST={top}")],
+        netlist: true,
         ..BuildFlags::default()
     };
     build_sources(sim, &sources, vectors, &flags)
@@ -285,6 +290,9 @@ pub fn build_sources(
             }
             if flags.coverage {
                 c.args(["--coverage-line", "--coverage-toggle"]);
+            }
+            if flags.netlist {
+                c.args(["-Wno-fatal", "-Wno-lint", "-Wno-UNOPTFLAT"]);
             }
             for d in &flags.defines {
                 c.arg(format!("-D{d}"));

@@ -71,7 +71,14 @@ pub fn regression(
         &full_dir,
     )?;
     let (samples, random) = all_samples(d, opts)?;
-    let report = mutate::run(&full_dir, mopts)?;
+    // Only the kills matter here: no proofs of the survivors.
+    let report = mutate::run(
+        &full_dir,
+        &mutate::Options {
+            prove: false,
+            ..mopts.clone()
+        },
+    )?;
     let killed: Vec<(usize, u64)> = report
         .mutants
         .iter()

@@ -1,26 +1,32 @@
 //! Mutation testing of a vector set: how many small bugs in the reference RTL the set
 //! catches. Yosys's `mutate` pass (the one YosysHQ's MCY is built on) makes N mutants of
-//! the RTL elaborated for the set's configuration; each runs through the project's
-//! testbench (`tb_brdf.v`, as `chebrdf cosim`) on all cores; every survivor is then put to
-//! an equivalence proof of its mutated module and, if it has none, to further vector sets.
+//! the RTL elaborated for the set's configuration; as in MCY they all go into one netlist,
+//! the bank, where the control input `mutsel` selects one (`bank`), so the testbench
+//! (`tb_brdf.v`, as `chebrdf cosim`) is built once and each mutant is one run of it on all
+//! cores, ended at its first mismatch; every survivor is then put to an equivalence proof
+//! of its mutated module and, if it has none, to further vector sets.
 //!
 //! ```text
 //!   DIR/params.vh --yosys: chparam, prep--> design.il --mutate -list N -seed S--> mutations
-//!        |                                                    |  (one netlist each)
+//!        |                                                    |
 //!        v                                                    v
-//!   tb_brdf.v + mutant_k.v --iverilog | verilator--> run on DIR --> killed | survived
+//!   tb_brdf.v + bank.v (mutate -ctrl) --verilator | iverilog, once--> +mutsel=k on DIR
+//!        --> killed | survived  (+mutsel=0, the original, must pass)
 //!   survived --miter -equiv of the module, sat -tempinduct--> equivalent | differs | unknown
 //!   not equivalent --run on each --expose set--> exposed (set, cycle) | undecided
 //! ```
 //!
 //! A mutant whose netlist, as written or flattened and optimised by Yosys, is byte for byte
-//! the original's (a constant written over the same constant, an unused port) is a no-op.
+//! the original's (a constant written over the same constant, an unused port) is a no-op;
+//! each mutant's own netlist is written for that (and for `per_mutant`, the way before the
+//! bank: one build per mutant and run).
 //! The proof is of the mutated module alone, for every input and, with registers, every
 //! cycle from power-up (the module's parameters are the configuration's): a proof is sound
 //! for the whole unit, but a module that differs for some input may still be equivalent in
 //! the unit, where that input never comes; such a survivor that no set exposes is
 //! undecided, listed with why. `report` has the figures, the table and the JSON.
 
+mod bank;
 mod report;
 mod yosys;
 
@@ -89,6 +95,12 @@ pub struct Options {
     /// Induction depth of each proof (at least the module's register depth).
     pub prove_steps: usize,
     pub progress: bool,
+    /// Put survivors to the proofs and the further sets (`export --regression`, which needs
+    /// only the kills, does not).
+    pub prove: bool,
+    /// Build each mutant's own netlist for each run (the way before the bank: slower, kept
+    /// to check the bank against).
+    pub per_mutant: bool,
 }
 
 impl Options {
@@ -98,11 +110,13 @@ impl Options {
             count: 200,
             seed: 1,
             rtl,
-            sim: Simulator::Icarus,
+            sim: Simulator::Verilator,
             expose: Vec::new(),
             prove_timeout: Duration::from_secs(60),
             prove_steps: 12,
             progress: false,
+            per_mutant: false,
+            prove: true,
         }
     }
 }
@@ -126,22 +140,76 @@ fn configuration(rtl: &Path, vectors: &Path) -> Result<Vec<(String, i64)>> {
         .collect())
 }
 
-/// Runs the testbench around `netlist` on `vectors`: `None` if it passes, else the first
-/// mismatching cycle.
-fn simulate(
-    sim: Simulator,
-    tb: &Path,
-    netlist: &Path,
-    top: &str,
-    vectors: &Path,
-) -> Result<Option<u64>> {
-    let b = cosim::build_netlist(sim, tb, netlist, top, vectors)?;
-    let v = b.run_with(vectors, None, &["stop_on_mismatch"])?;
-    Ok(if v.pass {
+/// The verdict of one run: `None` if it passes, else the first mismatching cycle.
+fn first_failure(v: cosim::Verdict) -> Option<u64> {
+    if v.pass {
         None
     } else {
         Some(v.first_mismatch.unwrap_or(0))
-    })
+    }
+}
+
+/// The testbench around the mutants for one vector set: the bank built once, or (with
+/// `per_mutant`) a build of each mutant's own netlist per run.
+struct Bench<'a> {
+    e: &'a yosys::Elaborated,
+    sim: Simulator,
+    tb: PathBuf,
+    vectors: PathBuf,
+    bank: Option<cosim::Build>,
+}
+
+impl<'a> Bench<'a> {
+    fn new(e: &'a yosys::Elaborated, opts: &Options, tb: &Path, vectors: &Path) -> Result<Self> {
+        let bank = match opts.per_mutant {
+            true => None,
+            false => Some(cosim::build_netlist(
+                opts.sim,
+                tb,
+                &bank::path(e),
+                bank::WRAPPER,
+                vectors,
+            )?),
+        };
+        Ok(Bench {
+            e,
+            sim: opts.sim,
+            tb: tb.to_path_buf(),
+            vectors: vectors.to_path_buf(),
+            bank,
+        })
+    }
+
+    /// Runs mutant `k` (the original for `None`), ending at its first mismatch.
+    fn run(&self, k: Option<usize>) -> Result<Option<u64>> {
+        let v = match &self.bank {
+            Some(b) => {
+                let sel = format!("mutsel={}", k.map_or(0, bank::select));
+                b.run_with(&self.vectors, None, &["stop_on_mismatch", &sel])?
+            }
+            None => {
+                let netlist = match k {
+                    Some(k) => yosys::mutant_path(self.e, k),
+                    None => self.e.original.clone(),
+                };
+                let b =
+                    cosim::build_netlist(self.sim, &self.tb, &netlist, self.e.top, &self.vectors)?;
+                b.run_with(&self.vectors, None, &["stop_on_mismatch"])?
+            }
+        };
+        Ok(first_failure(v))
+    }
+
+    /// The unmutated design must pass the set, or no verdict on a mutant means anything.
+    fn check_original(&self) -> Result<()> {
+        match self.run(None)? {
+            None => Ok(()),
+            Some(c) => Err(MutateError::OriginalFails(
+                self.vectors.clone(),
+                format!("first mismatch at cycle {c}"),
+            )),
+        }
+    }
 }
 
 /// What the proof and the further sets made of survivor `k`.
@@ -152,6 +220,33 @@ struct Settled {
     /// The set that exposes it and the first failing cycle there.
     hit: Option<(String, u64)>,
     secs: f64,
+}
+
+/// The elaborated design of the set `vectors`, its mutations, and their netlists (one per
+/// mutant; and the bank unless `per_mutant`).
+fn prepare(
+    rtl: &Path,
+    vectors: &Path,
+    work: &Path,
+    opts: &Options,
+) -> Result<(yosys::Elaborated, Vec<Mutation>)> {
+    let e = yosys::elaborate(rtl, vectors, work)?;
+    let mutations: Vec<Mutation> = yosys::list(&e, opts.count, opts.seed)?
+        .into_iter()
+        .filter(|m| m.mode != "none")
+        .collect();
+    yosys::write_mutants(&e, &mutations)?;
+    if !opts.per_mutant {
+        bank::write(&e, &mutations)?;
+    }
+    Ok((e, mutations))
+}
+
+fn work_dir() -> Result<tempfile::TempDir> {
+    tempfile::Builder::new()
+        .prefix("chebrdf-mutate-")
+        .tempdir()
+        .map_err(io(Path::new("temporary work directory")))
 }
 
 /// Mutates the RTL for the configuration of the set `vectors` and runs every mutant on it.
@@ -173,26 +268,10 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
         }
         expose.push(set);
     }
-    let work = tempfile::Builder::new()
-        .prefix("chebrdf-mutate-")
-        .tempdir()
-        .map_err(io(Path::new("temporary work directory")))?;
-    let e = yosys::elaborate(&rtl, &vectors, work.path())?;
-
-    // The unmutated netlist must pass, or no verdict on a mutant means anything.
-    for set in std::iter::once(&vectors).chain(&expose) {
-        if let Some(c) = simulate(opts.sim, &tb, &e.original, e.top, set)? {
-            return Err(MutateError::OriginalFails(
-                set.clone(),
-                format!("first mismatch at cycle {c}"),
-            ));
-        }
-    }
-    let mutations: Vec<Mutation> = yosys::list(&e, opts.count, opts.seed)?
-        .into_iter()
-        .filter(|m| m.mode != "none")
-        .collect();
-    yosys::write_mutants(&e, &mutations)?;
+    let work = work_dir()?;
+    let (e, mutations) = prepare(&rtl, &vectors, work.path(), opts)?;
+    let bench = Bench::new(&e, opts, &tb, &vectors)?;
+    bench.check_original()?;
     let original = std::fs::read(&e.original).map_err(io(&e.original))?;
     let original_flat = yosys::write_flat(&e, None, None)?;
     let original_flat = std::fs::read(&original_flat).map_err(io(&original_flat))?;
@@ -210,7 +289,7 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
             if text == original {
                 r.class = Class::NoOp;
                 r.why = Some("the mutated netlist is the original's".into());
-            } else if let Some(c) = simulate(opts.sim, &tb, &path, e.top, &vectors)? {
+            } else if let Some(c) = bench.run(Some(k))? {
                 r.class = Class::Killed;
                 r.cycle = Some(c);
             } else {
@@ -234,54 +313,79 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
     let t_prove = Instant::now();
     let survivors: Vec<usize> = results
         .iter()
-        .filter(|r| r.class == Class::Survived)
+        .filter(|r| r.class == Class::Survived && opts.prove)
         .map(|r| r.index)
         .collect();
+    for r in results.iter_mut().filter(|r| r.class == Class::Survived) {
+        r.class = Class::Undecided;
+        r.why = Some("not put to a proof (only the kills were asked for)".into());
+    }
     let bar = crate::io::progress::bar(opts.progress, survivors.len() as u64, "survivors", false);
-    let settled: Vec<Settled> = survivors
+    let proofs: Vec<(usize, Proof, f64)> = survivors
         .par_iter()
         .map(|&k| -> Result<_> {
-            let m = &mutations[k];
-            let (proof, secs) = yosys::prove(&e, k, m, opts.prove_steps, opts.prove_timeout)?;
-            let out = if proof == Proof::Equivalent {
-                Settled {
-                    k,
-                    class: Class::Equivalent,
-                    why: "its module is proven equivalent (miter, sat -tempinduct)".into(),
-                    hit: None,
-                    secs,
-                }
-            } else {
-                let path = yosys::mutant_path(&e, k);
-                let mut hit = None;
-                for set in &expose {
-                    if let Some(c) = simulate(opts.sim, &tb, &path, e.top, set)? {
-                        hit = Some((set.display().to_string(), c));
-                        break;
-                    }
-                }
-                let why = match proof {
-                    Proof::Differs => "the module differs from the original for some input (SAT), which the unit may never give it",
-                    _ => "no proof within the time and induction depth",
-                };
-                let class = if hit.is_some() {
-                    Class::Exposed
-                } else {
-                    Class::Undecided
-                };
-                Settled {
-                    k,
-                    class,
-                    why: why.into(),
-                    hit,
-                    secs,
-                }
-            };
+            let (proof, secs) =
+                yosys::prove(&e, k, &mutations[k], opts.prove_steps, opts.prove_timeout)?;
             bar.inc(1);
-            Ok(out)
+            Ok((k, proof, secs))
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
+    let open: Vec<usize> = proofs
+        .iter()
+        .filter(|(_, p, _)| *p != Proof::Equivalent)
+        .map(|(k, _, _)| *k)
+        .collect();
+    // Each further set's bench is built only if a survivor is left for it.
+    let mut hits: Vec<Option<(String, u64)>> = vec![None; mutations.len()];
+    for set in &expose {
+        let left: Vec<usize> = open
+            .iter()
+            .copied()
+            .filter(|&k| hits[k].is_none())
+            .collect();
+        if left.is_empty() {
+            break;
+        }
+        let b = Bench::new(&e, opts, &tb, set)?;
+        b.check_original()?;
+        let got = left
+            .par_iter()
+            .map(|&k| b.run(Some(k)))
+            .collect::<Result<Vec<_>>>()?;
+        for (&k, c) in left.iter().zip(got) {
+            hits[k] = c.map(|c| (set.display().to_string(), c));
+        }
+    }
+    let settled = proofs.into_iter().map(|(k, proof, secs)| {
+        let hit = hits[k].take();
+        let (class, why) = match (&proof, &hit) {
+            (Proof::Equivalent, _) => (
+                Class::Equivalent,
+                "its module is proven equivalent (miter, sat -tempinduct)",
+            ),
+            (p, h) => (
+                if h.is_some() {
+                    Class::Exposed
+                } else {
+                    Class::Undecided
+                },
+                match p {
+                    Proof::Differs => {
+                        "the module differs from the original for some input (SAT), which the unit may never give it"
+                    }
+                    _ => "no proof within the time and induction depth",
+                },
+            ),
+        };
+        Settled {
+            k,
+            class,
+            why: why.into(),
+            hit,
+            secs,
+        }
+    });
     for st in settled {
         let r = &mut results[st.k];
         r.class = st.class;
@@ -310,27 +414,15 @@ pub fn kills(vectors: &Path, opts: &Options, which: &[usize]) -> Result<Vec<Opti
     let rtl = std::fs::canonicalize(&opts.rtl).map_err(io(&opts.rtl))?;
     let vectors = std::fs::canonicalize(vectors).map_err(io(vectors))?;
     let tb = rtl.join("tb_brdf.v");
-    let work = tempfile::Builder::new()
-        .prefix("chebrdf-mutate-")
-        .tempdir()
-        .map_err(io(Path::new("temporary work directory")))?;
-    let e = yosys::elaborate(&rtl, &vectors, work.path())?;
-    if let Some(c) = simulate(opts.sim, &tb, &e.original, e.top, &vectors)? {
-        return Err(MutateError::OriginalFails(
-            vectors.clone(),
-            format!("first mismatch at cycle {c}"),
-        ));
-    }
-    let mutations: Vec<Mutation> = yosys::list(&e, opts.count, opts.seed)?
-        .into_iter()
-        .filter(|m| m.mode != "none")
-        .collect();
-    yosys::write_mutants(&e, &mutations)?;
+    let work = work_dir()?;
+    let (e, _) = prepare(&rtl, &vectors, work.path(), opts)?;
+    let bench = Bench::new(&e, opts, &tb, &vectors)?;
+    bench.check_original()?;
     let bar = crate::io::progress::bar(opts.progress, which.len() as u64, "mutants", false);
     let out = which
         .par_iter()
         .map(|&k| {
-            let r = simulate(opts.sim, &tb, &yosys::mutant_path(&e, k), e.top, &vectors);
+            let r = bench.run(Some(k));
             bar.inc(1);
             r
         })

@@ -103,6 +103,8 @@ pub struct Report {
     pub vectors: String,
     pub top: String,
     pub simulator: String,
+    /// `bank` (every mutant in one netlist, built once) or `per-mutant` (a build each).
+    pub method: String,
     pub seed: u64,
     pub count: usize,
     pub expose: Vec<String>,
@@ -157,6 +159,12 @@ impl Report {
             vectors: vectors.display().to_string(),
             top: top.to_string(),
             simulator: opts.sim.name().to_string(),
+            method: if opts.per_mutant {
+                "per-mutant"
+            } else {
+                "bank"
+            }
+            .to_string(),
             seed: opts.seed,
             count: mutants.len(),
             expose: opts
@@ -196,10 +204,11 @@ fn pct(x: f64) -> String {
 /// The readable report: one row per module and the total, then every survivor.
 pub fn table(r: &Report) -> String {
     let mut s = format!(
-        "{} mutants of {} ({}, seed {}) on {}: {} killed ({}), score {} of those not equivalent; {:.0} s\n\n",
+        "{} mutants of {} ({}, {}, seed {}) on {}: {} killed ({}), score {} of those not equivalent; {:.0} s\n\n",
         r.count,
         r.top,
         r.simulator,
+        r.method,
         r.seed,
         r.vectors,
         r.total.killed,

@@ -49,6 +49,18 @@ fn yosys(work: &Path, script: &str, name: &str) -> Result<(bool, String)> {
     yosys_limited(work, script, name, None)
 }
 
+/// [`yosys`], a failure being the error of `step` (with the log's last lines).
+pub(super) fn run(work: &Path, script: &str, name: &str, step: &'static str) -> Result<String> {
+    let (ok, log) = yosys(work, script, name)?;
+    if !ok {
+        return Err(MutateError::Yosys {
+            step,
+            log: tail(&log),
+        });
+    }
+    Ok(log)
+}
+
 /// The most memory one proof may take (kB): the whole unit's miter can grow past a few GB.
 const PROOF_MEMORY_KB: u64 = 2_000_000;
 
@@ -169,13 +181,7 @@ pub fn elaborate(rtl: &Path, vectors: &Path, work: &Path) -> Result<Elaborated> 
          write_verilog -noattr original.v\n",
         files = files.join(" "),
     );
-    let (ok, log) = yosys(work, &script, "elaborate")?;
-    if !ok {
-        return Err(MutateError::Yosys {
-            step: "elaboration",
-            log: tail(&log),
-        });
-    }
+    run(work, &script, "elaborate", "elaboration")?;
     Ok(Elaborated {
         top,
         work: work.to_path_buf(),
@@ -235,13 +241,7 @@ pub fn list(e: &Elaborated, count: usize, seed: u64) -> Result<Vec<Mutation>> {
          mutate -list {} -seed {seed} -none -cfg pick_cover_prcnt 0 -o mutations.txt\n",
         count + 1
     );
-    let (ok, log) = yosys(&e.work, &script, "list")?;
-    if !ok {
-        return Err(MutateError::Yosys {
-            step: "mutate -list",
-            log: tail(&log),
-        });
-    }
+    run(&e.work, &script, "list", "mutate -list")?;
     let path = e.work.join("mutations.txt");
     let text = std::fs::read_to_string(&path).map_err(io(&path))?;
     Ok(text.lines().filter_map(parse_mutation).collect())
@@ -273,13 +273,7 @@ pub fn write_mutants(e: &Elaborated, ms: &[Mutation]) -> Result<()> {
             m.command
         );
     }
-    let (ok, log) = yosys(&e.work, &script, "mutants")?;
-    if !ok {
-        return Err(MutateError::Yosys {
-            step: "writing the mutants",
-            log: tail(&log),
-        });
-    }
+    run(&e.work, &script, "mutants", "writing the mutants")?;
     Ok(())
 }
 
@@ -297,13 +291,7 @@ pub fn write_flat(e: &Elaborated, k: Option<usize>, m: Option<&Mutation>) -> Res
     let cmd = m.map(|m| m.command.as_str()).unwrap_or("");
     let script = format!("read_rtlil design.il\n{cmd}\n{FLAT} {name}\n");
     let stem = name.trim_end_matches(".v").replace('.', "_");
-    let (ok, log) = yosys(&e.work, &script, &stem)?;
-    if !ok {
-        return Err(MutateError::Yosys {
-            step: "flattening a mutant",
-            log: tail(&log),
-        });
-    }
+    run(&e.work, &script, &stem, "flattening a mutant")?;
     Ok(path)
 }
 
@@ -363,13 +351,7 @@ pub fn prove(
 /// `mutate::constant_bits`), as `dut.NAME[BIT]` (`dut.NAME` for one-bit wires).
 pub fn constant_bits(e: &Elaborated) -> Result<std::collections::BTreeSet<String>> {
     let script = "read_rtlil design.il\nflatten\nopt -full\nwrite_json constants.json\n";
-    let (ok, log) = yosys(&e.work, script, "constants")?;
-    if !ok {
-        return Err(MutateError::Yosys {
-            step: "constant propagation",
-            log: tail(&log),
-        });
-    }
+    run(&e.work, script, "constants", "constant propagation")?;
     let path = e.work.join("constants.json");
     let text = std::fs::read_to_string(&path).map_err(io(&path))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|err| MutateError::Yosys {
