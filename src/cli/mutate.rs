@@ -37,6 +37,11 @@ pub struct MutateArgs {
     /// Seconds for each survivor's equivalence proof.
     #[arg(long, default_value_t = 60)]
     pub prove_timeout: u64,
+    /// Seconds for the proof of each survivor inside the whole unit (the flattened mutated
+    /// unit against the original, from power-up), made when its module's proof and the
+    /// --expose sets leave it open; 0: none.
+    #[arg(long, default_value_t = 0)]
+    pub prove_unit: u64,
     /// Induction depth of each proof, in cycles.
     #[arg(long, default_value_t = 12)]
     pub prove_steps: usize,
@@ -59,6 +64,7 @@ pub fn run(a: MutateArgs) -> Result<()> {
     opts.expose = a.expose;
     opts.prove_timeout = Duration::from_secs(a.prove_timeout);
     opts.prove_steps = a.prove_steps;
+    opts.prove_unit = Duration::from_secs(a.prove_unit);
     opts.progress = std::io::stderr().is_terminal();
     let report = mutate::run(&a.dir, &opts)?;
     if a.json {

@@ -31,7 +31,7 @@ mod report;
 mod yosys;
 
 pub use report::{Class, ModuleRow, MutantResult, Report, table};
-pub use yosys::{Mutation, Proof, parameter_names, params_vh_values, parse_mutation};
+pub use yosys::{Mutation, Proof, UnitProof, parameter_names, params_vh_values, parse_mutation};
 
 use crate::rtl::cosim::{self, CosimError, Simulator};
 use rayon::prelude::*;
@@ -95,6 +95,9 @@ pub struct Options {
     /// Induction depth of each proof (at least the module's register depth).
     pub prove_steps: usize,
     pub progress: bool,
+    /// Time for the proof of a survivor inside the whole unit (zero: none), made when its
+    /// module's proof and the further sets leave it open.
+    pub prove_unit: Duration,
     /// Put survivors to the proofs and the further sets (`export --regression`, which needs
     /// only the kills, does not).
     pub prove: bool,
@@ -117,6 +120,7 @@ impl Options {
             progress: false,
             per_mutant: false,
             prove: true,
+            prove_unit: Duration::ZERO,
         }
     }
 }
@@ -220,6 +224,68 @@ struct Settled {
     /// The set that exposes it and the first failing cycle there.
     hit: Option<(String, u64)>,
     secs: f64,
+}
+
+/// The class of survivor `k` from its module's proof, the further sets' runs and the proof
+/// inside the whole unit (if made).
+fn settle(
+    k: usize,
+    proof: &Proof,
+    secs: f64,
+    hit: Option<(String, u64)>,
+    unit: Option<(UnitProof, f64)>,
+    opts: &Options,
+) -> Settled {
+    let module_why = match proof {
+        Proof::Equivalent => "its module is proven equivalent (miter, sat -tempinduct)",
+        Proof::Differs => {
+            "the module differs from the original for some input (SAT), which the unit may never give it"
+        }
+        Proof::Unknown => "no proof of the module within the time and induction depth",
+    };
+    let mut out = Settled {
+        k,
+        class: Class::Undecided,
+        why: module_why.to_string(),
+        hit,
+        secs,
+    };
+    if *proof == Proof::Equivalent {
+        out.class = Class::Equivalent;
+        return out;
+    }
+    if out.hit.is_some() {
+        out.class = Class::Exposed;
+        return out;
+    }
+    let Some((u, unit_secs)) = unit else {
+        return out;
+    };
+    out.secs += unit_secs;
+    match u {
+        UnitProof::Equivalent => {
+            out.class = Class::Equivalent;
+            out.why = format!(
+                "{module_why}; proven equivalent inside the whole unit (the flattened unit at the configuration's parameters and tables, miter, sat -tempinduct)"
+            );
+        }
+        UnitProof::Exposed(c, trace) => {
+            out.class = Class::Exposed;
+            out.hit = Some(("sat: the whole unit from power-up".into(), c as u64));
+            out.why = format!(
+                "{module_why}; inside the whole unit an input sequence from power-up tells it apart at cycle {c} (SAT): {}",
+                trace.join(", ")
+            );
+        }
+        UnitProof::Clean(n) => {
+            out.why = format!(
+                "{module_why}; inside the whole unit no input sequence tells it apart in the first {n} cycles from power-up (SAT), and no induction closed within {} steps and {} s",
+                opts.prove_steps,
+                opts.prove_unit.as_secs()
+            );
+        }
+    }
+    out
 }
 
 /// The elaborated design of the set `vectors`, its mutations, and their netlists (one per
@@ -357,35 +423,30 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
             hits[k] = c.map(|c| (set.display().to_string(), c));
         }
     }
-    let settled = proofs.into_iter().map(|(k, proof, secs)| {
-        let hit = hits[k].take();
-        let (class, why) = match (&proof, &hit) {
-            (Proof::Equivalent, _) => (
-                Class::Equivalent,
-                "its module is proven equivalent (miter, sat -tempinduct)",
-            ),
-            (p, h) => (
-                if h.is_some() {
-                    Class::Exposed
-                } else {
-                    Class::Undecided
-                },
-                match p {
-                    Proof::Differs => {
-                        "the module differs from the original for some input (SAT), which the unit may never give it"
-                    }
-                    _ => "no proof within the time and induction depth",
-                },
-            ),
-        };
-        Settled {
-            k,
-            class,
-            why: why.into(),
-            hit,
-            secs,
-        }
-    });
+    // Left: the proof inside the whole unit, if asked for.
+    let left: Vec<usize> = open
+        .iter()
+        .copied()
+        .filter(|&k| hits[k].is_none() && !opts.prove_unit.is_zero())
+        .collect();
+    let bar = crate::io::progress::bar(opts.progress, left.len() as u64, "whole unit", false);
+    let units: Vec<(usize, UnitProof, f64)> = left
+        .par_iter()
+        .map(|&k| -> Result<_> {
+            let (p, secs) =
+                yosys::prove_unit(&e, k, &mutations[k], opts.prove_steps, opts.prove_unit)?;
+            bar.inc(1);
+            Ok((k, p, secs))
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let mut unit: Vec<Option<(UnitProof, f64)>> = vec![None; mutations.len()];
+    for (k, p, secs) in units {
+        unit[k] = Some((p, secs));
+    }
+    let settled = proofs
+        .into_iter()
+        .map(|(k, proof, secs)| settle(k, &proof, secs, hits[k].take(), unit[k].take(), opts));
     for st in settled {
         let r = &mut results[st.k];
         r.class = st.class;

@@ -347,6 +347,79 @@ pub fn prove(
     Ok((proof, start.elapsed().as_secs_f64()))
 }
 
+/// What the proof of a mutant inside the whole unit gave.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UnitProof {
+    /// The flattened mutated unit equals the original for every input sequence from
+    /// power-up (temporal induction closed).
+    Equivalent,
+    /// An input sequence from power-up tells them apart at this cycle (the base case):
+    /// the sequence, one `cycle port value` a line, as SAT found it.
+    Exposed(usize, Vec<String>),
+    /// No difference in the first this many cycles from power-up; the induction did not
+    /// close within the steps and the time.
+    Clean(usize),
+}
+
+/// Proves `m` inside the whole unit: the mutated unit, flattened with the configuration's
+/// parameters and tables, against the original (a miter whose identical logic Yosys
+/// merges), `sat -tempinduct` from power-up with all registers zero (as `brdf_unit` powers
+/// up), within `timeout`. Unlike the module's proof, a base case that fails here is a
+/// real input sequence of the unit.
+pub fn prove_unit(
+    e: &Elaborated,
+    k: usize,
+    m: &Mutation,
+    steps: usize,
+    timeout: Duration,
+) -> Result<(UnitProof, f64)> {
+    let start = Instant::now();
+    let secs = timeout.as_secs().max(1);
+    let top = e.top;
+    let script = format!(
+        "read_rtlil design.il
+         {cmd}
+         flatten
+         rename {top} chebrdf_mutant
+         design -stash mutant
+         read_rtlil design.il
+         flatten
+         rename {top} chebrdf_gold
+         design -copy-from mutant -as chebrdf_mutant chebrdf_mutant
+         miter -equiv -flatten -make_assert -ignore_gold_x chebrdf_gold chebrdf_mutant chebrdf_miter
+         hierarchy -top chebrdf_miter
+         memory_map
+         opt -fast
+         sat -prove-asserts -set-init-zero -tempinduct -seq 1 -maxsteps {steps} -timeout {secs} -show-inputs chebrdf_miter
+",
+        cmd = m.command,
+    );
+    let limit = timeout + Duration::from_secs(60);
+    let (_, log) = yosys_limited(&e.work, &script, &format!("unit_{k:04}"), Some(limit))?;
+    let clean = log.matches("Induction step failed").count();
+    let proof = if log.contains("Induction step proven: SUCCESS!") {
+        UnitProof::Equivalent
+    } else if log.contains("model found for base case") {
+        UnitProof::Exposed(clean + 1, counterexample(&log))
+    } else {
+        UnitProof::Clean(clean)
+    };
+    Ok((proof, start.elapsed().as_secs_f64()))
+}
+
+/// The input lines of the model `sat -show-inputs` printed (`  STEP \in_x  DEC  HEX  BIN`),
+/// as `STEP in_x DEC`.
+fn counterexample(log: &str) -> Vec<String> {
+    log.lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            let step: usize = w.first()?.parse().ok()?;
+            let name = w.get(1)?.strip_prefix('\\')?;
+            Some(format!("{step} {name} {}", w.get(2)?))
+        })
+        .collect()
+}
+
 /// The flattened design's wire bits that are constants after `opt -full` (see
 /// `mutate::constant_bits`), as `dut.NAME[BIT]` (`dut.NAME` for one-bit wires).
 pub fn constant_bits(e: &Elaborated) -> Result<std::collections::BTreeSet<String>> {
