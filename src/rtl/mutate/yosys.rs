@@ -114,6 +114,11 @@ pub fn parameter_names(src: &str) -> Vec<String> {
         .map(|rest| {
             let rest = rest.trim_start();
             let rest = rest.strip_prefix("integer ").unwrap_or(rest).trim_start();
+            // A ranged one (`parameter [31:0] CUT_DOT = 0`, the pipeline cuts).
+            let rest = match rest.strip_prefix('[') {
+                Some(r) => r.split_once(']').map_or(r, |(_, after)| after).trim_start(),
+                None => rest,
+            };
             rest.chars()
                 .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
                 .collect::<String>()
@@ -476,8 +481,8 @@ mod tests {
 
     #[test]
     fn parameters_and_values_parse() {
-        let src = "module m #(\n    parameter integer N_MAX = 1000,\n    parameter ROM_FILE = \"rom.hex\",\n  parameter integer W_N=10\n) ();\nlocalparam integer X = 1;";
-        assert_eq!(parameter_names(src), ["N_MAX", "ROM_FILE", "W_N"]);
+        let src = "module m #(\n    parameter integer N_MAX = 1000,\n    parameter ROM_FILE = \"rom.hex\",\n  parameter integer W_N=10,\n    parameter [31:0] CUT_DOT = 0,\n) ();\nlocalparam integer X = 1;";
+        assert_eq!(parameter_names(src), ["N_MAX", "ROM_FILE", "W_N", "CUT_DOT"]);
         let vh = "localparam integer N_MAX            =       1000;  // x\nlocalparam integer K = -3;\n`define CHEBRDF_CUTS\n";
         assert_eq!(
             params_vh_values(vh),
