@@ -360,8 +360,14 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
                 r.cycle = Some(c);
             } else {
                 // Only a survivor is worth flattening (a second or two of Yosys each).
-                let flat = yosys::write_flat(&e, Some(k), Some(m))?;
-                if std::fs::read(&flat).map_err(io(&flat))? == original_flat {
+                // A mutant Yosys cannot optimise (a register tied to a constant against
+                // its power-up value: conflicting init values) is no no-op.
+                let flat = match yosys::write_flat(&e, Some(k), Some(m)) {
+                    Ok(flat) => std::fs::read(&flat).map_err(io(&flat))?,
+                    Err(MutateError::Yosys { .. }) => Vec::new(),
+                    Err(err) => return Err(err),
+                };
+                if flat == original_flat {
                     r.class = Class::NoOp;
                     r.why = Some(
                         "flattened and optimised, the mutated netlist is the original's".into(),

@@ -482,7 +482,10 @@ mod tests {
     #[test]
     fn parameters_and_values_parse() {
         let src = "module m #(\n    parameter integer N_MAX = 1000,\n    parameter ROM_FILE = \"rom.hex\",\n  parameter integer W_N=10,\n    parameter [31:0] CUT_DOT = 0,\n) ();\nlocalparam integer X = 1;";
-        assert_eq!(parameter_names(src), ["N_MAX", "ROM_FILE", "W_N", "CUT_DOT"]);
+        assert_eq!(
+            parameter_names(src),
+            ["N_MAX", "ROM_FILE", "W_N", "CUT_DOT"]
+        );
         let vh = "localparam integer N_MAX            =       1000;  // x\nlocalparam integer K = -3;\n`define CHEBRDF_CUTS\n";
         assert_eq!(
             params_vh_values(vh),
