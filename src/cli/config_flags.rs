@@ -4,7 +4,7 @@
 use super::input_flags::InputArgs;
 use anyhow::{Context, Result, bail};
 use chebrdf::device::coeffs::Source;
-use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, Unit};
+use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, Point, Unit};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use clap::Args;
 use std::path::PathBuf;
@@ -76,9 +76,7 @@ pub struct ConfigArgs {
     /// Explog: fraction bits of 2^f [default: 15].
     #[arg(long)]
     pub exp_frac: Option<u32>,
-    /// Rounding mode of one point, POINT=MODE (paper: dot, reflect, sqrt, poly, x, t, out;
-    /// explog: dot, reflect, log, p, exp, out); repeatable.
-    #[arg(long, value_name = "POINT=MODE")]
+    #[arg(long, value_name = "POINT=MODE", help = round_at_help())]
     pub round_at: Vec<String>,
     /// Overflow mode of every requantisation point: saturate or wrap (events are counted).
     #[arg(long)]
@@ -94,6 +92,21 @@ pub struct ConfigArgs {
     /// place and route: nextpnr-ecp5 is not installed).
     #[arg(long)]
     pub part: Option<chebrdf::cost::Part>,
+}
+
+/// `--round-at`'s help: each unit's points, from their table (`device::config::Point`).
+fn round_at_help() -> String {
+    let units: Vec<String> = Unit::ALL
+        .iter()
+        .map(|&u| {
+            let names: Vec<&str> = Point::of(u).into_iter().map(Point::name).collect();
+            format!("{u}: {}", names.join(", "))
+        })
+        .collect();
+    format!(
+        "Rounding mode of one point, POINT=MODE ({}); repeatable",
+        units.join("; ")
+    )
 }
 
 impl ConfigArgs {
@@ -167,5 +180,28 @@ impl ConfigArgs {
                 .map_err(|e| anyhow::anyhow!("--round-at `{spec}`: {e}"))?;
         }
         Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use chebrdf::device::param::Param;
+
+    /// Every setting of the configuration's table has its flag, and every flag but the
+    /// file's and `--round-at` (the table's points) is a setting: a new row without its
+    /// flag fails here.
+    #[test]
+    fn every_setting_has_its_flag() {
+        let cmd = ConfigArgs::augment_args(clap::Command::new("t"));
+        let mut flags: Vec<String> = cmd
+            .get_arguments()
+            .map(|a| a.get_id().to_string())
+            .filter(|id| id != "config" && id != "round_at")
+            .collect();
+        let mut settings: Vec<String> = Param::TABLE.iter().map(|p| p.name().into()).collect();
+        flags.sort();
+        settings.sort();
+        assert_eq!(flags, settings);
     }
 }

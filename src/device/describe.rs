@@ -4,6 +4,7 @@
 //! configuration. They read only the design, so that every layer above it (the cost
 //! estimate as much as the runs and the RTL tools) names a design the same way.
 
+use crate::device::config::Point;
 use crate::device::design::Design;
 use crate::device::units::Back;
 use std::fmt::Write as _;
@@ -13,21 +14,7 @@ pub fn short(d: &Design) -> String {
     let c = &d.cfg;
     let w = &d.w;
     if let Back::Explog(x) = &d.back {
-        let e = &x.w;
-        return format!(
-            "config: explog {} n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
-            c.model,
-            c.n_max,
-            w.w_in,
-            w.w_d,
-            e.log_segments,
-            e.log_frac,
-            e.p_frac,
-            e.exp_segments,
-            e.exp_frac,
-            w.w_out,
-            c.overflow
-        );
+        return format!("config: explog {} {}", c.model, explog_settings(d, x));
     }
     let set = match &c.n_set {
         Some(set) => {
@@ -63,10 +50,19 @@ pub fn every_setting(d: &Design) -> String {
         }
         return s;
     };
-    let (c, w, e, r) = (&d.cfg, &d.w, &x.w, &d.cfg.rounding);
     format!(
-        "config: unit=explog model={} n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={} rounding: dot={} reflect={} log={} p={} exp={} out={}",
-        c.model,
+        "config: unit=explog model={} {}{}",
+        d.cfg.model,
+        explog_settings(d, x),
+        points(d)
+    )
+}
+
+/// The explog unit's settings after the front end's model, as both lines name them.
+fn explog_settings(d: &Design, x: &crate::device::units::Explog) -> String {
+    let (c, w, e) = (&d.cfg, &d.w, &x.w);
+    format!(
+        "n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
         c.n_max,
         w.w_in,
         w.w_d,
@@ -76,23 +72,25 @@ pub fn every_setting(d: &Design) -> String {
         e.exp_segments,
         e.exp_frac,
         w.w_out,
-        c.overflow,
-        r.dot,
-        r.reflect,
-        r.log,
-        r.p,
-        r.exp,
-        r.out
+        c.overflow
     )
+}
+
+/// ` rounding: dot=... out=...`: the mode of every point of the design's unit, in its order.
+fn points(d: &Design) -> String {
+    let mut s = " rounding:".to_string();
+    for p in Point::of(d.cfg.unit) {
+        let _ = write!(s, " {}={}", p.name(), d.cfg.rounding.get(p));
+    }
+    s
 }
 
 /// [`every_setting`] of the paper unit's settings (the whole line of its sets).
 fn describe_paper(d: &Design) -> String {
     let c = &d.cfg;
     let w = &d.w;
-    let r = &c.rounding;
     format!(
-        "config: model={} arg={} coef={} micro={} n_max={} tol={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={} rounding: dot={} reflect={} sqrt={} poly={} x={} t={} out={}",
+        "config: model={} arg={} coef={} micro={} n_max={} tol={} w_in={} w_d={} w_x={} w_coef={} w_out={} overflow={}{}",
         c.model,
         c.arg,
         c.coef,
@@ -105,12 +103,6 @@ fn describe_paper(d: &Design) -> String {
         w.w_coef,
         w.w_out,
         c.overflow,
-        r.dot,
-        r.reflect,
-        r.sqrt,
-        r.poly,
-        r.x,
-        r.t,
-        r.out
+        points(d)
     )
 }

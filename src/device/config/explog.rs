@@ -3,9 +3,8 @@
 //! `Config::check` runs for `unit = explog`: the table and fraction limits, and the paper
 //! unit's settings it has no use for, rejected by name rather than ignored.
 
-use super::{ArgMode, Config, FrontEnd, Micro, SEGMENTS_MAX, W_MAX, W_MIN};
+use super::{ArgMode, Config, FrontEnd, Micro, Param, SEGMENTS_MAX, Unit, W_MAX, W_MIN};
 use crate::device::coeffs::Source;
-use crate::hw::fixed_point::Rounding;
 use crate::{Error, Result};
 use serde::Serialize;
 
@@ -51,31 +50,23 @@ impl Config {
 
     /// The first explog-only key that is set, if any.
     pub(super) fn explog_key(&self) -> Option<&'static str> {
-        [
-            ("log_segments", self.log_segments.is_some()),
-            ("log_frac", self.log_frac.is_some()),
-            ("p_frac", self.p_frac.is_some()),
-            ("exp_segments", self.exp_segments.is_some()),
-            ("exp_frac", self.exp_frac.is_some()),
-        ]
-        .into_iter()
-        .find(|(_, set)| *set)
-        .map(|(k, _)| k)
+        Param::TABLE
+            .into_iter()
+            .find(|p| p.unit() == Some(Unit::Explog) && p.is_given(self))
+            .map(Param::name)
     }
 
     /// The explog unit's limits: its own widths, and the paper unit's settings it has no
     /// use for rejected by name rather than ignored.
     pub(super) fn check_explog(&self) -> Result<()> {
         let bad = |m: String| Err(Error::Config(m));
-        for (k, set) in [
-            ("w_x", self.w_x.is_some()),
-            ("w_coef", self.w_coef.is_some()),
-        ] {
-            if set {
-                return bad(format!(
-                    "{k} is a width of the paper unit; the explog unit takes log_frac, p_frac and exp_frac"
-                ));
-            }
+        if let Some(k) = Param::TABLE
+            .into_iter()
+            .find(|p| p.unit() == Some(Unit::Paper) && p.is_given(self))
+        {
+            return bad(format!(
+                "{k} is a width of the paper unit; the explog unit takes log_frac, p_frac and exp_frac"
+            ));
         }
         if self.arg != ArgMode::Angle {
             return bad(format!(
@@ -133,71 +124,9 @@ impl Config {
     }
 }
 
-/// An explog configuration as the explog unit's own keys (what an explog vector set's
-/// manifest writes as its `config`): the shared settings, its rounding points and its five
-/// widths after defaults, and none of the paper unit's (`arg`, `coef`, `micro`, `n_set`,
-/// `w_x`, `w_coef`, `tol`, the points `sqrt`, `poly`, `x`, `t`). Read back as a [`Config`],
-/// it is the same configuration (the widths then given rather than defaulted).
-#[derive(Serialize)]
-pub struct ExplogKeys {
-    unit: super::Unit,
-    model: FrontEnd,
-    n_max: u32,
-    w_in: Option<u32>,
-    w_d: Option<u32>,
-    w_out: u32,
-    rounding: ExplogRounding,
-    overflow: crate::hw::fixed_point::Overflow,
-    log_segments: u32,
-    log_frac: u32,
-    p_frac: u32,
-    exp_segments: u32,
-    exp_frac: u32,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    target_mhz: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    part: Option<crate::cost::Part>,
-}
-
-/// The explog unit's rounding points, in its datapath's order.
-#[derive(Serialize)]
-struct ExplogRounding {
-    dot: Rounding,
-    reflect: Rounding,
-    log: Rounding,
-    p: Rounding,
-    exp: Rounding,
-    out: Rounding,
-}
-
 impl Config {
-    /// This configuration as the explog unit's keys ([`ExplogKeys`]).
-    pub fn explog_keys(&self) -> ExplogKeys {
-        let e = self.explog_widths();
-        let r = &self.rounding;
-        ExplogKeys {
-            unit: self.unit,
-            model: self.model,
-            n_max: self.n_max,
-            w_in: self.w_in,
-            w_d: self.w_d,
-            w_out: self.w_out,
-            rounding: ExplogRounding {
-                dot: r.dot,
-                reflect: r.reflect,
-                log: r.log,
-                p: r.p,
-                exp: r.exp,
-                out: r.out,
-            },
-            overflow: self.overflow,
-            log_segments: e.log_segments,
-            log_frac: e.log_frac,
-            p_frac: e.p_frac,
-            exp_segments: e.exp_segments,
-            exp_frac: e.exp_frac,
-            target_mhz: self.target_mhz,
-            part: self.part,
-        }
+    /// This configuration as the explog unit's keys ([`ExplogKeys`](super::ExplogKeys)).
+    pub fn explog_keys(&self) -> super::ExplogKeys<'_> {
+        super::ExplogKeys(self)
     }
 }

@@ -9,13 +9,18 @@
 //!
 //! The folder: this file holds the settings, their shared limits and the paper unit's
 //! checks; `explog.rs` the explog unit's own widths, their defaults and its checks (the
-//! paper unit's settings it refuses by name).
+//! paper unit's settings it refuses by name); `settings.rs` the table of the settings
+//! (the struct [`Config`], its JSON keys, the parameters that name them); `rounding.rs` the
+//! table of the requantisation points.
 
 mod explog;
-pub use explog::{ExplogKeys, ExplogWidths, explog_w_in};
+mod rounding;
+mod settings;
+pub use explog::{ExplogWidths, explog_w_in};
+pub use rounding::{Place, Point, RoundingPoints, UnitPoints};
+pub use settings::{Config, ExplogKeys, Param};
 
 use crate::device::coeffs::{Source, Variable};
-use crate::hw::fixed_point::{Overflow, Rounding};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -106,172 +111,6 @@ impl ArgMode {
         match self {
             ArgMode::Cosine => Variable::Cosine,
             ArgMode::Angle | ArgMode::Core => Variable::Angle,
-        }
-    }
-}
-
-/// The named requantisation points of the datapath, each with its rounding mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RoundingPoints {
-    /// Dot product(s) to `d` (and to `L . N` in phong).
-    pub dot: Rounding,
-    /// The mirror vector `R` (phong).
-    pub reflect: Rounding,
-    /// The angle unit's square root `s` (half-up and half-even agree: a square root of an
-    /// integer never ties).
-    pub sqrt: Rounding,
-    /// The angle unit's correction polynomial `p`, `q`.
-    pub poly: Rounding,
-    /// The argument `x` (angle) or `t` (cosine).
-    pub x: Rounding,
-    /// Horner's first step `t = A x + B`.
-    pub t: Rounding,
-    /// Horner's second step to the output code (both units).
-    pub out: Rounding,
-    /// Explog: the log2 unit's two Horner steps (`t`, `l`).
-    #[serde(skip_serializing_if = "Rounding::is_half_up")]
-    pub log: Rounding,
-    /// Explog: the product `P = n L`.
-    #[serde(skip_serializing_if = "Rounding::is_half_up")]
-    pub p: Rounding,
-    /// Explog: the exp2 unit's two Horner steps.
-    #[serde(skip_serializing_if = "Rounding::is_half_up")]
-    pub exp: Rounding,
-}
-
-impl Default for RoundingPoints {
-    fn default() -> Self {
-        RoundingPoints::all(Rounding::HalfUp)
-    }
-}
-
-impl RoundingPoints {
-    /// Every point: the paper unit's seven, then the explog unit's own three (it also uses
-    /// `dot`, `reflect` and `out`).
-    pub const NAMES: [&'static str; 10] = [
-        "dot", "reflect", "sqrt", "poly", "x", "t", "out", "log", "p", "exp",
-    ];
-
-    pub const fn all(r: Rounding) -> Self {
-        RoundingPoints {
-            dot: r,
-            reflect: r,
-            sqrt: r,
-            poly: r,
-            x: r,
-            t: r,
-            out: r,
-            log: r,
-            p: r,
-            exp: r,
-        }
-    }
-
-    /// The mode of a point by name (for [`crate::device::param::Param::Round`]).
-    pub fn get_mut(&mut self, name: &str) -> Option<&mut Rounding> {
-        Some(match name {
-            "dot" => &mut self.dot,
-            "reflect" => &mut self.reflect,
-            "sqrt" => &mut self.sqrt,
-            "poly" => &mut self.poly,
-            "x" => &mut self.x,
-            "t" => &mut self.t,
-            "out" => &mut self.out,
-            "log" => &mut self.log,
-            "p" => &mut self.p,
-            "exp" => &mut self.exp,
-            _ => return None,
-        })
-    }
-
-    pub fn get(&self, name: &str) -> Option<Rounding> {
-        let mut c = *self;
-        c.get_mut(name).map(|r| *r)
-    }
-}
-
-/// The configuration as the user gives it. `None` widths take the mode's default.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Config {
-    /// The unit (`paper` unless set; not written when it is the paper's, so that the paper
-    /// unit's files stay as they were).
-    #[serde(skip_serializing_if = "Unit::is_paper")]
-    pub unit: Unit,
-    pub model: FrontEnd,
-    pub arg: ArgMode,
-    pub coef: Source,
-    pub micro: Micro,
-    pub n_max: u32,
-    /// The exponents the coefficient ROM holds (`--n-set`), in the order of their material
-    /// index (the `in_exp` port then carries the index, ceil(log2 k) bits, at least 1);
-    /// `None` is the full range `1..=n_max`, addressed by `n` (not written then, so that the
-    /// files of a full-range configuration stay as they were).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub n_set: Option<Vec<u32>>,
-    /// Vector component width (sQ1.(w_in-2): +1.0 is representable).
-    pub w_in: Option<u32>,
-    /// Dot-product result width (sQ1.(w_d-2)).
-    pub w_d: Option<u32>,
-    /// Argument width (angle, core: uQ1.(w_x-1) radians; cosine: uQ0.w_x).
-    pub w_x: Option<u32>,
-    /// Coefficient width (A, B and C words of the ROM).
-    pub w_coef: Option<u32>,
-    /// Output width (UNORM: code / (2^w_out - 1)).
-    pub w_out: u32,
-    /// Relative tolerance that sets the interval end b(n).
-    pub tol: f64,
-    pub rounding: RoundingPoints,
-    pub overflow: Overflow,
-    /// Explog: segments of the log2 table (a power of two).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub log_segments: Option<u32>,
-    /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub log_frac: Option<u32>,
-    /// Explog: fraction bits of `P = n L`, the exp2 unit's argument.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub p_frac: Option<u32>,
-    /// Explog: segments of the exp2 table (a power of two).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub exp_segments: Option<u32>,
-    /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub exp_frac: Option<u32>,
-    /// The clock (MHz) the pipeline is cut for (`cost::cuts`); none: one register per stage.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub target_mhz: Option<f64>,
-    /// The part the cost model times (and `target_mhz` is met on); none: the HX8K.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub part: Option<crate::cost::Part>,
-}
-
-impl Default for Config {
-    fn default() -> Self {
-        Config {
-            model: FrontEnd::Blinn,
-            arg: ArgMode::Angle,
-            coef: Source::ChebC1,
-            micro: Micro::Parallel,
-            n_max: 1000,
-            n_set: None,
-            w_in: None,
-            w_d: None,
-            w_x: None,
-            w_coef: None,
-            w_out: 8,
-            tol: 0.02,
-            rounding: RoundingPoints::default(),
-            overflow: Overflow::Saturate,
-            unit: Unit::Paper,
-            log_segments: None,
-            log_frac: None,
-            p_frac: None,
-            exp_segments: None,
-            exp_frac: None,
-            target_mhz: None,
-            part: None,
         }
     }
 }

@@ -12,7 +12,8 @@
 //! (`cost::cuts`), so every point meets `target_mhz` by the estimate when it can.
 
 use super::{Requirement, Serve};
-use crate::device::config::{Config, Unit};
+// `Point` here is a point of the space; a rounding point is a `RoundAt`.
+use crate::device::config::{Config, Point as RoundAt, Unit};
 use crate::device::param::Param;
 use crate::hw::fixed_point::Rounding;
 
@@ -190,11 +191,15 @@ pub fn paper(r: &Requirement) -> Space {
         Axis::modes(Setting::Param(Param::Arg), &["angle", "cosine"]),
         Axis::modes(Setting::Param(Param::Micro), &["parallel", "shared"]),
     ]);
-    for p in ["dot", "sqrt", "poly", "x", "t", "out"] {
-        axes.push(Axis::modes(
-            Setting::Param(Param::round_at(p).expect("a paper point")),
-            &ROUNDINGS,
-        ));
+    for p in [
+        RoundAt::Dot,
+        RoundAt::Sqrt,
+        RoundAt::Poly,
+        RoundAt::X,
+        RoundAt::T,
+        RoundAt::Out,
+    ] {
+        axes.push(Axis::modes(Setting::Param(Param::Round(p)), &ROUNDINGS));
     }
     let mut s = Space {
         name: "paper".into(),
@@ -218,11 +223,14 @@ pub fn explog(r: &Requirement) -> Space {
         Axis::ints(Param::ExpSegments, &[4, 8, 16, 32, 64, 128]),
         Axis::range(Param::ExpFrac, 6, 20),
     ];
-    for p in ["dot", "log", "p", "exp", "out"] {
-        axes.push(Axis::modes(
-            Setting::Param(Param::round_at(p).expect("an explog point")),
-            &ROUNDINGS,
-        ));
+    for p in [
+        RoundAt::Dot,
+        RoundAt::Log,
+        RoundAt::P,
+        RoundAt::Exp,
+        RoundAt::Out,
+    ] {
+        axes.push(Axis::modes(Setting::Param(Param::Round(p)), &ROUNDINGS));
     }
     let mut s = Space {
         name: "explog".into(),

@@ -5,7 +5,7 @@
 
 use super::layout::{PaperPart, expect_layout, in_x_format, seg_layout, stim_layout};
 use super::set::Counts;
-use crate::device::config::{ArgMode, FrontEnd, Micro};
+use crate::device::config::{ArgMode, FrontEnd, Micro, Place, Point, Unit};
 use crate::device::design::Design;
 use crate::device::units::{Back, Explog};
 use crate::hw::fixed_point::{Format, Overflow};
@@ -24,30 +24,23 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     let r = &c.rounding;
     let stim = stim_layout(d);
     let exp = expect_layout(d);
-    let mut s = String::new();
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = if what.is_empty() {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};")
-        } else {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
-        };
-    };
+    let mut s = Vh::default();
     if pp.is_some() {
-        p("ARG_ANGLE", 0, "mode codes");
-        p("ARG_COSINE", 1, "");
-        p("ARG_CORE", 2, "");
+        s.int("ARG_ANGLE", 0, "mode codes");
+        s.int("ARG_COSINE", 1, "");
+        s.int("ARG_CORE", 2, "");
     }
-    p("MODEL_BLINN", 0, "front-end codes");
-    p("MODEL_PHONG", 1, "");
+    s.int("MODEL_BLINN", 0, "front-end codes");
+    s.int("MODEL_PHONG", 1, "");
     if pp.is_some() {
-        p("MICRO_PARALLEL", 0, "micro-architecture codes");
-        p("MICRO_SHARED", 1, "");
+        s.int("MICRO_PARALLEL", 0, "micro-architecture codes");
+        s.int("MICRO_SHARED", 1, "");
     }
-    p("ROUND_TRUNC", 0, "rounding codes (Rounding::code)");
-    p("ROUND_HALF_UP", 1, "");
-    p("ROUND_HALF_EVEN", 2, "");
-    p("OVF_SATURATE", 0, "overflow codes");
-    p("OVF_WRAP", 1, "");
+    s.int("ROUND_TRUNC", 0, "rounding codes (Rounding::code)");
+    s.int("ROUND_HALF_UP", 1, "");
+    s.int("ROUND_HALF_EVEN", 2, "");
+    s.int("OVF_SATURATE", 0, "overflow codes");
+    s.int("OVF_WRAP", 1, "");
     let arg = match c.arg {
         ArgMode::Angle => 0,
         ArgMode::Cosine => 1,
@@ -62,34 +55,34 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         Micro::Shared => 1,
     };
     if pp.is_some() {
-        p("ARG", arg, c.arg.name());
+        s.int("ARG", arg, c.arg.name());
     }
-    p("MODEL", model, c.model.name());
+    s.int("MODEL", model, c.model.name());
     match &pp {
         Some(_) => {
-            p("MICRO", micro, c.micro.name());
-            p("N_MAX", c.n_max as i64, "largest exponent in the ROM");
+            s.int("MICRO", micro, c.micro.name());
+            s.int("N_MAX", c.n_max as i64, "largest exponent in the ROM");
         }
-        None => p(
+        None => s.int(
             "N_MAX",
             c.n_max as i64,
             "largest exponent (in_exp above it gives 0)",
         ),
     }
-    p("W_N", d.w_n() as i64, "in_exp port width");
+    s.int("W_N", d.w_n() as i64, "in_exp port width");
     if let Some(set) = &c.n_set {
-        p(
+        s.int(
             "N_WORDS",
             set.len() as i64,
             "ROM words: the exponent set's k",
         );
-        p(
+        s.int(
             "N_BASE",
             0,
             "in_exp carries the material index (word i at code i)",
         );
         for (i, n) in set.iter().enumerate() {
-            p(
+            s.int(
                 &format!("N_SET_{i}"),
                 *n as i64,
                 &format!("exponent of index {i}"),
@@ -97,23 +90,15 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         }
     }
     let x = in_x_format(d);
-    let mut pf = |name: &str, x: &Format| {
-        let _ = writeln!(
-            s,
-            "localparam integer W_{name:<14} = {:>10};  // {x}",
-            x.width()
-        );
-        let _ = writeln!(s, "localparam integer F_{name:<14} = {:>10};", x.frac_bits);
-    };
-    pf("IN", &f.vin);
-    pf("D", &f.d);
+    s.fmt("IN", &f.vin, "");
+    s.fmt("D", &f.d, "");
     match &pp {
         Some(pp) => {
             let q = &pp.fmt;
             for (name, x) in [("U", &q.u), ("S", &q.s), ("K", &q.k), ("Q", &q.q)] {
-                pf(name, x);
+                s.fmt(name, x, "");
             }
-            pf("X", &x);
+            s.fmt("X", &x, "");
             for (name, x) in [
                 ("XS", &q.xs),
                 ("AB", &q.ab),
@@ -122,43 +107,28 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
                 ("T", &q.t),
                 ("Y", &q.y),
             ] {
-                pf(name, x);
+                s.fmt(name, x, "");
             }
         }
-        None => pf("X", &x),
+        None => s.fmt("X", &x, ""),
     }
-    pf("OUT", &f.out);
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = if what.is_empty() {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};")
-        } else {
-            writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}")
-        };
-    };
+    s.fmt("OUT", &f.out, "");
     if let Some(pp) = &pp {
-        p("C_SIGNED", pp.fmt.c.signed as i64, "ROM field C is signed");
-        p(
+        s.int("C_SIGNED", pp.fmt.c.signed as i64, "ROM field C is signed");
+        s.int(
             "REFLECTED",
             pp.reflected as i64,
             "Horner variable u = x_cut - x (cosine mode)",
         );
     }
-    let points: &[(&str, _)] = match &pp {
-        Some(_) => &[
-            ("R_DOT", r.dot),
-            ("R_REFLECT", r.reflect),
-            ("R_SQRT", r.sqrt),
-            ("R_POLY", r.poly),
-            ("R_X", r.x),
-            ("R_T", r.t),
-            ("R_OUT", r.out),
-        ],
-        None => &[("R_DOT", r.dot), ("R_REFLECT", r.reflect), ("R_OUT", r.out)],
-    };
-    for (name, mode) in points {
-        p(name, mode.code() as i64, mode.name());
+    // The unit's points, in its order; the explog unit's own come with its section.
+    for pt in Point::of(c.unit) {
+        if pt.place() != Place::In(Unit::Explog) {
+            let mode = r.get(pt);
+            s.int(&round_name(pt), mode.code() as i64, mode.name());
+        }
     }
-    p(
+    s.int(
         "OVF",
         match c.overflow {
             Overflow::Saturate => 0,
@@ -167,44 +137,44 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         c.overflow.name(),
     );
     if let Some(pp) = &pp {
-        p("K1", pp.k.0, "angle unit constant k1, format k");
-        p("K2", pp.k.1, "angle unit constant k2, format k");
-        p(
+        s.int("K1", pp.k.0, "angle unit constant k1, format k");
+        s.int("K2", pp.k.1, "angle unit constant k2, format k");
+        s.int(
             "ROM_W",
             pp.rom.width as i64,
             "ROM word bits: a | b | c | e | x_cut",
         );
-        p(
+        s.int(
             "ROM_DIGITS",
             pp.rom.hex_digits as i64,
             "hex digits per rom.hex line",
         );
     }
-    p("LATENCY", d.latency() as i64, "cycles from input to output");
-    p(
+    s.int("LATENCY", d.latency() as i64, "cycles from input to output");
+    s.int(
         "INTERVAL",
         crate::hw::clock::initiation_interval(&d) as i64,
         "initiation interval",
     );
-    p(
+    s.int(
         "CYCLES",
         counts.cycles as i64,
         "lines of stim.hex and expect.hex",
     );
-    p("SAMPLES", counts.samples as i64, "samples offered");
-    p(
+    s.int("SAMPLES", counts.samples as i64, "samples offered");
+    s.int(
         "OUTPUTS",
         counts.outputs as i64,
         "outputs taken (flushed ones excluded)",
     );
-    p("STIM_W", stim.width as i64, "stim.hex word bits");
-    p(
+    s.int("STIM_W", stim.width as i64, "stim.hex word bits");
+    s.int(
         "STIM_DIGITS",
         stim.hex_digits as i64,
         "hex digits per stim.hex line",
     );
-    p("EXPECT_W", exp.width as i64, "expect.hex word bits");
-    p(
+    s.int("EXPECT_W", exp.width as i64, "expect.hex word bits");
+    s.int(
         "EXPECT_DIGITS",
         exp.hex_digits as i64,
         "hex digits per expect.hex line",
@@ -216,12 +186,12 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     ] {
         let field = stim.field(port);
         let up = port.to_uppercase();
-        p(
+        s.int(
             &format!("HAS_{up}"),
             field.is_some() as i64,
             "field present in stim.hex",
         );
-        p(
+        s.int(
             &format!("POS_{up}"),
             field.map_or(0, |f| f.lsb) as i64,
             "its lsb in the stim word",
@@ -229,7 +199,7 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     }
     for port in ["in_ready", "out_valid", "out"] {
         let f = exp.field(port).expect("expect field");
-        p(
+        s.int(
             &format!("POS_{}", port.to_uppercase()),
             f.lsb as i64,
             "its lsb in the expect word",
@@ -255,7 +225,7 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
         env!("CARGO_PKG_VERSION"),
         crate::device::describe::every_setting(d)
     );
-    head.push_str(&s);
+    head.push_str(&s.0);
     head
 }
 
@@ -264,7 +234,7 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
 /// unit can have (those this configuration does not have: 0 and 1). A paper set names
 /// the explog unit's stages too, as it always has (its bytes stay as they were); an explog
 /// set names the front end's and its own only.
-fn cut_params(d: &Design, s: &mut String) {
+fn cut_params(d: &Design, s: &mut Vh) {
     use crate::device::datapath::StageKind::{self, *};
     let _ = writeln!(
         s,
@@ -288,35 +258,24 @@ fn cut_params(d: &Design, s: &mut String) {
             .map(|i| d.cuts[i].clone())
             .unwrap_or_else(|| crate::cost::cuts::Cut::none(k.paths()));
         let up = k.name().to_uppercase();
-        let mut p = |name: String, v: u64, what: &str| {
-            let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
-        };
         if k == AngleRoot {
-            p(
-                "CUT_SQRT".into(),
-                cut.masks[0],
-                "angle_root: square-root cuts",
-            );
-            p(
-                "CUT_POLY".into(),
-                cut.masks[1],
-                "angle_root: polynomial cuts",
-            );
+            s.int("CUT_SQRT", cut.masks[0], "angle_root: square-root cuts");
+            s.int("CUT_POLY", cut.masks[1], "angle_root: polynomial cuts");
         } else if !matches!(k, CosineT | Fetch | LogNorm) {
-            p(
-                format!("CUT_{up}"),
+            s.int(
+                &format!("CUT_{up}"),
                 cut.masks[0],
                 "cuts of the stage's block",
             );
         }
-        p(format!("DEPTH_{up}"), cut.depth as u64, "its registers");
+        s.int(&format!("DEPTH_{up}"), cut.depth as u64, "its registers");
     }
 }
 
 /// The explog unit's part of `params.vh` (docs/vectors.md, "Explog sets"): the define that
 /// makes `tb_brdf` instantiate `brdf_explog`, the formats of its signals and tables, and the
 /// rounding of its own points (the front end's, the ports' and the vector files' are above).
-fn explog_params(d: &Design, x: &Explog, s: &mut String) {
+fn explog_params(d: &Design, x: &Explog, s: &mut Vh) {
     let f = &x.fmt;
     let r = &d.cfg.rounding;
     let _ = writeln!(
@@ -324,9 +283,6 @@ fn explog_params(d: &Design, x: &Explog, s: &mut String) {
         "// The explog unit (unit = explog): tb_brdf instantiates brdf_explog."
     );
     let _ = writeln!(s, "`define CHEBRDF_EXPLOG");
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
-    };
     let fields = |t: &crate::device::blocks::seg_table::SegLayout| {
         [t.seg_bits, t.fr, t.fc, t.w_a, t.w_b, t.w_c]
     };
@@ -336,72 +292,110 @@ fn explog_params(d: &Design, x: &Explog, s: &mut String) {
     ] {
         let [seg_bits, fr, fc, w_a, w_b, w_c] = fields(t);
         let word = seg_layout(t);
-        p(
+        s.int(
             &format!("{pre}_SEG_BITS"),
             seg_bits as i64,
             &format!("{file}: 2^this segments"),
         );
-        p(
+        s.int(
             &format!("{pre}_SEGMENTS"),
             1i64 << seg_bits,
             &format!("lines of {file}"),
         );
-        p(
+        s.int(
             &format!("{pre}_FR"),
             fr as i64,
             "fraction bits of the Horner variable r",
         );
-        p(
+        s.int(
             &format!("{pre}_FC"),
             fc as i64,
             "the coefficients' grid: a, b, c have FC fraction bits (t: F_<pre>_T >= FC)",
         );
-        p(
+        s.int(
             &format!("{pre}_W_A"),
             w_a as i64,
             "stored width of a (two's complement)",
         );
-        p(&format!("{pre}_W_B"), w_b as i64, "stored width of b");
-        p(&format!("{pre}_W_C"), w_c as i64, "stored width of c");
-        p(
+        s.int(&format!("{pre}_W_B"), w_b as i64, "stored width of b");
+        s.int(&format!("{pre}_W_C"), w_c as i64, "stored width of c");
+        s.int(
             &format!("{pre}_ROM_W"),
             word.width as i64,
             &format!("{file} word bits: a | b | c"),
         );
-        p(
+        s.int(
             &format!("{pre}_ROM_DIGITS"),
             word.hex_digits as i64,
             &format!("hex digits per {file} line"),
         );
     }
-    let mut pf = |name: &str, v: &Format, what: &str| {
-        let _ = writeln!(
-            s,
-            "localparam integer W_{name:<14} = {:>10};  // {v} {what}",
-            v.width()
-        );
-        let _ = writeln!(s, "localparam integer F_{name:<14} = {:>10};", v.frac_bits);
-    };
-    pf("LOG_K", &f.k, "normalising shift k: c = m 2^-k");
-    pf("LOG_R", &f.r_log, "log Horner variable r (low bits of m)");
-    pf("LOG_T", &f.log.t, "log Horner step 1, t = a r + b");
-    pf("LOG_L", &f.log.y, "log Horner step 2, l = t r + c = log2 m");
-    pf("L", &f.l, "L = l - k = log2 c");
-    pf("P", &f.p, "P = n L, clamped at -(I_MAX + 1)");
-    pf("EXP_R", &f.r_exp, "exp Horner variable r (low bits of P)");
-    pf("EXP_T", &f.exp.t, "exp Horner step 1, t = a r + b");
-    pf("EXP_E", &f.exp.y, "exp Horner step 2, e = t r + c = 2^f");
-    pf("EXP_I", &f.i, "integer part I = -floor(P)");
-    pf("EXP_Y", &f.y, "y = e 2^-I rounded, before the clamp");
-    let mut p = |name: &str, v: i64, what: &str| {
-        let _ = writeln!(s, "localparam integer {name:<16} = {v:>10};  // {what}");
-    };
-    p(
+    s.fmt("LOG_K", &f.k, "normalising shift k: c = m 2^-k");
+    s.fmt("LOG_R", &f.r_log, "log Horner variable r (low bits of m)");
+    s.fmt("LOG_T", &f.log.t, "log Horner step 1, t = a r + b");
+    s.fmt("LOG_L", &f.log.y, "log Horner step 2, l = t r + c = log2 m");
+    s.fmt("L", &f.l, "L = l - k = log2 c");
+    s.fmt("P", &f.p, "P = n L, clamped at -(I_MAX + 1)");
+    s.fmt("EXP_R", &f.r_exp, "exp Horner variable r (low bits of P)");
+    s.fmt("EXP_T", &f.exp.t, "exp Horner step 1, t = a r + b");
+    s.fmt("EXP_E", &f.exp.y, "exp Horner step 2, e = t r + c = 2^f");
+    s.fmt("EXP_I", &f.i, "integer part I = -floor(P)");
+    s.fmt("EXP_Y", &f.y, "y = e 2^-I rounded, before the clamp");
+    s.int(
         "I_MAX",
         x.exp.i_max as i64,
         "largest I with a visible output: w_out + 1",
     );
-    for (name, mode) in [("R_LOG", r.log), ("R_P", r.p), ("R_EXP", r.exp)] {
-        p(name, mode.code() as i64, mode.name());
+    for pt in Point::of(Unit::Explog) {
+        if pt.place() == Place::In(Unit::Explog) {
+            let mode = r.get(pt);
+            s.int(&round_name(pt), mode.code() as i64, mode.name());
+        }
+    }
+}
+
+/// The `params.vh` name of a point's rounding code (`R_SQRT`), the RTL parameter's.
+fn round_name(p: Point) -> String {
+    format!("R_{}", p.name().to_uppercase())
+}
+
+/// The text of a `params.vh` being written, a line per call.
+#[derive(Default)]
+struct Vh(String);
+
+impl Vh {
+    /// `localparam integer NAME = V;`, then `// what` unless it is empty.
+    fn int(&mut self, name: &str, v: impl std::fmt::Display, what: &str) {
+        let _ = if what.is_empty() {
+            writeln!(self, "localparam integer {name:<16} = {v:>10};")
+        } else {
+            writeln!(self, "localparam integer {name:<16} = {v:>10};  // {what}")
+        };
+    }
+
+    /// `W_<name>` and `F_<name>`: the width and fraction bits of a format, the width's
+    /// line commented with the format and `what`.
+    fn fmt(&mut self, name: &str, f: &Format, what: &str) {
+        let w = f.width();
+        let _ = if what.is_empty() {
+            writeln!(self, "localparam integer W_{name:<14} = {w:>10};  // {f}")
+        } else {
+            writeln!(
+                self,
+                "localparam integer W_{name:<14} = {w:>10};  // {f} {what}"
+            )
+        };
+        let _ = writeln!(
+            self,
+            "localparam integer F_{name:<14} = {:>10};",
+            f.frac_bits
+        );
+    }
+}
+
+impl std::fmt::Write for Vh {
+    fn write_str(&mut self, text: &str) -> std::fmt::Result {
+        self.0.push_str(text);
+        Ok(())
     }
 }

@@ -1,0 +1,271 @@
+//! The settings of a configuration, written once: the table of `settings!` below gives each
+//! setting's field of [`Config`] (its JSON key and `--config` key), its type and default,
+//! the [`Param`] that names it (`sweep --param`, the report's width sweep), how a value is
+//! parsed and which values it accepts, which unit has it, and whether the file leaves it out
+//! at its default. From the table come the struct, its `Default`, its JSON writer, an
+//! explog set's view of it ([`ExplogKeys`]), the parameter enum and its parsing; the
+//! rounding points have a table of their own (`rounding.rs`).
+//!
+//! ```text
+//!   settings! { w_in: Option<u32> = None; width; shared, ... }
+//!       |--> Config { w_in, .. }, Default, Serialize (the JSON key "w_in")
+//!       |--> Param::WIn, "w_in", is_int, accepted 4..=26, apply("14"), set_int(14)
+//!       '--> which unit has it: explog_key (an explog key on the paper unit), ExplogKeys
+//! ```
+//!
+//! Adding a setting: a row here (and its use), its flag in `cli/config_flags.rs` (a test
+//! there checks that every row has one) and, to sweep it, its place in
+//! [`crate::device::param::Param::ALL`]'s order (a test checks that too).
+
+use super::{ArgMode, FrontEnd, Micro, Place, RoundingPoints, Unit, UnitPoints};
+use crate::device::coeffs::Source;
+use crate::hw::fixed_point::{Overflow, Rounding};
+use serde::ser::{SerializeStruct, Serializer};
+use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
+
+/// The table. A row: the parameter's variant, the field and its type and default, how a
+/// value is read (`kind`), which unit has it (`shared`, `paper`, `explog`), and, after
+/// `skip`, the test that leaves the key out of the JSON.
+///
+/// Kinds: `width` (`Option<u32>` in `W_MIN..=W_MAX`, `None` the unit's default), `segments`
+/// (`Option<u32>` up to `SEGMENTS_MAX`), `count(LO, HI)` (`u32`), `mode` (`FromStr`),
+/// `option` (`Option<T>` of a `FromStr`), `number` (`f64`), `clock` (`Option<f64>` or
+/// `none`), `points` (every rounding point at once), `list` (the exponent set, which
+/// `--n-set` sets and no parameter names).
+macro_rules! settings {
+    ($(
+        $(#[doc = $doc:literal])*
+        $v:ident $f:ident : $ty:ty = $default:expr; $kind:ident $(($($ka:expr),*))?; $place:ident
+        $(; skip $skip:path)?,
+    )+) => {
+        /// The configuration as the user gives it. `None` widths take the mode's default.
+        #[derive(Clone, Debug, PartialEq, Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        pub struct Config {
+            $( $(#[doc = $doc])* pub $f: $ty, )+
+        }
+
+        impl Default for Config {
+            fn default() -> Self {
+                Config { $($f: $default),+ }
+            }
+        }
+
+        /// Every key in the order of the table; a key whose `skip` test holds is left out.
+        impl Serialize for Config {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                let mut st = s.serialize_struct("Config", settings!(@count $($f)+))?;
+                $( settings!(@write st, stringify!($f), &self.$f $(, $skip)?); )+
+                st.end()
+            }
+        }
+
+        /// An explog configuration as the explog unit's own keys (what an explog vector
+        /// set's manifest writes as its `config`): the shared settings, the explog unit's
+        /// rounding points, its widths after defaults, none of the paper unit's. Read back
+        /// as a [`Config`], it is the same configuration (the widths then given).
+        pub struct ExplogKeys<'a>(pub &'a Config);
+
+        impl Serialize for ExplogKeys<'_> {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                let (c, e) = (self.0, self.0.explog_widths());
+                let mut st = s.serialize_struct("Config", settings!(@count $($f)+))?;
+                $( settings!(@explog $place $kind, st, c, e, $f $(, $skip)?); )+
+                st.end()
+            }
+        }
+
+        /// A named setting of [`Config`].
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum Param {
+            $( $(#[doc = $doc])* $v, )+
+            /// One requantisation point (`round_<point>`).
+            Round(super::Point),
+        }
+
+        impl Param {
+            /// The name, in snake_case (the key of the JSON configuration where there is one).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $( Param::$v => stringify!($f), )+
+                    Param::Round(p) => p.param_name(),
+                }
+            }
+
+            /// The one unit that has the setting (`None`: both).
+            pub fn unit(self) -> Option<Unit> {
+                match self {
+                    $( Param::$v => settings!(@unit $place), )+
+                    Param::Round(p) => match p.place() {
+                        Place::In(u) => Some(u),
+                        Place::Front | Place::Output => None,
+                    },
+                }
+            }
+
+            /// Whether the value is an integer (so that a sweep may give a range).
+            pub fn is_int(self) -> bool {
+                self.accepted().is_some()
+            }
+
+            /// The values [`Config::check`] accepts for an integer parameter on its own
+            /// (`None` for the others). A value outside can never make a valid
+            /// configuration, so `sweep --param` refuses a range that leaves it before
+            /// building anything; a value inside may still be invalid with the others (w_d
+            /// too wide for w_x, segments not a power of two), which the sweep finds point
+            /// by point.
+            pub fn accepted(self) -> Option<RangeInclusive<u32>> {
+                match self {
+                    $( Param::$v => settings!(@accepted $kind $(($($ka),*))?), )+
+                    Param::Round(_) => None,
+                }
+            }
+
+            /// Whether the setting is given in `c` rather than left to the unit's default
+            /// (only the optional widths can be left so).
+            pub fn is_given(self, c: &Config) -> bool {
+                match self {
+                    $( Param::$v => settings!(@given $kind, c.$f), )+
+                    Param::Round(_) => false,
+                }
+            }
+
+            /// Sets this parameter of `c` to `value`, parsed as the parameter's type; the
+            /// message says why a value is not one.
+            pub fn apply(self, c: &mut Config, value: &str) -> Result<(), String> {
+                match self {
+                    $( Param::$v => settings!(@apply $kind, self, c, c.$f, value), )+
+                    Param::Round(p) => *c.rounding.at_mut(p) = value.parse::<Rounding>()?,
+                }
+                Ok(())
+            }
+
+            /// Sets an integer parameter of `c` to `v` (an error for the others).
+            pub fn set_int(self, c: &mut Config, v: u32) -> Result<(), String> {
+                match self {
+                    $( Param::$v => settings!(@set_int $kind, self, c.$f, v), )+
+                    Param::Round(_) => return Err(format!("`{}` is not an integer parameter", self.name())),
+                }
+                Ok(())
+            }
+
+            /// Every setting, in the order of the table (that of the JSON keys).
+            pub const TABLE: [Param; settings!(@count $($f)+)] = [$(Param::$v),+];
+        }
+    };
+
+    (@count $($f:ident)+) => { 0 $(+ settings!(@one $f))+ };
+    (@one $f:ident) => { 1 };
+
+    (@write $st:ident, $k:expr, $v:expr) => { $st.serialize_field($k, $v)?; };
+    (@write $st:ident, $k:expr, $v:expr, $skip:path) => {
+        if $skip($v) { $st.skip_field($k)?; } else { $st.serialize_field($k, $v)?; }
+    };
+
+    (@explog paper $kind:ident, $st:ident, $c:ident, $e:ident, $f:ident $(, $skip:path)?) => {};
+    (@explog explog $kind:ident, $st:ident, $c:ident, $e:ident, $f:ident $(, $skip:path)?) => {
+        $st.serialize_field(stringify!($f), &$e.$f)?;
+    };
+    (@explog shared points, $st:ident, $c:ident, $e:ident, $f:ident $(, $skip:path)?) => {
+        $st.serialize_field(stringify!($f), &UnitPoints { points: $c.$f, unit: Unit::Explog })?;
+    };
+    (@explog shared $kind:ident, $st:ident, $c:ident, $e:ident, $f:ident $(, $skip:path)?) => {
+        settings!(@write $st, stringify!($f), &$c.$f $(, $skip)?);
+    };
+
+    (@unit shared) => { None };
+    (@unit paper) => { Some(Unit::Paper) };
+    (@unit explog) => { Some(Unit::Explog) };
+
+    (@accepted width) => { Some(super::W_MIN..=super::W_MAX) };
+    (@accepted segments) => { Some(1..=super::SEGMENTS_MAX) };
+    (@accepted count($lo:expr, $hi:expr)) => { Some($lo..=$hi) };
+    (@accepted $kind:ident) => { None };
+
+    (@given width, $x:expr) => { $x.is_some() };
+    (@given segments, $x:expr) => { $x.is_some() };
+    (@given $kind:ident, $x:expr) => { false };
+
+    (@apply mode, $p:ident, $c:ident, $x:expr, $val:ident) => { $x = parse($val)? };
+    (@apply option, $p:ident, $c:ident, $x:expr, $val:ident) => { $x = Some(parse($val)?) };
+    (@apply number, $p:ident, $c:ident, $x:expr, $val:ident) => {
+        $x = $val.parse::<f64>().map_err(|_| format!("`{}` is not a number", $val))?
+    };
+    (@apply clock, $p:ident, $c:ident, $x:expr, $val:ident) => {
+        $x = match $val {
+            "none" => None,
+            v => Some(v.parse::<f64>().map_err(|_| format!("`{v}` is not a number (MHz) or `none`"))?),
+        }
+    };
+    (@apply points, $p:ident, $c:ident, $x:expr, $val:ident) => {
+        $x = RoundingPoints::all($val.parse::<Rounding>()?)
+    };
+    (@apply list, $p:ident, $c:ident, $x:expr, $val:ident) => {
+        $x = Some(super::parse_n_set($val)?)
+    };
+    (@apply $kind:ident, $p:ident, $c:ident, $x:expr, $val:ident) => {{
+        let v = $val.parse::<u32>().map_err(|_| format!("`{}` is not an integer", $val))?;
+        return $p.set_int($c, v);
+    }};
+
+    (@set_int width, $p:ident, $x:expr, $v:ident) => { $x = Some($v) };
+    (@set_int segments, $p:ident, $x:expr, $v:ident) => { $x = Some($v) };
+    (@set_int count, $p:ident, $x:expr, $v:ident) => { $x = $v };
+    (@set_int $kind:ident, $p:ident, $x:expr, $v:ident) => {
+        return Err(format!("`{}` is not an integer parameter", $p.name()))
+    };
+}
+
+/// A value of a `FromStr` type, its error as the message.
+fn parse<T: std::str::FromStr>(value: &str) -> Result<T, String>
+where
+    T::Err: std::fmt::Display,
+{
+    value.parse::<T>().map_err(|e| e.to_string())
+}
+
+settings! {
+    /// The unit (`paper` unless set; not written when it is the paper's, so that the paper
+    /// unit's files stay as they were).
+    Unit unit: Unit = Unit::Paper; mode; shared; skip Unit::is_paper,
+    Model model: FrontEnd = FrontEnd::Blinn; mode; shared,
+    Arg arg: ArgMode = ArgMode::Angle; mode; paper,
+    Coef coef: Source = Source::ChebC1; mode; paper,
+    Micro micro: Micro = Micro::Parallel; mode; paper,
+    NMax n_max: u32 = 1000; count(1, super::N_MAX_LIMIT); shared,
+    /// The exponents the coefficient ROM holds (`--n-set`), in the order of their material
+    /// index (the `in_exp` port then carries the index, ceil(log2 k) bits, at least 1);
+    /// `None` is the full range `1..=n_max`, addressed by `n` (not written then, so that the
+    /// files of a full-range configuration stay as they were).
+    NSet n_set: Option<Vec<u32>> = None; list; paper; skip Option::is_none,
+    /// Vector component width (sQ1.(w_in-2): +1.0 is representable).
+    WIn w_in: Option<u32> = None; width; shared,
+    /// Dot-product result width (sQ1.(w_d-2)).
+    WD w_d: Option<u32> = None; width; shared,
+    /// Argument width (angle, core: uQ1.(w_x-1) radians; cosine: uQ0.w_x).
+    WX w_x: Option<u32> = None; width; paper,
+    /// Coefficient width (A, B and C words of the ROM).
+    WCoef w_coef: Option<u32> = None; width; paper,
+    /// Output width (UNORM: code / (2^w_out - 1)).
+    WOut w_out: u32 = 8; count(1, super::W_OUT_MAX); shared,
+    /// Relative tolerance that sets the interval end b(n).
+    Tol tol: f64 = 0.02; number; paper,
+    /// Every requantisation point at once (the JSON key: each point's mode).
+    Rounding rounding: RoundingPoints = RoundingPoints::default(); points; shared,
+    Overflow overflow: Overflow = Overflow::Saturate; mode; shared,
+    /// Explog: segments of the log2 table (a power of two).
+    LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none,
+    /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
+    LogFrac log_frac: Option<u32> = None; width; explog; skip Option::is_none,
+    /// Explog: fraction bits of `P = n L`, the exp2 unit's argument.
+    PFrac p_frac: Option<u32> = None; width; explog; skip Option::is_none,
+    /// Explog: segments of the exp2 table (a power of two).
+    ExpSegments exp_segments: Option<u32> = None; segments; explog; skip Option::is_none,
+    /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
+    ExpFrac exp_frac: Option<u32> = None; width; explog; skip Option::is_none,
+    /// The clock (MHz) the pipeline is cut for (`cost::cuts`); none: one register per stage.
+    TargetMhz target_mhz: Option<f64> = None; clock; shared; skip Option::is_none,
+    /// The part the design is costed and cut for; none: the HX8K.
+    Part part: Option<crate::cost::Part> = None; option; shared; skip Option::is_none,
+}
