@@ -694,3 +694,76 @@ fn pipelined_configurations_are_the_uncut_unit_delayed() {
     }
     assert!(cut_designs >= 6, "{cut_designs}");
 }
+
+/// `TimingPipe::drive` against `FastPipe::drive` where its word path (a fully pipelined
+/// unit from empty registers, whole blocks of 64 clocks) meets its edges: every clock
+/// enabled and offered (full blocks, the carry out of the top bit), one of the two always
+/// high, rare `ce`, a reset pulse mid-run, sample sets shorter than a block (the tokens
+/// wrap round them within one), cut designs (deeper registers), the shared unit (the
+/// per-clock loop), and a second drive from where the first stopped (the per-clock loop
+/// when tokens are in flight, the word path when the registers are empty): the stats,
+/// with right and with wrong expectations, then the ports and the valid bits.
+#[test]
+fn timing_driver_equals_fast_driver_at_the_word_path_edges() {
+    let mut runs = 0;
+    for (unit, micro, mhz) in [
+        (Unit::Paper, Micro::Parallel, None),
+        (Unit::Explog, Micro::Parallel, None),
+        (Unit::Paper, Micro::Parallel, Some(40.0)),
+        (Unit::Explog, Micro::Parallel, Some(50.0)),
+        (Unit::Paper, Micro::Shared, None),
+    ] {
+        let cfg = Config {
+            unit,
+            micro,
+            target_mhz: mhz,
+            ..Config::default()
+        };
+        let d = Design::new(&cfg).unwrap();
+        for (seed, p_ce, p_valid, mid, n) in [
+            (1, 1.0, 1.0, None, 500),
+            (2, 1.0, 1.0, Some(130), 3),
+            (3, 1.0, 0.6, Some(64), 1),
+            (4, 0.6, 1.0, None, 77),
+            (5, 0.1, 0.9, Some(1000), 64),
+            (6, 0.9, 0.8, Some(2), 65),
+        ] {
+            let ins = inputs(&d, seed, n);
+            let mut exp = vec![0u16; n];
+            Fast::new(&d).scalar_only().eval_codes(&ins, &mut exp);
+            let bad: Vec<u16> = exp.iter().map(|e| e ^ 1).collect();
+            let garbage = inputs(&d, seed ^ 2, 16);
+            let t = Traffic {
+                p_ce,
+                p_valid,
+                reset_cycles: 2,
+                mid_reset_at: mid,
+                seed,
+            };
+            for expected in [&exp, &bad] {
+                let mut want = FastPipe::new(&d);
+                let mut got = TimingPipe::new(&d, Fast::new(&d));
+                // Lengths off the block size, the second from where the first stopped.
+                for cycles in [3001, 200, 2, 1999] {
+                    let w = want.drive(&ins, expected, &garbage, &t, cycles);
+                    let g = got.drive(&ins, expected, &garbage, &t, cycles);
+                    let at = format!("{cfg:?} seed {seed} cycles {cycles}");
+                    assert_eq!(g, w, "{at}");
+                    assert!(w.compared > 0 || p_ce < 0.5 || cycles < 1000, "{at}");
+                    // A later drive's checker starts empty beside tokens still in flight.
+                    if expected == &exp && cycles == 3001 {
+                        assert_eq!(w.mismatches, 0, "{at}");
+                    }
+                    let (wo, go) = (want.outputs(), got.outputs());
+                    assert_eq!(go, wo, "{at}");
+                    // FastPipe keeps a cut design's further registers apart (its tail).
+                    for i in 0..d.stages.len().min(d.latency()) {
+                        assert_eq!(got.valid(i), want.register(i).1, "{at}: valid bit {i}");
+                    }
+                    runs += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(runs, 5 * 6 * 2 * 4);
+}

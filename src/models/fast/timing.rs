@@ -28,6 +28,8 @@ use crate::device::design::Design;
 use crate::hw::clock::{Valid, initiation_interval};
 use crate::models::traffic::{Traffic, drive_packed};
 
+mod words;
+
 /// Ring slots: more than the at most `MAX_LATENCY - 1` tokens before the last register.
 const RING: usize = 64;
 const _: () = assert!(crate::device::design::MAX_LATENCY < RING);
@@ -158,7 +160,10 @@ impl TimingPipe {
         self.drive_flat(&codes, expected, t, cycles)
     }
 
-    /// [`TimingPipe::drive`]'s clock loop for `depth >= 2`: `traffic::drive_packed` and
+    /// [`TimingPipe::drive`]'s clocks for `depth >= 2`. A fully pipelined unit (an interval
+    /// of one) from empty registers, the usual case: whole blocks of up to 64 clocks as
+    /// word arithmetic on the block's masks ([`words`]). Otherwise this clock loop:
+    /// `traffic::drive_packed` and
     /// [`TimingPipe::step_code`] fused, in blocks of up to 64 cycles. A first pass draws the
     /// block's random numbers (the same stream, in the same order) into two masks, `ce` and
     /// the source's offer; a second runs the clocks from the masks without data-dependent
@@ -180,7 +185,26 @@ impl TimingPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        if !self.valid.can_stall() {
+        if !self.valid.can_stall() && self.valid.bits() == 0 {
+            // Interval 1 from empty registers: whole blocks as words (`words`).
+            let e = words::drive(
+                self.depth as u32,
+                self.last,
+                codes,
+                expected,
+                t,
+                self.cycle,
+                cycles,
+            );
+            // The valid bits they leave, pushed in oldest first through the one edge rule.
+            for k in (0..self.depth).rev() {
+                self.valid.shift(e.valid >> k & 1 == 1);
+            }
+            (self.last, self.ring, self.len) = (e.last, e.ring, e.len);
+            self.head = 0;
+            self.cycle += cycles;
+            e.stats
+        } else if !self.valid.can_stall() {
             self.drive_blocks::<false>(codes, expected, t, cycles)
         } else {
             self.drive_blocks::<true>(codes, expected, t, cycles)
