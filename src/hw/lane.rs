@@ -77,6 +77,12 @@ pub trait Lane:
     fn shlv(self, by: Self) -> Self;
     /// Logical right shift (zero fill).
     fn shr_logical(self, s: u32) -> Self;
+    /// `(self + c) >> s`, the add wrapping, the shift arithmetic: a rounding requantiser's
+    /// bias and shift, which a lane type may do in fewer instructions together.
+    #[inline(always)]
+    fn add_shr(self, c: i64, s: u32) -> Self {
+        (self + Self::splat(c)) >> s
+    }
     /// `table[i]` for each lane's index `i`, without a bounds check (the batch path's
     /// gather instruction has none).
     ///
@@ -176,6 +182,24 @@ pub trait Batch: Lane {
             *v = unsafe { *base.add(j * stride) };
         }
         Self::from_array(a)
+    }
+
+    /// Two neighbouring fields at once: `(base[j * stride], base[j * stride + 1])` for lane
+    /// `j`, which a lane type may load as pairs and split (fewer instructions than two
+    /// fields apart).
+    ///
+    /// # Safety
+    ///
+    /// `base.add(j * stride)` and the `i64` after it must be readable for every `j < LANES`.
+    #[inline(always)]
+    unsafe fn load_pair_strided(base: *const i64, stride: usize) -> (Self, Self) {
+        // SAFETY: the caller's contract.
+        unsafe {
+            (
+                Self::load_strided(base, stride),
+                Self::load_strided(base.add(1), stride),
+            )
+        }
     }
 }
 
@@ -375,6 +399,13 @@ mod tests {
                     assert_eq!(r[i], a[i] << s);
                     assert_eq!(sh.to_array()[i], ((a[i] as u64) >> s) as i64);
                 }
+                // The add wraps as the scalar one does, past either end too.
+                for c in [0, 1, (1 << 62) - 1, -(1 << 20), i64::MAX, i64::MIN] {
+                    let f = va.add_shr(c, s).to_array();
+                    for i in 0..LANES {
+                        assert_eq!(f[i], a[i].wrapping_add(c) >> s, "({} + {c}) >> {s}", a[i]);
+                    }
+                }
             }
             let m = (va * vb).to_array();
             let sel = V::select(va.le(vb), va, vb).to_array();
@@ -414,6 +445,22 @@ mod tests {
                 [lo, hi, hi, -7, lo, hi, -54321, 1 << 30],
             );
         }
+        /// `load_pair_strided` against the fields it reads, on records of 11 `i64`s.
+        #[target_feature(enable = "avx2")]
+        fn check_pairs() {
+            let recs: Vec<i64> = (0..11 * LANES as i64).map(|k| k * 7919 - 3).collect();
+            for off in [0usize, 3, 9] {
+                // SAFETY: record j's fields `off`, `off + 1` lie inside `recs`.
+                let (x, y) =
+                    unsafe { avx2::V::<false>::load_pair_strided(recs[off..].as_ptr(), 11) };
+                for j in 0..LANES {
+                    assert_eq!(x.to_array()[j], recs[11 * j + off]);
+                    assert_eq!(y.to_array()[j], recs[11 * j + off + 1]);
+                }
+            }
+        }
+        // SAFETY: the CPU has AVX2 (checked above).
+        unsafe { check_pairs() };
         let a = [-9, -1, 0, 1, (1 << 52) - 1, 7, 1 << 40, -(1 << 40) - 3];
         let b = [3, 3, -2, 1, 9, -7, 5 << 30, i64::MIN + 5];
         // SAFETY: the CPU has AVX2 (checked above).
@@ -449,7 +496,9 @@ pub(crate) mod avx512;
 ///
 /// ```text
 ///   a * b          lo(a) lo(b) + (hi(a) lo(b) + lo(a) hi(b)) << 32   (mod 2^64, as i64 *)
-///   a >> s         ((a ^ m) >>logical s) ^ m, m = the sign of a      (arithmetic)
+///   a >> s         ((a + 2^63) >>logical s) - 2^(63-s)   (arithmetic: the sign bit flipped
+///                  makes the order unsigned; the bias shifts out exactly, 2^s divides 2^63)
+///   (a + c) >> s   the same with the two adds one: (a + (c + 2^63)) >>logical s - 2^(63-s)
 ///   min, max       compare + blend
 ///   isqrt          v | 2^52's bits - 2^52 -> f64 (exact below 2^52), sqrt, truncate,
 ///                  + 2^52 -> its low bits are the integer

@@ -71,14 +71,17 @@ impl Requant {
         // predicted): a point that drops bits has `l = 0`, one that rounds by truncation no
         // bias. The half-even correction needs bit `s` of `raw` alone, which a logical shift
         // gives as well as an arithmetic one (cheaper on 64-bit lanes without AVX-512).
+        // The bias and the shift are one `add_shr` (fewer instructions on AVX2's lanes); a
+        // point that shifts nothing has no bias.
         let mut v = if self.l != 0 { raw << self.l } else { raw };
-        if self.bias != 0 {
-            v = v + L::splat(self.bias);
-        }
         if self.odd != 0 {
             v = v + (raw.shr_logical(self.s) & L::splat(self.odd));
         }
-        let v = if self.s != 0 { v >> self.s } else { v };
+        let v = if self.s != 0 {
+            v.add_shr(self.bias, self.s)
+        } else {
+            v
+        };
         let w = if !self.wrap {
             v.vmax(L::splat(self.min)).vmin(L::splat(self.max))
         } else if self.signed {

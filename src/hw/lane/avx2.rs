@@ -111,6 +111,27 @@ impl<const N: bool> Batch for V<N> {
             ])
         }
     }
+    /// Each record's two fields as one 16-byte load, records `j` and `j + 2` in one
+    /// register, then interleaved apart: `[a0 b0 | a2 b2]` and `[a1 b1 | a3 b3]` give
+    /// `[a0 a1 | a2 a3]` (unpack low) and `[b0 b1 | b2 b3]` (unpack high). Six instructions
+    /// for four lanes of two fields, against seven for four lanes of one.
+    #[inline(always)]
+    unsafe fn load_pair_strided(base: *const i64, stride: usize) -> (V<N>, V<N>) {
+        // SAFETY: the caller's contract; record j's pair is the 16 bytes at
+        // `base + j * stride` (unaligned loads).
+        unsafe {
+            let pair = |j: usize| _mm_loadu_si128(base.add(j * stride).cast::<__m128i>());
+            let two = |j: usize, k: usize| {
+                _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(pair(j)), pair(k))
+            };
+            let half = |j: usize| {
+                let (x, y) = (two(j, j + 2), two(j + 1, j + 3));
+                (_mm256_unpacklo_epi64(x, y), _mm256_unpackhi_epi64(x, y))
+            };
+            let ((a0, b0), (a1, b1)) = (half(0), half(4));
+            (V::<N>([a0, a1]), V::<N>([b0, b1]))
+        }
+    }
 }
 
 #[inline(always)]
@@ -168,15 +189,12 @@ impl<const N: bool> Shl<u32> for V<N> {
 
 impl<const N: bool> Shr<u32> for V<N> {
     type Output = V<N>;
-    /// Arithmetic: AVX2 shifts 64-bit lanes only logically, so the sign is folded in
-    /// and out with an xor (`!x >> s` logical is `!(x >> s)` arithmetic for `x < 0`).
+    /// Arithmetic: AVX2 shifts 64-bit lanes only logically, so the value is biased by
+    /// `2^63` into the unsigned order, shifted, and the shifted bias taken off (three
+    /// instructions; the sign folded in and out with an xor took four).
     #[inline(always)]
     fn shr(self, s: u32) -> V<N> {
-        let c = count(s);
-        V::<N>(each!(self.0, |x| {
-            let m = _mm256_cmpgt_epi64(_mm256_setzero_si256(), x);
-            _mm256_xor_si256(_mm256_srl_epi64(_mm256_xor_si256(x, m), c), m)
-        }))
+        self.add_shr(0, s)
     }
 }
 
@@ -264,6 +282,19 @@ impl<const N: bool> Lane for V<N> {
     fn shr_logical(self, s: u32) -> V<N> {
         let c = count(s);
         V::<N>(each!(self.0, |x| _mm256_srl_epi64(x, c)))
+    }
+    /// `(x + c + 2^63) >>logical s - 2^(63-s)`: `x + c` in the unsigned order (its sign bit
+    /// flipped by the one add), shifted, the bias's share taken off; `2^s` divides `2^63`,
+    /// so the bias leaves no remainder and this is the arithmetic shift of `x + c`.
+    #[inline(always)]
+    fn add_shr(self, c: i64, s: u32) -> V<N> {
+        debug_assert!(s < 64, "a shift of an i64 by {s}");
+        let sh = count(s);
+        let (add, bias) = (c.wrapping_add(i64::MIN), ((1u64 << 63) >> s) as i64);
+        V::<N>(each!(self.0, |x| _mm256_sub_epi64(
+            _mm256_srl_epi64(_mm256_add_epi64(x, _mm256_set1_epi64x(add)), sh),
+            _mm256_set1_epi64x(bias)
+        )))
     }
     #[inline(always)]
     unsafe fn gather(table: &[i64], i: V<N>) -> V<N> {
