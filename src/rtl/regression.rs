@@ -11,7 +11,8 @@
 //!   --regression-coverage) -------->  |   REG misses a line or a toggle that the full set reaches
 //!                                   v
 //!                  REG = those samples, in order, under the same traffic --mutate--> kills
-//!                  a kill lost (traffic around it) --> its neighbours added, again (3 rounds)
+//!                  a kill lost (traffic around it) --> its neighbours added, and its sample
+//!                  sent again at the end, past the mid-run reset; again (3 rounds)
 //! ```
 //!
 //! Each mutant's kill set is known only by its first failing cycle (the mutants run with
@@ -97,9 +98,13 @@ pub fn regression(
     // a line or a toggle that the full set reaches (16, 4, then 1: the whole set).
     let mut stride = usize::MAX;
     let mut rounds = 0;
+    // Samples sent again after all the others: a lost kill's sample may lie where the
+    // mid-run reset (a third of the way through) flushes it, and that place moves with the
+    // set's length, so its neighbours can be flushed too.
+    let mut again: BTreeSet<usize> = BTreeSet::new();
     let reg_dir = work.path().join("reg");
     let (cov, kept) = loop {
-        let given: Vec<Sample> = chosen.iter().map(|&j| samples[j]).collect();
+        let given: Vec<Sample> = chosen.iter().chain(&again).map(|&j| samples[j]).collect();
         let _ = std::fs::remove_dir_all(&reg_dir);
         export::export(
             d,
@@ -132,6 +137,7 @@ pub fn regression(
         rounds += 1;
         for c in lost {
             let j = at(c);
+            again.insert(j);
             chosen.extend(
                 j.saturating_sub(WINDOW * rounds)..(j + WINDOW * rounds + 1).min(samples.len()),
             );
@@ -141,7 +147,7 @@ pub fn regression(
     let reg = Manifest::read(&reg_dir)?;
     let info = RegressionInfo {
         method: format!(
-            "first-kill cover of {} mutants (chebrdf mutate --count {} --seed {}): the sample each killed mutant first fails on{}, plus {rounds} round(s) of the neighbours of kills lost to the traffic",
+            "first-kill cover of {} mutants (chebrdf mutate --count {} --seed {}): the sample each killed mutant first fails on{}, plus {rounds} round(s) of the neighbours of kills lost to the traffic (and the lost kill's sample sent again after the others, past the mid-run reset)",
             report.count,
             mopts.count,
             mopts.seed,
