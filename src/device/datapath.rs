@@ -1,4 +1,7 @@
 //! The device's datapath: its stages in pipeline order ([`StageKind`], [`stage_list`]),
+//! what every consumer knows of a stage kind written once ([`StageInfo`], one row of
+//! [`STAGES`] per kind: its name, which part computes it, its cut masks, its shared
+//! resource, its ROM read, its RTL module),
 //! each a pure function of the token in the register before it ([`Token`]; the
 //! evaluation is `Design::eval_stage`, from the front end's and the unit's blocks). The
 //! bit-true model runs the stages back to back; the cycle-accurate model (`cycle`) runs the
@@ -151,34 +154,241 @@ pub enum StageKind {
     ExpY,
 }
 
+/// Which part of a design computes a stage (the one place a stage is routed to its
+/// blocks: `Design::run_stage` and the stage's cost, register and VCD fields).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Owner {
+    /// The shared front end (`device::front`).
+    Front,
+    /// The paper unit (`units::paper`).
+    Paper,
+    /// The explog unit (`units::explog`).
+    Explog,
+}
+
+/// What every model and tool knows of a stage kind apart from a design's formats, written
+/// once: the row of [`STAGES`] for the kind. The formats' side (the evaluation, the logic,
+/// the register's bits and VCD fields) is the owner's, one arm per stage in its file.
+#[derive(Clone, Copy, Debug)]
+pub struct StageInfo {
+    pub kind: StageKind,
+    /// Its name: the VCD's and the RTL's `<name>_*` registers, `DEPTH_<NAME>`, the report.
+    pub name: &'static str,
+    pub owner: Owner,
+    /// Its cut masks in `params.vh`, one per parallel path of its logic (name, comment);
+    /// none where its block takes no `CUT` parameter (a register or a table read).
+    pub cut_masks: &'static [(&'static str, &'static str)],
+    /// Whether, in the `shared` micro-architecture, it uses the one Horner multiplier
+    /// (the initiation interval follows; such a stage is never cut).
+    pub shares_multiplier: bool,
+    /// Whether it reads the coefficient ROM (the ROM's area is booked on it, its read
+    /// delay on the next stage's path).
+    pub reads_rom: bool,
+    /// Whether the VCD shows its cut registers' valid bits as one vector (`<name>_c_valid`,
+    /// as the RTL's angle_root has them) rather than one signal each.
+    pub cut_valids_as_vector: bool,
+    /// The `rtl_model/` modules that compute it (none for the paper unit's core-mode
+    /// fetch, a register of `brdf_unit` itself).
+    pub rtl: &'static [&'static str],
+}
+
+/// The comment of a single cut mask.
+const BLOCK: &str = "cuts of the stage's block";
+
+/// A row of [`STAGES`] with the common defaults.
+const fn row(
+    kind: StageKind,
+    name: &'static str,
+    owner: Owner,
+    cut_masks: &'static [(&'static str, &'static str)],
+    rtl: &'static [&'static str],
+) -> StageInfo {
+    StageInfo {
+        kind,
+        name,
+        owner,
+        cut_masks,
+        shares_multiplier: false,
+        reads_rom: false,
+        cut_valids_as_vector: false,
+        rtl,
+    }
+}
+
+/// Every stage kind, in the order of [`StageKind`] (a test checks it), each written once.
+pub const STAGES: [StageInfo; 16] = {
+    use Owner::*;
+    use StageKind::*;
+    [
+        row(
+            Dot,
+            "dot",
+            Front,
+            &[("CUT_DOT", BLOCK)],
+            &["brdf_dot_product"],
+        ),
+        row(
+            DotLn,
+            "dot_ln",
+            Front,
+            &[("CUT_DOT_LN", BLOCK)],
+            &["brdf_dot_product"],
+        ),
+        row(
+            Reflect,
+            "reflect",
+            Front,
+            &[("CUT_REFLECT", BLOCK)],
+            &["brdf_reflect"],
+        ),
+        row(
+            DotVr,
+            "dot_vr",
+            Front,
+            &[("CUT_DOT_VR", BLOCK)],
+            &["brdf_dot_product"],
+        ),
+        StageInfo {
+            cut_valids_as_vector: true,
+            ..row(
+                AngleRoot,
+                "angle_root",
+                Paper,
+                &[
+                    ("CUT_SQRT", "angle_root: square-root cuts"),
+                    ("CUT_POLY", "angle_root: polynomial cuts"),
+                ],
+                &["brdf_angle_root"],
+            )
+        },
+        StageInfo {
+            reads_rom: true,
+            ..row(
+                AngleX,
+                "angle_x",
+                Paper,
+                &[("CUT_ANGLE_X", BLOCK)],
+                &["brdf_angle_x"],
+            )
+        },
+        StageInfo {
+            reads_rom: true,
+            ..row(CosineT, "cosine_t", Paper, &[], &["brdf_cosine_unit"])
+        },
+        StageInfo {
+            reads_rom: true,
+            ..row(Fetch, "fetch", Paper, &[], &[])
+        },
+        StageInfo {
+            shares_multiplier: true,
+            ..row(
+                Horner1,
+                "horner1",
+                Paper,
+                &[("CUT_HORNER1", BLOCK)],
+                &["brdf_horner"],
+            )
+        },
+        StageInfo {
+            shares_multiplier: true,
+            ..row(
+                Horner2,
+                "horner2",
+                Paper,
+                &[("CUT_HORNER2", BLOCK)],
+                &["brdf_horner", "brdf_clamp"],
+            )
+        },
+        row(LogNorm, "log_norm", Explog, &[], &["brdf_log2"]),
+        row(
+            LogT,
+            "log_t",
+            Explog,
+            &[("CUT_LOG_T", BLOCK)],
+            &["brdf_seg_step"],
+        ),
+        row(
+            LogL,
+            "log_l",
+            Explog,
+            &[("CUT_LOG_L", BLOCK)],
+            &["brdf_seg_step"],
+        ),
+        row(
+            MulN,
+            "mul_n",
+            Explog,
+            &[("CUT_MUL_N", BLOCK)],
+            &["brdf_mul_n"],
+        ),
+        row(
+            ExpT,
+            "exp_t",
+            Explog,
+            &[("CUT_EXP_T", BLOCK)],
+            &["brdf_exp2", "brdf_seg_step"],
+        ),
+        row(
+            ExpY,
+            "exp_y",
+            Explog,
+            &[("CUT_EXP_Y", BLOCK)],
+            &["brdf_seg_step", "brdf_clamp"],
+        ),
+    ]
+};
+
 impl StageKind {
+    /// The kind's row of [`STAGES`].
+    pub const fn info(self) -> &'static StageInfo {
+        &STAGES[self as usize]
+    }
+
     /// Number of parallel paths of the stage's logic (its cut masks): the angle unit's
     /// square root and polynomial side by side, one path elsewhere.
     pub const fn paths(&self) -> usize {
-        match self {
-            StageKind::AngleRoot => 2,
-            _ => 1,
-        }
+        let n = self.info().cut_masks.len();
+        if n > 1 { n } else { 1 }
     }
 
     pub const fn name(&self) -> &'static str {
-        match self {
-            StageKind::Dot => "dot",
-            StageKind::DotLn => "dot_ln",
-            StageKind::Reflect => "reflect",
-            StageKind::DotVr => "dot_vr",
-            StageKind::AngleRoot => "angle_root",
-            StageKind::AngleX => "angle_x",
-            StageKind::CosineT => "cosine_t",
-            StageKind::Fetch => "fetch",
-            StageKind::Horner1 => "horner1",
-            StageKind::Horner2 => "horner2",
-            StageKind::LogNorm => "log_norm",
-            StageKind::LogT => "log_t",
-            StageKind::LogL => "log_l",
-            StageKind::MulN => "mul_n",
-            StageKind::ExpT => "exp_t",
-            StageKind::ExpY => "exp_y",
+        self.info().name
+    }
+
+    /// Which part of the design computes it.
+    pub const fn owner(&self) -> Owner {
+        self.info().owner
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Row `i` of the table is the kind whose discriminant is `i`, each name once, and
+    /// every module a row names is a file of `rtl_model/` that its unit's top (or the
+    /// front end) instantiates.
+    #[test]
+    fn the_table_is_in_kind_order_and_names_real_modules() {
+        let rtl = concat!(env!("CARGO_MANIFEST_DIR"), "/rtl_model");
+        let top = |o: Owner| {
+            let f = match o {
+                Owner::Front => "brdf_front.v",
+                Owner::Paper => "brdf_unit.v",
+                Owner::Explog => "brdf_explog.v",
+            };
+            std::fs::read_to_string(format!("{rtl}/{f}")).unwrap()
+        };
+        for (i, s) in STAGES.iter().enumerate() {
+            assert_eq!(s.kind as usize, i, "{}", s.name);
+            assert_eq!(STAGES.iter().filter(|t| t.name == s.name).count(), 1);
+            for m in s.rtl {
+                assert!(
+                    std::path::Path::new(&format!("{rtl}/{m}.v")).exists(),
+                    "{m}"
+                );
+                assert!(top(s.owner).contains(&format!("{m} #(")), "{}: {m}", s.name);
+            }
         }
     }
 }

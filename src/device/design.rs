@@ -137,9 +137,8 @@ impl Design {
             .map(|&k| cuts::Stage {
                 name: k.name(),
                 logic: self.stage_logic(k),
-                uncut: (self.cfg.micro == Micro::Shared
-                    && matches!(k, StageKind::Horner1 | StageKind::Horner2))
-                .then_some("the shared multiplier's step, which is not cut"),
+                uncut: (self.cfg.micro == Micro::Shared && k.info().shares_multiplier)
+                    .then_some("the shared multiplier's step, which is not cut"),
             })
             .collect()
     }
@@ -152,7 +151,7 @@ impl Design {
                 .stages
                 .iter()
                 .zip(&cuts)
-                .any(|(k, c)| matches!(k, StageKind::Horner1 | StageKind::Horner2) && c.depth > 1)
+                .any(|(k, c)| k.info().shares_multiplier && c.depth > 1)
         {
             return Err(crate::Error::Config(
                 "the shared micro-architecture's Horner stages cannot be cut (its one \
@@ -187,15 +186,13 @@ impl Design {
         self.registers.len()
     }
 
-    /// Which shared resource register `reg`'s logic uses, if any. In `shared`, both Horner
-    /// stages use the one multiplier; the initiation interval follows from this (see
-    /// `clock`).
+    /// Which shared resource register `reg`'s logic uses, if any. In `shared`, the stages
+    /// that share the multiplier (both Horner steps) use the one; the initiation interval
+    /// follows from this (see `clock`).
     pub fn resource(&self, reg: usize) -> Option<&'static str> {
         let (stage, _) = self.registers[reg];
-        match (self.cfg.micro, self.stages[stage]) {
-            (Micro::Shared, StageKind::Horner1 | StageKind::Horner2) => Some("horner_mul"),
-            _ => None,
-        }
+        (self.cfg.micro == Micro::Shared && self.stages[stage].info().shares_multiplier)
+            .then_some("horner_mul")
     }
 
     /// Width of the `n` port.

@@ -13,7 +13,7 @@ use crate::cost::StageLogic;
 use crate::device::blocks::dot_product::{self, DotProduct};
 use crate::device::blocks::reflect::{self, Reflect};
 use crate::device::config::{Config, FrontEnd, check_mantissa};
-use crate::device::datapath::{StageKind, Token, flag};
+use crate::device::datapath::{Owner, StageKind, Token, flag};
 use crate::device::formats::Formats;
 
 /// The front end's blocks, compiled for the shared formats.
@@ -43,10 +43,7 @@ impl Front {
 
     /// Whether `kind` is a stage of the front end.
     pub const fn owns(kind: StageKind) -> bool {
-        matches!(
-            kind,
-            StageKind::Dot | StageKind::DotLn | StageKind::Reflect | StageKind::DotVr
-        )
+        matches!(kind.owner(), Owner::Front)
     }
 
     /// Front-end stage `kind` on token `o` (see `Design::run_stage`).

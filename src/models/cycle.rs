@@ -17,7 +17,6 @@
 //! the exported vector files.
 
 use crate::device::config::FrontEnd;
-use crate::device::datapath::StageKind;
 use crate::device::datapath::{Input, Token};
 use crate::device::design::Design;
 use crate::hw::clock::{Inputs, Pipeline};
@@ -208,7 +207,7 @@ pub fn signals(d: &Design) -> Vec<(String, u32)> {
         // A cut stage's registers before its last: their valid bits (the data there is
         // the block's partial results in the RTL, which the model does not form);
         // angle_root's, up to w_s + 1 of them, as one vector (bit k - 1: c<k>).
-        if *k == StageKind::AngleRoot && cut.depth > 1 {
+        if k.info().cut_valids_as_vector && cut.depth > 1 {
             s.push((format!("{st}_c_valid"), cut.depth as u32 - 1));
         } else {
             for c in 1..cut.depth {
@@ -263,7 +262,7 @@ pub fn register_values(d: &Design, pipe: &Pipeline<&Design>) -> Vec<u64> {
     let mut vector = 0u64;
     for (i, &(stage, last)) in d.registers.iter().enumerate() {
         let (t, valid) = pipe.register(i);
-        if d.stages[stage] == StageKind::AngleRoot && d.cuts[stage].depth > 1 {
+        if d.stages[stage].info().cut_valids_as_vector && d.cuts[stage].depth > 1 {
             // The c_valid vector, then the last register's bit.
             let k = i - d
                 .registers

@@ -16,7 +16,7 @@
 
 use crate::cost::{self, Cost, Ice40, Part, RomKind, cuts};
 use crate::device::design::Design;
-use crate::device::units::{Back, Paper};
+use crate::device::units::Back;
 use crate::hw::clock::initiation_interval;
 use serde::Serialize;
 
@@ -95,7 +95,7 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
         let mut b = logic.block();
         // The ROM is read by the argument stage; its output register starts horner1's path.
         if let Some((_, (_, rom))) = &paper
-            && Paper::reads_rom(kind)
+            && kind.info().reads_rom
         {
             b.cost += rom.cost;
         }

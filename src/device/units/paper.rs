@@ -174,14 +174,6 @@ impl Paper {
         }
     }
 
-    /// Whether stage `kind` reads the ROM (its area is booked there).
-    pub fn reads_rom(kind: StageKind) -> bool {
-        matches!(
-            kind,
-            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch
-        )
-    }
-
     /// Bits of the register that ends the stage beside its valid bit (brdf_unit.v's
     /// `<stage>_*` registers; horner1 carries C's live bits to horner2).
     pub fn register_bits(&self, kind: StageKind) -> u32 {

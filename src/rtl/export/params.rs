@@ -235,39 +235,28 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
 /// the explog unit's stages too, as it always has (its bytes stay as they were); an explog
 /// set names the front end's and its own only.
 fn cut_params(d: &Design, s: &mut Vh) {
-    use crate::device::datapath::StageKind::{self, *};
+    use crate::device::datapath::{Owner, STAGES};
     let _ = writeln!(
         s,
         "// The pipeline's cuts (target_mhz): registers inside the blocks (cost::cuts)."
     );
     let _ = writeln!(s, "`define CHEBRDF_CUTS");
-    let all: &[StageKind] = match &d.back {
-        Back::Paper(_) => &[
-            Dot, DotLn, Reflect, DotVr, AngleRoot, AngleX, CosineT, Fetch, Horner1, Horner2,
-            LogNorm, LogT, LogL, MulN, ExpT, ExpY,
-        ],
-        Back::Explog(_) => &[
-            Dot, DotLn, Reflect, DotVr, LogNorm, LogT, LogL, MulN, ExpT, ExpY,
-        ],
-    };
-    for &k in all {
+    let explog = matches!(d.back, Back::Explog(_));
+    for info in STAGES
+        .iter()
+        .filter(|i| !(explog && i.owner == Owner::Paper))
+    {
+        let k = info.kind;
         let cut = d
             .stages
             .iter()
             .position(|s| *s == k)
             .map(|i| d.cuts[i].clone())
             .unwrap_or_else(|| crate::cost::cuts::Cut::none(k.paths()));
-        let up = k.name().to_uppercase();
-        if k == AngleRoot {
-            s.int("CUT_SQRT", cut.masks[0], "angle_root: square-root cuts");
-            s.int("CUT_POLY", cut.masks[1], "angle_root: polynomial cuts");
-        } else if !matches!(k, CosineT | Fetch | LogNorm) {
-            s.int(
-                &format!("CUT_{up}"),
-                cut.masks[0],
-                "cuts of the stage's block",
-            );
+        for (&(name, what), &mask) in info.cut_masks.iter().zip(&cut.masks) {
+            s.int(name, mask, what);
         }
+        let up = k.name().to_uppercase();
         s.int(&format!("DEPTH_{up}"), cut.depth as u64, "its registers");
     }
 }

@@ -441,7 +441,7 @@ pub(super) fn note(d: &Design, kind: StageKind) -> Option<&'static str> {
         StageKind::Horner2 if d.cfg.micro == Micro::Shared => {
             Some("step 1's multiplier operands from registers, not the block RAM")
         }
-        StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => {
+        _ if kind.info().reads_rom => {
             Some("the ROM read is counted in horner1 (its path starts at the block RAM)")
         }
         _ => None,
@@ -462,6 +462,10 @@ mod tests {
             assert_eq!(v.matches("module synth_top").count(), 1, "{k:?}");
             assert_eq!(v.matches("module stage_unit").count(), 1, "{k:?}");
             assert_eq!(v.contains("brdf_coeff_rom"), k == Horner1, "{k:?}");
+            // The stage's own modules, as the table of stages names them.
+            for m in k.info().rtl {
+                assert!(v.contains(&format!("{m} #(")), "{k:?}: {m}");
+            }
         }
         assert!(wrapper(MulN).is_none());
     }
