@@ -11,7 +11,7 @@
 mod common;
 
 use chebrdf::rtl::cosim::{self, Build, Simulator};
-use common::cosim::{build_and_pass_both, check_traffic, manifest, overrange_csv, pass};
+use common::cosim::{Overrange, build_and_pass_both, check_traffic, manifest, overrange_run, pass};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -313,52 +313,32 @@ fn widest_core_shared_wrap() {
 
 #[test]
 fn overrange_phong_vectors_wrap() {
-    let t = tempfile::tempdir().unwrap();
-    let csv = t.path().join("phong.csv");
-    overrange_csv(&csv, 9, 255, 10_000, 0x2545_f491_4f6c_dd1d);
-    let (_t, dir, _) = cosim_both(
-        "overrange-phong-wrap",
-        &[
-            "--model",
-            "phong",
-            "--overflow",
-            "wrap",
-            "--n-max",
-            "255",
-            "--inputs",
-            csv.to_str().unwrap(),
-        ],
-    );
-    let m = manifest(&dir);
-    assert!(
-        m["counts"]["wraps"].as_u64().unwrap() > 1000,
-        "{}",
-        m["counts"]
-    );
+    let o = Overrange {
+        components: 9,
+        n_max: 255,
+        rows: 10_000,
+        seed: 0x2545_f491_4f6c_dd1d,
+    };
+    let args = ["--model", "phong", "--overflow", "wrap", "--n-max", "255"];
+    overrange_run(&o, &args, "wraps", 1000, |a| {
+        let (t, dir, _) = cosim_both("overrange-phong-wrap", a);
+        (t, dir)
+    });
 }
 
 #[test]
 fn overrange_blinn_vectors_saturate_cosine_shared() {
-    let t = tempfile::tempdir().unwrap();
-    let csv = t.path().join("blinn.csv");
-    overrange_csv(&csv, 6, 1000, 10_000, 0x2545_f491_4f6c_dd1d);
-    let (_t, dir, _) = cosim_both(
-        "overrange-blinn-saturate",
-        &[
-            "--arg",
-            "cosine",
-            "--micro",
-            "shared",
-            "--inputs",
-            csv.to_str().unwrap(),
-        ],
-    );
-    let m = manifest(&dir);
-    assert!(
-        m["counts"]["saturations"].as_u64().unwrap() > 1000,
-        "{}",
-        m["counts"]
-    );
+    let o = Overrange {
+        components: 6,
+        n_max: 1000,
+        rows: 10_000,
+        seed: 0x2545_f491_4f6c_dd1d,
+    };
+    let args = ["--arg", "cosine", "--micro", "shared"];
+    overrange_run(&o, &args, "saturations", 1000, |a| {
+        let (t, dir, _) = cosim_both("overrange-blinn-saturate", a);
+        (t, dir)
+    });
 }
 
 #[test]

@@ -13,7 +13,7 @@
 mod common;
 
 use chebrdf::rtl::cosim;
-use common::cosim::{build_and_pass_both, check_traffic, manifest, overrange_csv};
+use common::cosim::{Overrange, build_and_pass_both, check_traffic, manifest, overrange_run};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -252,26 +252,17 @@ fn single_segment_tables_phong() {
 /// products and the mirror vector wrap, and d > 1 is clamped.
 #[test]
 fn overrange_phong_wrap() {
-    let t = tempfile::tempdir().unwrap();
-    let csv = t.path().join("phong.csv");
-    overrange_csv(&csv, 9, 1000, 400, 0x9e37_79b9_7f4a_7c15);
-    let (_t, dir, _) = cosim_both(
-        "overrange-phong-wrap",
-        &[
-            "--model",
-            "phong",
-            "--overflow",
-            "wrap",
-            "--inputs",
-            csv.to_str().unwrap(),
-        ],
-    );
-    let m = manifest(&dir);
-    assert!(
-        m["counts"]["wraps"].as_u64().unwrap() > 10,
-        "{}",
-        m["counts"]
-    );
+    let o = Overrange {
+        components: 9,
+        n_max: 1000,
+        rows: 400,
+        seed: 0x9e37_79b9_7f4a_7c15,
+    };
+    let args = ["--model", "phong", "--overflow", "wrap"];
+    overrange_run(&o, &args, "wraps", 10, |a| {
+        let (t, dir, _) = cosim_both("overrange-phong-wrap", a);
+        (t, dir)
+    });
 }
 
 /// Yosys 0.23 synthesises `brdf_explog` for iCE40 with a narrow set's parameters and its

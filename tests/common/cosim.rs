@@ -1,10 +1,10 @@
 //! The co-simulation helpers of tests/cosim.rs (the paper unit) and tests/cosim_explog.rs
 //! (the explog unit), written once: export a set with the binary, check the traffic its
 //! counts record, build it in both simulators and run it to a passing verdict, read its
-//! manifest, and write a CSV of over-range vectors.
+//! manifest, and write a CSV of over-range vectors and co-simulate a set of them.
 
 use chebrdf::rtl::cosim::{self, Build, Simulator, Verdict};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Exports `count` samples of `args` into `dir` with the binary (so the CLI flags are what
@@ -76,6 +76,40 @@ pub fn build_and_pass_both(name: &str, dir: &Path, m: &serde_json::Value) -> Vec
         builds.push(b);
     }
     builds
+}
+
+/// A set of over-range vectors (see [`overrange_csv`]): `components` per row, `n` in
+/// `1..=n_max`, `rows` rows from `seed`.
+pub struct Overrange {
+    pub components: usize,
+    pub n_max: u32,
+    pub rows: usize,
+    pub seed: u64,
+}
+
+/// Writes the CSV of `o`, has `run` (the test file's export and co-simulation, returning
+/// what keeps the set alive and its directory) export it with `args` and `--inputs`, and
+/// checks that the manifest counts more than `min` events of `key` (`wraps`,
+/// `saturations`).
+pub fn overrange_run<T>(
+    o: &Overrange,
+    args: &[&str],
+    key: &str,
+    min: u64,
+    run: impl FnOnce(&[&str]) -> (T, PathBuf),
+) {
+    let t = tempfile::tempdir().unwrap();
+    let csv = t.path().join("overrange.csv");
+    overrange_csv(&csv, o.components, o.n_max, o.rows, o.seed);
+    let mut all = args.to_vec();
+    all.extend(["--inputs", csv.to_str().unwrap()]);
+    let (_keep, dir) = run(&all);
+    let m = manifest(&dir);
+    assert!(
+        m["counts"][key].as_u64().unwrap() > min,
+        "{key}: {}",
+        m["counts"]
+    );
 }
 
 /// A CSV of `rows` over-range vectors (components uniform in [-2, 2] from a xorshift seeded
