@@ -100,6 +100,9 @@ module brdf_explog #(
     parameter EXP_ROM_FILE = "exp_rom.hex",
     // Pipeline cuts (SPEC section 11, params.vh CUT_* and DEPTH_*): 0 / 1 is the uncut unit.
     // Typed [31:0] (bit masks), not integer, as in brdf_unit.
+    // The blinn dot product's form (params.vh DOT_FORM, dot_form): 0 N . H, 1 the distance
+    // form 1 - |N - H|^2 / 2.
+    parameter integer DOT_FORM = 0,
     parameter [31:0] CUT_DOT = 0,     // bit 0: after the three products
     parameter [31:0] CUT_DOT_LN = 0,
     parameter [31:0] CUT_REFLECT = 0, // bit 0: after the products ln n_i
@@ -170,7 +173,7 @@ module brdf_explog #(
     brdf_front #(
         .ENABLE(1), .MODEL(MODEL), .W_N(W_N), .W_IN(W_IN), .F_IN(F_IN),
         .W_D(W_D), .F_D(F_D), .R_DOT(R_DOT), .R_REFLECT(R_REFLECT), .OVF(OVF),
-        .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
+        .DOT_FORM(DOT_FORM), .CUT_DOT(CUT_DOT), .CUT_DOT_LN(CUT_DOT_LN), .CUT_REFLECT(CUT_REFLECT),
         .CUT_DOT_VR(CUT_DOT_VR), .DEPTH_DOT(DEPTH_DOT), .DEPTH_DOT_LN(DEPTH_DOT_LN),
         .DEPTH_REFLECT(DEPTH_REFLECT), .DEPTH_DOT_VR(DEPTH_DOT_VR)
     ) u_front (

@@ -29,6 +29,7 @@ module brdf_front #(
     parameter integer R_DOT = 1,
     parameter integer R_REFLECT = 1,
     parameter integer OVF = 0,
+    parameter integer DOT_FORM = 0,   // blinn's dot: 0 N . H, 1 1 - |N - H|^2 / 2
     parameter [31:0] CUT_DOT = 0,     // bit 0: after the three products
     parameter [31:0] CUT_DOT_LN = 0,
     parameter [31:0] CUT_REFLECT = 0, // bit 0: after the products ln n_i
@@ -93,7 +94,7 @@ module brdf_front #(
             wire [W_D-1:0] d_n;
             brdf_dot_product #(
                 .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF),
-                .CUT(CUT_DOT)
+                .CUT(CUT_DOT), .FORM(DOT_FORM)
             ) u_dot (
                 .clk(clk), .en(adv),
                 .a_x(in_n_x), .a_y(in_n_y), .a_z(in_n_z),

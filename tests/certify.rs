@@ -4,7 +4,7 @@
 //! highlight of each exponent, and near-worst-case orientations), exceeds the bound of its
 //! exponent; and a narrower input raises the bound.
 
-use chebrdf::device::config::{Config, FrontEnd, Unit};
+use chebrdf::device::config::{Config, DotForm, FrontEnd, Unit};
 use chebrdf::device::design::Design;
 use chebrdf::inputs::workload::{Generator, Sample, Workload};
 use chebrdf::models::fast::Fast;
@@ -206,6 +206,33 @@ fn explog_blinn_default_is_within_its_certificate() {
         "{}",
         c.certified_max_err_lsb
     );
+}
+
+/// The distance form (`dot_form = distance`, 1 - |N - H|^2 / 2) at a narrow input: every
+/// workload and grid sample within its certificate, and its input-rounding part a small
+/// fraction of the product form's at the same widths (the rounding no longer moves d by
+/// 2 sqrt3 h at the peak), so the bound can fall below the product's.
+#[test]
+fn explog_distance_form_is_within_its_certificate() {
+    let cfg = |form| Config {
+        w_in: Some(14),
+        w_d: Some(20),
+        log_frac: Some(18),
+        p_frac: Some(12),
+        exp_frac: Some(10),
+        dot_form: form,
+        ..explog(FrontEnd::Blinn)
+    };
+    let c = check(cfg(DotForm::Distance), "explog distance w_in 14");
+    let d = Design::new(&cfg(DotForm::Product)).unwrap();
+    let p = certify(&d, &CertifyOptions::default()).unwrap();
+    assert!(
+        c.input_rounding_lsb < 0.2 * p.input_rounding_lsb,
+        "distance {} against product {}",
+        c.input_rounding_lsb,
+        p.input_rounding_lsb
+    );
+    assert!(c.certified_max_err_lsb < p.certified_max_err_lsb);
 }
 
 #[test]

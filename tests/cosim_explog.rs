@@ -417,3 +417,29 @@ fn pipelined_phong_50_mhz_trunc() {
         ],
     );
 }
+
+/// The dot product's distance form (`dot_form = distance`: 1 - |N - H|^2 / 2, its squares
+/// written out as partial products), uncut and cut for 40 MHz (a register after the sum
+/// of squares): both simulators pass, and params.vh defines the form.
+#[test]
+fn blinn_distance_form_uncut_and_cut() {
+    for (name, mhz) in [("distance", ""), ("distance-40", ", \"target_mhz\": 40")] {
+        let t = tempfile::tempdir().unwrap();
+        let cfg = t.path().join("c.json");
+        std::fs::write(
+            &cfg,
+            format!(
+                "{{\"unit\": \"explog\", \"w_in\": 14, \"w_d\": 18, \"log_frac\": 16, \"p_frac\": 11, \"exp_frac\": 10, \"dot_form\": \"distance\"{mhz}}}"
+            ),
+        )
+        .unwrap();
+        let (_t, dir, _) = cosim_both(name, &["--config", cfg.to_str().unwrap()]);
+        let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+        assert!(params.contains("`define CHEBRDF_DOT_FORM"), "{name}");
+        assert_eq!(
+            params.contains("`define CHEBRDF_CUTS"),
+            !mhz.is_empty(),
+            "{name}"
+        );
+    }
+}

@@ -948,6 +948,7 @@ fn the_documented_parameter_lists_are_the_rtl_tops() {
                     && !n.ends_with("_FILE")
                     && n != "N_WORDS"
                     && n != "N_BASE"
+                    && n != "DOT_FORM"
             })
             .collect();
         documented.sort();

@@ -4,7 +4,7 @@
 use super::input_flags::InputArgs;
 use anyhow::{Context, Result, bail};
 use chebrdf::device::coeffs::Source;
-use chebrdf::device::config::{ArgMode, Config, FrontEnd, Micro, Point, Unit};
+use chebrdf::device::config::{ArgMode, Config, DotForm, FrontEnd, Micro, Point, Unit};
 use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use clap::Args;
 use std::path::PathBuf;
@@ -81,6 +81,11 @@ pub struct ConfigArgs {
     /// Overflow mode of every requantisation point: saturate or wrap (events are counted).
     #[arg(long)]
     pub overflow: Option<Overflow>,
+    /// Explog, blinn: how the dot product is formed: product (N.H) or distance
+    /// (1 - |N - H|^2 / 2: the inputs' rounding no longer counts n times at the highlight's
+    /// peak, so a narrower w_in certifies; docs/design.md section 8e) [default: product].
+    #[arg(long)]
+    pub dot_form: Option<DotForm>,
     /// Pipeline to this clock (MHz): every block whose estimated path is longer than a
     /// period on the part is cut into clocked sub-stages (the latency grows, the interval
     /// does not) [default: one register per stage].
@@ -152,7 +157,7 @@ impl ConfigArgs {
         macro_rules! set {
             ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
         }
-        set!(unit, model, arg, coef, micro, n_max, tol, overflow);
+        set!(unit, model, arg, coef, micro, n_max, tol, overflow, dot_form);
         macro_rules! set_opt {
             ($($f:ident),*) => { $( if self.$f.is_some() { c.$f = self.$f; } )* };
         }

@@ -61,8 +61,13 @@ pub fn every_setting(d: &Design) -> String {
 /// The explog unit's settings after the front end's model, as both lines name them.
 fn explog_settings(d: &Design, x: &crate::device::units::Explog) -> String {
     let (c, w, e) = (&d.cfg, &d.w, &x.w);
+    // The distance form is named; the product form is not (every earlier line stays).
+    let form = match c.dot_form {
+        crate::device::config::DotForm::Product => "",
+        crate::device::config::DotForm::Distance => "dot_form=distance ",
+    };
     format!(
-        "n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
+        "{form}n_max={} w_in={} w_d={} log_segments={} log_frac={} p_frac={} exp_segments={} exp_frac={} w_out={} overflow={}",
         c.n_max,
         w.w_in,
         w.w_d,

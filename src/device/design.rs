@@ -46,7 +46,7 @@ impl Design {
         let fmt = Formats::new(&w);
         let back = Back::new(cfg, &w, &fmt)?;
         if back.has_vectors() {
-            Front::check_intermediates(cfg.model, &fmt)?;
+            Front::check_intermediates(cfg.model, cfg.dot_form, &fmt)?;
         }
         back.check_intermediates()?;
         let (list, depth) = stage_list(cfg.unit, cfg.model, cfg.arg);

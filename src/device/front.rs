@@ -12,7 +12,7 @@ use crate::Result;
 use crate::cost::StageLogic;
 use crate::device::blocks::dot_product::{self, DotProduct};
 use crate::device::blocks::reflect::{self, Reflect};
-use crate::device::config::{Config, FrontEnd, check_mantissa};
+use crate::device::config::{Config, DotForm, FrontEnd, check_mantissa};
 use crate::device::datapath::{Owner, StageKind, Token, flag};
 use crate::device::formats::Formats;
 
@@ -27,14 +27,14 @@ impl Front {
     pub fn new(cfg: &Config, f: &Formats) -> Front {
         let (r, ovf) = (&cfg.rounding, cfg.overflow);
         Front {
-            dot: DotProduct::new(f.vin, f.d, r.dot, ovf),
+            dot: DotProduct::with_form(f.vin, f.d, r.dot, ovf, cfg.dot_form),
             reflect: Reflect::new(f.d, f.vin, r.reflect, ovf),
         }
     }
 
     /// The full-width sums of the front end fit the f64 mantissa.
-    pub fn check_intermediates(model: FrontEnd, f: &Formats) -> Result<()> {
-        check_mantissa("dot-product sum", dot_product::full_width(f.vin))?;
+    pub fn check_intermediates(model: FrontEnd, form: DotForm, f: &Formats) -> Result<()> {
+        check_mantissa("dot-product sum", dot_product::form_width(f.vin, form))?;
         if model == FrontEnd::Phong {
             check_mantissa("reflect 2 (L.N) N - L", reflect::full_width(f.d, f.vin))?;
         }

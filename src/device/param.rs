@@ -18,7 +18,7 @@ pub use crate::device::config::Param;
 /// The settings before the requantisation points in [`Param::ALL`], in the order of the
 /// messages and `--help` (the integers, then the modes): every parameter of the table but
 /// `n_set`, which only `--n-set` sets (a test checks it).
-const SETTINGS: [Param; 21] = [
+const SETTINGS: [Param; 22] = [
     Param::WIn,
     Param::WD,
     Param::WX,
@@ -40,6 +40,7 @@ const SETTINGS: [Param; 21] = [
     Param::Tol,
     Param::TargetMhz,
     Param::Part,
+    Param::DotForm,
 ];
 
 impl Param {

@@ -6,7 +6,7 @@
 //! (`Design::new` rejects the others), so this model is exact and must agree with the
 //! bit-true model bit for bit.
 
-use crate::device::config::FrontEnd;
+use crate::device::config::{DotForm, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::device::units::{Back, Explog};
@@ -66,7 +66,15 @@ fn front(dz: &Design, inp: &Input) -> f64 {
     let o = dz.cfg.overflow;
     let vec = |i: usize| inp.v[i].map(|c| f.vin.to_f64(c));
     match dz.cfg.model {
-        FrontEnd::Blinn => q(dot3(&vec(0), &vec(1)), f.d, r.dot, o),
+        FrontEnd::Blinn => match dz.cfg.dot_form {
+            DotForm::Product => q(dot3(&vec(0), &vec(1)), f.d, r.dot, o),
+            // 1 - |N - H|^2 / 2: every step exact in f64 (Design::new checks the widths).
+            DotForm::Distance => {
+                let (a, b) = (vec(0), vec(1));
+                let e = [0, 1, 2].map(|i| a[i] - b[i]);
+                q(1.0 - 0.5 * dot3(&e, &e), f.d, r.dot, o)
+            }
+        },
         FrontEnd::Phong => {
             let (nv, lv, vv) = (vec(0), vec(1), vec(2));
             let ln = q(dot3(&lv, &nv), f.d, r.dot, o);

@@ -12,8 +12,15 @@
 //! The products and their sum are exact (`2 w_in + 1` bits); only the result is rounded.
 //! Non-unit inputs can push `|d|` past the format's range of [-2, 2): it then saturates (or
 //! wraps), and the event is counted.
+//!
+//! The distance form (`dot_form = distance`, blinn) computes `1 - |a - b|^2 / 2` instead:
+//! three exact differences (`w_in + 1` bits), their squares and sum exact, `1` minus half
+//! the sum at `2 f_in + 1` fraction bits (`2 w_in + 4` bits), then `dot`. For unit vectors it
+//! is `a . b`; for the rounded ones its error against the exact cosine is `O(h |N - H|)`
+//! (runs/certify/front.rs), and a square costs about half a product.
 
 use crate::cost;
+use crate::device::config::DotForm;
 use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding};
 use crate::hw::lane::Lane;
 
@@ -27,36 +34,70 @@ pub struct DotProduct {
     d: Format,
     rounding: Rounding,
     overflow: Overflow,
+    form: DotForm,
 }
 
 impl DotProduct {
     pub fn new(vin: Format, d: Format, rounding: Rounding, overflow: Overflow) -> DotProduct {
+        DotProduct::with_form(vin, d, rounding, overflow, DotForm::Product)
+    }
+
+    /// The unit in the given form (the distance form's sum has one more fraction bit).
+    pub fn with_form(
+        vin: Format,
+        d: Format,
+        rounding: Rounding,
+        overflow: Overflow,
+        form: DotForm,
+    ) -> DotProduct {
+        let frac = 2 * vin.frac_bits + u32::from(form == DotForm::Distance);
         DotProduct {
-            rq: Requant::new(2 * vin.frac_bits, d, rounding, overflow),
+            rq: Requant::new(frac, d, rounding, overflow),
             vin,
             d,
             rounding,
             overflow,
+            form,
         }
+    }
+
+    pub fn form(&self) -> DotForm {
+        self.form
     }
 
     /// The unit's area and delay, from the formats it was compiled for ([`logic`]).
     pub fn cost(&self) -> cost::StageLogic {
-        logic(self.vin, self.d, self.rounding, self.overflow)
+        logic(self.vin, self.d, self.rounding, self.overflow, self.form)
     }
 
-    /// `a . b`, rounded once; overflow events are added to `ev`.
+    /// `a . b` (or `1 - |a - b|^2 / 2`), rounded once; overflow events are added to `ev`.
     #[inline(always)]
     pub fn eval<L: Lane>(&self, a: &[L; 3], b: &[L; 3], ev: &mut L) -> L {
-        // frac 2 f_in, at most 2 w_in + 1 bits
-        let full = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let full = match self.form {
+            // frac 2 f_in, at most 2 w_in + 1 bits
+            DotForm::Product => a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+            // frac 2 f_in + 1: 2 - |a - b|^2 at frac 2 f_in, at most 2 w_in + 4 bits
+            DotForm::Distance => {
+                let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+                L::splat(1i64 << (2 * self.vin.frac_bits + 1)) - (x * x + y * y + z * z)
+            }
+        };
         self.rq.apply(full, ev)
     }
 }
 
-/// Width of the full-precision sum, for the mantissa check and the cost model.
+/// Width of the full-precision sum (the product form's), for the mantissa check and the
+/// cost model.
 pub const fn full_width(vin: Format) -> u32 {
     2 * vin.width() + 1
+}
+
+/// Width of the full-precision value of `form`.
+pub const fn form_width(vin: Format, form: DotForm) -> u32 {
+    match form {
+        DotForm::Product => full_width(vin),
+        DotForm::Distance => 2 * vin.width() + 4,
+    }
 }
 
 /// The unit's area and delay (`rtl_model/brdf_dot_product.v`): three `vin x vin` products
@@ -65,21 +106,33 @@ pub const fn full_width(vin: Format) -> u32 {
 ///
 /// Two segments (a pipeline cut, `CUT_DOT`, goes between them): the three products, then
 /// their sum and the requantisation.
-fn logic(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> cost::StageLogic {
-    let m = cost::mul(vin.into(), vin.into());
-    let products = cost::Block {
-        // Three multipliers' DSP blocks (the 12 % are LUTs of the tree).
-        cost: (m.cost * (3.0 * 1.12)).with_dsp_blocks_of(m.cost, 3.0),
-        delay_ns: m.delay_ns,
+fn logic(
+    vin: Format,
+    d_fmt: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+    form: DotForm,
+) -> cost::StageLogic {
+    let products = match form {
+        DotForm::Product => {
+            let m = cost::mul(vin.into(), vin.into());
+            cost::Block {
+                // Three multipliers' DSP blocks (the 12 % are LUTs of the tree).
+                cost: (m.cost * (3.0 * 1.12)).with_dsp_blocks_of(m.cost, 3.0),
+                delay_ns: m.delay_ns,
+            }
+        }
+        DotForm::Distance => distance_squares(vin),
     };
     // The adder tree's 5 ns, and the merge `then` takes off at the products' boundary.
     let sum = cost::Block {
         cost: cost::Cost::ZERO,
         delay_ns: 5.0 + cost::T_MERGE_NS,
     };
-    let shift = 2 * vin.frac_bits as i32 - d_fmt.frac_bits as i32;
+    let shift =
+        (2 * vin.frac_bits + u32::from(form == DotForm::Distance)) as i32 - d_fmt.frac_bits as i32;
     let req = cost::requantize(
-        full_width(vin),
+        form_width(vin, form),
         shift,
         d_fmt,
         rounding,
@@ -89,6 +142,32 @@ fn logic(vin: Format, d_fmt: Format, rounding: Rounding, overflow: Overflow) -> 
         cost::Seg::new(products, 3 * (2 * vin.width() - 1)),
         cost::Seg::new(sum.then(req), d_fmt.width()),
     ])
+}
+
+/// The distance form's first segment: three differences and their magnitudes (`w_in + 1`
+/// bits, a carry chain each), and three squares of `w_in` unsigned bits in one compression
+/// tree (`rtl_model/brdf_dot_product.v` writes out the `w (w + 1) / 2` partial products of
+/// a square, about half a product's; the tree's LUTs as the product form's, per partial
+/// product). The 1 minus half the sum folds into the tree.
+fn distance_squares(vin: Format) -> cost::Block {
+    let w = vin.width();
+    let diff = cost::sub(w + 1);
+    let abs = cost::add(w);
+    let m = cost::mul(
+        cost::Operand {
+            width: w,
+            signed: false,
+        },
+        cost::Operand {
+            width: w,
+            signed: false,
+        },
+    );
+    let share = (w + 1) as f64 / (2 * w) as f64;
+    cost::Block {
+        cost: (diff.cost + abs.cost) * 3.0 + m.cost * (3.0 * 1.12 * share),
+        delay_ns: diff.delay_ns + abs.delay_ns + m.delay_ns,
+    }
 }
 
 #[cfg(test)]

@@ -80,6 +80,25 @@ impl Unit {
     }
 }
 
+/// How the Blinn dot product `d = N . H` is formed (docs/design.md section 8e).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum DotForm {
+    /// Three products and their sum (the paper's).
+    #[default]
+    Product,
+    /// `1 - |N - H|^2 / 2`: three differences and three squares, equal to `N . H` for unit
+    /// vectors; the inputs' rounding then moves `d` by `O(h |N - H|)` instead of `O(h)`, so it
+    /// vanishes at the highlight's peak (explog, blinn).
+    Distance,
+}
+
+impl DotForm {
+    pub fn is_product(&self) -> bool {
+        *self == DotForm::Product
+    }
+}
+
 macro_rules! names {
     ($t:ty { $($v:ident => $s:literal),+ $(,)? }) => {
         impl $t {
@@ -104,6 +123,7 @@ names!(FrontEnd { Blinn => "blinn", Phong => "phong" });
 names!(ArgMode { Angle => "angle", Cosine => "cosine", Core => "core" });
 names!(Micro { Parallel => "parallel", Shared => "shared" });
 names!(Unit { Paper => "paper", Explog => "explog" });
+names!(DotForm { Product => "product", Distance => "distance" });
 
 impl ArgMode {
     /// The variable the coefficients are fitted in (`core` evaluates the paper's quadratic).
@@ -244,6 +264,14 @@ impl Config {
         {
             return Err(Error::Config(format!(
                 "target_mhz = {f} is outside the accepted range {TARGET_MHZ_MIN}..={TARGET_MHZ_MAX}"
+            )));
+        }
+        if self.dot_form == DotForm::Distance
+            && (self.unit != Unit::Explog || self.model != FrontEnd::Blinn)
+        {
+            return Err(Error::Config(format!(
+                "dot_form = distance (1 - |N - H|^2 / 2) is the explog unit's blinn front end only, not {} {}",
+                self.unit, self.model
             )));
         }
         if let Some(set) = &self.n_set {

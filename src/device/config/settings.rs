@@ -17,7 +17,7 @@
 //! there checks that every row has one) and, to sweep it, its place in
 //! [`crate::device::param::Param::ALL`]'s order (a test checks that too).
 
-use super::{ArgMode, FrontEnd, Micro, Place, RoundingPoints, Unit, UnitPoints};
+use super::{ArgMode, DotForm, FrontEnd, Micro, Place, RoundingPoints, Unit, UnitPoints};
 use crate::device::coeffs::Source;
 use crate::hw::fixed_point::{Overflow, Rounding};
 use serde::ser::{SerializeStruct, Serializer};
@@ -254,6 +254,9 @@ settings! {
     /// Every requantisation point at once (the JSON key: each point's mode).
     Rounding rounding: RoundingPoints = RoundingPoints::default(); points; shared,
     Overflow overflow: Overflow = Overflow::Saturate; mode; shared,
+    /// How the blinn dot product is formed: product (the paper's) or distance (1 - |N - H|^2
+    /// / 2, the explog unit's blinn front end only; docs/design.md section 8e).
+    DotForm dot_form: DotForm = DotForm::Product; mode; explog; skip DotForm::is_product,
     /// Explog: segments of the log2 table (a power of two).
     LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none,
     /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).

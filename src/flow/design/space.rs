@@ -211,10 +211,20 @@ pub fn paper(r: &Requirement) -> Space {
     s
 }
 
-/// The explog unit's space: widths, table segments, rounding per point (its exponent range
-/// is `1..=n_max`: it has no per-n table to restrict).
+/// The explog unit's space: widths, table segments, rounding per point, and in blinn the
+/// dot product's form (its exponent range is `1..=n_max`: it has no per-n table to
+/// restrict).
 pub fn explog(r: &Requirement) -> Space {
-    let mut axes = vec![
+    let mut axes = vec![];
+    if r.model == crate::device::config::FrontEnd::Blinn {
+        // The distance form 1 - |N - H|^2 / 2: squares instead of products, and an input
+        // rounding that vanishes at the peak (a narrower w_in certifies).
+        axes.push(Axis::modes(
+            Setting::Param(Param::DotForm),
+            &["product", "distance"],
+        ));
+    }
+    axes.extend([
         Axis::range(Param::WIn, 8, 24),
         Axis::range(Param::WD, 8, 26),
         Axis::ints(Param::LogSegments, &[4, 8, 16, 32, 64, 128]),
@@ -222,7 +232,7 @@ pub fn explog(r: &Requirement) -> Space {
         Axis::range(Param::PFrac, 4, 20),
         Axis::ints(Param::ExpSegments, &[4, 8, 16, 32, 64, 128]),
         Axis::range(Param::ExpFrac, 6, 20),
-    ];
+    ]);
     for p in [
         RoundAt::Dot,
         RoundAt::Log,

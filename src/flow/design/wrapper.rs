@@ -184,6 +184,10 @@ pub fn top(params_vh: &str, explog: bool, describe: &str) -> Result<String, Stri
     for n in names.iter().chain(if cuts { cut_names } else { &[] }) {
         list.push(format!(".{n}({})", get(n)?));
     }
+    // The dot product's distance form, where the set defines it (CHEBRDF_DOT_FORM).
+    if let Some(f) = p.get("DOT_FORM") {
+        list.push(format!(".DOT_FORM({f})"));
+    }
     let files = if explog {
         list.push(".LOG_ROM_FILE(LOG_ROM_FILE)".into());
         list.push(".EXP_ROM_FILE(EXP_ROM_FILE)".into());

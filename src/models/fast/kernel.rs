@@ -125,7 +125,7 @@ pub(super) fn has_avx512() -> bool {
 /// per design from the formats its blocks were compiled from; the operands, block by block:
 ///
 /// ```text
-///   dot        vin x vin, vin x R (R in vin)         reflect   d x vin
+///   dot        vin x vin, vin x R (R in vin); distance: (a - b)^2   reflect   d x vin
 ///   angle      k2 x u, p x u (p in k), r x r (r = isqrt(u << rad_shift)), s x (1 + q)
 ///   horner     A x x', t x x' (x' in xs)             cosine    (no multiply)
 ///   log2, exp2 a x r, t x r (their tables' a and t)  mul_n     L x n (n any port code)
@@ -137,7 +137,9 @@ pub(super) fn products_fit_i32(d: &crate::device::design::Design) -> bool {
     use crate::hw::fixed_point::Format;
     let fits = |f: Format| f.width() <= if f.signed { 32 } else { 31 };
     let bits = |b: u32| b <= 31;
-    let front = fits(d.fmt.vin) && fits(d.fmt.d);
+    // The distance form multiplies the differences of two inputs: one bit wider.
+    let diff = d.cfg.dot_form == crate::device::config::DotForm::Distance;
+    let front = fits(d.fmt.vin) && fits(d.fmt.d) && (!diff || bits(d.fmt.vin.width() + 1));
     match &d.back {
         crate::device::units::Back::Paper(p) => {
             let f = &p.fmt;

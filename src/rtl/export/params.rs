@@ -211,6 +211,19 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     if super::has_cuts(d) {
         cut_params(d, &mut s);
     }
+    if c.dot_form == crate::device::config::DotForm::Distance {
+        // Only then: the bytes of every product-form set stay as they were.
+        let _ = writeln!(
+            s,
+            "// The dot product's distance form (dot_form = distance): 1 - |N - H|^2 / 2."
+        );
+        let _ = writeln!(s, "`define CHEBRDF_DOT_FORM");
+        let _ = writeln!(
+            s,
+            "localparam integer {:<16} = {:>10};  // 0: N . H, 1: 1 - |N - H|^2 / 2",
+            "DOT_FORM", 1
+        );
+    }
     if c.n_set.is_some() {
         let _ = writeln!(
             s,

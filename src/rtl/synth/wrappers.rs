@@ -87,6 +87,9 @@ module synth_top (input wire clk, input wire sin, output reg sout);
         .DEPTH_DOT_VR(DEPTH_DOT_VR), .DEPTH_LOG_T(DEPTH_LOG_T), .DEPTH_LOG_L(DEPTH_LOG_L),
         .DEPTH_MUL_N(DEPTH_MUL_N), .DEPTH_EXP_T(DEPTH_EXP_T), .DEPTH_EXP_Y(DEPTH_EXP_Y)
 `endif
+`ifdef CHEBRDF_DOT_FORM
+        , .DOT_FORM(DOT_FORM)
+`endif
     ) u (
         .clk(clk), .rst(sh[0]), .ce(sh[1]), .in_valid(sh[2]), .in_ready(in_ready),
         .in_exp(sh[3 +: W_N]),

@@ -15,8 +15,21 @@ use super::{Band, CertPerN, Certificate, EVAL_SLACK_LSB, Rounded, Terminator};
 /// The input-rounding part at exponent `n`: the most `FS |g(v') - g(v)|` can be for `v'`
 /// within a code's reachable interval of `v`. Vector modes: `g = max(c, 0)^n` is convex,
 /// so the worst is at the top, `FS (1 - (1 - w)^n)`. Core mode: at most `FS w max|g'|`.
+/// With a slope (the distance form), `w` grows as `c` leaves the top: the largest of
+/// `FS (c^n - (c - w(c))^n)` over 4 096 values of `c` spaced geometrically below 1 (a
+/// reported part, evaluated rather than bounded: the certified bound is the walk's).
 fn input_part(sp: &Space, n: u32) -> f64 {
     let w = sp.hi.max(-sp.lo);
+    if sp.slope > 0.0 && !sp.angle {
+        let g = |c: f64| c.max(0.0).powi(n as i32);
+        return (0..4096)
+            .map(|k| {
+                let c = 1.0 - (-(k as f64) / 128.0).exp2();
+                let wc = w + sp.slope * (2.0 * (1.0 - c)).sqrt();
+                sp.full * (g(c) - g(c - wc))
+            })
+            .fold(0.0, f64::max);
+    }
     if sp.angle {
         let nf = n as f64;
         let slope = if n == 1 {

@@ -30,8 +30,21 @@
 //! The first three terms are reached together at normal incidence (`N = L = V`, each near
 //! `(1, 1, 1)/sqrt3` with its rounding errors all `+h`), so the bound is tight to first order.
 //! No point overflows for unit inputs: `|F| <= (1 + sqrt3 h)^2 < 2`, `|R~_i| <= 1 + |dR_i| < 2`.
+//!
+//! **Blinn, distance form** (`dot_form = distance`: `F = 1 - |N~ - H~|^2 / 2`). With
+//! `t = N - H`, `c = N.H = 1 - |t|^2 / 2` (unit vectors) and `e = dN - dH` (`|e_i| <= 2h`):
+//! `|N~ - H~|^2 = |t|^2 + 2 t.e + |e|^2`, so
+//!
+//! ```text
+//!   F - c = -t.e - |e|^2 / 2       |t.e| <= 2h |t|_1 <= 2 sqrt3 h |t|,  |t| = sqrt(2 (1 - c))
+//!                                  0 <= |e|^2 / 2 <= 6 h^2
+//! ```
+//!
+//! so `|F - c| <= e_in + e_slope sqrt(2 (1 - c))` with `e_slope = 2 sqrt3 h` and `e_in = 6 h^2`
+//! (plus `e_slope^2 / 2`, which covers the largest `F`, `1 + e_slope^2 / 2`, at the top
+//! code): at the highlight's peak the inputs' rounding no longer moves `d` by `2 sqrt3 h`.
 
-use crate::device::config::FrontEnd;
+use crate::device::config::{DotForm, FrontEnd};
 use crate::device::design::Design;
 use crate::hw::fixed_point::Rounding;
 
@@ -55,8 +68,12 @@ fn radius(o: (f64, f64)) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct FrontBound {
     /// Proven bound on `|F - c|` (F the dot product's full-precision sum, c the exact
-    /// cosine; in core mode the source's rounding of the angle).
+    /// cosine; in core mode the source's rounding of the angle), with `e_slope`:
+    /// `|F - c| <= e_in + e_slope sqrt(2 (1 - c))`.
     pub e_in: f64,
+    /// The part of the bound that grows with the distance `|N - H| = sqrt(2 (1 - c))` (the
+    /// distance form's; 0 for the others).
+    pub e_slope: f64,
     /// The last rounding point's offsets (`dot`; 0 in core mode).
     pub lo: f64,
     pub hi: f64,
@@ -75,6 +92,7 @@ pub fn bound(design: &Design) -> FrontBound {
     if let Some(x) = design.x_port() {
         return FrontBound {
             e_in: 0.5 * x.lsb() * SLACK,
+            e_slope: 0.0,
             lo: 0.0,
             hi: 0.0,
             e_ln: None,
@@ -83,10 +101,16 @@ pub fn bound(design: &Design) -> FrontBound {
     let vin = design.fmt.vin;
     let dfmt = design.fmt.d;
     let h = 0.5 * vin.lsb();
-    let dot_shift = 2 * vin.frac_bits as i32 - dfmt.frac_bits as i32;
+    let distance = design.cfg.dot_form == DotForm::Distance;
+    let dot_shift = (2 * vin.frac_bits + u32::from(distance)) as i32 - dfmt.frac_bits as i32;
     let (lo, hi) = offsets(design.cfg.rounding.dot, dot_shift, dfmt.lsb());
     let r_d = radius((lo, hi));
+    let mut e_slope = 0.0;
     let (e_in, e_ln) = match design.cfg.model {
+        FrontEnd::Blinn if distance => {
+            e_slope = 2.0 * s3 * h;
+            (6.0 * h * h + 0.5 * e_slope * e_slope, None)
+        }
         FrontEnd::Blinn => (2.0 * s3 * h + 3.0 * h * h, None),
         FrontEnd::Phong => {
             let r_in = radius(offsets(
@@ -103,6 +127,7 @@ pub fn bound(design: &Design) -> FrontBound {
     };
     FrontBound {
         e_in: e_in * SLACK,
+        e_slope: e_slope * SLACK,
         lo,
         hi,
         e_ln,
@@ -112,7 +137,7 @@ pub fn bound(design: &Design) -> FrontBound {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::device::config::{Config, Unit};
+    use crate::device::config::{Config, DotForm, Unit};
     use crate::inputs::workload::Sample;
     use rand::{Rng, SeedableRng};
 
@@ -206,6 +231,67 @@ mod tests {
             "{model}: the bound {} is far from any sample ({worst})",
             b.e_in
         );
+    }
+
+    /// The distance form: the code's value against the exact cosine `c` within
+    /// `[lo, hi]` widened by `e_in + e_slope sqrt(2 (1 - c))`, on pairs at small angles
+    /// (the highlight, where the slope term is smallest) and random ones; and the slope term
+    /// is reached within a few times somewhere (not slack).
+    fn check_distance(w_in: u32) {
+        let cfg = Config {
+            unit: Unit::Explog,
+            w_in: Some(w_in),
+            w_d: Some(w_in + 6),
+            dot_form: DotForm::Distance,
+            ..Config::default()
+        };
+        let d = Design::new(&cfg).unwrap();
+        let b = bound(&d);
+        assert!(b.e_slope > 0.0);
+        let dl = d.fmt.d.lsb();
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(9);
+        let mut worst = 0f64;
+        for i in 0..200_000 {
+            let n = if i % 2 == 0 {
+                diag_vec(&mut rng, 1e-2)
+            } else {
+                unit_vec(&mut rng)
+            };
+            // H at an angle up to 0.3 rad from N (or anywhere, one in four).
+            let h = if i % 4 == 3 {
+                unit_vec(&mut rng)
+            } else {
+                let t = unit_vec(&mut rng);
+                let g = 0.3 * uni(&mut rng).abs();
+                let v: [f64; 3] = std::array::from_fn(|k| n[k] + g * t[k]);
+                let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                v.map(|x| x / l)
+            };
+            let s = Sample::Blinn { n, h, exp: 1 };
+            let c = crate::models::ideal::geometric_cos_gamma(&s).unwrap();
+            let tok = d.eval(&d.quantize_input(&s));
+            let reach = b.e_in + b.e_slope * (2.0 * (1.0 - c)).max(0.0).sqrt();
+            let off = c - tok.d as f64 * dl;
+            assert!(
+                off >= b.lo - reach && off <= b.hi + reach,
+                "w_in {w_in}: c {c} code {} off {off} reach {reach} bound {b:?}",
+                tok.d
+            );
+            if c < 0.999 {
+                let slope = b.e_slope * (2.0 * (1.0 - c)).sqrt();
+                worst = worst.max((off.abs() - b.hi.abs().max(b.lo.abs())) / slope);
+            }
+        }
+        assert!(
+            worst > 0.25,
+            "w_in {w_in}: the slope term is far from any sample ({worst})"
+        );
+    }
+
+    #[test]
+    fn distance_form_within_its_bound() {
+        check_distance(10);
+        check_distance(16);
     }
 
     #[test]

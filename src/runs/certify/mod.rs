@@ -216,6 +216,7 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
             dp_lo: 0,
             dp_hi: crate::runs::verify::paper(d).fmt.x.max_raw(),
             full,
+            slope: 0.0,
         };
         domain.push(format!(
             "core: every angle x in [0, 2) rounded to nearest to {} (|error| <= {:.3e}); every x code through the Horner stages for every n in {}",
@@ -294,6 +295,7 @@ fn vector_space(d: &Design, fb: &FrontBound, full: f64) -> Space {
         dp_lo: 1,
         dp_hi: one,
         full,
+        slope: fb.e_slope,
     }
 }
 
@@ -304,8 +306,16 @@ fn vector_domain(d: &Design, fb: &FrontBound) -> String {
         ),
         None => "every pair of exact unit vectors".into(),
     };
+    let slope = if fb.e_slope > 0.0 {
+        format!(
+            " + {:.4e} sqrt(2 (1 - c)) (the distance form 1 - |N - H|^2 / 2)",
+            fb.e_slope
+        )
+    } else {
+        String::new()
+    };
     format!(
-        "{}: {what}, components rounded to nearest to {} by the source; the dot product's value is within {:.4e} ({:.2} codes of {}) of the exact cosine, by the bound of runs/certify/front.rs",
+        "{}: {what}, components rounded to nearest to {} by the source; the dot product's value is within {:.4e} ({:.2} codes of {}){slope} of the exact cosine c, by the bound of runs/certify/front.rs",
         d.cfg.model,
         d.fmt.vin,
         fb.e_in,
@@ -446,7 +456,7 @@ fn walk_explog(
                 for dc in (lo..=hi).rev() {
                     w.push(sp, n, dc, dc, buf[(dc - lo) as usize] as i64);
                 }
-                let reach = sp.ideal(lo as f64 * sp.lsb + sp.hi, n);
+                let reach = sp.ideal(sp.reach_hi(lo), n);
                 if proven && buf[0] == 0 && reach < 0.5 {
                     w.finish(sp, n);
                     w.zero_tail(sp, n, 0, lo - 1);

@@ -35,9 +35,42 @@ pub(super) struct Space {
     pub dp_hi: i64,
     /// `2^w_out - 1`.
     pub full: f64,
+    /// The reach that grows with the distance from the top (the distance form's
+    /// `e_slope`, front.rs): a value `c` reaches `F` with `|F - c| <= (hi or -lo) +
+    /// slope sqrt(2 (1 - c))`; 0 for the others (vector modes only).
+    pub slope: f64,
+}
+
+/// `sqrt(2 (1 - c))`, `c` clamped to `[-1, 1]`: `|N - H|` of unit vectors with `N.H = c`.
+fn dist(c: f64) -> f64 {
+    (2.0 * (1.0 - c.clamp(-1.0, 1.0))).sqrt()
 }
 
 impl Space {
+    /// The smallest value that can reach code `a` (before the domain's clamp). With a
+    /// slope, any such `c` has `c >= X - slope dist(c)`, `X = a lsb + lo`; `dist` falls as
+    /// `c` grows, so a lower bound `c_k` of `c` gives the next, `X - slope dist(c_k)`, from
+    /// `c_0 = X - 2 slope` (`dist <= 2`): each is sound, two steps are tight to `slope^3`.
+    pub fn reach_lo(&self, a: i64) -> f64 {
+        let x = a as f64 * self.lsb + self.lo;
+        if self.slope == 0.0 {
+            return x;
+        }
+        let c1 = x - self.slope * dist(x - 2.0 * self.slope);
+        x - self.slope * dist(c1)
+    }
+
+    /// The largest value that can reach code `b`. With a slope, `c - slope dist(c)` grows
+    /// with `c`, so the reachable `c` end at the root `c*` of `c* - slope dist(c*) = Y`,
+    /// `Y = b lsb + hi`; `c* >= Y`, so `dist(c*) <= dist(Y)` and `c* <= Y + slope dist(Y)`.
+    pub fn reach_hi(&self, b: i64) -> f64 {
+        let y = b as f64 * self.lsb + self.hi;
+        if self.slope == 0.0 {
+            return y;
+        }
+        y + self.slope * dist(y)
+    }
+
     /// The ideal in output LSBs at value `v`, exponent `n`.
     #[inline]
     pub fn ideal(&self, v: f64, n: u32) -> f64 {
@@ -128,11 +161,11 @@ impl NWalk {
     }
 
     fn flush_run(&mut self, sp: &Space, n: u32, (a, b, y): (i64, i64, i64)) {
-        let lo = (a as f64 * sp.lsb + sp.lo).max(sp.v_min);
+        let lo = sp.reach_lo(a).max(sp.v_min);
         let hi = if b >= sp.top {
             sp.v_max
         } else {
-            (b as f64 * sp.lsb + sp.hi).min(sp.v_max)
+            sp.reach_hi(b).min(sp.v_max)
         };
         for (code, v) in [(a, lo), (b, hi)] {
             Self::cand(&mut self.cert, n, code, v, y, sp.ideal(v, n));
@@ -159,7 +192,7 @@ impl NWalk {
         if a > b {
             return;
         }
-        let v = (b as f64 * sp.lsb + sp.hi).min(sp.v_max);
+        let v = sp.reach_hi(b).min(sp.v_max);
         Self::cand(&mut self.cert, n, b, v, 0, sp.ideal(v, n));
         let (a2, b2) = (a.max(sp.dp_lo), b.min(sp.dp_hi));
         if a2 <= b2 {
@@ -231,6 +264,7 @@ mod tests {
             dp_lo: 1,
             dp_hi: 64,
             full: 255.0,
+            slope: 0.0,
         }
     }
 
