@@ -157,7 +157,9 @@ impl ConfigArgs {
         macro_rules! set {
             ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
         }
-        set!(unit, model, arg, coef, micro, n_max, tol, overflow, dot_form);
+        set!(
+            unit, model, arg, coef, micro, n_max, tol, overflow, dot_form
+        );
         macro_rules! set_opt {
             ($($f:ident),*) => { $( if self.$f.is_some() { c.$f = self.$f; } )* };
         }

@@ -255,8 +255,8 @@ settings! {
     Rounding rounding: RoundingPoints = RoundingPoints::default(); points; shared,
     Overflow overflow: Overflow = Overflow::Saturate; mode; shared,
     /// How the blinn dot product is formed: product (the paper's) or distance (1 - |N - H|^2
-    /// / 2, the explog unit's blinn front end only; docs/design.md section 8e).
-    DotForm dot_form: DotForm = DotForm::Product; mode; explog; skip DotForm::is_product,
+    /// / 2, the explog unit's blinn front end only, Config::check; docs/design.md 8e).
+    DotForm dot_form: DotForm = DotForm::Product; mode; shared; skip DotForm::is_product,
     /// Explog: segments of the log2 table (a power of two).
     LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none,
     /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
