@@ -361,38 +361,6 @@ impl StageKind {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Row `i` of the table is the kind whose discriminant is `i`, each name once, and
-    /// every module a row names is a file of `rtl_model/` that its unit's top (or the
-    /// front end) instantiates.
-    #[test]
-    fn the_table_is_in_kind_order_and_names_real_modules() {
-        let rtl = concat!(env!("CARGO_MANIFEST_DIR"), "/rtl_model");
-        let top = |o: Owner| {
-            let f = match o {
-                Owner::Front => "brdf_front.v",
-                Owner::Paper => "brdf_unit.v",
-                Owner::Explog => "brdf_explog.v",
-            };
-            std::fs::read_to_string(format!("{rtl}/{f}")).unwrap()
-        };
-        for (i, s) in STAGES.iter().enumerate() {
-            assert_eq!(s.kind as usize, i, "{}", s.name);
-            assert_eq!(STAGES.iter().filter(|t| t.name == s.name).count(), 1);
-            for m in s.rtl {
-                assert!(
-                    std::path::Path::new(&format!("{rtl}/{m}.v")).exists(),
-                    "{m}"
-                );
-                assert!(top(s.owner).contains(&format!("{m} #(")), "{}: {m}", s.name);
-            }
-        }
-    }
-}
-
 /// Largest number of stages of any configuration (phong, explog).
 pub const MAX_DEPTH: usize = 9;
 
@@ -444,4 +412,36 @@ pub const fn stage_list(
     s[n] = Horner1;
     s[n + 1] = Horner2;
     (s, n + 2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Row `i` of the table is the kind whose discriminant is `i`, each name once, and
+    /// every module a row names is a file of `rtl_model/` that its unit's top (or the
+    /// front end) instantiates.
+    #[test]
+    fn the_table_is_in_kind_order_and_names_real_modules() {
+        let rtl = concat!(env!("CARGO_MANIFEST_DIR"), "/rtl_model");
+        let top = |o: Owner| {
+            let f = match o {
+                Owner::Front => "brdf_front.v",
+                Owner::Paper => "brdf_unit.v",
+                Owner::Explog => "brdf_explog.v",
+            };
+            std::fs::read_to_string(format!("{rtl}/{f}")).unwrap()
+        };
+        for (i, s) in STAGES.iter().enumerate() {
+            assert_eq!(s.kind as usize, i, "{}", s.name);
+            assert_eq!(STAGES.iter().filter(|t| t.name == s.name).count(), 1);
+            for m in s.rtl {
+                assert!(
+                    std::path::Path::new(&format!("{rtl}/{m}.v")).exists(),
+                    "{m}"
+                );
+                assert!(top(s.owner).contains(&format!("{m} #(")), "{}: {m}", s.name);
+            }
+        }
+    }
 }
