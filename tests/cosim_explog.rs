@@ -324,6 +324,11 @@ fn yosys_synthesises_explog_without_block_ram() {
     };
     let mut chparam = String::from("chparam");
     for p in &names {
+        // params.vh names DOT_FORM only for a distance-form set (docs/vectors.md): a product
+        // set such as this one keeps the RTL's default, 0.
+        if *p == "DOT_FORM" && !params.contains("DOT_FORM") {
+            continue;
+        }
         chparam += &format!(" -set {p} {}", value(p));
     }
     chparam += &format!(
