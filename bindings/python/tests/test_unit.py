@@ -110,7 +110,11 @@ def test_from_config_file_and_manifest(tmp_path):
     r = cli("export", "--count", "8", "--out", str(vec), "--config", str(cfg))
     assert r.returncode == 0, r.stderr
     b = chebrdf.Unit.from_config(str(vec / "manifest.json"))
-    assert a.config == b.config and b.config["w_out"] == 10
+    # An explog manifest lists the unit's five widths even where they were defaulted
+    # (issue 23 point 7); everything the config file gave is the same.
+    assert {k: b.config[k] for k in a.config} == a.config and b.config["w_out"] == 10
+    explog_widths = {"log_segments", "log_frac", "p_frac", "exp_segments", "exp_frac"}
+    assert set(b.config) - set(a.config) == explog_widths
     # params is the set's params.vh, but the line counts of the set.
     want = {}
     for line in (vec / "params.vh").read_text().splitlines():
