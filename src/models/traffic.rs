@@ -124,6 +124,19 @@ impl Packed {
     pub fn draw(&self, r: u64) -> (bool, bool) {
         ((r >> 32) < self.valid, (r & 0xffff_ffff) < self.ce)
     }
+
+    /// The next `len` (at most 64) cycles' draws as two masks, bit i the cycle i:
+    /// `(offer_bits, ce_bits)`, in the same order as `len` calls of [`Packed::draw`].
+    #[inline(always)]
+    pub fn draw_block(&self, rng: &mut Xoshiro256PlusPlus, len: u32) -> (u64, u64) {
+        let (mut offer_bits, mut ce_bits) = (0u64, 0u64);
+        for i in 0..len {
+            let (offer, ce) = self.draw(rand::Rng::next_u64(rng));
+            offer_bits |= (offer as u64) << i;
+            ce_bits |= (ce as u64) << i;
+        }
+        (offer_bits, ce_bits)
+    }
 }
 
 /// What a packed driving run saw.

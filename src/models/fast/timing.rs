@@ -267,12 +267,7 @@ impl TimingPipe {
                 continue;
             }
             let len = (end - c).min(64).min(resets.next(c) - c) as u32;
-            let (mut ce_bits, mut offer_bits) = (0u64, 0u64);
-            for i in 0..len {
-                let (offer, ce) = packed.draw(rng.next_u64());
-                offer_bits |= (offer as u64) << i;
-                ce_bits |= (ce as u64) << i;
-            }
+            let (mut offer_bits, mut ce_bits) = packed.draw_block(&mut rng, len);
             for _ in 0..len {
                 let ce = ce_bits & 1 == 1;
                 let offer = !pending & (offer_bits & 1 == 1);

@@ -93,12 +93,7 @@ pub(super) fn drive(
             continue;
         }
         let len = (end - c).min(64).min(resets.next(c) - c) as u32;
-        let (mut ce_bits, mut offer_bits) = (0u64, 0u64);
-        for i in 0..len {
-            let (offer, ce) = packed.draw(rng.next_u64());
-            offer_bits |= (offer as u64) << i;
-            ce_bits |= (ce as u64) << i;
-        }
+        let (offer_bits, ce_bits) = packed.draw_block(&mut rng, len);
         // The source: pending before each clock, from the carry chain (see the module).
         let a = !ce_bits & (u64::MAX >> (64 - len));
         let b = offer_bits & a;
