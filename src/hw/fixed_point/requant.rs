@@ -71,17 +71,16 @@ impl Requant {
         // predicted): a point that drops bits has `l = 0`, one that rounds by truncation no
         // bias. The half-even correction needs bit `s` of `raw` alone, which a logical shift
         // gives as well as an arithmetic one (cheaper on 64-bit lanes without AVX-512).
-        // The bias and the shift are one `add_shr` (fewer instructions on AVX2's lanes); a
-        // point that shifts nothing has no bias.
+        // The bias and the shift are one `add_shr` (fewer instructions on AVX2's lanes),
+        // unconditional: a point that shifts nothing has no bias, and every lane's
+        // `add_shr(0, 0)` is the identity (on one i64 a shift by 0 is; a branch there cost
+        // the scalar models a test and a conditional move per point).
         let mut v = if self.l != 0 { raw << self.l } else { raw };
         if self.odd != 0 {
             v = v + (raw.shr_logical(self.s) & L::splat(self.odd));
         }
-        let v = if self.s != 0 {
-            v.add_shr(self.bias, self.s)
-        } else {
-            v
-        };
+        debug_assert!(self.s != 0 || self.bias == 0);
+        let v = v.add_shr(self.bias, self.s);
         let w = if !self.wrap {
             v.vmax(L::splat(self.min)).vmin(L::splat(self.max))
         } else if self.signed {

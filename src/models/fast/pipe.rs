@@ -18,7 +18,7 @@ use crate::models::traffic::{DriveStats, Traffic, drive_packed};
 ///
 /// | after stage | `v` | `p0` | `p1` | `p2` |
 /// |---|---|---|---|---|
-/// | dot | inputs | d | | |
+/// | dot | | d | | |
 /// | dot_ln | inputs | ln | | |
 /// | reflect | `v[1]` = R (and in `flags`, `LIGHT_BEHIND`) | | | |
 /// | dot_vr | | d | | |
@@ -33,7 +33,8 @@ use crate::models::traffic::{DriveStats, Traffic, drive_packed};
 /// | exp_y | | out | | |
 ///
 /// The ROM word is read again from `n` where a stage needs it: the same register contents
-/// (the word is a function of the address), in fewer bytes.
+/// (the word is a function of the address), in fewer bytes. `v` is moved on only while a
+/// later stage reads it (to `dot_vr`); elsewhere it holds a stale value.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Reg {
     pub v: [[i64; 3]; 3],
@@ -217,25 +218,44 @@ impl FastPipe {
             self.tail_step(load);
         }
         // From the last stage back, so each reads its predecessor's old value (in place:
-        // the register before is borrowed, not copied).
-        for i in (1..depth).rev() {
-            if load >> i & 1 == 1 {
-                let (before, from) = self.regs.split_at_mut(i);
-                from[0] = Self::stage(&self.fast, stages[i], &before[i - 1]);
-            }
+        // the register before is borrowed, not copied). Unrolled by the macro, not left to
+        // the optimiser: each position's kind is then a constant and its stage compiles to
+        // its own blocks' code; as a loop (which LLVM kept once the body grew) every stage
+        // went through a jump table on the kind (+6 % instructions a clock, callgrind).
+        macro_rules! positions {
+            ($($i:literal)+) => {$(
+                if $i < depth && load >> $i & 1 == 1 {
+                    let (before, from) = self.regs.split_at_mut($i);
+                    Self::stage(&self.fast, stages[$i], &before[$i - 1], &mut from[0]);
+                }
+            )+};
         }
+        const _: () = assert!(MAX_DEPTH == 9, "positions! lists 1..MAX_DEPTH");
+        positions!(8 7 6 5 4 3 2 1);
         if load & 1 == 1 {
-            self.regs[0] = Self::stage(&self.fast, stages[0], &Reg::from_input(input));
+            Self::stage(
+                &self.fast,
+                stages[0],
+                &Reg::from_input(input),
+                &mut self.regs[0],
+            );
         }
         out
     }
 
-    /// One stage's logic on the compact register (see [`Reg`] for the slots): the blocks
-    /// of `Design::eval_stage`. Overflow events are not kept: the ports do not show them.
+    /// One stage's logic on the compact register (see [`Reg`] for the slots), from `r`
+    /// into `o`: the blocks of `Design::eval_stage`. Overflow events are not kept: the
+    /// ports do not show them. The vectors move on only where a later stage reads them
+    /// (`dot_ln`, `reflect`: 72 bytes a stage otherwise, most of a stage's copying); the
+    /// other registers' `v` keep whatever they held.
     #[inline(always)]
-    fn stage(fast: &Fast, kind: StageKind, r: &Reg) -> Reg {
+    fn stage(fast: &Fast, kind: StageKind, r: &Reg, o: &mut Reg) {
         let d = &fast.d;
-        let mut o = *r;
+        if matches!(kind, StageKind::DotLn | StageKind::Reflect) {
+            o.v = r.v;
+        }
+        (o.n, o.flags) = (r.n, r.flags);
+        (o.p0, o.p1, o.p2, o.p3) = (r.p0, r.p1, r.p2, r.p3);
         let mut ev = 0i64;
         let v = &r.v;
         let f = &d.front;
@@ -250,10 +270,9 @@ impl FastPipe {
                 let behind = r.flags & flag::LIGHT_BEHIND != 0;
                 o.p0 = Reflect::cull(behind, f.dot.eval(&v[2], &v[1], &mut ev));
             }
-            (_, Back::Paper(p)) => paper_stage(p, kind, r, &mut o, d.w.w_out),
-            (_, Back::Explog(x)) => explog_stage(x, kind, r, &mut o, d.w.w_out),
+            (_, Back::Paper(p)) => paper_stage(p, kind, r, o, d.w.w_out),
+            (_, Back::Explog(x)) => explog_stage(x, kind, r, o, d.w.w_out),
         }
-        o
     }
 }
 
