@@ -83,8 +83,8 @@ pub trait Lane:
     fn add_shr(self, c: i64, s: u32) -> Self {
         (self + Self::splat(c)) >> s
     }
-    /// `table[i]` for each lane's index `i`, without a bounds check (the batch path's
-    /// gather instruction has none).
+    /// `table[i]` for each lane's index `i`, without a bounds check (the vector lanes read
+    /// by register permutes or unchecked loads, whichever is faster for the table's length).
     ///
     /// # Safety
     ///

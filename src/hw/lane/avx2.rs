@@ -296,14 +296,21 @@ impl<const N: bool> Lane for V<N> {
             _mm256_set1_epi64x(bias)
         )))
     }
+    /// Scalar loads, not `vpgatherqq`: on this crate's Zen 5 machine a gather of four
+    /// lanes takes 4-7 cycles of throughput, and a batch of the paper unit reads five ROM
+    /// columns (ten gathers), the explog unit six segment-table columns (twelve).
     #[inline(always)]
     unsafe fn gather(table: &[i64], i: V<N>) -> V<N> {
         debug_assert!(i.to_array().iter().all(|&k| (k as usize) < table.len()));
+        let idx = array(i.0);
         // SAFETY: every index lies in the table (the caller's contract).
-        V::<N>(each!(i.0, |x| _mm256_i64gather_epi64::<8>(
-            table.as_ptr(),
-            x
-        )))
+        unsafe {
+            let g = |j: usize| *table.get_unchecked(idx[j] as usize);
+            V::<N>([
+                _mm256_setr_epi64x(g(0), g(1), g(2), g(3)),
+                _mm256_setr_epi64x(g(4), g(5), g(6), g(7)),
+            ])
+        }
     }
     #[inline(always)]
     fn isqrt(self) -> V<N> {

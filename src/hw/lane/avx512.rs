@@ -32,14 +32,48 @@ impl<const N: bool> Batch for V<N> {
         // SAFETY: a plain reinterpretation of 64 bytes.
         V::<N>(unsafe { std::mem::transmute::<[i64; LANES], __m512i>(a) })
     }
+    /// Scalar loads into the lanes, not a gather: on this crate's Zen 5 machine one
+    /// `vpgatherqq zmm` takes about 17 cycles of throughput (a loop of independent gathers),
+    /// eight loads and four inserts about 8; with ten gathered fields and five ROM columns
+    /// a batch, the gathers alone bounded the kernel near 130 M samples/s (see `gather`).
     #[inline(always)]
     unsafe fn load_strided(base: *const i64, stride: usize) -> V<N> {
-        let s = stride as i64;
         // SAFETY: the caller's contract; lane j reads `base[j * stride]`.
+        unsafe { V::<N>(join(|j| *base.add(j * stride))) }
+    }
+    /// Each record's two fields as one 16-byte load, records `j, j + 2, j + 4, j + 6` in
+    /// one register and the odd ones in another, then interleaved apart: per 128-bit lane,
+    /// `[a_j b_j]` and `[a_j+1 b_j+1]` give `[a_j a_j+1]` (unpack low) and `[b_j b_j+1]`
+    /// (unpack high), the lanes in order. Ten instructions for eight lanes of two fields.
+    #[inline(always)]
+    unsafe fn load_pair_strided(base: *const i64, stride: usize) -> (V<N>, V<N>) {
+        // SAFETY: the caller's contract; record j's pair is the 16 bytes at
+        // `base + j * stride` (unaligned loads).
         unsafe {
-            let idx = _mm512_setr_epi64(0, s, 2 * s, 3 * s, 4 * s, 5 * s, 6 * s, 7 * s);
-            V::<N>(_mm512_i64gather_epi64::<8>(idx, base))
+            let pair = |j: usize| _mm_loadu_si128(base.add(j * stride).cast::<__m128i>());
+            let four = |j: usize| {
+                let x = _mm512_castsi128_si512(pair(j));
+                let x = _mm512_inserti64x2::<1>(x, pair(j + 2));
+                let x = _mm512_inserti64x2::<2>(x, pair(j + 4));
+                _mm512_inserti64x2::<3>(x, pair(j + 6))
+            };
+            let (x, y) = (four(0), four(1));
+            (
+                V::<N>(_mm512_unpacklo_epi64(x, y)),
+                V::<N>(_mm512_unpackhi_epi64(x, y)),
+            )
         }
+    }
+}
+
+/// Eight `i64` from eight scalar reads, lane `j` from `at(j)`: two halves of four, joined.
+#[inline(always)]
+fn join(at: impl Fn(usize) -> i64) -> __m512i {
+    // SAFETY: AVX-512 F, the module's contract.
+    unsafe {
+        let lo = _mm256_setr_epi64x(at(0), at(1), at(2), at(3));
+        let hi = _mm256_setr_epi64x(at(4), at(5), at(6), at(7));
+        _mm512_inserti64x4::<1>(_mm512_castsi256_si512(lo), hi)
     }
 }
 
@@ -164,11 +198,41 @@ impl<const N: bool> Lane for V<N> {
     fn shr_logical(self, s: u32) -> V<N> {
         V::<N>(unsafe { _mm512_srl_epi64(self.0, count(s)) })
     }
+    /// A table of up to 32 words (the explog unit's segment tables) is read from registers
+    /// by two-source permutes, `vpermt2q` (16 words in two registers, picked by the index's
+    /// low four bits; 17-32 words: two of them and a blend on bit 4); a longer one (the
+    /// paper unit's ROM) by eight scalar loads. Never `vpgatherqq`: about 17 cycles of
+    /// throughput each on this crate's Zen 5 machine (`load_strided`).
     #[inline(always)]
     unsafe fn gather(table: &[i64], i: V<N>) -> V<N> {
         debug_assert!(i.to_array().iter().all(|&k| (k as usize) < table.len()));
-        // SAFETY: every index lies in the table (the caller's contract).
-        V::<N>(unsafe { _mm512_i64gather_epi64::<8>(i.0, table.as_ptr()) })
+        let (len, t) = (table.len(), table.as_ptr());
+        // SAFETY: AVX-512 F (the module's contract). The masked loads read only words
+        // `< len` (a masked-off word is not accessed); the permutes then pick, per lane,
+        // word `i` of those, which the caller's contract puts below `len`.
+        unsafe {
+            // Words `8k..8k + 8` of the table, zero past its end.
+            let part = |k: usize| {
+                let words = len.saturating_sub(8 * k).min(8);
+                _mm512_maskz_loadu_epi64(((1u16 << words) - 1) as u8, t.wrapping_add(8 * k))
+            };
+            V::<N>(match len {
+                0..=16 => _mm512_permutex2var_epi64(part(0), i.0, part(1)),
+                17..=32 => {
+                    let lo = _mm512_permutex2var_epi64(part(0), i.0, part(1));
+                    let hi = _mm512_permutex2var_epi64(part(2), i.0, part(3));
+                    _mm512_mask_blend_epi64(
+                        _mm512_test_epi64_mask(i.0, _mm512_set1_epi64(16)),
+                        lo,
+                        hi,
+                    )
+                }
+                _ => {
+                    let idx = i.to_array();
+                    join(|j| *table.get_unchecked(idx[j] as usize))
+                }
+            })
+        }
     }
     #[inline(always)]
     fn isqrt(self) -> V<N> {
@@ -178,5 +242,52 @@ impl<const N: bool> Lane for V<N> {
     #[inline(always)]
     fn ones(m: M) -> V<N> {
         V::<N>(unsafe { _mm512_maskz_set1_epi64(m.0, 1) })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table reads (register permutes up to 32 words, scalar loads past that) and the
+    /// strided loads against plain indexing, where the CPU has AVX-512.
+    #[test]
+    fn table_reads_and_loads_match_indexing() {
+        use std::arch::is_x86_feature_detected as has;
+        if !(has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw")) {
+            return;
+        }
+        #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+        fn check() {
+            // Every table length about the permutes' edges (8, 16, 32 words) and a ROM's.
+            for len in (1..=40).chain([63, 64, 65, 1002]) {
+                let table: Vec<i64> = (0..len as i64).map(|k| k * -7919 + (k << 40)).collect();
+                for pick in 0..len.min(24) {
+                    // Lanes spread over the whole table, its first and last word included.
+                    let idx: [i64; LANES] = std::array::from_fn(|j| {
+                        [0, len - 1, pick, (pick * 5 + j) % len][j % 4] as i64
+                    });
+                    // SAFETY: every index lies in 0..len.
+                    let g = unsafe { V::<false>::gather(&table, V::from_array(idx)) }.to_array();
+                    for j in 0..LANES {
+                        assert_eq!(g[j], table[idx[j] as usize], "len {len}, lane {j}");
+                    }
+                }
+            }
+            let recs: Vec<i64> = (0..11 * LANES as i64).map(|k| k * 7919 - 3).collect();
+            for off in [0usize, 3, 9] {
+                // SAFETY: record j's fields `off`, `off + 1` lie inside `recs`.
+                let (x, y) = unsafe { V::<true>::load_pair_strided(recs[off..].as_ptr(), 11) };
+                // SAFETY: as above.
+                let z = unsafe { V::<true>::load_strided(recs[off..].as_ptr(), 11) };
+                for j in 0..LANES {
+                    assert_eq!(x.to_array()[j], recs[11 * j + off]);
+                    assert_eq!(y.to_array()[j], recs[11 * j + off + 1]);
+                    assert_eq!(z.to_array()[j], recs[11 * j + off]);
+                }
+            }
+        }
+        // SAFETY: the CPU has AVX-512 F, DQ, VL and BW (checked above).
+        unsafe { check() };
     }
 }

@@ -12,9 +12,9 @@ use crate::hw::lane::{Batch, LANES};
 
 impl<L: Batch> Ports<L> {
     /// [`LANES`] inputs side by side: each `i64` field loaded from the records at a stride
-    /// of one `Input` (a gather instruction in AVX-512 lanes), the vector components two
-    /// neighbouring fields at a time (`Batch::load_pair_strided`: on AVX2, 6.0 instructions a
-    /// sample fewer on the explog unit, callgrind). Written out field by field:
+    /// of one `Input` (scalar loads into the lanes, no gather instruction), the vector
+    /// components two neighbouring fields at a time (`Batch::load_pair_strided`: on AVX2,
+    /// 6.0 instructions a sample fewer on the explog unit, callgrind). Written out field by field:
     /// built with `std::array::from_fn`, the loads were not inlined and the batch path ran at
     /// half its speed; a scalar transpose through arrays cost a tenth.
     #[inline(always)]
@@ -33,9 +33,14 @@ impl<L: Batch> Ports<L> {
         let v0 = std::mem::offset_of!(Input, v);
         let pair = |k: usize| unsafe { L::load_pair_strided(at(v0 + 16 * k), STRIDE) };
         let ((a, b), (c, d), (e, g), (h, i)) = (pair(0), pair(1), pair(2), pair(3));
+        // `n` is a u32 beside padding, not an i64 field: read one record at a time. The reads
+        // are volatile so that LLVM keeps them eight loads: in AVX-512 code it fused them
+        // into a `vpgatherdd` (about 17 cycles of throughput on this crate's Zen 5 machine,
+        // see `hw::lane::avx512`'s `load_strided`).
         let mut n = [0i64; LANES];
         for (n, inp) in n.iter_mut().zip(chunk) {
-            *n = inp.n as i64; // a u32 beside padding: not an i64 field
+            // SAFETY: a reference's field, aligned and initialised.
+            *n = unsafe { std::ptr::read_volatile(&inp.n) } as i64;
         }
         Ports {
             v: [[a, b, c], [d, e, g], [h, i, f(v0 + 64)]],
