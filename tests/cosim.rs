@@ -444,23 +444,6 @@ fn a_missing_simulator_names_its_package() {
 /// from rom.hex; `check -assert` fails on a design problem (a multiple driver, a loop).
 #[test]
 fn yosys_synthesises_every_mode() {
-    let rtl = rtl();
-    let unit = std::fs::read_to_string(rtl.join("brdf_unit.v")).unwrap();
-    // brdf_unit's integer parameters, set from params.vh (but an exponent set's N_WORDS and
-    // N_BASE, which a full-range set's params.vh leaves to their defaults).
-    let names: Vec<&str> = unit
-        .lines()
-        .filter_map(|l| l.trim().strip_prefix("parameter integer "))
-        .filter_map(|l| l.split_whitespace().next())
-        .filter(|n| !["N_WORDS", "N_BASE"].contains(n))
-        .collect();
-    assert!(names.len() > 30, "{names:?}");
-    let sources: Vec<String> = cosim::rtl_sources(&rtl)
-        .unwrap()
-        .iter()
-        .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with("tb_"))
-        .map(|p| p.display().to_string())
-        .collect();
     let narrow = [
         "--w-in", "6", "--w-d", "6", "--w-x", "6", "--w-coef", "6", "--w-out", "4",
     ];
@@ -492,53 +475,16 @@ fn yosys_synthesises_every_mode() {
     ] {
         let t = tempfile::tempdir().unwrap();
         let dir = t.path().join("v");
-        let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-            .args(["export", "--out", dir.to_str().unwrap(), "--count", "10"])
-            .args(narrow)
-            .args(mode)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&out.stderr)
+        common::cosim::export(&dir, "10", &[&narrow[..], mode].concat());
+        // brdf_unit's integer parameters from params.vh (an exponent set's N_WORDS and
+        // N_BASE, which a full-range set's params.vh leaves to their defaults, as they are).
+        common::cosim::yosys_synth(
+            "brdf_unit",
+            &dir,
+            &["N_WORDS", "N_BASE"],
+            &[("ROM_FILE", "rom.hex")],
+            name,
         );
-        let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
-        let value = |p: &str| -> String {
-            params
-                .lines()
-                .find_map(|l| {
-                    let rest = l.strip_prefix("localparam integer ")?;
-                    let (n, v) = rest.split_once('=')?;
-                    (n.trim() == p).then(|| v.split(';').next().unwrap().trim().to_string())
-                })
-                .unwrap_or_else(|| panic!("{p} not in params.vh"))
-        };
-        let mut chparam = String::from("chparam");
-        for p in &names {
-            chparam += &format!(" -set {p} {}", value(p));
-        }
-        chparam += &format!(
-            " -set ROM_FILE \"{}\" brdf_unit",
-            dir.join("rom.hex").display()
-        );
-        let script = format!(
-            "read_verilog -defer {}; {chparam}; synth_ice40 -top brdf_unit; check -assert; stat",
-            sources.join(" ")
-        );
-        let out = Command::new("yosys")
-            .args(["-p", &script])
-            .current_dir(t.path())
-            .output()
-            .unwrap_or_else(|e| panic!("yosys (Debian package yosys) could not run: {e}"));
-        assert!(
-            out.status.success(),
-            "{name}: yosys failed:\n{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let log = String::from_utf8_lossy(&out.stdout);
-        assert!(log.contains("SB_LUT4"), "{name}: no logic?\n{log}");
     }
 }
 

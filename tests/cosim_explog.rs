@@ -270,20 +270,6 @@ fn overrange_phong_wrap() {
 /// (the issue allows the unit at most 2 block RAMs; it uses none).
 #[test]
 fn yosys_synthesises_explog_without_block_ram() {
-    let rtl = cosim::default_rtl_dir();
-    let unit = std::fs::read_to_string(rtl.join("brdf_explog.v")).unwrap();
-    let names: Vec<&str> = unit
-        .lines()
-        .filter_map(|l| l.trim().strip_prefix("parameter integer "))
-        .filter_map(|l| l.split_whitespace().next())
-        .collect();
-    assert!(names.len() > 30, "{names:?}");
-    let sources: Vec<String> = cosim::rtl_sources(&rtl)
-        .unwrap()
-        .iter()
-        .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with("tb_"))
-        .map(|p| p.display().to_string())
-        .collect();
     let t = tempfile::tempdir().unwrap();
     let dir = t.path().join("v");
     export(
@@ -311,47 +297,18 @@ fn yosys_synthesises_explog_without_block_ram() {
             "64",
         ],
     );
-    let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
-    let value = |p: &str| -> String {
-        params
-            .lines()
-            .find_map(|l| {
-                let rest = l.strip_prefix("localparam integer ")?;
-                let (n, v) = rest.split_once('=')?;
-                (n.trim() == p).then(|| v.split(';').next().unwrap().trim().to_string())
-            })
-            .unwrap_or_else(|| panic!("{p} not in params.vh"))
-    };
-    let mut chparam = String::from("chparam");
-    for p in &names {
-        // params.vh names DOT_FORM only for a distance-form set (docs/vectors.md): a product
-        // set such as this one keeps the RTL's default, 0.
-        if *p == "DOT_FORM" && !params.contains("DOT_FORM") {
-            continue;
-        }
-        chparam += &format!(" -set {p} {}", value(p));
-    }
-    chparam += &format!(
-        " -set LOG_ROM_FILE \"{}\" -set EXP_ROM_FILE \"{}\" brdf_explog",
-        dir.join("log_rom.hex").display(),
-        dir.join("exp_rom.hex").display()
+    // params.vh names DOT_FORM only for a distance-form set (docs/vectors.md): a product
+    // set such as this one keeps the RTL's default, 0.
+    let log = common::cosim::yosys_synth(
+        "brdf_explog",
+        &dir,
+        &["DOT_FORM"],
+        &[
+            ("LOG_ROM_FILE", "log_rom.hex"),
+            ("EXP_ROM_FILE", "exp_rom.hex"),
+        ],
+        "explog",
     );
-    let script = format!(
-        "read_verilog -defer {}; {chparam}; synth_ice40 -top brdf_explog; check -assert; stat",
-        sources.join(" ")
-    );
-    let out = Command::new("yosys")
-        .args(["-p", &script])
-        .current_dir(t.path())
-        .output()
-        .unwrap_or_else(|e| panic!("yosys (Debian package yosys) could not run: {e}"));
-    let log = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "yosys failed:\n{log}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(log.contains("SB_LUT4"), "no logic?\n{log}");
     // The statistics at the end (the log also names the RAM cells when it loads the
     // cell library).
     let stat = &log[log.rfind("Printing statistics").expect("stat ran")..];

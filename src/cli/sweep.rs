@@ -49,15 +49,60 @@ pub struct SweepArgs {
     /// join the shards' --json outputs with `chebrdf sweep-merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    #[command(flatten)]
+    pub output: ResultFlags<SweepHelp>,
+}
+
+/// Where a sweep's result goes (`sweep` and `sweep-merge`): a CSV file, a JSON file, the
+/// table or the JSON on stdout. `H` gives the two commands' own words for `--json`, `--out`.
+#[derive(Args)]
+pub struct ResultFlags<H: ResultHelp> {
     /// Write one CSV row per point to FILE.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
-    /// Print the whole result as JSON (the input of sweep-merge) instead of the table.
-    #[arg(long)]
+    #[arg(long, help = H::JSON)]
     pub json: bool,
-    /// Write the JSON result to FILE (atomically) besides printing the table.
-    #[arg(long, value_name = "FILE.json")]
+    #[arg(long, value_name = "FILE.json", help = H::OUT)]
     pub out: Option<PathBuf>,
+    #[arg(skip)]
+    help: std::marker::PhantomData<H>,
+}
+
+/// The help lines of [`ResultFlags`] that differ between the commands.
+pub trait ResultHelp: Clone + Send + Sync + 'static {
+    const JSON: &'static str;
+    const OUT: &'static str;
+}
+
+#[derive(Clone)]
+pub struct SweepHelp;
+
+impl ResultHelp for SweepHelp {
+    const JSON: &'static str =
+        "Print the whole result as JSON (the input of sweep-merge) instead of the table";
+    const OUT: &'static str =
+        "Write the JSON result to FILE (atomically) besides printing the table";
+}
+
+impl<H: ResultHelp> ResultFlags<H> {
+    /// Writes a sweep's files and prints its table or JSON.
+    pub fn write(&self, r: &chebrdf::runs::sweep::SweepResult) -> Result<()> {
+        if let Some(p) = &self.csv {
+            chebrdf::io::output::write_atomic(p, &chebrdf::runs::sweep::to_csv(r))?;
+        }
+        if let Some(p) = &self.out {
+            chebrdf::io::output::write_atomic(p, &chebrdf::runs::sweep::to_json(r))?;
+        }
+        if self.json {
+            print!(
+                "{}",
+                String::from_utf8_lossy(&chebrdf::runs::sweep::to_json(r))
+            );
+        } else {
+            print!("{}", chebrdf::runs::sweep::table(r));
+        }
+        Ok(())
+    }
 }
 
 impl SweepArgs {
@@ -104,34 +149,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let bar = progress_bar(total);
     let r = chebrdf::runs::sweep::run(&spec, a.against, a.target_lsb, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)
+    a.output.write(&r)
 }
 
 /// A progress bar on a terminal (stderr), hidden otherwise.
 fn progress_bar(len: u64) -> indicatif::ProgressBar {
     chebrdf::io::progress::bar(std::io::stderr().is_terminal(), len, "points", false)
-}
-
-/// Writes a sweep's files and prints its table or JSON.
-pub fn output(
-    r: &chebrdf::runs::sweep::SweepResult,
-    csv: Option<&std::path::Path>,
-    out: Option<&std::path::Path>,
-    json: bool,
-) -> Result<()> {
-    if let Some(p) = csv {
-        chebrdf::io::output::write_atomic(p, &chebrdf::runs::sweep::to_csv(r))?;
-    }
-    if let Some(p) = out {
-        chebrdf::io::output::write_atomic(p, &chebrdf::runs::sweep::to_json(r))?;
-    }
-    if json {
-        print!(
-            "{}",
-            String::from_utf8_lossy(&chebrdf::runs::sweep::to_json(r))
-        );
-    } else {
-        print!("{}", chebrdf::runs::sweep::table(r));
-    }
-    Ok(())
 }

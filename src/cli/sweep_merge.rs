@@ -1,5 +1,6 @@
 //! `chebrdf sweep-merge`: the JSON outputs of one sweep's shards joined.
 
+use super::sweep::{ResultFlags, ResultHelp};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -15,15 +16,16 @@ pub struct SweepMergeArgs {
     /// As for sweep.
     #[arg(long, default_value = "ideal")]
     pub against: chebrdf::runs::sweep::Against,
-    /// Write one CSV row per point to FILE.
-    #[arg(long, value_name = "FILE.csv")]
-    pub csv: Option<PathBuf>,
-    /// Print the merged result as JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the merged JSON result to FILE (atomically).
-    #[arg(long, value_name = "FILE.json")]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: ResultFlags<MergeHelp>,
+}
+
+#[derive(Clone)]
+pub struct MergeHelp;
+
+impl ResultHelp for MergeHelp {
+    const JSON: &'static str = "Print the merged result as JSON instead of the table";
+    const OUT: &'static str = "Write the merged JSON result to FILE (atomically)";
 }
 
 pub fn run(a: SweepMergeArgs) -> Result<()> {
@@ -37,5 +39,5 @@ pub fn run(a: SweepMergeArgs) -> Result<()> {
         );
     }
     let r = chebrdf::runs::sweep::merge(parts, a.against, a.target_lsb)?;
-    super::sweep::output(&r, a.csv.as_deref(), a.out.as_deref(), a.json)
+    a.output.write(&r)
 }

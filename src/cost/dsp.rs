@@ -60,27 +60,30 @@ fn split(rule: &DspRule, a: u32, b: u32, y: u32, top: bool, out: &mut Vec<Slice>
     } else if top && a < b {
         split(rule, b, a, y, false, out);
     } else if a > rule.max_a {
-        let p = rule.max_a;
-        // mul2dsp.v: (A_WIDTH - MAXWIDTH + PARTIAL - 1) / PARTIAL.
-        let n = (a - rule.max_a).div_ceil(p);
-        let partial_y = y.min(b + p);
-        for _ in 0..n {
-            split(rule, p, b, partial_y, false, out);
-        }
-        let last_a = a - n * p;
-        split(rule, last_a, b, b + last_a, false, out);
+        split_wide(rule, a, b, y, false, out);
     } else if b > rule.max_b {
-        let p = rule.max_b;
-        let n = (b - rule.max_b).div_ceil(p);
-        let partial_y = y.min(a + p);
-        for _ in 0..n {
-            split(rule, a, p, partial_y, false, out);
-        }
-        let last_b = b - n * p;
-        split(rule, a, last_b, a + last_b, false, out);
+        split_wide(rule, b, a, y, true, out);
     } else {
         out.push(Slice { a, b, dsp: true });
     }
+}
+
+/// `mul2dsp.v`'s cut of an operand wider than the rule allows: `n` slices of the limit's
+/// width and the rest, each times the other operand `other`, mapped again. `is_b`: the wide
+/// operand is `b` (each slice keeps the operands in their order).
+fn split_wide(rule: &DspRule, wide: u32, other: u32, y: u32, is_b: bool, out: &mut Vec<Slice>) {
+    let p = if is_b { rule.max_b } else { rule.max_a };
+    // mul2dsp.v: (A_WIDTH - MAXWIDTH + PARTIAL - 1) / PARTIAL.
+    let n = (wide - p).div_ceil(p);
+    let mut part = |w: u32, y: u32| {
+        let (a, b) = if is_b { (other, w) } else { (w, other) };
+        split(rule, a, b, y, false, out);
+    };
+    for _ in 0..n {
+        part(p, y.min(other + p));
+    }
+    let last = wide - n * p;
+    part(last, other + last);
 }
 
 /// The slices of a full-width `a` x `b` product (widths as Yosys sees them).

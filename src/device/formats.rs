@@ -17,7 +17,7 @@ use crate::Result;
 use crate::device::blocks::coeff_rom::Rom;
 use crate::device::config::{ArgMode, Widths, check_mantissa};
 use crate::hw::fixed_point::{Format, bits_of, int_bits_for};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The formats every unit shares: the input vectors, the front end's dot products and the
 /// output code (docs/design.md, "Signal formats").
@@ -48,7 +48,7 @@ impl Formats {
 
 /// The paper unit's signals beyond the shared [`Formats`] (docs/design.md, "Signal
 /// formats").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PaperFormats {
     /// Angle unit: `u = 1 - d` after the clamp to [0, 1] (1.0 only when back-facing).
     pub u: Format,

@@ -175,6 +175,13 @@ pub struct Checker {
     pub accepted: u64,
 }
 
+impl Checker {
+    /// Of `sent` inputs, how many never came out: neither compared nor flushed by a reset.
+    pub fn lost(&self, sent: u64) -> u64 {
+        sent.saturating_sub(self.compared + self.flushed)
+    }
+}
+
 impl Default for Checker {
     fn default() -> Checker {
         Checker {

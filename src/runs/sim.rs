@@ -296,12 +296,11 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     };
     bar.finish_and_clear();
     let ii = driver.pipe.initiation_interval();
-    let (mism, dropped, conflicts) = (
-        driver.check.mismatches,
+    let (check, dropped, conflicts) = (
+        driver.check.clone(),
         driver.pipe.dropped,
         driver.pipe.conflicts,
     );
-    let (compared, flushed) = (driver.check.compared, driver.check.flushed);
     drop(driver);
     check_batch(&mut batch);
     r.mismatches_fast = mism_fast;
@@ -309,7 +308,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     r.input_waits = dropped;
     r.conflicts = conflicts;
     // Every sample must come out (or be flushed by a reset): a lost one is a mismatch too.
-    r.mismatches_cycle = mism + r.samples.saturating_sub(compared + flushed);
+    r.mismatches_cycle = check.mismatches + check.lost(r.samples);
     r.cycles = cycles;
     r.mismatches = r.mismatches_golden + r.mismatches_cycle + r.mismatches_fast;
     r.bit_exact = r.mismatches == 0 && r.conflicts == 0 && r.samples > 0;

@@ -1,7 +1,8 @@
 //! The co-simulation helpers of tests/cosim.rs (the paper unit) and tests/cosim_explog.rs
 //! (the explog unit), written once: export a set with the binary, check the traffic its
 //! counts record, build it in both simulators and run it to a passing verdict, read its
-//! manifest, and write a CSV of over-range vectors and co-simulate a set of them.
+//! manifest, write a CSV of over-range vectors and co-simulate a set of them, and
+//! synthesise a unit with Yosys at a set's parameters.
 
 use chebrdf::rtl::cosim::{self, Build, Simulator, Verdict};
 use std::path::{Path, PathBuf};
@@ -137,4 +138,70 @@ pub fn overrange_csv(path: &Path, components: usize, n_max: u32, rows: usize, se
         s += &format!("{}\n", 1 + next() % n_max as u64);
     }
     std::fs::write(path, s).unwrap();
+}
+
+/// Yosys synthesises the unit `top` (rtl_model/`top`.v) for iCE40 at the parameters of the
+/// set in `dir`: every `parameter integer` of the module set by `chparam` from params.vh's
+/// value (a name in `optional` kept at the RTL's default where params.vh leaves it out, as
+/// it does for a full-range set's N_WORDS and a product set's DOT_FORM), `files` the table
+/// parameters (name, file in `dir`); every source but the testbenches read, `check -assert`
+/// (a multiple driver, a loop) must pass. Returns Yosys's log. `what`: the run's name in a
+/// failure.
+pub fn yosys_synth(
+    top: &str,
+    dir: &Path,
+    optional: &[&str],
+    files: &[(&str, &str)],
+    what: &str,
+) -> String {
+    let rtl = cosim::default_rtl_dir();
+    let unit = std::fs::read_to_string(rtl.join(format!("{top}.v"))).unwrap();
+    let names: Vec<&str> = unit
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("parameter integer "))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert!(names.len() > 30, "{names:?}");
+    let sources: Vec<String> = cosim::rtl_sources(&rtl)
+        .unwrap()
+        .iter()
+        .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with("tb_"))
+        .map(|p| p.display().to_string())
+        .collect();
+    let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+    let value = |p: &str| -> Option<String> {
+        params.lines().find_map(|l| {
+            let rest = l.strip_prefix("localparam integer ")?;
+            let (n, v) = rest.split_once('=')?;
+            (n.trim() == p).then(|| v.split(';').next().unwrap().trim().to_string())
+        })
+    };
+    let mut chparam = String::from("chparam");
+    for p in &names {
+        match value(p) {
+            Some(v) => chparam += &format!(" -set {p} {v}"),
+            None if optional.contains(p) => {}
+            None => panic!("{what}: {p} not in params.vh"),
+        }
+    }
+    for (p, f) in files {
+        chparam += &format!(" -set {p} \"{}\"", dir.join(f).display());
+    }
+    let script = format!(
+        "read_verilog -defer {}; {chparam} {top}; synth_ice40 -top {top}; check -assert; stat",
+        sources.join(" ")
+    );
+    let out = Command::new("yosys")
+        .args(["-p", &script])
+        .current_dir(dir.parent().unwrap_or(dir))
+        .output()
+        .unwrap_or_else(|e| panic!("yosys (Debian package yosys) could not run: {e}"));
+    let log = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{what}: yosys failed:\n{log}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(log.contains("SB_LUT4"), "{what}: no logic?\n{log}");
+    log
 }

@@ -28,7 +28,7 @@ use crate::device::coeffs::segments;
 use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding, bits_of, quantize_f64};
 use crate::hw::lane::Lane;
 use crate::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One segment's coefficients, in lanes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -39,7 +39,8 @@ pub struct Seg<L: Lane> {
 }
 
 /// The layout of a table's words and the formats of its steps (for docs, export, cost).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SegLayout {
     /// `log2` of the segment count: the index is that many top bits of the address word.
     pub seg_bits: u32,

@@ -228,11 +228,24 @@ const BISECT_REL: f64 = 1e-10;
 /// Errors: `n = 0`, `tol` not finite or not in `(0, 1)`, or no `b >= 1e-12` meets `tol`.
 pub(super) fn search_interval_end(var: Variable, n: u32, tol: f64) -> Result<f64> {
     check_args(n, tol)?;
+    let ok = |b: f64| max_rel_err_until(var, n, &chebyshev_fit(var, n, b), b, tol) <= tol;
+    search_end(var, n, ok).ok_or_else(|| Error::Coeffs {
+        n,
+        msg: format!(
+            "no interval [0, b] with b >= 1e-12 keeps the relative error within {tol} \
+             ({var} variable)"
+        ),
+    })
+}
+
+/// The scan and bisection of [`search_interval_end`] over any acceptance test `ok(b)`
+/// (the tests run it on the full error measure, to show that the early stop changes no
+/// end); `None` when no `b >= 1e-12` passes.
+pub(super) fn search_end(var: Variable, n: u32, ok: impl Fn(f64) -> bool) -> Option<f64> {
     let bound = var.upper_bound();
     if var == Variable::Cosine && n <= 2 {
-        return Ok(bound);
+        return Some(bound);
     }
-    let ok = |b: f64| max_rel_err_until(var, n, &chebyshev_fit(var, n, b), b, tol) <= tol;
     let scale = match var {
         Variable::Angle => 1.0 / f64::from(n).sqrt(),
         Variable::Cosine => 1.0 / f64::from(n),
@@ -241,13 +254,7 @@ pub(super) fn search_interval_end(var: Variable, n: u32, tol: f64) -> Result<f64
     while !ok(lo) {
         lo *= 0.5;
         if lo < 1e-12 {
-            return Err(Error::Coeffs {
-                n,
-                msg: format!(
-                    "no interval [0, b] with b >= 1e-12 keeps the relative error within {tol} \
-                     ({var} variable)"
-                ),
-            });
+            return None;
         }
     }
     let mut hi;
@@ -255,7 +262,7 @@ pub(super) fn search_interval_end(var: Variable, n: u32, tol: f64) -> Result<f64
         hi = lo * SCAN_FACTOR;
         if hi >= bound {
             if ok(bound) {
-                return Ok(bound);
+                return Some(bound);
             }
             hi = bound;
             break;
@@ -273,5 +280,5 @@ pub(super) fn search_interval_end(var: Variable, n: u32, tol: f64) -> Result<f64
             hi = mid;
         }
     }
-    Ok(lo)
+    Some(lo)
 }

@@ -434,45 +434,13 @@ fn stored_interval_ends_are_the_defaults() {
 /// change a single bit of `b(n)`, for stored and searched tolerances alike.
 #[test]
 fn early_stopping_search_equals_the_full_one() {
-    fn full_search(var: Variable, n: u32, tol: f64) -> f64 {
-        let bound = var.upper_bound();
-        if var == Variable::Cosine && n <= 2 {
-            return bound;
-        }
-        let ok = |b: f64| max_rel_err(var, n, &chebyshev_fit(var, n, b), b) <= tol;
-        let scale = match var {
-            Variable::Angle => 1.0 / f64::from(n).sqrt(),
-            Variable::Cosine => 1.0 / f64::from(n),
-        };
-        let mut lo = (0.05 * scale).min(0.5 * bound);
-        while !ok(lo) {
-            lo *= 0.5;
-        }
-        let mut hi;
-        loop {
-            hi = lo * 1.2;
-            if hi >= bound {
-                if ok(bound) {
-                    return bound;
-                }
-                hi = bound;
-                break;
-            }
-            if !ok(hi) {
-                break;
-            }
-            lo = hi;
-        }
-        while hi - lo > 1e-10 * hi {
-            let mid = 0.5 * (lo + hi);
-            if ok(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
-    }
+    // The same scan and bisection on the full error measure (no early stop).
+    let full_search = |var: Variable, n: u32, tol: f64| {
+        chebyshev::search_end(var, n, |b| {
+            max_rel_err(var, n, &chebyshev_fit(var, n, b), b) <= tol
+        })
+        .unwrap()
+    };
     for var in Variable::ALL {
         for tol in [0.02, 0.005, 0.1] {
             for n in (1..=1000).step_by(37).chain([2, 3, 999, 1000]) {

@@ -428,6 +428,19 @@ mod tests {
     use crate::hw::lane::{Batch, LANES, Wide};
     use rand::{Rng, SeedableRng};
 
+    /// `LANES * 64` inputs of raw codes over the whole port range (non-unit vectors, any
+    /// `x`), `n` below `n_end` (past the design's `n_max`: out-of-range exponents too).
+    fn random_inputs(d: &Design, rng: &mut impl Rng, n_end: u64) -> Vec<Input> {
+        let (vin, x) = (d.fmt.vin, d.x_port().unwrap_or(d.fmt.vin));
+        (0..LANES * 64)
+            .map(|_| Input {
+                v: std::array::from_fn(|_| std::array::from_fn(|_| vin.from_bits(rng.next_u64()))),
+                x: x.from_bits(rng.next_u64()),
+                n: (rng.next_u64() % n_end) as u32,
+            })
+            .collect()
+    }
+
     /// Both AVX2 lane types (`V<false>`: the full 64-bit multiply; `V<true>`: the
     /// 32 x 32 -> 64 one that `products_fit_i32` allows) run the path as one sample at a
     /// time does, where the CPU has AVX2, on the default units and on the narrowest and
@@ -479,16 +492,7 @@ mod tests {
                 fast.narrow,
                 "{unit:?} {w:?}: every product fits i32 at these widths"
             );
-            let (vin, x) = (d.fmt.vin, d.x_port().unwrap_or(d.fmt.vin));
-            let ins: Vec<Input> = (0..LANES * 64)
-                .map(|_| Input {
-                    v: std::array::from_fn(|_| {
-                        std::array::from_fn(|_| vin.from_bits(rng.next_u64()))
-                    }),
-                    x: x.from_bits(rng.next_u64()),
-                    n: (rng.next_u64() % 320) as u32,
-                })
-                .collect();
+            let ins = random_inputs(&d, &mut rng, 320);
             // SAFETY: the CPU has AVX2 (checked above).
             unsafe {
                 run::<false>(&fast, &ins);
@@ -523,16 +527,7 @@ mod tests {
             })
             .unwrap();
             let fast = Fast::new(&d);
-            let (vin, x) = (d.fmt.vin, d.x_port().unwrap_or(d.fmt.vin));
-            let ins: Vec<Input> = (0..LANES * 64)
-                .map(|_| Input {
-                    v: std::array::from_fn(|_| {
-                        std::array::from_fn(|_| vin.from_bits(rng.next_u64()))
-                    }),
-                    x: x.from_bits(rng.next_u64()),
-                    n: (rng.next_u64() % 260) as u32,
-                })
-                .collect();
+            let ins = random_inputs(&d, &mut rng, 260);
             dispatch!(fast, |FE, ARG| {
                 for chunk in ins.chunks_exact(LANES) {
                     let (code, ev, flags) = fast.path::<Wide, FE, ARG>(&Ports::batch(chunk));

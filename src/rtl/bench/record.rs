@@ -81,7 +81,7 @@ pub fn table(r: &Report) -> String {
     let smp = "M samples/s";
     // name, wall-clock rate, its ratio, on-CPU rate, its ratio
     type Row<'a> = (&'a str, String, Option<f64>, String, Option<f64>);
-    let rows: Vec<Row> = vec![
+    let mut rows: Vec<Row> = vec![
         (
             "cycle-accurate, fast, port level (TimingPipe), 1 thread",
             opt(Some(r.cycle_accurate_cps), cyc),
@@ -131,27 +131,35 @@ pub fn table(r: &Report) -> String {
             opt(c.bit_true_sps, smp),
             vs_cpu(c.bit_true_sps),
         ),
+    ];
+    // The full path on each kernel forced: one row per kernel, in the kernels' order.
+    let kernels = [
         (
             "bit-true, fast, full path, kernel scalar, 1 thread",
-            opt(r.bit_true_sps_scalar, smp),
-            r.bit_true_sps_scalar.and_then(vs),
-            opt(c.bit_true_sps_scalar, smp),
-            vs_cpu(c.bit_true_sps_scalar),
+            r.bit_true_sps_scalar,
+            c.bit_true_sps_scalar,
         ),
         (
             "bit-true, fast, full path, kernel avx2, 1 thread",
-            opt(r.bit_true_sps_avx2, smp),
-            r.bit_true_sps_avx2.and_then(vs),
-            opt(c.bit_true_sps_avx2, smp),
-            vs_cpu(c.bit_true_sps_avx2),
+            r.bit_true_sps_avx2,
+            c.bit_true_sps_avx2,
         ),
         (
             "bit-true, fast, full path, kernel avx512, 1 thread",
-            opt(r.bit_true_sps_avx512, smp),
-            r.bit_true_sps_avx512.and_then(vs),
-            opt(c.bit_true_sps_avx512, smp),
-            vs_cpu(c.bit_true_sps_avx512),
+            r.bit_true_sps_avx512,
+            c.bit_true_sps_avx512,
         ),
+    ];
+    for (label, wall, cpu) in kernels {
+        rows.push((
+            label,
+            opt(wall, smp),
+            wall.and_then(vs),
+            opt(cpu, smp),
+            vs_cpu(cpu),
+        ));
+    }
+    rows.extend([
         (
             "bit-true, fast, full path, all cores",
             opt(Some(r.bit_true_sps_all_cores), smp),
@@ -194,7 +202,7 @@ pub fn table(r: &Report) -> String {
             "-".into(),
             None,
         ),
-    ];
+    ]);
     for (name, v, x, vcpu, xcpu) in rows {
         let _ = writeln!(
             s,

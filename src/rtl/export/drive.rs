@@ -20,6 +20,7 @@ use crate::device::design::Design;
 use crate::inputs::workload::Sample;
 use crate::models::cycle::{CycleRecord, Driver, PortModel, Traffic};
 use crate::models::fast::{Fast, FastOut, TimingPipe};
+use crate::models::traffic::Checker;
 use std::cell::Cell;
 use std::rc::Rc;
 use std::sync::mpsc::Receiver;
@@ -172,7 +173,8 @@ impl Iterator for Received {
     }
 }
 
-/// What [`drive`] returns: the driver's checks, the cycle count, the per-sample counts.
+/// What driving a port model over the samples gave ([`drive`], and the export's reference
+/// run): the checker's counts, the cycle count, the per-sample counts.
 pub(super) struct Driven {
     pub counts: Counts,
     pub port_err: Option<ExportError>,
@@ -180,6 +182,28 @@ pub(super) struct Driven {
     pub compared: u64,
     pub flushed: u64,
     pub cycles: u64,
+    /// The reference pipeline's resource conflicts (`TimingPipe` counts none).
+    pub conflicts: u64,
+}
+
+impl Driven {
+    /// The counts of a finished run: the samples', the checker's at the end, the clocks.
+    pub(super) fn new(
+        (counts, port_err): (Counts, Option<ExportError>),
+        check: &Checker,
+        cycles: u64,
+        conflicts: u64,
+    ) -> Driven {
+        Driven {
+            counts,
+            port_err,
+            mismatches: check.mismatches,
+            compared: check.compared,
+            flushed: check.flushed,
+            cycles,
+            conflicts,
+        }
+    }
 }
 
 /// Drives [`TimingPipe`] over `src` with `traffic`, handing each cycle's record to `record`.
@@ -227,23 +251,11 @@ pub(super) fn drive<E>(
                 break;
             }
         }
-        let (mismatches, compared, flushed) = (
-            driver.check.mismatches,
-            driver.check.compared,
-            driver.check.flushed,
-        );
-        let cycles = driver.pipe.pipe.cycle;
+        let (check, cycles) = (driver.check.clone(), driver.pipe.pipe.cycle);
         drop(driver);
-        let (counts, port_err) = producer
+        let samples = producer
             .join()
             .unwrap_or_else(|e| std::panic::resume_unwind(e));
-        res.map(|()| Driven {
-            counts,
-            port_err,
-            mismatches,
-            compared,
-            flushed,
-            cycles,
-        })
+        res.map(|()| Driven::new(samples, &check, cycles, 0))
     })
 }

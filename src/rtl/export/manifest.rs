@@ -136,17 +136,10 @@ pub struct WidthsInfo {
 pub struct FormatsInfo {
     pub vin: Format,
     pub d: Format,
-    pub u: Format,
-    pub s: Format,
-    pub k: Format,
-    pub q: Format,
-    pub x: Format,
-    pub xs: Format,
-    pub ab: Format,
-    pub c: Format,
-    pub e: Format,
-    pub t: Format,
-    pub y: Format,
+    /// The paper unit's own signals (`u` .. `y`), as the device holds them: their keys
+    /// stand between `d` and `out`.
+    #[serde(flatten)]
+    pub paper: PaperFormats,
     pub out: Format,
 }
 
@@ -192,19 +185,9 @@ pub struct ExplogFormatsInfo {
     pub out: Format,
 }
 
-/// One segment table's word layout and the formats of its two Horner steps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SegInfo {
-    pub seg_bits: u32,
-    pub fr: u32,
-    pub fc: u32,
-    pub w_a: u32,
-    pub w_b: u32,
-    pub w_c: u32,
-    pub t: Format,
-    pub y: Format,
-}
+/// One segment table's word layout and the formats of its two Horner steps: the
+/// device's own [`SegLayout`], its fields the manifest's keys.
+pub type SegInfo = SegLayout;
 
 /// One word of an exponent set's ROM: the `in_exp` code and the exponent it stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -358,17 +341,7 @@ impl FormatsInfo {
         FormatsInfo {
             vin: sh.vin,
             d: sh.d,
-            u: f.u,
-            s: f.s,
-            k: f.k,
-            q: f.q,
-            x: f.x,
-            xs: f.xs,
-            ab: f.ab,
-            c: f.c,
-            e: f.e,
-            t: f.t,
-            y: f.y,
+            paper: *f,
             out: sh.out,
         }
     }
@@ -394,29 +367,14 @@ impl ExplogFormatsInfo {
             c: f.c,
             k: f.k,
             r_log: f.r_log,
-            log: SegInfo::new(&f.log),
+            log: f.log,
             l: f.l,
             p: f.p,
             r_exp: f.r_exp,
-            exp: SegInfo::new(&f.exp),
+            exp: f.exp,
             i: f.i,
             y: f.y,
             out: f.out,
-        }
-    }
-}
-
-impl SegInfo {
-    fn new(t: &SegLayout) -> SegInfo {
-        SegInfo {
-            seg_bits: t.seg_bits,
-            fr: t.fr,
-            fc: t.fc,
-            w_a: t.w_a,
-            w_b: t.w_b,
-            w_c: t.w_c,
-            t: t.t,
-            y: t.y,
         }
     }
 }

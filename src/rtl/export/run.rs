@@ -2,7 +2,7 @@
 //! its traffic (bubbles, stalls, resets), the lines of `stim.hex` and `expect.hex` streamed
 //! into the staged directory, the counts, and the one-line summary the CLI prints.
 
-use super::drive::{self, note_sample};
+use super::drive::{self, Driven, note_sample};
 use super::layout::{
     Layout, Packer, expect_array, expect_layout, rom_hex, rom_layout, seg_hex, seg_layout,
     stim_layout, stim_values_into,
@@ -66,7 +66,8 @@ pub fn export(d: &Design, opts: &Options, out: &Path) -> Result<Summary> {
         None => None,
     };
     let driven = match vcd_file.as_mut() {
-        None => drive_fast(d, iter, traffic, &mut lines)?,
+        // The ports from the fast models (TimingPipe over the fast bit-true model's codes).
+        None => drive::drive(d, iter, traffic, |rec| lines.record(rec))?,
         Some((f, p)) => {
             let mut wave =
                 Waveform::new(f.writer(), "brdf_unit", &cycle::signals(d)).map_err(io(p))?;
@@ -314,37 +315,6 @@ impl Drop for Writer {
     }
 }
 
-/// What driving the model over the samples gave.
-struct Driven {
-    counts: Counts,
-    port_err: Option<ExportError>,
-    mismatches: u64,
-    compared: u64,
-    flushed: u64,
-    cycles: u64,
-    conflicts: u64,
-}
-
-/// The ports from the fast models (`drive`: TimingPipe over the fast bit-true model's codes).
-fn drive_fast(
-    d: &Design,
-    iter: Box<dyn Iterator<Item = Sample> + Send + '_>,
-    traffic: Traffic,
-    lines: &mut Lines,
-) -> Result<Driven> {
-    let r = drive::drive(d, iter, traffic, |rec| lines.record(rec))?;
-    Ok(Driven {
-        counts: r.counts,
-        port_err: r.port_err,
-        mismatches: r.mismatches,
-        compared: r.compared,
-        flushed: r.flushed,
-        cycles: r.cycles,
-        // Resource conflicts are the reference pipeline's count (`cycle::Driver` on `TimingPipe` counts none).
-        conflicts: 0,
-    })
-}
-
 /// The ports and the waveform from the reference models (`cycle::Driver` on
 /// `Design::eval`), as the export always ran before the fast path.
 fn drive_reference(
@@ -377,20 +347,12 @@ fn drive_reference(
         wave.sample(&cycle::values(d, &regs, &rec))
             .map_err(io(vcd))?;
     }
-    let (mismatches, compared, flushed) = (
-        driver.check.mismatches,
-        driver.check.compared,
-        driver.check.flushed,
+    let (check, cycles, conflicts) = (
+        driver.check.clone(),
+        driver.pipe.cycle,
+        driver.pipe.conflicts,
     );
-    let (cycles, conflicts) = (driver.pipe.cycle, driver.pipe.conflicts);
+    // The feed borrows the counts: the driver goes first.
     drop(driver);
-    Ok(Driven {
-        counts,
-        port_err,
-        mismatches,
-        compared,
-        flushed,
-        cycles,
-        conflicts,
-    })
+    Ok(Driven::new((counts, port_err), &check, cycles, conflicts))
 }

@@ -46,9 +46,8 @@ use crate::inputs::workload::Workload;
 use crate::models::estimate::{Estimate, estimate};
 use crate::rtl::export;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
-use tools::{YOSYS, copy_dir, nextpnr, q, run, tail, unit_transistors, yosys_cells};
+use tools::{copy_dir, nextpnr, q, unit_transistors, yosys_cells};
 use wrappers::{ROM_STUB, SEG_ROM_STUB, WRAPPER, WRAPPER_EXPLOG};
 
 /// Why a synthesis run failed.
@@ -347,21 +346,12 @@ fn transistors(
         q(&stub),
         read_all(&logic),
     );
-    let o = run(
-        YOSYS,
-        Command::new("yosys")
-            .current_dir(vectors)
-            .arg("-q")
-            .arg("-p")
-            .arg(&script),
+    tools::yosys(
+        vectors,
+        &script,
         &dir.join("yosys_cmos.log"),
+        "yosys synth (cmos)",
     )?;
-    if !o.status.success() {
-        return Err(SynthError::ToolFailed {
-            tool: "yosys synth (cmos)",
-            log: tail(&o),
-        });
-    }
     unit_transistors(&stat_cmos, unit.module())
 }
 

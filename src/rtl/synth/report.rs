@@ -99,42 +99,19 @@ pub fn summary(r: &SynthReport) -> String {
     let mut row = |name: &str, m: String, est: String, rt: Option<f64>| {
         s += &format!("{name:<22} {m:>12} {est:>12} {:>9}\n", ratio(rt));
     };
-    row(
-        names[0],
-        r.ice40.lut4.to_string(),
-        e.ice40.lut4.to_string(),
-        r.ratio.lut4,
-    );
-    row(
-        names[1],
-        r.ice40.carry.to_string(),
-        e.ice40.carry.to_string(),
-        r.ratio.carry,
-    );
-    row(
-        names[2],
-        r.ice40.dff.to_string(),
-        e.ice40.dff.to_string(),
-        r.ratio.dff,
-    );
-    row(
-        "LUT4+CARRY+DFF",
-        r.ice40.cells().to_string(),
-        e.ice40.cells().to_string(),
-        r.ratio.cells,
-    );
-    row(
-        names[3],
-        r.ice40.bram.to_string(),
-        e.ice40.bram.to_string(),
-        r.ratio.bram,
-    );
-    row(
-        "DSP",
-        r.ice40.dsp.to_string(),
-        e.ice40.dsp.to_string(),
-        r.ratio.dsp,
-    );
+    // The cell counts, measured beside estimated: one row each, in the report's order.
+    let (m, est, q) = (&r.ice40, &e.ice40, &r.ratio);
+    let counts = [
+        (names[0], m.lut4, est.lut4, q.lut4),
+        (names[1], m.carry, est.carry, q.carry),
+        (names[2], m.dff, est.dff, q.dff),
+        ("LUT4+CARRY+DFF", m.cells(), est.cells(), q.cells),
+        (names[3], m.bram, est.bram, q.bram),
+        ("DSP", m.dsp, est.dsp, q.dsp),
+    ];
+    for (name, measured, estimated, rt) in counts {
+        row(name, measured.to_string(), estimated.to_string(), rt);
+    }
     row(
         "GE (logic)",
         opt(r.ge_logic, 0),

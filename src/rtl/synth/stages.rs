@@ -25,6 +25,7 @@ use crate::device::datapath::StageKind;
 use crate::device::design::Design;
 
 /// A port of the stage: a name and its width (a Verilog expression over params.vh).
+#[derive(Clone, Copy)]
 struct Port {
     name: &'static str,
     width: &'static str,
@@ -180,58 +181,70 @@ fn stage_reflect() -> StageRtl {
     }
 }
 
-/// Angle unit stage 1: clamp, square root, correction polynomial.
-fn stage_angle_root() -> StageRtl {
-    let body = cut_instance(
-        "brdf_angle_root",
-        ".W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S), .W_K(W_K), .F_K(F_K),\n        .W_Q(W_Q), .F_Q(F_Q), .K1(K1), .K2(K2),\n        .R_SQRT(R_SQRT), .R_POLY(R_POLY), .OVF(OVF)",
-        ".CUT_SQRT(CUT_SQRT), .CUT_POLY(CUT_POLY), .DEPTH(DEPTH_ANGLE_ROOT)",
-        "u_angle_root",
-        &[("d", "d"), ("s", "s_n"), ("q", "q_n"), ("back", "back_n")],
-    );
-    StageRtl {
-        inputs: vec![p("d", "W_D"), p("exp", "W_N")],
-        body,
-        outputs: vec![
-            p("s_n", "W_S"),
-            p("q_n", "W_Q"),
-            p("back_n", "1"),
-            p("exp", "W_N"),
-        ],
+/// A stage that is one block: the block's instance (`cuts`: its `CUT_*`/`DEPTH` parameters
+/// where it is cuttable), what the shift register drives and what the stage register loads.
+struct OneBlock {
+    module: &'static str,
+    params: &'static str,
+    cuts: Option<&'static str>,
+    name: &'static str,
+    ports: &'static [(&'static str, &'static str)],
+    inputs: &'static [Port],
+    outputs: &'static [Port],
+}
+
+impl OneBlock {
+    fn rtl(&self) -> StageRtl {
+        let body = match self.cuts {
+            Some(cuts) => cut_instance(self.module, self.params, cuts, self.name, self.ports),
+            None => instance(self.module, self.params, self.name, self.ports),
+        };
+        StageRtl {
+            inputs: self.inputs.to_vec(),
+            body,
+            outputs: self.outputs.to_vec(),
+        }
     }
 }
+
+/// Angle unit stage 1: clamp, square root, correction polynomial.
+const ANGLE_ROOT: OneBlock = OneBlock {
+    module: "brdf_angle_root",
+    params: ".W_D(W_D), .F_D(F_D), .W_S(W_S), .F_S(F_S), .W_K(W_K), .F_K(F_K),\n        .W_Q(W_Q), .F_Q(F_Q), .K1(K1), .K2(K2),\n        .R_SQRT(R_SQRT), .R_POLY(R_POLY), .OVF(OVF)",
+    cuts: Some(".CUT_SQRT(CUT_SQRT), .CUT_POLY(CUT_POLY), .DEPTH(DEPTH_ANGLE_ROOT)"),
+    name: "u_angle_root",
+    ports: &[("d", "d"), ("s", "s_n"), ("q", "q_n"), ("back", "back_n")],
+    inputs: &[p("d", "W_D"), p("exp", "W_N")],
+    outputs: &[
+        p("s_n", "W_S"),
+        p("q_n", "W_Q"),
+        p("back_n", "1"),
+        p("exp", "W_N"),
+    ],
+};
 
 /// Angle unit stage 2: `x = s (1 + q)` (the ROM read's address is a register: its path is
 /// horner1's).
-fn stage_angle_x() -> StageRtl {
-    let body = cut_instance(
-        "brdf_angle_x",
-        ".W_S(W_S), .F_S(F_S), .W_Q(W_Q), .F_Q(F_Q), .W_X(W_X), .F_X(F_X),\n        .R_X(R_X), .OVF(OVF)",
-        ".CUT(CUT_ANGLE_X)",
-        "u_angle_x",
-        &[("s", "s"), ("q", "q"), ("x", "x_n")],
-    );
-    StageRtl {
-        inputs: vec![p("s", "W_S"), p("q", "W_Q"), p("back", "1")],
-        body,
-        outputs: vec![p("x_n", "W_X"), p("back", "1")],
-    }
-}
+const ANGLE_X: OneBlock = OneBlock {
+    module: "brdf_angle_x",
+    params: ".W_S(W_S), .F_S(F_S), .W_Q(W_Q), .F_Q(F_Q), .W_X(W_X), .F_X(F_X),\n        .R_X(R_X), .OVF(OVF)",
+    cuts: Some(".CUT(CUT_ANGLE_X)"),
+    name: "u_angle_x",
+    ports: &[("s", "s"), ("q", "q"), ("x", "x_n")],
+    inputs: &[p("s", "W_S"), p("q", "W_Q"), p("back", "1")],
+    outputs: &[p("x_n", "W_X"), p("back", "1")],
+};
 
 /// Cosine unit: `t = 1 - d`.
-fn stage_cosine_t() -> StageRtl {
-    let body = instance(
-        "brdf_cosine_unit",
-        ".W_D(W_D), .F_D(F_D), .W_X(W_X), .F_X(F_X), .R_X(R_X), .OVF(OVF)",
-        "u_cosine",
-        &[("d", "d"), ("t", "t_n"), ("back", "back_n")],
-    );
-    StageRtl {
-        inputs: vec![p("d", "W_D")],
-        body,
-        outputs: vec![p("t_n", "W_X"), p("back_n", "1")],
-    }
-}
+const COSINE_T: OneBlock = OneBlock {
+    module: "brdf_cosine_unit",
+    params: ".W_D(W_D), .F_D(F_D), .W_X(W_X), .F_X(F_X), .R_X(R_X), .OVF(OVF)",
+    cuts: None,
+    name: "u_cosine",
+    ports: &[("d", "d"), ("t", "t_n"), ("back", "back_n")],
+    inputs: &[p("d", "W_D")],
+    outputs: &[p("t_n", "W_X"), p("back_n", "1")],
+};
 
 /// Core mode: the `x` port registered.
 fn stage_fetch() -> StageRtl {
@@ -353,9 +366,9 @@ fn stage_rtl(kind: StageKind) -> Option<StageRtl> {
         StageKind::DotVr => stage_dot_vr(),
         StageKind::DotLn => stage_dot_ln(),
         StageKind::Reflect => stage_reflect(),
-        StageKind::AngleRoot => stage_angle_root(),
-        StageKind::AngleX => stage_angle_x(),
-        StageKind::CosineT => stage_cosine_t(),
+        StageKind::AngleRoot => ANGLE_ROOT.rtl(),
+        StageKind::AngleX => ANGLE_X.rtl(),
+        StageKind::CosineT => COSINE_T.rtl(),
         StageKind::Fetch => stage_fetch(),
         StageKind::Horner1 => stage_horner1(),
         StageKind::Horner2 => stage_horner2(),

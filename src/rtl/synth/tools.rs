@@ -44,6 +44,27 @@ pub(super) fn run(tool: Tool, cmd: &mut Command, log: &Path) -> Result<Output> {
     Ok(out)
 }
 
+/// Runs Yosys quietly in `dir` on `script`, its output to `log`; a failed run is the error
+/// [`SynthError::ToolFailed`] named `tool` (with the log's tail).
+pub(super) fn yosys(dir: &Path, script: &str, log: &Path, tool: &'static str) -> Result<()> {
+    let o = run(
+        YOSYS,
+        Command::new("yosys")
+            .current_dir(dir)
+            .arg("-q")
+            .arg("-p")
+            .arg(script),
+        log,
+    )?;
+    if !o.status.success() {
+        return Err(SynthError::ToolFailed {
+            tool,
+            log: tail(&o),
+        });
+    }
+    Ok(())
+}
+
 /// Checks that the tools the options need are installed, before any work.
 pub fn check_tools(opts: &Options) -> Result<()> {
     let mut tools = vec![YOSYS];
@@ -105,25 +126,12 @@ pub(super) fn yosys_cells(
         Part::Ecp5 => "synth_ecp5 -top synth_top",
     };
     let script = format!("{read}{synth} -json ../{netlist}; tee -q -o ../{stat} stat -json");
-    let o = run(
-        YOSYS,
-        Command::new("yosys")
-            .current_dir(vectors)
-            .arg("-q")
-            .arg("-p")
-            .arg(&script),
-        log,
-    )?;
-    if !o.status.success() {
-        return Err(SynthError::ToolFailed {
-            tool: if part.is_ice40() {
-                "yosys synth_ice40"
-            } else {
-                "yosys synth_ecp5"
-            },
-            log: tail(&o),
-        });
-    }
+    let tool = if part.is_ice40() {
+        "yosys synth_ice40"
+    } else {
+        "yosys synth_ecp5"
+    };
+    yosys(vectors, &script, log, tool)?;
     let stat_path = vectors.parent().unwrap_or(vectors).join(stat);
     let cells_by_type = unit_cells(&stat_path, module)?;
     let count = |pred: &dyn Fn(&str) -> bool| -> u64 {

@@ -147,20 +147,10 @@ pub(super) const EVAL_SLACK_LSB: f64 = 1e-9;
 
 /// Certifies `design`: every exponent (or the set's), every code, exactly.
 pub fn certify(design: &Design, o: &CertifyOptions) -> crate::Result<Certificate> {
-    // No count given: rayon's default (RAYON_NUM_THREADS if set, else every core), as verify.
-    let builder = match o.threads {
-        Some(t) => rayon::ThreadPoolBuilder::new().num_threads(t.max(1)),
-        None => rayon::ThreadPoolBuilder::new(),
-    };
-    let pool = builder
-        .build()
-        .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
-    let threads = pool.current_num_threads();
-    let start = Instant::now();
-    let mut c = pool.install(|| certify_in_pool(design, o))?;
-    crate::io::interrupt::check()?;
-    c.threads = threads;
-    c.elapsed_s = start.elapsed().as_secs_f64();
+    let run = crate::runs::pool::in_pool(o.threads, || certify_in_pool(design, o))?;
+    let mut c = run.value;
+    c.threads = run.threads;
+    c.elapsed_s = run.elapsed_s;
     Ok(c)
 }
 

@@ -7,41 +7,26 @@ use super::scan::{NScan, Options, bar, fold_scans, out_of_range_zero, scan_n};
 use super::vectors::exhaustive_vectors;
 use crate::device::design::Design;
 use crate::device::units::{Argument, Back, Paper};
-use crate::models::fast::Fast;
 use rayon::prelude::*;
-use std::time::Instant;
 
 /// Runs the exhaustive checks of the design's mode.
 pub fn exhaustive(d: &Design, o: &Options) -> crate::Result<Exhaustive> {
-    // No count given: rayon's own default, RAYON_NUM_THREADS if set (as a SLURM task sets
-    // it to its CPUs), else every core.
-    let builder = match o.threads {
-        Some(t) => rayon::ThreadPoolBuilder::new().num_threads(t.max(1)),
-        None => rayon::ThreadPoolBuilder::new(),
-    };
-    let pool = builder
-        .build()
-        .map_err(|e| crate::Error::Config(format!("thread pool: {e}")))?;
-    let threads = pool.current_num_threads();
-    let start = Instant::now();
-    let mut r = pool.install(|| match &d.back {
+    // Ctrl-C during the scans makes their results partial: `in_pool` says so. (The scans
+    // do not poll; the handler ends a long one after its grace, with nothing to clean up:
+    // verify writes no file.)
+    let run = crate::runs::pool::in_pool(o.threads, || match &d.back {
         Back::Explog(x) => super::explog::exhaustive_explog(d, x, o),
         Back::Paper(p) if p.arg == Argument::Core => exhaustive_core(d, p, o),
         Back::Paper(p) => exhaustive_vectors(d, p, o),
     })?;
-    // Ctrl-C during the scans: their results are partial. (The scans do not poll; the
-    // handler ends a long one after its grace, with nothing to clean up: verify writes no
-    // file.)
-    crate::io::interrupt::check()?;
-    r.threads = threads;
-    r.elapsed_s = start.elapsed().as_secs_f64();
+    let mut r = run.value;
+    r.threads = run.threads;
+    r.elapsed_s = run.elapsed_s;
     Ok(r)
 }
 
 fn exhaustive_core(d: &Design, p: &Paper, o: &Options) -> crate::Result<Exhaustive> {
-    let fast = Fast::new(d)
-        .with_kernel(o.kernel)
-        .map_err(crate::Error::Config)?;
+    let fast = o.fast(d)?;
     let x_hi = p.fmt.x.max_raw();
     let n_max = d.codes().len() as u32;
     let mut r = new_report(d);

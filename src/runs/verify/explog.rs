@@ -18,25 +18,20 @@
 //! ```
 
 use super::report::{Exhaustive, PerN, Tally, finish, new_report};
-use super::scan::{Options, bar, ideal_lsb};
+use super::scan::{Options, bar, d_codes, ideal_lsb};
 use super::{Violation, input_for_d};
 use crate::device::datapath::StageKind;
 use crate::device::datapath::Token;
 use crate::device::design::Design;
 use crate::device::units::Explog;
 use crate::hw::fixed_point::Events;
-use crate::models::fast::Fast;
 use crate::models::golden;
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-const MARGIN: i64 = 64;
-
 pub(super) fn exhaustive_explog(d: &Design, xl: &Explog, o: &Options) -> crate::Result<Exhaustive> {
-    let fast = Fast::new(d)
-        .with_kernel(o.kernel)
-        .map_err(crate::Error::Config)?;
+    let fast = o.fast(d)?;
     let mut r = new_report(d);
     let fd = d.fmt.d.frac_bits;
     let one = 1i64 << fd;
@@ -44,8 +39,7 @@ pub(super) fn exhaustive_explog(d: &Design, xl: &Explog, o: &Options) -> crate::
     let pb = bar(o.progress, 3 + n_max as u64, "steps");
 
     // (a) Every d code through the whole device, all three models.
-    let d_lo = (-MARGIN).max(d.fmt.d.min_raw());
-    let d_hi = (one + MARGIN).min(d.fmt.d.max_raw());
+    let (d_lo, d_hi) = d_codes(d);
     r.space.push(format!(
         "explog {}: (a) every d code {d_lo}..={d_hi} ({}) through the whole device, inputs built to give exactly that d, n cycling over 0..={}: fast = reference = float golden; d <= 0 gives 0, d > 1 the output of d = 1",
         d.cfg.model,

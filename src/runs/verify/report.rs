@@ -114,11 +114,26 @@ impl Tally {
     /// Into the report.
     pub fn report(&self, r: &mut Exhaustive) {
         r.d_codes += self.points;
-        r.golden_points += self.points;
-        r.reference_mismatches += self.ref_mism;
-        r.golden_mismatches += self.golden_mism;
-        if r.first_mismatch.is_none() {
-            r.first_mismatch = self.first;
+        r.add_checks(self.points, self.ref_mism, self.golden_mism, self.first);
+    }
+}
+
+impl Exhaustive {
+    /// A scan's comparisons: points checked against the golden model, mismatches against
+    /// the reference and the golden model, the scan's first mismatch (the report keeps the
+    /// first scan's).
+    pub(super) fn add_checks(
+        &mut self,
+        golden_points: u64,
+        ref_mism: u64,
+        golden_mism: u64,
+        first: Option<Mismatch>,
+    ) {
+        self.golden_points += golden_points;
+        self.reference_mismatches += ref_mism;
+        self.golden_mismatches += golden_mism;
+        if self.first_mismatch.is_none() {
+            self.first_mismatch = first;
         }
     }
 }

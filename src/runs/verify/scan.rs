@@ -27,6 +27,28 @@ pub struct Options {
     pub kernel: crate::models::fast::Kernel,
 }
 
+impl Options {
+    /// The fast model the scans run, on the kernel asked for (an error where the CPU lacks it).
+    pub(super) fn fast(&self, d: &Design) -> crate::Result<Fast> {
+        Fast::new(d)
+            .with_kernel(self.kernel)
+            .map_err(crate::Error::Config)
+    }
+}
+
+/// How many codes past the ends of its range an every-code scan runs (`d` past 0 and 1,
+/// a cosine argument past the cut): a wrapped or clamped code just outside is where an
+/// error would show.
+pub(super) const D_MARGIN: i64 = 64;
+
+/// The `d` codes of the every-code scans: `-D_MARGIN ..= 1 + D_MARGIN` within the format.
+pub(super) fn d_codes(d: &Design) -> (i64, i64) {
+    let one = 1i64 << d.fmt.d.frac_bits;
+    let lo = (-D_MARGIN).max(d.fmt.d.min_raw());
+    let hi = (one + D_MARGIN).min(d.fmt.d.max_raw());
+    (lo, hi)
+}
+
 /// Per-n result of a Horner scan.
 #[derive(Clone, Debug, Default)]
 pub(super) struct NScan {
@@ -129,12 +151,7 @@ pub(super) fn fold_scans(r: &mut Exhaustive, d: &Design, scans: &[NScan]) {
     for (s, &code) in scans.iter().zip(&codes) {
         let n = d.exp_of_code(code).unwrap_or(code);
         r.horner_points += s.points;
-        r.golden_points += s.golden_points;
-        r.reference_mismatches += s.ref_mism;
-        r.golden_mismatches += s.golden_mism;
-        if r.first_mismatch.is_none() {
-            r.first_mismatch = s.first;
-        }
+        r.add_checks(s.golden_points, s.ref_mism, s.golden_mism, s.first);
         if r.violation.is_none() {
             r.violation = s.violation;
         }

@@ -3,12 +3,13 @@
 //! scan, and (c) the error of the composition over every (d, n).
 
 use super::report::{Exhaustive, Tally, finish, new_report};
-use super::scan::{NScan, Options, bar, fold_scans, ideal_lsb, out_of_range_zero, scan_n};
+use super::scan::{
+    D_MARGIN, NScan, Options, bar, d_codes, fold_scans, ideal_lsb, out_of_range_zero, scan_n,
+};
 use crate::device::config::{ArgMode, FrontEnd};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::device::units::Paper;
-use crate::models::fast::Fast;
 use crate::models::golden;
 use rayon::prelude::*;
 
@@ -43,20 +44,17 @@ pub fn input_for_d(d: &Design, dc: i64, n: u32) -> Option<Input> {
 }
 
 pub(super) fn exhaustive_vectors(d: &Design, p: &Paper, o: &Options) -> crate::Result<Exhaustive> {
-    let fast = Fast::new(d)
-        .with_kernel(o.kernel)
-        .map_err(crate::Error::Config)?;
+    let fast = o.fast(d)?;
     let mut r = new_report(d);
     let fd = d.fmt.d.frac_bits;
     let one = 1i64 << fd;
-    let margin = 64i64;
+    let margin = D_MARGIN;
     let n_max = d.cfg.n_max;
     let x_max = p.fmt.x.max_raw();
     let cosine = d.cfg.arg == ArgMode::Cosine;
 
     // (a) Every d code through the whole device.
-    let d_lo = (-margin).max(d.fmt.d.min_raw());
-    let d_hi = (one + margin).min(d.fmt.d.max_raw());
+    let (d_lo, d_hi) = d_codes(d);
     r.space.push(format!(
         "{} {}: (a) every d code {d_lo}..={d_hi} ({}) through the whole device, inputs built to give exactly that d, n cycling over 0..={}: fast = reference = float golden; x(d) non-increasing on (0, 1]; d <= 0 gives 0, d > 1 the output of d = 1",
         d.cfg.model,

@@ -109,6 +109,14 @@ fn max_rise(values: impl Iterator<Item = f64>) -> f64 {
     rise
 }
 
+/// The largest [`max_rise`] over the exponents `ns`, each along its sweep of angles:
+/// `value(x, n)` the method's (or the device's) output at angle `x`.
+fn worst_rise(ns: &[u32], sweep: usize, value: impl Fn(f64, u32) -> f64) -> f64 {
+    ns.iter()
+        .map(|&n| max_rise(sweep_angles(n, sweep).into_iter().map(|x| value(x, n))))
+        .fold(0.0, f64::max)
+}
+
 fn row(name: String, ops: &Ops, est: Option<Estimate>, e: &Errs, rise: f64) -> Row {
     Row {
         name,
@@ -210,16 +218,7 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
         .find(|d| d.design.cfg.arg == ArgMode::Angle && d.design.cfg.coef == Source::Cheb);
     for m in &methods {
         let e = errors(work, &ideals, |s| m.eval_sample(s) * FULL);
-        let rise = ns
-            .iter()
-            .map(|&n| {
-                max_rise(
-                    sweep_angles(n, sweep)
-                        .into_iter()
-                        .map(|x| m.eval_x(x, n) * FULL),
-                )
-            })
-            .fold(0.0, f64::max);
+        let rise = worst_rise(ns, sweep, |x, n| m.eval_x(x, n) * FULL);
         let ops = m.ops();
         let est = match (m.kind, angle_cheb) {
             (Kind::MinimaxQuad | Kind::MinimaxQuadConcave, Some(d)) => {
@@ -232,16 +231,7 @@ pub fn method_rows(work: &[Sample], ns: &[u32], sweep: usize, devices: &[Device]
     for d in devices {
         let full = d.design.fmt.full_scale();
         let e = errors(work, &ideals, |s| d.eval_code(s) as f64 * FULL / full);
-        let rise = ns
-            .iter()
-            .map(|&n| {
-                max_rise(
-                    sweep_angles(n, sweep)
-                        .into_iter()
-                        .map(|x| d.eval_code(&plane_sample(x, n)) as f64),
-                )
-            })
-            .fold(0.0, f64::max);
+        let rise = worst_rise(ns, sweep, |x, n| d.eval_code(&plane_sample(x, n)) as f64);
         let ops = d.ops();
         let mut r = row(d.name(), &ops, Some(d.estimate(period, part)), &e, rise);
         let a = accuracy(work, &ideals, &|s| algorithm(&d.design, s) * FULL);
