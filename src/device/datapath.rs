@@ -3,7 +3,8 @@
 //! [`STAGES`] per kind: its name, which part computes it, its cut masks, its shared
 //! resource, its ROM read, its RTL module),
 //! each a pure function of the token in the register before it ([`Token`]; the
-//! evaluation is `Design::eval_stage`, from the front end's and the unit's blocks). The
+//! evaluation is the kind's `device::stage::Stage`, from the front end's and the unit's
+//! blocks, which `Design::eval_stage` runs). The
 //! bit-true model runs the stages back to back; the cycle-accurate model (`cycle`) runs the
 //! same stages through the clocking machinery.
 //!
@@ -154,8 +155,8 @@ pub enum StageKind {
     ExpY,
 }
 
-/// Which part of a design computes a stage (the one place a stage is routed to its
-/// blocks: `Design::run_stage` and the stage's cost, register and VCD fields).
+/// Which part of a design computes a stage (its `device::stage::Stage` is implemented in
+/// that part's file, and `units::with_stage!` hands it that part).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Owner {
     /// The shared front end (`device::front`).
@@ -168,7 +169,7 @@ pub enum Owner {
 
 /// What every model and tool knows of a stage kind apart from a design's formats, written
 /// once: the row of [`STAGES`] for the kind. The formats' side (the evaluation, the logic,
-/// the register's bits and VCD fields) is the owner's, one arm per stage in its file.
+/// the register's bits and VCD fields) is its `device::stage::Stage`, in its owner's file.
 #[derive(Clone, Copy, Debug)]
 pub struct StageInfo {
     pub kind: StageKind,

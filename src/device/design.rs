@@ -12,7 +12,8 @@ use crate::device::config::{Config, FrontEnd, Micro, Widths};
 use crate::device::datapath::{Input, StageKind, Token, stage_list};
 use crate::device::formats::Formats;
 use crate::device::front::Front;
-use crate::device::units::Back;
+use crate::device::stage::Stage;
+use crate::device::units::{Back, with_stage};
 use crate::hw::clock::Kernel;
 use crate::hw::fixed_point::{Events, Format, Overflow};
 
@@ -53,7 +54,7 @@ impl Design {
         let mut design = Design {
             cfg: cfg.clone(),
             w,
-            front: Front::new(cfg, &fmt),
+            front: Front::new(cfg, &fmt, w.w_n),
             fmt,
             back,
             stages: list[..depth].to_vec(),
@@ -82,11 +83,7 @@ impl Design {
     #[inline]
     fn run_stage(&self, kind: StageKind, o: &mut Token) {
         let mut ev = 0i64;
-        if Front::owns(kind) {
-            self.front.run_stage(kind, o, &mut ev);
-        } else {
-            self.back.run_stage(kind, o, &mut ev);
-        }
+        with_stage!(kind, &self.front, &self.back, |S, p| S::eval(p, o, &mut ev));
         o.events.add(Events::of(ev as u32, self.wraps()));
     }
 
@@ -286,48 +283,28 @@ impl Design {
 impl Design {
     /// The stage's logic as cost segments.
     pub fn stage_logic(&self, kind: StageKind) -> StageLogic {
-        if Front::owns(kind) {
-            self.front.logic(kind)
-        } else {
-            self.back.logic(kind)
-        }
+        with_stage!(kind, &self.front, &self.back, |S, p| S::logic(p))
     }
 
     /// Bits of the register that ends the stage, its valid bit included.
     pub fn register_bits(&self, kind: StageKind) -> u32 {
-        1 + if Front::owns(kind) {
-            Front::register_bits(kind, &self.fmt, self.w.w_n)
-        } else {
-            self.back.register_bits(kind)
-        }
+        1 + with_stage!(kind, &self.front, &self.back, |S, p| S::register_bits(p))
     }
 
     /// The fields that pass through the stage untouched (the RTL's side registers: the
     /// exponent until it is used, the flags, the vectors a later stage reads).
     pub fn through_bits(&self, kind: StageKind) -> u32 {
-        if Front::owns(kind) {
-            Front::through_bits(kind, &self.fmt, self.w.w_n)
-        } else {
-            self.back.through_bits(kind)
-        }
+        with_stage!(kind, &self.front, &self.back, |S, p| S::through_bits(p))
     }
 
     /// The data fields of the stage's register, with their widths.
     pub fn stage_fields(&self, kind: StageKind) -> Vec<(&'static str, u32)> {
-        if Front::owns(kind) {
-            Front::fields(kind, &self.fmt)
-        } else {
-            self.back.fields(kind)
-        }
+        with_stage!(kind, &self.front, &self.back, |S, p| S::fields(p))
     }
 
     /// The values of [`Design::stage_fields`] in token `t`, as bits, appended to `v`.
     pub fn stage_values(&self, kind: StageKind, t: &Token, v: &mut Vec<u64>) {
-        if Front::owns(kind) {
-            Front::values(kind, &self.fmt, t, v)
-        } else {
-            self.back.values(kind, t, v)
-        }
+        with_stage!(kind, &self.front, &self.back, |S, p| S::values(p, t, v))
     }
 }
 

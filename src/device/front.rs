@@ -1,7 +1,8 @@
 //! The front end every unit shares: the dot product(s) and, in phong, the reflection, from
 //! the input vectors to `d` (the stages `dot`, or `dot_ln`, `reflect`, `dot_vr`). In phong a
 //! light behind the surface (`ln <= 0`) is flagged at `reflect` and gives `d = 0` at
-//! `dot_vr`: back-facing, output 0 in every unit.
+//! `dot_vr`: back-facing, output 0 in every unit. Each of the four stages is one
+//! `device::stage::Stage` below (a unit struct named as its `StageKind`).
 //!
 //! ```text
 //!  blinn:  N,H --[dot]--|r|--> d
@@ -11,24 +12,31 @@
 use crate::Result;
 use crate::cost::StageLogic;
 use crate::device::blocks::dot_product::{self, DotProduct};
-use crate::device::blocks::reflect::{self, Reflect};
+use crate::device::blocks::reflect;
 use crate::device::config::{Config, DotForm, FrontEnd, check_mantissa};
-use crate::device::datapath::{Owner, StageKind, Token, flag};
+use crate::device::datapath::{StageKind, Token, flag};
 use crate::device::formats::Formats;
+use crate::device::stage::{Signals, Stage};
 
 /// The front end's blocks, compiled for the shared formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Front {
     pub dot: DotProduct,
-    pub reflect: Reflect,
+    pub reflect: reflect::Reflect,
+    /// The shared formats (its registers' widths).
+    fmt: Formats,
+    /// Width of the `n` port, which its registers carry.
+    w_n: u32,
 }
 
 impl Front {
-    pub fn new(cfg: &Config, f: &Formats) -> Front {
+    pub fn new(cfg: &Config, f: &Formats, w_n: u32) -> Front {
         let (r, ovf) = (&cfg.rounding, cfg.overflow);
         Front {
             dot: DotProduct::with_form(f.vin, f.d, r.dot, ovf, cfg.dot_form),
-            reflect: Reflect::new(f.d, f.vin, r.reflect, ovf),
+            reflect: reflect::Reflect::new(f.d, f.vin, r.reflect, ovf),
+            fmt: *f,
+            w_n,
         }
     }
 
@@ -40,87 +48,124 @@ impl Front {
         }
         Ok(())
     }
+}
 
-    /// Whether `kind` is a stage of the front end.
-    pub const fn owns(kind: StageKind) -> bool {
-        matches!(kind.owner(), Owner::Front)
-    }
+/// Blinn: `d = N . H`.
+pub struct Dot;
+/// Phong: `ln = L . N`.
+pub struct DotLn;
+/// Phong: `R = 2 ln N - L`, `behind = ln <= 0`.
+pub struct Reflect;
+/// Phong: `d = V . R`, 0 where the light is behind.
+pub struct DotVr;
 
-    /// Front-end stage `kind` on token `o` (see `Design::run_stage`).
+// The front end's registers (brdf_front.v): each stage's outputs, the exponent and the
+// vectors a later stage reads (after `reflect`, also the flag `behind`).
+
+impl Stage for Dot {
+    const KIND: StageKind = StageKind::Dot;
+    type Part = Front;
     #[inline(always)]
-    pub fn run_stage(&self, kind: StageKind, o: &mut Token, ev: &mut i64) {
-        let v = &o.input.v;
-        match kind {
-            StageKind::Dot => o.d = self.dot.eval(&v[0], &v[1], ev),
-            StageKind::DotLn => o.ln = self.dot.eval(&v[1], &v[0], ev),
-            StageKind::Reflect => {
-                o.r = self.reflect.eval(o.ln, &v[0], &v[1], ev);
-                o.flags |= flag::one(Reflect::behind(o.ln), flag::LIGHT_BEHIND);
-            }
-            StageKind::DotVr => {
-                let behind = o.flags & flag::LIGHT_BEHIND != 0;
-                o.d = Reflect::cull(behind, self.dot.eval(&v[2], &o.r, ev));
-            }
-            k => unreachable!("stage {} is not the front end's", k.name()),
-        }
+    fn eval<S: Signals>(f: &Front, s: &mut S, ev: &mut S::L) {
+        let d = f.dot.eval(&s.vector(0), &s.vector(1), ev);
+        s.set_d(d);
     }
-
-    /// The stage's logic as cost segments (`cost::cuts`).
-    pub fn logic(&self, kind: StageKind) -> StageLogic {
-        match kind {
-            StageKind::Reflect => self.reflect.cost(),
-            StageKind::DotVr => self.dot.cost().then(self.reflect.cull_cost()),
-            _ => self.dot.cost(),
-        }
+    fn logic(f: &Front) -> StageLogic {
+        f.dot.cost()
     }
-
-    /// Bits of the register that ends the stage beside its valid bit (brdf_front.v): the
-    /// stage's outputs, the exponent and the vectors a later stage reads (after `reflect`,
-    /// also the flag `behind`).
-    pub fn register_bits(kind: StageKind, f: &Formats, w_n: u32) -> u32 {
-        let (w_in, w_d) = (f.vin.width(), f.d.width());
-        match kind {
-            StageKind::DotLn => w_d + w_n + 9 * w_in,
-            StageKind::Reflect => 6 * w_in + w_n + 1,
-            _ => w_d + w_n,
-        }
+    fn register_bits(f: &Front) -> u32 {
+        f.fmt.d.width() + f.w_n
     }
-
-    /// The fields that pass through the stage untouched (the exponent, the vectors a later
-    /// stage reads, the flag `behind` from `reflect`'s start to `dot_vr`'s end).
-    pub fn through_bits(kind: StageKind, f: &Formats, w_n: u32) -> u32 {
-        let w_in = f.vin.width();
-        match kind {
-            StageKind::DotLn => w_n + 9 * w_in,
-            StageKind::Reflect => w_n + 3 * w_in + 1,
-            StageKind::DotVr => w_n + 1,
-            _ => w_n,
-        }
+    fn through_bits(f: &Front) -> u32 {
+        f.w_n
     }
-
-    /// The data fields of the stage's register, with their widths (the VCD's names).
-    pub fn fields(kind: StageKind, f: &Formats) -> Vec<(&'static str, u32)> {
-        match kind {
-            StageKind::DotLn => vec![("ln", f.d.width())],
-            StageKind::Reflect => vec![
-                ("r_x", f.vin.width()),
-                ("r_y", f.vin.width()),
-                ("r_z", f.vin.width()),
-                ("behind", 1),
-            ],
-            _ => vec![("d", f.d.width())],
-        }
+    fn fields(f: &Front) -> Vec<(&'static str, u32)> {
+        vec![("d", f.fmt.d.width())]
     }
+    fn values(f: &Front, t: &Token, v: &mut Vec<u64>) {
+        v.push(f.fmt.d.to_bits(t.d))
+    }
+}
 
-    /// The values of [`Front::fields`] in token `t`, as bits.
-    pub fn values(kind: StageKind, f: &Formats, t: &Token, v: &mut Vec<u64>) {
-        match kind {
-            StageKind::DotLn => v.push(f.d.to_bits(t.ln)),
-            StageKind::Reflect => {
-                v.extend(t.r.map(|c| f.vin.to_bits(c)));
-                v.push((t.flags & flag::LIGHT_BEHIND != 0) as u64);
-            }
-            _ => v.push(f.d.to_bits(t.d)),
-        }
+impl Stage for DotLn {
+    const KIND: StageKind = StageKind::DotLn;
+    type Part = Front;
+    #[inline(always)]
+    fn eval<S: Signals>(f: &Front, s: &mut S, ev: &mut S::L) {
+        let ln = f.dot.eval(&s.vector(1), &s.vector(0), ev);
+        s.set_ln(ln);
+    }
+    fn logic(f: &Front) -> StageLogic {
+        f.dot.cost()
+    }
+    fn register_bits(f: &Front) -> u32 {
+        f.fmt.d.width() + f.w_n + 9 * f.fmt.vin.width()
+    }
+    fn through_bits(f: &Front) -> u32 {
+        f.w_n + 9 * f.fmt.vin.width()
+    }
+    fn fields(f: &Front) -> Vec<(&'static str, u32)> {
+        vec![("ln", f.fmt.d.width())]
+    }
+    fn values(f: &Front, t: &Token, v: &mut Vec<u64>) {
+        v.push(f.fmt.d.to_bits(t.ln))
+    }
+}
+
+impl Stage for Reflect {
+    const KIND: StageKind = StageKind::Reflect;
+    type Part = Front;
+    #[inline(always)]
+    fn eval<S: Signals>(f: &Front, s: &mut S, ev: &mut S::L) {
+        let ln = s.ln();
+        let r = f.reflect.eval(ln, &s.vector(0), &s.vector(1), ev);
+        s.set_mirror(r);
+        s.or_flags(flag::lanes::<S::L>(
+            reflect::Reflect::behind(ln),
+            flag::LIGHT_BEHIND,
+        ));
+    }
+    fn logic(f: &Front) -> StageLogic {
+        f.reflect.cost()
+    }
+    fn register_bits(f: &Front) -> u32 {
+        6 * f.fmt.vin.width() + f.w_n + 1
+    }
+    fn through_bits(f: &Front) -> u32 {
+        f.w_n + 3 * f.fmt.vin.width() + 1
+    }
+    fn fields(f: &Front) -> Vec<(&'static str, u32)> {
+        let w = f.fmt.vin.width();
+        vec![("r_x", w), ("r_y", w), ("r_z", w), ("behind", 1)]
+    }
+    fn values(f: &Front, t: &Token, v: &mut Vec<u64>) {
+        v.extend(t.r.map(|c| f.fmt.vin.to_bits(c)));
+        v.push((t.flags & flag::LIGHT_BEHIND != 0) as u64);
+    }
+}
+
+impl Stage for DotVr {
+    const KIND: StageKind = StageKind::DotVr;
+    type Part = Front;
+    #[inline(always)]
+    fn eval<S: Signals>(f: &Front, s: &mut S, ev: &mut S::L) {
+        let behind = s.any(flag::LIGHT_BEHIND);
+        let d = f.dot.eval(&s.vector(2), &s.mirror(), ev);
+        s.set_d(reflect::Reflect::cull(behind, d));
+    }
+    fn logic(f: &Front) -> StageLogic {
+        f.dot.cost().then(f.reflect.cull_cost())
+    }
+    fn register_bits(f: &Front) -> u32 {
+        f.fmt.d.width() + f.w_n
+    }
+    fn through_bits(f: &Front) -> u32 {
+        f.w_n + 1
+    }
+    fn fields(f: &Front) -> Vec<(&'static str, u32)> {
+        vec![("d", f.fmt.d.width())]
+    }
+    fn values(f: &Front, t: &Token, v: &mut Vec<u64>) {
+        v.push(f.fmt.d.to_bits(t.d))
     }
 }

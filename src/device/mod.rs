@@ -3,8 +3,8 @@
 //! composition into a [`design::Design`] whose [`datapath`] every model runs.
 //!
 //! Inside the folder the imports run down this list: `design` (and `param`) use `units`
-//! and `front`, which use `datapath` (stages, tokens), `formats`, `blocks`, `coeffs` and
-//! `config`.
+//! and `front`, which use `stage` (the descriptor each stage kind implements), which uses
+//! `datapath` (stage kinds, tokens), `formats`, `blocks`, `coeffs` and `config`.
 
 pub mod blocks;
 pub mod coeffs;
@@ -15,4 +15,5 @@ pub mod design;
 pub mod formats;
 pub mod front;
 pub mod param;
+pub mod stage;
 pub mod units;

@@ -5,16 +5,20 @@
 //!   d --[log_norm]--|r|--[log_t]--|r|--[log_l]--|r|--[mul_n]--|r|--[exp_t]--|r|--[exp_y, clamp]--|r|--> out
 //!       c = m 2^-k       t            L = l - k      P = n L      split P, t     2^f >> I
 //! ```
+//!
+//! Each stage is one `device::stage::Stage` (a unit struct named as its `StageKind`) after
+//! the unit's struct: its evaluation, cost, register bits and waveform fields.
 
 use crate::Result;
 use crate::cost::StageLogic;
 use crate::device::blocks::clamp::{self, clamp};
 use crate::device::blocks::exp2_unit::Exp2Unit;
 use crate::device::blocks::log2_unit::Log2Unit;
-use crate::device::blocks::mul_n::{MulN, MulNFormats};
+use crate::device::blocks::mul_n::{self, MulNFormats};
 use crate::device::blocks::seg_table::SegLayout;
 use crate::device::config::{Config, ExplogWidths, Widths, bits_for, check_mantissa};
 use crate::device::datapath::{StageKind, Token, flag};
+use crate::device::stage::{Signals, Stage};
 use crate::hw::fixed_point::Format;
 use serde::Serialize;
 
@@ -52,7 +56,7 @@ pub struct Explog {
     pub w: ExplogWidths,
     pub fmt: ExplogFormats,
     pub log: Log2Unit,
-    pub mul: MulN,
+    pub mul: mul_n::MulN,
     pub exp: Exp2Unit,
     /// Width of the `n` port.
     w_n: u32,
@@ -71,7 +75,7 @@ impl Explog {
         let exp = Exp2Unit::new(ew.p_frac, exp_bits, ew.exp_frac, y, r.exp, r.out, ovf)?;
         let l = Log2Unit::l_format(fd, ew.log_frac);
         let p = Exp2Unit::p_format(w.w_out, ew.p_frac);
-        let mul = MulN::new(
+        let mul = mul_n::MulN::new(
             MulNFormats { l, w_n: w.w_n, p },
             exp.i_max,
             cfg.n_max,
@@ -107,159 +111,218 @@ impl Explog {
             w_n: w.w_n,
         })
     }
+}
 
-    /// One of the unit's stages on token `o` (see `Design::run_stage`).
+/// log2, stage 1: `c = m 2^-k` (d clamped to `(0, 1]`, normalised), the segment's word.
+pub struct LogNorm;
+/// log2, stage 2: the table's Horner step `t = a r + b`.
+pub struct LogT;
+/// log2, stage 3: `L = t r + c - k`.
+pub struct LogL;
+/// `P = n L`, clamped.
+pub struct MulN;
+/// exp2, stage 1: split `P` into `I` and `f`, the segment's word, `t = a r + b`.
+pub struct ExpT;
+/// exp2, stage 2: `2^f = t r + c` shifted right by `I`, and the clamp.
+pub struct ExpY;
+
+// The registers are rtl_model/brdf_explog.v's: each stage's fields, `n` until mul_n, the
+// kill flags after it.
+
+impl Stage for LogNorm {
+    const KIND: StageKind = StageKind::LogNorm;
+    type Part = Explog;
     #[inline(always)]
-    pub fn run_stage(&self, kind: StageKind, o: &mut Token, ev: &mut i64) {
-        match kind {
-            StageKind::LogNorm => {
-                let n = self.log.norm(o.d);
-                o.flags |= flag::one(n.back, flag::BACK) | flag::one(n.clamped, flag::D_CLAMPED);
-                o.xl.norm = n;
-            }
-            StageKind::LogT => o.xl.lt = self.log.step1(&o.xl.norm, ev),
-            StageKind::LogL => {
-                let n = &o.xl.norm;
-                o.xl.l = self.log.step2(o.xl.lt, n.r, n.seg.c, n.k, ev);
-            }
-            StageKind::MulN => {
-                let (p, bad) = self.mul.eval(o.xl.l, o.input.n as i64, ev);
-                o.xl.p = p;
-                o.flags |= flag::one(bad, flag::N_BAD);
-            }
-            StageKind::ExpT => {
-                let s = self.exp.split(o.xl.p);
-                o.xl.et = self.exp.step1(&s, ev);
-                o.flags |= flag::one(s.beyond, flag::BEYOND);
-                o.xl.split = s;
-            }
-            StageKind::ExpY => {
-                let s = &o.xl.split;
-                o.y = self.exp.step2(o.xl.et, s.r, s.seg.c, s.i, ev);
-                let kill = o.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
-                o.out = clamp(o.y, kill, self.fmt.out.width());
-            }
-            k => unreachable!("stage {} is not one of the explog unit's", k.name()),
-        }
+    fn eval<S: Signals>(x: &Explog, s: &mut S, _: &mut S::L) {
+        let n = x.log.norm(s.d());
+        s.or_flags(
+            flag::lanes::<S::L>(n.back, flag::BACK)
+                | flag::lanes::<S::L>(n.clamped, flag::D_CLAMPED),
+        );
+        s.set_norm(&n);
+    }
+    fn logic(x: &Explog) -> StageLogic {
+        x.log.cost().0
+    }
+    fn register_bits(x: &Explog) -> u32 {
+        let f = &x.fmt;
+        f.k.width() + f.r_log.width() + f.log.word_bits() + 2 + x.w_n
+    }
+    fn through_bits(_: &Explog) -> u32 {
+        0
+    }
+    fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
+        let (f, l) = (&x.fmt, &x.fmt.log);
+        vec![
+            ("k", f.k.width()),
+            ("r", f.r_log.width()),
+            ("a", l.w_a),
+            ("b", l.w_b),
+            ("c", l.w_c),
+            ("back", 1),
+        ]
+    }
+    fn values(x: &Explog, t: &Token, v: &mut Vec<u64>) {
+        let (n, l) = (&t.xl.norm, &x.fmt.log);
+        v.extend([
+            n.k as u64,
+            n.r as u64,
+            bits(n.seg.a, l.w_a),
+            bits(n.seg.b, l.w_b),
+            bits(n.seg.c, l.w_c),
+            n.back as u64,
+        ])
     }
 }
 
-/// What each of the unit's stages is for the cost model, the cut chooser and the VCD.
-impl Explog {
-    /// The stage's logic as cost segments (the clamp on exp_y's last).
-    pub fn logic(&self, kind: StageKind) -> StageLogic {
-        let x = &self.fmt;
-        match kind {
-            StageKind::LogNorm | StageKind::LogT | StageKind::LogL => {
-                let (n, t, l) = self.log.cost();
-                match kind {
-                    StageKind::LogNorm => n,
-                    StageKind::LogT => t,
-                    _ => l,
-                }
-            }
-            StageKind::MulN => self.mul.cost(),
-            StageKind::ExpT | StageKind::ExpY => {
-                let (t, y) = self.exp.cost();
-                if kind == StageKind::ExpT {
-                    t
-                } else {
-                    y.then(clamp::cost(x.y.width(), x.out.width()))
-                }
-            }
-            k => unreachable!("stage {} is not one of the explog unit's", k.name()),
-        }
+impl Stage for LogT {
+    const KIND: StageKind = StageKind::LogT;
+    type Part = Explog;
+    #[inline(always)]
+    fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
+        let t = x.log.step1(&s.norm(&x.log), ev);
+        s.set_lt(t);
     }
-
-    /// Bits of the register that ends the stage beside its valid bit
-    /// (rtl_model/brdf_explog.v): each stage's fields, `n` until mul_n, the kill flags
-    /// after it.
-    pub fn register_bits(&self, kind: StageKind) -> u32 {
-        let (x, w_n) = (&self.fmt, self.w_n);
-        match kind {
-            StageKind::LogNorm => x.k.width() + x.r_log.width() + x.log.word_bits() + 2 + w_n,
-            StageKind::LogT => {
-                x.log.t.width() + x.k.width() + x.r_log.width() + x.log.w_c + 1 + w_n
-            }
-            StageKind::LogL => x.l.width() + 1 + w_n,
-            StageKind::MulN => x.p.width() + 2,
-            StageKind::ExpT => x.i.width() + x.r_exp.width() + x.exp.w_c + x.exp.t.width() + 1,
-            _ => x.out.width(),
-        }
+    fn logic(x: &Explog) -> StageLogic {
+        x.log.cost().1
     }
-
-    /// The fields that pass through the stage untouched.
-    pub fn through_bits(&self, kind: StageKind) -> u32 {
-        let (x, w_n) = (&self.fmt, self.w_n);
-        match kind {
-            StageKind::LogT => x.k.width() + x.r_log.width() + x.log.w_c + 1 + w_n,
-            StageKind::LogL => x.k.width() + 1 + w_n,
-            StageKind::MulN => 1,
-            StageKind::ExpT => 2,
-            StageKind::ExpY => 2 + x.i.width(),
-            _ => 0,
-        }
+    fn register_bits(x: &Explog) -> u32 {
+        let f = &x.fmt;
+        f.log.t.width() + f.k.width() + f.r_log.width() + f.log.w_c + 1 + x.w_n
     }
-
-    /// The data fields of the stage's register, with their widths (the VCD's names).
-    pub fn fields(&self, kind: StageKind) -> Vec<(&'static str, u32)> {
-        let x = &self.fmt;
-        match kind {
-            StageKind::LogNorm => {
-                let l = &x.log;
-                vec![
-                    ("k", x.k.width()),
-                    ("r", x.r_log.width()),
-                    ("a", l.w_a),
-                    ("b", l.w_b),
-                    ("c", l.w_c),
-                    ("back", 1),
-                ]
-            }
-            StageKind::LogT => vec![("t", x.log.t.width())],
-            StageKind::LogL => vec![("l", x.l.width())],
-            StageKind::MulN => vec![("p", x.p.width()), ("bad", 1)],
-            StageKind::ExpT => vec![
-                ("i", x.i.width()),
-                ("r", x.r_exp.width()),
-                ("c", x.exp.w_c),
-                ("t", x.exp.t.width()),
-                ("beyond", 1),
-            ],
-            _ => vec![("out", x.out.width())],
-        }
+    fn through_bits(x: &Explog) -> u32 {
+        let f = &x.fmt;
+        f.k.width() + f.r_log.width() + f.log.w_c + 1 + x.w_n
     }
+    fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
+        vec![("t", x.fmt.log.t.width())]
+    }
+    fn values(x: &Explog, t: &Token, v: &mut Vec<u64>) {
+        v.push(x.fmt.log.t.to_bits(t.xl.lt))
+    }
+}
 
-    /// The values of [`Explog::fields`] in token `t`, as bits.
-    pub fn values(&self, kind: StageKind, t: &Token, v: &mut Vec<u64>) {
-        let x = &self.fmt;
-        match kind {
-            StageKind::LogNorm => {
-                let n = &t.xl.norm;
-                v.extend([
-                    n.k as u64,
-                    n.r as u64,
-                    bits(n.seg.a, x.log.w_a),
-                    bits(n.seg.b, x.log.w_b),
-                    bits(n.seg.c, x.log.w_c),
-                    n.back as u64,
-                ])
-            }
-            StageKind::LogT => v.push(x.log.t.to_bits(t.xl.lt)),
-            StageKind::LogL => v.push(x.l.to_bits(t.xl.l)),
-            StageKind::MulN => v.extend([x.p.to_bits(t.xl.p), (t.flags & flag::N_BAD != 0) as u64]),
-            StageKind::ExpT => {
-                let s = &t.xl.split;
-                v.extend([
-                    s.i as u64,
-                    s.r as u64,
-                    bits(s.seg.c, x.exp.w_c),
-                    x.exp.t.to_bits(t.xl.et),
-                    s.beyond as u64,
-                ])
-            }
-            _ => v.push(t.out as u64),
-        }
+impl Stage for LogL {
+    const KIND: StageKind = StageKind::LogL;
+    type Part = Explog;
+    #[inline(always)]
+    fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
+        let n = s.norm(&x.log);
+        let l = x.log.step2(s.lt(), n.r, n.seg.c, n.k, ev);
+        s.set_l(l);
+    }
+    fn logic(x: &Explog) -> StageLogic {
+        x.log.cost().2
+    }
+    fn register_bits(x: &Explog) -> u32 {
+        x.fmt.l.width() + 1 + x.w_n
+    }
+    fn through_bits(x: &Explog) -> u32 {
+        x.fmt.k.width() + 1 + x.w_n
+    }
+    fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
+        vec![("l", x.fmt.l.width())]
+    }
+    fn values(x: &Explog, t: &Token, v: &mut Vec<u64>) {
+        v.push(x.fmt.l.to_bits(t.xl.l))
+    }
+}
+
+impl Stage for MulN {
+    const KIND: StageKind = StageKind::MulN;
+    type Part = Explog;
+    #[inline(always)]
+    fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
+        let (p, bad) = x.mul.eval(s.l(), s.n(), ev);
+        s.set_p(p);
+        s.or_flags(flag::lanes::<S::L>(bad, flag::N_BAD));
+    }
+    fn logic(x: &Explog) -> StageLogic {
+        x.mul.cost()
+    }
+    fn register_bits(x: &Explog) -> u32 {
+        x.fmt.p.width() + 2
+    }
+    fn through_bits(_: &Explog) -> u32 {
+        1
+    }
+    fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
+        vec![("p", x.fmt.p.width()), ("bad", 1)]
+    }
+    fn values(x: &Explog, t: &Token, v: &mut Vec<u64>) {
+        v.extend([x.fmt.p.to_bits(t.xl.p), (t.flags & flag::N_BAD != 0) as u64])
+    }
+}
+
+impl Stage for ExpT {
+    const KIND: StageKind = StageKind::ExpT;
+    type Part = Explog;
+    #[inline(always)]
+    fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
+        let sp = x.exp.split(s.p());
+        let t = x.exp.step1(&sp, ev);
+        s.or_flags(flag::lanes::<S::L>(sp.beyond, flag::BEYOND));
+        s.set_split(&sp);
+        s.set_et(t);
+    }
+    fn logic(x: &Explog) -> StageLogic {
+        x.exp.cost().0
+    }
+    fn register_bits(x: &Explog) -> u32 {
+        let f = &x.fmt;
+        f.i.width() + f.r_exp.width() + f.exp.w_c + f.exp.t.width() + 1
+    }
+    fn through_bits(_: &Explog) -> u32 {
+        2
+    }
+    fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
+        let f = &x.fmt;
+        vec![
+            ("i", f.i.width()),
+            ("r", f.r_exp.width()),
+            ("c", f.exp.w_c),
+            ("t", f.exp.t.width()),
+            ("beyond", 1),
+        ]
+    }
+    fn values(x: &Explog, t: &Token, v: &mut Vec<u64>) {
+        let s = &t.xl.split;
+        v.extend([
+            s.i as u64,
+            s.r as u64,
+            bits(s.seg.c, x.fmt.exp.w_c),
+            x.fmt.exp.t.to_bits(t.xl.et),
+            s.beyond as u64,
+        ])
+    }
+}
+
+impl Stage for ExpY {
+    const KIND: StageKind = StageKind::ExpY;
+    type Part = Explog;
+    #[inline(always)]
+    fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
+        let sp = s.split(&x.exp);
+        let y = x.exp.step2(s.et(), sp.r, sp.seg.c, sp.i, ev);
+        let kill = s.any(flag::BACK | flag::BEYOND | flag::N_BAD);
+        s.set_y(y);
+        s.set_out(clamp(y, kill, x.fmt.out.width()));
+    }
+    fn logic(x: &Explog) -> StageLogic {
+        let f = &x.fmt;
+        x.exp.cost().1.then(clamp::cost(f.y.width(), f.out.width()))
+    }
+    fn register_bits(x: &Explog) -> u32 {
+        x.fmt.out.width()
+    }
+    fn through_bits(x: &Explog) -> u32 {
+        2 + x.fmt.i.width()
+    }
+    fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
+        vec![("out", x.fmt.out.width())]
+    }
+    fn values(_: &Explog, t: &Token, v: &mut Vec<u64>) {
+        v.push(t.out as u64)
     }
 }
 

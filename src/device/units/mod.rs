@@ -7,17 +7,16 @@
 //!                                                    Back::Explog (log2, mul_n, exp2)
 //! ```
 //!
-//! Adding a unit: its blocks (`device::blocks`), a file here with its struct, its stages
-//! (`datapath::StageKind`, `stage_list`) and their evaluation, a variant below and a
-//! `config::Unit` value, and its RTL top; then the matches on `Back` the compiler names.
+//! Adding a unit: its blocks (`device::blocks`), a file here with its struct and one
+//! `device::stage::Stage` per stage (with their `datapath::StageKind`s, `STAGES` rows and
+//! `stage_list` part), a variant below, the arms of [`with_stage!`], a `config::Unit`
+//! value, and its RTL top; then the matches on `Back` the compiler names.
 
 pub mod explog;
 pub mod paper;
 
 use crate::Result;
-use crate::cost::StageLogic;
 use crate::device::config::{Config, Unit, Widths};
-use crate::device::datapath::{StageKind, Token};
 use crate::device::formats::Formats;
 
 pub use explog::{Explog, ExplogFormats};
@@ -42,15 +41,6 @@ impl Back {
             Unit::Paper => Back::Paper(Paper::new(cfg, w, fmt)?),
             Unit::Explog => Back::Explog(Explog::new(cfg, w)?),
         })
-    }
-
-    /// The unit's stage `kind` on token `o` (a stage of the front end is not the unit's).
-    #[inline(always)]
-    pub fn run_stage(&self, kind: StageKind, o: &mut Token, ev: &mut i64) {
-        match self {
-            Back::Paper(p) => p.run_stage(kind, o, ev),
-            Back::Explog(x) => x.run_stage(kind, o, ev),
-        }
     }
 
     /// The full-width intermediates of the unit fit the f64 mantissa (checked after the
@@ -91,41 +81,46 @@ impl Back {
     }
 }
 
-/// The unit's stages as the cost model, the cut chooser and the VCD see them (each unit's
-/// own file says what its stages are).
-impl Back {
-    pub fn logic(&self, kind: StageKind) -> StageLogic {
-        match self {
-            Back::Paper(p) => p.logic(kind),
-            Back::Explog(x) => x.logic(kind),
+/// Runs `$body` with `$S` the stage type of `$kind` (its `device::stage::Stage`) and `$p`
+/// its part of the design: `$front` (a `&Front`) for the front end's stages, the unit of
+/// `$back` (a `&Back`) for the unit's. The one place that finds a stage from its kind:
+/// every model, the estimate, the cut chooser and the VCD go through it. With `$kind` a
+/// constant (the fast pipeline's stage list) the match folds to the one stage.
+macro_rules! with_stage {
+    ($kind:expr, $front:expr, $back:expr, |$S:ident, $p:ident| $body:expr) => {{
+        use $crate::device::datapath::StageKind as K;
+        use $crate::device::units::{Back as B, explog as x, paper as u};
+        use $crate::device::front as f;
+        match ($kind, $back) {
+            (K::Dot, _) => with_stage!(@front $front, $S = f::Dot, $p, $body),
+            (K::DotLn, _) => with_stage!(@front $front, $S = f::DotLn, $p, $body),
+            (K::Reflect, _) => with_stage!(@front $front, $S = f::Reflect, $p, $body),
+            (K::DotVr, _) => with_stage!(@front $front, $S = f::DotVr, $p, $body),
+            (K::AngleRoot, B::Paper($p)) => with_stage!(@unit $S = u::AngleRoot, $body),
+            (K::AngleX, B::Paper($p)) => with_stage!(@unit $S = u::AngleX, $body),
+            (K::CosineT, B::Paper($p)) => with_stage!(@unit $S = u::CosineT, $body),
+            (K::Fetch, B::Paper($p)) => with_stage!(@unit $S = u::Fetch, $body),
+            (K::Horner1, B::Paper($p)) => with_stage!(@unit $S = u::Horner1, $body),
+            (K::Horner2, B::Paper($p)) => with_stage!(@unit $S = u::Horner2, $body),
+            (K::LogNorm, B::Explog($p)) => with_stage!(@unit $S = x::LogNorm, $body),
+            (K::LogT, B::Explog($p)) => with_stage!(@unit $S = x::LogT, $body),
+            (K::LogL, B::Explog($p)) => with_stage!(@unit $S = x::LogL, $body),
+            (K::MulN, B::Explog($p)) => with_stage!(@unit $S = x::MulN, $body),
+            (K::ExpT, B::Explog($p)) => with_stage!(@unit $S = x::ExpT, $body),
+            (K::ExpY, B::Explog($p)) => with_stage!(@unit $S = x::ExpY, $body),
+            (k, _) => unreachable!("stage {} is not one of this design's", k.name()),
         }
-    }
-
-    pub fn register_bits(&self, kind: StageKind) -> u32 {
-        match self {
-            Back::Paper(p) => p.register_bits(kind),
-            Back::Explog(x) => x.register_bits(kind),
-        }
-    }
-
-    pub fn through_bits(&self, kind: StageKind) -> u32 {
-        match self {
-            Back::Paper(p) => p.through_bits(kind),
-            Back::Explog(x) => x.through_bits(kind),
-        }
-    }
-
-    pub fn fields(&self, kind: StageKind) -> Vec<(&'static str, u32)> {
-        match self {
-            Back::Paper(p) => p.fields(kind),
-            Back::Explog(x) => x.fields(kind),
-        }
-    }
-
-    pub fn values(&self, kind: StageKind, t: &Token, v: &mut Vec<u64>) {
-        match self {
-            Back::Paper(p) => p.values(kind, t, v),
-            Back::Explog(x) => x.values(kind, t, v),
-        }
-    }
+    }};
+    (@front $front:expr, $S:ident = $t:ty, $p:ident, $body:expr) => {{
+        #[allow(dead_code)]
+        type $S = $t;
+        let $p = $front;
+        $body
+    }};
+    (@unit $S:ident = $t:ty, $body:expr) => {{
+        #[allow(dead_code)]
+        type $S = $t;
+        $body
+    }};
 }
+pub(crate) use with_stage;

@@ -7,6 +7,9 @@
 //!   x port --[fetch + ROM]--|r|-----------------+
 //!                                               +--[horner1]--|r|--[horner2, clamp]--|r|--> out
 //! ```
+//!
+//! Each stage is one `device::stage::Stage` (a unit struct named as its `StageKind`) at the
+//! end of the file: its evaluation, cost, register bits and waveform fields.
 
 use crate::Result;
 use crate::cost::{Block, StageLogic};
@@ -19,6 +22,7 @@ use crate::device::coeffs;
 use crate::device::config::{ArgMode, Config, Widths, check_mantissa};
 use crate::device::datapath::{StageKind, Token, flag};
 use crate::device::formats::{Formats, PaperFormats};
+use crate::device::stage::{Signals, Stage};
 use crate::hw::fixed_point::bits_of;
 
 /// How the argument is formed: each mode builds only its own block.
@@ -104,132 +108,225 @@ impl Paper {
         }
     }
 
-    /// One of the unit's stages on token `o` (see `Design::run_stage`).
-    #[inline(always)]
-    pub fn run_stage(&self, kind: StageKind, o: &mut Token, ev: &mut i64) {
-        match (kind, &self.arg) {
-            (StageKind::AngleRoot, Argument::Angle(a)) => {
-                o.root = a.root(o.d, ev);
-                o.flags |=
-                    flag::one(o.root.back, flag::BACK) | flag::one(o.root.clamped, flag::D_CLAMPED);
-            }
-            (StageKind::AngleX, Argument::Angle(a)) => {
-                o.x = a.angle(o.root.s, o.root.q, ev);
-                self.read_rom(o);
-            }
-            (StageKind::CosineT, Argument::Cosine(c)) => {
-                let c = c.eval(o.d, ev);
-                o.x = c.t;
-                o.flags |= flag::one(c.back, flag::BACK) | flag::one(c.clamped, flag::D_CLAMPED);
-                self.read_rom(o);
-            }
-            (StageKind::Fetch, Argument::Core) => {
-                o.x = o.input.x;
-                self.read_rom(o);
-            }
-            (StageKind::Horner1, _) => {
-                o.step1 = self.horner.step1(o.x, &o.rom, ev);
-                o.flags |= flag::one(o.step1.beyond, flag::BEYOND);
-            }
-            (StageKind::Horner2, _) => {
-                o.y = self.horner.step2(&o.step1, o.rom.c, ev);
-                let kill = o.flags & (flag::BACK | flag::BEYOND) != 0;
-                o.out = clamp(o.y, kill, self.shared.out.width());
-            }
-            (k, _) => unreachable!("stage {} is not one of this paper unit's", k.name()),
-        }
-    }
-
-    fn read_rom(&self, o: &mut Token) {
-        let (word, bad) = self.rom.read_lanes(o.input.n as i64);
-        o.rom = word;
-        o.flags |= flag::one(bad, flag::N_BAD);
-    }
-}
-
-/// What each of the unit's stages is for the cost model, the cut chooser and the VCD.
-impl Paper {
-    /// The stage's logic as cost segments (the ROM's read delay on horner1's first, the
-    /// clamp on horner2's last).
-    pub fn logic(&self, kind: StageKind) -> StageLogic {
-        let f = &self.fmt;
-        match (kind, &self.arg) {
-            (StageKind::AngleRoot, Argument::Angle(a)) => a.cost().0,
-            (StageKind::AngleX, Argument::Angle(a)) => a.cost().1,
-            (StageKind::CosineT, Argument::Cosine(c)) => StageLogic::whole(c.cost()),
-            (StageKind::Fetch, _) => StageLogic::whole(Block::NONE),
-            (StageKind::Horner1 | StageKind::Horner2, _) => {
-                let max_e = self.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
-                let (h1, h2) = self.horner.cost(max_e);
-                if kind == StageKind::Horner1 {
-                    // The ROM's output register starts horner1's path.
-                    let mut h1 = h1;
-                    h1.paths[0][0].block.delay_ns += self.rom.cost(self.w_n).1.delay_ns;
-                    h1
-                } else {
-                    h2.then(clamp::cost(f.y.width(), self.shared.out.width()))
-                }
-            }
-            (k, _) => unreachable!("stage {} is not one of this paper unit's", k.name()),
-        }
-    }
-
-    /// Bits of the register that ends the stage beside its valid bit (brdf_unit.v's
-    /// `<stage>_*` registers; horner1 carries C's live bits to horner2).
-    pub fn register_bits(&self, kind: StageKind) -> u32 {
-        let f = &self.fmt;
-        match kind {
-            StageKind::AngleRoot => f.s.width() + f.q.width() + 1 + self.w_n,
-            StageKind::AngleX | StageKind::CosineT => f.x.width() + 1,
-            StageKind::Fetch => f.x.width(),
-            // xs, t, beyond, back (constant in core mode), C.
-            StageKind::Horner1 => {
-                f.xs.width() + f.t.width() + 1 + (self.arg != Argument::Core) as u32 + self.c_bits()
-            }
-            _ => self.shared.out.width(),
-        }
-    }
-
     /// C's register: its live bits, and one for a constant-one bit masked by `bad`.
     pub fn c_bits(&self) -> u32 {
         let live = self.rom.live_bits()[2];
         live + (live < self.fmt.c.width()) as u32
     }
 
-    /// The fields that pass through the stage untouched (brdf_unit.v's side registers).
-    pub fn through_bits(&self, kind: StageKind) -> u32 {
-        match kind {
-            StageKind::AngleRoot | StageKind::AngleX => self.w_n + 1,
-            StageKind::Horner1 => 1 + self.fmt.c.width(),
-            StageKind::Horner2 => 2,
-            _ => 0,
+    /// The angle unit, in angle mode.
+    #[inline(always)]
+    fn angle_unit(&self) -> &AngleUnit {
+        match &self.arg {
+            Argument::Angle(a) => a,
+            _ => unreachable!("an angle stage in a design without the angle unit"),
         }
     }
+}
 
-    /// The data fields of the stage's register, with their widths (the VCD's names).
-    pub fn fields(&self, kind: StageKind) -> Vec<(&'static str, u32)> {
-        let f = &self.fmt;
-        match kind {
-            StageKind::AngleRoot => vec![("s", f.s.width()), ("q", f.q.width()), ("back", 1)],
-            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => vec![("x", f.x.width())],
-            StageKind::Horner1 => vec![("xs", f.xs.width()), ("t", f.t.width()), ("beyond", 1)],
-            _ => vec![("out", self.shared.out.width())],
+/// Angle unit stage 1: clamp, square root, correction polynomial.
+pub struct AngleRoot;
+/// Angle unit stage 2: `x = s (1 + q)`, and the ROM read.
+pub struct AngleX;
+/// Cosine unit: `t = 1 - d`, and the ROM read.
+pub struct CosineT;
+/// Core mode: registers the `x` port, and the ROM read.
+pub struct Fetch;
+/// Horner step 1: cut comparator, scale, `t = A x' + B`.
+pub struct Horner1;
+/// Horner step 2: `y = t x' + C`, and the clamp.
+pub struct Horner2;
+
+// The registers are brdf_unit.v's `<stage>_*`; its side registers carry `n` and `back`
+// to the ROM read, C and the flags to horner2.
+
+impl Stage for AngleRoot {
+    const KIND: StageKind = StageKind::AngleRoot;
+    type Part = Paper;
+    #[inline(always)]
+    fn eval<S: Signals>(p: &Paper, s: &mut S, ev: &mut S::L) {
+        let root = p.angle_unit().root(s.d(), ev);
+        s.set_root(&root);
+        s.or_flags(
+            flag::lanes::<S::L>(root.back, flag::BACK)
+                | flag::lanes::<S::L>(root.clamped, flag::D_CLAMPED),
+        );
+    }
+    fn logic(p: &Paper) -> StageLogic {
+        p.angle_unit().cost().0
+    }
+    fn register_bits(p: &Paper) -> u32 {
+        p.fmt.s.width() + p.fmt.q.width() + 1 + p.w_n
+    }
+    fn through_bits(p: &Paper) -> u32 {
+        p.w_n + 1
+    }
+    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+        vec![("s", p.fmt.s.width()), ("q", p.fmt.q.width()), ("back", 1)]
+    }
+    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
+        v.extend([t.root.s as u64, t.root.q as u64, t.root.back as u64])
+    }
+}
+
+impl Stage for AngleX {
+    const KIND: StageKind = StageKind::AngleX;
+    type Part = Paper;
+    #[inline(always)]
+    fn eval<S: Signals>(p: &Paper, s: &mut S, ev: &mut S::L) {
+        let r = s.root();
+        s.set_x(p.angle_unit().angle(r.s, r.q, ev));
+        s.load_rom(&p.rom);
+    }
+    fn logic(p: &Paper) -> StageLogic {
+        p.angle_unit().cost().1
+    }
+    fn register_bits(p: &Paper) -> u32 {
+        p.fmt.x.width() + 1
+    }
+    fn through_bits(p: &Paper) -> u32 {
+        p.w_n + 1
+    }
+    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+        vec![("x", p.fmt.x.width())]
+    }
+    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
+        v.push(t.x as u64)
+    }
+}
+
+impl Stage for CosineT {
+    const KIND: StageKind = StageKind::CosineT;
+    type Part = Paper;
+    #[inline(always)]
+    fn eval<S: Signals>(p: &Paper, s: &mut S, ev: &mut S::L) {
+        let Argument::Cosine(u) = &p.arg else {
+            unreachable!("a cosine stage in a design without the cosine unit")
+        };
+        let c = u.eval(s.d(), ev);
+        s.set_x(c.t);
+        s.or_flags(
+            flag::lanes::<S::L>(c.back, flag::BACK)
+                | flag::lanes::<S::L>(c.clamped, flag::D_CLAMPED),
+        );
+        s.load_rom(&p.rom);
+    }
+    fn logic(p: &Paper) -> StageLogic {
+        match &p.arg {
+            Argument::Cosine(c) => StageLogic::whole(c.cost()),
+            _ => unreachable!("a cosine stage in a design without the cosine unit"),
         }
     }
+    fn register_bits(p: &Paper) -> u32 {
+        p.fmt.x.width() + 1
+    }
+    fn through_bits(_: &Paper) -> u32 {
+        0
+    }
+    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+        vec![("x", p.fmt.x.width())]
+    }
+    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
+        v.push(t.x as u64)
+    }
+}
 
-    /// The values of [`Paper::fields`] in token `t`, as bits.
-    pub fn values(&self, kind: StageKind, t: &Token, v: &mut Vec<u64>) {
-        match kind {
-            StageKind::AngleRoot => {
-                v.extend([t.root.s as u64, t.root.q as u64, t.root.back as u64])
-            }
-            StageKind::AngleX | StageKind::CosineT | StageKind::Fetch => v.push(t.x as u64),
-            StageKind::Horner1 => v.extend([
-                t.step1.xs as u64,
-                self.fmt.t.to_bits(t.step1.t),
-                t.step1.beyond as u64,
-            ]),
-            _ => v.push(t.out as u64),
-        }
+impl Stage for Fetch {
+    const KIND: StageKind = StageKind::Fetch;
+    type Part = Paper;
+    #[inline(always)]
+    fn eval<S: Signals>(p: &Paper, s: &mut S, _: &mut S::L) {
+        let x = s.x_port();
+        s.set_x(x);
+        s.load_rom(&p.rom);
+    }
+    fn logic(_: &Paper) -> StageLogic {
+        StageLogic::whole(Block::NONE)
+    }
+    fn register_bits(p: &Paper) -> u32 {
+        p.fmt.x.width()
+    }
+    fn through_bits(_: &Paper) -> u32 {
+        0
+    }
+    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+        vec![("x", p.fmt.x.width())]
+    }
+    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
+        v.push(t.x as u64)
+    }
+}
+
+impl Stage for Horner1 {
+    const KIND: StageKind = StageKind::Horner1;
+    type Part = Paper;
+    #[inline(always)]
+    fn eval<S: Signals>(p: &Paper, s: &mut S, ev: &mut S::L) {
+        let w = s.rom(&p.rom);
+        let s1 = p.horner.step1(s.x(), &w, ev);
+        s.set_step1(&s1);
+        s.or_flags(flag::lanes::<S::L>(s1.beyond, flag::BEYOND));
+    }
+    fn logic(p: &Paper) -> StageLogic {
+        // The ROM's output register starts horner1's path.
+        let mut h1 = p.horner_cost().0;
+        h1.paths[0][0].block.delay_ns += p.rom.cost(p.w_n).1.delay_ns;
+        h1
+    }
+    fn register_bits(p: &Paper) -> u32 {
+        // xs, t, beyond, back (constant in core mode), C.
+        let f = &p.fmt;
+        f.xs.width() + f.t.width() + 1 + (p.arg != Argument::Core) as u32 + p.c_bits()
+    }
+    fn through_bits(p: &Paper) -> u32 {
+        1 + p.fmt.c.width()
+    }
+    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+        let f = &p.fmt;
+        vec![("xs", f.xs.width()), ("t", f.t.width()), ("beyond", 1)]
+    }
+    fn values(p: &Paper, t: &Token, v: &mut Vec<u64>) {
+        v.extend([
+            t.step1.xs as u64,
+            p.fmt.t.to_bits(t.step1.t),
+            t.step1.beyond as u64,
+        ])
+    }
+}
+
+impl Stage for Horner2 {
+    const KIND: StageKind = StageKind::Horner2;
+    type Part = Paper;
+    #[inline(always)]
+    fn eval<S: Signals>(p: &Paper, s: &mut S, ev: &mut S::L) {
+        let c = s.rom(&p.rom).c;
+        let y = p.horner.step2(&s.step1(), c, ev);
+        let kill = s.any(flag::BACK | flag::BEYOND);
+        s.set_y(y);
+        s.set_out(clamp(y, kill, p.shared.out.width()));
+    }
+    fn logic(p: &Paper) -> StageLogic {
+        let h2 = p.horner_cost().1;
+        h2.then(clamp::cost(p.fmt.y.width(), p.shared.out.width()))
+    }
+    fn register_bits(p: &Paper) -> u32 {
+        p.shared.out.width()
+    }
+    fn through_bits(_: &Paper) -> u32 {
+        2
+    }
+    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+        vec![("out", p.shared.out.width())]
+    }
+    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
+        v.push(t.out as u64)
+    }
+}
+
+impl Paper {
+    /// The two Horner stages' logic (the largest exponent shift the ROM holds).
+    fn horner_cost(&self) -> (StageLogic, StageLogic) {
+        let max_e = self.rom.words.iter().map(|w| w.e).max().unwrap_or(0);
+        self.horner.cost(max_e)
     }
 }

@@ -1,17 +1,21 @@
 //! The fast cycle-accurate model, `FastPipe`: the stage boundaries of `Design::stages`, a
 //! compact register per stage ([`Reg`]), the valid bits in one mask, `ce`, reset and
-//! `in_ready`, each stage the blocks of `Design::eval_stage` through [`super::Fast`]'s design.
+//! `in_ready`, each stage its one description (`device::stage::Stage::eval`, which the
+//! reference `Design::eval_stage` runs too) on the compact registers.
 //! Apart from `fast/mod.rs` (the bit-true paths) because it schedules the same blocks by
 //! the clock rather than by the sample.
 
 use super::{Fast, arg_mode, front_end, unit};
-use crate::device::blocks::clamp::clamp;
+use crate::device::blocks::angle_unit::Root;
+use crate::device::blocks::coeff_rom::{Rom, Word};
+use crate::device::blocks::exp2_unit::{Exp2Unit, Split};
 use crate::device::blocks::horner::Step1;
-use crate::device::blocks::reflect::Reflect;
-use crate::device::datapath::{Input, flag};
+use crate::device::blocks::log2_unit::{Log2Unit, Norm};
+use crate::device::datapath::Input;
 use crate::device::datapath::{MAX_DEPTH, StageKind, stage_list};
 use crate::device::design::Design;
-use crate::device::units::{Argument, Back, Explog, Paper};
+use crate::device::stage::{Signals, Stage};
+use crate::device::units::with_stage;
 use crate::hw::clock::{Valid, initiation_interval};
 use crate::models::traffic::{DriveStats, Traffic, drive_packed};
 /// A pipeline register of [`FastPipe`]: what the stages after it need, in a few slots.
@@ -244,10 +248,11 @@ impl FastPipe {
     }
 
     /// One stage's logic on the compact register (see [`Reg`] for the slots), from `r`
-    /// into `o`: the blocks of `Design::eval_stage`. Overflow events are not kept: the
-    /// ports do not show them. The vectors move on only where a later stage reads them
-    /// (`dot_ln`, `reflect`: 72 bytes a stage otherwise, most of a stage's copying); the
-    /// other registers' `v` keep whatever they held.
+    /// into `o`: the stage's one description (`device::stage::Stage::eval`) on the
+    /// register layout of [`Moving`]. Overflow events are not kept: the ports do not show
+    /// them. The vectors move on only where a later stage reads them (`dot_ln`, `reflect`:
+    /// 72 bytes a stage otherwise, most of a stage's copying); the other registers' `v`
+    /// keep whatever they held.
     #[inline(always)]
     fn stage(fast: &Fast, kind: StageKind, r: &Reg, o: &mut Reg) {
         let d = &fast.d;
@@ -256,102 +261,165 @@ impl FastPipe {
         }
         (o.n, o.flags) = (r.n, r.flags);
         (o.p0, o.p1, o.p2, o.p3) = (r.p0, r.p1, r.p2, r.p3);
+        let mut s = Moving { r, o };
         let mut ev = 0i64;
-        let v = &r.v;
-        let f = &d.front;
-        match (kind, &d.back) {
-            (StageKind::Dot, _) => o.p0 = f.dot.eval(&v[0], &v[1], &mut ev),
-            (StageKind::DotLn, _) => o.p0 = f.dot.eval(&v[1], &v[0], &mut ev),
-            (StageKind::Reflect, _) => {
-                o.v[1] = f.reflect.eval(r.p0, &v[0], &v[1], &mut ev);
-                o.flags |= flag::one(Reflect::behind(r.p0), flag::LIGHT_BEHIND);
-            }
-            (StageKind::DotVr, _) => {
-                let behind = r.flags & flag::LIGHT_BEHIND != 0;
-                o.p0 = Reflect::cull(behind, f.dot.eval(&v[2], &v[1], &mut ev));
-            }
-            (_, Back::Paper(p)) => paper_stage(p, kind, r, o, d.w.w_out),
-            (_, Back::Explog(x)) => explog_stage(x, kind, r, o, d.w.w_out),
-        }
+        with_stage!(kind, &d.front, &d.back, |S, p| S::eval(p, &mut s, &mut ev));
     }
 }
 
-/// A paper-unit stage of [`FastPipe::stage`].
-#[inline(always)]
-fn paper_stage(p: &Paper, kind: StageKind, r: &Reg, o: &mut Reg, w_out: u32) {
-    let mut ev = 0i64;
-    match (kind, &p.arg) {
-        (StageKind::AngleRoot, Argument::Angle(a)) => {
-            let root = a.root(r.p0, &mut ev);
-            o.flags |= flag::one(root.back, flag::BACK);
-            o.p0 = root.s;
-            o.p1 = root.q;
-        }
-        (StageKind::AngleX, Argument::Angle(a)) => o.p0 = a.angle(r.p0, r.p1, &mut ev),
-        (StageKind::CosineT, Argument::Cosine(c)) => {
-            let c = c.eval(r.p0, &mut ev);
-            o.flags |= flag::one(c.back, flag::BACK);
-            o.p0 = c.t;
-        }
-        (StageKind::Horner1, _) => {
-            let (w, _) = p.rom.read_lanes(r.n as i64);
-            let s1 = p.horner.step1(r.p0, &w, &mut ev);
-            o.flags |= flag::one(s1.beyond, flag::BEYOND);
-            o.p0 = s1.xs;
-            o.p2 = s1.t;
-        }
-        (StageKind::Horner2, _) => {
-            let (w, _) = p.rom.read_lanes(r.n as i64);
-            let s1 = Step1 {
-                xs: r.p0,
-                t: r.p2,
-                beyond: false,
-            };
-            let y = p.horner.step2(&s1, w.c, &mut ev);
-            let kill = r.flags & (flag::BACK | flag::BEYOND) != 0;
-            o.p0 = clamp(y, kill, w_out);
-        }
-        // Fetch: the port's x is already in p0.
-        _ => {}
-    }
+/// A stage's view of two registers: it reads the one before it (`r`) and writes its own
+/// (`o`, which holds `r`'s contents already), in [`Reg`]'s slots. A signal that shares a
+/// slot with another is read before the stage writes (the `Signals` contract); table words
+/// are read again from their address (`n`, a segment index).
+struct Moving<'a> {
+    r: &'a Reg,
+    o: &'a mut Reg,
 }
 
-/// An explog-unit stage of [`FastPipe::stage`].
-#[inline(always)]
-fn explog_stage(x: &Explog, kind: StageKind, r: &Reg, o: &mut Reg, w_out: u32) {
-    let mut ev = 0i64;
-    match kind {
-        StageKind::LogNorm => {
-            let nm = x.log.norm(r.p0);
-            o.flags |= flag::one(nm.back, flag::BACK);
-            (o.p0, o.p1, o.p2) = (nm.k, nm.r, nm.idx);
+impl Signals for Moving<'_> {
+    type L = i64;
+    #[inline(always)]
+    fn vector(&self, i: usize) -> [i64; 3] {
+        self.r.v[i]
+    }
+    #[inline(always)]
+    fn n(&self) -> i64 {
+        self.r.n as i64
+    }
+    #[inline(always)]
+    fn x_port(&self) -> i64 {
+        self.r.p0
+    }
+    #[inline(always)]
+    fn flags(&self) -> i64 {
+        self.r.flags as i64
+    }
+    #[inline(always)]
+    fn or_flags(&mut self, f: i64) {
+        self.o.flags |= f as u8;
+    }
+    #[inline(always)]
+    fn ln(&self) -> i64 {
+        self.r.p0
+    }
+    #[inline(always)]
+    fn set_ln(&mut self, v: i64) {
+        self.o.p0 = v;
+    }
+    #[inline(always)]
+    fn mirror(&self) -> [i64; 3] {
+        self.r.v[1]
+    }
+    #[inline(always)]
+    fn set_mirror(&mut self, r: [i64; 3]) {
+        self.o.v[1] = r;
+    }
+    #[inline(always)]
+    fn d(&self) -> i64 {
+        self.r.p0
+    }
+    #[inline(always)]
+    fn set_d(&mut self, v: i64) {
+        self.o.p0 = v;
+    }
+    #[inline(always)]
+    fn root(&self) -> Root<i64> {
+        Root {
+            s: self.r.p0,
+            q: self.r.p1,
+            ..Root::default()
         }
-        StageKind::LogT => {
-            let nm = x.log.reread(r.p0, r.p1, r.p2);
-            o.p3 = x.log.step1(&nm, &mut ev);
+    }
+    #[inline(always)]
+    fn set_root(&mut self, r: &Root<i64>) {
+        (self.o.p0, self.o.p1) = (r.s, r.q);
+    }
+    #[inline(always)]
+    fn x(&self) -> i64 {
+        self.r.p0
+    }
+    #[inline(always)]
+    fn set_x(&mut self, v: i64) {
+        self.o.p0 = v;
+    }
+    #[inline(always)]
+    fn rom(&self, rom: &Rom) -> Word<i64> {
+        rom.read_lanes(self.r.n as i64).0
+    }
+    /// The word is read again at horner1 and horner2 (`rom`); `N_BAD` no port shows.
+    #[inline(always)]
+    fn load_rom(&mut self, _: &Rom) {}
+    #[inline(always)]
+    fn step1(&self) -> Step1<i64> {
+        Step1 {
+            xs: self.r.p0,
+            t: self.r.p2,
+            beyond: false,
         }
-        StageKind::LogL => {
-            let c = x.log.table.read(r.p2).c;
-            o.p0 = x.log.step2(r.p3, r.p1, c, r.p0, &mut ev);
+    }
+    #[inline(always)]
+    fn set_step1(&mut self, s: &Step1<i64>) {
+        (self.o.p0, self.o.p2) = (s.xs, s.t);
+    }
+    #[inline(always)]
+    fn set_y(&mut self, _: i64) {}
+    #[inline(always)]
+    fn set_out(&mut self, v: i64) {
+        self.o.p0 = v;
+    }
+    #[inline(always)]
+    fn norm(&self, log: &Log2Unit) -> Norm<i64> {
+        log.reread(self.r.p0, self.r.p1, self.r.p2)
+    }
+    #[inline(always)]
+    fn set_norm(&mut self, n: &Norm<i64>) {
+        (self.o.p0, self.o.p1, self.o.p2) = (n.k, n.r, n.idx);
+    }
+    #[inline(always)]
+    fn lt(&self) -> i64 {
+        self.r.p3
+    }
+    #[inline(always)]
+    fn set_lt(&mut self, v: i64) {
+        self.o.p3 = v;
+    }
+    #[inline(always)]
+    fn l(&self) -> i64 {
+        self.r.p0
+    }
+    #[inline(always)]
+    fn set_l(&mut self, v: i64) {
+        self.o.p0 = v;
+    }
+    #[inline(always)]
+    fn p(&self) -> i64 {
+        self.r.p0
+    }
+    #[inline(always)]
+    fn set_p(&mut self, v: i64) {
+        self.o.p0 = v;
+    }
+    #[inline(always)]
+    fn split(&self, exp: &Exp2Unit) -> Split<i64> {
+        Split {
+            i: self.r.p0,
+            r: self.r.p1,
+            seg: exp.table.read(self.r.p2),
+            idx: self.r.p2,
+            beyond: false,
         }
-        StageKind::MulN => {
-            let (p, bad) = x.mul.eval(r.p0, r.n as i64, &mut ev);
-            o.flags |= flag::one(bad, flag::N_BAD);
-            o.p0 = p;
-        }
-        StageKind::ExpT => {
-            let s = x.exp.split(r.p0);
-            o.flags |= flag::one(s.beyond, flag::BEYOND);
-            o.p3 = x.exp.step1(&s, &mut ev);
-            (o.p0, o.p1, o.p2) = (s.i, s.r, s.idx);
-        }
-        StageKind::ExpY => {
-            let c = x.exp.table.read(r.p2).c;
-            let y = x.exp.step2(r.p3, r.p1, c, r.p0, &mut ev);
-            let kill = r.flags & (flag::BACK | flag::BEYOND | flag::N_BAD) != 0;
-            o.p0 = clamp(y, kill, w_out);
-        }
-        _ => {}
+    }
+    #[inline(always)]
+    fn set_split(&mut self, s: &Split<i64>) {
+        (self.o.p0, self.o.p1, self.o.p2) = (s.i, s.r, s.idx);
+    }
+    #[inline(always)]
+    fn et(&self) -> i64 {
+        self.r.p3
+    }
+    #[inline(always)]
+    fn set_et(&mut self, v: i64) {
+        self.o.p3 = v;
     }
 }
 
