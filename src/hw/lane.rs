@@ -90,6 +90,16 @@ pub trait Lane:
     ///
     /// Every lane's index must lie in `0..table.len()` (checked in debug builds).
     unsafe fn gather(table: &[i64], i: Self) -> Self;
+    /// Row `i` of a table of records for each lane's index `i`, field by field: element
+    /// `k` holds `rows[i][k]` in every lane (a ROM word, a segment's coefficients), without a
+    /// bounds check. One read of the whole record: the vector lanes load each lane's row
+    /// and transpose the rows into fields in registers, where a read field by field would
+    /// repeat the index extraction and the loads once per field (`K <= 8`).
+    ///
+    /// # Safety
+    ///
+    /// Every lane's index must lie in `0..rows.len()` (checked in debug builds).
+    unsafe fn gather_rows<const K: usize>(rows: &[[i64; K]], i: Self) -> [Self; K];
     /// `floor(sqrt(v))` of `0 <= v < 2^52`.
     ///
     /// Through the f64 square root: below `2^52` an integer and its correctly rounded square
@@ -155,6 +165,12 @@ impl Lane for i64 {
         debug_assert!((i as usize) < table.len());
         // SAFETY: the caller's contract.
         unsafe { *table.get_unchecked(i as usize) }
+    }
+    #[inline(always)]
+    unsafe fn gather_rows<const K: usize>(rows: &[[i64; K]], i: i64) -> [i64; K] {
+        debug_assert!((i as usize) < rows.len());
+        // SAFETY: the caller's contract.
+        unsafe { *rows.get_unchecked(i as usize) }
     }
     #[inline(always)]
     fn isqrt(self) -> i64 {
@@ -332,6 +348,18 @@ impl Lane for Wide {
         Wide(lanes::<i64>(|i| unsafe { i64::gather(table, idx.0[i]) }))
     }
     #[inline(always)]
+    unsafe fn gather_rows<const K: usize>(rows: &[[i64; K]], idx: Wide) -> [Wide; K] {
+        let mut out = [Wide::default(); K];
+        for (j, &i) in idx.0.iter().enumerate() {
+            // SAFETY: the caller's contract, lane by lane.
+            let row = unsafe { i64::gather_rows(rows, i) };
+            for (o, v) in out.iter_mut().zip(row) {
+                o.0[j] = v;
+            }
+        }
+        out
+    }
+    #[inline(always)]
     fn isqrt(self) -> Wide {
         Wide(lanes::<i64>(|i| (self.0[i] as f64).sqrt() as i64))
     }
@@ -376,6 +404,58 @@ mod tests {
         assert_eq!(a.lt(b).0.iter().filter(|&&m| m).count(), 4);
     }
 
+    /// `gather_rows` on every lane type the CPU has, rows of 1 to 8 words, the table's first
+    /// and last rows among those read, against indexing.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn row_reads_match_indexing() {
+        #[inline(always)]
+        fn check<L: Batch, const K: usize>() {
+            let rows: Vec<[i64; K]> = (0..37i64)
+                .map(|r| std::array::from_fn(|k| r * 1000 + k as i64 - (r << 40)))
+                .collect();
+            for s in 0..37 {
+                let idx: [i64; LANES] =
+                    std::array::from_fn(|j| [0, 36, s, (s * 7 + j as i64) % 37][j % 4]);
+                // SAFETY: every index lies in 0..37.
+                let got = unsafe { L::gather_rows(&rows, L::from_array(idx)) };
+                for (k, f) in got.iter().enumerate() {
+                    for (j, v) in f.to_array().into_iter().enumerate() {
+                        assert_eq!(v, rows[idx[j] as usize][k], "K {K} field {k} lane {j}");
+                    }
+                }
+            }
+        }
+        #[inline(always)]
+        fn all<L: Batch>() {
+            check::<L, 1>();
+            check::<L, 2>();
+            check::<L, 3>();
+            check::<L, 4>();
+            check::<L, 5>();
+            check::<L, 7>();
+            check::<L, 8>();
+        }
+        #[target_feature(enable = "avx2")]
+        fn on_avx2() {
+            all::<avx2::V<false>>();
+        }
+        #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
+        fn on_avx512() {
+            all::<avx512::V<true>>();
+        }
+        all::<Wide>();
+        use std::arch::is_x86_feature_detected as has;
+        if has!("avx2") {
+            // SAFETY: the CPU has AVX2.
+            unsafe { on_avx2() };
+        }
+        if has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw") {
+            // SAFETY: the CPU has AVX-512 F, DQ, VL and BW.
+            unsafe { on_avx512() };
+        }
+    }
+
     /// The AVX2 lanes' built-up operations (multiply, arithmetic shift, min/max, the square
     /// root through the bits of 2^52) against `i64`, lane for lane, where the CPU has AVX2.
     #[cfg(target_arch = "x86_64")]
@@ -415,9 +495,9 @@ mod tests {
                 .isqrt()
                 .to_array();
             let idx = V::from_array(b.map(|x| x.rem_euclid(8)));
-            let table: Vec<i64> = (0..8).map(|k| 100 - k).collect();
+            let rows: Vec<[i64; 5]> = (0..8).map(|k| [100 - k, k, -k, k << 40, 7]).collect();
             // SAFETY: every index lies in 0..8.
-            let g = unsafe { V::gather(&table, idx) }.to_array();
+            let g = unsafe { V::gather_rows(&rows, idx) }.map(|f| f.to_array());
             for i in 0..LANES {
                 let (x, y) = (a[i], b[i]);
                 assert_eq!(m[i], x.wrapping_mul(y), "{x} * {y}");
@@ -425,7 +505,9 @@ mod tests {
                 assert_eq!(ones[i], (x != y) as i64 + (x >= y) as i64);
                 let v = x & ((1 << 52) - 1);
                 assert_eq!(q[i] as u64, (v as u64).isqrt(), "isqrt {v}");
-                assert_eq!(g[i], 100 - y.rem_euclid(8));
+                for (k, f) in g.iter().enumerate() {
+                    assert_eq!(f[i], rows[y.rem_euclid(8) as usize][k]);
+                }
             }
         }
         /// `V<true>`'s multiply on operands in the `i32` range, the extremes included.

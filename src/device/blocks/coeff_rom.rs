@@ -54,9 +54,9 @@ pub struct Word<L: Lane> {
 pub struct Rom {
     /// Word `n - 1` holds exponent `n`.
     pub words: Vec<RomWord>,
-    /// The words field by field, `[A, B, C, e, x_cut]`, each with the all-zero word at both
-    /// ends (address 0 and `n_max + 1`): what the read port gathers from.
-    columns: [Vec<i64>; 5],
+    /// The words as the read port reads them, `[A, B, C, e, x_cut]`, with the all-zero
+    /// word at both ends (address 0 and `n_max + 1`).
+    rows: Vec<[i64; 5]>,
     /// The float coefficients the words were quantised from (unscaled A, B, C).
     pub entries: Vec<Entry>,
     /// Format of `A_m` and `B_m`.
@@ -172,17 +172,13 @@ impl Rom {
                 })?;
             words.push(RomWord { a, b, c, e, x_cut });
         }
-        let columns = [0, 1, 2, 3, 4].map(|i| {
-            let field = |w: &RomWord| [w.a, w.b, w.c, w.e as i64, w.x_cut][i];
-            let mut col = Vec::with_capacity(words.len() + 2);
-            col.push(0);
-            col.extend(words.iter().map(field));
-            col.push(0);
-            col
-        });
+        let mut rows = Vec::with_capacity(words.len() + 2);
+        rows.push([0; 5]);
+        rows.extend(words.iter().map(|w| [w.a, w.b, w.c, w.e as i64, w.x_cut]));
+        rows.push([0; 5]);
         Ok(Rom {
             words,
-            columns,
+            rows,
             entries: entries.to_vec(),
             ab,
             c: c_fmt,
@@ -233,19 +229,10 @@ impl Rom {
         let n = if self.indexed { n + L::splat(1) } else { n };
         let bad = n.lt(L::splat(1)) | n.gt(L::splat(n_max));
         let addr = n.vmax(L::splat(0)).vmin(L::splat(n_max + 1));
-        let [a, b, c, e, x_cut] = &self.columns;
-        // SAFETY: `addr` is clamped to `0..=n_max + 1`, and every column holds `n_max + 2`
-        // entries (the words and a zero word at each end, built in `Rom::build`).
-        let word = unsafe {
-            Word {
-                a: L::gather(a, addr),
-                b: L::gather(b, addr),
-                c: L::gather(c, addr),
-                e: L::gather(e, addr),
-                x_cut: L::gather(x_cut, addr),
-            }
-        };
-        (word, bad)
+        // SAFETY: `addr` is clamped to `0..=n_max + 1`, and `rows` holds `n_max + 2` rows
+        // (the words and a zero word at each end, built in `Rom::build`).
+        let [a, b, c, e, x_cut] = unsafe { L::gather_rows(&self.rows, addr) };
+        (Word { a, b, c, e, x_cut }, bad)
     }
 
     pub fn n_max(&self) -> u32 {

@@ -253,7 +253,12 @@ impl SegTable {
         Ok(())
     }
 
-    /// The coefficients of segment `idx`, lane by lane (`0 <= idx < segments`).
+    /// The coefficients of segment `idx`, lane by lane (`0 <= idx < segments`). Field by
+    /// field (`Lane::gather`), not a row at a time (`Lane::gather_rows`, the ROM's read): the
+    /// index comes out of the long chain of arithmetic before it and the product after it
+    /// waits for the read, so its latency counts; a small table is read by register
+    /// permutes in AVX-512 lanes, a few cycles, where loading and transposing rows took
+    /// about 20 (the explog kernel ran at two thirds of its speed that way).
     #[inline(always)]
     pub fn read<L: Lane>(&self, idx: L) -> Seg<L> {
         // SAFETY: the callers form `idx` from `seg_bits` bits, so it lies in 0..segments.

@@ -216,6 +216,29 @@ impl BitAnd for M {
 
 impl Mask for M {}
 
+/// Four rows of four `i64` as four fields: `[a0 b0 c0 d0] .. [a3 b3 c3 d3]` to
+/// `[a0 a1 a2 a3] .. [d0 d1 d2 d3]`.
+#[inline(always)]
+unsafe fn transpose4(r: &[__m256i; 4]) -> [__m256i; 4] {
+    // SAFETY: AVX2, the module's contract.
+    unsafe {
+        let (t0, t1) = (
+            _mm256_unpacklo_epi64(r[0], r[1]),
+            _mm256_unpackhi_epi64(r[0], r[1]),
+        );
+        let (t2, t3) = (
+            _mm256_unpacklo_epi64(r[2], r[3]),
+            _mm256_unpackhi_epi64(r[2], r[3]),
+        );
+        [
+            _mm256_permute2x128_si256::<0x20>(t0, t2),
+            _mm256_permute2x128_si256::<0x20>(t1, t3),
+            _mm256_permute2x128_si256::<0x31>(t0, t2),
+            _mm256_permute2x128_si256::<0x31>(t1, t3),
+        ]
+    }
+}
+
 /// `!m` lane by lane.
 #[inline(always)]
 fn not(m: [__m256i; 2]) -> [__m256i; 2] {
@@ -311,6 +334,51 @@ impl<const N: bool> Lane for V<N> {
                 _mm256_setr_epi64x(g(4), g(5), g(6), g(7)),
             ])
         }
+    }
+    /// Each lane's row as one or two 32-byte loads (masked past `K` words), then per half
+    /// (four lanes) a 4 x 4 transpose of every four fields: unpack low and high of rows
+    /// `0, 1` and `2, 3`, then their 128-bit halves crossed. Not `vpgatherqq`: on this
+    /// crate's Zen 5 machine a gather of four lanes takes 4-7 cycles of throughput, and
+    /// the paper unit's ROM word is five fields; field by field, scalar loads repeated the
+    /// index extraction per field.
+    #[inline(always)]
+    unsafe fn gather_rows<const K: usize>(rows: &[[i64; K]], i: V<N>) -> [V<N>; K] {
+        const { assert!(K <= 8, "a row of more than eight words") };
+        debug_assert!(i.to_array().iter().all(|&k| (k as usize) < rows.len()));
+        let idx = array(i.0);
+        // Lanes `[-1; w]` then zeros: the words `< w` of a masked load.
+        let words = |w: usize| {
+            let m = |k: usize| if k < w { -1 } else { 0 };
+            // SAFETY: AVX, the module's contract.
+            unsafe { _mm256_setr_epi64x(m(0), m(1), m(2), m(3)) }
+        };
+        let (lo_mask, hi_mask) = (words(K.min(4)), words(K.saturating_sub(4)));
+        let mut out = [V::<N>::default(); K];
+        for h in 0..2 {
+            let mut lo = [unsafe { _mm256_setzero_si256() }; 4];
+            let mut hi = lo;
+            for j in 0..4 {
+                // SAFETY: the caller's contract puts the row inside `rows`; the masked loads
+                // read only its `K` words (a masked-off word is not accessed).
+                unsafe {
+                    let row = rows.as_ptr().add(idx[4 * h + j] as usize).cast::<i64>();
+                    lo[j] = _mm256_maskload_epi64(row, lo_mask);
+                    if K > 4 {
+                        hi[j] = _mm256_maskload_epi64(row.add(4), hi_mask);
+                    }
+                }
+            }
+            for (g, r) in [lo, hi].iter().enumerate().take(K.div_ceil(4)) {
+                // SAFETY: AVX2, the module's contract.
+                let f = unsafe { transpose4(r) };
+                for (k, v) in f.into_iter().enumerate() {
+                    if 4 * g + k < K {
+                        out[4 * g + k].0[h] = v;
+                    }
+                }
+            }
+        }
+        out
     }
     #[inline(always)]
     fn isqrt(self) -> V<N> {

@@ -167,6 +167,47 @@ macro_rules! cmp {
     };
 }
 
+/// Eight rows of eight `i64` as eight fields (row `j`'s word `k` to field `k`'s lane `j`).
+///
+/// ```text
+///   t[2p], t[2p+1] = unpack lo, hi (row 2p, row 2p+1)   [a0 a1 | c0 c1 | e0 e1 | g0 g1], [b.. d.. f.. h..]
+///   u: 128-bit pieces of t[q], t[q+2] interleaved       [a0 a1 a2 a3 | e0 e1 e2 e3] (rows 0-3), ...
+///   field: 256-bit halves of u (rows 0-3), u (rows 4-7) [a0 .. a3 a4 .. a7]
+/// ```
+#[inline(always)]
+unsafe fn transpose8(r: &[__m512i; 8]) -> [__m512i; 8] {
+    // SAFETY: AVX-512 F, the module's contract.
+    unsafe {
+        let mut t = [_mm512_setzero_si512(); 8];
+        for p in 0..4 {
+            t[2 * p] = _mm512_unpacklo_epi64(r[2 * p], r[2 * p + 1]);
+            t[2 * p + 1] = _mm512_unpackhi_epi64(r[2 * p], r[2 * p + 1]);
+        }
+        // Pieces 0 and 2 (lo) or 1 and 3 (hi) of each 256-bit half, from two sources.
+        let lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+        let hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        let mut u = [_mm512_setzero_si512(); 8];
+        for q in [0, 4] {
+            u[q] = _mm512_permutex2var_epi64(t[q], lo, t[q + 2]); // a | e
+            u[q + 1] = _mm512_permutex2var_epi64(t[q], hi, t[q + 2]); // c | g
+            u[q + 2] = _mm512_permutex2var_epi64(t[q + 1], lo, t[q + 3]); // b | f
+            u[q + 3] = _mm512_permutex2var_epi64(t[q + 1], hi, t[q + 3]); // d | h
+        }
+        let low = |a: __m512i, b: __m512i| _mm512_shuffle_i64x2::<0x44>(a, b);
+        let high = |a: __m512i, b: __m512i| _mm512_shuffle_i64x2::<0xEE>(a, b);
+        [
+            low(u[0], u[4]),
+            low(u[2], u[6]),
+            low(u[1], u[5]),
+            low(u[3], u[7]),
+            high(u[0], u[4]),
+            high(u[2], u[6]),
+            high(u[1], u[5]),
+            high(u[3], u[7]),
+        ]
+    }
+}
+
 impl<const N: bool> Lane for V<N> {
     type Mask = M;
     #[inline(always)]
@@ -234,6 +275,31 @@ impl<const N: bool> Lane for V<N> {
             })
         }
     }
+    /// Each lane's row as one masked 64-byte load (its `K` words), then an 8 x 8
+    /// transpose in three rounds of shuffles (unpack low and high of row pairs, a
+    /// two-source permute of 128-bit pieces, a shuffle of 256-bit halves); LLVM drops the
+    /// shuffles of the fields past `K`. Not `vpgatherqq` per field: about 17 cycles of
+    /// throughput each on this crate's Zen 5 machine (`load_strided`).
+    #[inline(always)]
+    unsafe fn gather_rows<const K: usize>(rows: &[[i64; K]], i: V<N>) -> [V<N>; K] {
+        const { assert!(K <= 8, "a row of more than eight words") };
+        debug_assert!(i.to_array().iter().all(|&k| (k as usize) < rows.len()));
+        let idx = i.to_array();
+        let mask = ((1u16 << K) - 1) as u8;
+        let mut r = [V::<N>::default().0; LANES];
+        for (r, &k) in r.iter_mut().zip(&idx) {
+            // SAFETY: the caller's contract puts row `k` inside `rows`; the masked load reads
+            // only its `K` words (a masked-off word is not accessed).
+            *r = unsafe { _mm512_maskz_loadu_epi64(mask, rows.as_ptr().add(k as usize).cast()) };
+        }
+        // SAFETY: AVX-512 F, the module's contract.
+        let f = unsafe { transpose8(&r) };
+        let mut out = [V::<N>::default(); K];
+        for (o, f) in out.iter_mut().zip(f) {
+            o.0 = f;
+        }
+        out
+    }
     #[inline(always)]
     fn isqrt(self) -> V<N> {
         // The f64 route of `Lane::isqrt`, exact below 2^52.
@@ -250,7 +316,8 @@ mod tests {
     use super::*;
 
     /// The table reads (register permutes up to 32 words, scalar loads past that) and the
-    /// strided loads against plain indexing, where the CPU has AVX-512.
+    /// strided loads against plain indexing, where the CPU has AVX-512 (the row reads:
+    /// `lane.rs`'s tests, beside the AVX2 ones).
     #[test]
     fn table_reads_and_loads_match_indexing() {
         use std::arch::is_x86_feature_detected as has;
