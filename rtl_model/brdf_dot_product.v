@@ -19,7 +19,7 @@
 // frac 2 F_IN + 1, which equals a . b for unit vectors and errs by O(h |a - b|) for their
 // rounded codes (runs/certify/front.rs). Each difference's magnitude is squared by its
 // W_IN (W_IN + 1) / 2 partial products written out (a square's symmetric half), the three
-// squares in one sum; CUT bit 0 registers that sum.
+// squares in one sum; CUT bit 0 registers the three squares (the sum after it).
 `timescale 1ns / 1ps
 module brdf_dot_product #(
     parameter integer W_IN = 20,
@@ -89,16 +89,20 @@ module brdf_dot_product #(
             // it to one multiply-accumulate).
             assign full = ax * bx + ay * by + az * bz;
         end else begin : g_distance
-            wire [FW-1:0] s = {4'b0, square(magnitude(a_x, b_x))}
-                            + {4'b0, square(magnitude(a_y, b_y))}
-                            + {4'b0, square(magnitude(a_z, b_z))};
+            wire [SQW-1:0] sx = square(magnitude(a_x, b_x));
+            wire [SQW-1:0] sy = square(magnitude(a_y, b_y));
+            wire [SQW-1:0] sz = square(magnitude(a_z, b_z));
             wire [FW-1:0] sum;
             if (CUT[0]) begin : g_cut
-                reg [FW-1:0] s_q = 0;
-                always @(posedge clk) if (en) s_q <= s;
-                assign sum = s_q;
+                // The three squares registered, their sum after the cut: the product
+                // form's split (dot_product.rs costs both forms' first segment as the
+                // squares alone). Registering the sum instead put the 3-input adder on
+                // the first segment's path, which placed 4 ns past the estimate.
+                reg [SQW-1:0] sx_q = 0, sy_q = 0, sz_q = 0;
+                always @(posedge clk) if (en) {sx_q, sy_q, sz_q} <= {sx, sy, sz};
+                assign sum = {4'b0, sx_q} + {4'b0, sy_q} + {4'b0, sz_q};
             end else begin : g_comb
-                assign sum = s;
+                assign sum = {4'b0, sx} + {4'b0, sy} + {4'b0, sz};
             end
             // 1 at frac 2 F_IN + 1 is 2 at frac 2 F_IN: full = 2 - sum at frac 2 F_IN.
             assign full = $signed({{(FW - 2 * F_IN - 2){1'b0}}, 1'b1, {(2 * F_IN + 1){1'b0}}})

@@ -381,8 +381,9 @@ fn pipelined_phong_50_mhz_trunc() {
 }
 
 /// The dot product's distance form (`dot_form = distance`: 1 - |N - H|^2 / 2, its squares
-/// written out as partial products), uncut and cut for 40 MHz (a register after the sum
-/// of squares): both simulators pass, and params.vh defines the form.
+/// written out as partial products), uncut and cut for 40 MHz (`CUT_DOT = 1`: the three
+/// squares registered, their sum after the cut): both simulators pass, and params.vh
+/// defines the form.
 #[test]
 fn blinn_distance_form_uncut_and_cut() {
     for (name, mhz) in [("distance", ""), ("distance-40", ", \"target_mhz\": 40")] {

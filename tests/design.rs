@@ -316,3 +316,58 @@ fn the_certified_search_is_steered_by_a_sound_lower_bound_to_the_grid_optimum() 
         c.certified_max_err_lsb
     );
 }
+
+/// The whole range at 40 MHz on the HX8K over the dot product's form and `w_in` 17..=23,
+/// started where the product form's certified default is (`w_in` 23, over the part): the
+/// distance form cannot be built there (its squarers miss 40 MHz past `w_in` 21), and the
+/// product form certifies nowhere below it, so a descent from that start alone stays there.
+fn two_forms(r: &Requirement) -> Space {
+    let mut s = chebrdf::flow::design::space::explog(r);
+    s.axes = vec![
+        Axis::forms(Setting::Param(Param::DotForm), &["product", "distance"]),
+        Axis::range(Param::WIn, 17, 23),
+    ];
+    s.base.w_d = Some(22);
+    s.base.log_frac = Some(21);
+    s.base.p_frac = Some(12);
+    s.base.exp_frac = Some(12);
+    s.start = vec![0, 6];
+    s
+}
+
+#[test]
+fn a_form_whose_defaults_cannot_be_built_has_a_start_of_its_own() {
+    let mut r = requirement(1.0, Objective::Cells, None);
+    r.observed = false;
+    r.serve = Serve::Range { lo: 1, hi: 1000 };
+    r.target_mhz = Some(40.0);
+    let s = two_forms(&r);
+    assert_eq!(s.starts(), vec![vec![0, 6], vec![1, 6]]);
+    // The distance form's start is not buildable: the search must lower it first.
+    let distance_default = chebrdf::device::design::Design::new(&s.config(&vec![1, 6]));
+    assert!(
+        distance_default.is_err(),
+        "the space does not test the start"
+    );
+    let src = || {
+        let samples = SampleSource::Generated {
+            workload: Workload::Random,
+            count: 2000,
+            seed: 7,
+        }
+        .load(FrontEnd::Blinn, Default::default(), 1000)
+        .expect("generated samples");
+        SampleSource::Given(samples)
+    };
+    let certifying = || Judge::certifying(src(), Against::Ideal, &r.serve);
+    let grid = exhaustive(&s, &r, &certifying()).unwrap();
+    let found = search(&s, &r, &certifying(), &|_| {}).unwrap();
+    let (g, f) = (best_of(&grid), best_of(&found));
+    assert!(g.fails.is_empty(), "the grid's optimum {}", g.label());
+    assert_eq!(g.config.dot_form.to_string(), "distance", "{}", g.label());
+    assert_eq!(
+        (f.label(), f.fails.clone()),
+        (g.label(), g.fails.clone()),
+        "search against the grid's optimum"
+    );
+}

@@ -104,8 +104,8 @@ pub const fn form_width(vin: Format, form: DotForm) -> u32 {
 /// summed in one compression tree (Yosys folds the two additions into the multipliers'
 /// trees: 12 % more LUTs than three products alone, and about 5 ns), then `dot`.
 ///
-/// Two segments (a pipeline cut, `CUT_DOT`, goes between them): the three products, then
-/// their sum and the requantisation.
+/// Two segments (a pipeline cut, `CUT_DOT`, goes between them): the three products (or
+/// squares), then their sum and the requantisation.
 fn logic(
     vin: Format,
     d_fmt: Format,
@@ -138,8 +138,14 @@ fn logic(
         rounding,
         overflow == Overflow::Saturate,
     );
+    // The cut registers the three products (2 w_in - 1 bits each), or the three squares
+    // of w_in-bit magnitudes (2 w_in each), as `rtl_model/brdf_dot_product.v` does.
+    let cut_bits = match form {
+        DotForm::Product => 3 * (2 * vin.width() - 1),
+        DotForm::Distance => 3 * (2 * vin.width()),
+    };
     cost::StageLogic::path(vec![
-        cost::Seg::new(products, 3 * (2 * vin.width() - 1)),
+        cost::Seg::new(products, cut_bits),
         cost::Seg::new(sum.then(req), d_fmt.width()),
     ])
 }

@@ -46,12 +46,16 @@ impl Setting {
 }
 
 /// One axis: a setting and the values it takes. `ordered` axes (widths, segments) are
-/// searched one step at a time; the others (modes) by trying every value.
+/// searched one step at a time; the others (modes) by trying every value. A `restart` axis
+/// (a mode that changes which widths are buildable, as the dot product's form does) gives
+/// the search one start per value: the best end of one form need not be a neighbour of
+/// any point the other form's descent passes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
     pub setting: Setting,
     pub values: Vec<String>,
     pub ordered: bool,
+    pub restart: bool,
 }
 
 impl Axis {
@@ -61,6 +65,7 @@ impl Axis {
             setting: Setting::Param(param),
             values: (lo..=hi).map(|v| v.to_string()).collect(),
             ordered: true,
+            restart: false,
         }
     }
 
@@ -70,6 +75,7 @@ impl Axis {
             setting: Setting::Param(param),
             values: v.iter().map(u32::to_string).collect(),
             ordered: true,
+            restart: false,
         }
     }
 
@@ -79,6 +85,15 @@ impl Axis {
             setting,
             values: v.iter().map(|s| s.to_string()).collect(),
             ordered: false,
+            restart: false,
+        }
+    }
+
+    /// A mode axis each of whose values is a start of its own (`restart`).
+    pub fn forms(setting: Setting, v: &[&str]) -> Axis {
+        Axis {
+            restart: true,
+            ..Axis::modes(setting, v)
         }
     }
 
@@ -126,6 +141,27 @@ impl Space {
             .zip(p)
             .map(|(a, &i)| (a.setting.name().to_string(), a.values[i].clone()))
             .collect()
+    }
+
+    /// The search's starts: `start` (first) and it with every other combination of the
+    /// `restart` axes' values.
+    pub fn starts(&self) -> Vec<Point> {
+        let mut out = vec![self.start.clone()];
+        for (k, a) in self.axes.iter().enumerate().filter(|(_, a)| a.restart) {
+            out = out
+                .into_iter()
+                .flat_map(|p: Point| {
+                    let mut v = vec![p.clone()];
+                    for j in (0..a.values.len()).filter(|&j| j != p[k]) {
+                        let mut q = p.clone();
+                        q[k] = j;
+                        v.push(q);
+                    }
+                    v
+                })
+                .collect();
+        }
+        out
     }
 
     /// The number of points of the whole grid.
@@ -218,8 +254,11 @@ pub fn explog(r: &Requirement) -> Space {
     let mut axes = vec![];
     if r.model == crate::device::config::FrontEnd::Blinn {
         // The distance form 1 - |N - H|^2 / 2: squares instead of products, and an input
-        // rounding that vanishes at the peak (a narrower w_in certifies).
-        axes.push(Axis::modes(
+        // rounding that vanishes at the peak (a narrower w_in certifies). A start of its
+        // own: its squarers miss 40 MHz on the hx8k past w_in 21, below the product form's
+        // default 23, so a descent of the product form never meets a buildable distance
+        // point where the product form needs w_in 23 (n up to 1000).
+        axes.push(Axis::forms(
             Setting::Param(Param::DotForm),
             &["product", "distance"],
         ));

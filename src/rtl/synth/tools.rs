@@ -162,7 +162,10 @@ pub(super) fn yosys_cells(
     Ok((cells_by_type, ice40))
 }
 
-/// nextpnr-ice40 on `netlist`: the Fmax, or why there is none when it does not fit.
+/// nextpnr-ice40 on `netlist`: the Fmax, or why there is none when it does not fit. A
+/// placement that misses `--freq` is a measurement, not a failure (`--timing-allow-fail`:
+/// nextpnr 0.4 otherwise exits with an error after placing, and the Fmax below the target
+/// is what `design` needs to try its next finalist).
 pub(super) fn nextpnr(
     opts: &Options,
     netlist: &Path,
@@ -179,6 +182,7 @@ pub(super) fn nextpnr(
             .arg(report)
             .arg("--freq")
             .arg(opts.freq_mhz.map_or("1".to_string(), |f| format!("{f}")))
+            .arg("--timing-allow-fail")
             .args(["--seed", &opts.seed.to_string(), "-q"]),
         log,
     )?;

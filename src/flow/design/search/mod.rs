@@ -1,8 +1,11 @@
 //! The search of one unit's space, and the exhaustive grid it is checked against.
 //!
 //! ```text
-//!   start: the unit's defaults; while they miss the error target, every ordered axis
-//!          one step up together (the widest point last)
+//!   start: the unit's defaults, one start per value of a restart axis (the dot
+//!          product's form, start.rs); made buildable (every ordered axis one step down
+//!          together), then while they miss the error target every ordered axis one step
+//!          up together (less those whose step cannot be built); each start descended and
+//!          refined, the best end kept
 //!   descend: the neighbours one step away on one axis (any value of a mode axis), each
 //!          built and estimated (in parallel); those that rank better, cheapest first, are
 //!          judged (screen, lower bound, then bound) until one is within the target: move
@@ -29,6 +32,8 @@ use crate::device::design::Design;
 use crate::io::interrupt;
 use crate::models::estimate::estimate;
 use rayon::prelude::*;
+
+mod start;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -284,31 +289,6 @@ impl<'a> Searcher<'a> {
         ));
     }
 
-    /// A start within the error target: the defaults, then every ordered axis raised
-    /// together.
-    fn start(&mut self) -> crate::Result<Option<Point>> {
-        let mut p = self.space.start.clone();
-        loop {
-            interrupt::check()?;
-            if let Some(i) = self.estimate_all(std::slice::from_ref(&p))[0]
-                && self.judge(i)?
-            {
-                return Ok(Some(p));
-            }
-            let mut raised = false;
-            for (k, a) in self.space.axes.iter().enumerate() {
-                if a.ordered && p[k] + 1 < a.values.len() {
-                    p[k] += 1;
-                    raised = true;
-                }
-            }
-            self.status("start", None);
-            if !raised {
-                return Ok(None);
-            }
-        }
-    }
-
     /// The points one step from `p` on one axis (every other value on a mode axis), the
     /// `frozen` axis left as it is.
     fn neighbours(&self, p: &Point, frozen: Option<usize>) -> Vec<Point> {
@@ -457,25 +437,27 @@ impl<'a> Searcher<'a> {
         Ok(None)
     }
 
-    /// Start, descend, refine: the best point under the current judging; from `from` (a
-    /// point that met the target under an earlier judging: kept or repaired) when given.
+    /// Start, descend, refine: the best point under the current judging, over every start
+    /// of the space (`start.rs`); from `from` alone (a point that met the target under an
+    /// earlier judging: kept or repaired) when given.
     fn local(&mut self, from: Option<Point>) -> crate::Result<Option<Point>> {
         let from = match from {
             Some(q) => self.repair(q, usize::MAX)?,
             None => None,
         };
-        let p = match from {
-            Some(p) => p,
-            None => match self.start()? {
-                Some(p) => p,
-                None => return Ok(None),
-            },
+        let starts = match from {
+            Some(p) => vec![p],
+            None => self.starts()?,
         };
-        let mut p = self.descend(p, None)?;
-        while let Some(q) = self.refine(&p)? {
-            p = q;
+        let mut best = None;
+        for p in starts {
+            let mut p = self.descend(p, None)?;
+            while let Some(q) = self.refine(&p)? {
+                p = q;
+            }
+            best = self.better(best, p);
         }
-        Ok(Some(p))
+        Ok(best)
     }
 
     fn better(&self, a: Option<Point>, b: Point) -> Option<Point> {
