@@ -11,7 +11,7 @@ use crate::device::blocks::coeff_rom::{Rom, Word};
 use crate::device::blocks::exp2_unit::{Exp2Unit, Split};
 use crate::device::blocks::horner::Step1;
 use crate::device::blocks::log2_unit::{Log2Unit, Norm};
-use crate::device::datapath::Input;
+use crate::device::datapath::{Input, flag};
 use crate::device::datapath::{MAX_DEPTH, StageKind, stage_list};
 use crate::device::design::Design;
 use crate::device::stage::{Signals, Stage};
@@ -294,9 +294,11 @@ impl Signals for Moving<'_> {
     fn flags(&self) -> i64 {
         self.r.flags as i64
     }
+    /// All but `D_CLAMPED`, which no stage's kill reads and no port shows (it is only
+    /// reported): masked here, so the stages' code for it folds away.
     #[inline(always)]
     fn or_flags(&mut self, f: i64) {
-        self.o.flags |= f as u8;
+        self.o.flags |= f as u8 & !flag::D_CLAMPED;
     }
     #[inline(always)]
     fn ln(&self) -> i64 {
