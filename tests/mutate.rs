@@ -175,21 +175,18 @@ fn coverage_of_the_default_set() {
         c["line_points"].as_u64().unwrap(),
     );
     assert!(hit > 0 && hit <= points);
-    // The blinn unit never sees L or V: the testbench ties those ports to 0, so none of
-    // their bits can toggle, and the report must say so.
     let untoggled: Vec<&str> = modules
         .iter()
         .flat_map(|m| m["untoggled"].as_array().unwrap())
         .map(|b| b.as_str().unwrap())
         .collect();
-    for bit in ["dut.in_l_x[0]", "dut.in_v_z[19]"] {
-        assert!(untoggled.contains(&bit), "{bit} not listed");
-    }
     // The front end's valid bit does toggle (bubbles, resets).
     assert!(!untoggled.contains(&"dut.fe_valid"));
     // Bits Yosys proves constant under the configuration are listed apart, and none of
-    // them toggled in the run (Verilator's count is the independent side here): the angle
-    // constant k1's bits among them.
+    // them toggled in the run (Verilator's counts are the independent side here): the angle
+    // constant k1's bits; L and V, which the blinn unit never sees (the testbench ties
+    // those ports to 0: the set's stim.hex has no field for them); the phong registers a
+    // blinn unit ties to 0, which nothing reads.
     let constant: Vec<&str> = modules
         .iter()
         .flat_map(|m| m["constant"].as_array().unwrap())
@@ -199,11 +196,23 @@ fn coverage_of_the_default_set() {
         c["constant_bits"].as_u64().unwrap() as usize,
         constant.len()
     );
-    assert!(
-        constant.contains(&"dut.g_angle.u_angle_root.k1[0]"),
-        "{constant:?}"
-    );
+    for bit in [
+        "dut.g_angle.u_angle_root.k1[0]",
+        "dut.in_l_x[0]",
+        "dut.in_v_z[19]",
+        "dut.u_front.in_l_x[0]",
+        "dut.u_front.dot_ln_ln[0]",
+        "dut.fetch_x[0]",
+    ] {
+        assert!(constant.contains(&bit), "{bit} not listed as constant");
+    }
     assert!(constant.iter().all(|b| !untoggled.contains(b)));
+    assert_eq!(
+        c["constant_but_toggled"].as_array().unwrap().len(),
+        0,
+        "{}",
+        c["constant_but_toggled"]
+    );
     let toggled = c["toggled"].as_u64().unwrap();
     let bits = c["toggle_bits"].as_u64().unwrap();
     assert!(toggled + untoggled.len() as u64 + constant.len() as u64 == bits);

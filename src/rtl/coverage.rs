@@ -10,8 +10,9 @@
 //!
 //! Verilator's `--binary` main does not write the coverage file, so the build uses a main of
 //! its own (`MAIN_CPP`): the same loop, then `coveragep()->write("coverage.dat")`. A toggle
-//! point is one bit of one signal of one instance, counted when the bit has gone both ways
-//! (0 to 1 and 1 to 0); a line point is one block of statements.
+//! point is one bit of one signal of one instance, counted on each change of the bit (a
+//! constant 1 is counted once, at time 0, from the simulator's initial 0: `with_constants`
+//! takes those back); a line point is one block of statements.
 
 use crate::rtl::cosim::{self, CosimError, Simulator, Verdict};
 use serde::Serialize;
@@ -55,6 +56,9 @@ pub struct ModuleCoverage {
     /// Bits that never toggled and that Yosys proves constant under the configuration
     /// ([`with_constants`]): no set can toggle them.
     pub constant: Vec<String>,
+    /// The bits that did toggle and their counts (for [`with_constants`]; not in the JSON).
+    #[serde(skip)]
+    pub toggled_bits: Vec<(String, u64)>,
 }
 
 /// A whole coverage run.
@@ -70,6 +74,10 @@ pub struct Coverage {
     pub toggled: usize,
     /// Toggle bits proven constant ([`with_constants`]; 0 before).
     pub constant_bits: usize,
+    /// Bits Yosys calls constant that toggled in the run all the same: a contradiction
+    /// between the two tools (the proof or the names wrong), listed rather than hidden;
+    /// empty when they agree.
+    pub constant_but_toggled: Vec<String>,
 }
 
 impl Coverage {
@@ -166,11 +174,13 @@ pub fn summarise(points: &[Point]) -> Vec<ModuleCoverage> {
             }
             "toggle" => {
                 m.toggle_bits += 1;
+                let inst = p.hier.strip_prefix("tb_brdf.").unwrap_or(&p.hier);
+                let bit = format!("{inst}.{}", p.comment);
                 if p.count > 0 {
                     m.toggled += 1;
+                    m.toggled_bits.push((bit, p.count));
                 } else {
-                    let inst = p.hier.strip_prefix("tb_brdf.").unwrap_or(&p.hier);
-                    m.untoggled.push(format!("{inst}.{}", p.comment));
+                    m.untoggled.push(bit);
                 }
             }
             _ => {}
@@ -217,20 +227,38 @@ pub fn run(rtl: &Path, vectors: &Path) -> Result<Coverage, CosimError> {
         toggle_bits: sum(|m| m.toggle_bits),
         toggled: sum(|m| m.toggled),
         constant_bits: 0,
+        constant_but_toggled: Vec::new(),
         modules,
     })
 }
 
 /// Moves the untoggled bits that are in `constant` (`mutate::constant_bits`: proven
 /// constant under the configuration) from each module's `untoggled` to its `constant`.
+/// Verilator counts a constant 1 once (its step from the simulator's initial 0 at time
+/// 0): such a bit, counted once, is constant too and no longer counted as toggled. A bit
+/// in `constant` counted more than once goes to `constant_but_toggled`.
 pub fn with_constants(c: &mut Coverage, constant: &std::collections::BTreeSet<String>) {
+    c.constant_but_toggled.clear();
     for m in &mut c.modules {
         let (k, u): (Vec<String>, Vec<String>) = std::mem::take(&mut m.untoggled)
             .into_iter()
             .partition(|b| constant.contains(b));
         m.constant = k;
         m.untoggled = u;
+        let (init, toggled): (Vec<_>, Vec<_>) = std::mem::take(&mut m.toggled_bits)
+            .into_iter()
+            .partition(|(b, _)| constant.contains(b));
+        m.toggled_bits = toggled;
+        for (b, count) in init {
+            if count <= 1 {
+                m.toggled -= 1;
+                m.constant.push(b);
+            } else {
+                c.constant_but_toggled.push(b);
+            }
+        }
     }
+    c.toggled = c.modules.iter().map(|m| m.toggled).sum();
     c.constant_bits = c.modules.iter().map(|m| m.constant.len()).sum();
 }
 
@@ -255,6 +283,13 @@ pub fn table(c: &Coverage) -> String {
             c.toggled,
             c.toggle_bits - c.constant_bits,
             100.0 * c.reachable_toggle_fraction()
+        );
+    }
+    if !c.constant_but_toggled.is_empty() {
+        s += &format!(
+            "{} bits Yosys calls constant toggled in the run (a contradiction): {}\n\n",
+            c.constant_but_toggled.len(),
+            c.constant_but_toggled.join(", ")
         );
     }
     s += &format!(

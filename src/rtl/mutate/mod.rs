@@ -499,11 +499,13 @@ pub fn kills(vectors: &Path, opts: &Options, which: &[usize]) -> Result<Vec<Opti
 }
 
 /// The bits of the unit that Yosys proves constant under the configuration of the set
-/// `vectors` (flattened, `opt -full`: a wire bit driven by a constant after constant
-/// propagation through the configuration's parameters), named as the coverage report
-/// names a toggle point (`dut.INSTANCE.SIGNAL[BIT]`, a one-bit signal without the index).
-/// Constant propagation is sound but not complete: a bit missing here may still be
-/// constant (one fixed by the ROM's contents, say).
+/// `vectors`, named as the coverage report names a toggle point (`dut.INSTANCE.SIGNAL[BIT]`,
+/// a one-bit signal without the index): the RTL elaborated for the set's parameters and
+/// tables, flattened with every wire kept, the input ports the testbench ties to 0 for
+/// this set (the fields its `stim.hex` does not carry: L and V of a blinn set) made
+/// constants, the ROM mapped to logic, then constant propagation (`opt -full`). Sound but
+/// not complete: a bit missing here may still never toggle (a rounding sum's high bit
+/// that the formats' ranges fix, say).
 pub fn constant_bits(rtl: &Path, vectors: &Path) -> Result<std::collections::BTreeSet<String>> {
     let rtl = std::fs::canonicalize(rtl).map_err(io(rtl))?;
     let vectors = std::fs::canonicalize(vectors).map_err(io(vectors))?;
@@ -511,6 +513,5 @@ pub fn constant_bits(rtl: &Path, vectors: &Path) -> Result<std::collections::BTr
         .prefix("chebrdf-constants-")
         .tempdir()
         .map_err(io(Path::new("temporary work directory")))?;
-    let e = yosys::elaborate(&rtl, &vectors, work.path())?;
-    yosys::constant_bits(&e)
+    yosys::constant_bits(&rtl, &vectors, work.path())
 }

@@ -139,8 +139,17 @@ pub fn params_vh_values(text: &str) -> Vec<(String, i64)> {
         .collect()
 }
 
-/// Elaborates the RTL of `rtl` for the configuration of the set `vectors` in `work`.
-pub fn elaborate(rtl: &Path, vectors: &Path, work: &Path) -> Result<Elaborated> {
+/// What every script of one configuration starts with: the RTL read and its top module's
+/// parameters set from the set's `params.vh` (its tables copied into `work`).
+struct Frontend {
+    top: &'static str,
+    /// `read_verilog` and `chparam`, one command a line.
+    script: String,
+    /// The set's `params.vh`.
+    params: String,
+}
+
+fn frontend(rtl: &Path, vectors: &Path, work: &Path) -> Result<Frontend> {
     let params_path = vectors.join("params.vh");
     let params = std::fs::read_to_string(&params_path).map_err(io(&params_path))?;
     let explog = params.contains("`define CHEBRDF_EXPLOG");
@@ -179,12 +188,26 @@ pub fn elaborate(rtl: &Path, vectors: &Path, work: &Path) -> Result<Elaborated> 
         .collect();
     let script = format!(
         "read_verilog -defer {files}\n\
-         chparam{chparam} {top}\n\
-         hierarchy -top {top}\n\
+         chparam{chparam} {top}\n",
+        files = files.join(" "),
+    );
+    Ok(Frontend {
+        top,
+        script,
+        params,
+    })
+}
+
+/// Elaborates the RTL of `rtl` for the configuration of the set `vectors` in `work`.
+pub fn elaborate(rtl: &Path, vectors: &Path, work: &Path) -> Result<Elaborated> {
+    let f = frontend(rtl, vectors, work)?;
+    let top = f.top;
+    let script = format!(
+        "{}hierarchy -top {top}\n\
          prep -top {top}\n\
          write_rtlil design.il\n\
          write_verilog -noattr original.v\n",
-        files = files.join(" "),
+        f.script
     );
     run(work, &script, "elaborate", "elaboration")?;
     Ok(Elaborated {
@@ -192,6 +215,24 @@ pub fn elaborate(rtl: &Path, vectors: &Path, work: &Path) -> Result<Elaborated> 
         work: work.to_path_buf(),
         original: work.join("original.v"),
     })
+}
+
+/// The unit's input ports that the testbench drives with 0 for this set: those whose
+/// field the set's `stim.hex` does not carry (`HAS_<FIELD> = 0` in `params.vh`; the
+/// testbench's `wire [..] in_x = (HAS_IN_X != 0) ? sw[..] : 0` lines name them).
+pub fn tied_ports(tb: &str, params: &str) -> Vec<String> {
+    let values = params_vh_values(params);
+    tb.lines()
+        .filter_map(|l| {
+            let (lhs, rhs) = l.trim().strip_prefix("wire ")?.split_once('=')?;
+            let port = lhs.rsplit(']').next()?.trim();
+            let has = rhs.trim().strip_prefix("(HAS_")?.split_once(' ')?.0;
+            let absent = values
+                .iter()
+                .any(|(n, v)| n.strip_prefix("HAS_") == Some(has) && *v == 0);
+            (absent && !port.is_empty()).then(|| port.to_string())
+        })
+        .collect()
 }
 
 /// The last lines of a log, for an error message.
@@ -425,19 +466,42 @@ fn counterexample(log: &str) -> Vec<String> {
         .collect()
 }
 
-/// The flattened design's wire bits that are constants after `opt -full` (see
-/// `mutate::constant_bits`), as `dut.NAME[BIT]` (`dut.NAME` for one-bit wires).
-pub fn constant_bits(e: &Elaborated) -> Result<std::collections::BTreeSet<String>> {
-    let script = "read_rtlil design.il\nflatten\nopt -full\nwrite_json constants.json\n";
-    run(&e.work, script, "constants", "constant propagation")?;
-    let path = e.work.join("constants.json");
+/// The flattened design's wire bits that are constants (see `mutate::constant_bits`), as
+/// `dut.NAME[BIT]` (`dut.NAME` for one-bit wires). Its own elaboration, not `design.il`:
+/// `prep` has already removed the wires nothing reads (a phong register of a blinn set,
+/// tied to 0), and those are exactly the bits a coverage run lists. So: every wire kept
+/// (`keep`, before `memory`, whose clean-up would remove them too), the ports the testbench ties to 0 for this set ([`tied_ports`]) made
+/// constants, the ROM mapped to logic (a bit that is 0 in every word is a constant), then
+/// constant propagation (`opt -full`).
+pub fn constant_bits(
+    rtl: &Path,
+    vectors: &Path,
+    work: &Path,
+) -> Result<std::collections::BTreeSet<String>> {
+    let f = frontend(rtl, vectors, work)?;
+    let top = f.top;
+    let tb_path = rtl.join("tb_brdf.v");
+    let tb = std::fs::read_to_string(&tb_path).map_err(io(&tb_path))?;
+    let tied = tied_ports(&tb, &f.params);
+    let mut script = format!("{}hierarchy -top {top}\nproc\n", f.script);
+    for p in &tied {
+        script += &format!("delete -input {top}/{p}\n");
+    }
+    script += &format!("cd {top}\n");
+    for p in &tied {
+        script += &format!("connect -set {p} 0\n");
+    }
+    script +=
+        "cd ..\nflatten\nsetattr -set keep 1 w:*\nmemory\nopt -full\nwrite_json constants.json\n";
+    run(work, &script, "constants", "constant propagation")?;
+    let path = work.join("constants.json");
     let text = std::fs::read_to_string(&path).map_err(io(&path))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|err| MutateError::Yosys {
         step: "reading constants.json",
         log: err.to_string(),
     })?;
     let mut out = std::collections::BTreeSet::new();
-    let nets = v["modules"][e.top]["netnames"].as_object();
+    let nets = v["modules"][top]["netnames"].as_object();
     for (name, net) in nets.into_iter().flatten() {
         if net["hide_name"].as_u64() == Some(1) {
             continue;
@@ -450,7 +514,9 @@ pub fn constant_bits(e: &Elaborated) -> Result<std::collections::BTreeSet<String
                 continue;
             }
             if bits.len() == 1 {
+                // Verilator indexes a one-bit vector by its range (`reg [1:1] v`: `v[1]`).
                 out.insert(format!("dut.{name}"));
+                out.insert(format!("dut.{name}[{offset}]"));
             } else {
                 let k = if upto { bits.len() - 1 - i } else { i } as i64 + offset;
                 out.insert(format!("dut.{name}[{k}]"));
@@ -477,6 +543,13 @@ mod tests {
         let top = parse_mutation("mutate -mode const0 -module brdf_unit -cell x").unwrap();
         assert_eq!(top.base_module, "brdf_unit");
         assert!(parse_mutation("# comment").is_none());
+    }
+
+    #[test]
+    fn tied_ports_are_the_absent_fields() {
+        let tb = "    wire [W_N-1:0] in_exp = sw[POS_IN_EXP +: W_N];\n    wire [W_IN-1:0] in_l_x = (HAS_IN_L_X != 0) ? sw[POS_IN_L_X +: W_IN] : {W_IN{1'b0}};\n    wire [W_X-1:0] in_x = (HAS_IN_X != 0) ? sw[POS_IN_X +: W_X] : {W_X{1'b0}};\n";
+        let vh = "localparam integer HAS_IN_L_X = 0;\nlocalparam integer HAS_IN_X = 1;\n";
+        assert_eq!(tied_ports(tb, vh), ["in_l_x"]);
     }
 
     #[test]
