@@ -48,7 +48,14 @@ impl Kernel {
         }
     }
 
-    /// The widest kernel this CPU has.
+    /// The widest kernel this CPU has, which is also the fastest measured: on this crate's
+    /// Zen 5 machine the AVX-512 kernel once ran at half the AVX2 kernel's rate (92 against
+    /// 176 M samples/s, paper unit) because each `vpgatherqq zmm` costs about 17 cycles
+    /// there; with the lanes' loads and table reads made of plain loads and permutes
+    /// (`hw::lane::avx512`) it runs at 1.6x (paper) and 2.1x (explog) the AVX2 kernel's
+    /// on-CPU rate (docs/results.md, "Issue 26, fourth look"), so the widest is the choice
+    /// again. No run-time measurement here: it would make `Fast::new` slower and its
+    /// choice depend on the load; `bench` reports every kernel beside `auto`'s.
     pub fn detect() -> Kernel {
         if has_avx512() {
             Kernel::Avx512
