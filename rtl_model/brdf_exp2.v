@@ -54,23 +54,13 @@ module brdf_exp2 #(
     assign i = i_full[W_I-1:0];
     wire signed [WIP:0] i_max_s = I_MAX[WIP:0];
     assign beyond = i_full > i_max_s;
-    assign r = p[FR-1:0];
-    localparam integer IW = (SEG_BITS > 0) ? SEG_BITS : 1;
-    wire [IW-1:0] idx;
-    generate
-        if (SEG_BITS > 0) begin : g_idx
-            assign idx = p[F_P-1 -: IW];
-        end else begin : g_idx0
-            assign idx = 1'b0;
-        end
-    endgenerate
-    wire [ROM_W-1:0] word;
-    brdf_seg_rom #(.SEG_BITS(SEG_BITS), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE)) u_rom (
-        .idx(idx), .word(word)
+    // f = | idx | r |: the table's segment and the offset in it.
+    brdf_seg_rom #(
+        .SEG_BITS(SEG_BITS), .FR(FR), .W_A(W_A), .W_B(W_B), .W_C(W_C), .ROM_W(ROM_W),
+        .ROM_FILE(ROM_FILE)
+    ) u_rom (
+        .f(p[F_P-1:0]), .r(r), .a(a), .b(b), .c(c)
     );
-    assign a = word[ROM_W-1 -: W_A];
-    assign b = word[W_B + W_C - 1 -: W_B];
-    assign c = word[W_C-1:0];
 
     // ---------------------------------------------------------------- shift and round
     localparam integer SW = W_E + I_MAX;  // e << (I_MAX - I), exact

@@ -67,23 +67,12 @@ module brdf_log2 #(
     wire [MW-1:0] m;  // m[F_D] is the leading 1
     /* verilator lint_on UNUSEDSIGNAL */
     assign {k, m} = normalise(c0);
-    assign r = m[FR-1:0];
 
-    // The segment: the SEG_BITS bits below the leading 1.
-    localparam integer IW = (SEG_BITS > 0) ? SEG_BITS : 1;
-    wire [IW-1:0] idx;
-    generate
-        if (SEG_BITS > 0) begin : g_idx
-            assign idx = m[F_D-1 -: IW];
-        end else begin : g_idx0
-            assign idx = 1'b0;
-        end
-    endgenerate
-    wire [ROM_W-1:0] word;
-    brdf_seg_rom #(.SEG_BITS(SEG_BITS), .ROM_W(ROM_W), .ROM_FILE(ROM_FILE)) u_rom (
-        .idx(idx), .word(word)
+    // The segment: the SEG_BITS bits below the leading 1, r the bits below them.
+    brdf_seg_rom #(
+        .SEG_BITS(SEG_BITS), .FR(FR), .W_A(W_A), .W_B(W_B), .W_C(W_C), .ROM_W(ROM_W),
+        .ROM_FILE(ROM_FILE)
+    ) u_rom (
+        .f(m[F_D-1:0]), .r(r), .a(a), .b(b), .c(c)
     );
-    assign a = word[ROM_W-1 -: W_A];
-    assign b = word[W_B + W_C - 1 -: W_B];
-    assign c = word[W_C-1:0];
 endmodule

@@ -132,11 +132,18 @@ module synth_top (input wire clk, input wire sin, output reg sout);
 pub(super) const SEG_ROM_STUB: &str = r#"(* blackbox *)
 module brdf_seg_rom #(
     parameter integer SEG_BITS = 5,
+    parameter integer FR = 17,
+    parameter integer W_A = 14,
+    parameter integer W_B = 20,
+    parameter integer W_C = 24,
     parameter integer ROM_W = 58,
     parameter ROM_FILE = ""
 ) (
-    input  wire [((SEG_BITS > 0) ? SEG_BITS : 1)-1:0] idx,
-    output wire [ROM_W-1:0] word
+    input  wire [SEG_BITS+FR-1:0] f,
+    output wire [FR-1:0]  r,
+    output wire [W_A-1:0] a,
+    output wire [W_B-1:0] b,
+    output wire [W_C-1:0] c
 );
 endmodule
 "#;
