@@ -11,7 +11,9 @@
 mod common;
 
 use chebrdf::rtl::cosim::{self, Build, Simulator};
-use common::cosim::{Overrange, build_and_pass_both, check_traffic, manifest, overrange_run, pass};
+use common::cosim::{
+    build_and_pass_both, check_traffic, manifest, overrange_run, pass, vcd_names_the_models_signals,
+};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -313,32 +315,24 @@ fn widest_core_shared_wrap() {
 
 #[test]
 fn overrange_phong_vectors_wrap() {
-    let o = Overrange {
-        components: 9,
-        n_max: 255,
-        rows: 10_000,
-        seed: 0x2545_f491_4f6c_dd1d,
-    };
     let args = ["--model", "phong", "--overflow", "wrap", "--n-max", "255"];
-    overrange_run(&o, &args, "wraps", 1000, |a| {
-        let (t, dir, _) = cosim_both("overrange-phong-wrap", a);
-        (t, dir)
-    });
+    overrange_run(
+        &args,
+        (10_000, 0x2545_f491_4f6c_dd1d),
+        ("wraps", 1000),
+        |a| cosim_both("overrange-phong-wrap", a),
+    );
 }
 
 #[test]
 fn overrange_blinn_vectors_saturate_cosine_shared() {
-    let o = Overrange {
-        components: 6,
-        n_max: 1000,
-        rows: 10_000,
-        seed: 0x2545_f491_4f6c_dd1d,
-    };
     let args = ["--arg", "cosine", "--micro", "shared"];
-    overrange_run(&o, &args, "saturations", 1000, |a| {
-        let (t, dir, _) = cosim_both("overrange-blinn-saturate", a);
-        (t, dir)
-    });
+    overrange_run(
+        &args,
+        (10_000, 0x2545_f491_4f6c_dd1d),
+        ("saturations", 1000),
+        |a| cosim_both("overrange-blinn-saturate", a),
+    );
 }
 
 #[test]
@@ -394,29 +388,11 @@ fn the_cosim_command_passes_the_verdict_on() {
     );
     assert!(String::from_utf8_lossy(&out.stderr).starts_with("error:"));
     // The RTL VCD: written where asked, with the model's signal names.
-    let vcd = t.path().join("rtl.vcd");
-    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-        .args(["cosim", "--sim", "icarus", "--vcd"])
-        .arg(&vcd)
-        .arg(&sample)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = std::fs::read_to_string(&vcd).unwrap();
-    // `$var reg 24 W dot_d [23:0] $end`: the name is the fifth word.
-    let names: Vec<&str> = text
-        .lines()
-        .filter(|l| l.starts_with("$var"))
-        .filter_map(|l| l.split_whitespace().nth(4))
-        .collect();
-    for (name, _) in chebrdf::models::cycle::signals(
+    vcd_names_the_models_signals(
+        &sample,
+        &t.path().join("rtl.vcd"),
         &chebrdf::device::design::Design::new(&Default::default()).unwrap(),
-    ) {
-        assert!(
-            names.contains(&name.as_str()),
-            "{name} missing from the RTL VCD"
-        );
-    }
+    );
 }
 
 #[test]

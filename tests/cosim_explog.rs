@@ -13,9 +13,10 @@
 mod common;
 
 use chebrdf::rtl::cosim;
-use common::cosim::{Overrange, build_and_pass_both, check_traffic, manifest, overrange_run};
+use common::cosim::{
+    build_and_pass_both, check_traffic, manifest, overrange_run, vcd_names_the_models_signals,
+};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const SAMPLES: &str = "400";
 
@@ -88,31 +89,12 @@ fn default_blinn_passes_and_a_corrupted_table_fails() {
     }
 
     // The RTL's waveform: every register the model's waveform shows, by name.
-    let vcd = t.path().join("rtl.vcd");
-    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-        .args(["cosim", "--sim", "icarus", "--vcd"])
-        .arg(&vcd)
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = std::fs::read_to_string(&vcd).unwrap();
-    let names: Vec<&str> = text
-        .lines()
-        .filter(|l| l.starts_with("$var"))
-        .filter_map(|l| l.split_whitespace().nth(4))
-        .collect();
     let cfg = chebrdf::device::config::Config {
         unit: chebrdf::device::config::Unit::Explog,
         ..Default::default()
     };
     let design = chebrdf::device::design::Design::new(&cfg).unwrap();
-    for (name, _) in chebrdf::models::cycle::signals(&design) {
-        assert!(
-            names.contains(&name.as_str()),
-            "{name} missing from the RTL VCD"
-        );
-    }
+    vcd_names_the_models_signals(&dir, &t.path().join("rtl.vcd"), &design);
 }
 
 #[test]
@@ -252,16 +234,9 @@ fn single_segment_tables_phong() {
 /// products and the mirror vector wrap, and d > 1 is clamped.
 #[test]
 fn overrange_phong_wrap() {
-    let o = Overrange {
-        components: 9,
-        n_max: 1000,
-        rows: 400,
-        seed: 0x9e37_79b9_7f4a_7c15,
-    };
     let args = ["--model", "phong", "--overflow", "wrap"];
-    overrange_run(&o, &args, "wraps", 10, |a| {
-        let (t, dir, _) = cosim_both("overrange-phong-wrap", a);
-        (t, dir)
+    overrange_run(&args, (400, 0x9e37_79b9_7f4a_7c15), ("wraps", 10), |a| {
+        cosim_both("overrange-phong-wrap", a)
     });
 }
 

@@ -79,32 +79,29 @@ pub fn build_and_pass_both(name: &str, dir: &Path, m: &serde_json::Value) -> Vec
     builds
 }
 
-/// A set of over-range vectors (see [`overrange_csv`]): `components` per row, `n` in
-/// `1..=n_max`, `rows` rows from `seed`.
-pub struct Overrange {
-    pub components: usize,
-    pub n_max: u32,
-    pub rows: usize,
-    pub seed: u64,
-}
-
-/// Writes the CSV of `o`, has `run` (the test file's export and co-simulation, returning
-/// what keeps the set alive and its directory) export it with `args` and `--inputs`, and
-/// checks that the manifest counts more than `min` events of `key` (`wraps`,
-/// `saturations`).
-pub fn overrange_run<T>(
-    o: &Overrange,
+/// Writes a CSV of `rows` over-range vectors from `seed` (see [`overrange_csv`]: 9
+/// components a row if `args` choose phong, else 6; `n` up to the `--n-max` of `args`,
+/// else 1000, the default), has `run` (the test file's export and co-simulation, returning
+/// what keeps the set alive, its directory and the builds) export it with `args` and
+/// `--inputs`, and checks that the manifest counts more than `min` events of `key`
+/// (`wraps`, `saturations`).
+pub fn overrange_run<T, B>(
     args: &[&str],
-    key: &str,
-    min: u64,
-    run: impl FnOnce(&[&str]) -> (T, PathBuf),
+    (rows, seed): (usize, u64),
+    (key, min): (&str, u64),
+    run: impl FnOnce(&[&str]) -> (T, PathBuf, B),
 ) {
+    let components = if args.contains(&"phong") { 9 } else { 6 };
+    let n_max = args
+        .windows(2)
+        .find(|w| w[0] == "--n-max")
+        .map_or(1000, |w| w[1].parse().unwrap());
     let t = tempfile::tempdir().unwrap();
     let csv = t.path().join("overrange.csv");
-    overrange_csv(&csv, o.components, o.n_max, o.rows, o.seed);
+    overrange_csv(&csv, components, n_max, rows, seed);
     let mut all = args.to_vec();
     all.extend(["--inputs", csv.to_str().unwrap()]);
-    let (_keep, dir) = run(&all);
+    let (_keep, dir, _) = run(&all);
     let m = manifest(&dir);
     assert!(
         m["counts"][key].as_u64().unwrap() > min,
@@ -204,4 +201,33 @@ pub fn yosys_synth(
     );
     assert!(log.contains("SB_LUT4"), "{what}: no logic?\n{log}");
     log
+}
+
+/// `chebrdf cosim --sim icarus --vcd` on the set in `dir`: the RTL's waveform, written to
+/// `vcd`, must name every register the model's waveform of `design` shows.
+pub fn vcd_names_the_models_signals(
+    dir: &Path,
+    vcd: &Path,
+    design: &chebrdf::device::design::Design,
+) {
+    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
+        .args(["cosim", "--sim", "icarus", "--vcd"])
+        .arg(vcd)
+        .arg(dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(vcd).unwrap();
+    // `$var reg 24 W dot_d [23:0] $end`: the name is the fifth word.
+    let names: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("$var"))
+        .filter_map(|l| l.split_whitespace().nth(4))
+        .collect();
+    for (name, _) in chebrdf::models::cycle::signals(design) {
+        assert!(
+            names.contains(&name.as_str()),
+            "{name} missing from the RTL VCD"
+        );
+    }
 }
