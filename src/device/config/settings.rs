@@ -1,21 +1,25 @@
-//! The settings of a configuration, written once: the table of `settings!` below gives each
-//! setting's field of [`Config`] (its JSON key and `--config` key), its type and default,
-//! the [`Param`] that names it (`sweep --param`, the report's width sweep), how a value is
-//! parsed and which values it accepts, which unit has it, and whether the file leaves it out
-//! at its default. From the table come the struct, its `Default`, its JSON writer, an
-//! explog set's view of it ([`ExplogKeys`]), the parameter enum and its parsing; the
-//! rounding points have a table of their own (`rounding.rs`).
+//! The settings of a configuration, written once: the table of `with_settings!` below gives
+//! each setting's field of [`Config`] (its JSON key and `--config` key), its type and
+//! default, the [`Param`] that names it (`sweep --param`, the report's width sweep), how a
+//! value is parsed and which values it accepts, which unit has it, whether the file leaves
+//! it out at its default, its command-line flag (help line, place in `--help`, the type the
+//! flag parses) and where the configuration's one-line descriptions name it. From the table
+//! come the struct, its `Default`, its JSON writer, an explog set's view of it
+//! ([`ExplogKeys`]), the parameter enum and its parsing, the lines of `device/describe.rs`
+//! and (through the same rows, handed to `cli/config_flags.rs`'s `config_flags!`) the clap
+//! flags; the rounding points have a table of their own (`rounding.rs`).
 //!
 //! ```text
-//!   settings! { w_in: Option<u32> = None; width; shared, ... }
-//!       |--> Config { w_in, .. }, Default, Serialize (the JSON key "w_in")
-//!       |--> Param::WIn, "w_in", is_int, accepted 4..=26, apply("14"), set_int(14)
-//!       '--> which unit has it: explog_key (an explog key on the paper unit), ExplogKeys
+//!   with_settings! { WIn w_in: Option<u32> = None; width; shared; flag 8 "..": u32; line 9 9 key }
+//!       |--> settings!: Config { w_in, .. }, Default, Serialize (the JSON key "w_in")
+//!       |               Param::WIn, "w_in", is_int, accepted 4..=26, apply("14"), set_int(14)
+//!       |               which unit has it: explog_key, ExplogKeys; line_places, value_text
+//!       '--> config_flags! (the binary): ConfigArgs { w_in: Option<u32> } as `--w-in`, 9th
 //! ```
 //!
-//! Adding a setting: a row here (and its use), its flag in `cli/config_flags.rs` (a test
-//! there checks that every row has one) and, to sweep it, its place in
-//! [`crate::device::param::Param::ALL`]'s order (a test checks that too).
+//! `--help` and the lines keep orders of their own (the flags' and the lines' places), so
+//! that the table's order stays the JSON's. Adding a setting: a row here (and its use) and,
+//! to sweep it, its place in [`crate::device::param::Param::ALL`]'s order (a test checks it).
 
 use super::{ArgMode, DotForm, FrontEnd, Micro, Place, RoundingPoints, Unit, UnitPoints};
 use crate::device::coeffs::Source;
@@ -37,7 +41,9 @@ macro_rules! settings {
     ($(
         $(#[doc = $doc:literal])*
         $v:ident $f:ident : $ty:ty = $default:expr; $kind:ident $(($($ka:expr),*))?; $place:ident
-        $(; skip $skip:path)?,
+        $(; skip $skip:path)?
+        ; flag $order:literal $help:literal $({ $($attr:tt)* })? : $fty:ty
+        ; line $every:literal $short:literal $style:ident,
     )+) => {
         /// The configuration as the user gives it. `None` widths take the mode's default.
         #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -150,6 +156,36 @@ macro_rules! settings {
                 Ok(())
             }
 
+            /// Where the configuration's lines (`device/describe.rs`) name the setting: its
+            /// place in the line of every setting (params.vh's head) and in the short line
+            /// of the reports (0: not named there), and whether the short line gives the
+            /// value bare (`blinn`) rather than as `name=value`.
+            pub fn line_places(self) -> (u32, u32, bool) {
+                match self {
+                    $( Param::$v => ($every, $short, settings!(@bare $style)), )+
+                    Param::Round(_) => (0, 0, false),
+                }
+            }
+
+            /// Whether the lines leave the setting out of `c`: where its `skip` test holds
+            /// (the paper unit's name, the product form, a full-range set), a width aside.
+            pub fn left_out(self, c: &Config) -> bool {
+                match self {
+                    $( Param::$v => settings!(@left_out $kind, c.$f $(, $skip)?), )+
+                    Param::Round(_) => false,
+                }
+            }
+
+            /// The setting's value in `c` as the lines write it: a width after its default,
+            /// the exponent set as `8,32,..`, the rounding points as `dot=.. out=..` (the
+            /// unit's points in their order).
+            pub fn value_text(self, c: &Config) -> String {
+                match self {
+                    $( Param::$v => settings!(@text $kind $place, c, $f), )+
+                    Param::Round(p) => c.rounding.get(p).to_string(),
+                }
+            }
+
             /// Every setting, in the order of the table (that of the JSON keys).
             pub const TABLE: [Param; settings!(@count $($f)+)] = [$(Param::$v),+];
         }
@@ -173,6 +209,38 @@ macro_rules! settings {
     (@explog shared $kind:ident, $st:ident, $c:ident, $e:ident, $f:ident $(, $skip:path)?) => {
         settings!(@write $st, stringify!($f), &$c.$f $(, $skip)?);
     };
+
+    (@bare bare) => { true };
+    (@bare key) => { false };
+
+    // A width the JSON leaves out is the unit's default: the lines name it all the same.
+    (@left_out width, $x:expr $(, $skip:path)?) => { false };
+    (@left_out segments, $x:expr $(, $skip:path)?) => { false };
+    (@left_out $kind:ident, $x:expr) => { false };
+    (@left_out $kind:ident, $x:expr, $skip:path) => { $skip(&$x) };
+
+    (@text width explog, $c:ident, $f:ident) => { $c.explog_widths().$f.to_string() };
+    (@text segments $place:ident, $c:ident, $f:ident) => { $c.explog_widths().$f.to_string() };
+    (@text width $place:ident, $c:ident, $f:ident) => { $c.widths().$f.to_string() };
+    (@text list $place:ident, $c:ident, $f:ident) => {
+        $c.$f.as_ref().map_or(String::new(), |set| {
+            set.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",")
+        })
+    };
+    (@text points $place:ident, $c:ident, $f:ident) => {{
+        let points: Vec<String> = super::Point::of($c.unit)
+            .into_iter()
+            .map(|p| format!("{}={}", p.name(), $c.$f.get(p)))
+            .collect();
+        points.join(" ")
+    }};
+    (@text clock $place:ident, $c:ident, $f:ident) => {
+        $c.$f.map_or("none".to_string(), |v| v.to_string())
+    };
+    (@text option $place:ident, $c:ident, $f:ident) => {
+        $c.$f.map_or("none".to_string(), |v| v.to_string())
+    };
+    (@text $kind:ident $place:ident, $c:ident, $f:ident) => { $c.$f.to_string() };
 
     (@unit shared) => { None };
     (@unit paper) => { Some(Unit::Paper) };
@@ -225,50 +293,134 @@ where
     value.parse::<T>().map_err(|e| e.to_string())
 }
 
-settings! {
-    /// The unit (`paper` unless set; not written when it is the paper's, so that the paper
-    /// unit's files stay as they were).
-    Unit unit: Unit = Unit::Paper; mode; shared; skip Unit::is_paper,
-    Model model: FrontEnd = FrontEnd::Blinn; mode; shared,
-    Arg arg: ArgMode = ArgMode::Angle; mode; paper,
-    Coef coef: Source = Source::ChebC1; mode; paper,
-    Micro micro: Micro = Micro::Parallel; mode; paper,
-    NMax n_max: u32 = 1000; count(1, super::N_MAX_LIMIT); shared,
-    /// The exponents the coefficient ROM holds (`--n-set`), in the order of their material
-    /// index (the `in_exp` port then carries the index, ceil(log2 k) bits, at least 1);
-    /// `None` is the full range `1..=n_max`, addressed by `n` (not written then, so that the
-    /// files of a full-range configuration stay as they were).
-    NSet n_set: Option<Vec<u32>> = None; list; paper; skip Option::is_none,
-    /// Vector component width (sQ1.(w_in-2): +1.0 is representable).
-    WIn w_in: Option<u32> = None; width; shared,
-    /// Dot-product result width (sQ1.(w_d-2)).
-    WD w_d: Option<u32> = None; width; shared,
-    /// Argument width (angle, core: uQ1.(w_x-1) radians; cosine: uQ0.w_x).
-    WX w_x: Option<u32> = None; width; paper,
-    /// Coefficient width (A, B and C words of the ROM).
-    WCoef w_coef: Option<u32> = None; width; paper,
-    /// Output width (UNORM: code / (2^w_out - 1)).
-    WOut w_out: u32 = 8; count(1, super::W_OUT_MAX); shared,
-    /// Relative tolerance that sets the interval end b(n).
-    Tol tol: f64 = 0.02; number; paper,
-    /// Every requantisation point at once (the JSON key: each point's mode).
-    Rounding rounding: RoundingPoints = RoundingPoints::default(); points; shared,
-    Overflow overflow: Overflow = Overflow::Saturate; mode; shared,
-    /// How the blinn dot product is formed: product (the paper's) or distance (1 - |N - H|^2
-    /// / 2, the explog unit's blinn front end only, Config::check; docs/design.md 8e).
-    DotForm dot_form: DotForm = DotForm::Product; mode; shared; skip DotForm::is_product,
-    /// Explog: segments of the log2 table (a power of two).
-    LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none,
-    /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
-    LogFrac log_frac: Option<u32> = None; width; explog; skip Option::is_none,
-    /// Explog: fraction bits of `P = n L`, the exp2 unit's argument.
-    PFrac p_frac: Option<u32> = None; width; explog; skip Option::is_none,
-    /// Explog: segments of the exp2 table (a power of two).
-    ExpSegments exp_segments: Option<u32> = None; segments; explog; skip Option::is_none,
-    /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
-    ExpFrac exp_frac: Option<u32> = None; width; explog; skip Option::is_none,
-    /// The clock (MHz) the pipeline is cut for (`cost::cuts`); none: one register per stage.
-    TargetMhz target_mhz: Option<f64> = None; clock; shared; skip Option::is_none,
-    /// The part the design is costed and cut for; none: the HX8K.
-    Part part: Option<crate::cost::Part> = None; option; shared; skip Option::is_none,
+/// The table's rows, handed to `$cb` (`settings!` here; the CLI's `config_flags!` makes the
+/// flags from the same rows). A row: the [`Param`] variant, the field, its type and default,
+/// its kind, its unit, the JSON skip test, and its flag: the place in `--help` (20 is
+/// `--round-at`'s, the table of points'), the help line, clap's extra attributes, the type
+/// the flag parses.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! with_settings {
+    ($cb:ident) => {
+        $cb! {
+            /// The unit (`paper` unless set; not written when it is the paper's, so that the paper
+            /// unit's files stay as they were).
+            Unit unit: Unit = Unit::Paper; mode; shared; skip Unit::is_paper
+                ; flag 1 "Unit: paper (the quadratic in the angle from a ROM word per n, the \
+            default) or explog (exp2(n log2 c) from two segment tables; meets 1 LSB at 8 \
+            bits)" : $crate::device::config::Unit
+                ; line 1 1 bare,
+            Model model: FrontEnd = FrontEnd::Blinn; mode; shared
+                ; flag 2 "Front end: blinn (N.H) or phong (V.R; 0 when the light is behind the \
+            surface, L.N <= 0)" : $crate::device::config::FrontEnd
+                ; line 2 2 bare,
+            Arg arg: ArgMode = ArgMode::Angle; mode; paper
+                ; flag 3 "Argument: angle (x = arccos d, the paper), cosine (t = 1 - d), core (x \
+            is an input)" : $crate::device::config::ArgMode
+                ; line 4 4 bare,
+            Coef coef: Source = Source::ChebC1; mode; paper
+                ; flag 4 "Coefficient source: cheb, cheb-c1 (C = 1, the default) or law"
+                    : $crate::device::coeffs::Source
+                ; line 5 5 key,
+            Micro micro: Micro = Micro::Parallel; mode; paper
+                ; flag 5 "Micro-architecture: parallel (two multipliers) or shared (one, interval \
+            2)" : $crate::device::config::Micro
+                ; line 6 6 bare,
+            NMax n_max: u32 = 1000; count(1, super::N_MAX_LIMIT); shared
+                ; flag 6 "Largest exponent in the ROM" : u32
+                ; line 7 7 key,
+            /// The exponents the coefficient ROM holds (`--n-set`), in the order of their material
+            /// index (the `in_exp` port then carries the index, ceil(log2 k) bits, at least 1);
+            /// `None` is the full range `1..=n_max`, addressed by `n` (not written then, so that
+            /// the files of a full-range configuration stay as they were).
+            NSet n_set: Option<Vec<u32>> = None; list; paper; skip Option::is_none
+                ; flag 7 "The exponents the ROM holds, N[,N...] (distinct, each in 1..=n_max): \
+            word i holds the i-th, and the in_exp port carries that material index \
+            (ceil(log2 k) bits, at least 1; an index >= k gives 0, counted as n out of \
+            range). `auto`: the distinct n of --inputs, in increasing order (an error \
+            without --inputs). Paper unit only" { value_name = "N,N,...|auto" } : String
+                ; line 21 8 key,
+            /// Vector component width (sQ1.(w_in-2): +1.0 is representable).
+            WIn w_in: Option<u32> = None; width; shared
+                ; flag 8 "Vector component width, sQ1.(w_in-2) [default: 20; explog 23 blinn, 24 \
+            phong: the certified defaults]" : u32
+                ; line 9 9 key,
+            /// Dot-product result width (sQ1.(w_d-2)).
+            WD w_d: Option<u32> = None; width; shared
+                ; flag 9 "Dot-product width, sQ1.(w_d-2) [default: 24; explog w_in + 1]" : u32
+                ; line 10 10 key,
+            /// Argument width (angle, core: uQ1.(w_x-1) radians; cosine: uQ0.w_x).
+            WX w_x: Option<u32> = None; width; paper
+                ; flag 10 "Argument width [default: 16; 22 in cosine mode]" : u32
+                ; line 11 11 key,
+            /// Coefficient width (A, B and C words of the ROM).
+            WCoef w_coef: Option<u32> = None; width; paper
+                ; flag 11 "Coefficient width in the ROM [default: 16]" : u32
+                ; line 12 12 key,
+            /// Output width (UNORM: code / (2^w_out - 1)).
+            WOut w_out: u32 = 8; count(1, super::W_OUT_MAX); shared
+                ; flag 12 "Output width (UNORM code) [default: 8]" : u32
+                ; line 18 18 key,
+            /// Relative tolerance that sets the interval end b(n).
+            Tol tol: f64 = 0.02; number; paper
+                ; flag 13 "Relative tolerance that defines the interval end b(n) [default: 0.02]"
+                    { allow_negative_numbers = true } : f64
+                ; line 8 0 key,
+            /// Every requantisation point at once (the JSON key: each point's mode).
+            Rounding rounding: RoundingPoints = RoundingPoints::default(); points; shared
+                ; flag 14 "Rounding mode of every requantisation point: trunc, half-up, half-even"
+                    : $crate::hw::fixed_point::Rounding
+                ; line 20 0 key,
+            Overflow overflow: Overflow = Overflow::Saturate; mode; shared
+                ; flag 21 "Overflow mode of every requantisation point: saturate or wrap (events \
+            are counted)" : $crate::hw::fixed_point::Overflow
+                ; line 19 19 key,
+            /// How the blinn dot product is formed: product (the paper's) or distance (1 - |N -
+            /// H|^2 / 2, the explog unit's blinn front end only, Config::check; docs/design.md 8e).
+            DotForm dot_form: DotForm = DotForm::Product; mode; shared; skip DotForm::is_product
+                ; flag 22 "Explog, blinn: how the dot product is formed: product (N.H) or distance \
+            (1 - |N - H|^2 / 2: the inputs' rounding no longer counts n times at the \
+            highlight's peak, so a narrower w_in certifies; docs/design.md section 8e) \
+            [default: product]" : $crate::device::config::DotForm
+                ; line 3 3 key,
+            /// Explog: segments of the log2 table (a power of two).
+            LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none
+                ; flag 15 "Explog: segments of the log2 table, a power of two [default: 32]" : u32
+                ; line 13 13 key,
+            /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
+            LogFrac log_frac: Option<u32> = None; width; explog; skip Option::is_none
+                ; flag 16 "Explog: fraction bits of L = log2 c [default: 23]" : u32
+                ; line 14 14 key,
+            /// Explog: fraction bits of `P = n L`, the exp2 unit's argument.
+            PFrac p_frac: Option<u32> = None; width; explog; skip Option::is_none
+                ; flag 17 "Explog: fraction bits of P = n L [default: 15]" : u32
+                ; line 15 15 key,
+            /// Explog: segments of the exp2 table (a power of two).
+            ExpSegments exp_segments: Option<u32> = None; segments; explog; skip Option::is_none
+                ; flag 18 "Explog: segments of the exp2 table, a power of two [default: 16]" : u32
+                ; line 16 16 key,
+            /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
+            ExpFrac exp_frac: Option<u32> = None; width; explog; skip Option::is_none
+                ; flag 19 "Explog: fraction bits of 2^f [default: 15]" : u32
+                ; line 17 17 key,
+            /// The clock (MHz) the pipeline is cut for (`cost::cuts`); none: one register per
+            /// stage.
+            TargetMhz target_mhz: Option<f64> = None; clock; shared; skip Option::is_none
+                ; flag 23 "Pipeline to this clock (MHz): every block whose estimated path is \
+            longer than a period on the part is cut into clocked sub-stages (the latency \
+            grows, the interval does not) [default: one register per stage]"
+                    { value_name = "MHZ" } : f64
+                ; line 0 0 key,
+            /// The part the design is costed and cut for; none: the HX8K.
+            Part part: Option<$crate::cost::Part> = None; option; shared; skip Option::is_none
+                ; flag 24 "The part the design is costed, timed (and --target-mhz met) on: hx8k \
+            (iCE40 ct256, no DSPs, the default), up5k (iCE40 sg48: multipliers in its \
+            eight SB_MAC16, `synth -dsp`) or ecp5 (LFE5U-25F, MULT18X18D: resource counts \
+            only, no Fmax model, no place and route: nextpnr-ecp5 is not installed)"
+                    : $crate::cost::Part
+                ; line 0 0 key,
+        }
+    };
 }
+
+with_settings!(settings);

@@ -71,37 +71,32 @@ fn cut_instance(
 const DOT_PARAMS: &str = ".W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), .F_D(F_D), .ROUND(R_DOT), .OVF(OVF)";
 const HORNER_PARAMS: &str = ".MICRO(MICRO), .REFLECTED(REFLECTED), .W_X(W_X), .F_X(F_X), .W_XS(W_XS),\n        .W_AB(W_AB), .F_AB(F_AB), .W_C(W_C), .C_SIGNED(C_SIGNED), .W_E(W_E), .W_T(W_T),\n        .W_Y(W_Y), .W_OUT(W_OUT), .R_T(R_T), .R_OUT(R_OUT), .OVF(OVF)";
 
+/// `brdf_dot_product`'s operand ports, the components of `a` then of `b`.
+const DOT_PORTS: [&str; 6] = ["a_x", "a_y", "a_z", "b_x", "b_y", "b_z"];
+
 fn dot(cut: &str, a: [&str; 3], b: [&str; 3]) -> String {
     cut_instance(
         "brdf_dot_product",
         DOT_PARAMS,
         &format!(".CUT({cut})"),
         "u_dot",
-        &[
-            ("a_x", a[0]),
-            ("a_y", a[1]),
-            ("a_z", a[2]),
-            ("b_x", b[0]),
-            ("b_y", b[1]),
-            ("b_z", b[2]),
-            ("d", "d_n"),
-        ],
+        &DOT_PORTS
+            .into_iter()
+            .zip(a.into_iter().chain(b))
+            .chain([("d", "d_n")])
+            .collect::<Vec<_>>(),
     )
 }
 
-const VEC_IN: [Port; 6] = [
-    p("a_x", "W_IN"),
-    p("a_y", "W_IN"),
-    p("a_z", "W_IN"),
-    p("b_x", "W_IN"),
-    p("b_y", "W_IN"),
-    p("b_z", "W_IN"),
-];
+/// The two vectors of a dot product as the stage's inputs (or outputs, carried along).
+fn vec_ports() -> [Port; 6] {
+    DOT_PORTS.map(|n| p(n, "W_IN"))
+}
 
 /// Blinn `d = N . H`, Phong `d = V . R`: a dot product, the exponent carried along.
 /// `cut`: the stage's mask in params.vh (`CUT_DOT`, `CUT_DOT_VR`, `CUT_DOT_LN`).
 fn stage_dot(cut: &str) -> StageRtl {
-    let mut inputs: Vec<Port> = VEC_IN.into_iter().collect();
+    let mut inputs: Vec<Port> = vec_ports().to_vec();
     inputs.push(p("exp", "W_N"));
     StageRtl {
         inputs,
@@ -124,15 +119,8 @@ fn stage_dot_vr() -> StageRtl {
 fn stage_dot_ln() -> StageRtl {
     let mut s = stage_dot("CUT_DOT_LN");
     s.inputs.extend([p("v_all", "3 * W_IN")]);
-    s.outputs.extend([
-        p("a_x", "W_IN"),
-        p("a_y", "W_IN"),
-        p("a_z", "W_IN"),
-        p("b_x", "W_IN"),
-        p("b_y", "W_IN"),
-        p("b_z", "W_IN"),
-        p("v_all", "3 * W_IN"),
-    ]);
+    s.outputs.extend(vec_ports());
+    s.outputs.push(p("v_all", "3 * W_IN"));
     s
 }
 
@@ -255,30 +243,31 @@ fn stage_fetch() -> StageRtl {
     }
 }
 
+/// `brdf_horner`'s step-1 operand ports: the argument, the ROM word's fields.
+const STEP1_PORTS: [&str; 6] = ["x", "a", "b", "c", "e", "x_cut"];
+
 /// The Horner instance of both steps (in the shared micro-architecture the multiplier's
 /// operand mux is on both stages' paths).
+/// `step1`: the signals of [`STEP1_PORTS`], in its order.
 fn horner(step1: [&str; 6]) -> String {
     cut_instance(
         "brdf_horner",
         HORNER_PARAMS,
         ".CUT1(CUT_HORNER1), .CUT2(CUT_HORNER2)",
         "u_horner",
-        &[
-            ("sel", "sel"),
-            ("x", step1[0]),
-            ("a", step1[1]),
-            ("b", step1[2]),
-            ("c", step1[5]),
-            ("e", step1[3]),
-            ("x_cut", step1[4]),
-            ("xs", "xs_n"),
-            ("beyond", "beyond_n"),
-            ("t", "t_n"),
-            ("t_q", "t_q"),
-            ("xs_q", "xs_q"),
-            ("c_q", "c_q"),
-            ("y", "y_n"),
-        ],
+        &[("sel", "sel")]
+            .into_iter()
+            .chain(STEP1_PORTS.into_iter().zip(step1))
+            .chain([
+                ("xs", "xs_n"),
+                ("beyond", "beyond_n"),
+                ("t", "t_n"),
+                ("t_q", "t_q"),
+                ("xs_q", "xs_q"),
+                ("c_q", "c_q"),
+                ("y", "y_n"),
+            ])
+            .collect::<Vec<_>>(),
     )
 }
 
@@ -304,7 +293,7 @@ fn stage_horner1() -> StageRtl {
              \x20   wire [W_AB-1:0] rom_b = rom_word[W_X + W_E + W_C +: W_AB];\n\
              \x20   wire [W_AB-1:0] rom_a = rom_word[W_X + W_E + W_C + W_AB +: W_AB];\n\
              \x20   wire [W_Y-1:0] y_n;\n";
-    body += &horner(["x", "rom_a", "rom_b", "rom_e", "rom_x_cut", "rom_c"]);
+    body += &horner(["x", "rom_a", "rom_b", "rom_c", "rom_e", "rom_x_cut"]);
     StageRtl {
         inputs: vec![
             p("rom_en", "1"),
@@ -334,7 +323,7 @@ fn stage_horner2() -> StageRtl {
     let mut body = String::from(
         "    wire [W_XS-1:0] xs_n;\n    wire beyond_n;\n    wire [W_T-1:0] t_n;\n    wire [W_Y-1:0] y_n;\n",
     );
-    body += &horner(["x", "a", "b", "e", "x_cut", "c_q"]);
+    body += &horner(["x", "a", "b", "c_q", "e", "x_cut"]);
     body += &instance(
         "brdf_clamp",
         ".W_Y(W_Y), .W_OUT(W_OUT)",
