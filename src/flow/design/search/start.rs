@@ -7,8 +7,9 @@
 //!     --not buildable (Design::new refuses it: the distance form's squarers at the
 //!       product form's w_in miss the clock)--> every ordered axis one step down
 //!       together, until buildable
-//!     --misses the target--> every ordered axis one step up together, less those whose
-//!       step alone makes the point unbuildable, until within the target
+//!     --misses the target--> every ordered axis one step up together, or if that cannot
+//!       be built one axis after another, each step kept if the point stays buildable;
+//!       until within the target
 //! ```
 //!
 //! Without the first arrow a form whose defaults cannot be built had no start at all, and
@@ -80,17 +81,14 @@ impl Searcher<'_> {
             };
             let mut next = raise(&p, &up);
             if built(self, &next).is_none() {
-                // Each axis's step alone: those that cannot be built stay where they are.
-                let singles: Vec<Point> = up.iter().map(|&k| raise(&p, &[k])).collect();
-                let idx = self.estimate_all(&singles);
-                let keep: Vec<usize> = up
-                    .iter()
-                    .zip(idx)
-                    .filter_map(|(&k, i)| i.map(|_| k))
-                    .collect();
-                next = raise(&p, &keep);
-                if keep.is_empty() || built(self, &next).is_none() {
-                    return Ok(None);
+                // One axis at a time, each step kept only if the point stays buildable (two
+                // steps each buildable alone may not be together: one segment's delay).
+                next = p.clone();
+                for &k in &up {
+                    let r = raise(&next, &[k]);
+                    if built(self, &r).is_some() {
+                        next = r;
+                    }
                 }
             }
             self.status("start", None);
