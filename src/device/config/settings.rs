@@ -300,6 +300,10 @@ where
 /// the flag parses.
 #[doc(hidden)]
 #[macro_export]
+// rustfmt re-indents the help strings' backslash continuations inside this body differently
+// on every run (it never settles, so `cargo fmt --check` fails after `cargo fmt`): the
+// table is laid out by hand.
+#[rustfmt::skip]
 macro_rules! with_settings {
     ($cb:ident) => {
         $cb! {
@@ -307,16 +311,16 @@ macro_rules! with_settings {
             /// unit's files stay as they were).
             Unit unit: Unit = Unit::Paper; mode; shared; skip Unit::is_paper
                 ; flag 1 "Unit: paper (the quadratic in the angle from a ROM word per n, the \
-    default) or explog (exp2(n log2 c) from two segment tables; meets 1 LSB at 8 \
-    bits)" : $crate::device::config::Unit
+            default) or explog (exp2(n log2 c) from two segment tables; meets 1 LSB at 8 \
+            bits)" : $crate::device::config::Unit
                 ; line 1 1 bare,
             Model model: FrontEnd = FrontEnd::Blinn; mode; shared
                 ; flag 2 "Front end: blinn (N.H) or phong (V.R; 0 when the light is behind the \
-    surface, L.N <= 0)" : $crate::device::config::FrontEnd
+            surface, L.N <= 0)" : $crate::device::config::FrontEnd
                 ; line 2 2 bare,
             Arg arg: ArgMode = ArgMode::Angle; mode; paper
                 ; flag 3 "Argument: angle (x = arccos d, the paper), cosine (t = 1 - d), core (x \
-    is an input)" : $crate::device::config::ArgMode
+            is an input)" : $crate::device::config::ArgMode
                 ; line 4 4 bare,
             Coef coef: Source = Source::ChebC1; mode; paper
                 ; flag 4 "Coefficient source: cheb, cheb-c1 (C = 1, the default) or law"
@@ -324,7 +328,7 @@ macro_rules! with_settings {
                 ; line 5 5 key,
             Micro micro: Micro = Micro::Parallel; mode; paper
                 ; flag 5 "Micro-architecture: parallel (two multipliers) or shared (one, interval \
-    2)" : $crate::device::config::Micro
+            2)" : $crate::device::config::Micro
                 ; line 6 6 bare,
             NMax n_max: u32 = 1000; count(1, super::N_MAX_LIMIT); shared
                 ; flag 6 "Largest exponent in the ROM" : u32
@@ -335,15 +339,15 @@ macro_rules! with_settings {
             /// the files of a full-range configuration stay as they were).
             NSet n_set: Option<Vec<u32>> = None; list; paper; skip Option::is_none
                 ; flag 7 "The exponents the ROM holds, N[,N...] (distinct, each in 1..=n_max): \
-    word i holds the i-th, and the in_exp port carries that material index \
-    (ceil(log2 k) bits, at least 1; an index >= k gives 0, counted as n out of \
-    range). `auto`: the distinct n of --inputs, in increasing order (an error \
-    without --inputs). Paper unit only" { value_name = "N,N,...|auto" } : String
+            word i holds the i-th, and the in_exp port carries that material index \
+            (ceil(log2 k) bits, at least 1; an index >= k gives 0, counted as n out of \
+            range). `auto`: the distinct n of --inputs, in increasing order (an error \
+            without --inputs). Paper unit only" { value_name = "N,N,...|auto" } : String
                 ; line 21 8 key,
             /// Vector component width (sQ1.(w_in-2): +1.0 is representable).
             WIn w_in: Option<u32> = None; width; shared
                 ; flag 8 "Vector component width, sQ1.(w_in-2) [default: 20; explog 23 blinn, 24 \
-    phong: the certified defaults]" : u32
+            phong: the certified defaults]" : u32
                 ; line 9 9 key,
             /// Dot-product result width (sQ1.(w_d-2)).
             WD w_d: Option<u32> = None; width; shared
@@ -373,15 +377,15 @@ macro_rules! with_settings {
                 ; line 20 0 key,
             Overflow overflow: Overflow = Overflow::Saturate; mode; shared
                 ; flag 21 "Overflow mode of every requantisation point: saturate or wrap (events \
-    are counted)" : $crate::hw::fixed_point::Overflow
+            are counted)" : $crate::hw::fixed_point::Overflow
                 ; line 19 19 key,
             /// How the blinn dot product is formed: product (the paper's) or distance (1 - |N -
             /// H|^2 / 2, the explog unit's blinn front end only, Config::check; docs/design.md 8e).
             DotForm dot_form: DotForm = DotForm::Product; mode; shared; skip DotForm::is_product
                 ; flag 22 "Explog, blinn: how the dot product is formed: product (N.H) or distance \
-    (1 - |N - H|^2 / 2: the inputs' rounding no longer counts n times at the \
-    highlight's peak, so a narrower w_in certifies; docs/design.md section 8e) \
-    [default: product]" : $crate::device::config::DotForm
+            (1 - |N - H|^2 / 2: the inputs' rounding no longer counts n times at the \
+            highlight's peak, so a narrower w_in certifies; docs/design.md section 8e) \
+            [default: product]" : $crate::device::config::DotForm
                 ; line 3 3 key,
             /// Explog: segments of the log2 table (a power of two).
             LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none
@@ -407,16 +411,16 @@ macro_rules! with_settings {
             /// stage.
             TargetMhz target_mhz: Option<f64> = None; clock; shared; skip Option::is_none
                 ; flag 23 "Pipeline to this clock (MHz): every block whose estimated path is \
-    longer than a period on the part is cut into clocked sub-stages (the latency \
-    grows, the interval does not) [default: one register per stage]"
+            longer than a period on the part is cut into clocked sub-stages (the latency \
+            grows, the interval does not) [default: one register per stage]"
                     { value_name = "MHZ" } : f64
                 ; line 0 0 key,
             /// The part the design is costed and cut for; none: the HX8K.
             Part part: Option<$crate::cost::Part> = None; option; shared; skip Option::is_none
                 ; flag 24 "The part the design is costed, timed (and --target-mhz met) on: hx8k \
-    (iCE40 ct256, no DSPs, the default), up5k (iCE40 sg48: multipliers in its \
-    eight SB_MAC16, `synth -dsp`) or ecp5 (LFE5U-25F, MULT18X18D: resource counts \
-    only, no Fmax model, no place and route: nextpnr-ecp5 is not installed)"
+            (iCE40 ct256, no DSPs, the default), up5k (iCE40 sg48: multipliers in its \
+            eight SB_MAC16, `synth -dsp`) or ecp5 (LFE5U-25F, MULT18X18D: resource counts \
+            only, no Fmax model, no place and route: nextpnr-ecp5 is not installed)"
                     : $crate::cost::Part
                 ; line 0 0 key,
         }
