@@ -33,18 +33,22 @@ fn requirement(target_lsb: f64, objective: Objective, max_cells: Option<u64>) ->
     }
 }
 
-/// A judge on a small generated workload, judged by what it observes.
-fn judge(r: &Requirement) -> Judge {
-    let src = SampleSource::Generated {
+/// The tests' samples: 2 000 random blinn inputs (seed 7) with n up to `n_max`, loaded once.
+fn samples(n_max: u32) -> SampleSource {
+    let samples = SampleSource::Generated {
         workload: Workload::Random,
         count: 2000,
         seed: 7,
-    };
-    let samples = src
-        .load(FrontEnd::Blinn, Default::default(), 64)
-        .expect("generated samples");
+    }
+    .load(FrontEnd::Blinn, Default::default(), n_max)
+    .expect("generated samples");
+    SampleSource::Given(samples)
+}
+
+/// A judge on a small generated workload, judged by what it observes.
+fn judge(r: &Requirement) -> Judge {
     Judge::with(
-        SampleSource::Given(samples),
+        samples(64),
         r.against,
         &r.serve,
         Box::new(|_, _| Ok((f64::NAN, Basis::Observed))),
@@ -258,16 +262,7 @@ fn the_certified_search_is_steered_by_a_sound_lower_bound_to_the_grid_optimum() 
     let mut r = requirement(1.5, Objective::Cells, None);
     r.observed = false;
     let s = small_certified(&r);
-    let src = || {
-        let samples = SampleSource::Generated {
-            workload: Workload::Random,
-            count: 2000,
-            seed: 7,
-        }
-        .load(FrontEnd::Blinn, Default::default(), 64)
-        .expect("generated samples");
-        SampleSource::Given(samples)
-    };
+    let src = || samples(64);
     let certifying = || Judge::certifying(src(), Against::Ideal, &r.serve);
     let grid = exhaustive(&s, &r, &certifying()).unwrap();
     let found = search(&s, &r, &certifying(), &|_| {}).unwrap();
@@ -349,16 +344,7 @@ fn a_form_whose_defaults_cannot_be_built_has_a_start_of_its_own() {
         distance_default.is_err(),
         "the space does not test the start"
     );
-    let src = || {
-        let samples = SampleSource::Generated {
-            workload: Workload::Random,
-            count: 2000,
-            seed: 7,
-        }
-        .load(FrontEnd::Blinn, Default::default(), 1000)
-        .expect("generated samples");
-        SampleSource::Given(samples)
-    };
+    let src = || samples(1000);
     let certifying = || Judge::certifying(src(), Against::Ideal, &r.serve);
     let grid = exhaustive(&s, &r, &certifying()).unwrap();
     let found = search(&s, &r, &certifying(), &|_| {}).unwrap();
