@@ -398,3 +398,107 @@ impl<const N: bool> Lane for V<N> {
         V::<N>(each!(m.0, |x| _mm256_srli_epi64::<63>(x)))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 lanes' built-up operations (multiply, arithmetic shift, min/max, the square
+    /// root through the bits of 2^52) against `i64`, lane for lane, where the CPU has AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_lanes_match_scalar_lanes() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        #[target_feature(enable = "avx2")]
+        fn check(a: [i64; LANES], b: [i64; LANES]) {
+            type V = super::V<false>;
+            let (va, vb) = (V::from_array(a), V::from_array(b));
+            for s in [0u32, 1, 7, 31, 32, 63] {
+                let (l, r, sh) = (
+                    (va >> s).to_array(),
+                    (va << s).to_array(),
+                    va.shr_logical(s),
+                );
+                for i in 0..LANES {
+                    assert_eq!(l[i], a[i] >> s);
+                    assert_eq!(r[i], a[i] << s);
+                    assert_eq!(sh.to_array()[i], ((a[i] as u64) >> s) as i64);
+                }
+                // The add wraps as the scalar one does, past either end too.
+                for c in [0, 1, (1 << 62) - 1, -(1 << 20), i64::MAX, i64::MIN] {
+                    let f = va.add_shr(c, s).to_array();
+                    for i in 0..LANES {
+                        assert_eq!(f[i], a[i].wrapping_add(c) >> s, "({} + {c}) >> {s}", a[i]);
+                    }
+                }
+            }
+            let m = (va * vb).to_array();
+            let sel = V::select(va.le(vb), va, vb).to_array();
+            let (mn, mx) = (va.vmin(vb).to_array(), va.vmax(vb).to_array());
+            let ones = (V::ones(va.ne(vb)) + V::ones(va.ge(vb))).to_array();
+            let q = V::from_array(a.map(|x| x & ((1 << 52) - 1)))
+                .isqrt()
+                .to_array();
+            let idx = V::from_array(b.map(|x| x.rem_euclid(8)));
+            let rows: Vec<[i64; 5]> = (0..8).map(|k| [100 - k, k, -k, k << 40, 7]).collect();
+            // SAFETY: every index lies in 0..8.
+            let g = unsafe { V::gather_rows(&rows, idx) }.map(|f| f.to_array());
+            for i in 0..LANES {
+                let (x, y) = (a[i], b[i]);
+                assert_eq!(m[i], x.wrapping_mul(y), "{x} * {y}");
+                assert_eq!((sel[i], mn[i], mx[i]), (x.min(y), x.min(y), x.max(y)));
+                assert_eq!(ones[i], (x != y) as i64 + (x >= y) as i64);
+                let v = x & ((1 << 52) - 1);
+                assert_eq!(q[i] as u64, (v as u64).isqrt(), "isqrt {v}");
+                for (k, f) in g.iter().enumerate() {
+                    assert_eq!(f[i], rows[y.rem_euclid(8) as usize][k]);
+                }
+            }
+        }
+        /// `V<true>`'s multiply on operands in the `i32` range, the extremes included.
+        #[target_feature(enable = "avx2")]
+        fn check_narrow(a: [i64; LANES], b: [i64; LANES]) {
+            let m = (V::<true>::from_array(a) * V::<true>::from_array(b)).to_array();
+            for i in 0..LANES {
+                assert_eq!(m[i], a[i] * b[i], "{} * {}", a[i], b[i]);
+            }
+        }
+        let lo = i32::MIN as i64;
+        let hi = i32::MAX as i64;
+        // SAFETY: the CPU has AVX2 (checked above).
+        unsafe {
+            check_narrow(
+                [lo, lo, hi, hi, -1, 0, 12345, -(1 << 20)],
+                [lo, hi, hi, -7, lo, hi, -54321, 1 << 30],
+            );
+        }
+        /// `load_pair_strided` against the fields it reads, on records of 11 `i64`s.
+        #[target_feature(enable = "avx2")]
+        fn check_pairs() {
+            let recs: Vec<i64> = (0..11 * LANES as i64).map(|k| k * 7919 - 3).collect();
+            for off in [0usize, 3, 9] {
+                // SAFETY: record j's fields `off`, `off + 1` lie inside `recs`.
+                let (x, y) = unsafe { V::<false>::load_pair_strided(recs[off..].as_ptr(), 11) };
+                for j in 0..LANES {
+                    assert_eq!(x.to_array()[j], recs[11 * j + off]);
+                    assert_eq!(y.to_array()[j], recs[11 * j + off + 1]);
+                }
+            }
+        }
+        // SAFETY: the CPU has AVX2 (checked above).
+        unsafe { check_pairs() };
+        let a = [-9, -1, 0, 1, (1 << 52) - 1, 7, 1 << 40, -(1 << 40) - 3];
+        let b = [3, 3, -2, 1, 9, -7, 5 << 30, i64::MIN + 5];
+        // SAFETY: the CPU has AVX2 (checked above).
+        unsafe {
+            check(a, b);
+            check(b, a);
+            check(
+                [(1 << 26) * (1 << 26) - 1, 4, 15, 16, 17, 1 << 51, 3, 99],
+                a,
+            );
+        }
+    }
+}

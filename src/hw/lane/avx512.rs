@@ -208,6 +208,59 @@ unsafe fn transpose8(r: &[__m512i; 8]) -> [__m512i; 8] {
     }
 }
 
+/// `table[i]` for each lane of each of the `K` index vectors (`Lane::gather`'s read): up to
+/// 32 words by register permutes (the table's words loaded once for all `K`), longer by
+/// scalar loads.
+///
+/// # Safety
+///
+/// Every lane's index must lie in `0..table.len()` (checked in debug builds).
+#[inline(always)]
+unsafe fn read_table<const K: usize>(table: &[i64], idx: [__m512i; K]) -> [__m512i; K] {
+    let (len, t) = (table.len(), table.as_ptr());
+    // SAFETY: AVX-512 F (the module's contract). The masked loads read only words
+    // `< len` (a masked-off word is not accessed); the permutes then pick, per lane,
+    // word `i` of those, which the caller's contract puts below `len`.
+    unsafe {
+        debug_assert!(
+            idx.iter()
+                .all(|&i| V::<false>(i).to_array().iter().all(|&k| (k as usize) < len))
+        );
+        // Words `8k..8k + 8` of the table, zero past its end.
+        let part = |k: usize| {
+            let words = len.saturating_sub(8 * k).min(8);
+            _mm512_maskz_loadu_epi64(((1u16 << words) - 1) as u8, t.wrapping_add(8 * k))
+        };
+        // Loops over the index vectors, not `map`: a closure handed to a library function
+        // may be compiled without the module's target features.
+        let mut out = idx;
+        match len {
+            0..=16 => {
+                let (p0, p1) = (part(0), part(1));
+                for (o, &i) in out.iter_mut().zip(&idx) {
+                    *o = _mm512_permutex2var_epi64(p0, i, p1);
+                }
+            }
+            17..=32 => {
+                let (p0, p1, p2, p3) = (part(0), part(1), part(2), part(3));
+                let bit4 = _mm512_set1_epi64(16);
+                for (o, &i) in out.iter_mut().zip(&idx) {
+                    let lo = _mm512_permutex2var_epi64(p0, i, p1);
+                    let hi = _mm512_permutex2var_epi64(p2, i, p3);
+                    *o = _mm512_mask_blend_epi64(_mm512_test_epi64_mask(i, bit4), lo, hi);
+                }
+            }
+            _ => {
+                for (o, &i) in out.iter_mut().zip(&idx) {
+                    let idx = V::<false>(i).to_array();
+                    *o = join(|j| *table.get_unchecked(idx[j] as usize));
+                }
+            }
+        }
+        out
+    }
+}
+
 impl<const N: bool> Lane for V<N> {
     type Mask = M;
     #[inline(always)]
@@ -246,34 +299,16 @@ impl<const N: bool> Lane for V<N> {
     /// throughput each on this crate's Zen 5 machine (`load_strided`).
     #[inline(always)]
     unsafe fn gather(table: &[i64], i: V<N>) -> V<N> {
-        debug_assert!(i.to_array().iter().all(|&k| (k as usize) < table.len()));
-        let (len, t) = (table.len(), table.as_ptr());
-        // SAFETY: AVX-512 F (the module's contract). The masked loads read only words
-        // `< len` (a masked-off word is not accessed); the permutes then pick, per lane,
-        // word `i` of those, which the caller's contract puts below `len`.
-        unsafe {
-            // Words `8k..8k + 8` of the table, zero past its end.
-            let part = |k: usize| {
-                let words = len.saturating_sub(8 * k).min(8);
-                _mm512_maskz_loadu_epi64(((1u16 << words) - 1) as u8, t.wrapping_add(8 * k))
-            };
-            V::<N>(match len {
-                0..=16 => _mm512_permutex2var_epi64(part(0), i.0, part(1)),
-                17..=32 => {
-                    let lo = _mm512_permutex2var_epi64(part(0), i.0, part(1));
-                    let hi = _mm512_permutex2var_epi64(part(2), i.0, part(3));
-                    _mm512_mask_blend_epi64(
-                        _mm512_test_epi64_mask(i.0, _mm512_set1_epi64(16)),
-                        lo,
-                        hi,
-                    )
-                }
-                _ => {
-                    let idx = i.to_array();
-                    join(|j| *table.get_unchecked(idx[j] as usize))
-                }
-            })
-        }
+        // SAFETY: the caller's contract.
+        let [r] = unsafe { read_table(table, [i.0]) };
+        V::<N>(r)
+    }
+    /// As `gather`, the table's registers loaded (and its length tested) once for both.
+    #[inline(always)]
+    unsafe fn gather2(table: &[i64], i: V<N>, j: V<N>) -> (V<N>, V<N>) {
+        // SAFETY: the caller's contract.
+        let [a, b] = unsafe { read_table(table, [i.0, j.0]) };
+        (V::<N>(a), V::<N>(b))
     }
     /// Each lane's row as one masked 64-byte load (its `K` words), then an 8 x 8
     /// transpose in three rounds of shuffles (unpack low and high of row pairs, a

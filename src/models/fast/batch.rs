@@ -3,12 +3,16 @@
 //! one sample at a time. Each is the same `Fast::path` (or `Fast::explog`) as the one-sample
 //! entry points, compiled again inside a function with the kernel's target features so that
 //! the lane operations inline into its registers; what is here is only that scheduling: the
-//! loads of the inputs into lanes, the loop over chunks, the stores of the codes.
+//! loads of the inputs into lanes, the loop over chunks, the stores of the codes. The
+//! explog unit's path runs on two batches per step (`hw::lane::two::Two`, two chains
+//! interleaved): it is one long dependency chain, and two side by side ran 1.13-1.28x
+//! (AVX-512) and 1.18x (AVX2) as fast as one (`codes_pairs`).
 
-use super::{Fast, Kernel, Ports};
+use super::{ARG_EXPLOG, Fast, Kernel, Ports};
 use crate::device::datapath::Input;
 use crate::hw::fixed_point::Events;
-use crate::hw::lane::{Batch, LANES};
+use crate::hw::lane::two::Two;
+use crate::hw::lane::{Batch, LANES, Lane};
 
 impl<L: Batch> Ports<L> {
     /// [`LANES`] inputs side by side: each `i64` field loaded from the records at a stride
@@ -46,6 +50,23 @@ impl<L: Batch> Ports<L> {
             v: [[a, b, c], [d, e, g], [h, i, f(v0 + 64)]],
             x: f(std::mem::offset_of!(Input, x)),
             n: L::from_array(n),
+        }
+    }
+}
+
+impl<L: Lane> Ports<Two<L>> {
+    /// Two batches' ports as the halves of one [`Two`].
+    #[inline(always)]
+    fn pair(a: &Ports<L>, b: &Ports<L>) -> Ports<Two<L>> {
+        let two = |x: &[L; 3], y: &[L; 3]| [Two(x[0], y[0]), Two(x[1], y[1]), Two(x[2], y[2])];
+        Ports {
+            v: [
+                two(&a.v[0], &b.v[0]),
+                two(&a.v[1], &b.v[1]),
+                two(&a.v[2], &b.v[2]),
+            ],
+            x: Two(a.x, b.x),
+            n: Two(a.n, b.n),
         }
     }
 }
@@ -189,6 +210,14 @@ impl Fast {
         out: &mut [u16],
     ) -> i64 {
         debug_assert_eq!(inputs.len() % LANES, 0);
+        let mut ev = 0;
+        let mut inputs = inputs;
+        let mut out = out;
+        if ARG == ARG_EXPLOG {
+            let done = inputs.len() / (2 * LANES) * (2 * LANES);
+            ev = self.codes_pairs::<L, FE, ARG, EV>(&inputs[..done], &mut out[..done]);
+            (inputs, out) = (&inputs[done..], &mut out[done..]);
+        }
         let mut events = L::splat(0);
         for (chunk, o) in inputs.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES)) {
             let (code, ev, _) = self.path::<L, FE, ARG>(&Ports::batch(chunk));
@@ -199,6 +228,37 @@ impl Fast {
                 *o = c as u16;
             }
         }
-        events.to_array().iter().sum()
+        ev + events.to_array().iter().sum::<i64>()
+    }
+
+    /// [`Fast::codes_batch`] on `2 LANES` samples per step, two batches as the halves of a
+    /// [`Two`] (`inputs.len()` a multiple of `2 LANES`): two chains of the path interleaved,
+    /// for a path that is one long chain (the explog unit's).
+    #[inline(always)]
+    fn codes_pairs<L: Batch, const FE: u8, const ARG: u8, const EV: bool>(
+        &self,
+        inputs: &[Input],
+        out: &mut [u16],
+    ) -> i64 {
+        let mut events = Two::<L>::splat(0);
+        for (chunk, o) in inputs
+            .chunks_exact(2 * LANES)
+            .zip(out.chunks_exact_mut(2 * LANES))
+        {
+            let (a, b) = chunk.split_at(LANES);
+            let p = Ports::pair(&Ports::<L>::batch(a), &Ports::<L>::batch(b));
+            let (code, ev, _) = self.path::<Two<L>, FE, ARG>(&p);
+            if EV {
+                events = events + ev;
+            }
+            let (lo, hi) = o.split_at_mut(LANES);
+            for (o, c) in lo.iter_mut().zip(code.0.to_array()) {
+                *o = c as u16;
+            }
+            for (o, c) in hi.iter_mut().zip(code.1.to_array()) {
+                *o = c as u16;
+            }
+        }
+        (events.0 + events.1).to_array().iter().sum()
     }
 }
