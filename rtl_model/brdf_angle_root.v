@@ -63,16 +63,20 @@ module brdf_angle_root #(
     wire above = !back_n && (d > one_d);
     wire [UW-1:0] u = back_n ? one_u : (above ? {UW{1'b0}} : one_u - d[UW-1:0]);
 
-    // The sub-stages each path takes, and the padding that brings both to DEPTH.
-    function integer popcount(input [31:0] m);
-        integer b;
-        begin
-            popcount = 0;
-            for (b = 0; b < 32; b = b + 1) popcount = popcount + (m[b] ? 1 : 0);
-        end
-    endfunction
-    localparam integer PAD_S = DEPTH - 1 - popcount(CUT_SQRT);
-    localparam integer PAD_Q = DEPTH - 1 - popcount(CUT_POLY);
+    // The sub-stages each path takes, and the padding that brings both to DEPTH. The
+    // popcounts are the usual constant expression (pairs, nibbles, then the bytes summed by
+    // a multiply) rather than a function: Verilator's line coverage counts an elaboration-time
+    // function's body as a line point that no vector can reach.
+    localparam [31:0] S2 = CUT_SQRT - ((CUT_SQRT >> 1) & 32'h5555_5555);
+    localparam [31:0] S4 = (S2 & 32'h3333_3333) + ((S2 >> 2) & 32'h3333_3333);
+    localparam [31:0] S8 = (S4 + (S4 >> 4)) & 32'h0F0F_0F0F;
+    localparam [31:0] POP_SQRT = (S8 * 32'h0101_0101) >> 24;
+    localparam [31:0] Q2 = CUT_POLY - ((CUT_POLY >> 1) & 32'h5555_5555);
+    localparam [31:0] Q4 = (Q2 & 32'h3333_3333) + ((Q2 >> 2) & 32'h3333_3333);
+    localparam [31:0] Q8 = (Q4 + (Q4 >> 4)) & 32'h0F0F_0F0F;
+    localparam [31:0] POP_POLY = (Q8 * 32'h0101_0101) >> 24;
+    localparam integer PAD_S = DEPTH - 1 - POP_SQRT;
+    localparam integer PAD_Q = DEPTH - 1 - POP_POLY;
     brdf_delay #(.W(1), .DEPTH(DEPTH)) u_back_d (.clk(clk), .en(en), .din(back_n), .dout(back));
 
     // RW - UW = RSH may be 0: a zero replication inside a concatenation is legal (and

@@ -54,31 +54,6 @@ module brdf_dot_product #(
     wire signed [PW-1:0] bz = {{(PW - W_IN){b_z[W_IN-1]}}, b_z};
     /* verilator lint_on UNUSEDSIGNAL */
 
-    // The distance form's square of an unsigned W_IN-bit m: row i is m[i] times
-    // {m[W_IN-1:i+1], 0, 1} << 2 i (m[i] m[j] twice for each j > i, m[i] once).
-    function automatic [SQW-1:0] square(input [W_IN-1:0] m);
-        integer i;
-        reg [SQW-1:0] acc, wide;
-        begin
-            acc = {SQW{1'b0}};
-            wide = {{(SQW - W_IN){1'b0}}, m};
-            for (i = 0; i < W_IN; i = i + 1)
-                acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
-                              | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
-                             & {SQW{m[i]}});
-            square = acc;
-        end
-    endfunction
-
-    // |a - b| in W_IN bits: the difference lies in (-2^W_IN, 2^W_IN).
-    function automatic [W_IN-1:0] magnitude(input [W_IN-1:0] a, input [W_IN-1:0] b);
-        reg signed [W_IN:0] e;
-        begin
-            e = $signed({a[W_IN-1], a}) - $signed({b[W_IN-1], b});
-            magnitude = e[W_IN] ? (~e[W_IN-1:0] + {{(W_IN - 1){1'b0}}, 1'b1}) : e[W_IN-1:0];
-        end
-    endfunction
-
     generate
         if (FORM == 0 && CUT[0]) begin : g_cut
             reg signed [PW-1:0] px_q = 0, py_q = 0, pz_q = 0;
@@ -89,6 +64,34 @@ module brdf_dot_product #(
             // it to one multiply-accumulate).
             assign full = ax * bx + ay * by + az * bz;
         end else begin : g_distance
+            // The functions live in this branch so that a product-form unit does not
+            // elaborate them (line coverage would count their never-called bodies).
+            // The distance form's square of an unsigned W_IN-bit m: row i is m[i] times
+            // {m[W_IN-1:i+1], 0, 1} << 2 i (m[i] m[j] twice for each j > i, m[i] once).
+            function automatic [SQW-1:0] square(input [W_IN-1:0] m);
+                integer i;
+                reg [SQW-1:0] acc, wide;
+                begin
+                    acc = {SQW{1'b0}};
+                    wide = {{(SQW - W_IN){1'b0}}, m};
+                    for (i = 0; i < W_IN; i = i + 1)
+                        acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
+                                      | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
+                                     & {SQW{m[i]}});
+                    square = acc;
+                end
+            endfunction
+
+            // |a - b| in W_IN bits: the difference lies in (-2^W_IN, 2^W_IN).
+            function automatic [W_IN-1:0] magnitude(input [W_IN-1:0] a, input [W_IN-1:0] b);
+                reg signed [W_IN:0] e;
+                begin
+                    e = $signed({a[W_IN-1], a}) - $signed({b[W_IN-1], b});
+                    magnitude = e[W_IN] ? (~e[W_IN-1:0] + {{(W_IN - 1){1'b0}}, 1'b1})
+                                        : e[W_IN-1:0];
+                end
+            endfunction
+
             wire [SQW-1:0] sx = square(magnitude(a_x, b_x));
             wire [SQW-1:0] sy = square(magnitude(a_y, b_y));
             wire [SQW-1:0] sz = square(magnitude(a_z, b_z));

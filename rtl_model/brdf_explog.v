@@ -151,7 +151,8 @@ module brdf_explog #(
 
 
     /* verilator lint_off UNUSEDSIGNAL */
-    // The valid bits of the intermediate sub-stages (SPEC section 11); unused ones stay 0.
+    // The valid bits of the intermediate sub-stages (SPEC section 11); unused ones stay 0
+    // (loaded in the generate branches after the last stage).
     reg log_t_c1_valid = 1'b0;
     reg log_l_c1_valid = 1'b0;
     reg mul_n_c1_valid = 1'b0;
@@ -253,8 +254,6 @@ module brdf_explog #(
         .dout({lt_k_last, lt_r_last, lt_c_last, lt_back_last, lt_exp_last})
     );
     always @(posedge clk) begin
-        if (rst || DEPTH_LOG_T <= 1) log_t_c1_valid <= 1'b0;
-        else if (ce) log_t_c1_valid <= log_norm_valid;
         if (rst) log_t_valid <= 1'b0;
         else if (ce) log_t_valid <= lt_v_last;
         if (adv && lt_v_last) begin
@@ -297,8 +296,6 @@ module brdf_explog #(
     wire signed [W_L-1:0] k_sh = {1'b0, ll_k_last, {F_L{1'b0}}};
     wire [W_L-1:0] bigl_n = l_ext - k_sh;
     always @(posedge clk) begin
-        if (rst || DEPTH_LOG_L <= 1) log_l_c1_valid <= 1'b0;
-        else if (ce) log_l_c1_valid <= log_t_valid;
         if (rst) log_l_valid <= 1'b0;
         else if (ce) log_l_valid <= ll_v_last;
         if (adv && ll_v_last) begin
@@ -330,8 +327,6 @@ module brdf_explog #(
         .clk(clk), .en(adv), .din(log_l_back), .dout(mn_back_last)
     );
     always @(posedge clk) begin
-        if (rst || DEPTH_MUL_N <= 1) mul_n_c1_valid <= 1'b0;
-        else if (ce) mul_n_c1_valid <= log_l_valid;
         if (rst) mul_n_valid <= 1'b0;
         else if (ce) mul_n_valid <= mn_v_last;
         if (adv && mn_v_last) begin
@@ -412,8 +407,6 @@ module brdf_explog #(
         .y(y_n), .kill(ey_kill_last), .out(out_n)
     );
     always @(posedge clk) begin
-        if (rst || DEPTH_EXP_T <= 1) exp_t_c1_valid <= 1'b0;
-        else if (ce) exp_t_c1_valid <= mul_n_valid;
         if (rst) exp_t_valid <= 1'b0;
         else if (ce) exp_t_valid <= et_v_last;
         if (adv && et_v_last) begin
@@ -424,12 +417,51 @@ module brdf_explog #(
             exp_t_beyond <= et_beyond_last;
             exp_t_kill <= et_kill_last;
         end
-        if (rst || DEPTH_EXP_Y <= 1) exp_y_c1_valid <= 1'b0;
-        else if (ce) exp_y_c1_valid <= exp_t_valid;
         if (rst) exp_y_valid <= 1'b0;
         else if (ce) exp_y_valid <= ey_v_last;
         if (adv && ey_v_last) exp_y_out <= out_n;
     end
+
+    // ---------------------------------------------------------------- sub-stage valid bits
+    // Each loaded only in a configuration that cuts its stage (otherwise held at 0): no
+    // load that can never happen is elaborated, so line coverage counts none.
+    generate
+        if (DEPTH_LOG_T > 1) begin : g_log_t_c1
+            always @(posedge clk)
+                if (rst) log_t_c1_valid <= 1'b0;
+                else if (ce) log_t_c1_valid <= log_norm_valid;
+        end else begin : g_log_t_c1_off
+            always @(posedge clk) log_t_c1_valid <= 1'b0;
+        end
+        if (DEPTH_LOG_L > 1) begin : g_log_l_c1
+            always @(posedge clk)
+                if (rst) log_l_c1_valid <= 1'b0;
+                else if (ce) log_l_c1_valid <= log_t_valid;
+        end else begin : g_log_l_c1_off
+            always @(posedge clk) log_l_c1_valid <= 1'b0;
+        end
+        if (DEPTH_MUL_N > 1) begin : g_mul_n_c1
+            always @(posedge clk)
+                if (rst) mul_n_c1_valid <= 1'b0;
+                else if (ce) mul_n_c1_valid <= log_l_valid;
+        end else begin : g_mul_n_c1_off
+            always @(posedge clk) mul_n_c1_valid <= 1'b0;
+        end
+        if (DEPTH_EXP_T > 1) begin : g_exp_t_c1
+            always @(posedge clk)
+                if (rst) exp_t_c1_valid <= 1'b0;
+                else if (ce) exp_t_c1_valid <= mul_n_valid;
+        end else begin : g_exp_t_c1_off
+            always @(posedge clk) exp_t_c1_valid <= 1'b0;
+        end
+        if (DEPTH_EXP_Y > 1) begin : g_exp_y_c1
+            always @(posedge clk)
+                if (rst) exp_y_c1_valid <= 1'b0;
+                else if (ce) exp_y_c1_valid <= exp_t_valid;
+        end else begin : g_exp_y_c1_off
+            always @(posedge clk) exp_y_c1_valid <= 1'b0;
+        end
+    endgenerate
 
     // ---------------------------------------------------------------- ports
     assign in_ready = 1'b1;

@@ -83,6 +83,9 @@ module brdf_front #(
     reg [W_N-1:0] dot_vr_exp = {W_N{1'b0}};
 
     // The valid bits of the intermediate sub-stages (<S>_c1_valid); unused ones stay 0.
+    // Each is loaded in a generate branch of its own, elaborated only when its stage is
+    // cut: an uncut stage's branch holds it at 0, so no load that can never happen is
+    // elaborated (a line that no vector could reach in line coverage).
     reg dot_c1_valid = 1'b0;
     reg dot_ln_c1_valid = 1'b0;
     reg reflect_c1_valid = 1'b0;
@@ -107,9 +110,14 @@ module brdf_front #(
             brdf_delay #(.W(W_N), .DEPTH(DEPTH_DOT)) u_exp_d (
                 .clk(clk), .en(adv), .din(in_exp), .dout(exp_last)
             );
+            if (DEPTH_DOT > 1) begin : g_dot_c1
+                always @(posedge clk)
+                    if (rst) dot_c1_valid <= 1'b0;
+                    else if (ce) dot_c1_valid <= take;
+            end else begin : g_dot_c1_off
+                always @(posedge clk) dot_c1_valid <= 1'b0;
+            end
             always @(posedge clk) begin
-                if (rst || DEPTH_DOT <= 1) dot_c1_valid <= 1'b0;
-                else if (ce) dot_c1_valid <= take;
                 if (rst) dot_valid <= 1'b0;
                 else if (ce) dot_valid <= v_last;
                 if (adv && v_last) begin
@@ -151,9 +159,14 @@ module brdf_front #(
                       in_v_x, in_v_y, in_v_z}),
                 .dout({ln_exp_last, ln_vec_last})
             );
+            if (DEPTH_DOT_LN > 1) begin : g_dot_ln_c1
+                always @(posedge clk)
+                    if (rst) dot_ln_c1_valid <= 1'b0;
+                    else if (ce) dot_ln_c1_valid <= take;
+            end else begin : g_dot_ln_c1_off
+                always @(posedge clk) dot_ln_c1_valid <= 1'b0;
+            end
             always @(posedge clk) begin
-                if (rst || DEPTH_DOT_LN <= 1) dot_ln_c1_valid <= 1'b0;
-                else if (ce) dot_ln_c1_valid <= take;
                 if (rst) dot_ln_valid <= 1'b0;
                 else if (ce) dot_ln_valid <= ln_v_last;
                 if (adv && ln_v_last) begin
@@ -187,9 +200,14 @@ module brdf_front #(
                 .din({dot_ln_exp, behind_n, dot_ln_v_x, dot_ln_v_y, dot_ln_v_z}),
                 .dout({rf_exp_last, rf_behind_last, rf_v_vec_last})
             );
+            if (DEPTH_REFLECT > 1) begin : g_reflect_c1
+                always @(posedge clk)
+                    if (rst) reflect_c1_valid <= 1'b0;
+                    else if (ce) reflect_c1_valid <= dot_ln_valid;
+            end else begin : g_reflect_c1_off
+                always @(posedge clk) reflect_c1_valid <= 1'b0;
+            end
             always @(posedge clk) begin
-                if (rst || DEPTH_REFLECT <= 1) reflect_c1_valid <= 1'b0;
-                else if (ce) reflect_c1_valid <= dot_ln_valid;
                 if (rst) reflect_valid <= 1'b0;
                 else if (ce) reflect_valid <= rf_v_last;
                 if (adv && rf_v_last) begin
@@ -218,9 +236,14 @@ module brdf_front #(
                 .clk(clk), .en(adv), .din({reflect_exp, reflect_behind}),
                 .dout({vr_exp_last, vr_behind_last})
             );
+            if (DEPTH_DOT_VR > 1) begin : g_dot_vr_c1
+                always @(posedge clk)
+                    if (rst) dot_vr_c1_valid <= 1'b0;
+                    else if (ce) dot_vr_c1_valid <= reflect_valid;
+            end else begin : g_dot_vr_c1_off
+                always @(posedge clk) dot_vr_c1_valid <= 1'b0;
+            end
             always @(posedge clk) begin
-                if (rst || DEPTH_DOT_VR <= 1) dot_vr_c1_valid <= 1'b0;
-                else if (ce) dot_vr_c1_valid <= reflect_valid;
                 if (rst) dot_vr_valid <= 1'b0;
                 else if (ce) dot_vr_valid <= vr_v_last;
                 if (adv && vr_v_last) begin

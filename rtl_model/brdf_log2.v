@@ -42,11 +42,15 @@ module brdf_log2 #(
     wire [MW-1:0] c0 = back ? {{(MW - 1){1'b0}}, 1'b1}
                             : (above ? {1'b1, {(MW - 1){1'b0}}} : d[MW-1:0]);
 
-    // The normaliser, steps 16, 8, 4, 2, 1 (those up to F_D); the loop unrolls.
+    // The normaliser, steps 16, 8, 4, 2, 1 (those up to F_D); the loop unrolls. Each step
+    // is a select, not an `if`: Verilator 5.006 counts the `if` branch of such a loop with
+    // its condition evaluated after the loop (on the normalised m, never taken), so line
+    // coverage listed a step every sample takes as never reached.
     function automatic [W_K+MW-1:0] normalise(input [MW-1:0] v);
         reg [MW-1:0] mm;
         reg [W_K-1:0] kk;
         reg [W_K-1:0] one_k;
+        reg sh;
         integer j;
         begin
             mm = v;
@@ -55,10 +59,9 @@ module brdf_log2 #(
             for (j = 4; j >= 0; j = j - 1) begin
                 // m < 2^(F_D + 1 - s), s = 2^j: its top s bits are zero, so m << s loses
                 // nothing.
-                if ((1 << j) <= F_D && (mm >> (MW - (1 << j))) == {MW{1'b0}}) begin
-                    mm = mm << (1 << j);
-                    kk = kk + (one_k << j);
-                end
+                sh = (1 << j) <= F_D && (mm >> (MW - (1 << j))) == {MW{1'b0}};
+                mm = sh ? mm << (1 << j) : mm;
+                kk = sh ? kk + (one_k << j) : kk;
             end
             normalise = {kk, mm};
         end

@@ -182,7 +182,9 @@ module brdf_unit #(
 
     /* verilator lint_off UNUSEDSIGNAL */
     // The valid bits of the intermediate sub-stages (SPEC section 11): <S>_c<k>_valid, k from
-    // the stage's input. Those a configuration does not use stay 0 (a constant register).
+    // the stage's input. Those a configuration does not use stay 0 (a constant register,
+    // held by a generate branch of its own: the load branch is elaborated only when the
+    // stage is cut, so line coverage counts no load that can never happen).
     localparam integer AR_CV = (DEPTH_ANGLE_ROOT > 1) ? DEPTH_ANGLE_ROOT - 1 : 1;
     reg [AR_CV:1] angle_root_c_valid = {AR_CV{1'b0}};
     reg angle_x_c1_valid = 1'b0;
@@ -254,10 +256,12 @@ module brdf_unit #(
                 always @(posedge clk)
                     if (rst) angle_root_c_valid <= {AR_CV{1'b0}};
                     else if (ce) angle_root_c_valid <= {angle_root_c_valid[AR_CV-1:1], fe_valid};
-            end else begin : g_ar_one
+            end else if (DEPTH_ANGLE_ROOT == 2) begin : g_ar_one
                 always @(posedge clk)
-                    if (rst || DEPTH_ANGLE_ROOT <= 1) angle_root_c_valid <= 1'b0;
+                    if (rst) angle_root_c_valid <= 1'b0;
                     else if (ce) angle_root_c_valid <= fe_valid;
+            end else begin : g_ar_off
+                always @(posedge clk) angle_root_c_valid <= 1'b0;
             end
             always @(posedge clk) begin
                 if (rst) angle_root_valid <= 1'b0;
@@ -286,9 +290,14 @@ module brdf_unit #(
                 .clk(clk), .en(adv), .din({angle_root_back, angle_root_exp}),
                 .dout({ax_back_last, ax_exp_last})
             );
+            if (DEPTH_ANGLE_X > 1) begin : g_ax_c1
+                always @(posedge clk)
+                    if (rst) angle_x_c1_valid <= 1'b0;
+                    else if (ce) angle_x_c1_valid <= angle_root_valid;
+            end else begin : g_ax_c1_off
+                always @(posedge clk) angle_x_c1_valid <= 1'b0;
+            end
             always @(posedge clk) begin
-                if (rst || DEPTH_ANGLE_X <= 1) angle_x_c1_valid <= 1'b0;
-                else if (ce) angle_x_c1_valid <= angle_root_valid;
                 if (rst) angle_x_valid <= 1'b0;
                 else if (ce) angle_x_valid <= ax_v_last;
                 if (adv && ax_v_last) begin
@@ -420,11 +429,32 @@ module brdf_unit #(
                    : (DEPTH_HORNER1 > 1) ? horner1_c1_valid : ag_valid;
     wire h2_v_last = (DEPTH_HORNER2 > 1) ? horner2_c1_valid : horner1_valid;
 
+    // The sub-stage valid bits, each loaded only in a configuration that cuts its stage
+    // there (otherwise held at 0: no load that can never happen is elaborated).
+    generate
+        if (DEPTH_HORNER1 > 1) begin : g_h1_c1
+            always @(posedge clk)
+                if (rst) horner1_c1_valid <= 1'b0;
+                else if (ce) horner1_c1_valid <= ag_valid;
+        end else begin : g_h1_c1_off
+            always @(posedge clk) horner1_c1_valid <= 1'b0;
+        end
+        if (DEPTH_HORNER1 > 2) begin : g_h1_c2
+            always @(posedge clk)
+                if (rst) horner1_c2_valid <= 1'b0;
+                else if (ce) horner1_c2_valid <= horner1_c1_valid;
+        end else begin : g_h1_c2_off
+            always @(posedge clk) horner1_c2_valid <= 1'b0;
+        end
+        if (DEPTH_HORNER2 > 1) begin : g_h2_c1
+            always @(posedge clk)
+                if (rst) horner2_c1_valid <= 1'b0;
+                else if (ce) horner2_c1_valid <= horner1_valid;
+        end else begin : g_h2_c1_off
+            always @(posedge clk) horner2_c1_valid <= 1'b0;
+        end
+    endgenerate
     always @(posedge clk) begin
-        if (rst || DEPTH_HORNER1 <= 1) horner1_c1_valid <= 1'b0;
-        else if (ce) horner1_c1_valid <= ag_valid;
-        if (rst || DEPTH_HORNER1 <= 2) horner1_c2_valid <= 1'b0;
-        else if (ce) horner1_c2_valid <= horner1_c1_valid;
         if (rst) horner1_valid <= 1'b0;
         else if (ce) horner1_valid <= h1_v_last;
         if (adv && h1_v_last) begin
@@ -434,8 +464,6 @@ module brdf_unit #(
             horner1_back <= h1_back_last;
             horner1_c <= c_n;
         end
-        if (rst || DEPTH_HORNER2 <= 1) horner2_c1_valid <= 1'b0;
-        else if (ce) horner2_c1_valid <= horner1_valid;
         if (rst) horner2_valid <= 1'b0;
         else if (ce) horner2_valid <= h2_v_last;
         if (adv && h2_v_last) horner2_out <= out_n;

@@ -174,7 +174,14 @@ fn coverage_of_the_default_set() {
         c["lines_hit"].as_u64().unwrap(),
         c["line_points"].as_u64().unwrap(),
     );
-    assert!(hit > 0 && hit <= points);
+    // Every line point is reached: the RTL elaborates no branch that the configuration
+    // cannot take (the loads of uncut sub-stages' valid bits, the distance form's functions
+    // in a product-form unit sit in generate branches of their own).
+    let missed: Vec<&serde_json::Value> = modules
+        .iter()
+        .flat_map(|m| m["missed_lines"].as_array().unwrap())
+        .collect();
+    assert!(hit > 0 && hit == points, "{hit} of {points}: {missed:?}");
     let untoggled: Vec<&str> = modules
         .iter()
         .flat_map(|m| m["untoggled"].as_array().unwrap())
