@@ -133,6 +133,15 @@ impl Cost {
         self
     }
 
+    /// `self` with no DSP alternative: logic Yosys does not see as a `$mul` (a product
+    /// written out as its partial products, as the distance form's squares are), which
+    /// `synth_ice40 -dsp` and `synth_ecp5` leave in LUTs.
+    pub fn in_luts_only(mut self) -> Cost {
+        self.dsp16 = DspAlt::ZERO;
+        self.dsp18 = DspAlt::ZERO;
+        self
+    }
+
     /// Rounded to whole cells (for display).
     pub fn rounded(&self) -> Cost {
         Cost {

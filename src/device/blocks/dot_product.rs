@@ -171,7 +171,11 @@ fn distance_squares(vin: Format) -> cost::Block {
     );
     let share = (w + 1) as f64 / (2 * w) as f64;
     cost::Block {
-        cost: (diff.cost + abs.cost) * 3.0 + m.cost * (3.0 * 1.12 * share),
+        // Written out as partial products, not a `$mul`: Yosys maps the squares to LUTs on
+        // every part, DSPs or not (the UP5K's 6 SB_MAC16 of a distance-form unit are all
+        // outside the dot product; costing two as DSPs took their trees off the path, which
+        // put the stage at 25.3 MHz where it placed at 13.1).
+        cost: ((diff.cost + abs.cost) * 3.0 + m.cost * (3.0 * 1.12 * share)).in_luts_only(),
         delay_ns: diff.delay_ns + abs.delay_ns + m.delay_ns,
     }
 }
@@ -210,5 +214,31 @@ mod tests {
         // 3 (2 - 2^-6)^2 = 11.64...: the low bits of sQ1.6 are those of 11.64 - 12 = -0.36
         assert_eq!(ev, 1);
         assert!(v < 0);
+    }
+
+    #[test]
+    fn the_distance_forms_squares_take_no_dsp() {
+        // On the UP5K the product form's products go to SB_MAC16 (and off the path); the
+        // distance form's squares are partial products Yosys leaves in LUTs, so its cells
+        // and its path are the HX8K's.
+        use crate::cost::Part;
+        let vin = Format::signed(1, 15);
+        let d = Format::signed(1, 19);
+        let unit = |form| {
+            DotProduct::with_form(vin, d, Rounding::Trunc, Overflow::Saturate, form)
+                .cost()
+                .block()
+        };
+        let product = unit(DotForm::Product);
+        assert!(Part::Up5k.cells(&product.cost).dsp > 0);
+        assert!(Part::Up5k.path_ns(&product) < product.delay_ns);
+        let distance = unit(DotForm::Distance);
+        assert_eq!(Part::Up5k.cells(&distance.cost).dsp, 0);
+        assert_eq!(Part::Ecp5.cells(&distance.cost).dsp, 0);
+        assert_eq!(
+            Part::Up5k.cells(&distance.cost).lut4,
+            Part::Hx8k.cells(&distance.cost).lut4
+        );
+        assert_eq!(Part::Up5k.path_ns(&distance), distance.delay_ns);
     }
 }
