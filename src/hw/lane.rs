@@ -120,6 +120,12 @@ pub trait Lane:
     /// from `sqrt(v)` to the next integer `k` is at least `1/(2k) > 2^-27`, more than half an
     /// ulp of a value below `2^26`), so truncating it is the integer square root.
     fn isqrt(self) -> Self;
+    /// `floor(log2(v))` of `1 <= v < 2^52`: the position of the leading one (a normaliser's
+    /// leading-zero count, `63 - lzcnt`).
+    ///
+    /// The vector lanes read it from the exponent of `v` as an f64, exact below `2^53` (no
+    /// rounding can carry into the next power of two).
+    fn floor_log2(self) -> Self;
     /// `1` where `m`, else `0`.
     #[inline(always)]
     fn ones(m: Self::Mask) -> Self {
@@ -189,6 +195,11 @@ impl Lane for i64 {
     fn isqrt(self) -> i64 {
         debug_assert!((0..1 << 52).contains(&self));
         (self as f64).sqrt() as i64
+    }
+    #[inline(always)]
+    fn floor_log2(self) -> i64 {
+        debug_assert!((1..1 << 52).contains(&self));
+        63 - self.leading_zeros() as i64
     }
 }
 
@@ -375,6 +386,10 @@ impl Lane for Wide {
     #[inline(always)]
     fn isqrt(self) -> Wide {
         Wide(lanes::<i64>(|i| (self.0[i] as f64).sqrt() as i64))
+    }
+    #[inline(always)]
+    fn floor_log2(self) -> Wide {
+        Wide(lanes::<i64>(|i| self.0[i].floor_log2()))
     }
 }
 

@@ -38,6 +38,8 @@ pub struct Log2Unit {
     fl: u32,
     /// The normaliser's shifts, largest first (powers of two up to `fd`, then zeros).
     steps: [u32; 5],
+    /// The shifts add up to at least `fd` (`fd < 32`), so that they normalise every `c`.
+    whole: bool,
     pub table: SegTable,
 }
 
@@ -97,6 +99,7 @@ impl Log2Unit {
             fr,
             fl,
             steps,
+            whole: steps.iter().sum::<u32>() >= fd,
             table,
         })
     }
@@ -116,10 +119,21 @@ impl Log2Unit {
         // sees a value it handles like any other.
         let mut m = d.vmax(L::splat(1)).vmin(one);
         let mut k = L::splat(0);
-        for &s in &self.steps {
-            let small = m.lt(L::splat(1i64 << (self.fd + 1 - s)));
-            m = L::select(small, m << s, m);
-            k = k + L::select(small, L::splat(s as i64), L::splat(0));
+        if self.whole {
+            // The shifter's steps, taken largest first where `m` is still below `2^fd` by
+            // at least the step, are the binary digits of `m`'s deficit `fd - floor(log2 m)`
+            // (at most `fd`, which they cover): together one shift by that count, the
+            // leading-zero count of the RTL's shifter computed at once (`Lane::floor_log2`:
+            // in vector lanes three instructions where the steps took fifteen and a chain
+            // of five compares). `tests::one_shift_is_the_shifter` holds it to the steps.
+            k = L::splat(self.fd as i64) - m.floor_log2();
+            m = m.shlv(k);
+        } else {
+            for &s in &self.steps {
+                let small = m.lt(L::splat(1i64 << (self.fd + 1 - s)));
+                m = L::select(small, m << s, m);
+                k = k + L::select(small, L::splat(s as i64), L::splat(0));
+            }
         }
         let seg_mask = (1i64 << self.table.layout.seg_bits) - 1;
         let idx = (m >> self.fr) & L::splat(seg_mask);
@@ -184,6 +198,42 @@ impl Log2Unit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The normaliser as one shift by the leading-zero count equals the RTL's shifter, step
+    /// by step, on every `c` code of every `fd` up to 20 (and both ends of wider ones).
+    #[test]
+    fn one_shift_is_the_shifter() {
+        let base = Log2Unit::new(14, 4, 16, Rounding::HalfUp, Overflow::Saturate).unwrap();
+        for fd in 1..=31 {
+            // The normaliser alone at this `fd` (the table's widths do not enter it).
+            let mut u = base.clone();
+            u.fd = fd;
+            u.one = 1 << fd;
+            u.fr = fd.min(u.fr);
+            u.steps = [16, 8, 4, 2, 1].map(|s| if s <= fd { s } else { 0 });
+            u.steps.sort_unstable_by(|a, b| b.cmp(a));
+            u.whole = u.steps.iter().sum::<u32>() >= fd;
+            assert!(u.whole, "fd {fd}: the steps cover it");
+            let codes: Vec<i64> = if fd <= 20 {
+                (-3..=(1i64 << fd) + 3).collect()
+            } else {
+                (1..64)
+                    .chain((1i64 << fd) - 64..=(1i64 << fd) + 3)
+                    .collect()
+            };
+            for d in codes {
+                let got = u.norm(d);
+                u.whole = false;
+                let want = u.norm(d);
+                u.whole = true;
+                assert_eq!(
+                    (got.k, got.r, got.idx),
+                    (want.k, want.r, want.idx),
+                    "fd {fd} d {d}"
+                );
+            }
+        }
+    }
 
     /// Against the f64 logarithm on every d code of a small format, and non-decreasing.
     #[test]

@@ -393,6 +393,22 @@ impl<const N: bool> Lane for V<N> {
             _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(r, two52)), magic)
         }))
     }
+    /// The biased exponent of `v` as an f64 less the bias: `v` made an f64 through the bits
+    /// of `2^52` (`isqrt`'s conversion, exact below `2^52`).
+    #[inline(always)]
+    fn floor_log2(self) -> V<N> {
+        V::<N>(each!(self.0, |x| {
+            let magic = _mm256_set1_epi64x(TWO52_BITS);
+            let f = _mm256_sub_pd(
+                _mm256_castsi256_pd(_mm256_or_si256(x, magic)),
+                _mm256_castsi256_pd(magic),
+            );
+            _mm256_sub_epi64(
+                _mm256_srli_epi64::<52>(_mm256_castpd_si256(f)),
+                _mm256_set1_epi64x(1023),
+            )
+        }))
+    }
     #[inline(always)]
     fn ones(m: M) -> V<N> {
         V::<N>(each!(m.0, |x| _mm256_srli_epi64::<63>(x)))

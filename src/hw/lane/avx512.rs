@@ -340,6 +340,14 @@ impl<const N: bool> Lane for V<N> {
         // The f64 route of `Lane::isqrt`, exact below 2^52.
         V::<N>(unsafe { _mm512_cvttpd_epi64(_mm512_sqrt_pd(_mm512_cvtepi64_pd(self.0))) })
     }
+    /// The biased exponent of `v` as an f64 (`vcvtqq2pd`, exact below `2^53`), less the bias.
+    #[inline(always)]
+    fn floor_log2(self) -> V<N> {
+        V::<N>(unsafe {
+            let bits = _mm512_castpd_si512(_mm512_cvtepi64_pd(self.0));
+            _mm512_sub_epi64(_mm512_srli_epi64::<52>(bits), _mm512_set1_epi64(1023))
+        })
+    }
     #[inline(always)]
     fn ones(m: M) -> V<N> {
         V::<N>(unsafe { _mm512_maskz_set1_epi64(m.0, 1) })

@@ -121,6 +121,10 @@ impl<L: Lane> Lane for Two<L> {
         Two(self.0.isqrt(), self.1.isqrt())
     }
     #[inline(always)]
+    fn floor_log2(self) -> Two<L> {
+        Two(self.0.floor_log2(), self.1.floor_log2())
+    }
+    #[inline(always)]
     fn ones(m: Two<L::Mask>) -> Two<L> {
         Two(L::ones(m.0), L::ones(m.1))
     }
@@ -132,7 +136,8 @@ mod tests {
     use crate::hw::lane::{Batch, LANES, Wide};
 
     /// Every operation of `Two<L>` against `i64`, lane by lane on both halves, on edge
-    /// values (both ends of `i64`, `i32`'s, zero, small shifts), and the table reads
+    /// values (both ends of `i64`, `i32`'s, zero, small shifts; `floor_log2` about powers
+    /// of two up to `2^52`), and the table reads
     /// (`gather` through `gather2`) on every length about the permutes' edges and a ROM's.
     #[inline(always)]
     fn check<L: Batch>() {
@@ -207,6 +212,33 @@ mod tests {
         let roots = two(&edge.map(|x| x & ((1 << 52) - 1))).isqrt();
         for (k, g) in lanes(roots).into_iter().enumerate() {
             assert_eq!(g as u64, ((edge[k] & ((1 << 52) - 1)) as u64).isqrt());
+        }
+        // floor_log2 on 1..2^52: powers of two, one either side of them, both ends.
+        let logs: [i64; 2 * LANES] = [
+            1,
+            2,
+            3,
+            4,
+            7,
+            8,
+            12345,
+            (1 << 22) - 1,
+            1 << 22,
+            (1 << 31) - 1,
+            1 << 31,
+            (1 << 31) + 1,
+            (1 << 51) - 1,
+            1 << 51,
+            (1 << 52) - 1,
+            5,
+        ];
+        for (k, g) in lanes(two(&logs).floor_log2()).into_iter().enumerate() {
+            assert_eq!(
+                g,
+                63 - logs[k].leading_zeros() as i64,
+                "floor_log2 {}",
+                logs[k]
+            );
         }
         for len in (1..=40).chain([64, 65, 1002]) {
             let table: Vec<i64> = (0..len as i64).map(|k| k * -7919 + (k << 40)).collect();
