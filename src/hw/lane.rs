@@ -485,6 +485,31 @@ mod tests {
     }
 }
 
+/// The count operand of the vector lanes' shifts of every lane by one count (`vpsllq`,
+/// `vpsrlq`, `vpsraq` with an xmm count).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn shift_count(s: u32) -> std::arch::x86_64::__m128i {
+    // SAFETY: SSE2, part of x86_64.
+    unsafe { std::arch::x86_64::_mm_set_epi64x(0, s as i64) }
+}
+
+/// `impl $tr for V<N>` of a vector lane type (`avx512`, `avx2`): the operator `$f` as `$e`
+/// over the two operands' registers `$a`, `$b`.
+#[cfg(target_arch = "x86_64")]
+macro_rules! vector_op {
+    ($tr:ident, $f:ident, |$a:ident, $b:ident| $e:expr) => {
+        impl<const N: bool> $tr for V<N> {
+            type Output = V<N>;
+            #[inline(always)]
+            fn $f(self, o: V<N>) -> V<N> {
+                let ($a, $b) = (self.0, o.0);
+                V::<N>($e)
+            }
+        }
+    };
+}
+
 /// [`LANES`] samples in one AVX-512 register: the lane type of the batch path on CPUs with
 /// AVX-512 F, DQ, VL and BW. The block code is the same; only the instructions differ.
 ///

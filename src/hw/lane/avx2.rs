@@ -2,7 +2,7 @@
 //! AVX2 lacks, built from the ones it has (formulas on the `pub mod avx2` declaration in
 //! `lane.rs`); apart from it because the intrinsics are a file of their own.
 
-use super::{Batch, LANES, Lane, Mask};
+use super::{Batch, LANES, Lane, Mask, shift_count};
 use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
 
@@ -134,21 +134,9 @@ impl<const N: bool> Batch for V<N> {
     }
 }
 
-#[inline(always)]
-fn count(s: u32) -> __m128i {
-    // SAFETY: SSE2, part of x86_64.
-    unsafe { _mm_set_epi64x(0, s as i64) }
-}
-
 macro_rules! op {
     ($tr:ident, $f:ident, $intr:ident) => {
-        impl<const N: bool> $tr for V<N> {
-            type Output = V<N>;
-            #[inline(always)]
-            fn $f(self, o: V<N>) -> V<N> {
-                V::<N>(both!(self.0, o.0, |x, y| $intr(x, y)))
-            }
-        }
+        vector_op!($tr, $f, |a, b| both!(a, b, |x, y| $intr(x, y)));
     };
 }
 op!(Add, add, _mm256_add_epi64);
@@ -182,7 +170,7 @@ impl<const N: bool> Shl<u32> for V<N> {
     type Output = V<N>;
     #[inline(always)]
     fn shl(self, s: u32) -> V<N> {
-        let c = count(s);
+        let c = shift_count(s);
         V::<N>(each!(self.0, |x| _mm256_sll_epi64(x, c)))
     }
 }
@@ -303,7 +291,7 @@ impl<const N: bool> Lane for V<N> {
     }
     #[inline(always)]
     fn shr_logical(self, s: u32) -> V<N> {
-        let c = count(s);
+        let c = shift_count(s);
         V::<N>(each!(self.0, |x| _mm256_srl_epi64(x, c)))
     }
     /// `(x + c + 2^63) >>logical s - 2^(63-s)`: `x + c` in the unsigned order (its sign bit
@@ -312,7 +300,7 @@ impl<const N: bool> Lane for V<N> {
     #[inline(always)]
     fn add_shr(self, c: i64, s: u32) -> V<N> {
         debug_assert!(s < 64, "a shift of an i64 by {s}");
-        let sh = count(s);
+        let sh = shift_count(s);
         let (add, bias) = (c.wrapping_add(i64::MIN), ((1u64 << 63) >> s) as i64);
         V::<N>(each!(self.0, |x| _mm256_sub_epi64(
             _mm256_srl_epi64(_mm256_add_epi64(x, _mm256_set1_epi64x(add)), sh),

@@ -2,7 +2,7 @@
 //! byte). The contract and the reason are on the `pub mod avx512` declaration in `lane.rs`;
 //! apart from it because the intrinsics are a file of their own.
 
-use super::{Batch, LANES, Lane, Mask};
+use super::{Batch, LANES, Lane, Mask, shift_count};
 use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
 
@@ -84,23 +84,11 @@ impl<const N: bool> PartialEq for V<N> {
 }
 impl<const N: bool> Eq for V<N> {}
 
-#[inline(always)]
-fn count(s: u32) -> __m128i {
-    // SAFETY: SSE2, part of x86_64.
-    unsafe { _mm_set_epi64x(0, s as i64) }
-}
-
 // SAFETY (every `unsafe` below): the intrinsics need AVX-512 F/DQ/VL/BW, which the
 // module's contract guarantees wherever a `V` exists.
 macro_rules! op {
     ($tr:ident, $f:ident, $intr:ident) => {
-        impl<const N: bool> $tr for V<N> {
-            type Output = V<N>;
-            #[inline(always)]
-            fn $f(self, o: V<N>) -> V<N> {
-                V::<N>(unsafe { $intr(self.0, o.0) })
-            }
-        }
+        vector_op!($tr, $f, |a, b| unsafe { $intr(a, b) });
     };
 }
 op!(Add, add, _mm512_add_epi64);
@@ -128,7 +116,7 @@ impl<const N: bool> Shl<u32> for V<N> {
     type Output = V<N>;
     #[inline(always)]
     fn shl(self, s: u32) -> V<N> {
-        V::<N>(unsafe { _mm512_sll_epi64(self.0, count(s)) })
+        V::<N>(unsafe { _mm512_sll_epi64(self.0, shift_count(s)) })
     }
 }
 
@@ -136,7 +124,7 @@ impl<const N: bool> Shr<u32> for V<N> {
     type Output = V<N>;
     #[inline(always)]
     fn shr(self, s: u32) -> V<N> {
-        V::<N>(unsafe { _mm512_sra_epi64(self.0, count(s)) })
+        V::<N>(unsafe { _mm512_sra_epi64(self.0, shift_count(s)) })
     }
 }
 
@@ -290,7 +278,7 @@ impl<const N: bool> Lane for V<N> {
     }
     #[inline(always)]
     fn shr_logical(self, s: u32) -> V<N> {
-        V::<N>(unsafe { _mm512_srl_epi64(self.0, count(s)) })
+        V::<N>(unsafe { _mm512_srl_epi64(self.0, shift_count(s)) })
     }
     /// A table of up to 32 words (the explog unit's segment tables) is read from registers
     /// by two-source permutes, `vpermt2q` (16 words in two registers, picked by the index's
