@@ -27,6 +27,11 @@ pub struct CosimArgs {
     /// unit, the lines never reached and the bits that never toggled both ways.
     #[arg(long, conflicts_with = "vcd")]
     pub coverage: bool,
+    /// With --coverage: also run the range walk (src/rtl/ranges.rs: the RTL over every d
+    /// code and every key x in_exp pair, minutes) and count the bits it never moves as
+    /// constant.
+    #[arg(long, requires = "coverage")]
+    pub ranges: bool,
     /// With --coverage: print the report as JSON.
     #[arg(long, requires = "coverage")]
     pub json: bool,
@@ -64,7 +69,12 @@ pub fn run(a: CosimArgs) -> Result<()> {
             bail!("--coverage runs in Verilator (Icarus has no coverage): leave out --sim icarus");
         }
         let mut c = chebrdf::rtl::coverage::run(&a.rtl_dir(), &a.dir)?;
-        let constant = chebrdf::rtl::mutate::constant_bits(&a.rtl_dir(), &a.dir)?;
+        let mut constant = chebrdf::rtl::mutate::constant_bits(&a.rtl_dir(), &a.dir)?;
+        if a.ranges {
+            let w = chebrdf::rtl::ranges::walk(&a.rtl_dir(), &a.dir, Default::default())?;
+            constant.extend(chebrdf::rtl::ranges::names(&w));
+            c.range_walk = Some(w.figures);
+        }
         chebrdf::rtl::coverage::with_constants(&mut c, &constant);
         if a.json {
             println!("{}", serde_json::to_string_pretty(&c)?);

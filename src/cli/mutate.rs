@@ -45,6 +45,11 @@ pub struct MutateArgs {
     /// Induction depth of each proof, in cycles.
     #[arg(long, default_value_t = 12)]
     pub prove_steps: usize,
+    /// Run the range walk (as `cosim --coverage --ranges`: the RTL over every d code and
+    /// every key x in_exp pair, minutes) and prove each survivor left open again with the
+    /// bits it shows 0 set on the original module's side.
+    #[arg(long)]
+    pub ranges: bool,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
@@ -65,6 +70,7 @@ pub fn run(a: MutateArgs) -> Result<()> {
     opts.prove_timeout = Duration::from_secs(a.prove_timeout);
     opts.prove_steps = a.prove_steps;
     opts.prove_unit = Duration::from_secs(a.prove_unit);
+    opts.ranges = a.ranges;
     opts.progress = std::io::stderr().is_terminal();
     let report = mutate::run(&a.dir, &opts)?;
     if a.json {

@@ -78,6 +78,25 @@ pub struct Coverage {
     /// between the two tools (the proof or the names wrong), listed rather than hidden;
     /// empty when they agree.
     pub constant_but_toggled: Vec<String>,
+    /// The range walk's figures (`--ranges`), whose constant bits are among `constant`.
+    pub range_walk: Option<WalkFigures>,
+}
+
+/// The figures of a range walk (`rtl::ranges`, which fills them in), as the report gives them.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct WalkFigures {
+    /// Samples of walk A (every `d` code), the distinct keys it found, the `in_exp` codes,
+    /// walk B's samples, and in all (with the replayed first one).
+    pub d_codes: u64,
+    pub keys: u64,
+    pub exp_codes: u64,
+    pub walk_b: u64,
+    pub samples: u64,
+    /// Toggle bits of the unit the walk saw, and of those the ones it never moved
+    /// (counted at most once) within its claim: constant for every token.
+    pub toggle_bits: usize,
+    pub constant_bits: usize,
+    pub seconds: f64,
 }
 
 impl Coverage {
@@ -228,6 +247,7 @@ pub fn run(rtl: &Path, vectors: &Path) -> Result<Coverage, CosimError> {
         toggled: sum(|m| m.toggled),
         constant_bits: 0,
         constant_but_toggled: Vec::new(),
+        range_walk: None,
         modules,
     })
 }
@@ -283,6 +303,12 @@ pub fn table(c: &Coverage) -> String {
             c.toggled,
             c.toggle_bits - c.constant_bits,
             100.0 * c.reachable_toggle_fraction()
+        );
+    }
+    if let Some(w) = &c.range_walk {
+        s += &format!(
+            "range walk: {} samples ({} d codes; {} keys, {} in walk B), {} bits never moved: constant for every input ({:.0} s)\n\n",
+            w.samples, w.d_codes, w.keys, w.walk_b, w.constant_bits, w.seconds
         );
     }
     if !c.constant_but_toggled.is_empty() {

@@ -8,5 +8,6 @@ pub mod cosim;
 pub mod coverage;
 pub mod export;
 pub mod mutate;
+pub mod ranges;
 pub mod regression;
 pub mod synth;

@@ -27,6 +27,7 @@
 //! undecided, listed with why. `report` has the figures, the table and the JSON.
 
 mod bank;
+pub mod ranges;
 mod report;
 mod yosys;
 
@@ -104,6 +105,10 @@ pub struct Options {
     /// Build each mutant's own netlist for each run (the way before the bank: slower, kept
     /// to check the bank against).
     pub per_mutant: bool,
+    /// Run the range walk (`rtl::ranges`) and prove each survivor that its module's plain
+    /// proof leaves open again, with the bits the walk shows 0 set on the original's side
+    /// (`ranges`): equivalent wherever the unit can drive the module.
+    pub ranges: bool,
 }
 
 impl Options {
@@ -121,6 +126,7 @@ impl Options {
             per_mutant: false,
             prove: true,
             prove_unit: Duration::ZERO,
+            ranges: false,
         }
     }
 }
@@ -230,9 +236,9 @@ struct Settled {
 /// inside the whole unit (if made).
 fn settle(
     k: usize,
-    proof: &Proof,
-    secs: f64,
+    (proof, secs): (&Proof, f64),
     hit: Option<(String, u64)>,
+    ranged: Option<(usize, f64)>,
     unit: Option<(UnitProof, f64)>,
     opts: &Options,
 ) -> Settled {
@@ -252,6 +258,14 @@ fn settle(
     };
     if *proof == Proof::Equivalent {
         out.class = Class::Equivalent;
+        return out;
+    }
+    if let Some((facts, s)) = ranged {
+        out.secs += s;
+        out.class = Class::Equivalent;
+        out.why = format!(
+            "{module_why}; proven equivalent for every input the unit can give it: the miter holds wherever the {facts} bits of the module that the range walk shows 0 for every input (rtl::ranges) are 0 (sat -tempinduct with them set on the original)"
+        );
         return out;
     }
     if out.hit.is_some() {
@@ -396,18 +410,53 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
     let proofs: Vec<(usize, Proof, f64)> = survivors
         .par_iter()
         .map(|&k| -> Result<_> {
-            let (proof, secs) =
-                yosys::prove(&e, k, &mutations[k], opts.prove_steps, opts.prove_timeout)?;
+            let steps = (opts.prove_steps, opts.prove_timeout);
+            let (proof, secs) = yosys::prove(&e, k, &mutations[k], steps, "")?;
             bar.inc(1);
             Ok((k, proof, secs))
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
-    let open: Vec<usize> = proofs
+    let mut open: Vec<usize> = proofs
         .iter()
         .filter(|(_, p, _)| *p != Proof::Equivalent)
         .map(|(k, _, _)| *k)
         .collect();
+    // The range facts for those the plain proof leaves open.
+    let mut ranged: Vec<Option<(usize, f64)>> = vec![None; mutations.len()];
+    if opts.ranges && !open.is_empty() {
+        let walk = crate::rtl::ranges::walk(&rtl, &vectors, Default::default())?;
+        let zero: std::collections::BTreeSet<String> = walk
+            .constant
+            .iter()
+            .filter(|(_, one)| !**one)
+            .map(|(n, _)| n.clone())
+            .collect();
+        let il_path = e.work.join("design.il");
+        let il = std::fs::read_to_string(&il_path).map_err(io(&il_path))?;
+        let h = ranges::Hierarchy::parse(&il, e.top);
+        let bar = crate::io::progress::bar(opts.progress, open.len() as u64, "ranges", false);
+        let got = open
+            .par_iter()
+            .map(|&k| -> Result<_> {
+                let facts = h.facts(&mutations[k].module, &zero);
+                let mut out = None;
+                if !facts.is_empty() {
+                    let sets = ranges::set_options(&facts);
+                    let steps = (opts.prove_steps, opts.prove_timeout);
+                    let (p, secs) = yosys::prove(&e, k, &mutations[k], steps, &sets)?;
+                    out = (p == Proof::Equivalent).then_some((facts.len(), secs));
+                }
+                bar.inc(1);
+                Ok((k, out))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        bar.finish_and_clear();
+        for (k, r) in got {
+            ranged[k] = r;
+        }
+        open.retain(|&k| ranged[k].is_none());
+    }
     // Each further set's bench is built only if a survivor is left for it.
     let mut hits: Vec<Option<(String, u64)>> = vec![None; mutations.len()];
     for set in &expose {
@@ -450,9 +499,10 @@ pub fn run(vectors: &Path, opts: &Options) -> Result<Report> {
     for (k, p, secs) in units {
         unit[k] = Some((p, secs));
     }
-    let settled = proofs
-        .into_iter()
-        .map(|(k, proof, secs)| settle(k, &proof, secs, hits[k].take(), unit[k].take(), opts));
+    let settled = proofs.into_iter().map(|(k, proof, secs)| {
+        let (hit, u) = (hits[k].take(), unit[k].take());
+        settle(k, (&proof, secs), hit, ranged[k], u, opts)
+    });
     for st in settled {
         let r = &mut results[st.k];
         r.class = st.class;

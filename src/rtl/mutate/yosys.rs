@@ -356,32 +356,43 @@ pub enum Proof {
 
 /// Proves `m`'s module equivalent to the original (a miter of the two, flattened, `sat
 /// -tempinduct` from power-up with all registers zero), within `timeout`.
+/// `sets` are further `sat` options (`-set gold.WIRE[..] V`: constraints on the original's
+/// wires, kept through the optimisation; `mutate::ranges`), empty for the plain proof.
 pub fn prove(
     e: &Elaborated,
     k: usize,
     m: &Mutation,
-    steps: usize,
-    timeout: Duration,
+    (steps, timeout): (usize, Duration),
+    sets: &str,
 ) -> Result<(Proof, f64)> {
     let start = Instant::now();
     let secs = timeout.as_secs().max(1);
+    let keep = match sets.is_empty() {
+        true => "",
+        false => "setattr -set keep 1 chebrdf_gold/w:*\n",
+    };
     let script = format!(
         "read_rtlil design.il\n\
          design -save original\n\
          {cmd}\n\
          rename {module} chebrdf_mutant\n\
          design -copy-from original -as chebrdf_gold {module}\n\
+         {keep}\
          miter -equiv -flatten -make_assert -ignore_gold_x chebrdf_gold chebrdf_mutant chebrdf_miter\n\
          hierarchy -top chebrdf_miter\n\
          memory_map\n\
          opt -fast\n\
-         sat -prove-asserts -set-init-zero -tempinduct -seq 1 -maxsteps {steps} -timeout {secs} chebrdf_miter\n",
+         sat -prove-asserts -set-init-zero -tempinduct -seq 1 -maxsteps {steps} -timeout {secs}{sets} chebrdf_miter\n",
         cmd = m.command,
         module = m.module,
     );
     // Killed at the time limit or out of memory: no proof.
     let limit = timeout + Duration::from_secs(30);
-    let (_, log) = yosys_limited(&e.work, &script, &format!("prove_{k:04}"), Some(limit))?;
+    let name = match sets.is_empty() {
+        true => format!("prove_{k:04}"),
+        false => format!("prove_ranges_{k:04}"),
+    };
+    let (_, log) = yosys_limited(&e.work, &script, &name, Some(limit))?;
     let proof = if log.contains("Induction step proven: SUCCESS!") {
         Proof::Equivalent
     } else if log.contains("model found for base case") {
