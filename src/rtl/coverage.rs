@@ -285,16 +285,19 @@ pub fn with_constants(c: &mut Coverage, constant: &std::collections::BTreeSet<St
 /// The readable report: per module, lines and toggles, then what was missed.
 pub fn table(c: &Coverage) -> String {
     let pct = |a: usize, b: usize| 100.0 * a as f64 / b.max(1) as f64;
+    let Coverage {
+        lines_hit,
+        line_points,
+        toggled,
+        toggle_bits,
+        ..
+    } = *c;
     let mut s = format!(
-        "coverage of {} ({}): lines {}/{} ({:.1} %), toggle bits {}/{} ({:.1} %)\n\n",
+        "coverage of {} ({}): lines {lines_hit}/{line_points} ({:.1} %), toggle bits {toggled}/{toggle_bits} ({:.1} %)\n\n",
         c.vectors,
         c.verdict,
-        c.lines_hit,
-        c.line_points,
-        pct(c.lines_hit, c.line_points),
-        c.toggled,
-        c.toggle_bits,
-        pct(c.toggled, c.toggle_bits)
+        pct(lines_hit, line_points),
+        pct(toggled, toggle_bits)
     );
     if c.constant_bits > 0 {
         s += &format!(
@@ -323,15 +326,18 @@ pub fn table(c: &Coverage) -> String {
         "module", "lines", "%", "toggle bits", "%"
     );
     for m in &c.modules {
+        let ModuleCoverage {
+            lines_hit,
+            line_points,
+            toggled,
+            toggle_bits,
+            ..
+        } = *m;
         s += &format!(
-            "{:<18} {:>5}/{:<5} {:>6.1} {:>7}/{:<7} {:>6.1}\n",
+            "{:<18} {lines_hit:>5}/{line_points:<5} {:>6.1} {toggled:>7}/{toggle_bits:<7} {:>6.1}\n",
             m.module,
-            m.lines_hit,
-            m.line_points,
-            pct(m.lines_hit, m.line_points),
-            m.toggled,
-            m.toggle_bits,
-            pct(m.toggled, m.toggle_bits)
+            pct(lines_hit, line_points),
+            pct(toggled, toggle_bits)
         );
     }
     for m in &c.modules {

@@ -140,6 +140,24 @@ pub struct Horner2;
 // The registers are brdf_unit.v's `<stage>_*`; its side registers carry `n` and `back`
 // to the ROM read, C and the flags to horner2.
 
+/// The register that ends the argument's stages (angle_x, cosine_t, fetch: one per mode):
+/// `x`, and the `back` flag where the mode has one (a constant 0 in core mode, as in
+/// horner1's register). One spelling for the three, so that the modes' waveforms and
+/// register counts cannot drift apart.
+macro_rules! x_register {
+    () => {
+        fn register_bits(p: &Paper) -> u32 {
+            p.fmt.x.width() + (p.arg != Argument::Core) as u32
+        }
+        fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
+            vec![("x", p.fmt.x.width())]
+        }
+        fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
+            v.push(t.x as u64)
+        }
+    };
+}
+
 impl Stage for AngleRoot {
     const KIND: StageKind = StageKind::AngleRoot;
     type Part = Paper;
@@ -181,18 +199,10 @@ impl Stage for AngleX {
     fn logic(p: &Paper) -> StageLogic {
         p.angle_unit().cost().1
     }
-    fn register_bits(p: &Paper) -> u32 {
-        p.fmt.x.width() + 1
-    }
     fn through_bits(p: &Paper) -> u32 {
         p.w_n + 1
     }
-    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
-        vec![("x", p.fmt.x.width())]
-    }
-    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
-        v.push(t.x as u64)
-    }
+    x_register!();
 }
 
 impl Stage for CosineT {
@@ -217,18 +227,10 @@ impl Stage for CosineT {
             _ => unreachable!("a cosine stage in a design without the cosine unit"),
         }
     }
-    fn register_bits(p: &Paper) -> u32 {
-        p.fmt.x.width() + 1
-    }
     fn through_bits(_: &Paper) -> u32 {
         0
     }
-    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
-        vec![("x", p.fmt.x.width())]
-    }
-    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
-        v.push(t.x as u64)
-    }
+    x_register!();
 }
 
 impl Stage for Fetch {
@@ -243,18 +245,10 @@ impl Stage for Fetch {
     fn logic(_: &Paper) -> StageLogic {
         StageLogic::whole(Block::NONE)
     }
-    fn register_bits(p: &Paper) -> u32 {
-        p.fmt.x.width()
-    }
     fn through_bits(_: &Paper) -> u32 {
         0
     }
-    fn fields(p: &Paper) -> Vec<(&'static str, u32)> {
-        vec![("x", p.fmt.x.width())]
-    }
-    fn values(_: &Paper, t: &Token, v: &mut Vec<u64>) {
-        v.push(t.x as u64)
-    }
+    x_register!();
 }
 
 impl Stage for Horner1 {

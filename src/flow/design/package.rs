@@ -392,7 +392,7 @@ fn markdown(j: &DesignJson, describe: &str) -> String {
             sp.screened,
             sp.probed,
             sp.bounded,
-            sp.best.as_deref().unwrap_or("none meets the requirement")
+            sp.best_label()
         );
     }
     let _ = writeln!(

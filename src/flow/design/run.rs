@@ -44,6 +44,14 @@ pub struct SpaceSummary {
     pub best: Option<String>,
 }
 
+impl SpaceSummary {
+    /// The best point's label, or that none meets the requirement (as the summary and the
+    /// package's design.md both say it).
+    pub fn best_label(&self) -> &str {
+        self.best.as_deref().unwrap_or("none meets the requirement")
+    }
+}
+
 /// A finalist: its point, its synthesis (when confirmed) and, for runners-up, why it lost.
 #[derive(Clone, Debug, Serialize)]
 pub struct Finalist {
@@ -462,16 +470,20 @@ pub fn summary(d: &Decision) -> String {
         r.objective
     );
     for sp in &d.spaces {
+        let SpaceSummary {
+            space,
+            built,
+            invalid,
+            screened,
+            probed,
+            bounded,
+            ..
+        } = sp;
         let _ = writeln!(
             s,
-            "search {}: {} points built ({} invalid), {} screened, {} probed, {} bounds; best: {}",
-            sp.space,
-            sp.built,
-            sp.invalid,
-            sp.screened,
-            sp.probed,
-            sp.bounded,
-            sp.best.as_deref().unwrap_or("none meets the requirement")
+            "search {space}: {built} points built ({invalid} invalid), {screened} screened, \
+             {probed} probed, {bounded} bounds; best: {}",
+            sp.best_label()
         );
     }
     let line = |f: &Finalist| -> String {

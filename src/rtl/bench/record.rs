@@ -81,28 +81,42 @@ pub fn table(r: &Report) -> String {
     let smp = "M samples/s";
     // name, wall-clock rate, its ratio, on-CPU rate, its ratio
     type Row<'a> = (&'a str, String, Option<f64>, String, Option<f64>);
-    let mut rows: Vec<Row> = vec![
+    // A measured figure's row: its rate by the wall clock and by on-CPU time ("-" where it
+    // is not measured: a kernel the CPU lacks, on-CPU time over all cores), each with its
+    // ratio to Verilator's rate by the same clock (the report's stored ratios are these
+    // quotients too).
+    let rated = |(name, wall, cpu, unit): (&'static str, Option<f64>, Option<f64>, &str)| -> Row {
+        (
+            name,
+            opt(wall, unit),
+            wall.and_then(vs),
+            opt(cpu, unit),
+            vs_cpu(cpu),
+        )
+    };
+    // name, wall-clock rate, on-CPU rate, unit
+    let models = [
         (
             "cycle-accurate, fast, port level (TimingPipe), 1 thread",
-            opt(Some(r.cycle_accurate_cps), cyc),
-            r.cycle_accurate_vs_verilator,
-            opt(c.cycle_accurate_cps, cyc),
-            c.cycle_accurate_vs_verilator,
+            Some(r.cycle_accurate_cps),
+            c.cycle_accurate_cps,
+            cyc,
         ),
         (
             "cycle-accurate, fast, stage by stage (FastPipe), 1 thread",
-            opt(Some(r.cycle_accurate_stage_cps), cyc),
-            r.cycle_accurate_stage_vs_verilator,
-            opt(c.cycle_accurate_stage_cps, cyc),
-            c.cycle_accurate_stage_vs_verilator,
+            Some(r.cycle_accurate_stage_cps),
+            c.cycle_accurate_stage_cps,
+            cyc,
         ),
         (
             "cycle-accurate, reference (cycle::Driver), 1 thread",
-            opt(Some(r.cycle_accurate_reference_cps), cyc),
-            r.cycle_accurate_reference_vs_verilator,
-            opt(c.cycle_accurate_reference_cps, cyc),
-            vs_cpu(c.cycle_accurate_reference_cps),
+            Some(r.cycle_accurate_reference_cps),
+            c.cycle_accurate_reference_cps,
+            cyc,
         ),
+    ];
+    let mut rows: Vec<Row> = models.into_iter().map(rated).collect();
+    rows.extend([
         (
             "Verilator (rtl_model/, -O3), 1 thread",
             opt(vc, cyc),
@@ -124,85 +138,68 @@ pub fn table(r: &Report) -> String {
             "-".into(),
             c.cycle_accurate_vs_verilator_stream,
         ),
+    ]);
+    // The full path, then on each kernel forced (in the kernels' order), the reference,
+    // the core, the export.
+    let paths = [
         (
             "bit-true, fast, full path, 1 thread",
-            opt(Some(r.bit_true_sps), smp),
-            r.bit_true_vs_verilator,
-            opt(c.bit_true_sps, smp),
-            vs_cpu(c.bit_true_sps),
+            Some(r.bit_true_sps),
+            c.bit_true_sps,
+            smp,
         ),
-    ];
-    // The full path on each kernel forced: one row per kernel, in the kernels' order.
-    let kernels = [
         (
             "bit-true, fast, full path, kernel scalar, 1 thread",
             r.bit_true_sps_scalar,
             c.bit_true_sps_scalar,
+            smp,
         ),
         (
             "bit-true, fast, full path, kernel avx2, 1 thread",
             r.bit_true_sps_avx2,
             c.bit_true_sps_avx2,
+            smp,
         ),
         (
             "bit-true, fast, full path, kernel avx512, 1 thread",
             r.bit_true_sps_avx512,
             c.bit_true_sps_avx512,
+            smp,
         ),
-    ];
-    for (label, wall, cpu) in kernels {
-        rows.push((
-            label,
-            opt(wall, smp),
-            wall.and_then(vs),
-            opt(cpu, smp),
-            vs_cpu(cpu),
-        ));
-    }
-    rows.extend([
         (
             "bit-true, fast, full path, all cores",
-            opt(Some(r.bit_true_sps_all_cores), smp),
-            vs(r.bit_true_sps_all_cores),
-            "-".into(),
+            Some(r.bit_true_sps_all_cores),
             None,
+            smp,
         ),
         (
             "bit-true, reference (Design::eval), 1 thread",
-            opt(Some(r.bit_true_reference_sps), smp),
-            vs(r.bit_true_reference_sps),
-            opt(c.bit_true_reference_sps, smp),
-            vs_cpu(c.bit_true_reference_sps),
+            Some(r.bit_true_reference_sps),
+            c.bit_true_reference_sps,
+            smp,
         ),
-        (
-            core_label(r, "1 thread"),
-            opt(Some(r.core_sps), smp),
-            vs(r.core_sps),
-            opt(c.core_sps, smp),
-            vs_cpu(c.core_sps),
-        ),
+        (core_label(r, "1 thread"), Some(r.core_sps), c.core_sps, smp),
         (
             core_label(r, "all cores"),
-            opt(Some(r.core_sps_all_cores), smp),
-            vs(r.core_sps_all_cores),
-            "-".into(),
+            Some(r.core_sps_all_cores),
             None,
+            smp,
         ),
         (
             "export (vectors to a temp dir), 1 thread",
-            opt(Some(r.export_cps), cyc),
-            r.export_vs_verilator,
-            "-".into(),
+            Some(r.export_cps),
             None,
+            cyc,
         ),
-        (
-            "export throughput",
-            format!("{:.1} MB/s", r.export_mb_per_s),
-            None,
-            "-".into(),
-            None,
-        ),
-    ]);
+    ];
+    rows.extend(paths.into_iter().map(rated));
+    rows.push((
+        "export throughput",
+        format!("{:.1} MB/s", r.export_mb_per_s),
+        None,
+        "-".into(),
+        None,
+    ));
     for (name, v, x, vcpu, xcpu) in rows {
         let _ = writeln!(
             s,
