@@ -1,62 +1,31 @@
 //! The device configuration's flags (`ConfigArgs`), shared by every command that builds a
 //! design: a JSON file, then each flag over it, resolved into a `Config`. The flags are the
-//! configuration table's (`device/config/settings.rs`): its rows, through `with_settings!`,
-//! make the struct, the help lines and their order, and the setting of each over the file.
+//! configuration table's (`device/config/settings.rs`): its rows make the struct of flags
+//! (`ConfigFlags`: the help lines and their order) and the setting of each over the file.
 
 use super::input_flags::InputArgs;
 use anyhow::{Context, Result, bail};
-use chebrdf::device::config::{Config, Point, RoundingPoints, Unit};
+use chebrdf::device::config::{Config, ConfigFlags, Point, Unit};
 use clap::Args;
 use std::path::PathBuf;
 
-/// The flags of the configuration's table (`device/config/settings.rs`, its `flag`
-/// column): one per setting, in the table's order of `--help`, each set over the file by
-/// its kind; `--config` and `--round-at` (the table of points) are written here.
-macro_rules! config_flags {
-    ($(
-        $(#[doc = $doc:literal])*
-        $v:ident $f:ident : $ty:ty = $default:expr; $kind:ident $(($($ka:expr),*))?; $place:ident
-        $(; skip $skip:path)?
-        ; flag $order:literal $help:literal $({ $($attr:tt)* })? : $fty:ty
-        ; line $every:literal $short:literal $style:ident,
-    )+) => {
-        /// The device configuration, as flags over an optional JSON file.
-        #[derive(Args, Clone)]
-        pub struct ConfigArgs {
-            /// A JSON configuration (keys as the flags, in snake_case); flags override it.
-            #[arg(long, value_name = "FILE.json", display_order = 0)]
-            pub config: Option<PathBuf>,
-            $(
-                #[arg(long, display_order = $order, help = $help $(, $($attr)*)?)]
-                pub $f: Option<$fty>,
-            )+
-            #[arg(long, value_name = "POINT=MODE", help = round_at_help(), display_order = ROUND_AT_ORDER)]
-            pub round_at: Vec<String>,
-        }
-
-        impl ConfigArgs {
-            /// Every flag given, over `c` (`--n-set` aside: `resolve_with` reads its `auto`).
-            fn set_flags(&self, c: &mut Config) {
-                $( config_flags!(@set $kind, c.$f, self.$f); )+
-            }
-        }
-    };
-
-    (@set mode, $c:expr, $flag:expr) => { if let Some(v) = $flag { $c = v; } };
-    (@set count, $c:expr, $flag:expr) => { if let Some(v) = $flag { $c = v; } };
-    (@set number, $c:expr, $flag:expr) => { if let Some(v) = $flag { $c = v; } };
-    (@set points, $c:expr, $flag:expr) => {
-        if let Some(r) = $flag { $c = RoundingPoints::all(r); }
-    };
-    (@set list, $c:expr, $flag:expr) => {};
-    // width, segments, clock, option: an `Option` set where the flag is given.
-    (@set $kind:ident, $c:expr, $flag:expr) => { if $flag.is_some() { $c = $flag; } };
+/// The device configuration, as flags over an optional JSON file: `--config`, the
+/// table's flags (`device/config/settings.rs`, its `flag` column) and `--round-at` (the
+/// table of points), which are written here.
+#[derive(Args, Clone)]
+pub struct ConfigArgs {
+    /// A JSON configuration (keys as the flags, in snake_case); flags override it.
+    #[arg(long, value_name = "FILE.json", display_order = 0)]
+    pub config: Option<PathBuf>,
+    // One flag per setting of the table, each at the table's place in `--help`.
+    #[command(flatten)]
+    pub flags: ConfigFlags,
+    #[arg(long, value_name = "POINT=MODE", help = round_at_help(), display_order = ROUND_AT_ORDER)]
+    pub round_at: Vec<String>,
 }
 
 /// `--round-at`'s place in `--help`, among the table's flags (after `--exp-frac`).
 const ROUND_AT_ORDER: usize = 20;
-
-chebrdf::with_settings!(config_flags);
 
 /// `--round-at`'s help: each unit's points, from their table (`device::config::Point`).
 fn round_at_help() -> String {
@@ -83,7 +52,7 @@ impl ConfigArgs {
     /// (`None`: the command has no inputs, and `auto` is an error).
     pub fn resolve_with(&self, inputs: Option<&InputArgs>) -> Result<Config> {
         let mut c = self.resolve_flags()?;
-        match self.n_set.as_deref().map(str::trim) {
+        match self.flags.n_set.as_deref().map(str::trim) {
             None => {}
             Some("auto") => {
                 let Some(path) = inputs.and_then(|i| i.inputs.as_deref()) else {
@@ -113,7 +82,7 @@ impl ConfigArgs {
             Some(p) => Config::from_json_file(p)?,
             None => Config::default(),
         };
-        self.set_flags(&mut c);
+        self.flags.set_over(&mut c);
         for spec in &self.round_at {
             let (point, mode) = spec
                 .split_once('=')

@@ -18,7 +18,7 @@ mod rounding;
 mod settings;
 pub use explog::{ExplogWidths, explog_w_in};
 pub use rounding::{Place, Point, RoundingPoints, UnitPoints};
-pub use settings::{Config, ExplogKeys, Param};
+pub use settings::{Config, ConfigFlags, ExplogKeys, Param};
 
 use crate::device::coeffs::{Source, Variable};
 use crate::{Error, Result};

@@ -6,15 +6,15 @@
 //! flag parses) and where the configuration's one-line descriptions name it. From the table
 //! come the struct, its `Default`, its JSON writer, an explog set's view of it
 //! ([`ExplogKeys`]), the parameter enum and its parsing, the lines of `device/describe.rs`
-//! and (through the same rows, handed to `cli/config_flags.rs`'s `config_flags!`) the clap
-//! flags; the rounding points have a table of their own (`rounding.rs`).
+//! and the clap flags ([`ConfigFlags`], which the binary's `ConfigArgs` flattens); the
+//! rounding points have a table of their own (`rounding.rs`).
 //!
 //! ```text
 //!   with_settings! { WIn w_in: Option<u32> = None; width; shared; flag 8 "..": u32; line 9 9 key }
-//!       |--> settings!: Config { w_in, .. }, Default, Serialize (the JSON key "w_in")
-//!       |               Param::WIn, "w_in", is_int, accepted 4..=26, apply("14"), set_int(14)
-//!       |               which unit has it: explog_key, ExplogKeys; line_places, value_text
-//!       '--> config_flags! (the binary): ConfigArgs { w_in: Option<u32> } as `--w-in`, 9th
+//!       '--> settings!: Config { w_in, .. }, Default, Serialize (the JSON key "w_in")
+//!                       Param::WIn, "w_in", is_int, accepted 4..=26, apply("14"), set_int(14)
+//!                       which unit has it: explog_key, ExplogKeys; line_places, value_text
+//!                       ConfigFlags { w_in: Option<u32> } (clap) as `--w-in`, 9th in --help
 //! ```
 //!
 //! `--help` and the lines keep orders of their own (the flags' and the lines' places), so
@@ -79,6 +79,26 @@ macro_rules! settings {
                 let mut st = s.serialize_struct("Config", settings!(@count $($f)+))?;
                 $( settings!(@explog $place $kind, st, c, e, $f $(, $skip)?); )+
                 st.end()
+            }
+        }
+
+        /// The table's command-line flags (its `flag` column): one `Option` per setting,
+        /// in `--help` at the row's place, with the row's help line and the type it
+        /// parses. The binary's `ConfigArgs` (`cli/config_flags.rs`) flattens it beside
+        /// `--config` and `--round-at`.
+        #[derive(Clone, Debug, Default, clap::Args)]
+        pub struct ConfigFlags {
+            $(
+                #[arg(long, display_order = $order, help = $help $(, $($attr)*)?)]
+                pub $f: Option<$fty>,
+            )+
+        }
+
+        impl ConfigFlags {
+            /// Every flag given, set over `c` by its kind (`--n-set` aside: the binary
+            /// reads its `auto` from the inputs).
+            pub fn set_over(&self, c: &mut Config) {
+                $( settings!(@flag $kind, c.$f, self.$f); )+
             }
         }
 
@@ -192,6 +212,16 @@ macro_rules! settings {
     };
 
     (@count $($f:ident)+) => { 0 $(+ settings!(@one $f))+ };
+
+    (@flag mode, $c:expr, $flag:expr) => { if let Some(v) = $flag { $c = v; } };
+    (@flag count, $c:expr, $flag:expr) => { if let Some(v) = $flag { $c = v; } };
+    (@flag number, $c:expr, $flag:expr) => { if let Some(v) = $flag { $c = v; } };
+    (@flag points, $c:expr, $flag:expr) => {
+        if let Some(r) = $flag { $c = RoundingPoints::all(r); }
+    };
+    (@flag list, $c:expr, $flag:expr) => {};
+    // width, segments, clock, option: an `Option` set where the flag is given.
+    (@flag $kind:ident, $c:expr, $flag:expr) => { if $flag.is_some() { $c = $flag; } };
     (@one $f:ident) => { 1 };
 
     (@write $st:ident, $k:expr, $v:expr) => { $st.serialize_field($k, $v)?; };
@@ -293,13 +323,11 @@ where
     value.parse::<T>().map_err(|e| e.to_string())
 }
 
-/// The table's rows, handed to `$cb` (`settings!` here; the CLI's `config_flags!` makes the
-/// flags from the same rows). A row: the [`Param`] variant, the field, its type and default,
+/// The table's rows, handed to `$cb` (`settings!`, which makes everything above from them,
+/// the clap flags included, so that the row grammar is matched in one place). A row: the [`Param`] variant, the field, its type and default,
 /// its kind, its unit, the JSON skip test, and its flag: the place in `--help` (20 is
 /// `--round-at`'s, the table of points'), the help line, clap's extra attributes, the type
 /// the flag parses.
-#[doc(hidden)]
-#[macro_export]
 // rustfmt re-indents the help strings' backslash continuations inside this body differently
 // on every run (it never settles, so `cargo fmt --check` fails after `cargo fmt`): the
 // table is laid out by hand.
