@@ -12,7 +12,8 @@ mod common;
 
 use chebrdf::rtl::cosim::{self, Build, Simulator};
 use common::cosim::{
-    build_and_pass_both, check_traffic, manifest, overrange_run, pass, vcd_names_the_models_signals,
+    build_and_pass_both, check_cut, check_traffic, manifest, overrange_run, pass,
+    vcd_names_the_models_signals,
 };
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -522,17 +523,12 @@ fn out_of_range_exponents_are_exported_and_pass() {
 /// Pipelined sets (`--target-mhz`, docs/design.md section 8a): the RTL's generate-guarded
 /// cut registers against the model's latency, in both simulators. The set's manifest says
 /// which stages are cut; each test checks that something is.
-fn cosim_pipelined(name: &str, args: &[&str]) {
-    let (_t, dir, _) = cosim_both(name, args);
+/// `args`: the export's flags, separated by spaces.
+fn cosim_pipelined(name: &str, args: &str) {
+    let args: Vec<&str> = args.split_whitespace().collect();
+    let (_t, dir, _) = cosim_both(name, &args);
     let m = manifest(&dir);
-    let cuts = m["cuts"]
-        .as_array()
-        .expect("a pipelined set lists its cuts");
-    let stages = cuts.len() as u64;
-    assert!(
-        m["latency"].as_u64().unwrap() > stages,
-        "{name}: nothing cut"
-    );
+    check_cut(name, &m);
     let params = std::fs::read_to_string(dir.join("params.vh")).unwrap();
     assert!(params.contains("`define CHEBRDF_CUTS"));
     // The RTL's VCD names every signal of the model's waveform, the cut stages' valid bits
@@ -573,21 +569,14 @@ fn cosim_pipelined(name: &str, args: &[&str]) {
 
 #[test]
 fn pipelined_default_40_mhz() {
-    cosim_pipelined("pipe-default-40", &["--target-mhz", "40"]);
+    cosim_pipelined("pipe-default-40", "--target-mhz 40");
 }
 
 #[test]
 fn pipelined_phong_angle_50_mhz_half_even() {
     cosim_pipelined(
         "pipe-phong-50",
-        &[
-            "--target-mhz",
-            "50",
-            "--model",
-            "phong",
-            "--rounding",
-            "half-even",
-        ],
+        "--target-mhz 50 --model phong --rounding half-even",
     );
 }
 
@@ -595,14 +584,7 @@ fn pipelined_phong_angle_50_mhz_half_even() {
 fn pipelined_blinn_angle_shared_25_mhz_wrap() {
     cosim_pipelined(
         "pipe-shared-25",
-        &[
-            "--target-mhz",
-            "25",
-            "--micro",
-            "shared",
-            "--overflow",
-            "wrap",
-        ],
+        "--target-mhz 25 --micro shared --overflow wrap",
     );
 }
 
@@ -610,16 +592,7 @@ fn pipelined_blinn_angle_shared_25_mhz_wrap() {
 fn pipelined_phong_angle_shared_10_mhz_up5k() {
     cosim_pipelined(
         "pipe-phong-shared-up5k",
-        &[
-            "--target-mhz",
-            "10",
-            "--part",
-            "up5k",
-            "--model",
-            "phong",
-            "--micro",
-            "shared",
-        ],
+        "--target-mhz 10 --part up5k --model phong --micro shared",
     );
 }
 
@@ -627,14 +600,11 @@ fn pipelined_phong_angle_shared_10_mhz_up5k() {
 fn pipelined_core_50_mhz_trunc() {
     cosim_pipelined(
         "pipe-core-50",
-        &["--target-mhz", "50", "--arg", "core", "--rounding", "trunc"],
+        "--target-mhz 50 --arg core --rounding trunc",
     );
 }
 
 #[test]
 fn pipelined_40_mhz_with_an_exponent_set() {
-    cosim_pipelined(
-        "pipe-nset-40",
-        &["--target-mhz", "40", "--n-set", "3,17,200,999"],
-    );
+    cosim_pipelined("pipe-nset-40", "--target-mhz 40 --n-set 3,17,200,999");
 }

@@ -14,7 +14,8 @@ mod common;
 
 use chebrdf::rtl::cosim;
 use common::cosim::{
-    build_and_pass_both, check_traffic, manifest, overrange_run, vcd_names_the_models_signals,
+    build_and_pass_both, check_cut, check_traffic, manifest, overrange_run,
+    vcd_names_the_models_signals,
 };
 use std::path::{Path, PathBuf};
 
@@ -323,35 +324,23 @@ fn cosim_checks_the_sets_unit() {
 
 /// Pipelined explog sets (`--target-mhz`): the cut registers of brdf_explog against the
 /// model's latency in both simulators.
-fn cosim_pipelined(name: &str, args: &[&str]) {
-    let (_t, dir, _) = cosim_both(name, args);
-    let m = manifest(&dir);
-    let cuts = m["cuts"]
-        .as_array()
-        .expect("a pipelined set lists its cuts");
-    assert!(
-        m["latency"].as_u64().unwrap() > cuts.len() as u64,
-        "{name}: nothing cut"
-    );
+/// `args`: the export's flags, separated by spaces.
+fn cosim_pipelined(name: &str, args: &str) {
+    let args: Vec<&str> = args.split_whitespace().collect();
+    let (_t, dir, _) = cosim_both(name, &args);
+    check_cut(name, &manifest(&dir));
 }
 
 #[test]
 fn pipelined_blinn_40_mhz() {
-    cosim_pipelined("pipe-40", &["--target-mhz", "40"]);
+    cosim_pipelined("pipe-40", "--target-mhz 40");
 }
 
 #[test]
 fn pipelined_phong_50_mhz_trunc() {
     cosim_pipelined(
         "pipe-phong-50",
-        &[
-            "--target-mhz",
-            "50",
-            "--model",
-            "phong",
-            "--rounding",
-            "trunc",
-        ],
+        "--target-mhz 50 --model phong --rounding trunc",
     );
 }
 

@@ -29,6 +29,18 @@ pub fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
 }
 
+/// A pipelined set's manifest (`--target-mhz`): it lists its cuts, and its latency is
+/// above one register per stage, so something was cut.
+pub fn check_cut(name: &str, m: &serde_json::Value) {
+    let cuts = m["cuts"]
+        .as_array()
+        .expect("a pipelined set lists its cuts");
+    assert!(
+        m["latency"].as_u64().unwrap() > cuts.len() as u64,
+        "{name}: nothing cut"
+    );
+}
+
 /// The traffic every co-simulated set must hold: bubbles, stalls, the start and the
 /// mid-run reset, and outputs that the mid-run reset flushed.
 pub fn check_traffic(m: &serde_json::Value) {
