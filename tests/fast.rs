@@ -16,6 +16,7 @@ use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use chebrdf::models::cycle::Driver;
 use chebrdf::models::cycle::Traffic;
 use chebrdf::models::fast::{Fast, FastOut, FastPipe, Kernel, TimingPipe};
+use chebrdf::models::traffic::Feed;
 use chebrdf::runs::verify::horner_out;
 mod common;
 
@@ -226,18 +227,18 @@ proptest! {
         Fast::new(&d).scalar_only().eval_codes(&ins, &mut exp);
         let garbage = inputs(&d, seed ^ 2, 64);
         let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
-        let want = FastPipe::new(&d).drive(&ins, &exp, &garbage, &t, 3000);
+        let want = FastPipe::new(&d).drive(&Feed::new(&ins, &exp, &garbage), &t, 3000);
         let mut bad = exp.clone();
         for b in bad.iter_mut() {
             *b ^= 1;
         }
-        let want_bad = FastPipe::new(&d).drive(&ins, &bad, &garbage, &t, 3000);
+        let want_bad = FastPipe::new(&d).drive(&Feed::new(&ins, &bad, &garbage), &t, 3000);
         prop_assert_eq!(want.mismatches, 0);
         for k in kernels() {
             let fast = Fast::new(&d).with_kernel(k).unwrap();
-            let got = TimingPipe::new(&d, fast.clone()).drive(&ins, &exp, &garbage, &t, 3000);
+            let got = TimingPipe::new(&d, fast.clone()).drive(&Feed::new(&ins, &exp, &garbage), &t, 3000);
             prop_assert_eq!(got, want, "kernel {}", k);
-            let got = TimingPipe::new(&d, fast).drive(&ins, &bad, &garbage, &t, 3000);
+            let got = TimingPipe::new(&d, fast).drive(&Feed::new(&ins, &bad, &garbage), &t, 3000);
             prop_assert_eq!(got, want_bad, "kernel {}", k);
         }
     }
@@ -258,7 +259,7 @@ proptest! {
         let garbage = inputs(&d, seed ^ 2, 64);
         let mut pipe = FastPipe::new(&d);
         let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
-        let st = pipe.drive(&ins, &exp, &garbage, &t, 3000);
+        let st = pipe.drive(&Feed::new(&ins, &exp, &garbage), &t, 3000);
         prop_assert_eq!(st.mismatches, 0);
         prop_assert!(st.compared > 0);
         prop_assert_eq!(st.compared + st.flushed + st.in_flight, st.accepted);
@@ -268,7 +269,7 @@ proptest! {
             *b ^= 1;
         }
         let mut pipe = FastPipe::new(&d);
-        let st = pipe.drive(&ins, &bad, &garbage, &t, 3000);
+        let st = pipe.drive(&Feed::new(&ins, &bad, &garbage), &t, 3000);
         prop_assert_eq!(st.mismatches, st.compared);
     }
 }
@@ -745,8 +746,8 @@ fn timing_driver_equals_fast_driver_at_the_word_path_edges() {
                 let mut got = TimingPipe::new(&d, Fast::new(&d));
                 // Lengths off the block size, the second from where the first stopped.
                 for cycles in [3001, 200, 2, 1999] {
-                    let w = want.drive(&ins, expected, &garbage, &t, cycles);
-                    let g = got.drive(&ins, expected, &garbage, &t, cycles);
+                    let w = want.drive(&Feed::new(&ins, expected, &garbage), &t, cycles);
+                    let g = got.drive(&Feed::new(&ins, expected, &garbage), &t, cycles);
                     let at = format!("{cfg:?} seed {seed} cycles {cycles}");
                     assert_eq!(g, w, "{at}");
                     assert!(w.compared > 0 || p_ce < 0.5 || cycles < 1000, "{at}");

@@ -165,6 +165,20 @@ pub struct Inputs<T> {
     pub data: T,
 }
 
+impl<T> Inputs<T> {
+    /// The same control inputs with other data (a model whose register token wraps the
+    /// port's data).
+    #[inline(always)]
+    pub fn with<U>(&self, data: U) -> Inputs<U> {
+        Inputs {
+            reset: self.reset,
+            ce: self.ce,
+            in_valid: self.in_valid,
+            data,
+        }
+    }
+}
+
 /// The output ports during one cycle (all driven from registers).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Outputs<T> {

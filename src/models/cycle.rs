@@ -19,7 +19,7 @@
 use crate::device::config::FrontEnd;
 use crate::device::datapath::{Input, Token};
 use crate::device::design::Design;
-use crate::hw::clock::{Inputs, Pipeline};
+use crate::hw::clock::{Inputs, Outputs, Pipeline};
 pub use crate::models::traffic::Traffic;
 use crate::models::traffic::{Checker, Resets};
 use rand::{Rng, RngExt};
@@ -60,43 +60,27 @@ pub struct Driver<'a, I: Iterator<Item = (Input, i64)>, P: PortModel = Pipeline<
 pub trait PortModel {
     /// Cycles stepped so far.
     fn cycle(&self) -> u64;
-    /// `in_ready` during the current cycle.
-    fn in_ready(&self) -> bool;
-    /// One clock: `(in_ready, out_valid, out)` as seen during it (`out` the last
-    /// register's code, whatever `out_valid`).
-    fn step_ports(
-        &mut self,
-        reset: bool,
-        ce: bool,
-        in_valid: bool,
-        input: &Input,
-    ) -> (bool, bool, i64);
+    /// One clock: the output ports as seen during it (from the registers before the edge:
+    /// `in_ready`, `out_valid`, and as `data` the last register's code, whatever
+    /// `out_valid`).
+    fn step_ports(&mut self, i: &Inputs<Input>) -> Outputs<i64>;
 }
 
 impl PortModel for Pipeline<&Design> {
     fn cycle(&self) -> u64 {
         self.cycle
     }
-    fn in_ready(&self) -> bool {
-        Pipeline::in_ready(self)
-    }
-    fn step_ports(
-        &mut self,
-        reset: bool,
-        ce: bool,
-        in_valid: bool,
-        input: &Input,
-    ) -> (bool, bool, i64) {
-        let out = self.step(&Inputs {
-            reset,
-            ce,
-            in_valid,
-            data: Token {
-                input: *input,
-                ..Token::default()
-            },
-        });
-        (out.in_ready, out.out_valid, out.data.out)
+    fn step_ports(&mut self, i: &Inputs<Input>) -> Outputs<i64> {
+        let token = Token {
+            input: i.data,
+            ..Token::default()
+        };
+        let o = self.step(&i.with(token));
+        Outputs {
+            in_ready: o.in_ready,
+            out_valid: o.out_valid,
+            data: o.data.out,
+        }
     }
 }
 
@@ -164,8 +148,19 @@ impl<I: Iterator<Item = (Input, i64)>, P: PortModel> Iterator for Driver<'_, I, 
             Some((i, _)) => i,
             None => self.garbage(),
         };
-        let accepted = !reset && ce && in_valid && self.pipe.in_ready();
-        let (in_ready, out_valid, out) = self.pipe.step_ports(reset, ce, in_valid, &input);
+        let ports = Inputs {
+            reset,
+            ce,
+            in_valid,
+            data: input,
+        };
+        let Outputs {
+            in_ready,
+            out_valid,
+            data: out,
+        } = self.pipe.step_ports(&ports);
+        // `in_ready` as seen during the cycle, before its edge: whether the input is taken.
+        let accepted = !reset && ce && in_valid && in_ready;
         let code = if out_valid { out } else { 0 };
         let want = if accepted { self.pending.take() } else { None };
         self.check

@@ -19,8 +19,45 @@
 //! `TimingPipe::drive` draw 64 cycles ahead. One order for both would change either every
 //! exported file's bubble codes or the bench's harness and its fastest loop.
 
+use crate::device::datapath::Input;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// What the fast models' drivers (`FastPipe::drive`, `TimingPipe::drive`) feed a model
+/// from memory: the samples the source offers in order, round and round; the output code
+/// expected of each; and the codes the data ports carry while `in_valid` is low (one a
+/// cycle, round and round), so that a model which let invalid data through would show it.
+#[derive(Clone, Copy, Debug)]
+pub struct Feed<'a> {
+    samples: &'a [Input],
+    expected: &'a [u16],
+    garbage: &'a [Input],
+}
+
+impl<'a> Feed<'a> {
+    /// Panics unless there are samples, one expected code each, and garbage codes.
+    pub fn new(samples: &'a [Input], expected: &'a [u16], garbage: &'a [Input]) -> Self {
+        let f = Feed {
+            samples,
+            expected,
+            garbage,
+        };
+        f.parts();
+        f
+    }
+
+    /// `(samples, expected, garbage)`, the lengths checked again where a drive starts
+    /// (`FastPipe::drive` before its dispatch): inlined there, the check tells the
+    /// optimiser that the loop's `% garbage.len()` and its indices need no checks of their
+    /// own (with no check there, or with it inside each monomorphised loop, `FastPipe::drive`
+    /// ran 4-7 % more instructions, callgrind).
+    #[inline(always)]
+    pub(crate) fn parts(&self) -> (&'a [Input], &'a [u16], &'a [Input]) {
+        let (s, e, g) = (self.samples, self.expected, self.garbage);
+        assert!(!s.is_empty() && s.len() == e.len() && !g.is_empty());
+        (s, e, g)
+    }
+}
 
 /// How a driver shapes the traffic.
 #[derive(Clone, Copy, Debug, PartialEq)]

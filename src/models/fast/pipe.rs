@@ -16,8 +16,8 @@ use crate::device::datapath::{MAX_DEPTH, StageKind, stage_list};
 use crate::device::design::Design;
 use crate::device::stage::{Signals, Stage};
 use crate::device::units::with_stage;
-use crate::hw::clock::{Valid, initiation_interval};
-use crate::models::traffic::{DriveStats, Traffic, drive_packed};
+use crate::hw::clock::{Inputs, Outputs, Valid, initiation_interval};
+use crate::models::traffic::{DriveStats, Feed, Traffic, drive_packed};
 /// A pipeline register of [`FastPipe`]: what the stages after it need, in a few slots.
 ///
 /// | after stage | `v` | `p0` | `p1` | `p2` |
@@ -72,6 +72,18 @@ pub struct PipeOut {
     pub out_valid: bool,
     /// The last register's output code (stale unless `out_valid`, as the RTL's register is).
     pub out: i64,
+}
+
+impl PipeOut {
+    /// As the ports of `hw::clock` (`data`: the output code).
+    #[inline(always)]
+    pub fn ports(self) -> Outputs<i64> {
+        Outputs {
+            in_ready: self.in_ready,
+            out_valid: self.out_valid,
+            data: self.out,
+        }
+    }
 }
 
 /// The cycle-accurate model with the fast stage functions: the stage boundaries of
@@ -159,19 +171,13 @@ impl FastPipe {
     }
 
     /// Drives the pipeline for `cycles` cycles with the traffic `traffic` in the packed
-    /// order (`traffic::drive_packed`), from memory: the source offers `samples` in order
-    /// (round and round) with bubbles and holds each until it is taken, the data ports
-    /// carry `garbage` codes while `in_valid` is low, and every output taken is compared
-    /// with `expected` (the bit-true codes of `samples`).
-    pub fn drive(
-        &mut self,
-        samples: &[Input],
-        expected: &[u16],
-        garbage: &[Input],
-        traffic: &Traffic,
-        cycles: u64,
-    ) -> DriveStats {
-        assert!(!samples.is_empty() && samples.len() == expected.len() && !garbage.is_empty());
+    /// order (`traffic::drive_packed`), from memory: the source offers the feed's samples
+    /// in order (round and round) with bubbles and holds each until it is taken, the data
+    /// ports carry its garbage codes while `in_valid` is low, and every output taken is
+    /// compared with its expected codes (the bit-true codes of the samples).
+    pub fn drive(&mut self, feed: &Feed, traffic: &Traffic, cycles: u64) -> DriveStats {
+        // The lengths checked before the dispatch, as the loop's bounds (`Feed::parts`).
+        let (samples, expected, garbage) = feed.parts();
         dispatch!(self.fast, |FE, ARG| self.drive_mono::<FE, ARG>(
             samples, expected, garbage, traffic, cycles
         ))
@@ -430,17 +436,7 @@ impl crate::models::cycle::PortModel for FastPipe {
     fn cycle(&self) -> u64 {
         self.cycle
     }
-    fn in_ready(&self) -> bool {
-        FastPipe::in_ready(self)
-    }
-    fn step_ports(
-        &mut self,
-        reset: bool,
-        ce: bool,
-        in_valid: bool,
-        input: &Input,
-    ) -> (bool, bool, i64) {
-        let o = self.step(reset, ce, in_valid, input);
-        (o.in_ready, o.out_valid, o.out)
+    fn step_ports(&mut self, i: &Inputs<Input>) -> Outputs<i64> {
+        self.step(i.reset, i.ce, i.in_valid, &i.data).ports()
     }
 }

@@ -26,7 +26,7 @@ use super::{DriveStats, Fast, PipeOut};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::hw::clock::{Valid, initiation_interval};
-use crate::models::traffic::{Traffic, drive_packed};
+use crate::models::traffic::{Feed, Traffic, drive_packed};
 
 mod words;
 
@@ -135,18 +135,14 @@ impl TimingPipe {
     }
 
     /// `FastPipe::drive` on this model, the same traffic and checks (the stats are equal),
-    /// the samples' codes computed first in one batch on the kernel.
-    pub fn drive(
-        &mut self,
-        samples: &[Input],
-        expected: &[u16],
-        garbage: &[Input],
-        t: &Traffic,
-        cycles: u64,
-    ) -> DriveStats {
-        assert!(!samples.is_empty() && samples.len() == expected.len() && !garbage.is_empty());
+    /// the samples' codes computed first in one batch on the kernel. For `depth >= 2`: a
+    /// fully pipelined unit (an interval of one) from empty registers, the usual case, runs
+    /// whole blocks of up to 64 clocks as word arithmetic on the block's masks ([`words`]);
+    /// otherwise [`TimingPipe::drive_blocks`]'s clock loop.
+    pub fn drive(&mut self, feed: &Feed, t: &Traffic, cycles: u64) -> DriveStats {
         // The data ports carry garbage in bubble cycles, which is never taken: only the
         // samples' codes matter.
+        let (samples, expected, _) = feed.parts();
         let mut codes = vec![0u16; samples.len()];
         self.fast.eval_codes(samples, &mut codes);
         if self.depth < 2 {
@@ -157,12 +153,33 @@ impl TimingPipe {
                 (ready, (o.out_valid, o.out))
             });
         }
-        self.drive_flat(&codes, expected, t, cycles)
+        if !self.valid.can_stall() && self.valid.bits() == 0 {
+            // Interval 1 from empty registers: whole blocks as words (`words`).
+            let e = words::drive(
+                self.depth as u32,
+                self.last,
+                &codes,
+                expected,
+                t,
+                self.cycle,
+                cycles,
+            );
+            // The valid bits they leave, pushed in oldest first through the one edge rule.
+            for k in (0..self.depth).rev() {
+                self.valid.shift(e.valid >> k & 1 == 1);
+            }
+            (self.last, self.ring, self.len) = (e.last, e.ring, e.len);
+            self.head = 0;
+            self.cycle += cycles;
+            e.stats
+        } else if !self.valid.can_stall() {
+            self.drive_blocks::<false>(&codes, expected, t, cycles)
+        } else {
+            self.drive_blocks::<true>(&codes, expected, t, cycles)
+        }
     }
 
-    /// [`TimingPipe::drive`]'s clocks for `depth >= 2`. A fully pipelined unit (an interval
-    /// of one) from empty registers, the usual case: whole blocks of up to 64 clocks as
-    /// word arithmetic on the block's masks ([`words`]). Otherwise this clock loop:
+    /// [`TimingPipe::drive`]'s clock loop for `depth >= 2`:
     /// `traffic::drive_packed` and
     /// [`TimingPipe::step_code`] fused, in blocks of up to 64 cycles. A first pass draws the
     /// block's random numbers (the same stream, in the same order) into two masks, `ce` and
@@ -178,41 +195,9 @@ impl TimingPipe {
     /// the mid-run pulse) run one at a time apart. The same machine, register by register:
     /// tests/fast.rs holds it equal to `FastPipe::drive` (the stats) and to the reference
     /// pipeline.
-    fn drive_flat(
-        &mut self,
-        codes: &[u16],
-        expected: &[u16],
-        t: &Traffic,
-        cycles: u64,
-    ) -> DriveStats {
-        if !self.valid.can_stall() && self.valid.bits() == 0 {
-            // Interval 1 from empty registers: whole blocks as words (`words`).
-            let e = words::drive(
-                self.depth as u32,
-                self.last,
-                codes,
-                expected,
-                t,
-                self.cycle,
-                cycles,
-            );
-            // The valid bits they leave, pushed in oldest first through the one edge rule.
-            for k in (0..self.depth).rev() {
-                self.valid.shift(e.valid >> k & 1 == 1);
-            }
-            (self.last, self.ring, self.len) = (e.last, e.ring, e.len);
-            self.head = 0;
-            self.cycle += cycles;
-            e.stats
-        } else if !self.valid.can_stall() {
-            self.drive_blocks::<false>(codes, expected, t, cycles)
-        } else {
-            self.drive_blocks::<true>(codes, expected, t, cycles)
-        }
-    }
-
-    /// [`TimingPipe::drive_flat`] for one micro-architecture: `SHARED`, `in_ready` follows
-    /// the busy mask; otherwise it is always high.
+    ///
+    /// One micro-architecture: `SHARED`, `in_ready` follows the busy mask; otherwise it is
+    /// always high.
     #[inline(always)]
     fn drive_blocks<const SHARED: bool>(
         &mut self,

@@ -42,6 +42,7 @@ use crate::device::design::Design;
 use crate::device::units::Back;
 use crate::models::cycle::{Driver, Traffic};
 use crate::models::fast::{Fast, FastPipe, Kernel, TimingPipe};
+use crate::models::traffic::Feed;
 use crate::{Error, Result};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -263,12 +264,13 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     // Cycle-accurate, port level: the timing per clock, the codes in batches on the
     // kernel, every output checked against the codes checked above.
     let junk = garbage(d, o.seed, 1024);
+    let feed = Feed::new(&ins, &codes, &junk);
     let traffic = drive_traffic(o.seed);
     let mut failed = None;
     (rs.cycle_accurate_cps, rs.cycle_accurate_cps_cpu) =
         time_runs(o.runs, o.run_s, 65_536.0, |reps| {
             let mut pipe = TimingPipe::new(d, fast.clone());
-            let st = pipe.drive(&ins, &codes, &junk, &traffic, reps * 65_536);
+            let st = pipe.drive(&feed, &traffic, reps * 65_536);
             if st.mismatches != 0 || st.compared == 0 {
                 failed = Some(st.mismatches);
             }
@@ -282,7 +284,7 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
     (rs.cycle_accurate_stage_cps, rs.cycle_accurate_stage_cps_cpu) =
         time_runs(o.runs, o.run_s, 65_536.0, |reps| {
             let mut pipe = FastPipe::new(d);
-            let st = pipe.drive(&ins, &codes, &junk, &traffic, reps * 65_536);
+            let st = pipe.drive(&feed, &traffic, reps * 65_536);
             if st.mismatches != 0 || st.compared == 0 {
                 failed = Some(st.mismatches);
             }

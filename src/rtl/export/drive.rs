@@ -17,6 +17,7 @@ use super::ExportError;
 use super::set::Counts;
 use crate::device::datapath::Input;
 use crate::device::design::Design;
+use crate::hw::clock::{Inputs, Outputs};
 use crate::inputs::workload::Sample;
 use crate::models::cycle::{CycleRecord, Driver, PortModel, Traffic};
 use crate::models::fast::{Fast, FastOut, TimingPipe};
@@ -142,18 +143,11 @@ impl PortModel for Timed {
     fn cycle(&self) -> u64 {
         self.pipe.cycle
     }
-    fn in_ready(&self) -> bool {
-        self.pipe.in_ready()
-    }
-    fn step_ports(
-        &mut self,
-        reset: bool,
-        ce: bool,
-        in_valid: bool,
-        _input: &Input,
-    ) -> (bool, bool, i64) {
-        let o = self.pipe.step_code(reset, ce, in_valid, self.code.get());
-        (o.in_ready, o.out_valid, o.out)
+    fn step_ports(&mut self, i: &Inputs<Input>) -> Outputs<i64> {
+        let o = self
+            .pipe
+            .step_code(i.reset, i.ce, i.in_valid, self.code.get());
+        o.ports()
     }
 }
 
