@@ -7,6 +7,8 @@
 //! ~50 000 keys x 1 024 codes, about 16 minutes each) are docs/vectors.md's command, not a
 //! test. A missing tool (verilator, yosys) fails these tests.
 
+mod common;
+
 use chebrdf::rtl::{coverage, ranges};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -17,18 +19,12 @@ fn rtl() -> PathBuf {
 
 /// A narrow paper set: w_in 12, w_d 13, w_x 10, n_max 16, 2 000 random samples.
 fn narrow_set(dir: &Path) {
-    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-        .args(["export", "--out"])
-        .arg(dir)
-        .args([
-            "--w-in", "12", "--w-d", "13", "--w-x", "10", "--n-max", "16", "--count", "2000",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    common::cosim::export(
+        dir,
+        "2000",
+        &[
+            "--w-in", "12", "--w-d", "13", "--w-x", "10", "--n-max", "16",
+        ],
     );
 }
 
