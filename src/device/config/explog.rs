@@ -1,12 +1,13 @@
 //! The explog unit's section of the configuration: its default input width per front end
-//! ([`explog_w_in`]), its own widths after defaults ([`ExplogWidths`]) and the checks
+//! ([`explog_w_in`]) and the checks
 //! `Config::check` runs for `unit = explog`: the table and fraction limits, and the paper
-//! unit's settings it has no use for, rejected by name rather than ignored.
+//! unit's settings it has no use for, rejected by name rather than ignored. Its five
+//! settings and their defaults are the `explog { .. }` section of the settings table
+//! (`settings.rs`), which also makes [`ExplogWidths`](super::ExplogWidths).
 
 use super::{ArgMode, Config, FrontEnd, Micro, Param, SEGMENTS_MAX, Unit, W_MAX, W_MIN};
 use crate::device::coeffs::Source;
 use crate::{Error, Result};
-use serde::Serialize;
 
 /// The explog unit's default input width, per front end (`w_d` is one more), chosen by the
 /// certified bound (docs/design.md section 8c; `chebrdf verify --certify`): at n = 1000 an
@@ -21,33 +22,7 @@ pub const fn explog_w_in(model: FrontEnd) -> u32 {
     }
 }
 
-/// The explog unit's own widths, after defaults.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct ExplogWidths {
-    /// Segments of the log2 table, a power of two.
-    pub log_segments: u32,
-    /// Fraction bits of `L = log2 c`.
-    pub log_frac: u32,
-    /// Fraction bits of `P = n L`.
-    pub p_frac: u32,
-    /// Segments of the exp2 table, a power of two.
-    pub exp_segments: u32,
-    /// Fraction bits of `2^f`.
-    pub exp_frac: u32,
-}
-
 impl Config {
-    /// The explog widths after defaults (meaningful only for `unit = explog`).
-    pub fn explog_widths(&self) -> ExplogWidths {
-        ExplogWidths {
-            log_segments: self.log_segments.unwrap_or(32),
-            log_frac: self.log_frac.unwrap_or(23),
-            p_frac: self.p_frac.unwrap_or(15),
-            exp_segments: self.exp_segments.unwrap_or(16),
-            exp_frac: self.exp_frac.unwrap_or(15),
-        }
-    }
-
     /// The first explog-only key that is set, if any.
     pub(super) fn explog_key(&self) -> Option<&'static str> {
         Param::TABLE

@@ -16,9 +16,9 @@
 mod explog;
 mod rounding;
 mod settings;
-pub use explog::{ExplogWidths, explog_w_in};
+pub use explog::explog_w_in;
 pub use rounding::{Place, Point, RoundingPoints, UnitPoints};
-pub use settings::{Config, ConfigFlags, ExplogKeys, Param};
+pub use settings::{Config, ConfigFlags, ExplogKeys, ExplogWidths, Param};
 
 use crate::device::coeffs::{Source, Variable};
 use crate::{Error, Result};

@@ -7,7 +7,13 @@
 //! come the struct, its `Default`, its JSON writer, an explog set's view of it
 //! ([`ExplogKeys`]), the parameter enum and its parsing, the lines of `device/describe.rs`
 //! and the clap flags ([`ConfigFlags`], which the binary's `ConfigArgs` flattens); the
-//! rounding points have a table of their own (`rounding.rs`).
+//! rounding points have a table of their own (`rounding.rs`). The explog unit's settings
+//! are a section of the table, `explog { .. }`: what they share (an `Option<u32>`, `None`
+//! by default, the explog unit's, left out of the JSON while `None`, the help line's
+//! `Explog: ` prefix and its `[default: N]`) is said once, each row gives only its name,
+//! kind, default and places, and the unit's widths after defaults ([`ExplogWidths`],
+//! `Config::explog_widths`) come from the same rows, so a default and its help line cannot
+//! drift apart.
 //!
 //! ```text
 //!   with_settings! { WIn w_in: Option<u32> = None; width; shared; flag 8 "..": u32; line 9 9 key }
@@ -18,7 +24,8 @@
 //! ```
 //!
 //! `--help` and the lines keep orders of their own (the flags' and the lines' places), so
-//! that the table's order stays the JSON's. Adding a setting: a row here (and its use) and,
+//! that the table's order stays the JSON's. Adding a setting: a row here (an explog one in
+//! its section; a third unit's settings, a section of their own beside it), its use and,
 //! to sweep it, its place in [`crate::device::param::Param::ALL`]'s order (a test checks it).
 
 use super::{ArgMode, DotForm, FrontEnd, Micro, Place, RoundingPoints, Unit, UnitPoints};
@@ -39,10 +46,10 @@ use std::ops::RangeInclusive;
 /// `--n-set` sets and no parameter names).
 macro_rules! settings {
     ($(
-        $(#[doc = $doc:literal])*
+        $(#[doc = $doc:expr])*
         $v:ident $f:ident : $ty:ty = $default:expr; $kind:ident $(($($ka:expr),*))?; $place:ident
         $(; skip $skip:path)?
-        ; flag $order:literal $help:literal $({ $($attr:tt)* })? : $fty:ty
+        ; flag $order:literal $help:tt $({ $($attr:tt)* })? : $fty:ty
         ; line $every:literal $short:literal $style:ident,
     )+) => {
         /// The configuration as the user gives it. `None` widths take the mode's default.
@@ -334,7 +341,8 @@ where
 #[rustfmt::skip]
 macro_rules! with_settings {
     ($cb:ident) => {
-        $cb! {
+        with_settings! { @sections $cb
+        [
             /// The unit (`paper` unless set; not written when it is the paper's, so that the paper
             /// unit's files stay as they were).
             Unit unit: Unit = Unit::Paper; mode; shared; skip Unit::is_paper
@@ -415,26 +423,18 @@ macro_rules! with_settings {
             highlight's peak, so a narrower w_in certifies; docs/design.md section 8e) \
             [default: product]" : $crate::device::config::DotForm
                 ; line 3 3 key,
-            /// Explog: segments of the log2 table (a power of two).
-            LogSegments log_segments: Option<u32> = None; segments; explog; skip Option::is_none
-                ; flag 15 "Explog: segments of the log2 table, a power of two [default: 32]" : u32
-                ; line 13 13 key,
-            /// Explog: fraction bits of `L = log2 c` (the log table's grid has two more).
-            LogFrac log_frac: Option<u32> = None; width; explog; skip Option::is_none
-                ; flag 16 "Explog: fraction bits of L = log2 c [default: 23]" : u32
-                ; line 14 14 key,
-            /// Explog: fraction bits of `P = n L`, the exp2 unit's argument.
-            PFrac p_frac: Option<u32> = None; width; explog; skip Option::is_none
-                ; flag 17 "Explog: fraction bits of P = n L [default: 15]" : u32
-                ; line 15 15 key,
-            /// Explog: segments of the exp2 table (a power of two).
-            ExpSegments exp_segments: Option<u32> = None; segments; explog; skip Option::is_none
-                ; flag 18 "Explog: segments of the exp2 table, a power of two [default: 16]" : u32
-                ; line 16 16 key,
-            /// Explog: fraction bits of `2^f` (the exp table's grid has two more).
-            ExpFrac exp_frac: Option<u32> = None; width; explog; skip Option::is_none
-                ; flag 19 "Explog: fraction bits of 2^f [default: 15]" : u32
-                ; line 17 17 key,
+        ]
+        // The explog unit's section (see the arm below): a row gives the parameter, the
+        // field, its kind and default (the help's `[default: N]` written from it), its
+        // place in `--help`, its help line and its places in the lines.
+        explog {
+            LogSegments log_segments: segments = 32; 15 "segments of the log2 table, a power of two"; 13 13,
+            LogFrac log_frac: width = 23; 16 "fraction bits of L = log2 c"; 14 14, // the table's grid: 2 more
+            PFrac p_frac: width = 15; 17 "fraction bits of P = n L"; 15 15, // the exp2 unit's argument
+            ExpSegments exp_segments: segments = 16; 18 "segments of the exp2 table, a power of two"; 16 16,
+            ExpFrac exp_frac: width = 15; 19 "fraction bits of 2^f"; 17 17, // the table's grid: 2 more
+        }
+        [
             /// The clock (MHz) the pipeline is cut for (`cost::cuts`); none: one register per
             /// stage.
             TargetMhz target_mhz: Option<f64> = None; clock; shared; skip Option::is_none
@@ -451,6 +451,40 @@ macro_rules! with_settings {
             only, no Fmax model, no place and route: nextpnr-ecp5 is not installed)"
                     : $crate::cost::Part
                 ; line 0 0 key,
+        ]
+        }
+    };
+
+    // The explog unit's section: what its rows share is said here once (an `Option<u32>`,
+    // `None` its default; the explog unit's; left out of the JSON while `None`; the help
+    // line's `Explog: ` and `[default: N]`; named `key=value`), and its widths after
+    // defaults, [`ExplogWidths`], come from the same rows.
+    (@sections $cb:ident [$($before:tt)*] explog {
+        $($v:ident $f:ident : $kind:ident = $default:literal; $order:literal $help:literal;
+          $every:literal $short:literal),+ $(,)?
+    } [$($after:tt)*]) => {
+        $cb! {
+            $($before)*
+            $(
+                #[doc = concat!("Explog: ", $help, " (`None`: ", $default, ").")]
+                $v $f: Option<u32> = None; $kind; explog; skip Option::is_none
+                ; flag $order (concat!("Explog: ", $help, " [default: ", $default, "]")) : u32
+                ; line $every $short key,
+            )+
+            $($after)*
+        }
+
+        /// The explog unit's own widths, after defaults (`Config::explog_widths`).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+        pub struct ExplogWidths {
+            $( #[doc = concat!("The ", $help, ".")] pub $f: u32, )+
+        }
+
+        impl Config {
+            /// The explog widths after defaults (meaningful only for `unit = explog`).
+            pub fn explog_widths(&self) -> ExplogWidths {
+                ExplogWidths { $($f: self.$f.unwrap_or($default)),+ }
+            }
         }
     };
 }
