@@ -120,10 +120,7 @@ impl Stage for Reflect {
         let ln = s.ln();
         let r = f.reflect.eval(ln, &s.vector(0), &s.vector(1), ev);
         s.set_mirror(r);
-        s.or_flags(flag::lanes::<S::L>(
-            reflect::Reflect::behind(ln),
-            flag::LIGHT_BEHIND,
-        ));
+        s.set_flag(flag::LIGHT_BEHIND, reflect::Reflect::behind(ln));
     }
     fn logic(f: &Front) -> StageLogic {
         f.reflect.cost()

@@ -8,6 +8,7 @@
 //! ```text
 //!   Stage::eval --> Design::eval / clock::Pipeline<&Design> (Signals = Token)
 //!              \--> FastPipe (Signals = its compact registers, models::fast::pipe)
+//!              \--> Fast::path, every kernel (Signals = local lane values, fast::wires)
 //!   Stage::logic, register_bits, through_bits --> models::estimate, cost::cuts
 //!   Stage::fields, values --> the VCD (models::cycle)
 //! ```
@@ -25,9 +26,10 @@ use crate::device::datapath::{StageKind, Token, flag};
 use crate::hw::lane::Lane;
 
 /// The signals a stage reads and writes, whatever holds them: the reference [`Token`]
-/// (every signal in its own field), or a register that keeps only what later stages read
+/// (every signal in its own field), a register that keeps only what later stages read
 /// (the fast pipeline's, where signals whose lives do not overlap share a slot, and a
-/// table word is read again from its address). A stage reads every input before it
+/// table word is read again from its address), or local lane values (the fast whole
+/// path's, with each flag a mask). A stage reads every input before it
 /// writes an output, so a layout may give an input and an output one slot. Getters that
 /// take a block may re-read a table with it; a layout that stores the value ignores it.
 pub trait Signals {
@@ -38,10 +40,12 @@ pub trait Signals {
     fn n(&self) -> Self::L;
     /// Core mode's argument port.
     fn x_port(&self) -> Self::L;
-    /// The flags so far (`datapath::flag`).
+    /// The flags so far (`datapath::flag`), in lanes.
     fn flags(&self) -> Self::L;
-    /// ORs flags in.
-    fn or_flags(&mut self, f: Self::L);
+    /// Sets flag `bit` (one of `datapath::flag`) in the lanes where `m` holds. One flag a
+    /// call, as a mask: a layout that keeps each flag as its mask reads it back in
+    /// [`Signals::any`] without a compare.
+    fn set_flag(&mut self, bit: u8, m: <Self::L as Lane>::Mask);
     /// Phong: `L . N`.
     fn ln(&self) -> Self::L;
     fn set_ln(&mut self, v: Self::L);
@@ -137,8 +141,8 @@ impl Signals for Token {
         self.flags as i64
     }
     #[inline(always)]
-    fn or_flags(&mut self, f: i64) {
-        self.flags |= f as u8;
+    fn set_flag(&mut self, bit: u8, m: bool) {
+        self.flags |= flag::one(m, bit);
     }
     #[inline(always)]
     fn ln(&self) -> i64 {
@@ -188,7 +192,7 @@ impl Signals for Token {
     fn load_rom(&mut self, rom: &Rom) {
         let (word, bad) = rom.read_lanes(self.n());
         self.rom = word;
-        self.flags |= flag::one(bad, flag::N_BAD);
+        self.set_flag(flag::N_BAD, bad);
     }
     #[inline(always)]
     fn step1(&self) -> Step1<i64> {

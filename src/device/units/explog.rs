@@ -135,10 +135,8 @@ impl Stage for LogNorm {
     #[inline(always)]
     fn eval<S: Signals>(x: &Explog, s: &mut S, _: &mut S::L) {
         let n = x.log.norm(s.d());
-        s.or_flags(
-            flag::lanes::<S::L>(n.back, flag::BACK)
-                | flag::lanes::<S::L>(n.clamped, flag::D_CLAMPED),
-        );
+        s.set_flag(flag::BACK, n.back);
+        s.set_flag(flag::D_CLAMPED, n.clamped);
         s.set_norm(&n);
     }
     fn logic(x: &Explog) -> StageLogic {
@@ -235,7 +233,7 @@ impl Stage for MulN {
     fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
         let (p, bad) = x.mul.eval(s.l(), s.n(), ev);
         s.set_p(p);
-        s.or_flags(flag::lanes::<S::L>(bad, flag::N_BAD));
+        s.set_flag(flag::N_BAD, bad);
     }
     fn logic(x: &Explog) -> StageLogic {
         x.mul.cost()
@@ -261,7 +259,7 @@ impl Stage for ExpT {
     fn eval<S: Signals>(x: &Explog, s: &mut S, ev: &mut S::L) {
         let sp = x.exp.split(s.p());
         let t = x.exp.step1(&sp, ev);
-        s.or_flags(flag::lanes::<S::L>(sp.beyond, flag::BEYOND));
+        s.set_flag(flag::BEYOND, sp.beyond);
         s.set_split(&sp);
         s.set_et(t);
     }

@@ -165,10 +165,8 @@ impl Stage for AngleRoot {
     fn eval<S: Signals>(p: &Paper, s: &mut S, ev: &mut S::L) {
         let root = p.angle_unit().root(s.d(), ev);
         s.set_root(&root);
-        s.or_flags(
-            flag::lanes::<S::L>(root.back, flag::BACK)
-                | flag::lanes::<S::L>(root.clamped, flag::D_CLAMPED),
-        );
+        s.set_flag(flag::BACK, root.back);
+        s.set_flag(flag::D_CLAMPED, root.clamped);
     }
     fn logic(p: &Paper) -> StageLogic {
         p.angle_unit().cost().0
@@ -215,10 +213,8 @@ impl Stage for CosineT {
         };
         let c = u.eval(s.d(), ev);
         s.set_x(c.t);
-        s.or_flags(
-            flag::lanes::<S::L>(c.back, flag::BACK)
-                | flag::lanes::<S::L>(c.clamped, flag::D_CLAMPED),
-        );
+        s.set_flag(flag::BACK, c.back);
+        s.set_flag(flag::D_CLAMPED, c.clamped);
         s.load_rom(&p.rom);
     }
     fn logic(p: &Paper) -> StageLogic {
@@ -259,7 +255,7 @@ impl Stage for Horner1 {
         let w = s.rom(&p.rom);
         let s1 = p.horner.step1(s.x(), &w, ev);
         s.set_step1(&s1);
-        s.or_flags(flag::lanes::<S::L>(s1.beyond, flag::BEYOND));
+        s.set_flag(flag::BEYOND, s1.beyond);
     }
     fn logic(p: &Paper) -> StageLogic {
         // The ROM's output register starts horner1's path.

@@ -1,14 +1,15 @@
 //! The batch entry points of [`Fast`]: [`LANES`] samples per step on the vector kernel
 //! (AVX-512 or AVX2 lanes, chosen once in `Fast::new` or by `--kernel`), the tail of a batch
-//! one sample at a time. Each is the same `Fast::path` (or `Fast::explog`) as the one-sample
-//! entry points, compiled again inside a function with the kernel's target features so that
-//! the lane operations inline into its registers; what is here is only that scheduling: the
+//! one sample at a time. Each is the same `Fast::path` (or `Fast::explog`: the explog unit's
+//! stages of it) as the one-sample entry points, compiled again inside a function with the
+//! kernel's target features so that the lane operations inline into its registers; what is here is only that scheduling: the
 //! loads of the inputs into lanes, the loop over chunks, the stores of the codes. The
 //! explog unit's path runs on two batches per step (`hw::lane::two::Two`, two chains
 //! interleaved): it is one long dependency chain, and two side by side ran 1.13-1.28x
 //! (AVX-512) and 1.18x (AVX2) as fast as one (`codes_pairs`).
 
 use super::{ARG_EXPLOG, Fast, Kernel, Ports};
+use crate::device::config::Unit;
 use crate::device::datapath::Input;
 use crate::hw::fixed_point::Events;
 use crate::hw::lane::two::Two;
@@ -93,9 +94,9 @@ impl Fast {
                 }
             };
         }
-        let x = self.xl();
+        self.only(Unit::Explog);
         let mut ev = self.run_codes(&mut out[done..], |i, ev| {
-            self.explog(x, d0 + done as i64 + i, n as i64, ev).0
+            self.explog(d0 + done as i64 + i, n as i64, ev).0
         });
         ev.add(self.events(lane_events));
         ev
@@ -122,10 +123,9 @@ impl Fast {
         let mut ev = L::splat(0);
         let step = L::from_array(std::array::from_fn(|j| j as i64));
         let nv = L::splat(n as i64);
-        let x = self.xl();
         for (k, o) in out.chunks_exact_mut(LANES).enumerate() {
             let d = L::splat(d0 + (k * LANES) as i64) + step;
-            let (code, _) = self.explog::<L>(x, d, nv, &mut ev);
+            let (code, _) = self.explog::<L>(d, nv, &mut ev);
             for (o, c) in o.iter_mut().zip(code.to_array()) {
                 *o = c as u16;
             }

@@ -11,6 +11,7 @@
 //!
 //!   bit-true:        Input --[dot|dot_ln,reflect,dot_vr]--> d --[angle|cosine|port]--> x
 //!                          --[ROM, horner1, horner2, clamp]--> out (+ events, flags)
+//!                    (explog: d --[log_norm .. exp_y]--> out): Stage::eval per stage
 //!                    on one sample (L = i64) or on LANES samples at once (the kernel:
 //!                    L = the AVX-512 lanes, or the AVX2 lanes)
 //!   cycle-accurate:  FastPipe: the stage boundaries of `Design::stages`, a compact
@@ -21,8 +22,12 @@
 //!
 //! What is scheduled differently, and why it is still the same model:
 //!
-//! * The whole path is one function, the blocks called back to back in the order of the
-//!   stage list, with the flags and events kept in lanes.
+//! * The whole path is one function: each stage's own description (`device::stage::Stage::eval`,
+//!   which the reference runs on its token) in the order of the stage list, fixed at
+//!   compile time per path, on signals that are local lane values ([`Wires`]: no
+//!   registers, each flag a mask), so that the stages compile to their blocks' code back
+//!   to back; the events kept in lanes. The entry points that run part of the datapath
+//!   (`horner`, `argument`, `explog_from_d`) run the same stages, a subset of a path's.
 //! * The batch entry points (`eval_codes`, `explog_codes`) run the path on [`LANES`](crate::hw::lane::LANES)
 //!   samples at a time on the kernel ([`Kernel`]): AVX-512 lanes (`hw::lane::avx512`)
 //!   compiled with F, DQ, VL, BW, or AVX2 lanes (`hw::lane::avx2`) compiled with AVX2,
@@ -31,12 +36,11 @@
 //!   reference.
 //! * `FastPipe` keeps per register only what the stages after it read (see [`Reg`]).
 
-use crate::device::blocks::clamp::clamp;
-use crate::device::blocks::reflect::Reflect;
 use crate::device::config::{ArgMode, FrontEnd, Unit};
-use crate::device::datapath::{Input, flag};
+use crate::device::datapath::{Input, MAX_DEPTH, Owner, StageKind, flag, stage_list};
 use crate::device::design::Design;
-use crate::device::units::{Argument, Back, Explog, Paper};
+use crate::device::stage::{Signals, Stage};
+use crate::device::units::{Back, with_stage};
 use crate::hw::fixed_point::Events;
 use crate::hw::lane::Lane;
 
@@ -123,6 +127,20 @@ struct Ports<L: Lane> {
     n: L,
 }
 
+impl<L: Lane> Ports<L> {
+    /// Ports `x` and `n`, the vectors zero (the entry points that start after the front
+    /// end). Not `Default`: a derived one was not inlined into the kernels.
+    #[inline(always)]
+    fn x_n(x: L, n: L) -> Ports<L> {
+        let z = L::splat(0);
+        Ports {
+            v: [[z; 3]; 3],
+            x,
+            n,
+        }
+    }
+}
+
 impl Ports<i64> {
     #[inline(always)]
     fn one(i: &Input) -> Ports<i64> {
@@ -200,109 +218,79 @@ impl Fast {
         Events::of(ev as u32, self.d.wraps())
     }
 
-    /// The whole path, the blocks in the order of the stage list: `(code, events, flags)`.
+    /// The whole path, each stage's `Stage::eval` in the order of the stage list, on the
+    /// ports `p`: `(code, events, flags)`.
     #[inline(always)]
     fn path<L: Lane, const FE: u8, const ARG: u8>(&self, p: &Ports<L>) -> (L, L, L) {
+        let mut s = Wires::new(p);
         let mut ev = L::splat(0);
-        match (&self.d.back, ARG == ARG_EXPLOG) {
-            (Back::Explog(x), true) => {
-                let (dd, fe) = self.front_end::<L, FE>(&p.v, &mut ev);
-                let (out, f) = self.explog(x, dd, p.n, &mut ev);
-                (out, ev, fe | f)
-            }
-            (Back::Paper(u), false) => {
-                let mut flags = L::splat(0);
-                let (x, back) = if ARG == ARG_CORE {
-                    (p.x, L::Mask::default())
-                } else {
-                    let (dd, fe) = self.front_end::<L, FE>(&p.v, &mut ev);
-                    let (x, back, clamped) = argument_unit(u, arg_mode(ARG), dd, &mut ev);
-                    flags = fe
-                        | flag::lanes::<L>(back, flag::BACK)
-                        | flag::lanes::<L>(clamped, flag::D_CLAMPED);
-                    (x, back)
-                };
-                let (out, f) = self.tail(u, x, p.n, back, &mut ev);
-                (out, ev, flags | f)
-            }
-            _ => unreachable!("Fast::new gives each unit its own paths"),
+        self.run::<L, FE, ARG>(&mut s, |_| true, &mut ev);
+        (s.out(), ev, s.flags())
+    }
+
+    /// The stages of path `(FE, ARG)` (its `datapath::stage_list`, fixed at compile time)
+    /// for which `take` holds, in order, each its `Stage::eval` on `s`; the overflow events
+    /// added to `ev`. Unrolled by the macro: each position's kind is then a constant, the
+    /// `with_stage!` match folds to the stage, and `take` (inlined) to a constant.
+    #[inline(always)]
+    fn run<L: Lane, const FE: u8, const ARG: u8>(
+        &self,
+        s: &mut Wires<L>,
+        take: impl Fn(StageKind) -> bool,
+        ev: &mut L,
+    ) {
+        let (stages, depth) = const { stage_list(unit(ARG), front_end(FE), arg_mode(ARG)) };
+        let d = &self.d;
+        macro_rules! positions {
+            ($($i:literal)+) => {$(
+                if $i < depth && take(stages[$i]) {
+                    with_stage!(stages[$i], &d.front, &d.back, |T, p| T::eval(p, s, ev));
+                }
+            )+};
         }
+        const _: () = assert!(MAX_DEPTH == 9, "positions! lists 0..MAX_DEPTH");
+        positions!(0 1 2 3 4 5 6 7 8);
     }
 
-    /// The front end: the vectors' dot product(s) to `d`, and its flags (phong: a light
-    /// behind the surface gives `d = 0`, flagged `LIGHT_BEHIND`).
+    /// The paper unit's ROM read, Horner stages and clamp from argument code `x` at
+    /// exponent `n`: core mode's stages (`fetch`, `horner1`, `horner2`), whatever the
+    /// design's mode. `(code, flags)`.
     #[inline(always)]
-    fn front_end<L: Lane, const FE: u8>(&self, v: &[[L; 3]; 3], ev: &mut L) -> (L, L) {
-        let f = &self.d.front;
-        if FE == FE_PHONG {
-            let ln = f.dot.eval(&v[1], &v[0], ev);
-            let behind = Reflect::behind(ln);
-            let r = f.reflect.eval(ln, &v[0], &v[1], ev);
-            let d = Reflect::cull(behind, f.dot.eval(&v[2], &r, ev));
-            (d, flag::lanes::<L>(behind, flag::LIGHT_BEHIND))
-        } else {
-            (f.dot.eval(&v[0], &v[1], ev), L::splat(0))
-        }
+    fn tail(&self, x: i64, n: i64, ev: &mut i64) -> (i64, i64) {
+        let mut s = Wires::new(&Ports::x_n(x, n));
+        self.run::<i64, FE_BLINN, ARG_CORE>(&mut s, |_| true, ev);
+        (s.out(), s.flags())
     }
 
-    /// The ROM read, the Horner stages and the clamp, from argument code `x`: `(code,
-    /// flags)`, the overflow events added to `ev`.
+    /// The explog unit's stages from `d` on, in lanes: `(code, flags)`.
     #[inline(always)]
-    fn tail<L: Lane>(&self, u: &Paper, x: L, n: L, back: L::Mask, ev: &mut L) -> (L, L) {
-        let (w, bad) = u.rom.read_lanes(n);
-        let s1 = u.horner.step1(x, &w, ev);
-        let y = u.horner.step2(&s1, w.c, ev);
-        let out = clamp(y, back | s1.beyond, self.d.w.w_out);
-        let flags = flag::lanes::<L>(bad, flag::N_BAD) | flag::lanes::<L>(s1.beyond, flag::BEYOND);
-        (out, flags)
+    fn explog<L: Lane>(&self, d: L, n: L, ev: &mut L) -> (L, L) {
+        let mut s = Wires::new(&Ports::x_n(L::splat(0), n));
+        s.set_d(d);
+        self.run::<L, FE_BLINN, ARG_EXPLOG>(&mut s, |k| k.owner() == Owner::Explog, ev);
+        (s.out(), s.flags())
     }
 
-    /// The explog unit after the dot product, from `d`: `(code, flags)`.
-    #[inline(always)]
-    fn explog<L: Lane>(&self, x: &Explog, d: L, n: L, ev: &mut L) -> (L, L) {
-        let nm = x.log.norm(d);
-        let t = x.log.step1(&nm, ev);
-        let l = x.log.step2(t, nm.r, nm.seg.c, nm.k, ev);
-        let (p, bad) = x.mul.eval(l, n, ev);
-        let s = x.exp.split(p);
-        let et = x.exp.step1(&s, ev);
-        let y = x.exp.step2(et, s.r, s.seg.c, s.i, ev);
-        let out = clamp(y, nm.back | s.beyond | bad, self.d.w.w_out);
-        let flags = flag::lanes::<L>(nm.back, flag::BACK)
-            | flag::lanes::<L>(nm.clamped, flag::D_CLAMPED)
-            | flag::lanes::<L>(bad, flag::N_BAD)
-            | flag::lanes::<L>(s.beyond, flag::BEYOND);
-        (out, flags)
-    }
-
-    /// The explog unit's blocks (the explog-only entry points below).
+    /// Checks that the design has the unit whose entry point runs (the entry points below
+    /// that run one unit's stages alone).
     ///
     /// # Panics
     ///
-    /// On a paper-unit design: those entry points are the explog unit's.
-    fn xl(&self) -> &Explog {
-        match &self.d.back {
-            Back::Explog(x) => x,
-            Back::Paper(_) => panic!("an explog entry point of the fast model on a paper design"),
-        }
-    }
-
-    /// The paper unit's blocks (the paper-only entry points below).
-    ///
-    /// # Panics
-    ///
-    /// On an explog design: those entry points are the paper unit's.
-    fn paper(&self) -> &Paper {
-        match &self.d.back {
-            Back::Paper(p) => p,
-            Back::Explog(_) => panic!("a paper entry point of the fast model on an explog design"),
+    /// On a design of the other unit.
+    fn only(&self, unit: Unit) {
+        if self.d.cfg.unit != unit {
+            panic!(
+                "a {unit} entry point of the fast model on a {} design",
+                self.d.cfg.unit
+            );
         }
     }
 
     /// The explog unit from the dot product's output `d` on: what `verify --exhaustive`
     /// runs over every `d` code.
     pub fn explog_from_d(&self, d: i64, n: u32) -> FastOut {
-        self.one_out(|ev| self.explog(self.xl(), d, n as i64, ev))
+        self.only(Unit::Explog);
+        self.one_out(|ev| self.explog(d, n as i64, ev))
     }
 
     /// A [`FastOut`] from a `(code, flags)` path, its events counted.
@@ -359,47 +347,41 @@ impl Fast {
     /// feeds them; in the vector modes, what the argument unit feeds them):
     /// `verify::horner_out(design, x, n)`.
     pub fn horner(&self, x: i64, n: u32) -> FastOut {
-        self.one_out(|ev| self.tail(self.paper(), x, n as i64, false, ev))
+        self.only(Unit::Paper);
+        self.one_out(|ev| self.tail(x, n as i64, ev))
     }
 
     /// Output codes for the argument codes `x0, x0 + 1, ...` (one per slot of `out`) at
     /// exponent `n`; returns the overflow events met.
     pub fn horner_codes(&self, n: u32, x0: i64, out: &mut [u16]) -> Events {
-        let u = self.paper();
-        self.run_codes(out, |i, ev| self.tail(u, x0 + i, n as i64, false, ev).0)
+        self.only(Unit::Paper);
+        self.run_codes(out, |i, ev| self.tail(x0 + i, n as i64, ev).0)
     }
 
     /// The argument unit alone (angle or cosine mode): `d` code in, `(x code, flags)` out.
     /// In core mode the argument is the port itself and `d` is returned unchanged.
     pub fn argument(&self, d: i64) -> (i64, u8) {
-        let u = self.paper();
-        if u.arg == Argument::Core {
+        self.only(Unit::Paper);
+        if self.d.cfg.arg == ArgMode::Core {
             return (d, 0);
         }
-        let (x, back, clamped) = argument_unit(u, self.d.cfg.arg, d, &mut 0);
-        (
-            x,
-            flag::one(back, flag::BACK) | flag::one(clamped, flag::D_CLAMPED),
-        )
+        let mut s = Wires::new(&Ports::x_n(0, 0));
+        s.set_d(d);
+        let arg = |k| {
+            matches!(
+                k,
+                StageKind::AngleRoot | StageKind::AngleX | StageKind::CosineT
+            )
+        };
+        dispatch!(self, |FE, ARG| self
+            .run::<i64, FE, ARG>(&mut s, arg, &mut 0));
+        (s.x(), s.flags() as u8 & (flag::BACK | flag::D_CLAMPED))
     }
 }
 
-/// The angle unit's two stages or the cosine unit: `(x, back, clamped)`. `arg` is a
-/// constant in [`Fast::path`], so the choice folds to one test of the unit's mode.
-#[inline(always)]
-fn argument_unit<L: Lane>(u: &Paper, arg: ArgMode, d: L, ev: &mut L) -> (L, L::Mask, L::Mask) {
-    match (&u.arg, arg) {
-        (Argument::Angle(a), ArgMode::Angle) => {
-            let r = a.root(d, ev);
-            (a.angle(r.s, r.q, ev), r.back, r.clamped)
-        }
-        (Argument::Cosine(c), ArgMode::Cosine) => {
-            let c = c.eval(d, ev);
-            (c.t, c.back, c.clamped)
-        }
-        _ => unreachable!("Fast::new gives each argument mode its own path"),
-    }
-}
+// The bit-true paths' signal layout: `wires.rs`.
+mod wires;
+use wires::Wires;
 
 // The batch entry points on the vector kernels: `batch.rs`.
 mod batch;

@@ -303,8 +303,10 @@ impl Signals for Moving<'_> {
     /// All but `D_CLAMPED`, which no stage's kill reads and no port shows (it is only
     /// reported): masked here, so the stages' code for it folds away.
     #[inline(always)]
-    fn or_flags(&mut self, f: i64) {
-        self.o.flags |= f as u8 & !flag::D_CLAMPED;
+    fn set_flag(&mut self, bit: u8, m: bool) {
+        if bit != flag::D_CLAMPED {
+            self.o.flags |= flag::one(m, bit);
+        }
     }
     #[inline(always)]
     fn ln(&self) -> i64 {
