@@ -17,6 +17,7 @@ use chebrdf::inputs::workload::{Generator, Sample, Workload};
 use chebrdf::interop::Model;
 use chebrdf::models::cycle::{Driver, Traffic};
 use chebrdf::models::fast::{Fast, FastPipe, Kernel, TimingPipe};
+use chebrdf::models::traffic::Order;
 use chebrdf::models::{golden, ideal};
 use common::cosim::{build_and_pass_both, check_traffic};
 
@@ -247,11 +248,12 @@ fn every_model_gives_0_behind_the_surface_and_not_above_it() {
             reset_cycles: 2,
             mid_reset_at: None,
             seed: 9,
+            order: Order::Vectors,
         };
         let mut drv = Driver::new(&d, feed, traffic);
         for _ in drv.by_ref() {}
         assert_eq!(
-            (drv.check.mismatches, drv.check.compared),
+            (drv.check().mismatches, drv.check().compared),
             (0, set.len() as u64),
             "{name}: cycle-accurate pipeline"
         );

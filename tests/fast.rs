@@ -16,7 +16,7 @@ use chebrdf::hw::fixed_point::{Overflow, Rounding};
 use chebrdf::models::cycle::Driver;
 use chebrdf::models::cycle::Traffic;
 use chebrdf::models::fast::{Fast, FastOut, FastPipe, Kernel, TimingPipe};
-use chebrdf::models::traffic::Feed;
+use chebrdf::models::traffic::{Feed, Order};
 use chebrdf::runs::verify::horner_out;
 mod common;
 
@@ -220,13 +220,15 @@ proptest! {
         p_ce in 0.3f64..=1.0,
         p_valid in 0.2f64..=1.0,
         mid_reset in proptest::option::of(10u64..400),
+        packed in any::<bool>(),
     ) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
         let ins = inputs(&d, seed, 500);
         let mut exp = vec![0u16; ins.len()];
         Fast::new(&d).scalar_only().eval_codes(&ins, &mut exp);
         let garbage = inputs(&d, seed ^ 2, 64);
-        let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
+        let order = if packed { Order::Packed } else { Order::Vectors };
+        let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed, order };
         let want = FastPipe::new(&d).drive(&Feed::new(&ins, &exp, &garbage), &t, 3000);
         let mut bad = exp.clone();
         for b in bad.iter_mut() {
@@ -250,6 +252,7 @@ proptest! {
         p_ce in 0.3f64..=1.0,
         p_valid in 0.2f64..=1.0,
         mid_reset in proptest::option::of(10u64..400),
+        packed in any::<bool>(),
     ) {
         let Ok(d) = Design::new(&cfg) else { return Ok(()) };
         let fast = Fast::new(&d);
@@ -258,7 +261,8 @@ proptest! {
         fast.eval_codes(&ins, &mut exp);
         let garbage = inputs(&d, seed ^ 2, 64);
         let mut pipe = FastPipe::new(&d);
-        let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
+        let order = if packed { Order::Packed } else { Order::Vectors };
+        let t = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed, order };
         let st = pipe.drive(&Feed::new(&ins, &exp, &garbage), &t, 3000);
         prop_assert_eq!(st.mismatches, 0);
         prop_assert!(st.compared > 0);
@@ -424,7 +428,7 @@ fn reference_driver_mismatches(d: &Design, seed: u64) -> u64 {
     let feed = ins.iter().zip(&codes).map(|(i, c)| (*i, *c as i64));
     let mut drv = Driver::new(d, feed, Traffic::random(seed));
     while drv.next().is_some() {}
-    drv.check.mismatches
+    drv.check().mismatches
 }
 
 /// Named configurations of both units, parallel and shared micro-architecture (shared:
@@ -740,6 +744,8 @@ fn timing_driver_equals_fast_driver_at_the_word_path_edges() {
                 reset_cycles: 2,
                 mid_reset_at: mid,
                 seed,
+                // The order whose block loops `TimingPipe::drive` has.
+                order: Order::Packed,
             };
             for expected in [&exp, &bad] {
                 let mut want = FastPipe::new(&d);
@@ -767,4 +773,79 @@ fn timing_driver_equals_fast_driver_at_the_word_path_edges() {
         }
     }
     assert_eq!(runs, 5 * 6 * 2 * 4);
+}
+
+/// One driver runs any port model in either order: `cycle::Driver` (an iterator of samples,
+/// bubble codes drawn for the design's ports) on the reference pipeline, on `FastPipe` and
+/// on `TimingPipe` sees the same checker counts cycle for cycle in both orders; in the
+/// packed order, whose bubble codes do not come from the traffic's stream, those are also
+/// `FastPipe::drive`'s and `TimingPipe::drive`'s (a list of samples round and round, its
+/// block loops), with right and with wrong expectations.
+#[test]
+fn one_driver_runs_every_port_model_in_either_order() {
+    for (unit, micro, mhz) in [
+        (Unit::Paper, Micro::Parallel, None),
+        (Unit::Explog, Micro::Parallel, Some(40.0)),
+        (Unit::Paper, Micro::Shared, None),
+    ] {
+        let cfg = Config {
+            unit,
+            micro,
+            target_mhz: mhz,
+            ..Config::default()
+        };
+        let d = Design::new(&cfg).unwrap();
+        let ins = inputs(&d, 7, 300);
+        let mut exp = vec![0u16; ins.len()];
+        Fast::new(&d).eval_codes(&ins, &mut exp);
+        let bad: Vec<u16> = exp.iter().map(|e| e ^ 1).collect();
+        let garbage = inputs(&d, 9, 16);
+        for order in [Order::Vectors, Order::Packed] {
+            let t = Traffic {
+                mid_reset_at: Some(500),
+                ..Traffic::random(3).in_order(order)
+            };
+            for expected in [&exp, &bad] {
+                let cycles = 2000;
+                let pairs = || {
+                    ins.iter()
+                        .zip(expected.iter())
+                        .map(|(i, &c)| (*i, c as i64))
+                        .cycle()
+                };
+                let mut reference = Driver::new(&d, pairs(), t);
+                let mut fast = Driver::with_pipe(&d, FastPipe::new(&d), pairs(), t);
+                let timing = TimingPipe::new(&d, Fast::new(&d));
+                let mut timed = Driver::with_pipe(&d, timing, pairs(), t);
+                for c in 0..cycles {
+                    let r = reference.next().unwrap();
+                    let f = fast.next().unwrap();
+                    let g = timed.next().unwrap();
+                    let at = format!("{unit} {micro} {order:?} cycle {c}");
+                    assert_eq!(
+                        (f.in_ready, f.out_valid, f.out),
+                        (r.in_ready, r.out_valid, r.out),
+                        "{at}"
+                    );
+                    assert_eq!(
+                        (g.in_ready, g.out_valid, g.out),
+                        (r.in_ready, r.out_valid, r.out),
+                        "{at}"
+                    );
+                }
+                let want = reference.check().stats(cycles);
+                assert_eq!(fast.check().stats(cycles), want);
+                assert_eq!(timed.check().stats(cycles), want);
+                // About 0.9 x 0.8 of the clocks, half that in the shared unit.
+                assert!(want.compared > cycles / 4, "{unit} {micro}: {want:?}");
+                assert_eq!(want.mismatches == 0, expected == &exp, "{unit} {order:?}");
+                if order == Order::Packed {
+                    let feed = Feed::new(&ins, expected, &garbage);
+                    assert_eq!(FastPipe::new(&d).drive(&feed, &t, cycles), want, "{unit}");
+                    let timing = TimingPipe::new(&d, Fast::new(&d));
+                    assert_eq!(timing.clone().drive(&feed, &t, cycles), want, "{unit}");
+                }
+            }
+        }
+    }
 }

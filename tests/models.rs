@@ -7,6 +7,7 @@ use chebrdf::device::datapath::Input;
 use chebrdf::device::design::Design;
 use chebrdf::models::cycle::{Driver, Traffic};
 use chebrdf::models::golden;
+use chebrdf::models::traffic::Order;
 mod common;
 
 use common::{config, inputs};
@@ -40,15 +41,15 @@ proptest! {
         let ins = inputs(&d, seed, 600);
         let count = ins.len() as u64;
         let feed = ins.into_iter().map(|i| (i, d.eval(&i).out));
-        let traffic = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed };
+        let traffic = Traffic { p_ce, p_valid, reset_cycles: 2, mid_reset_at: mid_reset, seed, order: Order::Vectors };
         let mut drv = Driver::new(&d, feed, traffic);
         for _ in drv.by_ref() {}
-        prop_assert_eq!(drv.check.mismatches, 0);
-        prop_assert_eq!(drv.check.compared + drv.check.flushed, count, "every sample came out or was flushed");
-        prop_assert_eq!(drv.check.accepted, count);
+        prop_assert_eq!(drv.check().mismatches, 0);
+        prop_assert_eq!(drv.check().compared + drv.check().flushed, count, "every sample came out or was flushed");
+        prop_assert_eq!(drv.check().accepted, count);
         prop_assert_eq!(drv.pipe.conflicts, 0);
         if mid_reset.is_none() {
-            prop_assert_eq!(drv.check.flushed, 0);
+            prop_assert_eq!(drv.check().flushed, 0);
         }
     }
 }
@@ -99,6 +100,7 @@ fn first_output_appears_after_the_structural_latency() {
                 reset_cycles: 2,
                 mid_reset_at: None,
                 seed: 0,
+                order: Order::Vectors,
             };
             let mut drv = Driver::new(&d, std::iter::once((inp, d.eval(&inp).out)), traffic);
             let recs: Vec<_> = drv.by_ref().collect();
@@ -138,10 +140,11 @@ fn throughput_follows_the_interval() {
             reset_cycles: 0,
             mid_reset_at: None,
             seed: 0,
+            order: Order::Vectors,
         };
         let mut drv = Driver::new(&d, feed, traffic);
         let cycles = drv.by_ref().count() as u64;
-        assert_eq!(drv.check.mismatches, 0);
+        assert_eq!(drv.check().mismatches, 0);
         // n items at one per ii cycles, plus the pipeline's fill.
         assert!(
             cycles >= ii * (n - 1) + d.latency() as u64

@@ -12,17 +12,19 @@
 //! either direction happens on a cycle with `ce` high. On cycles without
 //! a valid input the data ports carry random codes, so that a model or an RTL that let
 //! invalid data through would show it. A reset flushes the tokens in flight; their expected
-//! outputs are dropped from the FIFO and counted. The pattern and the check are
-//! `models::traffic`'s; this driver's order of drawing from the stream defines the bytes of
-//! the exported vector files.
+//! outputs are dropped from the FIFO and counted. The pattern, the check and the clock
+//! loop are `models::traffic`'s ([`Drive`]); this file gives it the samples as an iterator
+//! and the bubble codes drawn for the design's ports ([`bubble_input`]), and in the
+//! traffic's default order (`Order::Vectors`) the stream defines the bytes of the exported
+//! vector files.
 
 use crate::device::config::FrontEnd;
 use crate::device::datapath::{Input, Token};
 use crate::device::design::Design;
 use crate::hw::clock::{Inputs, Outputs, Pipeline};
 pub use crate::models::traffic::Traffic;
-use crate::models::traffic::{Checker, Resets};
-use rand::{Rng, RngExt};
+use crate::models::traffic::{Checker, Draws, Drive, Source};
+use rand::Rng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The ports during one cycle.
@@ -39,19 +41,57 @@ pub struct CycleRecord {
     pub out: i64,
 }
 
-/// Drives a pipeline with `(input, expected output code)` pairs and checks every output.
+/// Drives a port model with `(input, expected output code)` pairs and checks every output:
+/// [`Drive`] over the pairs, one [`CycleRecord`] a cycle, in the traffic's order.
 pub struct Driver<'a, I: Iterator<Item = (Input, i64)>, P: PortModel = Pipeline<&'a Design>> {
     pub pipe: P,
+    drive: Drive<Samples<'a, I>, Draws>,
+}
+
+/// The samples of an iterator; a bubble cycle's data ports carry random codes of the
+/// design's port widths ([`bubble_input`]).
+struct Samples<'a, I> {
     design: &'a Design,
     inputs: I,
-    traffic: Traffic,
-    resets: Resets,
-    rng: Xoshiro256PlusPlus,
-    pending: Option<(Input, i64)>,
-    exhausted: bool,
-    /// The outputs checked against the bit-true codes: compared, mismatches, flushed,
-    /// accepted.
-    pub check: Checker,
+    /// The expected code of the last sample taken from `inputs`.
+    last: i64,
+}
+
+impl<I: Iterator<Item = (Input, i64)>> Source for Samples<'_, I> {
+    type Data = Input;
+    const ENDS: bool = true;
+    fn next(&mut self) -> Option<Input> {
+        let (i, e) = self.inputs.next()?;
+        self.last = e;
+        Some(i)
+    }
+    fn expected(&self, _: Input) -> i64 {
+        self.last
+    }
+    fn bubble(&mut self, _: u64, rng: &mut Xoshiro256PlusPlus) -> Input {
+        bubble_input(self.design, rng)
+    }
+}
+
+/// Random codes for the data ports of a cycle without a valid input, eleven draws from
+/// `rng` (the bench's lists of garbage codes are drawn so too).
+pub fn bubble_input(d: &Design, rng: &mut Xoshiro256PlusPlus) -> Input {
+    let f = &d.fmt;
+    let mut v = [[0i64; 3]; 3];
+    for row in v.iter_mut() {
+        for c in row.iter_mut() {
+            *c = f.vin.from_bits(rng.next_u64());
+        }
+    }
+    Input {
+        v,
+        // Drawn in every mode, so that the stream of random numbers does not depend on it.
+        x: {
+            let bits = rng.next_u64();
+            d.x_port().map_or(0, |x| x.from_bits(bits))
+        },
+        n: (rng.next_u64() & ((1 << d.w_n()) - 1)) as u32,
+    }
 }
 
 /// What the driver steps: a port-level cycle-accurate model. The reference pipeline
@@ -94,37 +134,21 @@ impl<'a, I: Iterator<Item = (Input, i64)>> Driver<'a, I> {
 impl<'a, I: Iterator<Item = (Input, i64)>, P: PortModel> Driver<'a, I, P> {
     /// The driver on another port-level model of `design`.
     pub fn with_pipe(design: &'a Design, pipe: P, inputs: I, traffic: Traffic) -> Self {
-        Driver {
-            pipe,
+        let source = Samples {
             design,
             inputs,
-            traffic,
-            resets: traffic.resets(),
-            rng: traffic.stream(),
-            pending: None,
-            exhausted: false,
-            check: Checker::default(),
+            last: 0,
+        };
+        Driver {
+            pipe,
+            drive: Drive::new(source, &traffic, Draws::of(&traffic)),
         }
     }
 
-    /// Random codes for the data ports of a cycle without a valid input.
-    fn garbage(&mut self) -> Input {
-        let f = &self.design.fmt;
-        let mut v = [[0i64; 3]; 3];
-        for row in v.iter_mut() {
-            for c in row.iter_mut() {
-                *c = f.vin.from_bits(self.rng.next_u64());
-            }
-        }
-        Input {
-            v,
-            // Drawn in every mode, so that the stream of random numbers does not depend on it.
-            x: {
-                let bits = self.rng.next_u64();
-                self.design.x_port().map_or(0, |x| x.from_bits(bits))
-            },
-            n: (self.rng.next_u64() & ((1 << self.design.w_n()) - 1)) as u32,
-        }
+    /// The outputs checked against the bit-true codes: compared, mismatches, flushed,
+    /// accepted.
+    pub fn check(&self) -> &Checker {
+        &self.drive.check
     }
 }
 
@@ -133,47 +157,18 @@ impl<I: Iterator<Item = (Input, i64)>, P: PortModel> Iterator for Driver<'_, I, 
 
     /// Runs one cycle; `None` once every input has been taken and every output checked.
     fn next(&mut self) -> Option<CycleRecord> {
-        if self.pending.is_none() && !self.exhausted && self.rng.random_bool(self.traffic.p_valid) {
-            self.pending = self.inputs.next();
-            self.exhausted = self.pending.is_none();
-        }
-        if self.exhausted && self.pending.is_none() && self.check.in_flight() == 0 {
-            return None;
-        }
         let cycle = self.pipe.cycle();
-        let reset = self.resets.at(cycle);
-        let ce = self.rng.random_bool(self.traffic.p_ce);
-        let in_valid = self.pending.is_some();
-        let input = match self.pending {
-            Some((i, _)) => i,
-            None => self.garbage(),
-        };
-        let ports = Inputs {
-            reset,
-            ce,
-            in_valid,
-            data: input,
-        };
-        let Outputs {
-            in_ready,
-            out_valid,
-            data: out,
-        } = self.pipe.step_ports(&ports);
-        // `in_ready` as seen during the cycle, before its edge: whether the input is taken.
-        let accepted = !reset && ce && in_valid && in_ready;
-        let code = if out_valid { out } else { 0 };
-        let want = if accepted { self.pending.take() } else { None };
-        self.check
-            .cycle(reset, ce, (out_valid, code), want.map(|(_, w)| w));
+        let pipe = &mut self.pipe;
+        let p = self.drive.cycle(cycle, |i| pipe.step_ports(i))?;
         Some(CycleRecord {
             cycle,
-            reset,
-            ce,
-            in_valid,
-            input,
-            in_ready,
-            out_valid,
-            out: code,
+            reset: p.reset,
+            ce: p.ce,
+            in_valid: p.in_valid,
+            input: p.data,
+            in_ready: p.in_ready,
+            out_valid: p.out_valid,
+            out: p.out,
         })
     }
 }

@@ -1,26 +1,33 @@
 //! The traffic a port-level model is driven with, written once: the pattern ([`Traffic`]:
-//! bubbles, stalls, the reset schedule, the seed of its own random stream), the check of
-//! the outputs ([`Checker`]: every output taken compared, in order, with the expected code
-//! of the token accepted, through a FIFO that a reset flushes) and the driver of the fast
-//! models' loops ([`drive_packed`]).
+//! bubbles, stalls, the reset schedule, the seed of its own random stream and the
+//! [`Order`] of drawing from it), the source of the samples ([`Source`]: each sample with
+//! its expected code, and what the data ports carry without one), the check of the outputs
+//! ([`Checker`]: every output taken compared, in order, with the expected code of the token
+//! accepted, through a FIFO that a reset flushes) and the one driver ([`Drive`]: a clock of
+//! any port model, given as its step; [`drive`] runs it for a number of clocks).
 //!
 //! ```text
-//!   Traffic --stream--> (offer, ce) a cycle --> source: holds a sample until taken --> model
-//!                                                   |accepted: expected code             |
-//!                                                   v                                    v
-//!                                               Checker (FIFO, flushed by reset) <-- out_valid & ce
+//!   Traffic --stream, Order--> (offer, ce) a cycle --> Source: holds a sample until taken --> model
+//!                                                        |accepted: expected code              |
+//!                                                        v                                     v
+//!                                                    Checker (FIFO, flushed by reset) <-- out_valid & ce
 //! ```
 //!
-//! Two orders of drawing from the stream exist, and both stay: `cycle::Driver`'s (a draw
-//! for the offer when the source has none pending, one for `ce`, then random codes for the
-//! data ports of a bubble cycle), which defines the bytes of every exported vector file,
-//! and the packed order ([`Packed`]: `ce` and the offer from one 64-bit draw a cycle), which
-//! the bench's loops and its Verilator harness's C++ reproduce and which lets
-//! `TimingPipe::drive` draw 64 cycles ahead. One order for both would change either every
-//! exported file's bubble codes or the bench's harness and its fastest loop.
+//! Two orders of drawing from the stream exist, and both stay, as a property of the traffic
+//! ([`Order`]): `Vectors` (a draw for the offer when the source has none pending, one for
+//! `ce`, then the random codes of a bubble cycle's data ports from the same stream), which
+//! defines the bytes of every exported vector file, and `Packed` (`ce` and the offer from
+//! one 64-bit draw a cycle, the bubble codes apart), which the bench's Verilator harness's
+//! C++ reproduces and which lets `TimingPipe::drive` draw 64 cycles ahead. One order for both
+//! would change either every exported file's bubble codes or the bench's harness. Any model
+//! runs in either order through [`Drive`] (`cycle::Driver` on the reference pipeline, on
+//! `FastPipe` or on the export's `TimingPipe`; `FastPipe::drive`, `TimingPipe::drive` and the
+//! harness's stream file through [`drive`]); `TimingPipe::drive`'s block loops are the packed
+//! order's machine written on masks (tests/fast.rs holds them equal to [`drive`]'s).
 
 use crate::device::datapath::Input;
-use rand::SeedableRng;
+use crate::hw::clock::{Inputs, Outputs};
+use rand::{Rng, RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// What the fast models' drivers (`FastPipe::drive`, `TimingPipe::drive`) feed a model
@@ -71,6 +78,22 @@ pub struct Traffic {
     /// A reset pulse of two cycles starting at this cycle, if any (mid-run reset).
     pub mid_reset_at: Option<u64>,
     pub seed: u64,
+    /// The order of drawing from the stream.
+    pub order: Order,
+}
+
+/// The order in which a [`Traffic`] draws from its random stream (see the module for why
+/// both stay).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// The exported vector files': a Bernoulli draw for the offer where the source has
+    /// none pending (and has not run out), one for `ce`, then, on a cycle without a valid
+    /// sample, the data ports' random codes ([`Source::bubble`]) from the same stream.
+    Vectors,
+    /// The bench's: one 64-bit draw a cycle, its high half against the offer's threshold,
+    /// its low half against `ce`'s ([`Packed`]); the bubble codes from a stream of their
+    /// own (the bench's sources take them from a list and draw none).
+    Packed,
 }
 
 impl Traffic {
@@ -79,7 +102,11 @@ impl Traffic {
     /// workload.
     pub const SALT: u64 = 0x7261_6666_6963;
 
-    /// The default pattern: 10 % stalls, 20 % bubbles, two reset cycles at the start.
+    /// Mixed into the seed of the packed order's stream of bubble codes.
+    const BUBBLE_SALT: u64 = 0x6275_6262_6c65;
+
+    /// The default pattern: 10 % stalls, 20 % bubbles, two reset cycles at the start, in
+    /// the exported files' order.
     pub fn random(seed: u64) -> Traffic {
         Traffic {
             p_ce: 0.9,
@@ -87,7 +114,13 @@ impl Traffic {
             reset_cycles: 2,
             mid_reset_at: None,
             seed,
+            order: Order::Vectors,
         }
+    }
+
+    /// The same pattern drawn in another order.
+    pub fn in_order(self, order: Order) -> Traffic {
+        Traffic { order, ..self }
     }
 
     /// The pattern's random stream.
@@ -104,6 +137,14 @@ impl Traffic {
             first: self.reset_cycles,
             mid,
             end,
+        }
+    }
+
+    /// The vectors order's probabilities.
+    pub fn bernoulli(&self) -> Bernoulli {
+        Bernoulli {
+            p_valid: self.p_valid,
+            p_ce: self.p_ce,
         }
     }
 
@@ -176,7 +217,264 @@ impl Packed {
     }
 }
 
-/// What a packed driving run saw.
+/// One order of drawing a cycle's `(offer, ce)` from the traffic's stream, `wanted` whether
+/// the source can offer (none pending, not run out): [`Bernoulli`] (`Vectors`), [`Packed`],
+/// or [`Draws`] (either, chosen when the drive starts).
+pub trait Draw {
+    fn draw(&self, rng: &mut Xoshiro256PlusPlus, wanted: bool) -> (bool, bool);
+    /// Whether the bubble codes come from the traffic's stream (`Vectors`) or from one of
+    /// their own.
+    fn bubbles_in_stream(&self) -> bool;
+}
+
+/// The vectors order: a draw for the offer (only where it is wanted), then one for `ce`.
+#[derive(Clone, Copy, Debug)]
+pub struct Bernoulli {
+    p_valid: f64,
+    p_ce: f64,
+}
+
+impl Draw for Bernoulli {
+    #[inline(always)]
+    fn draw(&self, rng: &mut Xoshiro256PlusPlus, wanted: bool) -> (bool, bool) {
+        let offer = wanted && rng.random_bool(self.p_valid);
+        (offer, rng.random_bool(self.p_ce))
+    }
+    #[inline(always)]
+    fn bubbles_in_stream(&self) -> bool {
+        true
+    }
+}
+
+impl Draw for Packed {
+    #[inline(always)]
+    fn draw(&self, rng: &mut Xoshiro256PlusPlus, wanted: bool) -> (bool, bool) {
+        let (offer, ce) = Packed::draw(self, rng.next_u64());
+        (wanted && offer, ce)
+    }
+    #[inline(always)]
+    fn bubbles_in_stream(&self) -> bool {
+        false
+    }
+}
+
+/// A traffic's order as a value, for drivers that take the traffic as it comes
+/// (`cycle::Driver`): a match a cycle. [`drive`] picks the order once, outside its loop.
+#[derive(Clone, Copy, Debug)]
+pub enum Draws {
+    Vectors(Bernoulli),
+    Packed(Packed),
+}
+
+impl Draws {
+    pub fn of(t: &Traffic) -> Draws {
+        match t.order {
+            Order::Vectors => Draws::Vectors(t.bernoulli()),
+            Order::Packed => Draws::Packed(t.packed()),
+        }
+    }
+}
+
+impl Draw for Draws {
+    #[inline(always)]
+    fn draw(&self, rng: &mut Xoshiro256PlusPlus, wanted: bool) -> (bool, bool) {
+        match self {
+            Draws::Vectors(b) => b.draw(rng, wanted),
+            Draws::Packed(p) => Draw::draw(p, rng, wanted),
+        }
+    }
+    #[inline(always)]
+    fn bubbles_in_stream(&self) -> bool {
+        matches!(self, Draws::Vectors(_))
+    }
+}
+
+/// Where a drive's samples come from: each with the output code expected of it, in order,
+/// and what the data ports carry on a cycle without a valid sample.
+pub trait Source {
+    /// What the data ports carry: a sample, or an index the model's step looks up.
+    type Data: Copy;
+    /// Whether the samples can run out (a list offered round and round cannot): a drive
+    /// over a source that cannot tests for the end not at all.
+    const ENDS: bool;
+    /// The next sample; `None`: no more.
+    fn next(&mut self) -> Option<Self::Data>;
+    /// The output code expected of `d`, the sample [`Source::next`] gave last (read when
+    /// the model takes it: a list keeps its codes apart, so the driver carries none).
+    fn expected(&self, d: Self::Data) -> i64;
+    /// The data ports in cycle `c` without a valid sample, from `rng` if drawn (the
+    /// traffic's stream in the vectors order, a stream of their own in the packed one).
+    fn bubble(&mut self, c: u64, rng: &mut Xoshiro256PlusPlus) -> Self::Data;
+}
+
+/// A list of samples by index, round and round (`FastPipe::drive`, `TimingPipe::drive`, the
+/// bench's harness file): the data is a sample's index while `in_valid` is high, and on a
+/// bubble cycle `c` the index `c % garbage` of a list of garbage codes (none drawn).
+#[derive(Clone, Copy, Debug)]
+pub struct Round<'a> {
+    expected: &'a [u16],
+    garbage: usize,
+    next: usize,
+}
+
+impl<'a> Round<'a> {
+    /// Samples `0..expected.len()`, sample `i` expecting `expected[i]`; `garbage` codes.
+    pub fn new(expected: &'a [u16], garbage: usize) -> Self {
+        assert!(!expected.is_empty() && garbage > 0);
+        Round {
+            expected,
+            garbage,
+            next: 0,
+        }
+    }
+}
+
+impl Source for Round<'_> {
+    type Data = usize;
+    const ENDS: bool = false;
+    #[inline(always)]
+    fn next(&mut self) -> Option<usize> {
+        let i = self.next;
+        self.next = if i + 1 == self.expected.len() {
+            0
+        } else {
+            i + 1
+        };
+        Some(i)
+    }
+    #[inline(always)]
+    fn expected(&self, i: usize) -> i64 {
+        self.expected[i] as i64
+    }
+    #[inline(always)]
+    fn bubble(&mut self, c: u64, _: &mut Xoshiro256PlusPlus) -> usize {
+        c as usize % self.garbage
+    }
+}
+
+/// The ports during one cycle of a [`Drive`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Ports<D> {
+    pub reset: bool,
+    pub ce: bool,
+    pub in_valid: bool,
+    pub data: D,
+    pub in_ready: bool,
+    pub out_valid: bool,
+    /// The output port: the last register's code while `out_valid`, 0 otherwise.
+    pub out: i64,
+}
+
+/// The one driver of a port-level model: the traffic's stream drawn in its order, the
+/// source holding its sample (and `in_valid`) until the model takes it (a transfer in
+/// either direction happens on a cycle with `ce` high), the data ports carrying the
+/// source's bubble codes without one, every output checked by a [`Checker`].
+#[derive(Clone, Debug)]
+pub struct Drive<S: Source, D: Draw> {
+    pub source: S,
+    draw: D,
+    rng: Xoshiro256PlusPlus,
+    /// The bubble codes' own stream (the packed order's).
+    bubbles: Xoshiro256PlusPlus,
+    resets: Resets,
+    pending: Option<S::Data>,
+    ended: bool,
+    /// The outputs checked against the expected codes.
+    pub check: Checker,
+}
+
+impl<S: Source, D: Draw> Drive<S, D> {
+    /// The driver of `source` with the pattern of `t`, drawn in the order `draw`.
+    pub fn new(source: S, t: &Traffic, draw: D) -> Self {
+        Drive {
+            source,
+            draw,
+            rng: t.stream(),
+            bubbles: Xoshiro256PlusPlus::seed_from_u64(t.seed ^ Traffic::BUBBLE_SALT),
+            resets: t.resets(),
+            pending: None,
+            ended: false,
+            check: Checker::default(),
+        }
+    }
+
+    /// Clock `c` (the model's count, which the reset schedule reads): `step` is the model's
+    /// clock on the input ports, returning the outputs seen during it (`in_ready` before the
+    /// edge). `None`, with no clock run, once the source has run out and no output is due.
+    #[inline(always)]
+    pub fn cycle(
+        &mut self,
+        c: u64,
+        step: impl FnOnce(&Inputs<S::Data>) -> Outputs<i64>,
+    ) -> Option<Ports<S::Data>> {
+        let ended = S::ENDS && self.ended;
+        let (offer, ce) = self
+            .draw
+            .draw(&mut self.rng, self.pending.is_none() && !ended);
+        if offer {
+            self.pending = self.source.next();
+            self.ended = S::ENDS && self.pending.is_none();
+        }
+        if S::ENDS && self.ended && self.pending.is_none() && self.check.in_flight() == 0 {
+            return None;
+        }
+        let reset = self.resets.at(c);
+        let data = match self.pending {
+            Some(d) => d,
+            None if self.draw.bubbles_in_stream() => self.source.bubble(c, &mut self.rng),
+            None => self.source.bubble(c, &mut self.bubbles),
+        };
+        let in_valid = self.pending.is_some();
+        let o = step(&Inputs {
+            reset,
+            ce,
+            in_valid,
+            data,
+        });
+        // `in_ready` as seen during the cycle, before its edge: whether the input is taken.
+        let accepted = !reset && ce && in_valid && o.in_ready;
+        let want = if accepted { self.pending.take() } else { None };
+        let source = &self.source;
+        let want = want.map(|d| source.expected(d));
+        self.check.cycle(reset, ce, (o.out_valid, o.data), want);
+        Some(Ports {
+            reset,
+            ce,
+            in_valid,
+            data,
+            in_ready: o.in_ready,
+            out_valid: o.out_valid,
+            out: if o.out_valid { o.data } else { 0 },
+        })
+    }
+}
+
+/// [`Drive`] for `cycles` clocks from the model's clock `start` (fewer if the source runs
+/// out), drawn in the order `draw`; `step` is the model's clock as in [`Drive::cycle`],
+/// given the clock's number. A hot loop passes the order as a type ([`Bernoulli`] or
+/// [`Packed`], matched on `t.order` outside, each with a step of its own: `FastPipe::drive`),
+/// so that each order's loop is compiled on its own with the model's clock inlined (one
+/// step closure called from two loops was kept out of line: +3 % instructions a clock,
+/// callgrind); others pass [`Draws::of`], a match a cycle.
+#[inline(always)]
+pub fn drive<S: Source, D: Draw>(
+    start: u64,
+    source: S,
+    t: &Traffic,
+    draw: D,
+    cycles: u64,
+    mut step: impl FnMut(u64, &Inputs<S::Data>) -> Outputs<i64>,
+) -> DriveStats {
+    let mut d = Drive::new(source, t, draw);
+    for c in start..start + cycles {
+        if d.cycle(c, |i| step(c, i)).is_none() {
+            return d.check.stats(c - start);
+        }
+    }
+    d.check.stats(cycles)
+}
+
+/// What a driving run saw.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct DriveStats {
     pub cycles: u64,
@@ -281,45 +579,6 @@ impl Checker {
             in_flight: self.len as u64,
         }
     }
-}
-
-/// The driver of the packed order (`FastPipe::drive`, `TimingPipe::drive`, the bench's
-/// harness file): the source offering sample indices `0, 1, ...` round and round over
-/// `expected.len()` and holding each until it is taken, every output checked by a
-/// [`Checker`]. `cycle` is called once per clock with the clock's number (counting from
-/// `start`, the model's own count), `reset`, `ce` and the offered index, and returns the
-/// model's `in_ready` before the edge and `(out_valid, out)` seen during the cycle.
-#[inline(always)]
-pub fn drive_packed(
-    start: u64,
-    expected: &[u16],
-    t: &Traffic,
-    cycles: u64,
-    mut cycle: impl FnMut(u64, bool, bool, Option<usize>) -> (bool, (bool, i64)),
-) -> DriveStats {
-    use rand::Rng;
-    let mut rng = t.stream();
-    let packed = t.packed();
-    let resets = t.resets();
-    let mut check = Checker::default();
-    let mut pending: Option<usize> = None;
-    let mut next = 0usize;
-    for c in start..start + cycles {
-        let (offer, ce) = packed.draw(rng.next_u64());
-        if pending.is_none() && offer {
-            pending = Some(next);
-            next += 1;
-            if next == expected.len() {
-                next = 0;
-            }
-        }
-        let reset = resets.at(c);
-        let (ready, out) = cycle(c, reset, ce, pending);
-        let accepted = !reset && ce && pending.is_some() && ready;
-        let taken = if accepted { pending.take() } else { None };
-        check.cycle(reset, ce, out, taken.map(|i| expected[i] as i64));
-    }
-    check.stats(cycles)
 }
 
 #[cfg(test)]

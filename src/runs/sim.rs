@@ -297,7 +297,7 @@ pub fn run(d: &Design, opts: &Options) -> Result<Report> {
     bar.finish_and_clear();
     let ii = driver.pipe.initiation_interval();
     let (check, dropped, conflicts) = (
-        driver.check.clone(),
+        driver.check().clone(),
         driver.pipe.dropped,
         driver.pipe.conflicts,
     );

@@ -17,7 +17,7 @@ use crate::device::design::Design;
 use crate::device::stage::{Signals, Stage};
 use crate::device::units::with_stage;
 use crate::hw::clock::{Inputs, Outputs, Valid, initiation_interval};
-use crate::models::traffic::{DriveStats, Feed, Traffic, drive_packed};
+use crate::models::traffic::{Draw, DriveStats, Feed, Order, Round, Traffic, drive};
 /// A pipeline register of [`FastPipe`]: what the stages after it need, in a few slots.
 ///
 /// | after stage | `v` | `p0` | `p1` | `p2` |
@@ -170,8 +170,8 @@ impl FastPipe {
             .step_mono::<FE, ARG>(reset, ce, in_valid, input))
     }
 
-    /// Drives the pipeline for `cycles` cycles with the traffic `traffic` in the packed
-    /// order (`traffic::drive_packed`), from memory: the source offers the feed's samples
+    /// Drives the pipeline for `cycles` cycles with the traffic `traffic`, in its order
+    /// (`traffic::drive`), from memory: the source offers the feed's samples
     /// in order (round and round) with bubbles and holds each until it is taken, the data
     /// ports carry its garbage codes while `in_valid` is low, and every output taken is
     /// compared with its expected codes (the bit-true codes of the samples).
@@ -192,21 +192,37 @@ impl FastPipe {
         t: &Traffic,
         cycles: u64,
     ) -> DriveStats {
-        drive_packed(
-            self.cycle,
-            expected,
-            t,
-            cycles,
-            |cycle, reset, ce, pending| {
-                let input = match pending {
-                    Some(i) => &samples[i],
-                    None => &garbage[cycle as usize % garbage.len()],
-                };
-                let ready = self.in_ready();
-                let o = self.step_mono::<FE, ARG>(reset, ce, pending.is_some(), input);
-                (ready, (o.out_valid, o.out))
-            },
-        )
+        // The order as a type, each with its own loop (`traffic::drive`).
+        match t.order {
+            Order::Vectors => {
+                self.drive_in::<FE, ARG, _>(samples, expected, garbage, t, t.bernoulli(), cycles)
+            }
+            Order::Packed => {
+                self.drive_in::<FE, ARG, _>(samples, expected, garbage, t, t.packed(), cycles)
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn drive_in<const FE: u8, const ARG: u8, D: Draw>(
+        &mut self,
+        samples: &[Input],
+        expected: &[u16],
+        garbage: &[Input],
+        t: &Traffic,
+        draw: D,
+        cycles: u64,
+    ) -> DriveStats {
+        let source = Round::new(expected, garbage.len());
+        drive(self.cycle, source, t, draw, cycles, |_, i| {
+            let input = if i.in_valid {
+                &samples[i.data]
+            } else {
+                &garbage[i.data]
+            };
+            self.step_mono::<FE, ARG>(i.reset, i.ce, i.in_valid, input)
+                .ports()
+        })
     }
 
     #[inline(always)]

@@ -26,7 +26,7 @@ use super::{DriveStats, Fast, PipeOut};
 use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::hw::clock::{Valid, initiation_interval};
-use crate::models::traffic::{Feed, Traffic, drive_packed};
+use crate::models::traffic::{Draws, Feed, Order, Round, Traffic, drive};
 
 mod words;
 
@@ -135,22 +135,23 @@ impl TimingPipe {
     }
 
     /// `FastPipe::drive` on this model, the same traffic and checks (the stats are equal),
-    /// the samples' codes computed first in one batch on the kernel. For `depth >= 2`: a
+    /// the samples' codes computed first in one batch on the kernel. In the packed order
+    /// and for `depth >= 2`: a
     /// fully pipelined unit (an interval of one) from empty registers, the usual case, runs
     /// whole blocks of up to 64 clocks as word arithmetic on the block's masks ([`words`]);
-    /// otherwise [`TimingPipe::drive_blocks`]'s clock loop.
+    /// otherwise [`TimingPipe::drive_blocks`]'s clock loop. Otherwise `traffic::drive`.
     pub fn drive(&mut self, feed: &Feed, t: &Traffic, cycles: u64) -> DriveStats {
         // The data ports carry garbage in bubble cycles, which is never taken: only the
         // samples' codes matter.
         let (samples, expected, _) = feed.parts();
         let mut codes = vec![0u16; samples.len()];
         self.fast.eval_codes(samples, &mut codes);
-        if self.depth < 2 {
-            return drive_packed(self.cycle, expected, t, cycles, |_, reset, ce, p| {
-                let code = p.map_or(0, |i| codes[i]);
-                let ready = self.in_ready();
-                let o = self.step_code(reset, ce, p.is_some(), code);
-                (ready, (o.out_valid, o.out))
+        if self.depth < 2 || t.order != Order::Packed {
+            // The one driver, clock by clock (the block loops below are the packed order's).
+            let source = Round::new(expected, 1);
+            return drive(self.cycle, source, t, Draws::of(t), cycles, |_, i| {
+                let code = if i.in_valid { codes[i.data] } else { 0 };
+                self.step_code(i.reset, i.ce, i.in_valid, code).ports()
             });
         }
         if !self.valid.can_stall() && self.valid.bits() == 0 {
@@ -180,7 +181,7 @@ impl TimingPipe {
     }
 
     /// [`TimingPipe::drive`]'s clock loop for `depth >= 2`:
-    /// `traffic::drive_packed` and
+    /// `traffic::drive` (the packed order, a [`Round`] source) and
     /// [`TimingPipe::step_code`] fused, in blocks of up to 64 cycles. A first pass draws the
     /// block's random numbers (the same stream, in the same order) into two masks, `ce` and
     /// the source's offer; a second runs the clocks from the masks without data-dependent
@@ -190,7 +191,7 @@ impl TimingPipe {
     /// last register at `rh`, the checker the expected code of the next output at `fh`, and
     /// a take writes the slot at the shared tail (every cycle, a slot past the tail when
     /// nothing is taken). A reset empties both, so all three ends meet again at the tail.
-    /// With `drive_packed` and `step_code` in one loop the state did not fit the registers
+    /// With `traffic::drive` and `step_code` in one loop the state did not fit the registers
     /// (150 instructions a clock, most of them spills). The reset cycles (the first ones and
     /// the mid-run pulse) run one at a time apart. The same machine, register by register:
     /// tests/fast.rs holds it equal to `FastPipe::drive` (the stats) and to the reference
@@ -225,7 +226,7 @@ impl TimingPipe {
         let mut tail = self.len;
         for (k, s) in slots.iter_mut().take(self.len).enumerate() {
             // What the pipe holds already, with no expected code: the checker's FIFO starts
-            // empty, as `drive_packed`'s does.
+            // empty, as `traffic::drive`'s does.
             *s = self.ring[(self.head + k) % RING] as u32;
         }
         let (mut rh, mut fh) = (0usize, tail);
@@ -300,5 +301,19 @@ impl TimingPipe {
             flushed,
             in_flight: (tail - fh) as u64,
         }
+    }
+}
+
+/// `cycle::Driver` runs on this model as on the others (each sample's code from the
+/// one-sample path when it is taken).
+impl crate::models::cycle::PortModel for TimingPipe {
+    fn cycle(&self) -> u64 {
+        self.cycle
+    }
+    fn step_ports(
+        &mut self,
+        i: &crate::hw::clock::Inputs<Input>,
+    ) -> crate::hw::clock::Outputs<i64> {
+        self.step(i.reset, i.ce, i.in_valid, &i.data).ports()
     }
 }

@@ -304,8 +304,8 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         for _ in 0..reps {
             std::hint::black_box(drv.next());
         }
-        if drv.check.mismatches != 0 {
-            failed = Some(drv.check.mismatches);
+        if drv.check().mismatches != 0 {
+            failed = Some(drv.check().mismatches);
         }
     });
     if let Some(m) = failed {

@@ -7,11 +7,12 @@ use crate::device::datapath::Input;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Generator, Workload};
-use crate::models::cycle::Traffic;
+use crate::models::cycle::{Traffic, bubble_input};
 use crate::models::fast::Fast;
+use crate::models::traffic::Order;
 use crate::rtl::export;
 use crate::{Error, Result};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::Instant;
 
@@ -42,28 +43,11 @@ pub(super) fn samples(d: &Design, seed: u64, count: usize) -> Vec<Input> {
         .collect()
 }
 
-/// Random codes for the data ports of bubble cycles (as `cycle::Driver` puts on them).
+/// Random codes for the data ports of bubble cycles (as `cycle::Driver` puts on them,
+/// `cycle::bubble_input`), from a stream of their own.
 pub(super) fn garbage(d: &Design, seed: u64, count: usize) -> Vec<Input> {
-    let f = &d.fmt;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x6761_7262);
-    (0..count)
-        .map(|_| {
-            let mut v = [[0i64; 3]; 3];
-            for row in v.iter_mut() {
-                for c in row.iter_mut() {
-                    *c = f.vin.from_bits(rng.next_u64());
-                }
-            }
-            Input {
-                v,
-                x: {
-                    let bits = rng.next_u64();
-                    d.x_port().map_or(0, |x| x.from_bits(bits))
-                },
-                n: (rng.next_u64() & ((1 << d.w_n()) - 1)) as u32,
-            }
-        })
-        .collect()
+    (0..count).map(|_| bubble_input(d, &mut rng)).collect()
 }
 
 /// Fails unless the fast model's codes equal the reference model's on every sample.
@@ -205,9 +189,10 @@ pub(super) fn explog_core_rates(
     (one, all)
 }
 
-/// The default traffic of `cycle::Traffic::random`, for the fast driver.
+/// The default pattern of `cycle::Traffic::random`, for the fast drivers: in the packed
+/// order, which the Verilator harness's C++ draws too.
 pub(super) fn drive_traffic(seed: u64) -> Traffic {
-    Traffic::random(seed)
+    Traffic::random(seed).in_order(Order::Packed)
 }
 
 /// Export cycles/s and bytes/s of each run, and the bytes of one run.

@@ -269,7 +269,7 @@ pub fn harness_stimulus(d: &Design, ins: &[Input], codes: &[u16], junk: &[Input]
 /// model sees them, one `u64` a cycle (bit 0 `rst`, bit 1 `ce`, bit 2 `in_valid`, bits
 /// 32.. the index of the sample on the data ports: `ins` first, then `junk`), then the
 /// outputs taken (`out` where `out_valid` and `ce`), in order. The traffic is
-/// `traffic::drive_packed`'s, which also runs the model (the same stream of random
+/// `traffic::drive`'s (the packed order), which also runs the model (the same stream of random
 /// numbers; the source holds a sample until it is taken, by the model's `in_ready`).
 pub fn stream_file(
     d: &Design,
@@ -282,16 +282,21 @@ pub fn stream_file(
     let mut pipe = TimingPipe::new(d, Fast::new(d));
     let mut recs = Vec::with_capacity(cycles as usize);
     let mut outs: Vec<u16> = Vec::new();
-    crate::models::traffic::drive_packed(0, codes, t, cycles, |c, reset, ce, pending| {
-        let ready = pipe.in_ready();
-        let code = pending.map_or(0, |i| codes[i]);
-        let o = pipe.step_code(reset, ce, pending.is_some(), code);
-        let at = pending.unwrap_or(codes.len() + c as usize % junk_len) as u64;
-        recs.push(reset as u64 | (ce as u64) << 1 | (pending.is_some() as u64) << 2 | at << 32);
-        if o.out_valid && ce {
+    let source = crate::models::traffic::Round::new(codes, junk_len);
+    let draws = crate::models::traffic::Draws::of(t);
+    crate::models::traffic::drive(0, source, t, draws, cycles, |_, i| {
+        let code = if i.in_valid { codes[i.data] } else { 0 };
+        let o = pipe.step_code(i.reset, i.ce, i.in_valid, code);
+        let at = (if i.in_valid {
+            i.data
+        } else {
+            codes.len() + i.data
+        }) as u64;
+        recs.push(i.reset as u64 | (i.ce as u64) << 1 | (i.in_valid as u64) << 2 | at << 32);
+        if o.out_valid && i.ce {
             outs.push(o.out as u16);
         }
-        (ready, (o.out_valid, o.out))
+        o.ports()
     });
     let mut b = Vec::with_capacity(16 + 8 * recs.len() + 2 * outs.len());
     b.extend_from_slice(&(recs.len() as u64).to_le_bytes());

@@ -245,7 +245,7 @@ pub(super) fn drive<E>(
                 break;
             }
         }
-        let (check, cycles) = (driver.check.clone(), driver.pipe.pipe.cycle);
+        let (check, cycles) = (driver.check().clone(), driver.pipe.pipe.cycle);
         drop(driver);
         let samples = producer
             .join()

@@ -348,7 +348,7 @@ fn drive_reference(
             .map_err(io(vcd))?;
     }
     let (check, cycles, conflicts) = (
-        driver.check.clone(),
+        driver.check().clone(),
         driver.pipe.cycle,
         driver.pipe.conflicts,
     );

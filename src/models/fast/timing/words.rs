@@ -15,7 +15,7 @@
 //!
 //! Why each line is the per-clock machine:
 //!
-//! * The source (`traffic::drive_packed`): pending after a clock is `!ce & (offer | pending)`
+//! * The source (`traffic::drive`'s, the packed order): pending after a clock is `!ce & (offer | pending)`
 //!   (a take needs `ce` and `in_ready`, always high here; an offer is ignored while one is
 //!   pending). That is a carry chain: the carry out of a bit of `A + B` is
 //!   `g | (p & carry_in)` with `g = A & B`, `p = A ^ B`; with `A = !C`, `B = O & !C`:
