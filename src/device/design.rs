@@ -98,10 +98,16 @@ impl Design {
             input: *input,
             ..Token::default()
         };
-        for &k in &self.stages {
-            self.run_stage(k, &mut t);
-        }
+        self.eval_stages(&self.stages, &mut t);
         t
+    }
+
+    /// Stages `kinds` in order on token `t`, in place: a part of the datapath (the checks
+    /// that start a token past the front end, or read a signal before the output).
+    pub fn eval_stages(&self, kinds: &[StageKind], t: &mut Token) {
+        for &k in kinds {
+            self.run_stage(k, t);
+        }
     }
 
     /// Whether the front end is used (not in the paper unit's core mode).

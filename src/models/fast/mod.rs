@@ -293,6 +293,17 @@ impl Fast {
         self.one_out(|ev| self.explog(d, n as i64, ev))
     }
 
+    /// `L = log2 c` of `d` code `d`: the explog unit's log stages alone (`log_norm`,
+    /// `log_t`, `log_l`), what `verify` walks over every `d` code.
+    pub fn explog_l(&self, d: i64) -> i64 {
+        self.only(Unit::Explog);
+        let mut s = Wires::new(&Ports::x_n(0, 0));
+        s.set_d(d);
+        let log = |k| matches!(k, StageKind::LogNorm | StageKind::LogT | StageKind::LogL);
+        self.run::<i64, FE_BLINN, ARG_EXPLOG>(&mut s, log, &mut 0);
+        s.l()
+    }
+
     /// A [`FastOut`] from a `(code, flags)` path, its events counted.
     #[inline(always)]
     fn one_out(&self, path: impl FnOnce(&mut i64) -> (i64, i64)) -> FastOut {

@@ -25,6 +25,7 @@ use crate::device::datapath::Token;
 use crate::device::design::Design;
 use crate::device::units::Explog;
 use crate::hw::fixed_point::Events;
+use crate::models::fast::Fast;
 use crate::models::golden;
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -220,9 +221,10 @@ fn log_of(d: &Design, dc: i64) -> i64 {
         d: dc,
         ..Token::default()
     };
-    for k in [StageKind::LogNorm, StageKind::LogT, StageKind::LogL] {
-        t = d.eval_stage(k, &t);
-    }
+    d.eval_stages(
+        &[StageKind::LogNorm, StageKind::LogT, StageKind::LogL],
+        &mut t,
+    );
     t.xl.l
 }
 
@@ -230,9 +232,7 @@ fn log_of(d: &Design, dc: i64) -> i64 {
 fn exp_of(d: &Design, p: i64) -> i64 {
     let mut t = Token::default();
     t.xl.p = p;
-    for k in [StageKind::ExpT, StageKind::ExpY] {
-        t = d.eval_stage(k, &t);
-    }
+    d.eval_stages(&[StageKind::ExpT, StageKind::ExpY], &mut t);
     t.out
 }
 
@@ -251,7 +251,7 @@ pub(crate) fn composition_breaks(d: &Design, xl: &Explog) -> (Option<i64>, Optio
     static E_SEEN: Memo = Mutex::new(None);
     let l_key = format!("{:?} {:?}", xl.log, d.fmt.d);
     let e_key = format!("{:?} {:?} {:?}", xl.exp, xl.fmt.p, xl.fmt.out);
-    let l = memo(&L_SEEN, l_key, || l_breaks(d, xl));
+    let l = memo(&L_SEEN, l_key, || l_breaks(d));
     let e = memo(&E_SEEN, e_key, || e_breaks(d, xl));
     (l, e)
 }
@@ -277,16 +277,12 @@ fn memo(m: &Memo, key: String, f: impl FnOnce() -> Option<i64>) -> Option<i64> {
 }
 
 /// The first `d` code in `2..=one` at which `L` falls.
-fn l_breaks(d: &Design, xl: &Explog) -> Option<i64> {
+fn l_breaks(d: &Design) -> Option<i64> {
     let one = 1i64 << d.fmt.d.frac_bits;
-    // The log stages' blocks on one code (what `log_of` runs through the stage functions,
-    // without a token per call: this walks every d code).
-    let l_of = |dc: i64| {
-        let mut ev = 0;
-        let nm = xl.log.norm(dc);
-        let t = xl.log.step1(&nm, &mut ev);
-        xl.log.step2(t, nm.r, nm.seg.c, nm.k, &mut ev)
-    };
+    // The log stages on one code in the fast model (what `log_of` runs on the reference
+    // token, without a token per call: this walks every d code).
+    let fast = Fast::new(d);
+    let l_of = |dc: i64| fast.explog_l(dc);
     const CHUNK: i64 = 1 << 14;
     (0..(one + CHUNK - 1) / CHUNK)
         .into_par_iter()

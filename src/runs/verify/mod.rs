@@ -19,7 +19,8 @@ pub use report::{Exhaustive, Mismatch, PerN, summary};
 pub use scan::Options;
 pub use vectors::input_for_d;
 
-use crate::device::datapath::StageKind;
+use crate::device::config::{ArgMode, FrontEnd, Unit};
+use crate::device::datapath::stage_list;
 use crate::device::datapath::{Input, Token};
 use crate::device::design::Design;
 use crate::device::units::{Back, Paper};
@@ -57,22 +58,23 @@ pub fn paper(d: &Design) -> &Paper {
     }
 }
 
-/// The output code for argument code `x` and exponent `n`, through the Horner stages only
-/// (a paper-unit design: see [`paper`]).
+/// The output code for argument code `x` and exponent `n`, through the ROM read and the
+/// Horner stages only: core mode's stages (`fetch`, `horner1`, `horner2`), whatever the
+/// design's mode (a paper-unit design: see [`paper`]).
 #[inline]
 pub fn horner_out(d: &Design, x: i64, n: u32) -> Token {
+    paper(d);
     let mut t = Token {
         input: Input {
             x,
             n,
             ..Input::default()
         },
-        x,
-        rom: paper(d).rom.read_lanes(n as i64).0,
         ..Token::default()
     };
-    t = d.eval_stage(StageKind::Horner1, &t);
-    d.eval_stage(StageKind::Horner2, &t)
+    let (core, depth) = const { stage_list(Unit::Paper, FrontEnd::Blinn, ArgMode::Core) };
+    d.eval_stages(&core[..depth], &mut t);
+    t
 }
 
 /// Scans every argument code up to the cut (plus `beyond` codes past it) for every `n`.
