@@ -21,16 +21,19 @@
 //
 //   dot, dot_ln, dot_vr:  products --|c|-- sum, requant            (CUT_DOT, _DOT_LN, _DOT_VR)
 //   reflect:              ln n_i --|c|-- shift, subtract, requant  (CUT_REFLECT)
+//   log_norm:             clamp --|c|-- step 16 --|c|-- .. step 1 --|c|-- table read
+//                                                                  (CUT_LOG_NORM, brdf_log2)
 //   log_t:                a r --|c|-- + b, requant                 (CUT_LOG_T)
 //   log_l:                t r --|c|-- + c, requant, L = l - k      (CUT_LOG_L)
-//   mul_n:                n L --|c|-- clamp, requant, range check  (CUT_MUL_N)
+//   mul_n:                n L --|c|-- clamp --|c|-- requant        (CUT_MUL_N)
 //   exp_t:                a r --|c|-- + b, requant (the table read and P's split before it)
 //   exp_y:                t r --|c|-- + c, requant, shift, clamp   (CUT_EXP_Y)
 //
-// Each sub-stage but the last has a valid bit <S>_c1_valid, clocked as the other valid
-// bits; the intermediate data registers (in the blocks, and brdf_delay for the fields
-// travelling along) load on every enabled edge; the stage's final register <S>_* loads
-// when the last valid bit is set. log_norm has no cut.
+// Each sub-stage but the last has a valid bit <S>_c1_valid (log_norm's, up to six, the
+// vector log_norm_c_valid[k], as brdf_unit's angle_root_c_valid), clocked as the other
+// valid bits; the intermediate data registers (in the blocks, and brdf_delay for the
+// fields travelling along) load on every enabled edge; the stage's final register <S>_*
+// loads when the last valid bit is set.
 //
 // Clocking (clock.rs), as brdf_unit: rst is synchronous and wins over ce; it clears the
 // valid bits only. With ce low every register holds. A data register loads only on an
@@ -107,6 +110,7 @@ module brdf_explog #(
     parameter [31:0] CUT_DOT_LN = 0,
     parameter [31:0] CUT_REFLECT = 0, // bit 0: after the products ln n_i
     parameter [31:0] CUT_DOT_VR = 0,
+    parameter [31:0] CUT_LOG_NORM = 0, // bit 0: after the clamp; 1 + i: after normaliser step i
     parameter [31:0] CUT_LOG_T = 0,   // bit 0: after the product (brdf_seg_step, brdf_mul_n)
     parameter [31:0] CUT_LOG_L = 0,
     parameter [31:0] CUT_MUL_N = 0,
@@ -117,9 +121,7 @@ module brdf_explog #(
     parameter [31:0] DEPTH_DOT_LN = 1,
     parameter [31:0] DEPTH_REFLECT = 1,
     parameter [31:0] DEPTH_DOT_VR = 1,
-    /* verilator lint_off UNUSEDPARAM */
-    parameter [31:0] DEPTH_LOG_NORM = 1,  // no cut: always 1
-    /* verilator lint_on UNUSEDPARAM */
+    parameter [31:0] DEPTH_LOG_NORM = 1,
     parameter [31:0] DEPTH_LOG_T = 1,
     parameter [31:0] DEPTH_LOG_L = 1,
     parameter [31:0] DEPTH_MUL_N = 1,
@@ -153,9 +155,12 @@ module brdf_explog #(
     /* verilator lint_off UNUSEDSIGNAL */
     // The valid bits of the intermediate sub-stages (SPEC section 11); unused ones stay 0
     // (loaded in the generate branches after the last stage).
+    localparam integer LN_CV = (DEPTH_LOG_NORM > 1) ? DEPTH_LOG_NORM - 1 : 1;
+    reg [LN_CV:1] log_norm_c_valid = {LN_CV{1'b0}};  // bit k: c<k>, as angle_root_c_valid
     reg log_t_c1_valid = 1'b0;
     reg log_l_c1_valid = 1'b0;
     reg mul_n_c1_valid = 1'b0;
+    reg mul_n_c2_valid = 1'b0;
     reg exp_t_c1_valid = 1'b0;
     reg exp_y_c1_valid = 1'b0;
     /* verilator lint_on UNUSEDSIGNAL */
@@ -204,21 +209,29 @@ module brdf_explog #(
     wire back_n;
     brdf_log2 #(
         .W_D(W_D), .F_D(F_D), .W_K(W_LOG_K), .SEG_BITS(LOG_SEG_BITS), .FR(LOG_FR),
-        .W_A(LOG_W_A), .W_B(LOG_W_B), .W_C(LOG_W_C), .ROM_W(LOG_ROM_W), .ROM_FILE(LOG_ROM_FILE)
+        .W_A(LOG_W_A), .W_B(LOG_W_B), .W_C(LOG_W_C), .ROM_W(LOG_ROM_W), .ROM_FILE(LOG_ROM_FILE),
+        .CUT(CUT_LOG_NORM)
     ) u_log2 (
+        .clk(clk), .en(adv),
         .d(fe_d), .k(k_n), .r(lr_n), .a(la_n), .b(lb_n), .c(lc_n), .back(back_n)
+    );
+    // n beside log_norm's cuts (back travels inside brdf_log2).
+    wire ln_v_last = (DEPTH_LOG_NORM > 1) ? log_norm_c_valid[LN_CV] : fe_valid;
+    wire [W_N-1:0] ln_exp_last;
+    brdf_delay #(.W(W_N), .DEPTH(DEPTH_LOG_NORM)) u_ln_d (
+        .clk(clk), .en(adv), .din(fe_exp), .dout(ln_exp_last)
     );
     always @(posedge clk) begin
         if (rst) log_norm_valid <= 1'b0;
-        else if (ce) log_norm_valid <= fe_valid;
-        if (adv && fe_valid) begin
+        else if (ce) log_norm_valid <= ln_v_last;
+        if (adv && ln_v_last) begin
             log_norm_k <= k_n;
             log_norm_r <= lr_n;
             log_norm_a <= la_n;
             log_norm_b <= lb_n;
             log_norm_c <= lc_n;
             log_norm_back <= back_n;
-            log_norm_exp <= fe_exp;
+            log_norm_exp <= ln_exp_last;
         end
     end
 
@@ -321,7 +334,8 @@ module brdf_explog #(
         .l(log_l_l), .n(log_l_exp), .p(p_n), .bad(bad_n)
     );
     // back beside mul_n's cut (n travels inside brdf_mul_n).
-    wire mn_v_last = (DEPTH_MUL_N > 1) ? mul_n_c1_valid : log_l_valid;
+    wire mn_v_last = (DEPTH_MUL_N > 2) ? mul_n_c2_valid
+                   : (DEPTH_MUL_N > 1) ? mul_n_c1_valid : log_l_valid;
     wire mn_back_last;
     brdf_delay #(.W(1), .DEPTH(DEPTH_MUL_N)) u_mn_d (
         .clk(clk), .en(adv), .din(log_l_back), .dout(mn_back_last)
@@ -426,6 +440,17 @@ module brdf_explog #(
     // Each loaded only in a configuration that cuts its stage (otherwise held at 0): no
     // load that can never happen is elaborated, so line coverage counts none.
     generate
+        if (DEPTH_LOG_NORM > 2) begin : g_log_norm_chain
+            always @(posedge clk)
+                if (rst) log_norm_c_valid <= {LN_CV{1'b0}};
+                else if (ce) log_norm_c_valid <= {log_norm_c_valid[LN_CV-1:1], fe_valid};
+        end else if (DEPTH_LOG_NORM == 2) begin : g_log_norm_c1
+            always @(posedge clk)
+                if (rst) log_norm_c_valid <= 1'b0;
+                else if (ce) log_norm_c_valid <= fe_valid;
+        end else begin : g_log_norm_off
+            always @(posedge clk) log_norm_c_valid <= 1'b0;
+        end
         if (DEPTH_LOG_T > 1) begin : g_log_t_c1
             always @(posedge clk)
                 if (rst) log_t_c1_valid <= 1'b0;
@@ -446,6 +471,13 @@ module brdf_explog #(
                 else if (ce) mul_n_c1_valid <= log_l_valid;
         end else begin : g_mul_n_c1_off
             always @(posedge clk) mul_n_c1_valid <= 1'b0;
+        end
+        if (DEPTH_MUL_N > 2) begin : g_mul_n_c2
+            always @(posedge clk)
+                if (rst) mul_n_c2_valid <= 1'b0;
+                else if (ce) mul_n_c2_valid <= mul_n_c1_valid;
+        end else begin : g_mul_n_c2_off
+            always @(posedge clk) mul_n_c2_valid <= 1'b0;
         end
         if (DEPTH_EXP_T > 1) begin : g_exp_t_c1
             always @(posedge clk)

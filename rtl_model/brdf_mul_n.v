@@ -1,17 +1,18 @@
 // brdf_mul_n: stage mul_n of the explog unit (mul_n::MulN): P = n L, the exp2 unit's
 // argument, and the range check of n. Combinational when CUT = 0.
 //
-//   L sQ.F_L (W_L) --*--[max(., -(I_MAX + 1))]-- full (frac F_L) --[requant `p`]--> P sQ.F_P (W_P)
+//   L sQ.F_L (W_L) --*--|0|--[max(., -(I_MAX + 1))]--|1|-- full (frac F_L) --[requant `p`]--> P sQ.F_P (W_P)
 //   n uQ.0 (W_N) ----/
 //   n = 0 or n > N_MAX --> bad (output 0, as the paper unit's zero ROM word gives)
 //
 // The clamp from below at -(I_MAX + 1), where the output is 0 whatever the fraction, keeps
-// CUT bit 0 (SPEC section 11, CUT_MUL_N): a register after the product l n (n registered
-// beside it for the range check; loading on every en = ce && !rst edge), before the clamp
-// and the requantisation: two sub-stages.
-//
 // P's narrow format from overflowing. The product keeps its operands' widths (a W_L x
 // (W_N + 1) multiplier; L <= 0 and n >= 0, so no wider sum is needed).
+//
+// CUT (SPEC section 11, CUT_MUL_N; mul_n::MulN::cost names the same places), each register
+// loading on every en = ce && !rst edge: bit 0 after the product l n (n registered beside
+// it for the range check), bit 1 after the clamp (the range check's flag beside it), before
+// the requantisation.
 `timescale 1ns / 1ps
 module brdf_mul_n #(
     parameter integer N_MAX = 1000,
@@ -58,21 +59,42 @@ module brdf_mul_n #(
     localparam integer IM1 = I_MAX + 1;
     wire signed [FW-1:0] lo_mag = {{(FW - W_IM){1'b0}}, IM1[W_IM-1:0]} <<< F_L;
     wire signed [FW-1:0] lo = -lo_mag;
-    wire signed [FW-1:0] full = (prod_x < lo) ? lo : prod_x;
+    // prod < -(I_MAX + 1) 2^F_L exactly when floor(prod 2^-F_L) < -(I_MAX + 1): the compare
+    // on the integer bits only (a carry chain of FW - F_L bits, not FW).
+    localparam integer WI = FW - F_L;
+    wire signed [WI-1:0] prod_int = prod_x[FW-1:F_L];
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire signed [WI-1:0] lo_int = lo[FW-1:F_L];  // lo's low F_L bits are 0
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire signed [FW-1:0] full_n = (prod_int < lo_int) ? lo : prod_x;
+
+    // 1 <= n <= N_MAX; when N_MAX = 2^W_N - 1 every nonzero n is in range (and a comparison
+    // with it would be constant).
+    wire bad_n;
+    generate
+        if (N_MAX == (1 << W_N) - 1) begin : g_full
+            assign bad_n = nc == {W_N{1'b0}};
+        end else begin : g_partial
+            assign bad_n = (nc == {W_N{1'b0}}) || (nc > N_MAX[W_N-1:0]);
+        end
+    endgenerate
+
+    // CUT bit 1: the clamped product and the flag registered, before the requantisation.
+    wire signed [FW-1:0] full;
+    generate
+        if (CUT[1]) begin : g_cut1
+            reg signed [FW-1:0] full_q = 0;
+            reg bad_q = 1'b0;
+            always @(posedge clk) if (en) {full_q, bad_q} <= {full_n, bad_n};
+            assign {full, bad} = {full_q, bad_q};
+        end else begin : g_comb1
+            assign {full, bad} = {full_n, bad_n};
+        end
+    endgenerate
 
     brdf_requant #(
         .IN_W(FW), .SHIFT(F_L - F_P), .OUT_W(W_P), .OUT_SIGNED(1), .ROUND(ROUND), .OVF(OVF)
     ) u_p (
         .din(full), .dout(p)
     );
-
-    // 1 <= n <= N_MAX; when N_MAX = 2^W_N - 1 every nonzero n is in range (and a comparison
-    // with it would be constant).
-    generate
-        if (N_MAX == (1 << W_N) - 1) begin : g_full
-            assign bad = nc == {W_N{1'b0}};
-        end else begin : g_partial
-            assign bad = (nc == {W_N{1'b0}}) || (nc > N_MAX[W_N-1:0]);
-        end
-    endgenerate
 endmodule

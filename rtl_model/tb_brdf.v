@@ -111,6 +111,10 @@ module tb_brdf;
         .DEPTH_DOT_VR(DEPTH_DOT_VR), .DEPTH_LOG_T(DEPTH_LOG_T), .DEPTH_LOG_L(DEPTH_LOG_L),
         .DEPTH_MUL_N(DEPTH_MUL_N), .DEPTH_EXP_T(DEPTH_EXP_T), .DEPTH_EXP_Y(DEPTH_EXP_Y)
 `endif
+`ifdef CHEBRDF_CUT_LOG_NORM
+        // log_norm's cuts, which params.vh names only when set (docs/vectors.md).
+        , .CUT_LOG_NORM(CUT_LOG_NORM), .DEPTH_LOG_NORM(DEPTH_LOG_NORM)
+`endif
 `ifdef CHEBRDF_DOT_FORM
         // The dot product's distance form (dot_form = distance) of a set that defines it.
         , .DOT_FORM(DOT_FORM)

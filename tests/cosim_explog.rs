@@ -344,6 +344,32 @@ fn pipelined_phong_50_mhz_trunc() {
     );
 }
 
+/// A narrow explog unit at 40 MHz on the UP5K: the cut chooser puts a register inside
+/// log_norm's normaliser (`CUT_LOG_NORM`, named in params.vh only when set) and after
+/// mul_n's clamp (`CUT_MUL_N` bit 1); both simulators pass, and the RTL's waveform has the
+/// model's `log_norm_c_valid` vector.
+#[test]
+fn pipelined_up5k_40_mhz_log_norm_and_mul_n_cuts() {
+    let flags = "--w-in 8 --w-d 14 --log-frac 12 --p-frac 9 --exp-frac 8 --part up5k \
+                 --target-mhz 40";
+    let args: Vec<&str> = flags.split_whitespace().collect();
+    let (t, dir, _) = cosim_both("pipe-up5k-40", &args);
+    let m = manifest(&dir);
+    check_cut(flags, &m);
+    let vh = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+    let (p, _) = chebrdf::flow::design::wrapper::params(&vh);
+    assert!(vh.contains("`define CHEBRDF_CUT_LOG_NORM"));
+    assert!(p["CUT_LOG_NORM"] > 0 && p["DEPTH_LOG_NORM"] > 1, "{vh}");
+    assert_eq!(p["CUT_MUL_N"] & 2, 2, "mul_n cut after its clamp");
+    let cfg = chebrdf::device::config::Config::from_json_str(
+        r#"{"unit": "explog", "w_in": 8, "w_d": 14, "log_frac": 12, "p_frac": 9,
+            "exp_frac": 8, "part": "up5k", "target_mhz": 40}"#,
+    )
+    .unwrap();
+    let design = chebrdf::device::design::Design::new(&cfg).unwrap();
+    vcd_names_the_models_signals(&dir, &t.path().join("rtl.vcd"), &design);
+}
+
 /// The dot product's distance form (`dot_form = distance`: 1 - |N - H|^2 / 2, its squares
 /// written out as partial products), uncut and cut for 40 MHz (`CUT_DOT = 1`: the three
 /// squares registered, their sum after the cut): both simulators pass, and params.vh

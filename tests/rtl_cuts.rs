@@ -261,13 +261,27 @@ fn lint_clean_with_and_without_cuts() {
         }
     }
     let explog = format!(
-        "{front} -GCUT_LOG_T=1 -GDEPTH_LOG_T=2 -GCUT_LOG_L=1 -GDEPTH_LOG_L=2 -GCUT_MUL_N=1 \
-         -GDEPTH_MUL_N=2 -GCUT_EXP_T=1 -GDEPTH_EXP_T=2 -GCUT_EXP_Y=1 -GDEPTH_EXP_Y=2"
+        "{front} -GCUT_LOG_T=1 -GDEPTH_LOG_T=2 -GCUT_LOG_L=1 -GDEPTH_LOG_L=2 -GCUT_MUL_N=3 \
+         -GDEPTH_MUL_N=3 -GCUT_EXP_T=1 -GDEPTH_EXP_T=2 -GCUT_EXP_Y=1 -GDEPTH_EXP_Y=2"
     );
+    // log_norm: every bit (clamp, five steps), one bit (before the table read), two.
+    let log_norm = [
+        "-GCUT_LOG_NORM=63 -GDEPTH_LOG_NORM=7",
+        "-GCUT_LOG_NORM=32 -GDEPTH_LOG_NORM=2",
+        "-GCUT_LOG_NORM=5 -GDEPTH_LOG_NORM=3",
+    ];
     for model in [0, 1] {
         runs.push(("brdf_explog".into(), format!("-GMODEL={model}")));
         runs.push(("brdf_explog".into(), format!("-GMODEL={model} {explog}")));
+        runs.push((
+            "brdf_explog".into(),
+            format!("-GMODEL={model} {explog} {}", log_norm[model]),
+        ));
     }
+    runs.push((
+        "brdf_explog".into(),
+        format!("-GMODEL=0 {} -GCUT_MUL_N=2 -GDEPTH_MUL_N=2", log_norm[2]),
+    ));
     for (top, g) in runs {
         let mut c = Command::new("verilator");
         c.args(["--lint-only", "-Wall", "--top-module", &top])

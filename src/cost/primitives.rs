@@ -401,6 +401,17 @@ pub fn rom(words: u64, width: u32) -> (RomKind, Block) {
 /// targets); 3.0 before, which left every angle-mode row 7-11 % optimistic.
 pub const T_ISQRT_STEP_NS: f64 = 3.6;
 
+/// One step of the log2 unit's normaliser (`rtl_model/brdf_log2.v`: the zero test of `m`'s
+/// top `s` bits, the 2:1 shift mux over `m` with that test's fan-out, `k + s`) as a
+/// segment of its own, before [`Block::then`] takes the merged level off at each boundary:
+/// fitted on the teapot unit's log_norm (`fd` 19, five steps) placed alone between
+/// registers with a register after the clamp and before the table read (the five steps
+/// one sub-stage): 96.3 MHz on the HX8K, 30.9 MHz on the UP5K (12.7 HX8K ns at its 2.55
+/// scale; 5 x 3.5 - 4 x 1.5 = 11.5). The UP5K's figure is fitted, the HX8K's (9.2 ns
+/// less its register) is then 1.25x high (docs/calibration.md, "log_norm"). 2.2 ns per
+/// step at most before (a compare and a mux, merged), about half the placed path.
+pub const T_NORM_STEP_NS: f64 = 3.5;
+
 /// Restoring square root of a `radicand`-bit unsigned integer as `rtl_model/brdf_isqrt.v`
 /// unrolls it: `H = radicand / 2` iterations, each an `(H + 2)`-bit comparison and
 /// subtraction and a restore mux (Yosys trims little of the constant-zero upper bits of the

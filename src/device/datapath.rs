@@ -188,6 +188,10 @@ pub struct StageInfo {
     /// Whether the VCD shows its cut registers' valid bits as one vector (`<name>_c_valid`,
     /// as the RTL's angle_root has them) rather than one signal each.
     pub cut_valids_as_vector: bool,
+    /// Whether `params.vh` names its cut masks only when one is set (behind the define
+    /// `CHEBRDF_CUT_<NAME>`, which makes `tb_brdf` pass them and its `DEPTH_*` on): a stage
+    /// whose cut came after pipelined sets were published, so that those keep their bytes.
+    pub masks_when_set: bool,
     /// The `rtl_model/` modules that compute it (none for the paper unit's core-mode
     /// fetch, a register of `brdf_unit` itself).
     pub rtl: &'static [&'static str],
@@ -212,6 +216,7 @@ const fn row(
         shares_multiplier: false,
         reads_rom: false,
         cut_valids_as_vector: false,
+        masks_when_set: false,
         rtl,
     }
 }
@@ -300,7 +305,17 @@ pub const STAGES: [StageInfo; 16] = {
                 &["brdf_horner", "brdf_clamp"],
             )
         },
-        row(LogNorm, "log_norm", Explog, &[], &["brdf_log2"]),
+        StageInfo {
+            cut_valids_as_vector: true,
+            masks_when_set: true,
+            ..row(
+                LogNorm,
+                "log_norm",
+                Explog,
+                &[("CUT_LOG_NORM", BLOCK)],
+                &["brdf_log2"],
+            )
+        },
         row(
             LogT,
             "log_t",

@@ -29,9 +29,11 @@
 //   2 poly longer:  DOT, REFLECT, ANGLE_X, SQRT bit H (padded by 1), POLY 5, HORNER1 1, HORNER2 1
 //   3 radicand:     SQRT bit 0 only (POLY 0: the poly path is all padding), HORNER2 1
 // explog:
-//   0 all:          every cut
-//   1               DOT_LN, LOG_L, EXP_Y
-//   2               DOT, REFLECT, DOT_VR, LOG_T, MUL_N, EXP_T
+//   0 all:          every cut (LOG_NORM: all its 1 + steps bits)
+//   1               DOT_LN, LOG_NORM after the clamp and before the table read, LOG_L,
+//                   MUL_N after its clamp, EXP_Y
+//   2               DOT, REFLECT, DOT_VR, LOG_NORM after the second step, LOG_T, MUL_N after
+//                   its product, EXP_T
 `timescale 1ns / 1ps
 module tb_cuts;
     /* verilator lint_off UNUSEDPARAM */
@@ -157,25 +159,33 @@ module tb_cuts;
             localparam [31:0] C_DOT_LN = (i == 0 || i == 1) ? 1 : 0;
             localparam [31:0] C_REFLECT = (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_DOT_VR = (i == 0 || i == 2) ? 1 : 0;
+            // log_norm: 1 + (its normaliser's steps) bits; set 1 the clamp's and the
+            // last (before the table read), set 2 one after a middle step.
+            localparam integer LN_BITS = (F_D >= 16) ? 6 : (F_D >= 8) ? 5 : (F_D >= 4) ? 4 : 3;
+            localparam [31:0] C_LOG_NORM = (i == 0) ? (32'd1 << LN_BITS) - 32'd1
+                : (i == 1) ? (32'd1 | (32'd1 << (LN_BITS - 1))) : 32'd4;
             localparam [31:0] C_LOG_T = (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_LOG_L = (i == 0 || i == 1) ? 1 : 0;
-            localparam [31:0] C_MUL_N = (i == 0 || i == 2) ? 1 : 0;
+            localparam [31:0] C_MUL_N = (i == 0) ? 3 : (i == 1) ? 2 : 1;
             localparam [31:0] C_EXP_T = (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_EXP_Y = (i == 0 || i == 1) ? 1 : 0;
             localparam integer FRONT = (MODEL == MODEL_PHONG)
                 ? popcount(C_DOT_LN) + popcount(C_REFLECT) + popcount(C_DOT_VR)
                 : popcount(C_DOT);
-            localparam integer EXTRA = FRONT + popcount(C_LOG_T) + popcount(C_LOG_L)
+            localparam integer EXTRA = FRONT + popcount(C_LOG_NORM) + popcount(C_LOG_T)
+                + popcount(C_LOG_L)
                 + popcount(C_MUL_N) + popcount(C_EXP_T) + popcount(C_EXP_Y);
             wire cut_ready, cut_valid;
             wire [W_OUT-1:0] cut_out;
             `TB_CUTS_UNIT #(
                 `TB_CUTS_PARAMS,
                 .CUT_DOT(C_DOT), .CUT_DOT_LN(C_DOT_LN), .CUT_REFLECT(C_REFLECT),
-                .CUT_DOT_VR(C_DOT_VR), .CUT_LOG_T(C_LOG_T), .CUT_LOG_L(C_LOG_L),
-                .CUT_MUL_N(C_MUL_N), .CUT_EXP_T(C_EXP_T), .CUT_EXP_Y(C_EXP_Y),
+                .CUT_DOT_VR(C_DOT_VR), .CUT_LOG_NORM(C_LOG_NORM), .CUT_LOG_T(C_LOG_T),
+                .CUT_LOG_L(C_LOG_L), .CUT_MUL_N(C_MUL_N), .CUT_EXP_T(C_EXP_T),
+                .CUT_EXP_Y(C_EXP_Y),
                 .DEPTH_DOT(1 + popcount(C_DOT)), .DEPTH_DOT_LN(1 + popcount(C_DOT_LN)),
                 .DEPTH_REFLECT(1 + popcount(C_REFLECT)), .DEPTH_DOT_VR(1 + popcount(C_DOT_VR)),
+                .DEPTH_LOG_NORM(1 + popcount(C_LOG_NORM)),
                 .DEPTH_LOG_T(1 + popcount(C_LOG_T)), .DEPTH_LOG_L(1 + popcount(C_LOG_L)),
                 .DEPTH_MUL_N(1 + popcount(C_MUL_N)), .DEPTH_EXP_T(1 + popcount(C_EXP_T)),
                 .DEPTH_EXP_Y(1 + popcount(C_EXP_Y))

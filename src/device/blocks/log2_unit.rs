@@ -172,23 +172,35 @@ impl Log2Unit {
         self.table.step2(t, r, c, ev) - (k << self.fl)
     }
 
-    /// The three stages' area and delay: `(log_norm, log_t, log_l)`. The normaliser is a
-    /// compare and a 2-way mux per step over `fd + 1` bits; the table is read in the same
-    /// stage; `L = l - k` is an adder on the integer bits.
+    /// The three stages' area and delay: `(log_norm, log_t, log_l)`. log_norm is one path
+    /// of segments, a cut (`CUT_LOG_NORM` bit `i`, `rtl_model/brdf_log2.v`) possible after
+    /// each: the clamp (zero tests of `d`'s fraction and integer bits, a 3-way mux over
+    /// `fd + 1` bits; its register holds `c` and `back`), each normaliser step largest
+    /// first (a zero test of `m`'s top bits, a 2-way mux, `k + s`: `m`, `k`, `back`; its
+    /// delay the placed one, `cost::T_NORM_STEP_NS`), and the table read. `L = l - k` is an
+    /// adder on the integer bits.
     pub fn cost(&self) -> (cost::StageLogic, cost::StageLogic, cost::StageLogic) {
         let w = self.fd + 1;
-        let clamp = cost::cmp(w + 1)
-            .beside(cost::cmp(w + 1))
+        let k_bits = crate::device::config::bits_for(self.fd as u64);
+        let clamp = cost::cmp_const(w)
+            .beside(cost::cmp_const(w))
             .then(cost::mux(w, 3));
-        let mut norm = clamp;
+        let mut norm = vec![cost::Seg::new(clamp, w + 1)];
         for &s in self.steps.iter().filter(|s| **s > 0) {
-            norm = norm.then(cost::cmp_const(s.min(w)).then(cost::mux(w, 2)));
+            let logic = cost::cmp_const(s.min(w))
+                .then(cost::mux(w, 2))
+                .beside(cost::add(k_bits));
+            let step = cost::Block {
+                delay_ns: cost::T_NORM_STEP_NS,
+                ..logic
+            };
+            norm.push(cost::Seg::new(step, w + k_bits + 1));
         }
         let (read, s1, s2) = self.table.cost();
-        let k_bits = crate::device::config::bits_for(self.fd as u64);
+        norm.push(cost::Seg::new(read, 0));
         let sub = cost::add(k_bits + 2);
         (
-            cost::StageLogic::whole(norm.then(read)),
+            cost::StageLogic::path(norm),
             cost::StageLogic::path(s1.to_vec()),
             cost::StageLogic::path(s2.to_vec()).then(sub),
         )
@@ -232,6 +244,38 @@ mod tests {
                     "fd {fd} d {d}"
                 );
             }
+        }
+    }
+
+    /// log_norm's segments are the RTL's CUT_LOG_NORM places (the clamp, each normaliser
+    /// step, the read), and its estimate is the placed one: the teapot unit's (fd 19)
+    /// placed alone between registers (nextpnr-ice40 0.4, seed 1, rtl_model of this
+    /// change) reached 63.9 MHz on the HX8K and 22.1 MHz on the UP5K uncut, and 30.9 MHz
+    /// on the UP5K with its five steps one sub-stage (docs/calibration.md, "log_norm").
+    /// At 40 MHz on the UP5K it is cut, every sub-stage within the period.
+    #[test]
+    fn log_norm_segments_and_its_placed_delay() {
+        use crate::cost::{Part, cuts};
+        let u = Log2Unit::new(19, 4, 18, Rounding::Trunc, Overflow::Saturate).unwrap();
+        let (norm, _, _) = u.cost();
+        assert_eq!(norm.paths.len(), 1);
+        assert_eq!(norm.paths[0].len(), 1 + 5 + 1, "clamp, 5 steps, read");
+        let within = |est: f64, placed: f64| (est / placed - 1.0).abs() < 0.1;
+        let whole = norm.block();
+        assert!(within(Part::Hx8k.fmax_mhz(whole.delay_ns), 63.9));
+        assert!(within(Part::Up5k.fmax_mhz(whole.delay_ns), 22.1));
+        let steps = cost::chain(&norm.paths[0][1..6]);
+        assert!(within(Part::Up5k.fmax_mhz(steps.delay_ns), 30.9));
+        let st = [cuts::Stage {
+            name: "log_norm",
+            logic: norm.clone(),
+            uncut: None,
+        }];
+        let cut = &cuts::choose(&st, 40.0, Part::Up5k).unwrap()[0];
+        assert!(cut.depth >= 3, "{cut:?}");
+        assert!(cut.masks[0] < 1 << 6, "no bit after the read");
+        for p in cuts::sub_paths(&norm, cut, Part::Up5k) {
+            assert!(p <= cuts::budget_ns(40.0, Part::Up5k));
         }
     }
 

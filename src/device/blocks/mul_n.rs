@@ -4,7 +4,7 @@
 //! `2^-(w_out + 1)`), so that the requantiser to `P`'s narrow format never overflows.
 //!
 //! ```text
-//!   L sQ(ik).fl --*--[max(., -(i_max + 1))]--[requantize `p`]--> P sQ(ip).fp
+//!   L sQ(ik).fl --*--|0|--[max(., -(i_max + 1))]--|1|--[requantize `p`]--> P sQ(ip).fp
 //!   n uQ(w_n).0 --/
 //!   n = 0 or n > n_max --> n_bad (output 0, as the paper unit's zero ROM word gives)
 //! ```
@@ -61,14 +61,15 @@ impl MulN {
     }
 
     /// Area and delay: the product, the clamp (a compare and a mux), the requantiser and the
-    /// `n` range check beside them. The clamp compares the whole product against the
+    /// `n` range check beside them. The clamp compares the product's integer bits (`w - fl`
+    /// of them: `floor(l n 2^-fl) < -(i_max + 1)`, `rtl_model/brdf_mul_n.v`) against the
     /// constant on a carry chain that starts when the product's last carry is out, and its
     /// select fans out to every bit of the mux: placed (nextpnr, docs/calibration.md rows
     /// c17, c18) this stage was 9 ns slower than a LUT-tree compare predicts, as the shared
     /// Horner muxes were (the same 3.5 ns of fan-out, `horner::Horner::cost`).
     ///
-    /// Two segments (`CUT_MUL_N` between them): the product (and the range check of n
-    /// beside it), then the clamp and the requantisation.
+    /// Three segments, a cut (`CUT_MUL_N` bit `i`) possible after each but the last: the
+    /// product (and the range check of n beside it), the clamp, the requantiser.
     pub fn cost(&self) -> cost::StageLogic {
         let (l, w_n, p, r) = (self.l_fmt, self.w_n, self.p_fmt, self.rounding);
         let sat = self.ovf == Overflow::Saturate;
@@ -76,15 +77,13 @@ impl MulN {
         let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
         let mut select = cost::mux(p.width() + 2, 2);
         select.delay_ns += 3.5;
-        let clampb = cost::cmp(w).then(select);
+        let clampb = cost::cmp(w - l.frac_bits).then(select);
         let shift = l.frac_bits as i32 - p.frac_bits as i32;
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
         cost::StageLogic::path(vec![
             cost::Seg::new(m.beside(bad), w + 1 + 1),
-            cost::Seg::new(
-                clampb.then(cost::requantize(w, shift, p, r, sat)),
-                p.width() + 1,
-            ),
+            cost::Seg::new(clampb, w + 1 + 1),
+            cost::Seg::new(cost::requantize(w, shift, p, r, sat), p.width() + 1),
         ])
     }
 }
@@ -106,5 +105,24 @@ mod tests {
         assert_eq!(m.eval(-(20i64 << 8), 1000, &mut ev), (-640, false));
         assert_eq!(ev, 0);
         assert!(m.eval(-1i64, 0, &mut ev).1 && m.eval(-1i64, 1001, &mut ev).1);
+    }
+
+    /// Three segments (CUT_MUL_N bits 0 and 1 between them), chained to the uncut stage,
+    /// and the clamp's compare on the product's integer bits only: shorter than one over
+    /// the whole product.
+    #[test]
+    fn three_segments_and_an_integer_compare() {
+        let f = MulNFormats {
+            l: Format::signed(5, 23),
+            w_n: 10,
+            p: Format::signed(5, 15),
+        };
+        let m = MulN::new(f, 9, 1000, Rounding::HalfUp, Overflow::Saturate);
+        let c = m.cost();
+        assert_eq!(c.paths[0].len(), 3);
+        assert_eq!(c.block().delay_ns, cost::chain(&c.paths[0]).delay_ns);
+        let whole = cost::cmp(f.l.width() + f.w_n).delay_ns;
+        assert!(c.paths[0][1].block.delay_ns < whole + 3.5 + 1.0);
+        assert!(cost::cmp(15).delay_ns < whole);
     }
 }

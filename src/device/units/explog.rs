@@ -146,8 +146,9 @@ impl Stage for LogNorm {
         let f = &x.fmt;
         f.k.width() + f.r_log.width() + f.log.word_bits() + 2 + x.w_n
     }
-    fn through_bits(_: &Explog) -> u32 {
-        0
+    fn through_bits(x: &Explog) -> u32 {
+        // n beside its cuts (back travels in the block's registers).
+        x.w_n
     }
     fn fields(x: &Explog) -> Vec<(&'static str, u32)> {
         let (f, l) = (&x.fmt, &x.fmt.log);

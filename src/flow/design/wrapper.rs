@@ -182,6 +182,11 @@ pub fn top(params_vh: &str, explog: bool, describe: &str) -> Result<String, Stri
     for n in names.iter().chain(cut_names).flat_map(|l| l.iter()) {
         list.push(format!(".{n}({})", get(n)?));
     }
+    // log_norm's cuts, where the set names them (CHEBRDF_CUT_LOG_NORM).
+    if let (Some(c), Some(d)) = (p.get("CUT_LOG_NORM"), p.get("DEPTH_LOG_NORM")) {
+        list.push(format!(".CUT_LOG_NORM({c})"));
+        list.push(format!(".DEPTH_LOG_NORM({d})"));
+    }
     // The dot product's distance form, where the set defines it (CHEBRDF_DOT_FORM).
     if let Some(f) = p.get("DOT_FORM") {
         list.push(format!(".DOT_FORM({f})"));

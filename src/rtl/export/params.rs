@@ -266,8 +266,16 @@ fn cut_params(d: &Design, s: &mut Vh) {
             .position(|s| *s == k)
             .map(|i| d.cuts[i].clone())
             .unwrap_or_else(|| crate::cost::cuts::Cut::none(k.paths()));
+        // A stage whose masks came after pipelined sets were published names them only
+        // when set (behind its define), so that those sets keep their bytes.
+        let named = !info.masks_when_set || cut.masks.iter().any(|&m| m != 0);
+        if named && info.masks_when_set {
+            let _ = writeln!(s, "`define CHEBRDF_CUT_{}", k.name().to_uppercase());
+        }
         for (&(name, what), &mask) in info.cut_masks.iter().zip(&cut.masks) {
-            s.int(name, mask, what);
+            if named {
+                s.int(name, mask, what);
+            }
         }
         let up = k.name().to_uppercase();
         s.int(&format!("DEPTH_{up}"), cut.depth as u64, "its registers");

@@ -121,6 +121,9 @@ module synth_top (input wire clk, input wire sin, output reg sout);
     r#".DEPTH_LOG_T(DEPTH_LOG_T), .DEPTH_LOG_L(DEPTH_LOG_L),
         .DEPTH_MUL_N(DEPTH_MUL_N), .DEPTH_EXP_T(DEPTH_EXP_T), .DEPTH_EXP_Y(DEPTH_EXP_Y)
 `endif
+`ifdef CHEBRDF_CUT_LOG_NORM
+        , .CUT_LOG_NORM(CUT_LOG_NORM), .DEPTH_LOG_NORM(DEPTH_LOG_NORM)
+`endif
 `ifdef CHEBRDF_DOT_FORM
         , .DOT_FORM(DOT_FORM)
 `endif
