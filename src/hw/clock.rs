@@ -24,7 +24,14 @@
 //! These rules (the valid bits, the busy mask behind `in_ready`, the reset that kills the
 //! tokens in flight, the hold on `ce = 0`) are written once, in [`Valid`]: the reference
 //! [`Pipeline`] and the fast port-level models (`models::fast::FastPipe`, `TimingPipe`)
-//! all move their valid bits with [`Valid::edge`] and load a register where it says.
+//! all move their valid bits with [`Valid::edge`] and load a register where it says. One
+//! place restates the rule on purpose: `models/fast/timing/words.rs` (`TimingPipe::drive`'s
+//! fully pipelined blocks) computes 64 edges' valid bits at once as word arithmetic (a
+//! reset clears them, an enabled edge shifts the take in) and hands the bits it ends with
+//! back through [`Valid::shift`]; tests/fast.rs holds it equal to the edge-by-edge loop.
+//! `TimingPipe` empties its ring of codes on the reset that `Valid::edge` applies, and the
+//! testbench side (`models::traffic::Checker`, the Verilator harness's C++) flushes its
+//! expected codes on the same reset: those are the consumers' FIFOs, not the kill.
 
 /// The combinational content of a pipeline.
 pub trait Kernel {
