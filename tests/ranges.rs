@@ -11,7 +11,6 @@ mod common;
 
 use chebrdf::rtl::{coverage, ranges};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn rtl() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("rtl_model")
@@ -32,17 +31,10 @@ fn narrow_set(dir: &Path) {
 fn the_walk_leaves_no_reachable_bit_untoggled_and_none_it_calls_constant_toggles() {
     let t = tempfile::tempdir().unwrap();
     narrow_set(t.path());
-    let out = Command::new(env!("CARGO_BIN_EXE_chebrdf"))
-        .args(["cosim", "--coverage", "--ranges", "--json"])
-        .arg(t.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let c = common::json_of(
+        "cosim",
+        &["--coverage", "--ranges", t.path().to_str().unwrap()],
     );
-    let c: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(c["pass"].as_bool().unwrap());
     let w = &c["range_walk"];
     let n = |v: &serde_json::Value| v.as_u64().unwrap();
