@@ -718,13 +718,7 @@ fn timing_driver_equals_fast_driver_at_the_word_path_edges() {
         (Unit::Explog, Micro::Parallel, Some(50.0)),
         (Unit::Paper, Micro::Shared, None),
     ] {
-        let cfg = Config {
-            unit,
-            micro,
-            target_mhz: mhz,
-            ..Config::default()
-        };
-        let d = Design::new(&cfg).unwrap();
+        let d = design(unit, micro, mhz);
         for (seed, p_ce, p_valid, mid, n) in [
             (1, 1.0, 1.0, None, 500),
             (2, 1.0, 1.0, Some(130), 3),
@@ -754,7 +748,7 @@ fn timing_driver_equals_fast_driver_at_the_word_path_edges() {
                 for cycles in [3001, 200, 2, 1999] {
                     let w = want.drive(&Feed::new(&ins, expected, &garbage), &t, cycles);
                     let g = got.drive(&Feed::new(&ins, expected, &garbage), &t, cycles);
-                    let at = format!("{cfg:?} seed {seed} cycles {cycles}");
+                    let at = format!("{unit:?} {micro:?} {mhz:?} seed {seed} cycles {cycles}");
                     assert_eq!(g, w, "{at}");
                     assert!(w.compared > 0 || p_ce < 0.5 || cycles < 1000, "{at}");
                     // A later drive's checker starts empty beside tokens still in flight.
@@ -788,13 +782,7 @@ fn one_driver_runs_every_port_model_in_either_order() {
         (Unit::Explog, Micro::Parallel, Some(40.0)),
         (Unit::Paper, Micro::Shared, None),
     ] {
-        let cfg = Config {
-            unit,
-            micro,
-            target_mhz: mhz,
-            ..Config::default()
-        };
-        let d = Design::new(&cfg).unwrap();
+        let d = design(unit, micro, mhz);
         let ins = inputs(&d, 7, 300);
         let mut exp = vec![0u16; ins.len()];
         Fast::new(&d).eval_codes(&ins, &mut exp);
@@ -848,4 +836,15 @@ fn one_driver_runs_every_port_model_in_either_order() {
             }
         }
     }
+}
+
+/// The default design of `unit` and `micro`, pipelined to `mhz` where given.
+fn design(unit: Unit, micro: Micro, mhz: Option<f64>) -> Design {
+    let cfg = Config {
+        unit,
+        micro,
+        target_mhz: mhz,
+        ..Config::default()
+    };
+    Design::new(&cfg).unwrap()
 }
