@@ -388,46 +388,37 @@ pub const fn stage_list(
     arg: ArgMode,
 ) -> ([StageKind; MAX_DEPTH], usize) {
     use StageKind::*;
+    // The front end, where the unit reads the vectors (all but the paper unit's core mode,
+    // whose argument is a port).
+    let vectors = match unit {
+        Unit::Paper => !matches!(arg, ArgMode::Core),
+        Unit::Explog => true,
+    };
+    let front: &[StageKind] = match model {
+        _ if !vectors => &[],
+        FrontEnd::Blinn => &[Dot],
+        FrontEnd::Phong => &[DotLn, Reflect, DotVr],
+    };
+    let back: &[StageKind] = match unit {
+        Unit::Paper => match arg {
+            ArgMode::Angle => &[AngleRoot, AngleX, Horner1, Horner2],
+            ArgMode::Cosine => &[CosineT, Horner1, Horner2],
+            ArgMode::Core => &[Fetch, Horner1, Horner2],
+        },
+        Unit::Explog => &[LogNorm, LogT, LogL, MulN, ExpT, ExpY],
+    };
     let mut s = [Fetch; MAX_DEPTH];
     let mut n = 0;
-    if matches!(unit, Unit::Explog) || !matches!(arg, ArgMode::Core) {
-        if matches!(model, FrontEnd::Phong) {
-            s[0] = DotLn;
-            s[1] = Reflect;
-            s[2] = DotVr;
-            n = 3;
-        } else {
-            s[0] = Dot;
-            n = 1;
-        }
+    while n < front.len() {
+        s[n] = front[n];
+        n += 1;
     }
-    if matches!(unit, Unit::Explog) {
-        let tail = [LogNorm, LogT, LogL, MulN, ExpT, ExpY];
-        let mut i = 0;
-        while i < tail.len() {
-            s[n + i] = tail[i];
-            i += 1;
-        }
-        return (s, n + tail.len());
+    let mut i = 0;
+    while i < back.len() {
+        s[n + i] = back[i];
+        i += 1;
     }
-    match arg {
-        ArgMode::Angle => {
-            s[n] = AngleRoot;
-            s[n + 1] = AngleX;
-            n += 2;
-        }
-        ArgMode::Cosine => {
-            s[n] = CosineT;
-            n += 1;
-        }
-        ArgMode::Core => {
-            s[n] = Fetch;
-            n += 1;
-        }
-    }
-    s[n] = Horner1;
-    s[n + 1] = Horner2;
-    (s, n + 2)
+    (s, n + back.len())
 }
 
 #[cfg(test)]

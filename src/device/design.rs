@@ -13,7 +13,7 @@ use crate::device::datapath::{Input, StageKind, Token, stage_list};
 use crate::device::formats::Formats;
 use crate::device::front::Front;
 use crate::device::stage::Stage;
-use crate::device::units::{Back, with_stage};
+use crate::device::units::{Argument, Back, with_stage};
 use crate::hw::clock::Kernel;
 use crate::hw::fixed_point::{Events, Format, Overflow};
 
@@ -119,8 +119,8 @@ impl Design {
     /// the port does not exist.
     pub fn x_port(&self) -> Option<Format> {
         match &self.back {
-            Back::Paper(p) if !self.has_vectors() => Some(p.fmt.x),
-            _ => None,
+            Back::Paper(p) => (p.arg == Argument::Core).then_some(p.fmt.x),
+            Back::Explog(_) => None,
         }
     }
 
@@ -358,7 +358,7 @@ mod tests {
     /// budget and the deepest path sets the depth.
     #[test]
     fn every_sub_stage_fits_the_period_and_uncut_is_one_register() {
-        for unit in [Unit::Paper, Unit::Explog] {
+        for &unit in Unit::ALL {
             for model in [FrontEnd::Blinn, FrontEnd::Phong] {
                 let base = Config {
                     unit,

@@ -97,7 +97,7 @@ impl std::str::FromStr for Param {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::device::config::{Config, Unit};
+    use crate::device::config::Config;
     use crate::hw::fixed_point::Rounding;
 
     #[test]
@@ -153,8 +153,8 @@ mod tests {
             // Just outside the range, the configuration is refused naming the parameter.
             for v in [*r.start() - 1, *r.end() + 1] {
                 let mut c = Config::default();
-                if p.unit() == Some(Unit::Explog) {
-                    c.unit = Unit::Explog;
+                if let Some(u) = p.unit() {
+                    c.unit = u;
                 }
                 p.set_int(&mut c, v).unwrap();
                 let e = c.check().unwrap_err().to_string();

@@ -23,24 +23,21 @@ pub const fn explog_w_in(model: FrontEnd) -> u32 {
 }
 
 impl Config {
-    /// The first explog-only key that is set, if any.
-    pub(super) fn explog_key(&self) -> Option<&'static str> {
-        Param::TABLE
-            .into_iter()
-            .find(|p| p.unit() == Some(Unit::Explog) && p.is_given(self))
-            .map(Param::name)
+    /// The first key of another unit than `self.unit` that is set, if any, and its unit.
+    pub(super) fn foreign_key(&self) -> Option<(&'static str, Unit)> {
+        Param::TABLE.into_iter().find_map(|p| match p.unit() {
+            Some(u) if u != self.unit && p.is_given(self) => Some((p.name(), u)),
+            _ => None,
+        })
     }
 
     /// The explog unit's limits: its own widths, and the paper unit's settings it has no
     /// use for rejected by name rather than ignored.
     pub(super) fn check_explog(&self) -> Result<()> {
         let bad = |m: String| Err(Error::Config(m));
-        if let Some(k) = Param::TABLE
-            .into_iter()
-            .find(|p| p.unit() == Some(Unit::Paper) && p.is_given(self))
-        {
+        if let Some((k, u)) = self.foreign_key() {
             return bad(format!(
-                "{k} is a width of the paper unit; the explog unit takes log_frac, p_frac and exp_frac"
+                "{k} is a width of the {u} unit; the explog unit takes log_frac, p_frac and exp_frac"
             ));
         }
         if self.arg != ArgMode::Angle {

@@ -75,8 +75,12 @@ pub enum Unit {
 }
 
 impl Unit {
+    /// Whether this is the paper unit (the default, which the JSON leaves out).
     pub fn is_paper(&self) -> bool {
-        *self == Unit::Paper
+        match self {
+            Unit::Paper => true,
+            Unit::Explog => false,
+        }
     }
 }
 
@@ -206,20 +210,17 @@ impl Config {
     /// the angle and core modes, 22 in cosine mode where the argument `t` of a large-n
     /// highlight spans only a few thousandths.
     pub fn widths(&self) -> Widths {
-        let explog = self.unit == Unit::Explog;
+        let (w_in, w_d) = match self.unit {
+            Unit::Paper => (20, 24),
+            Unit::Explog => (explog_w_in(self.model), explog_w_in(self.model) + 1),
+        };
         let w_x_default = match self.arg {
             ArgMode::Cosine => 22,
             ArgMode::Angle | ArgMode::Core => 16,
         };
         Widths {
-            w_in: self
-                .w_in
-                .unwrap_or(if explog { explog_w_in(self.model) } else { 20 }),
-            w_d: self.w_d.unwrap_or(if explog {
-                explog_w_in(self.model) + 1
-            } else {
-                24
-            }),
+            w_in: self.w_in.unwrap_or(w_in),
+            w_d: self.w_d.unwrap_or(w_d),
             w_x: self.w_x.unwrap_or(w_x_default),
             w_coef: self.w_coef.unwrap_or(16),
             w_out: self.w_out,
@@ -266,9 +267,11 @@ impl Config {
                 "target_mhz = {f} is outside the accepted range {TARGET_MHZ_MIN}..={TARGET_MHZ_MAX}"
             )));
         }
-        if self.dot_form == DotForm::Distance
-            && (self.unit != Unit::Explog || self.model != FrontEnd::Blinn)
-        {
+        let has_distance = match self.unit {
+            Unit::Paper => false,
+            Unit::Explog => self.model == FrontEnd::Blinn,
+        };
+        if self.dot_form == DotForm::Distance && !has_distance {
             return Err(Error::Config(format!(
                 "dot_form = distance (1 - |N - H|^2 / 2) is the explog unit's blinn front end only, not {} {}",
                 self.unit, self.model
@@ -276,10 +279,13 @@ impl Config {
         }
         if let Some(set) = &self.n_set {
             check_n_set(set, self.n_max)?;
-            if self.unit == Unit::Explog {
-                return Err(Error::Config(
-                    "n_set is a setting of the paper unit's coefficient ROM: the explog unit has no per-n table (its exponent is a multiplier operand), so --unit explog takes no --n-set".into(),
-                ));
+            match self.unit {
+                Unit::Paper => {}
+                Unit::Explog => {
+                    return Err(Error::Config(
+                        "n_set is a setting of the paper unit's coefficient ROM: the explog unit has no per-n table (its exponent is a multiplier operand), so --unit explog takes no --n-set".into(),
+                    ));
+                }
             }
         }
         if !(self.tol.is_finite() && self.tol > 0.0 && self.tol < 1.0) {
@@ -293,14 +299,22 @@ impl Config {
                 "coef = law is defined only for the angle variable (the paper's laws are in x = gamma); use cheb or cheb-c1 with arg = cosine".into(),
             ));
         }
-        if self.unit == Unit::Explog {
-            self.check_explog()?;
-        } else if let Some(k) = self.explog_key() {
+        match self.unit {
+            Unit::Paper => self.check_paper(&w)?,
+            Unit::Explog => self.check_explog()?,
+        }
+        Ok(w)
+    }
+
+    /// The paper unit's limits: no other unit's settings (refused by name rather than
+    /// ignored), and in angle mode a square root that keeps the fraction bits of `1 - d`.
+    fn check_paper(&self, w: &Widths) -> Result<()> {
+        if let Some((k, u)) = self.foreign_key() {
             return Err(Error::Config(format!(
-                "{k} is a setting of the explog unit: add unit = explog (--unit explog) or leave it out"
+                "{k} is a setting of the {u} unit: add unit = {u} (--unit {u}) or leave it out"
             )));
         }
-        if self.arg == ArgMode::Angle && self.unit == Unit::Paper {
+        if self.arg == ArgMode::Angle {
             // The square root's radicand s^2 * 2^(2 fs) must be an integer: 2 fs >= fd - 1.
             let (fd, fs) = (w.w_d - 2, w.w_x - 1);
             if 2 * fs + 1 < fd {
@@ -312,7 +326,7 @@ impl Config {
                 )));
             }
         }
-        Ok(w)
+        Ok(())
     }
 }
 

@@ -162,7 +162,12 @@ impl Serialize for RoundingPoints {
         let mut st = s.serialize_struct("RoundingPoints", Point::ALL.len())?;
         for p in Point::ALL {
             let r = self.get(p);
-            if p.place() == Place::In(Unit::Explog) && r.is_half_up() {
+            // The points that came with the explog unit are left out at their default.
+            let newer = match p.place() {
+                Place::Front | Place::Output | Place::In(Unit::Paper) => false,
+                Place::In(Unit::Explog) => true,
+            };
+            if newer && r.is_half_up() {
                 st.skip_field(p.name())?;
             } else {
                 st.serialize_field(p.name(), &r)?;

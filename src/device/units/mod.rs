@@ -56,7 +56,7 @@ impl Back {
     pub fn paper(&self) -> Option<&Paper> {
         match self {
             Back::Paper(p) => Some(p),
-            _ => None,
+            Back::Explog(_) => None,
         }
     }
 
@@ -64,20 +64,17 @@ impl Back {
     pub fn explog(&self) -> Option<&Explog> {
         match self {
             Back::Explog(x) => Some(x),
-            _ => None,
+            Back::Paper(_) => None,
         }
     }
 
     /// Whether the unit reads the front end's `d` (all but the paper unit's core mode,
     /// whose argument is a port).
     pub fn has_vectors(&self) -> bool {
-        !matches!(
-            self,
-            Back::Paper(Paper {
-                arg: Argument::Core,
-                ..
-            })
-        )
+        match self {
+            Back::Paper(p) => p.arg != Argument::Core,
+            Back::Explog(_) => true,
+        }
     }
 }
 
@@ -91,24 +88,25 @@ macro_rules! with_stage {
         use $crate::device::datapath::StageKind as K;
         use $crate::device::units::{Back as B, explog as x, paper as u};
         use $crate::device::front as f;
-        match ($kind, $back) {
-            (K::Dot, _) => with_stage!(@front $front, $S = f::Dot, $p, $body),
-            (K::DotLn, _) => with_stage!(@front $front, $S = f::DotLn, $p, $body),
-            (K::Reflect, _) => with_stage!(@front $front, $S = f::Reflect, $p, $body),
-            (K::DotVr, _) => with_stage!(@front $front, $S = f::DotVr, $p, $body),
-            (K::AngleRoot, B::Paper($p)) => with_stage!(@unit $S = u::AngleRoot, $body),
-            (K::AngleX, B::Paper($p)) => with_stage!(@unit $S = u::AngleX, $body),
-            (K::CosineT, B::Paper($p)) => with_stage!(@unit $S = u::CosineT, $body),
-            (K::Fetch, B::Paper($p)) => with_stage!(@unit $S = u::Fetch, $body),
-            (K::Horner1, B::Paper($p)) => with_stage!(@unit $S = u::Horner1, $body),
-            (K::Horner2, B::Paper($p)) => with_stage!(@unit $S = u::Horner2, $body),
-            (K::LogNorm, B::Explog($p)) => with_stage!(@unit $S = x::LogNorm, $body),
-            (K::LogT, B::Explog($p)) => with_stage!(@unit $S = x::LogT, $body),
-            (K::LogL, B::Explog($p)) => with_stage!(@unit $S = x::LogL, $body),
-            (K::MulN, B::Explog($p)) => with_stage!(@unit $S = x::MulN, $body),
-            (K::ExpT, B::Explog($p)) => with_stage!(@unit $S = x::ExpT, $body),
-            (K::ExpY, B::Explog($p)) => with_stage!(@unit $S = x::ExpY, $body),
-            (k, _) => unreachable!("stage {} is not one of this design's", k.name()),
+        // Every kind has its arm (no wildcard: a new `StageKind` is named here); a unit's
+        // stage finds its unit's variant of `$back`, any other is a design without the stage.
+        match $kind {
+            K::Dot => with_stage!(@front $front, $S = f::Dot, $p, $body),
+            K::DotLn => with_stage!(@front $front, $S = f::DotLn, $p, $body),
+            K::Reflect => with_stage!(@front $front, $S = f::Reflect, $p, $body),
+            K::DotVr => with_stage!(@front $front, $S = f::DotVr, $p, $body),
+            K::AngleRoot => with_stage!(@unit $back, Paper, $S = u::AngleRoot, $p, $body),
+            K::AngleX => with_stage!(@unit $back, Paper, $S = u::AngleX, $p, $body),
+            K::CosineT => with_stage!(@unit $back, Paper, $S = u::CosineT, $p, $body),
+            K::Fetch => with_stage!(@unit $back, Paper, $S = u::Fetch, $p, $body),
+            K::Horner1 => with_stage!(@unit $back, Paper, $S = u::Horner1, $p, $body),
+            K::Horner2 => with_stage!(@unit $back, Paper, $S = u::Horner2, $p, $body),
+            K::LogNorm => with_stage!(@unit $back, Explog, $S = x::LogNorm, $p, $body),
+            K::LogT => with_stage!(@unit $back, Explog, $S = x::LogT, $p, $body),
+            K::LogL => with_stage!(@unit $back, Explog, $S = x::LogL, $p, $body),
+            K::MulN => with_stage!(@unit $back, Explog, $S = x::MulN, $p, $body),
+            K::ExpT => with_stage!(@unit $back, Explog, $S = x::ExpT, $p, $body),
+            K::ExpY => with_stage!(@unit $back, Explog, $S = x::ExpY, $p, $body),
         }
     }};
     (@front $front:expr, $S:ident = $t:ty, $p:ident, $body:expr) => {{
@@ -117,10 +115,21 @@ macro_rules! with_stage {
         let $p = $front;
         $body
     }};
-    (@unit $S:ident = $t:ty, $body:expr) => {{
+    (@unit $back:expr, $v:ident, $S:ident = $t:ty, $p:ident, $body:expr) => {{
         #[allow(dead_code)]
         type $S = $t;
-        $body
+        // The stage's owner is the variant `$v` (checked at compile time against its row).
+        const _: () = assert!(matches!(
+            <$S as $crate::device::stage::Stage>::KIND.owner(),
+            $crate::device::datapath::Owner::$v
+        ));
+        match $back {
+            B::$v($p) => $body,
+            _ => unreachable!(
+                "stage {} is not one of this design's",
+                <$S as $crate::device::stage::Stage>::KIND.name()
+            ),
+        }
     }};
 }
 pub(crate) use with_stage;
