@@ -69,24 +69,49 @@ impl MulN {
     /// Horner muxes were (the same 3.5 ns of fan-out, `horner::Horner::cost`).
     ///
     /// Three segments, a cut (`CUT_MUL_N` bit `i`) possible after each but the last: the
-    /// product (and the range check of n beside it), the clamp, the requantiser.
+    /// product (and the range check of n beside it), the clamp, the requantiser. The
+    /// product and the requantiser carry what they took placed in the unit beyond their
+    /// primitives (measured alone between registers): [`T_PRODUCT_PLACED_NS`],
+    /// [`T_REQUANT_PLACED_NS`].
     pub fn cost(&self) -> cost::StageLogic {
         let (l, w_n, p, r) = (self.l_fmt, self.w_n, self.p_fmt, self.rounding);
         let sat = self.ovf == Overflow::Saturate;
         let w = l.width() + w_n;
-        let m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
+        let mut m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
+        // The excess is the LUT array's: a product in SB_MAC16 (UP5K) takes it off too.
+        m.delay_ns += T_PRODUCT_PLACED_NS;
+        if m.cost.dsp16.ns_saved > 0.0 {
+            m.cost.dsp16.ns_saved = m.delay_ns;
+        }
+        let mut rq = cost::requantize(w, shift_of(l, p), p, r, sat);
+        rq.delay_ns += T_REQUANT_PLACED_NS;
         let mut select = cost::mux(p.width() + 2, 2);
         select.delay_ns += 3.5;
         let clampb = cost::cmp(w - l.frac_bits).then(select);
-        let shift = l.frac_bits as i32 - p.frac_bits as i32;
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
         cost::StageLogic::path(vec![
             cost::Seg::new(m.beside(bad), w + 1 + 1),
             cost::Seg::new(clampb, w + 1 + 1),
-            cost::Seg::new(cost::requantize(w, shift, p, r, sat), p.width() + 1),
+            cost::Seg::new(rq, p.width() + 1),
         ])
     }
 }
+
+/// The requantiser's right shift, `L`'s grid to `P`'s.
+fn shift_of(l: Format, p: Format) -> i32 {
+    l.frac_bits as i32 - p.frac_bits as i32
+}
+
+/// What the product `l n` took placed in the unit beyond [`cost::mul`] (fitted on
+/// multipliers alone between registers): calibration row c18 (`sQ4.12` by 10 bits; HX8K,
+/// nextpnr-ice40 0.4, seed 1), whose placed critical path is mul_n, ran from `L`'s register
+/// through the LUT array and its final carry chain in 13.4 ns against 11.0 estimated
+/// (docs/calibration.md, "mul_n placed"). The LUT array's excess: none on a DSP.
+pub const T_PRODUCT_PLACED_NS: f64 = 2.5;
+
+/// What the requantiser to `P` and its saturation took placed beyond
+/// [`cost::requantize`]: 6.3 ns on c18's path against 4.5 (net of the merged level).
+pub const T_REQUANT_PLACED_NS: f64 = 1.5;
 
 #[cfg(test)]
 mod tests {
@@ -124,5 +149,26 @@ mod tests {
         let whole = cost::cmp(f.l.width() + f.w_n).delay_ns;
         assert!(c.paths[0][1].block.delay_ns < whole + 3.5 + 1.0);
         assert!(cost::cmp(15).delay_ns < whole);
+    }
+
+    /// The stage's estimate against its placed path in calibration row c18 (HX8K,
+    /// nextpnr-ice40 0.4, seed 1, two RTL revisions: 27.1 ns with main a2e2b05's rtl_model,
+    /// where mul_n is the critical path at 36.9 MHz, and 28.4 ns to mul_n's register with
+    /// the exp2 table read in brdf_explog), within 10 %.
+    #[test]
+    fn c18_mul_n_is_its_placed_path() {
+        let f = MulNFormats {
+            l: Format::signed(4, 12),
+            w_n: 10,
+            p: Format::signed(4, 10),
+        };
+        let m = MulN::new(f, 7, 1000, Rounding::HalfUp, Overflow::Saturate);
+        let est = m.cost().block().delay_ns + cost::T_REG_NS;
+        for placed in [27.1, 28.4] {
+            assert!(
+                (est / placed - 1.0).abs() < 0.1,
+                "{est} ns against {placed}"
+            );
+        }
     }
 }
