@@ -1,51 +1,43 @@
-// brdf_exp2: the exp2 unit's address and output logic (exp2_unit::Exp2Unit): in stage exp_t
-// the split of P = -I + f and the read of the exp2 segment table addressed by the top bits
-// of f; in stage exp_y the shift of e = 2^f by I and the output rounding. Combinational:
-// brdf_explog runs the two Horner steps between (brdf_seg_step) and the registers.
+// brdf_exp2: the exp2 unit's split and output logic (exp2_unit::Exp2Unit): in stage exp_t
+// the split of P = -I + f (f addresses the exp2 segment table, which brdf_explog reads
+// beside the Horner step it feeds); in stage exp_y the shift of e = 2^f by I and the output
+// rounding. Combinational: brdf_explog runs the table read and the two Horner steps between
+// (brdf_seg_rom, brdf_seg_step) and the registers.
 //
-//   stage exp_t (from mul_n_p)                          stage exp_y (from the exp_t register)
-//   P sQ.F_P = | -I | idx (SEG_BITS) | r (FR) |         e sQ1.F_E --[<< (I_MAX - min(I, I_MAX))]--+
-//                |         '--[brdf_seg_rom]--> a, b, c                                         |
-//                |                                 r --> r    --[requant `out`: frac F_E + I_MAX -> W_OUT]--> y
+//   stage exp_t (from mul_n_p)                 stage exp_y (from the exp_t register)
+//   P sQ.F_P = | -I | f (F_P) |                e sQ1.F_E --[<< (I_MAX - min(I, I_MAX))]--+
+//                |     '--> f (the table's address)                                      |
+//                |                   y <--[requant `out`: frac F_E + I_MAX -> W_OUT]-----+
 //                '--> I = -floor(P), I > I_MAX --> beyond
 //
 // The right shift by I is done as an exact left shift by I_MAX - I into F_E + I_MAX fraction
 // bits and one fixed requantiser, so no rounding mode needs variable-position logic (as the
-// model does it). P <= 0, so I lies in 0..I_MAX + 1.
+// model does it). P <= 0, so I lies in 0..I_MAX + 1. The table is not read here: this
+// block needs none of its widths, and the stage's table read and step 1 stand together.
 `timescale 1ns / 1ps
 module brdf_exp2 #(
     parameter integer W_P = 19,
     parameter integer F_P = 14,
     parameter integer W_I = 4,
     parameter integer I_MAX = 9,
-    parameter integer SEG_BITS = 4,
-    parameter integer FR = 10,       // F_P - SEG_BITS
-    parameter integer W_A = 7,
-    parameter integer W_B = 13,
-    parameter integer W_C = 17,
-    parameter integer ROM_W = 37,    // W_A + W_B + W_C
     parameter integer W_E = 15,      // e = 2^f, sQ1.F_E
     parameter integer F_E = 13,
     parameter integer W_Y = 10,      // y sQ1.W_OUT
     parameter integer W_OUT = 8,
     parameter integer ROUND = 1,     // the output's rounding (R_OUT)
-    parameter integer OVF = 0,
-    parameter ROM_FILE = ""
+    parameter integer OVF = 0
 ) (
     // stage exp_t
     input  wire [W_P-1:0] p,
     output wire [W_I-1:0] i,
-    output wire [FR-1:0]  r,
-    output wire [W_A-1:0] a,
-    output wire [W_B-1:0] b,
-    output wire [W_C-1:0] c,
+    output wire [F_P-1:0] f,
     output wire           beyond,
     // stage exp_y
     input  wire [W_I-1:0] i_q,
     input  wire [W_E-1:0] e,
     output wire [W_Y-1:0] y
 );
-    // ---------------------------------------------------------------- split and read
+    // ---------------------------------------------------------------- split
     localparam integer WIP = W_P - F_P;  // floor(P), signed
     wire signed [WIP-1:0] ip = p[W_P-1:F_P];
     /* verilator lint_off UNUSEDSIGNAL */
@@ -54,13 +46,7 @@ module brdf_exp2 #(
     assign i = i_full[W_I-1:0];
     wire signed [WIP:0] i_max_s = I_MAX[WIP:0];
     assign beyond = i_full > i_max_s;
-    // f = | idx | r |: the table's segment and the offset in it.
-    brdf_seg_rom #(
-        .SEG_BITS(SEG_BITS), .FR(FR), .W_A(W_A), .W_B(W_B), .W_C(W_C), .ROM_W(ROM_W),
-        .ROM_FILE(ROM_FILE)
-    ) u_rom (
-        .f(p[F_P-1:0]), .r(r), .a(a), .b(b), .c(c)
-    );
+    assign f = p[F_P-1:0];
 
     // ---------------------------------------------------------------- shift and round
     localparam integer SW = W_E + I_MAX;  // e << (I_MAX - I), exact

@@ -11,7 +11,7 @@
 //   |                                                                                 |
 //   +--[log_l: l = t r + c, L = l - k]--|r|--[mul_n: P = n L]--|r|--------------------+
 //   |
-//   +--[exp_t: P = -I + f, exp2 table read, t = a r + b]--|r|--[exp_y: e = t r + c, y = e 2^-I, clamp]--|r|--> out
+//   +--[exp_t: P = -I + f, exp2 table read at f, t = a r + b]--|r|--[exp_y: e = t r + c, y = e 2^-I, clamp]--|r|--> out
 //
 // Latency (cycles) = number of stages: blinn 7, phong 9. Interval 1 (parallel only):
 // in_ready is always 1.
@@ -48,8 +48,10 @@
 // registers of the absent front end are tied to 0.
 //
 // The two segment tables are read combinationally (brdf_seg_rom), so they are LUTs, not
-// block RAM; their contents come from LOG_ROM_FILE / EXP_ROM_FILE or, when those are "",
-// from whoever instantiates the unit (tb_brdf loads log_rom.hex and exp_rom.hex).
+// block RAM: the log2 table inside brdf_log2 (u_log2.u_rom, at the normalised m), the exp2
+// table here (u_exp_rom, at P's fraction f from brdf_exp2, beside the step it feeds). Their
+// contents come from LOG_ROM_FILE / EXP_ROM_FILE or, when those are "", from whoever
+// instantiates the unit (tb_brdf loads log_rom.hex and exp_rom.hex).
 `timescale 1ns / 1ps
 module brdf_explog #(
     parameter integer MODEL = 0,        // 0 blinn, 1 phong
@@ -371,14 +373,20 @@ module brdf_explog #(
     wire [W_EXP_E-1:0] e_n;
     wire [W_EXP_Y-1:0] y_n;
     wire [W_EXP_I-1:0] ey_i_last;
+    wire [F_P-1:0] ef_n;
     brdf_exp2 #(
-        .W_P(W_P), .F_P(F_P), .W_I(W_EXP_I), .I_MAX(I_MAX), .SEG_BITS(EXP_SEG_BITS),
-        .FR(EXP_FR), .W_A(EXP_W_A), .W_B(EXP_W_B), .W_C(EXP_W_C), .ROM_W(EXP_ROM_W),
-        .W_E(W_EXP_E), .F_E(F_EXP_E), .W_Y(W_EXP_Y), .W_OUT(W_OUT), .ROUND(R_OUT), .OVF(OVF),
-        .ROM_FILE(EXP_ROM_FILE)
+        .W_P(W_P), .F_P(F_P), .W_I(W_EXP_I), .I_MAX(I_MAX), .W_E(W_EXP_E), .F_E(F_EXP_E),
+        .W_Y(W_EXP_Y), .W_OUT(W_OUT), .ROUND(R_OUT), .OVF(OVF)
     ) u_exp2 (
-        .p(mul_n_p), .i(i_n), .r(er_n), .a(ea_n), .b(eb_n), .c(ec_n), .beyond(beyond_n),
+        .p(mul_n_p), .i(i_n), .f(ef_n), .beyond(beyond_n),
         .i_q(ey_i_last), .e(e_n), .y(y_n)
+    );
+    // The exp2 table at f = | idx | r |: the segment's a, b, c and the offset r in it.
+    brdf_seg_rom #(
+        .SEG_BITS(EXP_SEG_BITS), .FR(EXP_FR), .W_A(EXP_W_A), .W_B(EXP_W_B), .W_C(EXP_W_C),
+        .ROM_W(EXP_ROM_W), .ROM_FILE(EXP_ROM_FILE)
+    ) u_exp_rom (
+        .f(ef_n), .r(er_n), .a(ea_n), .b(eb_n), .c(ec_n)
     );
     wire [W_EXP_T-1:0] et_n;
     // t = a r + b (stage exp_t).

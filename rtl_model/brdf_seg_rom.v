@@ -11,7 +11,7 @@
 // keeps the table read in the same stage as the address logic, as the model has it.
 // The contents come from log_rom.hex / exp_rom.hex ($readmemh), either here through
 // ROM_FILE or, when ROM_FILE is "", by whoever instantiates the unit (tb_brdf loads them
-// into u_log2.u_rom.mem and u_exp2.u_rom.mem at time 0).
+// into u_log2.u_rom.mem and u_exp_rom.mem at time 0).
 `timescale 1ns / 1ps
 module brdf_seg_rom #(
     parameter integer SEG_BITS = 5,

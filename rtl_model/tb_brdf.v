@@ -6,7 +6,7 @@
 //
 //   DIR/stim.hex --[one word per cycle]--> rst, ce, in_valid, in_exp, in_* --> brdf_unit
 //   DIR/rom.hex  --[$readmemh]--> dut.u_rom.mem                                   |
-//   (explog: DIR/log_rom.hex, exp_rom.hex --> dut.u_log2.u_rom.mem, dut.u_exp2.u_rom.mem)
+//   (explog: DIR/log_rom.hex, exp_rom.hex --> dut.u_log2.u_rom.mem, dut.u_exp_rom.mem)
 //   DIR/expect.hex --[one word per cycle]--> compare in_ready, out_valid, out <----+
 //                                              every cycle --> RESULT: PASS | FAIL
 //
@@ -207,7 +207,7 @@ module tb_brdf;
         // The wrapper's tables load themselves.
 `elsif CHEBRDF_EXPLOG
         $readmemh({dir, "/log_rom.hex"}, dut.u_log2.u_rom.mem);
-        $readmemh({dir, "/exp_rom.hex"}, dut.u_exp2.u_rom.mem);
+        $readmemh({dir, "/exp_rom.hex"}, dut.u_exp_rom.mem);
 `else
         $readmemh({dir, "/rom.hex"}, dut.u_rom.mem);
 `endif

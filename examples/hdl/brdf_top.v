@@ -104,7 +104,7 @@ module brdf_top (
         end
 `ifdef CHEBRDF_EXPLOG
         $readmemh({dir, "/log_rom.hex"}, u_unit.u_log2.u_rom.mem);
-        $readmemh({dir, "/exp_rom.hex"}, u_unit.u_exp2.u_rom.mem);
+        $readmemh({dir, "/exp_rom.hex"}, u_unit.u_exp_rom.mem);
 `else
         $readmemh({dir, "/rom.hex"}, u_unit.u_rom.mem);
 `endif

@@ -342,7 +342,7 @@ pub const STAGES: [StageInfo; 16] = {
             "exp_t",
             Explog,
             &[("CUT_EXP_T", BLOCK)],
-            &["brdf_exp2", "brdf_seg_step"],
+            &["brdf_exp2", "brdf_seg_rom", "brdf_seg_step"],
         ),
         row(
             ExpY,

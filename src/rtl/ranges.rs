@@ -190,7 +190,7 @@ pub fn wrapper(tb: &str, vectors: &Path, explog: bool) -> Option<String> {
     let tables = if explog {
         format!(
             "        $readmemh(\"{dir}/log_rom.hex\", dut.u_log2.u_rom.mem);\n        \
-             $readmemh(\"{dir}/exp_rom.hex\", dut.u_exp2.u_rom.mem);\n"
+             $readmemh(\"{dir}/exp_rom.hex\", dut.u_exp_rom.mem);\n"
         )
     } else {
         format!("        $readmemh(\"{dir}/rom.hex\", dut.u_rom.mem);\n")
@@ -463,7 +463,7 @@ mod tests {
         assert!(w.contains("$readmemh(\"/v/rom.hex\", dut.u_rom.mem)"));
         assert!(!w.contains("stim_mem"));
         let x = wrapper(tb, Path::new("/v"), true).expect("instance found");
-        assert!(x.contains("dut.u_exp2.u_rom.mem"));
+        assert!(x.contains("dut.u_exp_rom.mem"));
     }
 
     #[test]
