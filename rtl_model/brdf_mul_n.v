@@ -48,7 +48,12 @@ module brdf_mul_n #(
         if (CUT[0]) begin : g_cut
             reg signed [PW-1:0] prod_q = 0;
             reg [W_N-1:0] n_q = 0;
-            always @(posedge clk) if (en) {prod_q, n_q} <= {prod_n, n};
+            // Kept: Yosys's ice40_dsp would pack this register into the SB_MAC16
+            // (its output register, behind the block's adder), a configuration
+            // iCEcube2 has no delay for (docs/calibration.md, "SB_MAC16 timing").
+            (* keep *) wire signed [PW-1:0] prod_k;
+            assign prod_k = prod_n;
+            always @(posedge clk) if (en) {prod_q, n_q} <= {prod_k, n};
             assign {prod, nc} = {prod_q, n_q};
         end else begin : g_comb
             assign {prod, nc} = {prod_n, n};

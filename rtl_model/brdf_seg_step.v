@@ -49,7 +49,12 @@ module brdf_seg_step #(
         if (CUT[0]) begin : g_cut
             reg signed [PW-1:0] prod_q = 0;
             reg [W_K-1:0] k_q = 0;
-            always @(posedge clk) if (en) {prod_q, k_q} <= {prod_n, k};
+            // Kept: Yosys's ice40_dsp would pack this register into the SB_MAC16
+            // (its output register, behind the block's adder), a configuration
+            // iCEcube2 has no delay for (docs/calibration.md, "SB_MAC16 timing").
+            (* keep *) wire signed [PW-1:0] prod_k;
+            assign prod_k = prod_n;
+            always @(posedge clk) if (en) {prod_q, k_q} <= {prod_k, k};
             assign {prod, kc} = {prod_q, k_q};
         end else begin : g_comb
             assign {prod, kc} = {prod_n, k};

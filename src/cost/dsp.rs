@@ -15,6 +15,41 @@
 
 use super::Operand;
 
+/// iCEcube2's SB_MAC16 delays (UP5K ns), from Project IceStorm's `icefuzz/timings_up5k.txt`
+/// read as nextpnr reads its `LogicCell40` rows (the worst of each min:typ:max triple, the
+/// larger of rise and fall); nextpnr-ice40 0.4 has none of them (docs/calibration.md,
+/// "SB_MAC16 timing"). The multiplier's `A/B -> O`, all registers bypassed
+/// (`SB_MAC16_MUL_S_16X16_BYPASS`, the larger of 8.88 and 9.05).
+pub const T_MAC16_MUL_NS: f64 = 9.05;
+/// The block's adder, `B -> O` of `SB_MAC16_ADS_U_32P32_BYPASS`: added to the multiplier's
+/// where Yosys put a product's addend into the block (iCEcube2 has no figure for a
+/// multiply-add with its output unregistered, so the two arcs are summed).
+pub const T_MAC16_ADD_NS: f64 = 5.26;
+/// `CLK -> O` of a block with registered outputs (`SB_MAC16_MUL_S_16X16_ALL_PIPELINE`,
+/// `_IM_BYPASS`).
+pub const T_MAC16_CO_NS: f64 = 2.01;
+/// The largest setup of a registered input (`D`; `A` and `B` 0.01 ns).
+pub const T_MAC16_SU_NS: f64 = 0.29;
+/// The nets into and out of a DSP (UP5K ns; the blocks sit in the die's side columns), as
+/// nextpnr routed them on the teapot back end (seed 1): 5.7 ns to an operand, 4.1 ns from
+/// an output, against the one ordinary net the register's delay already counts.
+/// Fitted, not a bound.
+pub const T_MAC16_NETS_NS: f64 = 9.8;
+
+/// The delay (HX8K ns, the estimate's unit: UP5K ns / 2.55) of a path through the
+/// SB_MAC16 of a product Yosys cuts into `slices`: the multiplier ([`T_MAC16_MUL_NS`]) and
+/// the nets to and from the block ([`T_MAC16_NETS_NS`]), and where the product is split,
+/// the LUT carry chain that sums the slices over the bits above one block (`adder_bits`).
+pub fn mac16_path_ns(slices: &[Slice], adder_bits: u32) -> f64 {
+    let scale = super::Part::Up5k.timing_scale();
+    let block = (T_MAC16_MUL_NS + T_MAC16_NETS_NS) / scale;
+    if slices.len() > 1 {
+        block + super::primitives::T_LUT_NS + adder_bits as f64 * super::primitives::T_CARRY_NS
+    } else {
+        block
+    }
+}
+
 /// A DSP family as `mul2dsp.v` is parameterised for it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DspRule {

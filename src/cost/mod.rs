@@ -82,6 +82,10 @@ pub struct DspAlt {
     /// addend the DSP's accumulator takes): combined by `max`, since an area does not know
     /// which multipliers are in series (conservative where two are).
     pub ns_saved: f64,
+    /// The delay (HX8K ns, before [`Part::timing_scale`]) of the path through the DSP
+    /// that replaces it on the UP5K: the multiplier in its SB_MAC16 with the nets into and
+    /// out of the block ([`dsp::mac16_path_ns`]); combined by `max` as `ns_saved`.
+    pub ns_taken: f64,
 }
 
 impl DspAlt {
@@ -90,6 +94,7 @@ impl DspAlt {
         lut4_saved: 0.0,
         carry_saved: 0.0,
         ns_saved: 0.0,
+        ns_taken: 0.0,
     };
     fn add(self, o: DspAlt) -> DspAlt {
         DspAlt {
@@ -97,6 +102,7 @@ impl DspAlt {
             lut4_saved: self.lut4_saved + o.lut4_saved,
             carry_saved: self.carry_saved + o.carry_saved,
             ns_saved: self.ns_saved.max(o.ns_saved),
+            ns_taken: self.ns_taken.max(o.ns_taken),
         }
     }
     fn scale(self, k: f64) -> DspAlt {
@@ -105,6 +111,7 @@ impl DspAlt {
             lut4_saved: self.lut4_saved * k,
             carry_saved: self.carry_saved * k,
             ns_saved: if k > 0.0 { self.ns_saved } else { 0.0 },
+            ns_taken: if k > 0.0 { self.ns_taken } else { 0.0 },
         }
     }
 }
@@ -432,20 +439,19 @@ impl Part {
     }
 
     /// The clock rate a stage of combinational delay `comb_ns` (HX8K ns) allows:
-    /// clock-to-out, setup and the last net added, scaled to the part. On the UP5K the
-    /// multipliers in SB_MAC16 keep the LUT array's delay (not calibrated: see
-    /// docs/calibration.md).
+    /// clock-to-out, setup and the last net added, scaled to the part.
     pub fn fmax_mhz(&self, comb_ns: f64) -> f64 {
         1000.0 / ((comb_ns + T_REG_NS) * self.timing_scale())
     }
 
     /// The combinational delay of a block on the part, in HX8K ns (before
-    /// [`Part::timing_scale`]): on the UP5K the multipliers in SB_MAC16 take their LUT
-    /// arrays' delay off the path (fitted on two configurations, docs/calibration.md).
+    /// [`Part::timing_scale`]): on the UP5K a multiplier in a SB_MAC16 has its LUT array's
+    /// delay replaced by the block's (iCEcube2's multiplier delay and the nets to and from
+    /// the DSP column, [`dsp::mac16_path_ns`]; docs/calibration.md "SB_MAC16 timing").
     pub fn path_ns(&self, b: &Block) -> f64 {
         match self {
             Part::Up5k if b.cost.dsp16.ns_saved > 0.0 => {
-                (b.delay_ns - b.cost.dsp16.ns_saved).max(T_LUT_NS)
+                (b.delay_ns - b.cost.dsp16.ns_saved).max(0.0) + b.cost.dsp16.ns_taken
             }
             Part::Up5k => b.delay_ns,
             Part::Hx8k | Part::Ecp5 => b.delay_ns,

@@ -219,6 +219,7 @@ fn dsp_alt_y(rule: &dsp::DspRule, a: u32, b: u32, y: u32, lut: f64, carry: f64) 
         lut4_saved: lut - adder - soft,
         carry_saved: carry - adder,
         ns_saved: 0.0,
+        ns_taken: dsp::mac16_path_ns(&sl, adder as u32),
     }
 }
 

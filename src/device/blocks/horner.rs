@@ -162,6 +162,7 @@ impl Horner {
                 };
                 // On a part with DSPs the shared multiplier is off this path too.
                 s2.cost.dsp16.ns_saved = m.cost.dsp16.ns_saved;
+                s2.cost.dsp16.ns_taken = m.cost.dsp16.ns_taken;
                 // Never cut: the one multiplier serves the two steps in adjacent cycles.
                 (StageLogic::whole(s1), StageLogic::whole(s2))
             }

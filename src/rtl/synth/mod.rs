@@ -26,9 +26,10 @@
 
 //!
 //! The folder: this file (the options, the errors and the run), `tools` (Yosys and nextpnr
-//! run and read), `report` (the report and its table), `wrappers` (the whole unit's
+//! run and read), `dsp` (the UP5K's SB_MAC16 paths, timed by hand), `report` (the report and its table), `wrappers` (the whole unit's
 //! synthesis tops and the ROM black boxes), `stages` (the per-stage tops).
 
+pub mod dsp;
 mod report;
 pub mod stages;
 mod tools;

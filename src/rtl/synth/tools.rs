@@ -2,7 +2,7 @@
 //! transistors of a `stat -tech cmos`) and nextpnr-ice40 (the Fmax of its `--report`), each
 //! run's output kept as a log in the work directory.
 
-use super::{Options, Result, SynthError, io};
+use super::{Options, Result, SynthError, dsp, io};
 use crate::cost::Ice40;
 use crate::cost::Part;
 use std::path::{Path, PathBuf};
@@ -172,12 +172,26 @@ pub(super) fn nextpnr(
     report: &Path,
     log: &Path,
 ) -> Result<(Option<f64>, Option<String>)> {
+    // On the UP5K the DSPs' paths are timed on a copy with their clocks tied low (dsp.rs).
+    let copy = if opts.part == Part::Up5k {
+        Some(dsp::timing_copy(&read_json(netlist)?))
+    } else {
+        None
+    };
+    let placed = match copy.as_ref().and_then(|c| c.netlist.as_ref()) {
+        Some(copy) => {
+            let p = netlist.with_file_name("netlist_timing.json");
+            std::fs::write(&p, copy.to_string()).map_err(io(&p))?;
+            p
+        }
+        None => netlist.to_path_buf(),
+    };
     let o = run(
         NEXTPNR,
         Command::new("nextpnr-ice40")
             .args(opts.part.nextpnr_args())
             .arg("--json")
-            .arg(netlist)
+            .arg(&placed)
             .arg("--report")
             .arg(report)
             .arg("--freq")
@@ -189,7 +203,14 @@ pub(super) fn nextpnr(
     if o.status.success() {
         let f = report_fmax(report)?;
         let text = std::fs::read_to_string(report).map_err(io(report))?;
-        return Ok((Some(f), dsp_note(&text)));
+        return Ok(match (dsp::parse_dsp_paths(&text), copy) {
+            (Some(p), Some(c)) if !c.blocks.is_empty() => {
+                let bound = dsp::dsp_bound_ns(&p, &c.blocks);
+                let note = dsp::note(f, &p, bound, c.moved);
+                (Some(f.min(1000.0 / bound)), Some(note))
+            }
+            _ => (Some(f), None),
+        });
     }
     let log = tail(&o);
     if log.contains("Unable to place")
@@ -273,41 +294,13 @@ pub(super) fn report_fmax(path: &Path) -> Result<f64> {
     })
 }
 
-/// The clock nextpnr-ice40 gives a SB_MAC16 whose registers are bypassed (its CLK pin on
-/// the constant net): it times the block as a register of that clock, so a path into or
-/// out of a combinational multiplier is a cross-domain path, outside every clock's Fmax.
-const DSP_CLOCK: &str = "$PACKER_GND_NET";
-
-/// The longest paths into and out of the combinational SB_MAC16 of a `--report` file
-/// (ns; 0 where none), `None` where the netlist has none.
-pub fn parse_dsp_paths(text: &str) -> Option<(f64, f64)> {
-    let v: serde_json::Value = serde_json::from_str(text).ok()?;
-    let (mut into, mut out, mut any) = (0.0f64, 0.0f64, false);
-    for c in v["critical_paths"].as_array()? {
-        let (from, to) = (c["from"].as_str()?, c["to"].as_str()?);
-        let delay: f64 = c["path"]
-            .as_array()?
-            .iter()
-            .filter_map(|p| p["delay"].as_f64())
-            .sum();
-        if to.contains(DSP_CLOCK) && !from.contains(DSP_CLOCK) {
-            (into, any) = (into.max(delay), true);
-        } else if from.contains(DSP_CLOCK) && !to.contains(DSP_CLOCK) {
-            (out, any) = (out.max(delay), true);
-        }
-    }
-    any.then_some((into, out))
-}
-
-/// What `fmax_mhz` leaves out on a part with combinational DSPs (docs/calibration.md, "What
-/// nextpnr-ice40 0.4 does not time on the UP5K"), `None` where nothing is left out.
-fn dsp_note(report: &str) -> Option<String> {
-    let (into, out) = parse_dsp_paths(report)?;
-    Some(format!(
-        "nextpnr times each combinational SB_MAC16 as a register of the constant net, so \
-         fmax_mhz leaves out the paths through them: {into:.1} ns into one, {out:.1} ns out \
-         of one (the multiplier's own delay on neither)"
-    ))
+/// A JSON file (a Yosys netlist).
+fn read_json(path: &Path) -> Result<serde_json::Value> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    serde_json::from_str(&text).map_err(|e| SynthError::Parse {
+        what: path.display().to_string(),
+        msg: e.to_string(),
+    })
 }
 
 pub fn parse_report_fmax(text: &str) -> Option<f64> {
@@ -346,31 +339,6 @@ mod tests {
             parse_unit_transistors("=== synth_top ===\n Estimated number of transistors: 9\n"),
             None
         );
-    }
-
-    /// The paths to and from the constant net's clock (combinational SB_MAC16s) are read
-    /// from a report; a report without such a clock has none.
-    #[test]
-    fn dsp_paths_are_the_cross_domain_ones_of_the_constant_net() {
-        let path = |from: &str, to: &str, d: &[f64]| {
-            let p: Vec<String> = d.iter().map(|x| format!("{{\"delay\": {x}}}")).collect();
-            format!(
-                "{{\"from\": \"{from}\", \"to\": \"{to}\", \"path\": [{}]}}",
-                p.join(", ")
-            )
-        };
-        let (clk, gnd) = ("posedge clk$glb", "posedge $PACKER_GND_NET_$glb_clk");
-        let r = format!(
-            "{{\"fmax\": {{}}, \"critical_paths\": [{}, {}, {}, {}]}}",
-            path(clk, clk, &[1.0, 2.0]),
-            path(clk, gnd, &[3.0, 4.25]),
-            path(gnd, clk, &[10.0, 30.0]),
-            path(gnd, gnd, &[0.1]),
-        );
-        assert_eq!(parse_dsp_paths(&r), Some((7.25, 40.0)));
-        assert!(dsp_note(&r).unwrap().contains("40.0 ns out"));
-        let none = format!("{{\"critical_paths\": [{}]}}", path(clk, clk, &[1.0]));
-        assert_eq!(parse_dsp_paths(&none), None);
     }
 
     #[test]
