@@ -74,6 +74,10 @@ pub struct DesignArgs {
     /// Print the decision as JSON instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Print every progress line on stderr with its time since the start (for logs: where
+    /// the wall time goes); without it a terminal shows one status line, and others none.
+    #[arg(long)]
+    pub log: bool,
 }
 
 /// The requirement file: every key optional, flags override.
@@ -200,7 +204,7 @@ pub fn run(a: DesignArgs) -> Result<()> {
             out.display()
         );
     }
-    let tty = std::io::stderr().is_terminal();
+    let tty = std::io::stderr().is_terminal() && !a.log;
     let spinner = if tty {
         let s = indicatif::ProgressBar::new_spinner();
         s.enable_steady_tick(std::time::Duration::from_millis(200));
@@ -213,8 +217,13 @@ pub fn run(a: DesignArgs) -> Result<()> {
         confirm: a.confirm,
         seed: a.seed,
     };
+    let log = a.log;
     let progress = |m: &str| {
-        spinner.set_message(format!("[{:>5.1} s] {m}", start.elapsed().as_secs_f64()));
+        let line = format!("[{:>5.1} s] {m}", start.elapsed().as_secs_f64());
+        if log {
+            eprintln!("{line}");
+        }
+        spinner.set_message(line);
     };
     let decision = design::run::decide(&req, &opts, &progress);
     spinner.finish_and_clear();
@@ -222,14 +231,13 @@ pub fn run(a: DesignArgs) -> Result<()> {
     let judge_source = design::judge::Judge::new(&req);
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     let files = match &a.out {
-        Some(out) => Some(design::package::write(
-            &decision,
-            judge_source.samples_source(),
-            out,
-            &command,
-        )?),
+        Some(out) => Some({
+            progress(&format!("package: writing {}", out.display()));
+            design::package::write(&decision, judge_source.samples_source(), out, &command)?
+        }),
         None => None,
     };
+    progress("package: done");
     if a.json {
         println!("{}", serde_json::to_string_pretty(&decision)?);
     } else {

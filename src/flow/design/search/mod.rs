@@ -216,8 +216,19 @@ impl<'a> Searcher<'a> {
             }
             self.bounds_left -= 1;
             let d = self.designs[i].clone();
+            (self.progress)(&format!(
+                "{}: bound of {}",
+                self.space.name,
+                self.out.candidates[i].label()
+            ));
+            let t0 = std::time::Instant::now();
             let (b, basis) = self.judge.bound(&d, s)?;
             self.out.bounded += 1;
+            (self.progress)(&format!(
+                "{}: bound {b:.3} LSB ({:.1} s)",
+                self.space.name,
+                t0.elapsed().as_secs_f64()
+            ));
             let c = &mut self.out.candidates[i];
             c.err_lsb = Some(b);
             c.basis = Some(basis);
