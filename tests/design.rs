@@ -357,3 +357,67 @@ fn a_form_whose_defaults_cannot_be_built_has_a_start_of_its_own() {
         "search against the grid's optimum"
     );
 }
+
+/// The judge's screen against ideal (fast model, ideal computed once, samples split over
+/// the pool) is `runs::sweep::errors`'s `max_abs_err_lsb` to the bit, on each unit's start
+/// and on every axis's ends (the others at the start), for Blinn and Phong, a range and a
+/// set; the screen against the algorithm is `errors`'s figure too.
+#[test]
+fn the_screen_is_the_sweeps_max_error_to_the_bit() {
+    use chebrdf::device::design::Design;
+    use chebrdf::runs::sweep::errors;
+    let mut checked = 0;
+    for (model, serve) in [
+        (FrontEnd::Blinn, Serve::Range { lo: 1, hi: 64 }),
+        (FrontEnd::Phong, Serve::Range { lo: 1, hi: 64 }),
+        (FrontEnd::Blinn, Serve::Set(vec![8, 32, 64])),
+    ] {
+        let mut r = requirement(1.0, Objective::Cells, None);
+        r.model = model;
+        r.serve = serve;
+        let src = SampleSource::Given(
+            SampleSource::Generated {
+                workload: Workload::Random,
+                count: 3000,
+                seed: 11,
+            }
+            .load(model, Default::default(), 64)
+            .expect("generated samples"),
+        );
+        for against in [Against::Ideal, Against::Algorithm] {
+            let j = Judge::certifying(src.clone(), against, &r.serve);
+            for s in chebrdf::flow::design::space::spaces(&r) {
+                let mut points = vec![s.start.clone()];
+                for (k, a) in s.axes.iter().enumerate() {
+                    for v in [0, a.values.len() - 1] {
+                        let mut p = s.start.clone();
+                        p[k] = v;
+                        points.push(p);
+                    }
+                }
+                for p in points {
+                    let Ok(d) = Design::new(&s.config(&p)) else {
+                        continue;
+                    };
+                    let samples = src
+                        .load_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())
+                        .unwrap();
+                    let e = errors(&d, &samples);
+                    let want = match against {
+                        Against::Ideal => e.max_abs_err_lsb,
+                        Against::Algorithm => e.max_err_vs_algorithm_lsb,
+                    };
+                    let got = j.screen(&d).unwrap();
+                    assert_eq!(
+                        got.to_bits(),
+                        want.to_bits(),
+                        "{model:?} {against} {:?}: screen {got} against errors {want}",
+                        s.config(&p).unit
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 60, "{checked} designs checked");
+}

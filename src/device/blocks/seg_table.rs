@@ -29,6 +29,8 @@ use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding, bits_of, quant
 use crate::hw::lane::Lane;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// One segment's coefficients, in lanes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -237,15 +239,48 @@ impl SegTable {
     }
 
     /// Every segment non-decreasing over every `r` code (the boundaries were repaired).
+    /// The walk is `2^fr` codes a segment (millions at a wide `d`), and a search builds the
+    /// same table for many points (`chebrdf design` moves one axis at a time; the log table
+    /// does not depend on the exp table's widths, nor either on the front end's): so the
+    /// verdict is kept per table, keyed by everything `value` reads (the words, the layout,
+    /// both requantisers, written out exactly by `Debug`) and the name its error carries.
     fn check_monotone(&self, name: &str) -> Result<()> {
+        type Seen = Mutex<Option<HashMap<String, std::result::Result<(), String>>>>;
+        /// Entries kept before the memo starts over (each a table's words as text).
+        const KEEP: usize = 4096;
+        static SEEN: Seen = Mutex::new(None);
+        let key = format!(
+            "{name} {:?} {:?} {:?} {:?}",
+            self.words, self.layout, self.t, self.y
+        );
+        if let Some(v) = SEEN
+            .lock()
+            .expect("not poisoned")
+            .as_ref()
+            .and_then(|h| h.get(&key))
+        {
+            return v.clone().map_err(Error::Config);
+        }
+        let v = self.walk_monotone(name);
+        let mut m = SEEN.lock().expect("not poisoned");
+        let h = m.get_or_insert_with(HashMap::new);
+        if h.len() >= KEEP {
+            h.clear();
+        }
+        h.insert(key, v.clone());
+        v.map_err(Error::Config)
+    }
+
+    /// [`Self::check_monotone`]'s walk: every segment, every `r` code; the error's text.
+    fn walk_monotone(&self, name: &str) -> std::result::Result<(), String> {
         for i in 0..self.words.len() {
             let mut prev = self.value(i, 0);
             for r in 1..=self.r_max() {
                 let v = self.value(i, r);
                 if v < prev {
-                    return Err(Error::Config(format!(
+                    return Err(format!(
                         "the {name} table falls inside segment {i} (at r code {r}): its quadratic is not monotone at these widths; widen its fraction bits"
-                    )));
+                    ));
                 }
                 prev = v;
             }
@@ -320,5 +355,61 @@ impl SegTable {
             ),
         ];
         (read, s1, s2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The log2 table of a 14-bit `d`, 16 segments, 12 fraction bits.
+    fn table() -> SegTable {
+        SegTable::build(
+            "log2",
+            f64::log2,
+            (1.0, 2.0),
+            4,
+            10,
+            14,
+            Format::signed(1, 12),
+            Wrap::PlusOne { one: 1 << 12 },
+            Rounding::HalfUp,
+            Overflow::Saturate,
+        )
+        .unwrap()
+    }
+
+    /// The kept verdict is the walk's, and a table that differs from a kept one in a word or
+    /// in a requantiser is walked again: one made to fall is refused after its monotone
+    /// original was kept.
+    #[test]
+    fn the_kept_monotone_verdict_is_the_walks_and_follows_every_word() {
+        let t = table();
+        assert_eq!(t.walk_monotone("log2"), Ok(()));
+        assert!(t.check_monotone("log2").is_ok());
+        assert!(t.check_monotone("log2").is_ok());
+        // Segment 3 made to fall inside: its slope negative.
+        let mut bad = t.clone();
+        bad.words[3][1] = -bad.words[3][1].abs() - 4096;
+        let walked = bad.walk_monotone("log2").unwrap_err();
+        assert!(walked.contains("segment 3"), "{walked}");
+        for _ in 0..2 {
+            match bad.check_monotone("log2") {
+                Err(Error::Config(m)) => assert_eq!(m, walked),
+                other => panic!("{other:?}"),
+            }
+        }
+        // The same words with step 2 truncating instead: a different requantiser, walked.
+        let mut trunc = t.clone();
+        trunc.y = Requant::new(
+            t.layout.t.frac_bits + t.layout.fr,
+            t.layout.y,
+            Rounding::Trunc,
+            Overflow::Saturate,
+        );
+        assert_eq!(
+            trunc.check_monotone("log2").is_ok(),
+            trunc.walk_monotone("log2").is_ok()
+        );
     }
 }

@@ -26,11 +26,16 @@
 
 use super::{Basis, Requirement, Serve};
 use crate::device::config::ArgMode;
+use crate::device::datapath::flag;
 use crate::device::design::Design;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::{Sample, Workload};
+use crate::models::fast::Fast;
+use crate::models::ideal::ideal;
 use crate::runs::certify::{Certificate, CertifyOptions, certify, certify_in};
+use crate::runs::metrics::Acc;
 use crate::runs::sweep::{Against, errors};
+use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
@@ -60,7 +65,14 @@ pub struct Judge {
     bound: Option<Box<Bound>>,
     /// The probe's exponents and their version (bumped when one joins).
     probe: Mutex<(u64, Vec<u32>)>,
-    samples: Mutex<HashMap<SampleKey, Arc<Vec<Sample>>>>,
+    samples: Mutex<HashMap<SampleKey, Arc<Screen>>>,
+}
+
+/// The screening samples of one key, and each one's ideal `cos^n`: it depends on the sample
+/// alone, so it is computed once, not once a point.
+struct Screen {
+    samples: Vec<Sample>,
+    ideal: Vec<f64>,
 }
 
 /// The probe's first exponents: every served one up to [`PROBE_START`], else the top
@@ -157,17 +169,16 @@ impl Judge {
         Ok((served_bound(&c, &ns), version))
     }
 
-    fn samples_for(&self, d: &Design) -> crate::Result<Arc<Vec<Sample>>> {
+    fn samples_for(&self, d: &Design) -> crate::Result<Arc<Screen>> {
         let key = (d.cfg.arg, d.cfg.n_set.is_some(), d.cfg.n_max);
         if let Some(s) = self.samples.lock().expect("not poisoned").get(&key) {
             return Ok(s.clone());
         }
-        let s = Arc::new(self.source.load_set(
-            d.cfg.model,
-            d.cfg.arg,
-            d.cfg.n_max,
-            d.cfg.n_set.as_deref(),
-        )?);
+        let samples =
+            self.source
+                .load_set(d.cfg.model, d.cfg.arg, d.cfg.n_max, d.cfg.n_set.as_deref())?;
+        let ideal = samples.iter().map(ideal).collect();
+        let s = Arc::new(Screen { samples, ideal });
         self.samples
             .lock()
             .expect("not poisoned")
@@ -176,12 +187,16 @@ impl Judge {
     }
 
     /// The largest error on the screening samples, against the requirement's reference.
+    /// Against ideal, the figure `runs::sweep::errors` gives as `max_abs_err_lsb` (its
+    /// `|out - ideal * full|` over the samples whose n the unit holds), with the outputs
+    /// from the fast model (bit-exact with `Design::eval`, tests/fast.rs), the ideal
+    /// computed once, and the samples split over the pool: a maximum does not depend on
+    /// the order. tests/design.rs checks it against `errors` to the bit.
     pub fn screen(&self, d: &Design) -> crate::Result<f64> {
         let s = self.samples_for(d)?;
-        let e = errors(d, &s);
         Ok(match self.against {
-            Against::Ideal => e.max_abs_err_lsb,
-            Against::Algorithm => e.max_err_vs_algorithm_lsb,
+            Against::Ideal => max_vs_ideal(d, &s.samples, &s.ideal),
+            Against::Algorithm => errors(d, &s.samples).max_err_vs_algorithm_lsb,
         })
     }
 
@@ -231,6 +246,27 @@ impl Judge {
     pub fn samples_source(&self) -> &SampleSource {
         &self.source
     }
+}
+
+/// `max |out - ideal * full|` over the samples whose n the unit holds (0 with none).
+fn max_vs_ideal(d: &Design, samples: &[Sample], ideal: &[f64]) -> f64 {
+    const CHUNK: usize = 1024;
+    let fast = Fast::new(d);
+    let full = d.fmt.full_scale();
+    samples
+        .par_chunks(CHUNK)
+        .zip(ideal.par_chunks(CHUNK))
+        .map(|(s, id)| {
+            let mut acc = Acc::default();
+            for (s, &id) in s.iter().zip(id) {
+                let o = fast.eval(&d.quantize_input(s));
+                if o.flags & flag::N_BAD == 0 {
+                    acc.add(o.out as f64 - id * full);
+                }
+            }
+            acc.max()
+        })
+        .reduce(|| 0.0, f64::max)
 }
 
 fn served_bound(c: &Certificate, served: &[u32]) -> f64 {
