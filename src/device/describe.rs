@@ -6,7 +6,7 @@
 //! settings each line names, in which order and how, is the `line` column of the table of
 //! settings (`device/config/settings.rs`).
 
-use crate::device::config::Param;
+use crate::device::config::{Param, Unit};
 use crate::device::design::Design;
 use std::fmt::Write as _;
 
@@ -23,6 +23,16 @@ pub fn short(d: &Design) -> String {
         }
     }
     s
+}
+
+/// The unit a [`short`] line describes (a report read back, a bench record): the line
+/// starts with the unit's name, but for the paper unit, whose name the line leaves out as
+/// its JSON does (the default).
+pub fn unit_of_short(line: &str) -> Unit {
+    line.strip_prefix("config: ")
+        .and_then(|l| l.split(' ').next())
+        .and_then(|w| w.parse().ok())
+        .unwrap_or(Unit::Paper)
 }
 
 /// One line naming the configuration (every setting, so that a params.vh tells its config):

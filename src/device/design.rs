@@ -13,7 +13,7 @@ use crate::device::datapath::{Input, StageKind, Token, stage_list};
 use crate::device::formats::Formats;
 use crate::device::front::Front;
 use crate::device::stage::Stage;
-use crate::device::units::{Argument, Back, with_stage};
+use crate::device::units::{Argument, Back, Paper, with_stage};
 use crate::hw::clock::Kernel;
 use crate::hw::fixed_point::{Events, Format, Overflow};
 
@@ -119,8 +119,12 @@ impl Design {
     /// the port does not exist.
     pub fn x_port(&self) -> Option<Format> {
         match &self.back {
-            Back::Paper(p) => (p.arg == Argument::Core).then_some(p.fmt.x),
-            Back::Explog(_) => None,
+            Back::Paper(Paper {
+                arg: Argument::Core,
+                fmt,
+                ..
+            }) => Some(fmt.x),
+            Back::Paper(_) | Back::Explog(_) => None,
         }
     }
 

@@ -36,6 +36,7 @@
 use crate::device::config::{DotForm, FrontEnd, Unit};
 use crate::device::datapath::{Input, flag};
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::rtl::cosim::{self, CosimError, Simulator};
 use crate::rtl::coverage::{self, ModuleCoverage, WalkFigures};
 use std::collections::{BTreeMap, BTreeSet};
@@ -171,7 +172,7 @@ pub fn key(d: &Design, t: &crate::device::datapath::Token) -> (i64, bool) {
 /// The Verilog top of the walk: `tb_brdf.v`'s configuration part and its unit instance
 /// (so that the instance names are the coverage run's, `tb_brdf.dut.*`), with the unit's
 /// ports as the top's and the tables loaded from `vectors`.
-pub fn wrapper(tb: &str, vectors: &Path, explog: bool) -> Option<String> {
+pub fn wrapper(tb: &str, vectors: &Path, unit: Unit) -> Option<String> {
     let lines: Vec<&str> = tb.lines().collect();
     let inc = lines
         .iter()
@@ -187,13 +188,12 @@ pub fn wrapper(tb: &str, vectors: &Path, explog: bool) -> Option<String> {
     let vec_ports = "in_n_x, in_n_y, in_n_z, in_h_x, in_h_y, in_h_z, in_l_x, in_l_y, in_l_z, \
                      in_v_x, in_v_y, in_v_z";
     let dir = vectors.display();
-    let tables = if explog {
-        format!(
+    let tables = match unit {
+        Unit::Paper => format!("        $readmemh(\"{dir}/rom.hex\", dut.u_rom.mem);\n"),
+        Unit::Explog => format!(
             "        $readmemh(\"{dir}/log_rom.hex\", dut.u_log2.u_rom.mem);\n        \
              $readmemh(\"{dir}/exp_rom.hex\", dut.u_exp_rom.mem);\n"
-        )
-    } else {
-        format!("        $readmemh(\"{dir}/rom.hex\", dut.u_rom.mem);\n")
+        ),
     };
     let mut s = String::from(
         "// The range walk's top (chebrdf cosim --coverage --ranges, src/rtl/ranges.rs): tb_brdf.v's\n\
@@ -265,10 +265,14 @@ pub fn check(d: &Design) -> Result<(), CosimError> {
             "the range walk drives d through a blinn set's product dot form only".into(),
         ));
     }
-    if d.cfg.unit == Unit::Explog && d.cfg.n_set.is_some() {
-        return Err(refuse(
-            "the range walk of an explog set needs in_exp = n (no --n-set)".into(),
-        ));
+    match d.cfg.unit {
+        Unit::Paper => {}
+        Unit::Explog if d.cfg.n_set.is_some() => {
+            return Err(refuse(
+                "the range walk of an explog set needs in_exp = n (no --n-set)".into(),
+            ));
+        }
+        Unit::Explog => {}
     }
     Ok(())
 }
@@ -279,11 +283,14 @@ pub fn check(d: &Design) -> Result<(), CosimError> {
 /// run through the model's mul_n with every code, and one sample is sent per distinct
 /// `(p, bad, back)` (mul_n's own bits are then not claimed: [`in_scope`]).
 fn walk_b(d: &Design, keys: &BTreeMap<(i64, bool), i64>, codes: &[u32]) -> Vec<(i64, u32)> {
-    let Some(x) = d.back.explog() else {
-        return keys
-            .values()
-            .flat_map(|&k| codes.iter().map(move |&c| (k, c)))
-            .collect();
+    let x = match &d.back {
+        Back::Paper(_) => {
+            return keys
+                .values()
+                .flat_map(|&k| codes.iter().map(move |&c| (k, c)))
+                .collect();
+        }
+        Back::Explog(x) => x,
     };
     let pf = x.fmt.p;
     let mut seen: Vec<Option<(i64, u32)>> = vec![None; 1usize << (pf.width() + 2)];
@@ -359,7 +366,7 @@ pub fn walk(rtl: &Path, vectors: &Path, dom: Domain) -> Result<Walk, CosimError>
         .prefix("chebrdf-walk-")
         .tempdir()
         .map_err(io(Path::new("temporary directory")))?;
-    let top = wrapper(&tb, &vectors, m.config.unit == Unit::Explog)
+    let top = wrapper(&tb, &vectors, m.config.unit)
         .ok_or_else(|| refuse(format!("{}: no unit instance found", tb_path.display())))?;
     let (top_path, main) = (work.path().join("walk_top.v"), work.path().join("walk.cpp"));
     std::fs::write(&top_path, top).map_err(io(&top_path))?;
@@ -422,7 +429,10 @@ pub fn walk(rtl: &Path, vectors: &Path, dom: Domain) -> Result<Walk, CosimError>
 /// ports (`dut.in_*`), nor explog's mul_n's (`dut.u_mul_n.*`, of `(l, n)` pairs, not all
 /// walked: [`walk_b`]).
 pub fn in_scope(name: &str, unit: Unit) -> bool {
-    let mul_n = unit == Unit::Explog && name.starts_with("dut.u_mul_n.");
+    let mul_n = match unit {
+        Unit::Paper => false,
+        Unit::Explog => name.starts_with("dut.u_mul_n."),
+    };
     !(name.starts_with("dut.u_front.") || name.starts_with("dut.in_") || mul_n)
 }
 
@@ -455,14 +465,14 @@ mod tests {
     #[test]
     fn the_wrapper_keeps_the_testbench_instance() {
         let tb = include_str!("../../rtl_model/tb_brdf.v");
-        let w = wrapper(tb, Path::new("/v"), false).expect("instance found");
+        let w = wrapper(tb, Path::new("/v"), Unit::Paper).expect("instance found");
         assert!(w.contains("module tb_brdf(clk,"));
         assert!(w.contains("`include \"params.vh\""));
         assert!(w.contains(") dut ("));
         assert!(w.contains(".out_valid(out_valid), .out(out)\n    );"));
         assert!(w.contains("$readmemh(\"/v/rom.hex\", dut.u_rom.mem)"));
         assert!(!w.contains("stim_mem"));
-        let x = wrapper(tb, Path::new("/v"), true).expect("instance found");
+        let x = wrapper(tb, Path::new("/v"), Unit::Explog).expect("instance found");
         assert!(x.contains("dut.u_exp_rom.mem"));
     }
 

@@ -82,6 +82,14 @@ impl Unit {
             Unit::Explog => false,
         }
     }
+
+    /// The unit's top module in `rtl_model/` (its file is the name with `.v`).
+    pub const fn rtl_top(self) -> &'static str {
+        match self {
+            Unit::Paper => "brdf_unit",
+            Unit::Explog => "brdf_explog",
+        }
+    }
 }
 
 /// How the Blinn dot product `d = N . H` is formed (docs/design.md section 8e).

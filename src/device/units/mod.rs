@@ -8,9 +8,10 @@
 //! ```
 //!
 //! Adding a unit: its blocks (`device::blocks`), a file here with its struct and one
-//! `device::stage::Stage` per stage (with their `datapath::StageKind`s, `STAGES` rows and
-//! `stage_list` part), a variant below, the arms of [`with_stage!`], a `config::Unit`
-//! value, and its RTL top; then the matches on `Back` the compiler names.
+//! `device::stage::Stage` per stage (with their `datapath::StageKind`s and `STAGES` rows),
+//! a variant below, its stages' rows in [`with_stage!`]'s table, a `config::Unit` value,
+//! and its RTL top; then every match on `Unit` and `Back` the compiler names (none has a
+//! wildcard; docs/design.md section 0 lists them and the few places left by hand).
 
 pub mod explog;
 pub mod paper;
@@ -72,7 +73,7 @@ impl Back {
     /// whose argument is a port).
     pub fn has_vectors(&self) -> bool {
         match self {
-            Back::Paper(p) => p.arg != Argument::Core,
+            Back::Paper(p) => !matches!(p.arg, Argument::Core),
             Back::Explog(_) => true,
         }
     }
@@ -84,29 +85,34 @@ impl Back {
 /// every model, the estimate, the cut chooser and the VCD go through it. With `$kind` a
 /// constant (the fast pipeline's stage list) the match folds to the one stage.
 macro_rules! with_stage {
-    ($kind:expr, $front:expr, $back:expr, |$S:ident, $p:ident| $body:expr) => {{
-        use $crate::device::datapath::StageKind as K;
+    ($kind:expr, $front:expr, $back:expr, |$S:ident, $p:ident| $body:expr) => {
+        with_stage!(@table $kind, $front, $back, $S, $p, $body;
+            front: Dot, DotLn, Reflect, DotVr;
+            unit: AngleRoot Paper u, AngleX Paper u, CosineT Paper u, Fetch Paper u,
+                Horner1 Paper u, Horner2 Paper u, LogNorm Explog x, LogT Explog x,
+                LogL Explog x, MulN Explog x, ExpT Explog x, ExpY Explog x)
+    };
+    // Each stage kind, its `Stage` type (named as the kind, in its owner's module) and, for
+    // a unit's stage, the `Back` variant that holds its part.
+    (@table $kind:expr, $front:expr, $back:expr, $S:ident, $p:ident, $body:expr;
+        front: $($fk:ident),+; unit: $($uk:ident $uv:ident $um:ident),+) => {{
+        use $crate::device::datapath::{Owner, StageKind as K};
         use $crate::device::units::{Back as B, explog as x, paper as u};
         use $crate::device::front as f;
-        // Every kind has its arm (no wildcard: a new `StageKind` is named here); a unit's
-        // stage finds its unit's variant of `$back`, any other is a design without the stage.
-        match $kind {
-            K::Dot => with_stage!(@front $front, $S = f::Dot, $p, $body),
-            K::DotLn => with_stage!(@front $front, $S = f::DotLn, $p, $body),
-            K::Reflect => with_stage!(@front $front, $S = f::Reflect, $p, $body),
-            K::DotVr => with_stage!(@front $front, $S = f::DotVr, $p, $body),
-            K::AngleRoot => with_stage!(@unit $back, Paper, $S = u::AngleRoot, $p, $body),
-            K::AngleX => with_stage!(@unit $back, Paper, $S = u::AngleX, $p, $body),
-            K::CosineT => with_stage!(@unit $back, Paper, $S = u::CosineT, $p, $body),
-            K::Fetch => with_stage!(@unit $back, Paper, $S = u::Fetch, $p, $body),
-            K::Horner1 => with_stage!(@unit $back, Paper, $S = u::Horner1, $p, $body),
-            K::Horner2 => with_stage!(@unit $back, Paper, $S = u::Horner2, $p, $body),
-            K::LogNorm => with_stage!(@unit $back, Explog, $S = x::LogNorm, $p, $body),
-            K::LogT => with_stage!(@unit $back, Explog, $S = x::LogT, $p, $body),
-            K::LogL => with_stage!(@unit $back, Explog, $S = x::LogL, $p, $body),
-            K::MulN => with_stage!(@unit $back, Explog, $S = x::MulN, $p, $body),
-            K::ExpT => with_stage!(@unit $back, Explog, $S = x::ExpT, $p, $body),
-            K::ExpY => with_stage!(@unit $back, Explog, $S = x::ExpY, $p, $body),
+        // At compile time: every kind is in the table (a match without a wildcard, so a new
+        // `StageKind` is named here), and a unit's stage reads the variant of its owner.
+        const _: () = match K::Dot {
+            $(K::$fk)|+ | $(K::$uk)|+ => (),
+        };
+        $(const _: () = assert!(matches!(
+            <$um::$uk as $crate::device::stage::Stage>::KIND.owner(),
+            Owner::$uv
+        ));)+
+        match ($kind, $back) {
+            $((K::$fk, _) => with_stage!(@front $front, $S = f::$fk, $p, $body),)+
+            $((K::$uk, B::$uv($p)) => with_stage!(@unit $S = $um::$uk, $body),)+
+            // Only a design of another unit than the stage's gets here (a caller's bug).
+            (k, _) => unreachable!("stage {} is not one of this design's", k.name()),
         }
     }};
     (@front $front:expr, $S:ident = $t:ty, $p:ident, $body:expr) => {{
@@ -115,21 +121,10 @@ macro_rules! with_stage {
         let $p = $front;
         $body
     }};
-    (@unit $back:expr, $v:ident, $S:ident = $t:ty, $p:ident, $body:expr) => {{
+    (@unit $S:ident = $t:ty, $body:expr) => {{
         #[allow(dead_code)]
         type $S = $t;
-        // The stage's owner is the variant `$v` (checked at compile time against its row).
-        const _: () = assert!(matches!(
-            <$S as $crate::device::stage::Stage>::KIND.owner(),
-            $crate::device::datapath::Owner::$v
-        ));
-        match $back {
-            B::$v($p) => $body,
-            _ => unreachable!(
-                "stage {} is not one of this design's",
-                <$S as $crate::device::stage::Stage>::KIND.name()
-            ),
-        }
+        $body
     }};
 }
 pub(crate) use with_stage;

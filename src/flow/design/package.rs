@@ -13,6 +13,7 @@
 //! ```
 
 use super::run::Decision;
+use super::space::UNITS;
 use super::{Basis, Candidate, DesignError, Result};
 use crate::device::config::Unit;
 use crate::device::design::Design;
@@ -87,7 +88,7 @@ pub fn write(
 ) -> Result<Vec<String>> {
     let c = &decision.chosen.candidate;
     let d = Design::new(&c.config)?;
-    let explog = d.cfg.unit == Unit::Explog;
+    let unit = d.cfg.unit;
     let mut files: Vec<(String, Vec<u8>)> = vec![];
 
     // The vector set, exported into a temporary directory and carried over.
@@ -128,10 +129,14 @@ pub fn write(
         .filter_map(|e| e.ok().and_then(|e| e.file_name().into_string().ok()))
         .collect();
     names.sort();
-    let tables: &[&str] = if explog {
-        &[export::LOG_ROM_HEX, export::EXP_ROM_HEX]
-    } else {
-        &[export::ROM_HEX]
+    let tables: &[&str] = match unit {
+        Unit::Paper => &[export::ROM_HEX],
+        Unit::Explog => &[export::LOG_ROM_HEX, export::EXP_ROM_HEX],
+    };
+    // The explog unit has no per-n ROM: its package leaves the ROM's module out.
+    let without_rom = match unit {
+        Unit::Paper => false,
+        Unit::Explog => true,
     };
     for n in &names {
         let bytes = read(&vec_dir.join(n))?;
@@ -152,12 +157,12 @@ pub fn write(
             .to_string();
         if name == "tb_brdf.v" {
             files.push(("vectors/tb_brdf.v".into(), read(&p)?));
-        } else if name.starts_with("brdf_") && !(explog && name == "brdf_coeff_rom.v") {
+        } else if name.starts_with("brdf_") && !(without_rom && name == "brdf_coeff_rom.v") {
             files.push((format!("rtl/{name}"), read(&p)?));
         }
     }
     let describe = crate::device::describe::short(&d);
-    let top = super::wrapper::top(&params_vh, explog, &describe.replace('\n', " "))
+    let top = super::wrapper::top(&params_vh, unit, &describe.replace('\n', " "))
         .map_err(DesignError::Requirement)?;
     files.push(("rtl/chebrdf_top.v".into(), top.into_bytes()));
     files.push(("Makefile".into(), MAKEFILE.as_bytes().to_vec()));
@@ -224,7 +229,7 @@ fn pareto_figure(d: &Decision) -> Figure {
             .filter_map(|c| err(c).map(|e| (c.cells as f64, e.max(1e-3))))
             .collect()
     };
-    let all: Vec<(f64, f64)> = [pts("explog"), pts("paper")].concat();
+    let all: Vec<(f64, f64)> = UNITS.iter().flat_map(|u| pts(u.name())).collect();
     let xmax = all.iter().map(|p| p.0).fold(1.0, f64::max) * 1.05;
     let xmin = all.iter().map(|p| p.0).fold(xmax, f64::min) * 0.95;
     let ymax = all.iter().map(|p| p.1).fold(r.target_lsb, f64::max) * 1.5;
@@ -255,38 +260,36 @@ fn pareto_figure(d: &Decision) -> Figure {
             y_range: (ymin, ymax),
             log_x: false,
             log_y: true,
-            series: vec![
-                Series {
-                    name: "explog".into(),
-                    points: pts("explog"),
-                    color: PALETTE[0],
+            series: UNITS
+                .iter()
+                .enumerate()
+                .map(|(i, u)| Series {
+                    name: u.name().into(),
+                    points: pts(u.name()),
+                    color: PALETTE[i],
                     style: Style::Points,
-                },
-                Series {
-                    name: "paper".into(),
-                    points: pts("paper"),
-                    color: PALETTE[1],
-                    style: Style::Points,
-                },
-                Series {
-                    name: "Pareto front".into(),
-                    points: front,
-                    color: PALETTE[2],
-                    style: Style::Line,
-                },
-                Series {
-                    name: "target".into(),
-                    points: vec![(xmin, r.target_lsb), (xmax, r.target_lsb)],
-                    color: (0, 0, 0),
-                    style: Style::Dashed,
-                },
-                Series {
-                    name: "chosen".into(),
-                    points: vec![(ch.cells as f64, err(ch).unwrap_or(r.target_lsb))],
-                    color: PALETTE[3],
-                    style: Style::Labelled(vec!["chosen".into()]),
-                },
-            ],
+                })
+                .chain([
+                    Series {
+                        name: "Pareto front".into(),
+                        points: front,
+                        color: PALETTE[UNITS.len()],
+                        style: Style::Line,
+                    },
+                    Series {
+                        name: "target".into(),
+                        points: vec![(xmin, r.target_lsb), (xmax, r.target_lsb)],
+                        color: (0, 0, 0),
+                        style: Style::Dashed,
+                    },
+                    Series {
+                        name: "chosen".into(),
+                        points: vec![(ch.cells as f64, err(ch).unwrap_or(r.target_lsb))],
+                        color: PALETTE[UNITS.len() + 1],
+                        style: Style::Labelled(vec!["chosen".into()]),
+                    },
+                ])
+                .collect(),
             vlines: vec![],
         }],
     }

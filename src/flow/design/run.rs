@@ -116,8 +116,8 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
     }
     // The finalists: the best of each unit first, then the next best overall.
     let mut finalists: Vec<Candidate> = vec![];
-    for space in ["explog", "paper"] {
-        if let Some(c) = feasible.iter().find(|c| c.space == space) {
+    for unit in super::space::UNITS {
+        if let Some(c) = feasible.iter().find(|c| c.space == unit.name()) {
             finalists.push((*c).clone());
         }
     }

@@ -202,10 +202,14 @@ fn base(r: &Requirement, unit: Unit) -> Config {
         part: Some(r.part),
         ..Config::default()
     };
-    if unit == Unit::Paper
-        && let Serve::Set(v) = &r.serve
-    {
-        c.n_set = Some(v.clone());
+    match unit {
+        // The paper unit's ROM holds the set; the explog unit has no per-n table.
+        Unit::Paper => {
+            if let Serve::Set(v) = &r.serve {
+                c.n_set = Some(v.clone());
+            }
+        }
+        Unit::Explog => {}
     }
     c
 }
@@ -238,7 +242,7 @@ pub fn paper(r: &Requirement) -> Space {
         axes.push(Axis::modes(Setting::Param(Param::Round(p)), &ROUNDINGS));
     }
     let mut s = Space {
-        name: "paper".into(),
+        name: Unit::Paper.name().into(),
         base: base(r, Unit::Paper),
         axes,
         start: vec![],
@@ -282,7 +286,7 @@ pub fn explog(r: &Requirement) -> Space {
         axes.push(Axis::modes(Setting::Param(Param::Round(p)), &ROUNDINGS));
     }
     let mut s = Space {
-        name: "explog".into(),
+        name: Unit::Explog.name().into(),
         base: base(r, Unit::Explog),
         axes,
         start: vec![],
@@ -291,9 +295,21 @@ pub fn explog(r: &Requirement) -> Space {
     s
 }
 
-/// Both units' spaces.
+/// Every unit, in the order of the search (and of the plot's series): each once.
+pub const UNITS: [Unit; 2] = [Unit::Explog, Unit::Paper];
+const _: () = assert!(UNITS.len() == Unit::ALL.len(), "UNITS lists every unit");
+
+/// The space of `unit`.
+pub fn space(r: &Requirement, unit: Unit) -> Space {
+    match unit {
+        Unit::Paper => paper(r),
+        Unit::Explog => explog(r),
+    }
+}
+
+/// Every unit's space, in the order of [`UNITS`].
 pub fn spaces(r: &Requirement) -> Vec<Space> {
-    vec![explog(r), paper(r)]
+    UNITS.iter().map(|&u| space(r, u)).collect()
 }
 
 /// The unit's defaults on the axes: its documented default widths, half-up rounding.

@@ -8,6 +8,7 @@
 //!   params.vh --values--> chebrdf_top #(ROM_FILE) ( unit ports ) --> brdf_unit #(ARG=.., W_IN=.., CUT_..=..)
 //! ```
 
+use crate::device::config::Unit;
 use std::collections::BTreeMap;
 
 /// The parameters both tops declare alike and in this order: the exponent port's and the
@@ -165,17 +166,17 @@ pub fn params(text: &str) -> (BTreeMap<String, i64>, bool) {
 
 /// The text of `chebrdf_top.v` for a set's `params.vh`; `describe` heads it (the
 /// configuration in words). An error names a parameter the file lacks.
-pub fn top(params_vh: &str, explog: bool, describe: &str) -> Result<String, String> {
+pub fn top(params_vh: &str, unit: Unit, describe: &str) -> Result<String, String> {
     let (p, cuts) = params(params_vh);
     let get = |n: &str| {
         p.get(n)
             .copied()
             .ok_or_else(|| format!("params.vh has no {n}"))
     };
-    let (unit, names, cut_names) = if explog {
-        ("brdf_explog", EXPLOG, EXPLOG_CUTS)
-    } else {
-        ("brdf_unit", PAPER, PAPER_CUTS)
+    let module = unit.rtl_top();
+    let (names, cut_names) = match unit {
+        Unit::Paper => (PAPER, PAPER_CUTS),
+        Unit::Explog => (EXPLOG, EXPLOG_CUTS),
     };
     let mut list: Vec<String> = vec![];
     let cut_names: &[&[&str]] = if cuts { cut_names } else { &[] };
@@ -191,13 +192,16 @@ pub fn top(params_vh: &str, explog: bool, describe: &str) -> Result<String, Stri
     if let Some(f) = p.get("DOT_FORM") {
         list.push(format!(".DOT_FORM({f})"));
     }
-    let files = if explog {
-        list.push(".LOG_ROM_FILE(LOG_ROM_FILE)".into());
-        list.push(".EXP_ROM_FILE(EXP_ROM_FILE)".into());
-        "    parameter LOG_ROM_FILE = \"log_rom.hex\",\n    parameter EXP_ROM_FILE = \"exp_rom.hex\""
-    } else {
-        list.push(".ROM_FILE(ROM_FILE)".into());
-        "    parameter ROM_FILE = \"rom.hex\""
+    let files = match unit {
+        Unit::Paper => {
+            list.push(".ROM_FILE(ROM_FILE)".into());
+            "    parameter ROM_FILE = \"rom.hex\""
+        }
+        Unit::Explog => {
+            list.push(".LOG_ROM_FILE(LOG_ROM_FILE)".into());
+            list.push(".EXP_ROM_FILE(EXP_ROM_FILE)".into());
+            "    parameter LOG_ROM_FILE = \"log_rom.hex\",\n    parameter EXP_ROM_FILE = \"exp_rom.hex\""
+        }
     };
     let (w_n, w_in, w_x, w_out) = (get("W_N")?, get("W_IN")?, get("W_X")?, get("W_OUT")?);
     let mut params_text = String::new();
@@ -216,7 +220,7 @@ pub fn top(params_vh: &str, explog: bool, describe: &str) -> Result<String, Stri
         .collect();
     let port_conn: Vec<String> = vec_ports.iter().map(|n| format!(".{n}({n})")).collect();
     Ok(format!(
-        "// chebrdf_top: {unit} with the parameters chebrdf design chose, fixed.\n\
+        "// chebrdf_top: {module} with the parameters chebrdf design chose, fixed.\n\
          // {describe}\n\
          // Latency {lat} cycles, initiation interval {ii}. The tables are read by $readmemh from\n\
          // the files named below, relative to the working directory of the simulator or the\n\
@@ -233,7 +237,7 @@ pub fn top(params_vh: &str, explog: bool, describe: &str) -> Result<String, Stri
          \x20   output wire out_valid,\n\
          \x20   output wire [{wo}:0] out\n\
          );\n\
-         \x20   {unit} #(\n{params_text}\n    ) u_unit (\n\
+         \x20   {module} #(\n{params_text}\n    ) u_unit (\n\
          \x20       .clk(clk), .rst(rst), .ce(ce), .in_valid(in_valid), .in_ready(in_ready),\n\
          \x20       .in_exp(in_exp),\n\
          \x20       {conn},\n\
@@ -260,7 +264,7 @@ mod tests {
         );
         assert_eq!(p["W_IN"], 20);
         assert!(cuts);
-        let e = top("localparam integer ARG = 0;\n", false, "").unwrap_err();
+        let e = top("localparam integer ARG = 0;\n", Unit::Paper, "").unwrap_err();
         assert_eq!(e, "params.vh has no MODEL");
     }
 }

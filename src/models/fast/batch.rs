@@ -8,7 +8,7 @@
 //! interleaved): it is one long dependency chain, and two side by side ran 1.13-1.28x
 //! (AVX-512) and 1.18x (AVX2) as fast as one (`codes_pairs`).
 
-use super::{ARG_EXPLOG, Fast, Kernel, Ports};
+use super::{Fast, Kernel, Ports, unit};
 use crate::device::config::Unit;
 use crate::device::datapath::Input;
 use crate::hw::fixed_point::Events;
@@ -213,7 +213,12 @@ impl Fast {
         let mut ev = 0;
         let mut inputs = inputs;
         let mut out = out;
-        if ARG == ARG_EXPLOG {
+        // Two chains at once where the path is one long chain (the explog unit's).
+        let pairs = match const { unit(ARG) } {
+            Unit::Paper => false,
+            Unit::Explog => true,
+        };
+        if pairs {
             let done = inputs.len() / (2 * LANES) * (2 * LANES);
             ev = self.codes_pairs::<L, FE, ARG, EV>(&inputs[..done], &mut out[..done]);
             (inputs, out) = (&inputs[done..], &mut out[done..]);

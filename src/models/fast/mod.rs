@@ -75,11 +75,14 @@ const ARG_CORE: u8 = 2;
 /// The explog unit, in the slot of the argument mode (it replaces everything after `d`).
 const ARG_EXPLOG: u8 = 3;
 
+// The codes back to the configuration. Only ever evaluated at compile time (in the `const`
+// blocks of the paths, on their const parameters): a code without its arm below is a
+// compile error there, not a path taken by default.
 const fn front_end(fe: u8) -> FrontEnd {
-    if fe == FE_PHONG {
-        FrontEnd::Phong
-    } else {
-        FrontEnd::Blinn
+    match fe {
+        FE_BLINN => FrontEnd::Blinn,
+        FE_PHONG => FrontEnd::Phong,
+        _ => panic!("an FE_ code without its front end"),
     }
 }
 
@@ -87,15 +90,16 @@ const fn arg_mode(arg: u8) -> ArgMode {
     match arg {
         ARG_ANGLE | ARG_EXPLOG => ArgMode::Angle,
         ARG_COSINE => ArgMode::Cosine,
-        _ => ArgMode::Core,
+        ARG_CORE => ArgMode::Core,
+        _ => panic!("an ARG_ code without its argument mode"),
     }
 }
 
 const fn unit(arg: u8) -> Unit {
-    if arg == ARG_EXPLOG {
-        Unit::Explog
-    } else {
-        Unit::Paper
+    match arg {
+        ARG_ANGLE | ARG_COSINE | ARG_CORE => Unit::Paper,
+        ARG_EXPLOG => Unit::Explog,
+        _ => panic!("an ARG_ code without its unit"),
     }
 }
 
@@ -167,16 +171,18 @@ pub struct Fast {
 impl Fast {
     /// Compiles `d` into the fast model, with the widest kernel this CPU has.
     pub fn new(d: &Design) -> Fast {
-        let kind = match (d.cfg.arg, d.cfg.model) {
-            _ if matches!(d.back, Back::Explog(_)) => match d.cfg.model {
+        let kind = match d.back {
+            Back::Paper(_) => match (d.cfg.arg, d.cfg.model) {
+                (ArgMode::Core, _) => Kind::Core,
+                (ArgMode::Angle, FrontEnd::Blinn) => Kind::BlinnAngle,
+                (ArgMode::Cosine, FrontEnd::Blinn) => Kind::BlinnCosine,
+                (ArgMode::Angle, FrontEnd::Phong) => Kind::PhongAngle,
+                (ArgMode::Cosine, FrontEnd::Phong) => Kind::PhongCosine,
+            },
+            Back::Explog(_) => match d.cfg.model {
                 FrontEnd::Blinn => Kind::BlinnExplog,
                 FrontEnd::Phong => Kind::PhongExplog,
             },
-            (ArgMode::Core, _) => Kind::Core,
-            (ArgMode::Angle, FrontEnd::Blinn) => Kind::BlinnAngle,
-            (ArgMode::Cosine, FrontEnd::Blinn) => Kind::BlinnCosine,
-            (ArgMode::Angle, FrontEnd::Phong) => Kind::PhongAngle,
-            (ArgMode::Cosine, FrontEnd::Phong) => Kind::PhongCosine,
         };
         Fast {
             d: d.clone(),
@@ -467,7 +473,10 @@ mod tests {
             (Unit::Explog, FrontEnd::Blinn, ArgMode::Angle, None),
             (Unit::Explog, FrontEnd::Phong, ArgMode::Angle, Some(26)),
         ] {
-            let wx = if unit == Unit::Explog { None } else { w };
+            let wx = match unit {
+                Unit::Paper => w,
+                Unit::Explog => None,
+            };
             let d = Design::new(&Config {
                 unit,
                 model,

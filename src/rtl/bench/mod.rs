@@ -237,28 +237,31 @@ pub fn run(d: &Design, o: &Options) -> Result<Report> {
         });
 
     // Core mode at the same widths (the explog unit: the unit from d on).
-    if let Back::Explog(_) = d.back {
-        let ((one, one_cpu), all) = explog_core_rates(&fast, d, o);
-        rs.core_sps = one;
-        rs.core_sps_cpu = one_cpu;
-        rs.core_sps_all_cores = all;
-    } else {
-        let core_cfg = Config {
-            arg: ArgMode::Core,
-            ..d.cfg.clone()
-        };
-        let core = Design::new(&core_cfg)?;
-        let core_fast = Fast::new(&core)
-            .with_kernel(kernel)
-            .map_err(Error::Config)?;
-        let core_ins = samples(&core, o.seed, BUFFER);
-        let mut core_codes = vec![0u16; core_ins.len()];
-        core_fast.eval_codes(&core_ins, &mut core_codes);
-        check_fast(&core, &core_ins, &core_codes)?;
-        let ((one, one_cpu), all) = bit_true_rates(&core_fast, &core_ins, o);
-        rs.core_sps = one;
-        rs.core_sps_cpu = one_cpu;
-        rs.core_sps_all_cores = all;
+    match d.back {
+        Back::Explog(_) => {
+            let ((one, one_cpu), all) = explog_core_rates(&fast, d, o);
+            rs.core_sps = one;
+            rs.core_sps_cpu = one_cpu;
+            rs.core_sps_all_cores = all;
+        }
+        Back::Paper(_) => {
+            let core_cfg = Config {
+                arg: ArgMode::Core,
+                ..d.cfg.clone()
+            };
+            let core = Design::new(&core_cfg)?;
+            let core_fast = Fast::new(&core)
+                .with_kernel(kernel)
+                .map_err(Error::Config)?;
+            let core_ins = samples(&core, o.seed, BUFFER);
+            let mut core_codes = vec![0u16; core_ins.len()];
+            core_fast.eval_codes(&core_ins, &mut core_codes);
+            check_fast(&core, &core_ins, &core_codes)?;
+            let ((one, one_cpu), all) = bit_true_rates(&core_fast, &core_ins, o);
+            rs.core_sps = one;
+            rs.core_sps_cpu = one_cpu;
+            rs.core_sps_all_cores = all;
+        }
     }
 
     // Cycle-accurate, port level: the timing per clock, the codes in batches on the

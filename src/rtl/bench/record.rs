@@ -2,6 +2,8 @@
 //! [`Report`] (also the Markdown of docs/results.md).
 
 use super::Report;
+use crate::device::config::Unit;
+use crate::device::describe::unit_of_short;
 use std::fmt::Write as _;
 
 /// The CPU model and the core count.
@@ -224,11 +226,10 @@ pub fn table(r: &Report) -> String {
 /// The core figure's row: the paper unit's core mode (x, n in), or the explog unit from `d`
 /// on (it has no core mode).
 fn core_label(r: &super::Report, threads: &str) -> &'static str {
-    let explog = r.config.starts_with("config: explog");
-    match (explog, threads) {
-        (true, "1 thread") => "bit-true, fast, explog from d on, 1 thread",
-        (true, _) => "bit-true, fast, explog from d on, all cores",
-        (false, "1 thread") => "bit-true, fast, core mode, 1 thread",
-        (false, _) => "bit-true, fast, core mode, all cores",
+    match (unit_of_short(&r.config), threads == "1 thread") {
+        (Unit::Paper, true) => "bit-true, fast, core mode, 1 thread",
+        (Unit::Paper, false) => "bit-true, fast, core mode, all cores",
+        (Unit::Explog, true) => "bit-true, fast, explog from d on, 1 thread",
+        (Unit::Explog, false) => "bit-true, fast, explog from d on, all cores",
     }
 }

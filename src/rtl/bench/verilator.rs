@@ -312,10 +312,7 @@ pub fn stream_file(
 
 /// The unit's top module: `brdf_unit`, or `brdf_explog` for the explog unit.
 pub fn top_module(d: &Design) -> &'static str {
-    match d.back {
-        Back::Explog(_) => "brdf_explog",
-        Back::Paper(_) => "brdf_unit",
-    }
+    d.cfg.unit.rtl_top()
 }
 
 /// `-G` overrides of `brdf_unit`'s parameters from the configuration's `params.vh`: every

@@ -44,7 +44,7 @@ pub use manifest::{
     AngleInfo, CutInfo, ExplogFormatsInfo, ExplogInfo, ExplogWidthsInfo, FormatsInfo, Manifest,
     RegressionInfo, SegInfo, SetEntry, TrafficInfo, WidthsInfo,
 };
-pub use params::params_vh;
+pub use params::{params_vh, unit_of_params};
 pub use run::export;
 pub use set::{Counts, FileInfo, MidReset, Options, Summary, summary_text};
 pub use staged::{StagedDir, StagedFile};

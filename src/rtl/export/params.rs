@@ -123,7 +123,11 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
     }
     // The unit's points, in its order; the explog unit's own come with its section.
     for pt in Point::of(c.unit) {
-        if pt.place() != Place::In(Unit::Explog) {
+        let here = match pt.place() {
+            Place::Front | Place::Output | Place::In(Unit::Paper) => true,
+            Place::In(Unit::Explog) => false,
+        };
+        if here {
             let mode = r.get(pt);
             s.int(&round_name(pt), mode.code() as i64, mode.name());
         }
@@ -205,8 +209,9 @@ pub fn params_vh(d: &Design, counts: &Counts) -> String {
             "its lsb in the expect word",
         );
     }
-    if let Back::Explog(x) = &d.back {
-        explog_params(d, x, &mut s);
+    match &d.back {
+        Back::Paper(_) => {}
+        Back::Explog(x) => explog_params(d, x, &mut s),
     }
     if super::has_cuts(d) {
         cut_params(d, &mut s);
@@ -254,11 +259,13 @@ fn cut_params(d: &Design, s: &mut Vh) {
         "// The pipeline's cuts (target_mhz): registers inside the blocks (cost::cuts)."
     );
     let _ = writeln!(s, "`define CHEBRDF_CUTS");
-    let explog = matches!(d.back, Back::Explog(_));
-    for info in STAGES
-        .iter()
-        .filter(|i| !(explog && i.owner == Owner::Paper))
-    {
+    // The stages a unit's set names: a paper set every stage (so its bytes stay as they
+    // were when the explog unit came), an explog set the front end's and its own.
+    let named = |o: Owner| match d.back {
+        Back::Paper(_) => true,
+        Back::Explog(_) => matches!(o, Owner::Front | Owner::Explog),
+    };
+    for info in STAGES.iter().filter(|i| named(i.owner)) {
         let k = info.kind;
         let cut = d
             .stages
@@ -361,6 +368,17 @@ fn explog_params(d: &Design, x: &Explog, s: &mut Vh) {
             let mode = r.get(pt);
             s.int(&round_name(pt), mode.code() as i64, mode.name());
         }
+    }
+}
+
+/// The unit of a set from its `params.vh` text, as `tb_brdf.v` reads it: the explog unit's
+/// define picks `brdf_explog`, and without a unit's define the top is the paper unit's
+/// (a new unit's define goes here as it goes in the testbench's `ifdef`).
+pub fn unit_of_params(text: &str) -> Unit {
+    if text.contains("`define CHEBRDF_EXPLOG") {
+        Unit::Explog
+    } else {
+        Unit::Paper
     }
 }
 

@@ -136,11 +136,7 @@ impl Options {
 fn configuration(rtl: &Path, vectors: &Path) -> Result<Vec<(String, i64)>> {
     let params_path = vectors.join("params.vh");
     let text = std::fs::read_to_string(&params_path).map_err(io(&params_path))?;
-    let top = if text.contains("`define CHEBRDF_EXPLOG") {
-        "brdf_explog"
-    } else {
-        "brdf_unit"
-    };
+    let top = crate::rtl::export::unit_of_params(&text).rtl_top();
     let top_path = rtl.join(format!("{top}.v"));
     let src = std::fs::read_to_string(&top_path).map_err(io(&top_path))?;
     let values = params_vh_values(&text);

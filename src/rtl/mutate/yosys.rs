@@ -16,6 +16,7 @@
 //! and a mutation may change a bit of them.
 
 use super::{MutateError, Result, io};
+use crate::device::config::Unit;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -152,12 +153,11 @@ struct Frontend {
 fn frontend(rtl: &Path, vectors: &Path, work: &Path) -> Result<Frontend> {
     let params_path = vectors.join("params.vh");
     let params = std::fs::read_to_string(&params_path).map_err(io(&params_path))?;
-    let explog = params.contains("`define CHEBRDF_EXPLOG");
-    let top = if explog { "brdf_explog" } else { "brdf_unit" };
-    let tables: &[&str] = if explog {
-        &["log_rom.hex", "exp_rom.hex"]
-    } else {
-        &["rom.hex"]
+    let unit = crate::rtl::export::unit_of_params(&params);
+    let top = unit.rtl_top();
+    let tables: &[&str] = match unit {
+        Unit::Paper => &["rom.hex"],
+        Unit::Explog => &["log_rom.hex", "exp_rom.hex"],
     };
     for t in tables {
         let from = vectors.join(t);

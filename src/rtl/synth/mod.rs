@@ -40,8 +40,8 @@ pub use tools::{check_tools, parse_report_fmax, parse_transistors, parse_unit_tr
 
 use crate::cost::Ice40;
 use crate::cost::Part;
+use crate::device::config::Unit;
 use crate::device::design::Design;
-use crate::device::units::Back;
 use crate::inputs::source::SampleSource;
 use crate::inputs::workload::Workload;
 use crate::models::estimate::{Estimate, estimate};
@@ -124,7 +124,7 @@ impl Options {
 pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
     let start = Instant::now();
     check_tools(opts)?;
-    let unit = Unit::of(d);
+    let unit = d.cfg.unit;
     let sources = sources(opts, unit)?;
     let work = tempfile::Builder::new()
         .prefix("chebrdf-synth-")
@@ -146,7 +146,7 @@ pub fn synth(d: &Design, opts: &Options) -> Result<SynthReport> {
         opts.part,
         &vectors,
         &read_all(&sources),
-        unit.module(),
+        unit.rtl_top(),
         "netlist.json",
         "stat_ice40.json",
         &dir.join("yosys_ice40.log"),
@@ -260,8 +260,9 @@ fn sources(opts: &Options, unit: Unit) -> Result<Vec<PathBuf>> {
     }
     // The explog unit has no per-n ROM: leave its file out (Yosys would elaborate it with its
     // default rom.hex, which an explog set does not have).
-    if unit == Unit::Explog {
-        sources.retain(|p| !p.ends_with("brdf_coeff_rom.v"));
+    match unit {
+        Unit::Paper => {}
+        Unit::Explog => sources.retain(|p| !p.ends_with("brdf_coeff_rom.v")),
     }
     sources
         .into_iter()
@@ -353,7 +354,7 @@ fn transistors(
         &dir.join("yosys_cmos.log"),
         "yosys synth (cmos)",
     )?;
-    unit_transistors(&stat_cmos, unit.module())
+    unit_transistors(&stat_cmos, unit.rtl_top())
 }
 
 /// Measured / estimated, figure by figure.
@@ -448,28 +449,4 @@ fn per_stage(
 /// The configuration line of the report: `sim`'s (which names the explog unit's settings).
 fn describe(d: &Design) -> String {
     crate::device::describe::short(d)
-}
-
-/// Which unit a design synthesises: its top module and the wrapper around it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Unit {
-    Paper,
-    Explog,
-}
-
-impl Unit {
-    fn of(d: &Design) -> Unit {
-        match d.back {
-            Back::Explog(_) => Unit::Explog,
-            Back::Paper(_) => Unit::Paper,
-        }
-    }
-
-    /// The unit's module in rtl_model/.
-    fn module(self) -> &'static str {
-        match self {
-            Unit::Paper => "brdf_unit",
-            Unit::Explog => "brdf_explog",
-        }
-    }
 }

@@ -34,6 +34,7 @@ pub use walk::Worst;
 
 use crate::device::config::ArgMode;
 use crate::device::design::Design;
+use crate::device::units::Back;
 use crate::models::fast::Fast;
 use compose::assemble;
 use rayon::prelude::*;
@@ -185,7 +186,12 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
         .filter(|&c| listed(d.exp_of_code(c).unwrap_or(c)))
         .collect();
     let explog_ns: Vec<u32> = (1..=d.cfg.n_max).filter(|&n| listed(n)).collect();
-    if codes.is_empty() || (d.back.explog().is_some() && explog_ns.is_empty()) {
+    let none_served = codes.is_empty()
+        || match d.back {
+            Back::Paper(_) => false,
+            Back::Explog(_) => explog_ns.is_empty(),
+        };
+    if none_served {
         return Err(crate::Error::Config(format!(
             "certify: none of the exponents {:?} is served by the design ({})",
             o.exponents.as_deref().unwrap_or(&[]),
@@ -218,10 +224,11 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
     } else {
         let sp = vector_space(d, &fb, full);
         domain.push(vector_domain(d, &fb));
-        if let Some(xl) = d.back.explog() {
-            let (l, e) = crate::runs::verify::composition_breaks(d, xl);
-            let proven = l.is_none() && e.is_none();
-            domain.push(format!(
+        match &d.back {
+            Back::Explog(xl) => {
+                let (l, e) = crate::runs::verify::composition_breaks(d, xl);
+                let proven = l.is_none() && e.is_none();
+                domain.push(format!(
                 "explog: every d code from {} down, for every n in 1..={}, through the whole unit{}",
                 sp.top,
                 d.cfg.n_max,
@@ -231,20 +238,22 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
                     " down to code 1 (the composition is not monotone: no tail skipped)"
                 }
             ));
-            (
-                walk_explog(&fast, &sp, &explog_ns, proven, o.code_by_code, &pb),
-                sp,
-                true,
-            )
-        } else {
-            let (w, ok) = walk_paper_vectors(d, &fast, &sp, &codes, &pb);
-            domain.push(format!(
+                (
+                    walk_explog(&fast, &sp, &explog_ns, proven, o.code_by_code, &pb),
+                    sp,
+                    true,
+                )
+            }
+            Back::Paper(_) => {
+                let (w, ok) = walk_paper_vectors(d, &fast, &sp, &codes, &pb);
+                domain.push(format!(
                 "{}: every d code in 1..={} through the argument unit, every x code through the Horner stages for every n in {}; d <= 0 gives 0 (back-facing)",
                 d.cfg.arg,
                 sp.top,
                 d.exponents_text()
             ));
-            (w, sp, ok)
+                (w, sp, ok)
+            }
         }
     };
     pb.finish_and_clear();
@@ -256,13 +265,12 @@ fn certify_in_pool(d: &Design, o: &CertifyOptions) -> crate::Result<Certificate>
             v.iter().max().unwrap_or(&0)
         ));
     }
-    let ns: Vec<u32> = if d.back.explog().is_some() {
-        explog_ns
-    } else {
-        codes
+    let ns: Vec<u32> = match d.back {
+        Back::Paper(_) => codes
             .iter()
             .map(|&c| d.exp_of_code(c).unwrap_or(c))
-            .collect()
+            .collect(),
+        Back::Explog(_) => explog_ns,
     };
     Ok(assemble(&fb, &sp, &ns, walks, exact_count, domain))
 }

@@ -3,6 +3,7 @@
 //! summary the CLI prints.
 
 use super::Violation;
+use crate::device::config::Unit;
 use crate::device::design::Design;
 use serde::Serialize;
 /// One exponent's figures.
@@ -245,10 +246,9 @@ pub fn summary(r: &Exhaustive) -> String {
         })
         .collect();
     // The explog unit has no cut: its per-n figure is where the highlight ends.
-    let edge = if r.config.starts_with("config: explog") {
-        "0 below d"
-    } else {
-        "x_cut"
+    let edge = match crate::device::describe::unit_of_short(&r.config) {
+        Unit::Paper => "x_cut",
+        Unit::Explog => "0 below d",
     };
     for p in pick {
         s += &format!(

@@ -20,10 +20,10 @@ impl Device {
 
     /// `device-<arg>-<coef>` (the paper unit), `device-explog`.
     pub fn name(&self) -> String {
-        if let Back::Explog(_) = self.design.back {
-            return "device-explog".into();
+        match self.design.back {
+            Back::Paper(_) => format!("device-{}-{}", self.design.cfg.arg, self.design.cfg.coef),
+            Back::Explog(_) => "device-explog".into(),
         }
-        format!("device-{}-{}", self.design.cfg.arg, self.design.cfg.coef)
     }
 
     /// The output code for a float sample (quantised to the input ports as `sim` does).

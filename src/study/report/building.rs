@@ -13,6 +13,7 @@ use crate::device::coeffs::{self, Source, Variable};
 use crate::device::config::{ArgMode, Config};
 use crate::device::design::Design;
 use crate::device::param::Param;
+use crate::device::units::Back;
 use crate::inputs::workload::Sample;
 use crate::io::plot::DrawError;
 use crate::models::ideal::{algorithm, cos_gamma, ideal};
@@ -184,10 +185,9 @@ fn unit_row(d: &Device, rows: &[Row], work: &[Sample]) -> super::UnitRow {
         .count();
     let e = crate::models::estimate::estimate(&d.design, d.design.cfg.part());
     super::UnitRow {
-        unit: if d.design.back.explog().is_some() {
-            "explog (exp2(n log2 c))".into()
-        } else {
-            "paper (angle, cheb-c1)".into()
+        unit: match d.design.back {
+            Back::Paper(_) => "paper (angle, cheb-c1)".into(),
+            Back::Explog(_) => "explog (exp2(n log2 c))".into(),
         },
         max_abs_lsb: row.max_abs_lsb,
         correctly_rounded: ok as f64 / work.len().max(1) as f64,
