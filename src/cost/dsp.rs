@@ -36,18 +36,12 @@ pub const T_MAC16_SU_NS: f64 = 0.29;
 /// Fitted, not a bound.
 pub const T_MAC16_NETS_NS: f64 = 9.8;
 
-/// The delay (HX8K ns, the estimate's unit: UP5K ns / 2.55) of a path through the
-/// SB_MAC16 of a product Yosys cuts into `slices`: the multiplier ([`T_MAC16_MUL_NS`]) and
-/// the nets to and from the block ([`T_MAC16_NETS_NS`]), and where the product is split,
-/// the LUT carry chain that sums the slices over the bits above one block (`adder_bits`).
-pub fn mac16_path_ns(slices: &[Slice], adder_bits: u32) -> f64 {
-    let scale = super::Part::Up5k.timing_scale();
-    let block = (T_MAC16_MUL_NS + T_MAC16_NETS_NS) / scale;
-    if slices.len() > 1 {
-        block + super::primitives::T_LUT_NS + adder_bits as f64 * super::primitives::T_CARRY_NS
-    } else {
-        block
-    }
+/// The delay (HX8K ns, the estimate's unit: UP5K ns / 2.55) of a path through one
+/// SB_MAC16: the multiplier ([`T_MAC16_MUL_NS`]) and the nets to and from the block
+/// ([`T_MAC16_NETS_NS`]). Where a product is split, the caller (`primitives::dsp_alt`)
+/// adds the LUT carry chain that sums the slices, with the fabric's delays it owns.
+pub fn mac16_path_ns() -> f64 {
+    (T_MAC16_MUL_NS + T_MAC16_NETS_NS) / super::Part::Up5k.timing_scale()
 }
 
 /// A DSP family as `mul2dsp.v` is parameterised for it.

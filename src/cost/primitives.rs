@@ -219,7 +219,13 @@ fn dsp_alt_y(rule: &dsp::DspRule, a: u32, b: u32, y: u32, lut: f64, carry: f64) 
         lut4_saved: lut - adder - soft,
         carry_saved: carry - adder,
         ns_saved: 0.0,
-        ns_taken: dsp::mac16_path_ns(&sl, adder as u32),
+        // Through the block, and where the product is split, the carry chain over the
+        // bits above one block that sums the slices.
+        ns_taken: if sl.len() > 1 {
+            dsp::mac16_path_ns() + T_LUT_NS + adder * T_CARRY_NS
+        } else {
+            dsp::mac16_path_ns()
+        },
     }
 }
 
