@@ -421,3 +421,59 @@ fn the_screen_is_the_sweeps_max_error_to_the_bit() {
     }
     assert!(checked > 60, "{checked} designs checked");
 }
+
+/// The contenders (`search_for`, what confirmation chooses among) on the 96-point space
+/// judged by the certificate: the end is still the grid's certified optimum, and the three
+/// best certified points it hands on are the grid's three best (their scores), each with
+/// the grid's certificate at that point.
+#[test]
+fn the_contenders_are_the_grids_best_certified_points() {
+    use chebrdf::flow::design::search::search_for;
+    let mut r = requirement(1.5, Objective::Cells, None);
+    r.observed = false;
+    let s = small_certified(&r);
+    let certifying = || Judge::certifying(samples(64), Against::Ideal, &r.serve);
+    let grid = exhaustive(&s, &r, &certifying()).unwrap();
+    let want = 3;
+    let found = search_for(&s, &r, &certifying(), &|_| {}, want).unwrap();
+    assert_eq!(
+        best_of(&found).score(Objective::Cells),
+        best_of(&grid).score(Objective::Cells),
+        "search {} against the grid's {}",
+        best_of(&found).label(),
+        best_of(&grid).label()
+    );
+    let best = |o: &chebrdf::flow::design::search::Outcome| {
+        let mut v: Vec<_> = o
+            .candidates
+            .iter()
+            .filter(|c| c.feasible() && c.err_lsb.is_some_and(|e| e <= 1.5))
+            .cloned()
+            .collect();
+        v.sort_by(|a, b| {
+            a.score(Objective::Cells)
+                .total_cmp(&b.score(Objective::Cells))
+        });
+        v.truncate(want);
+        v
+    };
+    let (g, f) = (best(&grid), best(&found));
+    assert_eq!(f.len(), want, "{} certified within the target", f.len());
+    for (a, b) in f.iter().zip(&g) {
+        assert_eq!(
+            a.score(Objective::Cells),
+            b.score(Objective::Cells),
+            "contender {} against the grid's {}",
+            a.label(),
+            b.label()
+        );
+    }
+    for c in &f {
+        let on_grid = grid
+            .candidates
+            .iter()
+            .find(|x| x.config == c.config)
+            .unwrap();
+        assert_eq!(c.err_lsb, on_grid.err_lsb, "{}", c.label());
+    }
+}

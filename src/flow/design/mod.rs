@@ -10,6 +10,8 @@
 //!        |       one axis at a time (neighbours ranked by the estimate, the cheapest judged
 //!        |       first), then refinement (pairs of axes, steps of two) until nothing improves
 //!        |       judge: screen on samples (a lower bound of the certificate), then the bound
+//!        |       contenders: the cheapest built points certified until --confirm of them
+//!        |       meet the requirement (the estimate ranks them finer than it predicts Yosys)
 //!        v
 //!   confirm: the best few through Yosys + nextpnr (rtl::synth; per stage if it does not fit)
 //!        v

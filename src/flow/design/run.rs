@@ -4,7 +4,7 @@
 
 use super::confirm::{Synthesised, confirm_all};
 use super::judge::Judge;
-use super::search::{Progress, search};
+use super::search::{Progress, search_for};
 use super::space::spaces;
 use super::{Candidate, DesignError, Limit, Objective, Requirement, Result};
 use serde::Serialize;
@@ -85,7 +85,7 @@ pub fn decide(req: &Requirement, opts: &Options, progress: &Progress<'_>) -> Res
     let mut summaries = vec![];
     let mut first_invalid: Option<String> = None;
     for sp in spaces(req) {
-        let o = search(&sp, req, &judge, progress)?;
+        let o = search_for(&sp, req, &judge, progress, opts.confirm.max(1))?;
         if first_invalid.is_none() {
             first_invalid = o.first_invalid.clone();
         }

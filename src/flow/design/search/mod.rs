@@ -17,6 +17,9 @@
 //!   certified requirement: the above on the lower bound (screen and probe, judge.rs),
 //!          the end certified; missed: its worst n join the probe, again from the end
 //!          repaired (raised until the new lower bound meets the target)
+//!   contend (`search_for`, contend.rs): the cheapest built points not yet certified
+//!          (nor refused), certified until the confirmation has `want` to choose among;
+//!          a better certified one is descended from and becomes the end
 //! ```
 //!
 //! A point's rank is (how far it exceeds the part's capacity, the clock and the budgets
@@ -33,7 +36,9 @@ use crate::io::interrupt;
 use crate::models::estimate::estimate;
 use rayon::prelude::*;
 
+mod contend;
 mod start;
+pub use contend::{CONTEND_BOUNDS, search_for};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -561,9 +566,7 @@ pub fn search(
     judge: &Judge,
     progress: &Progress<'_>,
 ) -> crate::Result<Outcome> {
-    let mut s = Searcher::new(space, req, judge, progress);
-    s.run()?;
-    Ok(s.out)
+    search_for(space, req, judge, progress, 0)
 }
 
 /// Every point of the space built and judged: the best within the error target, ranked as
