@@ -19,7 +19,18 @@
 // frac 2 F_IN + 1, which equals a . b for unit vectors and errs by O(h |a - b|) for their
 // rounded codes (runs/certify/front.rs). Each difference's magnitude is squared by its
 // W_IN (W_IN + 1) / 2 partial products written out (a square's symmetric half), the three
-// squares in one sum; CUT bit 0 registers the three squares (the sum after it).
+// squares in one sum; CUT bit 0 registers the three squares (the sum after it). The bits
+// added for the UP5K (whose LUTs are 2.55 times the HX8K's, and whose SB_MAC16 cannot take
+// these squares: Yosys maps only a `$mul` to them) cut the rest of the stage:
+//
+//   |a - b| --|1|-- rows in groups of 3, each summed --|2|-- squares --|0|--
+//     sum of the three, 2 - sum (+ half) --|3|-- requant --> d
+//
+// bit 1: the three magnitudes; bit 2: each square's partial-product rows in G groups of
+// Q = 3, each group's sum registered (3 G values; the squares, their sums, after the cut);
+// bit 3: full = 2 - sum before the requantisation, with half-up's half added there (the
+// requantiser then truncates: same value, its carry chain out of the last sub-stage).
+// Each is a generate branch of its own, elaborated only when its bit is set.
 `timescale 1ns / 1ps
 module brdf_dot_product #(
     parameter integer W_IN = 20,
@@ -42,6 +53,15 @@ module brdf_dot_product #(
     localparam integer PW = 2 * W_IN + 1;   // the product form's sum
     localparam integer FW = (FORM == 1) ? 2 * W_IN + 4 : PW;
     localparam integer SQW = 2 * W_IN;
+    localparam integer SHIFT = 2 * F_IN + FORM - F_D;  // `dot`'s: frac of full to F_D
+    localparam integer RS = (SHIFT > 0) ? SHIFT : 0;
+    // The requantiser's rounding: truncation where the distance form's CUT bit 3 has added
+    // half-up's half before its register.
+    localparam integer R_EFF = (FORM == 1 && CUT[3] && ROUND == 1) ? 0 : ROUND;
+    // The distance form's row groups of CUT bit 2: groups of Q = 3 rows (one full adder's
+    // worth: a group is one level of 3:2 compressors and its carry chain), G of them.
+    localparam integer Q = 3;
+    localparam integer G = (W_IN + Q - 1) / Q;
     wire signed [FW-1:0] full;  // frac 2 F_IN (+ 1 in the distance form)
     // Sign-extended to the full width, so every product and sum is formed at PW bits (the
     // distance form reads the ports themselves).
@@ -66,22 +86,6 @@ module brdf_dot_product #(
         end else begin : g_distance
             // The functions live in this branch so that a product-form unit does not
             // elaborate them (line coverage would count their never-called bodies).
-            // The distance form's square of an unsigned W_IN-bit m: row i is m[i] times
-            // {m[W_IN-1:i+1], 0, 1} << 2 i (m[i] m[j] twice for each j > i, m[i] once).
-            function automatic [SQW-1:0] square(input [W_IN-1:0] m);
-                integer i;
-                reg [SQW-1:0] acc, wide;
-                begin
-                    acc = {SQW{1'b0}};
-                    wide = {{(SQW - W_IN){1'b0}}, m};
-                    for (i = 0; i < W_IN; i = i + 1)
-                        acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
-                                      | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
-                                     & {SQW{m[i]}});
-                    square = acc;
-                end
-            endfunction
-
             // |a - b| in W_IN bits: the difference lies in (-2^W_IN, 2^W_IN).
             function automatic [W_IN-1:0] magnitude(input [W_IN-1:0] a, input [W_IN-1:0] b);
                 reg signed [W_IN:0] e;
@@ -92,9 +96,80 @@ module brdf_dot_product #(
                 end
             endfunction
 
-            wire [SQW-1:0] sx = square(magnitude(a_x, b_x));
-            wire [SQW-1:0] sy = square(magnitude(a_y, b_y));
-            wire [SQW-1:0] sz = square(magnitude(a_z, b_z));
+            wire [W_IN-1:0] mx, my, mz;
+            if (CUT[1]) begin : g_cut_mag
+                reg [W_IN-1:0] mx_q = 0, my_q = 0, mz_q = 0;
+                always @(posedge clk)
+                    if (en) {mx_q, my_q, mz_q} <= {magnitude(a_x, b_x), magnitude(a_y, b_y),
+                                                   magnitude(a_z, b_z)};
+                assign {mx, my, mz} = {mx_q, my_q, mz_q};
+            end else begin : g_mag
+                assign mx = magnitude(a_x, b_x);
+                assign my = magnitude(a_y, b_y);
+                assign mz = magnitude(a_z, b_z);
+            end
+            wire [SQW-1:0] sx, sy, sz;
+            if (CUT[2]) begin : g_cut_rows
+                // Each square's rows in G groups of Q, each group's sum registered (a tree
+                // of Q rows and its carry chain), the square the sum of its G after the
+                // cut. Larger groups took longer than a 40 MHz period on the UP5K: two of
+                // half the rows each 30.7 ns placed (4 LUT levels and a 26-bit carry chain),
+                // four of 5 rows 27.2 ns.
+                // The rows i of g_square's `square` with i / Q == g.
+                function automatic [SQW-1:0] rows(input [W_IN-1:0] m, input integer g);
+                    integer i;
+                    reg [SQW-1:0] acc, wide;
+                    begin
+                        acc = {SQW{1'b0}};
+                        wide = {{(SQW - W_IN){1'b0}}, m};
+                        for (i = 0; i < W_IN; i = i + 1)
+                            acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
+                                          | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
+                                         & {SQW{m[i] && i / Q == g}});
+                        rows = acc;
+                    end
+                endfunction
+                reg [G*SQW-1:0] gx_q = 0, gy_q = 0, gz_q = 0;
+                genvar g;
+                for (g = 0; g < G; g = g + 1) begin : g_group
+                    always @(posedge clk)
+                        if (en) begin
+                            gx_q[g*SQW +: SQW] <= rows(mx, g);
+                            gy_q[g*SQW +: SQW] <= rows(my, g);
+                            gz_q[g*SQW +: SQW] <= rows(mz, g);
+                        end
+                end
+                // The sum of the G groups of a square.
+                function automatic [SQW-1:0] groups(input [G*SQW-1:0] v);
+                    integer k;
+                    begin
+                        groups = {SQW{1'b0}};
+                        for (k = 0; k < G; k = k + 1) groups = groups + v[k*SQW +: SQW];
+                    end
+                endfunction
+                assign sx = groups(gx_q);
+                assign sy = groups(gy_q);
+                assign sz = groups(gz_q);
+            end else begin : g_square
+                // The distance form's square of an unsigned W_IN-bit m: row i is m[i] times
+                // {m[W_IN-1:i+1], 0, 1} << 2 i (m[i] m[j] twice for each j > i, m[i] once).
+                function automatic [SQW-1:0] square(input [W_IN-1:0] m);
+                    integer i;
+                    reg [SQW-1:0] acc, wide;
+                    begin
+                        acc = {SQW{1'b0}};
+                        wide = {{(SQW - W_IN){1'b0}}, m};
+                        for (i = 0; i < W_IN; i = i + 1)
+                            acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
+                                          | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
+                                         & {SQW{m[i]}});
+                        square = acc;
+                    end
+                endfunction
+                assign sx = square(mx);
+                assign sy = square(my);
+                assign sz = square(mz);
+            end
             wire [FW-1:0] sum;
             if (CUT[0]) begin : g_cut
                 // The three squares registered, their sum after the cut: the product
@@ -108,14 +183,26 @@ module brdf_dot_product #(
                 assign sum = {4'b0, sx} + {4'b0, sy} + {4'b0, sz};
             end
             // 1 at frac 2 F_IN + 1 is 2 at frac 2 F_IN: full = 2 - sum at frac 2 F_IN.
-            assign full = $signed({{(FW - 2 * F_IN - 2){1'b0}}, 1'b1, {(2 * F_IN + 1){1'b0}}})
-                        - $signed(sum);
+            wire signed [FW-1:0] two = $signed({{(FW - 2 * F_IN - 2){1'b0}}, 1'b1,
+                                                {(2 * F_IN + 1){1'b0}}});
+            if (CUT[3]) begin : g_cut_full
+                // The sum registered before the requantisation. Half-up's half is added
+                // here, in the sum's tree (one constant with the 2), and the requantiser
+                // after the cut truncates: (v + half) >> s either way, and the rounding's
+                // carry chain leaves the last sub-stage (41 MHz placed with it there).
+                wire signed [FW-1:0] half = (ROUND == 1 && RS > 0)
+                    ? $signed({{(FW - 1){1'b0}}, 1'b1}) <<< (RS - 1) : {FW{1'b0}};
+                reg signed [FW-1:0] full_q = 0;
+                always @(posedge clk) if (en) full_q <= two + half - $signed(sum);
+                assign full = full_q;
+            end else begin : g_full
+                assign full = two - $signed(sum);
+            end
         end
     endgenerate
 
     brdf_requant #(
-        .IN_W(FW), .SHIFT(2 * F_IN + FORM - F_D), .OUT_W(W_D), .OUT_SIGNED(1), .ROUND(ROUND),
-        .OVF(OVF)
+        .IN_W(FW), .SHIFT(SHIFT), .OUT_W(W_D), .OUT_SIGNED(1), .ROUND(R_EFF), .OVF(OVF)
     ) u_dot (
         .din(full), .dout(d)
     );

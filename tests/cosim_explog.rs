@@ -378,11 +378,19 @@ fn pipelined_up5k_32_mhz_log_norm_and_mul_n_cuts() {
 
 /// The dot product's distance form (`dot_form = distance`: 1 - |N - H|^2 / 2, its squares
 /// written out as partial products), uncut and cut for 40 MHz (`CUT_DOT = 1`: the three
-/// squares registered, their sum after the cut): both simulators pass, and params.vh
-/// defines the form.
+/// squares registered, their sum after the cut), and for 25 MHz on the UP5K, which its two
+/// coarse segments cannot meet (`CUT_DOT = 5`: the row groups and the squares registered,
+/// the fine segments' bits 2 and 0): both simulators pass, and params.vh defines the form.
 #[test]
 fn blinn_distance_form_uncut_and_cut() {
-    for (name, mhz) in [("distance", ""), ("distance-40", ", \"target_mhz\": 40")] {
+    for (name, mhz) in [
+        ("distance", ""),
+        ("distance-40", ", \"target_mhz\": 40"),
+        (
+            "distance-up5k-25",
+            ", \"target_mhz\": 25, \"part\": \"up5k\"",
+        ),
+    ] {
         let t = tempfile::tempdir().unwrap();
         let cfg = t.path().join("c.json");
         std::fs::write(
@@ -400,5 +408,11 @@ fn blinn_distance_form_uncut_and_cut() {
             !mhz.is_empty(),
             "{name}"
         );
+        if name == "distance-up5k-25" {
+            assert!(
+                params.contains("CUT_DOT          =          5;"),
+                "{params}"
+            );
+        }
     }
 }

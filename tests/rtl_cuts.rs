@@ -230,6 +230,40 @@ fn verilator_default_and_explog_phong() {
     }
 }
 
+/// The distance form's four CUT_DOT bits (magnitudes, row groups, squares, sum; the bench's
+/// explog sets 0-2 take CUT_DOT 15, 6 and 9 when params.vh defines the form), in both
+/// simulators, against the uncut unit.
+#[test]
+fn distance_form_cuts_in_icarus_and_verilator() {
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("distance");
+    export(
+        &dir,
+        &[
+            "--unit",
+            "explog",
+            "--dot-form",
+            "distance",
+            "--w-in",
+            "14",
+            "--w-d",
+            "18",
+            "--log-frac",
+            "16",
+            "--p-frac",
+            "11",
+            "--exp-frac",
+            "10",
+        ],
+    );
+    let (pass, report) = icarus(&dir, ICARUS_CYCLES, &[]);
+    eprintln!("icarus distance:\n{report}");
+    assert!(pass, "icarus distance:\n{report}");
+    let (pass, report) = verilator(&dir, 20_000);
+    eprintln!("verilator distance:\n{report}");
+    assert!(pass, "verilator distance:\n{report}");
+}
+
 /// `verilator --lint-only -Wall` on both units, cuts at 0 and with masks (-G overrides).
 #[test]
 fn lint_clean_with_and_without_cuts() {
@@ -282,6 +316,13 @@ fn lint_clean_with_and_without_cuts() {
         "brdf_explog".into(),
         format!("-GMODEL=0 {} -GCUT_MUL_N=2 -GDEPTH_MUL_N=2", log_norm[2]),
     ));
+    // The distance form, uncut and with each of its cut masks' shapes.
+    for (cut, depth) in [(0, 1), (1, 2), (15, 5), (6, 3), (9, 3)] {
+        runs.push((
+            "brdf_explog".into(),
+            format!("-GMODEL=0 -GDOT_FORM=1 -GCUT_DOT={cut} -GDEPTH_DOT={depth}"),
+        ));
+    }
     for (top, g) in runs {
         let mut c = Command::new("verilator");
         c.args(["--lint-only", "-Wall", "--top-module", &top])

@@ -20,7 +20,7 @@
 //! (docs/design.md section 9 lists every bit).
 
 use crate::Result;
-use crate::cost::{Block, Part, StageLogic, T_REG_NS};
+use crate::cost::{Block, Part, Seg, StageLogic, T_REG_NS};
 use serde::Serialize;
 
 /// Where a stage's block is cut into clocked sub-stages (`../shared/SPEC.md` section 11):
@@ -33,6 +33,10 @@ pub struct Cut {
     pub masks: Vec<u64>,
     /// Registers of the stage: 1 + the most cuts of any path.
     pub depth: usize,
+    /// The masks are of the stage's fine segments ([`StageLogic::fine`]): its coarse ones
+    /// could not meet the clock. Not in JSON: the masks say the same in the RTL's bits.
+    #[serde(skip)]
+    pub fine: bool,
 }
 
 impl Cut {
@@ -40,6 +44,7 @@ impl Cut {
         Cut {
             masks: vec![0; paths],
             depth: 1,
+            fine: false,
         }
     }
 }
@@ -70,48 +75,71 @@ pub fn choose(stages: &[Stage], target_mhz: f64, part: Part) -> Result<Vec<Cut>>
     let mut cuts = Vec::with_capacity(stages.len());
     for st in stages {
         let l = &st.logic;
-        // The fewest cuts that fit the budget, path by path.
-        let mut fewest = Vec::with_capacity(l.paths.len());
-        for (pi, path) in l.paths.iter().enumerate() {
-            match greedy(path, budget, part, st.uncut.is_none()) {
-                Ok(mask) => fewest.push(mask),
-                Err((i, p)) => {
-                    return Err(crate::Error::Config(format!(
-                        "target_mhz = {target_mhz} cannot be met on the {part}: stage {} {} \
-                         takes {p:.1} ns alone (at most {:.1} MHz)",
-                        st.name,
-                        match st.uncut {
-                            Some(why) => format!("({why})"),
-                            None => format!("segment {i} of path {pi}"),
-                        },
-                        part.fmax_mhz(p),
-                    )));
-                }
+        // The coarse segments first; the fine ones (cuts the RTL gained later) only when
+        // the coarse cannot meet the clock, so a configuration that met it keeps its cuts.
+        let cut = match (stage_cut(st, &l.paths, budget, part), &l.fine) {
+            (Err(_), Some(fine)) => {
+                let mut c = stage_cut(st, fine, budget, part)
+                    .map_err(|(pi, i, p)| too_long(st, target_mhz, part, pi, i, p))?;
+                c.fine = true;
+                c
             }
-        }
-        let depth = 1 + fewest.iter().map(|m| m.count_ones()).max().unwrap_or(0);
-        // Then as even as that depth allows: the smallest budget that still needs no more
-        // registers (greedy cuts fill the first sub-stages to the brim, where any error of
-        // the model shows first).
-        let masks = l
-            .paths
-            .iter()
-            .zip(fewest)
-            .map(|(path, mask)| balance(path, mask, depth - 1, budget, part))
-            .collect();
-        cuts.push(Cut {
-            masks,
-            depth: depth as usize,
-        });
+            (r, _) => r.map_err(|(pi, i, p)| too_long(st, target_mhz, part, pi, i, p))?,
+        };
+        cuts.push(cut);
     }
     Ok(cuts)
+}
+
+/// The error of a stage whose segment `i` of path `pi` takes `p` ns alone.
+fn too_long(st: &Stage, target_mhz: f64, part: Part, pi: usize, i: usize, p: f64) -> crate::Error {
+    crate::Error::Config(format!(
+        "target_mhz = {target_mhz} cannot be met on the {part}: stage {} {} takes {p:.1} ns \
+         alone (at most {:.1} MHz)",
+        st.name,
+        match st.uncut {
+            Some(why) => format!("({why})"),
+            None => format!("segment {i} of path {pi}"),
+        },
+        part.fmax_mhz(p),
+    ))
+}
+
+/// The cuts of one stage whose logic is `paths`: the fewest that fit `budget`, path by
+/// path, then as even as that depth allows. `Err((path, segment, ns))` when a segment
+/// alone is longer.
+fn stage_cut(
+    st: &Stage,
+    paths: &[Vec<Seg>],
+    budget: f64,
+    part: Part,
+) -> std::result::Result<Cut, (usize, usize, f64)> {
+    let mut fewest = Vec::with_capacity(paths.len());
+    for (pi, path) in paths.iter().enumerate() {
+        let mask = greedy(path, budget, part, st.uncut.is_none()).map_err(|(i, p)| (pi, i, p))?;
+        fewest.push(mask);
+    }
+    let depth = 1 + fewest.iter().map(|m| m.count_ones()).max().unwrap_or(0);
+    // Then as even as that depth allows: the smallest budget that still needs no more
+    // registers (greedy cuts fill the first sub-stages to the brim, where any error of
+    // the model shows first).
+    let masks = paths
+        .iter()
+        .zip(fewest)
+        .map(|(path, mask)| balance(path, mask, depth - 1, budget, part))
+        .collect();
+    Ok(Cut {
+        masks,
+        depth: depth as usize,
+        fine: false,
+    })
 }
 
 /// The cuts of one path, from its start: a register before the segment that would take the
 /// run past `budget` (none when `cut` is false). `Err((segment, ns))` when a segment alone
 /// is longer.
 fn greedy(
-    path: &[crate::cost::Seg],
+    path: &[Seg],
     budget: f64,
     part: Part,
     cut: bool,
@@ -122,7 +150,7 @@ fn greedy(
         // The part's path: a DSP multiplier is faster than the LUT array.
         let with = run.then(seg.block);
         if part.path_ns(&with) > budget && run.delay_ns > 0.0 && cut {
-            mask |= 1 << (i - 1);
+            mask |= 1 << Seg::mask_bit(path, i - 1);
             run = seg.block;
         } else {
             run = with;
@@ -137,7 +165,7 @@ fn greedy(
 
 /// The greedy cuts of `path` at the smallest budget (within 0.05 ns) that needs at most
 /// `cuts` of them; `mask` (the cuts at `budget`) when nothing smaller does.
-fn balance(path: &[crate::cost::Seg], mask: u64, cuts: u32, budget: f64, part: Part) -> u64 {
+fn balance(path: &[Seg], mask: u64, cuts: u32, budget: f64, part: Part) -> u64 {
     if mask == 0 {
         return 0;
     }
@@ -159,12 +187,12 @@ fn balance(path: &[crate::cost::Seg], mask: u64, cuts: u32, budget: f64, part: P
 /// the paths' runs of segments that end there (a padded path's last register has none).
 pub fn sub_paths(l: &StageLogic, cut: &Cut, part: Part) -> Vec<f64> {
     let mut out = vec![0.0f64; cut.depth];
-    for (path, &mask) in l.paths.iter().zip(&cut.masks) {
+    for (path, &mask) in l.paths_of(cut).iter().zip(&cut.masks) {
         let mut sub = 0;
         let mut run = Block::NONE;
         for (i, seg) in path.iter().enumerate() {
             run = run.then(seg.block);
-            if mask >> i & 1 == 1 {
+            if mask >> Seg::mask_bit(path, i) & 1 == 1 {
                 out[sub] = out[sub].max(part.path_ns(&run));
                 sub += 1;
                 run = Block::NONE;
@@ -180,9 +208,9 @@ pub fn sub_paths(l: &StageLogic, cut: &Cut, part: Part) -> Vec<f64> {
 /// a valid bit per added register.
 pub fn added_register_bits(l: &StageLogic, cut: &Cut, through: u32) -> u32 {
     let mut bits = 0;
-    for (path, &mask) in l.paths.iter().zip(&cut.masks) {
+    for (path, &mask) in l.paths_of(cut).iter().zip(&cut.masks) {
         for (i, seg) in path.iter().enumerate() {
-            if mask >> i & 1 == 1 {
+            if mask >> Seg::mask_bit(path, i) & 1 == 1 {
                 bits += seg.bits;
             }
         }

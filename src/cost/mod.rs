@@ -41,6 +41,9 @@
 
 pub mod cuts;
 pub mod dsp;
+mod logic;
+
+pub use logic::{Seg, StageLogic, chain};
 
 use crate::hw::fixed_point::Format;
 use serde::Serialize;
@@ -247,61 +250,6 @@ impl Block {
             delay_ns: if k == 0 { 0.0 } else { self.delay_ns },
         }
     }
-}
-
-/// A stretch of a block's logic between two places a pipeline register may go
-/// (`../shared/SPEC.md` section 11, `cuts`), and the bits a register put after it holds:
-/// the live signals of its path at that point.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct Seg {
-    pub block: Block,
-    pub bits: u32,
-}
-
-impl Seg {
-    pub const fn new(block: Block, bits: u32) -> Seg {
-        Seg { block, bits }
-    }
-}
-
-/// A stage's logic: its paths side by side (the angle unit's square root beside its
-/// correction polynomial; one path elsewhere), each a chain of [`Seg`]s. With no cut it is
-/// the one [`Block`] of [`StageLogic::block`].
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct StageLogic {
-    pub paths: Vec<Vec<Seg>>,
-}
-
-impl StageLogic {
-    /// One path of `segs`.
-    pub fn path(segs: Vec<Seg>) -> StageLogic {
-        StageLogic { paths: vec![segs] }
-    }
-
-    /// A block that cannot be cut.
-    pub fn whole(b: Block) -> StageLogic {
-        StageLogic::path(vec![Seg::new(b, 0)])
-    }
-
-    /// `b` after the last segment of the first path (it joins that segment).
-    pub fn then(mut self, b: Block) -> StageLogic {
-        let last = self.paths[0].last_mut().expect("a path has a segment");
-        last.block = last.block.then(b);
-        self
-    }
-
-    /// The stage uncut: each path's segments chained, the paths side by side.
-    pub fn block(&self) -> Block {
-        self.paths
-            .iter()
-            .map(|p| chain(p))
-            .fold(Block::NONE, Block::beside)
-    }
-}
-
-/// Segments one after the other.
-pub fn chain(segs: &[Seg]) -> Block {
-    segs.iter().fold(Block::NONE, |a, s| a.then(s.block))
 }
 
 /// An operand of an arithmetic primitive: its width and signedness.

@@ -413,12 +413,11 @@ mod tests {
             let l = d.stage_logic(StageKind::AngleRoot);
             let c = &d.cuts[i];
             let worst = |m: u64| {
-                let one = StageLogic {
-                    paths: vec![l.paths[0].clone()],
-                };
+                let one = StageLogic::path(l.paths[0].clone());
                 let cut = Cut {
                     masks: vec![m],
                     depth: 1 + m.count_ones() as usize,
+                    fine: false,
                 };
                 sub_paths(&one, &cut, Part::Hx8k)
                     .into_iter()

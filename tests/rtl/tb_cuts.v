@@ -34,6 +34,8 @@
 //                   MUL_N after its clamp, EXP_Y
 //   2               DOT, REFLECT, DOT_VR, LOG_NORM after the second step, LOG_T, MUL_N after
 //                   its product, EXP_T
+// explog, distance form (CHEBRDF_DOT_FORM; CUT_DOT has four bits): 0 CUT_DOT 15,
+//   1 CUT_DOT 6 (magnitudes, row groups), 2 CUT_DOT 9 (squares, sum), the rest as above
 `timescale 1ns / 1ps
 module tb_cuts;
     /* verilator lint_off UNUSEDPARAM */
@@ -111,6 +113,11 @@ module tb_cuts;
 
 `ifdef CHEBRDF_EXPLOG
     localparam integer NSETS = 3;
+`ifdef CHEBRDF_DOT_FORM
+    localparam integer DFORM = DOT_FORM;
+`else
+    localparam integer DFORM = 0;
+`endif
 `define TB_CUTS_UNIT brdf_explog
 `define TB_CUTS_PARAMS \
         .MODEL(MODEL), .N_MAX(N_MAX), .W_N(W_N), .W_IN(W_IN), .F_IN(F_IN), .W_D(W_D), \
@@ -123,7 +130,7 @@ module tb_cuts;
         .EXP_SEG_BITS(EXP_SEG_BITS), .EXP_FR(EXP_FR), .EXP_FC(EXP_FC), .EXP_W_A(EXP_W_A), \
         .EXP_W_B(EXP_W_B), .EXP_W_C(EXP_W_C), .EXP_ROM_W(EXP_ROM_W), .W_EXP_T(W_EXP_T), \
         .F_EXP_T(F_EXP_T), .W_EXP_E(W_EXP_E), .F_EXP_E(F_EXP_E), .W_EXP_I(W_EXP_I), \
-        .W_EXP_Y(W_EXP_Y), .I_MAX(I_MAX)
+        .W_EXP_Y(W_EXP_Y), .I_MAX(I_MAX), .DOT_FORM(DFORM)
 `else
     localparam integer NSETS = 4;
 `define TB_CUTS_UNIT brdf_unit
@@ -155,7 +162,10 @@ module tb_cuts;
     generate
         for (i = 0; i < NSETS; i = i + 1) begin : g_set
 `ifdef CHEBRDF_EXPLOG
-            localparam [31:0] C_DOT = (i == 0 || i == 2) ? 1 : 0;
+            // The distance form's dot has four cut bits (brdf_dot_product.v): all, bits
+            // 1 and 2 (magnitudes, row groups), bits 0 and 3 (squares, sum).
+            localparam [31:0] C_DOT = (DFORM == 1) ? ((i == 0) ? 15 : (i == 1) ? 6 : 9)
+                : (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_DOT_LN = (i == 0 || i == 1) ? 1 : 0;
             localparam [31:0] C_REFLECT = (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_DOT_VR = (i == 0 || i == 2) ? 1 : 0;

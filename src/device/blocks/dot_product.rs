@@ -144,10 +144,97 @@ fn logic(
         DotForm::Product => 3 * (2 * vin.width() - 1),
         DotForm::Distance => 3 * (2 * vin.width()),
     };
-    cost::StageLogic::path(vec![
+    let coarse = cost::StageLogic::path(vec![
         cost::Seg::new(products, cut_bits),
         cost::Seg::new(sum.then(req), d_fmt.width()),
-    ])
+    ]);
+    match form {
+        DotForm::Product => coarse,
+        DotForm::Distance => coarse.with_fine(distance_fine(vin, d_fmt, rounding, overflow)),
+    }
+}
+
+/// Rows of a square's partial products per group of `CUT_DOT` bit 2
+/// (`rtl_model/brdf_dot_product.v`'s Q).
+const ROWS_PER_GROUP: u32 = 3;
+
+/// The distance form in the five segments of `rtl_model/brdf_dot_product.v`'s cuts, for
+/// clocks its two coarse ones cannot meet (the UP5K's):
+///
+/// ```text
+///   |a - b| --(bit 1)-- row groups --(bit 2)-- squares --(bit 0)-- sum --(bit 3)-- requant
+/// ```
+///
+/// Delays fitted on nextpnr-ice40 --up5k (each segment alone between registers, at w_in 17
+/// and 21; docs/calibration.md "distance form's cuts"), in HX8K ns: the magnitudes a
+/// subtractor and a negation, a LUT between; a group of 3 rows one compressor level and
+/// its carry chain (as wide as the square: Yosys does not narrow it); the squares a tree
+/// of the groups (its levels of 3:2 compressors) and a carry chain; the sum of three and
+/// the constant two levels and the chain. With bit 3 the rounding's half is added in the
+/// sum (the RTL folds it into the constant), so the last segment truncates.
+fn distance_fine(
+    vin: Format,
+    d_fmt: Format,
+    rounding: Rounding,
+    overflow: Overflow,
+) -> Vec<cost::Seg> {
+    let w = vin.width();
+    let groups = w.div_ceil(ROWS_PER_GROUP);
+    let lut = cost::T_LUT_NS;
+    let (diff, abs) = (cost::sub(w + 1), cost::add(w));
+    let mags = cost::Block {
+        cost: ((diff.cost + abs.cost) * 3.0).in_luts_only(),
+        delay_ns: diff.delay_ns + abs.delay_ns + lut,
+    };
+    let square_chain = cost::add(2 * w);
+    // The partial products' LUTs (the coarse squares' trees).
+    let trees = cost::Block {
+        cost: square_trees(w).0.in_luts_only(),
+        delay_ns: 2.0 * lut + square_chain.delay_ns,
+    };
+    // The groups' sums: a carry-chain adder more per square than one tree has.
+    let squares = cost::Block {
+        cost: (square_chain.cost * 3.0).in_luts_only(),
+        delay_ns: csa_levels(groups) * lut + square_chain.delay_ns - 0.5,
+    };
+    let fw = form_width(vin, DotForm::Distance);
+    let sum = cost::Block {
+        cost: cost::Cost::ZERO,
+        delay_ns: 2.0 * lut + cost::add(fw).delay_ns - 0.5,
+    };
+    let folded = match rounding {
+        Rounding::HalfUp => Rounding::Trunc,
+        r => r,
+    };
+    let shift = (2 * vin.frac_bits + 1) as i32 - d_fmt.frac_bits as i32;
+    let req = cost::requantize(fw, shift, d_fmt, folded, overflow == Overflow::Saturate);
+    vec![
+        cost::Seg::with_rtl_bit(mags, 3 * w, 1),
+        cost::Seg::with_rtl_bit(trees, 3 * group_bits(w), 2),
+        cost::Seg::with_rtl_bit(squares, 3 * (2 * w), 0),
+        cost::Seg::with_rtl_bit(sum, fw, 3),
+        cost::Seg::new(req, d_fmt.width()),
+    ]
+}
+
+/// Levels of 3:2 compressors that bring `n` operands to two.
+fn csa_levels(n: u32) -> f64 {
+    let (mut n, mut levels) = (n, 0.0);
+    while n > 2 {
+        n -= n / 3;
+        levels += 1.0;
+    }
+    levels
+}
+
+/// The register bits of one square's row groups: group g holds its rows' sum, bits
+/// 2 Q g (its lowest row's first) up to w + 1 + Q (g + 1) (its rows' sum's bound), within
+/// the square's 2 w (Yosys drops the constant bits of the RTL's 2 w-bit registers).
+fn group_bits(w: u32) -> u32 {
+    let q = ROWS_PER_GROUP;
+    (0..w.div_ceil(q))
+        .map(|g| (w + 1 + q * (g + 1)).min(2 * w) - 2 * q * g)
+        .sum()
 }
 
 /// The distance form's first segment: three differences and their magnitudes (`w_in + 1`
@@ -159,6 +246,20 @@ fn distance_squares(vin: Format) -> cost::Block {
     let w = vin.width();
     let diff = cost::sub(w + 1);
     let abs = cost::add(w);
+    let (trees, m_delay) = square_trees(w);
+    cost::Block {
+        // Written out as partial products, not a `$mul`: Yosys maps the squares to LUTs on
+        // every part, DSPs or not (the UP5K's 6 SB_MAC16 of a distance-form unit are all
+        // outside the dot product; costing two as DSPs took their trees off the path, which
+        // put the stage at 25.3 MHz where it placed at 13.1).
+        cost: ((diff.cost + abs.cost) * 3.0 + trees).in_luts_only(),
+        delay_ns: diff.delay_ns + abs.delay_ns + m_delay,
+    }
+}
+
+/// The three squares' partial-product trees of `w`-bit magnitudes: their area (a share of
+/// three `w x w` products' trees) and one tree's delay.
+fn square_trees(w: u32) -> (cost::Cost, f64) {
     let m = cost::mul(
         cost::Operand {
             width: w,
@@ -170,14 +271,7 @@ fn distance_squares(vin: Format) -> cost::Block {
         },
     );
     let share = (w + 1) as f64 / (2 * w) as f64;
-    cost::Block {
-        // Written out as partial products, not a `$mul`: Yosys maps the squares to LUTs on
-        // every part, DSPs or not (the UP5K's 6 SB_MAC16 of a distance-form unit are all
-        // outside the dot product; costing two as DSPs took their trees off the path, which
-        // put the stage at 25.3 MHz where it placed at 13.1).
-        cost: ((diff.cost + abs.cost) * 3.0 + m.cost * (3.0 * 1.12 * share)).in_luts_only(),
-        delay_ns: diff.delay_ns + abs.delay_ns + m.delay_ns,
-    }
+    (m.cost * (3.0 * 1.12 * share), m.delay_ns)
 }
 
 #[cfg(test)]
@@ -240,5 +334,102 @@ mod tests {
             Part::Hx8k.cells(&distance.cost).lut4
         );
         assert_eq!(Part::Up5k.path_ns(&distance), distance.delay_ns);
+    }
+
+    fn distance(w: u32) -> cost::StageLogic {
+        DotProduct::with_form(
+            Format::signed(1, w - 2),
+            Format::signed(1, w + 2),
+            Rounding::HalfUp,
+            Overflow::Saturate,
+            DotForm::Distance,
+        )
+        .cost()
+    }
+
+    fn cut_at(w: u32, mhz: f64, part: crate::cost::Part) -> crate::cost::cuts::Cut {
+        let st = crate::cost::cuts::Stage {
+            name: "dot",
+            logic: distance(w),
+            uncut: None,
+        };
+        crate::cost::cuts::choose(&[st], mhz, part)
+            .unwrap()
+            .remove(0)
+    }
+
+    #[test]
+    fn the_fine_segments_are_used_only_where_the_coarse_fail() {
+        use crate::cost::Part;
+        // HX8K 40 MHz and UP5K 18 MHz met with the coarse cut (CUT_DOT bit 0), as before.
+        for (mhz, part) in [(40.0, Part::Hx8k), (18.0, Part::Up5k)] {
+            let c = cut_at(17, mhz, part);
+            assert_eq!((c.masks[0], c.depth, c.fine), (1, 2, false), "{mhz} {part}");
+        }
+        // UP5K 40 MHz at w_in 17: every fine cut, each sub-stage in the period.
+        let c = cut_at(17, 40.0, Part::Up5k);
+        assert_eq!((c.masks[0], c.depth, c.fine), (0b1111, 5, true));
+        let subs = crate::cost::cuts::sub_paths(&distance(17), &c, Part::Up5k);
+        let budget = crate::cost::cuts::budget_ns(40.0, Part::Up5k);
+        assert!(subs.iter().all(|s| *s <= budget), "{subs:?} > {budget}");
+        // The register bits: magnitudes, groups, squares, sum (and d's side bits).
+        let bits = crate::cost::cuts::added_register_bits(&distance(17), &c, 0);
+        assert_eq!(bits, 3 * 17 + 3 * group_bits(17) + 3 * 34 + 38 + 4);
+        // One bit wider and the squares' tree of 6 groups (w_in 18) is past the period.
+        let st = crate::cost::cuts::Stage {
+            name: "dot",
+            logic: distance(18),
+            uncut: None,
+        };
+        assert!(crate::cost::cuts::choose(&[st], 40.0, Part::Up5k).is_err());
+    }
+
+    /// The fine segments' delays against their nextpnr-ice40 --up5k placements (each alone
+    /// between registers, seed 1, HX8K ns = placed / 2.55 - T_REG; docs/calibration.md):
+    /// within 0.5 ns (the requantiser within 1 ns, over).
+    #[test]
+    fn fine_segments_match_their_up5k_placements() {
+        let placed: [(u32, [f64; 5]); 2] = [
+            (17, [22.8, 22.9, 23.2, 23.3, 10.8]),
+            (21, [25.7, 26.2, 30.4, 27.6, 11.6]),
+        ];
+        for (w, ns) in placed {
+            let fine = distance(w).fine.unwrap().remove(0);
+            for (i, (seg, up5k)) in fine.iter().zip(ns).enumerate() {
+                let measured = up5k / 2.55 - cost::T_REG_NS;
+                let est = seg.block.delay_ns;
+                // The last is the shared requantiser's figure (not fitted here): up to 1 ns
+                // over, never under.
+                let ok = if i < 4 {
+                    (est - measured).abs() <= 0.5
+                } else {
+                    est >= measured && est - measured <= 1.0
+                };
+                assert!(
+                    ok,
+                    "w_in {w} segment {i}: {est:.2} against {measured:.2} placed"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn group_bits_bound_each_groups_sum() {
+        // Every group's sum of rows fits its bits, exhaustively for a 9-bit magnitude.
+        let w = 9u32;
+        let q = ROWS_PER_GROUP;
+        for m in 0u64..1 << w {
+            for g in 0..w.div_ceil(q) {
+                let rows: u64 = (q * g..(q * (g + 1)).min(w))
+                    .filter(|i| m >> i & 1 == 1)
+                    .map(|i| (1u64 << (2 * i)) + ((m >> (i + 1)) << (2 * i + 2)))
+                    .sum();
+                let hi = (w + 1 + q * (g + 1)).min(2 * w);
+                assert!(
+                    rows < 1 << hi && rows.is_multiple_of(1 << (2 * q * g)),
+                    "m {m} g {g}"
+                );
+            }
+        }
     }
 }
