@@ -312,34 +312,38 @@ fn the_certified_search_is_steered_by_a_sound_lower_bound_to_the_grid_optimum() 
     );
 }
 
-/// The whole range at 40 MHz on the HX8K over the dot product's form and `w_in` 17..=23,
-/// started where the product form's certified default is (`w_in` 23, over the part): the
-/// distance form cannot be built there (its squarers miss 40 MHz past `w_in` 21), and the
-/// product form certifies nowhere below it, so a descent from that start alone stays there.
+/// The whole range (no clock: no timing fit decides it) within 0.74 LSB, over the dot
+/// product's form and `w_in` 17..=25, started where the product form first certifies
+/// (`w_in` 25; certified 0.711 LSB there, 0.760 at 24): the distance form cannot be built
+/// there (its sum of squares would need 54 bits, more than the bit-exact golden model
+/// holds; 24 is its widest), and the product form certifies nowhere below it, so a descent
+/// from that start alone stays there. The distance form certifies from `w_in` 19 (0.717).
+/// (Before the dot product's fine cuts this space was a clock's: the distance form's
+/// squarers missed 40 MHz on the HX8K past `w_in` 21; with them it builds at every `w_in`
+/// wherever the back end does, on both parts.)
 fn two_forms(r: &Requirement) -> Space {
     let mut s = chebrdf::flow::design::space::explog(r);
     s.axes = vec![
         Axis::forms(Setting::Param(Param::DotForm), &["product", "distance"]),
-        Axis::range(Param::WIn, 17, 23),
+        Axis::range(Param::WIn, 17, 25),
     ];
     s.base.w_d = Some(22);
     s.base.log_frac = Some(21);
     s.base.p_frac = Some(12);
     s.base.exp_frac = Some(12);
-    s.start = vec![0, 6];
+    s.start = vec![0, 8];
     s
 }
 
 #[test]
 fn a_form_whose_defaults_cannot_be_built_has_a_start_of_its_own() {
-    let mut r = requirement(1.0, Objective::Cells, None);
+    let mut r = requirement(0.74, Objective::Cells, None);
     r.observed = false;
     r.serve = Serve::Range { lo: 1, hi: 1000 };
-    r.target_mhz = Some(40.0);
     let s = two_forms(&r);
-    assert_eq!(s.starts(), vec![vec![0, 6], vec![1, 6]]);
+    assert_eq!(s.starts(), vec![vec![0, 8], vec![1, 8]]);
     // The distance form's start is not buildable: the search must lower it first.
-    let distance_default = chebrdf::device::design::Design::new(&s.config(&vec![1, 6]));
+    let distance_default = chebrdf::device::design::Design::new(&s.config(&vec![1, 8]));
     assert!(
         distance_default.is_err(),
         "the space does not test the start"
@@ -351,6 +355,25 @@ fn a_form_whose_defaults_cannot_be_built_has_a_start_of_its_own() {
     let (g, f) = (best_of(&grid), best_of(&found));
     assert!(g.fails.is_empty(), "the grid's optimum {}", g.label());
     assert_eq!(g.config.dot_form.to_string(), "distance", "{}", g.label());
+    // The product form's start is the only other: it must be a point the search cannot
+    // leave for the optimum (certified there, not one step below, its other form unbuilt).
+    let at = |p: &Vec<usize>| {
+        let c = s.config(p);
+        grid.candidates
+            .iter()
+            .find(|x| x.config.dot_form == c.dot_form && x.config.w_in == c.w_in)
+            .and_then(|x| x.err_lsb)
+    };
+    assert!(
+        at(&vec![0, 8]).is_some_and(|e| e <= 0.74),
+        "{:?}",
+        at(&vec![0, 8])
+    );
+    assert!(
+        at(&vec![0, 7]).is_none_or(|e| e > 0.74),
+        "{:?}",
+        at(&vec![0, 7])
+    );
     assert_eq!(
         (f.label(), f.fails.clone()),
         (g.label(), g.fails.clone()),

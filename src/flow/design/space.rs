@@ -259,9 +259,10 @@ pub fn explog(r: &Requirement) -> Space {
     if r.model == crate::device::config::FrontEnd::Blinn {
         // The distance form 1 - |N - H|^2 / 2: squares instead of products, and an input
         // rounding that vanishes at the peak (a narrower w_in certifies). A start of its
-        // own: its squarers miss 40 MHz on the hx8k past w_in 21, below the product form's
-        // default 23, so a descent of the product form never meets a buildable distance
-        // point where the product form needs w_in 23 (n up to 1000).
+        // own: where the distance form cannot be built at the product form's start (a
+        // clock its dot product misses, or w_in past 24: its sum of squares over 53 bits)
+        // and the product form certifies nowhere below it, a descent of the product form
+        // never reaches the distance form (tests/design.rs).
         axes.push(Axis::forms(
             Setting::Param(Param::DotForm),
             &["product", "distance"],
