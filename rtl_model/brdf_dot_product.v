@@ -170,7 +170,7 @@ module brdf_dot_product #(
                 assign sy = square(my);
                 assign sz = square(mz);
             end
-            wire [FW-1:0] sum;
+            wire [SQW-1:0] qx, qy, qz;  // the squares, after bit 0's cut when it is set
             if (CUT[0]) begin : g_cut
                 // The three squares registered, their sum after the cut: the product
                 // form's split (dot_product.rs costs both forms' first segment as the
@@ -178,25 +178,35 @@ module brdf_dot_product #(
                 // the first segment's path, which placed 4 ns past the estimate.
                 reg [SQW-1:0] sx_q = 0, sy_q = 0, sz_q = 0;
                 always @(posedge clk) if (en) {sx_q, sy_q, sz_q} <= {sx, sy, sz};
-                assign sum = {4'b0, sx_q} + {4'b0, sy_q} + {4'b0, sz_q};
+                assign {qx, qy, qz} = {sx_q, sy_q, sz_q};
             end else begin : g_comb
-                assign sum = {4'b0, sx} + {4'b0, sy} + {4'b0, sz};
+                assign {qx, qy, qz} = {sx, sy, sz};
             end
             // 1 at frac 2 F_IN + 1 is 2 at frac 2 F_IN: full = 2 - sum at frac 2 F_IN.
             wire signed [FW-1:0] two = $signed({{(FW - 2 * F_IN - 2){1'b0}}, 1'b1,
                                                 {(2 * F_IN + 1){1'b0}}});
+            wire [FW-1:0] xs = {4'b0, qx}, ys = {4'b0, qy}, zs = {4'b0, qz};
             if (CUT[3]) begin : g_cut_full
                 // The sum registered before the requantisation. Half-up's half is added
                 // here, in the sum's tree (one constant with the 2), and the requantiser
                 // after the cut truncates: (v + half) >> s either way, and the rounding's
                 // carry chain leaves the last sub-stage (41 MHz placed with it there).
+                // 2 + half - (x + y + z) as two levels of 3:2 compressors and one carry
+                // chain, mod 2^FW: x + y + z = s1 + c1, -(s1 + c1) = ~s1 + ~c1 + 2. Written
+                // as sums, Yosys built the sum of three and the difference as two carry
+                // chains in a row (26.2 ns placed on the UP5K at w_in 17; 24.6 this way).
                 wire signed [FW-1:0] half = (ROUND == 1 && RS > 0)
                     ? $signed({{(FW - 1){1'b0}}, 1'b1}) <<< (RS - 1) : {FW{1'b0}};
+                wire [FW-1:0] s1 = xs ^ ys ^ zs;
+                wire [FW-1:0] c1 = ((xs & ys) | (xs & zs) | (ys & zs)) << 1;
+                wire [FW-1:0] k = $unsigned(two + half) + 2;
+                wire [FW-1:0] s2 = k ^ ~s1 ^ ~c1;
+                wire [FW-1:0] c2 = ((k & ~s1) | (k & ~c1) | (~s1 & ~c1)) << 1;
                 reg signed [FW-1:0] full_q = 0;
-                always @(posedge clk) if (en) full_q <= two + half - $signed(sum);
+                always @(posedge clk) if (en) full_q <= s2 + c2;
                 assign full = full_q;
             end else begin : g_full
-                assign full = two - $signed(sum);
+                assign full = two - $signed(xs + ys + zs);
             end
         end
     endgenerate
