@@ -12,7 +12,10 @@
 // CUT (SPEC section 11, CUT_MUL_N; mul_n::MulN::cost names the same places), each register
 // loading on every en = ce && !rst edge: bit 0 after the product l n (n registered beside
 // it for the range check), bit 1 after the clamp (the range check's flag beside it), before
-// the requantisation.
+// the requantisation. Bit 8 (with bit 0; set only for the UP5K, cost::dsp::CUT_SLICES_BIT):
+// L wider than a SB_MAC16 (17 to 32 bits, n at most 15) is cut into its low 16 bits
+// (unsigned) and its high bits (signed), each product its own block as mul2dsp would slice it, registered apart, their sum
+// after the register (as in brdf_seg_step; same values and latency).
 `timescale 1ns / 1ps
 module brdf_mul_n #(
     parameter integer N_MAX = 1000,
@@ -41,11 +44,35 @@ module brdf_mul_n #(
     localparam integer FW = (PW > LOW) ? PW : LOW;
     wire signed [W_L-1:0] ls = l;
     wire signed [W_N:0] ns = {1'b0, n};
+    // Unread where CUT bit 8 takes the slices apart.
+    /* verilator lint_off UNUSEDSIGNAL */
     wire signed [PW-1:0] prod_n = ls * ns;
+    /* verilator lint_on UNUSEDSIGNAL */
     wire signed [PW-1:0] prod;
     wire [W_N-1:0] nc;
+    // The slices of CUT bit 8: L's low SL bits times n (unsigned, one block, as mul2dsp
+    // cuts a signed product) and its high bits times n with a sign bit (signed).
+    localparam integer SL = 16;
+    localparam integer LW = SL + W_N;  // l[SL-1:0] x n
+    localparam integer HW = W_L - SL + W_N + 1;  // l[W_L-1:SL] x ns
     generate
-        if (CUT[0]) begin : g_cut
+        if (CUT[0] && CUT[8] && W_L > 16 && W_L <= 32 && W_N <= 15) begin : g_slices
+            wire [SL-1:0] l_lo = l[SL-1:0];
+            wire signed [W_L-SL-1:0] l_hi = ls[W_L-1:SL];
+            // Kept: each slice's register stays in the fabric (see g_cut).
+            (* keep *) wire [LW-1:0] p_lo;
+            (* keep *) wire signed [HW-1:0] p_hi;
+            assign p_lo = l_lo * n;
+            assign p_hi = l_hi * ns;
+            reg [LW-1:0] p_lo_q = 0;
+            reg signed [HW-1:0] p_hi_q = 0;
+            reg [W_N-1:0] n_q = 0;
+            always @(posedge clk) if (en) {p_lo_q, p_hi_q, n_q} <= {p_lo, p_hi, n};
+            wire signed [PW-1:0] lo_x = {{(PW - LW){1'b0}}, p_lo_q};
+            wire signed [PW-1:0] hi_x = {{(PW - HW){p_hi_q[HW-1]}}, p_hi_q};
+            assign prod = (hi_x <<< SL) + lo_x;
+            assign nc = n_q;
+        end else if (CUT[0]) begin : g_cut
             reg signed [PW-1:0] prod_q = 0;
             reg [W_N-1:0] n_q = 0;
             // Kept: Yosys's ice40_dsp would pack this register into the SB_MAC16

@@ -15,6 +15,14 @@
 // CUT bit 0 (SPEC section 11: CUT_LOG_T, CUT_LOG_L, CUT_EXP_T, CUT_EXP_Y): a register after
 // the product m r (k registered beside it; loading on every en = ce && !rst edge), before
 // the addend and the requantisation: two sub-stages.
+//
+// CUT bit 8 (with bit 0; set only for the UP5K, cost::dsp::CUT_SLICES_BIT): m wider than a
+// SB_MAC16 (17 to 32 bits, r at most 15) is cut into its low 16 bits (unsigned) and its
+// high bits (signed), each product its own block as mul2dsp would slice it, registered apart; their sum moves after
+// the register, beside the addend. Same values, same latency: only where the sum is. Yosys
+// 0.23 otherwise sums the slices in the second block's adder, fed by the first block
+// (multiplier, a DSP-to-DSP net and the adder on one path; docs/calibration.md, "SB_MAC16
+// timing").
 `timescale 1ns / 1ps
 module brdf_seg_step #(
     parameter integer W_M = 14,
@@ -42,11 +50,35 @@ module brdf_seg_step #(
     localparam integer FW = ((PW > KW) ? PW : KW) + 1;
     wire signed [W_M-1:0] ms = m;
     wire signed [FR:0] rs = {1'b0, r};  // unsigned r, a sign bit added
+    // Unread where CUT bit 8 takes the slices apart.
+    /* verilator lint_off UNUSEDSIGNAL */
     wire signed [PW-1:0] prod_n = ms * rs;
+    /* verilator lint_on UNUSEDSIGNAL */
     wire signed [PW-1:0] prod;
     wire [W_K-1:0] kc;
+    // The slices of CUT bit 8: m's low SL bits times r (unsigned, one block, as mul2dsp
+    // cuts a signed product) and its high bits times r with a sign bit (signed).
+    localparam integer SL = 16;
+    localparam integer LW = SL + FR;  // m[SL-1:0] x r
+    localparam integer HW = W_M - SL + FR + 1;  // m[W_M-1:SL] x rs
     generate
-        if (CUT[0]) begin : g_cut
+        if (CUT[0] && CUT[8] && W_M > 16 && W_M <= 32 && FR <= 15) begin : g_slices
+            wire [SL-1:0] m_lo = m[SL-1:0];
+            wire signed [W_M-SL-1:0] m_hi = ms[W_M-1:SL];
+            // Kept: each slice's register stays in the fabric (see g_cut).
+            (* keep *) wire [LW-1:0] p_lo;
+            (* keep *) wire signed [HW-1:0] p_hi;
+            assign p_lo = m_lo * r;
+            assign p_hi = m_hi * rs;
+            reg [LW-1:0] p_lo_q = 0;
+            reg signed [HW-1:0] p_hi_q = 0;
+            reg [W_K-1:0] k_q = 0;
+            always @(posedge clk) if (en) {p_lo_q, p_hi_q, k_q} <= {p_lo, p_hi, k};
+            wire signed [PW-1:0] lo_x = {{(PW - LW){1'b0}}, p_lo_q};
+            wire signed [PW-1:0] hi_x = {{(PW - HW){p_hi_q[HW-1]}}, p_hi_q};
+            assign prod = (hi_x <<< SL) + lo_x;
+            assign kc = k_q;
+        end else if (CUT[0]) begin : g_cut
             reg signed [PW-1:0] prod_q = 0;
             reg [W_K-1:0] k_q = 0;
             // Kept: Yosys's ice40_dsp would pack this register into the SB_MAC16

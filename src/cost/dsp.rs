@@ -44,6 +44,24 @@ pub fn mac16_path_ns() -> f64 {
     (T_MAC16_MUL_NS + T_MAC16_NETS_NS) / super::Part::Up5k.timing_scale()
 }
 
+/// The bit of a `CUT_*` mask (`CUT_LOG_T`, `CUT_LOG_L`, `CUT_MUL_N`, ..., with bit 0, set
+/// only for the UP5K: `Design::new`) that makes `rtl_model/brdf_seg_step.v` and
+/// `brdf_mul_n.v` register a split product's two SB_MAC16 slices apart and sum them after
+/// the register; bit `CUT_SLICES_BIT + i` stands for the register after segment `i` (only
+/// segment 0, the product, has one). Not a register of its own: the latency and every
+/// value are those of bit 0 alone.
+pub const CUT_SLICES_BIT: u32 = 8;
+
+/// Whether the RTL takes an `a` x `b` product (RTL widths, as [`rtl_operands`] gives
+/// them: `b` an unsigned operand with its sign bit) apart into two slices under
+/// [`CUT_SLICES_BIT`]: `a` wider than one block, at most 32 bits (its low 16 bits,
+/// unsigned, times `b`'s unsigned bits, and its high bits, signed, times `b`), `b` within
+/// one block. The RTL's `generate` condition, the same numbers; the slices take the blocks
+/// `mul2dsp` gives the whole product (`products_taken_apart_take_yosys_blocks`).
+pub fn slices_apart(a: u32, b: u32) -> bool {
+    (17..=32).contains(&a) && b <= 16
+}
+
 /// A DSP family as `mul2dsp.v` is parameterised for it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DspRule {
@@ -198,6 +216,23 @@ mod tests {
         let n = |a, b, y| slices_y(&MAC16, a, b, y).iter().filter(|s| s.dsp).count();
         assert_eq!(n(35, 18, 35), 5);
         assert_eq!(n(23, 12, 23), 2);
+    }
+
+    #[test]
+    fn products_taken_apart_take_yosys_blocks() {
+        // The RTL's two slices (16 x (b - 1) unsigned, (a - 16) x b signed) are mapped by
+        // the same rule to as many SB_MAC16 as mul2dsp's cut of the whole a x b product.
+        for a in 1..=40 {
+            for b in 3..=20 {
+                if slices_apart(a, b) {
+                    let apart = blocks(&MAC16, 16, b - 1) + blocks(&MAC16, a - 16, b);
+                    assert_eq!(apart, blocks(&MAC16, a, b), "{a}x{b}");
+                    assert!(slices(&MAC16, a, b).len() > 1, "{a}x{b}");
+                }
+            }
+        }
+        assert!(slices_apart(21, 16) && slices_apart(24, 11) && slices_apart(17, 11));
+        assert!(!slices_apart(16, 16) && !slices_apart(21, 17) && !slices_apart(33, 8));
     }
 
     #[test]

@@ -89,6 +89,10 @@ pub struct DspAlt {
     /// that replaces it on the UP5K: the multiplier in its SB_MAC16 with the nets into and
     /// out of the block ([`dsp::mac16_path_ns`]); combined by `max` as `ns_saved`.
     pub ns_taken: f64,
+    /// The delay (HX8K ns) the UP5K path takes after the DSPs of a split product whose
+    /// slices are registered apart (`dsp::CUT_SLICES_BIT`): their sum, at the head of the
+    /// segment after the cut ([`slices_apart`]); combined by `max` as `ns_saved`.
+    pub ns_after: f64,
 }
 
 impl DspAlt {
@@ -98,6 +102,7 @@ impl DspAlt {
         carry_saved: 0.0,
         ns_saved: 0.0,
         ns_taken: 0.0,
+        ns_after: 0.0,
     };
     fn add(self, o: DspAlt) -> DspAlt {
         DspAlt {
@@ -106,6 +111,7 @@ impl DspAlt {
             carry_saved: self.carry_saved + o.carry_saved,
             ns_saved: self.ns_saved.max(o.ns_saved),
             ns_taken: self.ns_taken.max(o.ns_taken),
+            ns_after: self.ns_after.max(o.ns_after),
         }
     }
     fn scale(self, k: f64) -> DspAlt {
@@ -115,6 +121,7 @@ impl DspAlt {
             carry_saved: self.carry_saved * k,
             ns_saved: if k > 0.0 { self.ns_saved } else { 0.0 },
             ns_taken: if k > 0.0 { self.ns_taken } else { 0.0 },
+            ns_after: if k > 0.0 { self.ns_after } else { 0.0 },
         }
     }
 }
@@ -395,11 +402,13 @@ impl Part {
     /// The combinational delay of a block on the part, in HX8K ns (before
     /// [`Part::timing_scale`]): on the UP5K a multiplier in a SB_MAC16 has its LUT array's
     /// delay replaced by the block's (iCEcube2's multiplier delay and the nets to and from
-    /// the DSP column, [`dsp::mac16_path_ns`]; docs/calibration.md "SB_MAC16 timing").
+    /// the DSP column, [`dsp::mac16_path_ns`]; docs/calibration.md "SB_MAC16 timing"), and
+    /// a split product's slices summed after them where they are registered apart.
     pub fn path_ns(&self, b: &Block) -> f64 {
         match self {
-            Part::Up5k if b.cost.dsp16.ns_saved > 0.0 => {
-                (b.delay_ns - b.cost.dsp16.ns_saved).max(0.0) + b.cost.dsp16.ns_taken
+            Part::Up5k if b.cost.dsp16.ns_saved > 0.0 || b.cost.dsp16.ns_after > 0.0 => {
+                let a = b.cost.dsp16;
+                (b.delay_ns - a.ns_saved).max(0.0) + a.ns_taken + a.ns_after
             }
             Part::Up5k => b.delay_ns,
             Part::Hx8k | Part::Ecp5 => b.delay_ns,

@@ -150,6 +150,29 @@ impl Design {
             .collect()
     }
 
+    /// Stage `i`'s cut masks as the RTL's `CUT_*` parameters take them: the chooser's
+    /// registers ([`Cut::masks`]) and, on the UP5K, where a cut follows a product of two
+    /// SB_MAC16 that the RTL takes apart (the next segment starts with the slices' sum,
+    /// `cost::slices_apart`), `cost::dsp::CUT_SLICES_BIT + segment`: the slices registered
+    /// apart, summed after the register. Not a register: depths, latency and every value
+    /// are those of the masks alone.
+    pub fn rtl_masks(&self, i: usize) -> Vec<u64> {
+        let mut masks = self.cuts[i].masks.clone();
+        if self.cfg.part() != crate::cost::Part::Up5k {
+            return masks;
+        }
+        let logic = self.stage_logic(self.stages[i]);
+        for (path, mask) in logic.paths.iter().zip(masks.iter_mut()) {
+            // Segment j + 1 starts with the slices' sum of a product ending segment j.
+            for (j, next) in path.iter().enumerate().skip(1).map(|(j, s)| (j - 1, s)) {
+                if *mask >> j & 1 == 1 && next.block.cost.dsp16.ns_after > 0.0 {
+                    *mask |= 1 << (crate::cost::dsp::CUT_SLICES_BIT + j as u32);
+                }
+            }
+        }
+        masks
+    }
+
     /// Installs `cuts` (one per stage) and the register list they give.
     pub fn set_cuts(&mut self, cuts: Vec<Cut>) -> Result<()> {
         assert_eq!(cuts.len(), self.stages.len());
@@ -391,6 +414,41 @@ mod tests {
                     }
                     assert_eq!(d.latency(), d.cuts.iter().map(|c| c.depth).sum::<usize>());
                 }
+            }
+        }
+    }
+
+    /// On the UP5K a cut after a product of two SB_MAC16 that the RTL takes apart names
+    /// `CUT_SLICES_BIT` in the RTL's mask and nothing else (depth and registers are the
+    /// chooser's); on the HX8K, and where a product fits one block, the masks are the cuts.
+    #[test]
+    fn split_products_cut_on_the_up5k_register_their_slices_apart() {
+        use crate::cost::dsp::CUT_SLICES_BIT;
+        let cfg = |part: Part, f: f64| {
+            Config::from_json_str(&format!(
+                r#"{{"unit": "explog", "w_in": 8, "w_d": 14, "log_frac": 12, "p_frac": 9,
+                    "exp_frac": 8, "part": "{part}", "target_mhz": {f}}}"#
+            ))
+            .unwrap()
+        };
+        let up = design(cfg(Part::Up5k, 34.0));
+        let i = up
+            .stages
+            .iter()
+            .position(|k| *k == StageKind::MulN)
+            .unwrap();
+        assert_eq!(up.cuts[i].masks, vec![3]);
+        assert_eq!(up.rtl_masks(i), vec![3 | 1 << CUT_SLICES_BIT]);
+        for (j, k) in up.stages.iter().enumerate() {
+            let extra = up.rtl_masks(j)[0] & !up.cuts[j].masks[0];
+            // Only after a product: bit 0 set, and only its slices' bit.
+            assert!(extra == 0 || extra == 1 << CUT_SLICES_BIT, "{k:?}");
+            assert!(extra == 0 || up.cuts[j].masks[0] & 1 == 1, "{k:?}");
+        }
+        for f in [34.0, 40.0, 50.0] {
+            let hx = design(cfg(Part::Hx8k, f));
+            for j in 0..hx.stages.len() {
+                assert_eq!(hx.rtl_masks(j), hx.cuts[j].masks);
             }
         }
     }

@@ -78,6 +78,9 @@ impl MulN {
         let sat = self.ovf == Overflow::Saturate;
         let w = l.width() + w_n;
         let mut m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
+        // On the UP5K a cut after a product of two SB_MAC16 holds the slices apart
+        // (`brdf_mul_n`'s CUT bit 8): their sum starts the clamp's segment.
+        let sum = cost::slices_apart(&mut m, l.width(), w_n + 1);
         // The excess is the LUT array's: a product in SB_MAC16 (UP5K) takes it off too.
         m.delay_ns += T_PRODUCT_PLACED_NS;
         if m.cost.dsp16.ns_saved > 0.0 {
@@ -91,7 +94,7 @@ impl MulN {
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
         cost::StageLogic::path(vec![
             cost::Seg::new(m.beside(bad), w + 1 + 1),
-            cost::Seg::new(clampb, w + 1 + 1),
+            cost::Seg::new(sum.then(clampb), w + 1 + 1),
             cost::Seg::new(rq, p.width() + 1),
         ])
     }
@@ -149,6 +152,35 @@ mod tests {
         let whole = cost::cmp(f.l.width() + f.w_n).delay_ns;
         assert!(c.paths[0][1].block.delay_ns < whole + 3.5 + 1.0);
         assert!(cost::cmp(15).delay_ns < whole);
+    }
+
+    /// On the UP5K a product of two SB_MAC16 (the teapot's 24 x 11) costs the DSPs'
+    /// path alone before a cut after it, and its slices' sum joins the clamp's segment
+    /// (`brdf_mul_n`'s CUT bit 8); uncut the stage's path is the product's with the sum,
+    /// and the HX8K's segments are the LUT array's, whatever the DSPs do.
+    #[test]
+    fn a_split_product_sums_its_slices_after_the_cut() {
+        use cost::Part;
+        let f = MulNFormats {
+            l: Format::signed(5, 18),
+            w_n: 10,
+            p: Format::signed(5, 9),
+        };
+        let m = MulN::new(f, 9, 512, Rounding::Trunc, Overflow::Saturate);
+        let c = m.cost();
+        let (s0, s1) = (c.paths[0][0].block, c.paths[0][1].block);
+        let dsp = cost::dsp::mac16_path_ns();
+        assert!((Part::Up5k.path_ns(&s0) - dsp).abs() < 1e-9);
+        // 24 + 11 - 16 bits of carry chain and a LUT level.
+        let sum = cost::T_LUT_NS + 19.0 * cost::T_CARRY_NS;
+        assert!((Part::Up5k.path_ns(&s1) - s1.delay_ns - sum).abs() < 1e-9);
+        // Uncut: the same, less the logic level the two share at their boundary.
+        let uncut = s0.then(s1);
+        let want = dsp + sum + s1.delay_ns - cost::T_MERGE_NS;
+        assert!((Part::Up5k.path_ns(&uncut) - want).abs() < 1e-9);
+        assert_eq!(Part::Hx8k.path_ns(&s1), s1.delay_ns);
+        assert_eq!(s1.cost.dsp16.ns_after, sum);
+        assert_eq!(s1.cost.dsp16.blocks, 0.0);
     }
 
     /// The stage's estimate against its placed path in calibration row c18 (HX8K,

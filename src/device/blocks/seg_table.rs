@@ -331,26 +331,32 @@ impl SegTable {
         let read = cost::rom(self.words.len() as u64, l.word_bits()).1;
         let wr = cost::Operand::unsigned(l.fr);
         let p1 = l.w_a + l.fr + 1;
-        let (m1, a1) = cost::macc_split(
+        let (mut m1, a1) = cost::macc_split(
             cost::Operand::signed(l.w_a),
             wr,
             1,
             p1.max(l.w_b + l.fr) + 1,
         );
+        // On the UP5K a cut after a product of two SB_MAC16 holds the slices apart
+        // (`brdf_seg_step`'s CUT bit 8): their sum starts the next segment.
+        let sum1 = cost::slices_apart(&mut m1, l.w_a, l.fr + 1);
         let s1 = [
             Seg::new(m1, p1 + l.w_b),
             Seg::new(
-                a1.then(cost::requantize(p1 + 1, l.fr as i32, l.t, r, sat)),
+                sum1.then(a1)
+                    .then(cost::requantize(p1 + 1, l.fr as i32, l.t, r, sat)),
                 l.t.width(),
             ),
         ];
         let p2 = l.t.width() + l.fr + 1;
         let shift2 = (l.t.frac_bits + l.fr) as i32 - l.y.frac_bits as i32;
-        let (m2, a2) = cost::macc_split(l.t.into(), wr, 1, p2.max(l.w_c + l.fr) + 1);
+        let (mut m2, a2) = cost::macc_split(l.t.into(), wr, 1, p2.max(l.w_c + l.fr) + 1);
+        let sum2 = cost::slices_apart(&mut m2, l.t.width(), l.fr + 1);
         let s2 = [
             Seg::new(m2, p2 + l.w_c),
             Seg::new(
-                a2.then(cost::requantize(p2 + 1, shift2, l.y, r, sat)),
+                sum2.then(a2)
+                    .then(cost::requantize(p2 + 1, shift2, l.y, r, sat)),
                 l.y.width(),
             ),
         ];

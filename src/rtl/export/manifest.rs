@@ -260,10 +260,11 @@ impl Manifest {
                 d.stages
                     .iter()
                     .zip(&d.cuts)
-                    .map(|(k, c)| CutInfo {
+                    .enumerate()
+                    .map(|(i, (k, c))| CutInfo {
                         stage: k.name().into(),
                         depth: c.depth,
-                        masks: c.masks.clone(),
+                        masks: d.rtl_masks(i),
                     })
                     .collect()
             }),

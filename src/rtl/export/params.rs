@@ -267,19 +267,21 @@ fn cut_params(d: &Design, s: &mut Vh) {
     };
     for info in STAGES.iter().filter(|i| named(i.owner)) {
         let k = info.kind;
-        let cut = d
-            .stages
-            .iter()
-            .position(|s| *s == k)
-            .map(|i| d.cuts[i].clone())
-            .unwrap_or_else(|| crate::cost::cuts::Cut::none(k.paths()));
+        let (cut, masks) = match d.stages.iter().position(|s| *s == k) {
+            Some(i) => (d.cuts[i].clone(), d.rtl_masks(i)),
+            None => {
+                let c = crate::cost::cuts::Cut::none(k.paths());
+                let m = c.masks.clone();
+                (c, m)
+            }
+        };
         // A stage whose masks came after pipelined sets were published names them only
         // when set (behind its define), so that those sets keep their bytes.
-        let named = !info.masks_when_set || cut.masks.iter().any(|&m| m != 0);
+        let named = !info.masks_when_set || masks.iter().any(|&m| m != 0);
         if named && info.masks_when_set {
             let _ = writeln!(s, "`define CHEBRDF_CUT_{}", k.name().to_uppercase());
         }
-        for (&(name, what), &mask) in info.cut_masks.iter().zip(&cut.masks) {
+        for (&(name, what), &mask) in info.cut_masks.iter().zip(&masks) {
             if named {
                 s.int(name, mask, what);
             }
