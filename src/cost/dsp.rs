@@ -36,6 +36,15 @@ pub const T_MAC16_SU_NS: f64 = 0.29;
 /// Fitted, not a bound.
 pub const T_MAC16_NETS_NS: f64 = 9.8;
 
+/// The slices' sum where the RTL registers a split product's slices apart
+/// ([`CUT_SLICES_BIT`]), at the head of the segment after the register (HX8K ns): fitted on
+/// the teapot's unit placed at 30 MHz's cuts (`synth --part up5k`, seed 1; its SDF read
+/// register to register), log_l's sub-stage after the cut, 22.8 UP5K ns against 5.3 HX8K
+/// ns estimated for what follows the sum. Yosys folds the sum into the adder behind it (a
+/// three-operand `$macc`), so this is less than the bits' carry chain (4.2 there).
+/// Fitted, not a bound.
+pub const T_SLICES_SUM_NS: f64 = 2.4;
+
 /// The delay (HX8K ns, the estimate's unit: UP5K ns / 2.55) of a path through one
 /// SB_MAC16: the multiplier ([`T_MAC16_MUL_NS`]) and the nets to and from the block
 /// ([`T_MAC16_NETS_NS`]). Where a product is split, the caller (`primitives::dsp_alt`)

@@ -233,21 +233,21 @@ fn dsp_alt_y(rule: &dsp::DspRule, a: u32, b: u32, y: u32, lut: f64, carry: f64) 
 /// A product `m` ([`mul`], [`macc_split`]'s product) of `rtl_a` x `rtl_b` RTL bits whose
 /// cut register, on the UP5K, holds its two SB_MAC16 slices apart ([`dsp::slices_apart`],
 /// `dsp::CUT_SLICES_BIT`): `m`'s path through the DSPs loses the slices' sum, and the
-/// block returned (no area, no HX8K delay) carries it, [`DspAlt::ns_after`], to be put at
-/// the head of the segment after the cut. Chained uncut, the two give `m`'s path as
-/// before. A product the RTL does not take apart: `m` unchanged and [`Block::NONE`].
+/// block returned (no area, no HX8K delay) carries it, [`DspAlt::ns_after`] =
+/// [`dsp::T_SLICES_SUM_NS`] (placed: Yosys folds the sum into the adder after it), to be
+/// put at the head of the segment after the cut. Chained uncut, the two give the DSPs'
+/// path and that sum (Yosys then sums in the second block's adder: a guess either way).
+/// A product the RTL does not take apart: `m` unchanged and [`Block::NONE`].
 pub fn slices_apart(m: &mut Block, rtl_a: u32, rtl_b: u32) -> Block {
     let a = m.cost.dsp16;
     if !dsp::slices_apart(rtl_a, rtl_b) || a.blocks == 0.0 {
         return Block::NONE;
     }
-    // dsp_alt_y's carry chain over the bits above one block, now after the register.
-    let adder = (rtl_a + rtl_b).saturating_sub(dsp::MAC16.max_a) as f64;
-    let sum = T_LUT_NS + adder * T_CARRY_NS;
-    debug_assert!((a.ns_taken - dsp::mac16_path_ns() - sum).abs() < 1e-9);
+    // The slices' carry chain (dsp_alt_y's) leaves the DSPs' path; after the register the
+    // sum costs its placed figure.
     m.cost.dsp16.ns_taken = dsp::mac16_path_ns();
     let mut b = Block::NONE;
-    b.cost.dsp16.ns_after = sum;
+    b.cost.dsp16.ns_after = dsp::T_SLICES_SUM_NS;
     b
 }
 

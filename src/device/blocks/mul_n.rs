@@ -80,7 +80,15 @@ impl MulN {
         let mut m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
         // On the UP5K a cut after a product of two SB_MAC16 holds the slices apart
         // (`brdf_mul_n`'s CUT bit 8): their sum starts the clamp's segment.
-        let sum = cost::slices_apart(&mut m, l.width(), w_n + 1);
+        let mut sum = cost::slices_apart(&mut m, l.width(), w_n + 1);
+        // Behind the slices' register the clamp's select fan-out excess (fitted on HX8K
+        // placements of the LUT array's product) is not seen: placed on the UP5K (the teapot
+        // unit at 30 MHz's cuts, seed 1) the slices' sum and the clamp took 15.5 ns register
+        // to register, 4.9 HX8K ns, against 6.5 estimated without it (10.0 with). Taken off that
+        // segment's UP5K path only (an uncut product's own `ns_saved` is larger).
+        if sum.cost.dsp16.ns_after > 0.0 {
+            sum.cost.dsp16.ns_saved = T_SELECT_FANOUT_NS;
+        }
         // The excess is the LUT array's: a product in SB_MAC16 (UP5K) takes it off too.
         m.delay_ns += T_PRODUCT_PLACED_NS;
         if m.cost.dsp16.ns_saved > 0.0 {
@@ -89,7 +97,7 @@ impl MulN {
         let mut rq = cost::requantize(w, shift_of(l, p), p, r, sat);
         rq.delay_ns += T_REQUANT_PLACED_NS;
         let mut select = cost::mux(p.width() + 2, 2);
-        select.delay_ns += 3.5;
+        select.delay_ns += T_SELECT_FANOUT_NS;
         let clampb = cost::cmp(w - l.frac_bits).then(select);
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
         cost::StageLogic::path(vec![
@@ -104,6 +112,10 @@ impl MulN {
 fn shift_of(l: Format, p: Format) -> i32 {
     l.frac_bits as i32 - p.frac_bits as i32
 }
+
+/// The clamp's select fanning out to every bit of its mux: placed (HX8K, rows c17, c18)
+/// 3.5 ns beyond a mux level, as the shared Horner muxes (`horner::Horner::cost`).
+pub const T_SELECT_FANOUT_NS: f64 = 3.5;
 
 /// What the product `l n` took placed in the unit beyond [`cost::mul`] (fitted on
 /// multipliers alone between registers): calibration row c18 (`sQ4.12` by 10 bits; HX8K,
@@ -156,8 +168,9 @@ mod tests {
 
     /// On the UP5K a product of two SB_MAC16 (the teapot's 24 x 11) costs the DSPs'
     /// path alone before a cut after it, and its slices' sum joins the clamp's segment
-    /// (`brdf_mul_n`'s CUT bit 8); uncut the stage's path is the product's with the sum,
-    /// and the HX8K's segments are the LUT array's, whatever the DSPs do.
+    /// (`brdf_mul_n`'s CUT bit 8), where the select's fan-out is not charged; uncut the
+    /// stage's path is the product's with the sum, and the HX8K's segments are the LUT
+    /// array's, whatever the DSPs do.
     #[test]
     fn a_split_product_sums_its_slices_after_the_cut() {
         use cost::Part;
@@ -171,16 +184,18 @@ mod tests {
         let (s0, s1) = (c.paths[0][0].block, c.paths[0][1].block);
         let dsp = cost::dsp::mac16_path_ns();
         assert!((Part::Up5k.path_ns(&s0) - dsp).abs() < 1e-9);
-        // 24 + 11 - 16 bits of carry chain and a LUT level.
-        let sum = cost::T_LUT_NS + 19.0 * cost::T_CARRY_NS;
-        assert!((Part::Up5k.path_ns(&s1) - s1.delay_ns - sum).abs() < 1e-9);
-        // Uncut: the same, less the logic level the two share at their boundary.
+        // After the cut: the slices' sum, and the clamp without its select fan-out.
+        let sum = cost::dsp::T_SLICES_SUM_NS;
+        let after = s1.delay_ns - T_SELECT_FANOUT_NS + sum;
+        assert!((Part::Up5k.path_ns(&s1) - after).abs() < 1e-9);
+        // Uncut: the DSPs, the sum and the whole clamp, less the level the two share.
         let uncut = s0.then(s1);
         let want = dsp + sum + s1.delay_ns - cost::T_MERGE_NS;
         assert!((Part::Up5k.path_ns(&uncut) - want).abs() < 1e-9);
         assert_eq!(Part::Hx8k.path_ns(&s1), s1.delay_ns);
-        assert_eq!(s1.cost.dsp16.ns_after, sum);
         assert_eq!(s1.cost.dsp16.blocks, 0.0);
+        // Within 40 MHz's budget on the UP5K (placed: 15.5 ns register to register).
+        assert!(Part::Up5k.path_ns(&s1) < cost::cuts::budget_ns(40.0, Part::Up5k));
     }
 
     /// The stage's estimate against its placed path in calibration row c18 (HX8K,
