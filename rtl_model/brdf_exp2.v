@@ -14,6 +14,11 @@
 // bits and one fixed requantiser, so no rounding mode needs variable-position logic (as the
 // model does it). P <= 0, so I lies in 0..I_MAX + 1. The table is not read here: this
 // block needs none of its widths, and the stage's table read and step 1 stand together.
+//
+// CUT (CUT_EXP_Y, SPEC section 11): bit 1 a register on e before the shift (I comes
+// delayed beside it from brdf_explog), bit 2 one on the shifted value before the output's
+// requantiser; bit 0 (after the product t r) is brdf_seg_step u_exp_e's. Each loads on
+// every en = ce && !rst edge and is elaborated only when its bit is set.
 `timescale 1ns / 1ps
 module brdf_exp2 #(
     parameter integer W_P = 19,
@@ -25,8 +30,13 @@ module brdf_exp2 #(
     parameter integer W_Y = 10,      // y sQ1.W_OUT
     parameter integer W_OUT = 8,
     parameter integer ROUND = 1,     // the output's rounding (R_OUT)
-    parameter integer OVF = 0
+    parameter integer OVF = 0,
+    parameter [31:0] CUT = 0         // CUT_EXP_Y: bits 1 and 2 are read here
 ) (
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire           clk,  // used by the cut registers only
+    input  wire           en,
+    /* verilator lint_on UNUSEDSIGNAL */
     // stage exp_t
     input  wire [W_P-1:0] p,
     output wire [W_I-1:0] i,
@@ -52,8 +62,28 @@ module brdf_exp2 #(
     localparam integer SW = W_E + I_MAX;  // e << (I_MAX - I), exact
     wire [W_I-1:0] i_cap = (i_q > I_MAX[W_I-1:0]) ? I_MAX[W_I-1:0] : i_q;
     wire [W_I-1:0] sh = I_MAX[W_I-1:0] - i_cap;
-    wire signed [SW-1:0] e_ext = {{(SW - W_E){e[W_E-1]}}, e};
-    wire signed [SW-1:0] shifted = e_ext <<< sh;
+    wire [W_E-1:0] e_s;
+    generate
+        if (CUT[1]) begin : g_cut1
+            reg [W_E-1:0] e_q = {W_E{1'b0}};
+            always @(posedge clk) if (en) e_q <= e;
+            assign e_s = e_q;
+        end else begin : g_comb1
+            assign e_s = e;
+        end
+    endgenerate
+    wire signed [SW-1:0] e_ext = {{(SW - W_E){e_s[W_E-1]}}, e_s};
+    wire signed [SW-1:0] shifted_n = e_ext <<< sh;
+    wire signed [SW-1:0] shifted;
+    generate
+        if (CUT[2]) begin : g_cut2
+            reg signed [SW-1:0] shifted_q = {SW{1'b0}};
+            always @(posedge clk) if (en) shifted_q <= shifted_n;
+            assign shifted = shifted_q;
+        end else begin : g_comb2
+            assign shifted = shifted_n;
+        end
+    endgenerate
     brdf_requant #(
         .IN_W(SW), .SHIFT(F_E + I_MAX - W_OUT), .OUT_W(W_Y), .OUT_SIGNED(1), .ROUND(ROUND),
         .OVF(OVF)

@@ -27,7 +27,8 @@
 //   log_l:                t r --|c|-- + c, requant, L = l - k      (CUT_LOG_L)
 //   mul_n:                n L --|c|-- clamp --|c|-- requant        (CUT_MUL_N)
 //   exp_t:                a r --|c|-- + b, requant (the table read and P's split before it)
-//   exp_y:                t r --|c|-- + c, requant, shift, clamp   (CUT_EXP_Y)
+//   exp_y:                t r --|c|-- + c, requant --|c|-- shift --|c|-- requant, clamp
+//                                                                  (CUT_EXP_Y; bits 1, 2 in brdf_exp2)
 //
 // Each sub-stage but the last has a valid bit <S>_c1_valid (log_norm's, up to six, the
 // vector log_norm_c_valid[k], as brdf_unit's angle_root_c_valid), clocked as the other
@@ -165,6 +166,8 @@ module brdf_explog #(
     reg mul_n_c2_valid = 1'b0;
     reg exp_t_c1_valid = 1'b0;
     reg exp_y_c1_valid = 1'b0;
+    reg exp_y_c2_valid = 1'b0;
+    reg exp_y_c3_valid = 1'b0;
     /* verilator lint_on UNUSEDSIGNAL */
 
     // What the front end hands on: d and n with their valid bit.
@@ -376,9 +379,9 @@ module brdf_explog #(
     wire [F_P-1:0] ef_n;
     brdf_exp2 #(
         .W_P(W_P), .F_P(F_P), .W_I(W_EXP_I), .I_MAX(I_MAX), .W_E(W_EXP_E), .F_E(F_EXP_E),
-        .W_Y(W_EXP_Y), .W_OUT(W_OUT), .ROUND(R_OUT), .OVF(OVF)
+        .W_Y(W_EXP_Y), .W_OUT(W_OUT), .ROUND(R_OUT), .OVF(OVF), .CUT(CUT_EXP_Y)
     ) u_exp2 (
-        .p(mul_n_p), .i(i_n), .f(ef_n), .beyond(beyond_n),
+        .clk(clk), .en(adv), .p(mul_n_p), .i(i_n), .f(ef_n), .beyond(beyond_n),
         .i_q(ey_i_last), .e(e_n), .y(y_n)
     );
     // The exp2 table at f = | idx | r |: the segment's a, b, c and the offset r in it.
@@ -417,12 +420,17 @@ module brdf_explog #(
         .clk(clk), .en(adv),
         .m(exp_t_t), .r(exp_t_r), .k(exp_t_c), .y(e_n)
     );
-    // I (the shift, in the last sub-stage) and the kill flag beside exp_y's cut.
-    wire ey_v_last = (DEPTH_EXP_Y > 1) ? exp_y_c1_valid : exp_t_valid;
+    // I beside bits 0 and 1 (the shift follows them; bit 2 stands after it), the kill
+    // flag beside every cut (the clamp is last).
+    wire ey_v_last = (DEPTH_EXP_Y > 3) ? exp_y_c3_valid
+                   : (DEPTH_EXP_Y > 2) ? exp_y_c2_valid
+                   : (DEPTH_EXP_Y > 1) ? exp_y_c1_valid : exp_t_valid;
     wire ey_kill_last;
-    brdf_delay #(.W(W_EXP_I + 1), .DEPTH(DEPTH_EXP_Y)) u_ey_d (
-        .clk(clk), .en(adv), .din({exp_t_i, exp_t_kill | exp_t_beyond}),
-        .dout({ey_i_last, ey_kill_last})
+    brdf_delay #(.W(W_EXP_I), .DEPTH(1 + CUT_EXP_Y[0] + CUT_EXP_Y[1])) u_ey_i_d (
+        .clk(clk), .en(adv), .din(exp_t_i), .dout(ey_i_last)
+    );
+    brdf_delay #(.W(1), .DEPTH(DEPTH_EXP_Y)) u_ey_d (
+        .clk(clk), .en(adv), .din(exp_t_kill | exp_t_beyond), .dout(ey_kill_last)
     );
     wire [W_OUT-1:0] out_n;
     brdf_clamp #(.W_Y(W_EXP_Y), .W_OUT(W_OUT)) u_clamp (
@@ -500,6 +508,20 @@ module brdf_explog #(
                 else if (ce) exp_y_c1_valid <= exp_t_valid;
         end else begin : g_exp_y_c1_off
             always @(posedge clk) exp_y_c1_valid <= 1'b0;
+        end
+        if (DEPTH_EXP_Y > 2) begin : g_exp_y_c2
+            always @(posedge clk)
+                if (rst) exp_y_c2_valid <= 1'b0;
+                else if (ce) exp_y_c2_valid <= exp_y_c1_valid;
+        end else begin : g_exp_y_c2_off
+            always @(posedge clk) exp_y_c2_valid <= 1'b0;
+        end
+        if (DEPTH_EXP_Y > 3) begin : g_exp_y_c3
+            always @(posedge clk)
+                if (rst) exp_y_c3_valid <= 1'b0;
+                else if (ce) exp_y_c3_valid <= exp_y_c2_valid;
+        end else begin : g_exp_y_c3_off
+            always @(posedge clk) exp_y_c3_valid <= 1'b0;
         end
     endgenerate
 

@@ -349,9 +349,9 @@ fn pipelined_phong_50_mhz_trunc() {
 /// params.vh only when set), after mul_n's product and after its clamp (`CUT_MUL_N` bits 0
 /// and 1), and mul_n's 17 x 11 product, split by Yosys over a SB_MAC16 and LUTs, is
 /// registered as its two slices (bit 8, `cost::dsp::CUT_SLICES_BIT`: the RTL's other
-/// form, same values); both simulators pass, and the RTL's waveform has the model's
-/// `log_norm_c_valid` vector. (At 40 MHz the estimate refuses the unit: exp_y's logic
-/// after its product takes 9.0 HX8K ns.)
+/// form, same values), and exp_y is cut before its shift (`CUT_EXP_Y` bit 1, in brdf_exp2:
+/// exp_y's fine segments are the UP5K's model); both simulators pass, and the RTL's
+/// waveform has the model's `log_norm_c_valid` vector and `exp_y_c1_valid`.
 #[test]
 fn pipelined_up5k_38_mhz_log_norm_and_mul_n_cuts() {
     let flags = "--w-in 8 --w-d 14 --log-frac 12 --p-frac 9 --exp-frac 8 --part up5k \
@@ -369,6 +369,7 @@ fn pipelined_up5k_38_mhz_log_norm_and_mul_n_cuts() {
         3 | 1 << chebrdf::cost::dsp::CUT_SLICES_BIT,
         "mul_n cut after its product (its slices apart) and its clamp"
     );
+    assert_eq!(p["CUT_EXP_Y"] & 2, 2, "exp_y cut before its shift");
     let cfg = chebrdf::device::config::Config::from_json_str(
         r#"{"unit": "explog", "w_in": 8, "w_d": 14, "log_frac": 12, "p_frac": 9,
             "exp_frac": 8, "part": "up5k", "target_mhz": 38}"#,

@@ -360,3 +360,45 @@ fn the_documented_explog_formulas_hold_where_f_t_is_not_fc() {
         "only {n_differ} of the configurations have F_T != FC"
     );
 }
+
+/// exp_y's fine segments (`CUT_EXP_Y` bits 0-2, the UP5K's model from the start): the
+/// coarse segments' logic (the same area), taken first on the UP5K only, longer there than
+/// the coarse path (which placed at about twice its estimate), and what the chooser cuts
+/// at 40 MHz on the UP5K: bit 2 at least, so that the shift and the output's rounding
+/// (30.0 ns placed together) are never one sub-stage; on the HX8K the cuts stay coarse.
+/// The UP5K's 40 MHz point is a narrow one (`w_in` 15, `log_frac` 11, `p_frac` 7: each
+/// product one SB_MAC16), so that whether it builds does not hang on the split products'
+/// fits (the teapot's widths missed 40 MHz there between 728b351 and 1e8c979).
+#[test]
+fn exp_y_fine_segments_are_the_up5k_model() {
+    use chebrdf::cost::{Part, chain};
+    use chebrdf::device::datapath::StageKind;
+    let teapot = r#"{"unit": "explog", "n_max": 512, "w_in": 17, "w_d": 20,
+        "rounding": {"dot": "half-up", "out": "half-up", "log": "trunc", "p": "trunc",
+        "exp": "trunc"}, "dot_form": "distance", "log_segments": 32, "log_frac": 19,
+        "p_frac": 10, "exp_segments": 32, "exp_frac": 8"#;
+    let design = |extra: &str| {
+        Design::new(&Config::from_json_str(&format!("{teapot}{extra}}}")).unwrap()).unwrap()
+    };
+    let d = design("");
+    let l = d.stage_logic(StageKind::ExpY);
+    let fine = l.fine.as_ref().expect("exp_y has fine segments");
+    assert_eq!(fine[0].len(), 4, "product, + c, shift, output");
+    let (coarse, all) = (l.block(), chain(&fine[0]));
+    assert!((coarse.cost.ge - all.cost.ge).abs() < 1e-9);
+    assert!((coarse.cost.lut4 - all.cost.lut4).abs() < 1e-9);
+    assert!(l.fine_first(Part::Up5k) && !l.fine_first(Part::Hx8k));
+    assert_eq!(l.block_on(Part::Hx8k), coarse);
+    assert!(Part::Up5k.path_ns(&l.block_on(Part::Up5k)) > Part::Up5k.path_ns(&coarse));
+    let exp_y = |d: &Design| {
+        let i = d.stages.iter().position(|k| *k == StageKind::ExpY).unwrap();
+        d.cuts[i].clone()
+    };
+    let narrow = r#"{"unit": "explog", "w_in": 15, "w_d": 16, "dot_form": "distance",
+        "log_segments": 64, "log_frac": 11, "p_frac": 7, "exp_segments": 32, "exp_frac": 8,
+        "target_mhz": 40, "part": "up5k"}"#;
+    let up = exp_y(&Design::new(&Config::from_json_str(narrow).unwrap()).unwrap());
+    assert!(up.fine && up.masks[0] & 4 == 4, "{up:?}");
+    let hx = exp_y(&design(r#", "target_mhz": 40, "part": "hx8k""#));
+    assert!(!hx.fine && hx.masks[0] & !1 == 0, "{hx:?}");
+}

@@ -316,6 +316,13 @@ fn lint_clean_with_and_without_cuts() {
         "brdf_explog".into(),
         format!("-GMODEL=0 {} -GCUT_MUL_N=2 -GDEPTH_MUL_N=2", log_norm[2]),
     ));
+    // exp_y: every bit, bit 0 alone, bits 1 and 2 (e and the shifted value, brdf_exp2).
+    for (cut, depth) in [(7, 4), (1, 2), (6, 3), (2, 2), (4, 2)] {
+        runs.push((
+            "brdf_explog".into(),
+            format!("-GMODEL=0 -GCUT_EXP_Y={cut} -GDEPTH_EXP_Y={depth}"),
+        ));
+    }
     // The distance form, uncut and with each of its cut masks' shapes.
     for (cut, depth) in [(0, 1), (1, 2), (15, 5), (6, 3), (9, 3)] {
         runs.push((

@@ -76,8 +76,14 @@ pub fn choose(stages: &[Stage], target_mhz: f64, part: Part) -> Result<Vec<Cut>>
     for st in stages {
         let l = &st.logic;
         // The coarse segments first; the fine ones (cuts the RTL gained later) only when
-        // the coarse cannot meet the clock, so a configuration that met it keeps its cuts.
-        let cut = match (stage_cut(st, &l.paths, budget, part), &l.fine) {
+        // the coarse cannot meet the clock, so a configuration that met it keeps its cuts
+        // (on the part the fine ones are taken first on, they alone).
+        let coarse = if l.fine_first(part) {
+            Err((0, 0, 0.0))
+        } else {
+            stage_cut(st, &l.paths, budget, part)
+        };
+        let cut = match (coarse, &l.fine) {
             (Err(_), Some(fine)) => {
                 let mut c = stage_cut(st, fine, budget, part)
                     .map_err(|(pi, i, p)| too_long(st, target_mhz, part, pi, i, p))?;

@@ -7,7 +7,7 @@
 //!   fine:  the same logic in more segments (cuts the RTL gained later)
 //! ```
 
-use super::{Block, cuts};
+use super::{Block, Part, cuts};
 use serde::Serialize;
 
 /// A stretch of a block's logic between two places a pipeline register may go
@@ -56,11 +56,15 @@ impl Seg {
 /// `fine`, when a block has it: the same logic in more segments, with the cuts the RTL
 /// gained later (their [`Seg::rtl_bit`]s). `cuts::choose` takes it only for a clock that
 /// `paths` cannot meet, so that every configuration that met its clock before keeps its
-/// cuts (and its exported bytes).
+/// cuts (and its exported bytes); on the part of `fine_first_on`, from the start.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StageLogic {
     pub paths: Vec<Vec<Seg>>,
     pub fine: Option<Vec<Vec<Seg>>>,
+    /// The part the fine segments' delays were fitted on where the coarse ones are known
+    /// to be short there (exp_y's shift on the UP5K): on it `cuts::choose` takes the fine
+    /// segments first and the uncut stage's path is theirs ([`StageLogic::block_on`]).
+    pub fine_first_on: Option<Part>,
 }
 
 impl StageLogic {
@@ -69,6 +73,7 @@ impl StageLogic {
         StageLogic {
             paths: vec![segs],
             fine: None,
+            fine_first_on: None,
         }
     }
 
@@ -76,6 +81,19 @@ impl StageLogic {
     pub fn with_fine(mut self, segs: Vec<Seg>) -> StageLogic {
         self.fine = Some(vec![segs]);
         self
+    }
+
+    /// [`StageLogic::with_fine`], the fine segments taken first on `part` (see
+    /// [`StageLogic::fine_first_on`]). They must be the coarse ones' logic: the same area.
+    pub fn with_fine_first_on(self, segs: Vec<Seg>, part: Part) -> StageLogic {
+        let mut s = self.with_fine(segs);
+        s.fine_first_on = Some(part);
+        s
+    }
+
+    /// Whether the fine segments are the stage's model on `part` from the start.
+    pub fn fine_first(&self, part: Part) -> bool {
+        self.fine.is_some() && self.fine_first_on == Some(part)
     }
 
     /// The paths a cut was chosen on: the fine ones for a [`cuts::Cut`] that uses them.
@@ -104,11 +122,25 @@ impl StageLogic {
 
     /// The stage uncut: each path's segments chained, the paths side by side.
     pub fn block(&self) -> Block {
-        self.paths
-            .iter()
-            .map(|p| chain(p))
-            .fold(Block::NONE, Block::beside)
+        beside(&self.paths)
     }
+
+    /// The stage uncut on `part`: [`StageLogic::block`], or the fine segments' chain where
+    /// they are taken first on it (the same area, their delay).
+    pub fn block_on(&self, part: Part) -> Block {
+        match &self.fine {
+            Some(f) if self.fine_first(part) => beside(f),
+            _ => self.block(),
+        }
+    }
+}
+
+/// Paths side by side, each its segments chained.
+fn beside(paths: &[Vec<Seg>]) -> Block {
+    paths
+        .iter()
+        .map(|p| chain(p))
+        .fold(Block::NONE, Block::beside)
 }
 
 /// Segments one after the other.

@@ -92,7 +92,7 @@ pub fn estimate(d: &Design, part: Part) -> Estimate {
     for (&kind, cut) in d.stages.iter().zip(&d.cuts) {
         // The segments of the stage (the ROM's read delay on horner1's: `Design::stage_logic`).
         let logic = d.stage_logic(kind);
-        let mut b = logic.block();
+        let mut b = logic.block_on(part);
         // The ROM is read by the argument stage; its output register starts horner1's path.
         if let Some((_, (_, rom))) = &paper
             && kind.info().reads_rom

@@ -31,9 +31,9 @@
 // explog:
 //   0 all:          every cut (LOG_NORM: all its 1 + steps bits)
 //   1               DOT_LN, LOG_NORM after the clamp and before the table read, LOG_L,
-//                   MUL_N after its clamp, EXP_Y
+//                   MUL_N after its clamp, EXP_Y after its product
 //   2               DOT, REFLECT, DOT_VR, LOG_NORM after the second step, LOG_T, MUL_N after
-//                   its product, EXP_T
+//                   its product, EXP_T, EXP_Y before and after its shift (bits 1, 2)
 // explog, distance form (CHEBRDF_DOT_FORM; CUT_DOT has four bits): 0 CUT_DOT 15,
 //   1 CUT_DOT 6 (magnitudes, row groups), 2 CUT_DOT 9 (squares, sum), the rest as above
 `timescale 1ns / 1ps
@@ -178,7 +178,8 @@ module tb_cuts;
             localparam [31:0] C_LOG_L = (i == 0 || i == 1) ? 1 : 0;
             localparam [31:0] C_MUL_N = (i == 0) ? 3 : (i == 1) ? 2 : 1;
             localparam [31:0] C_EXP_T = (i == 0 || i == 2) ? 1 : 0;
-            localparam [31:0] C_EXP_Y = (i == 0 || i == 1) ? 1 : 0;
+            // exp_y: every bit (after the product, e, the shift), bit 0, bits 1 and 2.
+            localparam [31:0] C_EXP_Y = (i == 0) ? 7 : (i == 1) ? 1 : 6;
             localparam integer FRONT = (MODEL == MODEL_PHONG)
                 ? popcount(C_DOT_LN) + popcount(C_REFLECT) + popcount(C_DOT_VR)
                 : popcount(C_DOT);

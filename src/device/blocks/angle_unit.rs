@@ -203,7 +203,7 @@ impl AngleUnit {
         ];
         let stage1 = cost::StageLogic {
             paths: vec![sqrt, poly],
-            fine: None,
+            ..Default::default()
         };
         let fw = f.s.width() + f.q.width() + 2;
         let stage2 = cost::StageLogic::path(vec![

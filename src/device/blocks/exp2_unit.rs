@@ -151,10 +151,40 @@ impl Exp2Unit {
             sat,
         );
         s1[0].block = read.beside(cmp).then(s1[0].block);
+        let exp_y = cost::StageLogic::path(s2.to_vec()).then(shift).then(req);
+        // exp_y's fine segments, the RTL's CUT_EXP_Y bits 1 (2^f registered before the
+        // shift) and 2 (the shifted value before the output's requantiser) in brdf_exp2:
+        //   t r --(0)-- + c, 2^f's requantiser --(1)-- shift by I --(2)-- requantiser, clamp
+        // The UP5K's model from the start: there the coarse path, whose shift is two mux
+        // stages a LUT level, is about half what places (docs/calibration.md "exp_y").
+        let fine = vec![
+            s2[0],
+            s2[1],
+            cost::Seg::new(placed_shift(shift, self.i_max), we + self.i_max),
+            cost::Seg::new(req, y.width()),
+        ];
         (
             cost::StageLogic::path(s1.to_vec()),
-            cost::StageLogic::path(s2.to_vec()).then(shift).then(req),
+            exp_y.with_fine_first_on(fine, cost::Part::Up5k),
         )
+    }
+}
+
+/// One LUT level of the shift by `I` as the UP5K places it, in HX8K ns (nextpnr-ice40
+/// --up5k, seed 1, teapot widths: `I_MAX` 9, four stages): `I`'s cap and `I_MAX - I` one
+/// level, then one per 2:1 mux stage (a LUT4 holds one mux bit with its select), five in
+/// all. Fitted on the whole teapot unit: + c, 2^f's requantiser and the shift 25.6 ns
+/// between the product's register and the shifted value's, of which the estimate gives
+/// the first two 4.0 HX8K ns (merged); alone between registers the shift takes 17.1 ns
+/// (5.5 HX8K ns), 0.8 under this.
+const T_SHIFT_LEVEL_NS: f64 = 1.26;
+
+/// The shift by `I` (`shift`'s area) with [`T_SHIFT_LEVEL_NS`] a level.
+fn placed_shift(shift: cost::Block, i_max: u32) -> cost::Block {
+    let stages = 32 - i_max.leading_zeros();
+    cost::Block {
+        cost: shift.cost,
+        delay_ns: T_SHIFT_LEVEL_NS * (stages + 1) as f64,
     }
 }
 
