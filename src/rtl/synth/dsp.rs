@@ -15,7 +15,8 @@
 //! multiplier's `A/B -> O` delay, and the block's adder after it where the product goes
 //! through it ([`Mac16::through_ns`]). [`dsp_bound_ns`] is the longest register-to-register
 //! path through DSPs this allows, an upper bound (the worst path in and the worst path out
-//! need not meet in one block).
+//! need not meet in one block); where nextpnr's SDF of the copy reads, `sdf::longest`
+//! follows each path through its own block instead, and `fmax_mhz` takes that.
 //!
 //! ```text
 //!   netlist.json --packed registers out to the fabric, CLK tied low--> netlist_timing.json
@@ -73,8 +74,33 @@ fn set_param(c: &mut Value, name: &str, bits: &str) {
 pub struct TimingCopy {
     pub netlist: Option<Value>,
     pub blocks: Vec<Mac16>,
+    /// Each block's cell name in the netlist (parallel to `blocks`), which nextpnr's names
+    /// end with (`sdf::longest` gives each its own arc).
+    pub names: Vec<String>,
     /// Registers moved out of the blocks (one per input port or output half).
     pub moved: usize,
+}
+
+impl TimingCopy {
+    /// The delay through the block nextpnr names `inst` (its SDF instance: a hierarchy
+    /// prefix, the netlist's cell name, `_DSP`): [`Mac16::through_ns`] of the block whose
+    /// name it ends with; the slowest block's where none matches (never less).
+    pub fn through_ns(&self, inst: &str) -> f64 {
+        let i = inst.replace('\\', "");
+        let i = i.trim_end_matches("_DSP");
+        let slowest = self
+            .blocks
+            .iter()
+            .map(Mac16::through_ns)
+            .fold(0.0, f64::max);
+        self.names
+            .iter()
+            .zip(&self.blocks)
+            .filter(|(n, _)| i.ends_with(n.replace('\\', "").as_str()))
+            .map(|(_, b)| b.through_ns())
+            .reduce(f64::max)
+            .unwrap_or(slowest)
+    }
 }
 
 /// A fabric flip-flop (`SB_DFF`, or `SB_DFFE` where `en` is not constant: its polarity is
@@ -97,12 +123,13 @@ fn flop(clk: &Value, en: &Value, d: Value, q: Value) -> Value {
 /// a SB_MAC16 moved out as fabric flip-flops on the block's clock, every `CLK` tied low.
 pub fn timing_copy(netlist: &Value) -> TimingCopy {
     let mut v = netlist.clone();
-    let (mut blocks, mut moved, mut changed) = (Vec::new(), 0, false);
+    let (mut blocks, mut names, mut moved, mut changed) = (Vec::new(), Vec::new(), 0, false);
     let low = || Value::Array(vec![Value::String("0".into())]);
     let Some(modules) = v["modules"].as_object_mut() else {
         return TimingCopy {
             netlist: None,
             blocks,
+            names,
             moved,
         };
     };
@@ -125,7 +152,7 @@ pub fn timing_copy(netlist: &Value) -> TimingCopy {
             .unwrap_or(0)
             + 1;
         let mut flops = Vec::new();
-        for c in cells.values_mut().filter(|c| c["type"] == "SB_MAC16") {
+        for (name, c) in cells.iter_mut().filter(|(_, c)| c["type"] == "SB_MAC16") {
             let clk = c["connections"]["CLK"].clone();
             // Inputs: each registered port's distinct net bits through a flip-flop.
             for (port, reg, hold) in [
@@ -183,6 +210,7 @@ pub fn timing_copy(netlist: &Value) -> TimingCopy {
             blocks.push(Mac16 {
                 adder: param(c, "TOPOUTPUT_SELECT") == 0 || param(c, "BOTOUTPUT_SELECT") == 0,
             });
+            names.push(name.clone());
             if c["connections"]["CLK"] != low() {
                 c["connections"]["CLK"] = low();
                 // An unconnected CLK has no direction either (nextpnr needs one).
@@ -197,6 +225,7 @@ pub fn timing_copy(netlist: &Value) -> TimingCopy {
     TimingCopy {
         netlist: (changed || moved > 0).then_some(v),
         blocks,
+        names,
         moved,
     }
 }
@@ -473,5 +502,21 @@ mod tests {
             7.0 + 9.05 + 3.0 + 5.26 + 5.0
         ));
         assert!(close(dsp_bound_ns(&p(0.0, 5.1, None), &[mul]), 9.05 + 5.0));
+    }
+
+    /// A block's SDF instance (hierarchy prefix, cell name, `_DSP`) finds its own arc;
+    /// one that matches no name gets the slowest block's.
+    #[test]
+    fn through_ns_follows_the_blocks_name() {
+        let c = TimingCopy {
+            netlist: None,
+            blocks: vec![Mac16 { adder: false }, Mac16 { adder: true }],
+            names: vec!["u_a.p_SB_MAC16_O".into(), "u_b.q_SB_MAC16_O".into()],
+            moved: 0,
+        };
+        assert_eq!(c.through_ns("u.u_a.p_SB_MAC16_O_DSP"), T_MAC16_MUL_NS);
+        let both = T_MAC16_MUL_NS + T_MAC16_ADD_NS;
+        assert_eq!(c.through_ns("u.u_b.q_SB_MAC16_O_DSP"), both);
+        assert_eq!(c.through_ns("u.other_DSP"), both);
     }
 }

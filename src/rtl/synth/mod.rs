@@ -31,6 +31,7 @@
 
 pub mod dsp;
 mod report;
+pub mod sdf;
 pub mod stages;
 mod tools;
 mod wrappers;

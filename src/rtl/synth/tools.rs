@@ -2,7 +2,7 @@
 //! transistors of a `stat -tech cmos`) and nextpnr-ice40 (the Fmax of its `--report`), each
 //! run's output kept as a log in the work directory.
 
-use super::{Options, Result, SynthError, dsp, io};
+use super::{Options, Result, SynthError, dsp, io, sdf};
 use crate::cost::Ice40;
 use crate::cost::Part;
 use std::path::{Path, PathBuf};
@@ -186,10 +186,15 @@ pub(super) fn nextpnr(
         }
         None => netlist.to_path_buf(),
     };
+    // The placed delays, for the paths through each DSP (sdf.rs).
+    let sdf = netlist.with_file_name("placed.sdf");
+    let mut cmd = Command::new("nextpnr-ice40");
+    if copy.is_some() {
+        cmd.arg("--sdf").arg(&sdf);
+    }
     let o = run(
         NEXTPNR,
-        Command::new("nextpnr-ice40")
-            .args(opts.part.nextpnr_args())
+        cmd.args(opts.part.nextpnr_args())
             .arg("--json")
             .arg(&placed)
             .arg("--report")
@@ -206,8 +211,18 @@ pub(super) fn nextpnr(
         return Ok(match (dsp::parse_dsp_paths(&text), copy) {
             (Some(p), Some(c)) if !c.blocks.is_empty() => {
                 let bound = dsp::dsp_bound_ns(&p, &c.blocks);
-                let note = dsp::note(f, &p, bound, c.moved);
-                (Some(f.min(1000.0 / bound)), Some(note))
+                let mut note = dsp::note(f, &p, bound, c.moved);
+                // Block by block where the SDF reads: the longest path through any DSP.
+                let text = std::fs::read_to_string(&sdf).unwrap_or_default();
+                let per_block = sdf::longest(&text, &|i| c.through_ns(i)).and_then(|l| l.dsp);
+                let ns = match &per_block {
+                    Some((ns, first)) => {
+                        note.push_str(&sdf::note(*ns, first, bound));
+                        *ns
+                    }
+                    None => bound,
+                };
+                (Some(f.min(1000.0 / ns)), Some(note))
             }
             _ => (Some(f), None),
         });
