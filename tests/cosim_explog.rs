@@ -344,7 +344,7 @@ fn pipelined_phong_50_mhz_trunc() {
     );
 }
 
-/// A narrow explog unit at 38 MHz on the UP5K, the highest clock its estimate reaches: the
+/// A narrow explog unit at 35 MHz on the UP5K, the highest clock its estimate reaches: the
 /// cut chooser puts a register inside log_norm's normaliser (`CUT_LOG_NORM`, named in
 /// params.vh only when set), after mul_n's product and after its clamp (`CUT_MUL_N` bits 0
 /// and 1), and mul_n's 17 x 11 product, split by Yosys over a SB_MAC16 and LUTs, is
@@ -353,11 +353,11 @@ fn pipelined_phong_50_mhz_trunc() {
 /// exp_y's fine segments are the UP5K's model); both simulators pass, and the RTL's
 /// waveform has the model's `log_norm_c_valid` vector and `exp_y_c1_valid`.
 #[test]
-fn pipelined_up5k_38_mhz_log_norm_and_mul_n_cuts() {
+fn pipelined_up5k_35_mhz_log_norm_and_mul_n_cuts() {
     let flags = "--w-in 8 --w-d 14 --log-frac 12 --p-frac 9 --exp-frac 8 --part up5k \
-                 --target-mhz 38";
+                 --target-mhz 35";
     let args: Vec<&str> = flags.split_whitespace().collect();
-    let (t, dir, _) = cosim_both("pipe-up5k-38", &args);
+    let (t, dir, _) = cosim_both("pipe-up5k-35", &args);
     let m = manifest(&dir);
     check_cut(flags, &m);
     let vh = std::fs::read_to_string(dir.join("params.vh")).unwrap();
@@ -372,7 +372,7 @@ fn pipelined_up5k_38_mhz_log_norm_and_mul_n_cuts() {
     assert_eq!(p["CUT_EXP_Y"] & 2, 2, "exp_y cut before its shift");
     let cfg = chebrdf::device::config::Config::from_json_str(
         r#"{"unit": "explog", "w_in": 8, "w_d": 14, "log_frac": 12, "p_frac": 9,
-            "exp_frac": 8, "part": "up5k", "target_mhz": 38}"#,
+            "exp_frac": 8, "part": "up5k", "target_mhz": 35}"#,
     )
     .unwrap();
     let design = chebrdf::device::design::Design::new(&cfg).unwrap();

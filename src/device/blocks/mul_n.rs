@@ -80,15 +80,10 @@ impl MulN {
         let mut m = cost::mul(l.into(), cost::Operand::unsigned(w_n));
         // On the UP5K a cut after a product of two SB_MAC16 holds the slices apart
         // (`brdf_mul_n`'s CUT bit 8): their sum starts the clamp's segment.
-        let mut sum = cost::slices_apart(&mut m, l.width(), w_n + 1);
-        // Behind the slices' register the clamp's select fan-out excess (fitted on HX8K
-        // placements of the LUT array's product) is not seen: placed on the UP5K (the teapot
-        // unit at 30 MHz's cuts, seed 1) the slices' sum and the clamp took 15.5 ns register
-        // to register, 4.9 HX8K ns, against 6.5 estimated without it (10.0 with). Taken off that
-        // segment's UP5K path only (an uncut product's own `ns_saved` is larger).
-        if sum.cost.dsp16.ns_after > 0.0 {
-            sum.cost.dsp16.ns_saved = T_SELECT_FANOUT_NS;
-        }
+        // The select's fan-out stays behind the slices' register: placed on the UP5K (the
+        // teapot unit at 30 MHz's cuts, seed 1) the sum and the clamp took 31.3 ns register
+        // to register, the select reaching the register's reset through a global buffer.
+        let sum = cost::slices_apart(&mut m, l.width(), w_n + 1);
         // The excess is the LUT array's: a product in SB_MAC16 (UP5K) takes it off too.
         m.delay_ns += T_PRODUCT_PLACED_NS;
         if m.cost.dsp16.ns_saved > 0.0 {
@@ -168,9 +163,8 @@ mod tests {
 
     /// On the UP5K a product of two SB_MAC16 (the teapot's 24 x 11) costs the DSPs'
     /// path alone before a cut after it, and its slices' sum joins the clamp's segment
-    /// (`brdf_mul_n`'s CUT bit 8), where the select's fan-out is not charged; uncut the
-    /// stage's path is the product's with the sum, and the HX8K's segments are the LUT
-    /// array's, whatever the DSPs do.
+    /// (`brdf_mul_n`'s CUT bit 8); uncut the stage's path is the product's with the sum,
+    /// and the HX8K's segments are the LUT array's, whatever the DSPs do.
     #[test]
     fn a_split_product_sums_its_slices_after_the_cut() {
         use cost::Part;
@@ -184,18 +178,15 @@ mod tests {
         let (s0, s1) = (c.paths[0][0].block, c.paths[0][1].block);
         let dsp = cost::dsp::mac16_path_ns();
         assert!((Part::Up5k.path_ns(&s0) - dsp).abs() < 1e-9);
-        // After the cut: the slices' sum, and the clamp without its select fan-out.
+        // After the cut: the slices' sum and the whole clamp.
         let sum = cost::dsp::T_SLICES_SUM_NS;
-        let after = s1.delay_ns - T_SELECT_FANOUT_NS + sum;
-        assert!((Part::Up5k.path_ns(&s1) - after).abs() < 1e-9);
-        // Uncut: the DSPs, the sum and the whole clamp, less the level the two share.
+        assert!((Part::Up5k.path_ns(&s1) - (s1.delay_ns + sum)).abs() < 1e-9);
+        // Uncut: the DSPs, the sum and the clamp, less the level the two share.
         let uncut = s0.then(s1);
         let want = dsp + sum + s1.delay_ns - cost::T_MERGE_NS;
         assert!((Part::Up5k.path_ns(&uncut) - want).abs() < 1e-9);
         assert_eq!(Part::Hx8k.path_ns(&s1), s1.delay_ns);
         assert_eq!(s1.cost.dsp16.blocks, 0.0);
-        // Within 40 MHz's budget on the UP5K (placed: 15.5 ns register to register).
-        assert!(Part::Up5k.path_ns(&s1) < cost::cuts::budget_ns(40.0, Part::Up5k));
     }
 
     /// The stage's estimate against its placed path in calibration row c18 (HX8K,
