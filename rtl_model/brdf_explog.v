@@ -25,7 +25,8 @@
 //                                                                  (CUT_LOG_NORM, brdf_log2)
 //   log_t:                a r --|c|-- + b, requant                 (CUT_LOG_T)
 //   log_l:                t r --|c|-- + c, requant, L = l - k      (CUT_LOG_L)
-//   mul_n:                n L --|c|-- clamp --|c|-- requant        (CUT_MUL_N)
+//   mul_n:                n L --|c|-- slices' sum --|c|-- clamp --|c|-- requant
+//                                                                  (CUT_MUL_N bits 0, 2, 1)
 //   exp_t:                a r --|c|-- + b, requant (the table read and P's split before it)
 //   exp_y:                t r --|c|-- + c, requant --|c|-- shift --|c|-- requant, clamp
 //                                                                  (CUT_EXP_Y; bits 1, 2 in brdf_exp2)
@@ -164,6 +165,7 @@ module brdf_explog #(
     reg log_l_c1_valid = 1'b0;
     reg mul_n_c1_valid = 1'b0;
     reg mul_n_c2_valid = 1'b0;
+    reg mul_n_c3_valid = 1'b0;
     reg exp_t_c1_valid = 1'b0;
     reg exp_y_c1_valid = 1'b0;
     reg exp_y_c2_valid = 1'b0;
@@ -339,7 +341,8 @@ module brdf_explog #(
         .l(log_l_l), .n(log_l_exp), .p(p_n), .bad(bad_n)
     );
     // back beside mul_n's cut (n travels inside brdf_mul_n).
-    wire mn_v_last = (DEPTH_MUL_N > 2) ? mul_n_c2_valid
+    wire mn_v_last = (DEPTH_MUL_N > 3) ? mul_n_c3_valid
+                   : (DEPTH_MUL_N > 2) ? mul_n_c2_valid
                    : (DEPTH_MUL_N > 1) ? mul_n_c1_valid : log_l_valid;
     wire mn_back_last;
     brdf_delay #(.W(1), .DEPTH(DEPTH_MUL_N)) u_mn_d (
@@ -494,6 +497,13 @@ module brdf_explog #(
                 else if (ce) mul_n_c2_valid <= mul_n_c1_valid;
         end else begin : g_mul_n_c2_off
             always @(posedge clk) mul_n_c2_valid <= 1'b0;
+        end
+        if (DEPTH_MUL_N > 3) begin : g_mul_n_c3
+            always @(posedge clk)
+                if (rst) mul_n_c3_valid <= 1'b0;
+                else if (ce) mul_n_c3_valid <= mul_n_c2_valid;
+        end else begin : g_mul_n_c3_off
+            always @(posedge clk) mul_n_c3_valid <= 1'b0;
         end
         if (DEPTH_EXP_T > 1) begin : g_exp_t_c1
             always @(posedge clk)

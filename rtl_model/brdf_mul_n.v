@@ -1,7 +1,7 @@
 // brdf_mul_n: stage mul_n of the explog unit (mul_n::MulN): P = n L, the exp2 unit's
 // argument, and the range check of n. Combinational when CUT = 0.
 //
-//   L sQ.F_L (W_L) --*--|0|--[max(., -(I_MAX + 1))]--|1|-- full (frac F_L) --[requant `p`]--> P sQ.F_P (W_P)
+//   L sQ.F_L (W_L) --*--|0|--[sum]--|2|--[max(., -(I_MAX + 1))]--|1|-- full (frac F_L) --[requant `p`]--> P sQ.F_P (W_P)
 //   n uQ.0 (W_N) ----/
 //   n = 0 or n > N_MAX --> bad (output 0, as the paper unit's zero ROM word gives)
 //
@@ -11,11 +11,19 @@
 //
 // CUT (SPEC section 11, CUT_MUL_N; mul_n::MulN::cost names the same places), each register
 // loading on every en = ce && !rst edge: bit 0 after the product l n (n registered beside
-// it for the range check), bit 1 after the clamp (the range check's flag beside it), before
-// the requantisation. Bit 8 (with bit 0; set only for the UP5K, cost::dsp::CUT_SLICES_BIT):
+// it for the range check), bit 2 after the slices' sum of bit 8 (the product itself
+// without it), before the clamp's compare (n beside it), bit 1 after the clamp (the range
+// check's flag beside it), before the requantisation. Bit 2 is the newest: its place is
+// between bits 0 and 1, its number the next free one, so that every configuration built
+// with bits 0 and 1 keeps its CUT_MUL_N value. Why bit 2: on the UP5K the slices' sum (a
+// carry chain) and the compare (another) with the mux into bit 1's register (its clamp
+// reaches the register's reset through a global buffer) placed 28.96 ns in one cycle (the
+// teapot unit at 40 MHz's cuts, seed 1), over 40 MHz's 25 ns; bit 2 puts them in two.
+// Bit 8 (with bit 0; set only for the UP5K, cost::dsp::CUT_SLICES_BIT):
 // L wider than a SB_MAC16 (17 to 32 bits, n at most 15) is cut into its low 16 bits
-// (unsigned) and its high bits (signed), each product its own block as mul2dsp would slice it, registered apart, their sum
-// after the register (as in brdf_seg_step; same values and latency).
+// (unsigned) and its high bits (signed), each product its own block as mul2dsp would slice
+// it, registered apart, their sum after the register (as in brdf_seg_step; same values
+// and latency).
 `timescale 1ns / 1ps
 module brdf_mul_n #(
     parameter integer N_MAX = 1000,
@@ -48,6 +56,10 @@ module brdf_mul_n #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire signed [PW-1:0] prod_n = ls * ns;
     /* verilator lint_on UNUSEDSIGNAL */
+    // The product (after bit 0's register and the slices' sum) and n beside it, before
+    // bit 2's register; prod and nc after it.
+    wire signed [PW-1:0] prod_s;
+    wire [W_N-1:0] nc_s;
     wire signed [PW-1:0] prod;
     wire [W_N-1:0] nc;
     // The slices of CUT bit 8: L's low SL bits times n (unsigned, one block, as mul2dsp
@@ -70,8 +82,8 @@ module brdf_mul_n #(
             always @(posedge clk) if (en) {p_lo_q, p_hi_q, n_q} <= {p_lo, p_hi, n};
             wire signed [PW-1:0] lo_x = {{(PW - LW){1'b0}}, p_lo_q};
             wire signed [PW-1:0] hi_x = {{(PW - HW){p_hi_q[HW-1]}}, p_hi_q};
-            assign prod = (hi_x <<< SL) + lo_x;
-            assign nc = n_q;
+            assign prod_s = (hi_x <<< SL) + lo_x;
+            assign nc_s = n_q;
         end else if (CUT[0]) begin : g_cut
             reg signed [PW-1:0] prod_q = 0;
             reg [W_N-1:0] n_q = 0;
@@ -81,9 +93,25 @@ module brdf_mul_n #(
             (* keep *) wire signed [PW-1:0] prod_k;
             assign prod_k = prod_n;
             always @(posedge clk) if (en) {prod_q, n_q} <= {prod_k, n};
-            assign {prod, nc} = {prod_q, n_q};
+            assign {prod_s, nc_s} = {prod_q, n_q};
         end else begin : g_comb
-            assign {prod, nc} = {prod_n, n};
+            assign {prod_s, nc_s} = {prod_n, n};
+        end
+    endgenerate
+
+    // CUT bit 2: the product (the slices' sum) and n registered before the clamp's compare.
+    generate
+        if (CUT[2]) begin : g_cut2
+            reg signed [PW-1:0] prod_q2 = 0;
+            reg [W_N-1:0] n_q2 = 0;
+            // Kept, as g_cut's: without bit 0 this register follows the product directly,
+            // and ice40_dsp would pack it into the SB_MAC16.
+            (* keep *) wire signed [PW-1:0] prod_k2;
+            assign prod_k2 = prod_s;
+            always @(posedge clk) if (en) {prod_q2, n_q2} <= {prod_k2, nc_s};
+            assign {prod, nc} = {prod_q2, n_q2};
+        end else begin : g_comb2
+            assign {prod, nc} = {prod_s, nc_s};
         end
     endgenerate
     wire signed [FW-1:0] prod_x = {{(FW - PW){prod[PW-1]}}, prod};

@@ -379,6 +379,67 @@ fn pipelined_up5k_35_mhz_log_norm_and_mul_n_cuts() {
     vcd_names_the_models_signals(&dir, &t.path().join("rtl.vcd"), &design);
 }
 
+/// The teapot unit (the HX8K design's teapot answer: distance form, w_in 17, w_d 20, log
+/// 32/19, p 10, exp 32/8, log/p/exp trunc) at 40 MHz on the UP5K: mul_n's product is
+/// split over two SB_MAC16, and its slices' sum and its clamp, one UP5K cycle too long
+/// together, take a cycle each (`CUT_MUL_N` bits 0, 2, 1 and the slices apart, bit 8:
+/// 263, four registers); both simulators pass, and the RTL's waveform has the model's
+/// `mul_n_c3_valid`. Bit 8 is not a register: the same set with `CUT_MUL_N` 7 (the
+/// product whole before bit 0's register, bit 2's register after it) passes too.
+#[test]
+fn pipelined_up5k_40_mhz_mul_n_sum_apart_from_its_clamp() {
+    let flags = "--dot-form distance --w-in 17 --w-d 20 --log-segments 32 --log-frac 19 \
+                 --p-frac 10 --exp-segments 32 --exp-frac 8 --round-at log=trunc \
+                 --round-at p=trunc --round-at exp=trunc --part up5k --target-mhz 40";
+    let args: Vec<&str> = flags.split_whitespace().collect();
+    let (t, dir, _) = cosim_both("pipe-up5k-40", &args);
+    let m = manifest(&dir);
+    check_cut(flags, &m);
+    let vh = std::fs::read_to_string(dir.join("params.vh")).unwrap();
+    let (p, _) = chebrdf::flow::design::wrapper::params(&vh);
+    let slices = 1 << chebrdf::cost::dsp::CUT_SLICES_BIT;
+    assert_eq!(
+        (p["CUT_MUL_N"], p["DEPTH_MUL_N"]),
+        (7 | slices, 4),
+        "mul_n cut after its product (slices apart), its slices' sum and its clamp"
+    );
+    let cfg = chebrdf::device::config::Config::from_json_str(
+        r#"{"unit": "explog", "dot_form": "distance", "w_in": 17, "w_d": 20,
+            "log_segments": 32, "log_frac": 19, "p_frac": 10, "exp_segments": 32,
+            "exp_frac": 8, "rounding": {"log": "trunc", "p": "trunc", "exp": "trunc"},
+            "part": "up5k", "target_mhz": 40}"#,
+    )
+    .unwrap();
+    let design = chebrdf::device::design::Design::new(&cfg).unwrap();
+    assert!(
+        chebrdf::models::cycle::signals(&design)
+            .iter()
+            .any(|(n, _)| n == "mul_n_c3_valid")
+    );
+    vcd_names_the_models_signals(&dir, &t.path().join("rtl.vcd"), &design);
+    // Bit 8 off: the same expected traffic.
+    let whole = t.path().join("whole");
+    std::fs::create_dir_all(&whole).unwrap();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), whole.join(e.file_name())).unwrap();
+    }
+    let from = format!("{:>10};", 7 | slices);
+    let edited: Vec<String> = vh
+        .lines()
+        .map(|l| match l.starts_with("localparam integer CUT_MUL_N ") {
+            true => l.replace(&from, &format!("{:>10};", 7)),
+            false => l.to_string(),
+        })
+        .collect();
+    std::fs::write(whole.join("params.vh"), edited.join("\n") + "\n").unwrap();
+    let (p, _) = chebrdf::flow::design::wrapper::params(
+        &std::fs::read_to_string(whole.join("params.vh")).unwrap(),
+    );
+    assert_eq!(p["CUT_MUL_N"], 7);
+    build_and_pass_both("pipe-up5k-40-whole", &whole, &m);
+}
+
 /// The dot product's distance form (`dot_form = distance`: 1 - |N - H|^2 / 2, its squares
 /// written out as partial products), uncut and cut for 40 MHz (`CUT_DOT = 1`: the three
 /// squares registered, their sum after the cut), and for 25 MHz on the UP5K, which its two

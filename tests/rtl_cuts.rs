@@ -316,6 +316,14 @@ fn lint_clean_with_and_without_cuts() {
         "brdf_explog".into(),
         format!("-GMODEL=0 {} -GCUT_MUL_N=2 -GDEPTH_MUL_N=2", log_norm[2]),
     ));
+    // mul_n: every bit, bit 2 alone (the product before the clamp), bits 0 and 2, bits 1
+    // and 2; with bit 8 (the default W_L 29: the slices apart) every bit and bits 0 and 2.
+    for (cut, depth) in [(7, 4), (4, 2), (5, 3), (6, 3), (263, 4), (261, 3)] {
+        runs.push((
+            "brdf_explog".into(),
+            format!("-GMODEL=0 -GCUT_MUL_N={cut} -GDEPTH_MUL_N={depth}"),
+        ));
+    }
     // exp_y: every bit, bit 0 alone, bits 1 and 2 (e and the shifted value, brdf_exp2).
     for (cut, depth) in [(7, 4), (1, 2), (6, 3), (2, 2), (4, 2)] {
         runs.push((

@@ -155,7 +155,10 @@ fn greedy(
     for (i, seg) in path.iter().enumerate() {
         // The part's path: a DSP multiplier is faster than the LUT array.
         let with = run.then(seg.block);
-        if part.path_ns(&with) > budget && run.delay_ns > 0.0 && cut {
+        // A run with a path on the part, though no LUT delay (a split product's slices'
+        // sum, `cost::slices_apart`: only the UP5K's `ns_after`), may take a cut after it.
+        let has_path = run.delay_ns > 0.0 || part.path_ns(&run) > 0.0;
+        if part.path_ns(&with) > budget && has_path && cut {
             mask |= 1 << Seg::mask_bit(path, i - 1);
             run = seg.block;
         } else {

@@ -6,8 +6,8 @@
 //! exporters, cost) works from a `Design`, so they cannot disagree about a format.
 
 use crate::Result;
-use crate::cost::StageLogic;
 use crate::cost::cuts::{self, Cut};
+use crate::cost::{Seg, StageLogic};
 use crate::device::config::{Config, FrontEnd, Micro, Widths};
 use crate::device::datapath::{Input, StageKind, Token, stage_list};
 use crate::device::formats::Formats;
@@ -153,7 +153,7 @@ impl Design {
     /// Stage `i`'s cut masks as the RTL's `CUT_*` parameters take them: the chooser's
     /// registers ([`Cut::masks`]) and, on the UP5K, where a cut follows a product of two
     /// SB_MAC16 that the RTL takes apart (the next segment starts with the slices' sum,
-    /// `cost::slices_apart`), `cost::dsp::CUT_SLICES_BIT + segment`: the slices registered
+    /// `cost::slices_apart`), `cost::dsp::CUT_SLICES_BIT` + the cut's bit: the slices registered
     /// apart, summed after the register. Not a register: depths, latency and every value
     /// are those of the masks alone.
     pub fn rtl_masks(&self, i: usize) -> Vec<u64> {
@@ -162,11 +162,13 @@ impl Design {
             return masks;
         }
         let logic = self.stage_logic(self.stages[i]);
-        for (path, mask) in logic.paths.iter().zip(masks.iter_mut()) {
+        // The paths the masks were chosen on (the fine ones: their segments' own bits).
+        for (path, mask) in logic.paths_of(&self.cuts[i]).iter().zip(masks.iter_mut()) {
             // Segment j + 1 starts with the slices' sum of a product ending segment j.
             for (j, next) in path.iter().enumerate().skip(1).map(|(j, s)| (j - 1, s)) {
-                if *mask >> j & 1 == 1 && next.block.cost.dsp16.ns_after > 0.0 {
-                    *mask |= 1 << (crate::cost::dsp::CUT_SLICES_BIT + j as u32);
+                let bit = Seg::mask_bit(path, j);
+                if *mask >> bit & 1 == 1 && next.block.cost.dsp16.ns_after > 0.0 {
+                    *mask |= 1 << (crate::cost::dsp::CUT_SLICES_BIT + bit);
                 }
             }
         }

@@ -33,7 +33,8 @@
 //   1               DOT_LN, LOG_NORM after the clamp and before the table read, LOG_L,
 //                   MUL_N after its clamp, EXP_Y after its product
 //   2               DOT, REFLECT, DOT_VR, LOG_NORM after the second step, LOG_T, MUL_N after
-//                   its product, EXP_T, EXP_Y before and after its shift (bits 1, 2)
+//                   its product and before its clamp (bits 0, 2), EXP_T, EXP_Y before and
+//                   after its shift (bits 1, 2)
 // explog, distance form (CHEBRDF_DOT_FORM; CUT_DOT has four bits): 0 CUT_DOT 15,
 //   1 CUT_DOT 6 (magnitudes, row groups), 2 CUT_DOT 9 (squares, sum), the rest as above
 `timescale 1ns / 1ps
@@ -176,7 +177,9 @@ module tb_cuts;
                 : (i == 1) ? (32'd1 | (32'd1 << (LN_BITS - 1))) : 32'd4;
             localparam [31:0] C_LOG_T = (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_LOG_L = (i == 0 || i == 1) ? 1 : 0;
-            localparam [31:0] C_MUL_N = (i == 0) ? 3 : (i == 1) ? 2 : 1;
+            // mul_n: every bit (product, before the clamp, after it), the clamp's, the
+            // product's and bit 2 (before the clamp).
+            localparam [31:0] C_MUL_N = (i == 0) ? 7 : (i == 1) ? 2 : 5;
             localparam [31:0] C_EXP_T = (i == 0 || i == 2) ? 1 : 0;
             // exp_y: every bit (after the product, e, the shift), bit 0, bits 1 and 2.
             localparam [31:0] C_EXP_Y = (i == 0) ? 7 : (i == 1) ? 1 : 6;

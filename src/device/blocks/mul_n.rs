@@ -4,10 +4,14 @@
 //! `2^-(w_out + 1)`), so that the requantiser to `P`'s narrow format never overflows.
 //!
 //! ```text
-//!   L sQ(ik).fl --*--|0|--[max(., -(i_max + 1))]--|1|--[requantize `p`]--> P sQ(ip).fp
+//!   L sQ(ik).fl --*--|0|--[slices' sum]--|2|--[max(., -(i_max + 1))]--|1|--[requantize `p`]--> P sQ(ip).fp
 //!   n uQ(w_n).0 --/
 //!   n = 0 or n > n_max --> n_bad (output 0, as the paper unit's zero ROM word gives)
 //! ```
+//!
+//! The cuts `|0|`, `|2|`, `|1|` are `CUT_MUL_N`'s bits (`rtl_model/brdf_mul_n.v`); the
+//! slices' sum exists where the UP5K takes a product of two SB_MAC16 apart (bit 8), and
+//! bit 2 between it and the clamp is the newest cut (the UP5K at 40 MHz needs it).
 
 use crate::cost;
 use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding};
@@ -73,6 +77,14 @@ impl MulN {
     /// product and the requantiser carry what they took placed in the unit beyond their
     /// primitives (measured alone between registers): [`T_PRODUCT_PLACED_NS`],
     /// [`T_REQUANT_PLACED_NS`].
+    ///
+    /// Where the product is two SB_MAC16 slices summed after a cut (UP5K, operand widths
+    /// of `cost::slices_apart`), fine segments too ([`cost::StageLogic::fine`]): the
+    /// second segment split into the slices' sum | the clamp, `CUT_MUL_N` bit 2 between
+    /// them (`cost::Seg::rtl_bit`). Placed on the UP5K (main d06299d, the teapot unit at
+    /// 40 MHz's cuts, seed 1) the sum and the clamp took 28.96 ns in one cycle, the
+    /// critical path. Taken only for a clock the three segments cannot meet, so every
+    /// configuration that met its clock keeps its cuts.
     pub fn cost(&self) -> cost::StageLogic {
         let (l, w_n, p, r) = (self.l_fmt, self.w_n, self.p_fmt, self.rounding);
         let sat = self.ovf == Overflow::Saturate;
@@ -95,10 +107,22 @@ impl MulN {
         select.delay_ns += T_SELECT_FANOUT_NS;
         let clampb = cost::cmp(w - l.frac_bits).then(select);
         let bad = cost::cmp_const(w_n).beside(cost::cmp_const(w_n));
-        cost::StageLogic::path(vec![
-            cost::Seg::new(m.beside(bad), w + 1 + 1),
+        let product = cost::Seg::new(m.beside(bad), w + 1 + 1);
+        let requant = cost::Seg::new(rq, p.width() + 1);
+        let coarse = cost::StageLogic::path(vec![
+            product,
             cost::Seg::new(sum.then(clampb), w + 1 + 1),
-            cost::Seg::new(rq, p.width() + 1),
+            requant,
+        ]);
+        if sum == cost::Block::NONE {
+            return coarse;
+        }
+        // Bit 2's register holds the summed product (w + 1 bits) and n.
+        coarse.with_fine(vec![
+            product,
+            cost::Seg::with_rtl_bit(sum, w + 1 + w_n, 2),
+            cost::Seg::with_rtl_bit(clampb, w + 1 + 1, 1),
+            requant,
         ])
     }
 }
@@ -142,7 +166,7 @@ mod tests {
         assert!(m.eval(-1i64, 0, &mut ev).1 && m.eval(-1i64, 1001, &mut ev).1);
     }
 
-    /// Three segments (CUT_MUL_N bits 0 and 1 between them), chained to the uncut stage,
+    /// Three coarse segments (CUT_MUL_N bits 0 and 1 between them), chained to the uncut stage,
     /// and the clamp's compare on the product's integer bits only: shorter than one over
     /// the whole product.
     #[test]
@@ -187,6 +211,54 @@ mod tests {
         assert!((Part::Up5k.path_ns(&uncut) - want).abs() < 1e-9);
         assert_eq!(Part::Hx8k.path_ns(&s1), s1.delay_ns);
         assert_eq!(s1.cost.dsp16.blocks, 0.0);
+    }
+
+    /// A product of two SB_MAC16 (the teapot's 24 x 11) has fine segments too: product |
+    /// slices' sum (`CUT_MUL_N` bit 2) | clamp (bit 1) | requantiser, the coarse three's
+    /// logic; at 40 MHz on the UP5K the coarse ones fail (the sum with the clamp) and the
+    /// chooser sets all three bits; at 30 MHz, and on the HX8K, the coarse cuts stay. A
+    /// product of one block has no fine segments.
+    #[test]
+    fn a_split_products_sum_and_clamp_may_take_a_cycle_each() {
+        use cost::Part;
+        use cost::cuts::{Stage, choose};
+        let f = MulNFormats {
+            l: Format::signed(5, 18),
+            w_n: 10,
+            p: Format::signed(5, 9),
+        };
+        let c = MulN::new(f, 9, 512, Rounding::Trunc, Overflow::Saturate).cost();
+        let fine = &c.fine.as_ref().expect("a split product has fine segments")[0];
+        assert_eq!(fine.len(), 4);
+        let bits: Vec<u32> = (0..4).map(|i| cost::Seg::mask_bit(fine, i)).collect();
+        assert_eq!(bits, [0, 2, 1, 3]);
+        let (coarse, all) = (&c.paths[0], cost::chain(fine));
+        assert_eq!((fine[0], fine[3]), (coarse[0], coarse[2]));
+        assert_eq!(fine[1].block.then(fine[2].block), coarse[1].block);
+        assert!((c.block().cost.ge - all.cost.ge).abs() < 1e-9);
+        let cut = |logic: cost::StageLogic, mhz: f64, part: Part| {
+            let st = Stage {
+                name: "mul_n",
+                logic,
+                uncut: None,
+            };
+            choose(&[st], mhz, part).map(|mut v| v.remove(0))
+        };
+        let up40 = cut(c.clone(), 40.0, Part::Up5k).unwrap();
+        assert_eq!((up40.masks[0], up40.depth, up40.fine), (7, 4, true));
+        let coarse_only = cost::StageLogic::path(coarse.clone());
+        assert!(cut(coarse_only, 40.0, Part::Up5k).is_err());
+        let up30 = cut(c.clone(), 30.0, Part::Up5k).unwrap();
+        assert!(!up30.fine && up30.masks[0] & !3 == 0, "{up30:?}");
+        for mhz in [35.0, 40.0, 50.0] {
+            assert!(!cut(c.clone(), mhz, Part::Hx8k).unwrap().fine, "{mhz}");
+        }
+        let one = MulNFormats {
+            l: Format::signed(4, 10),
+            ..f
+        };
+        let n = MulN::new(one, 9, 512, Rounding::Trunc, Overflow::Saturate).cost();
+        assert!(n.fine.is_none());
     }
 
     /// The stage's estimate against its placed path in calibration row c18 (HX8K,
