@@ -24,13 +24,17 @@
 // these squares: Yosys maps only a `$mul` to them) cut the rest of the stage:
 //
 //   |a - b| --|1|-- rows in groups of 3, each summed --|2|-- squares --|0|--
-//     sum of the three, 2 - sum (+ half) --|3|-- requant --> d
+//     2 + half - sum of the three as 3:2 compressors --|4|-- their carry chain --|3|-- requant --> d
 //
 // bit 1: the three magnitudes; bit 2: each square's partial-product rows in G groups of
 // Q = 3, each group's sum registered (3 G values; the squares, their sums, after the cut);
 // bit 3: full = 2 - sum before the requantisation, with half-up's half added there (the
-// requantiser then truncates: same value, its carry chain out of the last sub-stage).
-// Each is a generate branch of its own, elaborated only when its bit is set.
+// requantiser then truncates: same value, its carry chain out of the last sub-stage);
+// bit 4: the two values the compressors leave, before the carry chain that sums them
+// (the newest bit; between bits 0 and 3). Why bit 4: on the UP5K at 40 MHz (teapot unit,
+// w_in 17) the compressors and the chain placed 24.8 ns, 0.2 under the period, the
+// unit's critical path. Each is a generate branch of its own, elaborated only when its
+// bit is set; bit 4 or 3 selects the compressors' form of the sum.
 `timescale 1ns / 1ps
 module brdf_dot_product #(
     parameter integer W_IN = 20,
@@ -57,7 +61,7 @@ module brdf_dot_product #(
     localparam integer RS = (SHIFT > 0) ? SHIFT : 0;
     // The requantiser's rounding: truncation where the distance form's CUT bit 3 has added
     // half-up's half before its register.
-    localparam integer R_EFF = (FORM == 1 && CUT[3] && ROUND == 1) ? 0 : ROUND;
+    localparam integer R_EFF = (FORM == 1 && (CUT[3] || CUT[4]) && ROUND == 1) ? 0 : ROUND;
     // The distance form's row groups of CUT bit 2: groups of Q = 3 rows (one full adder's
     // worth: a group is one level of 3:2 compressors and its carry chain), G of them.
     localparam integer Q = 3;
@@ -186,11 +190,12 @@ module brdf_dot_product #(
             wire signed [FW-1:0] two = $signed({{(FW - 2 * F_IN - 2){1'b0}}, 1'b1,
                                                 {(2 * F_IN + 1){1'b0}}});
             wire [FW-1:0] xs = {4'b0, qx}, ys = {4'b0, qy}, zs = {4'b0, qz};
-            if (CUT[3]) begin : g_cut_full
-                // The sum registered before the requantisation. Half-up's half is added
-                // here, in the sum's tree (one constant with the 2), and the requantiser
-                // after the cut truncates: (v + half) >> s either way, and the rounding's
-                // carry chain leaves the last sub-stage (41 MHz placed with it there).
+            if (CUT[3] || CUT[4]) begin : g_cut_full
+                // The sum registered before the requantisation (bit 3). Half-up's half is
+                // added here, in the sum's tree (one constant with the 2), and the
+                // requantiser after the cut truncates: (v + half) >> s either way, and the
+                // rounding's carry chain leaves the last sub-stage (41 MHz placed with it
+                // there).
                 // 2 + half - (x + y + z) as two levels of 3:2 compressors and one carry
                 // chain, mod 2^FW: x + y + z = s1 + c1, -(s1 + c1) = ~s1 + ~c1 + 2. Written
                 // as sums, Yosys built the sum of three and the difference as two carry
@@ -202,9 +207,23 @@ module brdf_dot_product #(
                 wire [FW-1:0] k = $unsigned(two + half) + 2;
                 wire [FW-1:0] s2 = k ^ ~s1 ^ ~c1;
                 wire [FW-1:0] c2 = ((k & ~s1) | (k & ~c1) | (~s1 & ~c1)) << 1;
-                reg signed [FW-1:0] full_q = 0;
-                always @(posedge clk) if (en) full_q <= s2 + c2;
-                assign full = full_q;
+                // Bit 4: s2 and c2 registered, their carry chain after the cut.
+                wire [FW-1:0] s2c, c2c;
+                if (CUT[4]) begin : g_cut_csa
+                    reg [FW-1:0] s2_q = 0, c2_q = 0;
+                    always @(posedge clk) if (en) {s2_q, c2_q} <= {s2, c2};
+                    assign {s2c, c2c} = {s2_q, c2_q};
+                end else begin : g_csa
+                    assign {s2c, c2c} = {s2, c2};
+                end
+                wire signed [FW-1:0] full_n = s2c + c2c;
+                if (CUT[3]) begin : g_full_q
+                    reg signed [FW-1:0] full_q = 0;
+                    always @(posedge clk) if (en) full_q <= full_n;
+                    assign full = full_q;
+                end else begin : g_full_n
+                    assign full = full_n;
+                end
             end else begin : g_full
                 assign full = two - $signed(xs + ys + zs);
             end

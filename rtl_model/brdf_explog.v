@@ -20,6 +20,8 @@
 // DEPTH_S). One |c| per set mask bit, inside the blocks:
 //
 //   dot, dot_ln, dot_vr:  products --|c|-- sum, requant            (CUT_DOT, _DOT_LN, _DOT_VR)
+//   dot, distance form:   |a - b| --|c|-- row groups --|c|-- squares --|c|-- compressors
+//                         --|c|-- carry chain --|c|-- requant      (CUT_DOT bits 1, 2, 0, 4, 3)
 //   reflect:              ln n_i --|c|-- shift, subtract, requant  (CUT_REFLECT)
 //   log_norm:             clamp --|c|-- step 16 --|c|-- .. step 1 --|c|-- table read
 //                                                                  (CUT_LOG_NORM, brdf_log2)

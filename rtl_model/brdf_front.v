@@ -31,7 +31,8 @@ module brdf_front #(
     parameter integer OVF = 0,
     parameter integer DOT_FORM = 0,   // blinn's dot: 0 N . H, 1 1 - |N - H|^2 / 2
     parameter [31:0] CUT_DOT = 0,     // bit 0: after the three products (distance form:
-                                      // squares); 1 magnitudes, 2 half trees, 3 sum
+                                      // squares); 1 magnitudes, 2 row groups, 3 sum,
+                                      // 4 the sum's compressors (before its chain)
     parameter [31:0] CUT_DOT_LN = 0,
     parameter [31:0] CUT_REFLECT = 0, // bit 0: after the products ln n_i
     parameter [31:0] CUT_DOT_VR = 0,
@@ -88,9 +89,10 @@ module brdf_front #(
     // cut: an uncut stage's branch holds it at 0, so no load that can never happen is
     // elaborated (a line that no vector could reach in line coverage).
     reg dot_c1_valid = 1'b0;
-    reg dot_c2_valid = 1'b0;  // dot's sub-stages 3 to 5: the distance form's CUT_DOT bits
+    reg dot_c2_valid = 1'b0;  // dot's sub-stages 3 to 6: the distance form's CUT_DOT bits
     reg dot_c3_valid = 1'b0;
     reg dot_c4_valid = 1'b0;
+    reg dot_c5_valid = 1'b0;
     reg dot_ln_c1_valid = 1'b0;
     reg reflect_c1_valid = 1'b0;
     reg dot_vr_c1_valid = 1'b0;
@@ -109,7 +111,8 @@ module brdf_front #(
                 .d(d_n)
             );
             // The final register's incoming valid bit, and n beside the cut.
-            wire v_last = (DEPTH_DOT > 4) ? dot_c4_valid : (DEPTH_DOT > 3) ? dot_c3_valid
+            wire v_last = (DEPTH_DOT > 5) ? dot_c5_valid
+                        : (DEPTH_DOT > 4) ? dot_c4_valid : (DEPTH_DOT > 3) ? dot_c3_valid
                         : (DEPTH_DOT > 2) ? dot_c2_valid : (DEPTH_DOT > 1) ? dot_c1_valid
                         : take;
             wire [W_N-1:0] exp_last;
@@ -144,6 +147,13 @@ module brdf_front #(
             end else begin : g_dot_c4_off
                 always @(posedge clk) dot_c4_valid <= 1'b0;
             end
+            if (DEPTH_DOT > 5) begin : g_dot_c5
+                always @(posedge clk)
+                    if (rst) dot_c5_valid <= 1'b0;
+                    else if (ce) dot_c5_valid <= dot_c4_valid;
+            end else begin : g_dot_c5_off
+                always @(posedge clk) dot_c5_valid <= 1'b0;
+            end
             always @(posedge clk) begin
                 if (rst) dot_valid <= 1'b0;
                 else if (ce) dot_valid <= v_last;
@@ -157,7 +167,7 @@ module brdf_front #(
             assign fe_exp = dot_exp;
         end else begin : g_no_blinn
             always @(posedge clk) begin
-                {dot_c1_valid, dot_c2_valid, dot_c3_valid, dot_c4_valid} <= 4'b0;
+                {dot_c1_valid, dot_c2_valid, dot_c3_valid, dot_c4_valid, dot_c5_valid} <= 5'b0;
                 dot_valid <= 1'b0;
                 dot_d <= {W_D{1'b0}};
                 dot_exp <= {W_N{1'b0}};

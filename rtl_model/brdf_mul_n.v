@@ -13,7 +13,8 @@
 // loading on every en = ce && !rst edge: bit 0 after the product l n (n registered beside
 // it for the range check), bit 2 after the slices' sum of bit 8 (the product itself
 // without it), before the clamp's compare (n beside it), bit 1 after the clamp (the range
-// check's flag beside it), before the requantisation. Bit 2 is the newest: its place is
+// check's flag beside it; with bit 2, after the compare, the outcome registered and the
+// mux after it), before the requantisation. Bit 2 is the newest: its place is
 // between bits 0 and 1, its number the next free one, so that every configuration built
 // with bits 0 and 1 keeps its CUT_MUL_N value. Why bit 2: on the UP5K the slices' sum (a
 // carry chain) and the compare (another) with the mux into bit 1's register (its clamp
@@ -126,7 +127,10 @@ module brdf_mul_n #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire signed [WI-1:0] lo_int = lo[FW-1:F_L];  // lo's low F_L bits are 0
     /* verilator lint_on UNUSEDSIGNAL */
+    // Unread where bit 1's register holds the compare's outcome (bits 1 and 2).
+    /* verilator lint_off UNUSEDSIGNAL */
     wire signed [FW-1:0] full_n = (prod_int < lo_int) ? lo : prod_x;
+    /* verilator lint_on UNUSEDSIGNAL */
 
     // 1 <= n <= N_MAX; when N_MAX = 2^W_N - 1 every nonzero n is in range (and a comparison
     // with it would be constant).
@@ -140,9 +144,23 @@ module brdf_mul_n #(
     endgenerate
 
     // CUT bit 1: the clamped product and the flag registered, before the requantisation.
+    // With bit 2 the register holds the compare's outcome and the product instead, the
+    // clamp's mux after it: same values. Why: on the UP5K (teapot unit at 40 MHz, bits 0,
+    // 2, 1) the compare's chain and the mux placed 25.4 ns, the mux becoming the
+    // register's synchronous reset, reached through a global buffer (5.4 ns of it).
+    // Without bit 2 the register is as it always was (every configuration built before
+    // keeps its netlist).
     wire signed [FW-1:0] full;
     generate
-        if (CUT[1]) begin : g_cut1
+        if (CUT[1] && CUT[2]) begin : g_cut1_flag
+            reg signed [FW-1:0] prod_q1 = 0;
+            reg below_q = 1'b0;
+            reg bad_q = 1'b0;
+            always @(posedge clk)
+                if (en) {prod_q1, below_q, bad_q} <= {prod_x, prod_int < lo_int, bad_n};
+            assign full = below_q ? lo : prod_q1;
+            assign bad = bad_q;
+        end else if (CUT[1]) begin : g_cut1
             reg signed [FW-1:0] full_q = 0;
             reg bad_q = 1'b0;
             always @(posedge clk) if (en) {full_q, bad_q} <= {full_n, bad_n};

@@ -443,8 +443,10 @@ fn pipelined_up5k_40_mhz_mul_n_sum_apart_from_its_clamp() {
 /// The dot product's distance form (`dot_form = distance`: 1 - |N - H|^2 / 2, its squares
 /// written out as partial products), uncut and cut for 40 MHz (`CUT_DOT = 1`: the three
 /// squares registered, their sum after the cut), and for 25 MHz on the UP5K, which its two
-/// coarse segments cannot meet (`CUT_DOT = 5`: the row groups and the squares registered,
-/// the fine segments' bits 2 and 0): both simulators pass, and params.vh defines the form.
+/// coarse segments cannot meet (`CUT_DOT = 20`: the row groups and the sum's compressors
+/// registered, the fine segments' bits 2 and 4; 5, the squares instead of the
+/// compressors, before bit 4 existed): both simulators pass, and params.vh defines the
+/// form.
 #[test]
 fn blinn_distance_form_uncut_and_cut() {
     for (name, mhz) in [
@@ -474,7 +476,7 @@ fn blinn_distance_form_uncut_and_cut() {
         );
         if name == "distance-up5k-25" {
             assert!(
-                params.contains("CUT_DOT          =          5;"),
+                params.contains("CUT_DOT          =         20;"),
                 "{params}"
             );
         }

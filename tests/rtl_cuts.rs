@@ -230,9 +230,9 @@ fn verilator_default_and_explog_phong() {
     }
 }
 
-/// The distance form's four CUT_DOT bits (magnitudes, row groups, squares, sum; the bench's
-/// explog sets 0-2 take CUT_DOT 15, 6 and 9 when params.vh defines the form), in both
-/// simulators, against the uncut unit.
+/// The distance form's five CUT_DOT bits (magnitudes, row groups, squares, the sum's
+/// compressors, the sum; the bench's explog sets 0-2 take CUT_DOT 31, 6 and 25 when
+/// params.vh defines the form), in both simulators, against the uncut unit.
 #[test]
 fn distance_form_cuts_in_icarus_and_verilator() {
     let t = tempfile::tempdir().unwrap();
@@ -332,7 +332,16 @@ fn lint_clean_with_and_without_cuts() {
         ));
     }
     // The distance form, uncut and with each of its cut masks' shapes.
-    for (cut, depth) in [(0, 1), (1, 2), (15, 5), (6, 3), (9, 3)] {
+    for (cut, depth) in [
+        (0, 1),
+        (1, 2),
+        (15, 5),
+        (6, 3),
+        (9, 3),
+        (31, 6),
+        (16, 2),
+        (25, 4),
+    ] {
         runs.push((
             "brdf_explog".into(),
             format!("-GMODEL=0 -GDOT_FORM=1 -GCUT_DOT={cut} -GDEPTH_DOT={depth}"),

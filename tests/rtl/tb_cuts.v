@@ -35,8 +35,9 @@
 //   2               DOT, REFLECT, DOT_VR, LOG_NORM after the second step, LOG_T, MUL_N after
 //                   its product and before its clamp (bits 0, 2), EXP_T, EXP_Y before and
 //                   after its shift (bits 1, 2)
-// explog, distance form (CHEBRDF_DOT_FORM; CUT_DOT has four bits): 0 CUT_DOT 15,
-//   1 CUT_DOT 6 (magnitudes, row groups), 2 CUT_DOT 9 (squares, sum), the rest as above
+// explog, distance form (CHEBRDF_DOT_FORM; CUT_DOT has five bits): 0 CUT_DOT 31,
+//   1 CUT_DOT 6 (magnitudes, row groups), 2 CUT_DOT 25 (squares, the sum's compressors,
+//   the sum), the rest as above
 `timescale 1ns / 1ps
 module tb_cuts;
     /* verilator lint_off UNUSEDPARAM */
@@ -163,9 +164,10 @@ module tb_cuts;
     generate
         for (i = 0; i < NSETS; i = i + 1) begin : g_set
 `ifdef CHEBRDF_EXPLOG
-            // The distance form's dot has four cut bits (brdf_dot_product.v): all, bits
-            // 1 and 2 (magnitudes, row groups), bits 0 and 3 (squares, sum).
-            localparam [31:0] C_DOT = (DFORM == 1) ? ((i == 0) ? 15 : (i == 1) ? 6 : 9)
+            // The distance form's dot has five cut bits (brdf_dot_product.v): all, bits
+            // 1 and 2 (magnitudes, row groups), bits 0, 4 and 3 (squares, the sum's
+            // compressors, the sum).
+            localparam [31:0] C_DOT = (DFORM == 1) ? ((i == 0) ? 31 : (i == 1) ? 6 : 25)
                 : (i == 0 || i == 2) ? 1 : 0;
             localparam [31:0] C_DOT_LN = (i == 0 || i == 1) ? 1 : 0;
             localparam [31:0] C_REFLECT = (i == 0 || i == 2) ? 1 : 0;

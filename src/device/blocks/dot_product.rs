@@ -158,11 +158,12 @@ fn logic(
 /// (`rtl_model/brdf_dot_product.v`'s Q).
 const ROWS_PER_GROUP: u32 = 3;
 
-/// The distance form in the five segments of `rtl_model/brdf_dot_product.v`'s cuts, for
+/// The distance form in the six segments of `rtl_model/brdf_dot_product.v`'s cuts, for
 /// clocks its two coarse ones cannot meet (the UP5K's):
 ///
 /// ```text
-///   |a - b| --(bit 1)-- row groups --(bit 2)-- squares --(bit 0)-- sum --(bit 3)-- requant
+///   |a - b| --(bit 1)-- row groups --(bit 2)-- squares --(bit 0)-- sum's compressors
+///     --(bit 4)-- sum's carry chain --(bit 3)-- requant
 /// ```
 ///
 /// Delays fitted on nextpnr-ice40 --up5k (each segment alone between registers, at w_in 17
@@ -172,6 +173,12 @@ const ROWS_PER_GROUP: u32 = 3;
 /// of the groups (its levels of 3:2 compressors) and a carry chain; the sum of three and
 /// the constant two levels and the chain. With bit 3 the rounding's half is added in the
 /// sum (the RTL folds it into the constant), so the last segment truncates.
+///
+/// Bit 4 (the newest) parts the sum's two compressor levels from its chain: not placed
+/// apart, so the two are the sum's fitted figure split so that they chain to it exactly
+/// (the chain alone gets back the level `then` merges: its input LUTs are its own once
+/// the compressors are registered). Placed whole (the teapot unit at 40 MHz's cuts,
+/// UP5K, seeds 1 and 3) the sum was the unit's critical path, 24.8 ns of 25.
 fn distance_fine(
     vin: Format,
     d_fmt: Format,
@@ -198,9 +205,13 @@ fn distance_fine(
         delay_ns: csa_levels(groups) * lut + square_chain.delay_ns - 0.5,
     };
     let fw = form_width(vin, DotForm::Distance);
-    let sum = cost::Block {
+    let compress = cost::Block {
         cost: cost::Cost::ZERO,
-        delay_ns: 2.0 * lut + cost::add(fw).delay_ns - 0.5,
+        delay_ns: 2.0 * lut,
+    };
+    let chain = cost::Block {
+        cost: cost::Cost::ZERO,
+        delay_ns: cost::add(fw).delay_ns - 0.5 + cost::T_MERGE_NS,
     };
     let folded = match rounding {
         Rounding::HalfUp => Rounding::Trunc,
@@ -212,7 +223,8 @@ fn distance_fine(
         cost::Seg::with_rtl_bit(mags, 3 * w, 1),
         cost::Seg::with_rtl_bit(trees, 3 * group_bits(w), 2),
         cost::Seg::with_rtl_bit(squares, 3 * (2 * w), 0),
-        cost::Seg::with_rtl_bit(sum, fw, 3),
+        cost::Seg::with_rtl_bit(compress, 2 * fw, 4),
+        cost::Seg::with_rtl_bit(chain, fw, 3),
         cost::Seg::new(req, d_fmt.width()),
     ]
 }
@@ -384,6 +396,23 @@ mod tests {
         assert!(crate::cost::cuts::choose(&[st], 40.0, Part::Up5k).is_err());
     }
 
+    /// CUT_DOT bit 4 parts the sum's compressors from its carry chain: chained, the two
+    /// are the sum's one fitted segment (so every cut chosen before keeps its bits), and
+    /// the chain alone is longer than the compressors.
+    #[test]
+    fn the_sums_compressors_and_chain_chain_to_the_sum() {
+        for w in [10, 17, 21] {
+            let fine = distance(w).fine.unwrap().remove(0);
+            let bits: Vec<u32> = (0..5).map(|i| cost::Seg::mask_bit(&fine, i)).collect();
+            assert_eq!(bits, [1, 2, 0, 4, 3]);
+            let fw = form_width(Format::signed(1, w - 2), DotForm::Distance);
+            let sum = 2.0 * cost::T_LUT_NS + cost::add(fw).delay_ns - 0.5;
+            let (compress, chain) = (fine[3].block, fine[4].block);
+            assert!((compress.then(chain).delay_ns - sum).abs() < 1e-9, "{w}");
+            assert!(chain.delay_ns > compress.delay_ns);
+        }
+    }
+
     /// The fine segments' delays against their nextpnr-ice40 --up5k placements (each alone
     /// between registers, seed 1, HX8K ns = placed / 2.55 - T_REG; docs/calibration.md):
     /// within 0.5 ns (the requantiser within 1 ns, over).
@@ -395,9 +424,19 @@ mod tests {
         ];
         for (w, ns) in placed {
             let fine = distance(w).fine.unwrap().remove(0);
-            for (i, (seg, up5k)) in fine.iter().zip(ns).enumerate() {
+            assert_eq!(fine.len(), 6);
+            // The sum was placed whole: its compressors and its chain (bit 4 between).
+            let sum = fine[3].block.then(fine[4].block);
+            let placed_segs = [
+                fine[0].block,
+                fine[1].block,
+                fine[2].block,
+                sum,
+                fine[5].block,
+            ];
+            for (i, (seg, up5k)) in placed_segs.iter().zip(ns).enumerate() {
                 let measured = up5k / 2.55 - cost::T_REG_NS;
-                let est = seg.block.delay_ns;
+                let est = seg.delay_ns;
                 // The last is the shared requantiser's figure (not fitted here): up to 1 ns
                 // over, never under.
                 let ok = if i < 4 {

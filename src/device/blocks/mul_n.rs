@@ -11,7 +11,11 @@
 //!
 //! The cuts `|0|`, `|2|`, `|1|` are `CUT_MUL_N`'s bits (`rtl_model/brdf_mul_n.v`); the
 //! slices' sum exists where the UP5K takes a product of two SB_MAC16 apart (bit 8), and
-//! bit 2 between it and the clamp is the newest cut (the UP5K at 40 MHz needs it).
+//! bit 2 between it and the clamp is the newest cut (the UP5K at 40 MHz needs it). With
+//! bit 2 set, the RTL's bit-1 register holds the compare's outcome beside the product and
+//! the clamp's mux follows it; the segments keep the mux in the clamp's (where its select
+//! fan-out was fitted): placed so (UP5K, the teapot unit at 40 MHz, seeds 1 and 3) neither
+//! cycle was the unit's critical path.
 
 use crate::cost;
 use crate::hw::fixed_point::{Format, Overflow, Requant, Rounding};
