@@ -500,3 +500,53 @@ fn the_contenders_are_the_grids_best_certified_points() {
         assert_eq!(c.err_lsb, on_grid.err_lsb, "{}", c.label());
     }
 }
+
+/// A start whose raise cannot reach the target: the space of `small_explog`'s widths with
+/// the output rounding as its one mode axis, started at the top of every width with the
+/// output truncated (no truncated point is within 1 LSB on the samples; rounded half-up,
+/// 0.78 at best). The raise ends where it starts; the climb (start.rs) takes the mode step
+/// that lowers the error and the search ends at the grid's optimum. Before the climb the
+/// search found no point at all.
+fn held_mode(r: &Requirement) -> Space {
+    let mut s = chebrdf::flow::design::space::explog(r);
+    s.axes = vec![
+        Axis::range(Param::WIn, 14, 17),
+        Axis::range(Param::LogFrac, 12, 15),
+        Axis::range(Param::PFrac, 7, 10),
+        Axis::modes(
+            Setting::Param(Param::round_at("out").unwrap()),
+            &["trunc", "half-up"],
+        ),
+    ];
+    s.start = vec![3, 3, 3, 0];
+    s
+}
+
+#[test]
+fn a_start_whose_raise_misses_the_target_climbs_to_a_point_that_meets_it() {
+    for target in [0.9, 1.0, 1.2] {
+        let r = requirement(target, Objective::Cells, None);
+        let s = held_mode(&r);
+        let j = judge(&r);
+        let grid = exhaustive(&s, &r, &j).unwrap();
+        // The space tests the climb: every point with the start's mode misses the target.
+        let held = |c: &chebrdf::flow::design::Candidate| c.config.rounding.out.name() == "trunc";
+        assert!(
+            grid.candidates
+                .iter()
+                .filter(|c| held(c))
+                .all(|c| c.screen_lsb.unwrap() > target),
+            "a truncated point meets {target}: the raise alone would find it"
+        );
+        let found = search(&s, &r, &j, &|_| {}).unwrap();
+        let (g, f) = (best_of(&grid), best_of(&found));
+        assert!(f.err_lsb.unwrap() <= target, "{}", f.label());
+        assert_eq!(
+            f.score(Objective::Cells),
+            g.score(Objective::Cells),
+            "{target}: search {} against the grid's {}",
+            f.label(),
+            g.label()
+        );
+    }
+}

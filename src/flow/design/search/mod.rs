@@ -4,7 +4,8 @@
 //!   start: the unit's defaults, one start per value of a restart axis (the dot
 //!          product's form, start.rs); made buildable (every ordered axis one step down
 //!          together), then while they miss the error target every ordered axis one step
-//!          up together (less those whose step cannot be built); each start descended and
+//!          up together (less those whose step cannot be built), or where that ends short
+//!          a climb one step at a time (a raise, a trade, a mode); each start descended and
 //!          refined, the best end kept
 //!   descend: the neighbours one step away on one axis (any value of a mode axis), each
 //!          built and estimated (in parallel); those that rank better, cheapest first, are
@@ -192,22 +193,7 @@ impl<'a> Searcher<'a> {
         if s > cap {
             return Ok(false);
         }
-        if self.judge.costly() && c.err_lsb.is_none() {
-            let version = self.judge.probe().0;
-            if c.lower_lsb.is_none() || c.probe_version != version {
-                let d = self.designs[i].clone();
-                let (l, v) = self.judge.lower(&d)?;
-                self.out.probed += 1;
-                let c = &mut self.out.candidates[i];
-                c.lower_lsb = Some(l.max(s));
-                c.probe_version = v;
-                // A lower bound past the target: the certificate is too (sound rejection).
-                if l > self.req.target_lsb && !c.fails.contains(&Limit::Error) {
-                    c.fails.push(Limit::Error);
-                    c.fails.sort();
-                }
-            }
-        }
+        self.probe_lower(i)?;
         let c = &self.out.candidates[i];
         if c.lower_lsb.is_some_and(|l| l > cap) {
             return Ok(false);
@@ -244,6 +230,32 @@ impl<'a> Searcher<'a> {
         }
         let c = &self.out.candidates[i];
         Ok(c.err_lsb.is_some_and(|b| b <= self.req.target_lsb))
+    }
+
+    /// Candidate `i`'s lower bound on the current probe (computed when the bound is the
+    /// certificate and not known yet, or the probe has grown since); `i` is screened.
+    fn probe_lower(&mut self, i: usize) -> crate::Result<()> {
+        let c = &self.out.candidates[i];
+        let s = c.screen_lsb.expect("screened first");
+        let version = self.judge.probe().0;
+        if !self.judge.costly()
+            || c.err_lsb.is_some()
+            || (c.lower_lsb.is_some() && c.probe_version == version)
+        {
+            return Ok(());
+        }
+        let d = self.designs[i].clone();
+        let (l, v) = self.judge.lower(&d)?;
+        self.out.probed += 1;
+        let c = &mut self.out.candidates[i];
+        c.lower_lsb = Some(l.max(s));
+        c.probe_version = v;
+        // A lower bound past the target: the certificate is too (sound rejection).
+        if l > self.req.target_lsb && !c.fails.contains(&Limit::Error) {
+            c.fails.push(Limit::Error);
+            c.fails.sort();
+        }
+        Ok(())
     }
 
     /// The error figure the search steers by: the bound when known, else the lower bound,
