@@ -399,3 +399,160 @@ fn per_stage_synthesis_reports_one_fmax_per_stage() {
     // A stage alone is never slower than the unit it is part of, give or take the placer.
     assert!(slowest >= 0.8 * r["fmax_mhz"].as_f64().unwrap());
 }
+
+/// A unit placed whole on the UP5K (session 35): its configuration (JSON keys as the flags),
+/// the cuts it was placed with (per stage in order: mask, registers, whether the mask is of
+/// the fine segments; the RTL's `CUT_*` values besides, bit 8 included), and what
+/// `synth --part up5k` measured: the fabric's longest register-to-register path (nextpnr's
+/// clock) and the longest through a SB_MAC16 (its SDF read block by block, `sdf.rs`), ns.
+struct PlacedUp5k {
+    name: &'static str,
+    config: &'static str,
+    cuts: [(u64, usize, bool); 7],
+    rtl_cuts: [u64; 7],
+    fabric_ns: f64,
+    dsp_ns: f64,
+}
+
+const TEAPOT_UNIT: &str = r#"{"unit": "explog", "dot_form": "distance", "w_in": 17, "w_d": 20,
+    "log_segments": 32, "log_frac": 19, "p_frac": 10, "exp_segments": 32, "exp_frac": 8,
+    "rounding": {"log": "trunc", "p": "trunc", "exp": "trunc"}, "part": "up5k"}"#;
+
+/// Placed with Yosys 0.23 `synth_ice40 -dsp` and nextpnr-ice40 0.4 `--seed 1` on the RTL of
+/// 6c8b63a (`chebrdf synth ... --part up5k --target-mhz F --seed 1 --keep DIR`, load 3-5;
+/// docs/calibration.md "The UP5K placed whole" has the commands and each sub-stage). The
+/// teapot's unit at 40 MHz's cuts: main's estimate refuses that target (mul_n's slices'
+/// sum and clamp, 10.1 ns alone), so it was placed by a binary that only skips that refusal.
+const PLACED_UP5K: &[PlacedUp5k] = &[
+    // On main 5cf30ad (`CUT_MUL_N` bit 2), the cuts the chooser gives at 40 MHz: seed 1
+    // 24.77 ns fabric, 20.9 through the DSPs (40.4 MHz, this session's run, load 5); seeds
+    // 2 and 3 23.83 / 21.2 and 24.86 / 23.6 (the rtl developer's runs, load ~5): the larger.
+    PlacedUp5k {
+        name: "teapot unit, 40 MHz (CUT_MUL_N bit 2)",
+        config: TEAPOT_UNIT,
+        cuts: [
+            (15, 5, true),
+            (10, 3, false),
+            (1, 2, false),
+            (1, 2, false),
+            (7, 4, true),
+            (0, 1, false),
+            (7, 4, true),
+        ],
+        rtl_cuts: [15, 10, 1, 257, 263, 0, 7],
+        fabric_ns: 24.86,
+        dsp_ns: 23.6,
+    },
+    PlacedUp5k {
+        name: "teapot unit, 40 MHz cuts",
+        config: TEAPOT_UNIT,
+        cuts: [
+            (15, 5, true),
+            (10, 3, false),
+            (1, 2, false),
+            (1, 2, false),
+            (3, 3, false),
+            (0, 1, false),
+            (7, 4, true),
+        ],
+        rtl_cuts: [15, 10, 1, 257, 259, 0, 7],
+        fabric_ns: 28.96,
+        dsp_ns: 24.54,
+    },
+    PlacedUp5k {
+        name: "teapot unit, --target-mhz 34",
+        config: TEAPOT_UNIT,
+        cuts: [
+            (15, 5, true),
+            (4, 2, false),
+            (0, 1, false),
+            (1, 2, false),
+            (3, 3, false),
+            (0, 1, false),
+            (2, 2, true),
+        ],
+        rtl_cuts: [15, 4, 0, 257, 259, 0, 2],
+        fabric_ns: 29.75,
+        dsp_ns: 26.52,
+    },
+    PlacedUp5k {
+        name: "narrow unit, --target-mhz 40",
+        config: r#"{"unit": "explog", "dot_form": "distance", "w_in": 15, "w_d": 16,
+            "log_segments": 64, "log_frac": 11, "p_frac": 7, "exp_segments": 32,
+            "exp_frac": 9, "rounding": {"dot": "half-up", "reflect": "half-up",
+            "log": "half-up", "p": "half-up", "exp": "half-up", "out": "half-up"},
+            "part": "up5k"}"#,
+        cuts: [
+            (15, 5, true),
+            (4, 2, false),
+            (0, 1, false),
+            (1, 2, false),
+            (3, 3, false),
+            (0, 1, false),
+            (7, 4, true),
+        ],
+        rtl_cuts: [15, 4, 0, 1, 3, 0, 7],
+        fabric_ns: 25.70,
+        dsp_ns: 27.66,
+    },
+];
+
+/// The UP5K estimate is not optimistic on a whole placed unit: with the cuts each unit was
+/// placed with, its estimated longest path (register included, in UP5K ns) is at least the
+/// placed one, the fabric's and the one through the DSPs (the recorded placements are the
+/// independent reference; `UP5K_UNIT_ROUTING` and `T_MAC16_NETS_NS` are fitted on them).
+/// The cuts are rebuilt from the recorded masks and checked against the placed `CUT_*`.
+#[test]
+fn up5k_estimate_is_not_below_its_whole_placements() {
+    use chebrdf::cost::{Part, T_REG_NS, cuts::Cut};
+    use chebrdf::device::{config::Config, design::Design};
+    for row in PLACED_UP5K {
+        let mut d = Design::new(&Config::from_json_str(row.config).unwrap()).unwrap();
+        let cuts = row
+            .cuts
+            .iter()
+            .map(|&(mask, depth, fine)| Cut {
+                masks: vec![mask],
+                depth,
+                fine,
+            })
+            .collect();
+        d.set_cuts(cuts).unwrap();
+        let rtl: Vec<u64> = (0..d.stages.len()).map(|i| d.rtl_masks(i)[0]).collect();
+        assert_eq!(rtl, row.rtl_cuts, "{}: the placed CUT_* values", row.name);
+        let e = chebrdf::models::estimate::estimate(&d, Part::Up5k);
+        let ns = |comb: f64| (comb + T_REG_NS) * Part::Up5k.timing_scale();
+        let est = ns(e.critical_path_ns);
+        let subs: Vec<String> = e
+            .stages
+            .iter()
+            .map(|s| {
+                let p: Vec<String> = if s.sub_paths_ns.is_empty() {
+                    vec![format!("{:.1}", ns(s.path_ns))]
+                } else {
+                    s.sub_paths_ns
+                        .iter()
+                        .map(|&p| format!("{:.1}", ns(p)))
+                        .collect()
+                };
+                format!("{} [{}]", s.stage, p.join(" "))
+            })
+            .collect();
+        println!("{}: estimated {est:.2} ns; {}", row.name, subs.join(", "));
+        if row.fabric_ns.max(row.dsp_ns) <= 25.0 {
+            // Placed within 40 MHz's period: the chooser still cuts it so for 40 MHz.
+            let cfg = row
+                .config
+                .replace("\"part\"", "\"target_mhz\": 40, \"part\"");
+            let at40 = Design::new(&Config::from_json_str(&cfg).unwrap()).unwrap();
+            assert_eq!(at40.cuts, d.cuts, "{}: the cuts for 40 MHz", row.name);
+        }
+        for (what, placed) in [("fabric", row.fabric_ns), ("DSP", row.dsp_ns)] {
+            assert!(
+                est >= placed,
+                "{}: estimated {est:.2} ns, below the placed {what} path {placed:.2}",
+                row.name
+            );
+        }
+    }
+}

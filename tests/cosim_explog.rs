@@ -344,10 +344,9 @@ fn pipelined_phong_50_mhz_trunc() {
     );
 }
 
-/// A narrow explog unit at 35 MHz on the UP5K, the highest clock its estimate reaches: the
-/// cut chooser puts a register inside log_norm's normaliser (`CUT_LOG_NORM`, named in
-/// params.vh only when set), after mul_n's product and after its clamp (`CUT_MUL_N` bits 0
-/// and 1), and mul_n's 17 x 11 product, split by Yosys over a SB_MAC16 and LUTs, is
+/// A narrow explog unit at 35 MHz on the UP5K: the cut chooser puts a register inside
+/// log_norm's normaliser (`CUT_LOG_NORM`, named in params.vh only when set), after mul_n's
+/// product, after its slices' sum and after its clamp (`CUT_MUL_N` bits 0, 2 and 1), and mul_n's 17 x 11 product, split by Yosys over a SB_MAC16 and LUTs, is
 /// registered as its two slices (bit 8, `cost::dsp::CUT_SLICES_BIT`: the RTL's other
 /// form, same values), and exp_y is cut before its shift (`CUT_EXP_Y` bit 1, in brdf_exp2:
 /// exp_y's fine segments are the UP5K's model); both simulators pass, and the RTL's
@@ -366,8 +365,8 @@ fn pipelined_up5k_35_mhz_log_norm_and_mul_n_cuts() {
     assert!(p["CUT_LOG_NORM"] > 0 && p["DEPTH_LOG_NORM"] > 1, "{vh}");
     assert_eq!(
         p["CUT_MUL_N"],
-        3 | 1 << chebrdf::cost::dsp::CUT_SLICES_BIT,
-        "mul_n cut after its product (its slices apart) and its clamp"
+        7 | 1 << chebrdf::cost::dsp::CUT_SLICES_BIT,
+        "mul_n cut after its product (its slices apart), the slices' sum and its clamp"
     );
     assert_eq!(p["CUT_EXP_Y"] & 2, 2, "exp_y cut before its shift");
     let cfg = chebrdf::device::config::Config::from_json_str(

@@ -30,11 +30,15 @@ pub const T_MAC16_ADD_NS: f64 = 5.26;
 pub const T_MAC16_CO_NS: f64 = 2.01;
 /// The largest setup of a registered input (`D`; `A` and `B` 0.01 ns).
 pub const T_MAC16_SU_NS: f64 = 0.29;
-/// The nets into and out of a DSP (UP5K ns; the blocks sit in the die's side columns), as
-/// nextpnr routed them on the teapot back end (seed 1): 5.7 ns to an operand, 4.1 ns from
-/// an output, against the one ordinary net the register's delay already counts.
-/// Fitted, not a bound.
-pub const T_MAC16_NETS_NS: f64 = 9.8;
+/// The nets into and out of a DSP (UP5K ns; the blocks sit in the die's side columns),
+/// against the one ordinary net the register's delay already counts: 9.8 as nextpnr routed
+/// the teapot back end alone (seed 1: 5.7 ns to an operand, 4.1 ns from an output), 12.45
+/// as `synth --part up5k` measures whole units cut for 34-40 MHz (its timing copy moves
+/// each register Yosys packed into a block out beside it: one more net): fitted on the
+/// longest placed path through one block alone between registers in `tests/calibration.rs`'s
+/// `PLACED_UP5K`, the teapot unit's mul_n slice at 40 MHz's cuts, 24.54 ns (24.56
+/// estimated). Fitted, not a bound.
+pub const T_MAC16_NETS_NS: f64 = 12.45;
 
 /// The slices' sum where the RTL registers a split product's slices apart
 /// ([`CUT_SLICES_BIT`]), at the head of the segment after the register (HX8K ns): fitted on

@@ -93,6 +93,15 @@ pub struct DspAlt {
     /// slices are registered apart (`dsp::CUT_SLICES_BIT`): their sum, at the head of the
     /// segment after the cut ([`slices_apart`]); combined by `max` as `ns_saved`.
     pub ns_after: f64,
+    /// The UP5K only: what this logic's fabric delay is off by in a whole placed unit
+    /// beyond [`UP5K_UNIT_ROUTING`] (HX8K ns, either sign), where one block's placements
+    /// showed it ([`placed_on_up5k`]). Summed along a path (and over blocks side by side,
+    /// which only overstates).
+    pub ns_placed: f64,
+    /// The delay (HX8K ns) of the SB_MAC16's adder where a product's addend shares its
+    /// segment, so that Yosys folds it into the block (`OUTPUT_SELECT` 0): charged on the
+    /// UP5K with the product only (`macc_split`'s addend carries it); combined by `max`.
+    pub ns_adder: f64,
 }
 
 impl DspAlt {
@@ -103,6 +112,8 @@ impl DspAlt {
         ns_saved: 0.0,
         ns_taken: 0.0,
         ns_after: 0.0,
+        ns_placed: 0.0,
+        ns_adder: 0.0,
     };
     fn add(self, o: DspAlt) -> DspAlt {
         DspAlt {
@@ -112,6 +123,8 @@ impl DspAlt {
             ns_saved: self.ns_saved.max(o.ns_saved),
             ns_taken: self.ns_taken.max(o.ns_taken),
             ns_after: self.ns_after.max(o.ns_after),
+            ns_placed: self.ns_placed + o.ns_placed,
+            ns_adder: self.ns_adder.max(o.ns_adder),
         }
     }
     fn scale(self, k: f64) -> DspAlt {
@@ -122,6 +135,8 @@ impl DspAlt {
             ns_saved: if k > 0.0 { self.ns_saved } else { 0.0 },
             ns_taken: if k > 0.0 { self.ns_taken } else { 0.0 },
             ns_after: if k > 0.0 { self.ns_after } else { 0.0 },
+            ns_placed: if k > 0.0 { self.ns_placed } else { 0.0 },
+            ns_adder: if k > 0.0 { self.ns_adder } else { 0.0 },
         }
     }
 }
@@ -332,6 +347,23 @@ pub enum Part {
     Ecp5,
 }
 
+/// What a whole placed UP5K unit adds to its fabric's delays ([`Part::path_ns`]): the
+/// factor on the LUT and carry part of every path, fitted with the per-block corrections
+/// ([`placed_on_up5k`]) on four units placed whole (nextpnr-ice40 0.4, each one's SDF read
+/// register to register; `tests/calibration.rs`'s `PLACED_UP5K`, docs/calibration.md "The
+/// UP5K placed whole"): each unit's estimated longest path at or above its placed one (the
+/// teapot unit at 40 MHz's cuts, its dot product's sum 24.86 ns placed, sets it), and that
+/// unit still cut for 40 MHz. Fitted, not a bound: a margin over a few placements.
+pub const UP5K_UNIT_ROUTING: f64 = 1.08;
+
+/// `b` with `ns` (HX8K ns, either sign) more on the UP5K only ([`DspAlt::ns_placed`]):
+/// where a block's delay in whole placed units is off its fit by more than
+/// [`UP5K_UNIT_ROUTING`] says. The HX8K's and the ECP5's paths are `b`'s.
+pub fn placed_on_up5k(mut b: Block, ns: f64) -> Block {
+    b.cost.dsp16.ns_placed += ns;
+    b
+}
+
 /// ECP5 LUT4 per iCE40 LUT4 of the same logic (the multipliers already in DSPs): ABC
 /// maps to the same 4-input LUTs, but the ECP5's slice muxes (PFUMX, L6MUX21) absorb part
 /// of the wide multiplexers. Fitted on the default configuration and the explog unit
@@ -403,14 +435,25 @@ impl Part {
     /// [`Part::timing_scale`]): on the UP5K a multiplier in a SB_MAC16 has its LUT array's
     /// delay replaced by the block's (iCEcube2's multiplier delay and the nets to and from
     /// the DSP column, [`dsp::mac16_path_ns`]; docs/calibration.md "SB_MAC16 timing"), and
-    /// a split product's slices summed after them where they are registered apart.
+    /// a split product's slices summed after them where they are registered apart. What
+    /// stays in the fabric is charged [`UP5K_UNIT_ROUTING`] times its delay, and the
+    /// corrections of the blocks placed whole ([`DspAlt::ns_placed`]): the segments' delays
+    /// were mostly fitted alone between registers, and a whole placed unit is slower
+    /// (docs/calibration.md "The UP5K placed whole").
     pub fn path_ns(&self, b: &Block) -> f64 {
         match self {
-            Part::Up5k if b.cost.dsp16.ns_saved > 0.0 || b.cost.dsp16.ns_after > 0.0 => {
+            Part::Up5k => {
                 let a = b.cost.dsp16;
-                (b.delay_ns - a.ns_saved).max(0.0) + a.ns_taken + a.ns_after
+                let (fabric, dsp) = if a.ns_saved > 0.0 || a.ns_after > 0.0 {
+                    // The block's adder only with the product in the same run.
+                    let adder = if a.ns_saved > 0.0 { a.ns_adder } else { 0.0 };
+                    let dsp = a.ns_taken + a.ns_after + adder;
+                    ((b.delay_ns - a.ns_saved).max(0.0), dsp)
+                } else {
+                    (b.delay_ns, 0.0)
+                };
+                (UP5K_UNIT_ROUTING * fabric + a.ns_placed).max(0.0) + dsp
             }
-            Part::Up5k => b.delay_ns,
             Part::Hx8k | Part::Ecp5 => b.delay_ns,
         }
     }

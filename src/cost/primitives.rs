@@ -220,6 +220,8 @@ fn dsp_alt_y(rule: &dsp::DspRule, a: u32, b: u32, y: u32, lut: f64, carry: f64) 
         carry_saved: carry - adder,
         ns_saved: 0.0,
         ns_after: 0.0,
+        ns_placed: 0.0,
+        ns_adder: 0.0,
         // Through the block, and where the product is split, the carry chain over the
         // bits above one block that sums the slices.
         ns_taken: if sl.len() > 1 {
@@ -321,19 +323,26 @@ pub fn macc(a: Operand, b: Operand, addends: u32, w_sum: u32) -> Block {
 }
 
 /// [`macc`] as two segments a pipeline register may go between: the product (with the
-/// whole `$macc`'s area) and the level its addends add. Chained, they are [`macc`].
+/// whole `$macc`'s area) and the level its addends add. Chained, they are [`macc`] (and on
+/// the UP5K the block's adder, `DspAlt::ns_adder`).
 pub fn macc_split(a: Operand, b: Operand, addends: u32, w_sum: u32) -> (Block, Block) {
     let m = macc(a, b, addends, w_sum);
     let p = mul(a, b).delay_ns;
+    let mut add = Block {
+        cost: Cost::ZERO,
+        delay_ns: m.delay_ns - p + T_MERGE_NS,
+    };
+    // On the UP5K, the addend in the product's sub-stage goes through the SB_MAC16's adder
+    // (placed: `synth`'s timing copy shows `OUTPUT_SELECT` 0 on exactly those blocks).
+    if m.cost.dsp16.blocks > 0.0 {
+        add.cost.dsp16.ns_adder = dsp::T_MAC16_ADD_NS / super::Part::Up5k.timing_scale();
+    }
     (
         Block {
             cost: m.cost,
             delay_ns: p,
         },
-        Block {
-            cost: Cost::ZERO,
-            delay_ns: m.delay_ns - p + T_MERGE_NS,
-        },
+        add,
     )
 }
 
@@ -440,6 +449,21 @@ pub const T_ISQRT_STEP_NS: f64 = 3.6;
 /// less its register) is then 1.25x high (docs/calibration.md, "log_norm"). 2.2 ns per
 /// step at most before (a compare and a mux, merged), about half the placed path.
 pub const T_NORM_STEP_NS: f64 = 3.5;
+
+/// What each segment of log_norm (the clamp, each normaliser step, the table read) takes
+/// more in a whole placed UP5K unit than [`T_NORM_STEP_NS`]'s fit alone and
+/// `UP5K_UNIT_ROUTING` give (`placed_on_up5k`): its sub-stages were placed 0.2-1.7 HX8K ns
+/// over that in the units of docs/calibration.md "The UP5K placed whole" (five sub-stages
+/// of two to four segments); the most per segment, in the narrow unit's steps and read.
+/// Fitted, not a bound.
+pub const T_NORM_PLACED_UP5K_NS: f64 = 0.45;
+
+/// What the distance form's squares segment (the row groups' 3:2 levels and the square's
+/// carry chain, `CUT_DOT` bit 0) takes less in a whole placed UP5K unit than its fit alone
+/// with `UP5K_UNIT_ROUTING` (`placed_on_up5k`): placed whole 22.2-23.7 ns against 23.2
+/// alone, the one segment the whole unit does not slow (docs/calibration.md "The UP5K
+/// placed whole"). Fitted, not a bound.
+pub const T_SQUARES_PLACED_UP5K_NS: f64 = -0.6;
 
 /// Restoring square root of a `radicand`-bit unsigned integer as `rtl_model/brdf_isqrt.v`
 /// unrolls it: `H = radicand / 2` iterations, each an `(H + 2)`-bit comparison and

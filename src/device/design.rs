@@ -433,7 +433,7 @@ mod tests {
             ))
             .unwrap()
         };
-        let up = design(cfg(Part::Up5k, 34.0));
+        let up = design(cfg(Part::Up5k, 30.0));
         let i = up
             .stages
             .iter()

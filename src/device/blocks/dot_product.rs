@@ -200,10 +200,13 @@ fn distance_fine(
         delay_ns: 2.0 * lut + square_chain.delay_ns,
     };
     // The groups' sums: a carry-chain adder more per square than one tree has.
-    let squares = cost::Block {
-        cost: (square_chain.cost * 3.0).in_luts_only(),
-        delay_ns: csa_levels(groups) * lut + square_chain.delay_ns - 0.5,
-    };
+    let squares = cost::placed_on_up5k(
+        cost::Block {
+            cost: (square_chain.cost * 3.0).in_luts_only(),
+            delay_ns: csa_levels(groups) * lut + square_chain.delay_ns - 0.5,
+        },
+        cost::T_SQUARES_PLACED_UP5K_NS,
+    );
     let fw = form_width(vin, DotForm::Distance);
     let compress = cost::Block {
         cost: cost::Cost::ZERO,
@@ -345,7 +348,11 @@ mod tests {
             Part::Up5k.cells(&distance.cost).lut4,
             Part::Hx8k.cells(&distance.cost).lut4
         );
-        assert_eq!(Part::Up5k.path_ns(&distance), distance.delay_ns);
+        // No DSP delay taken off: the fabric's, with the UP5K's whole-unit factor.
+        assert_eq!(
+            Part::Up5k.path_ns(&distance),
+            cost::UP5K_UNIT_ROUTING * distance.delay_ns
+        );
     }
 
     fn distance(w: u32) -> cost::StageLogic {
@@ -373,8 +380,9 @@ mod tests {
     #[test]
     fn the_fine_segments_are_used_only_where_the_coarse_fail() {
         use crate::cost::Part;
-        // HX8K 40 MHz and UP5K 18 MHz met with the coarse cut (CUT_DOT bit 0), as before.
-        for (mhz, part) in [(40.0, Part::Hx8k), (18.0, Part::Up5k)] {
+        // HX8K 40 MHz and UP5K 16 MHz met with the coarse cut (CUT_DOT bit 0), as before
+        // (18 MHz on the UP5K before its whole-unit factor, `cost::UP5K_UNIT_ROUTING`).
+        for (mhz, part) in [(40.0, Part::Hx8k), (16.0, Part::Up5k)] {
             let c = cut_at(17, mhz, part);
             assert_eq!((c.masks[0], c.depth, c.fine), (1, 2, false), "{mhz} {part}");
         }

@@ -185,7 +185,9 @@ impl Log2Unit {
         let clamp = cost::cmp_const(w)
             .beside(cost::cmp_const(w))
             .then(cost::mux(w, 3));
-        let mut norm = vec![cost::Seg::new(clamp, w + 1)];
+        // Each segment with its whole-unit correction on the UP5K (none elsewhere).
+        let up5k = |b| cost::placed_on_up5k(b, cost::T_NORM_PLACED_UP5K_NS);
+        let mut norm = vec![cost::Seg::new(up5k(clamp), w + 1)];
         for &s in self.steps.iter().filter(|s| **s > 0) {
             let logic = cost::cmp_const(s.min(w))
                 .then(cost::mux(w, 2))
@@ -194,10 +196,10 @@ impl Log2Unit {
                 delay_ns: cost::T_NORM_STEP_NS,
                 ..logic
             };
-            norm.push(cost::Seg::new(step, w + k_bits + 1));
+            norm.push(cost::Seg::new(up5k(step), w + k_bits + 1));
         }
         let (read, s1, s2) = self.table.cost();
-        norm.push(cost::Seg::new(read, 0));
+        norm.push(cost::Seg::new(up5k(read), 0));
         let sub = cost::add(k_bits + 2);
         (
             cost::StageLogic::path(norm),

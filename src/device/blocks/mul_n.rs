@@ -208,10 +208,12 @@ mod tests {
         assert!((Part::Up5k.path_ns(&s0) - dsp).abs() < 1e-9);
         // After the cut: the slices' sum and the whole clamp.
         let sum = cost::dsp::T_SLICES_SUM_NS;
-        assert!((Part::Up5k.path_ns(&s1) - (s1.delay_ns + sum)).abs() < 1e-9);
+        // (The fabric's delays with the UP5K's whole-unit factor, `cost::UP5K_UNIT_ROUTING`.)
+        let k = cost::UP5K_UNIT_ROUTING;
+        assert!((Part::Up5k.path_ns(&s1) - (k * s1.delay_ns + sum)).abs() < 1e-9);
         // Uncut: the DSPs, the sum and the clamp, less the level the two share.
         let uncut = s0.then(s1);
-        let want = dsp + sum + s1.delay_ns - cost::T_MERGE_NS;
+        let want = dsp + sum + k * (s1.delay_ns - cost::T_MERGE_NS);
         assert!((Part::Up5k.path_ns(&uncut) - want).abs() < 1e-9);
         assert_eq!(Part::Hx8k.path_ns(&s1), s1.delay_ns);
         assert_eq!(s1.cost.dsp16.blocks, 0.0);
