@@ -100,6 +100,24 @@ module brdf_dot_product #(
                 end
             endfunction
 
+            // The distance form's square of an unsigned W_IN-bit m as partial-product rows:
+            // row i is m[i] times {m[W_IN-1:i+1], 0, 1} << 2 i (m[i] m[j] twice for each
+            // j > i, m[i] once). rows(m, g) sums the rows i with i / Q == g (CUT bit 2's
+            // groups), rows(m, -1) every row (the square).
+            function automatic [SQW-1:0] rows(input [W_IN-1:0] m, input integer g);
+                integer i;
+                reg [SQW-1:0] acc, wide;
+                begin
+                    acc = {SQW{1'b0}};
+                    wide = {{(SQW - W_IN){1'b0}}, m};
+                    for (i = 0; i < W_IN; i = i + 1)
+                        acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
+                                      | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
+                                     & {SQW{m[i] && (g < 0 || i / Q == g)}});
+                    rows = acc;
+                end
+            endfunction
+
             wire [W_IN-1:0] mx, my, mz;
             if (CUT[1]) begin : g_cut_mag
                 reg [W_IN-1:0] mx_q = 0, my_q = 0, mz_q = 0;
@@ -119,20 +137,6 @@ module brdf_dot_product #(
                 // cut. Larger groups took longer than a 40 MHz period on the UP5K: two of
                 // half the rows each 30.7 ns placed (4 LUT levels and a 26-bit carry chain),
                 // four of 5 rows 27.2 ns.
-                // The rows i of g_square's `square` with i / Q == g.
-                function automatic [SQW-1:0] rows(input [W_IN-1:0] m, input integer g);
-                    integer i;
-                    reg [SQW-1:0] acc, wide;
-                    begin
-                        acc = {SQW{1'b0}};
-                        wide = {{(SQW - W_IN){1'b0}}, m};
-                        for (i = 0; i < W_IN; i = i + 1)
-                            acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
-                                          | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
-                                         & {SQW{m[i] && i / Q == g}});
-                        rows = acc;
-                    end
-                endfunction
                 reg [G*SQW-1:0] gx_q = 0, gy_q = 0, gz_q = 0;
                 genvar g;
                 for (g = 0; g < G; g = g + 1) begin : g_group
@@ -155,24 +159,10 @@ module brdf_dot_product #(
                 assign sy = groups(gy_q);
                 assign sz = groups(gz_q);
             end else begin : g_square
-                // The distance form's square of an unsigned W_IN-bit m: row i is m[i] times
-                // {m[W_IN-1:i+1], 0, 1} << 2 i (m[i] m[j] twice for each j > i, m[i] once).
-                function automatic [SQW-1:0] square(input [W_IN-1:0] m);
-                    integer i;
-                    reg [SQW-1:0] acc, wide;
-                    begin
-                        acc = {SQW{1'b0}};
-                        wide = {{(SQW - W_IN){1'b0}}, m};
-                        for (i = 0; i < W_IN; i = i + 1)
-                            acc = acc + ((((wide >> (i + 1)) << (2 * i + 2))
-                                          | ({{(SQW - 1){1'b0}}, 1'b1} << (2 * i)))
-                                         & {SQW{m[i]}});
-                        square = acc;
-                    end
-                endfunction
-                assign sx = square(mx);
-                assign sy = square(my);
-                assign sz = square(mz);
+                // The whole square: every row.
+                assign sx = rows(mx, -1);
+                assign sy = rows(my, -1);
+                assign sz = rows(mz, -1);
             end
             wire [SQW-1:0] qx, qy, qz;  // the squares, after bit 0's cut when it is set
             if (CUT[0]) begin : g_cut

@@ -17,8 +17,9 @@
 //
 // CUT (CUT_EXP_Y, SPEC section 11): bit 1 a register on e before the shift (I comes
 // delayed beside it from brdf_explog), bit 2 one on the shifted value before the output's
-// requantiser; bit 0 (after the product t r) is brdf_seg_step u_exp_e's. Each loads on
-// every en = ce && !rst edge and is elaborated only when its bit is set.
+// requantiser; bit 0 (after the product t r) is brdf_seg_step u_exp_e's. Each is a
+// brdf_delay of depth 1 + its bit (a register loading on every en = ce && !rst edge when
+// the bit is set, a wire otherwise), the module every side field of a cut uses.
 `timescale 1ns / 1ps
 module brdf_exp2 #(
     parameter integer W_P = 19,
@@ -63,27 +64,15 @@ module brdf_exp2 #(
     wire [W_I-1:0] i_cap = (i_q > I_MAX[W_I-1:0]) ? I_MAX[W_I-1:0] : i_q;
     wire [W_I-1:0] sh = I_MAX[W_I-1:0] - i_cap;
     wire [W_E-1:0] e_s;
-    generate
-        if (CUT[1]) begin : g_cut1
-            reg [W_E-1:0] e_q = {W_E{1'b0}};
-            always @(posedge clk) if (en) e_q <= e;
-            assign e_s = e_q;
-        end else begin : g_comb1
-            assign e_s = e;
-        end
-    endgenerate
+    brdf_delay #(.W(W_E), .DEPTH(1 + CUT[1])) u_cut1 (
+        .clk(clk), .en(en), .din(e), .dout(e_s)
+    );
     wire signed [SW-1:0] e_ext = {{(SW - W_E){e_s[W_E-1]}}, e_s};
     wire signed [SW-1:0] shifted_n = e_ext <<< sh;
     wire signed [SW-1:0] shifted;
-    generate
-        if (CUT[2]) begin : g_cut2
-            reg signed [SW-1:0] shifted_q = {SW{1'b0}};
-            always @(posedge clk) if (en) shifted_q <= shifted_n;
-            assign shifted = shifted_q;
-        end else begin : g_comb2
-            assign shifted = shifted_n;
-        end
-    endgenerate
+    brdf_delay #(.W(SW), .DEPTH(1 + CUT[2])) u_cut2 (
+        .clk(clk), .en(en), .din(shifted_n), .dout(shifted)
+    );
     brdf_requant #(
         .IN_W(SW), .SHIFT(F_E + I_MAX - W_OUT), .OUT_W(W_Y), .OUT_SIGNED(1), .ROUND(ROUND),
         .OVF(OVF)
