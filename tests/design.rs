@@ -550,3 +550,29 @@ fn a_start_whose_raise_misses_the_target_climbs_to_a_point_that_meets_it() {
         );
     }
 }
+
+/// The explog unit's whole space on the UP5K at 40 MHz, every n in 1..=1000, judged on the
+/// tests' samples: the start's half-up raise stops where log_l's rounding misses the clock
+/// and its climb drifts on the segments (main fcfafa1: no unit, closest 1.145 LSB); its
+/// retry with the log, p and exp roundings truncating finds points that meet the target,
+/// each one the estimate builds at 40 MHz.
+#[test]
+fn the_start_retries_with_truncating_roundings_where_its_climb_ends_short() {
+    let mut r = requirement(1.0, Objective::Cells, None);
+    r.serve = Serve::Range { lo: 1, hi: 1000 };
+    r.part = Part::Up5k;
+    r.target_mhz = Some(40.0);
+    let s = chebrdf::flow::design::space::explog(&r);
+    let j = Judge::with(
+        samples(1000),
+        r.against,
+        &r.serve,
+        Box::new(|_, _| Ok((f64::NAN, Basis::Observed))),
+    );
+    let found = search(&s, &r, &j, &|_| {}).unwrap();
+    let f = best_of(&found);
+    assert!(f.err_lsb.unwrap() <= 1.0, "{}", f.label());
+    let d = chebrdf::device::design::Design::new(&f.config).unwrap();
+    let e = chebrdf::models::estimate::estimate(&d, Part::Up5k);
+    assert!(e.fmax_mhz >= 40.0, "{}: {} MHz", f.label(), e.fmax_mhz);
+}

@@ -465,6 +465,15 @@ pub const T_NORM_PLACED_UP5K_NS: f64 = 0.45;
 /// placed whole"). Fitted, not a bound.
 pub const T_SQUARES_PLACED_UP5K_NS: f64 = -0.6;
 
+/// What the distance form's sum (its two 3:2 compressor levels and carry chain, `CUT_DOT`
+/// bit 3's segment) takes more in a whole placed UP5K unit than its fit with
+/// `UP5K_UNIT_ROUTING` (`placed_on_up5k`, charged on the chain, so on the sum whole and on
+/// the chain when bit 4 parts them): placed whole in the teapot unit at 40 MHz's cuts
+/// 24.2-25.2 ns over eight placements (seeds 1-3) and 25.71 ns in the design search's
+/// teapot answer (seed 1), against 25.0 estimated without it (docs/calibration.md "The
+/// UP5K placed whole"). Fitted on the worst, not a bound.
+pub const T_DOT_SUM_PLACED_UP5K_NS: f64 = 0.3;
+
 /// Restoring square root of a `radicand`-bit unsigned integer as `rtl_model/brdf_isqrt.v`
 /// unrolls it: `H = radicand / 2` iterations, each an `(H + 2)`-bit comparison and
 /// subtraction and a restore mux (Yosys trims little of the constant-zero upper bits of the

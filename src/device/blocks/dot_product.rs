@@ -212,10 +212,13 @@ fn distance_fine(
         cost: cost::Cost::ZERO,
         delay_ns: 2.0 * lut,
     };
-    let chain = cost::Block {
-        cost: cost::Cost::ZERO,
-        delay_ns: cost::add(fw).delay_ns - 0.5 + cost::T_MERGE_NS,
-    };
+    let chain = cost::placed_on_up5k(
+        cost::Block {
+            cost: cost::Cost::ZERO,
+            delay_ns: cost::add(fw).delay_ns - 0.5 + cost::T_MERGE_NS,
+        },
+        cost::T_DOT_SUM_PLACED_UP5K_NS,
+    );
     let folded = match rounding {
         Rounding::HalfUp => Rounding::Trunc,
         r => r,
@@ -386,15 +389,17 @@ mod tests {
             let c = cut_at(17, mhz, part);
             assert_eq!((c.masks[0], c.depth, c.fine), (1, 2, false), "{mhz} {part}");
         }
-        // UP5K 40 MHz at w_in 17: every fine cut, each sub-stage in the period.
+        // UP5K 40 MHz at w_in 17: every fine cut (the sum's compressors apart from its
+        // chain too: `cost::T_DOT_SUM_PLACED_UP5K_NS`), each sub-stage in the period.
         let c = cut_at(17, 40.0, Part::Up5k);
-        assert_eq!((c.masks[0], c.depth, c.fine), (0b1111, 5, true));
+        assert_eq!((c.masks[0], c.depth, c.fine), (0b11111, 6, true));
         let subs = crate::cost::cuts::sub_paths(&distance(17), &c, Part::Up5k);
         let budget = crate::cost::cuts::budget_ns(40.0, Part::Up5k);
         assert!(subs.iter().all(|s| *s <= budget), "{subs:?} > {budget}");
-        // The register bits: magnitudes, groups, squares, sum (and d's side bits).
+        // The register bits: magnitudes, groups, squares, the compressors' two words, sum
+        // (and d's side bits).
         let bits = crate::cost::cuts::added_register_bits(&distance(17), &c, 0);
-        assert_eq!(bits, 3 * 17 + 3 * group_bits(17) + 3 * 34 + 38 + 4);
+        assert_eq!(bits, 3 * 17 + 3 * group_bits(17) + 3 * 34 + 2 * 38 + 38 + 5);
         // One bit wider and the squares' tree of 6 groups (w_in 18) is past the period.
         let st = crate::cost::cuts::Stage {
             name: "dot",

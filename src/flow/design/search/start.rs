@@ -15,6 +15,8 @@
 //!       built, with a trade: another ordered axis down or a mode's other value), or a
 //!       mode's other value; the buildable step closest to the target, trades and modes
 //!       only where they lower the error; until within the target or no step builds
+//!     --the climb ends short too--> once more (lower, raise, climb) from the start with
+//!       the log, p and exp roundings truncating
 //! ```
 //!
 //! Without the first arrow a form whose defaults cannot be built had no start at all, and
@@ -29,7 +31,9 @@
 //! climb runs only when the raise fails, so a start the raise found is unchanged.
 
 use super::Searcher;
-use crate::flow::design::space::Point;
+use crate::device::config::Point as RoundAt;
+use crate::device::param::Param;
+use crate::flow::design::space::{Point, Setting};
 use crate::io::interrupt;
 
 impl Searcher<'_> {
@@ -59,13 +63,45 @@ impl Searcher<'_> {
     /// buildable point on the way meets it.
     fn start_from(&mut self, p: Point) -> crate::Result<Option<Point>> {
         let mut closest = None;
-        if let Some(q) = self.raise(p, &mut closest)? {
+        if let Some(q) = self.raise(p.clone(), &mut closest)? {
+            return Ok(Some(q));
+        }
+        let found = match closest.take() {
+            Some((_, q)) => self.climb(q)?,
+            None => None,
+        };
+        // Once more with the internal roundings truncating: on the UP5K at 40 MHz (main
+        // fcfafa1's estimate) the half-up start's raise stopped at log_frac 13 and its
+        // climb drifted on the segments, while log/p/exp truncating (the teapot's HX8K
+        // answer's modes) builds the fractions that certify. Only where the first failed, so
+        // a start found before is unchanged.
+        let t = self.truncating(&p);
+        if found.is_some() || t == p {
+            return Ok(found);
+        }
+        if let Some(q) = self.raise(t, &mut closest)? {
             return Ok(Some(q));
         }
         match closest {
             Some((_, q)) => self.climb(q),
             None => Ok(None),
         }
+    }
+
+    /// `p` with the roundings inside the datapath (log, p, exp: the ones whose requantiser
+    /// sits on a sub-stage a wider fraction lengthens) set to truncation.
+    fn truncating(&self, p: &Point) -> Point {
+        let mut q = p.clone();
+        for (k, a) in self.space.axes.iter().enumerate() {
+            let inside = matches!(
+                a.setting,
+                Setting::Param(Param::Round(RoundAt::Log | RoundAt::P | RoundAt::Exp))
+            );
+            if let (true, Some(j)) = (inside, a.values.iter().position(|v| v == "trunc")) {
+                q[k] = j;
+            }
+        }
+        q
     }
 
     /// From `p`: made buildable, then every ordered axis raised together (one at a time
