@@ -174,11 +174,13 @@ const ROWS_PER_GROUP: u32 = 3;
 /// the constant two levels and the chain. With bit 3 the rounding's half is added in the
 /// sum (the RTL folds it into the constant), so the last segment truncates.
 ///
-/// Bit 4 (the newest) parts the sum's two compressor levels from its chain: not placed
+/// Bit 4 (the newest) parts the sum's two compressor levels from its chain: not fitted
 /// apart, so the two are the sum's fitted figure split so that they chain to it exactly
 /// (the chain alone gets back the level `then` merges: its input LUTs are its own once
 /// the compressors are registered). Placed whole (the teapot unit at 40 MHz's cuts,
-/// UP5K, seeds 1 and 3) the sum was the unit's critical path, 24.8 ns of 25.
+/// UP5K) the sum was the unit's critical path, 24.2-25.7 ns of 25 (the chain carries
+/// `cost::T_DOT_SUM_PLACED_UP5K_NS` for it); with bit 4 forced it placed at 41.5 and
+/// 42.2 MHz (seeds 1, 3).
 fn distance_fine(
     vin: Format,
     d_fmt: Format,
