@@ -541,9 +541,9 @@ fn up5k_estimate_is_not_below_its_whole_placements() {
         println!("{}: estimated {est:.2} ns; {}", row.name, subs.join(", "));
         if row.fabric_ns.max(row.dsp_ns) <= 25.0 {
             // Placed within 40 MHz's period: the estimate does not refuse it at 40 MHz, and
-            // cuts it at least as finely as it was placed (the sum's compressors apart from
-            // its chain too since `T_DOT_SUM_PLACED_UP5K_NS`: placed, that sum was 24.2-25.7
-            // ns of 25 over nine placements).
+            // cuts it as it was placed but for the sum's compressors parted from its chain
+            // (`CUT_DOT` bit 4, since `T_DOT_SUM_PLACED_UP5K_NS`: placed, that sum was
+            // 24.2-25.7 ns of 25 over nine placements).
             let cfg = row
                 .config
                 .replace("\"part\"", "\"target_mhz\": 40, \"part\"");
@@ -551,9 +551,9 @@ fn up5k_estimate_is_not_below_its_whole_placements() {
             let rtl40: Vec<u64> = (0..at40.stages.len())
                 .map(|i| at40.rtl_masks(i)[0])
                 .collect();
-            for (a, b) in rtl40.iter().zip(&row.rtl_cuts) {
-                assert_eq!(a & b, *b, "{}: the cuts for 40 MHz {rtl40:?}", row.name);
-            }
+            let mut want = row.rtl_cuts;
+            want[0] |= 1 << 4;
+            assert_eq!(rtl40, want, "{}: the cuts for 40 MHz", row.name);
         }
         for (what, placed) in [("fabric", row.fabric_ns), ("DSP", row.dsp_ns)] {
             assert!(
